@@ -1,0 +1,31 @@
+# stinr_core: everything that runs without Vulkan (core, io, cpu_ref, the CPU backend,
+# operators, checks, built-in data). Shared, so the Vulkan plugin and the executables use one
+# copy of it.
+add_library(stinr_core SHARED
+  core/video.cpp core/json.cpp core/threads.cpp core/preprocess.cpp
+  io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp
+  cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/fft2.cpp
+  backend/cpu_backend.cpp backend/select.cpp
+  recon/operator.cpp recon/diffuser_model.cpp recon/fft_size.cpp
+  check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/selftest.cpp
+  sim/builtin.cpp)
+target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(stinr_core
+  PUBLIC Threads::Threads
+  PRIVATE kissfft::kissfft TIFF::TIFF PNG::PNG ${CMAKE_DL_LIBS})
+
+# libstinr_vulkan.so: the Vulkan backend, loaded at run time (src/backend/select.cpp) so that
+# stinr still starts, on the CPU backend, where no Vulkan loader is installed.
+add_library(stinr_vulkan MODULE
+  host/vk_check.cpp host/context.cpp host/pipelines.cpp host/vk_backend.cpp host/vkfft_plan.cpp
+  host/plugin.cpp)
+add_dependencies(stinr_vulkan stinr_shaders)
+get_property(spirv_dir GLOBAL PROPERTY STINR_SPIRV_INCLUDE_DIR)
+target_include_directories(stinr_vulkan PRIVATE ${spirv_dir})
+target_include_directories(stinr_vulkan SYSTEM PRIVATE ${VKFFT_PATCHED_INCLUDE_DIR})
+target_compile_definitions(stinr_vulkan PRIVATE VKFFT_BACKEND=0)
+# VkFFT's single header is third-party code: do not drown our warnings in its own.
+set_source_files_properties(host/vkfft_plan.cpp PROPERTIES COMPILE_OPTIONS "-w")
+target_link_libraries(stinr_vulkan PRIVATE stinr_core Vulkan::Vulkan
+  glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+set_target_properties(stinr_vulkan PROPERTIES PREFIX "lib" OUTPUT_NAME stinr_vulkan)

@@ -1,0 +1,122 @@
+#include "backend/cpu_backend.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <new>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/threads.hpp"
+#include "cpu_ref/ops.hpp"
+
+namespace stinr {
+namespace {
+
+class CpuBuffer final : public Buffer {
+ public:
+  explicit CpuBuffer(size_t n) : Buffer(n), data(n) {}
+  std::vector<float> data;
+};
+
+float* ptr(const View& v) {
+  auto* b = static_cast<CpuBuffer*>(v.buf);
+  if (v.offset + v.count > b->size()) bad_input("cpu backend: view out of range");
+  return b->data.data() + v.offset;
+}
+
+class CpuBackend;
+
+class CpuFft final : public FftPlan {
+ public:
+  CpuFft(CpuBackend& be, const FftShape& s) : be_(be), s_(s) {}
+  const FftShape& shape() const override { return s_; }
+  void forward(const View& d) override;
+  void inverse(const View& d) override;
+
+ private:
+  CpuBackend& be_;
+  FftShape s_;
+};
+
+class CpuBackend final : public Backend {
+ public:
+  BackendKind kind() const override { return BackendKind::Cpu; }
+  std::string device_name() const override {
+    return "cpu_ref (" + std::to_string(cpu_threads()) + " threads)";
+  }
+  BufferPtr alloc(size_t n) override {
+    try {
+      return std::make_unique<CpuBuffer>(n);
+    } catch (const std::bad_alloc&) {
+      throw Error(ErrorKind::OutOfResources,
+                  "cpu backend: cannot allocate " + std::to_string(n * 4 >> 20) + " MiB");
+    }
+  }
+  void upload(const View& dst, const float* src) override {
+    std::memcpy(ptr(dst), src, dst.count * sizeof(float));
+  }
+  void download(const View& src, float* dst) override {
+    std::memcpy(dst, ptr(src), src.count * sizeof(float));
+  }
+  void sync() override {}
+
+  void pad(const PadParams& p, const View& src, const View& dst) override {
+    need(dst, size_t(p.planes) * p.dst_h * p.dst_stride, "pad dst");
+    need(src, size_t(p.planes) * p.src_h * p.src_w, "pad src");
+    timed("pad", [&] { cpu_ref::pad(p, ptr(src), ptr(dst)); });
+  }
+  void crop(const CropParams& p, const View& src, const View& dst) override {
+    need(dst, size_t(p.planes) * p.h * p.w, "crop dst");
+    need(src, size_t(p.planes) * p.src_h * p.src_stride, "crop src");
+    timed("crop", [&] { cpu_ref::crop(p, ptr(src), ptr(dst)); });
+  }
+  void cmul(const CmulParams& p, const View& spec, const View& kernel) override {
+    need(spec, 2ull * p.planes * p.plane_complex, "cmul spec");
+    need(kernel, 2ull * p.kernel_planes * p.plane_complex, "cmul kernel");
+    timed("cmul", [&] { cpu_ref::cmul(p, ptr(spec), ptr(kernel)); });
+  }
+  void axpby(const AxpbyParams& p, const View& x, const View& y) override {
+    need(x, p.n, "axpby x");
+    need(y, p.n, "axpby y");
+    timed("axpby", [&] { cpu_ref::axpby(p, ptr(x), ptr(y)); });
+  }
+  std::unique_ptr<FftPlan> make_fft(const FftShape& s) override {
+    return std::make_unique<CpuFft>(*this, s);
+  }
+  std::map<std::string, OpTiming> timings() const override { return timings_; }
+  void reset_timings() override { timings_.clear(); }
+
+  template <class F>
+  void timed(const char* name, F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    auto& t = timings_[name];
+    t.count++;
+    t.total_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+ private:
+  static void need(const View& v, size_t n, const char* what) {
+    if (v.count < n)
+      bad_input(std::string("cpu backend: ") + what + " view holds " + std::to_string(v.count) +
+                " floats, op needs " + std::to_string(n));
+  }
+  std::map<std::string, OpTiming> timings_;
+};
+
+void CpuFft::forward(const View& d) {
+  if (d.count < s_.floats()) bad_input("cpu fft: buffer too small for plan");
+  if (d.offset != 0) bad_input("fft2_r2c: FFT views must start at offset 0 of their buffer");
+  be_.timed("fft2_r2c", [&] { cpu_ref::fft2_r2c(s_, ptr(d)); });
+}
+void CpuFft::inverse(const View& d) {
+  if (d.count < s_.floats()) bad_input("cpu fft: buffer too small for plan");
+  if (d.offset != 0) bad_input("fft2_c2r: FFT views must start at offset 0 of their buffer");
+  be_.timed("fft2_c2r", [&] { cpu_ref::fft2_c2r(s_, ptr(d)); });
+}
+
+}  // namespace
+
+std::unique_ptr<Backend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+
+}  // namespace stinr

@@ -1,0 +1,122 @@
+#include "backend/select.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+
+#include "backend/cpu_backend.hpp"
+#include "backend/plugin_api.hpp"
+#include "core/error.hpp"
+
+namespace stinr {
+namespace {
+
+std::string exe_dir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return ".";
+  std::string p(buf, size_t(n));
+  return p.substr(0, p.find_last_of('/'));
+}
+
+// Loads libstinr_vulkan.so once: STINR_VULKAN_PLUGIN, else next to the executable.
+const VulkanPluginApi* plugin(std::string* why) {
+  static std::once_flag once;
+  static const VulkanPluginApi* api = nullptr;
+  static std::string error;
+  std::call_once(once, [] {
+    const char* env = std::getenv("STINR_VULKAN_PLUGIN");
+    const std::string path = env && *env ? env : exe_dir() + "/libstinr_vulkan.so";
+    void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (!h) {
+      const char* e = dlerror();
+      error = "cannot load the Vulkan backend " + path + ": " + (e ? e : "unknown error");
+      return;
+    }
+    auto get = reinterpret_cast<const VulkanPluginApi* (*)()>(dlsym(h, "stinr_vulkan_plugin"));
+    if (!get || !get() || get()->version != kVulkanPluginVersion) {
+      error = path + " is not a compatible stinr Vulkan backend";
+      return;
+    }
+    api = get();  // never unloaded: its objects live until exit
+  });
+  if (!api && why) *why = error;
+  return api;
+}
+
+std::string resolve_spec(const std::string& flag) {
+  if (!flag.empty()) return flag;
+  if (const char* e = std::getenv("STINR_DEVICE"); e && *e) return e;
+  return "auto";
+}
+
+bool env_validation() {
+  const char* e = std::getenv("STINR_VALIDATION");
+  return e && std::string(e) == "1";
+}
+
+void say_fallback_once(const std::string& reason) {
+  static std::once_flag once;
+  std::call_once(once, [&] { std::fprintf(stderr, "stinr: %s; running on the CPU backend\n", reason.c_str()); });
+}
+
+}  // namespace
+
+OpenedBackend open_backend(const BackendRequest& req) {
+  const std::string spec = resolve_spec(req.device);
+  OpenedBackend out;
+  if (spec == "cpu") {
+    out.backend = make_cpu_backend();
+    return out;
+  }
+  VulkanOptions vo;
+  vo.device = (spec == "auto" || spec == "vulkan") ? "" : spec;
+  vo.validation = req.validation || env_validation();
+  vo.robust = req.robust || env_validation();
+  std::string why;
+  const VulkanPluginApi* api = plugin(&why);
+  if (api) {
+    try {
+      out.backend.reset(api->create(vo, &out.devices));
+      return out;
+    } catch (const Error& e) {
+      why = e.what();
+      if (spec != "auto") throw Error(e.kind(), why);
+    }
+  } else if (spec != "auto") {
+    throw Error(ErrorKind::DeviceFailure, "Vulkan backend requested (--device " + spec + ") but " + why);
+  }
+  try {
+    if (api) out.devices = api->enumerate(vo);
+  } catch (const Error&) {
+  }
+  out.fallback_reason = why;
+  say_fallback_once(why);
+  out.backend = make_cpu_backend();
+  return out;
+}
+
+std::vector<DeviceInfo> list_vulkan_devices(const std::string& device_spec, std::string* why) {
+  const std::string spec = resolve_spec(device_spec);
+  const VulkanPluginApi* api = plugin(why);
+  if (!api) return {};
+  VulkanOptions vo;
+  vo.device = (spec == "auto" || spec == "vulkan" || spec == "cpu") ? "" : spec;
+  try {
+    return api->enumerate(vo);
+  } catch (const Error& e) {
+    if (why) *why = e.what();
+    return {};
+  }
+}
+
+long validation_errors(Backend& be) {
+  if (be.kind() != BackendKind::Vulkan) return 0;
+  const VulkanPluginApi* api = plugin(nullptr);
+  return api ? api->validation_errors(&be) : 0;
+}
+
+}  // namespace stinr

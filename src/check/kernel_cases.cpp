@@ -1,0 +1,87 @@
+// The registry of kernel-check cases: every op at small, awkward and realistic sizes.
+#include <string>
+
+#include "check/kernel_check.hpp"
+#include "core/rng.hpp"
+#include "cpu_ref/ops.hpp"
+
+namespace stinr {
+namespace {
+
+std::string dims(std::initializer_list<long> v) {
+  std::string s;
+  for (long x : v) s += (s.empty() ? "" : "x") + std::to_string(x);
+  return s;
+}
+
+// Random real data in the packed FFT layout, zeros in the padding columns.
+void fill_fft_real(const FftShape& s, std::vector<float>& v, uint64_t seed) {
+  Rng rng(seed);
+  for (size_t r = 0; r < size_t(s.batches) * s.ny; ++r)
+    for (int x = 0; x < s.row_stride(); ++x) v[r * s.row_stride() + x] = x < s.nx ? rng.uniform(-1.f, 1.f) : 0.f;
+}
+
+const char* kFftReason =
+    "VkFFT and kissfft use different radix orders and twiddle tables; float rounding differs and grows "
+    "like log2(n) * 2^-24 relative to the largest value";
+constexpr double kFftBound = 2e-5;
+
+}  // namespace
+
+std::vector<KernelCase> kernel_cases() {
+  std::vector<KernelCase> cases;
+
+  for (auto [planes, sh, sw, dh, ds] : {std::array<uint32_t, 5>{1, 1, 1, 2, 4}, {2, 33, 17, 66, 36},
+                                        {3, 75, 100, 150, 202}}) {
+    const PadParams p{planes, sh, sw, dh, ds};
+    cases.push_back({"pad", dims({planes, sh, sw}) + " -> " + dims({dh, ds}), Parity::Exact, 0, "",
+                     {{size_t(planes) * sh * sw, Role::In, {}}, {size_t(planes) * dh * ds, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& v) { be.pad(p, v[0], v[1]); }});
+    const CropParams c{planes, sh, sw, dh, ds};
+    cases.push_back({"crop", dims({planes, dh, ds}) + " -> " + dims({sh, sw}), Parity::Exact, 0, "",
+                     {{size_t(planes) * dh * ds, Role::In, {}}, {size_t(planes) * sh * sw, Role::Out, {}}},
+                     [c](Backend& be, const std::vector<View>& v) { be.crop(c, v[0], v[1]); }});
+  }
+
+  for (auto [planes, kplanes, n] : {std::array<uint32_t, 3>{1, 1, 1}, {6, 3, 150 * 101}, {2, 1, 4099}})
+    for (uint32_t conj : {0u, 1u}) {
+      const CmulParams p{planes, kplanes, n, conj};
+      cases.push_back({"cmul", dims({planes, n}) + " by " + dims({kplanes, n}) + (conj ? " conj" : ""),
+                       Parity::Exact, 0, "",
+                       {{2ull * planes * n, Role::InOut, {}}, {2ull * kplanes * n, Role::In, {}}},
+                       [p](Backend& be, const std::vector<View>& v) { be.cmul(p, v[0], v[1]); }});
+    }
+
+  for (uint32_t n : {1u, 1000u, 100003u}) {
+    const AxpbyParams p{n, 0.7f, -1.3f};
+    cases.push_back({"axpby", "n=" + std::to_string(n) + " a=0.7 b=-1.3", Parity::Exact, 0, "",
+                     {{n, Role::In, {}}, {n, Role::InOut, {}}},
+                     [p](Backend& be, const std::vector<View>& v) { be.axpby(p, v[0], v[1]); }});
+  }
+
+  // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3
+  // channels), and 1024x768's 2048x1536. A size with a factor of 17 is refused by the plan.
+  for (FftShape s : {FftShape{2, 2, 1}, FftShape{200, 150, 3}, FftShape{36, 64, 2}, FftShape{2048, 1536, 1}}) {
+    const std::string v = dims({s.batches, s.ny, s.nx});
+    cases.push_back({"fft2_r2c", v, Parity::Bounded, kFftBound, kFftReason,
+                     {{s.floats(), Role::InOut, [s](std::vector<float>& d, uint64_t seed) { fill_fft_real(s, d, seed); }}},
+                     [s](Backend& be, const std::vector<View>& v) { be.make_fft(s)->forward(v[0]); }, true});
+    // c2r input: the half spectrum of random real data (a valid Hermitian spectrum); output
+    // compared on the nx real columns only, since padding columns are unspecified.
+    const CropParams crop{uint32_t(s.batches), uint32_t(s.ny), uint32_t(s.nx), uint32_t(s.ny), uint32_t(s.row_stride())};
+    cases.push_back({"fft2_c2r", v, Parity::Bounded, kFftBound, kFftReason,
+                     {{s.floats(), Role::In,
+                       [s](std::vector<float>& d, uint64_t seed) {
+                         fill_fft_real(s, d, seed);
+                         cpu_ref::fft2_r2c(s, d.data());
+                       }},
+                      {size_t(s.batches) * s.ny * s.nx, Role::Out, {}}},
+                     [s, crop](Backend& be, const std::vector<View>& v) {
+                       be.make_fft(s)->inverse(v[0]);
+                       be.crop(crop, v[0], v[1]);
+                     }, true});
+  }
+  return cases;
+}
+
+}  // namespace stinr

@@ -1,0 +1,33 @@
+#pragma once
+// A stack of planar float images: data[((f * channels + c) * height + y) * width + x].
+// One type for PSFs (frames = 1), single captures and videos, so every loader, operator and
+// writer agrees on one memory layout.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace stinr {
+
+struct Shape {
+  int frames = 0, channels = 0, height = 0, width = 0;
+  size_t plane() const { return size_t(height) * size_t(width); }
+  size_t count() const { return size_t(frames) * size_t(channels) * plane(); }
+  bool operator==(const Shape&) const = default;
+  std::string str() const;  // "FxCxHxW"
+};
+
+struct Video {
+  Shape shape;
+  std::vector<float> data;
+
+  Video() = default;
+  explicit Video(Shape s, float fill = 0.f) : shape(s), data(s.count(), fill) {}
+  float* plane(int f, int c) { return data.data() + (size_t(f) * shape.channels + c) * shape.plane(); }
+  const float* plane(int f, int c) const {
+    return data.data() + (size_t(f) * shape.channels + c) * shape.plane();
+  }
+  float& at(int f, int c, int y, int x) { return plane(f, c)[size_t(y) * shape.width + x]; }
+  float at(int f, int c, int y, int x) const { return plane(f, c)[size_t(y) * shape.width + x]; }
+};
+
+}  // namespace stinr

@@ -1,0 +1,21 @@
+#pragma once
+// The CPU reference: one function per kernel, same name and same per-element order of
+// operations as shaders/<op>.comp, so results are bit-identical where the parity is exact.
+// This file is also the CPU fallback users run: loops are threaded over planes or rows and
+// written so the compiler can vectorise them without reordering arithmetic
+// (-ffp-contract=off, never -ffast-math). Nothing here includes Vulkan.
+#include "backend/op_params.hpp"
+
+namespace stinr::cpu_ref {
+
+void pad(const PadParams& p, const float* src, float* dst);
+void crop(const CropParams& p, const float* src, float* dst);
+void cmul(const CmulParams& p, float* spec, const float* kernel);
+void axpby(const AxpbyParams& p, const float* x, float* y);
+
+// Batched in-place 2-D real FFT on the packed layout of FftShape (kissfft underneath).
+// Parity with VkFFT is bounded, not exact: the two libraries use different radix orders.
+void fft2_r2c(const FftShape& s, float* data);
+void fft2_c2r(const FftShape& s, float* data);
+
+}  // namespace stinr::cpu_ref

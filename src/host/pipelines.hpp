@@ -1,0 +1,34 @@
+#pragma once
+// Compute pipelines built from the SPIR-V embedded at build time (cmake/StinrShaders.cmake),
+// one per shaders/<op>.comp, created on first use. Every op binds only storage buffers
+// (bindings 0..n-1) and one push-constant block of at most kMaxPushBytes.
+#include <vulkan/vulkan.h>
+
+#include <map>
+#include <string>
+
+namespace stinr::vk {
+
+constexpr uint32_t kMaxPushBytes = 128;
+constexpr uint32_t kLocalSize = 256;  // local_size_x of every elementwise shader
+
+struct Pipeline {
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  uint32_t bindings = 0;
+};
+
+class Pipelines {
+ public:
+  explicit Pipelines(VkDevice device);
+  ~Pipelines();
+  const Pipeline& get(const std::string& op, uint32_t bindings);
+
+ private:
+  VkDevice device_;
+  VkPipelineCache cache_ = VK_NULL_HANDLE;
+  std::map<std::string, Pipeline> pipelines_;
+};
+
+}  // namespace stinr::vk

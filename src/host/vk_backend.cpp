@@ -1,0 +1,308 @@
+#include "host/vk_backend.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "host/pipelines.hpp"
+#include "host/vk_check.hpp"
+
+namespace stinr::vk {
+namespace {
+
+constexpr uint32_t kSetsPerBatch = 1024;
+constexpr uint32_t kQueriesPerBatch = 2048;
+
+// Push constants of every shader start with this header (shaders/common/stinr.glsl): the
+// element offset of each bound view inside its aligned binding, and the invocation count.
+struct PushHeader {
+  uint32_t base[4];
+  uint32_t total;
+};
+
+VulkanBuffer* vbuf(const View& v) { return static_cast<VulkanBuffer*>(v.buf); }
+
+uint32_t find_memory(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, VkMemoryPropertyFlags want) {
+  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
+    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & want) == want) return i;
+  return UINT32_MAX;
+}
+
+}  // namespace
+
+VulkanBuffer::~VulkanBuffer() {
+  if (mapped) vkUnmapMemory(device, memory);
+  if (buffer) vkDestroyBuffer(device, buffer, nullptr);
+  if (memory) vkFreeMemory(device, memory, nullptr);
+}
+
+VulkanBackend::VulkanBackend(const VulkanOptions& opts) : ctx_(std::make_unique<Context>(opts)) {
+  VkDevice dev = ctx_->device;
+  pipelines_ = std::make_unique<Pipelines>(dev);
+  VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
+  pi.queueFamilyIndex = ctx_->queue_family;
+  VK_CHECK(vkCreateCommandPool(dev, &pi, nullptr, &pool_));
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = pool_;
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VK_CHECK(vkAllocateCommandBuffers(dev, &ai, &cmd_));
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  VK_CHECK(vkCreateFence(dev, &fi, nullptr, &fence_));
+  VkDescriptorPoolSize ps{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kSetsPerBatch * 4};
+  VkDescriptorPoolCreateInfo dp{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  dp.maxSets = kSetsPerBatch;
+  dp.poolSizeCount = 1;
+  dp.pPoolSizes = &ps;
+  VK_CHECK(vkCreateDescriptorPool(dev, &dp, nullptr, &descriptors_));
+  if (ctx_->timestamps) {
+    VkQueryPoolCreateInfo qi{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    qi.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    qi.queryCount = kQueriesPerBatch;
+    VK_CHECK(vkCreateQueryPool(dev, &qi, nullptr, &queries_));
+  }
+}
+
+VulkanBackend::~VulkanBackend() {
+  VkDevice dev = ctx_->device;
+  if (dev) vkDeviceWaitIdle(dev);
+  staging_.reset();
+  pipelines_.reset();
+  if (queries_) vkDestroyQueryPool(dev, queries_, nullptr);
+  if (descriptors_) vkDestroyDescriptorPool(dev, descriptors_, nullptr);
+  if (fence_) vkDestroyFence(dev, fence_, nullptr);
+  if (pool_) vkDestroyCommandPool(dev, pool_, nullptr);
+}
+
+BufferPtr VulkanBackend::alloc(size_t n) {
+  const VkDeviceSize bytes = std::max<VkDeviceSize>(4, VkDeviceSize(n) * 4);
+  if (bytes > ctx_->props.limits.maxStorageBufferRange)
+    throw Error(ErrorKind::OutOfResources,
+                "buffer of " + std::to_string(bytes >> 20) + " MiB exceeds the device's storage buffer range of " +
+                    std::to_string(ctx_->props.limits.maxStorageBufferRange >> 20) +
+                    " MiB: reconstruct fewer frames at once (--window) or downsample");
+  auto b = std::make_unique<VulkanBuffer>(n);
+  b->device = ctx_->device;
+  VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  bi.size = bytes;
+  bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+  bi.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  VK_CHECK(vkCreateBuffer(ctx_->device, &bi, nullptr, &b->buffer));
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(ctx_->device, b->buffer, &req);
+  // Device-local memory the host can map (lavapipe, integrated GPUs, resizable BAR) avoids
+  // staging copies; otherwise device-local memory with a staging buffer for transfers.
+  const auto host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
+  uint32_t type = find_memory(ctx_->mem_props, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | host);
+  bool mappable = type != UINT32_MAX;
+  if (!mappable) type = find_memory(ctx_->mem_props, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+  if (type == UINT32_MAX) {
+    type = find_memory(ctx_->mem_props, req.memoryTypeBits, host);
+    mappable = true;
+  }
+  if (type == UINT32_MAX) throw Error(ErrorKind::DeviceFailure, "no memory type for a storage buffer");
+  VkMemoryAllocateInfo mi{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  mi.allocationSize = req.size;
+  mi.memoryTypeIndex = type;
+  VK_CHECK(vkAllocateMemory(ctx_->device, &mi, nullptr, &b->memory));
+  VK_CHECK(vkBindBufferMemory(ctx_->device, b->buffer, b->memory, 0));
+  if (mappable) VK_CHECK(vkMapMemory(ctx_->device, b->memory, 0, VK_WHOLE_SIZE, 0, &b->mapped));
+  return b;
+}
+
+void VulkanBackend::staging_copy(VulkanBuffer& b, size_t off, size_t bytes, void* host, bool to_device) {
+  if (!staging_ || staging_->size() * 4 < bytes) {
+    staging_.reset();
+    VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+    auto s = std::make_unique<VulkanBuffer>((bytes + 3) / 4);
+    s->device = ctx_->device;
+    bi.size = bytes;
+    bi.usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
+    VK_CHECK(vkCreateBuffer(ctx_->device, &bi, nullptr, &s->buffer));
+    VkMemoryRequirements req;
+    vkGetBufferMemoryRequirements(ctx_->device, s->buffer, &req);
+    VkMemoryAllocateInfo mi{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    mi.allocationSize = req.size;
+    mi.memoryTypeIndex = find_memory(ctx_->mem_props, req.memoryTypeBits,
+                                     VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT);
+    VK_CHECK(vkAllocateMemory(ctx_->device, &mi, nullptr, &s->memory));
+    VK_CHECK(vkBindBufferMemory(ctx_->device, s->buffer, s->memory, 0));
+    VK_CHECK(vkMapMemory(ctx_->device, s->memory, 0, VK_WHOLE_SIZE, 0, &s->mapped));
+    staging_ = std::move(s);
+  }
+  if (to_device) std::memcpy(staging_->mapped, host, bytes);
+  VkCommandBuffer c = begin();
+  VkBufferCopy region{to_device ? 0 : off, to_device ? off : 0, bytes};
+  if (to_device)
+    vkCmdCopyBuffer(c, staging_->buffer, b.buffer, 1, &region);
+  else
+    vkCmdCopyBuffer(c, b.buffer, staging_->buffer, 1, &region);
+  // The copy must finish before later dispatches read (upload) or the host reads (download).
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_HOST_READ_BIT;
+  vkCmdPipelineBarrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+  submit_and_wait();
+  if (!to_device) std::memcpy(host, staging_->mapped, bytes);
+}
+
+void VulkanBackend::upload(const View& dst, const float* src) {
+  auto* b = vbuf(dst);
+  if (dst.offset + dst.count > b->size()) bad_input("vulkan upload: view out of range");
+  // Work recorded earlier may still read this memory: finish it before overwriting.
+  sync();
+  if (b->mapped)
+    std::memcpy(static_cast<float*>(b->mapped) + dst.offset, src, dst.count * 4);
+  else
+    staging_copy(*b, dst.offset * 4, dst.count * 4, const_cast<float*>(src), true);
+}
+
+void VulkanBackend::download(const View& src, float* dst) {
+  auto* b = vbuf(src);
+  if (src.offset + src.count > b->size()) bad_input("vulkan download: view out of range");
+  sync();
+  if (b->mapped)
+    std::memcpy(dst, static_cast<const float*>(b->mapped) + src.offset, src.count * 4);
+  else
+    staging_copy(*b, src.offset * 4, src.count * 4, dst, false);
+}
+
+VkCommandBuffer VulkanBackend::begin() {
+  if (recording_) return cmd_;
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
+  recording_ = true;
+  query_names_.clear();
+  queries_used_ = 0;
+  if (queries_) {
+    vkCmdResetQueryPool(cmd_, queries_, 0, kQueriesPerBatch);
+    vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, queries_, 0);
+    queries_used_ = 1;
+  }
+  return cmd_;
+}
+
+void VulkanBackend::after_work(const char* name) {
+  // Ops carry no dependency tracking: any op may read what the previous one wrote, so every
+  // dispatch is followed by a full compute->compute (and ->host, for downloads) barrier.
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT |
+                     VK_ACCESS_TRANSFER_READ_BIT;
+  vkCmdPipelineBarrier(cmd_, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_HOST_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+                       0, 1, &mb, 0, nullptr, 0, nullptr);
+  if (queries_) {
+    vkCmdWriteTimestamp(cmd_, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT, queries_, queries_used_++);
+    query_names_.push_back(name);
+  } else {
+    timings_[name].count++;
+  }
+}
+
+void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, const void* params,
+                             uint32_t params_size, uint64_t invocations) {
+  if (invocations == 0) return;
+  if (invocations > UINT32_MAX) throw Error(ErrorKind::OutOfResources, std::string(op) + ": too many elements for one dispatch");
+  if (sets_used_ >= kSetsPerBatch || queries_used_ + 1 >= kQueriesPerBatch) sync();
+  const Pipeline& p = pipelines_->get(op, uint32_t(views.size()));
+  VkCommandBuffer c = begin();
+  VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  ai.descriptorPool = descriptors_;
+  ai.descriptorSetCount = 1;
+  ai.pSetLayouts = &p.set_layout;
+  VkDescriptorSet set;
+  VK_CHECK(vkAllocateDescriptorSets(ctx_->device, &ai, &set));
+  sets_used_++;
+
+  // Bind each view from an offset aligned down to the device's requirement; the shader adds
+  // the remainder (base[i]). The range runs to the end of the allocation, so a shader that
+  // writes past its view lands in the caller's guard zone, where the kernel check sees it.
+  PushHeader hdr{};
+  const VkDeviceSize align = std::max<VkDeviceSize>(4, ctx_->props.limits.minStorageBufferOffsetAlignment);
+  VkDescriptorBufferInfo infos[4];
+  VkWriteDescriptorSet writes[4];
+  uint32_t i = 0;
+  for (const View& v : views) {
+    const VkDeviceSize bytes = VkDeviceSize(v.offset) * 4, aligned = bytes / align * align;
+    infos[i] = {vbuf(v)->buffer, aligned, VK_WHOLE_SIZE};
+    hdr.base[i] = uint32_t((bytes - aligned) / 4);
+    writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+    writes[i].dstSet = set;
+    writes[i].dstBinding = i;
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    writes[i].pBufferInfo = &infos[i];
+    ++i;
+  }
+  vkUpdateDescriptorSets(ctx_->device, i, writes, 0, nullptr);
+  hdr.total = uint32_t(invocations);
+  uint8_t push[kMaxPushBytes] = {};
+  std::memcpy(push, &hdr, sizeof hdr);
+  std::memcpy(push + sizeof hdr, params, params_size);
+
+  vkCmdBindPipeline(c, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
+  vkCmdBindDescriptorSets(c, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
+  vkCmdPushConstants(c, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, kMaxPushBytes, push);
+  // More than 65535 workgroups need a second grid dimension (the shader flattens it).
+  const uint64_t groups = (invocations + kLocalSize - 1) / kLocalSize;
+  const uint32_t max_x = std::min<uint32_t>(65535, ctx_->props.limits.maxComputeWorkGroupCount[0]);
+  const uint32_t gx = uint32_t(std::min<uint64_t>(groups, max_x)), gy = uint32_t((groups + gx - 1) / gx);
+  vkCmdDispatch(c, gx, gy, 1);
+  after_work(op);
+}
+
+void VulkanBackend::record_external(const char* name, const std::function<void(VkCommandBuffer)>& rec) {
+  if (queries_used_ + 1 >= kQueriesPerBatch) sync();
+  rec(begin());
+  after_work(name);
+}
+
+void VulkanBackend::submit_and_wait() {
+  if (!recording_) return;
+  VK_CHECK(vkEndCommandBuffer(cmd_));
+  recording_ = false;
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cmd_;
+  VK_CHECK(vkQueueSubmit(ctx_->queue, 1, &si, fence_));
+  // A bounded wait: a device that stops answering is reported, not waited on forever.
+  const VkResult w = vkWaitForFences(ctx_->device, 1, &fence_, VK_TRUE, 600ull * 1000000000ull);
+  if (w == VK_TIMEOUT) throw Error(ErrorKind::DeviceFailure, "the Vulkan device did not finish a batch within 600 s");
+  VK_CHECK(w);
+  VK_CHECK(vkResetFences(ctx_->device, 1, &fence_));
+  if (queries_ && queries_used_ > 1) {
+    std::vector<uint64_t> ts(queries_used_);
+    VK_CHECK(vkGetQueryPoolResults(ctx_->device, queries_, 0, queries_used_, ts.size() * 8, ts.data(), 8,
+                                   VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT));
+    const double ms_per_tick = double(ctx_->props.limits.timestampPeriod) * 1e-6;
+    for (size_t q = 0; q + 1 < ts.size(); ++q) {
+      auto& t = timings_[query_names_[q]];
+      t.count++;
+      t.total_ms += double(ts[q + 1] - ts[q]) * ms_per_tick;
+    }
+  }
+  VK_CHECK(vkResetCommandBuffer(cmd_, 0));
+  VK_CHECK(vkResetDescriptorPool(ctx_->device, descriptors_, 0));
+  sets_used_ = 0;
+  queries_used_ = 0;
+}
+
+void VulkanBackend::sync() { submit_and_wait(); }
+
+void VulkanBackend::pad(const PadParams& p, const View& src, const View& dst) {
+  dispatch("pad", {src, dst}, &p, sizeof p, uint64_t(p.planes) * p.dst_h * p.dst_stride);
+}
+void VulkanBackend::crop(const CropParams& p, const View& src, const View& dst) {
+  dispatch("crop", {src, dst}, &p, sizeof p, uint64_t(p.planes) * p.h * p.w);
+}
+void VulkanBackend::cmul(const CmulParams& p, const View& spec, const View& kernel) {
+  dispatch("cmul", {spec, kernel}, &p, sizeof p, uint64_t(p.planes) * p.plane_complex);
+}
+void VulkanBackend::axpby(const AxpbyParams& p, const View& x, const View& y) {
+  dispatch("axpby", {x, y}, &p, sizeof p, p.n);
+}
+
+}  // namespace stinr::vk

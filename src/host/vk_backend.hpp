@@ -1,0 +1,79 @@
+#pragma once
+// The Vulkan backend. Ops record into one command buffer per batch of work; the batch is
+// submitted when the host needs data back (download, sync) or a per-batch pool runs out.
+// Each dispatch is followed by a timestamp, so timings() reports device time per op.
+#include <vulkan/vulkan.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backend/backend.hpp"
+#include "host/context.hpp"
+
+namespace stinr::vk {
+
+class VulkanBuffer final : public Buffer {
+ public:
+  VulkanBuffer(size_t n) : Buffer(n) {}
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  void* mapped = nullptr;  // non-null when the memory is host visible and coherent
+  VkDevice device = VK_NULL_HANDLE;
+  ~VulkanBuffer() override;
+};
+
+class Pipelines;
+
+class VulkanBackend final : public Backend {
+ public:
+  explicit VulkanBackend(const VulkanOptions& opts);
+  ~VulkanBackend() override;
+
+  BackendKind kind() const override { return BackendKind::Vulkan; }
+  std::string device_name() const override { return ctx_->props.deviceName; }
+  BufferPtr alloc(size_t n) override;
+  void upload(const View& dst, const float* src) override;
+  void download(const View& src, float* dst) override;
+  void sync() override;
+
+  void pad(const PadParams& p, const View& src, const View& dst) override;
+  void crop(const CropParams& p, const View& src, const View& dst) override;
+  void cmul(const CmulParams& p, const View& spec, const View& kernel) override;
+  void axpby(const AxpbyParams& p, const View& x, const View& y) override;
+  std::unique_ptr<FftPlan> make_fft(const FftShape& s) override;
+
+  std::map<std::string, OpTiming> timings() const override { return timings_; }
+  void reset_timings() override { timings_.clear(); }
+
+  Context& context() { return *ctx_; }
+  VkCommandPool command_pool() const { return pool_; }
+  VkFence fence() const { return fence_; }
+  // Records work that is not one of our shaders (VkFFT) into the current batch, followed by
+  // the same barrier and timestamp as a dispatch.
+  void record_external(const char* name, const std::function<void(VkCommandBuffer)>& rec);
+
+ private:
+  void dispatch(const char* op, std::initializer_list<View> views, const void* params,
+                uint32_t params_size, uint64_t invocations);
+  VkCommandBuffer begin();
+  void after_work(const char* name);
+  void submit_and_wait();
+  void staging_copy(VulkanBuffer& b, size_t offset_bytes, size_t bytes, void* host, bool to_device);
+
+  std::unique_ptr<Context> ctx_;
+  std::unique_ptr<Pipelines> pipelines_;
+  VkCommandPool pool_ = VK_NULL_HANDLE;
+  VkCommandBuffer cmd_ = VK_NULL_HANDLE;
+  VkFence fence_ = VK_NULL_HANDLE;
+  VkDescriptorPool descriptors_ = VK_NULL_HANDLE;
+  VkQueryPool queries_ = VK_NULL_HANDLE;
+  bool recording_ = false;
+  uint32_t sets_used_ = 0, queries_used_ = 0;
+  std::vector<std::string> query_names_;  // query i+1 ends the work named query_names_[i]
+  std::map<std::string, OpTiming> timings_;
+  std::unique_ptr<VulkanBuffer> staging_;
+};
+
+}  // namespace stinr::vk

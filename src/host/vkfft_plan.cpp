@@ -1,0 +1,116 @@
+// Batched in-place 2-D R2C/C2R FFT on VkFFT, recorded into the backend's current batch.
+// VkFFT is built from the Debian header patched at configure time (cmake/PatchVkFFT.cmake).
+#include <vkFFT.h>
+
+#include "core/error.hpp"
+#include "host/vk_backend.hpp"
+#include "host/vk_check.hpp"
+#include "recon/fft_size.hpp"
+
+namespace stinr::vk {
+namespace {
+
+class VkFftPlan final : public FftPlan {
+ public:
+  VkFftPlan(VulkanBackend& be, const FftShape& s) : be_(be), s_(s) {
+    for (int n : {s.nx, s.ny})
+      // VkFFT silently returns zeros on lavapipe for sizes with a prime factor above 13.
+      if (largest_prime_factor(n) > 13)
+        bad_input("FFT size " + std::to_string(n) + " has a prime factor above 13, which VkFFT cannot do "
+                  "reliably; pad to a size from fft_size()");
+    if (s.nx < 2 || s.nx % 2 || s.ny < 1 || s.batches < 1)
+      bad_input("VkFFT plan: nx must be even and >= 2, ny and batches >= 1");
+    // VkFFT needs a buffer at initialisation; a small one of the right size is bound now and
+    // the real one is passed at launch.
+    init_buffer_ = be.alloc(s.floats());
+    Context& c = be.context();
+    device_ = c.device;
+    physical_ = c.physical;
+    queue_ = c.queue;
+    pool_ = be.command_pool();
+    fence_ = be.fence();
+    buffer_ = static_cast<VulkanBuffer*>(init_buffer_.get())->buffer;
+    buffer_bytes_ = s.floats() * 4;
+    VkFFTConfiguration cfg{};
+    cfg.FFTdim = 2;
+    cfg.size[0] = uint64_t(s.nx);
+    cfg.size[1] = uint64_t(s.ny);
+    cfg.numberBatches = uint64_t(s.batches);
+    cfg.performR2C = 1;
+    cfg.device = &device_;
+    cfg.physicalDevice = &physical_;
+    cfg.queue = &queue_;
+    cfg.commandPool = &pool_;
+    cfg.fence = &fence_;
+    cfg.buffer = &buffer_;
+    cfg.bufferSize = &buffer_bytes_;
+    be.sync();  // VkFFT submits its own work on our queue and fence during initialisation
+    const VkFFTResult r = initializeVkFFT(&app_, cfg);
+    if (r != VKFFT_SUCCESS)
+      throw Error(ErrorKind::DeviceFailure, "initializeVkFFT failed with VkFFTResult " + std::to_string(int(r)) +
+                                                " for " + std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" +
+                                                std::to_string(s.batches));
+    initialised_ = true;
+  }
+  ~VkFftPlan() override {
+    if (initialised_) {
+      try {
+        be_.sync();
+      } catch (...) {
+      }
+      deleteVkFFT(&app_);
+    }
+  }
+  const FftShape& shape() const override { return s_; }
+  void forward(const View& d) override { run(d, -1, "fft2_r2c"); }
+  void inverse(const View& d) override { run(d, 1, "fft2_c2r"); }
+
+ private:
+  void run(const View& d, int direction, const char* name) {
+    if (d.count < s_.floats()) bad_input(std::string(name) + ": view smaller than the FFT plan");
+    // VkFFT 1.2.26 ignored launch-time buffer offsets on lavapipe (output = input), so plans
+    // take views that start their buffer (backend.hpp, FftPlan).
+    if (d.offset != 0) bad_input(std::string(name) + ": FFT views must start at offset 0 of their buffer");
+    auto* vb = static_cast<VulkanBuffer*>(d.buf);
+    // VkFFT rebinds its descriptor sets only when the VkBuffer* it is given differs from the
+    // last one (it compares pointers, not handles), so a new buffer goes in the other slot.
+    // Sets already recorded in this batch must not change under it: a new buffer first
+    // submits the batch.
+    if (vb->buffer != last_) {
+      be_.sync();
+      slot_ ^= 1;
+      slots_[slot_] = vb->buffer;
+      last_ = vb->buffer;
+    }
+    be_.record_external(name, [&](VkCommandBuffer cmd) {
+      VkFFTLaunchParams lp{};
+      lp.commandBuffer = &cmd;
+      lp.buffer = &slots_[slot_];
+      const VkFFTResult r = VkFFTAppend(&app_, direction, &lp);
+      if (r != VKFFT_SUCCESS)
+        throw Error(ErrorKind::DeviceFailure, std::string("VkFFTAppend (") + name + ") failed with VkFFTResult " +
+                                                  std::to_string(int(r)));
+    });
+  }
+
+  VulkanBackend& be_;
+  FftShape s_;
+  BufferPtr init_buffer_;
+  VkFFTApplication app_{};
+  bool initialised_ = false;
+  VkDevice device_;
+  VkPhysicalDevice physical_;
+  VkQueue queue_;
+  VkCommandPool pool_;
+  VkFence fence_;
+  VkBuffer buffer_ = VK_NULL_HANDLE, last_ = VK_NULL_HANDLE;
+  VkBuffer slots_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+  int slot_ = 0;
+  uint64_t buffer_bytes_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<FftPlan> VulkanBackend::make_fft(const FftShape& s) { return std::make_unique<VkFftPlan>(*this, s); }
+
+}  // namespace stinr::vk

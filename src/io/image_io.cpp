@@ -1,0 +1,82 @@
+#include "io/image_io.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/readers.hpp"
+
+namespace stinr {
+namespace fs = std::filesystem;
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e;
+}
+
+bool supported(const std::string& ext) { return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".npy"; }
+
+void check_finite(const Video& v, const std::string& path) {
+  for (size_t i = 0; i < v.data.size(); ++i)
+    if (!std::isfinite(v.data[i])) {
+      const size_t plane = v.shape.plane(), p = i / plane, r = i % plane;
+      bad_input(path + ": value " + std::to_string(v.data[i]) + " at frame " + std::to_string(p / size_t(v.shape.channels)) +
+                ", channel " + std::to_string(p % size_t(v.shape.channels)) + ", pixel (" +
+                std::to_string(r / size_t(v.shape.width)) + ", " + std::to_string(r % size_t(v.shape.width)) +
+                ") is not finite");
+    }
+}
+
+}  // namespace
+
+Video read_image(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) bad_input(path + ": no such file");
+  if (fs::is_directory(path, ec)) bad_input(path + ": is a folder, expected an image file");
+  const std::string ext = lower_ext(path);
+  Video v;
+  if (ext == ".png") v = io::read_png(path);
+  else if (ext == ".tif" || ext == ".tiff") v = io::read_tiff(path);
+  else if (ext == ".npy") v = io::read_npy(path);
+  else bad_input(path + ": unsupported file type '" + ext + "' (use .png, .tif/.tiff or .npy)");
+  check_finite(v, path);
+  return v;
+}
+
+std::vector<std::string> list_frames(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && supported(lower_ext(e.path().string()))) files.push_back(e.path().string());
+  if (ec) bad_input(dir + ": cannot list folder (" + ec.message() + ")");
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+Video read_frames(const std::string& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) bad_input(path + ": no such file or folder");
+  if (!fs::is_directory(path, ec)) return read_image(path);
+  const auto files = list_frames(path);
+  if (files.empty()) bad_input(path + ": folder holds no frames (.png, .tif, .tiff or .npy)");
+  Video out;
+  for (const auto& f : files) {
+    Video v = read_image(f);
+    if (v.shape.frames != 1) bad_input(f + ": a frame in a folder must be a single image, got " + std::to_string(v.shape.frames) + " frames");
+    if (out.data.empty()) {
+      out.shape = v.shape;
+      out.shape.frames = 0;
+    } else if (v.shape.channels != out.shape.channels || v.shape.height != out.shape.height || v.shape.width != out.shape.width) {
+      bad_input(f + ": shape " + v.shape.str() + " differs from the first frame's " + files.front() + " (" +
+                Shape{1, out.shape.channels, out.shape.height, out.shape.width}.str() + ")");
+    }
+    out.data.insert(out.data.end(), v.data.begin(), v.data.end());
+    out.shape.frames++;
+  }
+  return out;
+}
+
+}  // namespace stinr

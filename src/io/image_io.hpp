@@ -1,0 +1,31 @@
+#pragma once
+// Reading PSFs and measurements, writing pictures. Values are returned as stored (an 8-bit
+// PNG gives 0..255, a 16-bit TIFF 0..65535, float TIFF/.npy as is); scaling is the caller's
+// choice (core/preprocess.hpp). Every reader rejects with Error(BadInput) naming the file and
+// what is wrong: missing, unreadable, corrupt, unsupported depth or layout, NaN/Inf.
+#include <string>
+#include <vector>
+
+#include "core/video.hpp"
+
+namespace stinr {
+
+// One file: .png (8/16-bit grey, grey+alpha, RGB, RGBA; alpha dropped), .tif/.tiff (8/16-bit
+// unsigned or 32-bit float, 1, 3 or 4 samples, strips), .npy (float32, float64, uint16,
+// uint8; shape (H,W), (H,W,C), (N,H,W) or (N,H,W,C), C in {1,3}). A 4-D or 3-D (N,H,W)
+// .npy is a video; everything else is one frame.
+Video read_image(const std::string& path);
+
+// A file (as read_image) or a folder of frames sorted by name, each a single frame of the same
+// shape. Files in the folder with other extensions are ignored; none at all is an error.
+Video read_frames(const std::string& path);
+
+// Files read_frames would take from a folder, sorted by name.
+std::vector<std::string> list_frames(const std::string& dir);
+
+// Writes one frame of `v` as PNG, bits 8 or 16, value -> round(clamp(value * scale, 0, 1) *
+// (2^bits - 1)); NaN is written as 0. Written to a temporary file and renamed, so a failed
+// write leaves nothing behind. Grey for 1 channel, RGB for 3.
+void write_png(const std::string& path, const Video& v, int frame, int bits, float scale);
+
+}  // namespace stinr

@@ -1,0 +1,86 @@
+// .npy reader (NumPy format versions 1-3, little-endian, C order), as LenslessPiCam writes.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <regex>
+
+#include "core/error.hpp"
+#include "io/readers.hpp"
+
+namespace stinr::io {
+
+Video read_npy(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) bad_input(path + ": cannot open");
+  char magic[8];
+  if (!f.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) bad_input(path + ": not a .npy file (bad magic)");
+  const int major = uint8_t(magic[6]);
+  uint32_t hlen = 0;
+  if (major == 1) {
+    uint8_t b[2];
+    if (!f.read(reinterpret_cast<char*>(b), 2)) bad_input(path + ": truncated .npy header");
+    hlen = b[0] | (b[1] << 8);
+  } else if (major == 2 || major == 3) {
+    uint8_t b[4];
+    if (!f.read(reinterpret_cast<char*>(b), 4)) bad_input(path + ": truncated .npy header");
+    hlen = b[0] | (b[1] << 8) | (b[2] << 16) | (uint32_t(b[3]) << 24);
+  } else {
+    bad_input(path + ": unsupported .npy version " + std::to_string(major));
+  }
+  if (hlen > (1u << 20)) bad_input(path + ": .npy header too long");
+  std::string header(hlen, '\0');
+  if (!f.read(header.data(), hlen)) bad_input(path + ": truncated .npy header");
+
+  std::smatch m;
+  if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([^']*)'")))
+    bad_input(path + ": .npy header has no 'descr'");
+  const std::string descr = m[1];
+  if (std::regex_search(header, m, std::regex("'fortran_order'\\s*:\\s*True")))
+    bad_input(path + ": Fortran-ordered .npy arrays are not supported (save with C order)");
+  if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")))
+    bad_input(path + ": .npy header has no 'shape'");
+  std::vector<long> shape;
+  const std::string dims = m[1];
+  const std::regex number("\\d+");
+  for (std::sregex_iterator it(dims.begin(), dims.end(), number), end; it != end; ++it)
+    shape.push_back(std::stol(it->str()));
+
+  int bytes = 0;
+  if (descr == "<f4") bytes = 4;
+  else if (descr == "<f8") bytes = 8;
+  else if (descr == "<u2") bytes = 2;
+  else if (descr == "|u1" || descr == "<u1") bytes = 1;
+  else bad_input(path + ": .npy dtype '" + descr + "' not supported (float32, float64, uint16, uint8)");
+
+  Shape s;
+  if (shape.size() == 2) s = {1, 1, int(shape[0]), int(shape[1])};
+  else if (shape.size() == 3 && (shape[2] == 1 || shape[2] == 3)) s = {1, int(shape[2]), int(shape[0]), int(shape[1])};
+  else if (shape.size() == 3) s = {int(shape[0]), 1, int(shape[1]), int(shape[2])};
+  else if (shape.size() == 4 && (shape[3] == 1 || shape[3] == 3)) s = {int(shape[0]), int(shape[3]), int(shape[1]), int(shape[2])};
+  else bad_input(path + ": .npy shape '(" + dims + ")' not supported: (H,W), (H,W,C), (N,H,W) or (N,H,W,C) with C 1 or 3");
+  for (long d : shape)
+    if (d < 1 || d > (1 << 20)) bad_input(path + ": .npy dimension " + std::to_string(d) + " out of range");
+  if (s.count() > (size_t(1) << 32)) bad_input(path + ": .npy array too large");
+
+  std::vector<char> raw(s.count() * size_t(bytes));
+  if (!f.read(raw.data(), std::streamsize(raw.size())))
+    bad_input(path + ": .npy data truncated (expected " + std::to_string(raw.size()) + " bytes for shape (" + dims + "))");
+  Video v(s);
+  // Interleaved (.., H, W, C) -> planar (.., C, H, W).
+  const size_t C = size_t(s.channels), HW = s.plane();
+  for (size_t fr = 0; fr < size_t(s.frames); ++fr)
+    for (size_t p = 0; p < HW; ++p)
+      for (size_t c = 0; c < C; ++c) {
+        const size_t src = (fr * HW + p) * C + c;
+        float val;
+        if (bytes == 4) std::memcpy(&val, &raw[src * 4], 4);
+        else if (bytes == 8) { double d; std::memcpy(&d, &raw[src * 8], 8); val = float(d); }
+        else if (bytes == 2) { uint16_t u; std::memcpy(&u, &raw[src * 2], 2); val = float(u); }
+        else val = float(uint8_t(raw[src]));
+        v.data[(fr * C + c) * HW + p] = val;
+      }
+  return v;
+}
+
+}  // namespace stinr::io

@@ -1,0 +1,113 @@
+// stinr bench conv [--json] [--repeats N] [--device D]
+// Times one forward-model apply + adjoint per backend at a few sizes and prints medians,
+// beside FFTW when it is installed. A benchmark, never a test: compare ratios from one run.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+
+#include "backend/cpu_backend.hpp"
+#include "backend/select.hpp"
+#include "bench_fftw.hpp"
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "core/json.hpp"
+#include "core/threads.hpp"
+#include "recon/diffuser_model.hpp"
+#include "sim/builtin.hpp"
+
+namespace stinr::cli {
+namespace {
+
+double median_apply_adjoint(Backend& be, const Video& psf, int repeats, double* device_ms) {
+  DiffuserModel A(be, psf, 1);
+  const size_t n = psf.data.size();
+  auto x = be.alloc(n), y = be.alloc(n);
+  std::vector<float> ones(n, 0.5f);
+  be.upload(*x, ones.data());
+  A.apply(*x, *y);  // warm-up: lavapipe compiles shaders at the first dispatch
+  A.adjoint(*y, *x);
+  be.sync();
+  be.reset_timings();
+  std::vector<double> t;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    A.apply(*x, *y);
+    A.adjoint(*y, *x);
+    be.sync();
+    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  double dev = 0;
+  for (const auto& [name, tm] : be.timings()) dev += tm.total_ms;
+  if (device_ms) *device_ms = dev / repeats;
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+}  // namespace
+
+void add_bench(CLI::App& app, int& exit_code) {
+  auto* bench = app.add_subcommand("bench", "Benchmarks (figures for docs/benchmarks.md)");
+  bench->require_subcommand(1);
+  auto* conv = bench->add_subcommand("conv", "Forward model apply + adjoint on each backend, beside FFTW");
+  struct Opts {
+    bool json = false;
+    int repeats = 9;
+    std::string device;
+  };
+  auto o = std::make_shared<Opts>();
+  conv->add_flag("--json", o->json, "Machine-readable output");
+  conv->add_option("--repeats", o->repeats, "Timed runs per case (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  conv->add_option("--device", o->device, "Vulkan device: auto | index | name");
+  conv->callback([o, &exit_code] {
+    auto cpu = make_cpu_backend();
+    OpenedBackend vk = open_backend({o->device.empty() ? "auto" : o->device});
+    Backend* gpu = vk.backend->kind() == BackendKind::Vulkan ? vk.backend.get() : nullptr;
+    std::string why;
+    auto fftw = FftwConv::open(&why);
+    const int sizes[][2] = {{256, 256}, {512, 512}, {768, 1024}};
+    Json rows = Json::array();
+    if (!o->json) {
+      std::printf("forward model apply + adjoint, median of %d runs, ms (cpu: %d threads; fftw: 1 thread%s)\n",
+                  o->repeats, cpu_threads(), fftw ? "" : (", " + why).c_str());
+      std::printf("%-10s %3s %-10s %10s %10s %12s %10s %9s %9s\n", "size HxW", "ch", "fft grid", "cpu", "vulkan",
+                  "vulkan(dev)", "fftw", "cpu/fftw", "vk/fftw");
+    }
+    for (auto& hw : sizes)
+      for (int ch : {1, 3}) {
+        const Video psf = synthetic_psf(hw[0], hw[1], ch, 1);
+        DiffuserModel probe(*cpu, psf, 1);
+        const FftShape s = probe.fft_shape();
+        double cpu_ms = median_apply_adjoint(*cpu, psf, o->repeats, nullptr), vk_dev = 0;
+        const double vk_ms = gpu ? median_apply_adjoint(*gpu, psf, o->repeats, &vk_dev) : 0;
+        const double fftw_ms = fftw ? fftw->median_ms(psf, s, o->repeats) : 0;
+        Json r = Json::object();
+        r.set("height", hw[0]).set("width", hw[1]).set("channels", ch);
+        r.set("fft", std::to_string(s.ny) + "x" + std::to_string(s.nx));
+        r.set("cpu_ms", cpu_ms).set("cpu_threads", cpu_threads());
+        if (gpu) r.set("vulkan_ms", vk_ms).set("vulkan_device_ms", vk_dev);
+        if (fftw) r.set("fftw_ms", fftw_ms).set("cpu_over_fftw", cpu_ms / fftw_ms);
+        if (fftw && gpu) r.set("vulkan_over_fftw", vk_ms / fftw_ms);
+        rows.push(r);
+        if (!o->json) {
+          auto num = [](bool have, double v) { char b[32]; std::snprintf(b, sizeof b, have ? "%.2f" : "-", v); return std::string(b); };
+          std::printf("%-10s %3d %-10s %10s %10s %12s %10s %9s %9s\n",
+                      (std::to_string(hw[0]) + "x" + std::to_string(hw[1])).c_str(), ch,
+                      (std::to_string(s.ny) + "x" + std::to_string(s.nx)).c_str(), num(true, cpu_ms).c_str(),
+                      num(gpu, vk_ms).c_str(), num(gpu, vk_dev).c_str(), num(bool(fftw), fftw_ms).c_str(),
+                      num(bool(fftw), cpu_ms / fftw_ms).c_str(), num(fftw && gpu, vk_ms / fftw_ms).c_str());
+          std::fflush(stdout);
+        }
+      }
+    if (o->json) {
+      Json j = Json::object();
+      j.set("benchmark", "conv").set("repeats", o->repeats).set("cpu_threads", cpu_threads());
+      j.set("vulkan_device", gpu ? gpu->device_name() : "none");
+      j.set("fftw", fftw ? "libfftw3f.so.3" : why);
+      j.set("rows", rows);
+      std::printf("%s\n", j.dump().c_str());
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace stinr::cli

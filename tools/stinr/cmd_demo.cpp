@@ -1,0 +1,92 @@
+// stinr demo [--out DIR] [--size H W] [--psf FILE [--downsample K] [--bg B]] [--device D]
+// For now the forward-model demo: a built-in test chart seen through a DiffuserCam, written
+// as PNGs. (The space-time INR issue turns this into the full reconstruction demo.)
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "backend/select.hpp"
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "core/json.hpp"
+#include "core/preprocess.hpp"
+#include "io/image_io.hpp"
+#include "io/montage.hpp"
+#include "recon/diffuser_model.hpp"
+#include "sim/builtin.hpp"
+
+namespace stinr::cli {
+
+void add_demo(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("demo", "Simulate a DiffuserCam measurement of a built-in scene and write PNGs");
+  struct Opts {
+    std::string out = "stinr-demo", psf, bg = "none", device;
+    std::vector<int> size = {256, 256};
+    int downsample = 1;
+    uint64_t seed = 1;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_option("--size", o->size, "Scene size H W (built-in PSF only)")->expected(2)->capture_default_str();
+  cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy) instead of the built-in caustic");
+  cmd->add_option("--downsample", o->downsample, "Box-downsample the PSF by 2^k")->capture_default_str();
+  cmd->add_option("--bg", o->bg, "PSF background: none | corner | VALUE")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the built-in PSF")->capture_default_str();
+  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
+  cmd->callback([o, &exit_code] {
+    if (o->size[0] < 1 || o->size[1] < 1 || o->size[0] > 4096 || o->size[1] > 4096)
+      bad_input("--size: each dimension must be 1..4096");
+    Video psf;
+    if (!o->psf.empty()) {
+      psf = read_image(o->psf);
+      if (psf.shape.frames != 1) bad_input(o->psf + ": a PSF must be one frame");
+      subtract_background(psf, parse_background(o->bg), o->psf);
+      psf = downsample(psf, o->downsample, o->psf);
+      normalise(psf, Norm::Sum, o->psf);
+    } else {
+      psf = synthetic_psf(o->size[0], o->size[1], 1, o->seed);
+    }
+    const Shape& s = psf.shape;
+    const Video scene = test_chart(s.height, s.width, s.channels);
+    OpenedBackend ob = open_backend({o->device});
+    Backend& be = *ob.backend;
+    std::printf("demo: %dx%d, %d channel(s), backend %s (%s)\n", s.height, s.width, s.channels, be.kind_name().c_str(),
+                be.device_name().c_str());
+    const auto t0 = std::chrono::steady_clock::now();
+    DiffuserModel A(be, psf, 1);
+    auto x = be.alloc(scene.data.size()), y = be.alloc(scene.data.size());
+    be.upload(*x, scene.data.data());
+    A.apply(*x, *y);
+    Video meas(s);
+    be.download(*y, meas.data.data());
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+    std::filesystem::create_directories(o->out);
+    const std::string dir = o->out + "/";
+    write_png(dir + "scene.png", scene, 0, 8, 1.f);
+    float pmax = 0, mmax = 0;
+    for (float v : psf.data) pmax = std::max(pmax, v);
+    for (float v : meas.data) mmax = std::max(mmax, v);
+    write_png(dir + "psf.png", psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
+    write_png(dir + "measurement.png", meas, 0, 16, mmax > 0 ? 1.f / mmax : 1.f);
+    write_montage(dir + "montage.png", {{&scene}, {&psf}, {&meas}});
+    Json j = Json::object();
+    j.set("backend", be.kind_name()).set("device", be.device_name());
+    j.set("height", s.height).set("width", s.width).set("channels", s.channels);
+    j.set("fft_size", std::to_string(A.fft_shape().ny) + "x" + std::to_string(A.fft_shape().nx));
+    j.set("seconds_forward_model", ms / 1000.0).set("measurement_max", mmax);
+    {
+      const std::string tmp = dir + "metrics.json.part";
+      FILE* f = std::fopen(tmp.c_str(), "w");
+      if (!f) bad_input(dir + "metrics.json: cannot create file");
+      std::fprintf(f, "%s\n", j.dump().c_str());
+      std::fclose(f);
+      std::filesystem::rename(tmp, dir + "metrics.json");
+    }
+    std::printf("demo: forward model (plan + apply) %.1f ms; wrote %sscene.png, psf.png, measurement.png, montage.png, metrics.json\n",
+                ms, dir.c_str());
+    exit_code = 0;
+  });
+}
+
+}  // namespace stinr::cli

@@ -1,0 +1,13 @@
+#pragma once
+// One function per subcommand: each registers its options on `app` and sets `exit_code`
+// from its callback. Errors are thrown as stinr::Error and mapped to exit codes in main.cpp.
+#include <CLI/CLI.hpp>
+
+namespace stinr::cli {
+
+void add_info(CLI::App& app, int& exit_code);
+void add_selftest(CLI::App& app, int& exit_code);
+void add_demo(CLI::App& app, int& exit_code);
+void add_bench(CLI::App& app, int& exit_code);
+
+}  // namespace stinr::cli
