@@ -1,1 +1,22 @@
-# tests
+find_package(doctest CONFIG REQUIRED)
+
+add_executable(stinr_tests helpers.cpp test_kernels.cpp test_forward_model.cpp test_fft.cpp test_io.cpp)
+target_link_libraries(stinr_tests PRIVATE stinr_core doctest::doctest TIFF::TIFF)
+add_dependencies(stinr_tests stinr_vulkan)
+target_compile_definitions(stinr_tests PRIVATE
+  STINR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+  STINR_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# Under ctest: Vulkan validation layer and robust buffer access on, lavapipe's shader cache in
+# the build tree (the first dispatch of each shader compiles it).
+set(STINR_TEST_ENV
+  "STINR_VALIDATION=1"
+  "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
+
+# One ctest entry per source file's tests, so a failure names its area.
+foreach(suite kernels forward_model fft io)
+  add_test(NAME ${suite} COMMAND stinr_tests --source-file=*test_${suite}.cpp)
+  set_tests_properties(${suite} PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}")
+endforeach()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)

@@ -51,9 +51,10 @@ Run run_on(const KernelCase& c, Backend& be, const std::vector<std::vector<float
 }  // namespace
 
 uint64_t ulp_distance(float a, float b) {
+  // Monotone in the float value, with -0 one step below +0 (their bits differ).
   auto key = [](float f) {
-    const int32_t i = int32_t(to_bits(f));
-    return i < 0 ? int64_t(INT32_MIN) - int64_t(i) : int64_t(i);  // monotone in the float value
+    const uint32_t u = to_bits(f);
+    return (u & 0x80000000u) ? -int64_t(u & 0x7fffffffu) - 1 : int64_t(u);
   };
   const int64_t d = key(a) - key(b);
   return uint64_t(d < 0 ? -d : d);

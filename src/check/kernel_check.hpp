@@ -54,7 +54,7 @@ std::vector<KernelCase> kernel_cases();
 // Runs one case on `test` and `ref` (normally the CPU backend) with inputs from `seed`.
 KernelResult check_kernel(const KernelCase& c, Backend& test, Backend& ref, uint64_t seed);
 
-// ULP distance between two finite floats (0 when bit-identical; +0 and -0 count as 1 apart).
+// ULP distance between two finite floats: 0 iff bit-identical (+0 and -0 are 1 apart).
 uint64_t ulp_distance(float a, float b);
 
 }  // namespace stinr

@@ -87,7 +87,12 @@ Instance make_instance(bool want_validation) {
   ci.ppEnabledLayerNames = layers.data();
   ci.enabledExtensionCount = uint32_t(exts.size());
   ci.ppEnabledExtensionNames = exts.data();
-  VK_CHECK(vkCreateInstance(&ci, nullptr, &inst.handle));
+  const VkResult r = vkCreateInstance(&ci, nullptr, &inst.handle);
+  if (r == VK_ERROR_INCOMPATIBLE_DRIVER)
+    throw Error(ErrorKind::DeviceFailure,
+                "the Vulkan loader found no driver (vkCreateInstance: VK_ERROR_INCOMPATIBLE_DRIVER); install "
+                "mesa-vulkan-drivers or a GPU driver, or check VK_DRIVER_FILES / VK_ICD_FILENAMES");
+  VK_CHECK(r);
   return inst;
 }
 
@@ -176,8 +181,13 @@ Context::Context(const VulkanOptions& opts) {
     if (best < 0) {
       std::string msg = "no usable Vulkan device";
       if (devices.empty()) msg += " (the loader found none: is a driver such as mesa-vulkan-drivers installed?)";
-      for (auto& d : devices) msg += "\n  [" + std::to_string(d.index) + "] " + d.name + " (" + d.type + "): " + d.rejected_because;
-      throw Error(ErrorKind::DeviceFailure, msg);
+      bool asked_for_missing = false;
+      for (auto& d : devices) {
+        msg += "\n  [" + std::to_string(d.index) + "] " + d.name + " (" + d.type + "): " + d.rejected_because;
+        asked_for_missing = asked_for_missing || d.rejected_because.rfind("not the requested device", 0) == 0;
+      }
+      // Naming a device that is not there is a usage error; having none usable is the device's.
+      throw Error(asked_for_missing ? ErrorKind::BadInput : ErrorKind::DeviceFailure, msg);
     }
     physical = pds[size_t(best)];
     vkGetPhysicalDeviceProperties(physical, &props);

@@ -1,0 +1,36 @@
+# Command-line tests: the interfaces checked from outside, exit codes, fallback, no half-written output.
+set(EXPECT ${CMAKE_CURRENT_LIST_DIR}/expect.cmake)
+set(T ${CMAKE_CURRENT_BINARY_DIR}/cli_tmp)
+set(STINR $<TARGET_FILE:stinr>)
+set(NO_DRIVER "VK_DRIVER_FILES=/nonexistent/stinr_no_icd.json|VK_ICD_FILENAMES=/nonexistent/stinr_no_icd.json")
+
+function(stinr_cli_test name)
+  cmake_parse_arguments(A "" "RC;OUT;ERR;FILES;ABSENT;CLEAN;ENV" "ARGS" ${ARGN})
+  string(REPLACE ";" "|" args "${STINR};${A_ARGS}")
+  set(defs -DARGS=${args} -DRC=${A_RC})
+  foreach(k OUT ERR FILES ABSENT CLEAN ENV)
+    if(DEFINED A_${k})
+      list(APPEND defs "-D${k}=${A_${k}}")
+    endif()
+  endforeach()
+  add_test(NAME cli_${name} COMMAND ${CMAKE_COMMAND} ${defs} -P ${EXPECT})
+  set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}")
+endfunction()
+
+stinr_cli_test(info_json ARGS info --json RC 0
+  OUT "\"backend\": \"(vulkan|cpu)\".*\"devices\": \\[.*\"cpu_threads\": [1-9]")
+stinr_cli_test(info_no_driver ARGS info --json RC 0 ENV "${NO_DRIVER}"
+  OUT "\"backend\": \"cpu\"" ERR "running on the CPU backend")
+stinr_cli_test(selftest_cpu_no_driver ARGS selftest --backend cpu RC 0 ENV "${NO_DRIVER}" OUT "PASS: 0 failure")
+stinr_cli_test(selftest_json ARGS selftest --json RC 0
+  OUT "\"kernels\": \\[.*\"adjoint\": \\[.*\"pass\": true\n}")
+stinr_cli_test(usage_bad_backend ARGS selftest --backend metal RC 2)
+stinr_cli_test(usage_no_subcommand ARGS RC 2)
+stinr_cli_test(usage_unknown_device ARGS info --device no-such-gpu RC 2 ERR "not the requested device")
+stinr_cli_test(bench_bad_repeats ARGS bench conv --repeats 0 RC 2)
+stinr_cli_test(demo_missing_psf ARGS demo --psf ${T}/missing.tif --out ${T}/demo_bad RC 2
+  ERR "missing.tif: no such file" ABSENT ${T}/demo_bad CLEAN ${T}/demo_bad)
+stinr_cli_test(demo_bad_downsample ARGS demo --psf ${PROJECT_SOURCE_DIR}/../shared/data/diffusercam/psf_sample.tif
+  --downsample 3 --out ${T}/demo_ds RC 2 ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
+stinr_cli_test(demo ARGS demo --out ${T}/demo --size 96 128 RC 0 OUT "wrote" CLEAN ${T}/demo
+  FILES "${T}/demo/measurement.png|${T}/demo/psf.png|${T}/demo/scene.png|${T}/demo/montage.png|${T}/demo/metrics.json")

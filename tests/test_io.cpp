@@ -1,0 +1,222 @@
+// Loaders, writers and preprocessing: every format round trip, every bad input rejected with
+// a message naming the file, nothing half-written.
+#include <tiffio.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+
+#include "core/error.hpp"
+#include "core/preprocess.hpp"
+#include "helpers.hpp"
+#include "io/image_io.hpp"
+
+using namespace stinr;
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class T>
+void write_tiff(const std::string& path, int h, int w, int spp, int fmt, const std::vector<T>& px) {
+  TIFF* t = TIFFOpen(path.c_str(), "w");
+  REQUIRE(t);
+  TIFFSetField(t, TIFFTAG_IMAGEWIDTH, w);
+  TIFFSetField(t, TIFFTAG_IMAGELENGTH, h);
+  TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, spp);
+  TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, int(sizeof(T) * 8));
+  TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, fmt);
+  TIFFSetField(t, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+  TIFFSetField(t, TIFFTAG_PHOTOMETRIC, spp == 1 ? PHOTOMETRIC_MINISBLACK : PHOTOMETRIC_RGB);
+  TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, 4);
+  for (int y = 0; y < h; ++y) TIFFWriteScanline(t, const_cast<T*>(&px[size_t(y) * w * spp]), uint32_t(y), 0);
+  TIFFClose(t);
+}
+
+void write_npy(const std::string& path, const std::string& descr, const std::string& shape, const void* data, size_t bytes) {
+  std::string header = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
+  while ((10 + header.size() + 1) % 64) header += ' ';
+  header += '\n';
+  std::ofstream f(path, std::ios::binary);
+  f.write("\x93NUMPY\x01\x00", 8);
+  const uint16_t n = uint16_t(header.size());
+  f.put(char(n & 0xff)).put(char(n >> 8));
+  f << header;
+  f.write(static_cast<const char*>(data), std::streamsize(bytes));
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::BadInput);
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("PNG 8 and 16 bit, grey and RGB, round trip") {
+  const std::string d = test::tmp_dir("png");
+  Video v(Shape{1, 3, 5, 7});
+  for (size_t i = 0; i < v.data.size(); ++i) v.data[i] = float(i % 11) / 10.f;
+  write_png(d + "/rgb16.png", v, 0, 16, 1.f);
+  write_png(d + "/rgb8.png", v, 0, 8, 1.f);
+  const Video a = read_image(d + "/rgb16.png"), b = read_image(d + "/rgb8.png");
+  REQUIRE(a.shape == v.shape);
+  REQUIRE(b.shape == v.shape);
+  for (size_t i = 0; i < v.data.size(); ++i) {
+    CHECK(std::fabs(a.data[i] - double(v.data[i]) * 65535.0) <= 0.5001);  // rounded to nearest
+    CHECK(std::fabs(b.data[i] - double(v.data[i]) * 255.0) <= 0.5001);
+  }
+  Video g(Shape{1, 1, 3, 2});
+  g.data = {0.f, 0.5f, 1.f, 2.f, -1.f, std::nanf("")};  // clamps, and NaN is written as 0
+  write_png(d + "/grey.png", g, 0, 16, 1.f);
+  const Video r = read_image(d + "/grey.png");
+  CHECK(r.shape == g.shape);
+  CHECK(r.data == std::vector<float>{0.f, 32768.f, 65535.f, 65535.f, 0.f, 0.f});
+  CHECK_FALSE(fs::exists(d + "/grey.png.part"));
+}
+
+TEST_CASE("TIFF 8/16-bit and float32, grey and RGB") {
+  const std::string d = test::tmp_dir("tiff");
+  std::vector<uint16_t> u16(6 * 4);
+  for (size_t i = 0; i < u16.size(); ++i) u16[i] = uint16_t(i * 1000);
+  write_tiff(d + "/u16.tif", 4, 6, 1, SAMPLEFORMAT_UINT, u16);
+  Video v = read_image(d + "/u16.tif");
+  REQUIRE(v.shape == Shape{1, 1, 4, 6});
+  CHECK(v.at(0, 0, 3, 5) == 23000.f);
+  std::vector<float> f32(3 * 2 * 3);
+  for (size_t i = 0; i < f32.size(); ++i) f32[i] = 0.25f * float(i);
+  write_tiff(d + "/rgb.tif", 2, 3, 3, SAMPLEFORMAT_IEEEFP, f32);
+  v = read_image(d + "/rgb.tif");
+  REQUIRE(v.shape == Shape{1, 3, 2, 3});
+  CHECK(v.at(0, 1, 1, 2) == 0.25f * float((1 * 3 + 2) * 3 + 1));
+  std::vector<uint8_t> u8(4, 200);
+  write_tiff(d + "/u8.tiff", 2, 2, 1, SAMPLEFORMAT_UINT, u8);
+  CHECK(read_image(d + "/u8.tiff").data[3] == 200.f);
+  // Unsupported depth and NaN are refused by name.
+  std::vector<int32_t> i32(4, 1);
+  write_tiff(d + "/i32.tif", 2, 2, 1, SAMPLEFORMAT_INT, i32);
+  CHECK(error_of([&] { read_image(d + "/i32.tif"); }).find("i32.tif: unsupported TIFF sample format") != std::string::npos);
+  f32.assign(4, 1.f);
+  f32[2] = std::nanf("");
+  write_tiff(d + "/nan.tif", 2, 2, 1, SAMPLEFORMAT_IEEEFP, f32);
+  CHECK(error_of([&] { read_image(d + "/nan.tif"); }).find("not finite") != std::string::npos);
+}
+
+TEST_CASE(".npy float32, uint16, (H,W,C) and (N,H,W,C)") {
+  const std::string d = test::tmp_dir("npy");
+  std::vector<float> f(2 * 3 * 4 * 3);
+  for (size_t i = 0; i < f.size(); ++i) f[i] = float(i);
+  write_npy(d + "/video.npy", "<f4", "(2, 3, 4, 3)", f.data(), f.size() * 4);
+  Video v = read_image(d + "/video.npy");
+  REQUIRE(v.shape == Shape{2, 3, 3, 4});
+  CHECK(v.at(1, 2, 0, 1) == float(((1 * 3 + 0) * 4 + 1) * 3 + 2));  // interleaved -> planar
+  std::vector<uint16_t> u(5 * 2, 7);
+  write_npy(d + "/img.npy", "<u2", "(5, 2)", u.data(), u.size() * 2);
+  v = read_image(d + "/img.npy");
+  CHECK(v.shape == Shape{1, 1, 5, 2});
+  CHECK(v.data[9] == 7.f);
+  write_npy(d + "/short.npy", "<f4", "(5, 2)", f.data(), 12);
+  CHECK(error_of([&] { read_image(d + "/short.npy"); }).find("truncated") != std::string::npos);
+  write_npy(d + "/int.npy", "<i4", "(2, 2)", f.data(), 16);
+  CHECK(error_of([&] { read_image(d + "/int.npy"); }).find("dtype '<i4' not supported") != std::string::npos);
+  write_npy(d + "/5d.npy", "<f4", "(1, 1, 1, 1, 1)", f.data(), 4);
+  CHECK(error_of([&] { read_image(d + "/5d.npy"); }).find("shape") != std::string::npos);
+}
+
+TEST_CASE("bad files get a clear error that names them") {
+  const std::string d = test::tmp_dir("bad");
+  CHECK(error_of([&] { read_image(d + "/missing.png"); }).find("missing.png: no such file") != std::string::npos);
+  { std::ofstream(d + "/empty.png"); }
+  CHECK(error_of([&] { read_image(d + "/empty.png"); }).find("empty.png: not a readable PNG") != std::string::npos);
+  { std::ofstream(d + "/junk.tif") << "this is not a tiff"; }
+  CHECK(error_of([&] { read_image(d + "/junk.tif"); }).find("junk.tif: not a readable TIFF") != std::string::npos);
+  { std::ofstream(d + "/junk.npy") << "nope"; }
+  CHECK(error_of([&] { read_image(d + "/junk.npy"); }).find("bad magic") != std::string::npos);
+  { std::ofstream(d + "/x.jpg") << "x"; }
+  CHECK(error_of([&] { read_image(d + "/x.jpg"); }).find("unsupported file type '.jpg'") != std::string::npos);
+  // A PNG cut short after its header.
+  Video v(Shape{1, 1, 32, 32}, 0.5f);
+  write_png(d + "/whole.png", v, 0, 8, 1.f);
+  {
+    std::ifstream in(d + "/whole.png", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream(d + "/cut.png", std::ios::binary) << bytes.substr(0, 60);
+  }
+  CHECK(error_of([&] { read_image(d + "/cut.png"); }).find("cut.png: corrupt PNG") != std::string::npos);
+  CHECK(error_of([&] { write_png(d + "/no/such/dir/out.png", v, 0, 8, 1.f); }).find("cannot create") != std::string::npos);
+}
+
+TEST_CASE("folders of frames: sorted by name, shapes must agree, empty is an error") {
+  const std::string d = test::tmp_dir("frames");
+  for (int i : {2, 0, 1}) {
+    Video v(Shape{1, 1, 4, 5}, float(i) / 4.f);
+    write_png(d + "/frame_00" + std::to_string(i) + ".png", v, 0, 16, 1.f);
+  }
+  { std::ofstream(d + "/notes.txt") << "ignored"; }
+  const Video v = read_frames(d);
+  REQUIRE(v.shape == Shape{3, 1, 4, 5});
+  CHECK(v.at(0, 0, 0, 0) == 0.f);
+  CHECK(v.at(2, 0, 0, 0) == 32768.f);  // round(0.5 * 65535)
+  write_png(d + "/frame_003.png", Video(Shape{1, 1, 5, 5}), 0, 8, 1.f);
+  CHECK(error_of([&] { read_frames(d); }).find("frame_003.png: shape") != std::string::npos);
+  const std::string e = test::tmp_dir("empty_frames");
+  CHECK(error_of([&] { read_frames(e); }).find("holds no frames") != std::string::npos);
+}
+
+TEST_CASE("background, downsampling and normalisation") {
+  Video v(Shape{1, 1, 20, 20}, 10.f);
+  v.at(0, 0, 17, 17) = 50.f;
+  subtract_background(v, parse_background("corner"), "v");
+  CHECK(v.at(0, 0, 0, 0) == 0.f);
+  CHECK(v.at(0, 0, 17, 17) == 40.f);
+  Video w(Shape{1, 1, 4, 6}, 3.f);
+  subtract_background(w, parse_background("5"), "w");
+  CHECK(w.data[0] == 0.f);  // clipped at zero
+  CHECK(error_of([&] { subtract_background(w, parse_background("corner"), "small.png"); }).find("small.png") != std::string::npos);
+  CHECK(error_of([&] { parse_background("blue"); }).find("blue") != std::string::npos);
+
+  Video d(Shape{1, 1, 5, 9});
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 9; ++x) d.at(0, 0, y, x) = float(y * 9 + x);
+  const Video h = downsample(d, 4, "d");
+  REQUIRE(h.shape == Shape{1, 1, 1, 2});  // trailing rows and columns dropped
+  CHECK(h.at(0, 0, 0, 0) == doctest::Approx((0 + 3) / 2.0 + 9 * 1.5));
+  CHECK(error_of([&] { downsample(d, 3, "d.tif"); }).find("power of two") != std::string::npos);
+  CHECK(error_of([&] { downsample(d, 8, "d.tif"); }).find("too small") != std::string::npos);
+
+  Video n(Shape{2, 1, 1, 2});
+  n.data = {1.f, 2.f, 3.f, 4.f};
+  CHECK(normalise(n, Norm::Max, "n") == doctest::Approx(0.25f));
+  CHECK(n.data[3] == 1.f);
+  Video z(Shape{1, 1, 2, 2});
+  CHECK(error_of([&] { normalise(z, Norm::L2, "zeros.tif"); }).find("zeros.tif") != std::string::npos);
+}
+
+TEST_CASE("the real DiffuserCam tutorial PSF and capture load and prepare") {
+  const std::string dir = STINR_SHARED_DATA "/diffusercam";
+  if (!fs::exists(dir + "/psf_sample.tif")) {
+    MESSAGE("skipped: ../shared/data/diffusercam is not present");
+    return;
+  }
+  Video psf = read_image(dir + "/psf_sample.tif"), raw = read_image(dir + "/rawdata_hand_sample.tif");
+  REQUIRE(psf.shape == Shape{1, 1, 1200, 1600});
+  REQUIRE(raw.shape == psf.shape);
+  float pmax = 0;
+  for (float x : psf.data) pmax = std::max(pmax, x);
+  CHECK(pmax == 65520.f);  // 12-bit data shifted left by 4, as its README says
+  for (Video* v : {&psf, &raw}) {
+    subtract_background(*v, parse_background("corner"), "tutorial");
+    *v = downsample(*v, 4, "tutorial");
+    normalise(*v, Norm::L2, "tutorial");
+  }
+  CHECK(psf.shape == Shape{1, 1, 300, 400});
+  double s = 0;
+  for (float x : raw.data) s += double(x) * x;
+  CHECK(s == doctest::Approx(1.0));
+}
