@@ -1,7 +1,6 @@
 #include "sim/builtin.hpp"
 
-#include <kiss_fftnd.h>
-
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -10,47 +9,77 @@
 
 namespace stinr {
 
+namespace {
+
+// In-place box blur of radius r along rows (stride 1) or columns (stride w) of an h x w grid.
+void box_blur(std::vector<double>& g, int h, int w, int r, bool along_rows) {
+  const int n = along_rows ? w : h, lines = along_rows ? h : w;
+  const size_t step = along_rows ? 1 : size_t(w);
+  std::vector<double> line(static_cast<size_t>(n)), out(static_cast<size_t>(n));
+  for (int l = 0; l < lines; ++l) {
+    const size_t base = along_rows ? size_t(l) * w : size_t(l);
+    for (int i = 0; i < n; ++i) line[size_t(i)] = g[base + size_t(i) * step];
+    double acc = 0;
+    for (int i = -r; i <= r; ++i) acc += line[size_t(std::clamp(i, 0, n - 1))];
+    for (int i = 0; i < n; ++i) {
+      out[size_t(i)] = acc / (2 * r + 1);
+      acc += line[size_t(std::min(i + r + 1, n - 1))] - line[size_t(std::max(i - r, 0))];
+    }
+    for (int i = 0; i < n; ++i) g[base + size_t(i) * step] = out[size_t(i)];
+  }
+}
+
+}  // namespace
+
 Video synthetic_psf(int height, int width, int channels, uint64_t seed) {
   if (height < 1 || width < 1) bad_input("synthetic PSF: size must be positive");
-  // Work on a grid twice the size so the far field is sampled finely, then take the centre.
-  const int H = 2 * height, W = 2 * width;
+  if (channels != 1 && channels != 3) bad_input("synthetic PSF: channels must be 1 or 3");
+  // Diffuser surface: white noise smoothed by three box passes (close to a Gaussian), on a grid
+  // 4x finer than the sensor so each sensor pixel receives ~16 rays.
+  constexpr int kOver = 4;
+  const int H = kOver * height, W = kOver * width;
   Rng rng(seed);
-  const int bumps = 24;
-  std::vector<double> bx(bumps), by(bumps), ba(bumps), br(bumps);
-  for (int i = 0; i < bumps; ++i) {
-    bx[size_t(i)] = rng.uniform(0.25f, 0.75f) * W;
-    by[size_t(i)] = rng.uniform(0.25f, 0.75f) * H;
-    ba[size_t(i)] = rng.uniform(-1.f, 1.f) * 40.0;
-    br[size_t(i)] = rng.uniform(0.06f, 0.12f) * std::min(H, W) * 0.5;
+  std::vector<double> surf(size_t(H) * W);
+  for (auto& v : surf) v = rng.uniform(-1.f, 1.f);
+  const int radius = std::max(1, int(0.025 * std::min(H, W)));
+  for (int pass = 0; pass < 3; ++pass) {
+    box_blur(surf, H, W, radius, true);
+    box_blur(surf, H, W, radius, false);
   }
-  std::vector<kiss_fft_cpx> field(size_t(H) * W), out(field.size());
-  const double R = 0.25 * std::min(H, W);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      const double dy = y - H / 2.0, dx = x - W / 2.0;
-      if (dx * dx + dy * dy > R * R) continue;
-      double phi = 0;
-      for (int i = 0; i < bumps; ++i) {
-        const double ex = x - bx[size_t(i)], ey = y - by[size_t(i)];
-        phi += ba[size_t(i)] * std::exp(-(ex * ex + ey * ey) / (2 * br[size_t(i)] * br[size_t(i)]));
-      }
-      field[size_t(y) * W + x] = {float(std::cos(phi)), float(std::sin(phi))};
-    }
-  const int dims[2] = {H, W};
-  kiss_fftnd_cfg cfg = kiss_fftnd_alloc(dims, 2, 0, nullptr, nullptr);
-  kiss_fftnd(cfg, field.data(), out.data());
-  kiss_fft_free(cfg);
+  // Thin-element ray optics: a ray through the surface at r lands at r + k grad(h). Folds of
+  // this map (where its Jacobian I + k Hess(h) is singular) are the bright caustic lines. k is
+  // set so the 99th percentile of |k Hess(h)| is 3, far past the first fold.
+  auto at = [&](int y, int x) { return surf[size_t(std::clamp(y, 0, H - 1)) * W + size_t(std::clamp(x, 0, W - 1))]; };
+  std::vector<double> curv;
+  for (int y = 1; y < H - 1; y += 3)
+    for (int x = 1; x < W - 1; x += 3)
+      curv.push_back(std::fabs(at(y, x + 1) - 2 * at(y, x) + at(y, x - 1)) + std::fabs(at(y + 1, x) - 2 * at(y, x) + at(y - 1, x)));
+  double k = 1;
+  if (!curv.empty()) {
+    std::nth_element(curv.begin(), curv.begin() + long(curv.size() * 99 / 100), curv.end());
+    const double c99 = curv[curv.size() * 99 / 100];
+    if (c99 > 0) k = 3.0 / c99;
+  }
   Video psf(Shape{1, channels, height, width});
+  // A square aperture over the central 70% of the diffuser, as in a DiffuserCam housing.
+  const int y0 = int(0.15 * H), y1 = int(0.85 * H), x0 = int(0.15 * W), x1 = int(0.85 * W);
   double sum = 0;
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      // fftshift: frequency 0 at the centre pixel (height/2, width/2).
-      const int fy = ((y - height / 2) % H + H) % H, fx = ((x - width / 2) % W + W) % W;
-      const kiss_fft_cpx c = out[size_t(fy) * W + fx];
-      const double v = double(c.r) * c.r + double(c.i) * c.i;
-      psf.at(0, 0, y, x) = float(v);
-      sum += v;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) {
+      const double gy = 0.5 * (at(y + 1, x) - at(y - 1, x)), gx = 0.5 * (at(y, x + 1) - at(y, x - 1));
+      const double py = (y + k * gy) / kOver, px = (x + k * gx) / kOver;  // landing point, sensor pixels
+      const int iy = int(std::floor(py)), ix = int(std::floor(px));
+      const double fy = py - iy, fx = px - ix;
+      for (int dy = 0; dy < 2; ++dy)
+        for (int dx = 0; dx < 2; ++dx) {
+          const int yy = iy + dy, xx = ix + dx;
+          if (yy < 0 || xx < 0 || yy >= height || xx >= width) continue;
+          const double wgt = (dy ? fy : 1 - fy) * (dx ? fx : 1 - fx);
+          psf.at(0, 0, yy, xx) += float(wgt);
+          sum += wgt;
+        }
     }
+  if (!(sum > 0)) bad_input("synthetic PSF: no ray reached the sensor");
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const float v = float(psf.at(0, 0, y, x) / sum);
