@@ -4,7 +4,7 @@
 add_library(stinr_core SHARED
   core/video.cpp core/json.cpp core/threads.cpp core/preprocess.cpp
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp
-  cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/fft2.cpp
+  cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/fft2.cpp cpu_ref/fft_plan.cpp
   backend/cpu_backend.cpp backend/select.cpp
   recon/operator.cpp recon/diffuser_model.cpp recon/fft_size.cpp
   check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/selftest.cpp
@@ -26,6 +26,8 @@ target_include_directories(stinr_vulkan SYSTEM PRIVATE ${VKFFT_PATCHED_INCLUDE_D
 target_compile_definitions(stinr_vulkan PRIVATE VKFFT_BACKEND=0)
 # VkFFT's single header is third-party code: do not drown our warnings in its own.
 set_source_files_properties(host/vkfft_plan.cpp PROPERTIES COMPILE_OPTIONS "-w")
+# The FFT passes pass 32-byte vectors between always-inlined helpers in both target clones.
+set_source_files_properties(cpu_ref/fft_plan.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 target_link_libraries(stinr_vulkan PRIVATE stinr_core Vulkan::Vulkan
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 set_target_properties(stinr_vulkan PROPERTIES PREFIX "lib" OUTPUT_NAME stinr_vulkan)

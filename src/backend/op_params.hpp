@@ -9,8 +9,13 @@ namespace stinr {
 // Packed layout of a batched real 2-D FFT of nx x ny (x fastest), in place: each real row
 // holds nx values followed by padding to row_stride() = 2 * (nx / 2 + 1) floats, so the same
 // storage holds the half spectrum of ny rows of (nx / 2 + 1) complex values (re, im).
+//
+// out_rows (0 = all): after an inverse, only rows y < out_rows of each plane need be valid;
+// a backend may skip the rest (the forward model crops them away). Forward transforms of
+// all-zero rows may likewise be skipped: the result is the same.
 struct FftShape {
   int nx = 0, ny = 0, batches = 0;
+  int out_rows = 0;
   int half() const { return nx / 2 + 1; }
   int row_stride() const { return 2 * half(); }
   size_t plane_floats() const { return size_t(row_stride()) * size_t(ny); }

@@ -61,21 +61,24 @@ std::vector<KernelCase> kernel_cases() {
 
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3
   // channels), and 1024x768's 2048x1536. A size with a factor of 17 is refused by the plan.
-  for (FftShape s : {FftShape{2, 2, 1}, FftShape{200, 150, 3}, FftShape{36, 64, 2}, FftShape{2048, 1536, 1}}) {
-    const std::string v = dims({s.batches, s.ny, s.nx});
+  // The last one's inverse keeps only its first 5 rows (out_rows): compared on those.
+  for (FftShape s : {FftShape{2, 2, 1}, FftShape{200, 150, 3}, FftShape{36, 64, 2}, FftShape{2048, 1536, 1},
+                     FftShape{40, 30, 2, 5}}) {
+    const std::string v = dims({s.batches, s.ny, s.nx}) + (s.out_rows ? " out_rows=" + std::to_string(s.out_rows) : "");
+    const uint32_t rows = uint32_t(s.out_rows ? s.out_rows : s.ny);
     cases.push_back({"fft2_r2c", v, Parity::Bounded, kFftBound, kFftReason,
                      {{s.floats(), Role::InOut, [s](std::vector<float>& d, uint64_t seed) { fill_fft_real(s, d, seed); }}},
                      [s](Backend& be, const std::vector<View>& v) { be.make_fft(s)->forward(v[0]); }, true});
     // c2r input: the half spectrum of random real data (a valid Hermitian spectrum); output
     // compared on the nx real columns only, since padding columns are unspecified.
-    const CropParams crop{uint32_t(s.batches), uint32_t(s.ny), uint32_t(s.nx), uint32_t(s.ny), uint32_t(s.row_stride())};
+    const CropParams crop{uint32_t(s.batches), rows, uint32_t(s.nx), uint32_t(s.ny), uint32_t(s.row_stride())};
     cases.push_back({"fft2_c2r", v, Parity::Bounded, kFftBound, kFftReason,
                      {{s.floats(), Role::In,
                        [s](std::vector<float>& d, uint64_t seed) {
                          fill_fft_real(s, d, seed);
                          cpu_ref::fft2_r2c(s, d.data());
                        }},
-                      {size_t(s.batches) * s.ny * s.nx, Role::Out, {}}},
+                      {size_t(s.batches) * rows * s.nx, Role::Out, {}}},
                      [s, crop](Backend& be, const std::vector<View>& v) {
                        be.make_fft(s)->inverse(v[0]);
                        be.crop(crop, v[0], v[1]);

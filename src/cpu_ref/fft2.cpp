@@ -1,92 +1,171 @@
-// Batched in-place 2-D real FFT with kissfft (BSD-3; see docs/architecture.md for why not
-// FFTW). Rows: real <-> half spectrum with kiss_fftr; columns: complex FFT of length ny with
-// kiss_fft over each of the nx/2+1 spectrum columns. Threaded over rows, then over columns.
-#include <kiss_fft.h>
-#include <kiss_fftr.h>
-
-#include <cstdlib>
+// Batched in-place 2-D real FFT on the packed layout of FftShape, on our own Stockham FFT
+// (cpu_ref/fft_plan.hpp), vectorised across blocks of kLanes rows or columns.
+//  rows:    a real row of length N is the complex sequence z_k = x_2k + i x_2k+1 of length
+//           M = N/2; X_k = E_k + W^k O_k with E_k = (Z_k + conj Z_(M-k)) / 2,
+//           O_k = (Z_k - conj Z_(M-k)) / 2i, W = e^(-2 pi i / N), k = 0..M. The inverse runs
+//           the same steps backwards (without the halving, so the result is N x, unnormalised).
+//  columns: complex FFTs of length ny down each of the M+1 spectrum columns.
+// Threaded over blocks; every element's arithmetic is independent of the thread count.
+#include <algorithm>
 #include <cstring>
-#include <map>
-#include <memory>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/threads.hpp"
+#include "cpu_ref/fft_plan.hpp"
 #include "cpu_ref/ops.hpp"
 
 namespace stinr::cpu_ref {
 namespace {
 
-// kiss_fftr keeps scratch inside its cfg, so cfgs are per thread; cached per (n, inverse).
-struct CfgCache {
-  std::map<std::pair<int, int>, void*> r, c;
-  ~CfgCache() {
-    for (auto& [k, v] : r) kiss_fftr_free(v);
-    for (auto& [k, v] : c) kiss_fft_free(v);
-  }
-  kiss_fftr_cfg real(int n, int inv) {
-    auto& v = r[{n, inv}];
-    if (!v) v = kiss_fftr_alloc(n, inv, nullptr, nullptr);
-    return static_cast<kiss_fftr_cfg>(v);
-  }
-  kiss_fft_cfg cpx(int n, int inv) {
-    auto& v = c[{n, inv}];
-    if (!v) v = kiss_fft_alloc(n, inv, nullptr, nullptr);
-    return static_cast<kiss_fft_cfg>(v);
+constexpr int kLanes = kFftLanes;
+
+struct Scratch {
+  std::vector<float> a, b, c, d;
+  void fit(size_t n) {
+    if (a.size() < n) a.resize(n), b.resize(n), c.resize(n), d.resize(n);
   }
 };
-CfgCache& cache() {
-  thread_local CfgCache c;
-  return c;
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
 }
 
-void rows(const FftShape& s, float* data, bool inverse) {
-  const size_t nrows = size_t(s.batches) * s.ny, stride = s.row_stride();
-  parallel_for(nrows, [&](size_t r0, size_t r1) {
-    kiss_fftr_cfg cfg = cache().real(s.nx, inverse);
-    std::vector<float> real(size_t(s.nx));
-    std::vector<kiss_fft_cpx> cpx(size_t(s.half()));
-    for (size_t r = r0; r < r1; ++r) {
-      float* row = data + r * stride;
-      if (!inverse) {
-        std::memcpy(real.data(), row, real.size() * sizeof(float));
-        kiss_fftr(cfg, real.data(), cpx.data());
-        std::memcpy(row, cpx.data(), cpx.size() * sizeof(kiss_fft_cpx));
-      } else {
-        std::memcpy(cpx.data(), row, cpx.size() * sizeof(kiss_fft_cpx));
-        kiss_fftri(cfg, cpx.data(), real.data());
-        std::memcpy(row, real.data(), real.size() * sizeof(float));
-        row[s.nx] = 0.f;  // padding columns carry no data after an inverse
-        if (stride > size_t(s.nx) + 1) row[s.nx + 1] = 0.f;
+void rows_forward(const FftShape& s, float* data) {
+  const int M = s.nx / 2;
+  const FftPlan1d& plan = fft_plan(M, false);
+  const size_t nrows = size_t(s.batches) * s.ny, stride = size_t(s.row_stride());
+  const size_t blocks = (nrows + kLanes - 1) / kLanes;
+  parallel_for(blocks, [&](size_t b0, size_t b1) {
+    Scratch& t = scratch();
+    t.fit(size_t(M) * kLanes);
+    float *zr = t.a.data(), *zi = t.b.data();
+    for (size_t blk = b0; blk < b1; ++blk) {
+      const size_t r0 = blk * kLanes;
+      const int L = int(std::min<size_t>(kLanes, nrows - r0));
+      bool all_zero = true;
+      for (int b = 0; b < L && all_zero; ++b) {
+        const float* row = data + (r0 + size_t(b)) * stride;
+        for (int x = 0; x < s.nx; ++x)
+          if (row[x] != 0.f) { all_zero = false; break; }
+      }
+      if (all_zero) {  // the zero padding: its spectrum is zero, skip the transform
+        for (int b = 0; b < L; ++b) std::memset(data + (r0 + size_t(b)) * stride, 0, stride * sizeof(float));
+        continue;
+      }
+      if (L < kLanes) std::fill(zr, zr + size_t(M) * kLanes, 0.f), std::fill(zi, zi + size_t(M) * kLanes, 0.f);
+      for (int b = 0; b < L; ++b) {
+        const float* row = data + (r0 + size_t(b)) * stride;
+        for (int k = 0; k < M; ++k) {
+          zr[size_t(k) * kLanes + b] = row[2 * k];
+          zi[size_t(k) * kLanes + b] = row[2 * k + 1];
+        }
+      }
+      fft_lanes(plan, zr, zi, t.c.data(), t.d.data());
+      for (int k = 0; k <= M; ++k) {
+        const size_t ik = size_t(k % M) * kLanes, ic = size_t((M - k) % M) * kLanes;
+        const float wr = plan.rre[size_t(k)], wi = plan.rim[size_t(k)];
+        for (int b = 0; b < L; ++b) {
+          const float ar = zr[ik + b], ai = zi[ik + b], cr = zr[ic + b], ci = -zi[ic + b];
+          const float er = 0.5f * (ar + cr), ei = 0.5f * (ai + ci);
+          const float orr = 0.5f * (ai - ci), oi = -0.5f * (ar - cr);  // (Z_k - conj Z_(M-k)) / 2i
+          float* row = data + (r0 + size_t(b)) * stride;
+          row[2 * k] = er + (wr * orr - wi * oi);
+          row[2 * k + 1] = ei + (wr * oi + wi * orr);
+        }
       }
     }
-  }, 8);
+  });
+}
+
+void rows_inverse(const FftShape& s, float* data) {
+  const int M = s.nx / 2;
+  const FftPlan1d& plan = fft_plan(M, true);
+  // Only rows y < out_rows of each plane are transformed; the plane's other rows are left as
+  // they are (unspecified, per FftShape).
+  const int keep = s.out_rows > 0 ? std::min(s.out_rows, s.ny) : s.ny;
+  const size_t per_plane = size_t((keep + kLanes - 1) / kLanes), stride = size_t(s.row_stride());
+  parallel_for(per_plane * size_t(s.batches), [&](size_t b0, size_t b1) {
+    Scratch& t = scratch();
+    t.fit(size_t(M) * kLanes);
+    float *zr = t.a.data(), *zi = t.b.data();
+    for (size_t blk = b0; blk < b1; ++blk) {
+      const int y0 = int(blk % per_plane) * kLanes;
+      const size_t r0 = (blk / per_plane) * size_t(s.ny) + size_t(y0);
+      const int L = std::min(kLanes, keep - y0);
+      for (int k = 0; k < M; ++k) {
+        const float wr = plan.rre[size_t(k)], wi = plan.rim[size_t(k)];  // W^-k
+        for (int b = 0; b < L; ++b) {
+          const float* row = data + (r0 + size_t(b)) * stride;
+          const float ar = row[2 * k], ai = row[2 * k + 1], cr = row[2 * (M - k)], ci = -row[2 * (M - k) + 1];
+          const float er = ar + cr, ei = ai + ci;
+          const float dr = ar - cr, di = ai - ci;
+          const float orr = dr * wr - di * wi, oi = dr * wi + di * wr;
+          zr[size_t(k) * kLanes + b] = er - oi;  // Z_k = E_k + i O_k
+          zi[size_t(k) * kLanes + b] = ei + orr;
+        }
+        for (int b = L; b < kLanes; ++b) zr[size_t(k) * kLanes + b] = zi[size_t(k) * kLanes + b] = 0.f;
+      }
+      fft_lanes(plan, zr, zi, t.c.data(), t.d.data());
+      for (int b = 0; b < L; ++b) {
+        float* row = data + (r0 + size_t(b)) * stride;
+        for (int k = 0; k < M; ++k) {
+          row[2 * k] = zr[size_t(k) * kLanes + b];
+          row[2 * k + 1] = zi[size_t(k) * kLanes + b];
+        }
+        for (size_t x = size_t(s.nx); x < stride; ++x) row[x] = 0.f;  // padding carries no data
+      }
+    }
+  });
 }
 
 void columns(const FftShape& s, float* data, bool inverse) {
-  const size_t half = s.half(), ncols = size_t(s.batches) * half;
-  static_assert(sizeof(kiss_fft_cpx) == 2 * sizeof(float));
-  parallel_for(ncols, [&](size_t c0, size_t c1) {
-    kiss_fft_cfg cfg = cache().cpx(s.ny, inverse);
-    std::vector<kiss_fft_cpx> out(size_t(s.ny));
-    for (size_t c = c0; c < c1; ++c) {
-      const size_t b = c / half, k = c % half;
-      auto* col = reinterpret_cast<kiss_fft_cpx*>(data + b * s.plane_floats()) + k;
-      kiss_fft_stride(cfg, col, out.data(), int(half));
-      for (int y = 0; y < s.ny; ++y) col[size_t(y) * half] = out[size_t(y)];
+  const FftPlan1d& plan = fft_plan(s.ny, inverse);
+  const int half = s.half();
+  const size_t per_plane = size_t((half + kLanes - 1) / kLanes), stride = size_t(s.row_stride());
+  parallel_for(per_plane * size_t(s.batches), [&](size_t u0, size_t u1) {
+    Scratch& t = scratch();
+    t.fit(size_t(s.ny) * kLanes);
+    float *cr = t.a.data(), *ci = t.b.data();
+    for (size_t u = u0; u < u1; ++u) {
+      float* plane = data + (u / per_plane) * s.plane_floats();
+      const int c0 = int(u % per_plane) * kLanes, L = std::min(kLanes, half - c0);
+      for (int y = 0; y < s.ny; ++y) {
+        const float* src = plane + size_t(y) * stride + 2 * size_t(c0);
+        for (int b = 0; b < kLanes; ++b) {
+          cr[size_t(y) * kLanes + b] = b < L ? src[2 * b] : 0.f;
+          ci[size_t(y) * kLanes + b] = b < L ? src[2 * b + 1] : 0.f;
+        }
+      }
+      fft_lanes(plan, cr, ci, t.c.data(), t.d.data());
+      for (int y = 0; y < s.ny; ++y) {
+        float* dst = plane + size_t(y) * stride + 2 * size_t(c0);
+        for (int b = 0; b < L; ++b) {
+          dst[2 * b] = cr[size_t(y) * kLanes + b];
+          dst[2 * b + 1] = ci[size_t(y) * kLanes + b];
+        }
+      }
     }
-  }, 4);
+  });
+}
+
+void check(const FftShape& s) {
+  if (s.nx < 2 || s.nx % 2 || s.ny < 1 || s.batches < 1)
+    bad_input("cpu FFT: nx must be even and >= 2, ny and batches >= 1");
 }
 
 }  // namespace
 
 void fft2_r2c(const FftShape& s, float* data) {
-  rows(s, data, false);
+  check(s);
+  rows_forward(s, data);
   columns(s, data, false);
 }
 
 void fft2_c2r(const FftShape& s, float* data) {
+  check(s);
   columns(s, data, true);
-  rows(s, data, true);
+  rows_inverse(s, data);
 }
 
 }  // namespace stinr::cpu_ref

@@ -12,6 +12,7 @@ std::vector<float> psf_spectrum(const Video& psf, const FftShape& s) {
   const Shape& p = psf.shape;
   FftShape one = s;
   one.batches = p.channels;
+  one.out_rows = 0;
   std::vector<float> k(one.floats(), 0.f);
   const int cy = p.height / 2, cx = p.width / 2;
   const float scale = 1.f / (float(s.nx) * float(s.ny));
@@ -39,7 +40,8 @@ DiffuserModel::DiffuserModel(Backend& be, const Video& psf, int frames) : be_(be
   for (float v : psf.data)
     if (!std::isfinite(v)) bad_input("diffuser model: the PSF contains NaN or Inf");
   shape_ = {frames, p.channels, p.height, p.width};
-  fft_ = {fft_size(2 * p.width - 1), fft_size(2 * p.height - 1), frames * p.channels};
+  // Only the top H rows of each inverse survive the crop: out_rows lets a backend skip the rest.
+  fft_ = {fft_size(2 * p.width - 1), fft_size(2 * p.height - 1), frames * p.channels, p.height};
   const std::vector<float> k = psf_spectrum(psf, fft_);
   kernel_ = be_.alloc(k.size());
   be_.upload(*kernel_, k.data());
