@@ -71,8 +71,8 @@ class CpuBackend final : public Backend {
     timed("crop", [&] { cpu_ref::crop(p, ptr(src), ptr(dst)); });
   }
   void cmul(const CmulParams& p, const View& spec, const View& kernel) override {
-    need(spec, 2ull * p.planes * p.plane_complex, "cmul spec");
-    need(kernel, 2ull * p.kernel_planes * p.plane_complex, "cmul kernel");
+    need(spec, 2ull * p.planes * p.plane_complex(), "cmul spec");
+    need(kernel, 2ull * p.kernel_planes * p.plane_complex(), "cmul kernel");
     timed("cmul", [&] { cpu_ref::cmul(p, ptr(spec), ptr(kernel)); });
   }
   void axpby(const AxpbyParams& p, const View& x, const View& y) override {

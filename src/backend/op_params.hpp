@@ -10,12 +10,15 @@ namespace stinr {
 // holds nx values followed by padding to row_stride() = 2 * (nx / 2 + 1) floats, so the same
 // storage holds the half spectrum of ny rows of (nx / 2 + 1) complex values (re, im).
 //
-// out_rows (0 = all): after an inverse, only rows y < out_rows of each plane need be valid;
-// a backend may skip the rest (the forward model crops them away). Forward transforms of
-// all-zero rows may likewise be skipped: the result is the same.
+// The data window (data_h x data_w at the top left of each plane; 0 = the whole plane): the
+// input of a forward transform is zero outside it, which the caller guarantees, and after an
+// inverse only the window is valid. Backends use it to skip work on the zero padding (VkFFT's
+// performZeropadding, row skipping on the CPU).
 struct FftShape {
   int nx = 0, ny = 0, batches = 0;
-  int out_rows = 0;
+  int data_h = 0, data_w = 0;
+  int window_h() const { return data_h > 0 && data_h < ny ? data_h : ny; }
+  int window_w() const { return data_w > 0 && data_w < nx ? data_w : nx; }
   int half() const { return nx / 2 + 1; }
   int row_stride() const { return 2 * half(); }
   size_t plane_floats() const { return size_t(row_stride()) * size_t(ny); }
@@ -36,10 +39,11 @@ struct CropParams {
 };
 
 // cmul: in place, spec[p][k] = spec[p][k] * K[p % kernel_planes][k] (conjugate of K when
-// conjugate != 0), complex interleaved, k < plane_complex. The adjoint of a convolution is the
-// same product with conj(K).
+// conjugate != 0), complex interleaved; each plane holds `rows` rows of `row` complex values.
+// The adjoint of a convolution is the same product with conj(K).
 struct CmulParams {
-  uint32_t planes, kernel_planes, plane_complex, conjugate;
+  uint32_t planes, kernel_planes, row, rows, conjugate;
+  uint64_t plane_complex() const { return uint64_t(row) * rows; }
 };
 
 // axpby: y[i] = a * x[i] + b * y[i], i < n.
@@ -48,7 +52,7 @@ struct AxpbyParams {
   float a, b;
 };
 
-static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 16 &&
+static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 20 &&
               sizeof(AxpbyParams) == 12, "push-constant layouts are mirrored in shaders/");
 
 }  // namespace stinr

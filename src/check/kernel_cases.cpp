@@ -14,11 +14,12 @@ std::string dims(std::initializer_list<long> v) {
   return s;
 }
 
-// Random real data in the packed FFT layout, zeros in the padding columns.
+// Random real data in the packed FFT layout inside the data window, zero outside it.
 void fill_fft_real(const FftShape& s, std::vector<float>& v, uint64_t seed) {
   Rng rng(seed);
   for (size_t r = 0; r < size_t(s.batches) * s.ny; ++r)
-    for (int x = 0; x < s.row_stride(); ++x) v[r * s.row_stride() + x] = x < s.nx ? rng.uniform(-1.f, 1.f) : 0.f;
+    for (int x = 0; x < s.row_stride(); ++x)
+      v[r * s.row_stride() + x] = (x < s.window_w() && int(r % size_t(s.ny)) < s.window_h()) ? rng.uniform(-1.f, 1.f) : 0.f;
 }
 
 const char* kFftReason =
@@ -43,12 +44,14 @@ std::vector<KernelCase> kernel_cases() {
                      [c](Backend& be, const std::vector<View>& v) { be.crop(c, v[0], v[1]); }});
   }
 
-  for (auto [planes, kplanes, n] : {std::array<uint32_t, 3>{1, 1, 1}, {6, 3, 150 * 101}, {2, 1, 4099}})
+  for (auto [planes, kplanes, row, rows] : {std::array<uint32_t, 4>{1, 1, 1, 1}, {6, 3, 101, 150}, {2, 1, 4099, 1},
+                                            {1, 1, 1025, 1536}})
     for (uint32_t conj : {0u, 1u}) {
-      const CmulParams p{planes, kplanes, n, conj};
-      cases.push_back({"cmul", dims({planes, n}) + " by " + dims({kplanes, n}) + (conj ? " conj" : ""),
+      const CmulParams p{planes, kplanes, row, rows, conj};
+      const size_t n = p.plane_complex();
+      cases.push_back({"cmul", dims({planes, rows, row}) + " by " + dims({kplanes, rows, row}) + (conj ? " conj" : ""),
                        Parity::Exact, 0, "",
-                       {{2ull * planes * n, Role::InOut, {}}, {2ull * kplanes * n, Role::In, {}}},
+                       {{2 * planes * n, Role::InOut, {}}, {2 * kplanes * n, Role::In, {}}},
                        [p](Backend& be, const std::vector<View>& v) { be.cmul(p, v[0], v[1]); }});
     }
 
@@ -61,24 +64,27 @@ std::vector<KernelCase> kernel_cases() {
 
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3
   // channels), and 1024x768's 2048x1536. A size with a factor of 17 is refused by the plan.
-  // The last one's inverse keeps only its first 5 rows (out_rows): compared on those.
+  // The last two have a data window, as the forward model uses them: zero input outside it,
+  // inverse compared inside it.
   for (FftShape s : {FftShape{2, 2, 1}, FftShape{200, 150, 3}, FftShape{36, 64, 2}, FftShape{2048, 1536, 1},
-                     FftShape{40, 30, 2, 5}}) {
-    const std::string v = dims({s.batches, s.ny, s.nx}) + (s.out_rows ? " out_rows=" + std::to_string(s.out_rows) : "");
-    const uint32_t rows = uint32_t(s.out_rows ? s.out_rows : s.ny);
+                     FftShape{40, 30, 2, 15, 20}, FftShape{2048, 1536, 1, 768, 1024}, FftShape{200, 150, 2, 75, 100},
+                     FftShape{200, 150, 1, 75, 100}, FftShape{64, 48, 1, 24, 32}}) {
+    std::string v = dims({s.batches, s.ny, s.nx});
+    if (s.data_h) v += " window " + dims({s.data_h, s.data_w});
+    const uint32_t rows = uint32_t(s.window_h()), cols = uint32_t(s.window_w());
     cases.push_back({"fft2_r2c", v, Parity::Bounded, kFftBound, kFftReason,
                      {{s.floats(), Role::InOut, [s](std::vector<float>& d, uint64_t seed) { fill_fft_real(s, d, seed); }}},
                      [s](Backend& be, const std::vector<View>& v) { be.make_fft(s)->forward(v[0]); }, true});
     // c2r input: the half spectrum of random real data (a valid Hermitian spectrum); output
     // compared on the nx real columns only, since padding columns are unspecified.
-    const CropParams crop{uint32_t(s.batches), rows, uint32_t(s.nx), uint32_t(s.ny), uint32_t(s.row_stride())};
+    const CropParams crop{uint32_t(s.batches), rows, cols, uint32_t(s.ny), uint32_t(s.row_stride())};
     cases.push_back({"fft2_c2r", v, Parity::Bounded, kFftBound, kFftReason,
                      {{s.floats(), Role::In,
                        [s](std::vector<float>& d, uint64_t seed) {
                          fill_fft_real(s, d, seed);
                          cpu_ref::fft2_r2c(s, d.data());
                        }},
-                      {size_t(s.batches) * rows * s.nx, Role::Out, {}}},
+                      {size_t(s.batches) * rows * cols, Role::Out, {}}},
                      [s, crop](Backend& be, const std::vector<View>& v) {
                        be.make_fft(s)->inverse(v[0]);
                        be.crop(crop, v[0], v[1]);

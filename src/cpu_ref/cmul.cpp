@@ -6,7 +6,7 @@
 namespace stinr::cpu_ref {
 
 void cmul(const CmulParams& p, float* spec, const float* kernel) {
-  const size_t n = p.plane_complex;
+  const size_t n = p.plane_complex();
   const float sign = p.conjugate ? -1.f : 1.f;
   parallel_for(p.planes, [&](size_t p0, size_t p1) {
     for (size_t plane = p0; plane < p1; ++plane) {

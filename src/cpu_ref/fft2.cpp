@@ -34,25 +34,20 @@ Scratch& scratch() {
 void rows_forward(const FftShape& s, float* data) {
   const int M = s.nx / 2;
   const FftPlan1d& plan = fft_plan(M, false);
-  const size_t nrows = size_t(s.batches) * s.ny, stride = size_t(s.row_stride());
-  const size_t blocks = (nrows + kLanes - 1) / kLanes;
-  parallel_for(blocks, [&](size_t b0, size_t b1) {
+  const size_t stride = size_t(s.row_stride());
+  // Rows below the data window are zero (FftShape's contract): their spectrum is zero.
+  const int keep = s.window_h();
+  for (int b = 0; b < s.batches && keep < s.ny; ++b)
+    std::memset(data + b * s.plane_floats() + size_t(keep) * stride, 0, size_t(s.ny - keep) * stride * sizeof(float));
+  const size_t per_plane = size_t((keep + kLanes - 1) / kLanes);
+  parallel_for(per_plane * size_t(s.batches), [&](size_t b0, size_t b1) {
     Scratch& t = scratch();
     t.fit(size_t(M) * kLanes);
     float *zr = t.a.data(), *zi = t.b.data();
     for (size_t blk = b0; blk < b1; ++blk) {
-      const size_t r0 = blk * kLanes;
-      const int L = int(std::min<size_t>(kLanes, nrows - r0));
-      bool all_zero = true;
-      for (int b = 0; b < L && all_zero; ++b) {
-        const float* row = data + (r0 + size_t(b)) * stride;
-        for (int x = 0; x < s.nx; ++x)
-          if (row[x] != 0.f) { all_zero = false; break; }
-      }
-      if (all_zero) {  // the zero padding: its spectrum is zero, skip the transform
-        for (int b = 0; b < L; ++b) std::memset(data + (r0 + size_t(b)) * stride, 0, stride * sizeof(float));
-        continue;
-      }
+      const int y0 = int(blk % per_plane) * kLanes;
+      const size_t r0 = (blk / per_plane) * size_t(s.ny) + size_t(y0);
+      const int L = std::min(kLanes, keep - y0);
       if (L < kLanes) std::fill(zr, zr + size_t(M) * kLanes, 0.f), std::fill(zi, zi + size_t(M) * kLanes, 0.f);
       for (int b = 0; b < L; ++b) {
         const float* row = data + (r0 + size_t(b)) * stride;
@@ -81,9 +76,9 @@ void rows_forward(const FftShape& s, float* data) {
 void rows_inverse(const FftShape& s, float* data) {
   const int M = s.nx / 2;
   const FftPlan1d& plan = fft_plan(M, true);
-  // Only rows y < out_rows of each plane are transformed; the plane's other rows are left as
-  // they are (unspecified, per FftShape).
-  const int keep = s.out_rows > 0 ? std::min(s.out_rows, s.ny) : s.ny;
+  // Only rows inside the data window are transformed; the others are left as they are
+  // (unspecified after an inverse, per FftShape).
+  const int keep = s.window_h();
   const size_t per_plane = size_t((keep + kLanes - 1) / kLanes), stride = size_t(s.row_stride());
   parallel_for(per_plane * size_t(s.batches), [&](size_t b0, size_t b1) {
     Scratch& t = scratch();

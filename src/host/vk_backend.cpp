@@ -203,9 +203,25 @@ void VulkanBackend::after_work(const char* name) {
 }
 
 void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, const void* params,
-                             uint32_t params_size, uint64_t invocations) {
+                             uint32_t params_size, uint64_t nx, uint32_t ny, uint32_t nz) {
+  const uint64_t invocations = ny ? nx * ny * nz : nx;
   if (invocations == 0) return;
   if (invocations > UINT32_MAX) throw Error(ErrorKind::OutOfResources, std::string(op) + ": too many elements for one dispatch");
+  const auto& maxg = ctx_->props.limits.maxComputeWorkGroupCount;
+  uint32_t gx, gy, gz = 1;
+  if (ny == 0) {
+    // More than 65535 workgroups need a second grid dimension (the shader flattens it).
+    const uint64_t groups = (invocations + kLocalSize - 1) / kLocalSize;
+    gx = uint32_t(std::min<uint64_t>(groups, std::min<uint32_t>(65535, maxg[0])));
+    gy = uint32_t((groups + gx - 1) / gx);
+  } else {
+    gx = uint32_t((nx + kLocal2dX - 1) / kLocal2dX);
+    gy = (ny + kLocal2dY - 1) / kLocal2dY;
+    gz = nz;
+  }
+  if (gx > maxg[0] || gy > maxg[1] || gz > maxg[2])
+    throw Error(ErrorKind::OutOfResources, std::string(op) + ": grid of " + std::to_string(gx) + "x" + std::to_string(gy) +
+                                               "x" + std::to_string(gz) + " workgroups exceeds the device's limits");
   if (sets_used_ >= kSetsPerBatch || queries_used_ + 1 >= kQueriesPerBatch) sync();
   const Pipeline& p = pipelines_->get(op, uint32_t(views.size()));
   VkCommandBuffer c = begin();
@@ -246,11 +262,7 @@ void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, 
   vkCmdBindPipeline(c, VK_PIPELINE_BIND_POINT_COMPUTE, p.pipeline);
   vkCmdBindDescriptorSets(c, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
   vkCmdPushConstants(c, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, kMaxPushBytes, push);
-  // More than 65535 workgroups need a second grid dimension (the shader flattens it).
-  const uint64_t groups = (invocations + kLocalSize - 1) / kLocalSize;
-  const uint32_t max_x = std::min<uint32_t>(65535, ctx_->props.limits.maxComputeWorkGroupCount[0]);
-  const uint32_t gx = uint32_t(std::min<uint64_t>(groups, max_x)), gy = uint32_t((groups + gx - 1) / gx);
-  vkCmdDispatch(c, gx, gy, 1);
+  vkCmdDispatch(c, gx, gy, gz);
   after_work(op);
 }
 
@@ -293,13 +305,13 @@ void VulkanBackend::submit_and_wait() {
 void VulkanBackend::sync() { submit_and_wait(); }
 
 void VulkanBackend::pad(const PadParams& p, const View& src, const View& dst) {
-  dispatch("pad", {src, dst}, &p, sizeof p, uint64_t(p.planes) * p.dst_h * p.dst_stride);
+  dispatch("pad", {src, dst}, &p, sizeof p, p.dst_stride, p.dst_h, p.planes);
 }
 void VulkanBackend::crop(const CropParams& p, const View& src, const View& dst) {
-  dispatch("crop", {src, dst}, &p, sizeof p, uint64_t(p.planes) * p.h * p.w);
+  dispatch("crop", {src, dst}, &p, sizeof p, p.w, p.h, p.planes);
 }
 void VulkanBackend::cmul(const CmulParams& p, const View& spec, const View& kernel) {
-  dispatch("cmul", {spec, kernel}, &p, sizeof p, uint64_t(p.planes) * p.plane_complex);
+  dispatch("cmul", {spec, kernel}, &p, sizeof p, p.row, p.rows, p.planes);
 }
 void VulkanBackend::axpby(const AxpbyParams& p, const View& x, const View& y) {
   dispatch("axpby", {x, y}, &p, sizeof p, p.n);

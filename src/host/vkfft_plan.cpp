@@ -31,12 +31,53 @@ class VkFftPlan final : public FftPlan {
     fence_ = be.fence();
     buffer_ = static_cast<VulkanBuffer*>(init_buffer_.get())->buffer;
     buffer_bytes_ = s.floats() * 4;
+    // Two apps: the forward one skips the zero padding outside the data window (VkFFT's
+    // performZeropadding), the inverse one does not: with zero padding VkFFT's inverse was
+    // wrong for some sizes on lavapipe (5e-4 relative at 150x200 with a 75x100 window, worse
+    // for 2 batches), while every forward case matched the CPU FFT.
+    init_app(fwd_, true);
+    init_app(inv_, false);
+  }
+  ~VkFftPlan() override {
+    try {
+      be_.sync();
+    } catch (...) {
+    }
+    for (App* a : {&fwd_, &inv_})
+      if (a->initialised) deleteVkFFT(&a->app);
+  }
+  const FftShape& shape() const override { return s_; }
+  void forward(const View& d) override { run(fwd_, d, -1, "fft2_r2c"); }
+  void inverse(const View& d) override { run(inv_, d, 1, "fft2_c2r"); }
+
+ private:
+  struct App {
+    VkFFTApplication app{};
+    bool initialised = false;
+    VkBuffer slots[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
+    int slot = 0;
+    VkBuffer last = VK_NULL_HANDLE;
+  };
+
+  void init_app(App& a, bool forward) {
     VkFFTConfiguration cfg{};
     cfg.FFTdim = 2;
-    cfg.size[0] = uint64_t(s.nx);
-    cfg.size[1] = uint64_t(s.ny);
-    cfg.numberBatches = uint64_t(s.batches);
+    cfg.size[0] = uint64_t(s_.nx);
+    cfg.size[1] = uint64_t(s_.ny);
+    cfg.numberBatches = uint64_t(s_.batches);
     cfg.performR2C = 1;
+    if (forward) {
+      cfg.makeForwardPlanOnly = 1;
+      const int win[2] = {s_.window_w(), s_.window_h()}, full[2] = {s_.nx, s_.ny};
+      for (int ax = 0; ax < 2; ++ax)
+        if (win[ax] < full[ax]) {
+          cfg.performZeropadding[ax] = 1;
+          cfg.fft_zeropad_left[ax] = uint64_t(win[ax]);
+          cfg.fft_zeropad_right[ax] = uint64_t(full[ax]);
+        }
+    } else {
+      cfg.makeInversePlanOnly = 1;
+    }
     cfg.device = &device_;
     cfg.physicalDevice = &physical_;
     cfg.queue = &queue_;
@@ -44,29 +85,16 @@ class VkFftPlan final : public FftPlan {
     cfg.fence = &fence_;
     cfg.buffer = &buffer_;
     cfg.bufferSize = &buffer_bytes_;
-    be.sync();  // VkFFT submits its own work on our queue and fence during initialisation
-    const VkFFTResult r = initializeVkFFT(&app_, cfg);
+    be_.sync();  // VkFFT submits its own work on our queue and fence during initialisation
+    const VkFFTResult r = initializeVkFFT(&a.app, cfg);
     if (r != VKFFT_SUCCESS)
       throw Error(ErrorKind::DeviceFailure, "initializeVkFFT failed with VkFFTResult " + std::to_string(int(r)) +
-                                                " for " + std::to_string(s.nx) + "x" + std::to_string(s.ny) + "x" +
-                                                std::to_string(s.batches));
-    initialised_ = true;
+                                                " for " + std::to_string(s_.nx) + "x" + std::to_string(s_.ny) + "x" +
+                                                std::to_string(s_.batches));
+    a.initialised = true;
   }
-  ~VkFftPlan() override {
-    if (initialised_) {
-      try {
-        be_.sync();
-      } catch (...) {
-      }
-      deleteVkFFT(&app_);
-    }
-  }
-  const FftShape& shape() const override { return s_; }
-  void forward(const View& d) override { run(d, -1, "fft2_r2c"); }
-  void inverse(const View& d) override { run(d, 1, "fft2_c2r"); }
 
- private:
-  void run(const View& d, int direction, const char* name) {
+  void run(App& a, const View& d, int direction, const char* name) {
     if (d.count < s_.floats()) bad_input(std::string(name) + ": view smaller than the FFT plan");
     // VkFFT 1.2.26 ignored launch-time buffer offsets on lavapipe (output = input), so plans
     // take views that start their buffer (backend.hpp, FftPlan).
@@ -76,17 +104,17 @@ class VkFftPlan final : public FftPlan {
     // last one (it compares pointers, not handles), so a new buffer goes in the other slot.
     // Sets already recorded in this batch must not change under it: a new buffer first
     // submits the batch.
-    if (vb->buffer != last_) {
+    if (vb->buffer != a.last) {
       be_.sync();
-      slot_ ^= 1;
-      slots_[slot_] = vb->buffer;
-      last_ = vb->buffer;
+      a.slot ^= 1;
+      a.slots[a.slot] = vb->buffer;
+      a.last = vb->buffer;
     }
     be_.record_external(name, [&](VkCommandBuffer cmd) {
       VkFFTLaunchParams lp{};
       lp.commandBuffer = &cmd;
-      lp.buffer = &slots_[slot_];
-      const VkFFTResult r = VkFFTAppend(&app_, direction, &lp);
+      lp.buffer = &a.slots[a.slot];
+      const VkFFTResult r = VkFFTAppend(&a.app, direction, &lp);
       if (r != VKFFT_SUCCESS)
         throw Error(ErrorKind::DeviceFailure, std::string("VkFFTAppend (") + name + ") failed with VkFFTResult " +
                                                   std::to_string(int(r)));
@@ -96,16 +124,13 @@ class VkFftPlan final : public FftPlan {
   VulkanBackend& be_;
   FftShape s_;
   BufferPtr init_buffer_;
-  VkFFTApplication app_{};
-  bool initialised_ = false;
+  App fwd_, inv_;
   VkDevice device_;
   VkPhysicalDevice physical_;
   VkQueue queue_;
   VkCommandPool pool_;
   VkFence fence_;
-  VkBuffer buffer_ = VK_NULL_HANDLE, last_ = VK_NULL_HANDLE;
-  VkBuffer slots_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};
-  int slot_ = 0;
+  VkBuffer buffer_ = VK_NULL_HANDLE;
   uint64_t buffer_bytes_ = 0;
 };
 

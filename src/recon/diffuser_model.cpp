@@ -12,7 +12,7 @@ std::vector<float> psf_spectrum(const Video& psf, const FftShape& s) {
   const Shape& p = psf.shape;
   FftShape one = s;
   one.batches = p.channels;
-  one.out_rows = 0;
+  one.data_h = one.data_w = 0;  // the shifted PSF fills the whole plane
   std::vector<float> k(one.floats(), 0.f);
   const int cy = p.height / 2, cx = p.width / 2;
   const float scale = 1.f / (float(s.nx) * float(s.ny));
@@ -40,8 +40,8 @@ DiffuserModel::DiffuserModel(Backend& be, const Video& psf, int frames) : be_(be
   for (float v : psf.data)
     if (!std::isfinite(v)) bad_input("diffuser model: the PSF contains NaN or Inf");
   shape_ = {frames, p.channels, p.height, p.width};
-  // Only the top H rows of each inverse survive the crop: out_rows lets a backend skip the rest.
-  fft_ = {fft_size(2 * p.width - 1), fft_size(2 * p.height - 1), frames * p.channels, p.height};
+  // pad() leaves the data in the top-left H x W and the crop keeps only that window.
+  fft_ = {fft_size(2 * p.width - 1), fft_size(2 * p.height - 1), frames * p.channels, p.height, p.width};
   const std::vector<float> k = psf_spectrum(psf, fft_);
   kernel_ = be_.alloc(k.size());
   be_.upload(*kernel_, k.data());
@@ -54,7 +54,7 @@ void DiffuserModel::convolve(const View& in, const View& out, bool conjugate) {
   be_.pad({planes, uint32_t(shape_.height), uint32_t(shape_.width), uint32_t(fft_.ny), uint32_t(fft_.row_stride())},
           in, *work_);
   plan_->forward(*work_);
-  be_.cmul({planes, uint32_t(shape_.channels), uint32_t(fft_.ny * fft_.half()), conjugate ? 1u : 0u}, *work_,
+  be_.cmul({planes, uint32_t(shape_.channels), uint32_t(fft_.half()), uint32_t(fft_.ny), conjugate ? 1u : 0u}, *work_,
            *kernel_);
   plan_->inverse(*work_);
   be_.crop({planes, uint32_t(shape_.height), uint32_t(shape_.width), uint32_t(fft_.ny), uint32_t(fft_.row_stride())},
