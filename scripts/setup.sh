@@ -9,7 +9,7 @@ packages=(
   g++ make cmake pkg-config                      # toolchain
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers  # lavapipe, loader, validation
   glslang-tools glslang-dev spirv-tools libvkfft-dev         # shaders and VkFFT
-  libkissfft-dev libtiff-dev libpng-dev libstb-dev libcli11-dev doctest-dev
+  libtiff-dev libpng-dev libstb-dev libcli11-dev doctest-dev
 )
 
 missing=()

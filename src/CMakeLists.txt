@@ -12,7 +12,7 @@ add_library(stinr_core SHARED
 target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stinr_core
   PUBLIC Threads::Threads
-  PRIVATE kissfft::kissfft TIFF::TIFF PNG::PNG ${CMAKE_DL_LIBS})
+  PRIVATE TIFF::TIFF PNG::PNG ${CMAKE_DL_LIBS})
 
 # libstinr_vulkan.so: the Vulkan backend, loaded at run time (src/backend/select.cpp) so that
 # stinr still starts, on the CPU backend, where no Vulkan loader is installed.

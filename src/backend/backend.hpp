@@ -41,7 +41,7 @@ struct View {
 
 // Batched in-place 2-D real FFT on the packed R2C layout of op_params.hpp (FftShape).
 // forward: real -> half spectrum; inverse: half spectrum -> real, unnormalised (scaled by
-// nx * ny), as FFTW, kissfft and VkFFT all define it. The view must start at offset 0 of its
+// nx * ny), as FFTW and VkFFT define it. The view must start at offset 0 of its
 // buffer (VkFFT 1.2.26 ignored launch-time offsets when we tried them).
 class FftPlan {
  public:

@@ -23,7 +23,7 @@ void fill_fft_real(const FftShape& s, std::vector<float>& v, uint64_t seed) {
 }
 
 const char* kFftReason =
-    "VkFFT and kissfft use different radix orders and twiddle tables; float rounding differs and grows "
+    "VkFFT and the CPU Stockham FFT use different radix orders and twiddle tables; float rounding differs and grows "
     "like log2(n) * 2^-24 relative to the largest value";
 constexpr double kFftBound = 2e-5;
 

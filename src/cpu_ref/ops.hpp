@@ -13,7 +13,7 @@ void crop(const CropParams& p, const float* src, float* dst);
 void cmul(const CmulParams& p, float* spec, const float* kernel);
 void axpby(const AxpbyParams& p, const float* x, float* y);
 
-// Batched in-place 2-D real FFT on the packed layout of FftShape (kissfft underneath).
+// Batched in-place 2-D real FFT on the packed layout of FftShape (our Stockham FFT, fft_plan.hpp).
 // Parity with VkFFT is bounded, not exact: the two libraries use different radix orders.
 void fft2_r2c(const FftShape& s, float* data);
 void fft2_c2r(const FftShape& s, float* data);

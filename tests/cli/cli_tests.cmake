@@ -34,3 +34,8 @@ stinr_cli_test(demo_bad_downsample ARGS demo --psf ${PROJECT_SOURCE_DIR}/../shar
   --downsample 3 --out ${T}/demo_ds RC 2 ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
 stinr_cli_test(demo ARGS demo --out ${T}/demo --size 96 128 RC 0 OUT "wrote" CLEAN ${T}/demo
   FILES "${T}/demo/measurement.png|${T}/demo/psf.png|${T}/demo/scene.png|${T}/demo/montage.png|${T}/demo/metrics.json")
+# No Vulkan loader at all: libstinr_vulkan.so cannot load (as when libvulkan.so.1 is missing).
+stinr_cli_test(info_no_loader ARGS info --json RC 0 ENV "STINR_VULKAN_PLUGIN=/nonexistent/libstinr_vulkan.so"
+  OUT "\"backend\": \"cpu\".*\"devices\": \\[\\]" ERR "cannot load the Vulkan backend.*running on the CPU backend")
+stinr_cli_test(vulkan_required_no_loader ARGS selftest --backend vulkan RC 4
+  ENV "STINR_VULKAN_PLUGIN=/nonexistent/libstinr_vulkan.so" ERR "Vulkan backend requested")
