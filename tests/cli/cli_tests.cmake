@@ -30,8 +30,10 @@ stinr_cli_test(usage_unknown_device ARGS info --device no-such-gpu RC 2 ERR "not
 stinr_cli_test(bench_bad_repeats ARGS bench conv --repeats 0 RC 2)
 stinr_cli_test(demo_missing_psf ARGS demo --psf ${T}/missing.tif --out ${T}/demo_bad RC 2
   ERR "missing.tif: no such file" ABSENT ${T}/demo_bad CLEAN ${T}/demo_bad)
-stinr_cli_test(demo_bad_downsample ARGS demo --psf ${PROJECT_SOURCE_DIR}/../shared/data/diffusercam/psf_sample.tif
-  --downsample 3 --out ${T}/demo_ds RC 2 ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
+stinr_cli_test(demo_bad_downsample ARGS demo --downsample 3 --out ${T}/demo_ds RC 2
+  ERR "--downsample 3: must be a power of two" ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
+stinr_cli_test(demo_bad_bg ARGS demo --bg purple --out ${T}/demo_bg RC 2 ERR "--bg 'purple'" ABSENT ${T}/demo_bg
+  CLEAN ${T}/demo_bg)
 stinr_cli_test(demo ARGS demo --out ${T}/demo --size 96 128 RC 0 OUT "wrote" CLEAN ${T}/demo
   FILES "${T}/demo/measurement.png|${T}/demo/psf.png|${T}/demo/scene.png|${T}/demo/montage.png|${T}/demo/metrics.json")
 # No Vulkan loader at all: libstinr_vulkan.so cannot load (as when libvulkan.so.1 is missing).

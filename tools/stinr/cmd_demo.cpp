@@ -34,13 +34,17 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o->seed, "Seed of the built-in PSF")->capture_default_str();
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
   cmd->callback([o, &exit_code] {
+    // Every option is checked before any file is read or written.
     if (o->size[0] < 1 || o->size[1] < 1 || o->size[0] > 4096 || o->size[1] > 4096)
       bad_input("--size: each dimension must be 1..4096");
+    if (o->downsample < 1 || o->downsample > 64 || (o->downsample & (o->downsample - 1)))
+      bad_input("--downsample " + std::to_string(o->downsample) + ": must be a power of two from 1 to 64");
+    const Background bg = parse_background(o->bg);
     Video psf;
     if (!o->psf.empty()) {
       psf = read_image(o->psf);
       if (psf.shape.frames != 1) bad_input(o->psf + ": a PSF must be one frame");
-      subtract_background(psf, parse_background(o->bg), o->psf);
+      subtract_background(psf, bg, o->psf);
       psf = downsample(psf, o->downsample, o->psf);
       normalise(psf, Norm::Sum, o->psf);
     } else {
