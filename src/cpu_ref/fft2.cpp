@@ -31,6 +31,21 @@ Scratch& scratch() {
   return s;
 }
 
+// Calls body(first row, lanes used, scratch) for each block of up to kLanes rows of the
+// first `keep` rows of every plane, in parallel; scratch holds four [M][kLanes] arrays.
+template <class Body>
+void for_row_blocks(const FftShape& s, int keep, int M, Body&& body) {
+  const size_t per_plane = size_t((keep + kLanes - 1) / kLanes);
+  parallel_for(per_plane * size_t(s.batches), [&](size_t b0, size_t b1) {
+    Scratch& t = scratch();
+    t.fit(size_t(M) * kLanes);
+    for (size_t blk = b0; blk < b1; ++blk) {
+      const int y0 = int(blk % per_plane) * kLanes;
+      body((blk / per_plane) * size_t(s.ny) + size_t(y0), std::min(kLanes, keep - y0), t);
+    }
+  });
+}
+
 void rows_forward(const FftShape& s, float* data) {
   const int M = s.nx / 2;
   const FftPlan1d& plan = fft_plan(M, false);
@@ -39,35 +54,27 @@ void rows_forward(const FftShape& s, float* data) {
   const int keep = s.window_h();
   for (int b = 0; b < s.batches && keep < s.ny; ++b)
     std::memset(data + b * s.plane_floats() + size_t(keep) * stride, 0, size_t(s.ny - keep) * stride * sizeof(float));
-  const size_t per_plane = size_t((keep + kLanes - 1) / kLanes);
-  parallel_for(per_plane * size_t(s.batches), [&](size_t b0, size_t b1) {
-    Scratch& t = scratch();
-    t.fit(size_t(M) * kLanes);
+  for_row_blocks(s, keep, M, [&](size_t r0, int L, Scratch& t) {
     float *zr = t.a.data(), *zi = t.b.data();
-    for (size_t blk = b0; blk < b1; ++blk) {
-      const int y0 = int(blk % per_plane) * kLanes;
-      const size_t r0 = (blk / per_plane) * size_t(s.ny) + size_t(y0);
-      const int L = std::min(kLanes, keep - y0);
-      if (L < kLanes) std::fill(zr, zr + size_t(M) * kLanes, 0.f), std::fill(zi, zi + size_t(M) * kLanes, 0.f);
-      for (int b = 0; b < L; ++b) {
-        const float* row = data + (r0 + size_t(b)) * stride;
-        for (int k = 0; k < M; ++k) {
-          zr[size_t(k) * kLanes + b] = row[2 * k];
-          zi[size_t(k) * kLanes + b] = row[2 * k + 1];
-        }
+    if (L < kLanes) std::fill(zr, zr + size_t(M) * kLanes, 0.f), std::fill(zi, zi + size_t(M) * kLanes, 0.f);
+    for (int b = 0; b < L; ++b) {
+      const float* row = data + (r0 + size_t(b)) * stride;
+      for (int k = 0; k < M; ++k) {
+        zr[size_t(k) * kLanes + b] = row[2 * k];
+        zi[size_t(k) * kLanes + b] = row[2 * k + 1];
       }
-      fft_lanes(plan, zr, zi, t.c.data(), t.d.data());
-      for (int k = 0; k <= M; ++k) {
-        const size_t ik = size_t(k % M) * kLanes, ic = size_t((M - k) % M) * kLanes;
-        const float wr = plan.rre[size_t(k)], wi = plan.rim[size_t(k)];
-        for (int b = 0; b < L; ++b) {
-          const float ar = zr[ik + b], ai = zi[ik + b], cr = zr[ic + b], ci = -zi[ic + b];
-          const float er = 0.5f * (ar + cr), ei = 0.5f * (ai + ci);
-          const float orr = 0.5f * (ai - ci), oi = -0.5f * (ar - cr);  // (Z_k - conj Z_(M-k)) / 2i
-          float* row = data + (r0 + size_t(b)) * stride;
-          row[2 * k] = er + (wr * orr - wi * oi);
-          row[2 * k + 1] = ei + (wr * oi + wi * orr);
-        }
+    }
+    fft_lanes(plan, zr, zi, t.c.data(), t.d.data());
+    for (int k = 0; k <= M; ++k) {
+      const size_t ik = size_t(k % M) * kLanes, ic = size_t((M - k) % M) * kLanes;
+      const float wr = plan.rre[size_t(k)], wi = plan.rim[size_t(k)];
+      for (int b = 0; b < L; ++b) {
+        const float ar = zr[ik + b], ai = zi[ik + b], cr = zr[ic + b], ci = -zi[ic + b];
+        const float er = 0.5f * (ar + cr), ei = 0.5f * (ai + ci);
+        const float orr = 0.5f * (ai - ci), oi = -0.5f * (ar - cr);  // (Z_k - conj Z_(M-k)) / 2i
+        float* row = data + (r0 + size_t(b)) * stride;
+        row[2 * k] = er + (wr * orr - wi * oi);
+        row[2 * k + 1] = ei + (wr * oi + wi * orr);
       }
     }
   });
@@ -79,37 +86,30 @@ void rows_inverse(const FftShape& s, float* data) {
   // Only rows inside the data window are transformed; the others are left as they are
   // (unspecified after an inverse, per FftShape).
   const int keep = s.window_h();
-  const size_t per_plane = size_t((keep + kLanes - 1) / kLanes), stride = size_t(s.row_stride());
-  parallel_for(per_plane * size_t(s.batches), [&](size_t b0, size_t b1) {
-    Scratch& t = scratch();
-    t.fit(size_t(M) * kLanes);
+  const size_t stride = size_t(s.row_stride());
+  for_row_blocks(s, keep, M, [&](size_t r0, int L, Scratch& t) {
     float *zr = t.a.data(), *zi = t.b.data();
-    for (size_t blk = b0; blk < b1; ++blk) {
-      const int y0 = int(blk % per_plane) * kLanes;
-      const size_t r0 = (blk / per_plane) * size_t(s.ny) + size_t(y0);
-      const int L = std::min(kLanes, keep - y0);
-      for (int k = 0; k < M; ++k) {
-        const float wr = plan.rre[size_t(k)], wi = plan.rim[size_t(k)];  // W^-k
-        for (int b = 0; b < L; ++b) {
-          const float* row = data + (r0 + size_t(b)) * stride;
-          const float ar = row[2 * k], ai = row[2 * k + 1], cr = row[2 * (M - k)], ci = -row[2 * (M - k) + 1];
-          const float er = ar + cr, ei = ai + ci;
-          const float dr = ar - cr, di = ai - ci;
-          const float orr = dr * wr - di * wi, oi = dr * wi + di * wr;
-          zr[size_t(k) * kLanes + b] = er - oi;  // Z_k = E_k + i O_k
-          zi[size_t(k) * kLanes + b] = ei + orr;
-        }
-        for (int b = L; b < kLanes; ++b) zr[size_t(k) * kLanes + b] = zi[size_t(k) * kLanes + b] = 0.f;
-      }
-      fft_lanes(plan, zr, zi, t.c.data(), t.d.data());
+    for (int k = 0; k < M; ++k) {
+      const float wr = plan.rre[size_t(k)], wi = plan.rim[size_t(k)];  // W^-k
       for (int b = 0; b < L; ++b) {
-        float* row = data + (r0 + size_t(b)) * stride;
-        for (int k = 0; k < M; ++k) {
-          row[2 * k] = zr[size_t(k) * kLanes + b];
-          row[2 * k + 1] = zi[size_t(k) * kLanes + b];
-        }
-        for (size_t x = size_t(s.nx); x < stride; ++x) row[x] = 0.f;  // padding carries no data
+        const float* row = data + (r0 + size_t(b)) * stride;
+        const float ar = row[2 * k], ai = row[2 * k + 1], cr = row[2 * (M - k)], ci = -row[2 * (M - k) + 1];
+        const float er = ar + cr, ei = ai + ci;
+        const float dr = ar - cr, di = ai - ci;
+        const float orr = dr * wr - di * wi, oi = dr * wi + di * wr;
+        zr[size_t(k) * kLanes + b] = er - oi;  // Z_k = E_k + i O_k
+        zi[size_t(k) * kLanes + b] = ei + orr;
       }
+      for (int b = L; b < kLanes; ++b) zr[size_t(k) * kLanes + b] = zi[size_t(k) * kLanes + b] = 0.f;
+    }
+    fft_lanes(plan, zr, zi, t.c.data(), t.d.data());
+    for (int b = 0; b < L; ++b) {
+      float* row = data + (r0 + size_t(b)) * stride;
+      for (int k = 0; k < M; ++k) {
+        row[2 * k] = zr[size_t(k) * kLanes + b];
+        row[2 * k + 1] = zi[size_t(k) * kLanes + b];
+      }
+      for (size_t x = size_t(s.nx); x < stride; ++x) row[x] = 0.f;  // padding carries no data
     }
   });
 }
