@@ -1,10 +1,12 @@
 // The DiffuserCam forward model against a brute-force linear convolution, its adjoint on every
 // backend, and the FFT-size rules that keep VkFFT away from sizes it gets wrong.
 #include <cmath>
+#include <cstring>
 
 #include "check/adjoint_check.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
+#include "core/threads.hpp"
 #include "helpers.hpp"
 #include "recon/diffuser_model.hpp"
 #include "recon/fft_size.hpp"
@@ -177,4 +179,19 @@ TEST_CASE("bad PSFs are rejected with a message") {
   Video nan(Shape{1, 1, 4, 4});
   nan.data[3] = std::nanf("");
   CHECK_THROWS_AS(DiffuserModel(test::cpu(), nan, 1), Error);
+}
+
+TEST_CASE("the CPU backend gives the same bits threaded and serial") {
+  // A parallel_for nested inside another runs serially on its thread: run the forward model
+  // once normally (threaded) and once from inside a parallel region, then compare bit for bit.
+  const Shape s{2, 3, 40, 52};
+  const Video psf = random_video({1, 3, 40, 52}, 8), x = random_video(s, 9);
+  const Video threaded = run_apply(test::cpu(), psf, x);
+  Video serial;
+  parallel_for(2, [&](size_t b, size_t e) {
+    for (size_t i = b; i < e; ++i)
+      if (i == 0) serial = run_apply(test::cpu(), psf, x);
+  });
+  REQUIRE(serial.data.size() == threaded.data.size());
+  CHECK(std::memcmp(serial.data.data(), threaded.data.data(), serial.data.size() * sizeof(float)) == 0);
 }
