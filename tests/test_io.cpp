@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/preprocess.hpp"
 #include "helpers.hpp"
+#include "io/dataset.hpp"
 #include "io/image_io.hpp"
 
 using namespace stinr;
@@ -219,4 +220,28 @@ TEST_CASE("the real DiffuserCam tutorial PSF and capture load and prepare") {
   double s = 0;
   for (float x : raw.data) s += double(x) * x;
   CHECK(s == doctest::Approx(1.0));
+}
+
+TEST_CASE("PSF and measurements are checked against each other") {
+  const std::string d = test::tmp_dir("pair");
+  Video psf(Shape{1, 1, 16, 16}, 0.f), meas(Shape{1, 1, 16, 16}, 0.25f), wide(Shape{1, 1, 16, 20}, 0.25f);
+  psf.at(0, 0, 8, 8) = 1.f;
+  write_png(d + "/psf.png", psf, 0, 16, 1.f);
+  write_png(d + "/meas.png", meas, 0, 16, 1.f);
+  write_png(d + "/wide.png", wide, 0, 16, 1.f);
+  Video rgb(Shape{1, 3, 16, 16}, 0.5f);
+  write_png(d + "/rgb.png", rgb, 0, 16, 1.f);
+  const PrepareOptions opt{};
+  const DataPair p = load_pair(d + "/psf.png", d + "/meas.png", opt);
+  CHECK(p.psf.at(0, 0, 8, 8) == doctest::Approx(1.f));  // normalised to sum 1
+  CHECK(p.meas.shape == Shape{1, 1, 16, 16});
+  const std::string size = error_of([&] { load_pair(d + "/psf.png", d + "/wide.png", opt); });
+  CHECK(size.find("psf.png is 16x16 but measurement") != std::string::npos);
+  CHECK(size.find("wide.png is 16x20") != std::string::npos);
+  CHECK(error_of([&] { load_pair(d + "/rgb.png", d + "/meas.png", opt); }).find("has 3 channels") != std::string::npos);
+  const DataPair mono_for_rgb = load_pair(d + "/psf.png", d + "/rgb.png", opt);
+  CHECK(mono_for_rgb.psf.shape == Shape{1, 3, 16, 16});  // a mono PSF serves every channel
+  write_png(d + "/black.png", Video(Shape{1, 1, 16, 16}), 0, 8, 1.f);
+  CHECK(error_of([&] { load_pair(d + "/black.png", d + "/meas.png", opt); }).find("all zero") != std::string::npos);
+  CHECK(error_of([&] { load_pair(d + "/psf.png", d + "/nothing", opt); }).find("nothing: no such file") != std::string::npos);
 }

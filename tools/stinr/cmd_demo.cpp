@@ -1,4 +1,4 @@
-// stinr demo [--out DIR] [--size H W] [--psf FILE [--downsample K] [--bg B]] [--device D]
+// stinr demo [--out DIR] [--size H W] [--psf FILE [--meas FILE|DIR] [--downsample K] [--bg B]] [--device D]
 // For now the forward-model demo: a built-in test chart seen through a DiffuserCam, written
 // as PNGs. (The space-time INR issue turns this into the full reconstruction demo.)
 #include <chrono>
@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "core/json.hpp"
 #include "core/preprocess.hpp"
+#include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
 #include "recon/diffuser_model.hpp"
@@ -20,7 +21,7 @@ namespace stinr::cli {
 void add_demo(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("demo", "Simulate a DiffuserCam measurement of a built-in scene and write PNGs");
   struct Opts {
-    std::string out = "stinr-demo", psf, bg = "none", device;
+    std::string out = "stinr-demo", psf, meas, bg = "none", device;
     std::vector<int> size = {256, 256};
     int downsample = 1;
     uint64_t seed = 1;
@@ -29,8 +30,9 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
   cmd->add_option("--size", o->size, "Scene size H W (built-in PSF only)")->expected(2)->capture_default_str();
   cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy) instead of the built-in caustic");
-  cmd->add_option("--downsample", o->downsample, "Box-downsample the PSF by 2^k")->capture_default_str();
-  cmd->add_option("--bg", o->bg, "PSF background: none | corner | VALUE")->capture_default_str();
+  cmd->add_option("--meas", o->meas, "A real measurement (file or folder) to show beside the simulated one; needs --psf");
+  cmd->add_option("--downsample", o->downsample, "Box-downsample the PSF (and --meas) by 2^k")->capture_default_str();
+  cmd->add_option("--bg", o->bg, "Background of the PSF (and --meas): none | corner | VALUE")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the built-in PSF")->capture_default_str();
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
   cmd->callback([o, &exit_code] {
@@ -40,13 +42,15 @@ void add_demo(CLI::App& app, int& exit_code) {
     if (o->downsample < 1 || o->downsample > 64 || (o->downsample & (o->downsample - 1)))
       bad_input("--downsample " + std::to_string(o->downsample) + ": must be a power of two from 1 to 64");
     const Background bg = parse_background(o->bg);
-    Video psf;
-    if (!o->psf.empty()) {
-      psf = read_image(o->psf);
-      if (psf.shape.frames != 1) bad_input(o->psf + ": a PSF must be one frame");
-      subtract_background(psf, bg, o->psf);
-      psf = downsample(psf, o->downsample, o->psf);
-      normalise(psf, Norm::Sum, o->psf);
+    if (!o->meas.empty() && o->psf.empty()) bad_input("--meas needs --psf (the PSF it was captured with)");
+    Video psf, real;
+    const PrepareOptions prep{bg, o->downsample};
+    if (!o->meas.empty()) {
+      DataPair pair = load_pair(o->psf, o->meas, prep);
+      psf = std::move(pair.psf);
+      real = std::move(pair.meas);
+    } else if (!o->psf.empty()) {
+      psf = prepare_psf(read_image(o->psf), o->psf, prep);
     } else {
       psf = synthetic_psf(o->size[0], o->size[1], 1, o->seed);
     }
@@ -73,7 +77,9 @@ void add_demo(CLI::App& app, int& exit_code) {
     for (float v : meas.data) mmax = std::max(mmax, v);
     write_png(dir + "psf.png", psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
     write_png(dir + "measurement.png", meas, 0, 16, mmax > 0 ? 1.f / mmax : 1.f);
-    write_montage(dir + "montage.png", {{&scene}, {&psf}, {&meas}});
+    std::vector<Tile> tiles = {{&scene}, {&psf}, {&meas}};
+    if (!real.data.empty()) tiles.push_back({&real});  // the real capture, first frame
+    write_montage(dir + "montage.png", tiles);
     Json j = Json::object();
     j.set("backend", be.kind_name()).set("device", be.device_name());
     j.set("height", s.height).set("width", s.width).set("channels", s.channels);
