@@ -20,8 +20,8 @@ class VkFftPlan final : public FftPlan {
                   "reliably; pad to a size from fft_size()");
     if (s.nx < 2 || s.nx % 2 || s.ny < 1 || s.batches < 1)
       bad_input("VkFFT plan: nx must be even and >= 2, ny and batches >= 1");
-    // VkFFT needs a buffer at initialisation; a small one of the right size is bound now and
-    // the real one is passed at launch.
+    // VkFFT needs a buffer at initialisation; one of the right size is bound now, the real one
+    // is passed at launch, and the plan frees this one once initialised.
     init_buffer_ = be.alloc(s.floats());
     Context& c = be.context();
     device_ = c.device;
@@ -37,6 +37,9 @@ class VkFftPlan final : public FftPlan {
     // for 2 batches), while every forward case matched the CPU FFT.
     init_app(fwd_, true);
     init_app(inv_, false);
+    // Needed only to initialise: every first launch rebinds to the caller's buffer (run()),
+    // so keeping it would double the plan's memory.
+    init_buffer_.reset();
   }
   ~VkFftPlan() override {
     try {
