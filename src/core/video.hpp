@@ -19,6 +19,9 @@ struct Shape {
 struct Video {
   Shape shape;
   std::vector<float> data;
+  // The stored value of full white when read from an integer file (255, 65535); 0 for float
+  // data or data made in memory. to_unit() uses it to put pictures on [0, 1].
+  float full_scale = 0;
 
   Video() = default;
   explicit Video(Shape s, float fill = 0.f) : shape(s), data(s.count(), fill) {}

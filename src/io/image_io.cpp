@@ -69,14 +69,26 @@ Video read_frames(const std::string& path) {
     if (out.data.empty()) {
       out.shape = v.shape;
       out.shape.frames = 0;
+      out.full_scale = v.full_scale;
     } else if (v.shape.channels != out.shape.channels || v.shape.height != out.shape.height || v.shape.width != out.shape.width) {
       bad_input(f + ": shape " + v.shape.str() + " differs from the first frame's " + files.front() + " (" +
                 Shape{1, out.shape.channels, out.shape.height, out.shape.width}.str() + ")");
     }
+    if (v.full_scale != out.full_scale)
+      bad_input(f + ": stored with a different bit depth from the first frame " + files.front());
     out.data.insert(out.data.end(), v.data.begin(), v.data.end());
     out.shape.frames++;
   }
   return out;
+}
+
+Video to_unit(Video v) {
+  if (v.full_scale > 0) {
+    const float inv = 1.f / v.full_scale;
+    for (float& x : v.data) x *= inv;
+    v.full_scale = 0;
+  }
+  return v;
 }
 
 }  // namespace stinr

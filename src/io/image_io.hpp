@@ -20,6 +20,9 @@ Video read_image(const std::string& path);
 // shape. Files in the folder with other extensions are ignored; none at all is an error.
 Video read_frames(const std::string& path);
 
+// Integer pictures onto [0, 1] (value / full_scale); float data unchanged.
+Video to_unit(Video v);
+
 // Files read_frames would take from a folder, sorted by name.
 std::vector<std::string> list_frames(const std::string& dir);
 

@@ -67,6 +67,7 @@ Video read_npy(const std::string& path) {
   if (!f.read(raw.data(), std::streamsize(raw.size())))
     bad_input(path + ": .npy data truncated (expected " + std::to_string(raw.size()) + " bytes for shape (" + dims + "))");
   Video v(s);
+  v.full_scale = bytes == 1 ? 255.f : (bytes == 2 ? 65535.f : 0.f);
   // Interleaved (.., H, W, C) -> planar (.., C, H, W).
   const size_t C = size_t(s.channels), HW = s.plane();
   for (size_t fr = 0; fr < size_t(s.frames); ++fr)

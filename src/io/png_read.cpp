@@ -20,6 +20,7 @@ Video read_png(const std::string& path) {
   const bool sixteen = stbi_is_16_bit_from_file(f);
   const int channels = (comp == 1 || comp == 2) ? 1 : 3;  // alpha is dropped
   Video v(Shape{1, channels, h, w});
+  v.full_scale = sixteen ? 65535.f : 255.f;
   auto copy = [&](auto* px) {
     if (!px) bad_input(path + ": corrupt PNG (" + std::string(stbi_failure_reason()) + ")");
     for (int c = 0; c < channels; ++c)

@@ -50,6 +50,7 @@ Video read_tiff(const std::string& path) {
   if (TIFFIsTiled(tif.get())) bad_input(path + ": tiled TIFF not supported (save as strips)");
   const int channels = spp == 1 ? 1 : 3;
   Video v(Shape{1, channels, int(h), int(w)});
+  v.full_scale = bits == 8 ? 255.f : bits == 16 ? 65535.f : 0.f;
   std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif.get())));
   if (line.size() < size_t(w) * spp * (bits / 8)) bad_input(path + ": inconsistent TIFF scanline size");
   for (uint32_t y = 0; y < h; ++y) {
