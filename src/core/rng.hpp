@@ -27,6 +27,8 @@ class Rng {
   // Uniform in [0, 1) with 24 random bits: exactly representable as float.
   float uniform() { return float(next() >> 40) * 0x1.0p-24f; }
   float uniform(float lo, float hi) { return lo + (hi - lo) * uniform(); }
+  // Uniform in (0, 1) with 53 random bits, never exactly 0.
+  double uniform_open() { return (double(next() >> 11) + 0.5) * 0x1.0p-53; }
   // Standard normal by Box-Muller in double, rounded once.
   float normal() {
     const double u1 = (double(next() >> 11) + 1.0) * 0x1.0p-53, u2 = double(next() >> 11) * 0x1.0p-53;

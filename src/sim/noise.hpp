@@ -1,0 +1,33 @@
+#pragma once
+// The sensor model for simulated measurements: scale the noiseless measurement so its largest
+// value is `photons`, draw Poisson photon counts, add Gaussian read noise (in photo-electrons),
+// then quantise to `bits` with full scale at photons + 5 sqrt(photons + read_noise^2), five
+// standard deviations above the brightest mean (values clipped to [0, 2^bits - 1]).
+#include <cstdint>
+
+#include "core/rng.hpp"
+#include "core/video.hpp"
+
+namespace stinr {
+
+struct SensorModel {
+  double photons = 1000;   // the largest noiseless value, in photons (> 0)
+  double read_noise = 0;   // standard deviation of Gaussian read noise, photo-electrons (>= 0)
+  int bits = 16;           // ADC bit depth, 8..16
+};
+
+struct SensorOutput {
+  Video counts;            // digital numbers, integers in [0, 2^bits - 1], as float
+  double photon_scale = 0; // photons per unit of the noiseless input
+  double dn_per_photon = 0;
+};
+
+// A Poisson variate with mean lambda >= 0: inversion for lambda < 10, Hoermann's transformed
+// rejection (PTRS, 1993) above. Deterministic for a given Rng state.
+uint64_t poisson(Rng& rng, double lambda);
+
+// Validates the model (BadInput naming the value) and applies it; `clean` must be >= 0 with a
+// positive maximum.
+SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t seed);
+
+}  // namespace stinr
