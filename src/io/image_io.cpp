@@ -1,6 +1,7 @@
 #include "io/image_io.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 
@@ -80,6 +81,32 @@ Video read_frames(const std::string& path) {
     out.shape.frames++;
   }
   return out;
+}
+
+void write_frames(const std::string& dir, const Video& v, int bits, float scale) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) bad_input(dir + ": cannot create folder (" + ec.message() + ")");
+  const int digits = std::max(3, int(std::to_string(std::max(0, v.shape.frames - 1)).size()));
+  for (int f = 0; f < v.shape.frames; ++f) {
+    std::string n = std::to_string(f);
+    n.insert(0, size_t(digits) - n.size(), '0');
+    write_png(dir + "/frame_" + n + ".png", v, f, bits, scale);
+  }
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".part";
+  FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) bad_input(path + ": cannot create file");
+  const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  if (std::fclose(f) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    bad_input(path + ": writing failed (disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) bad_input(path + ": cannot move the written file into place");
 }
 
 Video to_unit(Video v) {

@@ -20,6 +20,13 @@ Video read_image(const std::string& path);
 // shape. Files in the folder with other extensions are ignored; none at all is an error.
 Video read_frames(const std::string& path);
 
+// Writes every frame as dir/frame_000.png, frame_001.png, ... (more digits when there are more
+// than 1000 frames, so names still sort), creating dir. bits and scale as write_png.
+void write_frames(const std::string& dir, const Video& v, int bits, float scale);
+
+// Writes `text` to path through a temporary file, so a reader never sees half of it.
+void write_text(const std::string& path, const std::string& text);
+
 // Integer pictures onto [0, 1] (value / full_scale); float data unchanged.
 Video to_unit(Video v);
 

@@ -2,10 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "core/error.hpp"
 
 namespace stinr {
+namespace {
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+}  // namespace
 
 uint64_t poisson(Rng& rng, double lambda) {
   if (!(lambda > 0)) return 0;
@@ -38,9 +47,9 @@ uint64_t poisson(Rng& rng, double lambda) {
 
 SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t seed) {
   if (!(m.photons > 0) || !std::isfinite(m.photons) || m.photons > 1e9)
-    bad_input("--photons " + std::to_string(m.photons) + ": must be a positive number of photons (up to 1e9)");
+    bad_input("--photons " + num(m.photons) + ": must be a positive number of photons (up to 1e9)");
   if (!(m.read_noise >= 0) || !std::isfinite(m.read_noise))
-    bad_input("--read-noise " + std::to_string(m.read_noise) + ": must be >= 0 photo-electrons");
+    bad_input("--read-noise " + num(m.read_noise) + ": must be >= 0 photo-electrons");
   if (m.bits < 8 || m.bits > 16) bad_input("--bits " + std::to_string(m.bits) + ": must be 8..16");
   double mx = 0;
   for (float v : clean.data) {

@@ -48,3 +48,19 @@ stinr_cli_test(eval_identity ARGS eval --gt ${T}/demo/scene.png --rec ${T}/demo/
 stinr_cli_test(eval_missing ARGS eval --gt ${T}/demo/scene.png --rec ${T}/no_such_dir RC 2 ERR "no_such_dir: no such file")
 stinr_cli_test(eval_needs_gt ARGS eval --rec ${T}/demo/scene.png RC 2)
 set_tests_properties(cli_eval_identity cli_eval_missing PROPERTIES FIXTURES_REQUIRED demo_pictures)
+# simulate: the interface, and bad input refused before anything is written.
+stinr_cli_test(simulate ARGS simulate --scene hydra --frames 3 --size 48 64 --photons 50 --seed 2 --out ${T}/sim RC 0
+  CLEAN ${T}/sim FILES "${T}/sim/gt/frame_000.png|${T}/sim/gt/frame_002.png|${T}/sim/meas/frame_002.png|${T}/sim/psf.png|${T}/sim/manifest.json")
+stinr_cli_test(simulate_zero_photons ARGS simulate --scene hydra --frames 3 --size 48 64 --photons 0 --seed 2 --out ${T}/sim0
+  RC 2 ERR "--photons 0" ABSENT "${T}/sim0|${T}/sim0.partial")
+stinr_cli_test(simulate_negative_photons ARGS simulate --scene hydra --frames 3 --size 48 64 --photons -5 --seed 2 --out ${T}/sim0
+  RC 2 ERR "--photons -5" ABSENT ${T}/sim0)
+stinr_cli_test(simulate_zero_frames ARGS simulate --scene duck --frames 0 --size 48 64 --photons 50 --seed 2 --out ${T}/sim0
+  RC 2 ERR "--frames 0" ABSENT ${T}/sim0)
+stinr_cli_test(simulate_unknown_scene ARGS simulate --scene dragon --frames 2 --size 48 64 --photons 50 --seed 2 --out ${T}/sim0
+  RC 2 ERR "--scene 'dragon' does not exist; built-in scenes: hydra, duck, hand, static" ABSENT ${T}/sim0)
+stinr_cli_test(simulate_psf_size ARGS simulate --scene hand --psf ${T}/demo/psf.png --frames 2 --size 48 64 --photons 50
+  --seed 2 --out ${T}/sim0 RC 2 ERR "the PSF is 96x128 but the scene is 48x64" ABSENT ${T}/sim0)
+set_tests_properties(cli_simulate_psf_size PROPERTIES FIXTURES_REQUIRED demo_pictures)
+stinr_cli_test(simulate_scene_and_video ARGS simulate --scene hand --video ${T} --frames 2 --size 48 64 --photons 50
+  --seed 2 --out ${T}/sim0 RC 2 ABSENT ${T}/sim0)

@@ -1,0 +1,105 @@
+// stinr simulate --scene NAME | --video DIR [--psf FILE | --psf-synthetic] --frames N --size H W
+//                --photons P [--read-noise S] [--bits B] [--channels 1|3] --seed S --out DIR
+// Writes DIR/gt/frame_*.png (8-bit truth), DIR/meas/frame_*.png (16-bit digital numbers),
+// DIR/psf.png (16-bit, max-normalised) and DIR/manifest.json. Everything is checked before
+// anything is written, and DIR appears only when complete.
+#include <cstdio>
+#include <filesystem>
+
+#include "backend/select.hpp"
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "io/dataset.hpp"
+#include "io/image_io.hpp"
+#include "sim/builtin.hpp"
+#include "sim/scenes.hpp"
+#include "sim/simulate.hpp"
+
+namespace stinr::cli {
+
+void add_simulate(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("simulate", "Simulate DiffuserCam measurements of a built-in scene or a video");
+  struct Opts {
+    std::string scene, video, psf, out, bg = "none", device;
+    bool psf_synthetic = false;
+    int frames = 0, channels = 1, bits = 16, downsample = 1;
+    std::vector<int> size;
+    double photons = 0, read_noise = 0;
+    uint64_t seed = 1;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* scene = cmd->add_option("--scene", o->scene, "Built-in scene: hydra, duck, hand, static");
+  auto* video = cmd->add_option("--video", o->video, "Ground-truth frames (folder or file) instead of a scene");
+  scene->excludes(video);
+  auto* psf = cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy); any normalisation");
+  auto* syn = cmd->add_flag("--psf-synthetic", o->psf_synthetic, "The built-in caustic PSF (the default)");
+  psf->excludes(syn);
+  cmd->add_option("--bg", o->bg, "Background of the --psf file: none | corner | VALUE")->capture_default_str();
+  cmd->add_option("--downsample", o->downsample, "Box-downsample the --psf file by 2^k")->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Number of frames")->required();
+  cmd->add_option("--size", o->size, "Scene and sensor size H W")->expected(2)->required();
+  cmd->add_option("--photons", o->photons, "Photons at the brightest noiseless sensor pixel")->required();
+  cmd->add_option("--read-noise", o->read_noise, "Gaussian read noise, photo-electrons (default 0)");
+  cmd->add_option("--bits", o->bits, "ADC bit depth, 8..16")->capture_default_str();
+  cmd->add_option("--channels", o->channels, "1 (mono) or 3 (RGB)")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the scene, the PSF and the noise")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder")->required();
+  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
+  cmd->callback([o, &exit_code] {
+    if (o->scene.empty() && o->video.empty()) bad_input("give --scene NAME or --video DIR");
+    const SensorModel sensor{o->photons, o->read_noise, o->bits};
+    simulate_sensor(Video(Shape{1, 1, 1, 1}, 1.f), sensor, 0);  // validates the sensor values first
+    const int H = o->size[0], W = o->size[1];
+    const Background bg = parse_background(o->bg);
+    Video truth;
+    if (!o->scene.empty()) {
+      truth = render_scene(o->scene, o->frames, o->channels, H, W, o->seed);
+    } else {
+      truth = to_unit(read_frames(o->video));
+      if (o->frames < 1 || o->frames > truth.shape.frames)
+        bad_input("--frames " + std::to_string(o->frames) + ": " + o->video + " holds " +
+                  std::to_string(truth.shape.frames) + " frames");
+      if (truth.shape.height != H || truth.shape.width != W)
+        bad_input(o->video + ": frames are " + std::to_string(truth.shape.height) + "x" +
+                  std::to_string(truth.shape.width) + " but --size is " + std::to_string(H) + "x" + std::to_string(W));
+      truth.shape.frames = o->frames;
+      truth.data.resize(truth.shape.count());
+      for (float& v : truth.data) v = std::clamp(v, 0.f, 1.f);
+    }
+    const Video psf = o->psf.empty() ? synthetic_psf(H, W, truth.shape.channels, o->seed)
+                                     : prepare_psf(read_image(o->psf), o->psf, {bg, o->downsample});
+    OpenedBackend ob = open_backend({o->device});
+    Simulation s = simulate(*ob.backend, std::move(truth), psf, sensor, o->seed + 1);
+    s.manifest.set("seed", double(o->seed));
+    s.manifest.set("scene", o->scene.empty() ? "video:" + o->video : o->scene);
+    s.manifest.set("psf", o->psf.empty() ? "synthetic (ray-traced caustic, seed " + std::to_string(o->seed) + ")" : o->psf);
+    float pmax = 0;
+    for (float v : s.psf.data) pmax = std::max(pmax, v);
+    s.manifest.set("psf_png_scale", pmax > 0 ? 1.0 / pmax : 1.0);  // psf.png = psf * this, on [0, 1]
+    s.manifest.set("meas_png", "stored values are digital numbers: photons = value / dn_per_photon");
+
+    // Write everything next to the destination, then move it into place.
+    namespace fs = std::filesystem;
+    const std::string tmp = o->out + ".partial";
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
+    try {
+      write_frames(tmp + "/gt", s.truth, 8, 1.f);
+      write_frames(tmp + "/meas", s.sensor.counts, 16, 1.f / 65535.f);
+      write_png(tmp + "/psf.png", s.psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
+      write_text(tmp + "/manifest.json", s.manifest.dump() + "\n");
+      fs::remove_all(o->out, ec);
+      fs::rename(tmp, o->out, ec);
+      if (ec) bad_input(o->out + ": cannot move the output into place (" + ec.message() + ")");
+    } catch (...) {
+      fs::remove_all(tmp, ec);
+      throw;
+    }
+    std::printf("simulate: %s, %d frame(s) of %dx%d, %d channel(s), %g photons; wrote %s/{gt,meas}/, psf.png, manifest.json\n",
+                o->scene.empty() ? o->video.c_str() : o->scene.c_str(), s.truth.shape.frames, H, W, s.truth.shape.channels,
+                o->photons, o->out.c_str());
+    exit_code = 0;
+  });
+}
+
+}  // namespace stinr::cli
