@@ -8,7 +8,7 @@ add_library(stinr_core SHARED
   backend/cpu_backend.cpp backend/select.cpp
   recon/operator.cpp recon/diffuser_model.cpp recon/fft_size.cpp
   check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/selftest.cpp
-  sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/simulate.cpp)
+  sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/simulate.cpp sim/optics.cpp)
 target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stinr_core
   PUBLIC Threads::Threads

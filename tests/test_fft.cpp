@@ -40,3 +40,27 @@ TEST_CASE("cpu_ref fft2_r2c equals a direct DFT; c2r inverts it up to nx*ny") {
         }
   }
 }
+
+TEST_CASE("cpu_ref fft2_complex equals a direct DFT and round-trips") {
+  const int ny = 12, nx = 10;
+  std::vector<float> re(ny * nx), im(ny * nx);
+  Rng rng(3);
+  for (size_t i = 0; i < re.size(); ++i) re[i] = rng.uniform(-1.f, 1.f), im[i] = rng.uniform(-1.f, 1.f);
+  const auto r0 = re, i0 = im;
+  cpu_ref::fft2_complex(ny, nx, re.data(), im.data(), false);
+  for (int ky = 0; ky < ny; ++ky)
+    for (int kx = 0; kx < nx; ++kx) {
+      std::complex<double> acc = 0;
+      for (int y = 0; y < ny; ++y)
+        for (int x = 0; x < nx; ++x)
+          acc += std::complex<double>(r0[y * nx + x], i0[y * nx + x]) *
+                 std::polar(1.0, -2 * M_PI * (double(kx) * x / nx + double(ky) * y / ny));
+      CHECK(re[ky * nx + kx] == doctest::Approx(acc.real()).epsilon(1e-4).scale(20));
+      CHECK(im[ky * nx + kx] == doctest::Approx(acc.imag()).epsilon(1e-4).scale(20));
+    }
+  cpu_ref::fft2_complex(ny, nx, re.data(), im.data(), true);
+  for (size_t i = 0; i < re.size(); ++i) {
+    CHECK(re[i] / float(ny * nx) == doctest::Approx(r0[i]).epsilon(1e-5).scale(1));
+    CHECK(im[i] / float(ny * nx) == doctest::Approx(i0[i]).epsilon(1e-5).scale(1));
+  }
+}

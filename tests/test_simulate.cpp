@@ -4,6 +4,7 @@
 #include "core/error.hpp"
 #include "helpers.hpp"
 #include "sim/builtin.hpp"
+#include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
 
@@ -57,4 +58,23 @@ TEST_CASE("simulation refuses a PSF that does not fit the scene") {
   CHECK_THROWS_AS(simulate(test::cpu(), truth, rgb, {50, 0, 16}, 1), Error);
   const Simulation s = simulate(test::cpu(), render_scene("duck", 2, 3, 32, 32, 1), synthetic_psf(32, 32, 1, 1), {50, 0, 16}, 1);
   CHECK(s.psf.shape.channels == 3);  // a mono PSF serves all three channels
+}
+
+TEST_CASE("the microlens PSF: normalised, seeded, structured, chromatic") {
+  const Video p = microlens_psf(64, 80, 3, 4);
+  REQUIRE(p.shape == Shape{1, 3, 64, 80});
+  for (int c = 0; c < 3; ++c) {
+    double sum = 0, mx = 0;
+    for (size_t i = 0; i < p.shape.plane(); ++i) {
+      REQUIRE(p.plane(0, c)[i] >= 0.f);
+      sum += p.plane(0, c)[i];
+      mx = std::max(mx, double(p.plane(0, c)[i]));
+    }
+    CHECK(sum == doctest::Approx(1.0).epsilon(1e-5));
+    CHECK(mx * double(p.shape.plane()) > 20);  // focused light: far from a flat field
+  }
+  CHECK(microlens_psf(64, 80, 3, 4).data == p.data);
+  CHECK(microlens_psf(64, 80, 3, 5).data != p.data);
+  CHECK(std::vector<float>(p.plane(0, 0), p.plane(0, 0) + p.shape.plane()) !=
+        std::vector<float>(p.plane(0, 2), p.plane(0, 2) + p.shape.plane()));  // red focuses unlike blue
 }

@@ -163,4 +163,34 @@ void fft2_c2r(const FftShape& s, float* data) {
   rows_inverse(s, data);
 }
 
+void fft2_complex(int ny, int nx, float* re, float* im, bool inverse) {
+  if (ny < 1 || nx < 1) bad_input("fft2_complex: sizes must be >= 1");
+  // One pass per axis: gather kLanes lines into [n][kLanes], transform, scatter back.
+  auto axis = [&](int n, int lines, size_t elem_stride, size_t line_stride) {
+    const FftPlan1d& plan = fft_plan(n, inverse);
+    parallel_for(size_t((lines + kLanes - 1) / kLanes), [&](size_t b0, size_t b1) {
+      Scratch& t = scratch();
+      t.fit(size_t(n) * kLanes);
+      for (size_t blk = b0; blk < b1; ++blk) {
+        const int l0 = int(blk) * kLanes, L = std::min(kLanes, lines - l0);
+        for (int i = 0; i < n; ++i)
+          for (int b = 0; b < kLanes; ++b) {
+            const size_t src = size_t(i) * elem_stride + size_t(l0 + b) * line_stride;
+            t.a[size_t(i) * kLanes + b] = b < L ? re[src] : 0.f;
+            t.b[size_t(i) * kLanes + b] = b < L ? im[src] : 0.f;
+          }
+        fft_lanes(plan, t.a.data(), t.b.data(), t.c.data(), t.d.data());
+        for (int i = 0; i < n; ++i)
+          for (int b = 0; b < L; ++b) {
+            const size_t dst = size_t(i) * elem_stride + size_t(l0 + b) * line_stride;
+            re[dst] = t.a[size_t(i) * kLanes + b];
+            im[dst] = t.b[size_t(i) * kLanes + b];
+          }
+      }
+    });
+  };
+  axis(nx, ny, 1, size_t(nx));  // rows
+  axis(ny, nx, size_t(nx), 1);  // columns
+}
+
 }  // namespace stinr::cpu_ref

@@ -18,4 +18,8 @@ void axpby(const AxpbyParams& p, const float* x, float* y);
 void fft2_r2c(const FftShape& s, float* data);
 void fft2_c2r(const FftShape& s, float* data);
 
+// Host-side utility, not a backend op: in-place complex 2-D FFT of ny x nx (x fastest) on split
+// real/imaginary arrays, unnormalised; sizes 7-smooth. Used by the simulator's optics.
+void fft2_complex(int ny, int nx, float* re, float* im, bool inverse);
+
 }  // namespace stinr::cpu_ref

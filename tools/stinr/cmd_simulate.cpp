@@ -11,11 +11,19 @@
 #include "core/error.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
-#include "sim/builtin.hpp"
+#include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
 
 namespace stinr::cli {
+namespace {
+Json truth_channels_wavelengths(const MicrolensMask& m, int channels) {
+  Json a = Json::array();
+  if (channels == 1) a.push(m.wavelength_um[1]);
+  else for (double w : m.wavelength_um) a.push(w);
+  return a;
+}
+}  // namespace
 
 void add_simulate(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("simulate", "Simulate DiffuserCam measurements of a built-in scene or a video");
@@ -32,7 +40,8 @@ void add_simulate(CLI::App& app, int& exit_code) {
   auto* video = cmd->add_option("--video", o->video, "Ground-truth frames (folder or file) instead of a scene");
   scene->excludes(video);
   auto* psf = cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy); any normalisation");
-  auto* syn = cmd->add_flag("--psf-synthetic", o->psf_synthetic, "The built-in caustic PSF (the default)");
+  auto* syn = cmd->add_flag("--psf-synthetic", o->psf_synthetic,
+                            "A simulated random-microlens PSF, seeded by --seed (the default)");
   psf->excludes(syn);
   cmd->add_option("--bg", o->bg, "Background of the --psf file: none | corner | VALUE")->capture_default_str();
   cmd->add_option("--downsample", o->downsample, "Box-downsample the --psf file by 2^k")->capture_default_str();
@@ -66,13 +75,23 @@ void add_simulate(CLI::App& app, int& exit_code) {
       truth.data.resize(truth.shape.count());
       for (float& v : truth.data) v = std::clamp(v, 0.f, 1.f);
     }
-    const Video psf = o->psf.empty() ? synthetic_psf(H, W, truth.shape.channels, o->seed)
+    const MicrolensMask mask;
+    const Video psf = o->psf.empty() ? microlens_psf(H, W, truth.shape.channels, o->seed, mask)
                                      : prepare_psf(read_image(o->psf), o->psf, {bg, o->downsample});
     OpenedBackend ob = open_backend({o->device});
     Simulation s = simulate(*ob.backend, std::move(truth), psf, sensor, o->seed + 1);
     s.manifest.set("seed", double(o->seed));
     s.manifest.set("scene", o->scene.empty() ? "video:" + o->video : o->scene);
-    s.manifest.set("psf", o->psf.empty() ? "synthetic (ray-traced caustic, seed " + std::to_string(o->seed) + ")" : o->psf);
+    if (o->psf.empty()) {
+      Json p = Json::object();
+      p.set("model", "random microlens phase mask, angular-spectrum propagation").set("seed", double(o->seed));
+      p.set("wavelength_um", truth_channels_wavelengths(mask, s.truth.shape.channels));
+      p.set("pitch_um", mask.pitch_um).set("distance_mm", mask.distance_mm);
+      p.set("focal_min_mm", mask.focal_min_mm).set("focal_max_mm", mask.focal_max_mm).set("lenslet_px", mask.lenslet_px);
+      s.manifest.set("psf", p);
+    } else {
+      s.manifest.set("psf", o->psf);
+    }
     float pmax = 0;
     for (float v : s.psf.data) pmax = std::max(pmax, v);
     s.manifest.set("psf_png_scale", pmax > 0 ? 1.0 / pmax : 1.0);  // psf.png = psf * this, on [0, 1]
