@@ -4,7 +4,7 @@
 add_library(stinr_core SHARED
   core/video.cpp core/json.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp io/dataset.cpp
-  cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/fft2.cpp cpu_ref/fft_plan.cpp
+  cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/fft2.cpp cpu_ref/fft_plan.cpp cpu_ref/fgp.cpp
   backend/cpu_backend.cpp backend/select.cpp
   recon/operator.cpp recon/diffuser_model.cpp recon/fft_size.cpp
   check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/selftest.cpp

@@ -76,6 +76,8 @@ class Backend {
   virtual void crop(const CropParams& p, const View& src, const View& dst) = 0;
   virtual void cmul(const CmulParams& p, const View& spec, const View& kernel) = 0;
   virtual void axpby(const AxpbyParams& p, const View& x, const View& y) = 0;
+  virtual void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) = 0;
+  virtual void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) = 0;
 
   virtual std::unique_ptr<FftPlan> make_fft(const FftShape& s) = 0;
 

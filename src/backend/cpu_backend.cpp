@@ -80,6 +80,20 @@ class CpuBackend final : public Backend {
     need(y, p.n, "axpby y");
     timed("axpby", [&] { cpu_ref::axpby(p, ptr(x), ptr(y)); });
   }
+  void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override {
+    const size_t n = size_t(p.planes) * p.h * p.w;
+    need(b, n, "fgp_primal b");
+    need(dual, 2 * n, "fgp_primal dual");
+    need(x, n, "fgp_primal x");
+    timed("fgp_primal", [&] { cpu_ref::fgp_primal(p, ptr(b), ptr(dual), ptr(x)); });
+  }
+  void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override {
+    const size_t n = size_t(p.planes) * p.h * p.w;
+    need(dual_in, 2 * n, "fgp_dual dual_in");
+    need(x, n, "fgp_dual x");
+    need(dual_out, 2 * n, "fgp_dual dual_out");
+    timed("fgp_dual", [&] { cpu_ref::fgp_dual(p, ptr(dual_in), ptr(x), ptr(dual_out)); });
+  }
   std::unique_ptr<FftPlan> make_fft(const FftShape& s) override {
     return std::make_unique<CpuFft>(*this, s);
   }

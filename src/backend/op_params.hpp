@@ -52,7 +52,26 @@ struct AxpbyParams {
   float a, b;
 };
 
+// The two halves of one FGP iteration (Beck & Teboulle 2009) for the prox of isotropic TV
+// with forward differences, on planes of h x w. Dual variables are stored per plane as a p
+// plane then a q plane (2 h w floats); p is zero on the last row and q on the last column.
+//   L(p, q)[i][j] = p[i][j] + q[i][j] - p[i-1][j] - q[i][j-1]        (terms outside are 0)
+//   L^T(x)        = (x[i][j] - x[i+1][j], x[i][j] - x[i][j+1])       (0 on the last row / column)
+// fgp_primal: x = P_C(b - lambda L(p, q)), P_C = max(., 0) when nonneg != 0, else identity.
+struct FgpPrimalParams {
+  uint32_t planes, h, w, nonneg;
+  float lambda;
+};
+// fgp_dual: (p, q) = P_P((r, s) + step L^T(x)), P_P scaling each (p, q)[i][j] by
+// 1 / max(1, sqrt(p^2 + q^2)); step = 1 / (8 lambda). In place (out may be the input): each
+// pixel reads only its own dual values.
+struct FgpDualParams {
+  uint32_t planes, h, w;
+  float step;
+};
+
 static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 20 &&
-              sizeof(AxpbyParams) == 12, "push-constant layouts are mirrored in shaders/");
+              sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16,
+              "push-constant layouts are mirrored in shaders/");
 
 }  // namespace stinr

@@ -62,6 +62,30 @@ std::vector<KernelCase> kernel_cases() {
                      [p](Backend& be, const std::vector<View>& v) { be.axpby(p, v[0], v[1]); }});
   }
 
+  // FGP halves at a 1x1 plane, awkward sizes and 3 planes; lambda and step of both signs of
+  // magnitude, with and without non-negativity. Dual inputs of magnitude up to 2 exercise the
+  // projection.
+  for (auto [planes, h, w] : {std::array<uint32_t, 3>{1, 1, 1}, {1, 7, 5}, {3, 33, 47}, {2, 128, 96}}) {
+    const size_t n = size_t(planes) * h * w;
+    auto big = [](std::vector<float>& d, uint64_t seed) {
+      Rng rng(seed);
+      for (auto& v : d) v = rng.uniform(-2.f, 2.f);
+    };
+    for (uint32_t nonneg : {0u, 1u}) {
+      const FgpPrimalParams p{planes, h, w, nonneg, 0.37f};
+      cases.push_back({"fgp_primal", dims({planes, h, w}) + (nonneg ? " nonneg" : ""), Parity::Exact, 0, "",
+                       {{n, Role::In, {}}, {2 * n, Role::In, big}, {n, Role::Out, {}}},
+                       [p](Backend& be, const std::vector<View>& v) { be.fgp_primal(p, v[0], v[1], v[2]); }});
+    }
+    const FgpDualParams d{planes, h, w, 1.f / (8 * 0.37f)};
+    cases.push_back({"fgp_dual", dims({planes, h, w}), Parity::Exact, 0, "",
+                     {{2 * n, Role::In, big}, {n, Role::In, {}}, {2 * n, Role::Out, {}}},
+                     [d](Backend& be, const std::vector<View>& v) { be.fgp_dual(d, v[0], v[1], v[2]); }});
+    cases.push_back({"fgp_dual", dims({planes, h, w}) + " in place", Parity::Exact, 0, "",
+                     {{2 * n, Role::InOut, big}, {n, Role::In, {}}},
+                     [d](Backend& be, const std::vector<View>& v) { be.fgp_dual(d, v[0], v[1], v[0]); }});
+  }
+
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3
   // channels), and 1024x768's 2048x1536. A size with a factor of 17 is refused by the plan.
   // The last two have a data window, as the forward model uses them: zero input outside it,

@@ -12,6 +12,8 @@ void pad(const PadParams& p, const float* src, float* dst);
 void crop(const CropParams& p, const float* src, float* dst);
 void cmul(const CmulParams& p, float* spec, const float* kernel);
 void axpby(const AxpbyParams& p, const float* x, float* y);
+void fgp_primal(const FgpPrimalParams& p, const float* b, const float* dual, float* x);
+void fgp_dual(const FgpDualParams& p, const float* dual_in, const float* x, float* dual_out);
 
 // Batched in-place 2-D real FFT on the packed layout of FftShape (our Stockham FFT, fft_plan.hpp).
 // Parity with VkFFT is bounded, not exact: the two libraries use different radix orders.

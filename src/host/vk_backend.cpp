@@ -313,6 +313,12 @@ void VulkanBackend::crop(const CropParams& p, const View& src, const View& dst) 
 void VulkanBackend::cmul(const CmulParams& p, const View& spec, const View& kernel) {
   dispatch("cmul", {spec, kernel}, &p, sizeof p, p.row, p.rows, p.planes);
 }
+void VulkanBackend::fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
+  dispatch("fgp_primal", {b, dual, x}, &p, sizeof p, p.w, p.h, p.planes);
+}
+void VulkanBackend::fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
+  dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
+}
 void VulkanBackend::axpby(const AxpbyParams& p, const View& x, const View& y) {
   dispatch("axpby", {x, y}, &p, sizeof p, p.n);
 }

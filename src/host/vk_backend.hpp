@@ -42,6 +42,8 @@ class VulkanBackend final : public Backend {
   void crop(const CropParams& p, const View& src, const View& dst) override;
   void cmul(const CmulParams& p, const View& spec, const View& kernel) override;
   void axpby(const AxpbyParams& p, const View& x, const View& y) override;
+  void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override;
+  void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override;
   std::unique_ptr<FftPlan> make_fft(const FftShape& s) override;
 
   std::map<std::string, OpTiming> timings() const override { return timings_; }

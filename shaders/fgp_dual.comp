@@ -1,0 +1,31 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// fgp_dual: (p, q) = P_P((r, s) + step L^T(x)), the dual half of an FGP iteration
+// (FgpDualParams in src/backend/op_params.hpp). Mirrors cpu_ref::fgp_dual (src/cpu_ref/fgp.cpp).
+// Parity: exact if sqrt and division are correctly rounded on the device (they are on
+// lavapipe: the kernel check would show otherwise).
+// Bindings: 0 dual_in (read), 1 x (read), 2 dual_out (write; may alias dual_in: each pixel
+// reads only its own dual values). Grid: x < w, y < h, z = plane; local size 64 x 4.
+#include "common/stinr.glsl"
+layout(local_size_x = 64, local_size_y = 4) in;
+layout(std430, binding = 0) readonly buffer R { float din[]; };
+layout(std430, binding = 1) readonly buffer X { float x[]; };
+layout(std430, binding = 2) writeonly buffer P { float dout[]; };
+layout(push_constant) uniform PC { STINR_HEADER uint planes; uint h; uint w; float step; } pc;
+
+void main() {
+  const uint j = gl_GlobalInvocationID.x, i = gl_GlobalInvocationID.y, plane = gl_GlobalInvocationID.z;
+  if (j >= pc.w || i >= pc.h) return;
+  const uint hw = pc.h * pc.w, k = i * pc.w + j;
+  const uint X0 = pc.base1 + plane * hw, R0 = pc.base0 + 2u * plane * hw, P0 = pc.base2 + 2u * plane * hw;
+  precise const float gx = i + 1u < pc.h ? x[X0 + k] - x[X0 + k + pc.w] : 0.0;
+  precise const float gy = j + 1u < pc.w ? x[X0 + k] - x[X0 + k + 1u] : 0.0;
+  precise const float a = i + 1u < pc.h ? din[R0 + k] + pc.step * gx : 0.0;
+  precise const float c = j + 1u < pc.w ? din[R0 + hw + k] + pc.step * gy : 0.0;
+  precise const float n = sqrt(a * a + c * c);
+  const float d = n > 1.0 ? n : 1.0;
+  precise const float pa = a / d;
+  precise const float pc2 = c / d;
+  dout[P0 + k] = pa;
+  dout[P0 + hw + k] = pc2;
+}

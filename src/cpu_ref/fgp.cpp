@@ -1,0 +1,55 @@
+// Mirrors shaders/fgp_primal.comp and shaders/fgp_dual.comp: the same operations per pixel, in
+// the same order.
+#include <cmath>
+
+#include "core/threads.hpp"
+#include "cpu_ref/ops.hpp"
+
+namespace stinr::cpu_ref {
+
+void fgp_primal(const FgpPrimalParams& p, const float* b, const float* dual, float* x) {
+  const size_t hw = size_t(p.h) * p.w;
+  parallel_for(size_t(p.planes) * p.h, [&](size_t r0, size_t r1) {
+    for (size_t r = r0; r < r1; ++r) {
+      const size_t plane = r / p.h, i = r % p.h;
+      const float* P = dual + 2 * plane * hw;
+      const float* Q = P + hw;
+      for (size_t j = 0; j < p.w; ++j) {
+        const size_t k = i * p.w + j;
+        // L(p, q): p and q here, minus p above and q to the left (absent terms are zero; p is
+        // zero on the last row and q on the last column by convention).
+        float l = (i + 1 < p.h ? P[k] : 0.f) + (j + 1 < p.w ? Q[k] : 0.f);
+        if (i > 0) l = l - P[k - p.w];
+        if (j > 0) l = l - Q[k - 1];
+        float v = b[plane * hw + k] - p.lambda * l;
+        if (p.nonneg != 0 && !(v > 0.f)) v = 0.f;
+        x[plane * hw + k] = v;
+      }
+    }
+  }, 8);
+}
+
+void fgp_dual(const FgpDualParams& p, const float* dual_in, const float* x, float* dual_out) {
+  const size_t hw = size_t(p.h) * p.w;
+  parallel_for(size_t(p.planes) * p.h, [&](size_t r0, size_t r1) {
+    for (size_t r = r0; r < r1; ++r) {
+      const size_t plane = r / p.h, i = r % p.h;
+      const float* X = x + plane * hw;
+      const float* R = dual_in + 2 * plane * hw;
+      float* P = dual_out + 2 * plane * hw;
+      for (size_t j = 0; j < p.w; ++j) {
+        const size_t k = i * p.w + j;
+        const float gx = i + 1 < p.h ? X[k] - X[k + p.w] : 0.f;  // L^T(x), p part
+        const float gy = j + 1 < p.w ? X[k] - X[k + 1] : 0.f;    // q part
+        const float a = i + 1 < p.h ? R[k] + p.step * gx : 0.f;
+        const float c = j + 1 < p.w ? R[hw + k] + p.step * gy : 0.f;
+        const float n = std::sqrt(a * a + c * c);
+        const float d = n > 1.f ? n : 1.f;
+        P[k] = a / d;
+        P[hw + k] = c / d;
+      }
+    }
+  }, 8);
+}
+
+}  // namespace stinr::cpu_ref
