@@ -1,0 +1,47 @@
+#pragma once
+// FISTA (Beck & Teboulle 2009, "A fast iterative shrinkage-thresholding algorithm") for
+//   min_x 1/2 ||A x - y||^2 + R(x),
+// R = tv * TV(x) + indicator(x >= 0) (the TV prox by FGP, recon/tv_prox.hpp), or the quadratic
+// R = tikhonov/2 ||x||^2 (closed-form prox, used to check against the exact answer).
+// Step 1/L with L = ||A||^2 from power iteration. An algorithm object: init in the
+// constructor, step(), done(); no I/O (the driver owns the loop, progress and output).
+#include <memory>
+
+#include "recon/operator.hpp"
+#include "recon/tv_prox.hpp"
+
+namespace stinr {
+
+struct FistaConfig {
+  enum class Reg { TvNonneg, Tikhonov } reg = Reg::TvNonneg;
+  float weight = 0;       // tv (for TvNonneg) or tikhonov; >= 0
+  int iterations = 100;   // done() after this many steps
+  int prox_iterations = 20;  // FGP iterations per TV prox
+  uint64_t seed = 1;      // of the power iteration's start vector
+};
+
+class Fista {
+ public:
+  // y: the measurement, A's range. The estimate starts at zero.
+  Fista(LinearOperator& A, const View& y, const FistaConfig& cfg);
+  void step();
+  bool done() const { return k_ >= cfg_.iterations; }
+  int iteration() const { return k_; }
+  double lipschitz() const { return L_; }
+  const View& x() const { return xv_; }
+  // 1/2 ||A x - y||^2 of the current estimate (downloads one image: call it sparingly).
+  double data_residual();
+
+ private:
+  LinearOperator& A_;
+  Backend& be_;
+  View y_;
+  FistaConfig cfg_;
+  double L_ = 0, t_ = 1;
+  int k_ = 0;
+  BufferPtr x_, x_prev_, z_, r_, g_;
+  View xv_;
+  std::unique_ptr<TvProx> prox_;
+};
+
+}  // namespace stinr
