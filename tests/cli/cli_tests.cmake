@@ -64,3 +64,21 @@ stinr_cli_test(simulate_psf_size ARGS simulate --scene hand --psf ${T}/demo/psf.
 set_tests_properties(cli_simulate_psf_size PROPERTIES FIXTURES_REQUIRED demo_pictures)
 stinr_cli_test(simulate_scene_and_video ARGS simulate --scene hand --video ${T} --frames 2 --size 48 64 --photons 50
   --seed 2 --out ${T}/sim0 RC 2 ABSENT ${T}/sim0)
+# reconstruct on the simulated hydra (the simulate test makes it).
+set_tests_properties(cli_simulate PROPERTIES FIXTURES_SETUP sim_hydra)
+stinr_cli_test(reconstruct_fista ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista --iters 15
+  --out ${T}/rec --gt ${T}/sim/gt --metrics-json ${T}/rec.json RC 0 CLEAN ${T}/rec
+  FILES "${T}/rec/frame_000.png|${T}/rec/frame_002.png|${T}/rec.json" ERR "it 15/15")
+stinr_cli_test(reconstruct_fista_avg ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista-avg
+  --window 2 --iters 10 --out ${T}/rec_avg RC 0 CLEAN ${T}/rec_avg FILES "${T}/rec_avg/frame_002.png")
+stinr_cli_test(reconstruct_not_yet ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm
+  --out ${T}/rec_bad RC 2 ERR "not implemented yet" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_bad_method ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method magic
+  --out ${T}/rec_bad RC 2 ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_bad_tv ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista --tv -1
+  --out ${T}/rec_bad RC 2 ERR "--tv" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --meas ${T}/sim/meas --method fista
+  --out ${T}/rec_bad RC 2 ERR "they must be the same size" ABSENT ${T}/rec_bad)
+set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_not_yet cli_reconstruct_bad_method
+  cli_reconstruct_bad_tv PROPERTIES FIXTURES_REQUIRED sim_hydra)
+set_tests_properties(cli_reconstruct_psf_size PROPERTIES FIXTURES_REQUIRED "sim_hydra;demo_pictures")

@@ -11,5 +11,6 @@ void add_demo(CLI::App& app, int& exit_code);
 void add_bench(CLI::App& app, int& exit_code);
 void add_eval(CLI::App& app, int& exit_code);
 void add_simulate(CLI::App& app, int& exit_code);
+void add_reconstruct(CLI::App& app, int& exit_code);
 
 }  // namespace stinr::cli

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   stinr::cli::add_demo(app, code);
   stinr::cli::add_bench(app, code);
   stinr::cli::add_simulate(app, code);
+  stinr::cli::add_reconstruct(app, code);
   stinr::cli::add_eval(app, code);
   try {
     app.parse(argc, argv);
