@@ -35,7 +35,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   struct Opts {
     std::string psf, meas, method, out, device, bg = "none", gt, metrics;
     int iters = 200, window = 0, downsample = 1;
-    float tv = 1e-3f;
+    float tv = 3e-4f;  // measured on hydra: best compromise at 50 and 1000 photons (docs/baselines.md)
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required();
