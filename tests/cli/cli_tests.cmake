@@ -82,3 +82,11 @@ stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --m
 set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_not_yet cli_reconstruct_bad_method
   cli_reconstruct_bad_tv PROPERTIES FIXTURES_REQUIRED sim_hydra)
 set_tests_properties(cli_reconstruct_psf_size PROPERTIES FIXTURES_REQUIRED "sim_hydra;demo_pictures")
+# Options from a config file; an unknown key is refused.
+file(WRITE ${T}/good.toml "[reconstruct]\nmethod = \"fista\"\niters = 4\n")
+file(WRITE ${T}/bad.toml "[reconstruct]\nbogus_option = 3\n")
+stinr_cli_test(config_file ARGS --config ${T}/good.toml reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas
+  --out ${T}/rec_cfg RC 0 ERR "it 4/4" CLEAN ${T}/rec_cfg)
+stinr_cli_test(config_unknown_key ARGS --config ${T}/bad.toml reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas
+  --method fista --out ${T}/rec_cfg2 RC 2 ERR "bogus_option" ABSENT ${T}/rec_cfg2)
+set_tests_properties(cli_config_file cli_config_unknown_key PROPERTIES FIXTURES_REQUIRED sim_hydra)

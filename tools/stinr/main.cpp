@@ -10,6 +10,10 @@
 int main(int argc, char** argv) {
   CLI::App app{"stinr: space-time INR reconstruction for DiffuserCam video, on Vulkan or the CPU"};
   app.require_subcommand(1);
+  // Any option can come from a file: TOML or INI, a [subcommand] section per subcommand
+  // (e.g. [reconstruct] tv = 1e-3). Options given on the command line win.
+  app.set_config("--config", "", "Read options from a TOML/INI file");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // an unknown key is an error, not ignored
   int code = 0;
   stinr::cli::add_info(app, code);
   stinr::cli::add_selftest(app, code);
