@@ -90,3 +90,4 @@ stinr_cli_test(config_file ARGS --config ${T}/good.toml reconstruct --psf ${T}/s
 stinr_cli_test(config_unknown_key ARGS --config ${T}/bad.toml reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas
   --method fista --out ${T}/rec_cfg2 RC 2 ERR "bogus_option" ABSENT ${T}/rec_cfg2)
 set_tests_properties(cli_config_file cli_config_unknown_key PROPERTIES FIXTURES_REQUIRED sim_hydra)
+stinr_cli_test(bench_recon_bad_steps ARGS bench recon --steps 0 RC 2)

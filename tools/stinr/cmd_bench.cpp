@@ -13,6 +13,8 @@
 #include "core/json.hpp"
 #include "core/threads.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/fista.hpp"
+#include "sim/scenes.hpp"
 #include "sim/builtin.hpp"
 
 namespace stinr::cli {
@@ -43,11 +45,89 @@ double median_apply_adjoint(Backend& be, const Video& psf, int repeats, double* 
   return t[t.size() / 2];
 }
 
+// Median seconds of one FISTA-TV step (20 FGP iterations) on `frames` frames, after 2 warm-up
+// steps; the power iteration in the constructor is not timed.
+double median_step(Backend& be, const Video& psf, int frames, int steps) {
+  const Shape& p = psf.shape;
+  const Video truth = render_scene("hydra", frames, 1, p.height, p.width, 1);
+  DiffuserModel A(be, psf, frames);
+  auto x = be.alloc(truth.data.size()), y = be.alloc(truth.data.size());
+  be.upload(*x, truth.data.data());
+  A.apply(*x, *y);
+  FistaConfig cfg;
+  cfg.weight = 3e-4f;
+  cfg.iterations = steps + 2;
+  Fista f(A, *y, cfg);
+  f.step();
+  f.step();
+  be.sync();
+  std::vector<double> t;
+  while (!f.done()) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f.step();
+    be.sync();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+void add_bench_recon(CLI::App& bench, int& exit_code) {
+  auto* cmd = bench.add_subcommand("recon", "Seconds per iteration of each reconstruction method on each backend");
+  struct Opts {
+    bool json = false;
+    int steps = 10, frames = 8;
+    std::string device;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_flag("--json", o->json, "Machine-readable output");
+  cmd->add_option("--steps", o->steps, "Timed iterations per case (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Frames for the frame-by-frame method")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--device", o->device, "Vulkan device: auto | index | name");
+  cmd->callback([o, &exit_code] {
+    auto cpu = make_cpu_backend();
+    OpenedBackend vk = open_backend({o->device.empty() ? "auto" : o->device});
+    std::vector<Backend*> backends = {cpu.get()};
+    if (vk.backend->kind() == BackendKind::Vulkan) backends.push_back(vk.backend.get());
+    Json rows = Json::array();
+    if (!o->json)
+      std::printf("FISTA-TV (20 FGP iterations per prox), median of %d iterations, ms per iteration (cpu: %d threads)\n"
+                  "%-9s %-10s %-7s %6s %12s %12s\n", o->steps, cpu_threads(), "size", "method", "backend", "frames",
+                  "ms/iter", "frames*it/s");
+    for (int n : {128, 256}) {
+      const Video psf = synthetic_psf(n, n, 1, 1);
+      for (const char* method : {"fista", "fista-avg"}) {
+        const int frames = std::string(method) == "fista" ? o->frames : 1;  // averaged: one image per window
+        for (Backend* be : backends) {
+          const double s = median_step(*be, psf, frames, o->steps);
+          Json r = Json::object();
+          r.set("size", std::to_string(n) + "x" + std::to_string(n)).set("method", method).set("backend", be->kind_name());
+          r.set("frames", frames).set("seconds_per_iteration", s).set("frame_iterations_per_second", frames / s);
+          rows.push(r);
+          if (!o->json) {
+            std::printf("%-9s %-10s %-7s %6d %12.2f %12.1f\n", (std::to_string(n) + "x" + std::to_string(n)).c_str(), method,
+                        be->kind_name().c_str(), frames, 1e3 * s, frames / s);
+            std::fflush(stdout);
+          }
+        }
+      }
+    }
+    if (o->json) {
+      Json j = Json::object();
+      j.set("benchmark", "recon").set("steps", o->steps).set("cpu_threads", cpu_threads());
+      j.set("vulkan_device", backends.size() > 1 ? backends[1]->device_name() : "none").set("rows", rows);
+      std::printf("%s\n", j.dump().c_str());
+    }
+    exit_code = 0;
+  });
+}
+
 }  // namespace
 
 void add_bench(CLI::App& app, int& exit_code) {
   auto* bench = app.add_subcommand("bench", "Benchmarks (figures for docs/benchmarks.md)");
   bench->require_subcommand(1);
+  add_bench_recon(*bench, exit_code);
   auto* conv = bench->add_subcommand("conv", "Forward model apply + adjoint on each backend, beside FFTW");
   struct Opts {
     bool json = false;
