@@ -45,12 +45,16 @@ uint64_t poisson(Rng& rng, double lambda) {
   }
 }
 
-SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t seed) {
+void check_sensor(const SensorModel& m) {
   if (!(m.photons > 0) || !std::isfinite(m.photons) || m.photons > 1e9)
     bad_input("--photons " + num(m.photons) + ": must be a positive number of photons (up to 1e9)");
   if (!(m.read_noise >= 0) || !std::isfinite(m.read_noise))
     bad_input("--read-noise " + num(m.read_noise) + ": must be >= 0 photo-electrons");
   if (m.bits < 8 || m.bits > 16) bad_input("--bits " + std::to_string(m.bits) + ": must be 8..16");
+}
+
+SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t seed) {
+  check_sensor(m);
   double mx = 0;
   for (float v : clean.data) {
     if (!(v >= 0)) bad_input("sensor model: the noiseless measurement has a negative or NaN value");

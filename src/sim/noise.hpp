@@ -26,8 +26,10 @@ struct SensorOutput {
 // rejection (PTRS, 1993) above. Deterministic for a given Rng state.
 uint64_t poisson(Rng& rng, double lambda);
 
-// Validates the model (BadInput naming the value) and applies it; `clean` must be >= 0 with a
-// positive maximum.
+// BadInput naming the value when the model is out of range.
+void check_sensor(const SensorModel& m);
+
+// Checks the model and applies it; `clean` must be >= 0 with a positive maximum.
 SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t seed);
 
 }  // namespace stinr

@@ -57,7 +57,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (o->scene.empty() && o->video.empty()) bad_input("give --scene NAME or --video DIR");
     const SensorModel sensor{o->photons, o->read_noise, o->bits};
-    simulate_sensor(Video(Shape{1, 1, 1, 1}, 1.f), sensor, 0);  // validates the sensor values first
+    check_sensor(sensor);
     const int H = o->size[0], W = o->size[1];
     const Background bg = parse_background(o->bg);
     Video truth;
