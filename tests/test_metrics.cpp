@@ -62,3 +62,24 @@ TEST_CASE("evaluate: per frame, the global scale fit, clipping and shape checks"
   CHECK(raw.psnr_mean < 20);
   CHECK_THROWS_AS(evaluate(truth, Video(Shape{2, 1, 24, 24}), false), Error);
 }
+
+TEST_CASE("region PSNR splits static from moving pixels by the truth") {
+  // A static square and a square that moves; the reconstruction is exact on the static one and
+  // off by 0.1 on the moving one.
+  Video truth(Shape{3, 1, 24, 24}), rec(truth.shape);
+  for (int f = 0; f < 3; ++f)
+    for (int y = 2; y < 8; ++y)
+      for (int x = 2; x < 8; ++x) truth.at(f, 0, y, x) = 0.8f;
+  for (int f = 0; f < 3; ++f)
+    for (int y = 12; y < 16; ++y)
+      for (int x = 10 + 3 * f; x < 14 + 3 * f; ++x) truth.at(f, 0, y, x) = 0.6f;
+  for (size_t i = 0; i < truth.data.size(); ++i) rec.data[i] = truth.data[i];
+  for (int f = 0; f < 3; ++f)
+    for (int y = 12; y < 16; ++y)
+      for (int x = 10; x < 20; ++x) rec.at(f, 0, y, x) += 0.1f;
+  const VideoMetrics m = evaluate(truth, rec, false);
+  CHECK(m.static_region.pixels == 36);
+  CHECK(m.static_region.psnr == 100.0);
+  CHECK(m.moving_region.pixels == 4 * 10);
+  CHECK(m.moving_region.psnr == doctest::Approx(20.0).epsilon(1e-3));  // error 0.1 everywhere there
+}

@@ -86,6 +86,33 @@ VideoMetrics evaluate(const Video& truth, const Video& rec, bool fit_scale) {
     m.scale = den > 0 ? num / den : 1.0;
   }
   const Shape& s = truth.shape;
+  // Regions from the truth's range over time; squared errors on the scaled, clipped estimate.
+  {
+    const size_t px = s.plane() * size_t(s.channels);
+    double se_static = 0, se_moving = 0;
+    long n_static = 0, n_moving = 0;
+    for (size_t i = 0; i < px; ++i) {
+      float lo = 1e30f, hi = -1e30f;
+      for (int f = 0; f < s.frames; ++f) lo = std::min(lo, truth.plane(f, 0)[i]), hi = std::max(hi, truth.plane(f, 0)[i]);
+      const bool is_static = hi > 0.05f && hi - lo < 0.01f, is_moving = hi - lo >= 0.05f;
+      if (!is_static && !is_moving) continue;
+      double se = 0;
+      for (int f = 0; f < s.frames; ++f) {
+        const double d = std::clamp(double(rec.plane(f, 0)[i]) * m.scale, 0.0, 1.0) - truth.plane(f, 0)[i];
+        se += d * d;
+      }
+      (is_static ? se_static : se_moving) += se;
+      ++(is_static ? n_static : n_moving);
+    }
+    auto region = [&](double se, long n) {
+      RegionMetrics r;
+      r.pixels = n;
+      r.psnr = n > 0 ? (se > 0 ? 10 * std::log10(double(n) * s.frames / se) : 100.0) : 0.0;
+      return r;
+    };
+    m.static_region = region(se_static, n_static);
+    m.moving_region = region(se_moving, n_moving);
+  }
   std::vector<float> r(s.plane() * size_t(s.channels));
   for (int f = 0; f < s.frames; ++f) {
     const float* t = truth.plane(f, 0);

@@ -17,10 +17,20 @@ double ssim(const float* truth, const float* rec, int height, int width);
 struct FrameMetrics {
   double psnr = 0, ssim = 0;
 };
+// PSNR over a set of pixels, all frames together. Pixels are split by the truth's range over
+// time: "static" where the object is present (max over frames > 0.05) and does not change
+// (max - min < 0.01), "moving" where it changes by at least 0.05. Background and faint changes
+// are in neither.
+struct RegionMetrics {
+  double psnr = 0;
+  long pixels = 0;  // per frame and channel
+};
+
 struct VideoMetrics {
   std::vector<FrameMetrics> frames;
   double psnr_mean = 0, ssim_mean = 0;
   double scale = 1;  // the factor applied to the reconstruction
+  RegionMetrics static_region, moving_region;
 };
 
 // Frame by frame. fit_scale: first multiply the reconstruction by the one factor s that

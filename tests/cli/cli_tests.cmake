@@ -44,7 +44,7 @@ stinr_cli_test(vulkan_required_no_loader ARGS selftest --backend vulkan RC 4
 # eval on the demo's pictures (the demo test makes them).
 set_tests_properties(cli_demo PROPERTIES FIXTURES_SETUP demo_pictures)
 stinr_cli_test(eval_identity ARGS eval --gt ${T}/demo/scene.png --rec ${T}/demo/scene.png --json RC 0
-  OUT "\"psnr_mean\": 100,.*\"ssim_mean\": 1,.*\"frames\": \\[")
+  OUT "\"psnr_mean\": 100,.*\"ssim_mean\": 1,.*\"frames\": \\[.*\"regions\"")
 stinr_cli_test(eval_missing ARGS eval --gt ${T}/demo/scene.png --rec ${T}/no_such_dir RC 2 ERR "no_such_dir: no such file")
 stinr_cli_test(eval_needs_gt ARGS eval --rec ${T}/demo/scene.png RC 2)
 set_tests_properties(cli_eval_identity cli_eval_missing PROPERTIES FIXTURES_REQUIRED demo_pictures)

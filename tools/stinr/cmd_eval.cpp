@@ -33,12 +33,18 @@ void add_eval(CLI::App& app, int& exit_code) {
       for (const auto& f : m.frames) frames.push(Json::object().set("psnr", f.psnr).set("ssim", f.ssim));
       j.set("psnr_mean", m.psnr_mean).set("ssim_mean", m.ssim_mean).set("frames", frames);
       j.set("fit_scale", !o->no_fit).set("scale", m.scale);
+      Json regions = Json::object();
+      regions.set("static", Json::object().set("psnr", m.static_region.psnr).set("pixels", double(m.static_region.pixels)));
+      regions.set("moving", Json::object().set("psnr", m.moving_region.psnr).set("pixels", double(m.moving_region.pixels)));
+      j.set("regions", regions);
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%-6s %8s %7s\n", "frame", "PSNR dB", "SSIM");
       for (size_t i = 0; i < m.frames.size(); ++i) std::printf("%-6zu %8.2f %7.4f\n", i, m.frames[i].psnr, m.frames[i].ssim);
       std::printf("%-6s %8.2f %7.4f   (reconstruction scaled by %.6g%s)\n", "mean", m.psnr_mean, m.ssim_mean, m.scale,
                   o->no_fit ? "" : ", the least-squares fit");
+      std::printf("static pixels %ld: PSNR %.2f dB; moving pixels %ld: PSNR %.2f dB\n", m.static_region.pixels,
+                  m.static_region.psnr, m.moving_region.pixels, m.moving_region.psnr);
     }
     exit_code = 0;
   });

@@ -136,6 +136,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (!gt.data.empty()) {
       const VideoMetrics vm = evaluate(gt, rec, true);
       m.set("psnr_mean", vm.psnr_mean).set("ssim_mean", vm.ssim_mean).set("eval_scale", vm.scale);
+      m.set("psnr_static", vm.static_region.psnr).set("psnr_moving", vm.moving_region.psnr);
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", vm.psnr_mean, vm.ssim_mean);
     }
     namespace fs = std::filesystem;
