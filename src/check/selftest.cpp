@@ -6,17 +6,14 @@
 #include "backend/select.hpp"
 #include "check/adjoint_check.hpp"
 #include "check/kernel_check.hpp"
+#include "core/format.hpp"
 #include "core/rng.hpp"
 #include "recon/diffuser_model.hpp"
 
 namespace stinr {
 namespace {
 
-std::string sci(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
+std::string sci(double v) { return num(v, 3); }
 
 // A random non-negative PSF with one channel plane per channel (seeded).
 Video random_psf(int c, int h, int w, uint64_t seed) {

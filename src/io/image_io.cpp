@@ -95,6 +95,21 @@ void write_frames(const std::string& dir, const Video& v, int bits, float scale)
   }
 }
 
+void publish_folder(const std::string& out, const std::function<void(const std::string& tmp)>& write) {
+  const std::string tmp = out + ".partial";
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  try {
+    write(tmp);
+    fs::remove_all(out, ec);
+    fs::rename(tmp, out, ec);
+    if (ec) bad_input(out + ": cannot move the output into place (" + ec.message() + ")");
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
 void write_text(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "w");

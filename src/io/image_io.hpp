@@ -3,6 +3,7 @@
 // PNG gives 0..255, a 16-bit TIFF 0..65535, float TIFF/.npy as is); scaling is the caller's
 // choice (core/preprocess.hpp). Every reader rejects with Error(BadInput) naming the file and
 // what is wrong: missing, unreadable, corrupt, unsupported depth or layout, NaN/Inf.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,10 @@ Video read_frames(const std::string& path);
 // Writes every frame as dir/frame_000.png, frame_001.png, ... (more digits when there are more
 // than 1000 frames, so names still sort), creating dir. bits and scale as write_png.
 void write_frames(const std::string& dir, const Video& v, int bits, float scale);
+
+// Builds an output folder atomically: write(tmp) fills `out + ".partial"`, which then replaces
+// `out`. If write throws, the partial folder is removed and `out` is left as it was.
+void publish_folder(const std::string& out, const std::function<void(const std::string& tmp)>& write);
 
 // Writes `text` to path through a temporary file, so a reader never sees half of it.
 void write_text(const std::string& path, const std::string& text);

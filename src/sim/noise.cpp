@@ -6,16 +6,9 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace stinr {
-namespace {
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
-}  // namespace
-
 uint64_t poisson(Rng& rng, double lambda) {
   if (!(lambda > 0)) return 0;
   if (lambda < 10) {

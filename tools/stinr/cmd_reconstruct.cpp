@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 
 #include "backend/select.hpp"
 #include "commands.hpp"
@@ -139,19 +138,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("psnr_static", vm.static_region.psnr).set("psnr_moving", vm.moving_region.psnr);
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", vm.psnr_mean, vm.ssim_mean);
     }
-    namespace fs = std::filesystem;
-    const std::string tmp = o->out + ".partial";
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    try {
-      write_frames(tmp, rec, 16, out_scale);
-      fs::remove_all(o->out, ec);
-      fs::rename(tmp, o->out, ec);
-      if (ec) bad_input(o->out + ": cannot move the output into place (" + ec.message() + ")");
-    } catch (...) {
-      fs::remove_all(tmp, ec);
-      throw;
-    }
+    publish_folder(o->out, [&](const std::string& tmp) { write_frames(tmp, rec, 16, out_scale); });
     if (!o->metrics.empty()) write_text(o->metrics, m.dump() + "\n");
     std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", o->method.c_str(), F,
                 seconds, 1e3 * seconds / (double(o->iters) * batches), quality, o->out.c_str());

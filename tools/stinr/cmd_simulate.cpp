@@ -4,7 +4,6 @@
 // DIR/psf.png (16-bit, max-normalised) and DIR/manifest.json. Everything is checked before
 // anything is written, and DIR appears only when complete.
 #include <cstdio>
-#include <filesystem>
 
 #include "backend/select.hpp"
 #include "commands.hpp"
@@ -97,23 +96,12 @@ void add_simulate(CLI::App& app, int& exit_code) {
     s.manifest.set("psf_png_scale", pmax > 0 ? 1.0 / pmax : 1.0);  // psf.png = psf * this, on [0, 1]
     s.manifest.set("meas_png", "stored values are digital numbers: photons = value / dn_per_photon");
 
-    // Write everything next to the destination, then move it into place.
-    namespace fs = std::filesystem;
-    const std::string tmp = o->out + ".partial";
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
-    try {
+    publish_folder(o->out, [&](const std::string& tmp) {
       write_frames(tmp + "/gt", s.truth, 8, 1.f);
       write_frames(tmp + "/meas", s.sensor.counts, 16, 1.f / 65535.f);
       write_png(tmp + "/psf.png", s.psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
       write_text(tmp + "/manifest.json", s.manifest.dump() + "\n");
-      fs::remove_all(o->out, ec);
-      fs::rename(tmp, o->out, ec);
-      if (ec) bad_input(o->out + ": cannot move the output into place (" + ec.message() + ")");
-    } catch (...) {
-      fs::remove_all(tmp, ec);
-      throw;
-    }
+    });
     std::printf("simulate: %s, %d frame(s) of %dx%d, %d channel(s), %g photons; wrote %s/{gt,meas}/, psf.png, manifest.json\n",
                 o->scene.empty() ? o->video.c_str() : o->scene.c_str(), s.truth.shape.frames, H, W, s.truth.shape.channels,
                 o->photons, o->out.c_str());
