@@ -37,9 +37,13 @@ void subtract_background(Video& v, const Background& bg, const std::string& what
     }
 }
 
-Video downsample(const Video& v, int factor, const std::string& what) {
+void check_downsample_factor(int factor, const std::string& what) {
   if (factor < 1 || (factor & (factor - 1)) || factor > 64)
-    bad_input(what + ": downsampling factor " + std::to_string(factor) + " must be a power of two from 1 to 64");
+    bad_input(what + ": must be a power of two from 1 to 64");
+}
+
+Video downsample(const Video& v, int factor, const std::string& what) {
+  check_downsample_factor(factor, what + ": downsampling factor " + std::to_string(factor));
   if (factor == 1) return v;
   const Shape& s = v.shape;
   Shape o{s.frames, s.channels, s.height / factor, s.width / factor};

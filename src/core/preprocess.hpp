@@ -17,6 +17,9 @@ Background parse_background(const std::string& s);
 // Subtracts the background and clips at 0. `what` names the data in errors.
 void subtract_background(Video& v, const Background& bg, const std::string& what);
 
+// BadInput unless factor is a power of two from 1 to 64; `what` names the data or option.
+void check_downsample_factor(int factor, const std::string& what);
+
 // Box-averages factor x factor blocks (factor = 2^k, 1 = unchanged), as repeated 2x2
 // averaging; trailing rows/columns that do not fill a block are dropped.
 Video downsample(const Video& v, int factor, const std::string& what);

@@ -33,4 +33,7 @@ struct Video {
   float at(int f, int c, int y, int x) const { return plane(f, c)[size_t(y) * shape.width + x]; }
 };
 
+// The largest value (0 for an empty or all-negative video): the usual display scale.
+float max_value(const Video& v);
+
 }  // namespace stinr

@@ -26,7 +26,6 @@ Fista::Fista(LinearOperator& A, const View& y, const FistaConfig& cfg)
   r_ = be_.alloc(m);
   const std::vector<float> zeros(n, 0.f);
   for (Buffer* b : {x_.get(), x_prev_.get(), z_.get()}) be_.upload(*b, zeros.data());
-  xv_ = View(*x_);
   if (cfg.reg == FistaConfig::Reg::TvNonneg) prox_ = std::make_unique<TvProx>(be_, A.domain(), cfg.prox_iterations);
 }
 
@@ -52,7 +51,6 @@ void Fista::step() {
   be_.axpby({n, float(1 + beta), 0.f}, *x_, *z_);
   be_.axpby({n, float(-beta), 1.f}, *x_prev_, *z_);
   t_ = t_next;
-  xv_ = View(*x_);
   ++k_;
 }
 

@@ -27,8 +27,7 @@ class Fista {
   void step();
   bool done() const { return k_ >= cfg_.iterations; }
   int iteration() const { return k_; }
-  double lipschitz() const { return L_; }
-  const View& x() const { return xv_; }
+  View x() const { return View(*x_); }
   // 1/2 ||A x - y||^2 of the current estimate (downloads one image: call it sparingly).
   double data_residual();
 
@@ -40,7 +39,6 @@ class Fista {
   double L_ = 0, t_ = 1;
   int k_ = 0;
   BufferPtr x_, x_prev_, z_, r_, g_;
-  View xv_;
   std::unique_ptr<TvProx> prox_;
 };
 

@@ -39,8 +39,7 @@ void add_demo(CLI::App& app, int& exit_code) {
     // Every option is checked before any file is read or written.
     if (o->size[0] < 1 || o->size[1] < 1 || o->size[0] > 4096 || o->size[1] > 4096)
       bad_input("--size: each dimension must be 1..4096");
-    if (o->downsample < 1 || o->downsample > 64 || (o->downsample & (o->downsample - 1)))
-      bad_input("--downsample " + std::to_string(o->downsample) + ": must be a power of two from 1 to 64");
+    check_downsample_factor(o->downsample, "--downsample " + std::to_string(o->downsample));
     const Background bg = parse_background(o->bg);
     if (!o->meas.empty() && o->psf.empty()) bad_input("--meas needs --psf (the PSF it was captured with)");
     Video psf, real;
@@ -69,30 +68,24 @@ void add_demo(CLI::App& app, int& exit_code) {
     be.download(*y, meas.data.data());
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
-    std::filesystem::create_directories(o->out);
-    const std::string dir = o->out + "/";
-    write_png(dir + "scene.png", scene, 0, 8, 1.f);
-    float pmax = 0, mmax = 0;
-    for (float v : psf.data) pmax = std::max(pmax, v);
-    for (float v : meas.data) mmax = std::max(mmax, v);
-    write_png(dir + "psf.png", psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
-    write_png(dir + "measurement.png", meas, 0, 16, mmax > 0 ? 1.f / mmax : 1.f);
-    std::vector<Tile> tiles = {{&scene}, {&psf}, {&meas}};
-    if (!real.data.empty()) tiles.push_back({&real});  // the real capture, first frame
-    write_montage(dir + "montage.png", tiles);
+    const float pmax = max_value(psf), mmax = max_value(meas);
     Json j = Json::object();
     j.set("backend", be.kind_name()).set("device", be.device_name());
     j.set("height", s.height).set("width", s.width).set("channels", s.channels);
     j.set("fft_size", std::to_string(A.fft_shape().ny) + "x" + std::to_string(A.fft_shape().nx));
     j.set("seconds_forward_model", ms / 1000.0).set("measurement_max", mmax);
-    {
-      const std::string tmp = dir + "metrics.json.part";
-      FILE* f = std::fopen(tmp.c_str(), "w");
-      if (!f) bad_input(dir + "metrics.json: cannot create file");
-      std::fprintf(f, "%s\n", j.dump().c_str());
-      std::fclose(f);
-      std::filesystem::rename(tmp, dir + "metrics.json");
-    }
+    publish_folder(o->out, [&](const std::string& tmp) {
+      std::filesystem::create_directories(tmp);
+      const std::string dir = tmp + "/";
+      write_png(dir + "scene.png", scene, 0, 8, 1.f);
+      write_png(dir + "psf.png", psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
+      write_png(dir + "measurement.png", meas, 0, 16, mmax > 0 ? 1.f / mmax : 1.f);
+      std::vector<Tile> tiles = {{&scene}, {&psf}, {&meas}};
+      if (!real.data.empty()) tiles.push_back({&real});  // the real capture, first frame
+      write_montage(dir + "montage.png", tiles);
+      write_text(dir + "metrics.json", j.dump() + "\n");
+    });
+    const std::string dir = o->out + "/";
     std::printf("demo: forward model (plan + apply) %.1f ms; wrote %sscene.png, psf.png, measurement.png, montage.png, metrics.json\n",
                 ms, dir.c_str());
     exit_code = 0;

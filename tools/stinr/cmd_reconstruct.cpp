@@ -65,13 +65,11 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     Video gt;
     if (!o->gt.empty()) {
       gt = to_unit(read_frames(o->gt));
-      if (gt.shape.frames != d.meas.shape.frames || gt.shape.height != d.meas.shape.height ||
-          gt.shape.width != d.meas.shape.width || gt.shape.channels != d.meas.shape.channels)
+      if (!(gt.shape == d.meas.shape))
         bad_input("--gt " + o->gt + " is " + gt.shape.str() + " but the measurements are " + d.meas.shape.str());
     }
     // One scale for the whole video: measurements to a maximum of 1.
-    float ymax = 0;
-    for (float v : d.meas.data) ymax = std::max(ymax, v);
+    const float ymax = max_value(d.meas);
     if (!(ymax > 0)) bad_input(o->meas + ": the measurements are all zero (after background subtraction?)");
     for (float& v : d.meas.data) v /= ymax;
 

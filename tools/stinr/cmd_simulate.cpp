@@ -91,8 +91,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
     } else {
       s.manifest.set("psf", o->psf);
     }
-    float pmax = 0;
-    for (float v : s.psf.data) pmax = std::max(pmax, v);
+    const float pmax = max_value(s.psf);
     s.manifest.set("psf_png_scale", pmax > 0 ? 1.0 / pmax : 1.0);  // psf.png = psf * this, on [0, 1]
     s.manifest.set("meas_png", "stored values are digital numbers: photons = value / dn_per_photon");
 
