@@ -35,8 +35,13 @@ class VkFftPlan final : public FftPlan {
     // performZeropadding), the inverse one does not: with zero padding VkFFT's inverse was
     // wrong for some sizes on lavapipe (5e-4 relative at 150x200 with a 75x100 window, worse
     // for 2 batches), while every forward case matched the CPU FFT.
-    init_app(fwd_, true);
-    init_app(inv_, false);
+    try {
+      init_app(fwd_, true);
+      init_app(inv_, false);
+    } catch (...) {  // the destructor does not run for a constructor that throws
+      if (fwd_.initialised) deleteVkFFT(&fwd_.app);
+      throw;
+    }
     // Needed only to initialise: every first launch rebinds to the caller's buffer (run()),
     // so keeping it would double the plan's memory.
     init_buffer_.reset();
