@@ -10,49 +10,12 @@
 
 using namespace stinr;
 
-namespace {
-
-// Solves M x = v (M dense, n x n, symmetric positive definite) by Gaussian elimination.
-std::vector<double> solve(std::vector<double> M, std::vector<double> v, int n) {
-  for (int c = 0; c < n; ++c) {
-    int piv = c;
-    for (int r = c + 1; r < n; ++r)
-      if (std::fabs(M[size_t(r) * n + c]) > std::fabs(M[size_t(piv) * n + c])) piv = r;
-    for (int k = 0; k < n; ++k) std::swap(M[size_t(c) * n + k], M[size_t(piv) * n + k]);
-    std::swap(v[size_t(c)], v[size_t(piv)]);
-    for (int r = c + 1; r < n; ++r) {
-      const double f = M[size_t(r) * n + c] / M[size_t(c) * n + c];
-      for (int k = c; k < n; ++k) M[size_t(r) * n + k] -= f * M[size_t(c) * n + k];
-      v[size_t(r)] -= f * v[size_t(c)];
-    }
-  }
-  std::vector<double> x(static_cast<size_t>(n));
-  for (int r = n - 1; r >= 0; --r) {
-    double s = v[size_t(r)];
-    for (int k = r + 1; k < n; ++k) s -= M[size_t(r) * n + k] * x[size_t(k)];
-    x[size_t(r)] = s / M[size_t(r) * n + r];
-  }
-  return x;
-}
-
-Video random_psf(int h, int w, uint64_t seed) {
-  Video p(Shape{1, 1, h, w});
-  Rng rng(seed);
-  for (auto& v : p.data) v = rng.uniform();
-  double s = 0;
-  for (float v : p.data) s += v;
-  for (auto& v : p.data) v = float(v / s);
-  return p;
-}
-
-}  // namespace
-
 TEST_CASE("FISTA with a quadratic regulariser reaches the closed-form Tikhonov solution") {
   const int h = 6, w = 7, n = h * w;
   const double lambda = 0.01;
   for (Backend* be : test::backends()) {
     CAPTURE(be->kind_name());
-    DiffuserModel A(*be, random_psf(h, w, 4), 1);
+    DiffuserModel A(*be, test::random_psf(h, w, 4), 1);
     // Dense A, one column per unit vector, in double.
     std::vector<double> Ad(size_t(n) * n);
     auto e = be->alloc(n), col = be->alloc(n);
@@ -77,7 +40,7 @@ TEST_CASE("FISTA with a quadratic regulariser reaches the closed-form Tikhonov s
       }
       for (int k = 0; k < n; ++k) v[size_t(i)] += Ad[size_t(k) * n + i] * y[size_t(k)];
     }
-    const std::vector<double> exact = solve(M, v, n);
+    const std::vector<double> exact = test::dense_solve(M, v, n);
 
     auto yb = be->alloc(n);
     be->upload(*yb, y.data());
@@ -102,7 +65,7 @@ TEST_CASE("FISTA-TV lowers the data residual and keeps x >= 0") {
   for (Backend* be : test::backends()) {
     CAPTURE(be->kind_name());
     const int h = 24, w = 20;
-    DiffuserModel A(*be, random_psf(h, w, 2), 2);
+    DiffuserModel A(*be, test::random_psf(h, w, 2), 2);
     Video truth(Shape{2, 1, h, w});
     for (int f = 0; f < 2; ++f)
       for (int y = 6; y < 16; ++y)

@@ -94,6 +94,36 @@ class CpuBackend final : public Backend {
     need(dual_out, 2 * n, "fgp_dual dual_out");
     timed("fgp_dual", [&] { cpu_ref::fgp_dual(p, ptr(dual_in), ptr(x), ptr(dual_out)); });
   }
+  void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) override {
+    const size_t n = size_t(p.planes) * p.ny * p.nx;
+    need(x, size_t(p.planes) * p.ny * p.stride, "admm_tv x");
+    need(u, 2 * n, "admm_tv u");
+    need(eta, 2 * n, "admm_tv eta");
+    timed("admm_tv", [&] { cpu_ref::admm_tv(p, ptr(x), ptr(u), ptr(eta)); });
+  }
+  void admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) override {
+    const size_t n = size_t(p.planes) * p.ny * p.nx;
+    need(mx, size_t(p.planes) * p.ny * p.stride, "admm_v mx");
+    need(y, size_t(p.planes) * p.h * p.w, "admm_v y");
+    need(xi, n, "admm_v xi");
+    need(v, n, "admm_v v");
+    timed("admm_v", [&] { cpu_ref::admm_v(p, ptr(mx), ptr(y), ptr(xi), ptr(v)); });
+  }
+  void admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) override {
+    const size_t n = size_t(p.planes) * p.ny * p.nx;
+    need(x, size_t(p.planes) * p.ny * p.stride, "admm_r x");
+    need(u, 2 * n, "admm_r u");
+    need(eta, 2 * n, "admm_r eta");
+    need(wr, 2 * n, "admm_r wr");
+    timed("admm_r", [&] { cpu_ref::admm_r(p, ptr(x), ptr(u), ptr(eta), ptr(wr)); });
+  }
+  void admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h, const View& rdiv) override {
+    need(a, 2 * p.planes * p.plane_complex(), "admm_xspec a");
+    need(b, 2 * p.planes * p.plane_complex(), "admm_xspec b");
+    need(h, 2 * p.kernel_planes * p.plane_complex(), "admm_xspec h");
+    need(rdiv, p.kernel_planes * p.plane_complex(), "admm_xspec rdiv");
+    timed("admm_xspec", [&] { cpu_ref::admm_xspec(p, ptr(a), ptr(b), ptr(h), ptr(rdiv)); });
+  }
   std::unique_ptr<FftPlan> make_fft(const FftShape& s) override {
     return std::make_unique<CpuFft>(*this, s);
   }

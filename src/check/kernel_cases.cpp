@@ -2,6 +2,7 @@
 #include <string>
 
 #include "check/kernel_check.hpp"
+#include "core/format.hpp"
 #include "core/rng.hpp"
 #include "cpu_ref/ops.hpp"
 
@@ -10,7 +11,10 @@ namespace {
 
 std::string dims(std::initializer_list<long> v) {
   std::string s;
-  for (long x : v) s += (s.empty() ? "" : "x") + std::to_string(x);
+  for (long x : v) {
+    if (!s.empty()) s += 'x';
+    s += std::to_string(x);
+  }
   return s;
 }
 
@@ -84,6 +88,45 @@ std::vector<KernelCase> kernel_cases() {
     cases.push_back({"fgp_dual", dims({planes, h, w}) + " in place", Parity::Exact, 0, "",
                      {{2 * n, Role::InOut, big}, {n, Role::In, {}}},
                      [d](Backend& be, const std::vector<View>& v) { be.fgp_dual(d, v[0], v[1], v[0]); }});
+  }
+
+  // ADMM kernels on padded grids: a 2x2 grid (every neighbour wraps), awkward sizes with a
+  // sensor window, and 3 planes at a realistic size; both w-updates; the tutorial's mu
+  // magnitudes and O(1) ones (the latter make every term matter in the rounding).
+  for (auto [planes, ny, nx, h, w] : {std::array<uint32_t, 5>{1, 2, 2, 1, 1}, {2, 12, 10, 6, 5},
+                                      {1, 30, 36, 15, 18}, {3, 150, 200, 75, 100}}) {
+    const uint32_t stride = 2 * (nx / 2 + 1);
+    const size_t n = size_t(planes) * ny * nx, ns = size_t(planes) * ny * stride;
+    const std::string v = dims({planes, ny, nx});
+    for (auto [mu1, mu2, mu3, tau] : {std::array<float, 4>{1e-6f, 1e-5f, 4e-5f, 1e-4f}, {0.37f, 0.61f, 1.3f, 0.2f}}) {
+      const std::string m = " mu " + num(mu2);
+      const AdmmTvParams t{planes, ny, nx, stride, mu2, 1.f / mu2, tau / mu2};
+      cases.push_back({"admm_tv", v + m, Parity::Exact, 0, "",
+                       {{ns, Role::In, {}}, {2 * n, Role::InOut, {}}, {2 * n, Role::InOut, {}}},
+                       [t](Backend& be, const std::vector<View>& b) { be.admm_tv(t, b[0], b[1], b[2]); }});
+      const AdmmVParams a{planes, ny, nx, stride, h, w, mu1, 1.f / (1.f + mu1), 1.f / mu1};
+      cases.push_back({"admm_v", v + " sensor " + dims({h, w}) + m, Parity::Exact, 0, "",
+                       {{ns, Role::InOut, {}}, {size_t(planes) * h * w, Role::In, {}}, {n, Role::InOut, {}},
+                        {n, Role::InOut, {}}},
+                       [a](Backend& be, const std::vector<View>& b) { be.admm_v(a, b[0], b[1], b[2], b[3]); }});
+      for (uint32_t nonneg : {0u, 1u}) {
+        const AdmmRParams r{planes, ny, nx, stride, nonneg, mu2, mu3, 1.f / mu3, 1.f / (mu3 + 0.5f)};
+        cases.push_back({"admm_r", v + (nonneg ? " nonneg" : " quadratic") + m, Parity::Exact, 0, "",
+                         {{ns, Role::InOut, {}}, {2 * n, Role::In, {}}, {2 * n, Role::In, {}}, {2 * n, Role::InOut, {}}},
+                         [r](Backend& be, const std::vector<View>& b) { be.admm_r(r, b[0], b[1], b[2], b[3]); }});
+      }
+    }
+    std::vector<uint32_t> kernel_planes{1u};
+    if (planes > 1) kernel_planes.push_back(planes);  // one PSF for all planes, or one per plane
+    for (uint32_t kplanes : kernel_planes) {
+      const AdmmXspecParams x{planes, kplanes, nx / 2 + 1, ny};
+      const size_t c = x.plane_complex();
+      cases.push_back({"admm_xspec", dims({planes, ny, nx / 2 + 1}) + " by " + std::to_string(kplanes) + " kernel plane(s)",
+                       Parity::Exact, 0, "",
+                       {{2 * planes * c, Role::InOut, {}}, {2 * planes * c, Role::InOut, {}},
+                        {2 * kplanes * c, Role::In, {}}, {kplanes * c, Role::In, {}}},
+                       [x](Backend& be, const std::vector<View>& b) { be.admm_xspec(x, b[0], b[1], b[2], b[3]); }});
+    }
   }
 
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3

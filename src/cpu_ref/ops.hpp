@@ -14,6 +14,10 @@ void cmul(const CmulParams& p, float* spec, const float* kernel);
 void axpby(const AxpbyParams& p, const float* x, float* y);
 void fgp_primal(const FgpPrimalParams& p, const float* b, const float* dual, float* x);
 void fgp_dual(const FgpDualParams& p, const float* dual_in, const float* x, float* dual_out);
+void admm_tv(const AdmmTvParams& p, const float* x, float* u, float* eta);
+void admm_v(const AdmmVParams& p, float* mx, const float* y, float* xi, float* v);
+void admm_r(const AdmmRParams& p, float* x, const float* u, const float* eta, float* wr);
+void admm_xspec(const AdmmXspecParams& p, float* a, float* b, const float* h, const float* rdiv);
 
 // Batched in-place 2-D real FFT on the packed layout of FftShape (our Stockham FFT, fft_plan.hpp).
 // Parity with VkFFT is bounded, not exact: the two libraries use different radix orders.

@@ -319,6 +319,19 @@ void VulkanBackend::fgp_primal(const FgpPrimalParams& p, const View& b, const Vi
 void VulkanBackend::fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
   dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
 }
+void VulkanBackend::admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
+  dispatch("admm_tv", {x, u, eta}, &p, sizeof p, p.nx, p.ny, p.planes);
+}
+void VulkanBackend::admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) {
+  dispatch("admm_v", {mx, y, xi, v}, &p, sizeof p, p.stride, p.ny, p.planes);
+}
+void VulkanBackend::admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) {
+  dispatch("admm_r", {x, u, eta, wr}, &p, sizeof p, p.stride, p.ny, p.planes);
+}
+void VulkanBackend::admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h,
+                               const View& rdiv) {
+  dispatch("admm_xspec", {a, b, h, rdiv}, &p, sizeof p, p.row, p.rows, p.planes);
+}
 void VulkanBackend::axpby(const AxpbyParams& p, const View& x, const View& y) {
   dispatch("axpby", {x, y}, &p, sizeof p, p.n);
 }

@@ -44,6 +44,10 @@ class VulkanBackend final : public Backend {
   void axpby(const AxpbyParams& p, const View& x, const View& y) override;
   void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override;
   void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override;
+  void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) override;
+  void admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) override;
+  void admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) override;
+  void admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h, const View& rdiv) override;
   std::unique_ptr<FftPlan> make_fft(const FftShape& s) override;
 
   std::map<std::string, OpTiming> timings() const override { return timings_; }

@@ -8,14 +8,14 @@
 
 namespace stinr {
 
-std::vector<float> psf_spectrum(const Video& psf, const FftShape& s) {
+std::vector<float> psf_spectrum(const Video& psf, const FftShape& s, bool fold_inverse_scale) {
   const Shape& p = psf.shape;
   FftShape one = s;
   one.batches = p.channels;
   one.data_h = one.data_w = 0;  // the shifted PSF fills the whole plane
   std::vector<float> k(one.floats(), 0.f);
   const int cy = p.height / 2, cx = p.width / 2;
-  const float scale = 1.f / (float(s.nx) * float(s.ny));
+  const float scale = fold_inverse_scale ? 1.f / (float(s.nx) * float(s.ny)) : 1.f;
   for (int c = 0; c < p.channels; ++c) {
     float* plane = k.data() + size_t(c) * one.plane_floats();
     for (int y = 0; y < p.height; ++y) {

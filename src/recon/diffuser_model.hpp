@@ -41,8 +41,9 @@ class DiffuserModel final : public LinearOperator {
   std::unique_ptr<FftPlan> plan_;
 };
 
-// The PSF spectrum K on the host: channels planes in the packed layout of `s` (batches
-// ignored). Exposed for tests and the benchmark.
-std::vector<float> psf_spectrum(const Video& psf, const FftShape& s);
+// The PSF spectrum K on the host: channels planes in the packed layout of `s` (batches and
+// data window ignored), the PSF's centre pixel at the origin. With fold_inverse_scale,
+// K = F(h) / (nx ny), else K = F(h). Shared by the ADMM and Wiener solvers and the benchmark.
+std::vector<float> psf_spectrum(const Video& psf, const FftShape& s, bool fold_inverse_scale = true);
 
 }  // namespace stinr
