@@ -14,7 +14,11 @@ struct Tile {
   float scale = 0;  // 0: 1 / max of the tile
 };
 
-// Tiles must share height and channel count (1 or 3; grey tiles beside RGB ones are expanded).
+// Tiles in rows: each inner vector is a row, left to right; rows are stacked top to bottom and
+// may differ in width (the rest is white). Tiles of one row share their height; grey tiles
+// beside RGB ones are expanded. Values in [0, 1] after scaling.
+Video compose_montage(const std::vector<std::vector<Tile>>& rows, int gutter = 4);
+// One row of tiles, written as an 8-bit PNG.
 void write_montage(const std::string& path, const std::vector<Tile>& tiles, int gutter = 4);
 
 }  // namespace stinr

@@ -71,16 +71,31 @@ stinr_cli_test(reconstruct_fista ARGS reconstruct --psf ${T}/sim/psf.png --meas 
   FILES "${T}/rec/frame_000.png|${T}/rec/frame_002.png|${T}/rec.json" ERR "it 15/15")
 stinr_cli_test(reconstruct_fista_avg ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista-avg
   --window 2 --iters 10 --out ${T}/rec_avg RC 0 CLEAN ${T}/rec_avg FILES "${T}/rec_avg/frame_002.png")
-stinr_cli_test(reconstruct_not_yet ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm
+stinr_cli_test(reconstruct_admm ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm --iters 12
+  --out ${T}/rec_admm --gt ${T}/sim/gt --metrics-json ${T}/rec_admm.json RC 0 CLEAN ${T}/rec_admm
+  FILES "${T}/rec_admm/frame_002.png|${T}/rec_admm.json" ERR "it 12/12" OUT "PSNR [0-9.]+ dB")
+stinr_cli_test(reconstruct_wiener ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener
+  --lambda 0.5 --out ${T}/rec_wiener --metrics-json ${T}/rec_wiener.json RC 0 CLEAN ${T}/rec_wiener
+  FILES "${T}/rec_wiener/frame_002.png|${T}/rec_wiener.json" OUT "wiener, 3 frame")
+stinr_cli_test(reconstruct_not_yet ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --out ${T}/rec_bad RC 2 ERR "not implemented yet" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_bad_mu ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm --mu2 0
+  --out ${T}/rec_bad RC 2 ERR "--mu2 must be a finite number > 0" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_bad_lambda ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener
+  --lambda -2 --out ${T}/rec_bad RC 2 ERR "--lambda" ABSENT ${T}/rec_bad)
+stinr_cli_test(montage ARGS montage --rows 2 --out ${T}/montage.png ${T}/sim/gt/frame_000.png ${T}/sim/gt/frame_001.png
+  ${T}/sim/meas/frame_000.png ${T}/sim/meas/frame_001.png RC 0 FILES "${T}/montage.png")
+stinr_cli_test(montage_bad_rows ARGS montage --rows 3 --out ${T}/montage_bad.png ${T}/sim/gt/frame_000.png
+  ${T}/sim/gt/frame_001.png RC 2 ERR "do not split into 3 rows" ABSENT ${T}/montage_bad.png)
 stinr_cli_test(reconstruct_bad_method ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method magic
   --out ${T}/rec_bad RC 2 ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_tv ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista --tv -1
   --out ${T}/rec_bad RC 2 ERR "--tv" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --meas ${T}/sim/meas --method fista
   --out ${T}/rec_bad RC 2 ERR "they must be the same size" ABSENT ${T}/rec_bad)
-set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_not_yet cli_reconstruct_bad_method
-  cli_reconstruct_bad_tv PROPERTIES FIXTURES_REQUIRED sim_hydra)
+set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_admm cli_reconstruct_wiener
+  cli_reconstruct_not_yet cli_reconstruct_bad_mu cli_reconstruct_bad_lambda cli_reconstruct_bad_method
+  cli_reconstruct_bad_tv cli_montage cli_montage_bad_rows PROPERTIES FIXTURES_REQUIRED sim_hydra)
 set_tests_properties(cli_reconstruct_psf_size PROPERTIES FIXTURES_REQUIRED "sim_hydra;demo_pictures")
 # Options from a config file; an unknown key is refused.
 file(WRITE ${T}/good.toml "[reconstruct]\nmethod = \"fista\"\niters = 4\n")

@@ -13,7 +13,9 @@
 #include "core/json.hpp"
 #include "core/threads.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/admm.hpp"
 #include "recon/fista.hpp"
+#include "recon/wiener.hpp"
 #include "sim/scenes.hpp"
 #include "sim/builtin.hpp"
 
@@ -45,31 +47,50 @@ double median_apply_adjoint(Backend& be, const Video& psf, int repeats, double* 
   return t[t.size() / 2];
 }
 
-// Median seconds of one FISTA-TV step (20 FGP iterations) on `frames` frames, after 2 warm-up
-// steps; the power iteration in the constructor is not timed.
-double median_step(Backend& be, const Video& psf, int frames, int steps) {
+template <class Step>
+double median_of(int steps, Backend& be, Step&& step) {
+  std::vector<double> t;
+  for (int i = 0; i < steps; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    step();
+    be.sync();
+    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+  return t[t.size() / 2];
+}
+
+// Median seconds of one iteration of `method` on `frames` frames of hydra, after 2 warm-up
+// iterations (lavapipe compiles shaders at the first dispatch); set-up (FISTA's power
+// iteration, the spectra) is not timed. Wiener: one closed-form solve.
+double median_step(Backend& be, const std::string& method, const Video& psf, int frames, int steps) {
   const Shape& p = psf.shape;
   const Video truth = render_scene("hydra", frames, 1, p.height, p.width, 1);
   DiffuserModel A(be, psf, frames);
   auto x = be.alloc(truth.data.size()), y = be.alloc(truth.data.size());
   be.upload(*x, truth.data.data());
   A.apply(*x, *y);
+  if (method == "admm") {
+    AdmmConfig cfg;
+    cfg.iterations = steps + 2;
+    Admm alg(be, psf, *y, frames, cfg);
+    alg.step();
+    alg.step();
+    return median_of(steps, be, [&] { alg.step(); });
+  }
+  if (method == "wiener") {
+    Wiener wf(be, psf, frames, 1.f);
+    wf.solve(*y, *x);
+    wf.solve(*y, *x);
+    return median_of(steps, be, [&] { wf.solve(*y, *x); });
+  }
   FistaConfig cfg;
   cfg.weight = 3e-4f;
   cfg.iterations = steps + 2;
   Fista f(A, *y, cfg);
   f.step();
   f.step();
-  be.sync();
-  std::vector<double> t;
-  while (!f.done()) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f.step();
-    be.sync();
-    t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-  return t[t.size() / 2];
+  return median_of(steps, be, [&] { f.step(); });
 }
 
 void add_bench_recon(CLI::App& bench, int& exit_code) {
@@ -91,15 +112,15 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
     if (vk.backend->kind() == BackendKind::Vulkan) backends.push_back(vk.backend.get());
     Json rows = Json::array();
     if (!o->json)
-      std::printf("FISTA-TV (20 FGP iterations per prox), median of %d iterations, ms per iteration (cpu: %d threads)\n"
+      std::printf("median of %d iterations, ms per iteration (fista: 20 FGP iterations per prox; wiener: one solve; cpu: %d threads)\n"
                   "%-9s %-10s %-7s %6s %12s %12s\n", o->steps, cpu_threads(), "size", "method", "backend", "frames",
                   "ms/iter", "frames*it/s");
     for (int n : {128, 256}) {
       const Video psf = synthetic_psf(n, n, 1, 1);
-      for (const char* method : {"fista", "fista-avg"}) {
-        const int frames = std::string(method) == "fista" ? o->frames : 1;  // averaged: one image per window
+      for (const char* method : {"fista", "fista-avg", "admm", "wiener"}) {
+        const int frames = std::string(method) == "fista-avg" ? 1 : o->frames;  // averaged: one image per window
         for (Backend* be : backends) {
-          const double s = median_step(*be, psf, frames, o->steps);
+          const double s = median_step(*be, std::string(method) == "fista-avg" ? "fista" : method, psf, frames, o->steps);
           Json r = Json::object();
           r.set("size", std::to_string(n) + "x" + std::to_string(n)).set("method", method).set("backend", be->kind_name());
           r.set("frames", frames).set("seconds_per_iteration", s).set("frame_iterations_per_second", frames / s);

@@ -1,64 +1,69 @@
-// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg --out DIR [--iters N]
-//   [--tv W] [--window W] [--device D] [--downsample K] [--bg B] [--gt DIR] [--metrics-json FILE]
-// The driver: it loads and normalises the data, runs an algorithm object, reports progress and
-// writes the frames (16-bit, one scale for the whole video) and the metrics.
+// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener --out DIR
+//   [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
+//   [--downsample K] [--bg B] [--gt DIR] [--metrics-json FILE]
+// The driver: it loads and normalises the data, runs the method (baselines.hpp), and writes
+// the frames (16-bit, one scale for the whole video) and the metrics.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 
 #include "backend/select.hpp"
+#include "baselines.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
-#include "progress.hpp"
-#include "recon/diffuser_model.hpp"
-#include "recon/fista.hpp"
 
 namespace stinr::cli {
-namespace {
-
-Video frames_of(const Video& v, int first, int count) {
-  Video out(Shape{count, v.shape.channels, v.shape.height, v.shape.width});
-  std::copy(v.plane(first, 0), v.plane(first, 0) + out.data.size(), out.data.begin());
-  return out;
-}
-
-}  // namespace
 
 void add_reconstruct(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("reconstruct", "Reconstruct frames from DiffuserCam measurements");
   struct Opts {
     std::string psf, meas, method, out, device, bg = "none", gt, metrics;
     int iters = 200, window = 0, downsample = 1;
-    float tv = 3e-4f;  // measured on hydra: best compromise at 50 and 1000 photons (docs/baselines.md)
+    float tv = -1, lambda = -1;
+    float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required();
   cmd->add_option("--meas", o->meas, "Measurements: a folder of frames sorted by name, or one file")->required();
-  cmd->add_option("--method", o->method, "fista (frame by frame, TV) | fista-avg (measurements averaged over --window)")
+  cmd->add_option("--method", o->method,
+                  "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "
+                  "2018, TV) | wiener (closed form)")
       ->required();
   cmd->add_option("--out", o->out, "Output folder for frame_000.png ...")->required();
-  cmd->add_option("--iters", o->iters, "Iterations")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--tv", o->tv,
-                  "TV weight mu in 1/2||Ax - y||^2 + mu TV(x), with the PSF summing to 1 and the measurements scaled "
-                  "to a maximum of 1")->capture_default_str();
-  cmd->add_option("--window", o->window, "fista-avg: frames averaged together (0 = all); fista: frames per batch");
+  cmd->add_option("--iters", o->iters, "Iterations (fista, fista-avg, admm)")->check(CLI::Range(1, 1000000))->capture_default_str();
+  CLI::Option* tv_opt = cmd->add_option("--tv", o->tv,
+                  "TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled "
+                  "to a maximum of 1 (default " + num(kDefaultTvFista) + "); admm: the tutorial's tau, the PSF and each "
+                  "frame of unit L2 norm (default " + num(kDefaultTvAdmm) + ")");
+  cmd->add_option("--mu1", o->mu1, "admm: penalty of v = Mx")->capture_default_str();
+  cmd->add_option("--mu2", o->mu2, "admm: penalty of u = Psi x")->capture_default_str();
+  cmd->add_option("--mu3", o->mu3, "admm: penalty of w = x (non-negativity)")->capture_default_str();
+  CLI::Option* lambda_opt = cmd->add_option("--lambda", o->lambda,
+                  "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default " +
+                      num(kDefaultWienerLambda) + ")");
+  cmd->add_option("--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch");
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
   cmd->add_option("--downsample", o->downsample, "Box-downsample PSF and measurements by 2^k")->capture_default_str();
   cmd->add_option("--bg", o->bg, "Background: none | corner | VALUE")->capture_default_str();
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
-  cmd->callback([o, &exit_code] {
+  cmd->callback([o, tv_opt, lambda_opt, &exit_code] {
     // Check every option before reading or writing anything.
-    if (o->method == "admm" || o->method == "wiener" || o->method == "inr")
-      bad_input("--method " + o->method + " is not implemented yet; available: fista, fista-avg");
-    if (o->method != "fista" && o->method != "fista-avg")
-      bad_input("--method '" + o->method + "': expected fista or fista-avg");
-    if (!(o->tv >= 0) || !std::isfinite(o->tv)) bad_input("--tv must be a finite number >= 0");
+    if (o->method == "inr") bad_input("--method inr is not implemented yet; available: fista, fista-avg, admm, wiener");
+    if (!is_baseline(o->method))
+      bad_input("--method '" + o->method + "': expected fista, fista-avg, admm or wiener");
+    // Not given: the method's default (baselines.hpp).
+    const bool tv_given = tv_opt->count() > 0, lambda_given = lambda_opt->count() > 0;
+    if (tv_given && (!(o->tv >= 0) || !std::isfinite(o->tv))) bad_input("--tv must be a finite number >= 0, got " + num(o->tv));
+    if (lambda_given && (!(o->lambda > 0) || !std::isfinite(o->lambda)))
+      bad_input("--lambda must be a finite number > 0, got " + num(o->lambda));
+    for (auto [name, v] : {std::pair{"--mu1", o->mu1}, {"--mu2", o->mu2}, {"--mu3", o->mu3}})
+      if (!(v > 0) || !std::isfinite(v)) bad_input(std::string(name) + " must be a finite number > 0, got " + num(v));
     if (o->window < 0) bad_input("--window must be >= 0");
     const Background bg = parse_background(o->bg);
     DataPair d = load_pair(o->psf, o->meas, {bg, o->downsample});
@@ -75,71 +80,46 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
 
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
-    const Shape& s = d.meas.shape;
-    const int F = s.frames;
-    const bool avg = o->method == "fista-avg";
-    const int window = o->window > 0 ? std::min(o->window, F) : F;
-    Video rec(s);
-    double residual = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    int batches = 0;
-    for (int f0 = 0; f0 < F; f0 += window, ++batches) {
-      const int n = std::min(window, F - f0);
-      Video y = frames_of(d.meas, f0, n);
-      if (avg) {  // the mean of the window's measurements, reconstructed once
-        Video mean(Shape{1, s.channels, s.height, s.width});
-        for (int f = 0; f < n; ++f)
-          for (size_t i = 0; i < mean.data.size(); ++i) mean.data[i] += y.plane(f, 0)[i] / float(n);
-        y = std::move(mean);
-      }
-      DiffuserModel A(be, d.psf, y.shape.frames);
-      auto yb = be.alloc(y.data.size());
-      be.upload(*yb, y.data.data());
-      FistaConfig cfg;
-      cfg.weight = o->tv;
-      cfg.iterations = o->iters;
-      Fista alg(A, *yb, cfg);
-      Progress progress(o->method + " frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1), o->iters,
-                        std::max(1, o->iters / 10));
-      const int loss_every = std::max(1, o->iters / 20);
-      while (!alg.done()) {
-        alg.step();
-        const int it = alg.iteration();
-        progress.update(it, it % loss_every == 0 || alg.done() ? alg.data_residual() : -1);
-      }
-      progress.finish();
-      residual += alg.data_residual();
-      std::vector<float> x(y.data.size());
-      be.download(alg.x(), x.data());
-      for (int f = 0; f < n; ++f) {
-        const float* src = x.data() + (avg ? 0 : size_t(f) * s.channels * s.plane());
-        std::copy(src, src + size_t(s.channels) * s.plane(), rec.plane(f0 + f, 0));
-      }
-    }
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    BaselineSpec spec;
+    spec.method = o->method;
+    spec.iters = o->iters;
+    spec.tv = tv_given ? o->tv : -1;
+    spec.lambda = lambda_given ? o->lambda : -1;
+    spec.mu1 = o->mu1, spec.mu2 = o->mu2, spec.mu3 = o->mu3;
+    spec.window = o->window;
+    const BaselineResult r = run_baseline(be, d.psf, d.meas, spec);
+    // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
+    // clipped at 0 when written; the scale maps the largest value to full scale.
     float xmax = 0;
-    for (float v : rec.data) {
+    for (float v : r.rec.data) {
       if (!std::isfinite(v)) throw Error(ErrorKind::DeviceFailure, "the reconstruction diverged (non-finite values)");
       xmax = std::max(xmax, v);
     }
     const float out_scale = xmax > 0 ? 1.f / xmax : 1.f;
+    const double per_it = r.seconds / (double(r.iterations) * r.batches);
 
     Json m = Json::object();
     m.set("method", o->method).set("backend", be.kind_name()).set("device", be.device_name());
-    m.set("iterations", o->iters).set("tv", double(o->tv)).set("window", window).set("frames", F);
-    m.set("seconds_total", seconds).set("seconds_per_iteration", seconds / (double(o->iters) * batches));
-    m.set("output_scale", double(out_scale)).set("measurement_scale", 1.0 / ymax).set("data_residual", residual);
+    m.set("iterations", r.iterations).set("window", o->window > 0 ? std::min(o->window, d.meas.shape.frames) : d.meas.shape.frames);
+    m.set("frames", d.meas.shape.frames);
+    if (o->method == "wiener") m.set("lambda", double(r.lambda));
+    else m.set("tv", double(r.tv));
+    if (o->method == "admm") m.set("mu1", double(o->mu1)).set("mu2", double(o->mu2)).set("mu3", double(o->mu3));
+    m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
+    m.set("output_scale", double(out_scale)).set("measurement_scale", 1.0 / ymax).set("data_residual", r.residual);
     char quality[96] = "";
     if (!gt.data.empty()) {
-      const VideoMetrics vm = evaluate(gt, rec, true);
+      Video clipped = r.rec;
+      for (auto& v : clipped.data) v = std::max(v, 0.f);
+      const VideoMetrics vm = evaluate(gt, clipped, true);
       m.set("psnr_mean", vm.psnr_mean).set("ssim_mean", vm.ssim_mean).set("eval_scale", vm.scale);
       m.set("psnr_static", vm.static_region.psnr).set("psnr_moving", vm.moving_region.psnr);
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", vm.psnr_mean, vm.ssim_mean);
     }
-    publish_folder(o->out, [&](const std::string& tmp) { write_frames(tmp, rec, 16, out_scale); });
+    publish_folder(o->out, [&](const std::string& tmp) { write_frames(tmp, r.rec, 16, out_scale); });
     if (!o->metrics.empty()) write_text(o->metrics, m.dump() + "\n");
-    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", o->method.c_str(), F,
-                seconds, 1e3 * seconds / (double(o->iters) * batches), quality, o->out.c_str());
+    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", o->method.c_str(),
+                d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, o->out.c_str());
     exit_code = 0;
   });
 }

@@ -12,5 +12,6 @@ void add_bench(CLI::App& app, int& exit_code);
 void add_eval(CLI::App& app, int& exit_code);
 void add_simulate(CLI::App& app, int& exit_code);
 void add_reconstruct(CLI::App& app, int& exit_code);
+void add_montage(CLI::App& app, int& exit_code);
 
 }  // namespace stinr::cli

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   stinr::cli::add_simulate(app, code);
   stinr::cli::add_reconstruct(app, code);
   stinr::cli::add_eval(app, code);
+  stinr::cli::add_montage(app, code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

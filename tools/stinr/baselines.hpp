@@ -1,0 +1,47 @@
+#pragma once
+// The frame-by-frame baselines as one call for the commands that run them (reconstruct, demo,
+// bench): each method's units, defaults, batching over frames and progress in one place. The
+// algorithms themselves are in src/recon and do no I/O.
+#include <string>
+
+#include "backend/backend.hpp"
+#include "core/video.hpp"
+
+namespace stinr::cli {
+
+struct BaselineSpec {
+  std::string method;  // fista | fista-avg | admm | wiener
+  int iters = 200;
+  float tv = -1;       // < 0: the method's default (kDefaultTv*)
+  float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;  // admm (the DiffuserCam tutorial's defaults)
+  float lambda = -1;   // wiener; < 0: kDefaultWienerLambda
+  int window = 0;      // frames per batch (fista, admm, wiener) or averaged together (fista-avg); 0 = all
+  bool progress = true;
+};
+
+// FISTA: mu in 1/2||Ax - y||^2 + mu TV(x), PSF summing to 1 per channel, measurements scaled
+// to a maximum of 1 (measured on the built-in hydra: docs/baselines.md).
+constexpr float kDefaultTvFista = 3e-4f;
+// ADMM: tau in the tutorial's units (PSF and each measurement frame of unit L2 norm). The
+// tutorial's 1e-4 thresholds every gradient to zero on the built-in scenes (tau/mu2 = 10 far
+// above |Psi x|, so any tau >= 1e-5 gives the same image); 1e-7 is the best compromise
+// measured on hydra at 50 and 1000 photons (docs/baselines.md).
+constexpr float kDefaultTvAdmm = 1e-7f;
+// Wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2 with the PSF of unit L2 norm.
+constexpr float kDefaultWienerLambda = 1.f;  // measured on hydra, docs/baselines.md
+
+bool is_baseline(const std::string& method);
+
+struct BaselineResult {
+  Video rec;              // the measurement's shape; scale arbitrary (the writer picks one)
+  double residual = 0;    // the data term each method minimises, summed over batches
+  int batches = 0;
+  int iterations = 0;     // per batch (1 for the closed-form Wiener filter)
+  float tv = 0, lambda = 0;  // the weights used
+  double seconds = 0;
+};
+
+// psf: sum 1 per channel (load_pair); meas: scaled to a maximum of 1.
+BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec);
+
+}  // namespace stinr::cli

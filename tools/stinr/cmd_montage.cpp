@@ -1,0 +1,41 @@
+// stinr montage --out FILE.png IMAGE... [--rows R]
+// Pictures side by side (each scaled to its own maximum), in R rows of equal count: how the
+// pictures in docs/ are made from stinr's outputs.
+#include <cstdio>
+#include <vector>
+
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "io/image_io.hpp"
+#include "io/montage.hpp"
+
+namespace stinr::cli {
+
+void add_montage(CLI::App& app, int& exit_code) {
+  auto* cmd = app.add_subcommand("montage", "Write images side by side into one PNG (each scaled to its maximum)");
+  struct Opts {
+    std::string out;
+    std::vector<std::string> images;
+    int rows = 1;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("--out", o->out, "Output PNG")->required();
+  cmd->add_option("--rows", o->rows, "Rows of tiles (the images are split evenly)")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("images", o->images, "Input images (PNG, TIFF, NPY), in order")->required();
+  cmd->callback([o, &exit_code] {
+    const int n = int(o->images.size());
+    if (n % o->rows != 0) bad_input(std::to_string(n) + " images do not split into " + std::to_string(o->rows) + " rows");
+    std::vector<Video> v;
+    v.reserve(size_t(n));
+    for (const auto& p : o->images) v.push_back(to_unit(read_image(p)));
+    const int per_row = n / o->rows;
+    std::vector<std::vector<Tile>> rows(size_t(o->rows));
+    for (int i = 0; i < n; ++i) rows[size_t(i / per_row)].push_back({&v[size_t(i)], 0, 0.f});
+    const Video m = compose_montage(rows);
+    write_png(o->out, m, 0, 8, 1.f);
+    std::printf("montage: %d image(s) in %d row(s); wrote %s\n", n, o->rows, o->out.c_str());
+    exit_code = 0;
+  });
+}
+
+}  // namespace stinr::cli
