@@ -78,6 +78,8 @@ class Backend {
   virtual void axpby(const AxpbyParams& p, const View& x, const View& y) = 0;
   virtual void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) = 0;
   virtual void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) = 0;
+  virtual void encode(const EncodeParams& p, const View& in, const View& out) = 0;
+  virtual void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) = 0;
   virtual void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) = 0;
   virtual void admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) = 0;
   virtual void admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) = 0;

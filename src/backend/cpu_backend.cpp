@@ -94,6 +94,17 @@ class CpuBackend final : public Backend {
     need(dual_out, 2 * n, "fgp_dual dual_out");
     timed("fgp_dual", [&] { cpu_ref::fgp_dual(p, ptr(dual_in), ptr(x), ptr(dual_out)); });
   }
+  void encode(const EncodeParams& p, const View& in, const View& out) override {
+    need(in, size_t(p.n) * p.dims, "encode in");
+    need(out, size_t(p.n) * p.width(), "encode out");
+    timed("encode", [&] { cpu_ref::encode(p, ptr(in), ptr(out)); });
+  }
+  void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) override {
+    need(in, size_t(p.n) * p.dims, "encode_backward in");
+    need(grad_out, size_t(p.n) * p.width(), "encode_backward grad_out");
+    need(grad_in, size_t(p.n) * p.dims, "encode_backward grad_in");
+    timed("encode_backward", [&] { cpu_ref::encode_backward(p, ptr(in), ptr(grad_out), ptr(grad_in)); });
+  }
   void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) override {
     const size_t n = size_t(p.planes) * p.ny * p.nx;
     need(x, size_t(p.planes) * p.ny * p.stride, "admm_tv x");

@@ -18,6 +18,11 @@ std::string dims(std::initializer_list<long> v) {
   return s;
 }
 
+std::string dims_of_encoding(const EncodeParams& p, float range) {
+  return std::to_string(p.n) + " points x " + std::to_string(p.dims) + " dims, " + std::to_string(p.levels) +
+         " levels, |p| <= " + num(range);
+}
+
 // Random real data in the packed FFT layout inside the data window, zero outside it.
 void fill_fft_real(const FftShape& s, std::vector<float>& v, uint64_t seed) {
   Rng rng(seed);
@@ -127,6 +132,24 @@ std::vector<KernelCase> kernel_cases() {
                         {2 * kplanes * c, Role::In, {}}, {kplanes * c, Role::In, {}}},
                        [x](Backend& be, const std::vector<View>& b) { be.admm_xspec(x, b[0], b[1], b[2], b[3]); }});
     }
+  }
+
+  // The INR's encoding: 1 point, t (1 dim) at the paper's depths, (x', y') at up to 16 levels,
+  // coordinates in [-1, 1] and, to exercise the range reduction, up to |p| = 1000.
+  for (auto [n, dims, levels, range] : {std::array<float, 4>{1, 1, 1, 1}, {1000, 1, 6, 1}, {4099, 2, 10, 1},
+                                        {16384, 2, 16, 1}, {3000, 2, 12, 1000}}) {
+    const EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels)};
+    const size_t np = size_t(p.n) * p.dims, nw = size_t(p.n) * p.width();
+    auto coords = [range](std::vector<float>& d, uint64_t seed) {
+      Rng rng(seed);
+      for (auto& v : d) v = rng.uniform(-range, range);
+    };
+    const std::string v = dims_of_encoding(p, range);
+    cases.push_back({"encode", v, Parity::Exact, 0, "", {{np, Role::In, coords}, {nw, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.encode(p, b[0], b[1]); }});
+    cases.push_back({"encode_backward", v, Parity::Exact, 0, "",
+                     {{np, Role::In, coords}, {nw, Role::In, {}}, {np, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.encode_backward(p, b[0], b[1], b[2]); }});
   }
 
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3

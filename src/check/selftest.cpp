@@ -1,3 +1,4 @@
+#include "check/gradient_check.hpp"
 #include "check/selftest.hpp"
 
 #include <cstdio>
@@ -110,6 +111,23 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
     }
   }
 
+  // Backward kernels against finite differences, on every backend.
+  Json gradients = Json::array();
+  if (wanted("encode"))
+    for (Backend* be : backends)
+      for (const GradientResult& r : gradient_checks(*be, opt.seed)) {
+        Json g = Json::object();
+        g.set("op", r.op).set("backend", r.backend).set("shape", r.variant);
+        g.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
+        gradients.push(g);
+        say(std::string(r.pass ? "  ok    " : "  FAIL  ") + "gradient " + r.op + " " + r.variant + " on " + r.backend +
+            ": error " + sci(r.error));
+        if (!r.pass) {
+          rep.failures++;
+          failures.push("gradient " + r.op + " " + r.variant + " on " + r.backend);
+        }
+      }
+
   const long verr = validation_errors(test);
   if (verr > 0) {
     rep.failures++;
@@ -119,7 +137,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
   rep.json = Json::object();
   rep.json.set("backend", test.kind_name()).set("device", test.device_name()).set("seed", double(opt.seed));
   rep.json.set("kernels", kernels).set("adjoint", adjoint).set("operators", operators);
-  rep.json.set("gradients", Json::array());
+  rep.json.set("gradients", gradients);
   rep.json.set("validation_errors", double(verr)).set("failures", failures).set("pass", rep.pass);
   return rep;
 }

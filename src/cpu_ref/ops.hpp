@@ -17,6 +17,8 @@ void fgp_dual(const FgpDualParams& p, const float* dual_in, const float* x, floa
 void admm_tv(const AdmmTvParams& p, const float* x, float* u, float* eta);
 void admm_v(const AdmmVParams& p, float* mx, const float* y, float* xi, float* v);
 void admm_r(const AdmmRParams& p, float* x, const float* u, const float* eta, float* wr);
+void encode(const EncodeParams& p, const float* in, float* out);
+void encode_backward(const EncodeParams& p, const float* in, const float* grad_out, float* grad_in);
 void admm_xspec(const AdmmXspecParams& p, float* a, float* b, const float* h, const float* rdiv);
 
 // Batched in-place 2-D real FFT on the packed layout of FftShape (our Stockham FFT, fft_plan.hpp).

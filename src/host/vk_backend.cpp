@@ -319,6 +319,12 @@ void VulkanBackend::fgp_primal(const FgpPrimalParams& p, const View& b, const Vi
 void VulkanBackend::fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
   dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
 }
+void VulkanBackend::encode(const EncodeParams& p, const View& in, const View& out) {
+  dispatch("encode", {in, out}, &p, sizeof p, uint64_t(p.n) * p.dims);
+}
+void VulkanBackend::encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
+  dispatch("encode_backward", {in, grad_out, grad_in}, &p, sizeof p, uint64_t(p.n) * p.dims);
+}
 void VulkanBackend::admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
   dispatch("admm_tv", {x, u, eta}, &p, sizeof p, p.nx, p.ny, p.planes);
 }

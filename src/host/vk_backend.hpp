@@ -44,6 +44,8 @@ class VulkanBackend final : public Backend {
   void axpby(const AxpbyParams& p, const View& x, const View& y) override;
   void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override;
   void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override;
+  void encode(const EncodeParams& p, const View& in, const View& out) override;
+  void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) override;
   void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) override;
   void admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) override;
   void admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) override;
