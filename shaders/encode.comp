@@ -11,12 +11,12 @@
 layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer In { float inp[]; };
 layout(std430, binding = 1) writeonly buffer Out { float outp[]; };
-layout(push_constant) uniform PC { STINR_HEADER uint n; uint dims; uint levels; } pc;
+layout(push_constant) uniform PC { STINR_HEADER uint n; uint dims; uint levels; uint stride; } pc;
 
 void main() {
   const uint i = stinr_index();
   if (i >= pc.total) return;
-  const uint D = pc.dims, W = D * (1u + 2u * pc.levels), pt = i / D, d = i % D;
+  const uint D = pc.dims, W = pc.stride != 0u ? pc.stride : D * (1u + 2u * pc.levels), pt = i / D, d = i % D;
   const float v = inp[pc.base0 + i];
   const uint o = pc.base1 + pt * W;
   outp[o + d] = v;

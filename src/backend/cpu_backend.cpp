@@ -96,12 +96,12 @@ class CpuBackend final : public Backend {
   }
   void encode(const EncodeParams& p, const View& in, const View& out) override {
     need(in, size_t(p.n) * p.dims, "encode in");
-    need(out, size_t(p.n) * p.width(), "encode out");
+    need(out, p.span(), "encode out");
     timed("encode", [&] { cpu_ref::encode(p, ptr(in), ptr(out)); });
   }
   void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) override {
     need(in, size_t(p.n) * p.dims, "encode_backward in");
-    need(grad_out, size_t(p.n) * p.width(), "encode_backward grad_out");
+    need(grad_out, p.span(), "encode_backward grad_out");
     need(grad_in, size_t(p.n) * p.dims, "encode_backward grad_in");
     timed("encode_backward", [&] { cpu_ref::encode_backward(p, ptr(in), ptr(grad_out), ptr(grad_in)); });
   }

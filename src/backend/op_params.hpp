@@ -109,16 +109,20 @@ struct AdmmXspecParams {
 // The sinusoidal encoding of the space-time INR, per point (n points of `dims` coordinates,
 // dense, point-major) and level k < levels:
 //   out[i] = [p_0 .. p_(D-1), then for k, for d: sin(2^k pi p_d), cos(2^k pi p_d)],
-// width() = D (1 + 2 L) floats per point, sin and cos from shaders/common/sincos_turns.glsl.
+// width() = D (1 + 2 L) floats per point, sin and cos from shaders/common/sincos_turns.glsl,
+// written in rows of row() = stride floats (0: width()), so an encoding can fill columns of a
+// wider input matrix (the view's offset picks the first column). levels = 0 copies p.
 // encode_backward: dp_d = g[p_d] + sum over k ascending of w_k (g[sin] cos - g[cos] sin),
 // w_k = float(pi) 2^k (doubling is exact), each term rounded in that order.
 struct EncodeParams {
-  uint32_t n, dims, levels;
+  uint32_t n, dims, levels, stride;
   uint32_t width() const { return dims * (1 + 2 * levels); }
+  uint32_t row() const { return stride ? stride : width(); }
+  size_t span() const { return n ? size_t(n - 1) * row() + width() : 0; }  // floats the wide side covers
 };
 
 static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&
-              sizeof(AdmmXspecParams) == 16 && sizeof(EncodeParams) == 12, "push-constant layouts are mirrored in shaders/");
+              sizeof(AdmmXspecParams) == 16 && sizeof(EncodeParams) == 16, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 20 &&
               sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16,

@@ -20,7 +20,7 @@ std::string dims(std::initializer_list<long> v) {
 
 std::string dims_of_encoding(const EncodeParams& p, float range) {
   return std::to_string(p.n) + " points x " + std::to_string(p.dims) + " dims, " + std::to_string(p.levels) +
-         " levels, |p| <= " + num(range);
+         " levels, |p| <= " + num(range) + (p.stride ? ", stride " + std::to_string(p.stride) : "");
 }
 
 // Random real data in the packed FFT layout inside the data window, zero outside it.
@@ -136,16 +136,20 @@ std::vector<KernelCase> kernel_cases() {
 
   // The INR's encoding: 1 point, t (1 dim) at the paper's depths, (x', y') at up to 16 levels,
   // coordinates in [-1, 1] and, to exercise the range reduction, up to |p| = 1000.
-  for (auto [n, dims, levels, range] : {std::array<float, 4>{1, 1, 1, 1}, {1000, 1, 6, 1}, {4099, 2, 10, 1},
-                                        {16384, 2, 16, 1}, {3000, 2, 12, 1000}}) {
-    const EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels)};
-    const size_t np = size_t(p.n) * p.dims, nw = size_t(p.n) * p.width();
+  // Also into columns of a wider matrix (stride > width), and levels = 0 (a strided copy).
+  for (auto [n, dims, levels, range, stride] : {std::array<float, 5>{1, 1, 1, 1, 0}, {1000, 1, 6, 1, 0}, {4099, 2, 10, 1, 0},
+                                                {16384, 2, 16, 1, 0}, {3000, 2, 12, 1000, 0}, {777, 1, 6, 1, 15},
+                                                {500, 2, 0, 1, 15}}) {
+    const EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels), uint32_t(stride)};
+    const size_t np = size_t(p.n) * p.dims, nw = p.span();
     auto coords = [range](std::vector<float>& d, uint64_t seed) {
       Rng rng(seed);
       for (auto& v : d) v = rng.uniform(-range, range);
     };
     const std::string v = dims_of_encoding(p, range);
-    cases.push_back({"encode", v, Parity::Exact, 0, "", {{np, Role::In, coords}, {nw, Role::Out, {}}},
+    // Strided: the columns between rows are the caller's and must come back unchanged (InOut).
+    cases.push_back({"encode", v, Parity::Exact, 0, "",
+                     {{np, Role::In, coords}, {nw, p.stride ? Role::InOut : Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.encode(p, b[0], b[1]); }});
     cases.push_back({"encode_backward", v, Parity::Exact, 0, "",
                      {{np, Role::In, coords}, {nw, Role::In, {}}, {np, Role::Out, {}}},

@@ -17,7 +17,7 @@ constexpr float kPi = 3.14159265358979f;
 }  // namespace
 
 void encode(const EncodeParams& p, const float* in, float* out) {
-  const size_t D = p.dims, W = p.width();
+  const size_t D = p.dims, W = p.row();
   parallel_for(size_t(p.n) * D, [&](size_t i0, size_t i1) {
     for (size_t i = i0; i < i1; ++i) {
       const size_t pt = i / D, d = i % D;
@@ -36,7 +36,7 @@ void encode(const EncodeParams& p, const float* in, float* out) {
 }
 
 void encode_backward(const EncodeParams& p, const float* in, const float* grad_out, float* grad_in) {
-  const size_t D = p.dims, W = p.width();
+  const size_t D = p.dims, W = p.row();
   parallel_for(size_t(p.n) * D, [&](size_t i0, size_t i1) {
     for (size_t i = i0; i < i1; ++i) {
       const size_t pt = i / D, d = i % D;
