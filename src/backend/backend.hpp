@@ -78,6 +78,13 @@ class Backend {
   virtual void axpby(const AxpbyParams& p, const View& x, const View& y) = 0;
   virtual void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) = 0;
   virtual void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) = 0;
+  virtual void mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) = 0;
+  virtual void mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
+                                 const View& din) = 0;
+  virtual void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) = 0;
+  virtual void inr_output(const InrOutputParams& p, const View& z, const View& img) = 0;
+  virtual void inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) = 0;
+  virtual void adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) = 0;
   virtual void encode(const EncodeParams& p, const View& in, const View& out) = 0;
   virtual void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) = 0;
   virtual void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) = 0;

@@ -94,6 +94,41 @@ class CpuBackend final : public Backend {
     need(dual_out, 2 * n, "fgp_dual dual_out");
     timed("fgp_dual", [&] { cpu_ref::fgp_dual(p, ptr(dual_in), ptr(x), ptr(dual_out)); });
   }
+  void mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) override {
+    need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_forward in");
+    need(weights, p.weights(), "mlp_forward weights");
+    need(out, rows(p.n, p.out_stride, p.out_dim), "mlp_forward out");
+    timed("mlp_forward", [&] { cpu_ref::mlp_forward(p, ptr(in), ptr(weights), ptr(out)); });
+  }
+  void mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
+                         const View& din) override {
+    need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_data dout");
+    need(weights, p.weights(), "mlp_backward_data weights");
+    need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data in");
+    need(din, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data din");
+    timed("mlp_backward_data", [&] { cpu_ref::mlp_backward_data(p, ptr(dout), ptr(weights), ptr(in), ptr(din)); });
+  }
+  void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) override {
+    need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_weights dout");
+    need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_weights in");
+    need(grad, size_t(p.out_dim) * (p.in_dim + 1), "mlp_backward_weights grad");
+    timed("mlp_backward_weights", [&] { cpu_ref::mlp_backward_weights(p, ptr(dout), ptr(in), ptr(grad)); });
+  }
+  void inr_output(const InrOutputParams& p, const View& z, const View& img) override {
+    need(z, size_t(p.n) * p.channels, "inr_output z");
+    need(img, size_t(p.n) * p.channels, "inr_output img");
+    timed("inr_output", [&] { cpu_ref::inr_output(p, ptr(z), ptr(img)); });
+  }
+  void inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) override {
+    need(z, size_t(p.n) * p.channels, "inr_output_backward z");
+    need(dimg, size_t(p.n) * p.channels, "inr_output_backward dimg");
+    need(dz, size_t(p.n) * p.channels, "inr_output_backward dz");
+    timed("inr_output_backward", [&] { cpu_ref::inr_output_backward(p, ptr(z), ptr(dimg), ptr(dz)); });
+  }
+  void adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) override {
+    for (const View* b : {&grad, &param, &m, &v}) need(*b, p.n, "adam buffer");
+    timed("adam", [&] { cpu_ref::adam(p, ptr(grad), ptr(param), ptr(m), ptr(v)); });
+  }
   void encode(const EncodeParams& p, const View& in, const View& out) override {
     need(in, size_t(p.n) * p.dims, "encode in");
     need(out, p.span(), "encode out");
@@ -151,6 +186,7 @@ class CpuBackend final : public Backend {
   }
 
  private:
+  static size_t rows(uint32_t n, uint32_t stride, uint32_t width) { return n ? size_t(n - 1) * stride + width : 0; }
   static void need(const View& v, size_t n, const char* what) {
     if (v.count < n)
       bad_input(std::string("cpu backend: ") + what + " view holds " + std::to_string(v.count) +

@@ -121,6 +121,42 @@ struct EncodeParams {
   size_t span() const { return n ? size_t(n - 1) * row() + width() : 0; }  // floats the wide side covers
 };
 
+// One dense layer of an MLP over n points, point-major activations (row n of a matrix of
+// in_stride / out_stride floats). Parameters: W (out_dim x in_dim, row-major) then b (out_dim),
+// contiguous. Every sum runs in ascending index order, each product and sum rounded on its own.
+// mlp_forward: out[n][j] = act(b[j] + sum_i W[j][i] in[n][i]), act = ReLU when relu != 0.
+struct MlpParams {
+  uint32_t n, in_dim, out_dim, in_stride, out_stride, relu;
+  size_t weights() const { return size_t(out_dim) * (in_dim + 1); }
+};
+// mlp_backward_data: din[n][i] = sum_j W[j][i] dout[n][j], then 0 where relu != 0 and the
+// layer's input activation a[n][i] <= 0 (the ReLU of the layer below). Same MlpParams.
+// mlp_backward_weights: dW[j][i] = sum_n dout[n][j] in[n][i], db[j] = sum_n dout[n][j], the
+// sums over n ascending, added to the gradient buffer's old value when accumulate != 0
+// (grad + sum, once), so batches of frames reduce in a fixed order.
+struct MlpGradParams {
+  uint32_t n, in_dim, out_dim, in_stride, out_stride, accumulate;
+};
+// The INR's output activation, which maps the Object MLP's z (n points x channels,
+// point-major) to planar images (channels x n): img[c][k] = scale * s(z[k][c]) with
+// s(z) = 1/2 + z / (2 sqrt(1 + z^2)), a sigmoid-shaped map onto (0, 1) built from sqrt and
+// division only, so it is exact on every backend (exp is not correctly rounded on GPUs).
+// inr_output_backward: dz[k][c] = dimg[c][k] * scale / (2 (1 + z^2) sqrt(1 + z^2)).
+struct InrOutputParams {
+  uint32_t n, channels;
+  float scale;
+};
+// adam: for i < n, with g the gradient:
+//   m = b1 m + (1 - b1) g;  v = b2 v + (1 - b2) g g;  p = p - lr (m c1) / (sqrt(v c2) + eps),
+// c1 = 1 / (1 - b1^t), c2 = 1 / (1 - b2^t) (bias corrections, computed on the host).
+struct AdamParams {
+  uint32_t n;
+  float lr, b1, b2, eps, c1, c2;
+};
+
+static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(InrOutputParams) == 12 &&
+              sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
+
 static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&
               sizeof(AdmmXspecParams) == 16 && sizeof(EncodeParams) == 16, "push-constant layouts are mirrored in shaders/");
 

@@ -156,6 +156,57 @@ std::vector<KernelCase> kernel_cases() {
                      [p](Backend& be, const std::vector<View>& b) { be.encode_backward(p, b[0], b[1], b[2]); }});
   }
 
+  // MLP layers at the paper's shapes (Object MLP: encoding -> 256, 256 -> 256, 256 -> C; Motion
+  // MLP: 2 + encoded t -> 64, 64 -> 2), a 1x1x1 layer, and strided rows (the output then
+  // keeps the caller's values between rows: InOut).
+  for (auto [n, in, out, relu, pad] : {std::array<uint32_t, 5>{1, 1, 1, 1, 0}, {1000, 34, 256, 1, 0},
+                                       {777, 256, 256, 1, 0}, {300, 256, 3, 0, 0}, {513, 15, 64, 1, 3},
+                                       {129, 64, 2, 0, 5}}) {
+    const MlpParams p{n, in, out, in + pad, out + pad, relu};
+    const size_t ni = size_t(n - 1) * p.in_stride + in, no = size_t(n - 1) * p.out_stride + out;
+    const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(out) +
+                          (relu ? " relu" : "") + (pad ? " strided" : "");
+    const Role out_role = pad ? Role::InOut : Role::Out;
+    cases.push_back({"mlp_forward", v, Parity::Exact, 0, "",
+                     {{ni, Role::In, {}}, {p.weights(), Role::In, {}}, {no, out_role, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.mlp_forward(p, b[0], b[1], b[2]); }});
+    cases.push_back({"mlp_backward_data", v, Parity::Exact, 0, "",
+                     {{no, Role::In, {}}, {p.weights(), Role::In, {}}, {ni, Role::In, {}}, {ni, out_role, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.mlp_backward_data(p, b[0], b[1], b[2], b[3]); }});
+    for (uint32_t acc : {0u, 1u}) {
+      const MlpGradParams g{n, in, out, in + pad, out + pad, acc};
+      cases.push_back({"mlp_backward_weights", v + (acc ? " accumulate" : ""), Parity::Exact, 0, "",
+                       {{no, Role::In, {}}, {ni, Role::In, {}}, {p.weights(), acc ? Role::InOut : Role::Out, {}}},
+                       [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
+    }
+  }
+  // The output activation, z from -8 to 8 (saturation on both sides) at 1 and 3 channels.
+  for (auto [n, ch] : {std::array<uint32_t, 2>{1, 1}, {4099, 1}, {1000, 3}}) {
+    const InrOutputParams p{n, ch, 1.7f};
+    const size_t e = size_t(n) * ch;
+    auto wide = [](std::vector<float>& d, uint64_t seed) {
+      Rng rng(seed);
+      for (auto& x : d) x = rng.uniform(-8.f, 8.f);
+    };
+    const std::string v = std::to_string(n) + " x " + std::to_string(ch);
+    cases.push_back({"inr_output", v, Parity::Exact, 0, "", {{e, Role::In, wide}, {e, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.inr_output(p, b[0], b[1]); }});
+    cases.push_back({"inr_output_backward", v, Parity::Exact, 0, "",
+                     {{e, Role::In, wide}, {e, Role::In, {}}, {e, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.inr_output_backward(p, b[0], b[1], b[2]); }});
+  }
+  // Adam at step 1 and step 1000 (bias corrections 10 / 1000 and 1.58 / 1.58), v >= 0.
+  for (auto [n, c1, c2] : {std::array<float, 3>{1, 10.f, 1000.f}, {100003, 1.58f, 1.58f}}) {
+    const AdamParams p{uint32_t(n), 1e-3f, 0.9f, 0.999f, 1e-8f, c1, c2};
+    auto nonneg = [](std::vector<float>& d, uint64_t seed) {
+      Rng rng(seed);
+      for (auto& x : d) x = rng.uniform(0.f, 1.f);
+    };
+    cases.push_back({"adam", "n=" + std::to_string(p.n) + " c1=" + num(c1), Parity::Exact, 0, "",
+                     {{p.n, Role::In, {}}, {p.n, Role::InOut, {}}, {p.n, Role::InOut, {}}, {p.n, Role::InOut, nonneg}},
+                     [p](Backend& be, const std::vector<View>& b) { be.adam(p, b[0], b[1], b[2], b[3]); }});
+  }
+
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3
   // channels), and 1024x768's 2048x1536. A size with a factor of 17 is refused by the plan.
   // The last two have a data window, as the forward model uses them: zero input outside it,

@@ -17,6 +17,12 @@ void fgp_dual(const FgpDualParams& p, const float* dual_in, const float* x, floa
 void admm_tv(const AdmmTvParams& p, const float* x, float* u, float* eta);
 void admm_v(const AdmmVParams& p, float* mx, const float* y, float* xi, float* v);
 void admm_r(const AdmmRParams& p, float* x, const float* u, const float* eta, float* wr);
+void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out);
+void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din);
+void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad);
+void inr_output(const InrOutputParams& p, const float* z, float* img);
+void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);
+void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);
 void encode(const EncodeParams& p, const float* in, float* out);
 void encode_backward(const EncodeParams& p, const float* in, const float* grad_out, float* grad_in);
 void admm_xspec(const AdmmXspecParams& p, float* a, float* b, const float* h, const float* rdiv);

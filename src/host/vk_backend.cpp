@@ -319,6 +319,25 @@ void VulkanBackend::fgp_primal(const FgpPrimalParams& p, const View& b, const Vi
 void VulkanBackend::fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
   dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
 }
+void VulkanBackend::mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
+  dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, p.out_dim, p.n, 1);
+}
+void VulkanBackend::mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
+                                      const View& din) {
+  dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, p.in_dim, p.n, 1);
+}
+void VulkanBackend::mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
+  dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, p.in_dim + 1, p.out_dim, 1);
+}
+void VulkanBackend::inr_output(const InrOutputParams& p, const View& z, const View& img) {
+  dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
+}
+void VulkanBackend::inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) {
+  dispatch("inr_output_backward", {z, dimg, dz}, &p, sizeof p, uint64_t(p.n) * p.channels);
+}
+void VulkanBackend::adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) {
+  dispatch("adam", {grad, param, m, v}, &p, sizeof p, p.n);
+}
 void VulkanBackend::encode(const EncodeParams& p, const View& in, const View& out) {
   dispatch("encode", {in, out}, &p, sizeof p, uint64_t(p.n) * p.dims);
 }

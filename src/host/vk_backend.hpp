@@ -44,6 +44,13 @@ class VulkanBackend final : public Backend {
   void axpby(const AxpbyParams& p, const View& x, const View& y) override;
   void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override;
   void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override;
+  void mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) override;
+  void mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
+                         const View& din) override;
+  void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) override;
+  void inr_output(const InrOutputParams& p, const View& z, const View& img) override;
+  void inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) override;
+  void adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) override;
   void encode(const EncodeParams& p, const View& in, const View& out) override;
   void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) override;
   void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) override;
