@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "core/rng.hpp"
 
@@ -51,6 +52,120 @@ GradientResult check_encode(Backend& be, const EncodeParams& p, double h, double
   return r;
 }
 
+double dot(const std::vector<float>& a, const std::vector<float>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size(); ++i) s += double(a[i]) * b[i];
+  return s;
+}
+
+// Compares `grad` with a fourth-order central difference of loss(v) over the coordinates
+// `coords` of v (loss evaluated with v[i] replaced), step h.
+GradientResult compare(const std::vector<float>& v, const std::vector<float>& grad, const std::vector<size_t>& coords,
+                       double h, const std::function<double(const std::vector<float>&)>& loss) {
+  double err = 0, mx = 0;
+  std::vector<float> w = v;
+  for (size_t i : coords) {
+    auto at = [&](double d) {
+      w[i] = float(double(v[i]) + d);
+      const double l = loss(w);
+      w[i] = v[i];
+      return l;
+    };
+    const double num = (-at(2 * h) + 8 * at(h) - 8 * at(-h) + at(-2 * h)) / (12 * h);
+    err = std::max(err, std::fabs(grad[i] - num));
+    mx = std::max(mx, std::fabs(num));
+  }
+  GradientResult r;
+  r.error = mx > 0 ? err / mx : err;
+  return r;
+}
+
+std::vector<size_t> every(size_t n, size_t step) {
+  std::vector<size_t> c;
+  for (size_t i = 0; i < n; i += step) c.push_back(i);
+  return c;
+}
+
+// One layer: L(in, W) = <g, layer(relu(in); W)>, relu applied to the input on the host
+// (the ReLU of the layer below, whose mask mlp_backward_data applies). The inputs keep
+// |in| >= 0.125 so no step crosses the kink; L is then linear in each coordinate and the
+// difference exact up to rounding. Checks mlp_backward_data (dL/din) and
+// mlp_backward_weights (dL/dW, dL/db).
+std::vector<GradientResult> check_mlp(Backend& be, uint32_t n, uint32_t in, uint32_t out, uint64_t seed) {
+  const MlpParams p{n, in, out, in, out, 0};
+  Rng rng(seed);
+  std::vector<float> x(size_t(n) * in), w(p.weights()), g(size_t(n) * out);
+  for (auto& v : x) v = (rng.uniform() < 0.5f ? -1.f : 1.f) * rng.uniform(0.125f, 1.f);
+  for (auto& v : w) v = rng.uniform(-1.f, 1.f);
+  for (auto& v : g) v = rng.uniform(-1.f, 1.f);
+  auto xb = be.alloc(x.size()), rb = be.alloc(x.size()), wb = be.alloc(w.size()), gb = be.alloc(g.size());
+  auto ob = be.alloc(g.size()), db = be.alloc(x.size()), dwb = be.alloc(w.size());
+  std::vector<float> relu_x(x.size()), o(g.size()), dx(x.size()), dw(w.size());
+  auto relu = [](const std::vector<float>& a) {
+    std::vector<float> r(a);
+    for (auto& v : r) v = v > 0.f ? v : 0.f;
+    return r;
+  };
+  relu_x = relu(x);
+  be.upload(*xb, x.data());
+  be.upload(*rb, relu_x.data());
+  be.upload(*wb, w.data());
+  be.upload(*gb, g.data());
+  MlpParams bd = p;
+  bd.relu = 1;  // mask by the input activation: relu(x) > 0 exactly where x > 0
+  be.mlp_backward_data(bd, *gb, *wb, *rb, *db);
+  be.mlp_backward_weights({n, in, out, in, out, 0}, *gb, *rb, *dwb);
+  be.download(*db, dx.data());
+  be.download(*dwb, dw.data());
+  auto loss = [&](const std::vector<float>& xs, const std::vector<float>& ws) {
+    const std::vector<float> rx = relu(xs);
+    be.upload(*rb, rx.data());
+    be.upload(*wb, ws.data());
+    be.mlp_forward(p, *rb, *wb, *ob);
+    be.download(*ob, o.data());
+    return dot(g, o);
+  };
+  const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(out);
+  GradientResult rd = compare(x, dx, every(x.size(), 1), std::ldexp(1.0, -6),
+                              [&](const std::vector<float>& xs) { return loss(xs, w); });
+  GradientResult rw = compare(w, dw, every(w.size(), 3), std::ldexp(1.0, -6),
+                              [&](const std::vector<float>& ws) { return loss(x, ws); });
+  rd.op = "mlp_backward_data", rw.op = "mlp_backward_weights";
+  for (GradientResult* r : {&rd, &rw}) {
+    r->variant = v;
+    r->backend = be.kind_name();
+    r->tolerance = 1e-4;  // linear: only float rounding, ~2^-24 |L| / h
+    r->pass = std::isfinite(r->error) && r->error <= r->tolerance;
+  }
+  return {rd, rw};
+}
+
+// The output activation: L(z) = <g, inr_output(z)>, smooth; z over [-4, 4].
+GradientResult check_inr_output(Backend& be, uint32_t n, uint32_t ch, uint64_t seed) {
+  const InrOutputParams p{n, ch, 1.3f};
+  Rng rng(seed);
+  std::vector<float> z(size_t(n) * ch), g(z.size()), dz(z.size()), img(z.size());
+  for (auto& v : z) v = std::ldexp(std::round(std::ldexp(rng.uniform(-4.f, 4.f), 16)), -16);  // exact steps
+  for (auto& v : g) v = rng.uniform(-1.f, 1.f);
+  auto zb = be.alloc(z.size()), gb = be.alloc(z.size()), ob = be.alloc(z.size());
+  be.upload(*zb, z.data());
+  be.upload(*gb, g.data());
+  be.inr_output_backward(p, *zb, *gb, *ob);
+  be.download(*ob, dz.data());
+  GradientResult r = compare(z, dz, every(z.size(), 1), std::ldexp(1.0, -5), [&](const std::vector<float>& zs) {
+    be.upload(*zb, zs.data());
+    be.inr_output(p, *zb, *ob);
+    be.download(*ob, img.data());
+    return dot(g, img);
+  });
+  r.op = "inr_output_backward";
+  r.variant = std::to_string(n) + " x " + std::to_string(ch);
+  r.backend = be.kind_name();
+  r.tolerance = 1e-4;  // h = 2^-5: truncation h^4 |f^(5)| / 30 ~ 3e-7; rounding of img ~ 2^-24 / h ~ 5e-6
+  r.pass = std::isfinite(r.error) && r.error <= r.tolerance;
+  return r;
+}
+
 }  // namespace
 
 std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
@@ -62,6 +177,9 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
   out.push_back(check_encode(be, {7, 1, 6}, std::ldexp(1.0, -10), 2e-4, seed));
   out.push_back(check_encode(be, {5, 2, 10}, std::ldexp(1.0, -13), 2e-4, seed + 1));
   out.push_back(check_encode(be, {3, 2, 16}, std::ldexp(1.0, -19), 2e-4, seed + 2));
+  for (const auto& r : check_mlp(be, 5, 7, 6, seed + 3)) out.push_back(r);
+  for (const auto& r : check_mlp(be, 3, 15, 2, seed + 4)) out.push_back(r);
+  out.push_back(check_inr_output(be, 9, 3, seed + 5));
   return out;
 }
 

@@ -113,7 +113,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
 
   // Backward kernels against finite differences, on every backend.
   Json gradients = Json::array();
-  if (wanted("encode"))
+  if (wanted("encode") || wanted("mlp") || wanted("inr_output") || wanted("gradient"))
     for (Backend* be : backends)
       for (const GradientResult& r : gradient_checks(*be, opt.seed)) {
         Json g = Json::object();
