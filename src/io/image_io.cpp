@@ -54,7 +54,12 @@ std::vector<std::string> list_frames(const std::string& dir) {
     if (e.is_regular_file() && supported(lower_ext(e.path().string()))) files.push_back(e.path().string());
   if (ec) bad_input(dir + ": cannot list folder (" + ec.message() + ")");
   std::sort(files.begin(), files.end());
-  return files;
+  // A folder stinr wrote holds frame_*.png beside other pictures (trajectories.png): where
+  // frame_ files exist, they are the frames.
+  std::vector<std::string> named;
+  for (const auto& f : files)
+    if (fs::path(f).filename().string().rfind("frame_", 0) == 0) named.push_back(f);
+  return named.empty() ? files : named;
 }
 
 Video read_frames(const std::string& path) {

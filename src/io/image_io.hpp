@@ -18,7 +18,9 @@ namespace stinr {
 Video read_image(const std::string& path);
 
 // A file (as read_image) or a folder of frames sorted by name, each a single frame of the same
-// shape. Files in the folder with other extensions are ignored; none at all is an error.
+// shape. Files in the folder with other extensions are ignored; none at all is an error. If
+// any file is named frame_*, only those are frames (stinr's output folders also hold pictures
+// such as trajectories.png).
 Video read_frames(const std::string& path);
 
 // Writes every frame as dir/frame_000.png, frame_001.png, ... (more digits when there are more

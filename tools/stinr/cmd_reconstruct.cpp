@@ -9,6 +9,7 @@
 
 #include "backend/select.hpp"
 #include "baselines.hpp"
+#include "inr_run.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -26,16 +27,31 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     int iters = 200, window = 0, downsample = 1;
     float tv = -1, lambda = -1;
     float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;
+    std::string preset = "paper";
+    int frames_per_step = -1, enc_max_freq = -1;
+    uint64_t seed = 1;
+    float lr_object = -1, lr_motion = -1;
+    int t_levels = -1;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required();
   cmd->add_option("--meas", o->meas, "Measurements: a folder of frames sorted by name, or one file")->required();
   cmd->add_option("--method", o->method,
                   "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "
-                  "2018, TV) | wiener (closed form)")
+                  "2018, TV) | wiener (closed form) | inr (the space-time INR)")
       ->required();
   cmd->add_option("--out", o->out, "Output folder for frame_000.png ...")->required();
-  cmd->add_option("--iters", o->iters, "Iterations (fista, fista-avg, admm)")->check(CLI::Range(1, 1000000))->capture_default_str();
+  CLI::Option* iters_opt = cmd->add_option("--iters", o->iters, "Iterations (fista, fista-avg, admm; inr: steps, default the preset's)")
+      ->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--preset", o->preset, "inr: paper (Motion 2x64, Object 8x256) | small (2x32, 4x64) | tiny (2x16, 2x32)")
+      ->capture_default_str();
+  cmd->add_option("--frames-per-step", o->frames_per_step, "inr: frames per optimisation step (default the preset's)");
+  cmd->add_option("--enc-max-freq", o->enc_max_freq,
+                  "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
+  cmd->add_option("--lr-object", o->lr_object, "inr: Adam learning rate of the Object MLP (default the preset's)");
+  cmd->add_option("--lr-motion", o->lr_motion, "inr: Adam learning rate of the Motion MLP (default the preset's)");
+  cmd->add_option("--t-levels", o->t_levels, "inr: levels of the time encoding (default the preset's)");
+  cmd->add_option("--seed", o->seed, "inr: seed of the initialisation and of the frame order")->capture_default_str();
   CLI::Option* tv_opt = cmd->add_option("--tv", o->tv,
                   "TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled "
                   "to a maximum of 1 (default " + num(kDefaultTvFista) + "); admm: the tutorial's tau, the PSF and each "
@@ -52,11 +68,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--bg", o->bg, "Background: none | corner | VALUE")->capture_default_str();
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
-  cmd->callback([o, tv_opt, lambda_opt, &exit_code] {
+  cmd->callback([o, tv_opt, lambda_opt, iters_opt, &exit_code] {
     // Check every option before reading or writing anything.
-    if (o->method == "inr") bad_input("--method inr is not implemented yet; available: fista, fista-avg, admm, wiener");
-    if (!is_baseline(o->method))
-      bad_input("--method '" + o->method + "': expected fista, fista-avg, admm or wiener");
+    const bool inr = o->method == "inr";
+    if (!inr && !is_baseline(o->method))
+      bad_input("--method '" + o->method + "': expected fista, fista-avg, admm, wiener or inr");
+    if (inr) inr_preset(o->preset);  // a bad name fails here, before anything is read
     // Not given: the method's default (baselines.hpp).
     const bool tv_given = tv_opt->count() > 0, lambda_given = lambda_opt->count() > 0;
     if (tv_given && (!(o->tv >= 0) || !std::isfinite(o->tv))) bad_input("--tv must be a finite number >= 0, got " + num(o->tv));
@@ -80,14 +97,35 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
 
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
-    BaselineSpec spec;
-    spec.method = o->method;
-    spec.iters = o->iters;
-    spec.tv = tv_given ? o->tv : -1;
-    spec.lambda = lambda_given ? o->lambda : -1;
-    spec.mu1 = o->mu1, spec.mu2 = o->mu2, spec.mu3 = o->mu3;
-    spec.window = o->window;
-    const BaselineResult r = run_baseline(be, d.psf, d.meas, spec);
+    BaselineResult r;
+    InrResult ir;
+    if (inr) {
+      InrSpec spec;
+      spec.preset = o->preset;
+      spec.iters = iters_opt->count() > 0 ? o->iters : -1;
+      spec.frames_per_step = o->frames_per_step;
+      spec.window = o->window;
+      spec.enc_max_freq = o->enc_max_freq;
+      spec.seed = o->seed;
+      spec.lr_object = o->lr_object;
+      spec.lr_motion = o->lr_motion;
+      spec.t_levels = o->t_levels;
+      ir = run_inr(be, d.psf, d.meas, spec);
+      r.rec = ir.rec;
+      r.seconds = ir.seconds;
+      r.iterations = ir.steps / std::max(1, ir.windows);
+      r.batches = ir.windows;
+      r.residual = ir.final_loss;
+    } else {
+      BaselineSpec spec;
+      spec.method = o->method;
+      spec.iters = o->iters;
+      spec.tv = tv_given ? o->tv : -1;
+      spec.lambda = lambda_given ? o->lambda : -1;
+      spec.mu1 = o->mu1, spec.mu2 = o->mu2, spec.mu3 = o->mu3;
+      spec.window = o->window;
+      r = run_baseline(be, d.psf, d.meas, spec);
+    }
     // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
     // clipped at 0 when written; the scale maps the largest value to full scale.
     float xmax = 0;
@@ -103,7 +141,14 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     m.set("iterations", r.iterations).set("window", o->window > 0 ? std::min(o->window, d.meas.shape.frames) : d.meas.shape.frames);
     m.set("frames", d.meas.shape.frames);
     if (o->method == "wiener") m.set("lambda", double(r.lambda));
-    else m.set("tv", double(r.tv));
+    else if (!inr) m.set("tv", double(r.tv));
+    if (inr) {
+      const InrConfig& c = ir.config;
+      m.set("preset", o->preset).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
+      m.set("frames_per_step", c.frames_per_step).set("enc_levels", c.enc_levels).set("enc_max_freq", 1 << std::max(0, c.enc_levels - 1));
+      m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
+      m.set("inr_output_scale", double(c.output_scale)).set("seed", double(o->seed));
+    }
     if (o->method == "admm") m.set("mu1", double(o->mu1)).set("mu2", double(o->mu2)).set("mu3", double(o->mu3));
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
     m.set("output_scale", double(out_scale)).set("measurement_scale", 1.0 / ymax).set("data_residual", r.residual);
@@ -116,7 +161,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("psnr_static", vm.static_region.psnr).set("psnr_moving", vm.moving_region.psnr);
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", vm.psnr_mean, vm.ssim_mean);
     }
-    publish_folder(o->out, [&](const std::string& tmp) { write_frames(tmp, r.rec, 16, out_scale); });
+    publish_folder(o->out, [&](const std::string& tmp) {
+      write_frames(tmp, r.rec, 16, out_scale);
+      if (inr) write_trajectories(tmp, ir);
+    });
     if (!o->metrics.empty()) write_text(o->metrics, m.dump() + "\n");
     std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", o->method.c_str(),
                 d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, o->out.c_str());

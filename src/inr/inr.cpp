@@ -1,0 +1,312 @@
+#include "inr/inr.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+
+namespace stinr {
+
+InrConfig inr_preset(const std::string& name) {
+  InrConfig c;
+  if (name == "paper") return c;
+  if (name == "small") {
+    c.motion_width = 32, c.object_width = 64, c.object_depth = 4;
+    return c;
+  }
+  if (name == "tiny") {
+    c.motion_width = 16, c.object_width = 32, c.object_depth = 2;
+    return c;
+  }
+  bad_input("--preset '" + name + "' does not exist; presets: paper, small, tiny");
+}
+
+namespace {
+constexpr uint32_t kMaxPoints = 65535u * 4u;  // the 2-D dispatch of the MLP kernels: 4 points per workgroup row
+}
+
+Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg) : be_(be), cfg_(cfg) {
+  const Shape& s = meas.shape;
+  if (s.frames < 1) bad_input("INR: no measurement frames");
+  if (psf.shape.height != s.height || psf.shape.width != s.width)
+    bad_input("INR: the PSF is " + psf.shape.str() + " but the measurements are " + s.str());
+  if (cfg.motion_width < 1 || cfg.motion_depth < 1 || cfg.object_width < 1 || cfg.object_depth < 1)
+    bad_input("INR: widths and depths must be >= 1");
+  if (cfg.enc_levels < 0 || cfg.enc_levels > 24 || cfg.t_levels < 0 || cfg.t_levels > 24)
+    bad_input("INR: encoding levels must be 0..24");
+  if (cfg.frames_per_step < 1) bad_input("INR: frames per step must be >= 1");
+  if (cfg.iterations < 0) bad_input("INR: iterations must be >= 0");
+  for (float v : {cfg.lr_object, cfg.lr_motion, cfg.lr_decay, cfg.output_scale})
+    if (!(v > 0) || !std::isfinite(v)) bad_input("INR: learning rates, decay and output scale must be finite and > 0");
+  if (size_t(s.height) * s.width > kMaxPoints)
+    bad_input("INR: frames of " + std::to_string(s.height) + "x" + std::to_string(s.width) + " exceed " +
+              std::to_string(kMaxPoints) + " pixels (use --downsample)");
+  shape_ = s;
+  N_ = uint32_t(s.height) * uint32_t(s.width);
+  motion_in_width_ = 2 + (1 + 2 * uint32_t(cfg.t_levels));
+  object_in_width_ = 2 * (1 + 2 * uint32_t(cfg.enc_levels));
+
+  // Layers and the flat parameter buffer: Motion MLP first, then Object MLP.
+  auto add = [&](std::vector<Layer>& net, uint32_t in, uint32_t out, bool relu) {
+    net.push_back({in, out, n_params_, relu});
+    n_params_ += size_t(out) * (in + 1);
+  };
+  uint32_t in = motion_in_width_;
+  for (int l = 0; l < cfg.motion_depth; ++l, in = uint32_t(cfg.motion_width)) add(motion_, in, uint32_t(cfg.motion_width), true);
+  add(motion_, in, 2, false);
+  n_motion_params_ = n_params_;
+  in = object_in_width_;
+  for (int l = 0; l < cfg.object_depth; ++l, in = uint32_t(cfg.object_width)) add(object_, in, uint32_t(cfg.object_width), true);
+  add(object_, in, uint32_t(s.channels), false);
+
+  // Seeded initialisation: He-uniform for ReLU layers (variance 2 / in), biases 0; the Object
+  // MLP's last layer U(-1/sqrt(in), 1/sqrt(in)); the Motion MLP's last layer 0, so motion
+  // starts at the identity.
+  std::vector<float> p(n_params_, 0.f);
+  Rng rng(cfg.seed);
+  for (const auto* net : {&motion_, &object_})
+    for (size_t l = 0; l < net->size(); ++l) {
+      const Layer& L = (*net)[l];
+      const bool last = l + 1 == net->size();
+      if (last && net == &motion_) continue;
+      const float a = last ? 1.f / std::sqrt(float(L.in)) : std::sqrt(6.f / float(L.in));
+      for (size_t i = 0; i < size_t(L.in) * L.out; ++i) p[L.offset + i] = rng.uniform(-a, a);
+    }
+  params_ = be_.alloc(n_params_);
+  be_.upload(*params_, p.data());
+  std::fill(p.begin(), p.end(), 0.f);
+  grads_ = be_.alloc(n_params_);
+  adam_m_ = be_.alloc(n_params_);
+  adam_v_ = be_.alloc(n_params_);
+  for (Buffer* b : {grads_.get(), adam_m_.get(), adam_v_.get()}) be_.upload(*b, p.data());
+
+  // Data and constant inputs.
+  meas_ = be_.alloc(meas.data.size());
+  be_.upload(*meas_, meas.data.data());
+  std::vector<float> grid(size_t(N_) * 2), ones(N_, 1.f);
+  for (int i = 0; i < s.height; ++i)
+    for (int j = 0; j < s.width; ++j) {
+      grid[2 * (size_t(i) * s.width + j)] = float(2 * j + 1) / float(s.width) - 1.f;
+      grid[2 * (size_t(i) * s.width + j) + 1] = float(2 * i + 1) / float(s.height) - 1.f;
+    }
+  grid_ = be_.alloc(grid.size());
+  be_.upload(*grid_, grid.data());
+  ones_ = be_.alloc(N_);
+  be_.upload(*ones_, ones.data());
+  tbuf_ = be_.alloc(N_);
+  motion_in_ = be_.alloc(size_t(N_) * motion_in_width_);
+  uint32_t widest = std::max(object_in_width_, motion_in_width_);
+  for (const Layer& L : motion_) {
+    motion_act_.push_back(be_.alloc(size_t(N_) * L.out));
+    widest = std::max(widest, L.out);
+  }
+  for (const Layer& L : object_) {
+    object_act_.push_back(be_.alloc(size_t(N_) * L.out));
+    widest = std::max(widest, L.out);
+  }
+  xprime_ = be_.alloc(size_t(N_) * 2);
+  object_in_ = be_.alloc(size_t(N_) * object_in_width_);
+  const size_t img = size_t(N_) * s.channels;
+  img_ = be_.alloc(img);
+  resid_ = be_.alloc(img);
+  gimg_ = be_.alloc(img);
+  dz_ = be_.alloc(img);
+  delta_a_ = be_.alloc(size_t(N_) * widest);
+  delta_b_ = be_.alloc(size_t(N_) * widest);
+  dxp_ = be_.alloc(size_t(N_) * 2);
+  A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
+  shuffle_state_ = cfg.seed ^ 0x5DEECE66Dull;
+}
+
+float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) / float(shape_.frames - 1) - 1.f : 0.f; }
+
+void Inr::build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in) {
+  const uint32_t W = motion_in_width_;
+  be_.encode({n, 2, 0, W}, grid, motion_in.sub(0, size_t(n - 1) * W + 2));                 // x, y
+  be_.axpby({n, frame_time(frame), 0.f}, View(*ones_, 0, n), View(*tbuf_, 0, n));           // t per point
+  be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(2, size_t(n - 1) * W + W - 2));
+}
+
+void Inr::forward_frame(int frame, uint32_t n, const View& motion_in) {
+  (void)frame;
+  // Motion MLP -> (dx, dy); x' = (x, y) + (dx, dy).
+  View in = motion_in;
+  for (size_t l = 0; l < motion_.size(); ++l) {
+    const Layer& L = motion_[l];
+    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
+    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in, w, *motion_act_[l]);
+    in = View(*motion_act_[l]);
+  }
+  be_.axpby({2 * n, 1.f, 1.f}, View(*motion_act_.back(), 0, 2 * size_t(n)), View(*xprime_, 0, 2 * size_t(n)));
+}
+
+void Inr::step() {
+  const int F = shape_.frames, B = std::min(cfg_.frames_per_step, F);
+  std::vector<int> batch;
+  for (int b = 0; b < B; ++b) {
+    if (order_pos_ >= order_.size()) {  // a new epoch: a fresh seeded shuffle
+      order_.resize(size_t(F));
+      for (int f = 0; f < F; ++f) order_[size_t(f)] = f;
+      Rng rng(shuffle_state_++);
+      for (int i = F - 1; i > 0; --i) std::swap(order_[size_t(i)], order_[size_t(rng.next() % uint64_t(i + 1))]);
+      order_pos_ = 0;
+    }
+    batch.push_back(order_[order_pos_++]);
+  }
+  gradient(batch);
+  // Adam, one update per MLP, learning rates decaying exponentially to lr * lr_decay.
+  ++k_;
+  const double frac = cfg_.iterations > 1 ? double(k_ - 1) / double(cfg_.iterations - 1) : 0.0;
+  const double decay = std::pow(double(cfg_.lr_decay), frac);
+  const double b1 = 0.9, b2 = 0.999;
+  const float c1 = float(1.0 / (1.0 - std::pow(b1, k_))), c2 = float(1.0 / (1.0 - std::pow(b2, k_)));
+  const size_t nm = n_motion_params_, no = n_params_ - n_motion_params_;
+  be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
+           View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
+  be_.adam({uint32_t(no), float(cfg_.lr_object * decay), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
+           View(*params_, nm, no), View(*adam_m_, nm, no), View(*adam_v_, nm, no));
+  last_batch_ = batch;
+}
+
+void Inr::gradient(const std::vector<int>& batch) {
+  const int C = shape_.channels;
+  const float grad_scale = 2.f / (float(batch.size()) * float(C) * float(N_));
+  for (size_t bi = 0; bi < batch.size(); ++bi) {
+    const int f = batch[bi];
+    const uint32_t n = N_;
+    // Forward: coordinates, motion, warp, encoding, object, output, forward model.
+    be_.axpby({2 * n, 1.f, 0.f}, *grid_, *xprime_);  // x' starts as the grid; the motion adds to it
+    build_motion_input(f, n, *grid_, *motion_in_);
+    forward_frame(f, n, *motion_in_);
+    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, *object_in_);
+    View in(*object_in_);
+    for (size_t l = 0; l < object_.size(); ++l) {
+      const Layer& L = object_[l];
+      const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
+      be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in, w, *object_act_[l]);
+      in = View(*object_act_[l]);
+    }
+    const InrOutputParams op{n, uint32_t(C), cfg_.output_scale};
+    be_.inr_output(op, *object_act_.back(), *img_);
+    A_->apply(*img_, *resid_);
+    const View y(*meas_, size_t(f) * C * n, size_t(C) * n);
+    be_.axpby({uint32_t(C) * n, -1.f, 1.f}, y, *resid_);  // r = A img - y
+    A_->adjoint(*resid_, *gimg_);
+    be_.axpby({uint32_t(C) * n, grad_scale, 0.f}, *gimg_, *gimg_);
+    be_.inr_output_backward(op, *object_act_.back(), *gimg_, *dz_);
+    backward_frame(n, *motion_in_, bi > 0);
+  }
+}
+
+std::vector<float> Inr::get(const Buffer& b) const {
+  std::vector<float> v(n_params_);
+  be_.download(View(const_cast<Buffer&>(b)), v.data());
+  return v;
+}
+std::vector<float> Inr::parameter_values() const { return get(*params_); }
+std::vector<float> Inr::gradient_values() const { return get(*grads_); }
+void Inr::set_parameter_values(const std::vector<float>& p) {
+  if (p.size() != n_params_) bad_input("INR: wrong number of parameters");
+  be_.upload(*params_, p.data());
+}
+
+void Inr::backward_frame(uint32_t n, const View& motion_in, bool accumulate) {
+  const uint32_t acc = accumulate ? 1u : 0u;
+  // Object MLP, top down: delta of the output layer is dz.
+  View delta(*dz_);
+  View spare(*delta_a_), other(*delta_b_);
+  for (size_t l = object_.size(); l-- > 0;) {
+    const Layer& L = object_[l];
+    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
+    const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
+    const View a_in = l > 0 ? View(*object_act_[l - 1]) : View(*object_in_);
+    be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc}, delta, a_in, g);
+    // The input's gradient, masked by the ReLU below (none below the first layer).
+    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u}, delta, w, a_in, spare);
+    delta = spare;
+    std::swap(spare, other);
+  }
+  // delta: dL/d(object input) -> dL/dx' through the encoding = dL/d(dx, dy) of the motion.
+  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, delta, *dxp_);
+  delta = View(*dxp_);
+  for (size_t l = motion_.size(); l-- > 0;) {
+    const Layer& L = motion_[l];
+    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
+    const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
+    const View a_in = l > 0 ? View(*motion_act_[l - 1]) : motion_in;
+    be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc}, delta, a_in, g);
+    if (l == 0) break;  // the motion input's gradient is not needed
+    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, 1u}, delta, w, a_in, spare);
+    delta = spare;
+    std::swap(spare, other);
+  }
+}
+
+double Inr::loss() { return last_batch_.empty() ? -1 : batch_loss(last_batch_); }
+
+double Inr::batch_loss(const std::vector<int>& batch) {
+  const int C = shape_.channels;
+  double s = 0;
+  std::vector<float> r(size_t(C) * N_);
+  for (int f : batch) {
+    be_.axpby({2 * N_, 1.f, 0.f}, *grid_, *xprime_);
+    build_motion_input(f, N_, *grid_, *motion_in_);
+    forward_frame(f, N_, *motion_in_);
+    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, *object_in_);
+    View in(*object_in_);
+    for (size_t l = 0; l < object_.size(); ++l) {
+      const Layer& L = object_[l];
+      be_.mlp_forward({N_, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
+                      View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
+      in = View(*object_act_[l]);
+    }
+    be_.inr_output({N_, uint32_t(C), cfg_.output_scale}, *object_act_.back(), *img_);
+    A_->apply(*img_, *resid_);
+    be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
+    be_.download(*resid_, r.data());
+    for (float v : r) s += double(v) * v;
+  }
+  return s / (double(batch.size()) * C * N_);
+}
+
+Video Inr::render() {
+  Video out(shape_);
+  const int C = shape_.channels;
+  for (int f = 0; f < shape_.frames; ++f) {
+    be_.axpby({2 * N_, 1.f, 0.f}, *grid_, *xprime_);
+    build_motion_input(f, N_, *grid_, *motion_in_);
+    forward_frame(f, N_, *motion_in_);
+    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, *object_in_);
+    View in(*object_in_);
+    for (size_t l = 0; l < object_.size(); ++l) {
+      const Layer& L = object_[l];
+      be_.mlp_forward({N_, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
+                      View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
+      in = View(*object_act_[l]);
+    }
+    be_.inr_output({N_, uint32_t(C), cfg_.output_scale}, *object_act_.back(), *img_);
+    be_.download(*img_, out.plane(f, 0));
+  }
+  return out;
+}
+
+std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
+  const uint32_t n = uint32_t(xy.size() / 2);
+  if (n == 0 || n > N_) bad_input("INR: displacement wants 1 to " + std::to_string(N_) + " points");
+  auto pts = be_.alloc(xy.size());
+  be_.upload(*pts, xy.data());
+  build_motion_input(frame, n, *pts, *motion_in_);
+  View in(*motion_in_);
+  for (size_t l = 0; l < motion_.size(); ++l) {
+    const Layer& L = motion_[l];
+    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
+                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *motion_act_[l]);
+    in = View(*motion_act_[l]);
+  }
+  std::vector<float> d(xy.size());
+  be_.download(View(*motion_act_.back(), 0, xy.size()), d.data());
+  return d;
+}
+
+}  // namespace stinr

@@ -1,0 +1,106 @@
+#pragma once
+// The space-time INR (Chien et al.): a Motion MLP maps (x, y, gamma(t)) to a displacement
+// (dx, dy); an Object MLP maps gamma(x + dx, y + dy) to the colour there; both are trained
+// with Adam, through the DiffuserCam forward model, against the measurements. An algorithm
+// object: no I/O. Everything runs through backend ops (encode, mlp_*, inr_output, adam, the
+// forward model), so a step never returns to the host; the loss is read back only when asked.
+//
+// Coordinates: pixel centres x = (2 j + 1) / W - 1, y = (2 i + 1) / H - 1, both in (-1, 1);
+// frame i of F at t = 2 i / (F - 1) - 1 (0 for one frame). gamma is the sinusoidal encoding
+// of EncodeParams (src/backend/op_params.hpp).
+//
+// A step takes the next B frames of a shuffled order (a new order each epoch, seeded) and,
+// frame by frame (the loss is separable over frames): renders the frame, applies the forward
+// model, forms the gradient (2 / M) A^T (A img - y) of the mean squared error over the M
+// measurement values of the batch, back-propagates through the output activation, the Object
+// MLP, its encoding, the warp and the Motion MLP, and accumulates the weight gradients in
+// frame order; then one Adam update per MLP. Activations are kept for one frame only.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "backend/backend.hpp"
+#include "core/video.hpp"
+#include "recon/diffuser_model.hpp"
+
+namespace stinr {
+
+struct InrConfig {
+  int motion_width = 64, motion_depth = 2;    // hidden layers of the Motion MLP
+  int object_width = 256, object_depth = 8;   // hidden layers of the Object MLP
+  int enc_levels = 5;                         // spatial levels: frequencies 2^k pi, k < levels
+  int t_levels = 4;                           // temporal levels
+  int frames_per_step = 2;                    // B
+  int iterations = 1000;                      // steps
+  float lr_object = 1e-3f, lr_motion = 1e-4f; // Adam learning rates at step 0
+  float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
+  float output_scale = 1;                     // the output activation's maximum
+  uint64_t seed = 1;
+};
+
+// Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "small" (2 x 32, 4 x 64) and "tiny"
+// (2 x 16, 2 x 32, for tests). Throws BadInput for another name.
+InrConfig inr_preset(const std::string& name);
+
+class Inr {
+ public:
+  // psf: one frame (1 or 3 channels); meas: F frames, normalised by the caller.
+  Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg);
+  void step();
+  bool done() const { return k_ >= cfg_.iterations; }
+  int iteration() const { return k_; }
+  // The mean squared error of the last step's batch (downloads its residuals on the next
+  // step when asked before it: call it every few steps).
+  double loss();
+  size_t parameters() const { return n_params_; }
+  // Renders every frame (frames x channels x H x W).
+  Video render();
+  // The Motion MLP's displacement (dx, dy) at points (x, y) in the INR's coordinates, at time
+  // t of frame `frame`: 2 floats per point.
+  std::vector<float> displacement(const std::vector<float>& xy, int frame);
+  const InrConfig& config() const { return cfg_; }
+
+  // For the gradient checks: the mean squared error over `frames`, its gradient with respect
+  // to every parameter (accumulated in frame order into the gradient buffer), and the
+  // parameters themselves (the Motion MLP's layers, then the Object MLP's; W then b each).
+  double batch_loss(const std::vector<int>& frames);
+  void gradient(const std::vector<int>& frames);
+  std::vector<float> parameter_values() const;
+  std::vector<float> gradient_values() const;
+  void set_parameter_values(const std::vector<float>& p);
+  size_t motion_parameters() const { return n_motion_params_; }
+
+ private:
+  struct Layer {
+    uint32_t in, out;
+    size_t offset;  // of W in the parameter buffer; b follows W
+    bool relu;
+  };
+  void forward_frame(int frame, uint32_t n, const View& motion_in);
+  void backward_frame(uint32_t n, const View& motion_in, bool accumulate);
+  void build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in);
+  float frame_time(int f) const;
+  std::vector<float> get(const Buffer& b) const;
+
+  Backend& be_;
+  InrConfig cfg_;
+  Shape shape_;
+  uint32_t N_;  // pixels per frame
+  std::vector<Layer> motion_, object_;
+  size_t n_params_ = 0, n_motion_params_ = 0;
+  uint32_t motion_in_width_, object_in_width_;
+  std::unique_ptr<DiffuserModel> A_;
+  BufferPtr params_, grads_, adam_m_, adam_v_;
+  BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
+  std::vector<BufferPtr> motion_act_, object_act_;  // outputs of each layer
+  BufferPtr xprime_, object_in_, z_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_;
+  std::vector<int> order_;
+  size_t order_pos_ = 0;
+  std::vector<int> last_batch_;
+  bool loss_pending_ = false;
+  double last_loss_ = -1;
+  int k_ = 0;
+  uint64_t shuffle_state_;
+};
+
+}  // namespace stinr

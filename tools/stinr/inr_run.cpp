@@ -1,0 +1,160 @@
+#include "inr_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "baselines.hpp"
+#include "core/error.hpp"
+#include "io/image_io.hpp"
+#include "progress.hpp"
+
+namespace stinr::cli {
+namespace {
+
+Video frames_of(const Video& v, int first, int count) {
+  Video out(Shape{count, v.shape.channels, v.shape.height, v.shape.width});
+  std::copy(v.plane(first, 0), v.plane(first, 0) + out.data.size(), out.data.begin());
+  return out;
+}
+
+// The output activation's maximum: 1.5 x the 99.9th percentile of a quick FISTA-TV
+// reconstruction of the averaged measurements (50 iterations), so the object fits the
+// activation's range whatever the data's scale.
+float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
+  BaselineSpec s;
+  s.method = "fista-avg";
+  s.iters = 50;
+  s.tv = 1e-3f;
+  s.progress = false;
+  const BaselineResult r = run_baseline(be, psf, meas, s);
+  std::vector<float> v(r.rec.data.begin(), r.rec.data.begin() + long(r.rec.shape.plane() * r.rec.shape.channels));
+  std::sort(v.begin(), v.end());
+  const float p = v[std::min(v.size() - 1, size_t(0.999 * double(v.size())))];
+  return p > 0 ? 1.5f * p : 1.f;
+}
+
+}  // namespace
+
+InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec) {
+  InrConfig cfg = inr_preset(spec.preset);
+  if (spec.iters >= 0) cfg.iterations = spec.iters;
+  if (spec.frames_per_step >= 0) {
+    if (spec.frames_per_step < 1) bad_input("--frames-per-step must be >= 1");
+    cfg.frames_per_step = spec.frames_per_step;
+  }
+  if (spec.enc_max_freq >= 0) {
+    const int f = spec.enc_max_freq;
+    if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
+      bad_input("--enc-max-freq must be a power of 2 from 1 to 2^23 (cycles across the image), got " + std::to_string(f));
+    cfg.enc_levels = int(std::lround(std::log2(double(f)))) + 1;
+  }
+  cfg.seed = spec.seed;
+  if (spec.lr_object > 0) cfg.lr_object = spec.lr_object;
+  if (spec.lr_motion > 0) cfg.lr_motion = spec.lr_motion;
+  if (spec.t_levels >= 0) cfg.t_levels = spec.t_levels;
+  const Shape& s = meas.shape;
+  const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
+  InrResult res;
+  res.rec = Video(s);
+  res.grid = 8;
+  res.positions.resize(size_t(F));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int f0 = 0; f0 < F; f0 += window, ++res.windows) {
+    const int n = std::min(window, F - f0);
+    const Video y = frames_of(meas, f0, n);
+    cfg.output_scale = estimate_scale(be, psf, y);
+    Inr inr(be, psf, y, cfg);
+    res.parameters = inr.parameters();
+    std::unique_ptr<Progress> progress;
+    if (spec.progress)
+      progress = std::make_unique<Progress>("inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1),
+                                            cfg.iterations, std::max(1, cfg.iterations / 10));
+    const int loss_every = std::max(1, cfg.iterations / 20);
+    while (!inr.done()) {
+      inr.step();
+      const int it = inr.iteration();
+      if (progress) progress->update(it, it % loss_every == 0 || inr.done() ? inr.loss() : -1);
+    }
+    if (progress) progress->finish();
+    res.final_loss = inr.loss();
+    res.steps += cfg.iterations;
+    const Video r = inr.render();
+    std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
+    // Tracked points: a grid of res.grid x res.grid pixel centres, moved by the motion field.
+    std::vector<float> xy;
+    for (int gy = 0; gy < res.grid; ++gy)
+      for (int gx = 0; gx < res.grid; ++gx) {
+        const float px = (float(gx) + 0.5f) * float(s.width) / float(res.grid), py = (float(gy) + 0.5f) * float(s.height) / float(res.grid);
+        xy.push_back(2.f * px / float(s.width) - 1.f);
+        xy.push_back(2.f * py / float(s.height) - 1.f);
+      }
+    for (int f = 0; f < n; ++f) {
+      const std::vector<float> d = inr.displacement(xy, f);
+      std::vector<float>& pos = res.positions[size_t(f0 + f)];
+      for (size_t k = 0; k + 1 < xy.size(); k += 2) {
+        pos.push_back((xy[k] + d[k] + 1.f) * float(s.width) / 2.f);
+        pos.push_back((xy[k + 1] + d[k + 1] + 1.f) * float(s.height) / 2.f);
+      }
+    }
+    res.config = cfg;
+  }
+  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.seconds_per_step = res.steps > 0 ? res.seconds / res.steps : 0;
+  return res;
+}
+
+void write_trajectories(const std::string& dir, const InrResult& r) {
+  const Shape& s = r.rec.shape;
+  const int F = s.frames, P = r.grid * r.grid;
+  std::string csv = "point,frame,x,y,dx,dy\n";
+  for (int p = 0; p < P; ++p)
+    for (int f = 0; f < F; ++f) {
+      const float x = r.positions[size_t(f)][2 * size_t(p)], y = r.positions[size_t(f)][2 * size_t(p) + 1];
+      const float x0 = r.positions[0][2 * size_t(p)], y0 = r.positions[0][2 * size_t(p) + 1];
+      char line[160];
+      std::snprintf(line, sizeof line, "%d,%d,%.4f,%.4f,%.4f,%.4f\n", p, f, x, y, x - x0, y - y0);
+      csv += line;
+    }
+  write_text(dir + "/trajectories.csv", csv);
+  // The picture, upscaled so the paths are visible: first frame grey, last frame magenta.
+  const int up = std::max(1, 512 / std::max(s.height, s.width));
+  const int H = s.height * up, W = s.width * up;
+  Video img(Shape{1, 3, H, W});
+  float m0 = 0, m1 = 0;
+  for (int c = 0; c < s.channels; ++c)
+    for (size_t i = 0; i < s.plane(); ++i) {
+      m0 = std::max(m0, r.rec.plane(0, c)[i]);
+      m1 = std::max(m1, r.rec.plane(F - 1, c)[i]);
+    }
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      float g0 = 0, g1 = 0;
+      for (int c = 0; c < s.channels; ++c) {
+        g0 += r.rec.at(0, c, y / up, x / up) / float(s.channels);
+        g1 += r.rec.at(F - 1, c, y / up, x / up) / float(s.channels);
+      }
+      g0 = m0 > 0 ? g0 / m0 : 0, g1 = m1 > 0 ? g1 / m1 : 0;
+      img.at(0, 0, y, x) = std::min(1.f, 0.5f * g0 + 0.6f * g1);
+      img.at(0, 1, y, x) = 0.5f * g0;
+      img.at(0, 2, y, x) = std::min(1.f, 0.5f * g0 + 0.6f * g1);
+    }
+  // Paths: a dot per frame, blue (first) through green to yellow (last).
+  for (int f = 0; f < F; ++f) {
+    const float t = F > 1 ? float(f) / float(F - 1) : 0.f;
+    const float col[3] = {t, 0.3f + 0.6f * t, 1.f - t};
+    for (int p = 0; p < P; ++p) {
+      const int cx = int(r.positions[size_t(f)][2 * size_t(p)] * float(up)), cy = int(r.positions[size_t(f)][2 * size_t(p) + 1] * float(up));
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = cx + dx, y = cy + dy;
+          if (x < 0 || y < 0 || x >= W || y >= H) continue;
+          for (int c = 0; c < 3; ++c) img.at(0, c, y, x) = col[c];
+        }
+    }
+  }
+  write_png(dir + "/trajectories.png", img, 0, 8, 1.f);
+}
+
+}  // namespace stinr::cli
