@@ -138,13 +138,17 @@ struct MlpGradParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, accumulate;
 };
 // The INR's output activation, which maps the Object MLP's z (n points x channels,
-// point-major) to planar images (channels x n): img[c][k] = scale * s(z[k][c]) with
-// s(z) = 1/2 + z / (2 sqrt(1 + z^2)), a sigmoid-shaped map onto (0, 1) built from sqrt and
-// division only, so it is exact on every backend (exp is not correctly rounded on GPUs).
-// inr_output_backward: dz[k][c] = dimg[c][k] * scale / (2 (1 + z^2) sqrt(1 + z^2)).
+// point-major) to planar images (channels x n): img[c][k] = scale * s(z[k][c]), with s by kind:
+//   0 sigmoid-shaped: s(z) = 1/2 + 1/2 z / sqrt(1 + z^2), onto (0, 1);
+//   1 ReLU:           s(z) = max(z, 0);
+//   2 squareplus:     s(z) = 1/2 (z + sqrt(1 + z^2)), a smooth ReLU onto (0, inf).
+// All are built from sqrt and division only, so they are exact on every backend (exp is not
+// correctly rounded on GPUs). inr_output_backward: dz[k][c] = dimg[c][k] * scale * s'(z):
+// 1/2 / ((1 + z^2) sqrt(1 + z^2)), (z > 0 ? 1 : 0), 1/2 (1 + z / sqrt(1 + z^2)).
 struct InrOutputParams {
   uint32_t n, channels;
   float scale;
+  uint32_t kind;
 };
 // adam: for i < n, with g the gradient:
 //   m = b1 m + (1 - b1) g;  v = b2 v + (1 - b2) g g;  p = p - lr (m c1) / (sqrt(v c2) + eps),
@@ -154,7 +158,7 @@ struct AdamParams {
   float lr, b1, b2, eps, c1, c2;
 };
 
-static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(InrOutputParams) == 12 &&
+static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&

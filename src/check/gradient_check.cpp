@@ -141,11 +141,13 @@ std::vector<GradientResult> check_mlp(Backend& be, uint32_t n, uint32_t in, uint
 }
 
 // The output activation: L(z) = <g, inr_output(z)>, smooth; z over [-4, 4].
-GradientResult check_inr_output(Backend& be, uint32_t n, uint32_t ch, uint64_t seed) {
-  const InrOutputParams p{n, ch, 1.3f};
+GradientResult check_inr_output(Backend& be, uint32_t n, uint32_t ch, uint32_t kind, uint64_t seed) {
+  const InrOutputParams p{n, ch, 1.3f, kind};
   Rng rng(seed);
   std::vector<float> z(size_t(n) * ch), g(z.size()), dz(z.size()), img(z.size());
   for (auto& v : z) v = std::ldexp(std::round(std::ldexp(rng.uniform(-4.f, 4.f), 16)), -16);  // exact steps
+  if (kind == 1)  // the ReLU: keep every step on one side of the kink
+    for (auto& v : z) v = v < 0 ? std::min(v, -0.25f) : std::max(v, 0.25f);
   for (auto& v : g) v = rng.uniform(-1.f, 1.f);
   auto zb = be.alloc(z.size()), gb = be.alloc(z.size()), ob = be.alloc(z.size());
   be.upload(*zb, z.data());
@@ -159,7 +161,7 @@ GradientResult check_inr_output(Backend& be, uint32_t n, uint32_t ch, uint64_t s
     return dot(g, img);
   });
   r.op = "inr_output_backward";
-  r.variant = std::to_string(n) + " x " + std::to_string(ch);
+  r.variant = std::to_string(n) + " x " + std::to_string(ch) + " kind " + std::to_string(kind);
   r.backend = be.kind_name();
   r.tolerance = 1e-4;  // h = 2^-5: truncation h^4 |f^(5)| / 30 ~ 3e-7; rounding of img ~ 2^-24 / h ~ 5e-6
   r.pass = std::isfinite(r.error) && r.error <= r.tolerance;
@@ -179,7 +181,8 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
   out.push_back(check_encode(be, {3, 2, 16}, std::ldexp(1.0, -19), 2e-4, seed + 2));
   for (const auto& r : check_mlp(be, 5, 7, 6, seed + 3)) out.push_back(r);
   for (const auto& r : check_mlp(be, 3, 15, 2, seed + 4)) out.push_back(r);
-  out.push_back(check_inr_output(be, 9, 3, seed + 5));
+  out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
+  out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;
 }
 

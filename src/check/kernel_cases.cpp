@@ -181,14 +181,14 @@ std::vector<KernelCase> kernel_cases() {
     }
   }
   // The output activation, z from -8 to 8 (saturation on both sides) at 1 and 3 channels.
-  for (auto [n, ch] : {std::array<uint32_t, 2>{1, 1}, {4099, 1}, {1000, 3}}) {
-    const InrOutputParams p{n, ch, 1.7f};
+  for (auto [n, ch, kind] : {std::array<uint32_t, 3>{1, 1, 0}, {4099, 1, 0}, {1000, 3, 0}, {4099, 1, 1}, {1000, 3, 2}}) {
+    const InrOutputParams p{n, ch, 1.7f, kind};
     const size_t e = size_t(n) * ch;
     auto wide = [](std::vector<float>& d, uint64_t seed) {
       Rng rng(seed);
       for (auto& x : d) x = rng.uniform(-8.f, 8.f);
     };
-    const std::string v = std::to_string(n) + " x " + std::to_string(ch);
+    const std::string v = std::to_string(n) + " x " + std::to_string(ch) + " kind " + std::to_string(kind);
     cases.push_back({"inr_output", v, Parity::Exact, 0, "", {{e, Role::In, wide}, {e, Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.inr_output(p, b[0], b[1]); }});
     cases.push_back({"inr_output_backward", v, Parity::Exact, 0, "",

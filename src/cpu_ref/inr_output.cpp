@@ -12,8 +12,13 @@ void inr_output(const InrOutputParams& p, const float* z, float* img) {
     for (size_t e = e0; e < e1; ++e) {  // e = c * n + k, the planar image index
       const size_t c = e / p.n, k = e % p.n;
       const float x = z[k * C + c];
-      const float r = std::sqrt(1.f + x * x);
-      const float s = 0.5f + 0.5f * (x / r);
+      float s;
+      if (p.kind == 1) {
+        s = x > 0.f ? x : 0.f;
+      } else {
+        const float r = std::sqrt(1.f + x * x);
+        s = p.kind == 2 ? 0.5f * (x + r) : 0.5f + 0.5f * (x / r);
+      }
       img[e] = p.scale * s;
     }
   }, 4096);
@@ -25,9 +30,14 @@ void inr_output_backward(const InrOutputParams& p, const float* z, const float* 
     for (size_t e = e0; e < e1; ++e) {  // e = k * C + c, the point-major z index
       const size_t k = e / C, c = e % C;
       const float x = z[e];
-      const float q = 1.f + x * x;
-      const float r = std::sqrt(q);
-      const float d = (0.5f * p.scale) / (q * r);
+      float d;
+      if (p.kind == 1) {
+        d = x > 0.f ? p.scale : 0.f;
+      } else {
+        const float q = 1.f + x * x;
+        const float r = std::sqrt(q);
+        d = p.kind == 2 ? (0.5f * p.scale) * (1.f + x / r) : (0.5f * p.scale) / (q * r);
+      }
       dz[e] = dimg[c * p.n + k] * d;
     }
   }, 4096);

@@ -187,7 +187,7 @@ void Inr::gradient(const std::vector<int>& batch) {
       be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in, w, *object_act_[l]);
       in = View(*object_act_[l]);
     }
-    const InrOutputParams op{n, uint32_t(C), cfg_.output_scale};
+    const InrOutputParams op{n, uint32_t(C), cfg_.output_scale, cfg_.output_kind};
     be_.inr_output(op, *object_act_.back(), *img_);
     A_->apply(*img_, *resid_);
     const View y(*meas_, size_t(f) * C * n, size_t(C) * n);
@@ -261,7 +261,7 @@ double Inr::batch_loss(const std::vector<int>& batch) {
                       View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
       in = View(*object_act_[l]);
     }
-    be_.inr_output({N_, uint32_t(C), cfg_.output_scale}, *object_act_.back(), *img_);
+    be_.inr_output({N_, uint32_t(C), cfg_.output_scale, cfg_.output_kind}, *object_act_.back(), *img_);
     A_->apply(*img_, *resid_);
     be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
     be_.download(*resid_, r.data());
@@ -285,7 +285,7 @@ Video Inr::render() {
                       View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
       in = View(*object_act_[l]);
     }
-    be_.inr_output({N_, uint32_t(C), cfg_.output_scale}, *object_act_.back(), *img_);
+    be_.inr_output({N_, uint32_t(C), cfg_.output_scale, cfg_.output_kind}, *object_act_.back(), *img_);
     be_.download(*img_, out.plane(f, 0));
   }
   return out;

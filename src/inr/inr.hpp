@@ -34,7 +34,8 @@ struct InrConfig {
   int iterations = 1000;                      // steps
   float lr_object = 1e-3f, lr_motion = 1e-4f; // Adam learning rates at step 0
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
-  float output_scale = 1;                     // the output activation's maximum
+  float output_scale = 1;                     // the output activation's scale
+  uint32_t output_kind = 0;                   // InrOutputParams::kind: 0 sigmoid-shaped, 1 ReLU, 2 squareplus
   uint64_t seed = 1;
 };
 

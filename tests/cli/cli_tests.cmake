@@ -28,21 +28,26 @@ stinr_cli_test(usage_bad_backend ARGS selftest --backend metal RC 2)
 stinr_cli_test(usage_no_subcommand ARGS RC 2)
 stinr_cli_test(usage_unknown_device ARGS info --device no-such-gpu RC 2 ERR "not the requested device")
 stinr_cli_test(bench_bad_repeats ARGS bench conv --repeats 0 RC 2)
-stinr_cli_test(demo_missing_psf ARGS demo --psf ${T}/missing.tif --out ${T}/demo_bad RC 2
+stinr_cli_test(forward_missing_psf ARGS forward --psf ${T}/missing.tif --out ${T}/demo_bad RC 2
   ERR "missing.tif: no such file" ABSENT ${T}/demo_bad CLEAN ${T}/demo_bad)
-stinr_cli_test(demo_bad_downsample ARGS demo --downsample 3 --out ${T}/demo_ds RC 2
+stinr_cli_test(forward_bad_downsample ARGS forward --downsample 3 --out ${T}/demo_ds RC 2
   ERR "--downsample 3: must be a power of two" ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
-stinr_cli_test(demo_bad_bg ARGS demo --bg purple --out ${T}/demo_bg RC 2 ERR "--bg 'purple'" ABSENT ${T}/demo_bg
+stinr_cli_test(forward_bad_bg ARGS forward --bg purple --out ${T}/demo_bg RC 2 ERR "--bg 'purple'" ABSENT ${T}/demo_bg
   CLEAN ${T}/demo_bg)
-stinr_cli_test(demo ARGS demo --out ${T}/demo --size 96 128 RC 0 OUT "wrote" CLEAN ${T}/demo
+stinr_cli_test(forward ARGS forward --out ${T}/demo --size 96 128 RC 0 OUT "wrote" CLEAN ${T}/demo
   FILES "${T}/demo/measurement.png|${T}/demo/psf.png|${T}/demo/scene.png|${T}/demo/montage.png|${T}/demo/metrics.json")
+# The main job at a size that takes seconds: every output, and one entry per method.
+stinr_cli_test(demo ARGS demo --out ${T}/demo_inr --size 32 --frames 4 --iters 30 --preset tiny RC 0 CLEAN ${T}/demo_inr
+  FILES "${T}/demo_inr/montage.png|${T}/demo_inr/trajectories.png|${T}/demo_inr/metrics.json"
+  OUT "fista .*fista-avg .*inr ")
+stinr_cli_test(demo_bad_preset ARGS demo --out ${T}/demo_bad2 --preset huge RC 2 ABSENT ${T}/demo_bad2)
 # No Vulkan loader at all: libstinr_vulkan.so cannot load (as when libvulkan.so.1 is missing).
 stinr_cli_test(info_no_loader ARGS info --json RC 0 ENV "STINR_VULKAN_PLUGIN=/nonexistent/libstinr_vulkan.so"
   OUT "\"backend\": \"cpu\".*\"devices\": \\[\\]" ERR "cannot load the Vulkan backend.*running on the CPU backend")
 stinr_cli_test(vulkan_required_no_loader ARGS selftest --backend vulkan RC 4
   ENV "STINR_VULKAN_PLUGIN=/nonexistent/libstinr_vulkan.so" ERR "Vulkan backend requested")
 # eval on the demo's pictures (the demo test makes them).
-set_tests_properties(cli_demo PROPERTIES FIXTURES_SETUP demo_pictures)
+set_tests_properties(cli_forward PROPERTIES FIXTURES_SETUP demo_pictures)
 stinr_cli_test(eval_identity ARGS eval --gt ${T}/demo/scene.png --rec ${T}/demo/scene.png --json RC 0
   OUT "\"psnr_mean\": 100,.*\"ssim_mean\": 1,.*\"frames\": \\[.*\"regions\"")
 stinr_cli_test(eval_missing ARGS eval --gt ${T}/demo/scene.png --rec ${T}/no_such_dir RC 2 ERR "no_such_dir: no such file")
@@ -77,8 +82,14 @@ stinr_cli_test(reconstruct_admm ARGS reconstruct --psf ${T}/sim/psf.png --meas $
 stinr_cli_test(reconstruct_wiener ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener
   --lambda 0.5 --out ${T}/rec_wiener --metrics-json ${T}/rec_wiener.json RC 0 CLEAN ${T}/rec_wiener
   FILES "${T}/rec_wiener/frame_002.png|${T}/rec_wiener.json" OUT "wiener, 3 frame")
-stinr_cli_test(reconstruct_not_yet ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
-  --out ${T}/rec_bad RC 2 ERR "not implemented yet" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_inr ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
+  --iters 20 --out ${T}/rec_inr --gt ${T}/sim/gt --metrics-json ${T}/rec_inr.json RC 0 CLEAN ${T}/rec_inr
+  FILES "${T}/rec_inr/frame_002.png|${T}/rec_inr/trajectories.csv|${T}/rec_inr/trajectories.png|${T}/rec_inr.json"
+  ERR "it 20/20" OUT "PSNR [0-9.]+ dB")
+stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge' does not exist" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --enc-max-freq 6 --out ${T}/rec_bad RC 2 ERR "power of 2" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_mu ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm --mu2 0
   --out ${T}/rec_bad RC 2 ERR "--mu2 must be a finite number > 0" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_lambda ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener
@@ -94,7 +105,7 @@ stinr_cli_test(reconstruct_bad_tv ARGS reconstruct --psf ${T}/sim/psf.png --meas
 stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --meas ${T}/sim/meas --method fista
   --out ${T}/rec_bad RC 2 ERR "they must be the same size" ABSENT ${T}/rec_bad)
 set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_admm cli_reconstruct_wiener
-  cli_reconstruct_not_yet cli_reconstruct_bad_mu cli_reconstruct_bad_lambda cli_reconstruct_bad_method
+  cli_reconstruct_inr cli_reconstruct_inr_bad_preset cli_reconstruct_inr_bad_freq cli_reconstruct_bad_mu cli_reconstruct_bad_lambda cli_reconstruct_bad_method
   cli_reconstruct_bad_tv cli_montage cli_montage_bad_rows PROPERTIES FIXTURES_REQUIRED sim_hydra)
 set_tests_properties(cli_reconstruct_psf_size PROPERTIES FIXTURES_REQUIRED "sim_hydra;demo_pictures")
 # Options from a config file; an unknown key is refused.

@@ -1,93 +1,150 @@
-// stinr demo [--out DIR] [--size H W] [--psf FILE [--meas FILE|DIR] [--downsample K] [--bg B]] [--device D]
-// For now the forward-model demo: a built-in test chart seen through a DiffuserCam, written
-// as PNGs. (The space-time INR issue turns this into the full reconstruction demo.)
-#include <chrono>
+// stinr demo [--out DIR] [--size N] [--frames F] [--photons P] [--iters N] [--preset NAME]
+//   [--device D] [--seed S]
+// The main job: simulate the built-in hydra (mono, a microlens PSF, Poisson noise), reconstruct
+// it with FISTA-TV, averaged FISTA-TV and the space-time INR, and write the comparison montage
+// (truth | measurement | FISTA-TV | averaged | INR for a few frames), the INR's motion
+// trajectories, metrics.json, and a printed table of PSNR, SSIM and seconds.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 
+#include "backend/cpu_backend.hpp"
 #include "backend/select.hpp"
+#include "baselines.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/json.hpp"
-#include "core/preprocess.hpp"
-#include "io/dataset.hpp"
+#include "core/metrics.hpp"
+#include "inr_run.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
-#include "recon/diffuser_model.hpp"
-#include "sim/builtin.hpp"
+#include "sim/optics.hpp"
+#include "sim/scenes.hpp"
+#include "sim/simulate.hpp"
 
 namespace stinr::cli {
+namespace {
+
+// The fastest backend: a Vulkan GPU when there is one; the CPU backend over a software
+// Vulkan device (lavapipe runs the same cores slower than our CPU code: docs/benchmarks.md).
+OpenedBackend fastest_backend(const std::string& device) {
+  OpenedBackend ob = open_backend({device});
+  if (device.empty() || device == "auto")
+    for (const DeviceInfo& d : ob.devices)
+      if (d.selected && d.type == "cpu") {
+        ob.backend = make_cpu_backend();
+        ob.fallback_reason = "the only Vulkan device, " + d.name + ", runs on the CPU: the CPU backend is faster";
+      }
+  return ob;
+}
+
+Video frame_of(const Video& v, int f) {
+  Video out(Shape{1, v.shape.channels, v.shape.height, v.shape.width});
+  std::copy(v.plane(f, 0), v.plane(f, 0) + out.data.size(), out.data.begin());
+  return out;
+}
+
+}  // namespace
 
 void add_demo(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("demo", "Simulate a DiffuserCam measurement of a built-in scene and write PNGs");
+  auto* cmd = app.add_subcommand("demo", "Simulated hydra reconstructed by FISTA-TV, averaged FISTA and the INR: montage, trajectories, metrics");
   struct Opts {
-    std::string out = "stinr-demo", psf, meas, bg = "none", device;
-    std::vector<int> size = {256, 256};
-    int downsample = 1;
+    std::string out = "stinr-demo", device, preset = "small";
+    int size = 64, frames = 10, iters = 1500;
+    double photons = 50;
     uint64_t seed = 1;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
-  cmd->add_option("--size", o->size, "Scene size H W (built-in PSF only)")->expected(2)->capture_default_str();
-  cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy) instead of the built-in caustic");
-  cmd->add_option("--meas", o->meas, "A real measurement (file or folder) to show beside the simulated one; needs --psf");
-  cmd->add_option("--downsample", o->downsample, "Box-downsample the PSF (and --meas) by 2^k")->capture_default_str();
-  cmd->add_option("--bg", o->bg, "Background of the PSF (and --meas): none | corner | VALUE")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Seed of the built-in PSF")->capture_default_str();
-  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
+  cmd->add_option("--size", o->size, "Frame size N (N x N)")->check(CLI::Range(16, 512))->capture_default_str();
+  cmd->add_option("--frames", o->frames, "Frames")->check(CLI::Range(2, 200))->capture_default_str();
+  cmd->add_option("--photons", o->photons, "Largest noiseless value in photons (Poisson noise)")->capture_default_str();
+  cmd->add_option("--iters", o->iters, "INR steps")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--preset", o->preset, "INR preset: paper | small | tiny")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "Seed of the scene, PSF, noise and INR")->capture_default_str();
+  cmd->add_option("--device", o->device, "auto (the fastest) | cpu | vulkan | index | name");
   cmd->callback([o, &exit_code] {
-    // Every option is checked before any file is read or written.
-    if (o->size[0] < 1 || o->size[1] < 1 || o->size[0] > 4096 || o->size[1] > 4096)
-      bad_input("--size: each dimension must be 1..4096");
-    check_downsample_factor(o->downsample, "--downsample " + std::to_string(o->downsample));
-    const Background bg = parse_background(o->bg);
-    if (!o->meas.empty() && o->psf.empty()) bad_input("--meas needs --psf (the PSF it was captured with)");
-    Video psf, real;
-    const PrepareOptions prep{bg, o->downsample};
-    if (!o->meas.empty()) {
-      DataPair pair = load_pair(o->psf, o->meas, prep);
-      psf = std::move(pair.psf);
-      real = std::move(pair.meas);
-    } else if (!o->psf.empty()) {
-      psf = prepare_psf(read_image(o->psf), o->psf, prep);
-    } else {
-      psf = synthetic_psf(o->size[0], o->size[1], 1, o->seed);
-    }
-    const Shape& s = psf.shape;
-    const Video scene = test_chart(s.height, s.width, s.channels);
-    OpenedBackend ob = open_backend({o->device});
+    if (!(o->photons > 0)) bad_input("--photons must be > 0");
+    inr_preset(o->preset);  // a bad name fails before any work
+    OpenedBackend ob = fastest_backend(o->device);
     Backend& be = *ob.backend;
-    std::printf("demo: %dx%d, %d channel(s), backend %s (%s)\n", s.height, s.width, s.channels, be.kind_name().c_str(),
-                be.device_name().c_str());
-    const auto t0 = std::chrono::steady_clock::now();
-    DiffuserModel A(be, psf, 1);
-    auto x = be.alloc(scene.data.size()), y = be.alloc(scene.data.size());
-    be.upload(*x, scene.data.data());
-    A.apply(*x, *y);
-    Video meas(s);
-    be.download(*y, meas.data.data());
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (!ob.fallback_reason.empty()) std::fprintf(stderr, "demo: %s\n", ob.fallback_reason.c_str());
+    const int N = o->size, F = o->frames;
+    std::printf("demo: hydra, %d frames of %dx%d, %g photons, backend %s (%s)\n", F, N, N, o->photons,
+                be.kind_name().c_str(), be.device_name().c_str());
+    Video truth = render_scene("hydra", F, 1, N, N, o->seed);
+    const Video psf = microlens_psf(N, N, 1, o->seed, MicrolensMask{});
+    SensorModel sensor;
+    sensor.photons = o->photons;
+    const Simulation sim = simulate(be, truth, psf, sensor, o->seed + 1);
+    Video meas = sim.sensor.counts;
+    const float ymax = max_value(meas);
+    for (float& v : meas.data) v /= ymax;
 
-    const float pmax = max_value(psf), mmax = max_value(meas);
+    struct Row {
+      std::string method;
+      Video rec;
+      double seconds;
+      VideoMetrics m;
+    };
+    std::vector<Row> rows;
+    for (const char* method : {"fista", "fista-avg"}) {
+      BaselineSpec spec;
+      spec.method = method;
+      spec.iters = 200;
+      spec.tv = 1e-3f;  // FISTA-TV's best weight at 50 photons on hydra (docs/baselines.md)
+      const BaselineResult r = run_baseline(be, sim.psf, meas, spec);
+      rows.push_back({method, r.rec, r.seconds, evaluate(sim.truth, r.rec, true)});
+    }
+    InrSpec spec;
+    spec.preset = o->preset;
+    spec.iters = o->iters;
+    spec.seed = o->seed;
+    const InrResult ir = run_inr(be, sim.psf, meas, spec);
+    rows.push_back({"inr", ir.rec, ir.seconds, evaluate(sim.truth, ir.rec, true)});
+
+    Json methods = Json::object();
+    for (const Row& r : rows) {
+      Json m = Json::object();
+      m.set("psnr_mean", r.m.psnr_mean).set("ssim_mean", r.m.ssim_mean).set("seconds_total", r.seconds);
+      m.set("psnr_static", r.m.static_region.psnr).set("psnr_moving", r.m.moving_region.psnr);
+      methods.set(r.method, m);
+    }
     Json j = Json::object();
+    j.set("scene", "hydra").set("frames", F).set("size", N).set("photons", o->photons).set("seed", double(o->seed));
     j.set("backend", be.kind_name()).set("device", be.device_name());
-    j.set("height", s.height).set("width", s.width).set("channels", s.channels);
-    j.set("fft_size", std::to_string(A.fft_shape().ny) + "x" + std::to_string(A.fft_shape().nx));
-    j.set("seconds_forward_model", ms / 1000.0).set("measurement_max", mmax);
+    j.set("inr_preset", o->preset).set("inr_steps", ir.steps).set("inr_parameters", double(ir.parameters));
+    j.set("inr_seconds_per_step", ir.seconds_per_step);
+    j.set("methods", methods);
+
+    // The montage: one row per shown frame, each tile scaled to its own maximum, except the
+    // reconstructions, shown at their least-squares scale to the truth (as they are scored).
+    std::vector<Video> keep;
+    keep.reserve(64);
+    std::vector<std::vector<Tile>> tiles;
+    for (int f : {0, F / 2, F - 1}) {
+      keep.push_back(frame_of(sim.truth, f));
+      std::vector<Tile> row{{&keep.back(), 0, 1.f}};
+      keep.push_back(frame_of(meas, f));
+      row.push_back({&keep.back(), 0, 0.f});
+      for (const Row& r : rows) {
+        keep.push_back(frame_of(r.rec, f));
+        row.push_back({&keep.back(), 0, float(r.m.scale)});
+      }
+      tiles.push_back(row);
+    }
     publish_folder(o->out, [&](const std::string& tmp) {
       std::filesystem::create_directories(tmp);
-      const std::string dir = tmp + "/";
-      write_png(dir + "scene.png", scene, 0, 8, 1.f);
-      write_png(dir + "psf.png", psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
-      write_png(dir + "measurement.png", meas, 0, 16, mmax > 0 ? 1.f / mmax : 1.f);
-      std::vector<Tile> tiles = {{&scene}, {&psf}, {&meas}};
-      if (!real.data.empty()) tiles.push_back({&real});  // the real capture, first frame
-      write_montage(dir + "montage.png", tiles);
-      write_text(dir + "metrics.json", j.dump() + "\n");
+      write_png(tmp + "/montage.png", compose_montage(tiles), 0, 8, 1.f);
+      write_trajectories(tmp, ir);
+      write_text(tmp + "/metrics.json", j.dump() + "\n");
     });
-    const std::string dir = o->out + "/";
-    std::printf("demo: forward model (plan + apply) %.1f ms; wrote %sscene.png, psf.png, measurement.png, montage.png, metrics.json\n",
-                ms, dir.c_str());
+    std::printf("\n%-10s %9s %8s %10s %12s %12s\n", "method", "PSNR dB", "SSIM", "seconds", "static dB", "moving dB");
+    for (const Row& r : rows)
+      std::printf("%-10s %9.2f %8.4f %10.1f %12.2f %12.2f\n", r.method.c_str(), r.m.psnr_mean, r.m.ssim_mean, r.seconds,
+                  r.m.static_region.psnr, r.m.moving_region.psnr);
+    std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | INR), "
+                "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1, o->out.c_str());
     exit_code = 0;
   });
 }

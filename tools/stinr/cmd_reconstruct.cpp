@@ -32,6 +32,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     uint64_t seed = 1;
     float lr_object = -1, lr_motion = -1;
     int t_levels = -1;
+    std::string output;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required();
@@ -50,6 +51,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                   "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
   cmd->add_option("--lr-object", o->lr_object, "inr: Adam learning rate of the Object MLP (default the preset's)");
   cmd->add_option("--lr-motion", o->lr_motion, "inr: Adam learning rate of the Motion MLP (default the preset's)");
+  cmd->add_option("--output", o->output, "inr: output activation sigmoid | relu | squareplus (default the preset's)");
   cmd->add_option("--t-levels", o->t_levels, "inr: levels of the time encoding (default the preset's)");
   cmd->add_option("--seed", o->seed, "inr: seed of the initialisation and of the frame order")->capture_default_str();
   CLI::Option* tv_opt = cmd->add_option("--tv", o->tv,
@@ -110,6 +112,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       spec.lr_object = o->lr_object;
       spec.lr_motion = o->lr_motion;
       spec.t_levels = o->t_levels;
+      spec.output = o->output;
       ir = run_inr(be, d.psf, d.meas, spec);
       r.rec = ir.rec;
       r.seconds = ir.seconds;

@@ -8,6 +8,7 @@ namespace stinr::cli {
 void add_info(CLI::App& app, int& exit_code);
 void add_selftest(CLI::App& app, int& exit_code);
 void add_demo(CLI::App& app, int& exit_code);
+void add_forward(CLI::App& app, int& exit_code);
 void add_bench(CLI::App& app, int& exit_code);
 void add_eval(CLI::App& app, int& exit_code);
 void add_simulate(CLI::App& app, int& exit_code);

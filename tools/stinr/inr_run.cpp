@@ -54,6 +54,12 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   if (spec.lr_object > 0) cfg.lr_object = spec.lr_object;
   if (spec.lr_motion > 0) cfg.lr_motion = spec.lr_motion;
   if (spec.t_levels >= 0) cfg.t_levels = spec.t_levels;
+  if (!spec.output.empty()) {
+    if (spec.output == "sigmoid") cfg.output_kind = 0;
+    else if (spec.output == "relu") cfg.output_kind = 1;
+    else if (spec.output == "squareplus") cfg.output_kind = 2;
+    else bad_input("--output '" + spec.output + "': expected sigmoid, relu or squareplus");
+  }
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
   InrResult res;
@@ -64,7 +70,8 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   for (int f0 = 0; f0 < F; f0 += window, ++res.windows) {
     const int n = std::min(window, F - f0);
     const Video y = frames_of(meas, f0, n);
-    cfg.output_scale = estimate_scale(be, psf, y);
+    // The sigmoid-shaped output saturates: give it headroom above the estimate.
+    cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
     Inr inr(be, psf, y, cfg);
     res.parameters = inr.parameters();
     std::unique_ptr<Progress> progress;

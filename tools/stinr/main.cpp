@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   stinr::cli::add_info(app, code);
   stinr::cli::add_selftest(app, code);
   stinr::cli::add_demo(app, code);
+  stinr::cli::add_forward(app, code);
   stinr::cli::add_bench(app, code);
   stinr::cli::add_simulate(app, code);
   stinr::cli::add_reconstruct(app, code);
