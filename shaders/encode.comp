@@ -11,7 +11,12 @@
 layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer In { float inp[]; };
 layout(std430, binding = 1) writeonly buffer Out { float outp[]; };
-layout(push_constant) uniform PC { STINR_HEADER uint n; uint dims; uint levels; uint stride; } pc;
+layout(push_constant) uniform PC { STINR_HEADER uint n; uint dims; uint levels; uint stride; float alpha; } pc;
+
+float level_weight(float alpha, uint k) {
+  precise const float a = alpha - float(k);
+  return a < 0.0 ? 0.0 : (a > 1.0 ? 1.0 : a);
+}
 
 void main() {
   const uint i = stinr_index();
@@ -25,8 +30,11 @@ void main() {
     float s, c;
     precise float u = v * half_;
     stinr_sincos_turns(u, s, c);
-    outp[o + D + 2u * (k * D + d)] = s;
-    outp[o + D + 2u * (k * D + d) + 1u] = c;
+    const float wk = level_weight(pc.alpha, k);
+    precise float ws = wk * s;
+    precise float wc = wk * c;
+    outp[o + D + 2u * (k * D + d)] = ws;
+    outp[o + D + 2u * (k * D + d) + 1u] = wc;
     half_ = half_ * 2.0;
   }
 }

@@ -13,7 +13,12 @@ layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer In { float inp[]; };
 layout(std430, binding = 1) readonly buffer G { float g[]; };
 layout(std430, binding = 2) writeonly buffer GI { float gin[]; };
-layout(push_constant) uniform PC { STINR_HEADER uint n; uint dims; uint levels; uint stride; } pc;
+layout(push_constant) uniform PC { STINR_HEADER uint n; uint dims; uint levels; uint stride; float alpha; } pc;
+
+float level_weight(float alpha, uint k) {
+  precise const float a = alpha - float(k);
+  return a < 0.0 ? 0.0 : (a > 1.0 ? 1.0 : a);
+}
 
 void main() {
   const uint i = stinr_index();
@@ -28,7 +33,8 @@ void main() {
     precise float u = v * half_;
     stinr_sincos_turns(u, s, c);
     precise float term = g[o + D + 2u * (k * D + d)] * c - g[o + D + 2u * (k * D + d) + 1u] * s;
-    acc = acc + w * term;
+    precise float wterm = level_weight(pc.alpha, k) * term;
+    acc = acc + w * wterm;
     half_ = half_ * 2.0;
     w = w * 2.0;
   }

@@ -114,8 +114,12 @@ struct AdmmXspecParams {
 // wider input matrix (the view's offset picks the first column). levels = 0 copies p.
 // encode_backward: dp_d = g[p_d] + sum over k ascending of w_k (g[sin] cos - g[cos] sin),
 // w_k = float(pi) 2^k (doubling is exact), each term rounded in that order.
+// Coarse to fine (as BARF, Lin et al. 2021): level k is weighted by w_k = clamp(alpha - k, 0, 1)
+// (alpha >= levels: every weight 1, the plain encoding; the identity columns always 1), and
+// encode_backward applies the same weights.
 struct EncodeParams {
   uint32_t n, dims, levels, stride;
+  float alpha = 1e30f;
   uint32_t width() const { return dims * (1 + 2 * levels); }
   uint32_t row() const { return stride ? stride : width(); }
   size_t span() const { return n ? size_t(n - 1) * row() + width() : 0; }  // floats the wide side covers
@@ -162,7 +166,7 @@ static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(I
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&
-              sizeof(AdmmXspecParams) == 16 && sizeof(EncodeParams) == 16, "push-constant layouts are mirrored in shaders/");
+              sizeof(AdmmXspecParams) == 16 && sizeof(EncodeParams) == 20, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 20 &&
               sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16,

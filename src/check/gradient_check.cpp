@@ -44,7 +44,8 @@ GradientResult check_encode(Backend& be, const EncodeParams& p, double h, double
   }
   GradientResult r;
   r.op = "encode_backward";
-  r.variant = std::to_string(p.n) + " points x " + std::to_string(p.dims) + " dims, " + std::to_string(p.levels) + " levels";
+  r.variant = std::to_string(p.n) + " points x " + std::to_string(p.dims) + " dims, " + std::to_string(p.levels) + " levels" +
+              (p.alpha < float(p.levels) ? ", alpha " + std::to_string(p.alpha).substr(0, 4) : "");
   r.backend = be.kind_name();
   r.error = mx > 0 ? err / mx : err;
   r.tolerance = tol;
@@ -178,6 +179,7 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
   // 1e-5 and 1e-5.
   out.push_back(check_encode(be, {7, 1, 6}, std::ldexp(1.0, -10), 2e-4, seed));
   out.push_back(check_encode(be, {5, 2, 10}, std::ldexp(1.0, -13), 2e-4, seed + 1));
+  out.push_back(check_encode(be, {5, 2, 10, 0, 6.5f}, std::ldexp(1.0, -13), 2e-4, seed + 7));  // coarse to fine
   out.push_back(check_encode(be, {3, 2, 16}, std::ldexp(1.0, -19), 2e-4, seed + 2));
   for (const auto& r : check_mlp(be, 5, 7, 6, seed + 3)) out.push_back(r);
   for (const auto& r : check_mlp(be, 3, 15, 2, seed + 4)) out.push_back(r);

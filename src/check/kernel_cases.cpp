@@ -20,7 +20,8 @@ std::string dims(std::initializer_list<long> v) {
 
 std::string dims_of_encoding(const EncodeParams& p, float range) {
   return std::to_string(p.n) + " points x " + std::to_string(p.dims) + " dims, " + std::to_string(p.levels) +
-         " levels, |p| <= " + num(range) + (p.stride ? ", stride " + std::to_string(p.stride) : "");
+         " levels, |p| <= " + num(range) + (p.stride ? ", stride " + std::to_string(p.stride) : "") +
+         (p.alpha < float(p.levels) ? ", alpha " + num(p.alpha) : "");
 }
 
 // Random real data in the packed FFT layout inside the data window, zero outside it.
@@ -140,7 +141,8 @@ std::vector<KernelCase> kernel_cases() {
   for (auto [n, dims, levels, range, stride] : {std::array<float, 5>{1, 1, 1, 1, 0}, {1000, 1, 6, 1, 0}, {4099, 2, 10, 1, 0},
                                                 {16384, 2, 16, 1, 0}, {3000, 2, 12, 1000, 0}, {777, 1, 6, 1, 15},
                                                 {500, 2, 0, 1, 15}}) {
-    const EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels), uint32_t(stride)};
+    EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels), uint32_t(stride)};
+    if (levels == 10) p.alpha = 4.37f;  // coarse to fine: levels 0-3 full, 4 at 0.37, the rest 0
     const size_t np = size_t(p.n) * p.dims, nw = p.span();
     auto coords = [range](std::vector<float>& d, uint64_t seed) {
       Rng rng(seed);

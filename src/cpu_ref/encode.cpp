@@ -14,6 +14,10 @@ using std::floor;
 #undef STINR_OUT
 #undef STINR_PRECISE
 constexpr float kPi = 3.14159265358979f;
+inline float level_weight(float alpha, uint32_t k) {
+  const float a = alpha - float(k);
+  return a < 0.f ? 0.f : (a > 1.f ? 1.f : a);
+}
 }  // namespace
 
 void encode(const EncodeParams& p, const float* in, float* out) {
@@ -28,8 +32,9 @@ void encode(const EncodeParams& p, const float* in, float* out) {
       for (uint32_t k = 0; k < p.levels; ++k, half *= 2.f) {
         float s, c;
         stinr_sincos_turns(v * half, s, c);
-        o[D + 2 * (k * D + d)] = s;
-        o[D + 2 * (k * D + d) + 1] = c;
+        const float w = level_weight(p.alpha, k);
+        o[D + 2 * (k * D + d)] = w * s;
+        o[D + 2 * (k * D + d) + 1] = w * c;
       }
     }
   }, 1024);
@@ -48,7 +53,8 @@ void encode_backward(const EncodeParams& p, const float* in, const float* grad_o
         float s, c;
         stinr_sincos_turns(v * half, s, c);
         const float term = g[D + 2 * (k * D + d)] * c - g[D + 2 * (k * D + d) + 1] * s;
-        acc = acc + w * term;
+        const float wt = level_weight(p.alpha, k);
+        acc = acc + w * (wt * term);
       }
       grad_in[i] = acc;
     }

@@ -73,6 +73,11 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
       const float a = last ? 1.f / std::sqrt(float(L.in)) : std::sqrt(6.f / float(L.in));
       for (size_t i = 0; i < size_t(L.in) * L.out; ++i) p[L.offset + i] = rng.uniform(-a, a);
     }
+  // The Object MLP's output bias: the sigmoid-shaped output starts at a tenth of its scale
+  // (s(-4/3) = 0.1), a dark scene, rather than at half of it.
+  if (cfg.output_kind == 0)
+    for (uint32_t c = 0; c < object_.back().out; ++c)
+      p[object_.back().offset + size_t(object_.back().out) * object_.back().in + c] = -4.f / 3.f;
   params_ = be_.alloc(n_params_);
   be_.upload(*params_, p.data());
   std::fill(p.begin(), p.end(), 0.f);
@@ -117,6 +122,13 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   dxp_ = be_.alloc(size_t(N_) * 2);
   A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
   shuffle_state_ = cfg.seed ^ 0x5DEECE66Dull;
+}
+
+float Inr::alpha() const {
+  if (!(cfg_.coarse_to_fine > 0) || cfg_.iterations < 1) return 1e30f;
+  const double ramp = double(cfg_.coarse_to_fine) * cfg_.iterations;
+  if (k_ >= ramp) return 1e30f;  // every level at full weight: the plain encoding
+  return float(double(cfg_.enc_levels) * double(k_) / ramp);
 }
 
 float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) / float(shape_.frames - 1) - 1.f : 0.f; }
@@ -179,7 +191,7 @@ void Inr::gradient(const std::vector<int>& batch) {
     be_.axpby({2 * n, 1.f, 0.f}, *grid_, *xprime_);  // x' starts as the grid; the motion adds to it
     build_motion_input(f, n, *grid_, *motion_in_);
     forward_frame(f, n, *motion_in_);
-    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, *object_in_);
+    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, *object_in_);
     View in(*object_in_);
     for (size_t l = 0; l < object_.size(); ++l) {
       const Layer& L = object_[l];
@@ -228,7 +240,7 @@ void Inr::backward_frame(uint32_t n, const View& motion_in, bool accumulate) {
     std::swap(spare, other);
   }
   // delta: dL/d(object input) -> dL/dx' through the encoding = dL/d(dx, dy) of the motion.
-  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, delta, *dxp_);
+  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, delta, *dxp_);
   delta = View(*dxp_);
   for (size_t l = motion_.size(); l-- > 0;) {
     const Layer& L = motion_[l];
@@ -253,7 +265,7 @@ double Inr::batch_loss(const std::vector<int>& batch) {
     be_.axpby({2 * N_, 1.f, 0.f}, *grid_, *xprime_);
     build_motion_input(f, N_, *grid_, *motion_in_);
     forward_frame(f, N_, *motion_in_);
-    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, *object_in_);
+    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, *object_in_);
     View in(*object_in_);
     for (size_t l = 0; l < object_.size(); ++l) {
       const Layer& L = object_[l];
@@ -277,7 +289,7 @@ Video Inr::render() {
     be_.axpby({2 * N_, 1.f, 0.f}, *grid_, *xprime_);
     build_motion_input(f, N_, *grid_, *motion_in_);
     forward_frame(f, N_, *motion_in_);
-    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0}, *xprime_, *object_in_);
+    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, *object_in_);
     View in(*object_in_);
     for (size_t l = 0; l < object_.size(); ++l) {
       const Layer& L = object_[l];

@@ -34,6 +34,8 @@ struct InrConfig {
   int iterations = 1000;                      // steps
   float lr_object = 1e-3f, lr_motion = 1e-4f; // Adam learning rates at step 0
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
+  float coarse_to_fine = 0;                   // fraction of the steps over which the spatial levels
+                                              // switch on one by one (0: all from the start)
   float output_scale = 1;                     // the output activation's scale
   uint32_t output_kind = 0;                   // InrOutputParams::kind: 0 sigmoid-shaped, 1 ReLU, 2 squareplus
   uint64_t seed = 1;
@@ -81,6 +83,7 @@ class Inr {
   void backward_frame(uint32_t n, const View& motion_in, bool accumulate);
   void build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in);
   float frame_time(int f) const;
+  float alpha() const;  // the coarse-to-fine level of step k_
   std::vector<float> get(const Buffer& b) const;
 
   Backend& be_;

@@ -13,6 +13,7 @@
 #include "core/json.hpp"
 #include "core/threads.hpp"
 #include "recon/diffuser_model.hpp"
+#include "inr/inr.hpp"
 #include "recon/admm.hpp"
 #include "recon/fista.hpp"
 #include "recon/wiener.hpp"
@@ -143,12 +144,77 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
   });
 }
 
+// stinr bench inr: seconds per INR step (B frames through both MLPs, the forward model and
+// back, and Adam) per backend, median of --steps timed steps after one warm-up step.
+void add_bench_inr(CLI::App& bench, int& exit_code) {
+  auto* cmd = bench.add_subcommand("inr", "Seconds per INR optimisation step on each backend");
+  struct Opts {
+    bool json = false;
+    int steps = 3, size = 128, frames_per_step = 2;
+    std::string preset = "paper", device, backends = "cpu,vulkan";
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_flag("--json", o->json, "Machine-readable output");
+  cmd->add_option("--preset", o->preset, "paper | small | tiny")->capture_default_str();
+  cmd->add_option("--size", o->size, "Frame size N (N x N)")->check(CLI::Range(8, 512))->capture_default_str();
+  cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--frames-per-step", o->frames_per_step, "Frames per step")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--backends", o->backends, "Comma-separated: cpu, vulkan")->capture_default_str();
+  cmd->add_option("--device", o->device, "Vulkan device: auto | index | name");
+  cmd->callback([o, &exit_code] {
+    InrConfig cfg = inr_preset(o->preset);
+    cfg.frames_per_step = o->frames_per_step;
+    cfg.iterations = o->steps + 1;
+    const int N = o->size, F = std::max(4, o->frames_per_step);
+    const Video psf = synthetic_psf(N, N, 1, 1);
+    Video meas = render_scene("hydra", F, 1, N, N, 1);
+    std::vector<std::unique_ptr<Backend>> owned;
+    std::vector<Backend*> backends;
+    OpenedBackend vk;
+    if (o->backends.find("cpu") != std::string::npos) {
+      owned.push_back(make_cpu_backend());
+      backends.push_back(owned.back().get());
+    }
+    if (o->backends.find("vulkan") != std::string::npos) {
+      vk = open_backend({o->device.empty() ? "auto" : o->device});
+      if (vk.backend->kind() == BackendKind::Vulkan) backends.push_back(vk.backend.get());
+    }
+    Json rows = Json::array();
+    if (!o->json)
+      std::printf("INR step, preset %s, %dx%d, %d frame(s) per step, median of %d steps (cpu: %d threads)\n%-8s %12s %14s %12s\n",
+                  o->preset.c_str(), N, N, o->frames_per_step, o->steps, cpu_threads(), "backend", "parameters",
+                  "s / step", "frames / s");
+    for (Backend* be : backends) {
+      Inr inr(*be, psf, meas, cfg);
+      inr.step();  // warm-up (lavapipe compiles shaders at the first dispatch)
+      be->sync();
+      const double s = median_of(o->steps, *be, [&] { inr.step(); });
+      Json r = Json::object();
+      r.set("backend", be->kind_name()).set("device", be->device_name()).set("preset", o->preset);
+      r.set("size", N).set("frames_per_step", o->frames_per_step).set("parameters", double(inr.parameters()));
+      r.set("seconds_per_step", s).set("frames_per_second", o->frames_per_step / s);
+      rows.push(r);
+      if (!o->json) {
+        std::printf("%-8s %12zu %14.3f %12.2f\n", be->kind_name().c_str(), inr.parameters(), s, o->frames_per_step / s);
+        std::fflush(stdout);
+      }
+    }
+    if (o->json) {
+      Json j = Json::object();
+      j.set("benchmark", "inr").set("cpu_threads", cpu_threads()).set("rows", rows);
+      std::printf("%s\n", j.dump().c_str());
+    }
+    exit_code = 0;
+  });
+}
+
 }  // namespace
 
 void add_bench(CLI::App& app, int& exit_code) {
   auto* bench = app.add_subcommand("bench", "Benchmarks (figures for docs/benchmarks.md)");
   bench->require_subcommand(1);
   add_bench_recon(*bench, exit_code);
+  add_bench_inr(*bench, exit_code);
   auto* conv = bench->add_subcommand("conv", "Forward model apply + adjoint on each backend, beside FFTW");
   struct Opts {
     bool json = false;

@@ -32,6 +32,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     uint64_t seed = 1;
     float lr_object = -1, lr_motion = -1;
     int t_levels = -1;
+    float coarse_to_fine = -1;
     std::string output;
   };
   auto o = std::make_shared<Opts>();
@@ -52,6 +53,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--lr-object", o->lr_object, "inr: Adam learning rate of the Object MLP (default the preset's)");
   cmd->add_option("--lr-motion", o->lr_motion, "inr: Adam learning rate of the Motion MLP (default the preset's)");
   cmd->add_option("--output", o->output, "inr: output activation sigmoid | relu | squareplus (default the preset's)");
+  cmd->add_option("--coarse-to-fine", o->coarse_to_fine,
+                  "inr: fraction of the steps over which the spatial encoding's levels switch on (0 = off)");
   cmd->add_option("--t-levels", o->t_levels, "inr: levels of the time encoding (default the preset's)");
   cmd->add_option("--seed", o->seed, "inr: seed of the initialisation and of the frame order")->capture_default_str();
   CLI::Option* tv_opt = cmd->add_option("--tv", o->tv,
@@ -113,6 +116,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       spec.lr_motion = o->lr_motion;
       spec.t_levels = o->t_levels;
       spec.output = o->output;
+      spec.coarse_to_fine = o->coarse_to_fine;
       ir = run_inr(be, d.psf, d.meas, spec);
       r.rec = ir.rec;
       r.seconds = ir.seconds;

@@ -54,6 +54,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   if (spec.lr_object > 0) cfg.lr_object = spec.lr_object;
   if (spec.lr_motion > 0) cfg.lr_motion = spec.lr_motion;
   if (spec.t_levels >= 0) cfg.t_levels = spec.t_levels;
+  if (spec.coarse_to_fine >= 0) cfg.coarse_to_fine = spec.coarse_to_fine;
   if (!spec.output.empty()) {
     if (spec.output == "sigmoid") cfg.output_kind = 0;
     else if (spec.output == "relu") cfg.output_kind = 1;
