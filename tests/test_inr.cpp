@@ -76,3 +76,32 @@ TEST_CASE("INR gradient matches finite differences of its loss on every backend"
     MESSAGE(be->kind_name() << ": INR gradient error " << err / mx << " over " << checked << " parameters");
   }
 }
+
+TEST_CASE("INR: the same seed gives the same bits, on every backend") {
+  const Problem pr = small_problem(12, 10, 3);
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    std::vector<float> runs[2];
+    for (auto& r : runs) {
+      Inr inr(*be, pr.psf, pr.meas, tiny());
+      while (!inr.done()) inr.step();
+      r = inr.parameter_values();
+    }
+    CHECK(runs[0] == runs[1]);
+    InrConfig other = tiny();
+    other.seed = 2;
+    Inr inr(*be, pr.psf, pr.meas, other);
+    CHECK(inr.parameter_values() != runs[0]);
+  }
+}
+
+TEST_CASE("INR training lowers the loss") {
+  const Problem pr = small_problem(16, 16, 4);
+  InrConfig c = tiny();
+  c.iterations = 60;
+  Inr inr(test::cpu(), pr.psf, pr.meas, c);
+  inr.step();
+  const double first = inr.loss();
+  while (!inr.done()) inr.step();
+  CHECK(inr.loss() < 0.7 * first);
+}

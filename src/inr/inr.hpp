@@ -28,11 +28,11 @@ namespace stinr {
 struct InrConfig {
   int motion_width = 64, motion_depth = 2;    // hidden layers of the Motion MLP
   int object_width = 256, object_depth = 8;   // hidden layers of the Object MLP
-  int enc_levels = 5;                         // spatial levels: frequencies 2^k pi, k < levels
+  int enc_levels = 4;                         // spatial levels: frequencies 2^k pi, k < levels (max 8 cycles)
   int t_levels = 4;                           // temporal levels
   int frames_per_step = 2;                    // B
   int iterations = 1000;                      // steps
-  float lr_object = 1e-3f, lr_motion = 1e-4f; // Adam learning rates at step 0
+  float lr_object = 3e-3f, lr_motion = 1e-3f; // Adam learning rates at step 0 (measured: docs/inr.md)
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
   float coarse_to_fine = 0;                   // fraction of the steps over which the spatial levels
                                               // switch on one by one (0: all from the start)
