@@ -22,6 +22,14 @@ InrConfig inr_preset(const std::string& name) {
   bad_input("--preset '" + name + "' does not exist; presets: paper, small, tiny");
 }
 
+float output_scale_from(const Video& estimate) {
+  std::vector<float> v(estimate.data);
+  if (v.empty()) return 1.f;
+  std::sort(v.begin(), v.end());
+  const float p = v[std::min(v.size() - 1, size_t(0.999 * double(v.size())))];
+  return p > 0 && std::isfinite(p) ? 1.5f * p : 1.f;
+}
+
 namespace {
 constexpr uint32_t kMaxPoints = 65535u * 4u;  // the 2-D dispatch of the MLP kernels: 4 points per workgroup row
 }

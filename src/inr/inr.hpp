@@ -28,11 +28,11 @@ namespace stinr {
 struct InrConfig {
   int motion_width = 64, motion_depth = 2;    // hidden layers of the Motion MLP
   int object_width = 256, object_depth = 8;   // hidden layers of the Object MLP
-  int enc_levels = 4;                         // spatial levels: frequencies 2^k pi, k < levels (max 8 cycles)
+  int enc_levels = 3;                         // spatial levels: frequencies 2^k pi, k < levels (max 4 cycles)
   int t_levels = 4;                           // temporal levels
   int frames_per_step = 2;                    // B
   int iterations = 1000;                      // steps
-  float lr_object = 3e-3f, lr_motion = 1e-3f; // Adam learning rates at step 0 (measured: docs/inr.md)
+  float lr_object = 3e-3f, lr_motion = 3e-3f; // Adam learning rates at step 0 (measured: docs/inr.md)
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
   float coarse_to_fine = 0;                   // fraction of the steps over which the spatial levels
                                               // switch on one by one (0: all from the start)
@@ -44,6 +44,11 @@ struct InrConfig {
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "small" (2 x 32, 4 x 64) and "tiny"
 // (2 x 16, 2 x 32, for tests). Throws BadInput for another name.
 InrConfig inr_preset(const std::string& name);
+
+// The output activation's scale from a quick reconstruction of the same data (the driver
+// uses 50 FISTA-TV iterations on the averaged measurements): 1.5 x its 99.9th percentile, so
+// the object fits the sigmoid-shaped activation's range whatever the data's scale.
+float output_scale_from(const Video& estimate);
 
 class Inr {
  public:

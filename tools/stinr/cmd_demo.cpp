@@ -51,7 +51,7 @@ void add_demo(CLI::App& app, int& exit_code) {
   struct Opts {
     std::string out = "stinr-demo", device, preset = "small";
     int size = 64, frames = 10, iters = 1500;
-    double photons = 50;
+    double photons = 10;
     uint64_t seed = 1;
   };
   auto o = std::make_shared<Opts>();
@@ -92,7 +92,7 @@ void add_demo(CLI::App& app, int& exit_code) {
       BaselineSpec spec;
       spec.method = method;
       spec.iters = 200;
-      spec.tv = 1e-3f;  // FISTA-TV's best weight at 50 photons on hydra (docs/baselines.md)
+      spec.tv = 3e-3f;  // FISTA-TV's best weight at 10 photons on this hydra (docs/inr.md)
       const BaselineResult r = run_baseline(be, sim.psf, meas, spec);
       rows.push_back({method, r.rec, r.seconds, evaluate(sim.truth, r.rec, true)});
     }

@@ -29,10 +29,9 @@ float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
   s.tv = 1e-3f;
   s.progress = false;
   const BaselineResult r = run_baseline(be, psf, meas, s);
-  std::vector<float> v(r.rec.data.begin(), r.rec.data.begin() + long(r.rec.shape.plane() * r.rec.shape.channels));
-  std::sort(v.begin(), v.end());
-  const float p = v[std::min(v.size() - 1, size_t(0.999 * double(v.size())))];
-  return p > 0 ? 1.5f * p : 1.f;
+  Video first(Shape{1, r.rec.shape.channels, r.rec.shape.height, r.rec.shape.width});  // every frame is the same image
+  std::copy(r.rec.data.begin(), r.rec.data.begin() + long(first.data.size()), first.data.begin());
+  return output_scale_from(first);
 }
 
 }  // namespace
