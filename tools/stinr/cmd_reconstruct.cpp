@@ -122,7 +122,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       r.seconds = ir.seconds;
       r.iterations = ir.steps / std::max(1, ir.windows);
       r.batches = ir.windows;
-      r.residual = ir.final_loss;
+      r.residual = ir.residual;
     } else {
       BaselineSpec spec;
       spec.method = o->method;
@@ -154,7 +154,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("preset", o->preset).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
       m.set("frames_per_step", c.frames_per_step).set("enc_levels", c.enc_levels).set("enc_max_freq", 1 << std::max(0, c.enc_levels - 1));
       m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
-      m.set("inr_output_scale", double(c.output_scale)).set("seed", double(o->seed));
+      m.set("inr_output_scale", double(c.output_scale)).set("seed", double(o->seed)).set("loss", ir.final_loss);
     }
     if (o->method == "admm") m.set("mu1", double(o->mu1)).set("mu2", double(o->mu2)).set("mu3", double(o->mu3));
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);

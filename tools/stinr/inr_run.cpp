@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "io/image_io.hpp"
 #include "progress.hpp"
+#include "recon/diffuser_model.hpp"
 
 namespace stinr::cli {
 namespace {
@@ -89,6 +90,15 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     res.steps += cfg.iterations;
     const Video r = inr.render();
     std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
+    {  // the data term 1/2 ||A x - y||^2 of the rendered window, as the baselines report it
+      DiffuserModel A(be, psf, n);
+      auto xb = be.alloc(r.data.size()), ab = be.alloc(r.data.size());
+      be.upload(*xb, r.data.data());
+      A.apply(*xb, *ab);
+      std::vector<float> ax(r.data.size());
+      be.download(*ab, ax.data());
+      for (size_t i = 0; i < ax.size(); ++i) res.residual += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
+    }
     // Tracked points: a grid of res.grid x res.grid pixel centres, moved by the motion field.
     std::vector<float> xy;
     for (int gy = 0; gy < res.grid; ++gy)

@@ -25,7 +25,8 @@ struct InrSpec {
 
 struct InrResult {
   Video rec;
-  double seconds = 0, seconds_per_step = 0, final_loss = 0;
+  double seconds = 0, seconds_per_step = 0, final_loss = 0;  // final_loss: the last batch's mean squared error
+  double residual = 0;  // 1/2 ||A x - y||^2 over every frame
   size_t parameters = 0;
   int steps = 0, windows = 0;
   InrConfig config;                           // of the last window
