@@ -65,7 +65,8 @@ class Backend {
   std::string kind_name() const { return kind() == BackendKind::Cpu ? "cpu" : "vulkan"; }
   virtual std::string device_name() const = 0;
 
-  // Memory. alloc throws Error(OutOfResources) when the device cannot hold n floats.
+  // Memory. alloc returns a zero-filled buffer, or throws Error(OutOfResources) when the
+  // device cannot hold n floats.
   virtual BufferPtr alloc(size_t n) = 0;
   virtual void upload(const View& dst, const float* src) = 0;
   virtual void download(const View& src, float* dst) = 0;

@@ -107,6 +107,23 @@ BufferPtr VulkanBackend::alloc(size_t n) {
   VK_CHECK(vkAllocateMemory(ctx_->device, &mi, nullptr, &b->memory));
   VK_CHECK(vkBindBufferMemory(ctx_->device, b->buffer, b->memory, 0));
   if (mappable) VK_CHECK(vkMapMemory(ctx_->device, b->memory, 0, VK_WHOLE_SIZE, 0, &b->mapped));
+  // New buffers hold zeros, as on the CPU backend: an op that reads a buffer nobody wrote
+  // (0 * y in axpby, say) then gives the same bits on every run instead of whatever the
+  // memory held (measured: the INR's same-seed test failed on lavapipe without this).
+  if (b->mapped) {
+    std::memset(b->mapped, 0, bytes);
+  } else {
+    VkBuffer vb = b->buffer;
+    record_external("fill", [vb](VkCommandBuffer c) {
+      vkCmdFillBuffer(c, vb, 0, VK_WHOLE_SIZE, 0);
+      VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};  // a transfer write, seen by later shaders
+      mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+      mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_READ_BIT;
+      vkCmdPipelineBarrier(c, VK_PIPELINE_STAGE_TRANSFER_BIT,
+                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 1, &mb, 0, nullptr,
+                           0, nullptr);
+    });
+  }
   return b;
 }
 
