@@ -3,6 +3,7 @@
 // One type for PSFs (frames = 1), single captures and videos, so every loader, operator and
 // writer agrees on one memory layout.
 #include <cstddef>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,12 @@ struct Video {
   }
   float& at(int f, int c, int y, int x) { return plane(f, c)[size_t(y) * shape.width + x]; }
   float at(int f, int c, int y, int x) const { return plane(f, c)[size_t(y) * shape.width + x]; }
+  // Frames [first, first + count) as a video of their own (a copy).
+  Video frames(int first, int count) const {
+    Video out(Shape{count, shape.channels, shape.height, shape.width});
+    std::copy(plane(first, 0), plane(first, 0) + out.data.size(), out.data.begin());
+    return out;
+  }
 };
 
 // The largest value (0 for an empty or all-negative video): the usual display scale.

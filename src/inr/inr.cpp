@@ -118,7 +118,6 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
     object_act_.push_back(be_.alloc(size_t(N_) * L.out));
     widest = std::max(widest, L.out);
   }
-  xprime_ = be_.alloc(size_t(N_) * 2);
   object_in_ = be_.alloc(size_t(N_) * object_in_width_);
   const size_t img = size_t(N_) * s.channels;
   img_ = be_.alloc(img);
@@ -148,17 +147,33 @@ void Inr::build_motion_input(int frame, uint32_t n, const View& grid, const View
   be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(2, size_t(n - 1) * W + W - 2));
 }
 
-void Inr::forward_frame(int frame, uint32_t n, const View& motion_in) {
-  (void)frame;
-  // Motion MLP -> (dx, dy); x' = (x, y) + (dx, dy).
+void Inr::motion_forward(uint32_t n, const View& motion_in) {
   View in = motion_in;
   for (size_t l = 0; l < motion_.size(); ++l) {
     const Layer& L = motion_[l];
-    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
-    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in, w, *motion_act_[l]);
+    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
+                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *motion_act_[l]);
     in = View(*motion_act_[l]);
   }
-  be_.axpby({2 * n, 1.f, 1.f}, View(*motion_act_.back(), 0, 2 * size_t(n)), View(*xprime_, 0, 2 * size_t(n)));
+}
+
+void Inr::render_frame(int frame) {
+  const uint32_t n = N_;
+  // Coordinates and time, the Motion MLP, the warp x' = (x, y) + (dx, dy), the encoding, the
+  // Object MLP and the output activation; every layer's output stays for the backward pass.
+  build_motion_input(frame, n, *grid_, *motion_in_);
+  motion_forward(n, *motion_in_);
+  // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
+  be_.axpby({2 * n, 1.f, 1.f}, *grid_, *motion_act_.back());
+  be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *motion_act_.back(), *object_in_);
+  View in(*object_in_);
+  for (size_t l = 0; l < object_.size(); ++l) {
+    const Layer& L = object_[l];
+    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
+                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
+    in = View(*object_act_[l]);
+  }
+  be_.inr_output({n, uint32_t(shape_.channels), cfg_.output_scale, cfg_.output_kind}, *object_act_.back(), *img_);
 }
 
 void Inr::step() {
@@ -195,20 +210,8 @@ void Inr::gradient(const std::vector<int>& batch) {
   for (size_t bi = 0; bi < batch.size(); ++bi) {
     const int f = batch[bi];
     const uint32_t n = N_;
-    // Forward: coordinates, motion, warp, encoding, object, output, forward model.
-    be_.axpby({2 * n, 1.f, 0.f}, *grid_, *xprime_);  // x' starts as the grid; the motion adds to it
-    build_motion_input(f, n, *grid_, *motion_in_);
-    forward_frame(f, n, *motion_in_);
-    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, *object_in_);
-    View in(*object_in_);
-    for (size_t l = 0; l < object_.size(); ++l) {
-      const Layer& L = object_[l];
-      const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
-      be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in, w, *object_act_[l]);
-      in = View(*object_act_[l]);
-    }
+    render_frame(f);  // into img_, keeping every activation for the backward pass
     const InrOutputParams op{n, uint32_t(C), cfg_.output_scale, cfg_.output_kind};
-    be_.inr_output(op, *object_act_.back(), *img_);
     A_->apply(*img_, *resid_);
     const View y(*meas_, size_t(f) * C * n, size_t(C) * n);
     be_.axpby({uint32_t(C) * n, -1.f, 1.f}, y, *resid_);  // r = A img - y
@@ -248,7 +251,7 @@ void Inr::backward_frame(uint32_t n, const View& motion_in, bool accumulate) {
     std::swap(spare, other);
   }
   // delta: dL/d(object input) -> dL/dx' through the encoding = dL/d(dx, dy) of the motion.
-  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, delta, *dxp_);
+  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *motion_act_.back(), delta, *dxp_);
   delta = View(*dxp_);
   for (size_t l = motion_.size(); l-- > 0;) {
     const Layer& L = motion_[l];
@@ -270,18 +273,7 @@ double Inr::batch_loss(const std::vector<int>& batch) {
   double s = 0;
   std::vector<float> r(size_t(C) * N_);
   for (int f : batch) {
-    be_.axpby({2 * N_, 1.f, 0.f}, *grid_, *xprime_);
-    build_motion_input(f, N_, *grid_, *motion_in_);
-    forward_frame(f, N_, *motion_in_);
-    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, *object_in_);
-    View in(*object_in_);
-    for (size_t l = 0; l < object_.size(); ++l) {
-      const Layer& L = object_[l];
-      be_.mlp_forward({N_, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
-                      View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
-      in = View(*object_act_[l]);
-    }
-    be_.inr_output({N_, uint32_t(C), cfg_.output_scale, cfg_.output_kind}, *object_act_.back(), *img_);
+    render_frame(f);
     A_->apply(*img_, *resid_);
     be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
     be_.download(*resid_, r.data());
@@ -292,20 +284,8 @@ double Inr::batch_loss(const std::vector<int>& batch) {
 
 Video Inr::render() {
   Video out(shape_);
-  const int C = shape_.channels;
   for (int f = 0; f < shape_.frames; ++f) {
-    be_.axpby({2 * N_, 1.f, 0.f}, *grid_, *xprime_);
-    build_motion_input(f, N_, *grid_, *motion_in_);
-    forward_frame(f, N_, *motion_in_);
-    be_.encode({N_, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *xprime_, *object_in_);
-    View in(*object_in_);
-    for (size_t l = 0; l < object_.size(); ++l) {
-      const Layer& L = object_[l];
-      be_.mlp_forward({N_, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
-                      View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
-      in = View(*object_act_[l]);
-    }
-    be_.inr_output({N_, uint32_t(C), cfg_.output_scale, cfg_.output_kind}, *object_act_.back(), *img_);
+    render_frame(f);
     be_.download(*img_, out.plane(f, 0));
   }
   return out;
@@ -317,13 +297,7 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   auto pts = be_.alloc(xy.size());
   be_.upload(*pts, xy.data());
   build_motion_input(frame, n, *pts, *motion_in_);
-  View in(*motion_in_);
-  for (size_t l = 0; l < motion_.size(); ++l) {
-    const Layer& L = motion_[l];
-    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
-                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *motion_act_[l]);
-    in = View(*motion_act_[l]);
-  }
+  motion_forward(n, *motion_in_);
   std::vector<float> d(xy.size());
   be_.download(View(*motion_act_.back(), 0, xy.size()), d.data());
   return d;

@@ -84,7 +84,8 @@ class Inr {
     size_t offset;  // of W in the parameter buffer; b follows W
     bool relu;
   };
-  void forward_frame(int frame, uint32_t n, const View& motion_in);
+  void motion_forward(uint32_t n, const View& motion_in);  // into motion_act_
+  void render_frame(int frame);                            // into img_, all activations kept
   void backward_frame(uint32_t n, const View& motion_in, bool accumulate);
   void build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in);
   float frame_time(int f) const;
@@ -102,7 +103,7 @@ class Inr {
   BufferPtr params_, grads_, adam_m_, adam_v_;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
   std::vector<BufferPtr> motion_act_, object_act_;  // outputs of each layer
-  BufferPtr xprime_, object_in_, z_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_;
+  BufferPtr object_in_, z_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_;
   std::vector<int> order_;
   size_t order_pos_ = 0;
   std::vector<int> last_batch_;

@@ -14,12 +14,6 @@
 namespace stinr::cli {
 namespace {
 
-Video frames_of(const Video& v, int first, int count) {
-  Video out(Shape{count, v.shape.channels, v.shape.height, v.shape.width});
-  std::copy(v.plane(first, 0), v.plane(first, 0) + out.data.size(), out.data.begin());
-  return out;
-}
-
 // One factor for all channels, so the colour balance of a sum-1-per-channel PSF is kept:
 // the mean over channels of ||h_c||^2 becomes 1.
 Video unit_energy(const Video& psf) {
@@ -64,7 +58,7 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   const auto t0 = std::chrono::steady_clock::now();
   for (int f0 = 0; f0 < F; f0 += window, ++res.batches) {
     const int n = std::min(window, F - f0);
-    Video y = frames_of(meas, f0, n);
+    Video y = meas.frames(f0, n);
     if (avg) {  // the mean of the window's measurements, reconstructed once
       Video mean(Shape{1, s.channels, s.height, s.width});
       for (int f = 0; f < n; ++f)

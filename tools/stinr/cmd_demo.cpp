@@ -38,12 +38,6 @@ OpenedBackend fastest_backend(const std::string& device) {
   return ob;
 }
 
-Video frame_of(const Video& v, int f) {
-  Video out(Shape{1, v.shape.channels, v.shape.height, v.shape.width});
-  std::copy(v.plane(f, 0), v.plane(f, 0) + out.data.size(), out.data.begin());
-  return out;
-}
-
 }  // namespace
 
 void add_demo(CLI::App& app, int& exit_code) {
@@ -123,12 +117,12 @@ void add_demo(CLI::App& app, int& exit_code) {
     keep.reserve(64);
     std::vector<std::vector<Tile>> tiles;
     for (int f : {0, F / 2, F - 1}) {
-      keep.push_back(frame_of(sim.truth, f));
+      keep.push_back(sim.truth.frames(f, 1));
       std::vector<Tile> row{{&keep.back(), 0, 1.f}};
-      keep.push_back(frame_of(meas, f));
+      keep.push_back(meas.frames(f, 1));
       row.push_back({&keep.back(), 0, 0.f});
       for (const Row& r : rows) {
-        keep.push_back(frame_of(r.rec, f));
+        keep.push_back(r.rec.frames(f, 1));
         row.push_back({&keep.back(), 0, float(r.m.scale)});
       }
       tiles.push_back(row);

@@ -14,12 +14,6 @@
 namespace stinr::cli {
 namespace {
 
-Video frames_of(const Video& v, int first, int count) {
-  Video out(Shape{count, v.shape.channels, v.shape.height, v.shape.width});
-  std::copy(v.plane(first, 0), v.plane(first, 0) + out.data.size(), out.data.begin());
-  return out;
-}
-
 // The output activation's maximum: 1.5 x the 99.9th percentile of a quick FISTA-TV
 // reconstruction of the averaged measurements (50 iterations), so the object fits the
 // activation's range whatever the data's scale.
@@ -30,9 +24,7 @@ float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
   s.tv = 1e-3f;
   s.progress = false;
   const BaselineResult r = run_baseline(be, psf, meas, s);
-  Video first(Shape{1, r.rec.shape.channels, r.rec.shape.height, r.rec.shape.width});  // every frame is the same image
-  std::copy(r.rec.data.begin(), r.rec.data.begin() + long(first.data.size()), first.data.begin());
-  return output_scale_from(first);
+  return output_scale_from(r.rec.frames(0, 1));  // every frame of it is the same image
 }
 
 }  // namespace
@@ -70,7 +62,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   const auto t0 = std::chrono::steady_clock::now();
   for (int f0 = 0; f0 < F; f0 += window, ++res.windows) {
     const int n = std::min(window, F - f0);
-    const Video y = frames_of(meas, f0, n);
+    const Video y = meas.frames(f0, n);
     // The sigmoid-shaped output saturates: give it headroom above the estimate.
     cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
     Inr inr(be, psf, y, cfg);
