@@ -66,6 +66,7 @@ void add_demo(CLI::App& app, int& exit_code) {
     const int N = o->size, F = o->frames;
     std::printf("demo: hydra, %d frames of %dx%d, %g photons, backend %s (%s)\n", F, N, N, o->photons,
                 be.kind_name().c_str(), be.device_name().c_str());
+    std::fflush(stdout);  // before the progress lines on stderr
     Video truth = render_scene("hydra", F, 1, N, N, o->seed);
     const Video psf = microlens_psf(N, N, 1, o->seed, MicrolensMask{});
     SensorModel sensor;
