@@ -38,7 +38,7 @@ stinr_cli_test(forward ARGS forward --out ${T}/demo --size 96 128 RC 0 OUT "wrot
   FILES "${T}/demo/measurement.png|${T}/demo/psf.png|${T}/demo/scene.png|${T}/demo/montage.png|${T}/demo/metrics.json")
 # The main job at a size that takes seconds: every output, and one entry per method.
 stinr_cli_test(demo ARGS demo --out ${T}/demo_inr --size 32 --frames 4 --iters 30 --preset tiny RC 0 CLEAN ${T}/demo_inr
-  FILES "${T}/demo_inr/montage.png|${T}/demo_inr/trajectories.png|${T}/demo_inr/metrics.json"
+  FILES "${T}/demo_inr/montage.png|${T}/demo_inr/trajectories.png|${T}/demo_inr/metrics.json|${T}/demo_inr/run.json"
   OUT "fista .*fista-avg .*inr ")
 stinr_cli_test(demo_bad_preset ARGS demo --out ${T}/demo_bad2 --preset huge RC 2 ABSENT ${T}/demo_bad2)
 # No Vulkan loader at all: libstinr_vulkan.so cannot load (as when libvulkan.so.1 is missing).

@@ -3,7 +3,8 @@
 // The main job: simulate the built-in hydra (mono, a microlens PSF, Poisson noise), reconstruct
 // it with FISTA-TV, averaged FISTA-TV and the space-time INR, and write the comparison montage
 // (truth | measurement | FISTA-TV | averaged | INR for a few frames), the INR's motion
-// trajectories, metrics.json, and a printed table of PSNR, SSIM and seconds.
+// trajectories, metrics.json (one entry per method), run.json (the settings, backend and INR
+// size) and a printed table of PSNR, SSIM and seconds.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -110,7 +111,6 @@ void add_demo(CLI::App& app, int& exit_code) {
     j.set("backend", be.kind_name()).set("device", be.device_name());
     j.set("inr_preset", o->preset).set("inr_steps", ir.steps).set("inr_parameters", double(ir.parameters));
     j.set("inr_seconds_per_step", ir.seconds_per_step);
-    j.set("methods", methods);
 
     // The montage: one row per shown frame, each tile scaled to its own maximum, except the
     // reconstructions, shown at their least-squares scale to the truth (as they are scored).
@@ -132,7 +132,8 @@ void add_demo(CLI::App& app, int& exit_code) {
       std::filesystem::create_directories(tmp);
       write_png(tmp + "/montage.png", compose_montage(tiles), 0, 8, 1.f);
       write_trajectories(tmp, ir);
-      write_text(tmp + "/metrics.json", j.dump() + "\n");
+      write_text(tmp + "/metrics.json", methods.dump() + "\n");  // one entry per method
+      write_text(tmp + "/run.json", j.dump() + "\n");            // what was run, and where
     });
     std::printf("\n%-10s %9s %8s %10s %12s %12s\n", "method", "PSNR dB", "SSIM", "seconds", "static dB", "moving dB");
     for (const Row& r : rows)
