@@ -11,6 +11,10 @@ namespace stinr {
 InrConfig inr_preset(const std::string& name) {
   InrConfig c;
   if (name == "paper") return c;
+  if (name == "medium") {
+    c.object_width = 128, c.object_depth = 4;
+    return c;
+  }
   if (name == "small") {
     c.motion_width = 32, c.object_width = 64, c.object_depth = 4;
     return c;
@@ -19,7 +23,7 @@ InrConfig inr_preset(const std::string& name) {
     c.motion_width = 16, c.object_width = 32, c.object_depth = 2;
     return c;
   }
-  bad_input("--preset '" + name + "' does not exist; presets: paper, small, tiny");
+  bad_input("--preset '" + name + "' does not exist; presets: paper, medium, small, tiny");
 }
 
 float output_scale_from(const Video& estimate) {

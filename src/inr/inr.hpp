@@ -41,8 +41,8 @@ struct InrConfig {
   uint64_t seed = 1;
 };
 
-// Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "small" (2 x 32, 4 x 64) and "tiny"
-// (2 x 16, 2 x 32, for tests). Throws BadInput for another name.
+// Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
+// (2 x 32, 4 x 64) and "tiny" (2 x 16, 2 x 32, for tests). Throws BadInput for another name.
 InrConfig inr_preset(const std::string& name);
 
 // The output activation's scale from a quick reconstruction of the same data (the driver

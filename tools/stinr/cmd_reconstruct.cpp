@@ -45,7 +45,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "Output folder for frame_000.png ...")->required();
   CLI::Option* iters_opt = cmd->add_option("--iters", o->iters, "Iterations (fista, fista-avg, admm; inr: steps, default the preset's)")
       ->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--preset", o->preset, "inr: paper (Motion 2x64, Object 8x256) | small (2x32, 4x64) | tiny (2x16, 2x32)")
+  cmd->add_option("--preset", o->preset, "inr: paper (Motion 2x64, Object 8x256) | medium (2x64, 4x128) | small (2x32, 4x64) | tiny (2x16, 2x32)")
       ->capture_default_str();
   cmd->add_option("--frames-per-step", o->frames_per_step, "inr: frames per optimisation step (default the preset's)");
   cmd->add_option("--enc-max-freq", o->enc_max_freq,

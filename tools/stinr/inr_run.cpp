@@ -149,18 +149,27 @@ void write_trajectories(const std::string& dir, const InrResult& r) {
       img.at(0, 1, y, x) = 0.5f * g0;
       img.at(0, 2, y, x) = std::min(1.f, 0.5f * g0 + 0.6f * g1);
     }
-  // Paths: a dot per frame, blue (first) through green to yellow (last).
+  // Paths: a line from frame to frame and a dot per frame, blue (first) through green to
+  // yellow (last).
+  auto put = [&](int x, int y, const float* col) {
+    if (x < 0 || y < 0 || x >= W || y >= H) return;
+    for (int c = 0; c < 3; ++c) img.at(0, c, y, x) = col[c];
+  };
   for (int f = 0; f < F; ++f) {
     const float t = F > 1 ? float(f) / float(F - 1) : 0.f;
     const float col[3] = {t, 0.3f + 0.6f * t, 1.f - t};
     for (int p = 0; p < P; ++p) {
-      const int cx = int(r.positions[size_t(f)][2 * size_t(p)] * float(up)), cy = int(r.positions[size_t(f)][2 * size_t(p) + 1] * float(up));
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = cx + dx, y = cy + dy;
-          if (x < 0 || y < 0 || x >= W || y >= H) continue;
-          for (int c = 0; c < 3; ++c) img.at(0, c, y, x) = col[c];
+      const float x1 = r.positions[size_t(f)][2 * size_t(p)] * float(up), y1 = r.positions[size_t(f)][2 * size_t(p) + 1] * float(up);
+      if (f > 0) {
+        const float x0 = r.positions[size_t(f - 1)][2 * size_t(p)] * float(up), y0 = r.positions[size_t(f - 1)][2 * size_t(p) + 1] * float(up);
+        const int steps = std::max(1, int(std::ceil(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0)))));
+        for (int s = 0; s <= steps; ++s) {
+          const float a = float(s) / float(steps);
+          put(int(x0 + a * (x1 - x0)), int(y0 + a * (y1 - y0)), col);
         }
+      }
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) put(int(x1) + dx, int(y1) + dy, col);
     }
   }
   write_png(dir + "/trajectories.png", img, 0, 8, 1.f);
