@@ -138,11 +138,11 @@ std::vector<KernelCase> kernel_cases() {
   // The INR's encoding: 1 point, t (1 dim) at the paper's depths, (x', y') at up to 16 levels,
   // coordinates in [-1, 1] and, to exercise the range reduction, up to |p| = 1000.
   // Also into columns of a wider matrix (stride > width), and levels = 0 (a strided copy).
-  for (auto [n, dims, levels, range, stride] : {std::array<float, 5>{1, 1, 1, 1, 0}, {1000, 1, 6, 1, 0}, {4099, 2, 10, 1, 0},
-                                                {16384, 2, 16, 1, 0}, {3000, 2, 12, 1000, 0}, {777, 1, 6, 1, 15},
-                                                {500, 2, 0, 1, 15}}) {
-    EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels), uint32_t(stride)};
-    if (levels == 10) p.alpha = 4.37f;  // coarse to fine: levels 0-3 full, 4 at 0.37, the rest 0
+  // alpha 4.37 (coarse to fine): levels 0-3 full, 4 at 0.37, the rest 0; 1e30: all full.
+  for (auto [n, dims, levels, range, stride, alpha] :
+       {std::array<float, 6>{1, 1, 1, 1, 0, 1e30f}, {1000, 1, 6, 1, 0, 1e30f}, {4099, 2, 10, 1, 0, 4.37f},
+        {16384, 2, 16, 1, 0, 1e30f}, {3000, 2, 12, 1000, 0, 1e30f}, {777, 1, 6, 1, 15, 1e30f}, {500, 2, 0, 1, 15, 1e30f}}) {
+    const EncodeParams p{uint32_t(n), uint32_t(dims), uint32_t(levels), uint32_t(stride), alpha};
     const size_t np = size_t(p.n) * p.dims, nw = p.span();
     auto coords = [range](std::vector<float>& d, uint64_t seed) {
       Rng rng(seed);

@@ -72,6 +72,15 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
     }
   }
 
+  // One line per check, and a failure entry when it fails.
+  auto report = [&](bool pass, const std::string& what, const std::string& detail) {
+    say(std::string(pass ? "  ok    " : "  FAIL  ") + what + ": " + detail);
+    if (!pass) {
+      rep.failures++;
+      failures.push(what);
+    }
+  };
+
   // Operators: the forward model at tiny, awkward, colour and realistic sizes.
   std::vector<OpCase> ops = {{1, 1, 1, 1}, {2, 1, 75, 100}, {1, 3, 48, 64}};
   if (opt.large) ops.push_back({1, 1, 768, 1024});
@@ -87,12 +96,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
         a.set("operator", r.op).set("backend", r.backend).set("shape", r.variant);
         a.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
         adjoint.push(a);
-        say(std::string(r.pass ? "  ok    " : "  FAIL  ") + "adjoint " + r.op + " " + r.variant + " on " + r.backend +
-            ": error " + sci(r.error));
-        if (!r.pass) {
-          rep.failures++;
-          failures.push("adjoint " + r.op + " " + r.variant + " on " + r.backend);
-        }
+        report(r.pass, "adjoint " + r.op + " " + r.variant + " on " + r.backend, "error " + sci(r.error));
       }
       if (test.kind() != BackendKind::Cpu) {
         const ParityResult p = operator_parity(
@@ -102,11 +106,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
         o.set("operator", p.op).set("backend", p.backend).set("shape", p.variant);
         o.set("max_rel_err", p.max_rel_err).set("bound", p.bound).set("pass", p.pass);
         operators.push(o);
-        say(std::string(p.pass ? "  ok    " : "  FAIL  ") + "parity " + p.op + " " + p.variant + ": max_rel_err " + sci(p.max_rel_err));
-        if (!p.pass) {
-          rep.failures++;
-          failures.push("parity " + p.op + " " + p.variant);
-        }
+        report(p.pass, "parity " + p.op + " " + p.variant, "max_rel_err " + sci(p.max_rel_err));
       }
     }
   }
@@ -120,12 +120,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
         g.set("op", r.op).set("backend", r.backend).set("shape", r.variant);
         g.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
         gradients.push(g);
-        say(std::string(r.pass ? "  ok    " : "  FAIL  ") + "gradient " + r.op + " " + r.variant + " on " + r.backend +
-            ": error " + sci(r.error));
-        if (!r.pass) {
-          rep.failures++;
-          failures.push("gradient " + r.op + " " + r.variant + " on " + r.backend);
-        }
+        report(r.pass, "gradient " + r.op + " " + r.variant + " on " + r.backend, "error " + sci(r.error));
       }
 
   const long verr = validation_errors(test);

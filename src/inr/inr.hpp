@@ -107,8 +107,6 @@ class Inr {
   std::vector<int> order_;
   size_t order_pos_ = 0;
   std::vector<int> last_batch_;
-  bool loss_pending_ = false;
-  double last_loss_ = -1;
   int k_ = 0;
   uint64_t shuffle_state_;
 };
