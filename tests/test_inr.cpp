@@ -39,9 +39,13 @@ InrConfig tiny() {
 
 TEST_CASE("INR gradient matches finite differences of its loss on every backend") {
   const Problem pr = small_problem(12, 10, 3);
-  for (Backend* be : test::backends()) {
+  for (Backend* be : test::backends())
+  for (bool fused : {true, false}) {
     CAPTURE(be->kind_name());
-    Inr inr(*be, pr.psf, pr.meas, tiny());
+    CAPTURE(fused);
+    InrConfig cfg = tiny();
+    cfg.fused_mlp = fused;
+    Inr inr(*be, pr.psf, pr.meas, cfg);
     // Random parameters everywhere (the Motion MLP's zero last layer would hide its gradient).
     std::vector<float> p = inr.parameter_values();
     Rng rng(5);
@@ -73,7 +77,8 @@ TEST_CASE("INR gradient matches finite differences of its loss on every backend"
     CHECK(checked > 40);
     CHECK(mx > 0);
     CHECK(err < 2e-2 * mx);
-    MESSAGE(be->kind_name() << ": INR gradient error " << err / mx << " over " << checked << " parameters");
+    MESSAGE(be->kind_name() << std::string(fused ? " fused" : " per layer") << ": INR gradient error " << err / mx << " over "
+                            << checked << " parameters");
   }
 }
 
@@ -92,6 +97,24 @@ TEST_CASE("INR: the same seed gives the same bits, on every backend") {
     other.seed = 2;
     Inr inr(*be, pr.psf, pr.meas, other);
     CHECK(inr.parameter_values() != runs[0]);
+  }
+}
+
+TEST_CASE("INR: the fused MLP ops and the per-layer ops give the same bits, on every backend") {
+  const Problem pr = small_problem(12, 10, 3);
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    std::vector<float> params[2], frames[2];
+    for (int k = 0; k < 2; ++k) {
+      InrConfig cfg = tiny();
+      cfg.fused_mlp = k == 0;
+      Inr inr(*be, pr.psf, pr.meas, cfg);
+      while (!inr.done()) inr.step();
+      params[k] = inr.parameter_values();
+      frames[k] = inr.render().data;
+    }
+    CHECK(params[0] == params[1]);
+    CHECK(frames[0] == frames[1]);
   }
 }
 

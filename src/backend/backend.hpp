@@ -83,6 +83,9 @@ class Backend {
   virtual void mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
                                  const View& din) = 0;
   virtual void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) = 0;
+  virtual void mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) = 0;
+  virtual void mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
+                                  const View& din) = 0;
   virtual void inr_output(const InrOutputParams& p, const View& z, const View& img) = 0;
   virtual void inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) = 0;
   virtual void adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) = 0;

@@ -108,6 +108,22 @@ class CpuBackend final : public Backend {
     need(din, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data din");
     timed("mlp_backward_data", [&] { cpu_ref::mlp_backward_data(p, ptr(dout), ptr(weights), ptr(in), ptr(din)); });
   }
+  void mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) override {
+    fused_fits(p, "mlp_fused_forward");
+    need(in, size_t(p.n) * p.in_dim, "mlp_fused_forward in");
+    need(weights, p.weights(), "mlp_fused_forward weights");
+    need(acts, p.acts(), "mlp_fused_forward acts");
+    timed("mlp_fused_forward", [&] { cpu_ref::mlp_fused_forward(p, ptr(in), ptr(weights), ptr(acts)); });
+  }
+  void mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
+                          const View& din) override {
+    fused_fits(p, "mlp_fused_backward");
+    need(weights, p.weights(), "mlp_fused_backward weights");
+    need(acts, p.acts(), "mlp_fused_backward acts");
+    need(deltas, p.acts(), "mlp_fused_backward deltas");
+    need(din, size_t(p.n) * p.in_dim, "mlp_fused_backward din");
+    timed("mlp_fused_backward", [&] { cpu_ref::mlp_fused_backward(p, ptr(weights), ptr(acts), ptr(deltas), ptr(din)); });
+  }
   void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) override {
     need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_weights dout");
     need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_weights in");
@@ -187,6 +203,10 @@ class CpuBackend final : public Backend {
 
  private:
   static size_t rows(uint32_t n, uint32_t stride, uint32_t width) { return n ? size_t(n - 1) * stride + width : 0; }
+  // The same contract as the Vulkan shaders', whose tiles live in shared memory.
+  static void fused_fits(const MlpFusedParams& p, const char* op) {
+    if (!p.fits()) bad_input(std::string(op) + ": needs depth >= 1 and layers 1 to " + std::to_string(kMlpFusedMaxWidth) + " wide");
+  }
   static void need(const View& v, size_t n, const char* what) {
     if (v.count < n)
       bad_input(std::string("cpu backend: ") + what + " view holds " + std::to_string(v.count) +

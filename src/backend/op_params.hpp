@@ -141,6 +141,40 @@ struct MlpParams {
 struct MlpGradParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, accumulate;
 };
+// A whole MLP in one op (mlp_fused_forward, mlp_fused_backward): in_dim -> depth hidden ReLU
+// layers of width -> out_dim, linear last layer, over n points. Weights: each layer's W then b,
+// layer after layer, contiguous (the layout of MlpParams repeated). acts and deltas: one
+// region per layer, region l (< depth) at l * n * width with rows of width, the last at
+// depth * n * width with rows of out_dim; inputs (n x in_dim) and din are contiguous rows.
+// mlp_fused_forward writes every layer's output into acts (what the backward pass needs),
+// each element the same sum as mlp_forward's. mlp_fused_backward takes dL/d(last output) in
+// deltas' last region and writes, top down, every other region (dL/d of that layer's output,
+// masked by its ReLU) and din = dL/d(input): each element the same sum as
+// mlp_backward_data's. Widths up to kMlpFusedMaxWidth (a workgroup's tile lives in shared
+// memory); wider networks use the per-layer ops.
+constexpr uint32_t kMlpFusedMaxWidth = 256;
+struct MlpFusedParams {
+  uint32_t n, in_dim, width, depth, out_dim;
+  uint32_t layer_in(uint32_t l) const { return l == 0 ? in_dim : width; }
+  uint32_t layer_out(uint32_t l) const { return l == depth ? out_dim : width; }
+  size_t layer_weights(uint32_t l) const { return size_t(layer_out(l)) * (layer_in(l) + 1); }
+  size_t weight_offset(uint32_t l) const {
+    size_t o = 0;
+    for (uint32_t k = 0; k < l; ++k) o += layer_weights(k);
+    return o;
+  }
+  size_t weights() const { return weight_offset(depth + 1); }
+  size_t act_offset(uint32_t l) const { return size_t(l) * n * width; }
+  size_t acts() const { return act_offset(depth) + size_t(n) * out_dim; }
+  MlpParams layer(uint32_t l) const {
+    const uint32_t i = layer_in(l), o = layer_out(l);
+    return {n, i, o, i, o, l < depth ? 1u : 0u};
+  }
+  bool fits() const {
+    return depth >= 1 && in_dim >= 1 && out_dim >= 1 && width >= 1 && in_dim <= kMlpFusedMaxWidth &&
+           width <= kMlpFusedMaxWidth && out_dim <= kMlpFusedMaxWidth;
+  }
+};
 // The INR's output activation, which maps the Object MLP's z (n points x channels,
 // point-major) to planar images (channels x n): img[c][k] = scale * s(z[k][c]), with s by kind:
 //   0 sigmoid-shaped: s(z) = 1/2 + 1/2 z / sqrt(1 + z^2), onto (0, 1);
@@ -162,7 +196,7 @@ struct AdamParams {
   float lr, b1, b2, eps, c1, c2;
 };
 
-static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(InrOutputParams) == 16 &&
+static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(MlpFusedParams) == 20 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&

@@ -141,6 +141,81 @@ std::vector<GradientResult> check_mlp(Backend& be, uint32_t n, uint32_t in, uint
   return {rd, rw};
 }
 
+// A whole MLP: L(x) = <g, mlp(x)>, through mlp_fused_forward; its gradient from
+// mlp_fused_backward's din (which chains through every layer's deltas). A ReLU network is
+// linear between kinks, so a stencil whose points all share the base point's ReLU pattern
+// differs only by rounding; a coordinate whose stencil crosses a kink is skipped (none at the
+// seeds used, but a future change of seed must not turn a kink into a false failure).
+GradientResult check_mlp_fused(Backend& be, const MlpFusedParams& p, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> x(size_t(p.n) * p.in_dim), w(p.weights()), g(size_t(p.n) * p.out_dim);
+  for (auto& v : x) v = rng.uniform(-1.f, 1.f);
+  for (uint32_t l = 0; l <= p.depth; ++l) {
+    const float a = std::sqrt(6.f / float(p.layer_in(l)));
+    for (size_t i = 0; i < p.layer_weights(l); ++i) w[p.weight_offset(l) + i] = rng.uniform(-a, a);
+  }
+  for (auto& v : g) v = rng.uniform(-1.f, 1.f);
+  auto xb = be.alloc(x.size()), wb = be.alloc(w.size()), ab = be.alloc(p.acts()), db = be.alloc(p.acts());
+  auto dxb = be.alloc(x.size());
+  be.upload(*wb, w.data());
+  std::vector<float> acts(p.acts()), dx(x.size());
+  const size_t top = p.act_offset(p.depth);
+  auto run = [&](const std::vector<float>& xs, std::vector<bool>* pattern) {
+    be.upload(*xb, xs.data());
+    be.mlp_fused_forward(p, *xb, *wb, *ab);
+    be.download(*ab, acts.data());
+    if (pattern) {
+      pattern->resize(top);
+      for (size_t i = 0; i < top; ++i) (*pattern)[i] = acts[i] > 0.f;
+    }
+    double s = 0;
+    for (size_t i = 0; i < g.size(); ++i) s += double(g[i]) * acts[top + i];
+    return s;
+  };
+  std::vector<bool> base, other;
+  run(x, &base);
+  std::vector<float> d(p.acts(), 0.f);
+  std::copy(g.begin(), g.end(), d.begin() + long(top));
+  be.upload(*db, d.data());
+  be.mlp_fused_backward(p, *wb, *ab, *db, *dxb);
+  be.download(*dxb, dx.data());
+  const double h = std::ldexp(1.0, -8);
+  double err = 0, mx = 0;
+  size_t skipped = 0;
+  std::vector<float> xs = x;
+  for (size_t i = 0; i < x.size(); ++i) {
+    double f[4];
+    bool kink = false;
+    const double steps[4] = {2 * h, h, -h, -2 * h};
+    for (int k = 0; k < 4; ++k) {
+      xs[i] = float(double(x[i]) + steps[k]);
+      f[k] = run(xs, &other);
+      kink = kink || other != base;
+    }
+    xs[i] = x[i];
+    if (kink) {
+      ++skipped;
+      continue;
+    }
+    const double num = (-f[0] + 8 * f[1] - 8 * f[2] + f[3]) / (12 * h);
+    err = std::max(err, std::fabs(dx[i] - num));
+    mx = std::max(mx, std::fabs(num));
+  }
+  GradientResult r;
+  r.op = "mlp_fused_backward";
+  r.variant = std::to_string(p.n) + " x " + std::to_string(p.in_dim) + " -> " + std::to_string(p.depth) + " x " +
+              std::to_string(p.width) + " -> " + std::to_string(p.out_dim) +
+              (skipped ? ", " + std::to_string(skipped) + " coordinates at a kink skipped" : "");
+  r.backend = be.kind_name();
+  r.error = mx > 0 ? err / mx : err;
+  // Linear between kinks, so only float rounding: about 2^-24 |L| / h times the growth of
+  // rounding through the layers; measured 6.5e-5 (3 x 8) and 1.4e-4 (2 x 64). A wrong
+  // gradient is off by O(1).
+  r.tolerance = 1e-3;
+  r.pass = std::isfinite(r.error) && r.error <= r.tolerance && skipped * 4 < x.size();
+  return r;
+}
+
 // The output activation: L(z) = <g, inr_output(z)>, smooth; z over [-4, 4].
 GradientResult check_inr_output(Backend& be, uint32_t n, uint32_t ch, uint32_t kind, uint64_t seed) {
   const InrOutputParams p{n, ch, 1.3f, kind};
@@ -183,6 +258,8 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
   out.push_back(check_encode(be, {3, 2, 16}, std::ldexp(1.0, -19), 2e-4, seed + 2));
   for (const auto& r : check_mlp(be, 5, 7, 6, seed + 3)) out.push_back(r);
   for (const auto& r : check_mlp(be, 3, 15, 2, seed + 4)) out.push_back(r);
+  out.push_back(check_mlp_fused(be, {6, 5, 8, 3, 3}, seed + 8));
+  out.push_back(check_mlp_fused(be, {17, 11, 64, 2, 2}, seed + 9));  // the Motion MLP's shape, two tiles
   out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
   out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;

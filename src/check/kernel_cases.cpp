@@ -182,6 +182,23 @@ std::vector<KernelCase> kernel_cases() {
                        [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
     }
   }
+  // Fused MLPs: the Object MLP of the paper (8 x 256) and of the small preset over a partial
+  // last tile, the Motion MLP (2 x 64 to 2), a single point and the widest layers allowed.
+  for (auto [n, in, width, depth, out] : {std::array<uint32_t, 5>{1, 1, 1, 1, 1}, {300, 14, 256, 8, 1},
+                                          {1001, 14, 64, 4, 3}, {517, 11, 64, 2, 2}, {40, 256, 256, 1, 256}}) {
+    const MlpFusedParams p{n, in, width, depth, out};
+    const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(depth) + " x " +
+                          std::to_string(width) + " -> " + std::to_string(out);
+    // The ReLUs' inputs from N(0, 1)-like weights keep about half of each layer alive.
+    cases.push_back({"mlp_fused_forward", v, Parity::Exact, 0, "",
+                     {{size_t(n) * in, Role::In, {}}, {p.weights(), Role::In, {}}, {p.acts(), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_forward(p, b[0], b[1], b[2]); }});
+    // deltas: the last region is read, the rest written (InOut keeps the check honest about both).
+    cases.push_back({"mlp_fused_backward", v, Parity::Exact, 0, "",
+                     {{p.weights(), Role::In, {}}, {p.acts(), Role::In, {}}, {p.acts(), Role::InOut, {}},
+                      {size_t(n) * in, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_backward(p, b[0], b[1], b[2], b[3]); }});
+  }
   // The output activation, z from -8 to 8 (saturation on both sides) at 1 and 3 channels.
   for (auto [n, ch, kind] : {std::array<uint32_t, 3>{1, 1, 0}, {4099, 1, 0}, {1000, 3, 0}, {4099, 1, 1}, {1000, 3, 2}}) {
     const InrOutputParams p{n, ch, 1.7f, kind};

@@ -54,11 +54,32 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
         const float* w = weights + j * I;
         for (size_t i = 0; i < I; ++i) acc[i] = acc[i] + w[i] * dj;
       }
-      const float* a = in + n * p.in_stride;
+      const float* a = p.relu != 0 ? in + n * p.in_stride : nullptr;  // in may be null without the mask
       float* o = din + n * p.in_stride;
       for (size_t i = 0; i < I; ++i) o[i] = (p.relu != 0 && !(a[i] > 0.f)) ? 0.f : acc[i];
     }
   }, 32);
+}
+
+// The fused ops, layer by layer through the per-layer loops above: every element is the same
+// sum, in the same order, as in shaders/mlp_fused_forward.comp and mlp_fused_backward.comp.
+void mlp_fused_forward(const MlpFusedParams& p, const float* in, const float* weights, float* acts) {
+  const float* x = in;
+  for (uint32_t l = 0; l <= p.depth; ++l) {
+    float* out = acts + p.act_offset(l);
+    mlp_forward(p.layer(l), x, weights + p.weight_offset(l), out);
+    x = out;
+  }
+}
+
+void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const float* acts, float* deltas, float* din) {
+  for (uint32_t l = p.depth + 1; l-- > 0;) {
+    MlpParams lp = p.layer(l);
+    lp.relu = l > 0 ? 1u : 0u;  // mask by the ReLU of the layer below, if any
+    const float* below = l > 0 ? acts + p.act_offset(l - 1) : nullptr;
+    float* d = l > 0 ? deltas + p.act_offset(l - 1) : din;
+    mlp_backward_data(lp, deltas + p.act_offset(l), weights + p.weight_offset(l), below, d);
+  }
 }
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {

@@ -19,6 +19,8 @@ void admm_v(const AdmmVParams& p, float* mx, const float* y, float* xi, float* v
 void admm_r(const AdmmRParams& p, float* x, const float* u, const float* eta, float* wr);
 void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out);
 void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din);
+void mlp_fused_forward(const MlpFusedParams& p, const float* in, const float* weights, float* acts);
+void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const float* acts, float* deltas, float* din);
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad);
 void inr_output(const InrOutputParams& p, const float* z, float* img);
 void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);

@@ -343,8 +343,21 @@ void VulkanBackend::mlp_backward_data(const MlpParams& p, const View& dout, cons
                                       const View& din) {
   dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, p.in_dim, p.n, 1);
 }
+// The fused MLP ops: one invocation per point.
+void VulkanBackend::mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
+  if (!p.fits()) throw Error(ErrorKind::BadInput, "mlp_fused_forward: layers wider than " + std::to_string(kMlpFusedMaxWidth));
+  dispatch("mlp_fused_forward", {in, weights, acts}, &p, sizeof p, p.n);
+}
+void VulkanBackend::mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts,
+                                       const View& deltas, const View& din) {
+  if (!p.fits()) throw Error(ErrorKind::BadInput, "mlp_fused_backward: layers wider than " + std::to_string(kMlpFusedMaxWidth));
+  dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n);
+}
 void VulkanBackend::mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
-  dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, p.in_dim + 1, p.out_dim, 1);
+  // Workgroups of 64 x 4: x covers in_dim + 1 inputs 256 at a time, y blocks of 16 outputs
+  // (the grid is given in invocations of the 64 x 4 layout).
+  const uint64_t gx = (uint64_t(p.in_dim) + 1 + 255) / 256, gy = (uint64_t(p.out_dim) + 15) / 16;
+  dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
 void VulkanBackend::inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);

@@ -45,6 +45,9 @@ class VulkanBackend final : public Backend {
   void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override;
   void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override;
   void mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) override;
+  void mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) override;
+  void mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
+                          const View& din) override;
   void mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
                          const View& din) override;
   void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) override;

@@ -60,8 +60,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   object_in_width_ = 2 * (1 + 2 * uint32_t(cfg.enc_levels));
 
   // Layers and the flat parameter buffer: Motion MLP first, then Object MLP.
-  auto add = [&](std::vector<Layer>& net, uint32_t in, uint32_t out, bool relu) {
-    net.push_back({in, out, n_params_, relu});
+  auto add = [&](Net& net, uint32_t in, uint32_t out, bool relu) {
+    net.layers.push_back({in, out, n_params_, relu});
     n_params_ += size_t(out) * (in + 1);
   };
   uint32_t in = motion_in_width_;
@@ -78,9 +78,9 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   std::vector<float> p(n_params_, 0.f);
   Rng rng(cfg.seed);
   for (const auto* net : {&motion_, &object_})
-    for (size_t l = 0; l < net->size(); ++l) {
-      const Layer& L = (*net)[l];
-      const bool last = l + 1 == net->size();
+    for (size_t l = 0; l < net->layers.size(); ++l) {
+      const Layer& L = net->layers[l];
+      const bool last = l + 1 == net->layers.size();
       if (last && net == &motion_) continue;
       const float a = last ? 1.f / std::sqrt(float(L.in)) : std::sqrt(6.f / float(L.in));
       for (size_t i = 0; i < size_t(L.in) * L.out; ++i) p[L.offset + i] = rng.uniform(-a, a);
@@ -88,8 +88,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   // The Object MLP's output bias: the sigmoid-shaped output starts at a tenth of its scale
   // (s(-4/3) = 0.1), a dark scene, rather than at half of it.
   if (cfg.output_kind == 0)
-    for (uint32_t c = 0; c < object_.back().out; ++c)
-      p[object_.back().offset + size_t(object_.back().out) * object_.back().in + c] = -4.f / 3.f;
+    for (uint32_t c = 0; c < object_.layers.back().out; ++c)
+      p[object_.layers.back().offset + size_t(object_.layers.back().out) * object_.layers.back().in + c] = -4.f / 3.f;
   params_ = be_.alloc(n_params_);
   be_.upload(*params_, p.data());
   std::fill(p.begin(), p.end(), 0.f);
@@ -114,14 +114,19 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   tbuf_ = be_.alloc(N_);
   motion_in_ = be_.alloc(size_t(N_) * motion_in_width_);
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
-  for (const Layer& L : motion_) {
-    motion_act_.push_back(be_.alloc(size_t(N_) * L.out));
-    widest = std::max(widest, L.out);
+  for (Net* net : {&motion_, &object_}) {
+    net->fused = cfg.fused_mlp && net->shape(N_).fits();
+    if (net->fused) {
+      net->acts = be_.alloc(net->shape(N_).acts());
+      net->deltas = be_.alloc(net->shape(N_).acts());
+    } else {
+      for (const Layer& L : net->layers) {
+        net->layer_acts.push_back(be_.alloc(size_t(N_) * L.out));
+        widest = std::max(widest, L.out);
+      }
+    }
   }
-  for (const Layer& L : object_) {
-    object_act_.push_back(be_.alloc(size_t(N_) * L.out));
-    widest = std::max(widest, L.out);
-  }
+  din_ = be_.alloc(size_t(N_) * widest);  // the fused backward's dL/d(input)
   object_in_ = be_.alloc(size_t(N_) * object_in_width_);
   const size_t img = size_t(N_) * s.channels;
   img_ = be_.alloc(img);
@@ -151,13 +156,63 @@ void Inr::build_motion_input(int frame, uint32_t n, const View& grid, const View
   be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(2, size_t(n - 1) * W + W - 2));
 }
 
-void Inr::motion_forward(uint32_t n, const View& motion_in) {
-  View in = motion_in;
-  for (size_t l = 0; l < motion_.size(); ++l) {
-    const Layer& L = motion_[l];
-    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
-                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *motion_act_[l]);
-    in = View(*motion_act_[l]);
+MlpFusedParams Inr::Net::shape(uint32_t n) const {
+  return {n, layers.front().in, layers.front().out, uint32_t(layers.size() - 1), layers.back().out};
+}
+
+View Inr::out(const Net& net, size_t l, uint32_t n) const {
+  const size_t count = size_t(n) * net.layers[l].out;
+  return net.fused ? View(*net.acts, net.shape(n).act_offset(uint32_t(l)), count) : View(*net.layer_acts[l], 0, count);
+}
+
+View Inr::top_delta(const Net& net, uint32_t n) const {
+  const size_t count = size_t(n) * net.layers.back().out;
+  if (net.fused) return View(*net.deltas, net.shape(n).act_offset(uint32_t(net.layers.size() - 1)), count);
+  return View(&net == &motion_ ? *dxp_ : *dz_, 0, count);
+}
+
+void Inr::forward(Net& net, uint32_t n, const View& in) {
+  const View weights(*params_, net.layers.front().offset, net.shape(n).weights());
+  if (net.fused) {
+    be_.mlp_fused_forward(net.shape(n), in, weights, View(*net.acts, 0, net.shape(n).acts()));
+    return;
+  }
+  View x = in;
+  for (size_t l = 0; l < net.layers.size(); ++l) {
+    const Layer& L = net.layers[l];
+    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, x,
+                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), out(net, l, n));
+    x = out(net, l, n);
+  }
+}
+
+void Inr::backward(Net& net, uint32_t n, const View& in, const View* din, bool accumulate) {
+  const uint32_t acc = accumulate ? 1u : 0u;
+  if (net.fused) {
+    // Every layer's delta in one dispatch, then each layer's weight gradient from it.
+    const MlpFusedParams p = net.shape(n);
+    be_.mlp_fused_backward(p, View(*params_, net.layers.front().offset, p.weights()), View(*net.acts, 0, p.acts()),
+                           View(*net.deltas, 0, p.acts()), din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
+    for (size_t l = 0; l < net.layers.size(); ++l) {
+      const Layer& L = net.layers[l];
+      be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc},
+                               View(*net.deltas, p.act_offset(uint32_t(l)), size_t(n) * L.out),
+                               l > 0 ? out(net, l - 1, n) : in, View(*grads_, L.offset, size_t(L.out) * (L.in + 1)));
+    }
+    return;
+  }
+  View delta = top_delta(net, n);
+  View spare(*delta_a_), other(*delta_b_);
+  for (size_t l = net.layers.size(); l-- > 0;) {
+    const Layer& L = net.layers[l];
+    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
+    const View a_in = l > 0 ? out(net, l - 1, n) : in;
+    be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc}, delta, a_in, View(*grads_, L.offset, w.count));
+    if (l == 0 && !din) break;
+    // The input's gradient, masked by the ReLU below (none below the first layer).
+    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u}, delta, w, a_in, l > 0 ? spare : *din);
+    delta = spare;
+    std::swap(spare, other);
   }
 }
 
@@ -166,18 +221,14 @@ void Inr::render_frame(int frame) {
   // Coordinates and time, the Motion MLP, the warp x' = (x, y) + (dx, dy), the encoding, the
   // Object MLP and the output activation; every layer's output stays for the backward pass.
   build_motion_input(frame, n, *grid_, *motion_in_);
-  motion_forward(n, *motion_in_);
+  forward(motion_, n, *motion_in_);
   // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
-  be_.axpby({2 * n, 1.f, 1.f}, *grid_, *motion_act_.back());
-  be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *motion_act_.back(), *object_in_);
-  View in(*object_in_);
-  for (size_t l = 0; l < object_.size(); ++l) {
-    const Layer& L = object_[l];
-    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, in,
-                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), *object_act_[l]);
-    in = View(*object_act_[l]);
-  }
-  be_.inr_output({n, uint32_t(shape_.channels), cfg_.output_scale, cfg_.output_kind}, *object_act_.back(), *img_);
+  const View xp = out(motion_, motion_.layers.size() - 1, n);
+  be_.axpby({2 * n, 1.f, 1.f}, *grid_, xp);
+  be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, *object_in_);
+  forward(object_, n, *object_in_);
+  be_.inr_output({n, uint32_t(shape_.channels), cfg_.output_scale, cfg_.output_kind},
+                 out(object_, object_.layers.size() - 1, n), *img_);
 }
 
 void Inr::step() {
@@ -221,8 +272,8 @@ void Inr::gradient(const std::vector<int>& batch) {
     be_.axpby({uint32_t(C) * n, -1.f, 1.f}, y, *resid_);  // r = A img - y
     A_->adjoint(*resid_, *gimg_);
     be_.axpby({uint32_t(C) * n, grad_scale, 0.f}, *gimg_, *gimg_);
-    be_.inr_output_backward(op, *object_act_.back(), *gimg_, *dz_);
-    backward_frame(n, *motion_in_, bi > 0);
+    be_.inr_output_backward(op, out(object_, object_.layers.size() - 1, n), *gimg_, top_delta(object_, n));
+    backward_frame(n, bi > 0);
   }
 }
 
@@ -238,36 +289,14 @@ void Inr::set_parameter_values(const std::vector<float>& p) {
   be_.upload(*params_, p.data());
 }
 
-void Inr::backward_frame(uint32_t n, const View& motion_in, bool accumulate) {
-  const uint32_t acc = accumulate ? 1u : 0u;
-  // Object MLP, top down: delta of the output layer is dz.
-  View delta(*dz_);
-  View spare(*delta_a_), other(*delta_b_);
-  for (size_t l = object_.size(); l-- > 0;) {
-    const Layer& L = object_[l];
-    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
-    const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
-    const View a_in = l > 0 ? View(*object_act_[l - 1]) : View(*object_in_);
-    be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc}, delta, a_in, g);
-    // The input's gradient, masked by the ReLU below (none below the first layer).
-    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u}, delta, w, a_in, spare);
-    delta = spare;
-    std::swap(spare, other);
-  }
-  // delta: dL/d(object input) -> dL/dx' through the encoding = dL/d(dx, dy) of the motion.
-  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *motion_act_.back(), delta, *dxp_);
-  delta = View(*dxp_);
-  for (size_t l = motion_.size(); l-- > 0;) {
-    const Layer& L = motion_[l];
-    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
-    const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
-    const View a_in = l > 0 ? View(*motion_act_[l - 1]) : motion_in;
-    be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc}, delta, a_in, g);
-    if (l == 0) break;  // the motion input's gradient is not needed
-    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, 1u}, delta, w, a_in, spare);
-    delta = spare;
-    std::swap(spare, other);
-  }
+void Inr::backward_frame(uint32_t n, bool accumulate) {
+  // The Object MLP from dz down to dL/d(its input), the encoding's backward to dL/dx', which
+  // is dL/d(dx, dy), then the Motion MLP (whose input's gradient is not needed).
+  const View dinput(*din_, 0, size_t(n) * object_in_width_);
+  backward(object_, n, *object_in_, &dinput, accumulate);
+  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, out(motion_, motion_.layers.size() - 1, n), dinput,
+                      top_delta(motion_, n));
+  backward(motion_, n, *motion_in_, nullptr, accumulate);
 }
 
 double Inr::loss() { return last_batch_.empty() ? -1 : batch_loss(last_batch_); }
@@ -301,9 +330,9 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   auto pts = be_.alloc(xy.size());
   be_.upload(*pts, xy.data());
   build_motion_input(frame, n, *pts, *motion_in_);
-  motion_forward(n, *motion_in_);
+  forward(motion_, n, *motion_in_);
   std::vector<float> d(xy.size());
-  be_.download(View(*motion_act_.back(), 0, xy.size()), d.data());
+  be_.download(out(motion_, motion_.layers.size() - 1, n), d.data());
   return d;
 }
 

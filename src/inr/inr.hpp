@@ -39,6 +39,9 @@ struct InrConfig {
   float output_scale = 1;                     // the output activation's scale
   uint32_t output_kind = 0;                   // InrOutputParams::kind: 0 sigmoid-shaped, 1 ReLU, 2 squareplus
   uint64_t seed = 1;
+  bool fused_mlp = true;                      // mlp_fused_forward / _backward where the widths allow
+                                              // (<= kMlpFusedMaxWidth), else a kernel per layer;
+                                              // both give the same bits
 };
 
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
@@ -84,9 +87,23 @@ class Inr {
     size_t offset;  // of W in the parameter buffer; b follows W
     bool relu;
   };
-  void motion_forward(uint32_t n, const View& motion_in);  // into motion_act_
+  // One MLP: its layers (contiguous in the parameter buffer from layers[0].offset) and where
+  // their outputs live: one buffer for all (the fused ops' layout) or one per layer.
+  struct Net {
+    std::vector<Layer> layers;
+    bool fused = false;
+    BufferPtr acts, deltas;            // fused: every layer's output and its gradient
+    std::vector<BufferPtr> layer_acts; // per layer
+    MlpFusedParams shape(uint32_t n) const;
+  };
+  View out(const Net& net, size_t l, uint32_t n) const;   // layer l's output for n points
+  View top_delta(const Net& net, uint32_t n) const;       // where dL/d(net output) goes
+  void forward(Net& net, uint32_t n, const View& in);
+  // Weight gradients (accumulated when asked) and, when din is given, dL/d(input), from
+  // dL/d(output) at top_delta(net, n).
+  void backward(Net& net, uint32_t n, const View& in, const View* din, bool accumulate);
   void render_frame(int frame);                            // into img_, all activations kept
-  void backward_frame(uint32_t n, const View& motion_in, bool accumulate);
+  void backward_frame(uint32_t n, bool accumulate);
   void build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in);
   float frame_time(int f) const;
   float alpha() const;  // the coarse-to-fine level of step k_
@@ -96,14 +113,13 @@ class Inr {
   InrConfig cfg_;
   Shape shape_;
   uint32_t N_;  // pixels per frame
-  std::vector<Layer> motion_, object_;
+  Net motion_, object_;
   size_t n_params_ = 0, n_motion_params_ = 0;
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_;
   BufferPtr params_, grads_, adam_m_, adam_v_;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
-  std::vector<BufferPtr> motion_act_, object_act_;  // outputs of each layer
-  BufferPtr object_in_, z_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_;
+  BufferPtr object_in_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_, din_;
   std::vector<int> order_;
   size_t order_pos_ = 0;
   std::vector<int> last_batch_;

@@ -151,11 +151,16 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
   struct Opts {
     bool json = false;
     int steps = 3, size = 128, frames_per_step = 2;
-    std::string preset = "paper", device, backends = "cpu,vulkan";
+    std::string preset = "paper", device, backends = "cpu,vulkan", mlp = "both";
+    bool ops = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
-  cmd->add_option("--preset", o->preset, "paper | small | tiny")->capture_default_str();
+  cmd->add_flag("--ops", o->ops, "Also print each op's share of a step (its time over the timed steps)");
+  cmd->add_option("--preset", o->preset, "paper | medium | small | tiny")->capture_default_str();
+  cmd->add_option("--mlp", o->mlp, "MLP kernels: fused | per-layer | both")
+      ->check(CLI::IsMember({"fused", "per-layer", "both"}))
+      ->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size N (N x N)")->check(CLI::Range(8, 512))->capture_default_str();
   cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--frames-per-step", o->frames_per_step, "Frames per step")->check(CLI::Range(1, 64))->capture_default_str();
@@ -181,24 +186,46 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
     }
     Json rows = Json::array();
     if (!o->json)
-      std::printf("INR step, preset %s, %dx%d, %d frame(s) per step, median of %d steps (cpu: %d threads)\n%-8s %12s %14s %12s\n",
-                  o->preset.c_str(), N, N, o->frames_per_step, o->steps, cpu_threads(), "backend", "parameters",
+      std::printf("INR step, preset %s, %dx%d, %d frame(s) per step, median of %d steps (cpu: %d threads)\n%-8s %-10s %12s %14s %12s\n",
+                  o->preset.c_str(), N, N, o->frames_per_step, o->steps, cpu_threads(), "backend", "mlp", "parameters",
                   "s / step", "frames / s");
-    for (Backend* be : backends) {
-      Inr inr(*be, psf, meas, cfg);
-      inr.step();  // warm-up (lavapipe compiles shaders at the first dispatch)
-      be->sync();
-      const double s = median_of(o->steps, *be, [&] { inr.step(); });
-      Json r = Json::object();
-      r.set("backend", be->kind_name()).set("device", be->device_name()).set("preset", o->preset);
-      r.set("size", N).set("frames_per_step", o->frames_per_step).set("parameters", double(inr.parameters()));
-      r.set("seconds_per_step", s).set("frames_per_second", o->frames_per_step / s);
-      rows.push(r);
-      if (!o->json) {
-        std::printf("%-8s %12zu %14.3f %12.2f\n", be->kind_name().c_str(), inr.parameters(), s, o->frames_per_step / s);
-        std::fflush(stdout);
+    std::vector<bool> fused_modes;
+    if (o->mlp != "per-layer") fused_modes.push_back(true);
+    if (o->mlp != "fused") fused_modes.push_back(false);
+    for (Backend* be : backends)
+      for (bool fused : fused_modes) {
+        cfg.fused_mlp = fused;
+        Inr inr(*be, psf, meas, cfg);
+        inr.step();  // warm-up (lavapipe compiles shaders at the first dispatch)
+        be->sync();
+        be->reset_timings();
+        const double s = median_of(o->steps, *be, [&] { inr.step(); });
+        const char* mode = fused ? "fused" : "per-layer";
+        Json r = Json::object();
+        r.set("backend", be->kind_name()).set("device", be->device_name()).set("preset", o->preset).set("mlp", mode);
+        r.set("size", N).set("frames_per_step", o->frames_per_step).set("parameters", double(inr.parameters()));
+        r.set("seconds_per_step", s).set("frames_per_second", o->frames_per_step / s);
+        // Each op's total over the timed steps, largest first.
+        std::vector<std::pair<double, std::string>> ops;
+        double total = 0;
+        for (const auto& [name, t] : be->timings()) {
+          ops.push_back({t.total_ms, name});
+          total += t.total_ms;
+        }
+        std::sort(ops.rbegin(), ops.rend());
+        Json jo = Json::object();
+        for (const auto& [ms, name] : ops) jo.set(name, ms / o->steps / 1e3);
+        r.set("op_seconds_per_step", jo);
+        rows.push(r);
+        if (!o->json) {
+          std::printf("%-8s %-10s %12zu %14.3f %12.2f\n", be->kind_name().c_str(), mode, inr.parameters(), s,
+                      o->frames_per_step / s);
+          if (o->ops)
+            for (const auto& [ms, name] : ops)
+              if (total > 0 && ms > 0.01 * total) std::printf("    %-22s %5.1f%%\n", name.c_str(), 100 * ms / total);
+          std::fflush(stdout);
+        }
       }
-    }
     if (o->json) {
       Json j = Json::object();
       j.set("benchmark", "inr").set("cpu_threads", cpu_threads()).set("rows", rows);
