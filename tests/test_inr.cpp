@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/rng.hpp"
 #include "helpers.hpp"
 #include "inr/inr.hpp"
@@ -116,6 +117,22 @@ TEST_CASE("INR: the fused MLP ops and the per-layer ops give the same bits, on e
     CHECK(params[0] == params[1]);
     CHECK(frames[0] == frames[1]);
   }
+}
+
+TEST_CASE("INR: averaged parameters render, and the average stays between the iterates") {
+  const Problem pr = small_problem(12, 10, 3);
+  InrConfig cfg = tiny();
+  Inr plain(test::cpu(), pr.psf, pr.meas, cfg);
+  cfg.ema = 0.9f;
+  Inr averaged(test::cpu(), pr.psf, pr.meas, cfg);
+  while (!plain.done()) plain.step(), averaged.step();
+  // Training is unchanged by the average; only what is rendered differs.
+  CHECK(plain.parameter_values() == averaged.parameter_values());
+  const Video a = plain.render(), b = averaged.render();
+  CHECK(a.data != b.data);
+  for (float v : b.data) REQUIRE(std::isfinite(v));
+  cfg.ema = 1.f;
+  CHECK_THROWS_AS(Inr(test::cpu(), pr.psf, pr.meas, cfg), Error);
 }
 
 TEST_CASE("INR training lowers the loss") {

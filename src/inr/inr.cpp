@@ -51,6 +51,7 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   if (cfg.iterations < 0) bad_input("INR: iterations must be >= 0");
   for (float v : {cfg.lr_object, cfg.lr_motion, cfg.lr_decay, cfg.output_scale})
     if (!(v > 0) || !std::isfinite(v)) bad_input("INR: learning rates, decay and output scale must be finite and > 0");
+  if (!(cfg.ema >= 0 && cfg.ema < 1)) bad_input("INR: --ema must be in [0, 1), got " + std::to_string(cfg.ema));
   if (size_t(s.height) * s.width > kMaxPoints)
     bad_input("INR: frames of " + std::to_string(s.height) + "x" + std::to_string(s.width) + " exceed " +
               std::to_string(kMaxPoints) + " pixels (use --downsample)");
@@ -97,6 +98,10 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   adam_m_ = be_.alloc(n_params_);
   adam_v_ = be_.alloc(n_params_);
   for (Buffer* b : {grads_.get(), adam_m_.get(), adam_v_.get()}) be_.upload(*b, p.data());
+  if (cfg.ema > 0) {
+    ema_ = be_.alloc(n_params_);
+    be_.axpby({uint32_t(n_params_), 1.f, 0.f}, *params_, *ema_);  // the average starts at the initialisation
+  }
 
   // Data and constant inputs.
   meas_ = be_.alloc(meas.data.size());
@@ -256,6 +261,10 @@ void Inr::step() {
            View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
   be_.adam({uint32_t(no), float(cfg_.lr_object * decay), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
            View(*params_, nm, no), View(*adam_m_, nm, no), View(*adam_v_, nm, no));
+  if (ema_) {
+    const float d = std::min(cfg_.ema, float(1 + k_) / float(10 + k_));
+    be_.axpby({uint32_t(n_params_), 1.f - d, d}, *params_, *ema_);  // ema = d ema + (1 - d) p
+  }
   last_batch_ = batch;
 }
 
@@ -315,13 +324,26 @@ double Inr::batch_loss(const std::vector<int>& batch) {
   return s / (double(batch.size()) * C * N_);
 }
 
+template <class F>
+auto Inr::with_averaged(F&& f) {
+  if (!ema_) return f();
+  std::swap(params_, ema_);
+  struct Back {
+    Inr* self;
+    ~Back() { std::swap(self->params_, self->ema_); }
+  } back{this};
+  return f();
+}
+
 Video Inr::render() {
-  Video out(shape_);
-  for (int f = 0; f < shape_.frames; ++f) {
-    render_frame(f);
-    be_.download(*img_, out.plane(f, 0));
-  }
-  return out;
+  return with_averaged([&] {
+    Video out(shape_);
+    for (int f = 0; f < shape_.frames; ++f) {
+      render_frame(f);
+      be_.download(*img_, out.plane(f, 0));
+    }
+    return out;
+  });
 }
 
 std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
@@ -329,11 +351,13 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   if (n == 0 || n > N_) bad_input("INR: displacement wants 1 to " + std::to_string(N_) + " points");
   auto pts = be_.alloc(xy.size());
   be_.upload(*pts, xy.data());
-  build_motion_input(frame, n, *pts, *motion_in_);
-  forward(motion_, n, *motion_in_);
-  std::vector<float> d(xy.size());
-  be_.download(out(motion_, motion_.layers.size() - 1, n), d.data());
-  return d;
+  return with_averaged([&] {
+    build_motion_input(frame, n, *pts, *motion_in_);
+    forward(motion_, n, *motion_in_);
+    std::vector<float> d(xy.size());
+    be_.download(out(motion_, motion_.layers.size() - 1, n), d.data());
+    return d;
+  });
 }
 
 }  // namespace stinr

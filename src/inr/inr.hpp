@@ -34,6 +34,9 @@ struct InrConfig {
   int iterations = 1000;                      // steps
   float lr_object = 3e-3f, lr_motion = 3e-3f; // Adam learning rates at step 0 (measured: docs/inr.md)
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
+  float ema = 0;                              // > 0: render with an exponential moving average of
+                                              // the parameters, decay min(ema, (1 + k) / (10 + k))
+                                              // at step k (Polyak averaging); 0: the last step's
   float coarse_to_fine = 0;                   // fraction of the steps over which the spatial levels
                                               // switch on one by one (0: all from the start)
   float output_scale = 1;                     // the output activation's scale
@@ -64,7 +67,8 @@ class Inr {
   // step when asked before it: call it every few steps).
   double loss();
   size_t parameters() const { return n_params_; }
-  // Renders every frame (frames x channels x H x W).
+  // Renders every frame (frames x channels x H x W), with the averaged parameters when
+  // InrConfig::ema > 0 (displacement() too).
   Video render();
   // The Motion MLP's displacement (dx, dy) at points (x, y) in the INR's coordinates, at time
   // t of frame `frame`: 2 floats per point.
@@ -108,6 +112,7 @@ class Inr {
   float frame_time(int f) const;
   float alpha() const;  // the coarse-to-fine level of step k_
   std::vector<float> get(const Buffer& b) const;
+  template <class F> auto with_averaged(F&& f);  // f() with the averaged parameters in place
 
   Backend& be_;
   InrConfig cfg_;
@@ -117,7 +122,7 @@ class Inr {
   size_t n_params_ = 0, n_motion_params_ = 0;
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_;
-  BufferPtr params_, grads_, adam_m_, adam_v_;
+  BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
   BufferPtr object_in_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_, din_;
   std::vector<int> order_;

@@ -90,6 +90,8 @@ stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.pn
   --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge' does not exist" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --enc-max-freq 6 --out ${T}/rec_bad RC 2 ERR "power of 2" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_inr_bad_ema ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --ema 1.5 --out ${T}/rec_bad RC 2 ERR "--ema must be in" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_mu ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm --mu2 0
   --out ${T}/rec_bad RC 2 ERR "--mu2 must be a finite number > 0" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_lambda ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener

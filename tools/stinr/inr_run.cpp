@@ -45,6 +45,8 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   cfg.seed = spec.seed;
   if (spec.lr_object > 0) cfg.lr_object = spec.lr_object;
   if (spec.lr_motion > 0) cfg.lr_motion = spec.lr_motion;
+  if (spec.lr_decay > 0) cfg.lr_decay = spec.lr_decay;
+  if (spec.ema >= 0) cfg.ema = spec.ema;
   if (spec.t_levels >= 0) cfg.t_levels = spec.t_levels;
   if (spec.coarse_to_fine >= 0) cfg.coarse_to_fine = spec.coarse_to_fine;
   if (!spec.output.empty()) {

@@ -17,6 +17,7 @@ struct InrSpec {
   int enc_max_freq = -1;     // cycles across the image at the highest level, a power of 2; < 0: default
   uint64_t seed = 1;
   float lr_object = -1, lr_motion = -1;  // < 0: the preset's
+  float lr_decay = -1, ema = -1;         // < 0: the preset's
   int t_levels = -1;
   float coarse_to_fine = -1;  // < 0: the preset's
   std::string output = "";  // sigmoid | relu | squareplus; "" = the preset's
