@@ -10,55 +10,95 @@
 
 namespace stinr::cpu_ref {
 
+namespace {
+// Register blocks: kP points (or outputs) times kV consecutive elements, accumulated over the
+// whole sum before they are stored; the kV loop is what the compiler vectorises.
+constexpr size_t kP = 4, kV = 8;
+size_t round_up(size_t v, size_t m) { return (v + m - 1) / m * m; }
+// Two 4-float vectors per block row: element-wise IEEE products and sums, so each lane is the
+// scalar operation (no reassociation, and -ffp-contract=off keeps them unfused).
+typedef float v4 __attribute__((vector_size(16)));
+inline v4 load4(const float* p) {
+  v4 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+}  // namespace
+
 void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
-  const size_t I = p.in_dim, J = p.out_dim;
+  const size_t I = p.in_dim, J = p.out_dim, Jp = round_up(J, kV);
   const float* bias = weights + I * J;
-  std::vector<float> wt(I * J);  // W transposed: row i holds W[.][i], contiguous over j
+  // W transposed and padded with zero columns: row i holds W[.][i], contiguous over j.
+  std::vector<float> wt(I * Jp, 0.f), bp(Jp, 0.f), zero(I, 0.f);
   for (size_t j = 0; j < J; ++j)
-    for (size_t i = 0; i < I; ++i) wt[i * J + j] = weights[j * I + i];
-  constexpr size_t kBlock = 4;  // points sharing each row of wt
-  parallel_for((size_t(p.n) + kBlock - 1) / kBlock, [&](size_t b0, size_t b1) {
-    std::vector<float> acc(kBlock * J);
+    for (size_t i = 0; i < I; ++i) wt[i * Jp + j] = weights[j * I + i];
+  std::copy(bias, bias + J, bp.begin());
+  parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
     for (size_t b = b0; b < b1; ++b) {
-      const size_t n0 = b * kBlock, nb = std::min(kBlock, size_t(p.n) - n0);
-      for (size_t q = 0; q < nb; ++q) std::copy(bias, bias + J, acc.begin() + long(q * J));
-      for (size_t i = 0; i < I; ++i) {
-        const float* w = wt.data() + i * J;
+      const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
+      const float* x[kP];
+      for (size_t q = 0; q < kP; ++q) x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
+      for (size_t j0 = 0; j0 < Jp; j0 += kV) {
+        v4 lo[kP], hi[kP];
+        for (size_t q = 0; q < kP; ++q) lo[q] = load4(&bp[j0]), hi[q] = load4(&bp[j0 + 4]);
+        for (size_t i = 0; i < I; ++i) {
+          const float* w = wt.data() + i * Jp + j0;
+          const v4 wl = load4(w), wh = load4(w + 4);
+          for (size_t q = 0; q < kP; ++q) {
+            const float xv = x[q][i];
+            lo[q] = lo[q] + wl * xv;
+            hi[q] = hi[q] + wh * xv;
+          }
+        }
+        const size_t cb = std::min(kV, J - j0);
         for (size_t q = 0; q < nb; ++q) {
-          const float x = in[(n0 + q) * p.in_stride + i];
-          float* a = acc.data() + q * J;
-          for (size_t j = 0; j < J; ++j) a[j] = a[j] + w[j] * x;
+          float acc[kV];
+          __builtin_memcpy(acc, &lo[q], 16);
+          __builtin_memcpy(acc + 4, &hi[q], 16);
+          float* o = out + (n0 + q) * p.out_stride + j0;
+          for (size_t c = 0; c < cb; ++c) o[c] = p.relu && !(acc[c] > 0.f) ? 0.f : acc[c];
         }
       }
-      for (size_t q = 0; q < nb; ++q) {
-        float* o = out + (n0 + q) * p.out_stride;
-        const float* a = acc.data() + q * J;
-        if (p.relu)
-          for (size_t j = 0; j < J; ++j) o[j] = a[j] > 0.f ? a[j] : 0.f;
-        else
-          std::copy(a, a + J, o);
-      }
     }
-  }, 8);
+  }, 4);
 }
 
 void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
-  const size_t I = p.in_dim, J = p.out_dim;
-  parallel_for(p.n, [&](size_t n0, size_t n1) {
-    std::vector<float> acc(I);
-    for (size_t n = n0; n < n1; ++n) {
-      std::fill(acc.begin(), acc.end(), 0.f);
-      const float* d = dout + n * p.out_stride;
-      for (size_t j = 0; j < J; ++j) {
-        const float dj = d[j];
-        const float* w = weights + j * I;
-        for (size_t i = 0; i < I; ++i) acc[i] = acc[i] + w[i] * dj;
+  const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I, kV);
+  // W padded with zero columns: row j holds W[j][.], contiguous over i.
+  std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
+  for (size_t j = 0; j < J; ++j) std::copy(weights + j * I, weights + (j + 1) * I, wp.begin() + long(j * Ip));
+  parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
+    for (size_t b = b0; b < b1; ++b) {
+      const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
+      const float* d[kP];
+      for (size_t q = 0; q < kP; ++q) d[q] = q < nb ? dout + (n0 + q) * p.out_stride : zero.data();
+      for (size_t i0 = 0; i0 < Ip; i0 += kV) {
+        v4 lo[kP] = {}, hi[kP] = {};
+        for (size_t j = 0; j < J; ++j) {
+          const float* w = wp.data() + j * Ip + i0;
+          const v4 wl = load4(w), wh = load4(w + 4);
+          for (size_t q = 0; q < kP; ++q) {
+            const float dv = d[q][j];
+            lo[q] = lo[q] + wl * dv;
+            hi[q] = hi[q] + wh * dv;
+          }
+        }
+        float acc[kP][kV];
+        for (size_t q = 0; q < kP; ++q) __builtin_memcpy(acc[q], &lo[q], 16), __builtin_memcpy(acc[q] + 4, &hi[q], 16);
+        const size_t cb = std::min(kV, I - i0);
+        for (size_t q = 0; q < nb; ++q) {
+          float* o = din + (n0 + q) * p.in_stride + i0;
+          if (p.relu != 0) {  // in may be null without the mask
+            const float* a = in + (n0 + q) * p.in_stride + i0;
+            for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : acc[q][c];
+          } else {
+            for (size_t c = 0; c < cb; ++c) o[c] = acc[q][c];
+          }
+        }
       }
-      const float* a = p.relu != 0 ? in + n * p.in_stride : nullptr;  // in may be null without the mask
-      float* o = din + n * p.in_stride;
-      for (size_t i = 0; i < I; ++i) o[i] = (p.relu != 0 && !(a[i] > 0.f)) ? 0.f : acc[i];
     }
-  }, 32);
+  }, 4);
 }
 
 // The fused ops, layer by layer through the per-layer loops above: every element is the same
@@ -83,34 +123,50 @@ void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const flo
 }
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {
-  const size_t I = p.in_dim, J = p.out_dim;
-  constexpr size_t kBlock = 8;  // outputs sharing each pass over the input activations
-  parallel_for((J + kBlock - 1) / kBlock, [&](size_t b0, size_t b1) {
-    std::vector<float> acc(kBlock * (I + 1));
+  // Column i == I is the bias, whose input is 1 (d * 1 = d exactly, as in the shader). Blocks
+  // of kP outputs by kV inputs stay in registers over the whole batch.
+  const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I + 1, kV), Jp = round_up(J, kP);
+  parallel_for(Jp / kP, [&](size_t b0, size_t b1) {
+    std::vector<float> s(kP * Ip);
     for (size_t b = b0; b < b1; ++b) {
-      const size_t j0 = b * kBlock, jb = std::min(kBlock, J - j0);
-      std::fill(acc.begin(), acc.end(), 0.f);
-      for (size_t n = 0; n < p.n; ++n) {
-        const float* a = in + n * p.in_stride;
-        const float* d = dout + n * p.out_stride + j0;
-        for (size_t q = 0; q < jb; ++q) {
-          const float dj = d[q];
-          float* s = acc.data() + q * (I + 1);
-          for (size_t i = 0; i < I; ++i) s[i] = s[i] + dj * a[i];
-          s[I] = s[I] + dj;
+      const size_t j0 = b * kP, jb = std::min(kP, J - j0);
+      for (size_t i0 = 0; i0 < Ip; i0 += kV) {
+        v4 lo[kP] = {}, hi[kP] = {};
+        const bool full = i0 + kV <= I;  // no bias or padding column in this block
+        for (size_t n = 0; n < p.n; ++n) {
+          const float* row = in + n * p.in_stride;
+          v4 al, ah;
+          if (full) {
+            al = load4(row + i0), ah = load4(row + i0 + 4);
+          } else {
+            float av[kV];
+            for (size_t c = 0; c < kV; ++c) {
+              const size_t i = i0 + c;
+              av[c] = i < I ? row[i] : (i == I ? 1.f : 0.f);
+            }
+            al = load4(av), ah = load4(av + 4);
+          }
+          const float* d = dout + n * p.out_stride + j0;
+          for (size_t q = 0; q < kP; ++q) {
+            const float dv = q < jb ? d[q] : 0.f;
+            lo[q] = lo[q] + dv * al;
+            hi[q] = hi[q] + dv * ah;
+          }
         }
+        for (size_t q = 0; q < kP; ++q)
+          __builtin_memcpy(&s[q * Ip + i0], &lo[q], 16), __builtin_memcpy(&s[q * Ip + i0 + 4], &hi[q], 16);
       }
       for (size_t q = 0; q < jb; ++q) {
         const size_t j = j0 + q;
-        const float* s = acc.data() + q * (I + 1);
+        const float* sq = s.data() + q * Ip;
         float* gw = grad + j * I;
         float* gb = grad + J * I + j;
         if (p.accumulate) {
-          for (size_t i = 0; i < I; ++i) gw[i] = gw[i] + s[i];
-          *gb = *gb + s[I];
+          for (size_t i = 0; i < I; ++i) gw[i] = gw[i] + sq[i];
+          *gb = *gb + sq[I];
         } else {
-          std::copy(s, s + I, gw);
-          *gb = s[I];
+          std::copy(sq, sq + I, gw);
+          *gb = sq[I];
         }
       }
     }
