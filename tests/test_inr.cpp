@@ -30,7 +30,7 @@ Problem small_problem(int h, int w, int frames) {
 
 InrConfig tiny() {
   InrConfig c = inr_preset("tiny");
-  c.motion_width = 8, c.object_width = 12, c.object_depth = 2, c.enc_levels = 3, c.t_levels = 2;
+  c.motion_width = 8, c.object_width = 12, c.object_depth = 2, c.enc_levels = 3, c.t_levels = 2, c.motion_xy_levels = 1;
   c.iterations = 10;
   c.output_scale = 2.f;
   return c;

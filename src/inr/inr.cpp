@@ -45,7 +45,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
     bad_input("INR: the PSF is " + psf.shape.str() + " but the measurements are " + s.str());
   if (cfg.motion_width < 1 || cfg.motion_depth < 1 || cfg.object_width < 1 || cfg.object_depth < 1)
     bad_input("INR: widths and depths must be >= 1");
-  if (cfg.enc_levels < 0 || cfg.enc_levels > 24 || cfg.t_levels < 0 || cfg.t_levels > 24)
+  if (cfg.enc_levels < 0 || cfg.enc_levels > 24 || cfg.t_levels < 0 || cfg.t_levels > 24 || cfg.motion_xy_levels < 0 ||
+      cfg.motion_xy_levels > 24)
     bad_input("INR: encoding levels must be 0..24");
   if (cfg.frames_per_step < 1) bad_input("INR: frames per step must be >= 1");
   if (cfg.iterations < 0) bad_input("INR: iterations must be >= 0");
@@ -57,7 +58,7 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
               std::to_string(kMaxPoints) + " pixels (use --downsample)");
   shape_ = s;
   N_ = uint32_t(s.height) * uint32_t(s.width);
-  motion_in_width_ = 2 + (1 + 2 * uint32_t(cfg.t_levels));
+  motion_in_width_ = 2 * (1 + 2 * uint32_t(cfg.motion_xy_levels)) + (1 + 2 * uint32_t(cfg.t_levels));
   object_in_width_ = 2 * (1 + 2 * uint32_t(cfg.enc_levels));
 
   // Layers and the flat parameter buffer: Motion MLP first, then Object MLP.
@@ -156,9 +157,10 @@ float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) /
 
 void Inr::build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in) {
   const uint32_t W = motion_in_width_;
-  be_.encode({n, 2, 0, W}, grid, motion_in.sub(0, size_t(n - 1) * W + 2));                 // x, y
+  const uint32_t xy = 2 * (1 + 2 * uint32_t(cfg_.motion_xy_levels));  // gamma(x, y), or x, y at 0 levels
+  be_.encode({n, 2, uint32_t(cfg_.motion_xy_levels), W}, grid, motion_in.sub(0, size_t(n - 1) * W + xy));
   be_.axpby({n, frame_time(frame), 0.f}, View(*ones_, 0, n), View(*tbuf_, 0, n));           // t per point
-  be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(2, size_t(n - 1) * W + W - 2));
+  be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(xy, size_t(n - 1) * W + W - xy));
 }
 
 MlpFusedParams Inr::Net::shape(uint32_t n) const {

@@ -31,7 +31,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     int frames_per_step = -1, enc_max_freq = -1;
     uint64_t seed = 1;
     float lr_object = -1, lr_motion = -1, lr_decay = -1, ema = -1;
-    int t_levels = -1;
+    int t_levels = -1, motion_xy_levels = -1;
     float coarse_to_fine = -1;
     std::string output;
   };
@@ -58,6 +58,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--lr-decay", o->lr_decay, "inr: factor the learning rates reach by the last step (default the preset's)");
   cmd->add_option("--ema", o->ema, "inr: render with a moving average of the parameters of this decay, 0 = off (default the preset's)");
   cmd->add_option("--t-levels", o->t_levels, "inr: levels of the time encoding (default the preset's)");
+  cmd->add_option("--motion-xy-levels", o->motion_xy_levels,
+                  "inr: levels of the Motion MLP's (x, y) encoding, 0 = raw (x, y) (default the preset's)");
   cmd->add_option("--seed", o->seed, "inr: seed of the initialisation and of the frame order")->capture_default_str();
   CLI::Option* tv_opt = cmd->add_option("--tv", o->tv,
                   "TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled "
@@ -119,6 +121,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       spec.lr_decay = o->lr_decay;
       spec.ema = o->ema;
       spec.t_levels = o->t_levels;
+      spec.motion_xy_levels = o->motion_xy_levels;
       spec.output = o->output;
       spec.coarse_to_fine = o->coarse_to_fine;
       ir = run_inr(be, d.psf, d.meas, spec);
@@ -158,7 +161,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("preset", o->preset).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
       m.set("frames_per_step", c.frames_per_step).set("enc_levels", c.enc_levels).set("enc_max_freq", 1 << std::max(0, c.enc_levels - 1));
       m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
-      m.set("lr_decay", double(c.lr_decay)).set("ema", double(c.ema));
+      m.set("lr_decay", double(c.lr_decay)).set("ema", double(c.ema)).set("motion_xy_levels", c.motion_xy_levels);
       m.set("inr_output_scale", double(c.output_scale)).set("seed", double(o->seed)).set("loss", ir.final_loss);
     }
     if (o->method == "admm") m.set("mu1", double(o->mu1)).set("mu2", double(o->mu2)).set("mu3", double(o->mu3));

@@ -48,6 +48,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   if (spec.lr_decay > 0) cfg.lr_decay = spec.lr_decay;
   if (spec.ema >= 0) cfg.ema = spec.ema;
   if (spec.t_levels >= 0) cfg.t_levels = spec.t_levels;
+  if (spec.motion_xy_levels >= 0) cfg.motion_xy_levels = spec.motion_xy_levels;
   if (spec.coarse_to_fine >= 0) cfg.coarse_to_fine = spec.coarse_to_fine;
   if (!spec.output.empty()) {
     if (spec.output == "sigmoid") cfg.output_kind = 0;

@@ -18,7 +18,7 @@ struct InrSpec {
   uint64_t seed = 1;
   float lr_object = -1, lr_motion = -1;  // < 0: the preset's
   float lr_decay = -1, ema = -1;         // < 0: the preset's
-  int t_levels = -1;
+  int t_levels = -1, motion_xy_levels = -1;  // < 0: the preset's
   float coarse_to_fine = -1;  // < 0: the preset's
   std::string output = "";  // sigmoid | relu | squareplus; "" = the preset's
   bool progress = true;
