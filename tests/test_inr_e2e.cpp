@@ -1,7 +1,7 @@
 // The INR against the frame-by-frame baselines on a small seeded simulated hydra at high noise
 // (10 max photons), on the CPU backend (the kernels' Vulkan parity is checked elsewhere):
 // FISTA-TV at its best of three TV weights, averaged FISTA-TV, and the INR with its defaults.
-// Margins are the measured ones less room for seeds and compilers (docs/inr.md).
+// Margins are the measured ones less room for another compiler (docs/inr.md).
 #include <algorithm>
 #include <cstdio>
 
@@ -45,7 +45,7 @@ Video averaged(Backend& be, const Video& psf, const Video& y, float tv) {
 
 }  // namespace
 
-TEST_CASE("INR beats FISTA-TV and averaged FISTA on hydra at 10 photons (SSIM), and averaged FISTA in PSNR") {
+TEST_CASE("INR beats FISTA-TV (at its best weight) and averaged FISTA on hydra at 10 photons, in PSNR and SSIM") {
   Backend& be = test::cpu();
   const int N = 64, F = 10;
   SensorModel sensor;
@@ -67,7 +67,8 @@ TEST_CASE("INR beats FISTA-TV and averaged FISTA on hydra at 10 photons (SSIM), 
   const VideoMetrics avg = evaluate(sim.truth, averaged(be, sim.psf, y, 3e-3f), true);
 
   InrConfig cfg = inr_preset("small");
-  cfg.iterations = 1500;  // the preset's defaults otherwise: 4 cycles, lr 3e-3 / 3e-3 (docs/inr.md)
+  cfg.iterations = 1500;  // the preset's defaults otherwise: 4 cycles, (x, y) encoded for the Motion
+                          // MLP with 2 levels, lr 3e-3 object / 1e-2 motion (docs/inr.md)
   Video est(Shape{1, 1, N, N});
   {
     const Video a = averaged(be, sim.psf, y, 1e-3f);
@@ -79,7 +80,10 @@ TEST_CASE("INR beats FISTA-TV and averaged FISTA on hydra at 10 photons (SSIM), 
   const VideoMetrics m = evaluate(sim.truth, inr.render(), true);
   MESSAGE("10 photons, PSNR / SSIM: FISTA-TV best " << best_fista.psnr_mean << " / " << best_fista.ssim_mean
           << ", averaged " << avg.psnr_mean << " / " << avg.ssim_mean << ", INR " << m.psnr_mean << " / " << m.ssim_mean);
-  CHECK(m.ssim_mean > best_fista.ssim_mean + 0.03);
-  CHECK(m.ssim_mean > avg.ssim_mean + 0.01);
-  CHECK(m.psnr_mean > avg.psnr_mean);
+  // Measured: INR 20.57 / 0.842, FISTA-TV's best 20.38 / 0.723, averaged 19.55 / 0.770. The run
+  // is deterministic (same seed, same bits); the room left is for another compiler or libm.
+  CHECK(m.psnr_mean > best_fista.psnr_mean + 0.1);
+  CHECK(m.ssim_mean > best_fista.ssim_mean + 0.08);
+  CHECK(m.psnr_mean > avg.psnr_mean + 0.5);
+  CHECK(m.ssim_mean > avg.ssim_mean + 0.05);
 }

@@ -30,10 +30,11 @@ struct InrConfig {
   int object_width = 256, object_depth = 8;   // hidden layers of the Object MLP
   int enc_levels = 3;                         // spatial levels: frequencies 2^k pi, k < levels (max 4 cycles)
   int t_levels = 4;                           // temporal levels
-  int motion_xy_levels = 0;                   // levels of the Motion MLP's (x, y) encoding (0: raw x, y, as the paper)
+  int motion_xy_levels = 2;                   // levels of the Motion MLP's (x, y) encoding (0: raw x, y, as
+                                              // the paper; 2 measured better: docs/inr.md)
   int frames_per_step = 2;                    // B
   int iterations = 1000;                      // steps
-  float lr_object = 3e-3f, lr_motion = 3e-3f; // Adam learning rates at step 0 (measured: docs/inr.md)
+  float lr_object = 3e-3f, lr_motion = 1e-2f; // Adam learning rates at step 0 (measured: docs/inr.md)
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
   float ema = 0;                              // > 0: render with an exponential moving average of
                                               // the parameters, decay min(ema, (1 + k) / (10 + k))
