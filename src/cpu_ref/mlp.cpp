@@ -1,7 +1,10 @@
 // Mirrors shaders/mlp_forward.comp, mlp_backward_data.comp and mlp_backward_weights.comp: every
 // output element is the same sum in the same ascending order, each product and sum rounded on
-// its own. The loops are arranged for the CPU (blocks of points or outputs, contiguous inner
-// loops the compiler vectorises across elements) without changing any element's order.
+// its own. The loops are arranged for the CPU (register blocks of 4 points or outputs by 8
+// consecutive elements, in 8-float vectors whose lanes are each the scalar operation: no
+// reassociation, and -ffp-contract=off keeps products and sums unfused) without changing any
+// element's order. The block kernels are compiled twice, for AVX2 and for the baseline
+// (target_clones picks one at load time): the same operations, so the same bits.
 #include <algorithm>
 #include <vector>
 
@@ -11,17 +14,59 @@
 namespace stinr::cpu_ref {
 
 namespace {
-// Register blocks: kP points (or outputs) times kV consecutive elements, accumulated over the
-// whole sum before they are stored; the kV loop is what the compiler vectorises.
 constexpr size_t kP = 4, kV = 8;
 size_t round_up(size_t v, size_t m) { return (v + m - 1) / m * m; }
-// Two 4-float vectors per block row: element-wise IEEE products and sums, so each lane is the
-// scalar operation (no reassociation, and -ffp-contract=off keeps them unfused).
-typedef float v4 __attribute__((vector_size(16)));
-inline v4 load4(const float* p) {
-  v4 v;
+typedef float v8 __attribute__((vector_size(32)));
+// The helpers below are inlined into their callers; GCC's note that passing a 32-byte vector
+// by value without AVX changes the ABI does not apply to functions nothing outside calls.
+#pragma GCC diagnostic ignored "-Wpsabi"
+inline v8 load8(const float* p) {
+  v8 v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
+}
+inline void store8(float* p, v8 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define STINR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define STINR_CLONES
+#endif
+
+// acc[q] (kV outputs j0.. of point q) = b + sum_i wt[i][j0..] x[q][i], ascending i.
+STINR_CLONES void forward_block(const float* wt, size_t Jp, size_t j0, const float* bias, const float* const* x,
+                                size_t I, float* acc) {
+  v8 a[kP];
+  for (size_t q = 0; q < kP; ++q) a[q] = load8(bias + j0);
+  for (size_t i = 0; i < I; ++i) {
+    const v8 w = load8(wt + i * Jp + j0);
+    for (size_t q = 0; q < kP; ++q) a[q] = a[q] + w * x[q][i];
+  }
+  for (size_t q = 0; q < kP; ++q) store8(acc + q * kV, a[q]);
+}
+
+// acc[q] (kV inputs i0.. of point q) = sum_j wp[j][i0..] d[q][j], ascending j.
+STINR_CLONES void backward_data_block(const float* wp, size_t Ip, size_t i0, const float* const* d, size_t J,
+                                      float* acc) {
+  v8 a[kP] = {};
+  for (size_t j = 0; j < J; ++j) {
+    const v8 w = load8(wp + j * Ip + i0);
+    for (size_t q = 0; q < kP; ++q) a[q] = a[q] + w * d[q][j];
+  }
+  for (size_t q = 0; q < kP; ++q) store8(acc + q * kV, a[q]);
+}
+
+// s[q][i0..] += sum over nc points of d[n][q] a[n][i0..], ascending n; a rows of a_stride.
+STINR_CLONES void weights_block(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb,
+                                size_t nc, float* s, size_t s_stride) {
+  v8 acc[kP];
+  for (size_t q = 0; q < kP; ++q) acc[q] = load8(s + q * s_stride);
+  for (size_t n = 0; n < nc; ++n) {
+    const v8 av = load8(a + n * a_stride);
+    const float* dn = d + n * d_stride;
+    for (size_t q = 0; q < kP; ++q) acc[q] = acc[q] + (q < jb ? dn[q] : 0.f) * av;
+  }
+  for (size_t q = 0; q < kP; ++q) store8(s + q * s_stride, acc[q]);
 }
 }  // namespace
 
@@ -34,29 +79,17 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
     for (size_t i = 0; i < I; ++i) wt[i * Jp + j] = weights[j * I + i];
   std::copy(bias, bias + J, bp.begin());
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
+    float acc[kP * kV];
     for (size_t b = b0; b < b1; ++b) {
       const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
       const float* x[kP];
       for (size_t q = 0; q < kP; ++q) x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
       for (size_t j0 = 0; j0 < Jp; j0 += kV) {
-        v4 lo[kP], hi[kP];
-        for (size_t q = 0; q < kP; ++q) lo[q] = load4(&bp[j0]), hi[q] = load4(&bp[j0 + 4]);
-        for (size_t i = 0; i < I; ++i) {
-          const float* w = wt.data() + i * Jp + j0;
-          const v4 wl = load4(w), wh = load4(w + 4);
-          for (size_t q = 0; q < kP; ++q) {
-            const float xv = x[q][i];
-            lo[q] = lo[q] + wl * xv;
-            hi[q] = hi[q] + wh * xv;
-          }
-        }
+        forward_block(wt.data(), Jp, j0, bp.data(), x, I, acc);
         const size_t cb = std::min(kV, J - j0);
         for (size_t q = 0; q < nb; ++q) {
-          float acc[kV];
-          __builtin_memcpy(acc, &lo[q], 16);
-          __builtin_memcpy(acc + 4, &hi[q], 16);
           float* o = out + (n0 + q) * p.out_stride + j0;
-          for (size_t c = 0; c < cb; ++c) o[c] = p.relu && !(acc[c] > 0.f) ? 0.f : acc[c];
+          for (size_t c = 0; c < cb; ++c) o[c] = p.relu && !(acc[q * kV + c] > 0.f) ? 0.f : acc[q * kV + c];
         }
       }
     }
@@ -69,31 +102,22 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
   std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
   for (size_t j = 0; j < J; ++j) std::copy(weights + j * I, weights + (j + 1) * I, wp.begin() + long(j * Ip));
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
+    float acc[kP * kV];
     for (size_t b = b0; b < b1; ++b) {
       const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
       const float* d[kP];
       for (size_t q = 0; q < kP; ++q) d[q] = q < nb ? dout + (n0 + q) * p.out_stride : zero.data();
       for (size_t i0 = 0; i0 < Ip; i0 += kV) {
-        v4 lo[kP] = {}, hi[kP] = {};
-        for (size_t j = 0; j < J; ++j) {
-          const float* w = wp.data() + j * Ip + i0;
-          const v4 wl = load4(w), wh = load4(w + 4);
-          for (size_t q = 0; q < kP; ++q) {
-            const float dv = d[q][j];
-            lo[q] = lo[q] + wl * dv;
-            hi[q] = hi[q] + wh * dv;
-          }
-        }
-        float acc[kP][kV];
-        for (size_t q = 0; q < kP; ++q) __builtin_memcpy(acc[q], &lo[q], 16), __builtin_memcpy(acc[q] + 4, &hi[q], 16);
+        backward_data_block(wp.data(), Ip, i0, d, J, acc);
         const size_t cb = std::min(kV, I - i0);
         for (size_t q = 0; q < nb; ++q) {
           float* o = din + (n0 + q) * p.in_stride + i0;
+          const float* r = acc + q * kV;
           if (p.relu != 0) {  // in may be null without the mask
             const float* a = in + (n0 + q) * p.in_stride + i0;
-            for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : acc[q][c];
+            for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : r[c];
           } else {
-            for (size_t c = 0; c < cb; ++c) o[c] = acc[q][c];
+            for (size_t c = 0; c < cb; ++c) o[c] = r[c];
           }
         }
       }
@@ -124,41 +148,38 @@ void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const flo
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {
   // Column i == I is the bias, whose input is 1 (d * 1 = d exactly, as in the shader). Blocks
-  // of kP outputs by kV inputs stay in registers over the whole batch.
+  // of kP outputs by kV inputs stay in registers over a chunk of kN points and are carried in
+  // s from chunk to chunk, so every weight still sums the points in ascending order while a
+  // chunk of the inputs is reused from cache by all of a thread's outputs.
+  constexpr size_t kN = 64;
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I + 1, kV), Jp = round_up(J, kP);
   parallel_for(Jp / kP, [&](size_t b0, size_t b1) {
-    std::vector<float> s(kP * Ip);
-    for (size_t b = b0; b < b1; ++b) {
-      const size_t j0 = b * kP, jb = std::min(kP, J - j0);
+    std::vector<float> s((b1 - b0) * kP * Ip, 0.f);
+    std::vector<float> tail(kN * kV);  // the last, partial block of columns of a chunk
+    for (size_t n0 = 0; n0 < p.n; n0 += kN) {
+      const size_t nc = std::min(kN, size_t(p.n) - n0);
       for (size_t i0 = 0; i0 < Ip; i0 += kV) {
-        v4 lo[kP] = {}, hi[kP] = {};
         const bool full = i0 + kV <= I;  // no bias or padding column in this block
-        for (size_t n = 0; n < p.n; ++n) {
-          const float* row = in + n * p.in_stride;
-          v4 al, ah;
-          if (full) {
-            al = load4(row + i0), ah = load4(row + i0 + 4);
-          } else {
-            float av[kV];
+        if (!full)
+          for (size_t n = 0; n < nc; ++n)
             for (size_t c = 0; c < kV; ++c) {
               const size_t i = i0 + c;
-              av[c] = i < I ? row[i] : (i == I ? 1.f : 0.f);
+              tail[n * kV + c] = i < I ? in[(n0 + n) * p.in_stride + i] : (i == I ? 1.f : 0.f);
             }
-            al = load4(av), ah = load4(av + 4);
-          }
-          const float* d = dout + n * p.out_stride + j0;
-          for (size_t q = 0; q < kP; ++q) {
-            const float dv = q < jb ? d[q] : 0.f;
-            lo[q] = lo[q] + dv * al;
-            hi[q] = hi[q] + dv * ah;
-          }
+        const float* a = full ? in + n0 * p.in_stride + i0 : tail.data();
+        const size_t a_stride = full ? p.in_stride : kV;
+        for (size_t b = b0; b < b1; ++b) {
+          const size_t j0 = b * kP, jb = std::min(kP, J - j0);
+          weights_block(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
+                        s.data() + (b - b0) * kP * Ip + i0, Ip);
         }
-        for (size_t q = 0; q < kP; ++q)
-          __builtin_memcpy(&s[q * Ip + i0], &lo[q], 16), __builtin_memcpy(&s[q * Ip + i0 + 4], &hi[q], 16);
       }
+    }
+    for (size_t b = b0; b < b1; ++b) {
+      const size_t j0 = b * kP, jb = std::min(kP, J - j0);
       for (size_t q = 0; q < jb; ++q) {
         const size_t j = j0 + q;
-        const float* sq = s.data() + q * Ip;
+        const float* sq = s.data() + ((b - b0) * kP + q) * Ip;
         float* gw = grad + j * I;
         float* gb = grad + J * I + j;
         if (p.accumulate) {

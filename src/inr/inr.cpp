@@ -123,9 +123,19 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   for (Net* net : {&motion_, &object_}) {
     net->fused = cfg.fused_mlp && net->shape(N_).fits();
     if (net->fused) {
-      net->acts = be_.alloc(net->shape(N_).acts());
-      net->deltas = be_.alloc(net->shape(N_).acts());
-    } else {
+      try {
+        net->acts = be_.alloc(net->shape(N_).acts());
+        net->deltas = be_.alloc(net->shape(N_).acts());
+      } catch (const Error& e) {
+        // Every layer's outputs in one buffer can exceed a device's buffer range (lavapipe:
+        // 128 MiB, which the paper's Object MLP passes at 128 x 128): one buffer per layer then.
+        if (e.kind() != ErrorKind::OutOfResources) throw;
+        net->fused = false;
+        net->acts.reset();
+        net->deltas.reset();
+      }
+    }
+    if (!net->fused) {
       for (const Layer& L : net->layers) {
         net->layer_acts.push_back(be_.alloc(size_t(N_) * L.out));
         widest = std::max(widest, L.out);

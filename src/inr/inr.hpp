@@ -76,6 +76,9 @@ class Inr {
   // t of frame `frame`: 2 floats per point.
   std::vector<float> displacement(const std::vector<float>& xy, int frame);
   const InrConfig& config() const { return cfg_; }
+  // Whether both MLPs run on the fused kernels (InrConfig::fused_mlp, and the layers and the
+  // device's buffer range allow it).
+  bool fused() const { return motion_.fused && object_.fused; }
 
   // For the gradient checks: the mean squared error over `frames`, its gradient with respect
   // to every parameter (accumulated in frame order into the gradient buffer), and the

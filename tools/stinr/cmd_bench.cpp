@@ -200,7 +200,7 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
         be->sync();
         be->reset_timings();
         const double s = median_of(o->steps, *be, [&] { inr.step(); });
-        const char* mode = fused ? "fused" : "per-layer";
+        const char* mode = inr.fused() ? "fused" : fused ? "per-layer*" : "per-layer";
         Json r = Json::object();
         r.set("backend", be->kind_name()).set("device", be->device_name()).set("preset", o->preset).set("mlp", mode);
         r.set("size", N).set("frames_per_step", o->frames_per_step).set("parameters", double(inr.parameters()));
@@ -226,6 +226,9 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
           std::fflush(stdout);
         }
       }
+    if (!o->json && o->mlp != "per-layer")
+      std::printf("(per-layer*: fused asked for, but a layer is wider than %u or the outputs exceed the device's buffer range)\n",
+                  kMlpFusedMaxWidth);
     if (o->json) {
       Json j = Json::object();
       j.set("benchmark", "inr").set("cpu_threads", cpu_threads()).set("rows", rows);
