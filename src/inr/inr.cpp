@@ -142,16 +142,20 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
       }
     }
   }
-  din_ = be_.alloc(size_t(N_) * widest);  // the fused backward's dL/d(input)
+  din_ = be_.alloc(size_t(N_) * widest);  // dL/d(an MLP's input)
   object_in_ = be_.alloc(size_t(N_) * object_in_width_);
   const size_t img = size_t(N_) * s.channels;
   img_ = be_.alloc(img);
   resid_ = be_.alloc(img);
   gimg_ = be_.alloc(img);
-  dz_ = be_.alloc(img);
-  delta_a_ = be_.alloc(size_t(N_) * widest);
-  delta_b_ = be_.alloc(size_t(N_) * widest);
-  dxp_ = be_.alloc(size_t(N_) * 2);
+  // The per-layer path's scratch: the nets' output gradients (the fused path keeps them in its
+  // deltas buffer) and two layer gradients to alternate between.
+  if (!object_.fused) dz_ = be_.alloc(img);
+  if (!motion_.fused) dxp_ = be_.alloc(size_t(N_) * 2);
+  if (!object_.fused || !motion_.fused) {
+    delta_a_ = be_.alloc(size_t(N_) * widest);
+    delta_b_ = be_.alloc(size_t(N_) * widest);
+  }
   A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
   shuffle_state_ = cfg.seed ^ 0x5DEECE66Dull;
 }
