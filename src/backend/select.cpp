@@ -78,6 +78,25 @@ OpenedBackend open_backend(const BackendRequest& req) {
   vo.robust = req.robust || env_validation();
   std::string why;
   const VulkanPluginApi* api = plugin(&why);
+  if (api && spec == "auto") {
+    // One policy for every command: a software Vulkan device (lavapipe) runs the same cores as
+    // the CPU backend, 6-10x slower for FISTA and 20-70x for the INR (docs/benchmarks.md), so
+    // auto takes the CPU backend over it. --device vulkan still picks it.
+    std::vector<DeviceInfo> devs;
+    try {
+      devs = api->enumerate(vo);
+    } catch (const Error&) {
+    }
+    for (const DeviceInfo& d : devs)
+      if (d.selected && d.type == "cpu") {
+        out.devices = devs;
+        out.fallback_reason = "the only Vulkan device, " + d.name +
+                              ", runs on the CPU and is slower than the CPU backend (--device vulkan to use it)";
+        say_fallback_once(out.fallback_reason);
+        out.backend = make_cpu_backend();
+        return out;
+      }
+  }
   if (api) {
     try {
       out.backend.reset(api->create(vo, &out.devices));

@@ -9,7 +9,9 @@ namespace stinr {
 enum class ErrorKind : int {
   BadInput = 2,        // bad file, value or usage: the user can fix it
   OutOfResources = 3,  // memory, buffer or device limits exceeded
+  Numerics = 3,        // unrecoverable numerics: divergence, a constant or useless result
   DeviceFailure = 4,   // the Vulkan device or driver failed
+  Interrupted = 130,   // SIGINT / SIGTERM: the state was saved (reconstruct --resume)
 };
 
 class Error : public std::runtime_error {

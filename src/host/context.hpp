@@ -31,6 +31,10 @@ class Context {
   VkPhysicalDeviceProperties props{};
   VkPhysicalDeviceMemoryProperties mem_props{};
   bool timestamps = false;       // the queue family writes timestamps
+  // Set when a batch did not finish in time (or the driver reported the device lost): work
+  // may still be running and reading our memory, so from then on nothing is freed or
+  // destroyed (the process is about to exit with code 4) and every new call throws.
+  std::atomic<bool> lost{false};
   std::vector<DeviceInfo> devices;
 
   // Validation messages of severity error seen so far (0 without the layer).

@@ -1,6 +1,7 @@
 #include "host/vk_backend.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 
 #include "host/pipelines.hpp"
@@ -11,6 +12,19 @@ namespace {
 
 constexpr uint32_t kSetsPerBatch = 1024;
 constexpr uint32_t kQueriesPerBatch = 2048;
+
+// How long one batch may take before the device counts as hung: STINR_VK_TIMEOUT_S seconds
+// (default 600).
+double batch_timeout_s() {
+  const char* e = std::getenv("STINR_VK_TIMEOUT_S");
+  if (e && *e) {
+    char* end = nullptr;
+    const double v = std::strtod(e, &end);
+    if (end && *end == 0 && v > 0 && v < 1e7) return v;
+    throw Error(ErrorKind::BadInput, std::string("STINR_VK_TIMEOUT_S='") + e + "': expected seconds, > 0");
+  }
+  return 600;
+}
 
 // Push constants of every shader start with this header (shaders/common/stinr.glsl): the
 // element offset of each bound view inside its aligned binding, and the invocation count.
@@ -30,6 +44,9 @@ uint32_t find_memory(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, 
 }  // namespace
 
 VulkanBuffer::~VulkanBuffer() {
+  // Work of a lost device may still read this memory: leak it rather than free it under a
+  // running shader (seen: SIGSEGV inside llvmpipe's code when a batch timed out).
+  if (lost && lost->load()) return;
   if (mapped) vkUnmapMemory(device, memory);
   if (buffer) vkDestroyBuffer(device, buffer, nullptr);
   if (memory) vkFreeMemory(device, memory, nullptr);
@@ -64,6 +81,12 @@ VulkanBackend::VulkanBackend(const VulkanOptions& opts) : ctx_(std::make_unique<
 }
 
 VulkanBackend::~VulkanBackend() {
+  if (ctx_->lost.load()) {  // see VulkanBuffer::~VulkanBuffer: nothing is destroyed
+    (void)ctx_.release();
+    (void)pipelines_.release();
+    (void)staging_.release();
+    return;
+  }
   VkDevice dev = ctx_->device;
   if (dev) vkDeviceWaitIdle(dev);
   staging_.reset();
@@ -74,7 +97,20 @@ VulkanBackend::~VulkanBackend() {
   if (pool_) vkDestroyCommandPool(dev, pool_, nullptr);
 }
 
+void VulkanBackend::check_alive() const {
+  if (ctx_->lost.load())
+    throw Error(ErrorKind::DeviceFailure, "the Vulkan device was lost earlier in this run; nothing more can run on it");
+}
+
+// lavapipe (a CPU device) runs a paper-preset INR step for about 100 s: 1024 dispatches in one
+// batch would exceed any sane timeout, so a CPU device submits every 32 dispatches; on a GPU a
+// submit costs more than the work between small batches, so it takes up to 1024.
+uint32_t VulkanBackend::max_dispatches_per_batch() const {
+  return ctx_->props.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 32 : kSetsPerBatch;
+}
+
 BufferPtr VulkanBackend::alloc(size_t n) {
+  check_alive();
   const VkDeviceSize bytes = std::max<VkDeviceSize>(4, VkDeviceSize(n) * 4);
   if (bytes > ctx_->props.limits.maxStorageBufferRange)
     throw Error(ErrorKind::OutOfResources,
@@ -83,6 +119,7 @@ BufferPtr VulkanBackend::alloc(size_t n) {
                     " MiB: reconstruct fewer frames at once (--window) or downsample");
   auto b = std::make_unique<VulkanBuffer>(n);
   b->device = ctx_->device;
+  b->lost = &ctx_->lost;
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = bytes;
   bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -133,6 +170,7 @@ void VulkanBackend::staging_copy(VulkanBuffer& b, size_t off, size_t bytes, void
     VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
     auto s = std::make_unique<VulkanBuffer>((bytes + 3) / 4);
     s->device = ctx_->device;
+    s->lost = &ctx_->lost;
     bi.size = bytes;
     bi.usage = VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
     VK_CHECK(vkCreateBuffer(ctx_->device, &bi, nullptr, &s->buffer));
@@ -221,6 +259,7 @@ void VulkanBackend::after_work(const char* name) {
 
 void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, const void* params,
                              uint32_t params_size, uint64_t nx, uint32_t ny, uint32_t nz) {
+  check_alive();
   const uint64_t invocations = ny ? nx * ny * nz : nx;
   if (invocations == 0) return;
   if (invocations > UINT32_MAX) throw Error(ErrorKind::OutOfResources, std::string(op) + ": too many elements for one dispatch");
@@ -239,7 +278,7 @@ void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, 
   if (gx > maxg[0] || gy > maxg[1] || gz > maxg[2])
     throw Error(ErrorKind::OutOfResources, std::string(op) + ": grid of " + std::to_string(gx) + "x" + std::to_string(gy) +
                                                "x" + std::to_string(gz) + " workgroups exceeds the device's limits");
-  if (sets_used_ >= kSetsPerBatch || queries_used_ + 1 >= kQueriesPerBatch) sync();
+  if (sets_used_ >= max_dispatches_per_batch() || queries_used_ + 1 >= kQueriesPerBatch) sync();
   const Pipeline& p = pipelines_->get(op, uint32_t(views.size()));
   VkCommandBuffer c = begin();
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
@@ -280,12 +319,15 @@ void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, 
   vkCmdBindDescriptorSets(c, VK_PIPELINE_BIND_POINT_COMPUTE, p.layout, 0, 1, &set, 0, nullptr);
   vkCmdPushConstants(c, p.layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, kMaxPushBytes, push);
   vkCmdDispatch(c, gx, gy, gz);
+  last_op_ = op;
   after_work(op);
 }
 
 void VulkanBackend::record_external(const char* name, const std::function<void(VkCommandBuffer)>& rec) {
+  check_alive();
   if (queries_used_ + 1 >= kQueriesPerBatch) sync();
   rec(begin());
+  last_op_ = name;
   after_work(name);
 }
 
@@ -298,8 +340,18 @@ void VulkanBackend::submit_and_wait() {
   si.pCommandBuffers = &cmd_;
   VK_CHECK(vkQueueSubmit(ctx_->queue, 1, &si, fence_));
   // A bounded wait: a device that stops answering is reported, not waited on forever.
-  const VkResult w = vkWaitForFences(ctx_->device, 1, &fence_, VK_TRUE, 600ull * 1000000000ull);
-  if (w == VK_TIMEOUT) throw Error(ErrorKind::DeviceFailure, "the Vulkan device did not finish a batch within 600 s");
+  const double timeout = batch_timeout_s();
+  const VkResult w = vkWaitForFences(ctx_->device, 1, &fence_, VK_TRUE, uint64_t(timeout * 1e9));
+  if (w == VK_TIMEOUT || w == VK_ERROR_DEVICE_LOST) {
+    ctx_->lost = true;
+    char msg[320];
+    std::snprintf(msg, sizeof msg,
+                  "the Vulkan device (%s) %s a batch of %u dispatches (the last: %s)%s; run on the CPU backend "
+                  "(--device cpu), downsample, or raise STINR_VK_TIMEOUT_S",
+                  ctx_->props.deviceName, w == VK_TIMEOUT ? "did not finish" : "was lost running", sets_used_,
+                  last_op_.c_str(), w == VK_TIMEOUT ? (" within " + std::to_string(int(timeout)) + " s").c_str() : "");
+    throw Error(ErrorKind::DeviceFailure, msg);
+  }
   VK_CHECK(w);
   VK_CHECK(vkResetFences(ctx_->device, 1, &fence_));
   if (queries_ && queries_used_ > 1) {
@@ -319,75 +371,76 @@ void VulkanBackend::submit_and_wait() {
   queries_used_ = 0;
 }
 
-void VulkanBackend::sync() { submit_and_wait(); }
+void VulkanBackend::sync() {
+  check_alive();
+  submit_and_wait();
+}
 
-void VulkanBackend::pad(const PadParams& p, const View& src, const View& dst) {
+void VulkanBackend::do_pad(const PadParams& p, const View& src, const View& dst) {
   dispatch("pad", {src, dst}, &p, sizeof p, p.dst_stride, p.dst_h, p.planes);
 }
-void VulkanBackend::crop(const CropParams& p, const View& src, const View& dst) {
+void VulkanBackend::do_crop(const CropParams& p, const View& src, const View& dst) {
   dispatch("crop", {src, dst}, &p, sizeof p, p.w, p.h, p.planes);
 }
-void VulkanBackend::cmul(const CmulParams& p, const View& spec, const View& kernel) {
+void VulkanBackend::do_cmul(const CmulParams& p, const View& spec, const View& kernel) {
   dispatch("cmul", {spec, kernel}, &p, sizeof p, p.row, p.rows, p.planes);
 }
-void VulkanBackend::fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
+void VulkanBackend::do_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
   dispatch("fgp_primal", {b, dual, x}, &p, sizeof p, p.w, p.h, p.planes);
 }
-void VulkanBackend::fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
+void VulkanBackend::do_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
   dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
 }
-void VulkanBackend::mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
+void VulkanBackend::do_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
   dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, p.out_dim, p.n, 1);
 }
-void VulkanBackend::mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
+void VulkanBackend::do_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
                                       const View& din) {
   dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, p.in_dim, p.n, 1);
 }
 // The fused MLP ops: one invocation per point.
-void VulkanBackend::mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
-  if (!p.fits()) throw Error(ErrorKind::BadInput, "mlp_fused_forward: layers wider than " + std::to_string(kMlpFusedMaxWidth));
+void VulkanBackend::do_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
   dispatch("mlp_fused_forward", {in, weights, acts}, &p, sizeof p, p.n);
 }
-void VulkanBackend::mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts,
+void VulkanBackend::do_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts,
                                        const View& deltas, const View& din) {
-  if (!p.fits()) throw Error(ErrorKind::BadInput, "mlp_fused_backward: layers wider than " + std::to_string(kMlpFusedMaxWidth));
   dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n);
 }
-void VulkanBackend::mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
+void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
   // Workgroups of 64 x 4: x covers in_dim + 1 inputs 256 at a time, y blocks of 16 outputs
   // (the grid is given in invocations of the 64 x 4 layout).
   const uint64_t gx = (uint64_t(p.in_dim) + 1 + 255) / 256, gy = (uint64_t(p.out_dim) + 15) / 16;
   dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
-void VulkanBackend::inr_output(const InrOutputParams& p, const View& z, const View& img) {
+void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
 }
-void VulkanBackend::inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) {
+void VulkanBackend::do_inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) {
   dispatch("inr_output_backward", {z, dimg, dz}, &p, sizeof p, uint64_t(p.n) * p.channels);
 }
-void VulkanBackend::adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) {
+void VulkanBackend::do_adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) {
   dispatch("adam", {grad, param, m, v}, &p, sizeof p, p.n);
 }
-void VulkanBackend::encode(const EncodeParams& p, const View& in, const View& out) {
+void VulkanBackend::do_encode(const EncodeParams& p, const View& in, const View& out) {
   dispatch("encode", {in, out}, &p, sizeof p, uint64_t(p.n) * p.dims);
 }
-void VulkanBackend::encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
+void VulkanBackend::do_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
   dispatch("encode_backward", {in, grad_out, grad_in}, &p, sizeof p, uint64_t(p.n) * p.dims);
 }
-void VulkanBackend::admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
+void VulkanBackend::do_admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
   dispatch("admm_tv", {x, u, eta}, &p, sizeof p, p.nx, p.ny, p.planes);
 }
-void VulkanBackend::admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) {
+void VulkanBackend::do_admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) {
   dispatch("admm_v", {mx, y, xi, v}, &p, sizeof p, p.stride, p.ny, p.planes);
 }
-void VulkanBackend::admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) {
+void VulkanBackend::do_admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) {
   dispatch("admm_r", {x, u, eta, wr}, &p, sizeof p, p.stride, p.ny, p.planes);
 }
-void VulkanBackend::admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h,
+void VulkanBackend::do_admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h,
                                const View& rdiv) {
   dispatch("admm_xspec", {a, b, h, rdiv}, &p, sizeof p, p.row, p.rows, p.planes);
 }
-void VulkanBackend::axpby(const AxpbyParams& p, const View& x, const View& y) {
+void VulkanBackend::do_axpby(const AxpbyParams& p, const View& x, const View& y) {
   dispatch("axpby", {x, y}, &p, sizeof p, p.n);
 }
 

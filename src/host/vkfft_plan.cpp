@@ -47,6 +47,7 @@ class VkFftPlan final : public FftPlan {
     init_buffer_.reset();
   }
   ~VkFftPlan() override {
+    if (be_.context().lost.load()) return;  // its work may still run: destroy nothing
     try {
       be_.sync();
     } catch (...) {

@@ -273,9 +273,9 @@ void Inr::step() {
   const double b1 = 0.9, b2 = 0.999;
   const float c1 = float(1.0 / (1.0 - std::pow(b1, k_))), c2 = float(1.0 / (1.0 - std::pow(b2, k_)));
   const size_t nm = n_motion_params_, no = n_params_ - n_motion_params_;
-  be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
+  be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
            View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
-  be_.adam({uint32_t(no), float(cfg_.lr_object * decay), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
+  be_.adam({uint32_t(no), float(cfg_.lr_object * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
            View(*params_, nm, no), View(*adam_m_, nm, no), View(*adam_v_, nm, no));
   if (ema_) {
     const float d = std::min(cfg_.ema, float(1 + k_) / float(10 + k_));
@@ -312,6 +312,41 @@ std::vector<float> Inr::gradient_values() const { return get(*grads_); }
 void Inr::set_parameter_values(const std::vector<float>& p) {
   if (p.size() != n_params_) bad_input("INR: wrong number of parameters");
   be_.upload(*params_, p.data());
+}
+
+InrState Inr::state() const {
+  InrState s;
+  s.k = k_;
+  s.shuffle_state = shuffle_state_;
+  s.order = order_;
+  s.order_pos = order_pos_;
+  s.last_batch = last_batch_;
+  s.lr_scale = lr_scale_;
+  s.params = get(*params_);
+  s.adam_m = get(*adam_m_);
+  s.adam_v = get(*adam_v_);
+  if (ema_) s.ema = get(*ema_);
+  return s;
+}
+
+void Inr::restore(const InrState& s) {
+  const bool ok = s.params.size() == n_params_ && s.adam_m.size() == n_params_ && s.adam_v.size() == n_params_ &&
+                  s.ema.size() == (ema_ ? n_params_ : 0) && s.k >= 0 && s.order_pos <= s.order.size();
+  if (!ok) bad_input("INR: the saved state does not match this model (" + std::to_string(n_params_) + " parameters)");
+  for (int f : s.order)
+    if (f < 0 || f >= shape_.frames) bad_input("INR: the saved frame order names frame " + std::to_string(f));
+  for (int f : s.last_batch)
+    if (f < 0 || f >= shape_.frames) bad_input("INR: the saved batch names frame " + std::to_string(f));
+  k_ = s.k;
+  shuffle_state_ = s.shuffle_state;
+  order_ = s.order;
+  order_pos_ = size_t(s.order_pos);
+  last_batch_ = s.last_batch;
+  lr_scale_ = s.lr_scale;
+  be_.upload(*params_, s.params.data());
+  be_.upload(*adam_m_, s.adam_m.data());
+  be_.upload(*adam_v_, s.adam_v.data());
+  if (ema_) be_.upload(*ema_, s.ema.data());
 }
 
 void Inr::backward_frame(uint32_t n, bool accumulate) {

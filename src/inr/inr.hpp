@@ -58,6 +58,18 @@ InrConfig inr_preset(const std::string& name);
 // the object fits the sigmoid-shaped activation's range whatever the data's scale.
 float output_scale_from(const Video& estimate);
 
+// Everything a step depends on besides the inputs and the config: enough to roll back, or to
+// resume bit-identically from a checkpoint. Parameters and Adam moments are the flat buffers
+// (the Motion MLP's layers, then the Object MLP's; W then b each).
+struct InrState {
+  int k = 0;
+  uint64_t shuffle_state = 0;
+  std::vector<int> order, last_batch;
+  uint64_t order_pos = 0;
+  float lr_scale = 1;
+  std::vector<float> params, adam_m, adam_v, ema;  // ema empty when InrConfig::ema == 0
+};
+
 class Inr {
  public:
   // psf: one frame (1 or 3 channels); meas: F frames, normalised by the caller.
@@ -89,6 +101,13 @@ class Inr {
   std::vector<float> gradient_values() const;
   void set_parameter_values(const std::vector<float>& p);
   size_t motion_parameters() const { return n_motion_params_; }
+
+  // The optimiser's whole state (downloads), and its restoration (the same config and inputs).
+  InrState state() const;
+  void restore(const InrState& s);
+  // Both learning rates are multiplied by this from the next step on (the divergence guard).
+  void set_lr_scale(float s) { lr_scale_ = s; }
+  float lr_scale() const { return lr_scale_; }
 
  private:
   struct Layer {
@@ -135,6 +154,7 @@ class Inr {
   std::vector<int> last_batch_;
   int k_ = 0;
   uint64_t shuffle_state_;
+  float lr_scale_ = 1;
 };
 
 }  // namespace stinr

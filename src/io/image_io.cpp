@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "io/readers.hpp"
+#include "io/safe_output.hpp"
 
 namespace stinr {
 namespace fs = std::filesystem;
@@ -100,22 +101,8 @@ void write_frames(const std::string& dir, const Video& v, int bits, float scale)
   }
 }
 
-void publish_folder(const std::string& out, const std::function<void(const std::string& tmp)>& write) {
-  const std::string tmp = out + ".partial";
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
-  try {
-    write(tmp);
-    fs::remove_all(out, ec);
-    fs::rename(tmp, out, ec);
-    if (ec) bad_input(out + ": cannot move the output into place (" + ec.message() + ")");
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-}
-
 void write_text(const std::string& path, const std::string& text) {
+  check_replaceable_file(path);  // never over a symlink, FIFO or device
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "w");
   if (!f) bad_input(path + ": cannot create file");
@@ -126,7 +113,10 @@ void write_text(const std::string& path, const std::string& text) {
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
-  if (ec) bad_input(path + ": cannot move the written file into place");
+  if (ec) {
+    fs::remove(tmp, ec);
+    bad_input(path + ": cannot move the written file into place");
+  }
 }
 
 Video to_unit(Video v) {

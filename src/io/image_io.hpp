@@ -27,11 +27,8 @@ Video read_frames(const std::string& path);
 // than 1000 frames, so names still sort), creating dir. bits and scale as write_png.
 void write_frames(const std::string& dir, const Video& v, int bits, float scale);
 
-// Builds an output folder atomically: write(tmp) fills `out + ".partial"`, which then replaces
-// `out`. If write throws, the partial folder is removed and `out` is left as it was.
-void publish_folder(const std::string& out, const std::function<void(const std::string& tmp)>& write);
-
-// Writes `text` to path through a temporary file, so a reader never sees half of it.
+// Writes `text` to path through a temporary file, so a reader never sees half of it. An
+// existing path must be a regular file (check_replaceable_file, io/safe_output.hpp).
 void write_text(const std::string& path, const std::string& text);
 
 // Integer pictures onto [0, 1] (value / full_scale); float data unchanged.

@@ -4,6 +4,8 @@
 #include <cstring>
 #include <fstream>
 #include <regex>
+#include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/readers.hpp"
@@ -40,11 +42,29 @@ Video read_npy(const std::string& path) {
     bad_input(path + ": Fortran-ordered .npy arrays are not supported (save with C order)");
   if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")))
     bad_input(path + ": .npy header has no 'shape'");
+  // The shape strictly: comma-separated non-negative integers, a trailing comma allowed
+  // ("(32, -32)" or "(3x4)" is refused, not read as something else).
   std::vector<long> shape;
   const std::string dims = m[1];
-  const std::regex number("\\d+");
-  for (std::sregex_iterator it(dims.begin(), dims.end(), number), end; it != end; ++it)
-    shape.push_back(std::stol(it->str()));
+  {
+    std::string tok;
+    std::vector<std::string> toks;
+    for (char c : dims + ",") {
+      if (c == ',') {
+        toks.push_back(tok);
+        tok.clear();
+      } else if (c != ' ') {
+        tok += c;
+      }
+    }
+    if (!toks.empty() && toks.back().empty()) toks.pop_back();  // the separator appended above
+    if (!toks.empty() && toks.back().empty()) toks.pop_back();  // a trailing comma: "(5,)"
+    for (const std::string& t : toks) {
+      if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+        bad_input(path + ": .npy shape '(" + dims + ")' is not a list of non-negative integers");
+      shape.push_back(std::stol(t));
+    }
+  }
 
   int bytes = 0;
   if (descr == "<f4") bytes = 4;
@@ -63,7 +83,16 @@ Video read_npy(const std::string& path) {
     if (d < 1 || d > (1 << 20)) bad_input(path + ": .npy dimension " + std::to_string(d) + " out of range");
   if (s.count() > (size_t(1) << 32)) bad_input(path + ": .npy array too large");
 
-  std::vector<char> raw(s.count() * size_t(bytes));
+  // The file must hold the data the header claims before anything that size is allocated.
+  const std::streamoff data_at = f.tellg();
+  f.seekg(0, std::ios::end);
+  const std::streamoff file_bytes = f.tellg();
+  f.seekg(data_at);
+  const size_t need = s.count() * size_t(bytes);
+  if (data_at < 0 || file_bytes < 0 || size_t(file_bytes - data_at) < need)
+    bad_input(path + ": .npy data truncated: shape (" + dims + ") needs " + std::to_string(need) + " bytes, the file holds " +
+              std::to_string(file_bytes - data_at));
+  std::vector<char> raw(need);
   if (!f.read(raw.data(), std::streamsize(raw.size())))
     bad_input(path + ": .npy data truncated (expected " + std::to_string(raw.size()) + " bytes for shape (" + dims + "))");
   Video v(s);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/safe_output.hpp"
 #include "io/image_io.hpp"
 
 namespace stinr {
@@ -30,6 +31,7 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
         if (bits == 8) p[0] = png_byte(q);
         else { p[0] = png_byte(q >> 8); p[1] = png_byte(q & 0xff); }  // PNG is big-endian
       }
+  check_replaceable_file(path);  // never over a symlink, FIFO or device
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) bad_input(path + ": cannot create file");

@@ -91,9 +91,9 @@ stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.pn
 stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --enc-max-freq 6 --out ${T}/rec_bad RC 2 ERR "power of 2" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_ema ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
-  --ema 1.5 --out ${T}/rec_bad RC 2 ERR "--ema must be in" ABSENT ${T}/rec_bad)
+  --ema 1.5 --out ${T}/rec_bad RC 2 ERR "--ema 1.5: must be a finite number in \\[0, 1\\)" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_mu ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method admm --mu2 0
-  --out ${T}/rec_bad RC 2 ERR "--mu2 must be a finite number > 0" ABSENT ${T}/rec_bad)
+  --out ${T}/rec_bad RC 2 ERR "--mu2 0: must be a finite number in \\(0" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_lambda ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener
   --lambda -2 --out ${T}/rec_bad RC 2 ERR "--lambda" ABSENT ${T}/rec_bad)
 stinr_cli_test(montage ARGS montage --rows 2 --out ${T}/montage.png ${T}/sim/gt/frame_000.png ${T}/sim/gt/frame_001.png

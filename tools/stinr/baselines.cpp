@@ -71,6 +71,7 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       if (e > 0)
         for (auto& v : y.data) v = float(v / std::sqrt(e / n));
     }
+    for (float v : y.data) res.zero_residual += 0.5 * double(v) * v;
     auto yb = be.alloc(y.data.size());
     be.upload(*yb, y.data.data());
     std::vector<float> x(y.data.size());

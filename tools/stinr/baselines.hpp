@@ -35,6 +35,7 @@ bool is_baseline(const std::string& method);
 struct BaselineResult {
   Video rec;              // the measurement's shape; scale arbitrary (the writer picks one)
   double residual = 0;    // the data term each method minimises, summed over batches
+  double zero_residual = 0;  // the same data term of the zero image (1/2 ||y||^2 in its units)
   int batches = 0;
   int iterations = 0;     // per batch (1 for the closed-form Wiener filter)
   float tv = 0, lambda = 0;  // the weights used

@@ -9,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "backend/cpu_backend.hpp"
 #include "backend/select.hpp"
 #include "baselines.hpp"
 #include "commands.hpp"
@@ -19,38 +18,26 @@
 #include "inr_run.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
+#include "io/safe_output.hpp"
+#include "options.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
 
 namespace stinr::cli {
-namespace {
-
-// The fastest backend: a Vulkan GPU when there is one; the CPU backend over a software
-// Vulkan device (lavapipe runs the same cores slower than our CPU code: docs/benchmarks.md).
-OpenedBackend fastest_backend(const std::string& device) {
-  OpenedBackend ob = open_backend({device});
-  if (device.empty() || device == "auto")
-    for (const DeviceInfo& d : ob.devices)
-      if (d.selected && d.type == "cpu") {
-        ob.backend = make_cpu_backend();
-        ob.fallback_reason = "the only Vulkan device, " + d.name + ", runs on the CPU: the CPU backend is faster";
-      }
-  return ob;
-}
-
-}  // namespace
 
 void add_demo(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("demo", "Simulated hydra reconstructed by FISTA-TV, averaged FISTA and the INR: montage, trajectories, metrics");
   struct Opts {
     std::string out = "stinr-demo", device, preset = "small";
+    bool force = false;
     int size = 64, frames = 10, iters = 1500;
     double photons = 10;
     uint64_t seed = 1;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder (new, empty, or one stinr made)")->capture_default_str();
+  cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make");
   cmd->add_option("--size", o->size, "Frame size N (N x N)")->check(CLI::Range(16, 512))->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames")->check(CLI::Range(2, 200))->capture_default_str();
   cmd->add_option("--photons", o->photons, "Largest noiseless value in photons (Poisson noise)")->capture_default_str();
@@ -61,9 +48,9 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (!(o->photons > 0)) bad_input("--photons must be > 0");
     inr_preset(o->preset);  // a bad name fails before any work
-    OpenedBackend ob = fastest_backend(o->device);
+    const OutputFolder out = plan_output_folder(o->out, {config_file()}, o->force);
+    OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
-    if (!ob.fallback_reason.empty()) std::fprintf(stderr, "demo: %s\n", ob.fallback_reason.c_str());
     const int N = o->size, F = o->frames;
     std::printf("demo: hydra, %d frames of %dx%d, %g photons, backend %s (%s)\n", F, N, N, o->photons,
                 be.kind_name().c_str(), be.device_name().c_str());
@@ -94,7 +81,7 @@ void add_demo(CLI::App& app, int& exit_code) {
     }
     InrSpec spec;
     spec.preset = o->preset;
-    spec.iters = o->iters;
+    spec.iters = o->iters;  // std::optional: given
     spec.seed = o->seed;
     const InrResult ir = run_inr(be, sim.psf, meas, spec);
     rows.push_back({"inr", ir.rec, ir.seconds, evaluate(sim.truth, ir.rec, true)});
@@ -128,8 +115,7 @@ void add_demo(CLI::App& app, int& exit_code) {
       }
       tiles.push_back(row);
     }
-    publish_folder(o->out, [&](const std::string& tmp) {
-      std::filesystem::create_directories(tmp);
+    publish_folder(out, "{\"made_by\": \"stinr demo\"}\n", [&](const std::string& tmp) {
       write_png(tmp + "/montage.png", compose_montage(tiles), 0, 8, 1.f);
       write_trajectories(tmp, ir);
       write_text(tmp + "/metrics.json", methods.dump() + "\n");  // one entry per method

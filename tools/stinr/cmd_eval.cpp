@@ -1,8 +1,10 @@
 // stinr eval --gt DIR --rec DIR [--json] [--no-fit-scale]: PSNR and SSIM per frame and mean.
+#include <algorithm>
 #include <cstdio>
 
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
 #include "io/image_io.hpp"
@@ -27,6 +29,12 @@ void add_eval(CLI::App& app, int& exit_code) {
     if (gt.shape.frames != rec.shape.frames)
       bad_input(o->gt + " holds " + std::to_string(gt.shape.frames) + " frames but " + o->rec + " holds " +
                 std::to_string(rec.shape.frames));
+    // PSNR against a constant truth is undefined (its peak-to-peak range is zero) and SSIM
+    // degenerates: refuse rather than print 100 dB.
+    const auto [lo, hi] = std::minmax_element(gt.data.begin(), gt.data.end());
+    if (gt.data.empty() || !(*hi > *lo))
+      bad_input("--gt " + o->gt + ": the truth is constant (" + num(gt.data.empty() ? 0.0 : double(*hi)) +
+                "), so PSNR and SSIM against it mean nothing");
     const VideoMetrics m = evaluate(gt, rec, !o->no_fit);
     if (o->json) {
       Json j = Json::object(), frames = Json::array();

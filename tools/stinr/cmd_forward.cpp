@@ -12,6 +12,8 @@
 #include "core/preprocess.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
+#include "io/safe_output.hpp"
+#include "options.hpp"
 #include "io/montage.hpp"
 #include "recon/diffuser_model.hpp"
 #include "sim/builtin.hpp"
@@ -25,9 +27,11 @@ void add_forward(CLI::App& app, int& exit_code) {
     std::vector<int> size = {256, 256};
     int downsample = 1;
     uint64_t seed = 1;
+    bool force = false;
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--out", o->out, "Output folder")->capture_default_str();
+  cmd->add_option("--out", o->out, "Output folder (new, empty, or one stinr made)")->capture_default_str();
+  cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make");
   cmd->add_option("--size", o->size, "Scene size H W (built-in PSF only)")->expected(2)->capture_default_str();
   cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy) instead of the built-in caustic");
   cmd->add_option("--meas", o->meas, "A real measurement (file or folder) to show beside the simulated one; needs --psf");
@@ -42,6 +46,7 @@ void add_forward(CLI::App& app, int& exit_code) {
     check_downsample_factor(o->downsample, "--downsample " + std::to_string(o->downsample));
     const Background bg = parse_background(o->bg);
     if (!o->meas.empty() && o->psf.empty()) bad_input("--meas needs --psf (the PSF it was captured with)");
+    const OutputFolder out = plan_output_folder(o->out, {o->psf, o->meas, config_file()}, o->force);
     Video psf, real;
     const PrepareOptions prep{bg, o->downsample};
     if (!o->meas.empty()) {
@@ -74,8 +79,7 @@ void add_forward(CLI::App& app, int& exit_code) {
     j.set("height", s.height).set("width", s.width).set("channels", s.channels);
     j.set("fft_size", std::to_string(A.fft_shape().ny) + "x" + std::to_string(A.fft_shape().nx));
     j.set("seconds_forward_model", ms / 1000.0).set("measurement_max", mmax);
-    publish_folder(o->out, [&](const std::string& tmp) {
-      std::filesystem::create_directories(tmp);
+    publish_folder(out, "{\"made_by\": \"stinr forward\"}\n", [&](const std::string& tmp) {
       const std::string dir = tmp + "/";
       write_png(dir + "scene.png", scene, 0, 8, 1.f);
       write_png(dir + "psf.png", psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "io/image_io.hpp"
+#include "io/safe_output.hpp"
 #include "io/montage.hpp"
 
 namespace stinr::cli {
@@ -25,6 +26,7 @@ void add_montage(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     const int n = int(o->images.size());
     if (n % o->rows != 0) bad_input(std::to_string(n) + " images do not split into " + std::to_string(o->rows) + " rows");
+    o->out = plan_output_file("--out", o->out, o->images);
     std::vector<Video> v;
     v.reserve(size_t(n));
     for (const auto& p : o->images) v.push_back(to_unit(read_image(p)));

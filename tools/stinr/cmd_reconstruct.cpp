@@ -1,11 +1,13 @@
-// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener --out DIR
-//   [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
-//   [--downsample K] [--bg B] [--gt DIR] [--metrics-json FILE]
+// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|inr --out DIR
+//   [--force] [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
+//   [--downsample K] [--bg B] [--gt DIR] [--metrics-json FILE] [INR options]
+// Every option is checked, and every output path planned (io/safe_output.hpp), before any work.
 // The driver: it loads and normalises the data, runs the method (baselines.hpp), and writes
 // the frames (16-bit, one scale for the whole video) and the metrics.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "backend/select.hpp"
 #include "baselines.hpp"
@@ -17,6 +19,11 @@
 #include "core/metrics.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
+#include "io/safe_output.hpp"
+#include "options.hpp"
+#include "result_check.hpp"
+#include "checkpoint.hpp"
+#include "interrupt.hpp"
 
 namespace stinr::cli {
 
@@ -24,16 +31,14 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("reconstruct", "Reconstruct frames from DiffuserCam measurements");
   struct Opts {
     std::string psf, meas, method, out, device, bg = "none", gt, metrics;
-    int iters = 200, window = 0, downsample = 1;
-    float tv = -1, lambda = -1;
-    float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;
-    std::string preset = "paper";
-    int frames_per_step = -1, enc_max_freq = -1;
-    uint64_t seed = 1;
-    float lr_object = -1, lr_motion = -1, lr_decay = -1, ema = -1;
-    int t_levels = -1, motion_xy_levels = -1;
-    float coarse_to_fine = -1;
-    std::string output;
+    bool force = false;
+    std::optional<int> iters, window, downsample;
+    std::optional<float> tv, lambda, mu1, mu2, mu3;
+    InrSpec inr;
+    std::optional<std::string> preset;
+    std::optional<uint64_t> seed;
+    std::optional<int> checkpoint_every;
+    std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required();
@@ -42,57 +47,93 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                   "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "
                   "2018, TV) | wiener (closed form) | inr (the space-time INR)")
       ->required();
-  cmd->add_option("--out", o->out, "Output folder for frame_000.png ...")->required();
-  CLI::Option* iters_opt = cmd->add_option("--iters", o->iters, "Iterations (fista, fista-avg, admm; inr: steps, default the preset's)")
-      ->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--preset", o->preset, "inr: paper (Motion 2x64, Object 8x256) | medium (2x64, 4x128) | small (2x32, 4x64) | tiny (2x16, 2x32)")
-      ->capture_default_str();
-  cmd->add_option("--frames-per-step", o->frames_per_step, "inr: frames per optimisation step (default the preset's)");
-  cmd->add_option("--enc-max-freq", o->enc_max_freq,
-                  "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
-  cmd->add_option("--lr-object", o->lr_object, "inr: Adam learning rate of the Object MLP (default the preset's)");
-  cmd->add_option("--lr-motion", o->lr_motion, "inr: Adam learning rate of the Motion MLP (default the preset's)");
-  cmd->add_option("--output", o->output, "inr: output activation sigmoid | relu | squareplus (default the preset's)");
-  cmd->add_option("--coarse-to-fine", o->coarse_to_fine,
-                  "inr: fraction of the steps over which the spatial encoding's levels switch on (0 = off)");
-  cmd->add_option("--lr-decay", o->lr_decay, "inr: factor the learning rates reach by the last step (default the preset's)");
-  cmd->add_option("--ema", o->ema, "inr: render with a moving average of the parameters of this decay, 0 = off (default the preset's)");
-  cmd->add_option("--t-levels", o->t_levels, "inr: levels of the time encoding (default the preset's)");
-  cmd->add_option("--motion-xy-levels", o->motion_xy_levels,
-                  "inr: levels of the Motion MLP's (x, y) encoding, 0 = raw (x, y) (default the preset's)");
-  cmd->add_option("--seed", o->seed, "inr: seed of the initialisation and of the frame order")->capture_default_str();
-  CLI::Option* tv_opt = cmd->add_option("--tv", o->tv,
-                  "TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled "
-                  "to a maximum of 1 (default " + num(kDefaultTvFista) + "); admm: the tutorial's tau, the PSF and each "
-                  "frame of unit L2 norm (default " + num(kDefaultTvAdmm) + ")");
-  cmd->add_option("--mu1", o->mu1, "admm: penalty of v = Mx")->capture_default_str();
-  cmd->add_option("--mu2", o->mu2, "admm: penalty of u = Psi x")->capture_default_str();
-  cmd->add_option("--mu3", o->mu3, "admm: penalty of w = x (non-negativity)")->capture_default_str();
-  CLI::Option* lambda_opt = cmd->add_option("--lambda", o->lambda,
-                  "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default " +
-                      num(kDefaultWienerLambda) + ")");
-  cmd->add_option("--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch");
+  cmd->add_option("--out", o->out, "Output folder for frame_000.png ... (new, empty, or one stinr made)")->required();
+  cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)");
+  add_optional(cmd, "--iters", o->iters, "Iterations (fista, fista-avg, admm: default 200; inr: steps, default the preset's)");
+  add_optional(cmd, "--preset", o->preset, "inr: small (default: Motion 2x32, Object 4x64) | medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
+  InrSpec& s = o->inr;
+  add_optional(cmd, "--frames-per-step", s.frames_per_step, "inr: frames per optimisation step, 1..frames (default the preset's)");
+  add_optional(cmd, "--enc-max-freq", s.enc_max_freq, "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
+  add_optional(cmd, "--lr-object", s.lr_object, "inr: Adam learning rate of the Object MLP, (0, 1] (default the preset's)");
+  add_optional(cmd, "--lr-motion", s.lr_motion, "inr: Adam learning rate of the Motion MLP, (0, 1] (default the preset's)");
+  add_optional(cmd, "--output", s.output, "inr: output activation sigmoid | relu | squareplus (default the preset's)");
+  add_optional(cmd, "--coarse-to-fine", s.coarse_to_fine, "inr: fraction of the steps over which the spatial encoding's levels switch on, [0, 1] (0 = off)");
+  add_optional(cmd, "--lr-decay", s.lr_decay, "inr: factor the learning rates reach by the last step, (0, 1] (default the preset's)");
+  add_optional(cmd, "--ema", s.ema, "inr: render with a moving average of the parameters of this decay, [0, 1), 0 = off");
+  add_optional(cmd, "--t-levels", s.t_levels, "inr: levels of the time encoding, 0..24 (default the preset's)");
+  add_optional(cmd, "--motion-xy-levels", s.motion_xy_levels, "inr: levels of the Motion MLP's (x, y) encoding, 0..24, 0 = raw (x, y)");
+  add_optional(cmd, "--seed", o->seed, "inr: seed of the initialisation and of the frame order (default 1)");
+  add_optional(cmd, "--tv", o->tv,
+               "fista, fista-avg, admm: TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the "
+               "measurements scaled to a maximum of 1 (default " + num(kDefaultTvFista) + "); admm: the tutorial's tau, the PSF and "
+               "each frame of unit L2 norm (default " + num(kDefaultTvAdmm) + ")");
+  add_optional(cmd, "--mu1", o->mu1, "admm: penalty of v = Mx (default 1e-6)");
+  add_optional(cmd, "--mu2", o->mu2, "admm: penalty of u = Psi x (default 1e-5)");
+  add_optional(cmd, "--mu3", o->mu3, "admm: penalty of w = x, non-negativity (default 4e-5)");
+  add_optional(cmd, "--lambda", o->lambda, "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default " +
+                                               num(kDefaultWienerLambda) + ")");
+  add_optional(cmd, "--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch (0 = all)");
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
-  cmd->add_option("--downsample", o->downsample, "Box-downsample PSF and measurements by 2^k")->capture_default_str();
+  add_optional(cmd, "--downsample", o->downsample, "Box-downsample PSF and measurements by 2^k (default 1)");
   cmd->add_option("--bg", o->bg, "Background: none | corner | VALUE")->capture_default_str();
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
-  cmd->callback([o, tv_opt, lambda_opt, iters_opt, &exit_code] {
-    // Check every option before reading or writing anything.
-    const bool inr = o->method == "inr";
-    if (!inr && !is_baseline(o->method))
-      bad_input("--method '" + o->method + "': expected fista, fista-avg, admm, wiener or inr");
-    if (inr) inr_preset(o->preset);  // a bad name fails here, before anything is read
-    // Not given: the method's default (baselines.hpp).
-    const bool tv_given = tv_opt->count() > 0, lambda_given = lambda_opt->count() > 0;
-    if (tv_given && (!(o->tv >= 0) || !std::isfinite(o->tv))) bad_input("--tv must be a finite number >= 0, got " + num(o->tv));
-    if (lambda_given && (!(o->lambda > 0) || !std::isfinite(o->lambda)))
-      bad_input("--lambda must be a finite number > 0, got " + num(o->lambda));
-    for (auto [name, v] : {std::pair{"--mu1", o->mu1}, {"--mu2", o->mu2}, {"--mu3", o->mu3}})
-      if (!(v > 0) || !std::isfinite(v)) bad_input(std::string(name) + " must be a finite number > 0, got " + num(v));
-    if (o->window < 0) bad_input("--window must be >= 0");
+  add_optional(cmd, "--checkpoint-every", o->checkpoint_every,
+               "inr: write OUT.checkpoint/ every N steps (0 = never; default about every minute of work)");
+  cmd->add_option("--resume", o->resumed_from,
+                  "inr: continue the run whose output folder is DIR from DIR.checkpoint/ (the other options come from "
+                  "the checkpoint; only --device may be given)");
+  cmd->callback([o, &exit_code] {
+    // 1. Every option, before reading or writing anything.
+    const std::string& method = o->method;
+    const bool inr = method == "inr";
+    if (!inr && !is_baseline(method))
+      bad_input("--method '" + method + "'" + origin("--method") + ": expected fista, fista-avg, admm, wiener or inr");
+    InrSpec& spec = o->inr;
+    const bool inr_given = spec.frames_per_step || spec.enc_max_freq || spec.lr_object || spec.lr_motion || spec.output ||
+                           spec.coarse_to_fine || spec.lr_decay || spec.ema || spec.t_levels || spec.motion_xy_levels;
+    if (!inr && inr_given) {
+      for (auto [flag, given] : {std::pair{"--frames-per-step", bool(spec.frames_per_step)}, {"--enc-max-freq", bool(spec.enc_max_freq)},
+                                 {"--lr-object", bool(spec.lr_object)}, {"--lr-motion", bool(spec.lr_motion)}, {"--output", bool(spec.output)},
+                                 {"--coarse-to-fine", bool(spec.coarse_to_fine)}, {"--lr-decay", bool(spec.lr_decay)}, {"--ema", bool(spec.ema)},
+                                 {"--t-levels", bool(spec.t_levels)}, {"--motion-xy-levels", bool(spec.motion_xy_levels)}})
+        refuse_unless(false, given, flag, "--method inr");
+    }
+    refuse_unless(inr, bool(o->preset), "--preset", "--method inr");
+    refuse_unless(inr, bool(o->seed), "--seed", "--method inr");
+    refuse_unless(inr, bool(o->checkpoint_every), "--checkpoint-every", "--method inr");
+    check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
+    refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm and inr");
+    refuse_unless(method == "fista" || method == "fista-avg" || method == "admm", bool(o->tv), "--tv", "fista, fista-avg and admm");
+    refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
+    for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}}) {
+      refuse_unless(method == "admm", bool(*v), flag, "--method admm");
+      check_in(flag, *v, {0, 1e6, true});
+    }
+    check_in("--tv", o->tv, {0, 1e6});
+    check_in("--lambda", o->lambda, {0, 1e12, true});
+    check_in("--iters", o->iters, {1, 1e7});
+    check_in("--window", o->window, {0, 1e9});
+    if (o->preset) spec.preset = *o->preset;
+    if (o->seed) spec.seed = *o->seed;
+    spec.iters = o->iters;
+    spec.window = o->window.value_or(0);
+    if (inr) resolve_inr_config(spec, 1000000);  // every INR value, before the data is read
     const Background bg = parse_background(o->bg);
-    DataPair d = load_pair(o->psf, o->meas, {bg, o->downsample});
+    const std::vector<std::string> inputs = {o->psf, o->meas, o->gt, config_file()};
+    // 2. The outputs: planned (refused, nothing touched) before any work.
+    const OutputFolder out = plan_output_folder(o->out, inputs, o->force);
+    // The metrics file may sit directly in the output folder (written after it is published).
+    if (!o->metrics.empty() && is_inside(o->metrics, out.path)) {
+      if (!is_inside(o->metrics, out.path) || std::filesystem::path(o->metrics).filename() == kMarker ||
+          std::filesystem::absolute(o->metrics).parent_path() != std::filesystem::absolute(out.path))
+        bad_input("--metrics-json " + o->metrics + ": inside --out, it must be a file directly in " + out.path);
+    } else if (!o->metrics.empty()) {
+      o->metrics = plan_output_file("--metrics-json", o->metrics, inputs);
+    }
+    // 3. The data.
+    DataPair d = load_pair(o->psf, o->meas, {bg, o->downsample.value_or(1)});
+    if (inr) resolve_inr_config(spec, d.meas.shape.frames);  // frames per step against the video's length
     Video gt;
     if (!o->gt.empty()) {
       gt = to_unit(read_frames(o->gt));
@@ -104,67 +145,96 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (!(ymax > 0)) bad_input(o->meas + ": the measurements are all zero (after background subtraction?)");
     for (float& v : d.meas.data) v /= ymax;
 
+    // The inputs' hash ties a checkpoint to the data it was made from.
+    const uint64_t hash = inr ? hash_inputs(inputs) : 0;
+    InrCheckpoint resume;
+    if (!o->resumed_from.empty()) {
+      if (!inr) bad_input("--resume " + o->resumed_from + ": the checkpoint is not of an INR run");
+      if (std::filesystem::weakly_canonical(std::filesystem::absolute(o->resumed_from)) !=
+          std::filesystem::weakly_canonical(std::filesystem::absolute(out.path)))
+        bad_input("--resume " + o->resumed_from + ": its checkpoint belongs to the run writing " + out.path);
+      resume = read_checkpoint(out.path);
+      if (resume.inputs_hash != hash)
+        bad_input("--resume " + o->resumed_from + ": the inputs (" + o->psf + ", " + o->meas +
+                  ") changed since the checkpoint was written");
+    }
+    // 4. The work.
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
     BaselineResult r;
     InrResult ir;
     if (inr) {
-      InrSpec spec;
-      spec.preset = o->preset;
-      spec.iters = iters_opt->count() > 0 ? o->iters : -1;
-      spec.frames_per_step = o->frames_per_step;
-      spec.window = o->window;
-      spec.enc_max_freq = o->enc_max_freq;
-      spec.seed = o->seed;
-      spec.lr_object = o->lr_object;
-      spec.lr_motion = o->lr_motion;
-      spec.lr_decay = o->lr_decay;
-      spec.ema = o->ema;
-      spec.t_levels = o->t_levels;
-      spec.motion_xy_levels = o->motion_xy_levels;
-      spec.output = o->output;
-      spec.coarse_to_fine = o->coarse_to_fine;
-      ir = run_inr(be, d.psf, d.meas, spec);
+      InrHooks hooks;
+      const std::vector<std::string> args = original_args();
+      hooks.checkpoint = [&](const InrCheckpoint& c) {
+        InrCheckpoint k = c;
+        k.inputs_hash = hash;
+        write_checkpoint(out.path, args, k);
+      };
+      hooks.checkpoint_every = o->checkpoint_every.value_or(-1);
+      if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
+      hooks.resume = o->resumed_from.empty() ? nullptr : &resume;
+      hooks.interrupt = &interrupt_flag();
+      const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the INR runs
+      try {
+        ir = run_inr(be, d.psf, d.meas, spec, hooks);
+      } catch (InrInterrupted& stop) {
+        // The frames so far, published like a result but marked partial; then exit 130.
+        const InrResult& p = stop.partial;
+        float pmax = 0;
+        for (float v : p.rec.data) pmax = std::isfinite(v) ? std::max(pmax, v) : pmax;
+        Json marker = Json::object();
+        marker.set("made_by", "stinr reconstruct").set("method", method).set("partial", true).set("step", stop.step);
+        publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
+          write_frames(tmp, p.rec, 16, pmax > 0 ? 1.f / pmax : 1.f);
+        });
+        throw Error(ErrorKind::Interrupted, "interrupted at step " + std::to_string(stop.step) + " of frames from " +
+                                                std::to_string(stop.window_f0) + (hooks.checkpoint ? "; the state is in " +
+                                                checkpoint_dir(out.path) + "/, continue with: stinr reconstruct --resume " +
+                                                out.path : "; no checkpoint (--checkpoint-every 0)") +
+                                                "; the frames so far are in " + out.path + "/");
+      }
       r.rec = ir.rec;
       r.seconds = ir.seconds;
       r.iterations = ir.steps / std::max(1, ir.windows);
       r.batches = ir.windows;
       r.residual = ir.residual;
     } else {
-      BaselineSpec spec;
-      spec.method = o->method;
-      spec.iters = o->iters;
-      spec.tv = tv_given ? o->tv : -1;
-      spec.lambda = lambda_given ? o->lambda : -1;
-      spec.mu1 = o->mu1, spec.mu2 = o->mu2, spec.mu3 = o->mu3;
-      spec.window = o->window;
-      r = run_baseline(be, d.psf, d.meas, spec);
+      BaselineSpec bs;
+      bs.method = method;
+      bs.iters = o->iters.value_or(200);
+      bs.tv = o->tv.value_or(-1);
+      bs.lambda = o->lambda.value_or(-1);
+      bs.mu1 = o->mu1.value_or(1e-6f), bs.mu2 = o->mu2.value_or(1e-5f), bs.mu3 = o->mu3.value_or(4e-5f);
+      bs.window = spec.window;
+      r = run_baseline(be, d.psf, d.meas, bs);
     }
+    // 5. A result that is no reconstruction is a failure (exit 3), never written as one.
+    check_result(method, r.rec, r.residual, inr ? zero_residual(d.meas) : r.zero_residual);
+    if (inr) check_trajectories(ir);
     // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
     // clipped at 0 when written; the scale maps the largest value to full scale.
     float xmax = 0;
-    for (float v : r.rec.data) {
-      if (!std::isfinite(v)) throw Error(ErrorKind::DeviceFailure, "the reconstruction diverged (non-finite values)");
-      xmax = std::max(xmax, v);
-    }
+    for (float v : r.rec.data) xmax = std::max(xmax, v);
     const float out_scale = xmax > 0 ? 1.f / xmax : 1.f;
     const double per_it = r.seconds / (double(r.iterations) * r.batches);
 
     Json m = Json::object();
-    m.set("method", o->method).set("backend", be.kind_name()).set("device", be.device_name());
-    m.set("iterations", r.iterations).set("window", o->window > 0 ? std::min(o->window, d.meas.shape.frames) : d.meas.shape.frames);
+    m.set("method", method).set("backend", be.kind_name()).set("device", be.device_name());
+    m.set("iterations", r.iterations).set("window", spec.window > 0 ? std::min(spec.window, d.meas.shape.frames) : d.meas.shape.frames);
     m.set("frames", d.meas.shape.frames);
-    if (o->method == "wiener") m.set("lambda", double(r.lambda));
+    if (method == "wiener") m.set("lambda", double(r.lambda));
     else if (!inr) m.set("tv", double(r.tv));
     if (inr) {
       const InrConfig& c = ir.config;
-      m.set("preset", o->preset).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
+      m.set("preset", spec.preset).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
       m.set("frames_per_step", c.frames_per_step).set("enc_levels", c.enc_levels).set("enc_max_freq", 1 << std::max(0, c.enc_levels - 1));
       m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
       m.set("lr_decay", double(c.lr_decay)).set("ema", double(c.ema)).set("motion_xy_levels", c.motion_xy_levels);
-      m.set("inr_output_scale", double(c.output_scale)).set("seed", double(o->seed)).set("loss", ir.final_loss);
+      m.set("inr_output_scale", double(c.output_scale)).set("seed", double(spec.seed)).set("loss", ir.final_loss);
+      m.set("rollbacks", ir.rollbacks);
     }
-    if (o->method == "admm") m.set("mu1", double(o->mu1)).set("mu2", double(o->mu2)).set("mu3", double(o->mu3));
+    if (method == "admm") m.set("mu1", double(o->mu1.value_or(1e-6f))).set("mu2", double(o->mu2.value_or(1e-5f))).set("mu3", double(o->mu3.value_or(4e-5f)));
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
     m.set("output_scale", double(out_scale)).set("measurement_scale", 1.0 / ymax).set("data_residual", r.residual);
     char quality[96] = "";
@@ -176,13 +246,22 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("psnr_static", vm.static_region.psnr).set("psnr_moving", vm.moving_region.psnr);
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", vm.psnr_mean, vm.ssim_mean);
     }
-    publish_folder(o->out, [&](const std::string& tmp) {
+    Json marker = Json::object();
+    marker.set("made_by", "stinr reconstruct").set("method", method).set("psf", o->psf).set("meas", o->meas);
+    publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
       write_frames(tmp, r.rec, 16, out_scale);
-      if (inr) write_trajectories(tmp, ir);
+      if (inr) {
+        write_trajectories(tmp, ir);
+        write_floats(tmp + "/parameters.f32", ir.parameter_values);
+      }
     });
+    if (inr) {  // the run is complete: its checkpoint is no longer needed
+      std::error_code ec;
+      std::filesystem::remove_all(checkpoint_dir(out.path), ec);
+    }
     if (!o->metrics.empty()) write_text(o->metrics, m.dump() + "\n");
-    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", o->method.c_str(),
-                d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, o->out.c_str());
+    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", method.c_str(),
+                d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());
     exit_code = 0;
   });
 }

@@ -8,8 +8,11 @@
 #include "backend/select.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
+#include "io/safe_output.hpp"
+#include "options.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
@@ -28,7 +31,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("simulate", "Simulate DiffuserCam measurements of a built-in scene or a video");
   struct Opts {
     std::string scene, video, psf, out, bg = "none", device;
-    bool psf_synthetic = false;
+    bool psf_synthetic = false, force = false;
     int frames = 0, channels = 1, bits = 16, downsample = 1;
     std::vector<int> size;
     double photons = 0, read_noise = 0;
@@ -42,23 +45,28 @@ void add_simulate(CLI::App& app, int& exit_code) {
   auto* syn = cmd->add_flag("--psf-synthetic", o->psf_synthetic,
                             "A simulated random-microlens PSF, seeded by --seed (the default)");
   psf->excludes(syn);
-  cmd->add_option("--bg", o->bg, "Background of the --psf file: none | corner | VALUE")->capture_default_str();
-  cmd->add_option("--downsample", o->downsample, "Box-downsample the --psf file by 2^k")->capture_default_str();
+  auto* bg_opt = cmd->add_option("--bg", o->bg, "Background of the --psf file: none | corner | VALUE")->capture_default_str();
+  auto* ds_opt = cmd->add_option("--downsample", o->downsample, "Box-downsample the --psf file by 2^k")->capture_default_str();
   cmd->add_option("--frames", o->frames, "Number of frames")->required();
   cmd->add_option("--size", o->size, "Scene and sensor size H W")->expected(2)->required();
   cmd->add_option("--photons", o->photons, "Photons at the brightest noiseless sensor pixel")->required();
   cmd->add_option("--read-noise", o->read_noise, "Gaussian read noise, photo-electrons (default 0)");
   cmd->add_option("--bits", o->bits, "ADC bit depth, 8..16")->capture_default_str();
-  cmd->add_option("--channels", o->channels, "1 (mono) or 3 (RGB)")->capture_default_str();
+  auto* channels = cmd->add_option("--channels", o->channels, "1 (mono) or 3 (RGB) (--scene only: a video has its own)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the scene, the PSF and the noise")->capture_default_str();
-  cmd->add_option("--out", o->out, "Output folder")->required();
+  cmd->add_option("--out", o->out, "Output folder (new, empty, or one stinr made)")->required();
+  cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make");
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
-  cmd->callback([o, &exit_code] {
+  cmd->callback([o, channels, bg_opt, ds_opt, &exit_code] {
     if (o->scene.empty() && o->video.empty()) bad_input("give --scene NAME or --video DIR");
+    refuse_unless(o->video.empty(), channels->count() > 0, "--channels", "--scene (a --video has its own channels)");
+    refuse_unless(!o->psf.empty(), bg_opt->count() > 0, "--bg", "--psf FILE");
+    refuse_unless(!o->psf.empty(), ds_opt->count() > 0, "--downsample", "--psf FILE");
     const SensorModel sensor{o->photons, o->read_noise, o->bits};
     check_sensor(sensor);
     const int H = o->size[0], W = o->size[1];
     const Background bg = parse_background(o->bg);
+    const OutputFolder out = plan_output_folder(o->out, {o->video, o->psf, config_file()}, o->force);
     Video truth;
     if (!o->scene.empty()) {
       truth = render_scene(o->scene, o->frames, o->channels, H, W, o->seed);
@@ -79,6 +87,9 @@ void add_simulate(CLI::App& app, int& exit_code) {
                                      : prepare_psf(read_image(o->psf), o->psf, {bg, o->downsample});
     OpenedBackend ob = open_backend({o->device});
     Simulation s = simulate(*ob.backend, std::move(truth), psf, sensor, o->seed + 1);
+    if (max_value(s.sensor.counts) <= 0)
+      bad_input("--photons " + num(o->photons) + ": every measurement is zero at this photon level; nothing was "
+                "written (raise --photons)");
     s.manifest.set("seed", double(o->seed));
     s.manifest.set("scene", o->scene.empty() ? "video:" + o->video : o->scene);
     if (o->psf.empty()) {
@@ -95,7 +106,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
     s.manifest.set("psf_png_scale", pmax > 0 ? 1.0 / pmax : 1.0);  // psf.png = psf * this, on [0, 1]
     s.manifest.set("meas_png", "stored values are digital numbers: photons = value / dn_per_photon");
 
-    publish_folder(o->out, [&](const std::string& tmp) {
+    publish_folder(out, "{\"made_by\": \"stinr simulate\"}\n", [&](const std::string& tmp) {
       write_frames(tmp + "/gt", s.truth, 8, 1.f);
       write_frames(tmp + "/meas", s.sensor.counts, 16, 1.f / 65535.f);
       write_png(tmp + "/psf.png", s.psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);

@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "baselines.hpp"
 #include "core/error.hpp"
 #include "io/image_io.hpp"
+#include "options.hpp"
 #include "progress.hpp"
+#include "core/format.hpp"
 #include "recon/diffuser_model.hpp"
 
 namespace stinr::cli {
@@ -29,56 +32,151 @@ float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
 
 }  // namespace
 
-InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec) {
+InrConfig resolve_inr_config(const InrSpec& spec, int frames) {
   InrConfig cfg = inr_preset(spec.preset);
-  if (spec.iters >= 0) cfg.iterations = spec.iters;
-  if (spec.frames_per_step >= 0) {
-    if (spec.frames_per_step < 1) bad_input("--frames-per-step must be >= 1");
-    cfg.frames_per_step = spec.frames_per_step;
-  }
-  if (spec.enc_max_freq >= 0) {
-    const int f = spec.enc_max_freq;
+  check_in("--iters", spec.iters, {1, 1e7});
+  check_in("--frames-per-step", spec.frames_per_step, {1, double(std::max(1, frames))});
+  check_in("--lr-object", spec.lr_object, {0, 1, true});
+  check_in("--lr-motion", spec.lr_motion, {0, 1, true});
+  check_in("--lr-decay", spec.lr_decay, {0, 1, true});
+  check_in("--ema", spec.ema, {0, 1, false, true});
+  check_in("--coarse-to-fine", spec.coarse_to_fine, {0, 1});
+  check_in("--t-levels", spec.t_levels, {0, 24});
+  check_in("--motion-xy-levels", spec.motion_xy_levels, {0, 24});
+  if (spec.enc_max_freq) {
+    const int f = *spec.enc_max_freq;
     if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
-      bad_input("--enc-max-freq must be a power of 2 from 1 to 2^23 (cycles across the image), got " + std::to_string(f));
+      bad_input("--enc-max-freq " + std::to_string(f) + origin("--enc-max-freq") +
+                ": must be a power of 2 from 1 to 2^23 (cycles across the image)");
     cfg.enc_levels = int(std::lround(std::log2(double(f)))) + 1;
   }
+  if (spec.iters) cfg.iterations = *spec.iters;
+  if (spec.frames_per_step) cfg.frames_per_step = *spec.frames_per_step;
   cfg.seed = spec.seed;
-  if (spec.lr_object > 0) cfg.lr_object = spec.lr_object;
-  if (spec.lr_motion > 0) cfg.lr_motion = spec.lr_motion;
-  if (spec.lr_decay > 0) cfg.lr_decay = spec.lr_decay;
-  if (spec.ema >= 0) cfg.ema = spec.ema;
-  if (spec.t_levels >= 0) cfg.t_levels = spec.t_levels;
-  if (spec.motion_xy_levels >= 0) cfg.motion_xy_levels = spec.motion_xy_levels;
-  if (spec.coarse_to_fine >= 0) cfg.coarse_to_fine = spec.coarse_to_fine;
-  if (!spec.output.empty()) {
-    if (spec.output == "sigmoid") cfg.output_kind = 0;
-    else if (spec.output == "relu") cfg.output_kind = 1;
-    else if (spec.output == "squareplus") cfg.output_kind = 2;
-    else bad_input("--output '" + spec.output + "': expected sigmoid, relu or squareplus");
+  if (spec.lr_object) cfg.lr_object = *spec.lr_object;
+  if (spec.lr_motion) cfg.lr_motion = *spec.lr_motion;
+  if (spec.lr_decay) cfg.lr_decay = *spec.lr_decay;
+  if (spec.ema) cfg.ema = *spec.ema;
+  if (spec.t_levels) cfg.t_levels = *spec.t_levels;
+  if (spec.motion_xy_levels) cfg.motion_xy_levels = *spec.motion_xy_levels;
+  if (spec.coarse_to_fine) cfg.coarse_to_fine = *spec.coarse_to_fine;
+  if (spec.output) {
+    if (*spec.output == "sigmoid") cfg.output_kind = 0;
+    else if (*spec.output == "relu") cfg.output_kind = 1;
+    else if (*spec.output == "squareplus") cfg.output_kind = 2;
+    else bad_input("--output '" + *spec.output + "'" + origin("--output") + ": expected sigmoid, relu or squareplus");
   }
+  return cfg;
+}
+
+InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks,
+                  const DivergenceGuard& guard) {
+  InrConfig cfg = resolve_inr_config(spec, meas.shape.frames);
+  if (meas.shape.height < kInrMinSide || meas.shape.width < kInrMinSide)
+    bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
+              " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
   InrResult res;
   res.rec = Video(s);
   res.grid = 8;
   res.positions.resize(size_t(F));
+  const InrCheckpoint* resume = hooks.resume;
+  int start = 0;
+  if (resume) {  // the finished windows come from the checkpoint
+    start = resume->window_f0;
+    if (start < 0 || start >= F || start % window != 0 || resume->rec.size() != size_t(start) * s.channels * s.plane() ||
+        resume->positions.size() != size_t(start))
+      bad_input("the checkpoint does not fit this video (window at frame " + std::to_string(start) + ")");
+    std::copy(resume->rec.begin(), resume->rec.end(), res.rec.data.begin());
+    for (int f = 0; f < start; ++f) res.positions[size_t(f)] = resume->positions[size_t(f)];
+    res.residual = resume->residual;
+    res.steps = resume->steps_done;
+    res.rollbacks = resume->rollbacks;
+    res.windows = start / window;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  for (int f0 = 0; f0 < F; f0 += window, ++res.windows) {
+  auto last_checkpoint = t0;
+  int last_checkpoint_it = 0;
+  for (int f0 = start; f0 < F; f0 += window, ++res.windows) {
     const int n = std::min(window, F - f0);
     const Video y = meas.frames(f0, n);
     // The sigmoid-shaped output saturates: give it headroom above the estimate.
     cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
     Inr inr(be, psf, y, cfg);
     res.parameters = inr.parameters();
+    // The divergence guard: the last state whose loss was finite and not exploding.
+    double best = std::numeric_limits<double>::infinity();
+    if (resume && f0 == start) {
+      inr.restore(resume->state);
+      best = resume->best_loss;
+      last_checkpoint_it = inr.iteration();
+    }
+    InrState good = inr.state();
     std::unique_ptr<Progress> progress;
     if (spec.progress)
       progress = std::make_unique<Progress>("inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1),
                                             cfg.iterations, std::max(1, cfg.iterations / 10));
     const int loss_every = std::max(1, cfg.iterations / 20);
+    // What a checkpoint holds besides the window's state.
+    auto checkpoint = [&](const InrState& st) {
+      InrCheckpoint c;
+      c.window_f0 = f0, c.steps_done = res.steps, c.rollbacks = res.rollbacks, c.best_loss = best;
+      c.residual = res.residual, c.state = st;
+      c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
+      c.positions.assign(res.positions.begin(), res.positions.begin() + f0);
+      hooks.checkpoint(c);
+    };
     while (!inr.done()) {
       inr.step();
       const int it = inr.iteration();
-      if (progress) progress->update(it, it % loss_every == 0 || inr.done() ? inr.loss() : -1);
+      const bool show = it % loss_every == 0 || inr.done();
+      // The guard checks at fixed steps, so an interrupted and resumed run checks (and rolls
+      // back) exactly where an uninterrupted one does; checkpoints are taken at those steps.
+      const bool check = show || it <= 10 || it % guard.check_every == 0;
+      const bool stop = hooks.interrupt && hooks.interrupt->load();
+      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count();
+      const bool save = hooks.checkpoint && check && !inr.done() &&
+                        (hooks.checkpoint_every > 0 ? it - last_checkpoint_it >= hooks.checkpoint_every
+                                                    : hooks.checkpoint_every < 0 && since >= hooks.checkpoint_seconds);
+      if (check) {
+        const double loss = inr.loss();
+        if (!std::isfinite(loss) || loss > guard.explode * best) {
+          const float cur = inr.lr_scale(), lo = cfg.lr_object * cur, lm = cfg.lr_motion * cur;
+          if (res.rollbacks >= guard.max_rollbacks)
+            throw Error(ErrorKind::Numerics, "the INR diverged (loss " + num(loss) + " at step " + std::to_string(it) +
+                                                 ") after " + std::to_string(res.rollbacks) +
+                                                 " rollbacks with halved learning rates; lower --lr-object (now " +
+                                                 num(lo) + ") and --lr-motion (now " + num(lm) + ")");
+          inr.restore(good);
+          inr.set_lr_scale(cur * 0.5f);
+          good.lr_scale = cur * 0.5f;  // good is the current state again
+          ++res.rollbacks;
+          std::fprintf(stderr, "inr: loss %s at step %d%s: back to step %d, learning rates halved to %s (object) and %s (motion)\n",
+                       num(loss).c_str(), it, std::isfinite(loss) ? " (exploding)" : "", good.k, num(lo * 0.5f).c_str(),
+                       num(lm * 0.5f).c_str());
+        } else {
+          best = std::min(best, loss);
+          good = inr.state();
+        }
+        if (progress) progress->update(inr.iteration(), show ? loss : -1);
+      } else if (progress) {
+        progress->update(it, -1);
+      }
+      // A checkpoint holds the last checked state: resuming replays the steps after it.
+      if (save || stop) {
+        if (hooks.checkpoint) checkpoint(good);
+        last_checkpoint = std::chrono::steady_clock::now();
+        last_checkpoint_it = it;
+      }
+      if (stop) {
+        if (progress) progress->finish();
+        inr.restore(good);
+        const Video r = inr.render();  // the current frames of this window; later ones stay 0
+        std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
+        res.config = cfg;
+        throw InrInterrupted{std::move(res), good.k, f0};
+      }
     }
     if (progress) progress->finish();
     res.final_loss = inr.loss();
@@ -110,6 +208,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
         pos.push_back((xy[k + 1] + d[k + 1] + 1.f) * float(s.height) / 2.f);
       }
     }
+    res.parameter_values = inr.parameter_values();
     res.config = cfg;
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -1,27 +1,45 @@
 #pragma once
 // The INR for the commands that run it (reconstruct, demo): options, the output scale,
 // windows over long videos, progress, and the motion trajectories (CSV and picture).
+#include <atomic>
+#include <functional>
+#include <optional>
 #include <string>
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "checkpoint.hpp"
 #include "inr/inr.hpp"
 
 namespace stinr::cli {
 
+// The INR's settings as the commands take them: each absent (the preset's) or given.
 struct InrSpec {
-  std::string preset = "paper";
-  int iters = -1;            // < 0: the default for the preset
-  int frames_per_step = -1;  // < 0: the preset's
-  int window = 0;            // frames reconstructed jointly (0 = all); longer videos slide
-  int enc_max_freq = -1;     // cycles across the image at the highest level, a power of 2; < 0: default
+  std::string preset = "small";  // the default: minutes on a CPU (docs/inr.md)
+  std::optional<int> iters, frames_per_step;
+  std::optional<int> enc_max_freq;  // cycles across the image at the highest level, a power of 2
+  std::optional<int> t_levels, motion_xy_levels;
+  std::optional<float> lr_object, lr_motion, lr_decay, ema, coarse_to_fine;
+  std::optional<std::string> output;  // sigmoid | relu | squareplus
+  int window = 0;                     // frames reconstructed jointly (0 = all); longer videos slide
   uint64_t seed = 1;
-  float lr_object = -1, lr_motion = -1;  // < 0: the preset's
-  float lr_decay = -1, ema = -1;         // < 0: the preset's
-  int t_levels = -1, motion_xy_levels = -1;  // < 0: the preset's
-  float coarse_to_fine = -1;  // < 0: the preset's
-  std::string output = "";  // sigmoid | relu | squareplus; "" = the preset's
   bool progress = true;
+};
+
+// The smallest frame the INR takes (its tracked-point grid is 8 x 8).
+constexpr int kInrMinSide = 8;
+
+// The preset with every given setting checked and applied: BadInput names the option, the
+// value and the accepted range. `frames`: the video's length (frames_per_step <= frames).
+InrConfig resolve_inr_config(const InrSpec& spec, int frames);
+
+// How run_inr guards against divergence: a non-finite loss, or one above `explode` x the best
+// seen, rolls back to the last good parameters and halves both learning rates, at most
+// `max_rollbacks` times; then Error(OutOfResources-class exit 3) naming the learning rates.
+struct DivergenceGuard {
+  int check_every = 10;   // steps between loss checks (every step for the first 10)
+  double explode = 10;    // x the best loss seen
+  int max_rollbacks = 3;
 };
 
 struct InrResult {
@@ -31,12 +49,33 @@ struct InrResult {
   size_t parameters = 0;
   int steps = 0, windows = 0;
   InrConfig config;                           // of the last window
+  int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)
+  std::vector<float> parameter_values;        // of the last window: Motion MLP then Object MLP
   std::vector<std::vector<float>> positions;  // per frame: (x, y) in pixels of each tracked point
   int grid = 0;                               // tracked points per side
 };
 
 // psf: sum 1 per channel; meas: scaled to a maximum of 1 (as the baselines).
-InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec);
+// What the driver around run_inr asks of it: checkpoints (every `checkpoint_every` steps; < 0:
+// every `checkpoint_seconds` of work; 0: never), a resume state, and an interrupt flag (set
+// by a signal handler): when it is set, run_inr writes a checkpoint and throws InrInterrupted
+// with the frames so far.
+struct InrHooks {
+  std::function<void(const InrCheckpoint&)> checkpoint;
+  int checkpoint_every = -1;
+  double checkpoint_seconds = 60;
+  const InrCheckpoint* resume = nullptr;
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks = {},
+                  const DivergenceGuard& guard = {});
+
+// Thrown by run_inr when interrupted: the frames rendered so far (later windows are 0).
+struct InrInterrupted {
+  InrResult partial;
+  int step = 0, window_f0 = 0;
+};
 
 // trajectories.csv (point, frame, x, y, dx, dy in pixels) and trajectories.png (the points'
 // paths coloured by time over the first frame in grey and the last in magenta).

@@ -1,0 +1,158 @@
+// The view checks of every backend op: the one place where a view is held against what its
+// op reads and writes, so a bad call throws BadInput the same way on every backend (the
+// Vulkan backend used to bind whatever it was given and read past the buffer).
+#include <string>
+
+#include "backend/backend.hpp"
+#include "core/error.hpp"
+
+namespace stinr {
+namespace {
+
+size_t rows(uint32_t n, uint32_t stride, uint32_t width) { return n ? size_t(n - 1) * stride + width : 0; }
+
+// The view lies inside its buffer and holds at least n floats.
+void need(const View& v, size_t n, const char* what) {
+  if (!v.buf) bad_input(std::string(what) + ": no buffer");
+  if (v.offset > v.buf->size() || v.count > v.buf->size() - v.offset)
+    bad_input(std::string(what) + ": view [" + std::to_string(v.offset) + ", " + std::to_string(v.offset + v.count) +
+              ") lies outside its buffer of " + std::to_string(v.buf->size()) + " floats");
+  if (v.count < n)
+    bad_input(std::string(what) + " view holds " + std::to_string(v.count) + " floats, op needs " + std::to_string(n));
+}
+
+// The fused kernels keep a layer in registers: the same contract on every backend.
+void fused_fits(const MlpFusedParams& p, const char* op) {
+  if (!p.fits())
+    bad_input(std::string(op) + ": needs depth >= 1 and layers 1 to " + std::to_string(kMlpFusedMaxWidth) + " wide");
+}
+
+}  // namespace
+
+void check_pad(const PadParams& p, const View& src, const View& dst) {
+  need(dst, size_t(p.planes) * p.dst_h * p.dst_stride, "pad dst");
+  need(src, size_t(p.planes) * p.src_h * p.src_w, "pad src");
+}
+
+void check_crop(const CropParams& p, const View& src, const View& dst) {
+  need(dst, size_t(p.planes) * p.h * p.w, "crop dst");
+  need(src, size_t(p.planes) * p.src_h * p.src_stride, "crop src");
+}
+
+void check_cmul(const CmulParams& p, const View& spec, const View& kernel) {
+  need(spec, 2ull * p.planes * p.plane_complex(), "cmul spec");
+  need(kernel, 2ull * p.kernel_planes * p.plane_complex(), "cmul kernel");
+}
+
+void check_axpby(const AxpbyParams& p, const View& x, const View& y) {
+  need(x, p.n, "axpby x");
+  need(y, p.n, "axpby y");
+}
+
+void check_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
+  const size_t n = size_t(p.planes) * p.h * p.w;
+  need(b, n, "fgp_primal b");
+  need(dual, 2 * n, "fgp_primal dual");
+  need(x, n, "fgp_primal x");
+}
+
+void check_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
+  const size_t n = size_t(p.planes) * p.h * p.w;
+  need(dual_in, 2 * n, "fgp_dual dual_in");
+  need(x, n, "fgp_dual x");
+  need(dual_out, 2 * n, "fgp_dual dual_out");
+}
+
+void check_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
+  need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_forward in");
+  need(weights, p.weights(), "mlp_forward weights");
+  need(out, rows(p.n, p.out_stride, p.out_dim), "mlp_forward out");
+}
+
+void check_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
+                             const View& din) {
+  need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_data dout");
+  need(weights, p.weights(), "mlp_backward_data weights");
+  need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data in");
+  need(din, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data din");
+}
+
+void check_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
+  fused_fits(p, "mlp_fused_forward");
+  need(in, size_t(p.n) * p.in_dim, "mlp_fused_forward in");
+  need(weights, p.weights(), "mlp_fused_forward weights");
+  need(acts, p.acts(), "mlp_fused_forward acts");
+}
+
+void check_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
+                              const View& din) {
+  fused_fits(p, "mlp_fused_backward");
+  need(weights, p.weights(), "mlp_fused_backward weights");
+  need(acts, p.acts(), "mlp_fused_backward acts");
+  need(deltas, p.acts(), "mlp_fused_backward deltas");
+  need(din, size_t(p.n) * p.in_dim, "mlp_fused_backward din");
+}
+
+void check_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
+  need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_weights dout");
+  need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_weights in");
+  need(grad, size_t(p.out_dim) * (p.in_dim + 1), "mlp_backward_weights grad");
+}
+
+void check_inr_output(const InrOutputParams& p, const View& z, const View& img) {
+  need(z, size_t(p.n) * p.channels, "inr_output z");
+  need(img, size_t(p.n) * p.channels, "inr_output img");
+}
+
+void check_inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) {
+  need(z, size_t(p.n) * p.channels, "inr_output_backward z");
+  need(dimg, size_t(p.n) * p.channels, "inr_output_backward dimg");
+  need(dz, size_t(p.n) * p.channels, "inr_output_backward dz");
+}
+
+void check_adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) {
+  for (const View* b : {&grad, &param, &m, &v}) need(*b, p.n, "adam buffer");
+}
+
+void check_encode(const EncodeParams& p, const View& in, const View& out) {
+  need(in, size_t(p.n) * p.dims, "encode in");
+  need(out, p.span(), "encode out");
+}
+
+void check_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
+  need(in, size_t(p.n) * p.dims, "encode_backward in");
+  need(grad_out, p.span(), "encode_backward grad_out");
+  need(grad_in, size_t(p.n) * p.dims, "encode_backward grad_in");
+}
+
+void check_admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
+  const size_t n = size_t(p.planes) * p.ny * p.nx;
+  need(x, size_t(p.planes) * p.ny * p.stride, "admm_tv x");
+  need(u, 2 * n, "admm_tv u");
+  need(eta, 2 * n, "admm_tv eta");
+}
+
+void check_admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) {
+  const size_t n = size_t(p.planes) * p.ny * p.nx;
+  need(mx, size_t(p.planes) * p.ny * p.stride, "admm_v mx");
+  need(y, size_t(p.planes) * p.h * p.w, "admm_v y");
+  need(xi, n, "admm_v xi");
+  need(v, n, "admm_v v");
+}
+
+void check_admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) {
+  const size_t n = size_t(p.planes) * p.ny * p.nx;
+  need(x, size_t(p.planes) * p.ny * p.stride, "admm_r x");
+  need(u, 2 * n, "admm_r u");
+  need(eta, 2 * n, "admm_r eta");
+  need(wr, 2 * n, "admm_r wr");
+}
+
+void check_admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h, const View& rdiv) {
+  need(a, 2 * p.planes * p.plane_complex(), "admm_xspec a");
+  need(b, 2 * p.planes * p.plane_complex(), "admm_xspec b");
+  need(h, 2 * p.kernel_planes * p.plane_complex(), "admm_xspec h");
+  need(rdiv, p.kernel_planes * p.plane_complex(), "admm_xspec rdiv");
+}
+
+}  // namespace stinr

@@ -1,0 +1,160 @@
+#include "io/safe_output.hpp"
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.hpp"
+
+namespace stinr {
+namespace fs = std::filesystem;
+namespace {
+
+// Absolute, with symlinks of existing parts resolved, no "." or "..", no trailing slash.
+fs::path resolved(const std::string& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(fs::absolute(p), ec);
+  if (ec) r = fs::absolute(p).lexically_normal();
+  if (!r.has_filename() && r.has_parent_path() && r != r.root_path()) r = r.parent_path();
+  return r;
+}
+
+// Whether `a` is `b` or a folder above it.
+bool is_ancestor_or_same(const fs::path& a, const fs::path& b) {
+  auto ia = a.begin(), ib = b.begin();
+  for (; ia != a.end(); ++ia, ++ib) {
+    if (ia->empty()) continue;  // a trailing separator
+    if (ib == b.end() || *ia != *ib) return false;
+  }
+  return true;
+}
+
+std::string normalised(const std::string& p) {
+  std::string s = p;
+  while (s.size() > 1 && s.back() == '/') s.pop_back();
+  return s;
+}
+
+std::string kind_of(const fs::file_status& st) {
+  switch (st.type()) {
+    case fs::file_type::regular: return "a file";
+    case fs::file_type::directory: return "a folder";
+    case fs::file_type::symlink: return "a symbolic link";
+    case fs::file_type::fifo: return "a FIFO";
+    case fs::file_type::character:
+    case fs::file_type::block: return "a device";
+    case fs::file_type::socket: return "a socket";
+    default: return "a special file";
+  }
+}
+
+// The folder that will hold `path` must exist and take a new entry: probed by creating one.
+void check_parent_writable(const std::string& path, const std::string& what) {
+  fs::path parent = fs::absolute(path).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(parent, ec)) bad_input(what + " " + path + ": the folder " + parent.string() + " does not exist");
+  const fs::path probe = parent / (".stinr-probe-" + std::to_string(getpid()));
+  fs::create_directory(probe, ec);
+  if (ec) bad_input(what + " " + path + ": cannot write in " + parent.string() + " (" + ec.message() + ")");
+  fs::remove(probe, ec);
+}
+
+void refuse_inputs(const fs::path& out, const std::vector<std::string>& inputs, const std::string& what,
+                   const std::string& path) {
+  for (const std::string& in : inputs) {
+    if (in.empty()) continue;
+    if (is_ancestor_or_same(out, resolved(in)))
+      bad_input(what + " " + path + ": " + (resolved(in) == out ? "is" : "holds") + " the input " + in +
+                "; choose another output");
+  }
+}
+
+}  // namespace
+
+OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<std::string>& inputs, bool force) {
+  if (out_arg.empty()) bad_input("--out: empty path");
+  OutputFolder of;
+  of.path = normalised(out_arg);
+  const fs::path out = resolved(of.path);
+  std::error_code ec;
+  if (out == out.root_path()) bad_input("--out " + out_arg + ": the root folder cannot be an output");
+  if (is_ancestor_or_same(out, resolved(fs::current_path(ec).string())))
+    bad_input("--out " + out_arg + ": is the current folder or a folder above it; choose a new folder");
+  refuse_inputs(out, inputs, "--out", out_arg);
+  const fs::file_status st = fs::symlink_status(of.path, ec);
+  if (fs::exists(st)) {
+    if (st.type() != fs::file_type::directory)
+      bad_input("--out " + out_arg + ": exists and is " + kind_of(st) + ", not a folder; nothing was changed");
+    const bool ours = fs::exists(fs::path(of.path) / kMarker, ec);
+    const bool empty = fs::is_empty(of.path, ec);
+    if (!ours && !empty && !force)
+      bad_input("--out " + out_arg + ": is a folder stinr did not make and is not empty; choose a new folder, "
+                "or pass --force to replace it");
+    of.replaces = true;
+  }
+  check_parent_writable(of.path, "--out");
+  return of;
+}
+
+std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs) {
+  if (path.empty()) bad_input(flag + ": empty path");
+  if (path.back() == '/') bad_input(flag + " " + path + ": names a folder, expected a file");
+  try {
+    check_replaceable_file(path);
+  } catch (const Error& e) {
+    bad_input(flag + " " + e.what());
+  }
+  refuse_inputs(resolved(path), inputs, flag, path);
+  check_parent_writable(path, flag);
+  return path;
+}
+
+bool is_inside(const std::string& path, const std::string& folder) {
+  const fs::path f = resolved(folder), p = resolved(path);
+  return f != p && is_ancestor_or_same(f, p);
+}
+
+void check_replaceable_file(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  if (fs::exists(st) && st.type() != fs::file_type::regular)
+    bad_input(path + ": exists and is " + kind_of(st) + "; stinr replaces only regular files");
+}
+
+void publish_folder(const OutputFolder& out, const std::string& marker,
+                    const std::function<void(const std::string& tmp)>& write) {
+  const std::string pid = std::to_string(getpid());
+  const std::string tmp = out.path + ".stinr-new-" + pid, old = out.path + ".stinr-old-" + pid;
+  std::error_code ec;
+  fs::remove_all(tmp, ec);
+  try {
+    fs::create_directories(tmp, ec);
+    if (ec) bad_input(out.path + ": cannot create " + tmp + " (" + ec.message() + ")");
+    write(tmp);
+    FILE* f = std::fopen((tmp + "/" + kMarker).c_str(), "w");
+    if (!f || std::fputs(marker.c_str(), f) < 0 || std::fclose(f) != 0) bad_input(out.path + ": cannot write " + kMarker);
+    // The old output (checked by plan_output_folder) goes aside first, so a kill between the
+    // two renames leaves it under `old`, never lost.
+    const fs::file_status st = fs::symlink_status(out.path, ec);
+    const bool had = fs::exists(st);
+    if (had) {
+      if (st.type() != fs::file_type::directory || !out.replaces)
+        bad_input(out.path + ": appeared while stinr was working; nothing was replaced");
+      fs::rename(out.path, old, ec);
+      if (ec) bad_input(out.path + ": cannot move the old output aside (" + ec.message() + ")");
+    }
+    fs::rename(tmp, out.path, ec);
+    if (ec) {
+      if (had) fs::rename(old, out.path, ec);
+      bad_input(out.path + ": cannot move the output into place");
+    }
+    if (had) fs::remove_all(old, ec);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace stinr

@@ -1,0 +1,171 @@
+#include "checkpoint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "io/image_io.hpp"
+#include "io/safe_output.hpp"
+
+namespace stinr::cli {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kVersion = 1;
+
+std::string hex(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%a", v);
+  return b;
+}
+
+template <class T>
+std::string join(const std::vector<T>& v) {
+  std::string s = std::to_string(v.size());
+  for (const T& x : v) s += " " + std::to_string(x);
+  return s;
+}
+
+void put(std::vector<float>& a, const std::vector<float>& v) { a.insert(a.end(), v.begin(), v.end()); }
+
+}  // namespace
+
+std::string checkpoint_dir(const std::string& out) {
+  std::string o = out;
+  while (o.size() > 1 && o.back() == '/') o.pop_back();
+  return o + ".checkpoint";
+}
+
+uint64_t hash_inputs(const std::vector<std::string>& paths) {
+  uint64_t h = 1469598103934665603ull;
+  auto feed = [&](const std::string& file) {
+    std::ifstream f(file, std::ios::binary);
+    char buf[65536];
+    while (f.read(buf, sizeof buf) || f.gcount() > 0) {
+      for (std::streamsize i = 0; i < f.gcount(); ++i) h = (h ^ uint8_t(buf[i])) * 1099511628211ull;
+      if (!f) break;
+    }
+    for (char c : fs::path(file).filename().string()) h = (h ^ uint8_t(c)) * 1099511628211ull;
+  };
+  for (const std::string& p : paths) {
+    if (p.empty()) continue;
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<std::string> files;
+      for (const auto& e : fs::directory_iterator(p, ec))
+        if (e.is_regular_file()) files.push_back(e.path().string());
+      std::sort(files.begin(), files.end());
+      for (const auto& f : files) feed(f);
+    } else {
+      feed(p);
+    }
+  }
+  return h;
+}
+
+void write_checkpoint(const std::string& out, const std::vector<std::string>& args, const InrCheckpoint& c) {
+  const InrState& s = c.state;
+  std::string text = "version " + std::to_string(kVersion) + "\n";
+  text += "inputs_hash " + std::to_string(c.inputs_hash) + "\n";
+  text += "window_f0 " + std::to_string(c.window_f0) + "\nsteps_done " + std::to_string(c.steps_done) + "\n";
+  text += "rollbacks " + std::to_string(c.rollbacks) + "\nbest_loss " + hex(c.best_loss) + "\n";
+  text += "residual " + hex(c.residual) + "\n";
+  text += "k " + std::to_string(s.k) + "\nshuffle_state " + std::to_string(s.shuffle_state) + "\n";
+  text += "order_pos " + std::to_string(s.order_pos) + "\nlr_scale " + hex(s.lr_scale) + "\n";
+  text += "order " + join(s.order) + "\nlast_batch " + join(s.last_batch) + "\n";
+  text += "params " + std::to_string(s.params.size()) + "\nema " + std::to_string(s.ema.size()) + "\n";
+  text += "rec " + std::to_string(c.rec.size()) + "\npositions " + std::to_string(c.positions.size()) + "\n";
+  text += "points " + std::to_string(c.positions.empty() ? 0 : c.positions[0].size()) + "\n";
+  std::vector<float> a;
+  put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec);
+  for (const auto& p : c.positions) put(a, p);
+  std::string argl;
+  for (const std::string& x : args) argl += x + "\n";
+  const OutputFolder dir{checkpoint_dir(out), true};
+  publish_folder(dir, "{\"made_by\": \"stinr reconstruct checkpoint\"}\n", [&](const std::string& tmp) {
+    write_text(tmp + "/args.txt", argl);
+    write_text(tmp + "/state.txt", text);
+    FILE* f = std::fopen((tmp + "/arrays.f32").c_str(), "wb");
+    const bool ok = f && std::fwrite(a.data(), 4, a.size(), f) == a.size();
+    if (!f || std::fclose(f) != 0 || !ok) throw Error(ErrorKind::OutOfResources, tmp + "/arrays.f32: writing failed (disk full?)");
+  });
+}
+
+void write_floats(const std::string& path, const std::vector<float>& v) {
+  FILE* f = std::fopen(path.c_str(), "wb");
+  const bool ok = f && std::fwrite(v.data(), 4, v.size(), f) == v.size();
+  if (!f || std::fclose(f) != 0 || !ok) throw Error(ErrorKind::OutOfResources, path + ": writing failed (disk full?)");
+}
+
+std::vector<std::string> read_checkpoint_args(const std::string& out) {
+  const std::string path = checkpoint_dir(out) + "/args.txt";
+  std::ifstream f(path);
+  if (!f) bad_input("--resume " + out + ": no checkpoint (" + path + " is missing)");
+  std::vector<std::string> a;
+  for (std::string line; std::getline(f, line);) a.push_back(line);
+  return a;
+}
+
+InrCheckpoint read_checkpoint(const std::string& out) {
+  const std::string dir = checkpoint_dir(out), path = dir + "/state.txt";
+  std::ifstream f(path);
+  if (!f) bad_input("--resume " + out + ": no checkpoint (" + path + " is missing)");
+  std::map<std::string, std::string> kv;
+  for (std::string line; std::getline(f, line);) {
+    const size_t sp = line.find(' ');
+    if (sp != std::string::npos) kv[line.substr(0, sp)] = line.substr(sp + 1);
+  }
+  auto num = [&](const char* key) -> std::string {
+    auto it = kv.find(key);
+    if (it == kv.end()) bad_input(path + ": damaged checkpoint (no '" + key + "')");
+    return it->second;
+  };
+  auto i64 = [&](const char* key) { return std::stoll(num(key)); };
+  auto u64 = [&](const char* key) { return std::stoull(num(key)); };
+  auto dbl = [&](const char* key) { return std::strtod(num(key).c_str(), nullptr); };
+  auto ints = [&](const char* key) {
+    std::istringstream in(num(key));
+    size_t n = 0;
+    in >> n;
+    std::vector<int> v(n);
+    for (int& x : v) in >> x;
+    if (!in) bad_input(path + ": damaged checkpoint ('" + key + "')");
+    return v;
+  };
+  InrCheckpoint c;
+  try {
+    if (i64("version") != kVersion) bad_input(path + ": checkpoint format " + num("version") + ", this stinr reads " + std::to_string(kVersion));
+    c.inputs_hash = u64("inputs_hash");
+    c.window_f0 = int(i64("window_f0")), c.steps_done = int(i64("steps_done")), c.rollbacks = int(i64("rollbacks"));
+    c.best_loss = dbl("best_loss"), c.residual = dbl("residual");
+    InrState& s = c.state;
+    s.k = int(i64("k")), s.shuffle_state = u64("shuffle_state"), s.order_pos = u64("order_pos");
+    s.lr_scale = float(dbl("lr_scale"));
+    s.order = ints("order"), s.last_batch = ints("last_batch");
+    const size_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), npos = u64("positions"), pts = u64("points");
+    const size_t total = 3 * np + ne + nr + npos * pts;
+    std::ifstream af(dir + "/arrays.f32", std::ios::binary);
+    std::vector<float> a(total);
+    if (!af || !af.read(reinterpret_cast<char*>(a.data()), std::streamsize(total * 4)))
+      bad_input(dir + "/arrays.f32: missing or shorter than state.txt says");
+    size_t at = 0;
+    auto take = [&](size_t n) {
+      std::vector<float> v(a.begin() + long(at), a.begin() + long(at + n));
+      at += n;
+      return v;
+    };
+    s.params = take(np), s.adam_m = take(np), s.adam_v = take(np), s.ema = take(ne), c.rec = take(nr);
+    for (size_t p = 0; p < npos; ++p) c.positions.push_back(take(pts));
+  } catch (const std::logic_error&) {  // stoll and friends on a damaged line
+    bad_input(path + ": damaged checkpoint");
+  }
+  return c;
+}
+
+}  // namespace stinr::cli

@@ -1,0 +1,45 @@
+#pragma once
+// Checkpoints of an INR run (reconstruct --method inr), in OUT.checkpoint/:
+//   args.txt     the reconstruct command line it was started with, one argument per line
+//   state.txt    "key value" lines: format version, the inputs' hash, the window being fitted,
+//                the optimiser's counters and frame order, the divergence guard's best loss,
+//                the sums of the windows already done (floats as C99 hex, so exact)
+//   arrays.f32   little-endian float32: parameters, Adam m, Adam v, the EMA (when on), then the
+//                rendered frames and tracked points of the windows already done
+// Written atomically (a new folder renamed over the old one), so a kill at any moment leaves
+// a complete checkpoint. Resuming restores every bit of the state: a run killed and resumed
+// ends bit-identical to one never interrupted (tests/cli/robustness.sh).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "inr/inr.hpp"
+
+namespace stinr::cli {
+
+struct InrCheckpoint {
+  uint64_t inputs_hash = 0;
+  int window_f0 = 0;       // first frame of the window being fitted
+  int steps_done = 0;      // steps of the finished windows
+  int rollbacks = 0;
+  double best_loss = 0;    // the divergence guard's best loss in this window (inf: none yet)
+  double residual = 0;     // of the finished windows
+  InrState state;          // of the window being fitted, taken right after a guard check
+  std::vector<float> rec;  // frames of the finished windows (frames x channels x H x W)
+  std::vector<std::vector<float>> positions;  // per finished frame: tracked points (x, y)
+};
+
+std::string checkpoint_dir(const std::string& out);
+
+// FNV-1a over the bytes of every input file (a folder: every file in it, sorted by name).
+uint64_t hash_inputs(const std::vector<std::string>& paths);
+
+void write_checkpoint(const std::string& out, const std::vector<std::string>& args, const InrCheckpoint& c);
+// Reads what write_checkpoint wrote; BadInput naming the file when it is missing or damaged.
+InrCheckpoint read_checkpoint(const std::string& out);
+std::vector<std::string> read_checkpoint_args(const std::string& out);
+
+// Little-endian float32, as they are in memory (parameters.f32 of an INR output).
+void write_floats(const std::string& path, const std::vector<float>& v);
+
+}  // namespace stinr::cli

@@ -1,0 +1,46 @@
+#include "result_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+
+namespace stinr::cli {
+
+double zero_residual(const Video& meas) {
+  double z = 0;
+  for (float v : meas.data) z += 0.5 * double(v) * v;
+  return z;
+}
+
+void check_result(const std::string& method, const Video& rec, double residual, double zero_res) {
+  float lo = 0, hi = 0;
+  bool first = true;
+  for (float v : rec.data) {
+    if (!std::isfinite(v))
+      throw Error(ErrorKind::Numerics, method + ": the reconstruction diverged (non-finite values); nothing was written");
+    lo = first ? v : std::min(lo, v), hi = first ? v : std::max(hi, v), first = false;
+  }
+  const std::string hint = method == "inr" ? " (lower --lr-object / --lr-motion, or more --iters)"
+                           : method == "wiener" ? " (lower --lambda)"
+                                                : " (lower --tv, or more --iters)";
+  // Constant: no pixel differs from another beyond float rounding of the largest value.
+  if (!(hi - lo > 1e-6f * std::max(std::fabs(hi), std::fabs(lo))) || !(hi > 0))
+    throw Error(ErrorKind::Numerics, method + ": the reconstruction is constant (" + num(hi) + ")" + hint +
+                                         "; nothing was written");
+  if (!(residual < zero_res))
+    throw Error(ErrorKind::Numerics, method + ": the data residual " + num(residual) + " is no better than the zero image's " +
+                                         num(zero_res) + hint + "; nothing was written");
+}
+
+void check_trajectories(const InrResult& r) {
+  const double H = r.rec.shape.height, W = r.rec.shape.width;
+  for (const auto& pos : r.positions)
+    for (size_t k = 0; k + 1 < pos.size(); k += 2)
+      if (!std::isfinite(pos[k]) || !std::isfinite(pos[k + 1]) || std::fabs(pos[k]) > 10 * W || std::fabs(pos[k + 1]) > 10 * H)
+        throw Error(ErrorKind::Numerics, "inr: the motion field diverged (a tracked point at (" + num(pos[k]) + ", " +
+                                             num(pos[k + 1]) + ") px); lower --lr-motion; nothing was written");
+}
+
+}  // namespace stinr::cli
