@@ -34,6 +34,23 @@ float output_scale_from(const Video& estimate) {
   return p > 0 && std::isfinite(p) ? 1.5f * p : 1.f;
 }
 
+size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
+  const size_t N = size_t(s.height) * s.width, C = size_t(s.channels);
+  const size_t motion_in = 2 * (1 + 2 * size_t(cfg.motion_xy_levels)) + (1 + 2 * size_t(cfg.t_levels));
+  const size_t object_in = 2 * (1 + 2 * size_t(cfg.enc_levels));
+  const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
+  const size_t params = mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) +
+                        ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1);
+  const size_t acts = N * (size_t(cfg.motion_depth) * mw + 2 + size_t(cfg.object_depth) * ow + C);
+  const size_t floats = params * (cfg.ema > 0 ? 5 : 4)          // parameters, gradient, Adam m and v, EMA
+                        + 2 * acts                                // activations and their gradients
+                        + N * (motion_in + object_in + 8 + 5 * C) // inputs, grid, scratch images
+                        + N * std::max(object_in, std::max(mw, ow))  // dL/d(input)
+                        + size_t(s.frames) * C * N               // the measurements
+                        + 16 * N * C;                            // the forward model (2x padding, spectra)
+  return floats * sizeof(float);
+}
+
 namespace {
 constexpr uint32_t kMaxPoints = 65535u * 4u;  // the 2-D dispatch of the MLP kernels: 4 points per workgroup row
 }

@@ -70,6 +70,11 @@ struct InrState {
   std::vector<float> params, adam_m, adam_v, ema;  // ema empty when InrConfig::ema == 0
 };
 
+// Bytes an Inr of this config holds for frames of `meas` (parameters and Adam state,
+// activations and their gradients for one frame, the measurements, the forward model's padded
+// buffers), within a few percent of what the constructor allocates: checked before it runs.
+size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
+
 class Inr {
  public:
   // psf: one frame (1 or 3 channels); meas: F frames, normalised by the caller.

@@ -14,7 +14,8 @@ Video compose_montage(const std::vector<std::vector<Tile>>& rows, int gutter) {
     if (row.empty()) bad_input("montage: an empty row");
     int w = -gutter;
     for (const Tile& t : row) {
-      if (t.video->shape.height != row[0].video->shape.height) bad_input("montage: tiles of a row differ in height");
+      if (t.video->shape.height != row[0].video->shape.height) bad_input("montage: the tiles of a row must be the same height; this row has " +
+                  std::to_string(row[0].video->shape.height) + " and " + std::to_string(t.video->shape.height) + " pixels");
       w += t.video->shape.width + gutter;
       C = std::max(C, t.video->shape.channels);
     }

@@ -105,7 +105,7 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_option("--steps", o->steps, "Timed iterations per case (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames for the frame-by-frame method")->check(CLI::Range(1, 1000))->capture_default_str();
-  cmd->add_option("--device", o->device, "Vulkan device: auto | index | name");
+  cmd->add_option("--device", o->device, "Vulkan device: auto (a GPU only) | vulkan (any, lavapipe too) | index | name");
   cmd->callback([o, &exit_code] {
     auto cpu = make_cpu_backend();
     OpenedBackend vk = open_backend({o->device.empty() ? "auto" : o->device});
@@ -165,7 +165,7 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
   cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--frames-per-step", o->frames_per_step, "Frames per step")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--backends", o->backends, "Comma-separated: cpu, vulkan")->capture_default_str();
-  cmd->add_option("--device", o->device, "Vulkan device: auto | index | name");
+  cmd->add_option("--device", o->device, "Vulkan device: auto (a GPU only) | vulkan (any, lavapipe too) | index | name");
   cmd->callback([o, &exit_code] {
     InrConfig cfg = inr_preset(o->preset);
     cfg.frames_per_step = o->frames_per_step;
@@ -254,7 +254,7 @@ void add_bench(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<Opts>();
   conv->add_flag("--json", o->json, "Machine-readable output");
   conv->add_option("--repeats", o->repeats, "Timed runs per case (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
-  conv->add_option("--device", o->device, "Vulkan device: auto | index | name");
+  conv->add_option("--device", o->device, "Vulkan device: auto (a GPU only) | vulkan (any, lavapipe too) | index | name");
   conv->callback([o, &exit_code] {
     auto cpu = make_cpu_backend();
     OpenedBackend vk = open_backend({o->device.empty() ? "auto" : o->device});

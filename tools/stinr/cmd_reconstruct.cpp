@@ -17,6 +17,7 @@
 #include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
+#include "core/preprocess.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/safe_output.hpp"
@@ -114,6 +115,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     check_in("--lambda", o->lambda, {0, 1e12, true});
     check_in("--iters", o->iters, {1, 1e7});
     check_in("--window", o->window, {0, 1e9});
+    if (o->downsample) check_downsample_factor(*o->downsample, "--downsample " + std::to_string(*o->downsample) + origin("--downsample"));
     if (o->preset) spec.preset = *o->preset;
     if (o->seed) spec.seed = *o->seed;
     spec.iters = o->iters;

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/preprocess.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/safe_output.hpp"
@@ -62,6 +63,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
     refuse_unless(o->video.empty(), channels->count() > 0, "--channels", "--scene (a --video has its own channels)");
     refuse_unless(!o->psf.empty(), bg_opt->count() > 0, "--bg", "--psf FILE");
     refuse_unless(!o->psf.empty(), ds_opt->count() > 0, "--downsample", "--psf FILE");
+    check_downsample_factor(o->downsample, "--downsample " + std::to_string(o->downsample));
     const SensorModel sensor{o->photons, o->read_noise, o->bits};
     check_sensor(sensor);
     const int H = o->size[0], W = o->size[1];

@@ -17,6 +17,18 @@
 namespace stinr::cli {
 namespace {
 
+// MemAvailable of /proc/meminfo in bytes (0 when unknown).
+double available_memory_bytes() {
+  FILE* f = std::fopen("/proc/meminfo", "r");
+  if (!f) return 0;
+  char line[256];
+  double kb = 0;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
+  std::fclose(f);
+  return kb * 1024;
+}
+
 // The output activation's maximum: 1.5 x the 99.9th percentile of a quick FISTA-TV
 // reconstruction of the averaged measurements (50 iterations), so the object fits the
 // activation's range whatever the data's scale.
@@ -77,6 +89,16 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
               " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
+  {  // The memory budget, before anything is allocated.
+    Shape w = s;
+    w.frames = window;
+    const double need = double(inr_memory_bytes(w, cfg)), have = available_memory_bytes();
+    if (have > 0 && need > 0.9 * have)
+      throw Error(ErrorKind::OutOfResources,
+                  "the INR needs about " + num(need / (1 << 20), 4) + " MiB for frames of " + std::to_string(s.height) + "x" +
+                      std::to_string(s.width) + " (preset " + spec.preset + "), the machine has " + num(have / (1 << 20), 4) +
+                      " MiB available: use --downsample, a smaller --preset, or --window");
+  }
   InrResult res;
   res.rec = Video(s);
   res.grid = 8;

@@ -1,0 +1,163 @@
+#!/usr/bin/env bash
+# What a user's mistakes and accidents get (issue 9, docs/robustness.md): each case runs stinr
+# as a user would and checks the exit code, the message and that nothing was destroyed.
+#   robustness.sh STINR TMPDIR
+# Ends with "N passed, N failed".
+set -u
+S=$1
+T=$2
+rm -rf "$T" && mkdir -p "$T" && cd "$T" || exit 1
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect RC PATTERN CMD...: exit code RC and stderr matching PATTERN (grep -E).
+expect() {
+  local rc=$1 pat=$2
+  shift 2
+  "$@" >"$T/out.txt" 2>"$T/err.txt"
+  local got=$?
+  if [ "$got" != "$rc" ]; then bad "$* -> exit $got, expected $rc: $(tail -2 "$T/err.txt")"; return; fi
+  if [ -n "$pat" ] && ! grep -Eq -- "$pat" "$T/err.txt"; then bad "$* -> stderr lacks '$pat': $(tail -2 "$T/err.txt")"; return; fi
+  if grep -Eiq '(^|[^a-z_])(nan|inf)([^a-z_]|$)' "$T/out.txt"; then bad "$* -> NaN/Inf in stdout"; return; fi
+  ok
+}
+# same DIR: the listing and contents of DIR are what they were (saved by snapshot DIR).
+snapshot() { (cd "$1" && find . -type f -exec md5sum {} + | sort) >"$T/snap_$(basename "$1")"; }
+same() {
+  if (cd "$1" && find . -type f -exec md5sum {} + | sort) | cmp -s - "$T/snap_$(basename "$1")"; then ok; else bad "$1 changed"; fi
+}
+
+$S simulate --scene hydra --frames 4 --size 24 32 --photons 200 --seed 3 --out sim >/dev/null 2>&1 || { echo "cannot simulate"; exit 1; }
+R="reconstruct --psf sim/psf.png --meas sim/meas"
+snapshot sim
+
+# 1. --out never destroys anything.
+mkdir -p work && cp -r sim work/ && snapshot work
+cd work && expect 2 "current folder" "$S" $R --method fista --iters 3 --out . ; cd "$T"; same work
+cd work/sim && expect 2 "current folder or a folder above" "$S" reconstruct --psf psf.png --meas meas --method fista --iters 3 --out .. ; cd "$T"; same work
+expect 2 "is the input" $S $R --method fista --iters 3 --out sim/meas; same sim
+expect 2 "is the input" $S $R --method fista --iters 3 --out sim/meas/; same sim
+expect 2 "holds the input" $S $R --method fista --iters 3 --out sim; same sim
+expect 2 "holds the input" $S $R --method fista --iters 3 --out sim --force; same sim
+echo keep >afile
+expect 2 "is a file, not a folder" $S $R --method fista --iters 3 --out afile
+[ "$(cat afile)" = keep ] && ok || bad "afile replaced"
+mkdir -p mine && echo precious >mine/notes.txt
+expect 2 "did not make and is not empty" $S $R --method fista --iters 3 --out mine
+[ "$(cat mine/notes.txt)" = precious ] && ok || bad "mine/ emptied"
+expect 0 "" $S $R --method fista --iters 3 --out mine --force
+[ -f mine/frame_000.png ] && [ ! -e mine/notes.txt ] && ok || bad "--force did not replace mine/"
+expect 0 "" $S $R --method fista --iters 3 --out rec/      # trailing slash
+[ -f rec/frame_003.png ] && [ -f rec/.stinr-output ] && ok || bad "rec/ not written"
+expect 0 "" $S $R --method fista --iters 4 --out rec        # a folder stinr made is replaced
+ls | grep -q 'stinr-new\|stinr-old' && bad "temporary folders left behind" || ok
+# 2. Single files: never over a link, FIFO or device; nothing left behind.
+ln -s afile link.json
+expect 2 "symbolic link" $S $R --method fista --iters 3 --out rec2 --metrics-json link.json
+[ -L link.json ] && [ "$(cat afile)" = keep ] && [ ! -e rec2 ] && ok || bad "link replaced or output written"
+mkfifo fifo.json
+expect 2 "FIFO" $S $R --method fista --iters 3 --out rec2 --metrics-json fifo.json
+[ -p fifo.json ] && ok || bad "FIFO replaced"
+expect 2 "device" $S $R --method fista --iters 3 --out rec2 --metrics-json /dev/full
+[ -c /dev/full ] && ok || bad "/dev/full replaced"
+expect 2 "symbolic link" $S montage --out link.json sim/gt/frame_000.png
+# 3. Output paths are checked before the work.
+expect 2 "does not exist" $S $R --method inr --preset tiny --iters 50 --out rec3 --metrics-json nodir/m.json
+[ ! -e rec3 ] && ok || bad "rec3 written before the metrics path was refused"
+ls *.part 2>/dev/null && bad ".part files left" || ok
+
+# 4. Invalid values are refused by name, never replaced by the default.
+for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "--lr-decay nan" "--ema -0.5" \
+  "--frames-per-step -2" "--enc-max-freq -8" "--coarse-to-fine -1" "--motion-xy-levels -1" "--lr-object 1e6" \
+  "--lr-motion 1e6" "--frames-per-step 9" "--checkpoint-every -3"; do
+  expect 2 "^stinr: error: ${a%% *} .*must be" $S $R --method inr --preset tiny --out bad $a
+done
+printf '[reconstruct]\nlr-object = -1\n' >neg.toml
+expect 2 "from the config file neg.toml" $S --config neg.toml $R --method inr --out bad
+for a in "--lr-object 0.1" "--preset small" "--ema 0.5" "--seed 3" "--checkpoint-every 5"; do
+  expect 2 "applies to --method inr only" $S $R --method fista --out bad $a
+done
+expect 2 "applies to --method admm only" $S $R --method fista --out bad --mu1 1e-6
+expect 2 "applies to --method wiener only" $S $R --method fista --out bad --lambda 1
+expect 2 "applies to fista, fista-avg and admm only" $S $R --method inr --out bad --tv 1e-3
+expect 2 "applies to --scene" $S simulate --video sim/gt --frames 2 --size 24 32 --photons 10 --channels 3 --out bad
+expect 2 "applies to --psf FILE" $S simulate --scene hydra --frames 2 --size 24 32 --photons 10 --bg corner --out bad
+[ ! -e bad ] && ok || bad "bad/ written"
+
+# 5. No exit 0 with garbage.
+expect 2 "every measurement is zero" $S simulate --scene hydra --frames 2 --size 24 32 --photons 1e-6 --seed 1 --out zero
+[ ! -e zero ] && ok || bad "zero/ written"
+python3 - <<'EOF' || true
+import struct
+def npy(path, shape_text, data=b""):
+    h = "{'descr': '<f4', 'fortran_order': False, 'shape': %s, }" % shape_text
+    h += " " * ((64 - (10 + len(h) + 1) % 64) % 64) + "\n"
+    open(path, "wb").write(b"\x93NUMPY\x01\x00" + struct.pack("<H", len(h)) + h.encode() + data)
+npy("neg.npy", "(32, -32)", b"\0" * 4096)
+npy("huge.npy", "(10000, 10000)", b"\0" * 16)
+npy("const.npy", "(16, 16)", struct.pack("<f", 0.5) * 256)
+import random
+random.seed(1)
+npy("psf6.npy", "(6, 6)", b"".join(struct.pack("<f", random.random()) for _ in range(36)))
+npy("meas6.npy", "(2, 6, 6)", b"".join(struct.pack("<f", random.random()) for _ in range(72)))
+EOF
+expect 2 "not a list of non-negative integers" $S eval --gt neg.npy --rec neg.npy
+expect 2 "data truncated: shape \(10000, 10000\) needs 400000000 bytes" $S eval --gt huge.npy --rec huge.npy
+expect 2 "the truth is constant" $S eval --gt const.npy --rec const.npy
+expect 2 "at least 8x8" $S reconstruct --psf psf6.npy --meas meas6.npy --method inr --preset tiny --out t6
+[ ! -e t6 ] && ok || bad "t6/ written"
+# The divergence guard: a huge rate rolls back, halving it, and the run either recovers or
+# stops with exit 3 naming the rates; never exit 0 with white or black frames.
+$S $R --method inr --preset tiny --iters 60 --lr-object 1 --lr-motion 1 --out diverge >out.txt 2>err.txt
+rc=$?
+if [ $rc = 0 ]; then [ -f diverge/frame_000.png ] && ok || bad "diverge: exit 0 without output"
+elif [ $rc = 3 ]; then grep -q "lower --lr-object" err.txt && [ ! -e diverge ] && ok || bad "diverge: exit 3 without the rates named"
+else bad "diverge: exit $rc"; fi
+
+# 7. Checkpoint and resume, bit-identical, on each backend given in STINR_ROBUST_BACKENDS.
+for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
+  C="$S $R --method inr --preset tiny --iters 400 --device $dev"
+  $C --out full_$dev >/dev/null 2>&1 || bad "$dev: uninterrupted run failed"
+  # SIGKILL at a step we do not choose (a checkpoint every 20 steps), then --resume.
+  $C --checkpoint-every 20 --out kill_$dev >/dev/null 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do [ -f kill_$dev.checkpoint/state.txt ] && break; sleep 0.05; done
+  sleep 0.$((RANDOM % 5))
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  if [ -d kill_$dev ] && [ ! -d kill_$dev.checkpoint ]; then
+    echo "note: $dev run finished before the kill; resume not exercised"
+  else
+    expect 0 "" $S reconstruct --resume kill_$dev
+  fi
+  for f in full_$dev/*; do cmp -s "$f" "kill_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after kill and resume"; done
+  [ ! -e kill_$dev.checkpoint ] && ok || bad "$dev: checkpoint left after a complete run"
+  # SIGINT: a checkpoint and the frames so far, exit 130; then --resume.
+  $C --out int_$dev >/dev/null 2>err_int.txt &
+  pid=$!
+  for _ in $(seq 1 600); do grep -q "it [0-9]*/400" err_int.txt 2>/dev/null && break; sleep 0.05; done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  if [ $rc = 130 ]; then
+    grep -q "partial" int_$dev/.stinr-output && [ -f int_$dev/frame_000.png ] && ok || bad "$dev: no partial frames after SIGINT"
+    expect 2 "only --device may be given" $S reconstruct --resume int_$dev --iters 5
+    expect 0 "" $S reconstruct --resume int_$dev
+    for f in full_$dev/*; do cmp -s "$f" "int_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after SIGINT and resume"; done
+  elif [ $rc = 0 ]; then echo "note: $dev run finished before SIGINT"
+  else bad "$dev: SIGINT gave exit $rc"; fi
+done
+# A checkpoint from other inputs is refused.
+cp -r sim sim_b
+$S reconstruct --psf sim_b/psf.png --meas sim_b/meas --method inr --preset tiny --iters 2000 --device cpu --checkpoint-every 10 --out chg >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do [ -f chg.checkpoint/state.txt ] && break; sleep 0.05; done
+kill -9 $pid; wait $pid 2>/dev/null
+cp sim/meas/frame_001.png sim_b/meas/frame_000.png
+expect 2 "changed since the checkpoint" $S reconstruct --resume chg
+
+echo "robustness: $pass passed, $fail failed"
+echo "$pass passed, $fail failed"
+[ $fail = 0 ]
