@@ -179,7 +179,8 @@ Context::Context(const VulkanOptions& opts) {
     std::vector<VkPhysicalDevice> pds;
     const int best = choose(instance, opts, pds, devices);
     if (best < 0) {
-      std::string msg = "no usable Vulkan device";
+      std::string msg = opts.device.empty() ? "no usable Vulkan device"
+                                            : "--device " + opts.device + ": no usable Vulkan device of that index or name";
       if (devices.empty()) msg += " (the loader found none: is a driver such as mesa-vulkan-drivers installed?)";
       bool asked_for_missing = false;
       for (auto& d : devices) {

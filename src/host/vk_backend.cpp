@@ -349,7 +349,7 @@ void VulkanBackend::submit_and_wait() {
                   "the Vulkan device (%s) %s a batch of %u dispatches (the last: %s)%s; run on the CPU backend "
                   "(--device cpu), downsample, or raise STINR_VK_TIMEOUT_S",
                   ctx_->props.deviceName, w == VK_TIMEOUT ? "did not finish" : "was lost running", sets_used_,
-                  last_op_.c_str(), w == VK_TIMEOUT ? (" within " + std::to_string(int(timeout)) + " s").c_str() : "");
+                  last_op_.c_str(), w == VK_TIMEOUT ? (" within " + std::to_string(timeout) + " s").c_str() : "");
     throw Error(ErrorKind::DeviceFailure, msg);
   }
   VK_CHECK(w);

@@ -127,3 +127,8 @@ set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};ST
 # The loaders under libFuzzer (tools/fuzz/run.sh): a fixed seed and run count; skipped without clang++.
 add_test(NAME fuzz_loaders COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run.sh ${CMAKE_BINARY_DIR} 20000)
 set_tests_properties(fuzz_loaders PROPERTIES TIMEOUT 600)
+# A Vulkan batch that does not finish in time: exit 4 with the device named, never SIGSEGV (the
+# default INR path's crash: docs/robustness.md).
+stinr_cli_test(vulkan_batch_timeout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
+  --iters 5 --device vulkan --out ${T}/rec_tmo RC 4 ENV "STINR_VK_TIMEOUT_S=0.000001" ERR "did not finish a batch" ABSENT ${T}/rec_tmo)
+set_tests_properties(cli_vulkan_batch_timeout PROPERTIES FIXTURES_REQUIRED sim_hydra)
