@@ -344,7 +344,7 @@ void VulkanBackend::submit_and_wait() {
   const VkResult w = vkWaitForFences(ctx_->device, 1, &fence_, VK_TRUE, uint64_t(timeout * 1e9));
   if (w == VK_TIMEOUT || w == VK_ERROR_DEVICE_LOST) {
     ctx_->lost = true;
-    char msg[320];
+    char msg[640];
     std::snprintf(msg, sizeof msg,
                   "the Vulkan device (%s) %s a batch of %u dispatches (the last: %s)%s; run on the CPU backend "
                   "(--device cpu), downsample, or raise STINR_VK_TIMEOUT_S",
