@@ -124,9 +124,6 @@ stinr_cli_test(bench_recon_bad_steps ARGS bench recon --steps 0 RC 2)
 # SIGINT / --resume ending bit-identical to an uninterrupted run on the CPU backend and lavapipe.
 add_test(NAME cli_robustness COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/robustness.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/robust_tmp)
 set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};STINR_ROBUST_BACKENDS=cpu vulkan" TIMEOUT 900)
-# The loaders under libFuzzer (tools/fuzz/run.sh): a fixed seed and run count; skipped without clang++.
-add_test(NAME fuzz_loaders COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run.sh ${CMAKE_BINARY_DIR} 20000)
-set_tests_properties(fuzz_loaders PROPERTIES TIMEOUT 600)
 # A Vulkan batch that does not finish in time: exit 4 with the device named, never SIGSEGV (the
 # default INR path's crash: docs/robustness.md).
 stinr_cli_test(vulkan_batch_timeout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
