@@ -56,30 +56,39 @@ struct OpTiming {
   double total_ms = 0;  // device time where the backend has timestamps, else wall time
 };
 
+// Every kernel op, once: its name, its parameter struct, its views as declared and as passed.
+// The checks, the public ops and the backends' do_<op> declarations below are generated from
+// it, so an op is added in one place (and a backend that lacks its do_<op> does not compile).
+// clang-format off
+#define STINR_BACKEND_OPS(X) \
+  X(pad, PadParams, (const View& src, const View& dst), (src, dst)) \
+  X(crop, CropParams, (const View& src, const View& dst), (src, dst)) \
+  X(cmul, CmulParams, (const View& spec, const View& kernel), (spec, kernel)) \
+  X(axpby, AxpbyParams, (const View& x, const View& y), (x, y)) \
+  X(fgp_primal, FgpPrimalParams, (const View& b, const View& dual, const View& x), (b, dual, x)) \
+  X(fgp_dual, FgpDualParams, (const View& dual_in, const View& x, const View& dual_out), (dual_in, x, dual_out)) \
+  X(mlp_forward, MlpParams, (const View& in, const View& weights, const View& out), (in, weights, out)) \
+  X(mlp_backward_data, MlpParams, (const View& dout, const View& weights, const View& in, const View& din), (dout, weights, in, din)) \
+  X(mlp_backward_weights, MlpGradParams, (const View& dout, const View& in, const View& grad), (dout, in, grad)) \
+  X(mlp_fused_forward, MlpFusedParams, (const View& in, const View& weights, const View& acts), (in, weights, acts)) \
+  X(mlp_fused_backward, MlpFusedParams, (const View& weights, const View& acts, const View& deltas, const View& din), (weights, acts, deltas, din)) \
+  X(inr_output, InrOutputParams, (const View& z, const View& img), (z, img)) \
+  X(inr_output_backward, InrOutputParams, (const View& z, const View& dimg, const View& dz), (z, dimg, dz)) \
+  X(adam, AdamParams, (const View& grad, const View& param, const View& m, const View& v), (grad, param, m, v)) \
+  X(encode, EncodeParams, (const View& in, const View& out), (in, out)) \
+  X(encode_backward, EncodeParams, (const View& in, const View& grad_out, const View& grad_in), (in, grad_out, grad_in)) \
+  X(admm_tv, AdmmTvParams, (const View& x, const View& u, const View& eta), (x, u, eta)) \
+  X(admm_v, AdmmVParams, (const View& mx, const View& y, const View& xi, const View& v), (mx, y, xi, v)) \
+  X(admm_r, AdmmRParams, (const View& x, const View& u, const View& eta, const View& wr), (x, u, eta, wr)) \
+  X(admm_xspec, AdmmXspecParams, (const View& a, const View& b, const View& h, const View& rdiv), (a, b, h, rdiv))
+// clang-format on
+#define STINR_UNPAREN(...) __VA_ARGS__
+
 // The view checks of every op (backend_checks.cpp): each view lies inside its buffer and holds
 // at least what the op's parameters make it read or write.
-void check_pad(const PadParams& p, const View& src, const View& dst);
-void check_crop(const CropParams& p, const View& src, const View& dst);
-void check_cmul(const CmulParams& p, const View& spec, const View& kernel);
-void check_axpby(const AxpbyParams& p, const View& x, const View& y);
-void check_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x);
-void check_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out);
-void check_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out);
-void check_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
-                             const View& din);
-void check_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad);
-void check_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts);
-void check_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
-                              const View& din);
-void check_inr_output(const InrOutputParams& p, const View& z, const View& img);
-void check_inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz);
-void check_adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v);
-void check_encode(const EncodeParams& p, const View& in, const View& out);
-void check_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in);
-void check_admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta);
-void check_admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v);
-void check_admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr);
-void check_admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h, const View& rdiv);
+#define STINR_DECLARE_CHECK(name, P, decl, args) void check_##name(const P& p, STINR_UNPAREN decl);
+STINR_BACKEND_OPS(STINR_DECLARE_CHECK)
+#undef STINR_DECLARE_CHECK
 
 enum class BackendKind { Cpu, Vulkan };
 
@@ -100,87 +109,13 @@ class Backend {
   // Kernels (each is shaders/<op>.comp and cpu_ref::<op>; see docs/kernels.md). Each public op
   // checks every view against its parameters (backend_checks.cpp: the same rule and message on
   // every backend, BadInput before anything runs), then calls the backend's do_<op>.
-  void pad(const PadParams& p, const View& src, const View& dst) {
-    check_pad(p, src, dst);
-    do_pad(p, src, dst);
+#define STINR_PUBLIC_OP(name, P, decl, args) \
+  void name(const P& p, STINR_UNPAREN decl) {  \
+    check_##name(p, STINR_UNPAREN args);       \
+    do_##name(p, STINR_UNPAREN args);          \
   }
-  void crop(const CropParams& p, const View& src, const View& dst) {
-    check_crop(p, src, dst);
-    do_crop(p, src, dst);
-  }
-  void cmul(const CmulParams& p, const View& spec, const View& kernel) {
-    check_cmul(p, spec, kernel);
-    do_cmul(p, spec, kernel);
-  }
-  void axpby(const AxpbyParams& p, const View& x, const View& y) {
-    check_axpby(p, x, y);
-    do_axpby(p, x, y);
-  }
-  void fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
-    check_fgp_primal(p, b, dual, x);
-    do_fgp_primal(p, b, dual, x);
-  }
-  void fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
-    check_fgp_dual(p, dual_in, x, dual_out);
-    do_fgp_dual(p, dual_in, x, dual_out);
-  }
-  void mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
-    check_mlp_forward(p, in, weights, out);
-    do_mlp_forward(p, in, weights, out);
-  }
-  void mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in, const View& din) {
-    check_mlp_backward_data(p, dout, weights, in, din);
-    do_mlp_backward_data(p, dout, weights, in, din);
-  }
-  void mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
-    check_mlp_backward_weights(p, dout, in, grad);
-    do_mlp_backward_weights(p, dout, in, grad);
-  }
-  void mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
-    check_mlp_fused_forward(p, in, weights, acts);
-    do_mlp_fused_forward(p, in, weights, acts);
-  }
-  void mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
-                          const View& din) {
-    check_mlp_fused_backward(p, weights, acts, deltas, din);
-    do_mlp_fused_backward(p, weights, acts, deltas, din);
-  }
-  void inr_output(const InrOutputParams& p, const View& z, const View& img) {
-    check_inr_output(p, z, img);
-    do_inr_output(p, z, img);
-  }
-  void inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) {
-    check_inr_output_backward(p, z, dimg, dz);
-    do_inr_output_backward(p, z, dimg, dz);
-  }
-  void adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) {
-    check_adam(p, grad, param, m, v);
-    do_adam(p, grad, param, m, v);
-  }
-  void encode(const EncodeParams& p, const View& in, const View& out) {
-    check_encode(p, in, out);
-    do_encode(p, in, out);
-  }
-  void encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
-    check_encode_backward(p, in, grad_out, grad_in);
-    do_encode_backward(p, in, grad_out, grad_in);
-  }
-  void admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
-    check_admm_tv(p, x, u, eta);
-    do_admm_tv(p, x, u, eta);
-  }
-  void admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) {
-    check_admm_v(p, mx, y, xi, v);
-    do_admm_v(p, mx, y, xi, v);
-  }
-  void admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) {
-    check_admm_r(p, x, u, eta, wr);
-    do_admm_r(p, x, u, eta, wr);
-  }
-  void admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h, const View& rdiv) {
-    check_admm_xspec(p, a, b, h, rdiv);
-    do_admm_xspec(p, a, b, h, rdiv);
-  }
+  STINR_BACKEND_OPS(STINR_PUBLIC_OP)
+#undef STINR_PUBLIC_OP
 
   virtual std::unique_ptr<FftPlan> make_fft(const FftShape& s) = 0;
 
@@ -190,29 +125,9 @@ class Backend {
 
  protected:
   // The backends' implementations, called only after the views were checked.
-  virtual void do_pad(const PadParams& p, const View& src, const View& dst) = 0;
-  virtual void do_crop(const CropParams& p, const View& src, const View& dst) = 0;
-  virtual void do_cmul(const CmulParams& p, const View& spec, const View& kernel) = 0;
-  virtual void do_axpby(const AxpbyParams& p, const View& x, const View& y) = 0;
-  virtual void do_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) = 0;
-  virtual void do_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) = 0;
-  virtual void do_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) = 0;
-  virtual void do_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
-                                    const View& din) = 0;
-  virtual void do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) = 0;
-  virtual void do_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) = 0;
-  virtual void do_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
-                                     const View& din) = 0;
-  virtual void do_inr_output(const InrOutputParams& p, const View& z, const View& img) = 0;
-  virtual void do_inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) = 0;
-  virtual void do_adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) = 0;
-  virtual void do_encode(const EncodeParams& p, const View& in, const View& out) = 0;
-  virtual void do_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) = 0;
-  virtual void do_admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) = 0;
-  virtual void do_admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) = 0;
-  virtual void do_admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) = 0;
-  virtual void do_admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h,
-                             const View& rdiv) = 0;
+#define STINR_DECLARE_IMPL(name, P, decl, args) virtual void do_##name(const P& p, STINR_UNPAREN decl) = 0;
+  STINR_BACKEND_OPS(STINR_DECLARE_IMPL)
+#undef STINR_DECLARE_IMPL
 };
 
 }  // namespace stinr

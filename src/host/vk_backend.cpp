@@ -52,7 +52,8 @@ VulkanBuffer::~VulkanBuffer() {
   if (memory) vkFreeMemory(device, memory, nullptr);
 }
 
-VulkanBackend::VulkanBackend(const VulkanOptions& opts) : ctx_(std::make_unique<Context>(opts)) {
+VulkanBackend::VulkanBackend(const VulkanOptions& opts)
+    : ctx_(std::make_unique<Context>(opts)), timeout_s_(batch_timeout_s()) {
   VkDevice dev = ctx_->device;
   pipelines_ = std::make_unique<Pipelines>(dev);
   VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -340,8 +341,7 @@ void VulkanBackend::submit_and_wait() {
   si.pCommandBuffers = &cmd_;
   VK_CHECK(vkQueueSubmit(ctx_->queue, 1, &si, fence_));
   // A bounded wait: a device that stops answering is reported, not waited on forever.
-  const double timeout = batch_timeout_s();
-  const VkResult w = vkWaitForFences(ctx_->device, 1, &fence_, VK_TRUE, uint64_t(timeout * 1e9));
+  const VkResult w = vkWaitForFences(ctx_->device, 1, &fence_, VK_TRUE, uint64_t(timeout_s_ * 1e9));
   if (w == VK_TIMEOUT || w == VK_ERROR_DEVICE_LOST) {
     ctx_->lost = true;
     char msg[640];
@@ -349,7 +349,7 @@ void VulkanBackend::submit_and_wait() {
                   "the Vulkan device (%s) %s a batch of %u dispatches (the last: %s)%s; run on the CPU backend "
                   "(--device cpu), downsample, or raise STINR_VK_TIMEOUT_S",
                   ctx_->props.deviceName, w == VK_TIMEOUT ? "did not finish" : "was lost running", sets_used_,
-                  last_op_.c_str(), w == VK_TIMEOUT ? (" within " + std::to_string(timeout) + " s").c_str() : "");
+                  last_op_, w == VK_TIMEOUT ? (" within " + std::to_string(timeout_s_) + " s").c_str() : "");
     throw Error(ErrorKind::DeviceFailure, msg);
   }
   VK_CHECK(w);

@@ -56,28 +56,9 @@ class VulkanBackend final : public Backend {
   void record_external(const char* name, const std::function<void(VkCommandBuffer)>& rec);
 
  protected:
-  void do_pad(const PadParams& p, const View& src, const View& dst) override;
-  void do_crop(const CropParams& p, const View& src, const View& dst) override;
-  void do_cmul(const CmulParams& p, const View& spec, const View& kernel) override;
-  void do_axpby(const AxpbyParams& p, const View& x, const View& y) override;
-  void do_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override;
-  void do_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) override;
-  void do_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) override;
-  void do_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) override;
-  void do_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
-                             const View& din) override;
-  void do_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
-                            const View& din) override;
-  void do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) override;
-  void do_inr_output(const InrOutputParams& p, const View& z, const View& img) override;
-  void do_inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) override;
-  void do_adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) override;
-  void do_encode(const EncodeParams& p, const View& in, const View& out) override;
-  void do_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) override;
-  void do_admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) override;
-  void do_admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) override;
-  void do_admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) override;
-  void do_admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h, const View& rdiv) override;
+#define STINR_VK_IMPL(name, P, decl, args) void do_##name(const P& p, STINR_UNPAREN decl) override;
+  STINR_BACKEND_OPS(STINR_VK_IMPL)
+#undef STINR_VK_IMPL
 
  private:
   // 1-D ops (ny == 0): `nx` invocations of a local_size 256 shader, flattened over a 2-D
@@ -100,7 +81,8 @@ class VulkanBackend final : public Backend {
   VkQueryPool queries_ = VK_NULL_HANDLE;
   bool recording_ = false;
   uint32_t sets_used_ = 0, queries_used_ = 0;
-  std::string last_op_;                   // the last op recorded, for the timeout message
+  const char* last_op_ = "";  // the last op recorded (a name with static storage), for the timeout message
+  double timeout_s_;          // STINR_VK_TIMEOUT_S, read once
   std::vector<std::string> query_names_;  // query i+1 ends the work named query_names_[i]
   std::map<std::string, OpTiming> timings_;
   std::unique_ptr<VulkanBuffer> staging_;

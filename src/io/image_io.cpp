@@ -119,6 +119,14 @@ void write_text(const std::string& path, const std::string& text) {
   }
 }
 
+void io::check_size_claim(const std::string& path, double claim, double file_bytes, bool compressed,
+                          const std::string& what) {
+  const double limit = compressed ? 1100.0 * file_bytes + 65536.0 : file_bytes;
+  if (claim > limit)
+    bad_input(path + ": " + what + " (" + std::to_string(uint64_t(claim)) + " bytes), more than the file's " +
+              std::to_string(uint64_t(file_bytes)) + " bytes can hold");
+}
+
 Video to_unit(Video v) {
   if (v.full_scale > 0) {
     const float inv = 1.f / v.full_scale;

@@ -1,4 +1,5 @@
 // .npy reader (NumPy format versions 1-3, little-endian, C order), as LenslessPiCam writes.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -46,24 +47,16 @@ Video read_npy(const std::string& path) {
   // ("(32, -32)" or "(3x4)" is refused, not read as something else).
   std::vector<long> shape;
   const std::string dims = m[1];
-  {
-    std::string tok;
-    std::vector<std::string> toks;
-    for (char c : dims + ",") {
-      if (c == ',') {
-        toks.push_back(tok);
-        tok.clear();
-      } else if (c != ' ') {
-        tok += c;
-      }
-    }
-    if (!toks.empty() && toks.back().empty()) toks.pop_back();  // the separator appended above
-    if (!toks.empty() && toks.back().empty()) toks.pop_back();  // a trailing comma: "(5,)"
-    for (const std::string& t : toks) {
-      if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
-        bad_input(path + ": .npy shape '(" + dims + ")' is not a list of non-negative integers");
-      shape.push_back(std::stol(t));
-    }
+  std::vector<std::string> toks(1);
+  for (char c : dims) {
+    if (c == ',') toks.emplace_back();
+    else if (c != ' ') toks.back() += c;
+  }
+  if (toks.back().empty()) toks.pop_back();  // "(5,)" or "()"
+  for (const std::string& t : toks) {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+      bad_input(path + ": .npy shape '(" + dims + ")' is not a list of non-negative integers");
+    shape.push_back(std::stol(t));
   }
 
   int bytes = 0;
@@ -89,9 +82,9 @@ Video read_npy(const std::string& path) {
   const std::streamoff file_bytes = f.tellg();
   f.seekg(data_at);
   const size_t need = s.count() * size_t(bytes);
-  if (data_at < 0 || file_bytes < 0 || size_t(file_bytes - data_at) < need)
+  if (data_at < 0 || file_bytes < data_at || size_t(file_bytes - data_at) < need)
     bad_input(path + ": .npy data truncated: shape (" + dims + ") needs " + std::to_string(need) + " bytes, the file holds " +
-              std::to_string(file_bytes - data_at));
+              std::to_string(std::max<std::streamoff>(0, file_bytes - data_at)));
   std::vector<char> raw(need);
   if (!f.read(raw.data(), std::streamsize(raw.size())))
     bad_input(path + ": .npy data truncated (expected " + std::to_string(raw.size()) + " bytes for shape (" + dims + "))");

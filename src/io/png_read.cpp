@@ -20,13 +20,11 @@ Video read_png(const std::string& path) {
   if (!stbi_info_from_file(f, &w, &h, &comp)) bad_input(path + ": not a readable PNG (" + stbi_failure_reason() + ")");
   const bool sixteen = stbi_is_16_bit_from_file(f);
   const int channels = (comp == 1 || comp == 2) ? 1 : 3;  // alpha is dropped
-  // The header's claim against the file, before allocating: deflate expands at most ~1032:1.
   std::error_code fec;
-  const double file_bytes = double(std::filesystem::file_size(path, fec));
-  const double claim = double(w) * h * comp * (sixteen ? 2 : 1);
-  if (!fec && claim > 1100.0 * file_bytes + 65536.0)
-    bad_input(path + ": PNG header claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels, more than the file of " +
-              std::to_string(uint64_t(file_bytes)) + " bytes can hold");
+  const auto file_bytes = std::filesystem::file_size(path, fec);
+  if (!fec)
+    check_size_claim(path, double(w) * h * comp * (sixteen ? 2 : 1), double(file_bytes), true,
+                     "PNG header claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
   Video v(Shape{1, channels, h, w});
   v.full_scale = sixteen ? 65535.f : 255.f;
   auto copy = [&](auto* px) {

@@ -10,4 +10,11 @@ Video read_png(const std::string& path);
 Video read_tiff(const std::string& path);
 Video read_npy(const std::string& path);
 
+// Refuses (BadInput) a header whose claim cannot be in the file, before anything that size is
+// allocated: `claim_bytes` of raw data must fit in the `file_bytes` after the header when
+// stored as is, or in at most 1100x the file when compressed (deflate expands at most ~1032:1).
+// `what` says what was claimed ("TIFF header claims 4x3x1 samples").
+void check_size_claim(const std::string& path, double claim_bytes, double file_bytes, bool compressed,
+                      const std::string& what);
+
 }  // namespace stinr::io

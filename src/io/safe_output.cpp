@@ -1,12 +1,11 @@
 #include "io/safe_output.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "io/image_io.hpp"
 
 namespace stinr {
 namespace fs = std::filesystem;
@@ -61,6 +60,13 @@ void check_parent_writable(const std::string& path, const std::string& what) {
   fs::remove(probe, ec);
 }
 
+// "" when `path` is absent or a regular file, else what it is ("a symbolic link", ...).
+std::string unreplaceable(const std::string& path) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path, ec);
+  return fs::exists(st) && st.type() != fs::file_type::regular ? kind_of(st) : "";
+}
+
 void refuse_inputs(const fs::path& out, const std::vector<std::string>& inputs, const std::string& what,
                    const std::string& path) {
   for (const std::string& in : inputs) {
@@ -101,11 +107,8 @@ OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<st
 std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs) {
   if (path.empty()) bad_input(flag + ": empty path");
   if (path.back() == '/') bad_input(flag + " " + path + ": names a folder, expected a file");
-  try {
-    check_replaceable_file(path);
-  } catch (const Error& e) {
-    bad_input(flag + " " + e.what());
-  }
+  if (const std::string k = unreplaceable(path); !k.empty())
+    bad_input(flag + " " + path + ": exists and is " + k + "; stinr replaces only regular files");
   refuse_inputs(resolved(path), inputs, flag, path);
   check_parent_writable(path, flag);
   return path;
@@ -117,10 +120,8 @@ bool is_inside(const std::string& path, const std::string& folder) {
 }
 
 void check_replaceable_file(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(path, ec);
-  if (fs::exists(st) && st.type() != fs::file_type::regular)
-    bad_input(path + ": exists and is " + kind_of(st) + "; stinr replaces only regular files");
+  if (const std::string k = unreplaceable(path); !k.empty())
+    bad_input(path + ": exists and is " + k + "; stinr replaces only regular files");
 }
 
 void publish_folder(const OutputFolder& out, const std::string& marker,
@@ -133,8 +134,7 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
     fs::create_directories(tmp, ec);
     if (ec) bad_input(out.path + ": cannot create " + tmp + " (" + ec.message() + ")");
     write(tmp);
-    FILE* f = std::fopen((tmp + "/" + kMarker).c_str(), "w");
-    if (!f || std::fputs(marker.c_str(), f) < 0 || std::fclose(f) != 0) bad_input(out.path + ": cannot write " + kMarker);
+    write_text(tmp + "/" + kMarker, marker);
     // The old output (checked by plan_output_folder) goes aside first, so a kill between the
     // two renames leaves it under `old`, never lost.
     const fs::file_status st = fs::symlink_status(out.path, ec);

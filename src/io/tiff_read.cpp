@@ -50,17 +50,14 @@ Video read_tiff(const std::string& path) {
   if (planar != PLANARCONFIG_CONTIG && spp > 1) bad_input(path + ": planar-separate TIFF not supported");
   if (TIFFIsTiled(tif.get())) bad_input(path + ": tiled TIFF not supported (save as strips)");
   const int channels = spp == 1 ? 1 : 3;
-  // The header's claim against the file, before allocating for it: uncompressed data must be
-  // all there; compressed data cannot expand more than deflate's ~1032:1.
   uint16_t compression = COMPRESSION_NONE;
   TIFFGetFieldDefaulted(tif.get(), TIFFTAG_COMPRESSION, &compression);
-  const double claim = double(w) * h * spp * (bits / 8);
   std::error_code fec;
-  const double file_bytes = double(std::filesystem::file_size(path, fec));
-  if (!fec && (compression == COMPRESSION_NONE ? claim > file_bytes : claim > 1100.0 * file_bytes + 65536.0))
-    bad_input(path + ": TIFF header claims " + std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(spp) +
-              " samples (" + std::to_string(uint64_t(claim)) + " bytes), more than the file of " +
-              std::to_string(uint64_t(file_bytes)) + " bytes can hold");
+  const auto file_bytes = std::filesystem::file_size(path, fec);
+  if (!fec)
+    check_size_claim(path, double(w) * h * spp * (bits / 8), double(file_bytes), compression != COMPRESSION_NONE,
+                     "TIFF header claims " + std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(spp) +
+                         " samples");
   Video v(Shape{1, channels, int(h), int(w)});
   v.full_scale = bits == 8 ? 255.f : bits == 16 ? 65535.f : 0.f;
   std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif.get())));

@@ -41,6 +41,12 @@ void drive(Alg& alg, const std::string& label, int iters, bool show) {
 
 }  // namespace
 
+double zero_residual(const Video& meas) {
+  double z = 0;
+  for (float v : meas.data) z += 0.5 * double(v) * v;
+  return z;
+}
+
 bool is_baseline(const std::string& m) { return m == "fista" || m == "fista-avg" || m == "admm" || m == "wiener"; }
 
 BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec) {
@@ -71,7 +77,7 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       if (e > 0)
         for (auto& v : y.data) v = float(v / std::sqrt(e / n));
     }
-    for (float v : y.data) res.zero_residual += 0.5 * double(v) * v;
+    res.zero_residual += zero_residual(y);
     auto yb = be.alloc(y.data.size());
     be.upload(*yb, y.data.data());
     std::vector<float> x(y.data.size());

@@ -32,6 +32,9 @@ constexpr float kDefaultWienerLambda = 1.f;  // measured on hydra, docs/baseline
 
 bool is_baseline(const std::string& method);
 
+// 1/2 ||y||^2: the data residual of the zero image.
+double zero_residual(const Video& meas);
+
 struct BaselineResult {
   Video rec;              // the measurement's shape; scale arbitrary (the writer picks one)
   double residual = 0;    // the data term each method minimises, summed over batches

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -28,7 +27,10 @@ std::string hex(double v) {
 template <class T>
 std::string join(const std::vector<T>& v) {
   std::string s = std::to_string(v.size());
-  for (const T& x : v) s += " " + std::to_string(x);
+  for (const T& x : v) {
+    s += ' ';
+    s += std::to_string(x);
+  }
   return s;
 }
 
@@ -91,16 +93,12 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   publish_folder(dir, "{\"made_by\": \"stinr reconstruct checkpoint\"}\n", [&](const std::string& tmp) {
     write_text(tmp + "/args.txt", argl);
     write_text(tmp + "/state.txt", text);
-    FILE* f = std::fopen((tmp + "/arrays.f32").c_str(), "wb");
-    const bool ok = f && std::fwrite(a.data(), 4, a.size(), f) == a.size();
-    if (!f || std::fclose(f) != 0 || !ok) throw Error(ErrorKind::OutOfResources, tmp + "/arrays.f32: writing failed (disk full?)");
+    write_floats(tmp + "/arrays.f32", a);
   });
 }
 
 void write_floats(const std::string& path, const std::vector<float>& v) {
-  FILE* f = std::fopen(path.c_str(), "wb");
-  const bool ok = f && std::fwrite(v.data(), 4, v.size(), f) == v.size();
-  if (!f || std::fclose(f) != 0 || !ok) throw Error(ErrorKind::OutOfResources, path + ": writing failed (disk full?)");
+  write_text(path, std::string(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(float)));
 }
 
 std::vector<std::string> read_checkpoint_args(const std::string& out) {
@@ -110,6 +108,31 @@ std::vector<std::string> read_checkpoint_args(const std::string& out) {
   std::vector<std::string> a;
   for (std::string line; std::getline(f, line);) a.push_back(line);
   return a;
+}
+
+ResumeCommandLine resume_command_line(const std::vector<std::string>& given) {
+  std::string dir, device;
+  bool has_device = false;
+  std::vector<std::string> others;
+  for (size_t i = 0; i < given.size(); ++i) {
+    if (given[i] == "--resume" && i + 1 < given.size()) dir = given[++i];
+    else if (given[i].rfind("--resume=", 0) == 0) dir = given[i].substr(9);
+    else if (given[i] == "--device" && i + 1 < given.size()) device = given[++i], has_device = true;
+    else if (given[i] != "reconstruct") others.push_back(given[i]);
+  }
+  if (dir.empty()) bad_input("--resume needs the output folder of the run to continue");
+  if (!others.empty())
+    bad_input("--resume " + dir + ": the other options come from the checkpoint; only --device may be given (got " +
+              others.front() + ")");
+  ResumeCommandLine r;
+  r.recorded = read_checkpoint_args(dir);
+  if (has_device)
+    for (size_t i = 0; i + 1 < r.recorded.size(); ++i)
+      if (r.recorded[i] == "--device") r.recorded.erase(r.recorded.begin() + long(i), r.recorded.begin() + long(i) + 2);
+  r.parse = r.recorded;
+  if (has_device) r.parse.insert(r.parse.end(), {"--device", device});
+  r.parse.insert(r.parse.end(), {"--resume", dir});
+  return r;
 }
 
 InrCheckpoint read_checkpoint(const std::string& out) {

@@ -39,6 +39,15 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
 InrCheckpoint read_checkpoint(const std::string& out);
 std::vector<std::string> read_checkpoint_args(const std::string& out);
 
+// `reconstruct --resume DIR [--device D]` (the arguments after the program's name): `parse` is
+// the command line the checkpoint was made with, plus --device D and --resume DIR; `recorded`
+// is what later checkpoints of the resumed run record (without an overridden --device). BadInput
+// when any other option is given.
+struct ResumeCommandLine {
+  std::vector<std::string> parse, recorded;
+};
+ResumeCommandLine resume_command_line(const std::vector<std::string>& given);
+
 // Little-endian float32, as they are in memory (parameters.f32 of an INR output).
 void write_floats(const std::string& path, const std::vector<float>& v);
 

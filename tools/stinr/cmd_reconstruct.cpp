@@ -91,18 +91,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (!inr && !is_baseline(method))
       bad_input("--method '" + method + "'" + origin("--method") + ": expected fista, fista-avg, admm, wiener or inr");
     InrSpec& spec = o->inr;
-    const bool inr_given = spec.frames_per_step || spec.enc_max_freq || spec.lr_object || spec.lr_motion || spec.output ||
-                           spec.coarse_to_fine || spec.lr_decay || spec.ema || spec.t_levels || spec.motion_xy_levels;
-    if (!inr && inr_given) {
-      for (auto [flag, given] : {std::pair{"--frames-per-step", bool(spec.frames_per_step)}, {"--enc-max-freq", bool(spec.enc_max_freq)},
-                                 {"--lr-object", bool(spec.lr_object)}, {"--lr-motion", bool(spec.lr_motion)}, {"--output", bool(spec.output)},
-                                 {"--coarse-to-fine", bool(spec.coarse_to_fine)}, {"--lr-decay", bool(spec.lr_decay)}, {"--ema", bool(spec.ema)},
-                                 {"--t-levels", bool(spec.t_levels)}, {"--motion-xy-levels", bool(spec.motion_xy_levels)}})
-        refuse_unless(false, given, flag, "--method inr");
-    }
-    refuse_unless(inr, bool(o->preset), "--preset", "--method inr");
-    refuse_unless(inr, bool(o->seed), "--seed", "--method inr");
-    refuse_unless(inr, bool(o->checkpoint_every), "--checkpoint-every", "--method inr");
+    for (auto [flag, given] : {std::pair{"--frames-per-step", bool(spec.frames_per_step)}, {"--enc-max-freq", bool(spec.enc_max_freq)},
+                               {"--lr-object", bool(spec.lr_object)}, {"--lr-motion", bool(spec.lr_motion)}, {"--output", bool(spec.output)},
+                               {"--coarse-to-fine", bool(spec.coarse_to_fine)}, {"--lr-decay", bool(spec.lr_decay)}, {"--ema", bool(spec.ema)},
+                               {"--t-levels", bool(spec.t_levels)}, {"--motion-xy-levels", bool(spec.motion_xy_levels)},
+                               {"--preset", bool(o->preset)}, {"--seed", bool(o->seed)}, {"--checkpoint-every", bool(o->checkpoint_every)}})
+      refuse_unless(inr, given, flag, "--method inr");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
     refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm and inr");
     refuse_unless(method == "fista" || method == "fista-avg" || method == "admm", bool(o->tv), "--tv", "fista, fista-avg and admm");
@@ -127,7 +121,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     const OutputFolder out = plan_output_folder(o->out, inputs, o->force);
     // The metrics file may sit directly in the output folder (written after it is published).
     if (!o->metrics.empty() && is_inside(o->metrics, out.path)) {
-      if (!is_inside(o->metrics, out.path) || std::filesystem::path(o->metrics).filename() == kMarker ||
+      if (std::filesystem::path(o->metrics).filename() == kMarker ||
           std::filesystem::absolute(o->metrics).parent_path() != std::filesystem::absolute(out.path))
         bad_input("--metrics-json " + o->metrics + ": inside --out, it must be a file directly in " + out.path);
     } else if (!o->metrics.empty()) {
@@ -168,10 +162,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (inr) {
       InrHooks hooks;
       const std::vector<std::string> args = original_args();
-      hooks.checkpoint = [&](const InrCheckpoint& c) {
-        InrCheckpoint k = c;
-        k.inputs_hash = hash;
-        write_checkpoint(out.path, args, k);
+      hooks.checkpoint = [&](InrCheckpoint c) {
+        c.inputs_hash = hash;
+        write_checkpoint(out.path, args, c);
       };
       hooks.checkpoint_every = o->checkpoint_every.value_or(-1);
       if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;

@@ -135,6 +135,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       last_checkpoint_it = inr.iteration();
     }
     InrState good = inr.state();
+    double last_loss = -1;  // of the last check, which is always the last step's
     std::unique_ptr<Progress> progress;
     if (spec.progress)
       progress = std::make_unique<Progress>("inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1),
@@ -147,7 +148,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       c.residual = res.residual, c.state = st;
       c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
       c.positions.assign(res.positions.begin(), res.positions.begin() + f0);
-      hooks.checkpoint(c);
+      hooks.checkpoint(std::move(c));
     };
     while (!inr.done()) {
       inr.step();
@@ -180,6 +181,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
         } else {
           best = std::min(best, loss);
           good = inr.state();
+          last_loss = loss;
         }
         if (progress) progress->update(inr.iteration(), show ? loss : -1);
       } else if (progress) {
@@ -201,7 +203,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       }
     }
     if (progress) progress->finish();
-    res.final_loss = inr.loss();
+    res.final_loss = last_loss;
     res.steps += cfg.iterations;
     const Video r = inr.render();
     std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));

@@ -61,7 +61,7 @@ struct InrResult {
 // by a signal handler): when it is set, run_inr writes a checkpoint and throws InrInterrupted
 // with the frames so far.
 struct InrHooks {
-  std::function<void(const InrCheckpoint&)> checkpoint;
+  std::function<void(InrCheckpoint)> checkpoint;  // takes the checkpoint (inputs_hash for the driver to set)
   int checkpoint_every = -1;
   double checkpoint_seconds = 60;
   const InrCheckpoint* resume = nullptr;

@@ -36,34 +36,6 @@ int config_aware(CLI::App& app, const CLI::ParseError& e) {
   return 2;
 }
 
-// `reconstruct --resume DIR [--device D]`: the command line becomes the one the checkpoint was
-// made with (DIR.checkpoint/args.txt), plus --resume DIR (and --device D, when given).
-std::vector<std::string> resume_command_line(const std::vector<std::string>& a) {
-  auto at = std::find(a.begin(), a.end(), "--resume");
-  std::string dir, device;
-  bool has_device = false;
-  std::vector<std::string> others;
-  for (size_t i = 0; i < a.size(); ++i) {
-    if (a[i] == "--resume" && i + 1 < a.size()) dir = a[++i];
-    else if (a[i].rfind("--resume=", 0) == 0) dir = a[i].substr(9);
-    else if (a[i] == "--device" && i + 1 < a.size()) device = a[++i], has_device = true;
-    else if (a[i] != "reconstruct") others.push_back(a[i]);
-  }
-  (void)at;
-  if (dir.empty()) throw stinr::Error(stinr::ErrorKind::BadInput, "--resume needs the output folder of the run to continue");
-  if (!others.empty())
-    throw stinr::Error(stinr::ErrorKind::BadInput, "--resume " + dir + ": the other options come from the checkpoint; only "
-                                                   "--device may be given (got " + others.front() + ")");
-  std::vector<std::string> stored = stinr::cli::read_checkpoint_args(dir);
-  if (has_device)
-    for (size_t i = 0; i + 1 < stored.size(); ++i)
-      if (stored[i] == "--device") stored.erase(stored.begin() + long(i), stored.begin() + long(i) + 2);
-  stinr::cli::remember_args(stored);
-  if (has_device) stored.insert(stored.end(), {"--device", device});
-  stored.insert(stored.end(), {"--resume", dir});
-  return stored;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -89,7 +61,9 @@ int main(int argc, char** argv) {
     const bool resume = std::find(given.begin(), given.end(), "reconstruct") != given.end() &&
                         std::any_of(given.begin(), given.end(), [](const std::string& x) { return x.rfind("--resume", 0) == 0; });
     if (resume) {
-      std::vector<std::string> args = resume_command_line(given);
+      const stinr::cli::ResumeCommandLine r = stinr::cli::resume_command_line(given);
+      stinr::cli::remember_args(r.recorded);
+      std::vector<std::string> args = r.parse;
       std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
       app.parse(args);
     } else {

@@ -8,12 +8,6 @@
 
 namespace stinr::cli {
 
-double zero_residual(const Video& meas) {
-  double z = 0;
-  for (float v : meas.data) z += 0.5 * double(v) * v;
-  return z;
-}
-
 void check_result(const std::string& method, const Video& rec, double residual, double zero_res) {
   float lo = 0, hi = 0;
   bool first = true;

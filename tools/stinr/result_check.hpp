@@ -9,9 +9,6 @@
 
 namespace stinr::cli {
 
-// 1/2 ||y||^2: the data residual of the zero image.
-double zero_residual(const Video& meas);
-
 void check_result(const std::string& method, const Video& rec, double residual, double zero_residual);
 
 // Every tracked point finite and within 10 image sizes of the image.
