@@ -72,7 +72,8 @@ struct InrState {
 
 // Bytes an Inr of this config holds for frames of `meas` (parameters and Adam state,
 // activations and their gradients for one frame, the measurements, the forward model's padded
-// buffers), within a few percent of what the constructor allocates: checked before it runs.
+// buffers): an upper bound, 5-9% above what the CPU backend's constructor allocated at three
+// sizes (paper 128x128: 300 against 286 MiB): checked before it runs.
 size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
 
 class Inr {
