@@ -150,6 +150,19 @@ TEST_CASE("bad files get a clear error that names them") {
     std::ofstream(d + "/cut.png", std::ios::binary) << bytes.substr(0, 60);
   }
   CHECK(error_of([&] { read_image(d + "/cut.png"); }).find("cut.png: corrupt PNG") != std::string::npos);
+  // A chunk whose length field claims 2 GB in a 100-byte file (found by tools/fuzz: stb_image
+  // grew its buffer to the claim before reading): refused from the chunk walk, before stb.
+  {
+    std::ifstream in(d + "/whole.png", std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    const size_t idat = bytes.find("IDAT");
+    REQUIRE(idat != std::string::npos);
+    bytes.replace(idat - 4, 4, std::string("\x7c\x75\x31\x17", 4));
+    std::ofstream(d + "/claim.png", std::ios::binary) << bytes;
+  }
+  const std::string claim = error_of([&] { read_image(d + "/claim.png"); });
+  CHECK(claim.find("claim.png: corrupt PNG (chunk 'IDAT'") != std::string::npos);
+  CHECK(claim.find("claims 2088055063 bytes") != std::string::npos);
   CHECK(error_of([&] { write_png(d + "/no/such/dir/out.png", v, 0, 8, 1.f); }).find("cannot create") != std::string::npos);
 }
 

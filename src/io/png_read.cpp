@@ -4,27 +4,57 @@
 #define STBI_NO_STDIO_WARNINGS
 #include <stb/stb_image.h>
 
-#include <filesystem>
-#include <memory>
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/readers.hpp"
 
 namespace stinr::io {
 
+namespace {
+
+uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+
+// stb_image trusts each chunk's length field and grows its buffer to it before reading, so a
+// 100-byte file whose IDAT claims 2 GB allocates 2 GB (found by tools/fuzz). Every chunk's length
+// is checked against the bytes that follow it before stb sees the file.
+void check_chunks(const std::string& path, const std::vector<unsigned char>& b) {
+  static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin())) bad_input(path + ": not a readable PNG (no PNG signature)");
+  size_t at = 8;
+  while (at + 8 <= b.size()) {
+    const uint64_t len = be32(&b[at]);
+    std::string type(reinterpret_cast<const char*>(&b[at + 4]), 4);
+    for (char& c : type)
+      if (c < 0x20 || c > 0x7e) c = '?';
+    if (len + 12 > b.size() - at)
+      bad_input(path + ": corrupt PNG (chunk '" + type + "' at byte " + std::to_string(at) + " claims " +
+                std::to_string(len) + " bytes, more than the " + std::to_string(b.size() - at - 8) + " left in the file)");
+    if (type == "IEND") return;
+    at += size_t(len) + 12;
+  }
+}
+
+}  // namespace
+
 Video read_png(const std::string& path) {
-  FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) bad_input(path + ": cannot open");
-  std::unique_ptr<FILE, int (*)(FILE*)> guard(f, &std::fclose);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) bad_input(path + ": cannot open");
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) bad_input(path + ": read error");
+  check_chunks(path, bytes);
+  const auto* data = bytes.data();
+  const int n = int(std::min<size_t>(bytes.size(), size_t(INT32_MAX)));
   int w = 0, h = 0, comp = 0;
-  if (!stbi_info_from_file(f, &w, &h, &comp)) bad_input(path + ": not a readable PNG (" + stbi_failure_reason() + ")");
-  const bool sixteen = stbi_is_16_bit_from_file(f);
+  if (!stbi_info_from_memory(data, n, &w, &h, &comp)) bad_input(path + ": not a readable PNG (" + stbi_failure_reason() + ")");
+  const bool sixteen = stbi_is_16_bit_from_memory(data, n);
   const int channels = (comp == 1 || comp == 2) ? 1 : 3;  // alpha is dropped
-  std::error_code fec;
-  const auto file_bytes = std::filesystem::file_size(path, fec);
-  if (!fec)
-    check_size_claim(path, double(w) * h * comp * (sixteen ? 2 : 1), double(file_bytes), true,
-                     "PNG header claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
+  check_size_claim(path, double(w) * h * comp * (sixteen ? 2 : 1), double(bytes.size()), true,
+                   "PNG header claims " + std::to_string(w) + "x" + std::to_string(h) + " pixels");
   Video v(Shape{1, channels, h, w});
   v.full_scale = sixteen ? 65535.f : 255.f;
   auto copy = [&](auto* px) {
@@ -34,9 +64,9 @@ Video read_png(const std::string& path) {
     stbi_image_free(px);
   };
   if (sixteen)
-    copy(stbi_load_from_file_16(f, &w, &h, &comp, 0));
+    copy(stbi_load_16_from_memory(data, n, &w, &h, &comp, 0));
   else
-    copy(stbi_load_from_file(f, &w, &h, &comp, 0));
+    copy(stbi_load_from_memory(data, n, &w, &h, &comp, 0));
   return v;
 }
 
