@@ -11,10 +11,6 @@ std::vector<std::string>& args() {
 }
 }  // namespace
 
-void remember_command_line(int argc, char** argv) {
-  args().assign(argv + (argc > 0 ? 1 : 0), argv + argc);
-}
-
 std::vector<std::string> original_args() { return args(); }
 
 void remember_args(const std::vector<std::string>& a) { args() = a; }

@@ -14,7 +14,6 @@
 namespace stinr::cli {
 
 // main() hands over the command line, so messages can say where a value came from.
-void remember_command_line(int argc, char** argv);
 void remember_args(const std::vector<std::string>& a);
 // The arguments after the program's name, as remembered.
 std::vector<std::string> original_args();

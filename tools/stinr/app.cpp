@@ -1,0 +1,94 @@
+// The command line: builds the subcommands, parses, maps errors to exit codes (app.hpp).
+#include <algorithm>
+#include <cstdio>
+#include <string>
+#include <vector>
+#include <exception>
+#include <new>
+
+#include "app.hpp"
+#include "commands.hpp"
+#include "checkpoint.hpp"
+#include "options.hpp"
+#include "core/error.hpp"
+
+namespace {
+
+// A parse error says which config file it came from, when one was given; CLI11 calls every
+// config file "INI" and echoes its lines as they are, so a binary file's junk is cut short.
+int config_aware(CLI::App& app, const CLI::ParseError& e) {
+  const std::string cfg = stinr::cli::config_file();
+  const std::string what = e.what();
+  const bool from_config = !cfg.empty() && (what.find("INI") != std::string::npos || what.find("onfig") != std::string::npos ||
+                                            what.find(cfg) != std::string::npos);
+  if (!from_config) {
+    app.exit(e);
+    return 2;
+  }
+  std::string clean;
+  for (char c : what) clean += (c >= 32 && c < 127) ? c : '?';
+  if (clean.size() > 300) clean = clean.substr(0, 300) + "...";
+  for (std::string from : {std::string("INI file"), std::string("INI")}) {
+    for (size_t p; (p = clean.find(from)) != std::string::npos;) clean.replace(p, from.size(), "config file");
+  }
+  std::fprintf(stderr, "stinr: error: config file %s: %s\n", cfg.c_str(), clean.c_str());
+  return 2;
+}
+
+}  // namespace
+
+namespace stinr::cli {
+
+int run_cli(const std::vector<std::string>& given) {
+  CLI::App app{"stinr: space-time INR reconstruction for DiffuserCam video, on Vulkan or the CPU"};
+  app.name("stinr");
+  app.require_subcommand(1);
+  // Any option can come from a file: TOML or INI, a [subcommand] section per subcommand
+  // (e.g. [reconstruct] tv = 1e-3). Options given on the command line win.
+  app.set_config("--config", "", "Read options from a TOML/INI file");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // an unknown key is an error, not ignored
+  int code = 0;
+  stinr::cli::add_info(app, code);
+  stinr::cli::add_selftest(app, code);
+  stinr::cli::add_demo(app, code);
+  stinr::cli::add_forward(app, code);
+  stinr::cli::add_bench(app, code);
+  stinr::cli::add_simulate(app, code);
+  stinr::cli::add_reconstruct(app, code);
+  stinr::cli::add_eval(app, code);
+  stinr::cli::add_montage(app, code);
+  stinr::cli::remember_args(given);
+  try {
+    const bool resume = std::find(given.begin(), given.end(), "reconstruct") != given.end() &&
+                        std::any_of(given.begin(), given.end(), [](const std::string& x) { return x.rfind("--resume", 0) == 0; });
+    if (resume) {
+      const stinr::cli::ResumeCommandLine r = stinr::cli::resume_command_line(given);
+      stinr::cli::remember_args(r.recorded);
+      std::vector<std::string> args = r.parse;
+      std::reverse(args.begin(), args.end());  // CLI11 takes the arguments in reverse order
+      app.parse(args);
+    } else {
+      std::vector<std::string> args = given;
+      std::reverse(args.begin(), args.end());
+      app.parse(args);
+    }
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    return config_aware(app, e);
+  } catch (const stinr::Error& e) {
+    std::fprintf(stderr, "stinr: error: %s\n", e.what());
+    return e.exit_code();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "stinr: error: out of memory\n");
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stinr: error: %s\n", e.what());
+    return 4;
+  }
+  return code;
+}
+
+}  // namespace stinr::cli
