@@ -1,11 +1,14 @@
 // FISTA: with a quadratic regulariser it reaches the closed-form Tikhonov answer; with TV it
-// lowers the objective and keeps x >= 0.
+// lowers the objective and keeps x >= 0; the drive loop's divergence guard rolls a diverging
+// FISTA back with a halved step and stops an algorithm it cannot roll back.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "core/rng.hpp"
 #include "helpers.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/drive.hpp"
 #include "recon/fista.hpp"
 
 using namespace stinr;
@@ -86,4 +89,114 @@ TEST_CASE("FISTA-TV lowers the data residual and keeps x >= 0") {
     be->download(f.x(), x.data());
     for (float v : x) CHECK(v >= 0.f);
   }
+}
+
+namespace {
+
+// The test problem above: two frames of a bright rectangle through a random PSF.
+struct Problem {
+  DiffuserModel A;
+  BufferPtr y;
+  double zero = 0;  // 1/2 ||y||^2
+  Problem(Backend& be, int h, int w) : A(be, test::random_psf(h, w, 2), 2) {
+    Video truth(Shape{2, 1, h, w});
+    for (int f = 0; f < 2; ++f)
+      for (int r = h / 4; r < 3 * h / 4; ++r)
+        for (int c = w / 4 + f; c < w / 2 + f; ++c) truth.at(f, 0, r, c) = 1.f;
+    auto xb = be.alloc(truth.data.size());
+    y = be.alloc(truth.data.size());
+    be.upload(*xb, truth.data.data());
+    A.apply(*xb, *y);
+    std::vector<float> yh(truth.data.size());
+    be.download(*y, yh.data());
+    for (float v : yh) zero += 0.5 * double(v) * v;
+  }
+};
+
+// An algorithm object that blows up at one iteration, for the guard's give-up paths.
+struct Exploding {
+  int k = 0, at = 5, iterations = 50;
+  bool nan = true;
+  void step() { ++k; }
+  bool done() const { return k >= iterations; }
+  int iteration() const { return k; }
+  double data_residual() const { return k >= at ? (nan ? std::nan("") : 1e30) : 1.0 / k; }
+};
+
+}  // namespace
+
+TEST_CASE("the divergence guard: FISTA with 8x the stable step diverges, and rolls back to a good answer") {
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    Problem p(*be, 24, 20);
+    FistaConfig cfg;  // quadratic: no x >= 0 clamp to hold the iterates at zero
+    cfg.reg = FistaConfig::Reg::Tikhonov;
+    cfg.weight = 1e-4f;
+    cfg.iterations = 60;
+    cfg.step_scale = 8;
+    {  // unguarded: the residual grows past the zero image's by orders of magnitude
+      Fista f(p.A, *p.y, cfg);
+      for (int i = 0; i < 30; ++i) f.step();
+      const double r = f.data_residual();
+      CHECK((!std::isfinite(r) || r > 1e3 * p.zero));
+    }
+    Fista f(p.A, *p.y, cfg);
+    std::vector<std::string> notes;
+    DriveHooks hooks;
+    hooks.on_rollback = [&](const std::string& s) { notes.push_back(s); };
+    const int rollbacks = drive(f, "fista", p.zero, DivergenceGuard{}, hooks);
+    CHECK(rollbacks >= 1);
+    CHECK(rollbacks <= 3);
+    CHECK(notes.size() == size_t(rollbacks));
+    CHECK(f.step_scale() == doctest::Approx(8.0 / (1 << rollbacks)));
+    REQUIRE(!notes.empty());
+    CHECK(notes[0].find("fista: data residual") != std::string::npos);
+    CHECK(notes[0].find("with the step halved to 4/L") != std::string::npos);
+    CHECK(f.done());
+    CHECK(f.data_residual() < 0.2 * p.zero);
+    std::vector<float> x(p.A.domain().count());
+    be->download(f.x(), x.data());
+    for (float v : x) CHECK(std::isfinite(v));
+  }
+}
+
+TEST_CASE("the divergence guard: FISTA state and restore replay the same bits") {
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    Problem p(*be, 16, 12);
+    FistaConfig cfg;
+    cfg.weight = 1e-4f;
+    cfg.iterations = 20;
+    Fista f(p.A, *p.y, cfg);
+    for (int i = 0; i < 7; ++i) f.step();
+    const FistaState s = f.state();
+    while (!f.done()) f.step();
+    const std::vector<float> a = f.state().x;
+    f.restore(s);
+    CHECK(f.iteration() == 7);
+    while (!f.done()) f.step();
+    CHECK(f.state().x == a);
+  }
+}
+
+TEST_CASE("the divergence guard gives up with a Numerics error that names the settings") {
+  auto error_of = [](auto& alg) {
+    try {
+      drive(alg, "alg", 1.0, DivergenceGuard{}, DriveHooks{0, nullptr, nullptr, [] { return std::string("--mu1 1e-30"); }});
+    } catch (const Error& e) {
+      CHECK(e.kind() == ErrorKind::Numerics);
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  Exploding nan_at_5;  // no state(): stops at the first divergence
+  const std::string a = error_of(nan_at_5);
+  CHECK(a.find("alg: data residual nan at iteration 5: diverged (--mu1 1e-30)") != std::string::npos);
+  Exploding big_at_20;
+  big_at_20.at = 20, big_at_20.nan = false;
+  const std::string b = error_of(big_at_20);
+  CHECK(b.find("at iteration 20 (more than 10x the best") != std::string::npos);
+  Exploding quiet;  // never diverges: no error, no rollback
+  quiet.at = 1000;
+  CHECK(drive(quiet, "alg", 1.0, DivergenceGuard{}) == 0);
 }

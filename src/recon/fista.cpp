@@ -6,6 +6,7 @@
 
 #include "check/adjoint_check.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace stinr {
 
@@ -13,6 +14,7 @@ Fista::Fista(LinearOperator& A, const View& y, const FistaConfig& cfg)
     : A_(A), be_(A.backend()), y_(y), cfg_(cfg) {
   if (!(cfg.weight >= 0) || !std::isfinite(cfg.weight)) bad_input("FISTA: the regularisation weight must be >= 0");
   if (cfg.iterations < 0) bad_input("FISTA: iterations must be >= 0");
+  if (!(cfg.step_scale > 0) || !std::isfinite(cfg.step_scale)) bad_input("FISTA: the step scale must be finite and > 0");
   const size_t n = A.domain().count(), m = A.range().count();
   if (y.count != m) bad_input("FISTA: the measurement does not match the operator's range");
   // ||A||^2 from power iteration, with 2% headroom for its estimate being slightly low.
@@ -31,7 +33,7 @@ Fista::Fista(LinearOperator& A, const View& y, const FistaConfig& cfg)
 
 void Fista::step() {
   const uint32_t n = uint32_t(A_.domain().count()), m = uint32_t(A_.range().count());
-  const float tau = float(1.0 / L_);
+  const float tau = float(cfg_.step_scale / L_);
   // Gradient of the data term at z: g = A^T (A z - y).
   A_.apply(*z_, *r_);
   be_.axpby({m, -1.f, 1.f}, y_, *r_);  // r = A z - y
@@ -52,6 +54,32 @@ void Fista::step() {
   be_.axpby({n, float(-beta), 1.f}, *x_prev_, *z_);
   t_ = t_next;
   ++k_;
+}
+
+FistaState Fista::state() const {
+  FistaState s;
+  const size_t n = A_.domain().count();
+  for (auto [buf, out] : {std::pair{x_.get(), &s.x}, std::pair{x_prev_.get(), &s.x_prev}, std::pair{z_.get(), &s.z}}) {
+    out->resize(n);
+    be_.download(*buf, out->data());
+  }
+  s.t = t_, s.k = k_, s.step_scale = cfg_.step_scale;
+  return s;
+}
+
+void Fista::restore(const FistaState& s) {
+  const size_t n = A_.domain().count();
+  if (s.x.size() != n || s.x_prev.size() != n || s.z.size() != n) bad_input("FISTA: the state does not fit this problem");
+  be_.upload(*x_, s.x.data());
+  be_.upload(*x_prev_, s.x_prev.data());
+  be_.upload(*z_, s.z.data());
+  t_ = s.t, k_ = s.k;
+  set_step_scale(s.step_scale);
+}
+
+void Fista::set_step_scale(float s) {
+  if (!(s > 0) || !std::isfinite(s)) bad_input("FISTA: the step scale must be finite and > 0, got " + num(s));
+  cfg_.step_scale = s;
 }
 
 double Fista::data_residual() {

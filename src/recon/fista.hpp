@@ -6,6 +6,7 @@
 // Step 1/L with L = ||A||^2 from power iteration. An algorithm object: init in the
 // constructor, step(), done(); no I/O (the driver owns the loop, progress and output).
 #include <memory>
+#include <vector>
 
 #include "recon/operator.hpp"
 #include "recon/tv_prox.hpp"
@@ -18,6 +19,15 @@ struct FistaConfig {
   int iterations = 100;   // done() after this many steps
   int prox_iterations = 20;  // FGP iterations per TV prox
   uint64_t seed = 1;      // of the power iteration's start vector
+  float step_scale = 1;   // the step is step_scale / L; above 1 FISTA may diverge (tests use it)
+};
+
+// Everything step() reads: the iterates, the momentum and the step scale (Fista::state()).
+struct FistaState {
+  std::vector<float> x, x_prev, z;
+  double t = 1;
+  int k = 0;
+  float step_scale = 1;
 };
 
 class Fista {
@@ -30,6 +40,13 @@ class Fista {
   View x() const { return View(*x_); }
   // 1/2 ||A x - y||^2 of the current estimate (downloads one image: call it sparingly).
   double data_residual();
+  // For the divergence guard (recon/divergence.hpp): a copy of the state (downloads three
+  // images), going back to one, and the step size as a multiple of 1/L.
+  FistaState state() const;
+  void restore(const FistaState& s);
+  float step_scale() const { return cfg_.step_scale; }
+  void set_step_scale(float s);
+  double lipschitz() const { return L_; }
 
  private:
   LinearOperator& A_;

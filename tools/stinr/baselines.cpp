@@ -3,11 +3,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <functional>
+#include <memory>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "progress.hpp"
 #include "recon/admm.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/drive.hpp"
 #include "recon/fista.hpp"
 #include "recon/wiener.hpp"
 
@@ -25,18 +30,21 @@ Video unit_energy(const Video& psf) {
   return p;
 }
 
-// Runs an iterative algorithm object to its end with progress and a loss every few steps.
+// drive (recon/drive.hpp) with progress and a loss shown every 1/20 of the run.
 template <class Alg>
-void drive(Alg& alg, const std::string& label, int iters, bool show) {
+int run(Alg& alg, const std::string& label, int iters, bool show, double start, const DivergenceGuard& guard,
+        const std::atomic<bool>* interrupt, std::function<std::string()> settings) {
   std::unique_ptr<Progress> progress;
   if (show) progress = std::make_unique<Progress>(label, iters, std::max(1, iters / 10));
-  const int loss_every = std::max(1, iters / 20);
-  while (!alg.done()) {
-    alg.step();
-    const int it = alg.iteration();
-    if (progress) progress->update(it, it % loss_every == 0 || alg.done() ? alg.data_residual() : -1);
-  }
+  DriveHooks hooks;
+  hooks.loss_every = show ? std::max(1, iters / 20) : 0;
+  if (progress) hooks.on_step = [&](int it, double loss) { progress->update(it, loss); };
+  hooks.on_rollback = [](const std::string& what) { std::fprintf(stderr, "%s\n", what.c_str()); };
+  hooks.settings = std::move(settings);
+  if (interrupt) hooks.stop = [interrupt] { return interrupt->load(); };
+  const int rollbacks = drive(alg, label, start, guard, hooks);
   if (progress) progress->finish();
+  return rollbacks;
 }
 
 }  // namespace
@@ -49,7 +57,8 @@ double zero_residual(const Video& meas) {
 
 bool is_baseline(const std::string& m) { return m == "fista" || m == "fista-avg" || m == "admm" || m == "wiener"; }
 
-BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec) {
+BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec,
+                            const DivergenceGuard& guard) {
   if (!is_baseline(spec.method)) bad_input("unknown baseline method '" + spec.method + "'");
   const Shape& s = meas.shape;
   const int F = s.frames;
@@ -81,24 +90,34 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
     auto yb = be.alloc(y.data.size());
     be.upload(*yb, y.data.data());
     std::vector<float> x(y.data.size());
+    int stopped_at = -1;  // the iteration an interrupt stopped this batch at
     const std::string label = spec.method + " frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
     if (spec.method == "fista" || avg) {
       DiffuserModel A(be, psf, y.shape.frames);
       FistaConfig cfg;
       cfg.weight = res.tv;
       cfg.iterations = spec.iters;
+      cfg.step_scale = spec.fista_step_scale;
       Fista alg(A, *yb, cfg);
-      drive(alg, label, spec.iters, spec.progress);
+      res.rollbacks += run(alg, label, spec.iters, spec.progress, zero_residual(y), guard, spec.interrupt, [&] {
+        return "step " + num(alg.step_scale()) + "/L with L = " + num(alg.lipschitz()) + " from power iteration; --tv " +
+               num(res.tv) + "; the PSF or the measurements may hold extreme values";
+      });
       res.residual += alg.data_residual();
       be.download(alg.x(), x.data());
+      stopped_at = alg.done() ? -1 : alg.iteration();
     } else if (spec.method == "admm") {
       AdmmConfig cfg;
       cfg.mu1 = spec.mu1, cfg.mu2 = spec.mu2, cfg.mu3 = spec.mu3, cfg.tau = res.tv;
       cfg.iterations = spec.iters;
       Admm alg(be, psf_unit, *yb, n, cfg);
-      drive(alg, label, spec.iters, spec.progress);
+      res.rollbacks += run(alg, label, spec.iters, spec.progress, zero_residual(y), guard, spec.interrupt, [&] {
+        return "--mu1 " + num(cfg.mu1) + " --mu2 " + num(cfg.mu2) + " --mu3 " + num(cfg.mu3) + " --tv " + num(res.tv) +
+               "; ADMM has no step size to halve: try the default penalties, or --method fista";
+      });
       res.residual += alg.data_residual();
       be.download(alg.estimate(), x.data());
+      stopped_at = alg.done() ? -1 : alg.iteration();
     } else {
       Wiener wf(be, psf_unit, n, res.lambda);
       auto xb = be.alloc(y.data.size());
@@ -115,6 +134,11 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
     for (int f = 0; f < n; ++f) {
       const float* src = x.data() + (avg ? 0 : size_t(f) * s.channels * s.plane());
       std::copy(src, src + size_t(s.channels) * s.plane(), res.rec.plane(f0 + f, 0));
+    }
+    if (spec.interrupt && spec.interrupt->load()) {
+      res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const bool whole = stopped_at < 0;  // this batch finished before the signal was seen
+      throw BaselineInterrupted{std::move(res), whole ? f0 + n : f0, whole ? spec.iters : stopped_at};
     }
   }
   res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

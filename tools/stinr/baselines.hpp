@@ -2,10 +2,12 @@
 // The frame-by-frame baselines as one call for the commands that run them (reconstruct, demo,
 // bench): each method's units, defaults, batching over frames and progress in one place. The
 // algorithms themselves are in src/recon and do no I/O.
+#include <atomic>
 #include <string>
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "recon/divergence.hpp"
 
 namespace stinr::cli {
 
@@ -17,6 +19,8 @@ struct BaselineSpec {
   float lambda = -1;   // wiener; < 0: kDefaultWienerLambda
   int window = 0;      // frames per batch (fista, admm, wiener) or averaged together (fista-avg); 0 = all
   bool progress = true;
+  float fista_step_scale = 1;  // FISTA's step in units of 1/L (above 1 it may diverge: tests)
+  const std::atomic<bool>* interrupt = nullptr;  // set (SIGINT): stop and throw BaselineInterrupted
 };
 
 // FISTA: mu in 1/2||Ax - y||^2 + mu TV(x), PSF summing to 1 per channel, measurements scaled
@@ -40,12 +44,22 @@ struct BaselineResult {
   double residual = 0;    // the data term each method minimises, summed over batches
   double zero_residual = 0;  // the same data term of the zero image (1/2 ||y||^2 in its units)
   int batches = 0;
+  int rollbacks = 0;      // divergence-guard rollbacks (FISTA: each halved the step)
   int iterations = 0;     // per batch (1 for the closed-form Wiener filter)
   float tv = 0, lambda = 0;  // the weights used
   double seconds = 0;
 };
 
 // psf: sum 1 per channel (load_pair); meas: scaled to a maximum of 1.
-BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec);
+// Thrown when spec.interrupt was set: the frames before frames_done are finished; the batch
+// from frames_done holds its estimate at `iteration`; later frames are zero.
+struct BaselineInterrupted {
+  BaselineResult partial;
+  int frames_done = 0, iteration = 0;
+};
+
+// Divergence (recon/divergence.hpp) is rolled back (FISTA) or stops the run: ErrorKind::Numerics.
+BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec,
+                            const DivergenceGuard& guard = {});
 
 }  // namespace stinr::cli

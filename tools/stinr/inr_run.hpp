@@ -10,6 +10,7 @@
 #include "core/video.hpp"
 #include "checkpoint.hpp"
 #include "inr/inr.hpp"
+#include "recon/divergence.hpp"
 
 namespace stinr::cli {
 
@@ -32,15 +33,6 @@ constexpr int kInrMinSide = 8;
 // The preset with every given setting checked and applied: BadInput names the option, the
 // value and the accepted range. `frames`: the video's length (frames_per_step <= frames).
 InrConfig resolve_inr_config(const InrSpec& spec, int frames);
-
-// How run_inr guards against divergence: a non-finite loss, or one above `explode` x the best
-// seen, rolls back to the last good parameters and halves both learning rates, at most
-// `max_rollbacks` times; then Error(OutOfResources-class exit 3) naming the learning rates.
-struct DivergenceGuard {
-  int check_every = 10;   // steps between loss checks (every step for the first 10)
-  double explode = 10;    // x the best loss seen
-  int max_rollbacks = 3;
-};
 
 struct InrResult {
   Video rec;
