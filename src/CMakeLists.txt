@@ -2,7 +2,7 @@
 # operators, checks, built-in data). Shared, so the Vulkan plugin and the executables use one
 # copy of it.
 add_library(stinr_core SHARED
-  core/video.cpp core/json.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
+  core/video.cpp core/json.cpp core/memory.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp io/dataset.cpp io/safe_output.cpp
   cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/fft2.cpp cpu_ref/fft_plan.cpp cpu_ref/fgp.cpp cpu_ref/admm.cpp cpu_ref/encode.cpp cpu_ref/mlp.cpp cpu_ref/inr_output.cpp cpu_ref/adam.cpp
   backend/backend_checks.cpp backend/cpu_backend.cpp backend/select.cpp

@@ -98,6 +98,10 @@ class Backend {
   virtual BackendKind kind() const = 0;
   std::string kind_name() const { return kind() == BackendKind::Cpu ? "cpu" : "vulkan"; }
   virtual std::string device_name() const = 0;
+  // Bytes its buffers can be given now, for the memory budget checked before a run allocates:
+  // the CPU backend the machine's available memory; Vulkan the heap its buffers come from
+  // (bounded by the machine's available memory on a CPU or integrated device). 0: unknown.
+  virtual uint64_t memory_bytes() const = 0;
 
   // Memory. alloc returns a zero-filled buffer, or throws Error(OutOfResources) when the
   // device cannot hold n floats.

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "core/threads.hpp"
 #include "cpu_ref/ops.hpp"
 
@@ -43,6 +44,7 @@ class CpuBackend final : public Backend {
  public:
   BackendKind kind() const override { return BackendKind::Cpu; }
   std::string device_name() const override { return "cpu_ref (" + std::to_string(cpu_threads()) + " threads)"; }
+  uint64_t memory_bytes() const override { return available_host_memory_bytes(); }
   BufferPtr alloc(size_t n) override {
     try {
       return std::make_unique<CpuBuffer>(n);

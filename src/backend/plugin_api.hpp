@@ -8,7 +8,7 @@
 
 namespace stinr {
 
-constexpr int kVulkanPluginVersion = 1;
+constexpr int kVulkanPluginVersion = 2;  // 2: Backend::memory_bytes
 
 struct VulkanPluginApi {
   int version;

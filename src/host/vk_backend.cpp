@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "core/memory.hpp"
 #include "host/pipelines.hpp"
 #include "host/vk_check.hpp"
 
@@ -108,6 +109,22 @@ void VulkanBackend::check_alive() const {
 // submit costs more than the work between small batches, so it takes up to 1024.
 uint32_t VulkanBackend::max_dispatches_per_batch() const {
   return ctx_->props.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 32 : kSetsPerBatch;
+}
+
+// The largest device-local heap (alloc's first choice of memory); on a CPU or integrated
+// device that heap is the machine's memory, so no more than what is available now.
+uint64_t VulkanBackend::memory_bytes() const {
+  const auto& mp = ctx_->mem_props;
+  uint64_t heap = 0;
+  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
+    if (mp.memoryTypes[i].propertyFlags & VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT)
+      heap = std::max<uint64_t>(heap, mp.memoryHeaps[mp.memoryTypes[i].heapIndex].size);
+  const auto type = ctx_->props.deviceType;
+  if (type == VK_PHYSICAL_DEVICE_TYPE_CPU || type == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU) {
+    const uint64_t host = available_host_memory_bytes();
+    if (host > 0) heap = heap > 0 ? std::min(heap, host) : host;
+  }
+  return heap;
 }
 
 BufferPtr VulkanBackend::alloc(size_t n) {

@@ -38,6 +38,7 @@ class VulkanBackend final : public Backend {
 
   BackendKind kind() const override { return BackendKind::Vulkan; }
   std::string device_name() const override { return ctx_->props.deviceName; }
+  uint64_t memory_bytes() const override;
   BufferPtr alloc(size_t n) override;
   void upload(const View& dst, const float* src) override;
   void download(const View& src, float* dst) override;

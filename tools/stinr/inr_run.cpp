@@ -17,18 +17,6 @@
 namespace stinr::cli {
 namespace {
 
-// MemAvailable of /proc/meminfo in bytes (0 when unknown).
-double available_memory_bytes() {
-  FILE* f = std::fopen("/proc/meminfo", "r");
-  if (!f) return 0;
-  char line[256];
-  double kb = 0;
-  while (std::fgets(line, sizeof line, f))
-    if (std::sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
-  std::fclose(f);
-  return kb * 1024;
-}
-
 // The output activation's maximum: 1.5 x the 99.9th percentile of a quick FISTA-TV
 // reconstruction of the averaged measurements (50 iterations), so the object fits the
 // activation's range whatever the data's scale.
@@ -89,15 +77,39 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
               " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
-  {  // The memory budget, before anything is allocated.
+  {  // The memory budget, before anything is allocated: the INR's buffers on the backend's memory.
     Shape w = s;
     w.frames = window;
-    const double need = double(inr_memory_bytes(w, cfg)), have = available_memory_bytes();
-    if (have > 0 && need > 0.9 * have)
+    const double need = double(inr_memory_bytes(w, cfg)), have = double(be.memory_bytes());
+    if (have > 0 && need > 0.9 * have) {
+      auto mib = [](double b) { return num(b / (1 << 20), 4) + " MiB"; };
+      std::string fits;  // what would fit: a smaller preset, more downsampling
+      for (const char* p : {"medium", "small", "tiny"}) {
+        InrConfig c = inr_preset(p);
+        c.enc_levels = cfg.enc_levels, c.t_levels = cfg.t_levels, c.motion_xy_levels = cfg.motion_xy_levels, c.ema = cfg.ema;
+        const double b = double(inr_memory_bytes(w, c));
+        if (b <= 0.9 * have && b < need) {
+          fits = "--preset " + std::string(p) + " (about " + mib(b) + ")";
+          break;
+        }
+      }
+      for (int d = 2; d <= 16; d *= 2) {
+        Shape ws = w;
+        ws.height /= d, ws.width /= d;
+        if (ws.height < kInrMinSide || ws.width < kInrMinSide) break;
+        const double b = double(inr_memory_bytes(ws, cfg));
+        if (b <= 0.9 * have) {
+          fits += (fits.empty() ? "" : ", or ") + std::to_string(d) + "x more downsampling (--downsample; about " + mib(b) + ")";
+          break;
+        }
+      }
       throw Error(ErrorKind::OutOfResources,
-                  "the INR needs about " + num(need / (1 << 20), 4) + " MiB for frames of " + std::to_string(s.height) + "x" +
-                      std::to_string(s.width) + " (preset " + spec.preset + "), the machine has " + num(have / (1 << 20), 4) +
-                      " MiB available: use --downsample, a smaller --preset, or --window");
+                  "the INR needs about " + mib(need) + " for frames of " + std::to_string(s.height) + "x" +
+                      std::to_string(s.width) + " (preset " + spec.preset + "), " +
+                      (be.kind() == BackendKind::Cpu ? "the machine has " + mib(have) + " available"
+                                                     : "the device " + be.device_name() + " has " + mib(have)) +
+                      (fits.empty() ? ": nothing smaller fits either" : "; this would fit: " + fits));
+    }
   }
   InrResult res;
   res.rec = Video(s);
@@ -156,7 +168,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       const bool show = it % loss_every == 0 || inr.done();
       // The guard checks at fixed steps, so an interrupted and resumed run checks (and rolls
       // back) exactly where an uninterrupted one does; checkpoints are taken at those steps.
-      const bool check = show || it <= 10 || it % guard.check_every == 0;
+      const bool check = show || guard.check_at(it);
       const bool stop = hooks.interrupt && hooks.interrupt->load();
       const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count();
       const bool save = hooks.checkpoint && check && !inr.done() &&
@@ -164,7 +176,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
                                                     : hooks.checkpoint_every < 0 && since >= hooks.checkpoint_seconds);
       if (check) {
         const double loss = inr.loss();
-        if (!std::isfinite(loss) || loss > guard.explode * best) {
+        if (guard.diverged(loss, best)) {
           const float cur = inr.lr_scale(), lo = cfg.lr_object * cur, lm = cfg.lr_motion * cur;
           if (res.rollbacks >= guard.max_rollbacks)
             throw Error(ErrorKind::Numerics, "the INR diverged (loss " + num(loss) + " at step " + std::to_string(it) +
