@@ -10,7 +10,7 @@ namespace stinr {
 
 struct PrepareOptions {
   Background bg;       // subtracted from the PSF and from every measurement frame
-  int downsample = 1;  // 2^k box downsampling of both
+  int downsample = 1;  // box-downsampling factor of both (a power of two)
 };
 
 struct DataPair {

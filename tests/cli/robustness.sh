@@ -116,6 +116,18 @@ if [ $rc = 0 ]; then [ -f diverge/frame_000.png ] && ok || bad "diverge: exit 0 
 elif [ $rc = 3 ]; then grep -q "lower --lr-object" err.txt && [ ! -e diverge ] && ok || bad "diverge: exit 3 without the rates named"
 else bad "diverge: exit $rc"; fi
 
+# 6. The memory budget: an INR that does not fit is refused before it allocates (exit 3), with
+# what would fit; the suggestion then runs under the same limit. (ulimit -v bounds what stinr
+# counts as available; the CPU backend.)
+$S simulate --scene hydra --frames 2 --size 128 128 --photons 200 --seed 3 --out msim >/dev/null 2>&1 || bad "msim"
+(ulimit -v 250000
+ expect 3 "the INR needs about 299.5 MiB .* this would fit: --preset medium" $S reconstruct --psf msim/psf.png --meas msim/meas \
+   --method inr --preset paper --iters 1 --device cpu --out mem
+ [ ! -e mem ] && ok || bad "mem/ written"
+ expect 0 "" $S reconstruct --psf msim/psf.png --meas msim/meas --method inr --preset medium --iters 1 --device cpu --out mem
+ echo "$pass $fail" >"$T/subshell")
+read -r pass fail <"$T/subshell"
+
 # 7. Checkpoint and resume, bit-identical, on each backend given in STINR_ROBUST_BACKENDS.
 for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   C="$S $R --method inr --preset tiny --iters 400 --device $dev"
@@ -149,6 +161,15 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   elif [ $rc = 0 ]; then echo "note: $dev run finished before SIGINT"
   else bad "$dev: SIGINT gave exit $rc"; fi
 done
+# SIGINT during a frame-by-frame method: the frames so far, marked partial, exit 130.
+$S $R --method fista --iters 100000 --window 1 --device cpu --out fint >/dev/null 2>err_fint.txt &
+pid=$!
+for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" err_fint.txt 2>/dev/null && break; sleep 0.05; done
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc = 130 ] && grep -q "interrupted: .*stopped at iteration" err_fint.txt && ok || bad "fista SIGINT: exit $rc: $(tail -1 err_fint.txt)"
+grep -q '"partial": true' fint/.stinr-output && [ -f fint/frame_003.png ] && ok || bad "fista SIGINT: no partial frames"
 # A checkpoint from other inputs is refused.
 cp -r sim sim_b
 $S reconstruct --psf sim_b/psf.png --meas sim_b/meas --method inr --preset tiny --iters 2000 --device cpu --checkpoint-every 10 --out chg >/dev/null 2>&1 &

@@ -1,6 +1,6 @@
 // stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|inr --out DIR
 //   [--force] [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
-//   [--downsample K] [--bg B] [--gt DIR] [--metrics-json FILE] [INR options]
+//   [--downsample F] [--bg B] [--gt DIR] [--metrics-json FILE] [INR options]
 // Every option is checked, and every output path planned (io/safe_output.hpp), before any work.
 // The driver: it loads and normalises the data, runs the method (baselines.hpp), and writes
 // the frames (16-bit, one scale for the whole video) and the metrics.
@@ -75,7 +75,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                                num(kDefaultWienerLambda) + ")");
   add_optional(cmd, "--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch (0 = all)");
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
-  add_optional(cmd, "--downsample", o->downsample, "Box-downsample PSF and measurements by 2^k (default 1)");
+  add_optional(cmd, "--downsample", o->downsample, "Box-downsample PSF and measurements by this factor (a power of two, 1-64; default 1)");
   cmd->add_option("--bg", o->bg, "Background: none | corner | VALUE")->capture_default_str();
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
@@ -202,7 +202,33 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       bs.lambda = o->lambda.value_or(-1);
       bs.mu1 = o->mu1.value_or(1e-6f), bs.mu2 = o->mu2.value_or(1e-5f), bs.mu3 = o->mu3.value_or(4e-5f);
       bs.window = spec.window;
-      r = run_baseline(be, d.psf, d.meas, bs);
+      bs.interrupt = &interrupt_flag();
+      const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the method runs
+      try {
+        r = run_baseline(be, d.psf, d.meas, bs);
+      } catch (BaselineInterrupted& stop) {
+        // The frames so far, published like a result but marked partial; then exit 130. The
+        // frame-by-frame methods keep no checkpoint: a rerun (--window to go in batches) redoes them.
+        const Video& rec = stop.partial.rec;
+        float pmax = 0;
+        for (float v : rec.data) pmax = std::isfinite(v) ? std::max(pmax, v) : pmax;
+        const int F = d.meas.shape.frames;
+        Json marker = Json::object();
+        marker.set("made_by", "stinr reconstruct").set("method", method).set("partial", true);
+        marker.set("frames_complete", stop.frames_done).set("iteration", stop.iteration);
+        publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
+          write_frames(tmp, rec, 16, pmax > 0 ? 1.f / pmax : 1.f);
+        });
+        const std::string done = stop.frames_done > 0 ? "frames 0-" + std::to_string(stop.frames_done - 1) + " are complete"
+                                                      : "no frame is complete";
+        throw Error(ErrorKind::Interrupted,
+                    "interrupted: " + done + (stop.frames_done < F ? ", the batch from frame " + std::to_string(stop.frames_done) +
+                                                                         " stopped at iteration " +
+                                                                         std::to_string(stop.iteration) + " of " +
+                                                                         std::to_string(bs.iters) : std::string()) +
+                        "; the frames so far are in " + out.path + "/ (" + method +
+                        " keeps no checkpoint: rerun it, with --window to go in batches)");
+      }
     }
     // 5. A result that is no reconstruction is a failure (exit 3), never written as one.
     check_result(method, r.rec, r.residual, inr ? zero_residual(d.meas) : r.zero_residual);

@@ -47,7 +47,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
                             "A simulated random-microlens PSF, seeded by --seed (the default)");
   psf->excludes(syn);
   auto* bg_opt = cmd->add_option("--bg", o->bg, "Background of the --psf file: none | corner | VALUE")->capture_default_str();
-  auto* ds_opt = cmd->add_option("--downsample", o->downsample, "Box-downsample the --psf file by 2^k")->capture_default_str();
+  auto* ds_opt = cmd->add_option("--downsample", o->downsample, "Box-downsample the --psf file by this factor (a power of two, 1-64)")->capture_default_str();
   cmd->add_option("--frames", o->frames, "Number of frames")->required();
   cmd->add_option("--size", o->size, "Scene and sensor size H W")->expected(2)->required();
   cmd->add_option("--photons", o->photons, "Photons at the brightest noiseless sensor pixel")->required();
