@@ -145,3 +145,53 @@ TEST_CASE("INR training lowers the loss") {
   while (!inr.done()) inr.step();
   CHECK(inr.loss() < 0.7 * first);
 }
+
+TEST_CASE("INR without a Motion MLP (a static scene): its gradient, no displacement, one object for every frame") {
+  const Problem pr = small_problem(12, 10, 3);
+  for (Backend* be : test::backends())
+  for (bool fused : {true, false}) {
+    CAPTURE(be->kind_name());
+    CAPTURE(fused);
+    InrConfig cfg = tiny();
+    cfg.motion = false;
+    cfg.fused_mlp = fused;
+    Inr inr(*be, pr.psf, pr.meas, cfg);
+    CHECK(inr.motion_parameters() == 0);
+    std::vector<float> p = inr.parameter_values();
+    Rng rng(6);
+    for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
+    inr.set_parameter_values(p);
+    const std::vector<int> frames = {1, 2};
+    inr.gradient(frames);
+    const std::vector<float> g = inr.gradient_values();
+    double err = 0, mx = 0;
+    for (size_t i = 0; i < p.size(); i += 5) {
+      const double h = 1e-3;
+      std::vector<float> q = p;
+      q[i] = float(p[i] + h);
+      inr.set_parameter_values(q);
+      const double lp = inr.batch_loss(frames);
+      q[i] = float(p[i] - h);
+      inr.set_parameter_values(q);
+      const double lm = inr.batch_loss(frames);
+      const double num = (lp - lm) / (double(float(p[i] + h)) - double(float(p[i] - h)));
+      err = std::max(err, std::fabs(num - g[i]));
+      mx = std::max(mx, std::fabs(num));
+    }
+    inr.set_parameter_values(p);
+    CHECK(mx > 0);
+    CHECK(err < 2e-2 * mx);
+    // Every frame is the same object, and nothing moves.
+    const Video r = inr.render();
+    for (int f = 1; f < 3; ++f)
+      for (size_t i = 0; i < r.shape.plane(); ++i) CHECK(r.plane(f, 0)[i] == r.plane(0, 0)[i]);
+    const std::vector<float> d = inr.displacement({0.1f, -0.2f, 0.5f, 0.5f}, 1);
+    for (float v : d) CHECK(v == 0.f);
+    // It trains from its own initialisation.
+    Inr fresh(*be, pr.psf, pr.meas, cfg);
+    fresh.step();
+    const double first = fresh.loss();
+    for (int k = 0; k < 9; ++k) fresh.step();
+    CHECK(fresh.loss() < first);
+  }
+}

@@ -39,9 +39,9 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
   const size_t motion_in = 2 * (1 + 2 * size_t(cfg.motion_xy_levels)) + (1 + 2 * size_t(cfg.t_levels));
   const size_t object_in = 2 * (1 + 2 * size_t(cfg.enc_levels));
   const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
-  const size_t params = mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) +
+  const size_t params = (cfg.motion ? mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) : 0) +
                         ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1);
-  const size_t acts = N * (size_t(cfg.motion_depth) * mw + 2 + size_t(cfg.object_depth) * ow + C);
+  const size_t acts = N * ((cfg.motion ? size_t(cfg.motion_depth) * mw + 2 : 0) + size_t(cfg.object_depth) * ow + C);
   const size_t floats = params * (cfg.ema > 0 ? 5 : 4)          // parameters, gradient, Adam m and v, EMA
                         + 2 * acts                                // activations and their gradients
                         + N * (motion_in + object_in + 8 + 5 * C) // inputs, grid, scratch images
@@ -84,8 +84,10 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
     n_params_ += size_t(out) * (in + 1);
   };
   uint32_t in = motion_in_width_;
-  for (int l = 0; l < cfg.motion_depth; ++l, in = uint32_t(cfg.motion_width)) add(motion_, in, uint32_t(cfg.motion_width), true);
-  add(motion_, in, 2, false);
+  if (cfg.motion) {
+    for (int l = 0; l < cfg.motion_depth; ++l, in = uint32_t(cfg.motion_width)) add(motion_, in, uint32_t(cfg.motion_width), true);
+    add(motion_, in, 2, false);
+  }
   n_motion_params_ = n_params_;
   in = object_in_width_;
   for (int l = 0; l < cfg.object_depth; ++l, in = uint32_t(cfg.object_width)) add(object_, in, uint32_t(cfg.object_width), true);
@@ -135,9 +137,10 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   ones_ = be_.alloc(N_);
   be_.upload(*ones_, ones.data());
   tbuf_ = be_.alloc(N_);
-  motion_in_ = be_.alloc(size_t(N_) * motion_in_width_);
+  motion_in_ = be_.alloc(cfg.motion ? size_t(N_) * motion_in_width_ : 1);
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
   for (Net* net : {&motion_, &object_}) {
+    if (net->layers.empty()) continue;  // no Motion MLP
     net->fused = cfg.fused_mlp && net->shape(N_).fits();
     if (net->fused) {
       try {
@@ -168,8 +171,9 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   // The per-layer path's scratch: the nets' output gradients (the fused path keeps them in its
   // deltas buffer) and two layer gradients to alternate between.
   if (!object_.fused) dz_ = be_.alloc(img);
-  if (!motion_.fused) dxp_ = be_.alloc(size_t(N_) * 2);
-  if (!object_.fused || !motion_.fused) {
+  const bool motion_layers = cfg.motion && !motion_.fused;
+  if (motion_layers) dxp_ = be_.alloc(size_t(N_) * 2);
+  if (!object_.fused || motion_layers) {
     delta_a_ = be_.alloc(size_t(N_) * widest);
     delta_b_ = be_.alloc(size_t(N_) * widest);
   }
@@ -258,12 +262,16 @@ void Inr::render_frame(int frame) {
   const uint32_t n = N_;
   // Coordinates and time, the Motion MLP, the warp x' = (x, y) + (dx, dy), the encoding, the
   // Object MLP and the output activation; every layer's output stays for the backward pass.
-  build_motion_input(frame, n, *grid_, *motion_in_);
-  forward(motion_, n, *motion_in_);
-  // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
-  const View xp = out(motion_, motion_.layers.size() - 1, n);
-  be_.axpby({2 * n, 1.f, 1.f}, *grid_, xp);
-  be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, *object_in_);
+  if (cfg_.motion) {
+    build_motion_input(frame, n, *grid_, *motion_in_);
+    forward(motion_, n, *motion_in_);
+    // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
+    const View xp = out(motion_, motion_.layers.size() - 1, n);
+    be_.axpby({2 * n, 1.f, 1.f}, *grid_, xp);
+    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, *object_in_);
+  } else {  // a static scene: x' = x
+    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *grid_, *object_in_);
+  }
   forward(object_, n, *object_in_);
   be_.inr_output({n, uint32_t(shape_.channels), cfg_.output_scale, cfg_.output_kind},
                  out(object_, object_.layers.size() - 1, n), *img_);
@@ -290,7 +298,8 @@ void Inr::step() {
   const double b1 = 0.9, b2 = 0.999;
   const float c1 = float(1.0 / (1.0 - std::pow(b1, k_))), c2 = float(1.0 / (1.0 - std::pow(b2, k_)));
   const size_t nm = n_motion_params_, no = n_params_ - n_motion_params_;
-  be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
+  if (nm > 0)
+    be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
            View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
   be_.adam({uint32_t(no), float(cfg_.lr_object * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
            View(*params_, nm, no), View(*adam_m_, nm, no), View(*adam_v_, nm, no));
@@ -369,6 +378,10 @@ void Inr::restore(const InrState& s) {
 void Inr::backward_frame(uint32_t n, bool accumulate) {
   // The Object MLP from dz down to dL/d(its input), the encoding's backward to dL/dx', which
   // is dL/d(dx, dy), then the Motion MLP (whose input's gradient is not needed).
+  if (!cfg_.motion) {  // the encoding's input is the fixed grid: no gradient below the Object MLP
+    backward(object_, n, *object_in_, nullptr, accumulate);
+    return;
+  }
   const View dinput(*din_, 0, size_t(n) * object_in_width_);
   backward(object_, n, *object_in_, &dinput, accumulate);
   be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, out(motion_, motion_.layers.size() - 1, n), dinput,
@@ -417,6 +430,7 @@ Video Inr::render() {
 std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   const uint32_t n = uint32_t(xy.size() / 2);
   if (n == 0 || n > N_) bad_input("INR: displacement wants 1 to " + std::to_string(N_) + " points");
+  if (!cfg_.motion) return std::vector<float>(xy.size(), 0.f);  // a static scene does not move
   auto pts = be_.alloc(xy.size());
   be_.upload(*pts, xy.data());
   return with_averaged([&] {

@@ -26,6 +26,8 @@
 namespace stinr {
 
 struct InrConfig {
+  bool motion = true;                         // false: no Motion MLP, one object for every frame
+                                              // (a static scene: the plan's choice, src/plan)
   int motion_width = 64, motion_depth = 2;    // hidden layers of the Motion MLP
   int object_width = 256, object_depth = 8;   // hidden layers of the Object MLP
   int enc_levels = 3;                         // spatial levels: frequencies 2^k pi, k < levels (max 4 cycles)
@@ -96,7 +98,7 @@ class Inr {
   const InrConfig& config() const { return cfg_; }
   // Whether both MLPs run on the fused kernels (InrConfig::fused_mlp, and the layers and the
   // device's buffer range allow it).
-  bool fused() const { return motion_.fused && object_.fused; }
+  bool fused() const { return (!cfg_.motion || motion_.fused) && object_.fused; }
 
   // For the gradient checks: the mean squared error over `frames`, its gradient with respect
   // to every parameter (accumulated in frame order into the gradient buffer), and the
