@@ -14,5 +14,6 @@ void add_eval(CLI::App& app, int& exit_code);
 void add_simulate(CLI::App& app, int& exit_code);
 void add_reconstruct(CLI::App& app, int& exit_code);
 void add_montage(CLI::App& app, int& exit_code);
+void add_plan(CLI::App& app, int& exit_code);
 
 }  // namespace stinr::cli

@@ -1,0 +1,202 @@
+#include "plan/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+
+namespace stinr {
+namespace {
+
+constexpr double kChi2Median = 0.454936;  // median of chi-square with 1 degree of freedom
+
+double median(std::vector<double>& v) {
+  if (v.empty()) return 0;
+  const size_t m = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + long(m), v.end());
+  return v[m];
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const size_t k = std::min(v.size() - 1, size_t(q * double(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + long(k), v.end());
+  return v[k];
+}
+
+int pow2_floor(double v) {
+  int p = 1;
+  while (double(p) * 2 <= v) p *= 2;
+  return p;
+}
+
+}  // namespace
+
+NoiseStats measure_noise(const Video& meas) {
+  const Shape& s = meas.shape;
+  NoiseStats st;
+  // The temporal mean, and the brightness below which blocks are left out (dark blocks carry
+  // little signal and few photons: their ratio is dominated by quantisation and background).
+  std::vector<double> mean(size_t(s.channels) * s.plane(), 0.0);
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < mean.size(); ++i) mean[i] += meas.plane(f, 0)[i] / double(s.frames);
+  const double peak = percentile(mean, 0.999);
+  if (!(peak > 0)) bad_input("the measurements are zero or negative everywhere: no noise level to estimate");
+  const double floor = 0.05 * peak;
+  // Spatial: the Haar diagonal detail of each 2x2 block.
+  std::vector<double> r;
+  double hh_sum = 0, m_sum = 0;  // for the ratio-of-sums gain (unbiased at low counts)
+  for (int f = 0; f < s.frames; ++f)
+    for (int c = 0; c < s.channels; ++c) {
+      const float* p = meas.plane(f, c);
+      for (int y = 0; y + 1 < s.height; y += 2)
+        for (int x = 0; x + 1 < s.width; x += 2) {
+          const double a = p[size_t(y) * s.width + x], b = p[size_t(y) * s.width + x + 1];
+          const double cc = p[size_t(y + 1) * s.width + x], d = p[size_t(y + 1) * s.width + x + 1];
+          const double m = (a + b + cc + d) / 4, hh = (a - b - cc + d) / 2;
+          if (m > floor) r.push_back(hh * hh / m), hh_sum += hh * hh, m_sum += m;
+        }
+    }
+  st.gain_spatial = median(r) / kChi2Median;
+  // Temporal: consecutive frame differences.
+  if (s.frames > 1) {
+    r.clear();
+    double d_sum = 0, dm_sum = 0;
+    const size_t n = size_t(s.channels) * s.plane();
+    for (int f = 0; f + 1 < s.frames; ++f) {
+      const float* p = meas.plane(f, 0);
+      const float* q = meas.plane(f + 1, 0);
+      for (size_t i = 0; i < n; ++i) {
+        const double m = 0.5 * (double(p[i]) + q[i]), d = double(q[i]) - p[i];
+        if (m > floor) r.push_back(d * d / (2 * m)), d_sum += d * d, dm_sum += 2 * m;
+      }
+    }
+    st.gain_temporal = median(r) / kChi2Median;
+    // Frame-to-frame change against the spatial noise estimate, both as ratios of sums: 1 for
+    // noise alone, more when consecutive frames differ (fast or oscillating motion, which the
+    // thirds below average away).
+    if (hh_sum > 0 && m_sum > 0 && dm_sum > 0) st.pair_ratio = (d_sum / dm_sum) / (hh_sum / m_sum);
+    st.gain = st.gain_spatial > 0 ? std::min(st.gain_spatial, st.gain_temporal) : st.gain_temporal;
+    // Motion: the mean of the first third of the frames against that of the last third (slow
+    // motion adds up while the noise averages down), against what the noise alone gives, from
+    // the spread of the frames inside each third: no noise model needed, and motion inside a
+    // third only raises the reference (a conservative test).
+    const int k = std::max(1, s.frames / 3);
+    double diff_energy = 0, noise_energy = 0;
+    for (size_t i = 0; i < n; ++i) {
+      double a = 0, b = 0;
+      for (int f = 0; f < k; ++f) a += meas.plane(f, 0)[i];
+      for (int f = s.frames - k; f < s.frames; ++f) b += meas.plane(f, 0)[i];
+      a /= k, b /= k;
+      diff_energy += (a - b) * (a - b);
+      if (k > 1) {
+        double va = 0, vb = 0;
+        for (int f = 0; f < k; ++f) va += std::pow(meas.plane(f, 0)[i] - a, 2);
+        for (int f = s.frames - k; f < s.frames; ++f) vb += std::pow(meas.plane(f, 0)[i] - b, 2);
+        noise_energy += (va + vb) / (k - 1) / k;
+      } else {  // one frame per third: the noise model's 2 g mean
+        noise_energy += st.gain * std::max(0.5 * (a + b), 0.0) * 2.0;
+      }
+    }
+    st.motion_ratio = noise_energy > 0 ? diff_energy / noise_energy : 0;
+  } else {
+    st.gain = st.gain_spatial;
+  }
+  // The brightest pixel of a frame: the median over frames of each frame's 99.9th percentile of
+  // 2x2 block means (the temporal mean would dim what moves; blocks halve the noise).
+  std::vector<double> peaks;
+  for (int f = 0; f < s.frames; ++f) {
+    std::vector<double> blocks;
+    for (int c = 0; c < s.channels; ++c) {
+      const float* q = meas.plane(f, c);
+      for (int y = 0; y + 1 < s.height; y += 2)
+        for (int x = 0; x + 1 < s.width; x += 2)
+          blocks.push_back(0.25 * (double(q[size_t(y) * s.width + x]) + q[size_t(y) * s.width + x + 1] +
+                                   q[size_t(y + 1) * s.width + x] + q[size_t(y + 1) * s.width + x + 1]));
+    }
+    peaks.push_back(percentile(std::move(blocks), 0.999));
+  }
+  st.photons = st.gain > 0 ? median(peaks) / st.gain : 0;
+  return st;
+}
+
+Plan make_plan(const Video& meas) {
+  const Shape& s = meas.shape;
+  Plan p;
+  p.noise = measure_noise(meas);
+  const NoiseStats& n = p.noise;
+  p.channels = s.channels;
+  p.reasons.push_back(std::string(s.channels == 3 ? "RGB" : "mono") + " measurements: " + std::to_string(s.channels) +
+                      " output channel(s)");
+  // Motion: only where the frames differ by more than their noise.
+  if (s.frames < 2) {
+    p.motion = false;
+    p.reasons.push_back("one frame: no motion to model");
+  } else {
+    const bool slow = n.motion_ratio > kMotionRatio, fast = n.pair_ratio > kPairRatio;
+    p.motion = slow || fast;
+    p.reasons.push_back("the first and last thirds of the frames differ by " + num(n.motion_ratio, 3) +
+                        "x the energy their noise alone gives (motion above " + num(kMotionRatio, 3) +
+                        "), consecutive frames by " + num(n.pair_ratio, 3) + "x (above " + num(kPairRatio, 3) + "): " +
+                        (p.motion ? "moving, a Motion MLP of 2 x 32" : "static, no Motion MLP and one object from every frame"));
+  }
+  // Noise: photons per frame, and per object when the frames are fitted together.
+  const double per_object = n.photons * s.frames;
+  p.reasons.push_back("about " + num(n.photons, 3) + " photons at the brightest pixel of a frame (noise gain " +
+                      num(n.gain, 3) + " per photon), " + num(per_object, 3) + " over the " + std::to_string(s.frames) +
+                      " frames");
+  // The encoding's highest frequency: finer detail only where the photons resolve it, and never
+  // above a quarter of the smaller side (4 pixels per cycle).
+  const int side_cap = pow2_floor(std::min(s.height, s.width) / 4.0);
+  const int by_noise = per_object < 500 ? 4 : per_object < 5000 ? 8 : 16;
+  p.enc_max_freq = std::max(1, std::min(by_noise, side_cap));
+  p.reasons.push_back("encoding up to " + std::to_string(p.enc_max_freq) + " cycles across the image (" +
+                      std::to_string(by_noise) + " for " + num(per_object, 3) + " photons per object" +
+                      (side_cap < by_noise ? ", capped at a quarter of the smaller side, " + std::to_string(side_cap) : "") + ")");
+  p.object_depth = 4;
+  p.object_width = p.enc_max_freq >= 16 ? 128 : 64;
+  p.reasons.push_back("Object MLP " + std::to_string(p.object_depth) + " x " + std::to_string(p.object_width) +
+                      (p.object_width > 64 ? " (fine detail to represent)" : " (what the noise resolves)"));
+  p.window = std::min(s.frames, 25);
+  p.reasons.push_back(std::to_string(p.window) + " frame(s) reconstructed together" +
+                      (s.frames > 25 ? " (windows of 25, the paper's longest)" : " (all of them)"));
+  // The solver: the INR only where it measured best (docs/inr.md): a static scene is one
+  // object, best fitted from the mean of all frames; bright frames resolve the scene alone.
+  auto tv_for = [](double photons) {
+    return float(std::clamp(kTvScale * std::pow(std::max(photons, 1e-3), -kTvPower), 1e-6, 1e-1));
+  };
+  if (!p.motion) {
+    p.solver = "fista-avg";
+    p.tv = tv_for(per_object);
+    p.reasons.push_back("solver: one object from the mean of all frames (FISTA-TV, weight " + num(p.tv, 3) + " for " +
+                        num(per_object, 3) + " photons), the answer for a static scene");
+  } else if (n.photons >= kFramePhotons) {
+    p.solver = "fista";
+    p.tv = tv_for(n.photons);
+    p.reasons.push_back("solver: frame by frame (FISTA-TV, weight " + num(p.tv, 3) + "): " + num(n.photons, 3) +
+                        " photons per frame (at least " + num(kFramePhotons, 3) + ") resolve each frame alone");
+  } else {
+    p.solver = "inr";
+    p.reasons.push_back("solver: the space-time INR: moving, and " + num(n.photons, 3) + " photons per frame (below " +
+                        num(kFramePhotons, 3) + ") are too few for each frame alone");
+  }
+  p.frames_per_step = std::min(2, s.frames);
+  p.max_steps = 3000;
+  p.reasons.push_back(std::to_string(p.max_steps) + " steps with the learning rates decaying to a tenth (--patience N stops at a "
+                      "loss plateau instead: measured worse)");
+  return p;
+}
+
+InrConfig plan_config(const Plan& p) {
+  InrConfig c = inr_preset("small");
+  c.motion = p.motion;
+  c.motion_depth = p.motion_depth, c.motion_width = p.motion_width;
+  c.object_depth = p.object_depth, c.object_width = p.object_width;
+  c.enc_levels = int(std::lround(std::log2(double(p.enc_max_freq)))) + 1;
+  c.frames_per_step = p.frames_per_step;
+  c.iterations = p.max_steps;
+  return c;
+}
+
+}  // namespace stinr

@@ -1,0 +1,75 @@
+#pragma once
+// The scene model a video needs, chosen from the measurements themselves (`stinr plan`,
+// `reconstruct --preset auto`): no I/O, a pure function of the data, with the evidence for
+// every choice in words.
+//
+// Noise: a DiffuserCam frame is Poisson photon counts times an unknown gain g, so its variance
+// is g times its mean. Two estimates of g, each the true gain plus what the signal adds:
+//   spatial   the finest Haar diagonal detail of 2x2 blocks, (a - b - c + d) / 2, whose square
+//             has mean g * mean(block) for noise alone;
+//   temporal  the difference of consecutive frames, whose square has mean 2 g * mean.
+// Each is a median over bright blocks of detail^2 / (g-free expectation), divided by the median
+// of chi-square with one degree of freedom (0.4549); signal only raises either, so the smaller
+// is the estimate. Photons per frame = the brightest mean (99.9th percentile) / g.
+// Motion: the energy of the difference between the mean of the first third of the frames and
+// that of the last third, against what their noise alone gives, estimated from the spread of
+// the frames inside each third (the noise model's 2 g mean when a third is one frame); a scene
+// is moving when the ratio is above kMotionRatio.
+#include <string>
+#include <vector>
+
+#include "core/video.hpp"
+#include "inr/inr.hpp"
+
+namespace stinr {
+
+struct NoiseStats {
+  double gain = 0;             // data units per photon (the smaller estimate)
+  double gain_spatial = 0, gain_temporal = 0;  // 0 when not available (one frame)
+  double photons = 0;          // photons at the brightest pixel of a frame
+  double pair_ratio = 0;       // consecutive-frame change / the spatial noise estimate (1: static)
+  double motion_ratio = 0;     // first-vs-last-third difference energy / the noise's (1: static); 0 for one frame
+};
+
+// `meas`: frames x channels x H x W in any units (linear in photons, background removed).
+NoiseStats measure_noise(const Video& meas);
+
+// Motion is a thirds ratio above kMotionRatio (slow drift) or a consecutive-frame ratio above
+// kPairRatio (fast or oscillating motion, which averages out over a third). Measured on the
+// built-in scenes at 10-1000 photons (docs/inr.md): static scenes 0.99-1.02 and 0.93-1.01.
+constexpr double kMotionRatio = 1.3;
+constexpr double kPairRatio = 1.05;
+
+// Photons at a frame's brightest pixel above which each frame alone resolves the scene: the plan
+// then reconstructs frame by frame (FISTA-TV): on the built-in scenes the INR led FISTA-TV at
+// 10-50 photons and trailed it on all three moving scenes at 200 and 1000 (docs/inr.md).
+constexpr double kFramePhotons = 100;
+constexpr double kTvScale = 0.017, kTvPower = 0.75;
+
+struct Plan {
+  // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-avg" (static:
+  // one object, FISTA-TV on the mean of every frame), "fista" (moving, bright: frame by frame).
+  std::string solver = "inr";
+  // FISTA-TV's weight for the "fista" and "fista-avg" solvers, from the photons each
+  // reconstruction sees (kTvScale * photons^-kTvPower: fitted to the best of five weights on the
+  // built-in scenes at 10, 50 and 1000 photons, docs/inr.md).
+  float tv = 3e-4f;
+  bool motion = true;
+  int channels = 1;
+  int window = 1;              // frames reconstructed together
+  int enc_max_freq = 4;        // cycles across the image at the highest level
+  int object_depth = 4, object_width = 64;
+  int motion_depth = 2, motion_width = 32;  // unused when !motion
+  int max_steps = 1000;        // the schedule's length (--patience can stop it earlier)
+  int frames_per_step = 2;
+  NoiseStats noise;
+  std::vector<std::string> reasons;
+};
+
+// The plan for these measurements (frames x channels x H x W).
+Plan make_plan(const Video& meas);
+
+// The INR configuration of a plan (the `small` preset's rates and schedules otherwise).
+InrConfig plan_config(const Plan& p);
+
+}  // namespace stinr

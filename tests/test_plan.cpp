@@ -1,0 +1,107 @@
+// The plan (src/plan): its noise estimate recovers the photon level of Poisson frames, and its
+// choices change with the data: static vs moving, mono vs RGB, 10 vs 1000 photons, size.
+#include <cmath>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "helpers.hpp"
+#include "plan/plan.hpp"
+#include "sim/noise.hpp"
+
+using namespace stinr;
+
+namespace {
+
+// F frames of a smooth caustic-like pattern (a sum of cosines) whose brightest value is
+// `photons`, shifted by `shift` pixels per frame, as Poisson counts times a gain of 7.
+Video frames(int F, int C, int H, int W, double photons, double shift, uint64_t seed) {
+  Video v(Shape{F, C, H, W});
+  Rng rng(seed);
+  for (int f = 0; f < F; ++f)
+    for (int c = 0; c < C; ++c)
+      for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+          const double u = x + shift * f;
+          const double clean = 0.55 + 0.25 * std::cos(0.31 * u + 0.2 * c) * std::cos(0.23 * y) + 0.2 * std::cos(0.07 * (u + y));
+          v.at(f, c, y, x) = float(7.0 * double(poisson(rng, photons * clean)));
+        }
+  return v;
+}
+
+bool has(const Plan& p, const std::string& s) {
+  for (const auto& r : p.reasons)
+    if (r.find(s) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("the plan's noise estimate recovers the photon level of Poisson frames") {
+  for (double photons : {10.0, 50.0, 1000.0}) {
+    CAPTURE(photons);
+    const NoiseStats n = measure_noise(frames(12, 1, 64, 64, photons, 0, 3));
+    CHECK(n.gain == doctest::Approx(7.0).epsilon(0.3));     // the gain of 7 per photon
+    CHECK(n.photons == doctest::Approx(photons).epsilon(0.3));
+    CHECK(n.motion_ratio == doctest::Approx(1.0).epsilon(0.2));  // static: the noise alone
+  }
+  // One frame: the spatial estimate alone.
+  const NoiseStats one = measure_noise(frames(1, 1, 64, 64, 200, 0, 5));
+  CHECK(one.gain_temporal == 0);
+  CHECK(one.photons == doctest::Approx(200).epsilon(0.3));
+}
+
+TEST_CASE("the plan changes with the data: static vs moving, mono vs RGB, noise, size") {
+  const Plan still = make_plan(frames(12, 1, 64, 64, 1000, 0, 1));
+  const Plan moving = make_plan(frames(12, 1, 64, 64, 1000, 0.5, 1));
+  CHECK_FALSE(still.motion);
+  CHECK(has(still, "static"));
+  CHECK(moving.motion);
+  CHECK(moving.noise.motion_ratio > 10 * kMotionRatio);
+  CHECK(plan_config(still).motion == false);
+  CHECK(plan_config(moving).motion == true);
+  // The solver: a static scene's one object from the mean of its frames; bright moving frames
+  // alone; the INR for dim moving ones.
+  CHECK(still.solver == "fista-avg");
+  CHECK(moving.solver == "fista");
+  CHECK(make_plan(frames(12, 1, 64, 64, 50, 0.5, 1)).solver == "inr");
+  // Colour: the output channels follow the measurements.
+  CHECK(make_plan(frames(4, 3, 32, 32, 100, 0, 2)).channels == 3);
+  CHECK(still.channels == 1);
+  // Noise: fewer photons, a coarser encoding and no wider Object MLP.
+  const Plan dark = make_plan(frames(12, 1, 64, 64, 10, 0.5, 1));
+  CHECK(dark.enc_max_freq < moving.enc_max_freq);
+  CHECK(dark.object_width <= moving.object_width);
+  // Size: never finer than a quarter of the smaller side.
+  const Plan tiny = make_plan(frames(12, 1, 16, 24, 1000, 0.5, 1));
+  CHECK(tiny.enc_max_freq <= 4);
+  // One frame: nothing to move.
+  CHECK_FALSE(make_plan(frames(1, 1, 32, 32, 100, 0, 2)).motion);
+  // The window: every frame up to 25.
+  CHECK(moving.window == 12);
+  CHECK(make_plan(frames(40, 1, 16, 16, 100, 0.5, 1)).window == 25);
+}
+
+TEST_CASE("the plan refuses measurements with no signal") {
+  Video zero(Shape{3, 1, 16, 16});
+  CHECK_THROWS_AS(make_plan(zero), Error);
+}
+
+TEST_CASE("the plan at the photon extremes: 1 and 1e5 photons per frame") {
+  const Plan dim = make_plan(frames(12, 1, 48, 48, 1, 0.5, 4));
+  CHECK(std::isfinite(dim.noise.photons));
+  CHECK(dim.noise.photons > 0.3);
+  CHECK(dim.noise.photons < 3);
+  CHECK(dim.enc_max_freq == 4);  // the coarsest encoding for the fewest photons
+  // Bright and moving: signal dominates both noise estimates (the pattern's own fine detail, and
+  // its motion), so the photons are underestimated (about 1.7e4 here), but far above every
+  // threshold the plan uses: the same choices.
+  const Plan bright = make_plan(frames(12, 1, 48, 48, 1e5, 0.5, 4));
+  CHECK(bright.noise.photons > 1e4);
+  CHECK(bright.solver == "fista");
+  CHECK(bright.enc_max_freq == 8);  // a quarter of the 48-pixel side caps it
+  // Bright and still: consecutive frames differ by noise alone, so the estimate holds.
+  CHECK(make_plan(frames(12, 1, 48, 48, 1e5, 0, 4)).noise.photons == doctest::Approx(1e5).epsilon(0.3));
+  CHECK(bright.tv > 0);
+  CHECK(bright.tv < dim.tv + 1e-9f);
+}
