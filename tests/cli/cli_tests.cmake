@@ -86,6 +86,21 @@ stinr_cli_test(reconstruct_inr ARGS reconstruct --psf ${T}/sim/psf.png --meas ${
   --iters 20 --out ${T}/rec_inr --gt ${T}/sim/gt --metrics-json ${T}/rec_inr.json RC 0 CLEAN ${T}/rec_inr
   FILES "${T}/rec_inr/frame_002.png|${T}/rec_inr/trajectories.csv|${T}/rec_inr/trajectories.png|${T}/rec_inr.json"
   ERR "it 20/20" OUT "PSNR [0-9.]+ dB")
+# plan: the scene model from the data, with its evidence (the interface of the scene-model issue).
+stinr_cli_test(plan_json ARGS plan --psf ${T}/sim/psf.png --meas ${T}/sim/meas --json RC 0
+  OUT "\"solver\": \"(inr|fista|fista-avg)\",\n  \"motion\": (true|false),\n  \"channels\": 1,\n  \"window\": 3,\n  \"enc_max_freq\": [0-9]+,\n  \"object\": \\[.*\"motion_mlp\": .*\"max_steps\": [0-9]+,.*\"photons_estimate\": [0-9.]+,.*\"reasons\": \\[\n    \"mono")
+stinr_cli_test(plan_text ARGS plan --psf ${T}/sim/psf.png --meas ${T}/sim/meas RC 0 OUT "photons at the brightest pixel.*solver: ")
+stinr_cli_test(plan_missing ARGS plan --psf ${T}/missing.png --meas ${T}/sim/meas RC 2 ERR "missing.png: no such file")
+set_tests_properties(cli_plan_json cli_plan_text PROPERTIES FIXTURES_REQUIRED sim_hydra)
+# --preset auto (the default): the plan printed first and written to OUT/plan.json.
+stinr_cli_test(reconstruct_inr_auto ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --iters 30
+  --out ${T}/rec_auto --gt ${T}/sim/gt --metrics-json ${T}/rec_auto.json RC 0 CLEAN ${T}/rec_auto ERR "plan \\(--preset auto"
+  FILES "${T}/rec_auto/plan.json|${T}/rec_auto/frame_002.png|${T}/rec_auto.json")
+stinr_cli_test(reconstruct_inr_motion_off ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --iters 30
+  --motion off --out ${T}/rec_still RC 0 CLEAN ${T}/rec_still FILES "${T}/rec_still/plan.json|${T}/rec_still/trajectories.csv")
+stinr_cli_test(reconstruct_inr_bad_motion ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --motion maybe --out ${T}/rec_bad_motion RC 2 ERR "--motion 'maybe'" ABSENT ${T}/rec_bad_motion)
+set_tests_properties(cli_reconstruct_inr_auto cli_reconstruct_inr_motion_off cli_reconstruct_inr_bad_motion PROPERTIES FIXTURES_REQUIRED sim_hydra)
 stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge' does not exist" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr

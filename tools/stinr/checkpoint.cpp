@@ -16,7 +16,7 @@ namespace stinr::cli {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: the plateau test's state
 
 std::string hex(double v) {
   char b[64];
@@ -78,6 +78,7 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   text += "window_f0 " + std::to_string(c.window_f0) + "\nsteps_done " + std::to_string(c.steps_done) + "\n";
   text += "rollbacks " + std::to_string(c.rollbacks) + "\nbest_loss " + hex(c.best_loss) + "\n";
   text += "residual " + hex(c.residual) + "\n";
+  text += "plateau_best " + hex(c.plateau_best) + "\nplateau_step " + std::to_string(c.plateau_step) + "\n";
   text += "k " + std::to_string(s.k) + "\nshuffle_state " + std::to_string(s.shuffle_state) + "\n";
   text += "order_pos " + std::to_string(s.order_pos) + "\nlr_scale " + hex(s.lr_scale) + "\n";
   text += "order " + join(s.order) + "\nlast_batch " + join(s.last_batch) + "\n";
@@ -167,6 +168,7 @@ InrCheckpoint read_checkpoint(const std::string& out) {
     c.inputs_hash = u64("inputs_hash");
     c.window_f0 = int(i64("window_f0")), c.steps_done = int(i64("steps_done")), c.rollbacks = int(i64("rollbacks"));
     c.best_loss = dbl("best_loss"), c.residual = dbl("residual");
+    c.plateau_best = dbl("plateau_best"), c.plateau_step = int(i64("plateau_step"));
     InrState& s = c.state;
     s.k = int(i64("k")), s.shuffle_state = u64("shuffle_state"), s.order_pos = u64("order_pos");
     s.lr_scale = float(dbl("lr_scale"));

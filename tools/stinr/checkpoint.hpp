@@ -24,6 +24,8 @@ struct InrCheckpoint {
   int rollbacks = 0;
   double best_loss = 0;    // the divergence guard's best loss in this window (inf: none yet)
   double residual = 0;     // of the finished windows
+  double plateau_best = 0; // the plateau test's reference loss in this window (inf: none yet)
+  int plateau_step = 0;    // and the step it was set at
   InrState state;          // of the window being fitted, taken right after a guard check
   std::vector<float> rec;  // frames of the finished windows (frames x channels x H x W)
   std::vector<std::vector<float>> positions;  // per finished frame: tracked points (x, y)

@@ -25,6 +25,8 @@
 #include "result_check.hpp"
 #include "checkpoint.hpp"
 #include "interrupt.hpp"
+#include "plan/plan.hpp"
+#include "plan_json.hpp"
 
 namespace stinr::cli {
 
@@ -36,7 +38,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::optional<int> iters, window, downsample;
     std::optional<float> tv, lambda, mu1, mu2, mu3;
     InrSpec inr;
-    std::optional<std::string> preset;
+    std::optional<std::string> preset, motion;
+    std::optional<int> patience;
     std::optional<uint64_t> seed;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
@@ -51,7 +54,13 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--out", o->out, "Output folder for frame_000.png ... (new, empty, or one stinr made)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)");
   add_optional(cmd, "--iters", o->iters, "Iterations (fista, fista-avg, admm: default 200; inr: steps, default the preset's)");
-  add_optional(cmd, "--preset", o->preset, "inr: small (default: Motion 2x32, Object 4x64) | medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
+  add_optional(cmd, "--preset", o->preset,
+               "inr: auto (default: the model `stinr plan` chooses from the data) | small (Motion 2x32, Object 4x64) | "
+               "medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
+  add_optional(cmd, "--motion", o->motion, "inr: on | off: a Motion MLP, or one object for every frame (default the plan's: on for presets)");
+  add_optional(cmd, "--patience", o->patience,
+               "inr: stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many "
+               "steps, 0: never (the default)");
   InrSpec& s = o->inr;
   add_optional(cmd, "--frames-per-step", s.frames_per_step, "inr: frames per optimisation step, 1..frames (default the preset's)");
   add_optional(cmd, "--enc-max-freq", s.enc_max_freq, "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
@@ -95,9 +104,16 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--lr-object", bool(spec.lr_object)}, {"--lr-motion", bool(spec.lr_motion)}, {"--output", bool(spec.output)},
                                {"--coarse-to-fine", bool(spec.coarse_to_fine)}, {"--lr-decay", bool(spec.lr_decay)}, {"--ema", bool(spec.ema)},
                                {"--t-levels", bool(spec.t_levels)}, {"--motion-xy-levels", bool(spec.motion_xy_levels)},
-                               {"--preset", bool(o->preset)}, {"--seed", bool(o->seed)}, {"--checkpoint-every", bool(o->checkpoint_every)}})
+                               {"--preset", bool(o->preset)}, {"--seed", bool(o->seed)}, {"--checkpoint-every", bool(o->checkpoint_every)},
+                               {"--motion", bool(o->motion)}, {"--patience", bool(o->patience)}})
       refuse_unless(inr, given, flag, "--method inr");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
+    check_in("--patience", o->patience, {0, 1e9});
+    if (o->motion) {
+      if (*o->motion != "on" && *o->motion != "off")
+        bad_input("--motion '" + *o->motion + "'" + origin("--motion") + ": expected on or off");
+      spec.motion = *o->motion == "on";
+    }
     refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm and inr");
     refuse_unless(method == "fista" || method == "fista-avg" || method == "admm", bool(o->tv), "--tv", "fista, fista-avg and admm");
     refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
@@ -129,6 +145,15 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     }
     // 3. The data.
     DataPair d = load_pair(o->psf, o->meas, {bg, o->downsample.value_or(1)});
+    std::optional<Plan> plan;
+    if (inr && spec.preset == "auto") {  // the model from the data (stinr plan), printed first
+      plan = make_plan(d.meas);
+      spec.base = plan_config(*plan);
+      if (!o->window) spec.window = plan->window;
+      std::fprintf(stderr, "plan (--preset auto; `stinr plan` explains, options override):\n");
+      for (const auto& r : plan->reasons) std::fprintf(stderr, "  - %s\n", r.c_str());
+    }
+    spec.patience = o->patience.value_or(plan ? kAutoPatience : 0);
     if (inr) resolve_inr_config(spec, d.meas.shape.frames);  // frames per step against the video's length
     Video gt;
     if (!o->gt.empty()) {
@@ -140,6 +165,11 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     const float ymax = max_value(d.meas);
     if (!(ymax > 0)) bad_input(o->meas + ": the measurements are all zero (after background subtraction?)");
     for (float& v : d.meas.data) v /= ymax;
+    if (plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
+      double mean = 0;
+      for (float v : d.meas.data) mean += std::max(double(v), 0.0);
+      spec.noise_floor = plan->noise.gain / ymax * mean / double(std::max<size_t>(1, d.meas.data.size()));
+    }
 
     // The inputs' hash ties a checkpoint to the data it was made from.
     const uint64_t hash = inr ? hash_inputs(inputs) : 0;
@@ -159,7 +189,14 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     Backend& be = *ob.backend;
     BaselineResult r;
     InrResult ir;
-    if (inr) {
+    // The plan's solver (src/plan): the INR where it measured best; a static scene's one object
+    // from the mean of every frame; bright frames frame by frame. --motion forces the INR.
+    const std::string solver = plan && !spec.motion ? plan->solver : std::string("inr");
+    const bool inr_model = inr && solver == "inr";
+    if (inr && !inr_model)
+      std::fprintf(stderr, "plan: reconstructing with %s (%s); --motion on|off runs the INR instead\n", solver.c_str(),
+                   solver == "fista-avg" ? "one object from the mean of all frames" : "frame by frame");
+    if (inr_model) {
       InrHooks hooks;
       const std::vector<std::string> args = original_args();
       hooks.checkpoint = [&](InrCheckpoint c) {
@@ -196,12 +233,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       r.residual = ir.residual;
     } else {
       BaselineSpec bs;
-      bs.method = method;
+      bs.method = inr ? solver : method;
       bs.iters = o->iters.value_or(200);
-      bs.tv = o->tv.value_or(-1);
+      bs.tv = o->tv.value_or(inr ? plan->tv : -1.f);
       bs.lambda = o->lambda.value_or(-1);
       bs.mu1 = o->mu1.value_or(1e-6f), bs.mu2 = o->mu2.value_or(1e-5f), bs.mu3 = o->mu3.value_or(4e-5f);
-      bs.window = spec.window;
+      bs.window = inr && solver == "fista-avg" ? 0 : spec.window;
       bs.interrupt = &interrupt_flag();
       const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the method runs
       try {
@@ -231,8 +268,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       }
     }
     // 5. A result that is no reconstruction is a failure (exit 3), never written as one.
-    check_result(method, r.rec, r.residual, inr ? zero_residual(d.meas) : r.zero_residual);
-    if (inr) check_trajectories(ir);
+    check_result(method, r.rec, r.residual, inr_model ? zero_residual(d.meas) : r.zero_residual);
+    if (inr_model) check_trajectories(ir);
     // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
     // clipped at 0 when written; the scale maps the largest value to full scale.
     float xmax = 0;
@@ -246,14 +283,17 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     m.set("frames", d.meas.shape.frames);
     if (method == "wiener") m.set("lambda", double(r.lambda));
     else if (!inr) m.set("tv", double(r.tv));
-    if (inr) {
+    if (inr && !inr_model) m.set("preset", "auto").set("solver", solver).set("plan", plan_json(*plan));
+    if (inr_model) {
       const InrConfig& c = ir.config;
       m.set("preset", spec.preset).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
       m.set("frames_per_step", c.frames_per_step).set("enc_levels", c.enc_levels).set("enc_max_freq", 1 << std::max(0, c.enc_levels - 1));
       m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
       m.set("lr_decay", double(c.lr_decay)).set("ema", double(c.ema)).set("motion_xy_levels", c.motion_xy_levels);
       m.set("inr_output_scale", double(c.output_scale)).set("seed", double(spec.seed)).set("loss", ir.final_loss);
-      m.set("rollbacks", ir.rollbacks);
+      m.set("rollbacks", ir.rollbacks).set("steps", ir.steps).set("early_stops", ir.early_stops).set("motion", c.motion);
+      m.set("object", std::to_string(c.object_depth) + "x" + std::to_string(c.object_width));
+      if (plan) m.set("plan", plan_json(*plan));
     }
     if (method == "admm") m.set("mu1", double(o->mu1.value_or(1e-6f))).set("mu2", double(o->mu2.value_or(1e-5f))).set("mu3", double(o->mu3.value_or(4e-5f)));
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
@@ -271,12 +311,13 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     marker.set("made_by", "stinr reconstruct").set("method", method).set("psf", o->psf).set("meas", o->meas);
     publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
       write_frames(tmp, r.rec, 16, out_scale);
-      if (inr) {
+      if (plan) write_text(tmp + "/plan.json", plan_json(*plan).dump() + "\n");
+      if (inr_model) {
         write_trajectories(tmp, ir);
         write_floats(tmp + "/parameters.f32", ir.parameter_values);
       }
     });
-    if (inr) {  // the run is complete: its checkpoint is no longer needed
+    if (inr_model) {  // the run is complete: its checkpoint is no longer needed
       std::error_code ec;
       std::filesystem::remove_all(checkpoint_dir(out.path), ec);
     }

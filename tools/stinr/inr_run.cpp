@@ -33,7 +33,9 @@ float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
 }  // namespace
 
 InrConfig resolve_inr_config(const InrSpec& spec, int frames) {
-  InrConfig cfg = inr_preset(spec.preset);
+  // auto before the data is read (options are checked first): the small preset stands in.
+  InrConfig cfg = spec.base ? *spec.base : inr_preset(spec.preset == "auto" ? "small" : spec.preset);
+  if (spec.motion) cfg.motion = *spec.motion;
   check_in("--iters", spec.iters, {1, 1e7});
   check_in("--frames-per-step", spec.frames_per_step, {1, double(std::max(1, frames))});
   check_in("--lr-object", spec.lr_object, {0, 1, true});
@@ -147,6 +149,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       last_checkpoint_it = inr.iteration();
     }
     InrState good = inr.state();
+    // The plateau test: the step at which the checked loss last fell by spec.plateau_tol.
+    double plateau_best = std::numeric_limits<double>::infinity();
+    int plateau_step = 0;
+    if (resume && f0 == start) plateau_best = resume->plateau_best, plateau_step = resume->plateau_step;
+    bool plateau = false;
     double last_loss = -1;  // of the last check, which is always the last step's
     std::unique_ptr<Progress> progress;
     if (spec.progress)
@@ -157,6 +164,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     auto checkpoint = [&](const InrState& st) {
       InrCheckpoint c;
       c.window_f0 = f0, c.steps_done = res.steps, c.rollbacks = res.rollbacks, c.best_loss = best;
+      c.plateau_best = plateau_best, c.plateau_step = plateau_step;
       c.residual = res.residual, c.state = st;
       c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
       c.positions.assign(res.positions.begin(), res.positions.begin() + f0);
@@ -194,6 +202,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
           best = std::min(best, loss);
           good = inr.state();
           last_loss = loss;
+          // The part of the loss the model can still remove: above the noise floor (a fit that
+          // reaches the floor has nothing left to gain).
+          const double excess = std::max(loss - spec.noise_floor, 0.0);
+          if (excess < plateau_best * (1 - spec.plateau_tol)) plateau_best = excess, plateau_step = it;
+          plateau = spec.patience > 0 && it - plateau_step >= spec.patience && !inr.done();
         }
         if (progress) progress->update(inr.iteration(), show ? loss : -1);
       } else if (progress) {
@@ -213,10 +226,18 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
         res.config = cfg;
         throw InrInterrupted{std::move(res), good.k, f0};
       }
+      if (plateau) {
+        ++res.early_stops;
+        if (progress) progress->update(it, last_loss);
+        std::fprintf(stderr, "inr: the loss%s has not fallen by %s%% since step %d: stopping at step %d of %d\n",
+                     spec.noise_floor > 0 ? " above the noise floor" : "", num(100 * spec.plateau_tol).c_str(), plateau_step, it,
+                     cfg.iterations);
+        break;
+      }
     }
     if (progress) progress->finish();
     res.final_loss = last_loss;
-    res.steps += cfg.iterations;
+    res.steps += inr.iteration();
     const Video r = inr.render();
     std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
     {  // the data term 1/2 ||A x - y||^2 of the rendered window, as the baselines report it

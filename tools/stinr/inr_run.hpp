@@ -16,16 +16,29 @@ namespace stinr::cli {
 
 // The INR's settings as the commands take them: each absent (the preset's) or given.
 struct InrSpec {
-  std::string preset = "small";  // the default: minutes on a CPU (docs/inr.md)
+  std::string preset = "auto";   // auto: the plan's model (src/plan), given as `base`
+  std::optional<InrConfig> base;  // the model to start from instead of a named preset (the plan's)
+  std::optional<bool> motion;     // override: a Motion MLP or none
   std::optional<int> iters, frames_per_step;
   std::optional<int> enc_max_freq;  // cycles across the image at the highest level, a power of 2
   std::optional<int> t_levels, motion_xy_levels;
   std::optional<float> lr_object, lr_motion, lr_decay, ema, coarse_to_fine;
   std::optional<std::string> output;  // sigmoid | relu | squareplus
   int window = 0;                     // frames reconstructed jointly (0 = all); longer videos slide
+  // Stop a window early when the checked loss's excess over the noise floor has not fallen by
+  // plateau_tol (relative) for `patience` steps (0: run every step). noise_floor: the loss a
+  // perfect fit leaves, the measurements' noise variance per value (the plan's gain x their
+  // mean; 0: unknown, the loss itself is tested).
+  int patience = 0;
+  double plateau_tol = 0.02;
+  double noise_floor = 0;
   uint64_t seed = 1;
   bool progress = true;
 };
+
+// --preset auto runs every step of its schedule by default (0): stopping at a plateau of the
+// loss above the noise floor measured 0.4-1.8 dB worse at 10-50 photons (docs/inr.md).
+constexpr int kAutoPatience = 0;
 
 // The smallest frame the INR takes (its tracked-point grid is 8 x 8).
 constexpr int kInrMinSide = 8;
@@ -40,6 +53,7 @@ struct InrResult {
   double residual = 0;  // 1/2 ||A x - y||^2 over every frame
   size_t parameters = 0;
   int steps = 0, windows = 0;
+  int early_stops = 0;                        // windows that stopped at a loss plateau
   InrConfig config;                           // of the last window
   int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)
   std::vector<float> parameter_values;        // of the last window: Motion MLP then Object MLP
