@@ -76,7 +76,7 @@ for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "-
 done
 printf '[reconstruct]\nlr-object = -1\n' >neg.toml
 expect 2 "from the config file neg.toml" $S --config neg.toml $R --method inr --out bad
-for a in "--lr-object 0.1" "--preset small" "--ema 0.5" "--seed 3" "--checkpoint-every 5"; do
+for a in "--lr-object 0.1" "--preset small" "--ema 0.5" "--seed 3" "--checkpoint-every 5" "--motion on" "--patience 10"; do
   expect 2 "applies to --method inr only" $S $R --method fista --out bad $a
 done
 expect 2 "applies to --method admm only" $S $R --method fista --out bad --mu1 1e-6
@@ -161,6 +161,16 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   elif [ $rc = 0 ]; then echo "note: $dev run finished before SIGINT"
   else bad "$dev: SIGINT gave exit $rc"; fi
 done
+# --preset auto (the plan) resumes bit-identically too: the plan is made again from the same data.
+C="$S $R --method inr --motion on --iters 300 --device cpu"  # the sim is bright: force the INR
+$C --out autofull >/dev/null 2>&1 || bad "auto: uninterrupted run failed"
+$C --checkpoint-every 20 --out autokill >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do [ -f autokill.checkpoint/state.txt ] && break; sleep 0.05; done
+kill -9 $pid 2>/dev/null
+wait $pid 2>/dev/null
+if [ -d autokill.checkpoint ]; then expect 0 "" $S reconstruct --resume autokill; else echo "note: auto run finished before the kill"; fi
+for f in autofull/*; do cmp -s "$f" "autokill/$(basename "$f")" && ok || bad "auto: $(basename "$f") differs after kill and resume"; done
 # SIGINT during a frame-by-frame method: the frames so far, marked partial, exit 130.
 $S $R --method fista --iters 100000 --window 1 --device cpu --out fint >/dev/null 2>err_fint.txt &
 pid=$!

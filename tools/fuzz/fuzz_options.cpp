@@ -1,7 +1,7 @@
 // libFuzzer target for option and config parsing: each input is a command line, one argument
 // per line, optionally followed by a line "%%config" and a config file's text, which is then
 // passed as --config. The subcommand is one of those that need input files (reconstruct, eval,
-// montage; forward and simulate run on built-in data without any), so a fuzzed command line is refused before any work: anything but
+// montage, plan; forward and simulate run on built-in data without any), so a fuzzed command line is refused before any work: anything but
 // exit 0 (help) or 2 (bad input or usage) is a finding, as is a crash. Built and run by
 // tools/fuzz/run.sh (-close_fd_mask=3 keeps the messages out of the log).
 #include <unistd.h>
@@ -27,9 +27,9 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  static const char* commands[] = {"reconstruct", "eval", "montage"};
+  static const char* commands[] = {"reconstruct", "eval", "montage", "plan"};
   const std::string text(reinterpret_cast<const char*>(data) + 1, size - 1);
-  std::vector<std::string> args{commands[data[0] % 3]};
+  std::vector<std::string> args{commands[data[0] % 4]};
   const size_t cut = text.find("%%config\n");
   const std::string line_part = text.substr(0, cut);
   for (size_t at = 0; at <= line_part.size() && args.size() < 32;) {

@@ -29,7 +29,7 @@ def loaders(d):
 
 
 def options(d):
-    # First byte: the subcommand (0 reconstruct, 1 eval, 2 montage); then one
+    # First byte: the subcommand (0 reconstruct, 1 eval, 2 montage, 3 plan); then one
     # argument per line; "%%config" starts a config file's text.
     seeds = [
         (0, ["--psf", "p.png", "--meas", "m", "--method", "inr", "--out", "o", "--preset", "small", "--lr-object", "1e-3",
@@ -45,6 +45,8 @@ def options(d):
         (1, [], "[eval]\ngt = \"t\"\nrec = \"r\"\n"),
         (2, ["--out", "m.png", "a.png", "b.npy", "--rows", "2"], None),
         (2, ["a.png"], "[montage]\nout = \"m.png\"\nrows = 1\n"),
+        (3, ["--psf", "p.png", "--meas", "m", "--bg", "corner", "--downsample", "2", "--json"], None),
+        (0, ["--psf", "p.png", "--meas", "m", "--method", "inr", "--out", "o", "--motion", "off", "--patience", "300"], None),
     ]
     for i, (cmd, args, cfg) in enumerate(seeds):
         text = "\n".join(args) + ("\n%%config\n" + cfg if cfg is not None else "")
