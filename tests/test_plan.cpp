@@ -105,3 +105,23 @@ TEST_CASE("the plan at the photon extremes: 1 and 1e5 photons per frame") {
   CHECK(bright.tv > 0);
   CHECK(bright.tv < dim.tv + 1e-9f);
 }
+
+TEST_CASE("the plan refuses what its solver cannot run, with what would fit") {
+  // Dim and moving needs the INR, which takes at most kInrMaxPixels a frame.
+  try {
+    make_plan(frames(3, 1, 600, 600, 20, 2, 7));
+    FAIL("600x600 should be refused");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::BadInput);
+    CHECK(std::string(e.what()).find("these are 600x600: --downsample 2 fits") != std::string::npos);
+  }
+  // And at least 8x8.
+  try {
+    make_plan(frames(12, 1, 6, 7, 20, 2, 7));
+    FAIL("6x7 should be refused");
+  } catch (const Error& e) {
+    CHECK(std::string(e.what()).find("needs frames of at least 8x8; these are 6x7") != std::string::npos);
+  }
+  // The same tiny frames, bright: frame-by-frame FISTA-TV runs on any size.
+  CHECK(make_plan(frames(12, 1, 6, 7, 5000, 2, 7)).solver == "fista");
+}

@@ -52,7 +52,7 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
 }
 
 namespace {
-constexpr uint32_t kMaxPoints = 65535u * 4u;  // the 2-D dispatch of the MLP kernels: 4 points per workgroup row
+constexpr uint32_t kMaxPoints = kInrMaxPixels;
 }
 
 Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg) : be_(be), cfg_(cfg) {

@@ -25,6 +25,10 @@
 
 namespace stinr {
 
+// The largest frame the INR takes: the 2-D dispatch of the MLP kernels (4 points per workgroup
+// row, 65535 rows).
+constexpr uint32_t kInrMaxPixels = 65535u * 4u;
+
 struct InrConfig {
   bool motion = true;                         // false: no Motion MLP, one object for every frame
                                               // (a static scene: the plan's choice, src/plan)

@@ -180,6 +180,19 @@ Plan make_plan(const Video& meas) {
     p.solver = "inr";
     p.reasons.push_back("solver: the space-time INR: moving, and " + num(n.photons, 3) + " photons per frame (below " +
                         num(kFramePhotons, 3) + ") are too few for each frame alone");
+    // What the INR cannot run is refused here, before any work, with what would fit.
+    const size_t pixels = size_t(s.height) * size_t(s.width);
+    if (pixels > kInrMaxPixels) {
+      int f = 2;
+      while (pixels / (size_t(f) * f) > kInrMaxPixels) f *= 2;
+      bad_input("the plan needs the INR (moving, " + num(n.photons, 3) + " photons per frame), which takes frames of at most " +
+                std::to_string(kInrMaxPixels) + " pixels; these are " + std::to_string(s.height) + "x" + std::to_string(s.width) +
+                ": --downsample " + std::to_string(f) + " fits");
+    }
+    if (s.height < kPlanMinSide || s.width < kPlanMinSide)
+      bad_input("the plan needs the INR (moving, " + num(n.photons, 3) + " photons per frame), which needs frames of at least " +
+                std::to_string(kPlanMinSide) + "x" + std::to_string(kPlanMinSide) + "; these are " + std::to_string(s.height) + "x" +
+                std::to_string(s.width));
   }
   p.frames_per_step = std::min(2, s.frames);
   p.max_steps = 3000;
