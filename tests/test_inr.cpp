@@ -28,6 +28,39 @@ Problem small_problem(int h, int w, int frames) {
   return p;
 }
 
+// The INR at random parameters (seeded): its analytic gradient over `frames` against central
+// differences in double of every `stride`-th parameter. Leaves the random parameters set.
+struct GradientCheck {
+  double err = 0, mx = 0;
+  int checked = 0, motion_checked = 0;
+};
+GradientCheck check_gradient(Inr& inr, uint64_t seed, const std::vector<int>& frames, size_t stride) {
+  std::vector<float> p = inr.parameter_values();
+  Rng rng(seed);
+  for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
+  inr.set_parameter_values(p);
+  inr.gradient(frames);
+  const std::vector<float> g = inr.gradient_values();
+  GradientCheck r;
+  for (size_t i = 0; i < p.size(); i += stride) {
+    const double h = 1e-3;
+    std::vector<float> q = p;
+    q[i] = float(p[i] + h);
+    inr.set_parameter_values(q);
+    const double lp = inr.batch_loss(frames);
+    q[i] = float(p[i] - h);
+    inr.set_parameter_values(q);
+    const double lm = inr.batch_loss(frames);
+    const double num = (lp - lm) / (double(float(p[i] + h)) - double(float(p[i] - h)));
+    r.err = std::max(r.err, std::fabs(num - g[i]));
+    r.mx = std::max(r.mx, std::fabs(num));
+    ++r.checked;
+    if (i < inr.motion_parameters()) ++r.motion_checked;
+  }
+  inr.set_parameter_values(p);
+  return r;
+}
+
 InrConfig tiny() {
   InrConfig c = inr_preset("tiny");
   c.motion_width = 8, c.object_width = 12, c.object_depth = 2, c.enc_levels = 3, c.t_levels = 2, c.motion_xy_levels = 1;
@@ -47,33 +80,11 @@ TEST_CASE("INR gradient matches finite differences of its loss on every backend"
     InrConfig cfg = tiny();
     cfg.fused_mlp = fused;
     Inr inr(*be, pr.psf, pr.meas, cfg);
-    // Random parameters everywhere (the Motion MLP's zero last layer would hide its gradient).
-    std::vector<float> p = inr.parameter_values();
-    Rng rng(5);
-    for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
-    inr.set_parameter_values(p);
-    const std::vector<int> frames = {2, 0};
-    inr.gradient(frames);
-    const std::vector<float> g = inr.gradient_values();
-    // Every 7th parameter, motion and object alike; central differences in double.
-    double err = 0, mx = 0;
-    int checked = 0, motion_checked = 0;
-    for (size_t i = 0; i < p.size(); i += 7) {
-      const double h = 1e-3;
-      std::vector<float> q = p;
-      q[i] = float(p[i] + h);
-      inr.set_parameter_values(q);
-      const double lp = inr.batch_loss(frames);
-      q[i] = float(p[i] - h);
-      inr.set_parameter_values(q);
-      const double lm = inr.batch_loss(frames);
-      const double num = (lp - lm) / (double(float(p[i] + h)) - double(float(p[i] - h)));
-      err = std::max(err, std::fabs(num - g[i]));
-      mx = std::max(mx, std::fabs(num));
-      ++checked;
-      if (i < inr.motion_parameters()) ++motion_checked;
-    }
-    inr.set_parameter_values(p);
+    // Random parameters everywhere (the Motion MLP's zero last layer would hide its gradient);
+    // every 7th parameter, motion and object alike.
+    const GradientCheck gc = check_gradient(inr, 5, {2, 0}, 7);
+    const double err = gc.err, mx = gc.mx;
+    const int checked = gc.checked, motion_checked = gc.motion_checked;
     CHECK(motion_checked > 10);
     CHECK(checked > 40);
     CHECK(mx > 0);
@@ -157,28 +168,8 @@ TEST_CASE("INR without a Motion MLP (a static scene): its gradient, no displacem
     cfg.fused_mlp = fused;
     Inr inr(*be, pr.psf, pr.meas, cfg);
     CHECK(inr.motion_parameters() == 0);
-    std::vector<float> p = inr.parameter_values();
-    Rng rng(6);
-    for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
-    inr.set_parameter_values(p);
-    const std::vector<int> frames = {1, 2};
-    inr.gradient(frames);
-    const std::vector<float> g = inr.gradient_values();
-    double err = 0, mx = 0;
-    for (size_t i = 0; i < p.size(); i += 5) {
-      const double h = 1e-3;
-      std::vector<float> q = p;
-      q[i] = float(p[i] + h);
-      inr.set_parameter_values(q);
-      const double lp = inr.batch_loss(frames);
-      q[i] = float(p[i] - h);
-      inr.set_parameter_values(q);
-      const double lm = inr.batch_loss(frames);
-      const double num = (lp - lm) / (double(float(p[i] + h)) - double(float(p[i] - h)));
-      err = std::max(err, std::fabs(num - g[i]));
-      mx = std::max(mx, std::fabs(num));
-    }
-    inr.set_parameter_values(p);
+    const GradientCheck gc = check_gradient(inr, 6, {1, 2}, 5);
+    const double err = gc.err, mx = gc.mx;
     CHECK(mx > 0);
     CHECK(err < 2e-2 * mx);
     // Every frame is the same object, and nothing moves.

@@ -28,6 +28,8 @@ namespace stinr {
 // The largest frame the INR takes: the 2-D dispatch of the MLP kernels (4 points per workgroup
 // row, 65535 rows).
 constexpr uint32_t kInrMaxPixels = 65535u * 4u;
+// The smallest frame side the INR's driver takes (its tracked-point grid is 8 x 8).
+constexpr int kInrMinSide = 8;
 
 struct InrConfig {
   bool motion = true;                         // false: no Motion MLP, one object for every frame

@@ -189,9 +189,9 @@ Plan make_plan(const Video& meas) {
                 std::to_string(kInrMaxPixels) + " pixels; these are " + std::to_string(s.height) + "x" + std::to_string(s.width) +
                 ": --downsample " + std::to_string(f) + " fits");
     }
-    if (s.height < kPlanMinSide || s.width < kPlanMinSide)
+    if (s.height < kInrMinSide || s.width < kInrMinSide)
       bad_input("the plan needs the INR (moving, " + num(n.photons, 3) + " photons per frame), which needs frames of at least " +
-                std::to_string(kPlanMinSide) + "x" + std::to_string(kPlanMinSide) + "; these are " + std::to_string(s.height) + "x" +
+                std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) + "; these are " + std::to_string(s.height) + "x" +
                 std::to_string(s.width));
   }
   p.frames_per_step = std::min(2, s.frames);

@@ -45,8 +45,6 @@ constexpr double kPairRatio = 1.05;
 // 10-50 photons and trailed it on all three moving scenes at 200 and 1000 (docs/inr.md).
 constexpr double kFramePhotons = 100;
 constexpr double kTvScale = 0.017, kTvPower = 0.75;
-// The smallest frame the INR takes (its tracked-point grid is 8 x 8).
-constexpr int kPlanMinSide = 8;
 
 struct Plan {
   // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-avg" (static:
@@ -70,7 +68,7 @@ struct Plan {
 
 // The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what
 // would fit, when the solver it needs cannot run on them (the INR on frames above kInrMaxPixels
-// or below kPlanMinSide a side).
+// or below kInrMinSide a side).
 Plan make_plan(const Video& meas);
 
 // The INR configuration of a plan (the `small` preset's rates and schedules otherwise).

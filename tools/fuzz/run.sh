@@ -28,13 +28,12 @@ for t in $targets; do
         "$src/io/tiff_read.cpp" "$src/io/npy.cpp" "$src/io/safe_output.cpp" "$src/core/video.cpp" -ltiff -lpng -o "$out/$t"
       /usr/bin/python3 "$root/tools/fuzz/seeds.py" loaders "$out/$t.seeds" ;;
     fuzz_options)
-      export obj="$out/obj"
-      rm -rf "$obj"
       [ -f "$build/bin/libstinr_core.so" ] || { echo "fuzz: $build/bin/libstinr_core.so not built"; exit 1; }
-      mkdir -p "$out/obj"
+      export obj="$out/obj"
+      rm -rf "$obj" && mkdir -p "$obj"
       ls "$root"/tools/stinr/*.cpp "$root/tools/fuzz/fuzz_options.cpp" | grep -v '/main\.cpp$' |
         xargs -P "$(nproc)" -I{} sh -c '"$@" -c "$0" -o "$obj/$(basename "$0" .cpp).o"' {} "${cxx[@]}" -I"$root/tools/stinr"
-      "${cxx[@]}" "$out"/obj/*.o -L"$build/bin" -lstinr_core -Wl,-rpath,"$build/bin" -ldl -o "$out/$t"
+      "${cxx[@]}" "$obj"/*.o -L"$build/bin" -lstinr_core -Wl,-rpath,"$build/bin" -ldl -o "$out/$t"
       /usr/bin/python3 "$root/tools/fuzz/seeds.py" options "$out/$t.seeds" ;;
     *) echo "fuzz: unknown target $t"; exit 2 ;;
   esac

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 
 #include "backend/select.hpp"
 #include "baselines.hpp"
@@ -29,6 +30,23 @@
 #include "plan_json.hpp"
 
 namespace stinr::cli {
+namespace {
+
+// The frames of an interrupted run, published like a result but marked partial (`progress`
+// adds how far it got to the marker), scaled to their largest finite value.
+void publish_partial(const OutputFolder& out, const Video& rec, const std::string& method,
+                     const std::function<void(Json&)>& progress) {
+  float pmax = 0;
+  for (float v : rec.data) pmax = std::isfinite(v) ? std::max(pmax, v) : pmax;
+  Json marker = Json::object();
+  marker.set("made_by", "stinr reconstruct").set("method", method).set("partial", true);
+  progress(marker);
+  publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
+    write_frames(tmp, rec, 16, pmax > 0 ? 1.f / pmax : 1.f);
+  });
+}
+
+}  // namespace
 
 void add_reconstruct(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("reconstruct", "Reconstruct frames from DiffuserCam measurements");
@@ -153,7 +171,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       std::fprintf(stderr, "plan (--preset auto; `stinr plan` explains, options override):\n");
       for (const auto& r : plan->reasons) std::fprintf(stderr, "  - %s\n", r.c_str());
     }
-    spec.patience = o->patience.value_or(plan ? kAutoPatience : 0);
+    spec.patience = o->patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
     if (inr) resolve_inr_config(spec, d.meas.shape.frames);  // frames per step against the video's length
     Video gt;
     if (!o->gt.empty()) {
@@ -189,6 +207,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     Backend& be = *ob.backend;
     BaselineResult r;
     InrResult ir;
+    BaselineSpec bs;  // the ADMM penalties default to the spec's (the tutorial's)
+    bs.mu1 = o->mu1.value_or(bs.mu1), bs.mu2 = o->mu2.value_or(bs.mu2), bs.mu3 = o->mu3.value_or(bs.mu3);
     // The plan's solver (src/plan): the INR where it measured best; a static scene's one object
     // from the mean of every frame; bright frames frame by frame. --motion forces the INR.
     const std::string solver = plan && !spec.motion ? plan->solver : std::string("inr");
@@ -211,15 +231,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       try {
         ir = run_inr(be, d.psf, d.meas, spec, hooks);
       } catch (InrInterrupted& stop) {
-        // The frames so far, published like a result but marked partial; then exit 130.
-        const InrResult& p = stop.partial;
-        float pmax = 0;
-        for (float v : p.rec.data) pmax = std::isfinite(v) ? std::max(pmax, v) : pmax;
-        Json marker = Json::object();
-        marker.set("made_by", "stinr reconstruct").set("method", method).set("partial", true).set("step", stop.step);
-        publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
-          write_frames(tmp, p.rec, 16, pmax > 0 ? 1.f / pmax : 1.f);
-        });
+        // The frames so far, marked partial; then exit 130.
+        publish_partial(out, stop.partial.rec, method, [&](Json& m) { m.set("step", stop.step); });
         throw Error(ErrorKind::Interrupted, "interrupted at step " + std::to_string(stop.step) + " of frames from " +
                                                 std::to_string(stop.window_f0) + (hooks.checkpoint ? "; the state is in " +
                                                 checkpoint_dir(out.path) + "/, continue with: stinr reconstruct --resume " +
@@ -232,30 +245,21 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       r.batches = ir.windows;
       r.residual = ir.residual;
     } else {
-      BaselineSpec bs;
       bs.method = inr ? solver : method;
       bs.iters = o->iters.value_or(200);
       bs.tv = o->tv.value_or(inr ? plan->tv : -1.f);
       bs.lambda = o->lambda.value_or(-1);
-      bs.mu1 = o->mu1.value_or(1e-6f), bs.mu2 = o->mu2.value_or(1e-5f), bs.mu3 = o->mu3.value_or(4e-5f);
       bs.window = inr && solver == "fista-avg" ? 0 : spec.window;
       bs.interrupt = &interrupt_flag();
       const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the method runs
       try {
         r = run_baseline(be, d.psf, d.meas, bs);
       } catch (BaselineInterrupted& stop) {
-        // The frames so far, published like a result but marked partial; then exit 130. The
-        // frame-by-frame methods keep no checkpoint: a rerun (--window to go in batches) redoes them.
-        const Video& rec = stop.partial.rec;
-        float pmax = 0;
-        for (float v : rec.data) pmax = std::isfinite(v) ? std::max(pmax, v) : pmax;
+        // The frames so far, marked partial; then exit 130. The frame-by-frame methods keep no
+        // checkpoint: a rerun (--window to go in batches) redoes them.
         const int F = d.meas.shape.frames;
-        Json marker = Json::object();
-        marker.set("made_by", "stinr reconstruct").set("method", method).set("partial", true);
-        marker.set("frames_complete", stop.frames_done).set("iteration", stop.iteration);
-        publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
-          write_frames(tmp, rec, 16, pmax > 0 ? 1.f / pmax : 1.f);
-        });
+        publish_partial(out, stop.partial.rec, method,
+                        [&](Json& m) { m.set("frames_complete", stop.frames_done).set("iteration", stop.iteration); });
         const std::string done = stop.frames_done > 0 ? "frames 0-" + std::to_string(stop.frames_done - 1) + " are complete"
                                                       : "no frame is complete";
         throw Error(ErrorKind::Interrupted,
@@ -295,7 +299,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("object", std::to_string(c.object_depth) + "x" + std::to_string(c.object_width));
       if (plan) m.set("plan", plan_json(*plan));
     }
-    if (method == "admm") m.set("mu1", double(o->mu1.value_or(1e-6f))).set("mu2", double(o->mu2.value_or(1e-5f))).set("mu3", double(o->mu3.value_or(4e-5f)));
+    if (method == "admm") m.set("mu1", double(bs.mu1)).set("mu2", double(bs.mu2)).set("mu3", double(bs.mu3));
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
     m.set("output_scale", double(out_scale)).set("measurement_scale", 1.0 / ymax).set("data_residual", r.residual);
     char quality[96] = "";

@@ -36,12 +36,6 @@ struct InrSpec {
   bool progress = true;
 };
 
-// --preset auto runs every step of its schedule by default (0): stopping at a plateau of the
-// loss above the noise floor measured 0.4-1.8 dB worse at 10-50 photons (docs/inr.md).
-constexpr int kAutoPatience = 0;
-
-// The smallest frame the INR takes (its tracked-point grid is 8 x 8).
-constexpr int kInrMinSide = 8;
 
 // The preset with every given setting checked and applied: BadInput names the option, the
 // value and the accepted range. `frames`: the video's length (frames_per_step <= frames).
