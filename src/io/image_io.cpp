@@ -101,6 +101,49 @@ void write_frames(const std::string& dir, const Video& v, int bits, float scale)
   }
 }
 
+namespace {
+std::string frame_name(const char* prefix, int f, int frames, const char* ext) {
+  const int digits = std::max(3, int(std::to_string(std::max(0, frames - 1)).size()));
+  std::string n = std::to_string(f);
+  n.insert(0, size_t(digits) - n.size(), '0');
+  return prefix + n + ext;
+}
+}  // namespace
+
+void write_motion(const std::string& dir, const Video& field) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) bad_input(dir + ": cannot create folder (" + ec.message() + ")");
+  for (int f = 0; f < field.shape.frames; ++f)
+    write_npy(dir + "/" + frame_name("motion_", f, field.shape.frames, ".npy"), field, f);
+}
+
+Video read_motion(const std::string& dir) {
+  std::error_code ec;
+  std::vector<std::string> files;
+  if (fs::is_directory(dir, ec))
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      const std::string name = e.path().filename().string();
+      if (e.is_regular_file() && name.rfind("motion_", 0) == 0 && lower_ext(name) == ".npy") files.push_back(e.path().string());
+    }
+  std::sort(files.begin(), files.end());
+  Video out;
+  for (const auto& f : files) {
+    Video v = io::read_npy(f, true);
+    check_finite(v, f);
+    if (out.data.empty()) {
+      out.shape = v.shape;
+      out.shape.frames = 0;
+    } else if (v.shape.height != out.shape.height || v.shape.width != out.shape.width) {
+      bad_input(f + ": motion field of " + std::to_string(v.shape.height) + "x" + std::to_string(v.shape.width) +
+                " differs from " + files.front() + "'s");
+    }
+    out.data.insert(out.data.end(), v.data.begin(), v.data.end());
+    out.shape.frames++;
+  }
+  return out;
+}
+
 void write_text(const std::string& path, const std::string& text) {
   check_replaceable_file(path);  // never over a symlink, FIFO or device
   const std::string tmp = path + ".part";

@@ -42,4 +42,14 @@ std::vector<std::string> list_frames(const std::string& dir);
 // write leaves nothing behind. Grey for 1 channel, RGB for 3.
 void write_png(const std::string& path, const Video& v, int frame, int bits, float scale);
 
+// One frame of `v` as a float32 .npy of shape (H, W) for one channel, (H, W, C) otherwise,
+// through a temporary file as write_text.
+void write_npy(const std::string& path, const Video& v, int frame);
+
+// Motion fields (inr/motion_field.hpp) as files: dir/motion_000.npy, ... one (H, W, 2) float32
+// per frame. read_motion gives frames x 2 x H x W, or an empty Video when dir holds none; a
+// file of another shape is refused, naming it.
+void write_motion(const std::string& dir, const Video& field);
+Video read_motion(const std::string& dir);
+
 }  // namespace stinr

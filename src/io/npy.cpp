@@ -9,11 +9,12 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/image_io.hpp"
 #include "io/readers.hpp"
 
 namespace stinr::io {
 
-Video read_npy(const std::string& path) {
+Video read_npy(const std::string& path, bool field) {
   std::ifstream f(path, std::ios::binary);
   if (!f) bad_input(path + ": cannot open");
   char magic[8];
@@ -67,7 +68,11 @@ Video read_npy(const std::string& path) {
   else bad_input(path + ": .npy dtype '" + descr + "' not supported (float32, float64, uint16, uint8)");
 
   Shape s;
-  if (shape.size() == 2) s = {1, 1, int(shape[0]), int(shape[1])};
+  if (field) {
+    if (shape.size() != 3 || shape[2] != 2)
+      bad_input(path + ": .npy shape '(" + dims + ")' is not a motion field: (H,W,2) expected (dx, dy per pixel)");
+    s = {1, 2, int(shape[0]), int(shape[1])};
+  } else if (shape.size() == 2) s = {1, 1, int(shape[0]), int(shape[1])};
   else if (shape.size() == 3 && (shape[2] == 1 || shape[2] == 3)) s = {1, int(shape[2]), int(shape[0]), int(shape[1])};
   else if (shape.size() == 3) s = {int(shape[0]), 1, int(shape[1]), int(shape[2])};
   else if (shape.size() == 4 && (shape[3] == 1 || shape[3] == 3)) s = {int(shape[0]), int(shape[3]), int(shape[1]), int(shape[2])};
@@ -107,3 +112,27 @@ Video read_npy(const std::string& path) {
 }
 
 }  // namespace stinr::io
+
+namespace stinr {
+
+void write_npy(const std::string& path, const Video& v, int frame) {
+  const Shape& s = v.shape;
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(s.height) + ", " +
+                       std::to_string(s.width) + (s.channels > 1 ? ", " + std::to_string(s.channels) : std::string()) + "), }";
+  // Magic, version 1.0, header length, header padded with spaces to a multiple of 64 bytes.
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string out = std::string("\x93NUMPY\x01\x00", 8);
+  out += char(header.size() & 0xff), out += char(header.size() >> 8);
+  out += header;
+  const size_t at = out.size();
+  out.resize(at + 4 * s.plane() * size_t(s.channels));
+  for (size_t p = 0; p < s.plane(); ++p)
+    for (int c = 0; c < s.channels; ++c) {
+      const float val = v.plane(frame, c)[p];
+      std::memcpy(&out[at + 4 * (p * size_t(s.channels) + size_t(c))], &val, 4);
+    }
+  write_text(path, out);
+}
+
+}  // namespace stinr

@@ -8,7 +8,8 @@ namespace stinr::io {
 
 Video read_png(const std::string& path);
 Video read_tiff(const std::string& path);
-Video read_npy(const std::string& path);
+// field: a motion field (H, W, 2), returned as 1 x 2 x H x W; otherwise the shapes read_image takes.
+Video read_npy(const std::string& path, bool field = false);
 
 // Refuses (BadInput) a header whose claim cannot be in the file, before anything that size is
 // allocated: `claim_bytes` of raw data must fit in the `file_bytes` after the header when

@@ -63,25 +63,32 @@ void for_pixels(const Canvas& cv, F&& f) {
     for (int x = 0; x < cv.w; ++x) f(y, x, P{(x + 0.5 - cv.w / 2.0) / s, (y + 0.5 - cv.h / 2.0) / s});
 }
 
-void hydra(Canvas& cv, double t, uint64_t seed) {
+// The hydra's tentacles at time t: each a polyline of 25 points from the body outwards.
+constexpr int kArms = 6, kArmSegs = 24;
+std::vector<std::vector<P>> hydra_arms(double t, uint64_t seed) {
   Rng rng(seed);
-  const Paint body{0.45, 0.75, 0.55, 0.75}, arm{0.55, 0.9, 0.6, 0.9};
-  const int n = 6, segs = 24;
-  std::vector<std::vector<P>> arms(n);
+  std::vector<std::vector<P>> arms(kArms);
   const P base{0.0, -0.06};
-  for (int j = 0; j < n; ++j) {
-    const double a0 = -M_PI / 2 + (j - (n - 1) / 2.0) * 0.42 + rng.uniform(-0.08f, 0.08f);
+  for (int j = 0; j < kArms; ++j) {
+    const double a0 = -M_PI / 2 + (j - (kArms - 1) / 2.0) * 0.42 + rng.uniform(-0.08f, 0.08f);
     const double phase = rng.uniform(0.f, 6.283f), L = 0.26 + 0.05 * rng.uniform();
     P q = base;
     arms[size_t(j)].push_back(q);
-    for (int k = 1; k <= segs; ++k) {
-      const double s = double(k) / segs;
+    for (int k = 1; k <= kArmSegs; ++k) {
+      const double s = double(k) / kArmSegs;
       // A wave travelling outwards along the tentacle, stronger towards the tip.
       const double a = a0 + 0.75 * s * std::sin(2 * M_PI * 1.2 * t + 5.0 * s + phase);
-      q = {q.x + L / segs * std::cos(a), q.y + L / segs * std::sin(a)};
+      q = {q.x + L / kArmSegs * std::cos(a), q.y + L / kArmSegs * std::sin(a)};
       arms[size_t(j)].push_back(q);
     }
   }
+  return arms;
+}
+double arm_taper(size_t k, size_t points) { return 0.017 - 0.009 * double(k) / double(points); }
+
+void hydra(Canvas& cv, double t, uint64_t seed) {
+  const Paint body{0.45, 0.75, 0.55, 0.75}, arm{0.55, 0.9, 0.6, 0.9};
+  const std::vector<std::vector<P>> arms = hydra_arms(t, seed);
   for_pixels(cv, [&](int y, int x, P p) {
     // Body: a capsule, brighter towards its top, with a faint ring texture.
     const double db = seg(p, {0.0, 0.28}, {0.0, -0.04}) - 0.055;
@@ -89,8 +96,7 @@ void hydra(Canvas& cv, double t, uint64_t seed) {
     for (const auto& a : arms) {
       double d = 1e9;
       for (size_t k = 0; k + 1 < a.size(); ++k) {
-        const double taper = 0.017 - 0.009 * double(k) / double(a.size());
-        d = std::min(d, seg(p, a[k], a[k + 1]) - taper);
+        d = std::min(d, seg(p, a[k], a[k + 1]) - arm_taper(k, a.size()));
       }
       cv.put(y, x, d, arm);
     }
@@ -124,6 +130,33 @@ void hand(Canvas& cv, double t) {
   });
 }
 
+// Where the scene point at p (time t) is at time 0, for the true motion fields.
+P cross_rot(P r, double from, double to) {  // r rotated by (to - from)
+  const double c = std::cos(to - from), s = std::sin(to - from);
+  return {c * r.x - s * r.y, s * r.x + c * r.y};
+}
+
+P hydra_to_first(P p, const std::vector<std::vector<P>>& arms, const std::vector<std::vector<P>>& arms0, double px) {
+  // The tentacle covering p (the nearest, within the one-pixel antialiasing), the segment and
+  // the offset from it; the same segment at time 0 carries the offset, turned with it. The body
+  // does not move.
+  double best = 1e9;
+  P out = p;
+  for (size_t j = 0; j < arms.size(); ++j)
+    for (size_t k = 0; k + 1 < arms[j].size(); ++k) {
+      const P a = arms[j][k], b = arms[j][k + 1], ab = b - a, ap = p - a;
+      const double u = std::clamp(dot(ap, ab) / std::max(1e-12, dot(ab, ab)), 0.0, 1.0);
+      const P r{ap.x - u * ab.x, ap.y - u * ab.y};
+      const double d = len(r) - arm_taper(k, arms[j].size());
+      if (d >= best || d >= 0.5 * px) continue;
+      best = d;
+      const P a0 = arms0[j][k], ab0 = arms0[j][k + 1] - a0;
+      const P r0 = cross_rot(r, std::atan2(ab.y, ab.x), std::atan2(ab0.y, ab0.x));
+      out = {a0.x + u * ab0.x + r0.x, a0.y + u * ab0.y + r0.y};
+    }
+  return out;
+}
+
 }  // namespace
 
 const std::vector<std::string>& scene_names() {
@@ -154,6 +187,36 @@ Video render_scene(const std::string& name, int frames, int channels, int height
     if (name == "hydra") hydra(cv, t, seed);
     else if (name == "duck") duck(cv, t);
     else hand(cv, t);
+  }
+  return v;
+}
+
+Video scene_motion(const std::string& name, int frames, int height, int width, uint64_t seed) {
+  render_scene(name, 1, 1, height, width, seed);  // the same checks on the name and size
+  Video v(Shape{frames, 2, height, width});
+  if (name == "static") return v;
+  const double sz = std::min(height, width), px = 1.0 / sz;
+  const auto arms0 = name == "hydra" ? hydra_arms(0.0, seed) : std::vector<std::vector<P>>{};
+  for (int f = 1; f < frames; ++f) {
+    const double t = double(f) / (frames - 1);
+    const auto arms = name == "hydra" ? hydra_arms(t, seed) : std::vector<std::vector<P>>{};
+    // The duck: scaled about the origin; the hand: rotated about its centre and shifted.
+    const double sc = 0.55 + 0.45 * t, sc0 = 0.55;
+    const double a = -0.35 + 0.7 * t, a0 = -0.35;
+    const P shift{-0.12 + 0.24 * t, 0.04 * std::sin(M_PI * t)}, shift0{-0.12, 0.0};
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const P p{(x + 0.5 - width / 2.0) / sz, (y + 0.5 - height / 2.0) / sz};
+        P p0 = p;
+        if (name == "hydra") p0 = hydra_to_first(p, arms, arms0, px);
+        else if (name == "duck") p0 = {p.x * sc0 / sc, p.y * sc0 / sc};
+        else {
+          const P r = cross_rot(p - shift, a, a0);
+          p0 = {r.x + shift0.x, r.y + shift0.y};
+        }
+        v.at(f, 0, y, x) = float((p0.x - p.x) * sz);
+        v.at(f, 1, y, x) = float((p0.y - p.y) * sz);
+      }
   }
   return v;
 }

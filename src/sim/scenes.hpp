@@ -21,4 +21,11 @@ const std::vector<std::string>& scene_names();
 // 3, or a size below 16 or above 4096. The seed varies the hydra's tentacles and the textures.
 Video render_scene(const std::string& name, int frames, int channels, int height, int width, uint64_t seed);
 
+// The true motion of a built-in scene, as a reference field relative to frame 0
+// (inr/motion_field.hpp): frames x 2 x H x W, where pixel p of frame f shows the point that
+// frame 0 shows at p + (dx, dy), in pixels. Frame 0 and the static scene are zero. The duck's
+// scaling and the hand's rigid motion continue over the background; the hydra's body and
+// background are zero, its tentacles carry their segments' motion. Same checks as render_scene.
+Video scene_motion(const std::string& name, int frames, int height, int width, uint64_t seed);
+
 }  // namespace stinr

@@ -55,7 +55,7 @@ stinr_cli_test(eval_needs_gt ARGS eval --rec ${T}/demo/scene.png RC 2)
 set_tests_properties(cli_eval_identity cli_eval_missing PROPERTIES FIXTURES_REQUIRED demo_pictures)
 # simulate: the interface, and bad input refused before anything is written.
 stinr_cli_test(simulate ARGS simulate --scene hydra --frames 3 --size 48 64 --photons 50 --seed 2 --out ${T}/sim RC 0
-  CLEAN ${T}/sim FILES "${T}/sim/gt/frame_000.png|${T}/sim/gt/frame_002.png|${T}/sim/meas/frame_002.png|${T}/sim/psf.png|${T}/sim/manifest.json")
+  CLEAN ${T}/sim FILES "${T}/sim/gt/frame_000.png|${T}/sim/gt/frame_002.png|${T}/sim/gt/motion_002.npy|${T}/sim/meas/frame_002.png|${T}/sim/psf.png|${T}/sim/manifest.json")
 stinr_cli_test(simulate_zero_photons ARGS simulate --scene hydra --frames 3 --size 48 64 --photons 0 --seed 2 --out ${T}/sim0
   RC 2 ERR "--photons 0" ABSENT "${T}/sim0|${T}/sim0.partial")
 stinr_cli_test(simulate_negative_photons ARGS simulate --scene hydra --frames 3 --size 48 64 --photons -5 --seed 2 --out ${T}/sim0
@@ -84,8 +84,13 @@ stinr_cli_test(reconstruct_wiener ARGS reconstruct --psf ${T}/sim/psf.png --meas
   FILES "${T}/rec_wiener/frame_002.png|${T}/rec_wiener.json" OUT "wiener, 3 frame")
 stinr_cli_test(reconstruct_inr ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
   --iters 20 --out ${T}/rec_inr --gt ${T}/sim/gt --metrics-json ${T}/rec_inr.json RC 0 CLEAN ${T}/rec_inr
-  FILES "${T}/rec_inr/frame_002.png|${T}/rec_inr/trajectories.csv|${T}/rec_inr/trajectories.png|${T}/rec_inr.json"
+  FILES "${T}/rec_inr/frame_002.png|${T}/rec_inr/trajectories.csv|${T}/rec_inr/trajectories.png|${T}/rec_inr/motion_002.npy|${T}/rec_inr.json"
   ERR "it 20/20" OUT "PSNR [0-9.]+ dB")
+set_tests_properties(cli_reconstruct_inr PROPERTIES FIXTURES_SETUP rec_inr)
+# eval: the motion's endpoint error on the object when both folders hold motion fields.
+stinr_cli_test(eval_motion ARGS eval --gt ${T}/sim/gt --rec ${T}/rec_inr --json RC 0
+  OUT "\"motion_epe_px\": [0-9.e+-]+,\n  \"motion_epe_zero_px\": [0-9.e+-]+")
+set_tests_properties(cli_eval_motion PROPERTIES FIXTURES_REQUIRED "sim_hydra;rec_inr")
 # plan: the scene model from the data, with its evidence (the interface of the scene-model issue).
 stinr_cli_test(plan_json ARGS plan --psf ${T}/sim/psf.png --meas ${T}/sim/meas --json RC 0
   OUT "\"solver\": \"(inr|fista|fista-avg)\",\n  \"motion\": (true|false),\n  \"channels\": 1,\n  \"window\": 3,\n  \"enc_max_freq\": [0-9]+,\n  \"object\": \\[.*\"motion_mlp\": .*\"max_steps\": [0-9]+,.*\"photons_estimate\": [0-9.]+,.*\"reasons\": \\[\n    \"mono")

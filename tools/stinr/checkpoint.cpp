@@ -16,7 +16,7 @@ namespace stinr::cli {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kVersion = 2;  // 2: the plateau test's state
+constexpr int kVersion = 3;  // 2: the plateau test's state; 3: dense motion fields
 
 std::string hex(double v) {
   char b[64];
@@ -83,11 +83,9 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   text += "order_pos " + std::to_string(s.order_pos) + "\nlr_scale " + hex(s.lr_scale) + "\n";
   text += "order " + join(s.order) + "\nlast_batch " + join(s.last_batch) + "\n";
   text += "params " + std::to_string(s.params.size()) + "\nema " + std::to_string(s.ema.size()) + "\n";
-  text += "rec " + std::to_string(c.rec.size()) + "\npositions " + std::to_string(c.positions.size()) + "\n";
-  text += "points " + std::to_string(c.positions.empty() ? 0 : c.positions[0].size()) + "\n";
+  text += "rec " + std::to_string(c.rec.size()) + "\nmotion " + std::to_string(c.motion.size()) + "\n";
   std::vector<float> a;
-  put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec);
-  for (const auto& p : c.positions) put(a, p);
+  put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec), put(a, c.motion);
   std::string argl;
   for (const std::string& x : args) argl += x + "\n";
   const OutputFolder dir{checkpoint_dir(out), true};
@@ -173,8 +171,8 @@ InrCheckpoint read_checkpoint(const std::string& out) {
     s.k = int(i64("k")), s.shuffle_state = u64("shuffle_state"), s.order_pos = u64("order_pos");
     s.lr_scale = float(dbl("lr_scale"));
     s.order = ints("order"), s.last_batch = ints("last_batch");
-    const size_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), npos = u64("positions"), pts = u64("points");
-    const size_t total = 3 * np + ne + nr + npos * pts;
+    const size_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), nm = u64("motion");
+    const size_t total = 3 * np + ne + nr + nm;
     std::ifstream af(dir + "/arrays.f32", std::ios::binary);
     std::vector<float> a(total);
     if (!af || !af.read(reinterpret_cast<char*>(a.data()), std::streamsize(total * 4)))
@@ -185,8 +183,7 @@ InrCheckpoint read_checkpoint(const std::string& out) {
       at += n;
       return v;
     };
-    s.params = take(np), s.adam_m = take(np), s.adam_v = take(np), s.ema = take(ne), c.rec = take(nr);
-    for (size_t p = 0; p < npos; ++p) c.positions.push_back(take(pts));
+    s.params = take(np), s.adam_m = take(np), s.adam_v = take(np), s.ema = take(ne), c.rec = take(nr), c.motion = take(nm);
   } catch (const std::logic_error&) {  // stoll and friends on a damaged line
     bad_input(path + ": damaged checkpoint");
   }

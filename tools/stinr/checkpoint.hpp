@@ -5,7 +5,7 @@
 //                the optimiser's counters and frame order, the divergence guard's best loss,
 //                the sums of the windows already done (floats as C99 hex, so exact)
 //   arrays.f32   little-endian float32: parameters, Adam m, Adam v, the EMA (when on), then the
-//                rendered frames and tracked points of the windows already done
+//                rendered frames and motion fields of the windows already done
 // Written atomically (a new folder renamed over the old one), so a kill at any moment leaves
 // a complete checkpoint. Resuming restores every bit of the state: a run killed and resumed
 // ends bit-identical to one never interrupted (tests/cli/robustness.sh).
@@ -28,7 +28,7 @@ struct InrCheckpoint {
   int plateau_step = 0;    // and the step it was set at
   InrState state;          // of the window being fitted, taken right after a guard check
   std::vector<float> rec;  // frames of the finished windows (frames x channels x H x W)
-  std::vector<std::vector<float>> positions;  // per finished frame: tracked points (x, y)
+  std::vector<float> motion;  // motion fields of the finished windows (frames x 2 x H x W)
 };
 
 std::string checkpoint_dir(const std::string& out);

@@ -1,12 +1,15 @@
-// stinr eval --gt DIR --rec DIR [--json] [--no-fit-scale]: PSNR and SSIM per frame and mean.
+// stinr eval --gt DIR --rec DIR [--json] [--no-fit-scale]: PSNR and SSIM per frame and mean, and
+// the motion's endpoint error on the object when both folders hold motion_*.npy.
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
+#include "inr/motion_field.hpp"
 #include "io/image_io.hpp"
 
 namespace stinr::cli {
@@ -36,6 +39,15 @@ void add_eval(CLI::App& app, int& exit_code) {
       bad_input("--gt " + o->gt + ": the truth is constant (" + num(gt.data.empty() ? 0.0 : double(*hi)) +
                 "), so PSNR and SSIM against it mean nothing");
     const VideoMetrics m = evaluate(gt, rec, !o->no_fit);
+    // The motion's endpoint error on the object when both folders hold motion fields.
+    std::optional<ObjectMotionError> me;
+    const Video true_motion = read_motion(o->gt), est_motion = read_motion(o->rec);
+    if (!true_motion.data.empty() && !est_motion.data.empty()) {
+      if (!(true_motion.shape == est_motion.shape))
+        bad_input(o->rec + ": its motion fields (" + est_motion.shape.str() + ") do not match " + o->gt + "'s (" +
+                  true_motion.shape.str() + ")");
+      me = object_motion_error(est_motion, true_motion, gt);
+    }
     if (o->json) {
       Json j = Json::object(), frames = Json::array();
       for (const auto& f : m.frames) frames.push(Json::object().set("psnr", f.psnr).set("ssim", f.ssim));
@@ -45,6 +57,7 @@ void add_eval(CLI::App& app, int& exit_code) {
       regions.set("static", Json::object().set("psnr", m.static_region.psnr).set("pixels", double(m.static_region.pixels)));
       regions.set("moving", Json::object().set("psnr", m.moving_region.psnr).set("pixels", double(m.moving_region.pixels)));
       j.set("regions", regions);
+      if (me) j.set("motion_epe_px", me->estimate.mean_px).set("motion_epe_zero_px", me->zero_px).set("motion_pixels", double(me->estimate.pixels));
       std::printf("%s\n", j.dump().c_str());
     } else {
       std::printf("%-6s %8s %7s\n", "frame", "PSNR dB", "SSIM");
@@ -53,6 +66,9 @@ void add_eval(CLI::App& app, int& exit_code) {
                   o->no_fit ? "" : ", the least-squares fit");
       std::printf("static pixels %ld: PSNR %.2f dB; moving pixels %ld: PSNR %.2f dB\n", m.static_region.pixels,
                   m.static_region.psnr, m.moving_region.pixels, m.moving_region.psnr);
+      if (me)
+        std::printf("motion on the object (%ld pixels): endpoint error %.3f px (no motion: %.3f px)\n", me->estimate.pixels,
+                    me->estimate.mean_px, me->zero_px);
     }
     exit_code = 0;
   });

@@ -20,6 +20,7 @@
 #include "core/metrics.hpp"
 #include "core/preprocess.hpp"
 #include "io/dataset.hpp"
+#include "inr/motion_field.hpp"
 #include "io/image_io.hpp"
 #include "io/safe_output.hpp"
 #include "options.hpp"
@@ -311,6 +312,17 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("psnr_static", vm.static_region.psnr).set("psnr_moving", vm.moving_region.psnr);
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", vm.psnr_mean, vm.ssim_mean);
     }
+    // The motion as a reference field (to frame 0), when one window holds every frame: windows
+    // have their own object coordinates, so later ones cannot be related to frame 0.
+    Video motion;
+    if (inr_model && ir.config.motion && ir.windows == 1) motion = reference_field(ir.motion, 0);
+    if (!motion.data.empty() && !o->gt.empty()) {
+      const Video true_motion = read_motion(o->gt);
+      if (!true_motion.data.empty() && true_motion.shape == motion.shape) {
+        const ObjectMotionError e = object_motion_error(motion, true_motion, gt);
+        m.set("motion_epe_px", e.estimate.mean_px).set("motion_epe_zero_px", e.zero_px);
+      }
+    }
     Json marker = Json::object();
     marker.set("made_by", "stinr reconstruct").set("method", method).set("psf", o->psf).set("meas", o->meas);
     publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
@@ -318,6 +330,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       if (plan) write_text(tmp + "/plan.json", plan_json(*plan).dump() + "\n");
       if (inr_model) {
         write_trajectories(tmp, ir);
+        if (!motion.data.empty()) write_motion(tmp, motion);
         write_floats(tmp + "/parameters.f32", ir.parameter_values);
       }
     });

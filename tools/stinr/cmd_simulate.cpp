@@ -1,6 +1,7 @@
 // stinr simulate --scene NAME | --video DIR [--psf FILE | --psf-synthetic] --frames N --size H W
 //                --photons P [--read-noise S] [--bits B] [--channels 1|3] --seed S --out DIR
-// Writes DIR/gt/frame_*.png (8-bit truth), DIR/meas/frame_*.png (16-bit digital numbers),
+// Writes DIR/gt/frame_*.png (8-bit truth), DIR/gt/motion_*.npy (a built-in scene's true motion,
+// H x W x 2 pixels to frame 0), DIR/meas/frame_*.png (16-bit digital numbers),
 // DIR/psf.png (16-bit, max-normalised) and DIR/manifest.json. Everything is checked before
 // anything is written, and DIR appears only when complete.
 #include <cstdio>
@@ -87,6 +88,8 @@ void add_simulate(CLI::App& app, int& exit_code) {
     const MicrolensMask mask;
     const Video psf = o->psf.empty() ? microlens_psf(H, W, truth.shape.channels, o->seed, mask)
                                      : prepare_psf(read_image(o->psf), o->psf, {bg, o->downsample});
+    // The true motion of a built-in scene (frames to frame 0), for eval's endpoint error.
+    const Video true_motion = o->scene.empty() ? Video() : scene_motion(o->scene, truth.shape.frames, H, W, o->seed);
     OpenedBackend ob = open_backend({o->device});
     Simulation s = simulate(*ob.backend, std::move(truth), psf, sensor, o->seed + 1);
     if (max_value(s.sensor.counts) <= 0)
@@ -110,6 +113,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
 
     publish_folder(out, "{\"made_by\": \"stinr simulate\"}\n", [&](const std::string& tmp) {
       write_frames(tmp + "/gt", s.truth, 8, 1.f);
+      if (!true_motion.data.empty()) write_motion(tmp + "/gt", true_motion);
       write_frames(tmp + "/meas", s.sensor.counts, 16, 1.f / 65535.f);
       write_png(tmp + "/psf.png", s.psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
       write_text(tmp + "/manifest.json", s.manifest.dump() + "\n");

@@ -8,6 +8,7 @@
 
 #include "baselines.hpp"
 #include "core/error.hpp"
+#include "inr/motion_field.hpp"
 #include "io/image_io.hpp"
 #include "options.hpp"
 #include "progress.hpp"
@@ -115,17 +116,17 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   }
   InrResult res;
   res.rec = Video(s);
-  res.grid = 8;
-  res.positions.resize(size_t(F));
+  res.motion = Video(Shape{F, 2, s.height, s.width});
+  res.window = window;
   const InrCheckpoint* resume = hooks.resume;
   int start = 0;
   if (resume) {  // the finished windows come from the checkpoint
     start = resume->window_f0;
     if (start < 0 || start >= F || start % window != 0 || resume->rec.size() != size_t(start) * s.channels * s.plane() ||
-        resume->positions.size() != size_t(start))
+        resume->motion.size() != size_t(start) * 2 * s.plane())
       bad_input("the checkpoint does not fit this video (window at frame " + std::to_string(start) + ")");
     std::copy(resume->rec.begin(), resume->rec.end(), res.rec.data.begin());
-    for (int f = 0; f < start; ++f) res.positions[size_t(f)] = resume->positions[size_t(f)];
+    std::copy(resume->motion.begin(), resume->motion.end(), res.motion.data.begin());
     res.residual = resume->residual;
     res.steps = resume->steps_done;
     res.rollbacks = resume->rollbacks;
@@ -167,7 +168,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       c.plateau_best = plateau_best, c.plateau_step = plateau_step;
       c.residual = res.residual, c.state = st;
       c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
-      c.positions.assign(res.positions.begin(), res.positions.begin() + f0);
+      c.motion.assign(res.motion.data.begin(), res.motion.data.begin() + long(size_t(f0) * 2 * s.plane()));
       hooks.checkpoint(std::move(c));
     };
     while (!inr.done()) {
@@ -249,21 +250,17 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       be.download(*ab, ax.data());
       for (size_t i = 0; i < ax.size(); ++i) res.residual += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
     }
-    // Tracked points: a grid of res.grid x res.grid pixel centres, moved by the motion field.
-    std::vector<float> xy;
-    for (int gy = 0; gy < res.grid; ++gy)
-      for (int gx = 0; gx < res.grid; ++gx) {
-        const float px = (float(gx) + 0.5f) * float(s.width) / float(res.grid), py = (float(gy) + 0.5f) * float(s.height) / float(res.grid);
-        xy.push_back(2.f * px / float(s.width) - 1.f);
-        xy.push_back(2.f * py / float(s.height) - 1.f);
+    // The Motion MLP's field at every pixel centre, in pixels (canonical: inr/motion_field.hpp).
+    std::vector<float> xy(2 * s.plane());
+    for (int py = 0; py < s.height; ++py)
+      for (int px = 0; px < s.width; ++px) {
+        xy[2 * (size_t(py) * s.width + px)] = float(2 * px + 1) / float(s.width) - 1.f;
+        xy[2 * (size_t(py) * s.width + px) + 1] = float(2 * py + 1) / float(s.height) - 1.f;
       }
     for (int f = 0; f < n; ++f) {
       const std::vector<float> d = inr.displacement(xy, f);
-      std::vector<float>& pos = res.positions[size_t(f0 + f)];
-      for (size_t k = 0; k + 1 < xy.size(); k += 2) {
-        pos.push_back((xy[k] + d[k] + 1.f) * float(s.width) / 2.f);
-        pos.push_back((xy[k + 1] + d[k + 1] + 1.f) * float(s.height) / 2.f);
-      }
+      float *mx = res.motion.plane(f0 + f, 0), *my = res.motion.plane(f0 + f, 1);
+      for (size_t i = 0; i < s.plane(); ++i) mx[i] = d[2 * i] * float(s.width) / 2.f, my[i] = d[2 * i + 1] * float(s.height) / 2.f;
     }
     res.parameter_values = inr.parameter_values();
     res.config = cfg;
@@ -273,18 +270,48 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   return res;
 }
 
+Trajectories trajectories(const InrResult& r) {
+  const Shape& s = r.rec.shape;
+  Trajectories t;
+  const int step = std::max(2, int(std::lround(std::max(s.height, s.width) / 16.0)));
+  for (int y = step / 2; y < s.height; y += step)
+    for (int x = step / 2; x < s.width; x += step) t.start.push_back(float(x) + 0.5f), t.start.push_back(float(y) + 0.5f);
+  const size_t P = t.start.size() / 2;
+  t.positions.resize(size_t(s.frames));
+  const int window = std::max(1, r.window);
+  for (int f0 = 0; f0 < s.frames; f0 += window) {
+    const int n = std::min(window, s.frames - f0);
+    // Brightness (mean over channels) of the window's first frame, against its maximum.
+    float peak = 0;
+    std::vector<float> grey(s.plane(), 0.f);
+    for (int c = 0; c < s.channels; ++c)
+      for (size_t i = 0; i < s.plane(); ++i) grey[i] += r.rec.plane(f0, c)[i] / float(s.channels);
+    for (float g : grey) peak = std::max(peak, g);
+    for (size_t p = 0; p < P; ++p) {
+      const size_t i = size_t(t.start[2 * p + 1]) * size_t(s.width) + size_t(t.start[2 * p]);
+      t.on_object.push_back(peak > 0 && grey[i] > kOnObject * peak);
+    }
+    const auto tracks = track_points(r.motion.frames(f0, n), 0, t.start);
+    for (int f = 0; f < n; ++f) t.positions[size_t(f0 + f)] = tracks[size_t(f)];
+  }
+  return t;
+}
+
 void write_trajectories(const std::string& dir, const InrResult& r) {
   const Shape& s = r.rec.shape;
-  const int F = s.frames, P = r.grid * r.grid;
-  std::string csv = "point,frame,x,y,dx,dy\n";
-  for (int p = 0; p < P; ++p)
-    for (int f = 0; f < F; ++f) {
-      const float x = r.positions[size_t(f)][2 * size_t(p)], y = r.positions[size_t(f)][2 * size_t(p) + 1];
-      const float x0 = r.positions[0][2 * size_t(p)], y0 = r.positions[0][2 * size_t(p) + 1];
-      char line[160];
-      std::snprintf(line, sizeof line, "%d,%d,%.4f,%.4f,%.4f,%.4f\n", p, f, x, y, x - x0, y - y0);
-      csv += line;
-    }
+  const int F = s.frames, window = std::max(1, r.window);
+  const Trajectories t = trajectories(r);
+  const size_t P = t.start.size() / 2;
+  std::string csv = "point,window,frame,x,y,dx,dy,on_object\n";
+  for (int w0 = 0; w0 < F; w0 += window)
+    for (size_t p = 0; p < P; ++p)
+      for (int f = w0; f < std::min(F, w0 + window); ++f) {
+        const float x = t.positions[size_t(f)][2 * p], y = t.positions[size_t(f)][2 * p + 1];
+        char line[200];
+        std::snprintf(line, sizeof line, "%zu,%d,%d,%.4f,%.4f,%.4f,%.4f,%d\n", p, w0 / window, f, x, y, x - t.start[2 * p],
+                      y - t.start[2 * p + 1], int(t.on_object[size_t(w0 / window) * P + p]));
+        csv += line;
+      }
   write_text(dir + "/trajectories.csv", csv);
   // The picture, upscaled so the paths are visible: first frame grey, last frame magenta.
   const int up = std::max(1, 512 / std::max(s.height, s.width));
@@ -315,20 +342,21 @@ void write_trajectories(const std::string& dir, const InrResult& r) {
     for (int c = 0; c < 3; ++c) img.at(0, c, y, x) = col[c];
   };
   for (int f = 0; f < F; ++f) {
-    const float t = F > 1 ? float(f) / float(F - 1) : 0.f;
-    const float col[3] = {t, 0.3f + 0.6f * t, 1.f - t};
-    for (int p = 0; p < P; ++p) {
-      const float x1 = r.positions[size_t(f)][2 * size_t(p)] * float(up), y1 = r.positions[size_t(f)][2 * size_t(p) + 1] * float(up);
-      if (f > 0) {
-        const float x0 = r.positions[size_t(f - 1)][2 * size_t(p)] * float(up), y0 = r.positions[size_t(f - 1)][2 * size_t(p) + 1] * float(up);
+    const float tt = F > 1 ? float(f) / float(F - 1) : 0.f;
+    const float col[3] = {tt, 0.3f + 0.6f * tt, 1.f - tt};
+    const int w = f / window;
+    for (size_t p = 0; p < P; ++p) {
+      if (!t.on_object[size_t(w) * P + p]) continue;
+      const float x1 = t.positions[size_t(f)][2 * p] * float(up), y1 = t.positions[size_t(f)][2 * p + 1] * float(up);
+      if (f > w * window) {
+        const float x0 = t.positions[size_t(f - 1)][2 * p] * float(up), y0 = t.positions[size_t(f - 1)][2 * p + 1] * float(up);
         const int steps = std::max(1, int(std::ceil(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0)))));
-        for (int s = 0; s <= steps; ++s) {
-          const float a = float(s) / float(steps);
+        for (int k = 0; k <= steps; ++k) {
+          const float a = float(k) / float(steps);
           put(int(x0 + a * (x1 - x0)), int(y0 + a * (y1 - y0)), col);
         }
       }
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) put(int(x1) + dx, int(y1) + dy, col);
+      put(int(x1), int(y1), col);
     }
   }
   write_png(dir + "/trajectories.png", img, 0, 8, 1.f);

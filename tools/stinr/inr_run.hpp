@@ -51,8 +51,10 @@ struct InrResult {
   InrConfig config;                           // of the last window
   int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)
   std::vector<float> parameter_values;        // of the last window: Motion MLP then Object MLP
-  std::vector<std::vector<float>> positions;  // per frame: (x, y) in pixels of each tracked point
-  int grid = 0;                               // tracked points per side
+  // The Motion MLP's canonical field (inr/motion_field.hpp), frames x 2 x H x W in pixels; each
+  // window of `window` frames has its own object coordinates. Zero without a Motion MLP.
+  Video motion;
+  int window = 0;
 };
 
 // psf: sum 1 per channel; meas: scaled to a maximum of 1 (as the baselines).
@@ -77,8 +79,20 @@ struct InrInterrupted {
   int step = 0, window_f0 = 0;
 };
 
-// trajectories.csv (point, frame, x, y, dx, dy in pixels) and trajectories.png (the points'
-// paths coloured by time over the first frame in grey and the last in magenta).
+// Tracks of material points through each window (inr/motion_field.hpp's track_points): points
+// on a grid of about 16 per side, started in the window's first frame. on_object (per window,
+// per point) marks the points where that frame is brighter than kOnObject of its maximum.
+constexpr float kOnObject = 0.25f;
+struct Trajectories {
+  std::vector<float> start;                   // (x, y) pixels per point, in each window's first frame
+  std::vector<std::vector<float>> positions;  // per frame: (x, y) per point
+  std::vector<bool> on_object;                // windows x points
+};
+Trajectories trajectories(const InrResult& r);
+
+// trajectories.csv (point, window, frame, x, y, dx, dy in pixels from the window's first frame,
+// on_object) and trajectories.png: the paths of the points on the object, coloured by time
+// (blue first, yellow last), over the first frame in grey and the last in magenta.
 void write_trajectories(const std::string& dir, const InrResult& r);
 
 }  // namespace stinr::cli

@@ -30,11 +30,14 @@ void check_result(const std::string& method, const Video& rec, double residual, 
 
 void check_trajectories(const InrResult& r) {
   const double H = r.rec.shape.height, W = r.rec.shape.width;
-  for (const auto& pos : r.positions)
-    for (size_t k = 0; k + 1 < pos.size(); k += 2)
-      if (!std::isfinite(pos[k]) || !std::isfinite(pos[k + 1]) || std::fabs(pos[k]) > 10 * W || std::fabs(pos[k + 1]) > 10 * H)
-        throw Error(ErrorKind::Numerics, "inr: the motion field diverged (a tracked point at (" + num(pos[k]) + ", " +
-                                             num(pos[k + 1]) + ") px); lower --lr-motion; nothing was written");
+  const Shape& s = r.motion.shape;
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < s.plane(); ++i) {
+      const float dx = r.motion.plane(f, 0)[i], dy = r.motion.plane(f, 1)[i];
+      if (!std::isfinite(dx) || !std::isfinite(dy) || std::fabs(dx) > 10 * W || std::fabs(dy) > 10 * H)
+        throw Error(ErrorKind::Numerics, "inr: the motion field diverged (a displacement of (" + num(dx) + ", " + num(dy) +
+                                             ") px in frame " + std::to_string(f) + "); lower --lr-motion; nothing was written");
+    }
 }
 
 }  // namespace stinr::cli

@@ -1,0 +1,54 @@
+#pragma once
+// Dense motion fields and what is derived from them, without I/O. A field is a Video of
+// frames x 2 x H x W: channel 0 the x and channel 1 the y displacement, in pixels, at each
+// pixel centre.
+//   canonical field (the INR's Motion MLP): pixel p of frame f shows the reference object at
+//     p + d_f(p); the object's coordinates are the model's own, shared by the frames it fits.
+//   reference field (simulate's gt/motion_*.npy, and what reconstruct writes): pixel p of frame
+//     f shows the scene point that frame `ref` shows at p + D_f(p).
+// The two are related by solving q + d_ref(q) = p + d_f(p) for q (D_f(p) = q - p).
+#include <vector>
+
+#include "core/video.hpp"
+
+namespace stinr {
+
+// The point q with q + d(q) = c, for one frame's field (dx, dy planes of H x W, bilinear
+// between pixel centres, clamped at the border), by the fixed-point iteration q <- c - d(q)
+// started at q = c - d(c); it converges where the field is a contraction (|grad d| < 1), which
+// a warp that keeps the object in one piece satisfies. `iterations` steps; the last q is kept.
+void invert_displacement(const float* dx, const float* dy, int height, int width, float cx, float cy, float& qx,
+                         float& qy, int iterations = 30);
+
+// The field sampled at (x, y) pixels (bilinear, clamped): 2 values.
+void sample_displacement(const float* dx, const float* dy, int height, int width, float x, float y, float& ox,
+                         float& oy);
+
+// The reference field, relative to frame `ref`, of a canonical field.
+Video reference_field(const Video& canonical, int ref);
+
+// Tracks of material points: the positions, in every frame, of the points that frame `ref`
+// shows at xy (pixels, x then y per point). Result: per frame, 2 floats per point.
+std::vector<std::vector<float>> track_points(const Video& canonical, int ref, const std::vector<float>& xy);
+
+// The mean endpoint error |estimate - truth| in pixels over the pixels where mask is true
+// (frames x H x W, frame-major), and the count of those pixels. Frames where the mask is empty
+// count nothing.
+struct EndpointError {
+  double mean_px = 0;
+  long pixels = 0;
+};
+EndpointError endpoint_error(const Video& estimate, const Video& truth, const std::vector<bool>& mask);
+
+// The endpoint error of an estimated reference field against the true one on the object: the
+// pixels of frames 1.. where the truth (frames x channels x H x W, mean over channels) is
+// brighter than kObjectBright of its maximum over the video. zero_px: the same mean for an
+// estimate of no motion (|truth field|), the score to beat.
+constexpr float kObjectBright = 0.2f;
+struct ObjectMotionError {
+  EndpointError estimate;
+  double zero_px = 0;
+};
+ObjectMotionError object_motion_error(const Video& estimate, const Video& truth_field, const Video& truth_frames);
+
+}  // namespace stinr
