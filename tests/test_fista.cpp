@@ -10,6 +10,11 @@
 #include "recon/diffuser_model.hpp"
 #include "recon/drive.hpp"
 #include "recon/fista.hpp"
+#include "recon/weighted_operator.hpp"
+#include "core/metrics.hpp"
+#include "sim/optics.hpp"
+#include "sim/scenes.hpp"
+#include "sim/simulate.hpp"
 
 using namespace stinr;
 
@@ -199,4 +204,41 @@ TEST_CASE("the divergence guard gives up with a Numerics error that names the se
   Exploding quiet;  // never diverges: no error, no rollback
   quiet.at = 1000;
   CHECK(drive(quiet, "alg", 1.0, DivergenceGuard{}) == 0);
+}
+
+TEST_CASE("FISTA on saturated measurements: leaving the clipped values out of the data term recovers the scene") {
+  // A bright scene through a sensor whose full scale is below the brightest pixels: the clipped
+  // values say only "at least this much". Fitted as measured, they pull the bright parts down;
+  // weighted out (WeightedOperator), the rest of the measurement determines them.
+  const int H = 48, W = 64;
+  const Video truth = render_scene("hand", 1, 1, H, W, 1);
+  Backend& be = test::cpu();
+  const Simulation sim = simulate(be, truth, microlens_psf(H, W, 1, 1), SensorModel{1e5, 0, 16, 0.6e5}, 2);
+  const Video& c = sim.sensor.counts;
+  std::vector<float> w(c.data.size()), y(c.data.size()), yw(c.data.size());
+  long clipped = 0;
+  for (size_t i = 0; i < w.size(); ++i) {
+    w[i] = c.data[i] >= c.full_scale ? 0.f : 1.f;
+    clipped += w[i] == 0.f;
+    y[i] = c.data[i] / c.full_scale;
+    yw[i] = y[i] * w[i];
+  }
+  REQUIRE(clipped > 50);
+  double psnr[2];
+  for (int weighted = 0; weighted < 2; ++weighted) {
+    DiffuserModel model(be, sim.psf, 1);
+    WeightedOperator wa(model, w);
+    LinearOperator& A = weighted ? static_cast<LinearOperator&>(wa) : model;
+    auto yb = be.alloc(y.size());
+    be.upload(*yb, (weighted ? yw : y).data());
+    FistaConfig cfg;
+    cfg.weight = 1e-4f, cfg.iterations = 150;
+    Fista f(A, *yb, cfg);
+    while (!f.done()) f.step();
+    Video rec(truth.shape);
+    be.download(f.x(), rec.data.data());
+    psnr[weighted] = evaluate(truth, rec, true).psnr_mean;
+  }
+  MESSAGE("saturated FISTA: PSNR " << psnr[0] << " dB fitted as measured, " << psnr[1] << " dB with the clipped values left out");
+  CHECK(psnr[1] > psnr[0] + 1.0);
 }

@@ -186,3 +186,34 @@ TEST_CASE("INR without a Motion MLP (a static scene): its gradient, no displacem
     CHECK(fresh.loss() < first);
   }
 }
+
+TEST_CASE("INR with measurement weights (saturated pixels out of the loss): gradient, and what is left out has no effect") {
+  const Problem pr = small_problem(12, 10, 3);
+  Video w(pr.meas.shape, 1.f);
+  Rng rng(21);
+  for (float& v : w.data) v = rng.uniform() < 0.3f ? 0.f : 1.f;
+  // The left-out values changed arbitrarily: the same loss and gradient, bit for bit.
+  Video meas2 = pr.meas;
+  for (size_t i = 0; i < w.data.size(); ++i)
+    if (w.data[i] == 0.f) meas2.data[i] = 50.f;
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    Inr inr(*be, pr.psf, pr.meas, tiny(), w);
+    const GradientCheck gc = check_gradient(inr, 5, {2, 0}, 7);
+    CHECK(gc.mx > 0);
+    CHECK(gc.err < 2e-2 * gc.mx);
+    inr.gradient({0, 1});
+    const std::vector<float> g = inr.gradient_values();
+    const double l = inr.batch_loss({0, 1});
+    Inr other(*be, pr.psf, meas2, tiny(), w);
+    other.set_parameter_values(inr.parameter_values());
+    other.gradient({0, 1});
+    CHECK(other.gradient_values() == g);
+    CHECK(other.batch_loss({0, 1}) == l);
+    // Without the weights the changed values do count.
+    Inr plain(*be, pr.psf, meas2, tiny());
+    plain.set_parameter_values(inr.parameter_values());
+    CHECK(plain.batch_loss({0, 1}) > 10 * l);
+  }
+  CHECK_THROWS_AS(Inr(test::cpu(), pr.psf, pr.meas, tiny(), Video(Shape{2, 1, 12, 10}, 1.f)), Error);
+}

@@ -49,6 +49,11 @@ void check_axpby(const AxpbyParams& p, const View& x, const View& y) {
   need(y, p.n, "axpby y");
 }
 
+void check_vmul(const VmulParams& p, const View& w, const View& y) {
+  need(w, p.n, "vmul w");
+  need(y, p.n, "vmul y");
+}
+
 void check_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
   const size_t n = size_t(p.planes) * p.h * p.w;
   need(b, n, "fgp_primal b");

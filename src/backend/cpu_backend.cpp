@@ -68,6 +68,9 @@ class CpuBackend final : public Backend {
   void do_axpby(const AxpbyParams& p, const View& x, const View& y) override {
     timed("axpby", [&] { cpu_ref::axpby(p, ptr(x), ptr(y)); });
   }
+  void do_vmul(const VmulParams& p, const View& w, const View& y) override {
+    timed("vmul", [&] { cpu_ref::vmul(p, ptr(w), ptr(y)); });
+  }
   void do_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) override {
     timed("fgp_primal", [&] { cpu_ref::fgp_primal(p, ptr(b), ptr(dual), ptr(x)); });
   }

@@ -52,6 +52,11 @@ struct AxpbyParams {
   float a, b;
 };
 
+// vmul: y[i] = w[i] * y[i], i < n.
+struct VmulParams {
+  uint32_t n;
+};
+
 // The two halves of one FGP iteration (Beck & Teboulle 2009) for the prox of isotropic TV
 // with forward differences, on planes of h x w. Dual variables are stored per plane as a p
 // plane then a q plane (2 h w floats); p is zero on the last row and q on the last column.

@@ -72,6 +72,13 @@ std::vector<KernelCase> kernel_cases() {
                      [p](Backend& be, const std::vector<View>& v) { be.axpby(p, v[0], v[1]); }});
   }
 
+  for (uint32_t n : {1u, 1000u, 100003u}) {
+    const VmulParams p{n};
+    cases.push_back({"vmul", "n=" + std::to_string(n), Parity::Exact, 0, "",
+                     {{n, Role::In, {}}, {n, Role::InOut, {}}},
+                     [p](Backend& be, const std::vector<View>& v) { be.vmul(p, v[0], v[1]); }});
+  }
+
   // FGP halves at a 1x1 plane, awkward sizes and 3 planes; lambda and step of both signs of
   // magnitude, with and without non-negativity. Dual inputs of magnitude up to 2 exercise the
   // projection.

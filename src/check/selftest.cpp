@@ -10,6 +10,7 @@
 #include "core/format.hpp"
 #include "core/rng.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/weighted_operator.hpp"
 
 namespace stinr {
 namespace {
@@ -107,6 +108,27 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
         o.set("max_rel_err", p.max_rel_err).set("bound", p.bound).set("pass", p.pass);
         operators.push(o);
         report(p.pass, "parity " + p.op + " " + p.variant, "max_rel_err " + sci(p.max_rel_err));
+      }
+    }
+  }
+
+  // The weighted forward model (saturated pixels out of the loss): its adjoint with random 0/1
+  // weights.
+  if (wanted("weighted")) {
+    for (const OpCase& oc : ops) {
+      const Video psf = random_psf(oc.channels, oc.h, oc.w, opt.seed + 11);
+      for (Backend* be : backends) {
+        DiffuserModel A(*be, psf, oc.frames);
+        Rng rng(opt.seed + 13);
+        std::vector<float> w(A.range().count());
+        for (float& v : w) v = rng.uniform() < 0.8f ? 1.f : 0.f;
+        WeightedOperator op(A, w);
+        const AdjointResult r = adjoint_check(op, opt.seed);
+        Json a = Json::object();
+        a.set("operator", r.op).set("backend", r.backend).set("shape", r.variant);
+        a.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
+        adjoint.push(a);
+        report(r.pass, "adjoint " + r.op + " " + r.variant + " on " + r.backend, "error " + sci(r.error));
       }
     }
   }

@@ -461,4 +461,8 @@ void VulkanBackend::do_axpby(const AxpbyParams& p, const View& x, const View& y)
   dispatch("axpby", {x, y}, &p, sizeof p, p.n);
 }
 
+void VulkanBackend::do_vmul(const VmulParams& p, const View& w, const View& y) {
+  dispatch("vmul", {w, y}, &p, sizeof p, p.n);
+}
+
 }  // namespace stinr::vk

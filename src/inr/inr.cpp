@@ -55,7 +55,7 @@ namespace {
 constexpr uint32_t kMaxPoints = kInrMaxPixels;
 }
 
-Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg) : be_(be), cfg_(cfg) {
+Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg, const Video& weights) : be_(be), cfg_(cfg) {
   const Shape& s = meas.shape;
   if (s.frames < 1) bad_input("INR: no measurement frames");
   if (psf.shape.height != s.height || psf.shape.width != s.width)
@@ -126,6 +126,11 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg)
   // Data and constant inputs.
   meas_ = be_.alloc(meas.data.size());
   be_.upload(*meas_, meas.data.data());
+  if (!weights.data.empty()) {
+    if (!(weights.shape == meas.shape)) bad_input("INR: the weights are " + weights.shape.str() + " but the measurements are " + s.str());
+    weights_ = be_.alloc(weights.data.size());
+    be_.upload(*weights_, weights.data.data());
+  }
   std::vector<float> grid(size_t(N_) * 2), ones(N_, 1.f);
   for (int i = 0; i < s.height; ++i)
     for (int j = 0; j < s.width; ++j) {
@@ -321,6 +326,7 @@ void Inr::gradient(const std::vector<int>& batch) {
     A_->apply(*img_, *resid_);
     const View y(*meas_, size_t(f) * C * n, size_t(C) * n);
     be_.axpby({uint32_t(C) * n, -1.f, 1.f}, y, *resid_);  // r = A img - y
+    if (weights_) be_.vmul({uint32_t(C) * n}, View(*weights_, size_t(f) * C * n, size_t(C) * n), *resid_);  // r = w r
     A_->adjoint(*resid_, *gimg_);
     be_.axpby({uint32_t(C) * n, grad_scale, 0.f}, *gimg_, *gimg_);
     be_.inr_output_backward(op, out(object_, object_.layers.size() - 1, n), *gimg_, top_delta(object_, n));
@@ -399,6 +405,7 @@ double Inr::batch_loss(const std::vector<int>& batch) {
     render_frame(f);
     A_->apply(*img_, *resid_);
     be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
+    if (weights_) be_.vmul({uint32_t(C) * N_}, View(*weights_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
     be_.download(*resid_, r.data());
     for (float v : r) s += double(v) * v;
   }

@@ -87,7 +87,9 @@ size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
 class Inr {
  public:
   // psf: one frame (1 or 3 channels); meas: F frames, normalised by the caller.
-  Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg);
+  // weights: empty, or 0/1 per measurement value (meas's shape): values at 0 (saturated pixels)
+  // are left out of the loss and its gradient.
+  Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg, const Video& weights = {});
   void step();
   bool done() const { return k_ >= cfg_.iterations; }
   int iteration() const { return k_; }
@@ -161,6 +163,7 @@ class Inr {
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_;
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
+  BufferPtr weights_;  // null: every value counts
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
   BufferPtr object_in_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_, din_;
   std::vector<int> order_;

@@ -25,8 +25,23 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
   DataPair d;
   d.psf = prepare_psf(read_image(psf_path), psf_path, opt);
   d.meas = read_frames(meas_path);
+  Video clipped;
+  if (d.meas.full_scale > 0) {
+    clipped = Video(d.meas.shape, 1.f);
+    bool any = false;
+    for (size_t i = 0; i < d.meas.data.size(); ++i)
+      if (d.meas.data[i] >= d.meas.full_scale) clipped.data[i] = 0.f, any = true;
+    if (!any) clipped = Video();
+  }
   subtract_background(d.meas, opt.bg, meas_path);
   d.meas = downsample(d.meas, opt.downsample, meas_path);
+  if (!clipped.data.empty()) {  // a downsampled value is kept only when every pixel in its box is
+    d.weights = downsample(clipped, opt.downsample, meas_path);
+    for (float& v : d.weights.data) {
+      v = v > 1.f - 1e-6f ? 1.f : 0.f;
+      d.saturated += v == 0.f;
+    }
+  }
   const Shape &p = d.psf.shape, &m = d.meas.shape;
   if (p.height != m.height || p.width != m.width)
     bad_input("PSF " + psf_path + " is " + std::to_string(p.height) + "x" + std::to_string(p.width) +

@@ -16,6 +16,12 @@ struct PrepareOptions {
 struct DataPair {
   Video psf;   // 1 frame, channels 1 or 3, normalised to sum 1 per channel
   Video meas;  // N frames, as stored (after background and downsampling)
+  // Saturation: values stored at the file's full scale (65535 in a 16-bit file, 255 in an 8-bit
+  // one) were clipped by the sensor and say only "at least this much". weights is 0 for every
+  // measurement value that holds such a pixel (after downsampling, a box with any) and 1
+  // elsewhere; empty when nothing is saturated or the file is float (no known full scale).
+  Video weights;
+  long saturated = 0;  // values with weight 0
 };
 
 // Reads the PSF (one image) and the measurements (a file or a folder of frames), prepares both

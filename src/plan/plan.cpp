@@ -121,7 +121,7 @@ NoiseStats measure_noise(const Video& meas) {
   return st;
 }
 
-Plan make_plan(const Video& meas) {
+Plan make_plan(const Video& meas, long saturated) {
   const Shape& s = meas.shape;
   Plan p;
   p.noise = measure_noise(meas);
@@ -198,6 +198,10 @@ Plan make_plan(const Video& meas) {
   p.max_steps = 3000;
   p.reasons.push_back(std::to_string(p.max_steps) + " steps with the learning rates decaying to a tenth (--patience N stops at a "
                       "loss plateau instead: measured worse)");
+  p.saturated = saturated;
+  if (saturated > 0)
+    p.reasons.push_back(std::to_string(saturated) + " measurement value(s) (" + num(100.0 * double(saturated) / double(meas.data.size()), 3) +
+                        "%) saturated at the file's full scale: left out of the loss (FISTA, INR)");
   return p;
 }
 

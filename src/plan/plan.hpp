@@ -63,13 +63,15 @@ struct Plan {
   int max_steps = 1000;        // the schedule's length (--patience can stop it earlier)
   int frames_per_step = 2;
   NoiseStats noise;
+  long saturated = 0;          // measurement values left out of the loss (DataPair::saturated)
   std::vector<std::string> reasons;
 };
 
 // The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what
 // would fit, when the solver it needs cannot run on them (the INR on frames above kInrMaxPixels
 // or below kInrMinSide a side).
-Plan make_plan(const Video& meas);
+// saturated: how many values were clipped by the sensor (DataPair::saturated), for the record.
+Plan make_plan(const Video& meas, long saturated = 0);
 
 // The INR configuration of a plan (the `small` preset's rates and schedules otherwise).
 InrConfig plan_config(const Plan& p);

@@ -44,6 +44,8 @@ void check_sensor(const SensorModel& m) {
   if (!(m.read_noise >= 0) || !std::isfinite(m.read_noise))
     bad_input("--read-noise " + num(m.read_noise) + ": must be >= 0 photo-electrons");
   if (m.bits < 8 || m.bits > 16) bad_input("--bits " + std::to_string(m.bits) + ": must be 8..16");
+  if (!(m.full_well >= 0) || !std::isfinite(m.full_well) || m.full_well > 1e9)
+    bad_input("--full-well " + num(m.full_well) + ": must be a number of photons up to 1e9 (0: above the brightest pixel)");
 }
 
 SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t seed) {
@@ -59,7 +61,8 @@ SensorOutput simulate_sensor(const Video& clean, const SensorModel& m, uint64_t 
   // Full scale 5 standard deviations above the brightest mean, so noise is (almost) never
   // clipped: photons + 5 sqrt(photons + read_noise^2).
   const double full = double((1u << m.bits) - 1);
-  out.dn_per_photon = full / (m.photons + 5 * std::sqrt(m.photons + m.read_noise * m.read_noise));
+  const double well = m.full_well > 0 ? m.full_well : m.photons + 5 * std::sqrt(m.photons + m.read_noise * m.read_noise);
+  out.dn_per_photon = full / well;
   out.counts = Video(clean.shape);
   out.counts.full_scale = float(full);
   Rng rng(seed);

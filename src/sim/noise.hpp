@@ -1,8 +1,9 @@
 #pragma once
 // The sensor model for simulated measurements: scale the noiseless measurement so its largest
 // value is `photons`, draw Poisson photon counts, add Gaussian read noise (in photo-electrons),
-// then quantise to `bits` with full scale at photons + 5 sqrt(photons + read_noise^2), five
-// standard deviations above the brightest mean (values clipped to [0, 2^bits - 1]).
+// then quantise to `bits` with full scale at `full_well` photons, by default photons + 5
+// sqrt(photons + read_noise^2), five standard deviations above the brightest mean (values
+// clipped to [0, 2^bits - 1]).
 #include <cstdint>
 
 #include "core/rng.hpp"
@@ -14,6 +15,9 @@ struct SensorModel {
   double photons = 1000;   // the largest noiseless value, in photons (> 0)
   double read_noise = 0;   // standard deviation of Gaussian read noise, photo-electrons (>= 0)
   int bits = 16;           // ADC bit depth, 8..16
+  // Photons at the ADC's full scale (the full-well capacity); brighter pixels saturate. 0: the
+  // default, five standard deviations above the brightest mean (saturation almost never).
+  double full_well = 0;
 };
 
 struct SensorOutput {

@@ -37,6 +37,9 @@ Simulation simulate(Backend& be, Video truth, Video psf, const SensorModel& sens
   Json m = Json::object();
   m.set("frames", t.frames).set("channels", t.channels).set("height", t.height).set("width", t.width);
   m.set("photons", sensor.photons).set("read_noise", sensor.read_noise).set("bits", sensor.bits);
+  long saturated = 0;
+  for (float v : s.sensor.counts.data) saturated += v >= s.sensor.counts.full_scale;
+  m.set("full_well", sensor.full_well).set("saturated_values", double(saturated));
   m.set("noise_seed", double(seed));
   m.set("noiseless_max", clean_max);
   m.set("photon_scale", s.sensor.photon_scale);  // photons per unit of the noiseless measurement

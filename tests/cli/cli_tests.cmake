@@ -158,3 +158,16 @@ endforeach()
 stinr_cli_test(vulkan_batch_timeout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
   --iters 5 --device vulkan --out ${T}/rec_tmo RC 4 ENV "STINR_VK_TIMEOUT_S=0.000001" ERR "did not finish a batch" ABSENT ${T}/rec_tmo)
 set_tests_properties(cli_vulkan_batch_timeout PROPERTIES FIXTURES_REQUIRED sim_hydra)
+# Saturation: a sensor whose full scale is below the brightest pixels; the clipped values are
+# named and left out of the loss (the scene-model issue's extremes).
+stinr_cli_test(simulate_saturated ARGS simulate --scene hand --frames 3 --size 48 64 --photons 1e5 --full-well 6e4 --seed 1
+  --out ${T}/sim_sat RC 0 CLEAN ${T}/sim_sat FILES "${T}/sim_sat/manifest.json")
+set_tests_properties(cli_simulate_saturated PROPERTIES FIXTURES_SETUP sim_sat)
+stinr_cli_test(reconstruct_saturated ARGS reconstruct --psf ${T}/sim_sat/psf.png --meas ${T}/sim_sat/meas --method fista
+  --iters 10 --out ${T}/rec_sat --metrics-json ${T}/rec_sat.json RC 0 CLEAN ${T}/rec_sat
+  ERR "warning: [0-9]+ measurement value\\(s\\) \\([0-9.]+%\\) are saturated.*left out of the loss")
+stinr_cli_test(plan_saturated ARGS plan --psf ${T}/sim_sat/psf.png --meas ${T}/sim_sat/meas --json RC 0
+  OUT "\"saturated_values\": [1-9][0-9]*,.*saturated at the file's full scale: left out of the loss")
+set_tests_properties(cli_reconstruct_saturated cli_plan_saturated PROPERTIES FIXTURES_REQUIRED sim_sat)
+stinr_cli_test(simulate_bad_full_well ARGS simulate --scene hand --frames 3 --size 48 64 --photons 50 --full-well -1
+  --out ${T}/sim_bad RC 2 ERR "--full-well -1" ABSENT ${T}/sim_bad)

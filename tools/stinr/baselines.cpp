@@ -12,6 +12,7 @@
 #include "progress.hpp"
 #include "recon/admm.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/weighted_operator.hpp"
 #include "recon/drive.hpp"
 #include "recon/fista.hpp"
 #include "recon/wiener.hpp"
@@ -74,12 +75,21 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   for (int f0 = 0; f0 < F; f0 += window, ++res.batches) {
     const int n = std::min(window, F - f0);
     Video y = meas.frames(f0, n);
+    Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
     if (avg) {  // the mean of the window's measurements, reconstructed once
       Video mean(Shape{1, s.channels, s.height, s.width});
       for (int f = 0; f < n; ++f)
         for (size_t i = 0; i < mean.data.size(); ++i) mean.data[i] += y.plane(f, 0)[i] / float(n);
       y = std::move(mean);
+      if (!w.data.empty()) {
+        Video all(Shape{1, s.channels, s.height, s.width}, 1.f);
+        for (int f = 0; f < n; ++f)
+          for (size_t i = 0; i < all.data.size(); ++i) all.data[i] *= w.plane(f, 0)[i];
+        w = std::move(all);
+      }
     }
+    if (!w.data.empty() && (spec.method == "fista" || avg))
+      for (size_t i = 0; i < y.data.size(); ++i) y.data[i] *= w.data[i];  // W y: the kept values
     if (spec.method == "admm") {  // the tutorial's units: each frame of unit L2 norm on average
       double e = 0;
       for (float v : y.data) e += double(v) * v;
@@ -93,7 +103,10 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
     int stopped_at = -1;  // the iteration an interrupt stopped this batch at
     const std::string label = spec.method + " frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
     if (spec.method == "fista" || avg) {
-      DiffuserModel A(be, psf, y.shape.frames);
+      DiffuserModel model(be, psf, y.shape.frames);
+      std::unique_ptr<WeightedOperator> weighted;
+      if (!w.data.empty()) weighted = std::make_unique<WeightedOperator>(model, w.data);
+      LinearOperator& A = weighted ? static_cast<LinearOperator&>(*weighted) : model;
       FistaConfig cfg;
       cfg.weight = res.tv;
       cfg.iterations = spec.iters;

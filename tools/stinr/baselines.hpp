@@ -21,6 +21,10 @@ struct BaselineSpec {
   bool progress = true;
   float fista_step_scale = 1;  // FISTA's step in units of 1/L (above 1 it may diverge: tests)
   const std::atomic<bool>* interrupt = nullptr;  // set (SIGINT): stop and throw BaselineInterrupted
+  // 0/1 per measurement value (DataPair::weights): FISTA leaves the 0s (saturated pixels) out of
+  // its data term; averaged FISTA keeps a pixel of the mean only where every frame is kept.
+  // ADMM and Wiener use every value as measured. Empty: all count.
+  Video weights;
 };
 
 // FISTA: mu in 1/2||Ax - y||^2 + mu TV(x), PSF summing to 1 per channel, measurements scaled

@@ -28,7 +28,7 @@ void add_plan(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (o->downsample) check_downsample_factor(*o->downsample, "--downsample " + std::to_string(*o->downsample) + origin("--downsample"));
     const DataPair d = load_pair(o->psf, o->meas, {parse_background(o->bg), o->downsample.value_or(1)});
-    const Plan p = make_plan(d.meas);
+    const Plan p = make_plan(d.meas, d.saturated);
     if (o->json) {
       std::printf("%s\n", plan_json(p).dump().c_str());
     } else {

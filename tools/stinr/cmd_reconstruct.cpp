@@ -166,7 +166,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     DataPair d = load_pair(o->psf, o->meas, {bg, o->downsample.value_or(1)});
     std::optional<Plan> plan;
     if (inr && spec.preset == "auto") {  // the model from the data (stinr plan), printed first
-      plan = make_plan(d.meas);
+      plan = make_plan(d.meas, d.saturated);
       spec.base = plan_config(*plan);
       if (!o->window) spec.window = plan->window;
       std::fprintf(stderr, "plan (--preset auto; `stinr plan` explains, options override):\n");
@@ -179,6 +179,13 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       gt = to_unit(read_frames(o->gt));
       if (!(gt.shape == d.meas.shape))
         bad_input("--gt " + o->gt + " is " + gt.shape.str() + " but the measurements are " + d.meas.shape.str());
+    }
+    if (d.saturated > 0) {
+      std::fprintf(stderr, "warning: %ld measurement value(s) (%.2f%%) are saturated (stored at the file's full scale): %s\n",
+                   d.saturated, 100.0 * double(d.saturated) / double(d.meas.data.size()),
+                   method == "admm" || method == "wiener" ? "--method admm and wiener use them as measured; fista and inr leave them out"
+                                                          : "they are left out of the loss");
+      spec.weights = d.weights;
     }
     // One scale for the whole video: measurements to a maximum of 1.
     const float ymax = max_value(d.meas);
@@ -209,6 +216,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     BaselineResult r;
     InrResult ir;
     BaselineSpec bs;  // the ADMM penalties default to the spec's (the tutorial's)
+    bs.weights = d.weights;
     bs.mu1 = o->mu1.value_or(bs.mu1), bs.mu2 = o->mu2.value_or(bs.mu2), bs.mu3 = o->mu3.value_or(bs.mu3);
     // The plan's solver (src/plan): the INR where it measured best; a static scene's one object
     // from the mean of every frame; bright frames frame by frame. --motion forces the INR.
@@ -285,7 +293,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     Json m = Json::object();
     m.set("method", method).set("backend", be.kind_name()).set("device", be.device_name());
     m.set("iterations", r.iterations).set("window", spec.window > 0 ? std::min(spec.window, d.meas.shape.frames) : d.meas.shape.frames);
-    m.set("frames", d.meas.shape.frames);
+    m.set("frames", d.meas.shape.frames).set("saturated_values", double(d.saturated));
     if (method == "wiener") m.set("lambda", double(r.lambda));
     else if (!inr) m.set("tv", double(r.tv));
     if (inr && !inr_model) m.set("preset", "auto").set("solver", solver).set("plan", plan_json(*plan));

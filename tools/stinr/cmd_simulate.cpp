@@ -36,7 +36,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
     bool psf_synthetic = false, force = false;
     int frames = 0, channels = 1, bits = 16, downsample = 1;
     std::vector<int> size;
-    double photons = 0, read_noise = 0;
+    double photons = 0, read_noise = 0, full_well = 0;
     uint64_t seed = 1;
   };
   auto o = std::make_shared<Opts>();
@@ -53,6 +53,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
   cmd->add_option("--size", o->size, "Scene and sensor size H W")->expected(2)->required();
   cmd->add_option("--photons", o->photons, "Photons at the brightest noiseless sensor pixel")->required();
   cmd->add_option("--read-noise", o->read_noise, "Gaussian read noise, photo-electrons (default 0)");
+  cmd->add_option("--full-well", o->full_well, "Photons at the sensor's full scale; brighter pixels saturate (default: 5 sigma above the brightest)");
   cmd->add_option("--bits", o->bits, "ADC bit depth, 8..16")->capture_default_str();
   auto* channels = cmd->add_option("--channels", o->channels, "1 (mono) or 3 (RGB) (--scene only: a video has its own)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the scene, the PSF and the noise")->capture_default_str();
@@ -65,7 +66,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
     refuse_unless(!o->psf.empty(), bg_opt->count() > 0, "--bg", "--psf FILE");
     refuse_unless(!o->psf.empty(), ds_opt->count() > 0, "--downsample", "--psf FILE");
     check_downsample_factor(o->downsample, "--downsample " + std::to_string(o->downsample));
-    const SensorModel sensor{o->photons, o->read_noise, o->bits};
+    const SensorModel sensor{o->photons, o->read_noise, o->bits, o->full_well};
     check_sensor(sensor);
     const int H = o->size[0], W = o->size[1];
     const Background bg = parse_background(o->bg);

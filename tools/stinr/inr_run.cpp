@@ -140,7 +140,8 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     const Video y = meas.frames(f0, n);
     // The sigmoid-shaped output saturates: give it headroom above the estimate.
     cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
-    Inr inr(be, psf, y, cfg);
+    const Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
+    Inr inr(be, psf, y, cfg, w);
     res.parameters = inr.parameters();
     // The divergence guard: the last state whose loss was finite and not exploding.
     double best = std::numeric_limits<double>::infinity();
@@ -178,6 +179,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       // The guard checks at fixed steps, so an interrupted and resumed run checks (and rolls
       // back) exactly where an uninterrupted one does; checkpoints are taken at those steps.
       const bool check = show || guard.check_at(it);
+      if (hooks.observe && hooks.observe_every > 0 && (it % hooks.observe_every == 0 || inr.done())) hooks.observe(it, inr, f0);
       const bool stop = hooks.interrupt && hooks.interrupt->load();
       const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count();
       const bool save = hooks.checkpoint && check && !inr.done() &&
@@ -248,7 +250,8 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       A.apply(*xb, *ab);
       std::vector<float> ax(r.data.size());
       be.download(*ab, ax.data());
-      for (size_t i = 0; i < ax.size(); ++i) res.residual += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
+      for (size_t i = 0; i < ax.size(); ++i)
+        if (w.data.empty() || w.data[i] != 0.f) res.residual += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
     }
     // The Motion MLP's field at every pixel centre, in pixels (canonical: inr/motion_field.hpp).
     std::vector<float> xy(2 * s.plane());

@@ -34,6 +34,7 @@ struct InrSpec {
   double noise_floor = 0;
   uint64_t seed = 1;
   bool progress = true;
+  Video weights;  // 0/1 per measurement value (DataPair::weights): 0s are out of the loss; empty: all count
 };
 
 
@@ -68,6 +69,11 @@ struct InrHooks {
   double checkpoint_seconds = 60;
   const InrCheckpoint* resume = nullptr;
   const std::atomic<bool>* interrupt = nullptr;
+  // Called after every `observe_every`-th step of a window (and its last) with the model and the
+  // window's first frame: for curves of quality against time (bench tradeoff). Its own time is
+  // part of InrResult::seconds; the caller subtracts it.
+  std::function<void(int step, Inr& inr, int window_f0)> observe;
+  int observe_every = 0;
 };
 
 InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks = {},
