@@ -3,6 +3,7 @@
 // same seed gives the same bits; and training lowers the loss.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <vector>
 
 #include "core/error.hpp"
@@ -216,4 +217,27 @@ TEST_CASE("INR with measurement weights (saturated pixels out of the loss): grad
     CHECK(plain.batch_loss({0, 1}) > 10 * l);
   }
   CHECK_THROWS_AS(Inr(test::cpu(), pr.psf, pr.meas, tiny(), Video(Shape{2, 1, 12, 10}, 1.f)), Error);
+}
+
+TEST_CASE("INR at the extremes: 8x8 frames, one frame, the encoding's top frequency at 2^15") {
+  for (auto [h, w, frames, levels] : {std::tuple{8, 8, 3, 3}, std::tuple{12, 10, 1, 3}, std::tuple{12, 10, 3, 16}}) {
+    CAPTURE(h);
+    CAPTURE(frames);
+    CAPTURE(levels);
+    const Problem pr = small_problem(h, w, frames);
+    InrConfig cfg = tiny();
+    cfg.enc_levels = levels;  // 2^(levels - 1) cycles across the image at the top
+    cfg.iterations = 20;
+    cfg.frames_per_step = 1;
+    Inr inr(test::cpu(), pr.psf, pr.meas, cfg);
+    inr.step();
+    const double first = inr.loss();
+    while (!inr.done()) inr.step();
+    const double last = inr.loss();
+    CHECK(std::isfinite(first));
+    CHECK(std::isfinite(last));
+    CHECK(last < first);
+    for (float v : inr.render().data) REQUIRE(std::isfinite(v));
+    for (float v : inr.parameter_values()) REQUIRE(std::isfinite(v));
+  }
 }

@@ -125,3 +125,26 @@ TEST_CASE("the plan refuses what its solver cannot run, with what would fit") {
   // The same tiny frames, bright: frame-by-frame FISTA-TV runs on any size.
   CHECK(make_plan(frames(12, 1, 6, 7, 5000, 2, 7)).solver == "fista");
 }
+
+TEST_CASE("the plan at the size and length extremes: 8x8 and 1024x1024 frames, 1 frame, more frames than a window") {
+  // 8x8, dim and moving: the smallest frames the INR takes.
+  const Plan tiny = make_plan(frames(12, 1, 8, 8, 20, 1, 3));
+  CHECK(tiny.enc_max_freq <= 2);  // a quarter of the 8-pixel side caps the encoding
+  // 1024x1024, dim and moving: refused before any work, naming the downsampling that fits
+  // (512x512 is still 4 pixels above the INR's limit, so 4).
+  try {
+    make_plan(frames(3, 1, 1024, 1024, 20, 2, 7));
+    FAIL("1024x1024 should be refused");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::BadInput);
+    CHECK(std::string(e.what()).find("these are 1024x1024: --downsample 4 fits") != std::string::npos);
+  }
+  // One frame: nothing moves.
+  const Plan one = make_plan(frames(1, 1, 32, 32, 20, 0, 5));
+  CHECK(!one.motion);
+  CHECK(one.window == 1);
+  CHECK(has(one, "one frame"));
+  // 40 frames: windows of 25 (the paper's longest video), the rest in a second window.
+  const Plan many = make_plan(frames(40, 1, 32, 32, 20, 1, 5));
+  CHECK(many.window == 25);
+}

@@ -171,3 +171,37 @@ stinr_cli_test(plan_saturated ARGS plan --psf ${T}/sim_sat/psf.png --meas ${T}/s
 set_tests_properties(cli_reconstruct_saturated cli_plan_saturated PROPERTIES FIXTURES_REQUIRED sim_sat)
 stinr_cli_test(simulate_bad_full_well ARGS simulate --scene hand --frames 3 --size 48 64 --photons 50 --full-well -1
   --out ${T}/sim_bad RC 2 ERR "--full-well -1" ABSENT ${T}/sim_bad)
+# The extremes (the scene-model issue): 1 and 1e5 photons, one frame, learning rates 1e-6 and
+# 1, the encoding's top frequency at 2^15. Each has its expected outcome.
+stinr_cli_test(simulate_1photon ARGS simulate --scene hydra --frames 6 --size 32 32 --photons 1 --seed 1 --out ${T}/sim_1ph
+  RC 0 CLEAN ${T}/sim_1ph)
+stinr_cli_test(simulate_1e5photons ARGS simulate --scene hydra --frames 6 --size 32 32 --photons 1e5 --seed 1 --out ${T}/sim_1e5
+  RC 0 CLEAN ${T}/sim_1e5)
+stinr_cli_test(simulate_1frame ARGS simulate --scene hand --frames 1 --size 32 32 --photons 50 --seed 1 --out ${T}/sim_1f
+  RC 0 CLEAN ${T}/sim_1f)
+set_tests_properties(cli_simulate_1photon cli_simulate_1e5photons cli_simulate_1frame PROPERTIES FIXTURES_SETUP sim_extremes)
+# 1 photon: the plan calls it static (averaged FISTA); the INR forced on it still runs, finite.
+stinr_cli_test(reconstruct_1photon_auto ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
+  --method inr --iters 50 --out ${T}/rec_1ph RC 0 CLEAN ${T}/rec_1ph ERR "reconstructing with fista-avg" OUT "PSNR [0-9.]+ dB")
+stinr_cli_test(reconstruct_1photon_inr ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
+  --method inr --motion on --preset tiny --iters 30 --out ${T}/rec_1ph_inr RC 0 CLEAN ${T}/rec_1ph_inr OUT "PSNR [0-9.]+ dB"
+  FILES "${T}/rec_1ph_inr/frame_005.png|${T}/rec_1ph_inr/motion_005.npy")
+# 1e5 photons: bright frames, frame by frame.
+stinr_cli_test(reconstruct_1e5photons_auto ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --gt ${T}/sim_1e5/gt
+  --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista \\(frame by frame\\)" OUT "PSNR [0-9.]+ dB")
+# One frame: nothing to move; the INR forced on it fits the one frame.
+stinr_cli_test(plan_1frame ARGS plan --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --json RC 0 OUT "\"motion\": false,.*one frame: no motion to model")
+stinr_cli_test(reconstruct_1frame_inr ARGS reconstruct --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --method inr --motion on
+  --preset tiny --iters 30 --out ${T}/rec_1f RC 0 CLEAN ${T}/rec_1f FILES "${T}/rec_1f/frame_000.png")
+# Learning rates: 1e-6 barely moves but runs; 1 saturates the output, refused as a constant image
+# (exit 3, nothing written).
+stinr_cli_test(reconstruct_lr_tiny ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --method inr --motion on
+  --preset tiny --iters 30 --lr-object 1e-6 --lr-motion 1e-6 --out ${T}/rec_lr6 RC 0 CLEAN ${T}/rec_lr6)
+stinr_cli_test(reconstruct_lr_one ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --method inr --motion on
+  --preset tiny --iters 60 --lr-object 1 --lr-motion 1 --out ${T}/rec_lr1 RC 3 ERR "reconstruction is constant.*nothing was written"
+  ABSENT ${T}/rec_lr1)
+# The encoding's top frequency at 2^15 cycles: finite, written.
+stinr_cli_test(reconstruct_enc_2e15 ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --method inr --motion on
+  --preset tiny --iters 30 --enc-max-freq 32768 --out ${T}/rec_enc15 RC 0 CLEAN ${T}/rec_enc15 FILES "${T}/rec_enc15/frame_005.png")
+set_tests_properties(cli_reconstruct_1photon_auto cli_reconstruct_1photon_inr cli_reconstruct_1e5photons_auto cli_plan_1frame
+  cli_reconstruct_1frame_inr cli_reconstruct_lr_tiny cli_reconstruct_lr_one cli_reconstruct_enc_2e15 PROPERTIES FIXTURES_REQUIRED sim_extremes)
