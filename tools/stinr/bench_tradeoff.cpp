@@ -108,11 +108,10 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
           const VideoMetrics m = evaluate(truth, clipped, true);
           r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;
           if (r.curve.empty() || r.curve.back().first < r.seconds) r.curve.push_back({r.seconds, r.final_psnr});
-          if (!o->json) {
-            std::printf("%-8s %-6s %8s %-10s %10.2f %8.2f %8.4f\n", scene.c_str(), num(ph).c_str(), r.preset.c_str(),
-                        r.solver.c_str(), r.seconds, r.final_psnr, r.final_ssim);
-            std::fflush(stdout);
-          }
+          std::FILE* to = o->json ? stderr : stdout;  // --json: the rows go to stderr as progress
+          std::fprintf(to, "%-8s %-6s %8s %-10s %10.2f %8.2f %8.4f\n", scene.c_str(), num(ph).c_str(), r.preset.c_str(),
+                       r.solver.c_str(), r.seconds, r.final_psnr, r.final_ssim);
+          std::fflush(to);
           runs.push_back(r);
         };
         auto baseline = [&](Run r, const std::string& method) {

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include "backend/select.hpp"
 #include "baselines.hpp"
@@ -20,6 +21,8 @@
 #include "io/montage.hpp"
 #include "io/safe_output.hpp"
 #include "options.hpp"
+#include "plan/plan.hpp"
+#include "plan_json.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
@@ -29,9 +32,10 @@ namespace stinr::cli {
 void add_demo(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("demo", "Simulated hydra reconstructed by FISTA-TV, averaged FISTA and the INR: montage, trajectories, metrics");
   struct Opts {
-    std::string out = "stinr-demo", device, preset = "small";
+    std::string out = "stinr-demo", device, preset = "auto";
     bool force = false;
-    int size = 64, frames = 10, iters = 1500;
+    int size = 64, frames = 10;
+    std::optional<int> iters;
     double photons = 10;
     uint64_t seed = 1;
   };
@@ -41,13 +45,13 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->add_option("--size", o->size, "Frame size N (N x N)")->check(CLI::Range(16, 512))->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames")->check(CLI::Range(2, 200))->capture_default_str();
   cmd->add_option("--photons", o->photons, "Largest noiseless value in photons (Poisson noise)")->capture_default_str();
-  cmd->add_option("--iters", o->iters, "INR steps")->check(CLI::Range(1, 1000000))->capture_default_str();
-  cmd->add_option("--preset", o->preset, "INR preset: paper | medium | small | tiny")->capture_default_str();
+  add_optional(cmd, "--iters", o->iters, "INR steps (default: the preset's; auto: the plan's)")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--preset", o->preset, "INR preset: auto (the plan's model) | paper | medium | small | tiny")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the scene, PSF, noise and INR")->capture_default_str();
   cmd->add_option("--device", o->device, "auto (the fastest) | cpu | vulkan | index | name");
   cmd->callback([o, &exit_code] {
     if (!(o->photons > 0)) bad_input("--photons must be > 0");
-    inr_preset(o->preset);  // a bad name fails before any work
+    if (o->preset != "auto") inr_preset(o->preset);  // a bad name fails before any work
     const OutputFolder out = plan_output_folder(o->out, {config_file()}, o->force);
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
@@ -81,8 +85,20 @@ void add_demo(CLI::App& app, int& exit_code) {
     }
     InrSpec spec;
     spec.preset = o->preset;
-    spec.iters = o->iters;  // std::optional: given
+    spec.iters = o->iters;
     spec.seed = o->seed;
+    std::optional<Plan> plan;
+    if (o->preset == "auto") {
+      // The plan's model (capacity, encoding, schedule, window), with the Motion MLP on: the
+      // demo shows the INR's motion even where the plan alone would pick another solver.
+      plan = make_plan(sim.sensor.counts);
+      spec.base = plan_config(*plan);
+      spec.window = plan->window;
+      spec.motion = true;
+      std::printf("plan (auto): %s; the demo runs the INR with a Motion MLP regardless (reconstruct --method inr would use %s)\n",
+                  plan->solver == "inr" ? "the INR" : plan->solver.c_str(), plan->solver.c_str());
+      std::fflush(stdout);
+    }
     const InrResult ir = run_inr(be, sim.psf, meas, spec);
     rows.push_back({"inr", ir.rec, ir.seconds, evaluate(sim.truth, ir.rec, true)});
 
@@ -96,6 +112,7 @@ void add_demo(CLI::App& app, int& exit_code) {
     Json j = Json::object();
     j.set("scene", "hydra").set("frames", F).set("size", N).set("photons", o->photons).set("seed", double(o->seed));
     j.set("backend", be.kind_name()).set("device", be.device_name());
+    if (plan) j.set("plan", plan_json(*plan));
     j.set("inr_preset", o->preset).set("inr_steps", ir.steps).set("inr_parameters", double(ir.parameters));
     j.set("inr_seconds_per_step", ir.seconds_per_step);
 
