@@ -344,6 +344,7 @@ std::vector<float> Inr::gradient_values() const { return get(*grads_); }
 void Inr::set_parameter_values(const std::vector<float>& p) {
   if (p.size() != n_params_) bad_input("INR: wrong number of parameters");
   be_.upload(*params_, p.data());
+  if (ema_) be_.upload(*ema_, p.data());  // the average restarts there too
 }
 
 InrState Inr::state() const {

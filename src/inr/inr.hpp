@@ -115,7 +115,7 @@ class Inr {
   void gradient(const std::vector<int>& frames);
   std::vector<float> parameter_values() const;
   std::vector<float> gradient_values() const;
-  void set_parameter_values(const std::vector<float>& p);
+  void set_parameter_values(const std::vector<float>& p);  // and their average (ema)
   size_t motion_parameters() const { return n_motion_params_; }
 
   // The optimiser's whole state (downloads), and its restoration (the same config and inputs).

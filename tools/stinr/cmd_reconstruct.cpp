@@ -58,7 +58,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::optional<float> tv, lambda, mu1, mu2, mu3;
     InrSpec inr;
     std::optional<std::string> preset, motion;
-    std::optional<int> patience;
+    std::optional<int> patience, warm_start;
     std::optional<uint64_t> seed;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
@@ -80,6 +80,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--patience", o->patience,
                "inr: stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many "
                "steps, 0: never (the default)");
+  add_optional(cmd, "--warm-start", o->warm_start,
+               "inr: first fit the INR for this many steps to FISTA-TV's frames (the plan's weight, or --tv), then to the "
+               "measurements; 0: off (the default)");
   InrSpec& s = o->inr;
   add_optional(cmd, "--frames-per-step", s.frames_per_step, "inr: frames per optimisation step, 1..frames (default the preset's)");
   add_optional(cmd, "--enc-max-freq", s.enc_max_freq, "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
@@ -124,10 +127,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--coarse-to-fine", bool(spec.coarse_to_fine)}, {"--lr-decay", bool(spec.lr_decay)}, {"--ema", bool(spec.ema)},
                                {"--t-levels", bool(spec.t_levels)}, {"--motion-xy-levels", bool(spec.motion_xy_levels)},
                                {"--preset", bool(o->preset)}, {"--seed", bool(o->seed)}, {"--checkpoint-every", bool(o->checkpoint_every)},
-                               {"--motion", bool(o->motion)}, {"--patience", bool(o->patience)}})
+                               {"--motion", bool(o->motion)}, {"--patience", bool(o->patience)},
+                               {"--warm-start", bool(o->warm_start)}})
       refuse_unless(inr, given, flag, "--method inr");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
     check_in("--patience", o->patience, {0, 1e9});
+    check_in("--warm-start", o->warm_start, {0, 1e7});
     if (o->motion) {
       if (*o->motion != "on" && *o->motion != "off")
         bad_input("--motion '" + *o->motion + "'" + origin("--motion") + ": expected on or off");
@@ -236,6 +241,14 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
       hooks.resume = o->resumed_from.empty() ? nullptr : &resume;
       hooks.interrupt = &interrupt_flag();
+      if (o->warm_start.value_or(0) > 0) {  // FISTA-TV frame by frame, the INR's first target
+        BaselineSpec ws = bs;
+        ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
+        ws.tv = o->tv.value_or(plan ? plan->tv : kDefaultTvFista);
+        spec.warm_start = run_baseline(be, d.psf, d.meas, ws).rec;
+        for (float& v : spec.warm_start.data) v = std::max(v, 0.f);
+        spec.warm_start_steps = *o->warm_start;
+      }
       const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the INR runs
       try {
         ir = run_inr(be, d.psf, d.meas, spec, hooks);

@@ -142,6 +142,23 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
     const Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
     Inr inr(be, psf, y, cfg, w);
+    if (spec.warm_start_steps > 0 && !spec.warm_start.data.empty() && !(resume && f0 == start)) {
+      Video delta(Shape{1, s.channels, s.height, s.width});
+      for (int c = 0; c < s.channels; ++c) delta.at(0, c, s.height / 2, s.width / 2) = 1.f;
+      InrConfig pc = cfg;
+      pc.iterations = spec.warm_start_steps;
+      Inr pre(be, delta, spec.warm_start.frames(f0, n), pc);
+      std::unique_ptr<Progress> pp;
+      if (spec.progress)
+        pp = std::make_unique<Progress>("inr warm start " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1), pc.iterations,
+                                        std::max(1, pc.iterations / 5));
+      while (!pre.done()) {
+        pre.step();
+        if (pp && (pre.iteration() % std::max(1, pc.iterations / 5) == 0 || pre.done())) pp->update(pre.iteration(), pre.loss());
+      }
+      if (pp) pp->finish();
+      inr.set_parameter_values(pre.parameter_values());
+    }
     res.parameters = inr.parameters();
     // The divergence guard: the last state whose loss was finite and not exploding.
     double best = std::numeric_limits<double>::infinity();

@@ -34,6 +34,11 @@ struct InrSpec {
   double noise_floor = 0;
   uint64_t seed = 1;
   bool progress = true;
+  // Warm start: before each window, fit the INR for warm_start_steps steps to these frames
+  // directly (an identity forward model: a delta PSF), then train on the measurements from
+  // there. Frames of the measurements' shape, in the INR's units (a baseline's estimate).
+  Video warm_start;
+  int warm_start_steps = 0;
   Video weights;  // 0/1 per measurement value (DataPair::weights): 0s are out of the loss; empty: all count
 };
 
