@@ -413,6 +413,30 @@ double Inr::batch_loss(const std::vector<int>& batch) {
   return s / (double(batch.size()) * C * N_);
 }
 
+void Inr::set_holdout(const Video& mask) {
+  if (!(mask.shape == shape_)) bad_input("INR: the held-out mask is " + mask.shape.str() + " but the measurements are " + shape_.str());
+  holdout_ = be_.alloc(mask.data.size());
+  be_.upload(*holdout_, mask.data.data());
+  holdout_count_ = 0;
+  for (float v : mask.data) holdout_count_ += v;
+}
+
+double Inr::holdout_loss() {
+  if (!holdout_ || holdout_count_ <= 0) return -1;
+  const int C = shape_.channels;
+  double s = 0;
+  std::vector<float> r(size_t(C) * N_);
+  for (int f = 0; f < shape_.frames; ++f) {
+    render_frame(f);
+    A_->apply(*img_, *resid_);
+    be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
+    be_.vmul({uint32_t(C) * N_}, View(*holdout_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
+    be_.download(*resid_, r.data());
+    for (float v : r) s += double(v) * v;
+  }
+  return s / holdout_count_;
+}
+
 template <class F>
 auto Inr::with_averaged(F&& f) {
   if (!ema_) return f();

@@ -113,6 +113,11 @@ class Inr {
   // parameters themselves (the Motion MLP's layers, then the Object MLP's; W then b each).
   double batch_loss(const std::vector<int>& frames);
   void gradient(const std::vector<int>& frames);
+  // Held-out measurements: a 0/1 mask of the measurements' shape (1: held out; give them weight
+  // 0 in the training weights), and the mean squared error over them, every frame rendered
+  // with the current parameters. The stop test of run_inr's validation.
+  void set_holdout(const Video& mask);
+  double holdout_loss();
   std::vector<float> parameter_values() const;
   std::vector<float> gradient_values() const;
   void set_parameter_values(const std::vector<float>& p);  // and their average (ema)
@@ -164,6 +169,8 @@ class Inr {
   std::unique_ptr<DiffuserModel> A_;
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
   BufferPtr weights_;  // null: every value counts
+  BufferPtr holdout_;  // null: none held out
+  double holdout_count_ = 0;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
   BufferPtr object_in_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_, din_;
   std::vector<int> order_;

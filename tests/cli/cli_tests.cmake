@@ -205,3 +205,13 @@ stinr_cli_test(reconstruct_enc_2e15 ARGS reconstruct --psf ${T}/sim_1e5/psf.png 
   --preset tiny --iters 30 --enc-max-freq 32768 --out ${T}/rec_enc15 RC 0 CLEAN ${T}/rec_enc15 FILES "${T}/rec_enc15/frame_005.png")
 set_tests_properties(cli_reconstruct_1photon_auto cli_reconstruct_1photon_inr cli_reconstruct_1e5photons_auto cli_plan_1frame
   cli_reconstruct_1frame_inr cli_reconstruct_lr_tiny cli_reconstruct_lr_one cli_reconstruct_enc_2e15 PROPERTIES FIXTURES_REQUIRED sim_extremes)
+# Validation and warm start (the INR's stop at the best held-out loss; FISTA-TV's frames first).
+stinr_cli_test(reconstruct_inr_holdout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
+  --iters 200 --holdout 0.2 --warm-start 20 --out ${T}/rec_hold --metrics-json ${T}/rec_hold.json RC 0 CLEAN ${T}/rec_hold
+  ERR "warm start" FILES "${T}/rec_hold/frame_002.png|${T}/rec_hold.json")
+stinr_cli_test(reconstruct_inr_bad_holdout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --holdout 0.9 --out ${T}/rec_hold_bad RC 2 ERR "--holdout 0.9" ABSENT ${T}/rec_hold_bad)
+stinr_cli_test(reconstruct_fista_holdout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista
+  --holdout 0.1 --out ${T}/rec_hold_f RC 2 ERR "--holdout.*--method inr" ABSENT ${T}/rec_hold_f)
+set_tests_properties(cli_reconstruct_inr_holdout cli_reconstruct_inr_bad_holdout cli_reconstruct_fista_holdout
+  PROPERTIES FIXTURES_REQUIRED sim_hydra)

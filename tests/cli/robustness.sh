@@ -161,8 +161,10 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   elif [ $rc = 0 ]; then echo "note: $dev run finished before SIGINT"
   else bad "$dev: SIGINT gave exit $rc"; fi
 done
-# --preset auto (the plan) resumes bit-identically too: the plan is made again from the same data.
-C="$S $R --method inr --motion on --iters 300 --device cpu"  # the sim is bright: force the INR
+# --preset auto (the plan) resumes bit-identically too: the plan is made again from the same data;
+# with validation (--holdout: its best loss, step and parameters are in the checkpoint) and a
+# warm start (done before the first checkpoint, not repeated on resume).
+C="$S $R --method inr --motion on --iters 300 --holdout 0.2 --warm-start 30 --device cpu"  # the sim is bright: force the INR
 $C --out autofull >/dev/null 2>&1 || bad "auto: uninterrupted run failed"
 $C --checkpoint-every 20 --out autokill >/dev/null 2>&1 &
 pid=$!

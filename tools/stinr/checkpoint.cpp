@@ -16,7 +16,7 @@ namespace stinr::cli {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kVersion = 3;  // 2: the plateau test's state; 3: dense motion fields
+constexpr int kVersion = 3;  // 2: the plateau test's state; 3: dense motion fields, validation
 
 std::string hex(double v) {
   char b[64];
@@ -79,13 +79,15 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   text += "rollbacks " + std::to_string(c.rollbacks) + "\nbest_loss " + hex(c.best_loss) + "\n";
   text += "residual " + hex(c.residual) + "\n";
   text += "plateau_best " + hex(c.plateau_best) + "\nplateau_step " + std::to_string(c.plateau_step) + "\n";
+  text += "holdout_best " + hex(c.holdout_best) + "\nholdout_step " + std::to_string(c.holdout_step) + "\n";
   text += "k " + std::to_string(s.k) + "\nshuffle_state " + std::to_string(s.shuffle_state) + "\n";
   text += "order_pos " + std::to_string(s.order_pos) + "\nlr_scale " + hex(s.lr_scale) + "\n";
   text += "order " + join(s.order) + "\nlast_batch " + join(s.last_batch) + "\n";
   text += "params " + std::to_string(s.params.size()) + "\nema " + std::to_string(s.ema.size()) + "\n";
   text += "rec " + std::to_string(c.rec.size()) + "\nmotion " + std::to_string(c.motion.size()) + "\n";
+  text += "holdout_params " + std::to_string(c.holdout_params.size()) + "\n";
   std::vector<float> a;
-  put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec), put(a, c.motion);
+  put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
   std::string argl;
   for (const std::string& x : args) argl += x + "\n";
   const OutputFolder dir{checkpoint_dir(out), true};
@@ -167,12 +169,13 @@ InrCheckpoint read_checkpoint(const std::string& out) {
     c.window_f0 = int(i64("window_f0")), c.steps_done = int(i64("steps_done")), c.rollbacks = int(i64("rollbacks"));
     c.best_loss = dbl("best_loss"), c.residual = dbl("residual");
     c.plateau_best = dbl("plateau_best"), c.plateau_step = int(i64("plateau_step"));
+    c.holdout_best = dbl("holdout_best"), c.holdout_step = int(i64("holdout_step"));
     InrState& s = c.state;
     s.k = int(i64("k")), s.shuffle_state = u64("shuffle_state"), s.order_pos = u64("order_pos");
     s.lr_scale = float(dbl("lr_scale"));
     s.order = ints("order"), s.last_batch = ints("last_batch");
-    const size_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), nm = u64("motion");
-    const size_t total = 3 * np + ne + nr + nm;
+    const size_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), nm = u64("motion"), nh = u64("holdout_params");
+    const size_t total = 3 * np + ne + nr + nm + nh;
     std::ifstream af(dir + "/arrays.f32", std::ios::binary);
     std::vector<float> a(total);
     if (!af || !af.read(reinterpret_cast<char*>(a.data()), std::streamsize(total * 4)))
@@ -183,7 +186,7 @@ InrCheckpoint read_checkpoint(const std::string& out) {
       at += n;
       return v;
     };
-    s.params = take(np), s.adam_m = take(np), s.adam_v = take(np), s.ema = take(ne), c.rec = take(nr), c.motion = take(nm);
+    s.params = take(np), s.adam_m = take(np), s.adam_v = take(np), s.ema = take(ne), c.rec = take(nr), c.motion = take(nm), c.holdout_params = take(nh);
   } catch (const std::logic_error&) {  // stoll and friends on a damaged line
     bad_input(path + ": damaged checkpoint");
   }

@@ -26,6 +26,9 @@ struct InrCheckpoint {
   double residual = 0;     // of the finished windows
   double plateau_best = 0; // the plateau test's reference loss in this window (inf: none yet)
   int plateau_step = 0;    // and the step it was set at
+  double holdout_best = 0; // validation: the lowest held-out loss in this window (inf: none yet),
+  int holdout_step = 0;    // its step
+  std::vector<float> holdout_params;  // and the parameters there
   InrState state;          // of the window being fitted, taken right after a guard check
   std::vector<float> rec;  // frames of the finished windows (frames x channels x H x W)
   std::vector<float> motion;  // motion fields of the finished windows (frames x 2 x H x W)

@@ -59,6 +59,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     InrSpec inr;
     std::optional<std::string> preset, motion;
     std::optional<int> patience, warm_start;
+    std::optional<double> holdout;
     std::optional<uint64_t> seed;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
@@ -80,6 +81,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--patience", o->patience,
                "inr: stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many "
                "steps, 0: never (the default)");
+  add_optional(cmd, "--holdout", o->holdout,
+               "inr: validation: hold this fraction of the measurement values out of the loss, keep the parameters where "
+               "their loss was lowest and stop when it stops falling (0: off)");
   add_optional(cmd, "--warm-start", o->warm_start,
                "inr: first fit the INR for this many steps to FISTA-TV's frames (the plan's weight, or --tv), then to the "
                "measurements; 0: off (the default)");
@@ -128,11 +132,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--t-levels", bool(spec.t_levels)}, {"--motion-xy-levels", bool(spec.motion_xy_levels)},
                                {"--preset", bool(o->preset)}, {"--seed", bool(o->seed)}, {"--checkpoint-every", bool(o->checkpoint_every)},
                                {"--motion", bool(o->motion)}, {"--patience", bool(o->patience)},
-                               {"--warm-start", bool(o->warm_start)}})
+                               {"--warm-start", bool(o->warm_start)}, {"--holdout", bool(o->holdout)}})
       refuse_unless(inr, given, flag, "--method inr");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
     check_in("--patience", o->patience, {0, 1e9});
     check_in("--warm-start", o->warm_start, {0, 1e7});
+    check_in("--holdout", o->holdout, {0, 0.5});
     if (o->motion) {
       if (*o->motion != "on" && *o->motion != "off")
         bad_input("--motion '" + *o->motion + "'" + origin("--motion") + ": expected on or off");
@@ -177,6 +182,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       std::fprintf(stderr, "plan (--preset auto; `stinr plan` explains, options override):\n");
       for (const auto& r : plan->reasons) std::fprintf(stderr, "  - %s\n", r.c_str());
     }
+    spec.holdout = o->holdout.value_or(0);
     spec.patience = o->patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
     if (inr) resolve_inr_config(spec, d.meas.shape.frames);  // frames per step against the video's length
     Video gt;
@@ -317,6 +323,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
       m.set("lr_decay", double(c.lr_decay)).set("ema", double(c.ema)).set("motion_xy_levels", c.motion_xy_levels);
       m.set("inr_output_scale", double(c.output_scale)).set("seed", double(spec.seed)).set("loss", ir.final_loss);
+      m.set("noise_floor", spec.noise_floor).set("holdout", spec.holdout).set("held_out_step", ir.held_out_step);
       m.set("rollbacks", ir.rollbacks).set("steps", ir.steps).set("early_stops", ir.early_stops).set("motion", c.motion);
       m.set("object", std::to_string(c.object_depth) + "x" + std::to_string(c.object_width));
       if (plan) m.set("plan", plan_json(*plan));

@@ -8,6 +8,7 @@
 
 #include "baselines.hpp"
 #include "core/error.hpp"
+#include "core/rng.hpp"
 #include "inr/motion_field.hpp"
 #include "io/image_io.hpp"
 #include "options.hpp"
@@ -140,8 +141,19 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     const Video y = meas.frames(f0, n);
     // The sigmoid-shaped output saturates: give it headroom above the estimate.
     cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
-    const Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
+    Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
+    // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
+    // the training loss; the parameters where their loss was lowest are the result.
+    Video held;
+    if (spec.holdout > 0) {
+      held = Video(y.shape);
+      if (w.data.empty()) w = Video(y.shape, 1.f);
+      Rng rng(spec.seed * 1000003ull + uint64_t(f0) + 17);
+      for (size_t i = 0; i < held.data.size(); ++i)
+        if (rng.uniform() < spec.holdout && w.data[i] != 0.f) held.data[i] = 1.f, w.data[i] = 0.f;
+    }
     Inr inr(be, psf, y, cfg, w);
+    if (!held.data.empty()) inr.set_holdout(held);
     if (spec.warm_start_steps > 0 && !spec.warm_start.data.empty() && !(resume && f0 == start)) {
       Video delta(Shape{1, s.channels, s.height, s.width});
       for (int c = 0; c < s.channels; ++c) delta.at(0, c, s.height / 2, s.width / 2) = 1.f;
@@ -173,6 +185,15 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     int plateau_step = 0;
     if (resume && f0 == start) plateau_best = resume->plateau_best, plateau_step = resume->plateau_step;
     bool plateau = false;
+    // The validation state: the lowest held-out loss so far, its step and parameters.
+    double held_best = std::numeric_limits<double>::infinity();
+    int held_step = 0;
+    std::vector<float> held_params;
+    if (resume && f0 == start) held_best = resume->holdout_best, held_step = resume->holdout_step, held_params = resume->holdout_params;
+    bool held_stop = false;
+    // Every 60th of the schedule, on the guard's check steps (multiples of its interval), so a
+    // resumed run validates where an uninterrupted one does.
+    const int held_every = std::max(guard.check_every, (cfg.iterations / 60) / guard.check_every * guard.check_every);
     double last_loss = -1;  // of the last check, which is always the last step's
     std::unique_ptr<Progress> progress;
     if (spec.progress)
@@ -184,6 +205,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
       InrCheckpoint c;
       c.window_f0 = f0, c.steps_done = res.steps, c.rollbacks = res.rollbacks, c.best_loss = best;
       c.plateau_best = plateau_best, c.plateau_step = plateau_step;
+      c.holdout_best = held_best, c.holdout_step = held_step, c.holdout_params = held_params;
       c.residual = res.residual, c.state = st;
       c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
       c.motion.assign(res.motion.data.begin(), res.motion.data.begin() + long(size_t(f0) * 2 * s.plane()));
@@ -227,6 +249,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
           const double excess = std::max(loss - spec.noise_floor, 0.0);
           if (excess < plateau_best * (1 - spec.plateau_tol)) plateau_best = excess, plateau_step = it;
           plateau = spec.patience > 0 && it - plateau_step >= spec.patience && !inr.done();
+          if (!held.data.empty() && (it % held_every == 0 || inr.done())) {
+            const double hl = inr.holdout_loss();
+            if (hl < held_best) held_best = hl, held_step = it, held_params = inr.parameter_values();
+            held_stop = it - held_step >= std::max(1, int(spec.holdout_patience * cfg.iterations)) && !inr.done();
+          }
         }
         if (progress) progress->update(inr.iteration(), show ? loss : -1);
       } else if (progress) {
@@ -254,8 +281,19 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
                      cfg.iterations);
         break;
       }
+      if (held_stop) {
+        ++res.early_stops;
+        std::fprintf(stderr, "inr: the held-out loss has not fallen since step %d: stopping at step %d of %d\n", held_step, it,
+                     cfg.iterations);
+        break;
+      }
     }
     if (progress) progress->finish();
+    if (!held_params.empty() && held_step != inr.iteration()) {
+      inr.set_parameter_values(held_params);
+      std::fprintf(stderr, "inr: frames %d-%d from step %d, where the held-out loss was lowest\n", f0, f0 + n - 1, held_step);
+    }
+    res.held_out_step = held_step;
     res.final_loss = last_loss;
     res.steps += inr.iteration();
     const Video r = inr.render();

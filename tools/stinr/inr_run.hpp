@@ -30,6 +30,11 @@ struct InrSpec {
   // perfect fit leaves, the measurements' noise variance per value (the plan's gain x their
   // mean; 0: unknown, the loss itself is tested).
   int patience = 0;
+  // Validation (0: off): hold out this fraction of the measurement values from the loss, keep
+  // the parameters where their loss was lowest, and stop a window when it has not fallen for
+  // holdout_patience of the schedule.
+  double holdout = 0;
+  double holdout_patience = 0.25;
   double plateau_tol = 0.02;
   double noise_floor = 0;
   uint64_t seed = 1;
@@ -53,7 +58,8 @@ struct InrResult {
   double residual = 0;  // 1/2 ||A x - y||^2 over every frame
   size_t parameters = 0;
   int steps = 0, windows = 0;
-  int early_stops = 0;                        // windows that stopped at a loss plateau
+  int early_stops = 0;                        // windows that stopped at a loss plateau (or validation)
+  int held_out_step = 0;                      // of the last window: the step whose parameters are kept (validation)
   InrConfig config;                           // of the last window
   int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)
   std::vector<float> parameter_values;        // of the last window: Motion MLP then Object MLP
