@@ -178,6 +178,7 @@ Plan make_plan(const Video& meas, long saturated) {
                         " photons per frame (at least " + num(kFramePhotons, 3) + ") resolve each frame alone");
   } else {
     p.solver = "inr";
+    p.tv = tv_for(n.photons);  // the warm start's frames
     p.reasons.push_back("solver: the space-time INR: moving, and " + num(n.photons, 3) + " photons per frame (below " +
                         num(kFramePhotons, 3) + ") are too few for each frame alone");
     // What the INR cannot run is refused here, before any work, with what would fit.
@@ -196,8 +197,13 @@ Plan make_plan(const Video& meas, long saturated) {
   }
   p.frames_per_step = std::min(2, s.frames);
   p.max_steps = 3000;
-  p.reasons.push_back(std::to_string(p.max_steps) + " steps with the learning rates decaying to a tenth (--patience N stops at a "
-                      "loss plateau instead: measured worse)");
+  p.warm_start_steps = kWarmStartSteps;
+  p.holdout = kHoldout;
+  p.reasons.push_back("the INR: " + std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
+                      num(tv_for(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +
+                      " on the measurements with the learning rates decaying to a tenth; " + num(100 * p.holdout, 3) +
+                      "% of the values held out: the parameters where their loss was lowest are kept, and it stops when "
+                      "that loss has not fallen for a quarter of the steps");
   p.saturated = saturated;
   if (saturated > 0)
     p.reasons.push_back(std::to_string(saturated) + " measurement value(s) (" + num(100.0 * double(saturated) / double(meas.data.size()), 3) +

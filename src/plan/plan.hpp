@@ -45,6 +45,9 @@ constexpr double kPairRatio = 1.05;
 // 10-50 photons and trailed it on all three moving scenes at 200 and 1000 (docs/inr.md).
 constexpr double kFramePhotons = 100;
 constexpr double kTvScale = 0.017, kTvPower = 0.75;
+// The INR's fitting (docs/inr.md, "Warm start and validation").
+constexpr int kWarmStartSteps = 500;
+constexpr double kHoldout = 0.1;
 
 struct Plan {
   // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-avg" (static:
@@ -61,6 +64,12 @@ struct Plan {
   int object_depth = 4, object_width = 64;
   int motion_depth = 2, motion_width = 32;  // unused when !motion
   int max_steps = 1000;        // the schedule's length (--patience can stop it earlier)
+  // How the INR is fitted (measured on three scenes at 10 and 50 photons, docs/inr.md): first
+  // warm_start_steps steps towards FISTA-TV's frames (at weight tv), then the measurements with
+  // `holdout` of their values held out for validation (the parameters at the lowest held-out
+  // loss are kept).
+  int warm_start_steps = 0;
+  double holdout = 0;
   int frames_per_step = 2;
   NoiseStats noise;
   long saturated = 0;          // measurement values left out of the loss (DataPair::saturated)

@@ -3,7 +3,8 @@
 # the simulator's PSF (and the real DiffuserCam PSF of ../shared when present), each
 # reconstructed by FISTA-TV at its best of five weights (chosen on the truth: a generous
 # baseline), averaged FISTA, and `--method inr` with the default `--preset auto` (the plan).
-#   tools/quality/inr_table.sh STINR WORKDIR [SEEDS] [PHOTONS] [SCENES] [SIZE]
+#   tools/quality/inr_table.sh STINR WORKDIR [SEEDS] [PHOTONS] [SCENES] [SIZE] [PSFS]
+# PSFS: "sim", "real" or "sim real" (the default: real only when ../shared is present).
 # Prints one markdown row per case and a summary; every run's metrics JSON stays in WORKDIR.
 set -u
 S=$1
@@ -17,9 +18,10 @@ real="$root/../shared/data/diffusercam/psf_sample.tif"
 mkdir -p "$W" && cd "$W" || exit 1
 psfs="sim"
 [ -f "$real" ] && psfs="sim real"
+psfs=${7:-$psfs}
 val() { /usr/bin/python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print(j.get(sys.argv[2], ''))" "$@"; }
-echo "| PSF | scene | photons | seed | FISTA-TV best (tv) | averaged FISTA | INR auto (solver) | INR - FISTA | seconds (INR) |"
-echo "|---|---|---|---|---|---|---|---|---|"
+echo "| PSF | scene | photons | seed | FISTA-TV best (tv) | averaged FISTA | INR auto (solver) | INR - FISTA | moving px: INR / avg | motion EPE px (none) | seconds (INR) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 for psf in $psfs; do for sc in $SCENES; do for ph in $PHOTONS; do for seed in $SEEDS; do
   d=${psf}_${sc}_${ph}_${seed}
   if [ ! -d "$d" ]; then
@@ -49,6 +51,8 @@ psf, sc, ph, seed, ff, tv, fa, fi = sys.argv[1:]
 f, a, i = (json.load(open(x)) for x in (ff, fa, fi))
 solver = i.get("solver", "inr")
 fmt = lambda j: "%.2f / %.3f" % (j["psnr_mean"], j["ssim_mean"])
-print(f"| {psf} | {sc} | {ph} | {seed} | {fmt(f)} ({tv}) | {fmt(a)} | {fmt(i)} ({solver}) | {i['psnr_mean'] - f['psnr_mean']:+.2f} dB | {i['seconds_total']:.0f} |")
+mv = f"{i.get('psnr_moving', 0):.2f} / {a.get('psnr_moving', 0):.2f}"
+epe = f"{i['motion_epe_px']:.2f} ({i['motion_epe_zero_px']:.2f})" if 'motion_epe_px' in i else "-"
+print(f"| {psf} | {sc} | {ph} | {seed} | {fmt(f)} ({tv}) | {fmt(a)} | {fmt(i)} ({solver}) | {i['psnr_mean'] - f['psnr_mean']:+.2f} dB | {mv} | {epe} | {i['seconds_total']:.0f} |")
 PY
 done; done; done; done

@@ -130,8 +130,11 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
           }
           InrSpec spec;
           spec.preset = preset, spec.progress = false, spec.seed = o->seed;
+          double before = 0;  // the warm start's FISTA-TV, counted in the run's time
           if (preset == "auto") {
-            spec.base = plan_config(plan);
+            const auto a = Clock::now();
+            apply_plan(be, sim.psf, meas, plan, std::nullopt, std::nullopt, spec);
+            before = std::chrono::duration<double>(Clock::now() - a).count();
             spec.window = plan.window;
           } else if (o->steps > 0) {
             spec.iters = o->steps;
@@ -143,7 +146,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
           const double first = std::min(10, iters), ratio = std::pow(double(iters) / first, 1.0 / (o->points - 1));
           double next = first;
           const auto t0 = Clock::now();
-          double paused = 0;
+          double paused = -before;
           Video so_far(truth.shape);
           hooks.observe = [&](int step, Inr& inr, int f0) {
             if (step + 1e-9 < next) return;

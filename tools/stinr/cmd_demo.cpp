@@ -92,7 +92,7 @@ void add_demo(CLI::App& app, int& exit_code) {
       // The plan's model (capacity, encoding, schedule, window), with the Motion MLP on: the
       // demo shows the INR's motion even where the plan alone would pick another solver.
       plan = make_plan(sim.sensor.counts);
-      spec.base = plan_config(*plan);
+      apply_plan(be, sim.psf, meas, *plan, std::nullopt, std::nullopt, spec);
       spec.window = plan->window;
       spec.motion = true;
       std::printf("plan (auto): %s; the demo runs the INR with a Motion MLP regardless (reconstruct --method inr would use %s)\n",

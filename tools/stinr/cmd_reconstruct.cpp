@@ -83,10 +83,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                "steps, 0: never (the default)");
   add_optional(cmd, "--holdout", o->holdout,
                "inr: validation: hold this fraction of the measurement values out of the loss, keep the parameters where "
-               "their loss was lowest and stop when it stops falling (0: off)");
+               "their loss was lowest and stop when it stops falling (0: off; default: the plan's 0.1 with auto, 0 with a preset)");
   add_optional(cmd, "--warm-start", o->warm_start,
-               "inr: first fit the INR for this many steps to FISTA-TV's frames (the plan's weight, or --tv), then to the "
-               "measurements; 0: off (the default)");
+               "inr: first fit the INR for this many steps to FISTA-TV's frames (the plan's weight; with a named preset "
+               "the default weight), then to the measurements; 0: off (default: the plan's 500 with auto, 0 with a preset)");
   InrSpec& s = o->inr;
   add_optional(cmd, "--frames-per-step", s.frames_per_step, "inr: frames per optimisation step, 1..frames (default the preset's)");
   add_optional(cmd, "--enc-max-freq", s.enc_max_freq, "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
@@ -247,10 +247,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
       hooks.resume = o->resumed_from.empty() ? nullptr : &resume;
       hooks.interrupt = &interrupt_flag();
-      if (o->warm_start.value_or(0) > 0) {  // FISTA-TV frame by frame, the INR's first target
+      if (plan) {  // the plan's fitting: warm start and validation (options override)
+        apply_plan(be, d.psf, d.meas, *plan, o->holdout, o->warm_start, spec);
+      } else if (o->warm_start.value_or(0) > 0) {  // FISTA-TV frame by frame, the INR's first target
         BaselineSpec ws = bs;
         ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
-        ws.tv = o->tv.value_or(plan ? plan->tv : kDefaultTvFista);
+        ws.tv = kDefaultTvFista;
         spec.warm_start = run_baseline(be, d.psf, d.meas, ws).rec;
         for (float& v : spec.warm_start.data) v = std::max(v, 0.f);
         spec.warm_start_steps = *o->warm_start;

@@ -73,6 +73,20 @@ InrConfig resolve_inr_config(const InrSpec& spec, int frames) {
   return cfg;
 }
 
+void apply_plan(Backend& be, const Video& psf, const Video& meas, const Plan& plan, std::optional<double> holdout,
+                std::optional<int> warm_start_steps, InrSpec& spec) {
+  spec.base = plan_config(plan);
+  spec.holdout = holdout.value_or(plan.holdout);
+  spec.warm_start_steps = warm_start_steps.value_or(plan.warm_start_steps);
+  if (spec.warm_start_steps > 0) {
+    BaselineSpec ws;
+    ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
+    ws.tv = plan.tv, ws.weights = spec.weights;
+    spec.warm_start = run_baseline(be, psf, meas, ws).rec;
+    for (float& v : spec.warm_start.data) v = std::max(v, 0.f);
+  }
+}
+
 InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks,
                   const DivergenceGuard& guard) {
   InrConfig cfg = resolve_inr_config(spec, meas.shape.frames);

@@ -10,6 +10,7 @@
 #include "core/video.hpp"
 #include "checkpoint.hpp"
 #include "inr/inr.hpp"
+#include "plan/plan.hpp"
 #include "recon/divergence.hpp"
 
 namespace stinr::cli {
@@ -86,6 +87,12 @@ struct InrHooks {
   std::function<void(int step, Inr& inr, int window_f0)> observe;
   int observe_every = 0;
 };
+
+// The plan's INR into spec: the model, the window, validation; and the warm start's target,
+// FISTA-TV frame by frame at the plan's weight (steps 0: none). Options given by the user win:
+// pass them through `holdout` and `warm_start_steps` when given.
+void apply_plan(Backend& be, const Video& psf, const Video& meas, const Plan& plan, std::optional<double> holdout,
+                std::optional<int> warm_start_steps, InrSpec& spec);
 
 InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks = {},
                   const DivergenceGuard& guard = {});
