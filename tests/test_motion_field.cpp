@@ -38,6 +38,18 @@ TEST_CASE("invert_displacement solves q + d(q) = c for a smooth field") {
     }
 }
 
+TEST_CASE("invert_displacement also inverts object coordinates at a larger scale (where q <- c - d(q) diverges)") {
+  // Canonical coordinates 2.5x frame 0's pixels: d(p) = 1.5 (p - centre), |grad d| = 1.5.
+  const int H = 40, W = 50;
+  Video v(Shape{1, 2, H, W});
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) v.at(0, 0, y, x) = float(1.5 * (x + 0.5 - 25)), v.at(0, 1, y, x) = float(1.5 * (y + 0.5 - 20));
+  float qx, qy;
+  invert_displacement(v.plane(0, 0), v.plane(0, 1), H, W, 25.f + 2.5f * 6.f, 20.f - 2.5f * 4.f, qx, qy);
+  CHECK(qx == doctest::Approx(31.f).epsilon(1e-4));
+  CHECK(qy == doctest::Approx(16.f).epsilon(1e-4));
+}
+
 TEST_CASE("reference_field and track_points agree with the rigid motion they came from") {
   const int F = 4, H = 40, W = 50;
   const Video canon = rigid_canonical(F, H, W);

@@ -24,13 +24,39 @@ void sample_displacement(const float* dx, const float* dy, int height, int width
 
 void invert_displacement(const float* dx, const float* dy, int height, int width, float cx, float cy, float& qx,
                          float& qy, int iterations) {
-  float ux, uy;
-  sample_displacement(dx, dy, height, width, cx, cy, ux, uy);
-  qx = cx - ux, qy = cy - uy;
-  for (int i = 0; i < iterations; ++i) {
-    sample_displacement(dx, dy, height, width, qx, qy, ux, uy);
-    qx = cx - ux, qy = cy - uy;
+  // Newton on g(q) = q + d(q) - c with the Jacobian I + grad d from central differences of the
+  // bilinear field (half a pixel), the step capped at 4 pixels; where the Jacobian is singular,
+  // a fixed-point step q <- c - d(q).
+  auto g = [&](double x, double y, double& gx, double& gy) {
+    float ux, uy;
+    sample_displacement(dx, dy, height, width, float(x), float(y), ux, uy);
+    gx = x + ux - cx, gy = y + uy - cy;
+  };
+  double x = cx, y = cy;
+  {
+    float ux, uy;
+    sample_displacement(dx, dy, height, width, cx, cy, ux, uy);
+    x = cx - ux, y = cy - uy;
   }
+  const double h = 0.5;
+  for (int i = 0; i < iterations; ++i) {
+    double gx, gy, ax, ay, bx, by, cxp, cyp, dxp, dyp;
+    g(x, y, gx, gy);
+    if (std::fabs(gx) + std::fabs(gy) < 1e-5) break;
+    g(x + h, y, ax, ay), g(x - h, y, bx, by), g(x, y + h, cxp, cyp), g(x, y - h, dxp, dyp);
+    const double j11 = (ax - bx) / (2 * h), j21 = (ay - by) / (2 * h), j12 = (cxp - dxp) / (2 * h), j22 = (cyp - dyp) / (2 * h);
+    const double det = j11 * j22 - j12 * j21;
+    double sx, sy;
+    if (std::fabs(det) > 1e-6) {
+      sx = (j22 * gx - j12 * gy) / det, sy = (-j21 * gx + j11 * gy) / det;
+    } else {
+      sx = gx, sy = gy;  // the fixed-point step
+    }
+    const double n = std::hypot(sx, sy);
+    if (n > 4) sx *= 4 / n, sy *= 4 / n;
+    x -= sx, y -= sy;
+  }
+  qx = float(x), qy = float(y);
 }
 
 namespace {

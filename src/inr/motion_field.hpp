@@ -14,9 +14,9 @@
 namespace stinr {
 
 // The point q with q + d(q) = c, for one frame's field (dx, dy planes of H x W, bilinear
-// between pixel centres, clamped at the border), by the fixed-point iteration q <- c - d(q)
-// started at q = c - d(c); it converges where the field is a contraction (|grad d| < 1), which
-// a warp that keeps the object in one piece satisfies. `iterations` steps; the last q is kept.
+// between pixel centres, clamped at the border): Newton's method from q = c - d(c) (the
+// Jacobian from differences of the field), so object coordinates at any scale invert, not only
+// those where the fixed-point iteration q <- c - d(q) contracts. `iterations` steps at most.
 void invert_displacement(const float* dx, const float* dy, int height, int width, float cx, float cy, float& qx,
                          float& qy, int iterations = 30);
 
