@@ -178,7 +178,7 @@ Plan make_plan(const Video& meas, long saturated) {
                         " photons per frame (at least " + num(kFramePhotons, 3) + ") resolve each frame alone");
   } else {
     p.solver = "inr";
-    p.tv = tv_for(n.photons);  // the warm start's frames
+    p.tv = tv_for(n.photons);  // FISTA-TV frame by frame, as the warm start runs it
     p.reasons.push_back("solver: the space-time INR: moving, and " + num(n.photons, 3) + " photons per frame (below " +
                         num(kFramePhotons, 3) + ") are too few for each frame alone");
     // What the INR cannot run is refused here, before any work, with what would fit.
@@ -198,6 +198,7 @@ Plan make_plan(const Video& meas, long saturated) {
   p.frames_per_step = std::min(2, s.frames);
   p.max_steps = 3000;
   p.warm_start_steps = kWarmStartSteps;
+  p.warm_start_tv = tv_for(n.photons);
   p.holdout = kHoldout;
   p.reasons.push_back("the INR: " + std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
                       num(tv_for(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +

@@ -69,6 +69,7 @@ struct Plan {
   // `holdout` of their values held out for validation (the parameters at the lowest held-out
   // loss are kept).
   int warm_start_steps = 0;
+  float warm_start_tv = 3e-4f;  // frame by frame: the weight for the photons of one frame
   double holdout = 0;
   int frames_per_step = 2;
   NoiseStats noise;

@@ -81,7 +81,7 @@ void apply_plan(Backend& be, const Video& psf, const Video& meas, const Plan& pl
   if (spec.warm_start_steps > 0) {
     BaselineSpec ws;
     ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
-    ws.tv = plan.tv, ws.weights = spec.weights;
+    ws.tv = plan.warm_start_tv, ws.weights = spec.weights;
     spec.warm_start = run_baseline(be, psf, meas, ws).rec;
     for (float& v : spec.warm_start.data) v = std::max(v, 0.f);
   }
