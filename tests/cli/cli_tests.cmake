@@ -215,3 +215,6 @@ stinr_cli_test(reconstruct_fista_holdout ARGS reconstruct --psf ${T}/sim/psf.png
   --holdout 0.1 --out ${T}/rec_hold_f RC 2 ERR "--holdout.*--method inr" ABSENT ${T}/rec_hold_f)
 set_tests_properties(cli_reconstruct_inr_holdout cli_reconstruct_inr_bad_holdout cli_reconstruct_fista_holdout
   PROPERTIES FIXTURES_REQUIRED sim_hydra)
+# End to end at the release's defaults (the plan, warm start, validation): pinned margins.
+add_test(NAME cli_e2e_auto COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/e2e_auto.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/e2e_auto_tmp)
+set_tests_properties(cli_e2e_auto PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 900 PASS_REGULAR_EXPRESSION "e2e_auto: passed")
