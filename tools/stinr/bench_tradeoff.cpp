@@ -116,7 +116,9 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
         };
         auto baseline = [&](Run r, const std::string& method) {
           BaselineSpec bs;
-          bs.method = method, bs.tv = plan.tv, bs.progress = false, bs.window = 0;
+          // FISTA-TV frame by frame at the weight for one frame's photons; the plan's own solver
+          // (averaged FISTA for a static scene) at the plan's weight.
+          bs.method = method, bs.tv = method == "fista" ? plan.warm_start_tv : plan.tv, bs.progress = false, bs.window = 0;
           const BaselineResult b = run_baseline(be, sim.psf, meas, bs);
           r.solver = method, r.seconds = b.seconds;
           finish(r, b.rec);
