@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The paper's Fig. 4 at 50 photons: the INR's window (frames reconstructed together) and its
 # encoding's top frequency swept on the built-in hydra, everything else at the plan's choice
-# (`--preset auto --motion on`), beside FISTA-TV at the plan's weight.
+# (`--preset auto --motion on`), beside FISTA-TV frame by frame at the weight for one frame's photons.
 #   tools/quality/fig4_sweep.sh STINR WORKDIR [SEEDS] [ITERS] [SIZE] [FRAMES] [SCENE]
 # Prints a markdown table (PSNR / SSIM / moving-pixel PSNR / seconds per run) and writes
 # WORKDIR/fig4_montage.png: frame F/2 of the truth, FISTA-TV and every sweep point, one row per
@@ -33,9 +33,9 @@ for seed in $SEEDS; do
   echo "| run | PSNR / SSIM | moving-pixel PSNR | seconds |"
   echo "|---|---|---|---|"
   [ -f "$d.fista.json" ] || "$S" reconstruct --psf "$d/psf.png" --meas "$d/meas" --gt "$d/gt" --method fista \
-      --tv "$("$S" plan --psf "$d/psf.png" --meas "$d/meas" --json | /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['tv'])")" \
+      --tv "$("$S" plan --psf "$d/psf.png" --meas "$d/meas" --json | /usr/bin/python3 -c "import json,sys; print(json.load(sys.stdin)['warm_start_tv'])")" \
       --device cpu --out "$d.fista" --force --metrics-json "$d.fista.json" >/dev/null 2>&1
-  row "FISTA-TV (plan's weight)" "$d.fista.json"
+  row "FISTA-TV (weight for one frame's photons)" "$d.fista.json"
   tiles_w="$d/gt/frame_$mid.png $d.fista/frame_$mid.png"
   tiles_f="$d/gt/frame_$mid.png $d.fista/frame_$mid.png"
   for win in $WINDOWS; do
