@@ -87,17 +87,21 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
   if (opt.large) ops.push_back({1, 1, 768, 1024});
   std::vector<Backend*> backends = {&test};
   if (test.kind() != BackendKind::Cpu) backends.push_back(&ref);
+  // One operator's adjoint test, recorded and reported.
+  auto check_adjoint = [&](LinearOperator& op) {
+    const AdjointResult r = adjoint_check(op, opt.seed);
+    Json a = Json::object();
+    a.set("operator", r.op).set("backend", r.backend).set("shape", r.variant);
+    a.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
+    adjoint.push(a);
+    report(r.pass, "adjoint " + r.op + " " + r.variant + " on " + r.backend, "error " + sci(r.error));
+  };
   if (wanted("diffuser")) {
     for (const OpCase& oc : ops) {
       const Video psf = random_psf(oc.channels, oc.h, oc.w, opt.seed + 7);
       for (Backend* be : backends) {
         DiffuserModel op(*be, psf, oc.frames);
-        const AdjointResult r = adjoint_check(op, opt.seed);
-        Json a = Json::object();
-        a.set("operator", r.op).set("backend", r.backend).set("shape", r.variant);
-        a.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
-        adjoint.push(a);
-        report(r.pass, "adjoint " + r.op + " " + r.variant + " on " + r.backend, "error " + sci(r.error));
+        check_adjoint(op);
       }
       if (test.kind() != BackendKind::Cpu) {
         const ParityResult p = operator_parity(
@@ -123,12 +127,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
         std::vector<float> w(A.range().count());
         for (float& v : w) v = rng.uniform() < 0.8f ? 1.f : 0.f;
         WeightedOperator op(A, w);
-        const AdjointResult r = adjoint_check(op, opt.seed);
-        Json a = Json::object();
-        a.set("operator", r.op).set("backend", r.backend).set("shape", r.variant);
-        a.set("error", r.error).set("tolerance", r.tolerance).set("pass", r.pass);
-        adjoint.push(a);
-        report(r.pass, "adjoint " + r.op + " " + r.variant + " on " + r.backend, "error " + sci(r.error));
+        check_adjoint(op);
       }
     }
   }

@@ -399,18 +399,24 @@ void Inr::backward_frame(uint32_t n, bool accumulate) {
 double Inr::loss() { return last_batch_.empty() ? -1 : batch_loss(last_batch_); }
 
 double Inr::batch_loss(const std::vector<int>& batch) {
+  return residual_energy(batch, weights_.get()) / (double(batch.size()) * shape_.channels * N_);
+}
+
+// Sum over `frames` of the squared residual A render - y, times `mask` where given.
+double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask) {
   const int C = shape_.channels;
+  const uint32_t n = uint32_t(C) * N_;
   double s = 0;
-  std::vector<float> r(size_t(C) * N_);
-  for (int f : batch) {
+  std::vector<float> r(n);
+  for (int f : frames) {
     render_frame(f);
     A_->apply(*img_, *resid_);
-    be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
-    if (weights_) be_.vmul({uint32_t(C) * N_}, View(*weights_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
+    be_.axpby({n, -1.f, 1.f}, View(*meas_, size_t(f) * n, n), *resid_);
+    if (mask) be_.vmul({n}, View(*mask, size_t(f) * n, n), *resid_);
     be_.download(*resid_, r.data());
     for (float v : r) s += double(v) * v;
   }
-  return s / (double(batch.size()) * C * N_);
+  return s;
 }
 
 void Inr::set_holdout(const Video& mask) {
@@ -423,18 +429,9 @@ void Inr::set_holdout(const Video& mask) {
 
 double Inr::holdout_loss() {
   if (!holdout_ || holdout_count_ <= 0) return -1;
-  const int C = shape_.channels;
-  double s = 0;
-  std::vector<float> r(size_t(C) * N_);
-  for (int f = 0; f < shape_.frames; ++f) {
-    render_frame(f);
-    A_->apply(*img_, *resid_);
-    be_.axpby({uint32_t(C) * N_, -1.f, 1.f}, View(*meas_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
-    be_.vmul({uint32_t(C) * N_}, View(*holdout_, size_t(f) * C * N_, size_t(C) * N_), *resid_);
-    be_.download(*resid_, r.data());
-    for (float v : r) s += double(v) * v;
-  }
-  return s / holdout_count_;
+  std::vector<int> all(size_t(shape_.frames));
+  for (int f = 0; f < shape_.frames; ++f) all[size_t(f)] = f;
+  return residual_energy(all, holdout_.get()) / holdout_count_;
 }
 
 template <class F>

@@ -168,6 +168,7 @@ class Inr {
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_;
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
+  double residual_energy(const std::vector<int>& frames, Buffer* mask);
   BufferPtr weights_;  // null: every value counts
   BufferPtr holdout_;  // null: none held out
   double holdout_count_ = 0;

@@ -89,19 +89,8 @@ Video read_frames(const std::string& path) {
   return out;
 }
 
-void write_frames(const std::string& dir, const Video& v, int bits, float scale) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) bad_input(dir + ": cannot create folder (" + ec.message() + ")");
-  const int digits = std::max(3, int(std::to_string(std::max(0, v.shape.frames - 1)).size()));
-  for (int f = 0; f < v.shape.frames; ++f) {
-    std::string n = std::to_string(f);
-    n.insert(0, size_t(digits) - n.size(), '0');
-    write_png(dir + "/frame_" + n + ".png", v, f, bits, scale);
-  }
-}
-
 namespace {
+// prefix + the frame number with 3 digits, more when there are over 1000 frames (so names sort).
 std::string frame_name(const char* prefix, int f, int frames, const char* ext) {
   const int digits = std::max(3, int(std::to_string(std::max(0, frames - 1)).size()));
   std::string n = std::to_string(f);
@@ -109,6 +98,13 @@ std::string frame_name(const char* prefix, int f, int frames, const char* ext) {
   return prefix + n + ext;
 }
 }  // namespace
+
+void write_frames(const std::string& dir, const Video& v, int bits, float scale) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) bad_input(dir + ": cannot create folder (" + ec.message() + ")");
+  for (int f = 0; f < v.shape.frames; ++f) write_png(dir + "/" + frame_name("frame_", f, v.shape.frames, ".png"), v, f, bits, scale);
+}
 
 void write_motion(const std::string& dir, const Video& field) {
   std::error_code ec;

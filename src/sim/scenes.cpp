@@ -164,7 +164,8 @@ const std::vector<std::string>& scene_names() {
   return names;
 }
 
-Video render_scene(const std::string& name, int frames, int channels, int height, int width, uint64_t seed) {
+namespace {
+void check_scene(const std::string& name, int frames, int channels, int height, int width) {
   const auto& names = scene_names();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
     std::string list;
@@ -175,6 +176,11 @@ Video render_scene(const std::string& name, int frames, int channels, int height
   if (channels != 1 && channels != 3) bad_input("--channels " + std::to_string(channels) + ": must be 1 or 3");
   if (height < 16 || width < 16 || height > 4096 || width > 4096)
     bad_input("--size " + std::to_string(height) + " " + std::to_string(width) + ": each side must be 16..4096");
+}
+}  // namespace
+
+Video render_scene(const std::string& name, int frames, int channels, int height, int width, uint64_t seed) {
+  check_scene(name, frames, channels, height, width);
   Video v(Shape{frames, channels, height, width});
   if (name == "static") {
     const Video chart = test_chart(height, width, channels);
@@ -192,7 +198,7 @@ Video render_scene(const std::string& name, int frames, int channels, int height
 }
 
 Video scene_motion(const std::string& name, int frames, int height, int width, uint64_t seed) {
-  render_scene(name, 1, 1, height, width, seed);  // the same checks on the name and size
+  check_scene(name, frames, 1, height, width);
   Video v(Shape{frames, 2, height, width});
   if (name == "static") return v;
   const double sz = std::min(height, width), px = 1.0 / sz;

@@ -102,10 +102,13 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
         const float ymax = max_value(meas);
         if (!(ymax > 0)) bad_input("--photons " + num(ph) + ": every simulated measurement is zero");
         for (float& v : meas.data) v /= ymax;
+        // As reconstruct --gt scores: negative values clipped, the least-squares scale fitted.
+        auto score = [&](Video x) {
+          for (float& v : x.data) v = std::max(v, 0.f);
+          return evaluate(truth, x, true);
+        };
         auto finish = [&](Run& r, const Video& rec) {
-          Video clipped = rec;
-          for (float& v : clipped.data) v = std::max(v, 0.f);
-          const VideoMetrics m = evaluate(truth, clipped, true);
+          const VideoMetrics m = score(rec);
           r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;
           if (r.curve.empty() || r.curve.back().first < r.seconds) r.curve.push_back({r.seconds, r.final_psnr});
           std::FILE* to = o->json ? stderr : stdout;  // --json: the rows go to stderr as progress
@@ -156,10 +159,8 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
             const auto a = Clock::now();
             const Video w = inr.render();
             std::copy(w.data.begin(), w.data.end(), so_far.plane(f0, 0));
-            Video clipped = so_far;
-            for (float& v : clipped.data) v = std::max(v, 0.f);
             const double t = std::chrono::duration<double>(a - t0).count() - paused;
-            r.curve.push_back({t, evaluate(truth, clipped, true).psnr_mean});
+            r.curve.push_back({t, score(so_far).psnr_mean});
             paused += std::chrono::duration<double>(Clock::now() - a).count();
           };
           const InrResult ir = run_inr(be, sim.psf, meas, spec, hooks);

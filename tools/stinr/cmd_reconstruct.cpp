@@ -250,11 +250,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       if (plan) {  // the plan's fitting: warm start and validation (options override)
         apply_plan(be, d.psf, d.meas, *plan, o->holdout, o->warm_start, spec);
       } else if (o->warm_start.value_or(0) > 0) {  // FISTA-TV frame by frame, the INR's first target
-        BaselineSpec ws = bs;
-        ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
-        ws.tv = kDefaultTvFista;
-        spec.warm_start = run_baseline(be, d.psf, d.meas, ws).rec;
-        for (float& v : spec.warm_start.data) v = std::max(v, 0.f);
+        spec.warm_start = warm_start_frames(be, d.psf, d.meas, kDefaultTvFista, spec.weights);
         spec.warm_start_steps = *o->warm_start;
       }
       const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the INR runs

@@ -78,13 +78,16 @@ void apply_plan(Backend& be, const Video& psf, const Video& meas, const Plan& pl
   spec.base = plan_config(plan);
   spec.holdout = holdout.value_or(plan.holdout);
   spec.warm_start_steps = warm_start_steps.value_or(plan.warm_start_steps);
-  if (spec.warm_start_steps > 0) {
-    BaselineSpec ws;
-    ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
-    ws.tv = plan.warm_start_tv, ws.weights = spec.weights;
-    spec.warm_start = run_baseline(be, psf, meas, ws).rec;
-    for (float& v : spec.warm_start.data) v = std::max(v, 0.f);
-  }
+  if (spec.warm_start_steps > 0) spec.warm_start = warm_start_frames(be, psf, meas, plan.warm_start_tv, spec.weights);
+}
+
+Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights) {
+  BaselineSpec ws;
+  ws.method = "fista", ws.iters = 200, ws.window = 0, ws.progress = false;
+  ws.tv = tv, ws.weights = weights;
+  Video x = run_baseline(be, psf, meas, ws).rec;
+  for (float& v : x.data) v = std::max(v, 0.f);
+  return x;
 }
 
 InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks,

@@ -93,6 +93,9 @@ struct InrHooks {
 // pass them through `holdout` and `warm_start_steps` when given.
 void apply_plan(Backend& be, const Video& psf, const Video& meas, const Plan& plan, std::optional<double> holdout,
                 std::optional<int> warm_start_steps, InrSpec& spec);
+// The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
+// weights), clipped at 0.
+Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights);
 
 InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks = {},
                   const DivergenceGuard& guard = {});
