@@ -3,6 +3,9 @@ find_package(doctest CONFIG REQUIRED)
 add_executable(stinr_tests helpers.cpp test_kernels.cpp test_forward_model.cpp test_fft.cpp test_io.cpp test_metrics.cpp test_noise.cpp test_simulate.cpp test_tv.cpp test_fista.cpp test_admm.cpp test_encode.cpp test_inr.cpp test_inr_e2e.cpp test_plan.cpp test_motion_field.cpp)
 target_link_libraries(stinr_tests PRIVATE stinr_core doctest::doctest TIFF::TIFF)
 add_dependencies(stinr_tests stinr_vulkan)
+# The embedded SPIR-V modules' names, compared with the op list and the kernel-check cases.
+get_property(spirv_dir GLOBAL PROPERTY STINR_SPIRV_INCLUDE_DIR)
+target_include_directories(stinr_tests PRIVATE ${spirv_dir})
 target_compile_definitions(stinr_tests PRIVATE
   STINR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
   STINR_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -9,7 +9,7 @@
 #include "core/threads.hpp"
 #include "helpers.hpp"
 #include "recon/diffuser_model.hpp"
-#include "recon/fft_size.hpp"
+#include "core/fft_size.hpp"
 
 using namespace stinr;
 

@@ -1,10 +1,13 @@
 // The kernel check on every registered case, and checks of the check itself.
 #include <cmath>
 #include <cstring>
+#include <set>
+#include <string>
 
 #include "backend/cpu_backend.hpp"
 #include "check/kernel_check.hpp"
 #include "helpers.hpp"
+#include "stinr_spirv.hpp"
 
 using namespace stinr;
 
@@ -24,6 +27,21 @@ TEST_CASE("every kernel matches the CPU reference on Vulkan") {
       if (c.parity == Parity::Exact) CHECK(r.max_ulp == 0);
       else CHECK(r.max_rel_err <= c.bound);
     }
+}
+
+TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules name the same kernels") {
+  // A shader without a case is never checked; a case or an op without a shader cannot run on Vulkan.
+  std::set<std::string> ops, cases, modules;
+#define STINR_OP_NAME(name, P, decl, args) ops.insert(#name);
+  STINR_BACKEND_OPS(STINR_OP_NAME)
+#undef STINR_OP_NAME
+  for (const KernelCase& c : kernel_cases()) cases.insert(c.name);
+  for (const auto& m : spirv::modules) modules.insert(m.name);
+  // The FFT's cases check VkFFT's plans (FftPlan), which have no shader of ours.
+  CHECK(cases.erase("fft2_r2c") == 1);
+  CHECK(cases.erase("fft2_c2r") == 1);
+  CHECK(cases == ops);
+  CHECK(modules == ops);
 }
 
 TEST_CASE("every kernel has a shader, a cpu_ref twin and a stated parity") {

@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "backend/op_params.hpp"
+#include "ops/op_params.hpp"
 
 namespace stinr {
 

@@ -22,25 +22,6 @@ double dot(const std::vector<float>& a, const std::vector<float>& b) {
 
 }  // namespace
 
-double operator_norm(LinearOperator& op, uint64_t seed, int iterations) {
-  Backend& be = op.backend();
-  const size_t n = op.domain().count(), m = op.range().count();
-  auto x = be.alloc(n), y = be.alloc(m);
-  std::vector<float> h = random_vec(n, seed);
-  double sigma = 0;
-  for (int it = 0; it < iterations; ++it) {
-    const double nrm = std::sqrt(dot(h, h));
-    if (nrm == 0) return 0;
-    for (auto& v : h) v = float(v / nrm);
-    be.upload(*x, h.data());
-    op.apply(*x, *y);
-    op.adjoint(*y, *x);
-    be.download(*x, h.data());
-    sigma = std::sqrt(std::sqrt(dot(h, h)));  // ||A^T A v|| -> sigma^2 for the top vector
-  }
-  return sigma;
-}
-
 AdjointResult adjoint_check(LinearOperator& op, uint64_t seed, int trials, double tol) {
   Backend& be = op.backend();
   AdjointResult r;

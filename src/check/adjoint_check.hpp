@@ -21,9 +21,6 @@ struct AdjointResult {
 
 AdjointResult adjoint_check(LinearOperator& op, uint64_t seed, int trials = 4, double tol = 1e-6);
 
-// Largest singular value estimate by power iteration on A^T A (seeded start).
-double operator_norm(LinearOperator& op, uint64_t seed, int iterations = 30);
-
 struct ParityResult {
   std::string op, backend, variant;
   double max_rel_err = 0, bound = 0;

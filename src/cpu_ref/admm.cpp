@@ -1,5 +1,5 @@
 // Mirrors shaders/admm_tv.comp, admm_v.comp, admm_r.comp and admm_xspec.comp: the same
-// operations per pixel, in the same order (AdmmTvParams ... in backend/op_params.hpp).
+// operations per pixel, in the same order (AdmmTvParams ... in ops/op_params.hpp).
 #include <cmath>
 
 #include "core/threads.hpp"

@@ -4,7 +4,7 @@
 // This file is also the CPU fallback users run: loops are threaded over planes or rows and
 // written so the compiler can vectorise them without reordering arithmetic
 // (-ffp-contract=off, never -ffast-math). Nothing here includes Vulkan.
-#include "backend/op_params.hpp"
+#include "ops/op_params.hpp"
 
 namespace stinr::cpu_ref {
 

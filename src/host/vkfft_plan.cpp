@@ -5,7 +5,7 @@
 #include "core/error.hpp"
 #include "host/vk_backend.hpp"
 #include "host/vk_check.hpp"
-#include "recon/fft_size.hpp"
+#include "core/fft_size.hpp"
 
 namespace stinr::vk {
 namespace {

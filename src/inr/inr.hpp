@@ -7,7 +7,7 @@
 //
 // Coordinates: pixel centres x = (2 j + 1) / W - 1, y = (2 i + 1) / H - 1, both in (-1, 1);
 // frame i of F at t = 2 i / (F - 1) - 1 (0 for one frame). gamma is the sinusoidal encoding
-// of EncodeParams (src/backend/op_params.hpp).
+// of EncodeParams (src/ops/op_params.hpp).
 //
 // A step takes the next B frames of a shuffled order (a new order each epoch, seeded) and,
 // frame by frame (the loss is separable over frames): renders the frame, applies the forward

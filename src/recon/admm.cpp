@@ -6,7 +6,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "recon/diffuser_model.hpp"
-#include "recon/fft_size.hpp"
+#include "core/fft_size.hpp"
 
 namespace stinr {
 

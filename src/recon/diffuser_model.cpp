@@ -4,7 +4,7 @@
 
 #include "core/error.hpp"
 #include "cpu_ref/ops.hpp"
-#include "recon/fft_size.hpp"
+#include "core/fft_size.hpp"
 
 namespace stinr {
 

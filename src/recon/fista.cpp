@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-#include "check/adjoint_check.hpp"
+#include "recon/operator.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 

@@ -2,6 +2,7 @@
 // A linear operator on backend buffers with declared shapes (SigPy/ODL style): apply computes
 // y = A x, adjoint computes x = A^T y. Both overwrite their output. Shapes are checked on
 // every call; check/adjoint_check.hpp runs the same adjoint test over every operator.
+#include <cstdint>
 #include <string>
 
 #include "backend/backend.hpp"
@@ -35,5 +36,9 @@ class LinearOperator {
  private:
   void check(const View& v, const Shape& s, const char* what);
 };
+
+// The largest singular value of op, by power iteration on A^T A from a seeded random start
+// (FISTA's step, the adjoint check's scale).
+double operator_norm(LinearOperator& op, uint64_t seed, int iterations = 30);
 
 }  // namespace stinr

@@ -7,7 +7,7 @@
 #include "core/rng.hpp"
 #include "core/threads.hpp"
 #include "cpu_ref/ops.hpp"
-#include "recon/fft_size.hpp"
+#include "core/fft_size.hpp"
 
 namespace stinr {
 

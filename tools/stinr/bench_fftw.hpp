@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/video.hpp"
-#include "backend/op_params.hpp"
+#include "ops/op_params.hpp"
 
 namespace stinr::cli {
 

@@ -1,4 +1,4 @@
-#include "recon/fft_size.hpp"
+#include "core/fft_size.hpp"
 
 #include "core/error.hpp"
 
