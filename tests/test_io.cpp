@@ -10,6 +10,7 @@
 #include <functional>
 
 #include "core/error.hpp"
+#include "core/display.hpp"
 #include "core/preprocess.hpp"
 #include "helpers.hpp"
 #include "io/dataset.hpp"
@@ -201,7 +202,10 @@ TEST_CASE("background, downsampling and normalisation") {
   const Video h = downsample(d, 4, "d");
   REQUIRE(h.shape == Shape{1, 1, 1, 2});  // trailing rows and columns dropped
   CHECK(h.at(0, 0, 0, 0) == doctest::Approx((0 + 3) / 2.0 + 9 * 1.5));
-  CHECK(error_of([&] { downsample(d, 3, "d.tif"); }).find("power of two") != std::string::npos);
+  const Video t = downsample(d, 3, "d");  // any integer factor: 3x3 boxes
+  REQUIRE(t.shape == Shape{1, 1, 1, 3});
+  CHECK(t.at(0, 0, 0, 2) == doctest::Approx(7 + 9.0));  // the box's centre (row 1, column 7)
+  CHECK(error_of([&] { downsample(d, 65, "d.tif"); }).find("an integer from 1 to 64") != std::string::npos);
   CHECK(error_of([&] { downsample(d, 8, "d.tif"); }).find("too small") != std::string::npos);
 
   Video n(Shape{2, 1, 1, 2});
@@ -224,6 +228,8 @@ TEST_CASE("the real DiffuserCam tutorial PSF and capture load and prepare") {
   float pmax = 0;
   for (float x : psf.data) pmax = std::max(pmax, x);
   CHECK(pmax == 65520.f);  // 12-bit data shifted left by 4, as its README says
+  CHECK(clipped_values(psf) == 192);  // the tutorial's PSF: a plateau of 192 values at 65520
+  CHECK(clipped_values(raw) == 0);
   for (Video* v : {&psf, &raw}) {
     subtract_background(*v, parse_background("corner"), "tutorial");
     *v = downsample(*v, 4, "tutorial");
@@ -257,4 +263,104 @@ TEST_CASE("PSF and measurements are checked against each other") {
   write_png(d + "/black.png", Video(Shape{1, 1, 16, 16}), 0, 8, 1.f);
   CHECK(error_of([&] { load_pair(d + "/black.png", d + "/meas.png", opt); }).find("all zero") != std::string::npos);
   CHECK(error_of([&] { load_pair(d + "/psf.png", d + "/nothing", opt); }).find("nothing: no such file") != std::string::npos);
+}
+
+TEST_CASE("preprocessing for real captures: region background, dark frame, flips, BGR") {
+  Video v(Shape{2, 1, 6, 8}, 4.f);
+  v.at(1, 0, 0, 0) = 8.f, v.at(1, 0, 0, 1) = 8.f;  // frame 1's region (row 0, columns 0-1) is brighter
+  Video r = v;
+  subtract_background(r, region_background(0, 1, 0, 2), "v");
+  CHECK(r.at(0, 0, 3, 3) == 0.f);  // 4 - 4
+  CHECK(r.at(1, 0, 0, 0) == 0.f);  // 8 - 8 (each frame its own mean)
+  CHECK(r.at(1, 0, 3, 3) == 0.f);  // 4 - 8, clipped
+  CHECK(error_of([&] { region_background(3, 2, 0, 1); }).find("R0 < R1") != std::string::npos);
+  Video small = v;
+  CHECK(error_of([&] { subtract_background(small, region_background(0, 9, 0, 2), "small.png"); }).find("small.png") !=
+        std::string::npos);
+
+  Video dark(Shape{1, 1, 6, 8}, 1.f);
+  dark.at(0, 0, 2, 2) = 10.f;
+  Video m = v;
+  subtract_frame(m, dark, "meas", "dark.png");
+  CHECK(m.at(0, 0, 0, 0) == 3.f);
+  CHECK(m.at(1, 0, 2, 2) == 0.f);  // clipped at 0
+  CHECK(error_of([&] { subtract_frame(m, Video(Shape{1, 1, 6, 7}), "meas", "dark.png"); }).find("dark.png") !=
+        std::string::npos);
+
+  Video g(Shape{1, 3, 2, 3});
+  for (size_t i = 0; i < g.data.size(); ++i) g.data[i] = float(i);
+  const Video ud = flip(g, Flip::UpDown), lr = flip(g, Flip::LeftRight), both = flip(g, Flip::Both);
+  CHECK(ud.at(0, 1, 0, 2) == g.at(0, 1, 1, 2));
+  CHECK(lr.at(0, 2, 1, 0) == g.at(0, 2, 1, 2));
+  CHECK(both.at(0, 0, 0, 0) == g.at(0, 0, 1, 2));
+  CHECK(flip(both, Flip::Both).data == g.data);
+  CHECK(parse_flip("lr") == Flip::LeftRight);
+  CHECK(error_of([&] { parse_flip("sideways"); }).find("sideways") != std::string::npos);
+  const Video bgr = reverse_channels(g);
+  CHECK(bgr.at(0, 0, 1, 1) == g.at(0, 2, 1, 1));
+  CHECK(bgr.at(0, 1, 1, 1) == g.at(0, 1, 1, 1));
+}
+
+TEST_CASE("load_pair: flip, BGR and a dark frame on both files, a PSF at twice the size, saturation counts") {
+  const std::string d = test::tmp_dir("pair_prep");
+  // A 16-bit colour PSF at 32x32 with two saturated values, measurements at 16x16.
+  Video psf(Shape{1, 3, 32, 32}, 0.f);
+  psf.at(0, 0, 4, 6) = 1.f, psf.at(0, 2, 20, 10) = 1.f, psf.at(0, 1, 8, 8) = 0.5f;
+  write_png(d + "/psf.png", psf, 0, 16, 1.f);
+  Video meas(Shape{1, 3, 16, 16}, 0.f);
+  for (int c = 0; c < 3; ++c) meas.at(0, c, 1, 2) = 0.1f * float(c + 1);
+  write_png(d + "/meas.png", meas, 0, 16, 1.f);
+  Video dark(Shape{1, 3, 16, 16}, 0.f);
+  dark.at(0, 0, 1, 2) = 0.05f;
+  write_png(d + "/dark.png", dark, 0, 16, 1.f);
+  PrepareOptions opt;
+  const DataPair plain = load_pair(d + "/psf.png", d + "/meas.png", opt);
+  CHECK(plain.psf_resized == 2);  // 32x32 onto 16x16: box-downsampled by 2
+  CHECK(plain.psf.shape == Shape{1, 3, 16, 16});
+  CHECK(plain.psf.at(0, 0, 2, 3) == doctest::Approx(1.f));  // sum 1 per channel after the resize
+  CHECK(plain.psf_saturated == 2);
+  opt.flip = Flip::Both, opt.bgr = true, opt.dark = d + "/dark.png";
+  const DataPair p = load_pair(d + "/psf.png", d + "/meas.png", opt);
+  // Channel 0 of the result is the file's channel 2 (BGR), flipped both ways: (1, 2) -> (14, 13).
+  CHECK(p.meas.at(0, 0, 14, 13) == doctest::Approx(0.3f * 65535).epsilon(1e-4));
+  CHECK(p.meas.at(0, 2, 14, 13) == doctest::Approx((0.1f - 0.05f) * 65535).epsilon(1e-3));  // the dark frame subtracted
+  CHECK(p.psf.at(0, 2, 13, 12) == doctest::Approx(1.f));  // the file's channel 0 at (2, 3), flipped
+  opt.dark = d + "/psf.png";  // a dark frame of the wrong size
+  CHECK(error_of([&] { load_pair(d + "/psf.png", d + "/meas.png", opt); }).find("the dark frame") != std::string::npos);
+  PrepareOptions own;
+  own.psf_downsample = 4;  // the PSF's own factor: 8x8, not the measurements' size
+  CHECK(error_of([&] { load_pair(d + "/psf.png", d + "/meas.png", own); }).find("psf-downsample") != std::string::npos);
+  own.psf_downsample = 2;
+  CHECK(load_pair(d + "/psf.png", d + "/meas.png", own).psf_resized == 1);
+}
+
+TEST_CASE("display: a percentile clip and a gamma for pictures, the data untouched") {
+  Video v(Shape{1, 1, 10, 10}, 0.1f);
+  v.at(0, 0, 0, 0) = 100.f;  // one bright spot
+  CHECK(display_scale(v, {}) == doctest::Approx(0.01f));  // 100th percentile: the spot
+  CHECK(display_scale(v, {99, 1}) == doctest::Approx(10.f));  // 99th: the rest
+  const Video lin = display_frames(v, {99, 1}), lifted = display_frames(v, {99, 2});
+  CHECK(lin.at(0, 0, 5, 5) == doctest::Approx(1.f));
+  CHECK(lin.at(0, 0, 0, 0) == 1.f);  // clipped
+  Video half(Shape{1, 1, 1, 2});
+  half.data = {0.25f, 1.f};
+  CHECK(display_frames(half, {100, 2}).data[0] == doctest::Approx(0.5f));  // 0.25^(1/2)
+  CHECK(display_frames(half, {100, 1}).data[0] == 0.25f);
+  half.data[0] = -1.f;
+  CHECK(display_frames(half, {100, 1}).data[0] == 0.f);
+  CHECK(v.at(0, 0, 0, 0) == 100.f);
+  (void)lifted;
+}
+
+TEST_CASE(".npy videos: F x H x W x C float32 that read back as written") {
+  const std::string d = test::tmp_dir("npy_video");
+  Video v(Shape{2, 3, 4, 5});
+  for (size_t i = 0; i < v.data.size(); ++i) v.data[i] = float(i) * 0.5f;
+  write_npy_video(d + "/v.npy", v);
+  const Video r = read_image(d + "/v.npy");
+  REQUIRE(r.shape == v.shape);
+  CHECK(r.data == v.data);
+  Video m(Shape{3, 2, 4, 5}, 1.5f);  // a motion field: C = 2 is written, read_image takes 1 or 3 only
+  write_npy_video(d + "/m.npy", m);
+  CHECK(fs::file_size(d + "/m.npy") == 128 + 3 * 4 * 5 * 2 * 4);
 }

@@ -1,5 +1,6 @@
 #include "core/preprocess.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -9,7 +10,7 @@ namespace stinr {
 
 Background parse_background(const std::string& s) {
   if (s == "none" || s.empty()) return {};
-  if (s == "corner") return {Background::Corner, 0};
+  if (s == "corner") return region_background(5, 15, 5, 15);
   char* end = nullptr;
   const float v = std::strtof(s.c_str(), &end);
   if (end == s.c_str() || *end || !std::isfinite(v) || v < 0)
@@ -17,29 +18,83 @@ Background parse_background(const std::string& s) {
   return {Background::Value, v};
 }
 
+Background region_background(int r0, int r1, int c0, int c1) {
+  if (r0 < 0 || r1 <= r0 || c0 < 0 || c1 <= c0)
+    bad_input("--bg-region " + std::to_string(r0) + " " + std::to_string(r1) + " " + std::to_string(c0) + " " +
+              std::to_string(c1) + ": expected rows R0 < R1 and columns C0 < C1, all >= 0 (end exclusive)");
+  Background b;
+  b.mode = Background::Region, b.r0 = r0, b.r1 = r1, b.c0 = c0, b.c1 = c1;
+  return b;
+}
+
 void subtract_background(Video& v, const Background& bg, const std::string& what) {
   if (bg.mode == Background::None) return;
   const Shape& s = v.shape;
-  if (bg.mode == Background::Corner && (s.height < 15 || s.width < 15))
-    bad_input(what + ": --bg corner needs at least 15x15 pixels, image is " + std::to_string(s.height) + "x" +
-              std::to_string(s.width));
+  if (bg.mode == Background::Region && (s.height < bg.r1 || s.width < bg.c1))
+    bad_input(what + ": the background region (rows " + std::to_string(bg.r0) + "-" + std::to_string(bg.r1 - 1) + ", columns " +
+              std::to_string(bg.c0) + "-" + std::to_string(bg.c1 - 1) + ") needs at least " + std::to_string(bg.r1) + "x" +
+              std::to_string(bg.c1) + " pixels, image is " + std::to_string(s.height) + "x" + std::to_string(s.width));
   for (int f = 0; f < s.frames; ++f)
     for (int c = 0; c < s.channels; ++c) {
       double b = bg.value;
-      if (bg.mode == Background::Corner) {
+      if (bg.mode == Background::Region) {
         b = 0;
-        for (int y = 5; y < 15; ++y)
-          for (int x = 5; x < 15; ++x) b += v.at(f, c, y, x);
-        b /= 100.0;
+        for (int y = bg.r0; y < bg.r1; ++y)
+          for (int x = bg.c0; x < bg.c1; ++x) b += v.at(f, c, y, x);
+        b /= double(bg.r1 - bg.r0) * double(bg.c1 - bg.c0);
       }
       float* p = v.plane(f, c);
       for (size_t i = 0; i < s.plane(); ++i) p[i] = std::max(0.f, float(double(p[i]) - b));
     }
 }
 
+void subtract_frame(Video& v, const Video& dark, const std::string& what, const std::string& dark_what) {
+  const Shape& s = v.shape;
+  const Shape& d = dark.shape;
+  if (d.frames != 1 || d.channels != s.channels || d.height != s.height || d.width != s.width)
+    bad_input(dark_what + " is " + d.str() + " but " + what + " has frames of " + std::to_string(s.channels) + " x " +
+              std::to_string(s.height) + " x " + std::to_string(s.width) + ": a dark frame must be one frame of that size");
+  for (int f = 0; f < s.frames; ++f)
+    for (int c = 0; c < s.channels; ++c) {
+      float* p = v.plane(f, c);
+      const float* q = dark.plane(0, c);
+      for (size_t i = 0; i < s.plane(); ++i) p[i] = std::max(0.f, p[i] - q[i]);
+    }
+}
+
+Flip parse_flip(const std::string& s) {
+  if (s == "none" || s.empty()) return Flip::None;
+  if (s == "ud") return Flip::UpDown;
+  if (s == "lr") return Flip::LeftRight;
+  if (s == "both") return Flip::Both;
+  bad_input("--flip '" + s + "': expected ud, lr or both");
+}
+
+Video flip(const Video& v, Flip f) {
+  if (f == Flip::None) return v;
+  const Shape& s = v.shape;
+  const bool ud = f == Flip::UpDown || f == Flip::Both, lr = f == Flip::LeftRight || f == Flip::Both;
+  Video out(s);
+  out.full_scale = v.full_scale;
+  for (int fr = 0; fr < s.frames; ++fr)
+    for (int c = 0; c < s.channels; ++c)
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x)
+          out.at(fr, c, y, x) = v.at(fr, c, ud ? s.height - 1 - y : y, lr ? s.width - 1 - x : x);
+  return out;
+}
+
+Video reverse_channels(const Video& v) {
+  const Shape& s = v.shape;
+  Video out = v;
+  for (int f = 0; f < s.frames; ++f)
+    for (int c = 0; c < s.channels; ++c)
+      std::copy(v.plane(f, s.channels - 1 - c), v.plane(f, s.channels - 1 - c) + s.plane(), out.plane(f, c));
+  return out;
+}
+
 void check_downsample_factor(int factor, const std::string& what) {
-  if (factor < 1 || (factor & (factor - 1)) || factor > 64)
-    bad_input(what + ": must be a power of two from 1 to 64");
+  if (factor < 1 || factor > 64) bad_input(what + ": must be an integer from 1 to 64");
 }
 
 Video downsample(const Video& v, int factor, const std::string& what) {

@@ -1,6 +1,7 @@
 #pragma once
-// Preparing a PSF or measurement as the DiffuserCam tutorial does: background subtraction,
-// 2^k box downsampling and normalisation. Pure functions on Video, no I/O.
+// Preparing a PSF or measurement as the DiffuserCam tutorial and LenslessPiCam do: background
+// subtraction (a value, a region's mean, a dark frame), channel order, flips, box downsampling
+// by any integer factor and normalisation. Pure functions on Video, no I/O.
 #include <string>
 
 #include "core/video.hpp"
@@ -8,20 +9,34 @@
 namespace stinr {
 
 struct Background {
-  enum Mode { None, Corner, Value } mode = None;
+  enum Mode { None, Region, Value } mode = None;
   float value = 0;
+  int r0 = 5, r1 = 15, c0 = 5, c1 = 15;  // Region: rows [r0, r1), columns [c0, c1)
 };
-// "none" | "corner" (mean of rows 5..14, cols 5..14 of each frame and channel, as the
+// "none" | "corner" (the mean of rows 5..14, cols 5..14 of each frame and channel, as the
 // tutorial's img[5:15, 5:15]) | a number. Throws BadInput otherwise.
 Background parse_background(const std::string& s);
+// The mean of rows [r0, r1) and columns [c0, c1) of each frame and channel. BadInput unless
+// 0 <= r0 < r1 and 0 <= c0 < c1 (the image size is checked when it is used).
+Background region_background(int r0, int r1, int c0, int c1);
 // Subtracts the background and clips at 0. `what` names the data in errors.
 void subtract_background(Video& v, const Background& bg, const std::string& what);
+// Subtracts a dark frame (one frame of v's channels, height and width) from every frame and
+// clips at 0. BadInput naming `what` and `dark_what` when the shapes differ.
+void subtract_frame(Video& v, const Video& dark, const std::string& what, const std::string& dark_what);
 
-// BadInput unless factor is a power of two from 1 to 64; `what` names the data or option.
+// Mirror images: ud (rows reversed), lr (columns reversed) or both.
+enum class Flip { None, UpDown, LeftRight, Both };
+Flip parse_flip(const std::string& s);  // "none" | "ud" | "lr" | "both"; BadInput otherwise
+Video flip(const Video& v, Flip f);
+// BGR to RGB (or back): the channel order reversed; 1-channel data unchanged.
+Video reverse_channels(const Video& v);
+
+// BadInput unless factor is an integer from 1 to 64; `what` names the data or option.
 void check_downsample_factor(int factor, const std::string& what);
 
-// Box-averages factor x factor blocks (factor = 2^k, 1 = unchanged), as repeated 2x2
-// averaging; trailing rows/columns that do not fill a block are dropped.
+// Box-averages factor x factor blocks (1 = unchanged) in double precision; trailing
+// rows/columns that do not fill a block are dropped.
 Video downsample(const Video& v, int factor, const std::string& what);
 
 enum class Norm { None, Max, L2, Sum };

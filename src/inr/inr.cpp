@@ -1,3 +1,4 @@
+#include "core/settings.hpp"
 #include "inr/inr.hpp"
 
 #include <algorithm>
@@ -23,7 +24,7 @@ InrConfig inr_preset(const std::string& name) {
     c.motion_width = 16, c.object_width = 32, c.object_depth = 2;
     return c;
   }
-  bad_input("--preset '" + name + "' does not exist; presets: paper, medium, small, tiny");
+  bad_setting("preset", "'" + name + "'", "expected auto (the plan's), paper, medium, small or tiny");
 }
 
 float output_scale_from(const Video& estimate) {

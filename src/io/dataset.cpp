@@ -1,29 +1,53 @@
 #include "io/dataset.hpp"
 
+#include <algorithm>
+
 #include "core/error.hpp"
 #include "io/image_io.hpp"
 
 namespace stinr {
+namespace {
+
+void sum_to_one(Video& psf, const std::string& path) {
+  for (int c = 0; c < psf.shape.channels; ++c) {
+    double sum = 0;
+    float* p = psf.plane(0, c);
+    for (size_t i = 0; i < psf.shape.plane(); ++i) sum += p[i];
+    if (!(sum > 0)) bad_input(path + ": PSF channel " + std::to_string(c) + " is all zero (after background subtraction?)");
+    for (size_t i = 0; i < psf.shape.plane(); ++i) p[i] = float(p[i] / sum);
+  }
+}
+
+}  // namespace
+
+long clipped_values(const Video& v) {
+  float top = 0;
+  long at_top = 0, at_full = 0;
+  for (float x : v.data) {
+    if (x > top) top = x, at_top = 0;
+    at_top += x == top;
+    at_full += v.full_scale > 0 && x >= v.full_scale;
+  }
+  return std::max(at_full, at_top >= kClipPlateau && top > 0 ? at_top : 0L);
+}
 
 Video prepare_psf(Video psf, const std::string& path, const PrepareOptions& opt) {
   if (psf.shape.frames != 1)
     bad_input(path + ": a PSF must be a single image, got " + std::to_string(psf.shape.frames) + " frames");
   subtract_background(psf, opt.bg, path);
-  psf = downsample(psf, opt.downsample, path);
-  for (int c = 0; c < psf.shape.channels; ++c) {
-    double sum = 0;
-    const float* p = psf.plane(0, c);
-    for (size_t i = 0; i < psf.shape.plane(); ++i) sum += p[i];
-    if (!(sum > 0)) bad_input(path + ": PSF channel " + std::to_string(c) + " is all zero (after background subtraction?)");
-    float* q = psf.plane(0, c);
-    for (size_t i = 0; i < psf.shape.plane(); ++i) q[i] = float(q[i] / sum);
-  }
+  if (opt.bgr) psf = reverse_channels(psf);
+  psf = downsample(flip(psf, opt.flip), opt.psf_downsample > 0 ? opt.psf_downsample : opt.downsample, path);
+  sum_to_one(psf, path);
   return psf;
 }
 
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt) {
   DataPair d;
-  d.psf = prepare_psf(read_image(psf_path), psf_path, opt);
+  {
+    Video raw = read_image(psf_path);
+    d.psf_saturated = clipped_values(raw);
+    d.psf = prepare_psf(std::move(raw), psf_path, opt);
+  }
   d.meas = read_frames(meas_path);
   Video clipped;
   if (d.meas.full_scale > 0) {
@@ -33,20 +57,33 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
       if (d.meas.data[i] >= d.meas.full_scale) clipped.data[i] = 0.f, any = true;
     if (!any) clipped = Video();
   }
+  if (!opt.dark.empty()) subtract_frame(d.meas, read_image(opt.dark), meas_path, "the dark frame " + opt.dark);
   subtract_background(d.meas, opt.bg, meas_path);
-  d.meas = downsample(d.meas, opt.downsample, meas_path);
+  auto geometry = [&](const Video& v) { return downsample(flip(opt.bgr ? reverse_channels(v) : v, opt.flip), opt.downsample, meas_path); };
+  d.meas = geometry(d.meas);
   if (!clipped.data.empty()) {  // a downsampled value is kept only when every pixel in its box is
-    d.weights = downsample(clipped, opt.downsample, meas_path);
+    d.weights = geometry(clipped);
     for (float& v : d.weights.data) {
       v = v > 1.f - 1e-6f ? 1.f : 0.f;
       d.saturated += v == 0.f;
     }
   }
-  const Shape &p = d.psf.shape, &m = d.meas.shape;
+  const Shape& m = d.meas.shape;
+  {  // A PSF an integer multiple k of the measurements (a finer PSF capture): downsampled by k.
+    const Shape& q = d.psf.shape;
+    const int k = q.height / std::max(1, m.height);
+    if (k > 1 && q.height == k * m.height && q.width == k * m.width) {
+      d.psf = downsample(d.psf, k, psf_path);
+      sum_to_one(d.psf, psf_path);
+      d.psf_resized = k;
+    }
+  }
+  const Shape& p = d.psf.shape;
   if (p.height != m.height || p.width != m.width)
     bad_input("PSF " + psf_path + " is " + std::to_string(p.height) + "x" + std::to_string(p.width) +
               " but measurement " + meas_path + " is " + std::to_string(m.height) + "x" + std::to_string(m.width) +
-              " (after downsampling by " + std::to_string(opt.downsample) + "): they must be the same size");
+              " (after downsampling by " + std::to_string(opt.downsample) +
+              "): they must be the same size, or the PSF an integer multiple of it (or give --psf-downsample)");
   if (p.channels != m.channels) {
     if (p.channels != 1)
       bad_input("PSF " + psf_path + " has " + std::to_string(p.channels) + " channels but measurement " + meas_path +

@@ -10,7 +10,13 @@ namespace stinr {
 
 struct PrepareOptions {
   Background bg;       // subtracted from the PSF and from every measurement frame
-  int downsample = 1;  // box-downsampling factor of both (a power of two)
+  int downsample = 1;  // box-downsampling factor of both (an integer)
+  // The PSF's own factor (0: `downsample`). When the PSF is still an integer multiple k of the
+  // measurements' size after it, it is box-downsampled by k more (DataPair::psf_resized).
+  int psf_downsample = 0;
+  Flip flip = Flip::None;  // of both (a camera mounted upside down)
+  bool bgr = false;        // both files store blue, green, red: reversed to RGB
+  std::string dark;        // a dark frame (a file) subtracted from every measurement frame first ("": none)
 };
 
 struct DataPair {
@@ -22,15 +28,28 @@ struct DataPair {
   // elsewhere; empty when nothing is saturated or the file is float (no known full scale).
   Video weights;
   long saturated = 0;  // values with weight 0
+  long psf_saturated = 0;  // clipped PSF values (clipped_values, as read)
+  int psf_resized = 1;     // the extra factor the PSF was downsampled by to match the measurements
 };
+
+// Values a sensor clipped in one image: those at the file's full scale, or, when at least
+// kClipPlateau values share the image's maximum, those (a capture's clipped plateau below the
+// file's full scale: the DiffuserCam tutorial's 12-bit PSF has 192 values at 65520). A
+// measurement's weights use the file's full scale only: at a few photons per pixel many values
+// share the maximum without being clipped.
+constexpr long kClipPlateau = 8;
+long clipped_values(const Video& image);
 
 // Reads the PSF (one image) and the measurements (a file or a folder of frames), prepares both
 // and checks them: the PSF must be a single frame, both must have the same height and width
-// after downsampling, and the PSF must have one channel or as many as the measurements (a
-// mono PSF is used for every channel). Errors name the file and the mismatch.
+// after downsampling (or the PSF an integer multiple of it), and the PSF must have one channel
+// or as many as the measurements (a mono PSF is used for every channel). Errors name the file
+// and the mismatch. Order: dark frame, background, channel order, flip, downsampling; the
+// saturation mask goes through the same steps.
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt);
 
-// The preparation applied to a PSF alone (background, downsampling, sum-1 per channel).
+// The preparation applied to a PSF alone (background, channel order, flip, downsampling by
+// psf_downsample or downsample; sum 1 per channel).
 Video prepare_psf(Video psf, const std::string& path, const PrepareOptions& opt);
 
 }  // namespace stinr

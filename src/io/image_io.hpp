@@ -45,6 +45,8 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
 // One frame of `v` as a float32 .npy of shape (H, W) for one channel, (H, W, C) otherwise,
 // through a temporary file as write_text.
 void write_npy(const std::string& path, const Video& v, int frame);
+// The whole video as a float32 .npy of shape (F, H, W, C), C >= 1 (a motion field: C = 2, dx then dy).
+void write_npy_video(const std::string& path, const Video& v);
 
 // Motion fields (inr/motion_field.hpp) as files: dir/motion_000.npy, ... one (H, W, 2) float32
 // per frame. read_motion gives frames x 2 x H x W, or an empty Video when dir holds none; a

@@ -115,24 +115,48 @@ Video read_npy(const std::string& path, bool field) {
 
 namespace stinr {
 
-void write_npy(const std::string& path, const Video& v, int frame) {
-  const Shape& s = v.shape;
-  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(s.height) + ", " +
-                       std::to_string(s.width) + (s.channels > 1 ? ", " + std::to_string(s.channels) : std::string()) + "), }";
+namespace {
+
+// A float32 .npy of the given shape, C order, element i from at(i), through a temporary file.
+template <class At>
+void write_f32_npy(const std::string& path, const std::vector<size_t>& dims, At at) {
+  std::string shape;
+  size_t n = 1;
+  for (size_t d : dims) shape += (shape.empty() ? "" : ", ") + std::to_string(d), n *= d;
+  if (dims.size() == 1) shape += ",";  // (a,) is a tuple, (a) is not
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + shape + "), }";
   // Magic, version 1.0, header length, header padded with spaces to a multiple of 64 bytes.
   while ((10 + header.size() + 1) % 64 != 0) header += ' ';
   header += '\n';
   std::string out = std::string("\x93NUMPY\x01\x00", 8);
   out += char(header.size() & 0xff), out += char(header.size() >> 8);
   out += header;
-  const size_t at = out.size();
-  out.resize(at + 4 * s.plane() * size_t(s.channels));
-  for (size_t p = 0; p < s.plane(); ++p)
-    for (int c = 0; c < s.channels; ++c) {
-      const float val = v.plane(frame, c)[p];
-      std::memcpy(&out[at + 4 * (p * size_t(s.channels) + size_t(c))], &val, 4);
-    }
+  const size_t base = out.size();
+  out.resize(base + 4 * n);
+  for (size_t i = 0; i < n; ++i) {
+    const float val = at(i);
+    std::memcpy(&out[base + 4 * i], &val, 4);
+  }
   write_text(path, out);
+}
+
+}  // namespace
+
+void write_npy(const std::string& path, const Video& v, int frame) {
+  const Shape& s = v.shape;
+  const size_t C = size_t(s.channels);
+  std::vector<size_t> dims = {size_t(s.height), size_t(s.width)};
+  if (C > 1) dims.push_back(C);
+  write_f32_npy(path, dims, [&](size_t i) { return v.plane(frame, int(i % C))[i / C]; });
+}
+
+void write_npy_video(const std::string& path, const Video& v) {
+  const Shape& s = v.shape;
+  const size_t C = size_t(s.channels), P = s.plane();
+  write_f32_npy(path, {size_t(s.frames), size_t(s.height), size_t(s.width), C}, [&](size_t i) {
+    const size_t f = i / (P * C), r = i % (P * C);
+    return v.plane(int(f), int(r % C))[r / C];
+  });
 }
 
 }  // namespace stinr

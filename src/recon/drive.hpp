@@ -1,16 +1,21 @@
 #pragma once
-// One drive loop for the iterative algorithm objects (Fista, Admm: step / done / iteration /
-// data_residual), with the divergence guard (recon/divergence.hpp). The loss is computed at
-// the guard's check steps (each of the first 10, then every guard.check_every), every
-// hooks.loss_every steps and the last. On divergence an algorithm with state() / restore()
-// (FISTA) goes back to its last good state with the step halved, at most guard.max_rollbacks
-// times; one without (ADMM: no step size to halve, it converges for any penalties, and
-// repeating its steps repeats the blow-up) stops at once. Stopping is Error(ErrorKind::Numerics)
-// naming hooks.settings(). No I/O.
+// One drive loop for every iterative algorithm object (Fista, Admm, and the INR through its
+// adapter in pipeline/inr_run.cpp): step / done / iteration / data_residual, with the
+// divergence guard (recon/divergence.hpp). The loss is computed at the guard's check steps
+// (each of the first 10, then every guard.check_every), every hooks.loss_every steps and the
+// last. On divergence an algorithm with state() / restore() goes back to its last good state
+// with the step halved (its halve(state) when it has one: the INR halves its learning rates), at
+// most guard.max_rollbacks times in all; one without (ADMM: no step size to halve, it converges
+// for any penalties, and repeating its steps repeats the blow-up) stops at once. Stopping is
+// Error(ErrorKind::Numerics) naming hooks.settings(). No I/O.
+//
+// drive() runs the loop to the end; Driver runs it one step at a time, for callers that do more
+// between steps (the INR's validation, checkpoints and early stops), and says what the step did.
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -23,56 +28,114 @@ struct DriveHooks {
   std::function<void(int iteration, double loss)> on_step;  // every step; loss < 0 when not computed
   std::function<void(const std::string&)> on_rollback;     // what happened, in words
   std::function<std::string()> settings;                  // the step or penalties, for the error
-  std::function<bool()> stop;                              // asked after every step: true ends the run early
+  std::function<bool()> stop;                              // asked before every step: true ends the run early
+  std::string loss_name = "data residual";                 // what data_residual() is, in messages
+  std::string halved = "steps";                            // what a rollback halves, in the final error
 };
 
-// Runs `alg` until done() or hooks.stop(); returns the number of rollbacks. `start`: the loss of the start
-// (the zero image's data residual), the first "best".
+// The state an algorithm can be rolled back to (int: none).
+template <class Alg, bool = requires(Alg& a) { a.state(); }>
+struct DriveState {
+  using type = int;
+};
 template <class Alg>
-int drive(Alg& alg, const std::string& label, double start, const DivergenceGuard& guard, const DriveHooks& hooks = {}) {
-  constexpr bool can_roll_back = requires { alg.state(); };
-  int rollbacks = 0;
-  double best = start;
-  auto good = [&] {
-    if constexpr (can_roll_back) return alg.state();
-    else return 0;
-  }();
-  auto settings = [&] { return hooks.settings ? " (" + hooks.settings() + ")" : std::string(); };
-  while (!alg.done()) {
-    if (hooks.stop && hooks.stop()) break;
-    alg.step();
-    const int it = alg.iteration();
-    const bool shown = hooks.loss_every > 0 && (it % hooks.loss_every == 0 || alg.done());
-    if (!(shown || guard.check_at(it) || alg.done())) {
-      if (hooks.on_step) hooks.on_step(it, -1);
-      continue;
+struct DriveState<Alg, true> {
+  using type = decltype(std::declval<Alg&>().state());
+};
+
+template <class Alg>
+class Driver {
+  static constexpr bool can_roll_back = requires(Alg& a) { a.state(); };
+  using State = typename DriveState<Alg>::type;
+
+ public:
+  // start: the loss of the start (the zero image's data residual), the first "best";
+  // rollbacks_before: rollbacks already spent on this run (a resumed or windowed one).
+  Driver(Alg& alg, std::string label, double start, const DivergenceGuard& guard, const DriveHooks& hooks,
+         int rollbacks_before = 0)
+      : alg_(alg), label_(std::move(label)), guard_(guard), hooks_(hooks), best_(start), rollbacks_(rollbacks_before) {
+    if constexpr (can_roll_back) good_ = alg_.state();
+  }
+
+  // One step and, where due, its check. False (and no step) when the run is done or hooks.stop().
+  bool advance() {
+    checked_ = shown_ = rolled_back_ = false;
+    if (alg_.done() || (hooks_.stop && hooks_.stop())) return false;
+    alg_.step();
+    const int it = alg_.iteration();
+    shown_ = hooks_.loss_every > 0 && (it % hooks_.loss_every == 0 || alg_.done());
+    if (!(shown_ || guard_.check_at(it) || alg_.done())) {
+      shown_ = false;
+      if (hooks_.on_step) hooks_.on_step(it, -1);
+      return true;
     }
-    const double loss = alg.data_residual();
-    if (guard.diverged(loss, best)) {
-      const std::string what = label + ": data residual " + num(loss) + " at iteration " + std::to_string(it) +
-                               (std::isfinite(loss) ? " (more than " + num(guard.explode) + "x the best, " + num(best) + ")" : "");
+    loss_ = alg_.data_residual();
+    if (guard_.diverged(loss_, best_)) {
+      const std::string what = label_ + ": " + hooks_.loss_name + " " + num(loss_) + " at iteration " + std::to_string(it) +
+                               (std::isfinite(loss_) ? " (more than " + num(guard_.explode) + "x the best, " + num(best_) + ")" : "");
       if constexpr (can_roll_back) {
-        if (rollbacks < guard.max_rollbacks) {
-          ++rollbacks;
-          good.step_scale *= 0.5f;
-          alg.restore(good);
-          if (hooks.on_rollback)
-            hooks.on_rollback(what + ": back to iteration " + std::to_string(good.k) + " with the step halved to " +
-                              num(good.step_scale) + "/L");
-          if (hooks.on_step) hooks.on_step(alg.iteration(), -1);
-          continue;
+        if (rollbacks_ < guard_.max_rollbacks) {
+          ++rollbacks_;
+          const std::string how = halve();
+          alg_.restore(good_);
+          rolled_back_ = true, shown_ = false;
+          if (hooks_.on_rollback) hooks_.on_rollback(what + ": back to iteration " + std::to_string(good_.k) + " with " + how);
+          if (hooks_.on_step) hooks_.on_step(alg_.iteration(), -1);
+          return true;
         }
-        throw Error(ErrorKind::Numerics,
-                    what + ": diverged after " + std::to_string(rollbacks) + " rollbacks with halved steps" + settings());
+        throw Error(ErrorKind::Numerics, what + ": diverged after " + std::to_string(rollbacks_) + " rollbacks with halved " +
+                                             hooks_.halved + settings());
       } else {
         throw Error(ErrorKind::Numerics, what + ": diverged" + settings());
       }
     }
-    best = std::min(best, loss);
-    if constexpr (can_roll_back) good = alg.state();
-    if (hooks.on_step) hooks.on_step(it, shown ? loss : -1);
+    best_ = std::min(best_, loss_);
+    if constexpr (can_roll_back) good_ = alg_.state();
+    checked_ = true;
+    if (hooks_.on_step) hooks_.on_step(it, shown_ ? loss_ : -1);
+    return true;
   }
-  return rollbacks;
+
+  int rollbacks() const { return rollbacks_; }
+  double best() const { return best_; }
+  // Of the last advance(): the loss was computed and passed the guard (loss() its value; shown:
+  // a loss_every step or the last), or the guard rolled the algorithm back to good().
+  bool checked() const { return checked_; }
+  bool shown() const { return shown_; }
+  bool rolled_back() const { return rolled_back_; }
+  double loss() const { return loss_; }
+  const State& good() const { return good_; }
+
+ private:
+  // The step (or what the algorithm has instead) of good_ halved; what it is now, in words.
+  std::string halve() {
+    if constexpr (requires { alg_.halve(good_); }) {
+      return alg_.halve(good_);
+    } else {
+      good_.step_scale *= 0.5f;
+      return "the step halved to " + num(good_.step_scale) + "/L";
+    }
+  }
+  std::string settings() const { return hooks_.settings ? " (" + hooks_.settings() + ")" : std::string(); }
+
+  Alg& alg_;
+  std::string label_;
+  const DivergenceGuard& guard_;
+  const DriveHooks& hooks_;
+  double best_, loss_ = 0;
+  int rollbacks_;
+  bool checked_ = false, shown_ = false, rolled_back_ = false;
+  State good_{};
+};
+
+// Runs `alg` until done() or hooks.stop(); returns the number of rollbacks. `start`: the loss of
+// the start (the zero image's data residual), the first "best".
+template <class Alg>
+int drive(Alg& alg, const std::string& label, double start, const DivergenceGuard& guard, const DriveHooks& hooks = {}) {
+  Driver<Alg> d(alg, label, start, guard, hooks);
+  while (d.advance()) {
+  }
+  return d.rollbacks();
 }
 
 }  // namespace stinr

@@ -30,8 +30,8 @@ stinr_cli_test(usage_unknown_device ARGS info --device no-such-gpu RC 2 ERR "not
 stinr_cli_test(bench_bad_repeats ARGS bench conv --repeats 0 RC 2)
 stinr_cli_test(forward_missing_psf ARGS forward --psf ${T}/missing.tif --out ${T}/demo_bad RC 2
   ERR "missing.tif: no such file" ABSENT ${T}/demo_bad CLEAN ${T}/demo_bad)
-stinr_cli_test(forward_bad_downsample ARGS forward --downsample 3 --out ${T}/demo_ds RC 2
-  ERR "--downsample 3: must be a power of two" ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
+stinr_cli_test(forward_bad_downsample ARGS forward --downsample 65 --out ${T}/demo_ds RC 2
+  ERR "--downsample 65: must be an integer from 1 to 64" ABSENT ${T}/demo_ds CLEAN ${T}/demo_ds)
 stinr_cli_test(forward_bad_bg ARGS forward --bg purple --out ${T}/demo_bg RC 2 ERR "--bg 'purple'" ABSENT ${T}/demo_bg
   CLEAN ${T}/demo_bg)
 stinr_cli_test(forward ARGS forward --out ${T}/demo --size 96 128 RC 0 OUT "wrote" CLEAN ${T}/demo
@@ -99,7 +99,7 @@ stinr_cli_test(plan_missing ARGS plan --psf ${T}/missing.png --meas ${T}/sim/mea
 set_tests_properties(cli_plan_json cli_plan_text PROPERTIES FIXTURES_REQUIRED sim_hydra)
 # --preset auto (the default): the plan printed first and written to OUT/plan.json.
 stinr_cli_test(reconstruct_inr_auto ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --iters 30
-  --out ${T}/rec_auto --gt ${T}/sim/gt --metrics-json ${T}/rec_auto.json RC 0 CLEAN ${T}/rec_auto ERR "plan \\(--preset auto"
+  --out ${T}/rec_auto --gt ${T}/sim/gt --metrics-json ${T}/rec_auto.json RC 0 CLEAN ${T}/rec_auto ERR "plan: "
   FILES "${T}/rec_auto/plan.json|${T}/rec_auto/frame_002.png|${T}/rec_auto.json")
 stinr_cli_test(reconstruct_inr_motion_off ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --iters 30
   --motion off --out ${T}/rec_still RC 0 CLEAN ${T}/rec_still FILES "${T}/rec_still/plan.json|${T}/rec_still/trajectories.csv")
@@ -107,7 +107,7 @@ stinr_cli_test(reconstruct_inr_bad_motion ARGS reconstruct --psf ${T}/sim/psf.pn
   --motion maybe --out ${T}/rec_bad_motion RC 2 ERR "--motion 'maybe'" ABSENT ${T}/rec_bad_motion)
 set_tests_properties(cli_reconstruct_inr_auto cli_reconstruct_inr_motion_off cli_reconstruct_inr_bad_motion PROPERTIES FIXTURES_REQUIRED sim_hydra)
 stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
-  --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge' does not exist" ABSENT ${T}/rec_bad)
+  --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge': expected auto" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --enc-max-freq 6 --out ${T}/rec_bad RC 2 ERR "power of 2" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_ema ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
@@ -124,8 +124,9 @@ stinr_cli_test(reconstruct_bad_method ARGS reconstruct --psf ${T}/sim/psf.png --
   --out ${T}/rec_bad RC 2 ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_bad_tv ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista --tv -1
   --out ${T}/rec_bad RC 2 ERR "--tv" ABSENT ${T}/rec_bad)
-stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --meas ${T}/sim/meas --method fista
-  --out ${T}/rec_bad RC 2 ERR "they must be the same size" ABSENT ${T}/rec_bad)
+# A PSF at twice the measurements' size (the demo's 96x128 for 48x64 frames) is resized to them.
+stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --meas ${T}/sim/meas --method fista --iters 3
+  --out ${T}/rec_psf2 RC 0 CLEAN ${T}/rec_psf2 ERR "the PSF is 2x the measurements' size: box-downsampled by 2")
 set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_admm cli_reconstruct_wiener
   cli_reconstruct_inr cli_reconstruct_inr_bad_preset cli_reconstruct_inr_bad_freq cli_reconstruct_bad_mu cli_reconstruct_bad_lambda cli_reconstruct_bad_method
   cli_reconstruct_bad_tv cli_montage cli_montage_bad_rows PROPERTIES FIXTURES_REQUIRED sim_hydra)
@@ -218,3 +219,11 @@ set_tests_properties(cli_reconstruct_inr_holdout cli_reconstruct_inr_bad_holdout
 # End to end at the release's defaults (the plan, warm start, validation): pinned margins.
 add_test(NAME cli_e2e_auto COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/e2e_auto.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/e2e_auto_tmp)
 set_tests_properties(cli_e2e_auto PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 900 PASS_REGULAR_EXPRESSION "e2e_auto: passed")
+
+# reconstruct's outputs (--save npy, --video, loss.csv/png, display) and preprocessing options
+# (tests/cli/outputs.sh), contents checked with numpy when Debian's python3-numpy is there.
+add_test(NAME cli_outputs COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/outputs.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/outputs_tmp)
+set_tests_properties(cli_outputs PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" PASS_REGULAR_EXPRESSION "outputs: [0-9]+ passed, 0 failed")
+
+# The include order of src/ (docs/architecture.md): no folder includes one above it.
+add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/layers.sh ${PROJECT_SOURCE_DIR}/src)

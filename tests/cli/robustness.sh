@@ -23,6 +23,13 @@ expect() {
   if grep -Eiq '(^|[^a-z_])(nan|inf)([^a-z_]|$)' "$T/out.txt"; then bad "$* -> NaN/Inf in stdout"; return; fi
   ok
 }
+# identical A B: the same bytes; loss.csv the same but for its seconds column (wall time).
+identical() {
+  case "$(basename "$1")" in
+    loss.csv) cmp -s <(cut -d, -f1,2,4- "$1") <(cut -d, -f1,2,4- "$2") ;;
+    *) cmp -s "$1" "$2" ;;
+  esac
+}
 # same DIR: the listing and contents of DIR are what they were (saved by snapshot DIR).
 snapshot() { (cd "$1" && find . -type f -exec md5sum {} + | sort) >"$T/snap_$(basename "$1")"; }
 same() {
@@ -113,7 +120,7 @@ expect 2 "at least 8x8" $S reconstruct --psf psf6.npy --meas meas6.npy --method 
 $S $R --method inr --preset tiny --iters 60 --lr-object 1 --lr-motion 1 --out diverge >out.txt 2>err.txt
 rc=$?
 if [ $rc = 0 ]; then [ -f diverge/frame_000.png ] && ok || bad "diverge: exit 0 without output"
-elif [ $rc = 3 ]; then grep -q "lower --lr-object" err.txt && [ ! -e diverge ] && ok || bad "diverge: exit 3 without the rates named"
+elif [ $rc = 3 ]; then grep -q "lower lr_object" err.txt && [ ! -e diverge ] && ok || bad "diverge: exit 3 without the rates named"
 else bad "diverge: exit $rc"; fi
 
 # 6. The memory budget: an INR that does not fit is refused before it allocates (exit 3), with
@@ -121,7 +128,7 @@ else bad "diverge: exit $rc"; fi
 # counts as available; the CPU backend.)
 $S simulate --scene hydra --frames 2 --size 128 128 --photons 200 --seed 3 --out msim >/dev/null 2>&1 || bad "msim"
 (ulimit -v 250000
- expect 3 "the INR needs about 299.5 MiB .* this would fit: --preset medium" $S reconstruct --psf msim/psf.png --meas msim/meas \
+ expect 3 "the INR needs about 299.5 MiB .* this would fit: the preset medium" $S reconstruct --psf msim/psf.png --meas msim/meas \
    --method inr --preset paper --iters 1 --device cpu --out mem
  [ ! -e mem ] && ok || bad "mem/ written"
  expect 0 "" $S reconstruct --psf msim/psf.png --meas msim/meas --method inr --preset medium --iters 1 --device cpu --out mem
@@ -144,7 +151,7 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   else
     expect 0 "" $S reconstruct --resume kill_$dev
   fi
-  for f in full_$dev/*; do cmp -s "$f" "kill_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after kill and resume"; done
+  for f in full_$dev/*; do identical "$f" "kill_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after kill and resume"; done
   [ ! -e kill_$dev.checkpoint ] && ok || bad "$dev: checkpoint left after a complete run"
   # SIGINT: a checkpoint and the frames so far, exit 130; then --resume.
   $C --out int_$dev >/dev/null 2>err_int.txt &
@@ -157,7 +164,7 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
     grep -q "partial" int_$dev/.stinr-output && [ -f int_$dev/frame_000.png ] && ok || bad "$dev: no partial frames after SIGINT"
     expect 2 "only --device may be given" $S reconstruct --resume int_$dev --iters 5
     expect 0 "" $S reconstruct --resume int_$dev
-    for f in full_$dev/*; do cmp -s "$f" "int_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after SIGINT and resume"; done
+    for f in full_$dev/*; do identical "$f" "int_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after SIGINT and resume"; done
   elif [ $rc = 0 ]; then echo "note: $dev run finished before SIGINT"
   else bad "$dev: SIGINT gave exit $rc"; fi
 done
@@ -172,7 +179,7 @@ for _ in $(seq 1 600); do [ -f autokill.checkpoint/state.txt ] && break; sleep 0
 kill -9 $pid 2>/dev/null
 wait $pid 2>/dev/null
 if [ -d autokill.checkpoint ]; then expect 0 "" $S reconstruct --resume autokill; else echo "note: auto run finished before the kill"; fi
-for f in autofull/*; do cmp -s "$f" "autokill/$(basename "$f")" && ok || bad "auto: $(basename "$f") differs after kill and resume"; done
+for f in autofull/*; do identical "$f" "autokill/$(basename "$f")" && ok || bad "auto: $(basename "$f") differs after kill and resume"; done
 # SIGINT during a frame-by-frame method: the frames so far, marked partial, exit 130.
 $S $R --method fista --iters 100000 --window 1 --device cpu --out fint >/dev/null 2>err_fint.txt &
 pid=$!

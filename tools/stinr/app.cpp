@@ -79,6 +79,9 @@ int run_cli(const std::vector<std::string>& given) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return config_aware(app, e);
+  } catch (const stinr::SettingError& e) {  // a library setting, named by its flag
+    std::fprintf(stderr, "stinr: error: %s\n", stinr::cli::setting_message(e).c_str());
+    return e.exit_code();
   } catch (const stinr::Error& e) {
     std::fprintf(stderr, "stinr: error: %s\n", e.what());
     return e.exit_code();

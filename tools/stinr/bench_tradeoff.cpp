@@ -9,14 +9,14 @@
 #include <sstream>
 
 #include "backend/select.hpp"
-#include "baselines.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
 #include "core/threads.hpp"
-#include "inr_run.hpp"
+#include "pipeline/baselines.hpp"
+#include "pipeline/inr_run.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
 #include "io/plot.hpp"
@@ -118,11 +118,11 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
           runs.push_back(r);
         };
         auto baseline = [&](Run r, const std::string& method) {
-          BaselineSpec bs;
+          pipeline::BaselineSpec bs;
           // FISTA-TV frame by frame at the weight for one frame's photons; the plan's own solver
           // (averaged FISTA for a static scene) at the plan's weight.
-          bs.method = method, bs.tv = method == "fista" ? plan.warm_start_tv : plan.tv, bs.progress = false, bs.window = 0;
-          const BaselineResult b = run_baseline(be, sim.psf, meas, bs);
+          bs.method = method, bs.tv = method == "fista" ? plan.warm_start_tv : plan.tv, bs.window = 0;
+          const pipeline::BaselineResult b = pipeline::run_baseline(be, sim.psf, meas, bs);
           r.solver = method, r.seconds = b.seconds;
           finish(r, b.rec);
         };
@@ -133,19 +133,16 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
             baseline(r, plan.solver);
             continue;
           }
-          InrSpec spec;
-          spec.preset = preset, spec.progress = false, spec.seed = o->seed;
-          double before = 0;  // the warm start's FISTA-TV, counted in the run's time
-          if (preset == "auto") {
-            const auto a = Clock::now();
-            apply_plan(be, sim.psf, meas, plan, std::nullopt, std::nullopt, spec);
-            before = std::chrono::duration<double>(Clock::now() - a).count();
-            spec.window = plan.window;
-          } else if (o->steps > 0) {
-            spec.iters = o->steps;
-          }
-          const int iters = resolve_inr_config(spec, o->frames).iterations;
-          InrHooks hooks;
+          pipeline::InrOptions io;
+          io.preset = preset, io.seed = o->seed;
+          if (preset != "auto" && o->steps > 0) io.iters = o->steps;
+          // The plan's model, window and fitting under auto; the warm start's FISTA-TV counts in
+          // the run's time.
+          const auto a = Clock::now();
+          const pipeline::InrRun run = pipeline::inr_run(be, sim.psf, meas, io, preset == "auto" ? &plan : nullptr, Video());
+          const double before = std::chrono::duration<double>(Clock::now() - a).count();
+          const int iters = run.config.iterations;
+          pipeline::InrHooks hooks;
           // Points spaced evenly in log(steps), from step 10 (or 1) to the last.
           hooks.observe_every = 1;
           const double first = std::min(10, iters), ratio = std::pow(double(iters) / first, 1.0 / (o->points - 1));
@@ -163,7 +160,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
             r.curve.push_back({t, score(so_far).psnr_mean});
             paused += std::chrono::duration<double>(Clock::now() - a).count();
           };
-          const InrResult ir = run_inr(be, sim.psf, meas, spec, hooks);
+          const pipeline::InrResult ir = pipeline::run_inr(be, sim.psf, meas, run, hooks);
           r.seconds = std::chrono::duration<double>(Clock::now() - t0).count() - paused;
           finish(r, ir.rec);
         }

@@ -16,7 +16,7 @@ namespace stinr::cli {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kVersion = 3;  // 2: the plateau test's state; 3: dense motion fields, validation
+constexpr int kVersion = 4;  // 2: the plateau test's state; 3: dense motion fields, validation; 4: the loss history
 
 std::string hex(double v) {
   char b[64];
@@ -86,6 +86,10 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   text += "params " + std::to_string(s.params.size()) + "\nema " + std::to_string(s.ema.size()) + "\n";
   text += "rec " + std::to_string(c.rec.size()) + "\nmotion " + std::to_string(c.motion.size()) + "\n";
   text += "holdout_params " + std::to_string(c.holdout_params.size()) + "\n";
+  text += "seconds " + hex(c.seconds) + "\nhistory " + std::to_string(c.history.size());
+  for (const auto& p : c.history)
+    for (double v : {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim}) text += " " + hex(v);
+  text += "\n";
   std::vector<float> a;
   put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
   std::string argl;
@@ -174,6 +178,22 @@ InrCheckpoint read_checkpoint(const std::string& out) {
     s.k = int(i64("k")), s.shuffle_state = u64("shuffle_state"), s.order_pos = u64("order_pos");
     s.lr_scale = float(dbl("lr_scale"));
     s.order = ints("order"), s.last_batch = ints("last_batch");
+    c.seconds = dbl("seconds");
+    {
+      std::istringstream in(num("history"));
+      size_t n = 0;
+      in >> n;
+      for (size_t i = 0; i < n && in; ++i) {
+        std::string f[7];
+        for (auto& x : f) in >> x;
+        auto d = [&](int k) { return std::strtod(f[k].c_str(), nullptr); };
+        pipeline::LossPoint p;
+        p.batch = int(d(0)), p.iteration = int(d(1)), p.seconds = d(2), p.data_residual = d(3), p.objective = d(4);
+        p.psnr = d(5), p.ssim = d(6);
+        c.history.push_back(p);
+      }
+      if (!in) bad_input(path + ": damaged checkpoint ('history')");
+    }
     const size_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), nm = u64("motion"), nh = u64("holdout_params");
     const size_t total = 3 * np + ne + nr + nm + nh;
     std::ifstream af(dir + "/arrays.f32", std::ios::binary);

@@ -13,26 +13,11 @@
 #include <string>
 #include <vector>
 
-#include "inr/inr.hpp"
+#include "pipeline/inr_checkpoint.hpp"
 
 namespace stinr::cli {
 
-struct InrCheckpoint {
-  uint64_t inputs_hash = 0;
-  int window_f0 = 0;       // first frame of the window being fitted
-  int steps_done = 0;      // steps of the finished windows
-  int rollbacks = 0;
-  double best_loss = 0;    // the divergence guard's best loss in this window (inf: none yet)
-  double residual = 0;     // of the finished windows
-  double plateau_best = 0; // the plateau test's reference loss in this window (inf: none yet)
-  int plateau_step = 0;    // and the step it was set at
-  double holdout_best = 0; // validation: the lowest held-out loss in this window (inf: none yet),
-  int holdout_step = 0;    // its step
-  std::vector<float> holdout_params;  // and the parameters there
-  InrState state;          // of the window being fitted, taken right after a guard check
-  std::vector<float> rec;  // frames of the finished windows (frames x channels x H x W)
-  std::vector<float> motion;  // motion fields of the finished windows (frames x 2 x H x W)
-};
+using pipeline::InrCheckpoint;
 
 std::string checkpoint_dir(const std::string& out);
 

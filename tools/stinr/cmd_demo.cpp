@@ -11,18 +11,19 @@
 #include <optional>
 
 #include "backend/select.hpp"
-#include "baselines.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
-#include "inr_run.hpp"
+#include "outputs.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "progress.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
 #include "io/safe_output.hpp"
 #include "options.hpp"
 #include "plan/plan.hpp"
-#include "plan_json.hpp"
+#include "plan/plan_json.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
@@ -64,9 +65,8 @@ void add_demo(CLI::App& app, int& exit_code) {
     SensorModel sensor;
     sensor.photons = o->photons;
     const Simulation sim = simulate(be, truth, psf, sensor, o->seed + 1);
-    Video meas = sim.sensor.counts;
-    const float ymax = max_value(meas);
-    for (float& v : meas.data) v /= ymax;
+    const Video& meas = sim.sensor.counts;  // as measured: reconstruct() scales them and plans from them
+    const StderrObserver observer;
 
     struct Row {
       std::string method;
@@ -75,32 +75,32 @@ void add_demo(CLI::App& app, int& exit_code) {
       VideoMetrics m;
     };
     std::vector<Row> rows;
+    pipeline::Options po;
+    po.truth = sim.truth;
+    po.history = false;
     for (const char* method : {"fista", "fista-avg"}) {
-      BaselineSpec spec;
-      spec.method = method;
-      spec.iters = 200;
-      spec.tv = 3e-3f;  // FISTA-TV's best weight at 10 photons on this hydra (docs/inr.md)
-      const BaselineResult r = run_baseline(be, sim.psf, meas, spec);
-      rows.push_back({method, r.rec, r.seconds, evaluate(sim.truth, r.rec, true)});
+      po.method = method;
+      po.fista.iters = 200;
+      po.fista.tv = 3e-3f;  // FISTA-TV's best weight at 10 photons on this hydra (docs/inr.md)
+      const pipeline::Result r = pipeline::reconstruct(be, sim.psf, meas, po, observer.observer());
+      rows.push_back({method, r.frames, r.seconds, *r.quality});
     }
-    InrSpec spec;
-    spec.preset = o->preset;
-    spec.iters = o->iters;
-    spec.seed = o->seed;
-    std::optional<Plan> plan;
-    if (o->preset == "auto") {
-      // The plan's model (capacity, encoding, schedule, window), with the Motion MLP on: the
-      // demo shows the INR's motion even where the plan alone would pick another solver.
-      plan = make_plan(sim.sensor.counts);
-      apply_plan(be, sim.psf, meas, *plan, std::nullopt, std::nullopt, spec);
-      spec.window = plan->window;
-      spec.motion = true;
+    po.method = "inr";
+    po.inr.preset = o->preset;
+    po.inr.iters = o->iters;
+    po.inr.seed = o->seed;
+    // Under auto, the plan's model (capacity, encoding, schedule, window), with the Motion MLP on:
+    // the demo shows the INR's motion even where the plan alone would pick another solver.
+    if (o->preset == "auto") po.inr.motion = true;
+    const pipeline::Result inr = pipeline::reconstruct(be, sim.psf, meas, po, observer.observer());
+    const std::optional<Plan>& plan = inr.plan;
+    if (plan) {
       std::printf("plan (auto): %s; the demo runs the INR with a Motion MLP regardless (reconstruct --method inr would use %s)\n",
                   plan->solver == "inr" ? "the INR" : plan->solver.c_str(), plan->solver.c_str());
       std::fflush(stdout);
     }
-    const InrResult ir = run_inr(be, sim.psf, meas, spec);
-    rows.push_back({"inr", ir.rec, ir.seconds, evaluate(sim.truth, ir.rec, true)});
+    const pipeline::InrResult& ir = *inr.inr;
+    rows.push_back({"inr", inr.frames, inr.seconds, *inr.quality});
 
     Json methods = Json::object();
     for (const Row& r : rows) {
@@ -124,7 +124,7 @@ void add_demo(CLI::App& app, int& exit_code) {
     for (int f : {0, F / 2, F - 1}) {
       keep.push_back(sim.truth.frames(f, 1));
       std::vector<Tile> row{{&keep.back(), 0, 1.f}};
-      keep.push_back(meas.frames(f, 1));
+      keep.push_back(meas.frames(f, 1));  // each tile at its own maximum
       row.push_back({&keep.back(), 0, 0.f});
       for (const Row& r : rows) {
         keep.push_back(r.rec.frames(f, 1));

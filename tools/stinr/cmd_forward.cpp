@@ -35,7 +35,7 @@ void add_forward(CLI::App& app, int& exit_code) {
   cmd->add_option("--size", o->size, "Scene size H W (built-in PSF only)")->expected(2)->capture_default_str();
   cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy) instead of the built-in caustic");
   cmd->add_option("--meas", o->meas, "A real measurement (file or folder) to show beside the simulated one; needs --psf");
-  cmd->add_option("--downsample", o->downsample, "Box-downsample the PSF (and --meas) by this factor (a power of two, 1-64)")->capture_default_str();
+  cmd->add_option("--downsample", o->downsample, "Box-downsample the PSF (and --meas) by this factor (an integer, 1-64)")->capture_default_str();
   cmd->add_option("--bg", o->bg, "Background of the PSF (and --meas): none | corner | VALUE")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the built-in PSF")->capture_default_str();
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");

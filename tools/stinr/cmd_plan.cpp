@@ -1,4 +1,4 @@
-// stinr plan --psf FILE --meas DIR|FILE [--bg B] [--downsample F] [--json]: the scene model the
+// stinr plan --psf FILE --meas DIR|FILE [preprocessing: --bg, --downsample, ...] [--json]: the scene model the
 // measurements need (src/plan), with the evidence for each choice.
 #include <cstdio>
 
@@ -7,27 +7,27 @@
 #include "core/preprocess.hpp"
 #include "io/dataset.hpp"
 #include "options.hpp"
+#include "prepare_flags.hpp"
 #include "plan/plan.hpp"
-#include "plan_json.hpp"
+#include "plan/plan_json.hpp"
 
 namespace stinr::cli {
 
 void add_plan(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("plan", "Choose the INR's scene model from the measurements (what --preset auto runs)");
   struct Opts {
-    std::string psf, meas, bg = "none";
-    std::optional<int> downsample;
+    std::string psf, meas;
+    PrepareFlags prep;
     bool json = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--psf", o->psf, "PSF file (.png, .tif, .npy)")->required();
   cmd->add_option("--meas", o->meas, "Measurements: a folder of frames or one file")->required();
-  cmd->add_option("--bg", o->bg, "Background of the PSF and measurements: none | corner | VALUE")->capture_default_str();
-  add_optional(cmd, "--downsample", o->downsample, "Box-downsample PSF and measurements by this factor (a power of two, 1-64; default 1)");
+  add_prepare_flags(cmd, o->prep);
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->callback([o, &exit_code] {
-    if (o->downsample) check_downsample_factor(*o->downsample, "--downsample " + std::to_string(*o->downsample) + origin("--downsample"));
-    const DataPair d = load_pair(o->psf, o->meas, {parse_background(o->bg), o->downsample.value_or(1)});
+    const DataPair d = load_pair(o->psf, o->meas, prepare_options(o->prep));
+    warn_about(d, "inr");
     const Plan p = make_plan(d.meas, d.saturated);
     if (o->json) {
       std::printf("%s\n", plan_json(p).dump().c_str());

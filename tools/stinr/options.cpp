@@ -1,6 +1,5 @@
 #include "options.hpp"
 
-#include <cmath>
 #include <vector>
 
 namespace stinr::cli {
@@ -31,15 +30,15 @@ std::string origin(const std::string& flag) {
   return cfg.empty() ? "" : " (from the config file " + cfg + ")";
 }
 
-std::string Interval::str() const {
-  return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+std::string flag_of(const std::string& setting) {
+  std::string f = "--" + setting;
+  for (char& c : f) c = c == '_' ? '-' : c;
+  return f;
 }
 
-bool Interval::holds(double v) const {
-  if (!std::isfinite(v)) return false;
-  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-  return true;
+std::string setting_message(const SettingError& e) {
+  const std::string flag = flag_of(e.setting());
+  return flag + " " + e.value() + origin(flag) + ": " + e.why();
 }
 
 void refuse_unless(bool applies, bool given, const std::string& flag, const std::string& where) {

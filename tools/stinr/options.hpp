@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/settings.hpp"
 
 namespace stinr::cli {
 
@@ -28,19 +29,18 @@ CLI::Option* add_optional(CLI::App* cmd, const std::string& flag, std::optional<
   return cmd->add_option_function<T>(flag, [&v](const T& x) { v = x; }, desc);
 }
 
-// Interval checks: "--flag V: must be a finite number in (lo, hi]" and the like.
-struct Interval {
-  double lo, hi;
-  bool lo_open = false, hi_open = false;
-  std::string str() const;
-  bool holds(double v) const;
-};
+// Interval checks (core/settings.hpp): "--flag V: must be a finite number in (lo, hi]" and the like.
 template <class T>
 void check_in(const std::string& flag, const std::optional<T>& v, const Interval& r) {
   if (v && !r.holds(double(*v)))
     bad_input(flag + " " + num(double(*v)) + origin(flag) + ": must be " +
               (std::is_floating_point_v<T> ? "a finite number" : "an integer") + " in " + r.str());
 }
+
+// The flag of a library setting ("lr_object" -> "--lr-object").
+std::string flag_of(const std::string& setting);
+// A library SettingError in the command line's words: its flag, the value and where it came from.
+std::string setting_message(const SettingError& e);
 
 // Refuses `flag` when it was given but does not apply ("--tv applies to fista, ... only").
 void refuse_unless(bool applies, bool given, const std::string& flag, const std::string& where);

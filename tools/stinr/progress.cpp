@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace stinr::cli {
@@ -24,6 +25,28 @@ void Progress::update(int it, double loss) {
 
 void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace stinr::cli
+
+namespace stinr::cli {
+
+StderrObserver::StderrObserver(const std::atomic<bool>* interrupt) {
+  o_.begin = [this](const std::string& label, int total) {
+    progress_ = std::make_unique<Progress>(label, total, std::max(1, total / 10));
+  };
+  o_.step = [this](int it, double loss) {
+    if (progress_) progress_->update(it, loss);
+  };
+  o_.end = [this] {
+    if (progress_) progress_->finish();
+    progress_.reset();
+  };
+  o_.message = [this](const std::string& m) {
+    if (progress_) progress_->finish();  // a note starts its own line
+    std::fprintf(stderr, "%s\n", m.c_str());
+  };
+  o_.interrupt = interrupt;
 }
 
 }  // namespace stinr::cli

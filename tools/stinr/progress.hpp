@@ -22,3 +22,26 @@ class Progress {
 };
 
 }  // namespace stinr::cli
+
+#include <atomic>
+#include <memory>
+
+#include "pipeline/observer.hpp"
+
+namespace stinr::cli {
+
+// The library's progress and notes on stderr: a Progress line per loop (redrawn every tenth of
+// it when not a terminal), each note on its own line. Not copyable (the observer refers to it).
+class StderrObserver {
+ public:
+  explicit StderrObserver(const std::atomic<bool>* interrupt = nullptr);
+  StderrObserver(const StderrObserver&) = delete;
+  StderrObserver& operator=(const StderrObserver&) = delete;
+  const pipeline::Observer& observer() const { return o_; }
+
+ private:
+  std::unique_ptr<Progress> progress_;
+  pipeline::Observer o_;
+};
+
+}  // namespace stinr::cli

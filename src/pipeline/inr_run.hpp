@@ -1,57 +1,64 @@
 #pragma once
-// The INR for the commands that run it (reconstruct, demo): options, the output scale,
-// windows over long videos, progress, and the motion trajectories (CSV and picture).
-#include <atomic>
+// The INR over a video: its options resolved into a model, the output scale, windows over long
+// videos, the warm start, validation, the divergence guard, checkpoints, the loss history and
+// the motion (a dense field and the tracks of material points). No I/O: progress and notes
+// go to the Observer.
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
-#include "checkpoint.hpp"
 #include "inr/inr.hpp"
+#include "pipeline/history.hpp"
+#include "pipeline/inr_checkpoint.hpp"
+#include "pipeline/observer.hpp"
+#include "pipeline/options.hpp"
 #include "plan/plan.hpp"
 #include "recon/divergence.hpp"
 
-namespace stinr::cli {
+namespace stinr::pipeline {
 
-// The INR's settings as the commands take them: each absent (the preset's) or given.
-struct InrSpec {
-  std::string preset = "auto";   // auto: the plan's model (src/plan), given as `base`
-  std::optional<InrConfig> base;  // the model to start from instead of a named preset (the plan's)
-  std::optional<bool> motion;     // override: a Motion MLP or none
-  std::optional<int> iters, frames_per_step;
-  std::optional<int> enc_max_freq;  // cycles across the image at the highest level, a power of 2
-  std::optional<int> t_levels, motion_xy_levels;
-  std::optional<float> lr_object, lr_motion, lr_decay, ema, coarse_to_fine;
-  std::optional<std::string> output;  // sigmoid | relu | squareplus
-  int window = 0;                     // frames reconstructed jointly (0 = all); longer videos slide
+// The model: `base` (the plan's) or the named preset, with every given option checked and
+// applied (SettingError names it). `frames`: the video's length (frames_per_step <= frames).
+InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, int frames);
+
+// An INR run's settings, every one resolved.
+struct InrRun {
+  InrConfig config;
+  std::string preset = "auto";  // the name, for messages
+  int window = 0;               // frames reconstructed jointly (0 = all); longer videos slide
   // Stop a window early when the checked loss's excess over the noise floor has not fallen by
   // plateau_tol (relative) for `patience` steps (0: run every step). noise_floor: the loss a
   // perfect fit leaves, the measurements' noise variance per value (the plan's gain x their
   // mean; 0: unknown, the loss itself is tested).
   int patience = 0;
+  double plateau_tol = 0.02, noise_floor = 0;
   // Validation (0: off): hold out this fraction of the measurement values from the loss, keep
   // the parameters where their loss was lowest, and stop a window when it has not fallen for
   // holdout_patience of the schedule.
-  double holdout = 0;
-  double holdout_patience = 0.25;
-  double plateau_tol = 0.02;
-  double noise_floor = 0;
-  uint64_t seed = 1;
-  bool progress = true;
+  double holdout = 0, holdout_patience = 0.25;
   // Warm start: before each window, fit the INR for warm_start_steps steps to these frames
   // directly (an identity forward model: a delta PSF), then train on the measurements from
   // there. Frames of the measurements' shape, in the INR's units (a baseline's estimate).
   Video warm_start;
   int warm_start_steps = 0;
   Video weights;  // 0/1 per measurement value (DataPair::weights): 0s are out of the loss; empty: all count
+  bool history = false;  // record the loss history (about 20 points per window), scored against truth when given
+  Video truth;
 };
 
+// The run from its options. Under the `auto` preset (plan given), the plan's model, window,
+// validation and warm start (FISTA-TV frame by frame at the plan's weight) unless an option
+// says otherwise; with a named preset, validation and warm start are off unless given (the
+// warm start then uses FISTA-TV's default weight). psf, meas and weights as for run_inr.
+InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
+               const Video& weights);
 
-// The preset with every given setting checked and applied: BadInput names the option, the
-// value and the accepted range. `frames`: the video's length (frames_per_step <= frames).
-InrConfig resolve_inr_config(const InrSpec& spec, int frames);
+// The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
+// weights), clipped at 0.
+Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights);
 
 struct InrResult {
   Video rec;
@@ -68,19 +75,17 @@ struct InrResult {
   // window of `window` frames has its own object coordinates. Zero without a Motion MLP.
   Video motion;
   int window = 0;
+  std::vector<LossPoint> history;
 };
 
-// psf: sum 1 per channel; meas: scaled to a maximum of 1 (as the baselines).
-// What the driver around run_inr asks of it: checkpoints (every `checkpoint_every` steps; < 0:
-// every `checkpoint_seconds` of work; 0: never), a resume state, and an interrupt flag (set
-// by a signal handler): when it is set, run_inr writes a checkpoint and throws InrInterrupted
-// with the frames so far.
+// What a driver around run_inr asks of it: checkpoints (every `checkpoint_every` steps; < 0:
+// every `checkpoint_seconds` of work; 0: never) and a resume state. When the observer's
+// interrupt is set, run_inr hands over a checkpoint and throws InrInterrupted with the frames so far.
 struct InrHooks {
   std::function<void(InrCheckpoint)> checkpoint;  // takes the checkpoint (inputs_hash for the driver to set)
   int checkpoint_every = -1;
   double checkpoint_seconds = 60;
   const InrCheckpoint* resume = nullptr;
-  const std::atomic<bool>* interrupt = nullptr;
   // Called after every `observe_every`-th step of a window (and its last) with the model and the
   // window's first frame: for curves of quality against time (bench tradeoff). Its own time is
   // part of InrResult::seconds; the caller subtracts it.
@@ -88,17 +93,9 @@ struct InrHooks {
   int observe_every = 0;
 };
 
-// The plan's INR into spec: the model, the window, validation; and the warm start's target,
-// FISTA-TV frame by frame at the plan's weight (steps 0: none). Options given by the user win:
-// pass them through `holdout` and `warm_start_steps` when given.
-void apply_plan(Backend& be, const Video& psf, const Video& meas, const Plan& plan, std::optional<double> holdout,
-                std::optional<int> warm_start_steps, InrSpec& spec);
-// The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
-// weights), clipped at 0.
-Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights);
-
-InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks = {},
-                  const DivergenceGuard& guard = {});
+// psf: sum 1 per channel; meas: scaled to a maximum of 1 (as the baselines).
+InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun& run, const InrHooks& hooks = {},
+                  const Observer& observer = {}, const DivergenceGuard& guard = {});
 
 // Thrown by run_inr when interrupted: the frames rendered so far (later windows are 0).
 struct InrInterrupted {
@@ -117,9 +114,4 @@ struct Trajectories {
 };
 Trajectories trajectories(const InrResult& r);
 
-// trajectories.csv (point, window, frame, x, y, dx, dy in pixels from the window's first frame,
-// on_object) and trajectories.png: the paths of the points on the object, coloured by time
-// (blue first, yellow last), over the first frame in grey and the last in magenta.
-void write_trajectories(const std::string& dir, const InrResult& r);
-
-}  // namespace stinr::cli
+}  // namespace stinr::pipeline

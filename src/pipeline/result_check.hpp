@@ -5,13 +5,13 @@
 #include <string>
 
 #include "core/video.hpp"
-#include "inr_run.hpp"
+#include "pipeline/inr_run.hpp"
 
-namespace stinr::cli {
+namespace stinr::pipeline {
 
 void check_result(const std::string& method, const Video& rec, double residual, double zero_residual);
 
 // Every tracked point finite and within 10 image sizes of the image.
 void check_trajectories(const InrResult& r);
 
-}  // namespace stinr::cli
+}  // namespace stinr::pipeline

@@ -4,7 +4,7 @@
 #include "core/json.hpp"
 #include "plan/plan.hpp"
 
-namespace stinr::cli {
+namespace stinr {
 
 inline Json plan_json(const Plan& p) {
   Json j = Json::object();
@@ -30,4 +30,4 @@ inline Json plan_json(const Plan& p) {
   return j;
 }
 
-}  // namespace stinr::cli
+}  // namespace stinr

@@ -1,4 +1,4 @@
-#include "result_check.hpp"
+#include "pipeline/result_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 
-namespace stinr::cli {
+namespace stinr::pipeline {
 
 void check_result(const std::string& method, const Video& rec, double residual, double zero_res) {
   float lo = 0, hi = 0;
@@ -16,9 +16,9 @@ void check_result(const std::string& method, const Video& rec, double residual, 
       throw Error(ErrorKind::Numerics, method + ": the reconstruction diverged (non-finite values); nothing was written");
     lo = first ? v : std::min(lo, v), hi = first ? v : std::max(hi, v), first = false;
   }
-  const std::string hint = method == "inr" ? " (lower --lr-object / --lr-motion, or more --iters)"
-                           : method == "wiener" ? " (lower --lambda)"
-                                                : " (lower --tv, or more --iters)";
+  const std::string hint = method == "inr" ? " (lower lr_object / lr_motion, or more iters)"
+                           : method == "wiener" ? " (lower lambda)"
+                                                : " (lower tv, or more iters)";
   // Constant: no pixel differs from another beyond float rounding of the largest value.
   if (!(hi - lo > 1e-6f * std::max(std::fabs(hi), std::fabs(lo))) || !(hi > 0))
     throw Error(ErrorKind::Numerics, method + ": the reconstruction is constant (" + num(hi) + ")" + hint +
@@ -36,8 +36,8 @@ void check_trajectories(const InrResult& r) {
       const float dx = r.motion.plane(f, 0)[i], dy = r.motion.plane(f, 1)[i];
       if (!std::isfinite(dx) || !std::isfinite(dy) || std::fabs(dx) > 10 * W || std::fabs(dy) > 10 * H)
         throw Error(ErrorKind::Numerics, "inr: the motion field diverged (a displacement of (" + num(dx) + ", " + num(dy) +
-                                             ") px in frame " + std::to_string(f) + "); lower --lr-motion; nothing was written");
+                                             ") px in frame " + std::to_string(f) + "); lower lr_motion; nothing was written");
     }
 }
 
-}  // namespace stinr::cli
+}  // namespace stinr::pipeline

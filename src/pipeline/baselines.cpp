@@ -1,4 +1,4 @@
-#include "baselines.hpp"
+#include "pipeline/baselines.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -9,7 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "progress.hpp"
+#include "core/settings.hpp"
 #include "recon/admm.hpp"
 #include "recon/diffuser_model.hpp"
 #include "recon/weighted_operator.hpp"
@@ -17,7 +17,7 @@
 #include "recon/fista.hpp"
 #include "recon/wiener.hpp"
 
-namespace stinr::cli {
+namespace stinr::pipeline {
 namespace {
 
 // One factor for all channels, so the colour balance of a sum-1-per-channel PSF is kept:
@@ -31,21 +31,22 @@ Video unit_energy(const Video& psf) {
   return p;
 }
 
-// drive (recon/drive.hpp) with progress and a loss shown every 1/20 of the run.
+// drive (recon/drive.hpp) with progress and a loss measured every 1/20 of the run; `measured`
+// is called with each measured loss (the history).
 template <class Alg>
-int run(Alg& alg, const std::string& label, int iters, bool show, double start, const DivergenceGuard& guard,
-        const std::atomic<bool>* interrupt, std::function<std::string()> settings) {
-  std::unique_ptr<Progress> progress;
-  if (show) progress = std::make_unique<Progress>(label, iters, std::max(1, iters / 10));
+int run(Alg& alg, const std::string& label, int iters, double start, const DivergenceGuard& guard, const Observer& obs,
+        std::function<std::string()> settings, const std::function<void(int, double)>& measured) {
+  const Progress progress(obs, label, iters);
   DriveHooks hooks;
-  hooks.loss_every = show ? std::max(1, iters / 20) : 0;
-  if (progress) hooks.on_step = [&](int it, double loss) { progress->update(it, loss); };
-  hooks.on_rollback = [](const std::string& what) { std::fprintf(stderr, "%s\n", what.c_str()); };
+  hooks.loss_every = std::max(1, iters / 20);
+  hooks.on_step = [&](int it, double loss) {
+    if (loss >= 0 && measured) measured(it, loss);
+    progress.step(it, loss);
+  };
+  hooks.on_rollback = [&](const std::string& what) { obs.note(what); };
   hooks.settings = std::move(settings);
-  if (interrupt) hooks.stop = [interrupt] { return interrupt->load(); };
-  const int rollbacks = drive(alg, label, start, guard, hooks);
-  if (progress) progress->finish();
-  return rollbacks;
+  if (obs.interrupt) hooks.stop = [&obs] { return obs.stopped(); };
+  return drive(alg, label, start, guard, hooks);
 }
 
 }  // namespace
@@ -58,8 +59,50 @@ double zero_residual(const Video& meas) {
 
 bool is_baseline(const std::string& m) { return m == "fista" || m == "fista-avg" || m == "admm" || m == "wiener"; }
 
+BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o) {
+  if (method != "fista" && method != "fista-avg") bad_setting("method", "'" + method + "'", "expected fista or fista-avg");
+  check_setting("iters", o.iters, {1, 1e7});
+  check_setting("tv", o.tv, {0, 1e6});
+  check_setting("window", o.window, {0, 1e9});
+  check_setting("step_scale", o.step_scale, {0, 4, true});
+  BaselineSpec s;
+  s.method = method;
+  s.iters = o.iters.value_or(kDefaultIters);
+  s.tv = o.tv.value_or(kDefaultTvFista);
+  s.window = o.window.value_or(0);
+  s.fista_step_scale = o.step_scale.value_or(1.f);
+  return s;
+}
+
+BaselineSpec baseline_spec(const AdmmOptions& o) {
+  check_setting("iters", o.iters, {1, 1e7});
+  check_setting("tv", o.tv, {0, 1e6});
+  check_setting("window", o.window, {0, 1e9});
+  check_setting("mu1", o.mu1, {0, 1e6, true});
+  check_setting("mu2", o.mu2, {0, 1e6, true});
+  check_setting("mu3", o.mu3, {0, 1e6, true});
+  BaselineSpec s;
+  s.method = "admm";
+  s.iters = o.iters.value_or(kDefaultIters);
+  s.tv = o.tv.value_or(kDefaultTvAdmm);
+  s.mu1 = o.mu1.value_or(s.mu1), s.mu2 = o.mu2.value_or(s.mu2), s.mu3 = o.mu3.value_or(s.mu3);
+  s.window = o.window.value_or(0);
+  return s;
+}
+
+BaselineSpec baseline_spec(const WienerOptions& o) {
+  check_setting("lambda", o.lambda, {0, 1e12, true});
+  check_setting("window", o.window, {0, 1e9});
+  BaselineSpec s;
+  s.method = "wiener";
+  s.iters = 1;
+  s.lambda = o.lambda.value_or(kDefaultWienerLambda);
+  s.window = o.window.value_or(0);
+  return s;
+}
+
 BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec,
-                            const DivergenceGuard& guard) {
+                            const Observer& obs, const DivergenceGuard& guard) {
   if (!is_baseline(spec.method)) bad_input("unknown baseline method '" + spec.method + "'");
   const Shape& s = meas.shape;
   const int F = s.frames;
@@ -68,8 +111,10 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   BaselineResult res;
   res.rec = Video(s);
   res.iterations = spec.method == "wiener" ? 1 : spec.iters;
-  res.tv = spec.tv >= 0 ? spec.tv : (spec.method == "admm" ? kDefaultTvAdmm : kDefaultTvFista);
-  res.lambda = spec.lambda >= 0 ? spec.lambda : kDefaultWienerLambda;
+  res.tv = spec.tv;
+  res.lambda = spec.lambda;
+  if (!spec.truth.data.empty() && !(spec.truth.shape == s))
+    bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + s.str());
   const Video psf_unit = unit_energy(psf);
   const auto t0 = std::chrono::steady_clock::now();
   for (int f0 = 0; f0 < F; f0 += window, ++res.batches) {
@@ -102,6 +147,23 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
     std::vector<float> x(y.data.size());
     int stopped_at = -1;  // the iteration an interrupt stopped this batch at
     const std::string label = spec.method + " frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
+    // A history point: the loss as measured, the objective from the estimate `xv` (y's shape).
+    auto record = [&](int it, double residual, const View& xv, double regulariser_weight, bool isotropic) {
+      if (!spec.history) return;
+      LossPoint p;
+      p.batch = res.batches, p.iteration = it, p.data_residual = residual;
+      p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      Video xe(y.shape);
+      be.download(xv, xe.data.data());
+      p.objective = residual + regulariser_weight * (isotropic ? tv_isotropic(xe) : tv_anisotropic_circular(xe));
+      if (!spec.truth.data.empty()) {
+        Video all(spec.truth.frames(f0, n).shape);
+        for (int f = 0; f < n; ++f)
+          std::copy(xe.plane(avg ? 0 : f, 0), xe.plane(avg ? 0 : f, 0) + size_t(s.channels) * s.plane(), all.plane(f, 0));
+        score(p, spec.truth.frames(f0, n), all);
+      }
+      res.history.push_back(p);
+    };
     if (spec.method == "fista" || avg) {
       DiffuserModel model(be, psf, y.shape.frames);
       std::unique_ptr<WeightedOperator> weighted;
@@ -112,10 +174,13 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       cfg.iterations = spec.iters;
       cfg.step_scale = spec.fista_step_scale;
       Fista alg(A, *yb, cfg);
-      res.rollbacks += run(alg, label, spec.iters, spec.progress, zero_residual(y), guard, spec.interrupt, [&] {
-        return "step " + num(alg.step_scale()) + "/L with L = " + num(alg.lipschitz()) + " from power iteration; --tv " +
-               num(res.tv) + "; the PSF or the measurements may hold extreme values";
-      });
+      res.rollbacks += run(
+          alg, label, spec.iters, zero_residual(y), guard, obs,
+          [&] {
+            return "step " + num(alg.step_scale()) + "/L with L = " + num(alg.lipschitz()) + " from power iteration; tv " +
+                   num(res.tv) + "; the PSF or the measurements may hold extreme values";
+          },
+          [&](int it, double loss) { record(it, loss, alg.x(), res.tv, true); });
       res.residual += alg.data_residual();
       be.download(alg.x(), x.data());
       stopped_at = alg.done() ? -1 : alg.iteration();
@@ -124,10 +189,13 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       cfg.mu1 = spec.mu1, cfg.mu2 = spec.mu2, cfg.mu3 = spec.mu3, cfg.tau = res.tv;
       cfg.iterations = spec.iters;
       Admm alg(be, psf_unit, *yb, n, cfg);
-      res.rollbacks += run(alg, label, spec.iters, spec.progress, zero_residual(y), guard, spec.interrupt, [&] {
-        return "--mu1 " + num(cfg.mu1) + " --mu2 " + num(cfg.mu2) + " --mu3 " + num(cfg.mu3) + " --tv " + num(res.tv) +
-               "; ADMM has no step size to halve: try the default penalties, or --method fista";
-      });
+      res.rollbacks += run(
+          alg, label, spec.iters, zero_residual(y), guard, obs,
+          [&] {
+            return "mu1 " + num(cfg.mu1) + ", mu2 " + num(cfg.mu2) + ", mu3 " + num(cfg.mu3) + ", tv " + num(res.tv) +
+                   "; ADMM has no step size to halve: try the default penalties, or the method fista";
+          },
+          [&](int it, double loss) { record(it, loss, alg.estimate(), res.tv, false); });
       res.residual += alg.data_residual();
       be.download(alg.estimate(), x.data());
       stopped_at = alg.done() ? -1 : alg.iteration();
@@ -142,13 +210,21 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       A.apply(*xb, *axb);
       std::vector<float> ax(x.size());
       be.download(*axb, ax.data());
-      for (size_t i = 0; i < ax.size(); ++i) res.residual += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
+      double r = 0;
+      for (size_t i = 0; i < ax.size(); ++i) r += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
+      res.residual += r;
+      if (spec.history) {  // one point: the closed form's residual plus lambda/2 ||x||^2
+        double x2 = 0;
+        for (float v : x) x2 += double(v) * v;
+        record(1, r, *xb, 0, true);
+        res.history.back().objective = r + 0.5 * res.lambda * x2;
+      }
     }
     for (int f = 0; f < n; ++f) {
       const float* src = x.data() + (avg ? 0 : size_t(f) * s.channels * s.plane());
       std::copy(src, src + size_t(s.channels) * s.plane(), res.rec.plane(f0 + f, 0));
     }
-    if (spec.interrupt && spec.interrupt->load()) {
+    if (obs.stopped()) {
       res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const bool whole = stopped_at < 0;  // this batch finished before the signal was seen
       throw BaselineInterrupted{std::move(res), whole ? f0 + n : f0, whole ? spec.iters : stopped_at};
@@ -158,4 +234,4 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   return res;
 }
 
-}  // namespace stinr::cli
+}  // namespace stinr::pipeline

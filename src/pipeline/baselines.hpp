@@ -1,0 +1,83 @@
+#pragma once
+// The frame-by-frame methods (fista, fista-avg, admm, wiener) over a video: each method's
+// units, defaults, batching over frames, the data residual and the loss history. The
+// algorithms themselves are in src/recon; this layer does no I/O (progress and notes go to the
+// Observer).
+#include <string>
+#include <vector>
+
+#include "backend/backend.hpp"
+#include "core/video.hpp"
+#include "pipeline/history.hpp"
+#include "pipeline/observer.hpp"
+#include "pipeline/options.hpp"
+#include "recon/divergence.hpp"
+
+namespace stinr::pipeline {
+
+// FISTA: mu in 1/2||Ax - y||^2 + mu TV(x), PSF summing to 1 per channel, measurements scaled
+// to a maximum of 1 (measured on the built-in hydra: docs/baselines.md).
+constexpr float kDefaultTvFista = 3e-4f;
+// ADMM: tau in the tutorial's units (PSF and each measurement frame of unit L2 norm). The
+// tutorial's 1e-4 thresholds every gradient to zero on the built-in scenes (tau/mu2 = 10 far
+// above |Psi x|, so any tau >= 1e-5 gives the same image); 1e-7 is the best compromise
+// measured on hydra at 50 and 1000 photons (docs/baselines.md).
+constexpr float kDefaultTvAdmm = 1e-7f;
+// Wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2 with the PSF of unit L2 norm.
+constexpr float kDefaultWienerLambda = 1.f;  // measured on hydra, docs/baselines.md
+constexpr int kDefaultIters = 200;
+
+bool is_baseline(const std::string& method);
+
+// 1/2 ||y||^2: the data residual of the zero image.
+double zero_residual(const Video& meas);
+
+// A baseline's settings, every one resolved (the options' defaults applied and checked).
+struct BaselineSpec {
+  std::string method;  // fista | fista-avg | admm | wiener
+  int iters = kDefaultIters;
+  float tv = kDefaultTvFista;
+  float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;  // admm (the DiffuserCam tutorial's defaults)
+  float lambda = kDefaultWienerLambda;
+  int window = 0;      // frames per batch (fista, admm, wiener) or averaged together (fista-avg); 0 = all
+  float fista_step_scale = 1;  // FISTA's step in units of 1/L (above 1 it may diverge: tests)
+  // 0/1 per measurement value (DataPair::weights): FISTA leaves the 0s (saturated pixels) out of
+  // its data term; averaged FISTA keeps a pixel of the mean only where every frame is kept.
+  // ADMM and Wiener use every value as measured. Empty: all count.
+  Video weights;
+  // The loss history: recorded where the loss is measured (about 20 points per batch), scored
+  // against `truth` when it is given (the measurements' shape).
+  bool history = false;
+  Video truth;
+};
+
+// The options of each method into a spec: BadInput (SettingError) names a value out of range.
+BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o);  // fista, fista-avg
+BaselineSpec baseline_spec(const AdmmOptions& o);
+BaselineSpec baseline_spec(const WienerOptions& o);
+
+struct BaselineResult {
+  Video rec;              // the measurement's shape; scale arbitrary (the writer picks one)
+  double residual = 0;    // the data term each method minimises, summed over batches
+  double zero_residual = 0;  // the same data term of the zero image (1/2 ||y||^2 in its units)
+  int batches = 0;
+  int rollbacks = 0;      // divergence-guard rollbacks (FISTA: each halved the step)
+  int iterations = 0;     // per batch (1 for the closed-form Wiener filter)
+  float tv = 0, lambda = 0;  // the weights used
+  double seconds = 0;
+  std::vector<LossPoint> history;
+};
+
+// psf: sum 1 per channel (load_pair); meas: scaled to a maximum of 1.
+// Thrown when the observer's interrupt was set: the frames before frames_done are finished; the
+// batch from frames_done holds its estimate at `iteration`; later frames are zero.
+struct BaselineInterrupted {
+  BaselineResult partial;
+  int frames_done = 0, iteration = 0;
+};
+
+// Divergence (recon/divergence.hpp) is rolled back (FISTA) or stops the run: ErrorKind::Numerics.
+BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec,
+                            const Observer& observer = {}, const DivergenceGuard& guard = {});
+
+}  // namespace stinr::pipeline

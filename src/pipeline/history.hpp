@@ -1,0 +1,31 @@
+#pragma once
+// The loss history of a run (loss.csv, loss.png, the Python result's `loss`): points at the
+// steps where the drive loop measured the loss (about 20 per batch or window, and the last).
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "core/video.hpp"
+
+namespace stinr::pipeline {
+
+struct LossPoint {
+  int batch = 0;          // the batch (frame-by-frame methods) or window (INR) it belongs to
+  int iteration = 0;      // within its batch
+  double seconds = 0;     // since the run started
+  double data_residual = 0;  // 1/2 ||A x - y||^2 of the batch, in the method's units
+  double objective = 0;      // what the method minimises: the residual plus its regulariser (the INR: its loss)
+  double psnr = std::numeric_limits<double>::quiet_NaN();  // against the truth, when given (else NaN)
+  double ssim = std::numeric_limits<double>::quiet_NaN();
+};
+
+// Isotropic TV with forward differences, zero past the last row and column (recon/tv_prox.hpp).
+double tv_isotropic(const Video& x);
+// Anisotropic TV with circular forward differences (ADMM's Psi, recon/admm.hpp).
+double tv_anisotropic_circular(const Video& x);
+
+// The PSNR and SSIM of frames x (clipped at 0, least-squares scale, as `stinr eval`) against
+// truth frames of the same shape, into p.
+void score(LossPoint& p, const Video& truth, const Video& x);
+
+}  // namespace stinr::pipeline

@@ -1,0 +1,413 @@
+#include "pipeline/inr_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/settings.hpp"
+#include "pipeline/baselines.hpp"
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "inr/motion_field.hpp"
+#include "core/format.hpp"
+#include "recon/diffuser_model.hpp"
+#include "recon/drive.hpp"
+
+namespace stinr::pipeline {
+namespace {
+
+// The output activation's maximum: 1.5 x the 99.9th percentile of a quick FISTA-TV
+// reconstruction of the averaged measurements (50 iterations), so the object fits the
+// activation's range whatever the data's scale.
+float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
+  BaselineSpec s;
+  s.method = "fista-avg";
+  s.iters = 50;
+  s.tv = 1e-3f;
+  const BaselineResult r = run_baseline(be, psf, meas, s);
+  return output_scale_from(r.rec.frames(0, 1));  // every frame of it is the same image
+}
+
+// The INR as an algorithm for the drive loop (recon/drive.hpp): its loss as the checked value, its
+// state for rollbacks, and a rollback halving both learning rates.
+struct InrDriven {
+  Inr& inr;
+  const InrConfig& cfg;
+  void step() { inr.step(); }
+  bool done() const { return inr.done(); }
+  int iteration() const { return inr.iteration(); }
+  double data_residual() { return inr.loss(); }
+  InrState state() const { return inr.state(); }
+  void restore(const InrState& s) { inr.restore(s); }
+  std::string halve(InrState& s) const {
+    s.lr_scale *= 0.5f;
+    return "learning rates halved to " + num(cfg.lr_object * s.lr_scale) + " (object) and " + num(cfg.lr_motion * s.lr_scale) +
+           " (motion)";
+  }
+};
+
+}  // namespace
+
+InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, int frames) {
+  const std::string preset = o.preset.value_or("auto");
+  // auto without the plan (options are checked before the data is read): small stands in.
+  InrConfig cfg = base ? *base : inr_preset(preset == "auto" ? "small" : preset);
+  if (o.motion) cfg.motion = *o.motion;
+  check_setting("iters", o.iters, {1, 1e7});
+  check_setting("frames_per_step", o.frames_per_step, {1, double(std::max(1, frames))});
+  check_setting("lr_object", o.lr_object, {0, 1, true});
+  check_setting("lr_motion", o.lr_motion, {0, 1, true});
+  check_setting("lr_decay", o.lr_decay, {0, 1, true});
+  check_setting("ema", o.ema, {0, 1, false, true});
+  check_setting("coarse_to_fine", o.coarse_to_fine, {0, 1});
+  check_setting("t_levels", o.t_levels, {0, 24});
+  check_setting("motion_xy_levels", o.motion_xy_levels, {0, 24});
+  check_setting("window", o.window, {0, 1e9});
+  check_setting("patience", o.patience, {0, 1e9});
+  check_setting("holdout", o.holdout, {0, 0.5});
+  check_setting("warm_start", o.warm_start, {0, 1e7});
+  if (o.enc_max_freq) {
+    const int f = *o.enc_max_freq;
+    if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
+      bad_setting("enc_max_freq", std::to_string(f), "must be a power of 2 from 1 to 2^23 (cycles across the image)");
+    cfg.enc_levels = int(std::lround(std::log2(double(f)))) + 1;
+  }
+  if (o.iters) cfg.iterations = *o.iters;
+  if (o.frames_per_step) cfg.frames_per_step = *o.frames_per_step;
+  cfg.seed = o.seed.value_or(1);
+  if (o.lr_object) cfg.lr_object = *o.lr_object;
+  if (o.lr_motion) cfg.lr_motion = *o.lr_motion;
+  if (o.lr_decay) cfg.lr_decay = *o.lr_decay;
+  if (o.ema) cfg.ema = *o.ema;
+  if (o.t_levels) cfg.t_levels = *o.t_levels;
+  if (o.motion_xy_levels) cfg.motion_xy_levels = *o.motion_xy_levels;
+  if (o.coarse_to_fine) cfg.coarse_to_fine = *o.coarse_to_fine;
+  if (o.output) {
+    if (*o.output == "sigmoid") cfg.output_kind = 0;
+    else if (*o.output == "relu") cfg.output_kind = 1;
+    else if (*o.output == "squareplus") cfg.output_kind = 2;
+    else bad_setting("output", "'" + *o.output + "'", "expected sigmoid, relu or squareplus");
+  }
+  return cfg;
+}
+
+InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
+               const Video& weights) {
+  InrRun run;
+  run.preset = o.preset.value_or("auto");
+  if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");
+  const std::optional<InrConfig> base = plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt;
+  run.config = inr_config(o, base, meas.shape.frames);
+  run.window = o.window.value_or(plan ? plan->window : 0);
+  run.patience = o.patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
+  run.holdout = o.holdout.value_or(plan ? plan->holdout : 0);
+  run.warm_start_steps = o.warm_start.value_or(plan ? plan->warm_start_steps : 0);
+  run.weights = weights;
+  if (run.warm_start_steps > 0)
+    run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights);
+  return run;
+}
+
+Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights) {
+  BaselineSpec ws;
+  ws.method = "fista", ws.iters = 200, ws.window = 0;
+  ws.tv = tv, ws.weights = weights;
+  Video x = run_baseline(be, psf, meas, ws).rec;
+  for (float& v : x.data) v = std::max(v, 0.f);
+  return x;
+}
+
+InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun& spec, const InrHooks& hooks,
+                  const Observer& obs, const DivergenceGuard& guard) {
+  InrConfig cfg = spec.config;
+  if (!spec.truth.data.empty() && !(spec.truth.shape == meas.shape))
+    bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + meas.shape.str());
+  if (meas.shape.height < kInrMinSide || meas.shape.width < kInrMinSide)
+    bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
+              " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
+  const Shape& s = meas.shape;
+  const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
+  {  // The memory budget, before anything is allocated: the INR's buffers on the backend's memory.
+    Shape w = s;
+    w.frames = window;
+    const double need = double(inr_memory_bytes(w, cfg)), have = double(be.memory_bytes());
+    if (have > 0 && need > 0.9 * have) {
+      auto mib = [](double b) { return num(b / (1 << 20), 4) + " MiB"; };
+      std::string fits;  // what would fit: a smaller preset, more downsampling
+      for (const char* p : {"medium", "small", "tiny"}) {
+        InrConfig c = inr_preset(p);
+        c.enc_levels = cfg.enc_levels, c.t_levels = cfg.t_levels, c.motion_xy_levels = cfg.motion_xy_levels, c.ema = cfg.ema;
+        const double b = double(inr_memory_bytes(w, c));
+        if (b <= 0.9 * have && b < need) {
+          fits = "the preset " + std::string(p) + " (about " + mib(b) + ")";
+          break;
+        }
+      }
+      for (int d = 2; d <= 16; d *= 2) {
+        Shape ws = w;
+        ws.height /= d, ws.width /= d;
+        if (ws.height < kInrMinSide || ws.width < kInrMinSide) break;
+        const double b = double(inr_memory_bytes(ws, cfg));
+        if (b <= 0.9 * have) {
+          fits += (fits.empty() ? "" : ", or ") + std::to_string(d) + "x more downsampling (about " + mib(b) + ")";
+          break;
+        }
+      }
+      throw Error(ErrorKind::OutOfResources,
+                  "the INR needs about " + mib(need) + " for frames of " + std::to_string(s.height) + "x" +
+                      std::to_string(s.width) + " (preset " + spec.preset + "), " +
+                      (be.kind() == BackendKind::Cpu ? "the machine has " + mib(have) + " available"
+                                                     : "the device " + be.device_name() + " has " + mib(have)) +
+                      (fits.empty() ? ": nothing smaller fits either" : "; this would fit: " + fits));
+    }
+  }
+  InrResult res;
+  res.rec = Video(s);
+  res.motion = Video(Shape{F, 2, s.height, s.width});
+  res.window = window;
+  const InrCheckpoint* resume = hooks.resume;
+  int start = 0;
+  if (resume) {  // the finished windows come from the checkpoint
+    start = resume->window_f0;
+    if (start < 0 || start >= F || start % window != 0 || resume->rec.size() != size_t(start) * s.channels * s.plane() ||
+        resume->motion.size() != size_t(start) * 2 * s.plane())
+      bad_input("the checkpoint does not fit this video (window at frame " + std::to_string(start) + ")");
+    std::copy(resume->rec.begin(), resume->rec.end(), res.rec.data.begin());
+    std::copy(resume->motion.begin(), resume->motion.end(), res.motion.data.begin());
+    res.residual = resume->residual;
+    res.steps = resume->steps_done;
+    res.rollbacks = resume->rollbacks;
+    res.windows = start / window;
+    res.history = resume->history;
+  }
+  const double seconds_before = resume ? resume->seconds : 0;  // of the run before it was resumed
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_checkpoint = t0;
+  int last_checkpoint_it = 0;
+  for (int f0 = start; f0 < F; f0 += window, ++res.windows) {
+    const int n = std::min(window, F - f0);
+    const Video y = meas.frames(f0, n);
+    // The sigmoid-shaped output saturates: give it headroom above the estimate.
+    cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
+    Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
+    // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
+    // the training loss; the parameters where their loss was lowest are the result.
+    Video held;
+    if (spec.holdout > 0) {
+      held = Video(y.shape);
+      if (w.data.empty()) w = Video(y.shape, 1.f);
+      Rng rng(cfg.seed * 1000003ull + uint64_t(f0) + 17);
+      for (size_t i = 0; i < held.data.size(); ++i)
+        if (rng.uniform() < spec.holdout && w.data[i] != 0.f) held.data[i] = 1.f, w.data[i] = 0.f;
+    }
+    Inr inr(be, psf, y, cfg, w);
+    // The data term 1/2 ||A x - y||^2 of rendered frames of this window over the values in the
+    // loss, as the baselines report it.
+    DiffuserModel A(be, psf, n);
+    auto window_residual = [&](const Video& r) {
+      auto xb = be.alloc(r.data.size()), ab = be.alloc(r.data.size());
+      be.upload(*xb, r.data.data());
+      A.apply(*xb, *ab);
+      std::vector<float> ax(r.data.size());
+      be.download(*ab, ax.data());
+      double sum = 0;
+      for (size_t i = 0; i < ax.size(); ++i)
+        if (w.data.empty() || w.data[i] != 0.f) sum += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
+      return sum;
+    };
+    if (!held.data.empty()) inr.set_holdout(held);
+    if (spec.warm_start_steps > 0 && !spec.warm_start.data.empty() && !(resume && f0 == start)) {
+      Video delta(Shape{1, s.channels, s.height, s.width});
+      for (int c = 0; c < s.channels; ++c) delta.at(0, c, s.height / 2, s.width / 2) = 1.f;
+      InrConfig pc = cfg;
+      pc.iterations = spec.warm_start_steps;
+      Inr pre(be, delta, spec.warm_start.frames(f0, n), pc);
+      {  // the same drive loop and guard, towards the warm start's frames
+        const std::string label = "inr warm start " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
+        const Progress pp(obs, label, pc.iterations);
+        InrDriven pd{pre, pc};
+        DriveHooks wh;
+        wh.loss_every = std::max(1, pc.iterations / 5);
+        wh.on_step = [&](int it, double loss) { pp.step(it, loss); };
+        wh.on_rollback = [&](const std::string& what) { obs.note(what); };
+        wh.loss_name = "loss", wh.halved = "learning rates";
+        drive(pd, label, std::numeric_limits<double>::infinity(), guard, wh);
+      }
+      inr.set_parameter_values(pre.parameter_values());
+    }
+    res.parameters = inr.parameters();
+    // The divergence guard's best loss; on resume, the state and the guard's best from the checkpoint.
+    double best0 = std::numeric_limits<double>::infinity();
+    if (resume && f0 == start) {
+      inr.restore(resume->state);
+      best0 = resume->best_loss;
+      last_checkpoint_it = inr.iteration();
+    }
+    // The plateau test: the step at which the checked loss last fell by spec.plateau_tol.
+    double plateau_best = std::numeric_limits<double>::infinity();
+    int plateau_step = 0;
+    if (resume && f0 == start) plateau_best = resume->plateau_best, plateau_step = resume->plateau_step;
+    // The validation state: the lowest held-out loss so far, its step and parameters.
+    double held_best = std::numeric_limits<double>::infinity();
+    int held_step = 0;
+    std::vector<float> held_params;
+    if (resume && f0 == start) held_best = resume->holdout_best, held_step = resume->holdout_step, held_params = resume->holdout_params;
+    // Every 60th of the schedule, on the guard's check steps (multiples of its interval), so a
+    // resumed run validates where an uninterrupted one does.
+    const int held_every = std::max(guard.check_every, (cfg.iterations / 60) / guard.check_every * guard.check_every);
+    double last_loss = -1;  // of the last check, which is always the last step's
+    std::optional<Progress> progress;
+    progress.emplace(obs, "inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1), cfg.iterations);
+    // The drive loop (recon/drive.hpp): the guard checks at fixed steps, so an interrupted and
+    // resumed run checks (and rolls back) exactly where an uninterrupted one does; checkpoints,
+    // validation and the early stops happen at those steps, after each advance.
+    InrDriven driven{inr, cfg};
+    DriveHooks dh;
+    dh.loss_every = std::max(1, cfg.iterations / 20);
+    dh.on_step = [&](int it, double loss) { progress->step(it, loss); };
+    dh.on_rollback = [&](const std::string& what) { obs.note(what); };
+    dh.loss_name = "loss", dh.halved = "learning rates";
+    dh.settings = [&] {
+      return "lower lr_object (now " + num(cfg.lr_object * inr.lr_scale()) + ") and lr_motion (now " +
+             num(cfg.lr_motion * inr.lr_scale()) + ")";
+    };
+    Driver<InrDriven> d(driven, "inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1), best0, guard, dh,
+                        res.rollbacks);
+    // What a checkpoint holds besides the window's state.
+    auto checkpoint = [&](const InrState& st) {
+      InrCheckpoint c;
+      c.window_f0 = f0, c.steps_done = res.steps, c.rollbacks = d.rollbacks(), c.best_loss = d.best();
+      c.plateau_best = plateau_best, c.plateau_step = plateau_step;
+      c.holdout_best = held_best, c.holdout_step = held_step, c.holdout_params = held_params;
+      c.residual = res.residual, c.state = st, c.history = res.history;
+      c.seconds = seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
+      c.motion.assign(res.motion.data.begin(), res.motion.data.begin() + long(size_t(f0) * 2 * s.plane()));
+      hooks.checkpoint(std::move(c));
+    };
+    while (d.advance()) {
+      const int it = inr.iteration();
+      const bool check = d.checked() || d.rolled_back();
+      if (hooks.observe && hooks.observe_every > 0 && (it % hooks.observe_every == 0 || inr.done())) hooks.observe(it, inr, f0);
+      const bool stop = obs.stopped();
+      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_checkpoint).count();
+      const bool save = hooks.checkpoint && check && !inr.done() &&
+                        (hooks.checkpoint_every > 0 ? it - last_checkpoint_it >= hooks.checkpoint_every
+                                                    : hooks.checkpoint_every < 0 && since >= hooks.checkpoint_seconds);
+      bool plateau = false, held_stop = false;
+      if (d.checked()) {
+        const double loss = d.loss();
+        last_loss = loss;
+        // The part of the loss the model can still remove: above the noise floor (a fit that
+        // reaches the floor has nothing left to gain).
+        const double excess = std::max(loss - spec.noise_floor, 0.0);
+        if (excess < plateau_best * (1 - spec.plateau_tol)) plateau_best = excess, plateau_step = it;
+        plateau = spec.patience > 0 && it - plateau_step >= spec.patience && !inr.done();
+        if (!held.data.empty() && (it % held_every == 0 || inr.done())) {
+          const double hl = inr.holdout_loss();
+          if (hl < held_best) held_best = hl, held_step = it, held_params = inr.parameter_values();
+          held_stop = it - held_step >= std::max(1, int(spec.holdout_patience * cfg.iterations)) && !inr.done();
+        }
+        if (d.shown() && spec.history) {  // the rendered window's residual (and quality), its loss as the objective
+          LossPoint p;
+          p.batch = res.windows, p.iteration = it, p.objective = loss;
+          const Video r = inr.render();
+          p.data_residual = window_residual(r);
+          if (!spec.truth.data.empty()) score(p, spec.truth.frames(f0, n), r);
+          p.seconds = seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          res.history.push_back(p);
+        }
+      }
+      // A checkpoint holds the last checked state: resuming replays the steps after it.
+      if (save || stop) {
+        if (hooks.checkpoint) checkpoint(d.good());
+        last_checkpoint = std::chrono::steady_clock::now();
+        last_checkpoint_it = it;
+      }
+      if (stop) {
+        progress.reset();
+        inr.restore(d.good());
+        const Video r = inr.render();  // the current frames of this window; later ones stay 0
+        std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
+        res.config = cfg;
+        res.rollbacks = d.rollbacks();
+        throw InrInterrupted{std::move(res), d.good().k, f0};
+      }
+      if (plateau) {
+        ++res.early_stops;
+        progress->step(it, last_loss);
+        obs.note("inr: the loss" + std::string(spec.noise_floor > 0 ? " above the noise floor" : "") + " has not fallen by " +
+                 num(100 * spec.plateau_tol) + "% since step " + std::to_string(plateau_step) + ": stopping at step " +
+                 std::to_string(it) + " of " + std::to_string(cfg.iterations));
+        break;
+      }
+      if (held_stop) {
+        ++res.early_stops;
+        obs.note("inr: the held-out loss has not fallen since step " + std::to_string(held_step) + ": stopping at step " +
+                 std::to_string(it) + " of " + std::to_string(cfg.iterations));
+        break;
+      }
+    }
+    res.rollbacks = d.rollbacks();
+    progress.reset();
+    if (!held_params.empty() && held_step != inr.iteration()) {
+      inr.set_parameter_values(held_params);
+      obs.note("inr: frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1) + " from step " +
+               std::to_string(held_step) + ", where the held-out loss was lowest");
+    }
+    res.held_out_step = held_step;
+    res.final_loss = last_loss;
+    res.steps += inr.iteration();
+    const Video r = inr.render();
+    std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
+    res.residual += window_residual(r);
+    // The Motion MLP's field at every pixel centre, in pixels (canonical: inr/motion_field.hpp).
+    std::vector<float> xy(2 * s.plane());
+    for (int py = 0; py < s.height; ++py)
+      for (int px = 0; px < s.width; ++px) {
+        xy[2 * (size_t(py) * s.width + px)] = float(2 * px + 1) / float(s.width) - 1.f;
+        xy[2 * (size_t(py) * s.width + px) + 1] = float(2 * py + 1) / float(s.height) - 1.f;
+      }
+    for (int f = 0; f < n; ++f) {
+      const std::vector<float> d = inr.displacement(xy, f);
+      float *mx = res.motion.plane(f0 + f, 0), *my = res.motion.plane(f0 + f, 1);
+      for (size_t i = 0; i < s.plane(); ++i) mx[i] = d[2 * i] * float(s.width) / 2.f, my[i] = d[2 * i + 1] * float(s.height) / 2.f;
+    }
+    res.parameter_values = inr.parameter_values();
+    res.config = cfg;
+  }
+  res.seconds = seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.seconds_per_step = res.steps > 0 ? res.seconds / res.steps : 0;
+  return res;
+}
+
+Trajectories trajectories(const InrResult& r) {
+  const Shape& s = r.rec.shape;
+  Trajectories t;
+  const int step = std::max(2, int(std::lround(std::max(s.height, s.width) / 16.0)));
+  for (int y = step / 2; y < s.height; y += step)
+    for (int x = step / 2; x < s.width; x += step) t.start.push_back(float(x) + 0.5f), t.start.push_back(float(y) + 0.5f);
+  const size_t P = t.start.size() / 2;
+  t.positions.resize(size_t(s.frames));
+  const int window = std::max(1, r.window);
+  for (int f0 = 0; f0 < s.frames; f0 += window) {
+    const int n = std::min(window, s.frames - f0);
+    // Brightness (mean over channels) of the window's first frame, against its maximum.
+    float peak = 0;
+    std::vector<float> grey(s.plane(), 0.f);
+    for (int c = 0; c < s.channels; ++c)
+      for (size_t i = 0; i < s.plane(); ++i) grey[i] += r.rec.plane(f0, c)[i] / float(s.channels);
+    for (float g : grey) peak = std::max(peak, g);
+    for (size_t p = 0; p < P; ++p) {
+      const size_t i = size_t(t.start[2 * p + 1]) * size_t(s.width) + size_t(t.start[2 * p]);
+      t.on_object.push_back(peak > 0 && grey[i] > kOnObject * peak);
+    }
+    const auto tracks = track_points(r.motion.frames(f0, n), 0, t.start);
+    for (int f = 0; f < n; ++f) t.positions[size_t(f0 + f)] = tracks[size_t(f)];
+  }
+  return t;
+}
+
+}  // namespace stinr::pipeline

@@ -1,0 +1,47 @@
+#pragma once
+// The settings of each method, as a caller gives them: every field absent (the method's
+// default, or the plan's under the INR's `auto` preset) or a value, checked by the method
+// (core/settings.hpp: SettingError names the field). The field names are the Python module's
+// keyword arguments and, with '-' for '_', the command line's flags.
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace stinr::pipeline {
+
+// fista (frame by frame) and fista-avg (one image from the mean of `window` frames).
+struct FistaOptions {
+  std::optional<int> iters;         // default 200
+  std::optional<float> tv;          // mu in 1/2||Ax - y||^2 + mu TV(x) (units: reconstruct.hpp); default kDefaultTvFista
+  std::optional<int> window;        // frames per batch (fista-avg: averaged together); 0 or absent: all
+  std::optional<float> step_scale;  // FISTA's step in units of 1/L, (0, 4]; default 1 (above 1 it may diverge)
+};
+
+struct AdmmOptions {
+  std::optional<int> iters;              // default 200
+  std::optional<float> tv;               // the DiffuserCam tutorial's tau; default kDefaultTvAdmm
+  std::optional<float> mu1, mu2, mu3;    // penalties of v = Mx, u = Psi x, w = x (the tutorial's 1e-6, 1e-5, 4e-5)
+  std::optional<int> window;
+};
+
+struct WienerOptions {
+  std::optional<float> lambda;  // in 1/2||Mx - y||^2 + lambda/2||x||^2; default kDefaultWienerLambda
+  std::optional<int> window;
+};
+
+struct InrOptions {
+  std::optional<std::string> preset;  // auto (default: the plan's model) | tiny | small | medium | paper
+  std::optional<bool> motion;         // a Motion MLP or one object for every frame (auto: forces the INR)
+  std::optional<int> iters, frames_per_step;
+  std::optional<int> enc_max_freq;    // cycles across the image at the highest level, a power of 2
+  std::optional<int> t_levels, motion_xy_levels;
+  std::optional<float> lr_object, lr_motion, lr_decay, ema, coarse_to_fine;
+  std::optional<std::string> output;  // sigmoid | relu | squareplus
+  std::optional<int> window;          // frames reconstructed jointly (0: all); longer videos slide
+  std::optional<int> patience;        // stop a window at a loss plateau of this many steps (0: never, the default)
+  std::optional<double> holdout;      // validation fraction, [0, 0.5] (auto: the plan's 0.1; presets: 0)
+  std::optional<int> warm_start;      // steps fitted to FISTA-TV's frames first (auto: the plan's 500; presets: 0)
+  std::optional<uint64_t> seed;       // initialisation, frame order, held-out set (default 1)
+};
+
+}  // namespace stinr::pipeline

@@ -1,0 +1,168 @@
+#include "pipeline/reconstruct.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/settings.hpp"
+#include "pipeline/result_check.hpp"
+
+namespace stinr::pipeline {
+namespace {
+
+// The PSF checked against the measurements, each channel scaled to sum 1; a mono PSF is used for
+// every channel of colour measurements.
+Video normalised_psf(const Video& psf, const Shape& m) {
+  const Shape& p = psf.shape;
+  if (p.frames != 1) bad_setting("psf", p.str(), "a PSF must be a single image");
+  if (p.height != m.height || p.width != m.width)
+    bad_setting("psf", p.str(), "its height and width must be the measurements' (" + m.str() + ")");
+  if (p.channels != 1 && p.channels != m.channels)
+    bad_setting("psf", p.str(), "give a mono PSF or one channel per measurement channel (" + std::to_string(m.channels) + ")");
+  Video out(Shape{1, m.channels, p.height, p.width});
+  for (int c = 0; c < m.channels; ++c) {
+    const float* src = psf.plane(0, p.channels == 1 ? 0 : c);
+    double sum = 0;
+    for (size_t i = 0; i < p.plane(); ++i) {
+      if (!std::isfinite(src[i]) || src[i] < 0)
+        bad_setting("psf", p.str(), "holds a negative or non-finite value (" + num(src[i]) + ") in channel " + std::to_string(c));
+      sum += src[i];
+    }
+    if (!(sum > 0)) bad_setting("psf", p.str(), "channel " + std::to_string(c) + " is all zero");
+    float* dst = out.plane(0, c);
+    for (size_t i = 0; i < p.plane(); ++i) dst[i] = float(src[i] / sum);
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::vector<std::string>& methods() {
+  static const std::vector<std::string> m = {"fista", "fista-avg", "admm", "wiener", "inr"};
+  return m;
+}
+
+void check_options(const Options& o, int frames) {
+  const auto& m = methods();
+  if (std::find(m.begin(), m.end(), o.method) == m.end())
+    bad_setting("method", "'" + o.method + "'", "expected fista, fista-avg, admm, wiener or inr");
+  if (o.method == "fista" || o.method == "fista-avg") baseline_spec(o.method, o.fista);
+  else if (o.method == "admm") baseline_spec(o.admm);
+  else if (o.method == "wiener") baseline_spec(o.wiener);
+  else inr_config(o.inr, std::nullopt, frames > 0 ? frames : 1000000);
+}
+
+Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const Options& o, const Observer& obs) {
+  const Shape& s = meas_in.shape;
+  check_options(o, s.frames);
+  if (s.count() == 0) bad_setting("meas", s.str(), "no measurements");
+  for (float v : meas_in.data)
+    if (!std::isfinite(v)) bad_setting("meas", s.str(), "holds a non-finite value");
+  if (!o.weights.data.empty() && !(o.weights.shape == s))
+    bad_setting("weights", o.weights.shape.str(), "must have the measurements' shape " + s.str());
+  if (!o.truth.data.empty() && !(o.truth.shape == s))
+    bad_setting("truth", o.truth.shape.str(), "must have the measurements' shape " + s.str());
+  const Video psf = normalised_psf(psf_in, s);
+
+  Result r;
+  r.method = o.method;
+  r.solver = o.method;
+  for (float w : o.weights.data) r.saturated += w == 0.f;
+  const bool inr = o.method == "inr";
+  const std::string preset = o.inr.preset.value_or("auto");
+  if (inr && preset == "auto") {  // the model from the data (stinr plan), on the measurements as given
+    r.plan = make_plan(meas_in, r.saturated);
+    for (const auto& why : r.plan->reasons) obs.note("plan: " + why);
+    if (!o.inr.motion) r.solver = r.plan->solver;  // motion given: the INR, as asked
+    if (r.solver != "inr")
+      obs.note("plan: reconstructing with " + r.solver +
+               (r.solver == "fista-avg" ? " (one object from the mean of all frames)" : " (frame by frame)") +
+               "; setting motion on or off runs the INR instead");
+  }
+  // One scale for the whole video: measurements to a maximum of 1.
+  const float ymax = max_value(meas_in);
+  if (!(ymax > 0)) bad_setting("meas", s.str(), "the measurements are all zero (after background subtraction?)");
+  Video meas = meas_in;
+  for (float& v : meas.data) v /= ymax;
+  r.measurement_scale = 1.f / ymax;
+
+  if (r.solver == "inr") {
+    InrRun run = inr_run(be, psf, meas, o.inr, r.plan ? &*r.plan : nullptr, o.weights);
+    if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
+      double mean = 0;
+      for (float v : meas.data) mean += std::max(double(v), 0.0);
+      run.noise_floor = r.plan->noise.gain / ymax * mean / double(std::max<size_t>(1, meas.data.size()));
+    }
+    run.history = o.history;
+    run.truth = o.truth;
+    r.noise_floor = run.noise_floor, r.holdout = run.holdout;
+    r.window = run.window > 0 ? std::min(run.window, s.frames) : s.frames;
+    InrResult ir = run_inr(be, psf, meas, run, o.inr_hooks, obs);
+    r.frames = ir.rec;
+    r.seconds = ir.seconds;
+    r.iterations = ir.steps / std::max(1, ir.windows);
+    r.batches = ir.windows;
+    r.residual = ir.residual;
+    r.zero_residual = zero_residual(meas);
+    r.rollbacks = ir.rollbacks;
+    r.loss = ir.history;
+    check_result("inr", r.frames, r.residual, r.zero_residual);
+    check_trajectories(ir);
+    // The motion as reference fields to each window's first frame: windows have their own object
+    // coordinates, so a later window cannot be related to frame 0.
+    if (ir.config.motion) {
+      r.motion = Video(ir.motion.shape);
+      for (int f0 = 0; f0 < s.frames; f0 += r.window) {
+        const int n = std::min(r.window, s.frames - f0);
+        const Video ref = reference_field(ir.motion.frames(f0, n), 0);
+        std::copy(ref.data.begin(), ref.data.end(), r.motion.plane(f0, 0));
+      }
+    }
+    r.inr = std::move(ir);
+  } else {
+    BaselineSpec spec;
+    if (inr) {  // the plan's frame-by-frame solver, with its weight
+      FistaOptions f;
+      f.iters = o.inr.iters;
+      f.tv = r.plan->tv;
+      f.window = r.solver == "fista-avg" ? 0 : o.inr.window.value_or(r.plan->window);
+      spec = baseline_spec(r.solver, f);
+    } else if (o.method == "admm") {
+      spec = baseline_spec(o.admm);
+    } else if (o.method == "wiener") {
+      spec = baseline_spec(o.wiener);
+    } else {
+      spec = baseline_spec(o.method, o.fista);
+    }
+    spec.weights = o.weights;
+    spec.history = o.history;
+    spec.truth = o.truth;
+    r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
+    BaselineResult b = run_baseline(be, psf, meas, spec, obs);
+    r.frames = std::move(b.rec);
+    r.seconds = b.seconds;
+    r.iterations = b.iterations;
+    r.batches = b.batches;
+    r.residual = b.residual;
+    r.zero_residual = b.zero_residual;
+    r.rollbacks = b.rollbacks;
+    r.tv = b.tv, r.lambda = b.lambda, r.mu1 = spec.mu1, r.mu2 = spec.mu2, r.mu3 = spec.mu3;
+    r.loss = std::move(b.history);
+    check_result(o.method, r.frames, r.residual, r.zero_residual);
+  }
+  // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
+  // left as they are; the display scale maps the largest value to full scale.
+  const float xmax = max_value(r.frames);
+  r.output_scale = xmax > 0 ? 1.f / xmax : 1.f;
+  if (!o.truth.data.empty()) {
+    Video clipped = r.frames;
+    for (auto& v : clipped.data) v = std::max(v, 0.f);
+    r.quality = evaluate(o.truth, clipped, true);
+  }
+  if (!r.motion.data.empty() && r.batches == 1 && !o.truth.data.empty() && o.truth_motion.shape == r.motion.shape)
+    r.motion_error = object_motion_error(r.motion, o.truth_motion, o.truth);
+  return r;
+}
+
+}  // namespace stinr::pipeline

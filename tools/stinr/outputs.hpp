@@ -1,0 +1,32 @@
+#pragma once
+// The files a reconstruction writes besides its frames (all into the output folder being
+// published): the loss history (loss.csv, loss.png), float arrays (recon.npy, motion.npy), a
+// video of the frames (ffmpeg), and the INR's trajectories (trajectories.csv, .png).
+#include <string>
+#include <vector>
+
+#include "pipeline/history.hpp"
+#include "pipeline/inr_run.hpp"
+
+namespace stinr::cli {
+
+// loss.csv: batch, iteration, seconds, data_residual, objective, psnr, ssim (the last two empty
+// without a truth); loss.png: log10 of the objective and the data residual against the
+// iteration, batches one after another.
+// objective: the objective's name in the legend.
+void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective);
+
+// Where ffmpeg is on PATH ("" when it is not).
+std::string find_ffmpeg();
+// BadInput unless format is mp4 or gif and ffmpeg is installed (checked before any work).
+void check_video(const std::string& format);
+// dir/recon.<format> from dir/frame_*.png (10 frames per second; mp4: H.264, sizes made even).
+// Error(BadInput) with ffmpeg's own message when it fails.
+void write_video(const std::string& dir, const std::string& format, int frames);
+
+// trajectories.csv (point, window, frame, x, y, dx, dy in pixels from the window's first frame,
+// on_object) and trajectories.png: the paths of the points on the object, coloured by time
+// (blue first, yellow last), over the first frame in grey and the last in magenta.
+void write_trajectories(const std::string& dir, const pipeline::InrResult& r);
+
+}  // namespace stinr::cli
