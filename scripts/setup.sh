@@ -10,6 +10,7 @@ packages=(
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers  # lavapipe, loader, validation
   glslang-tools glslang-dev spirv-tools libvkfft-dev         # shaders and VkFFT
   libtiff-dev libpng-dev libstb-dev libcli11-dev doctest-dev
+  pybind11-dev python3-dev python3-numpy         # the Python module and its tests
   ffmpeg                                         # reconstruct --video
 )
 

@@ -23,3 +23,14 @@ foreach(suite kernels forward_model fft io metrics noise simulate tv fista admm 
 endforeach()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
+
+# The Python module's tests, with the built module on PYTHONPATH; skipped (exit 77) when the
+# module was not built (pybind11-dev or python3-dev missing) or numpy is absent.
+if(TARGET stinr_python)
+  add_test(NAME python_module COMMAND ${STINR_PYTHON_EXE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+  set_tests_properties(python_module PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
+    "${STINR_TEST_ENV};PYTHONPATH=${STINR_PYTHON_DIR};STINR_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+else()
+  add_test(NAME python_module COMMAND sh -c "echo 'skipped: no Python module (install pybind11-dev python3-dev python3-numpy)'; exit 77")
+  set_tests_properties(python_module PROPERTIES SKIP_RETURN_CODE 77)
+endif()

@@ -22,14 +22,25 @@ std::string exe_dir() {
   return p.substr(0, p.find_last_of('/'));
 }
 
-// Loads libstinr_vulkan.so once: STINR_VULKAN_PLUGIN, else next to the executable.
+// The folder of libstinr_core.so itself (the Python module's case: the executable is python3).
+std::string core_dir() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&exe_dir), &info) == 0 || !info.dli_fname) return ".";
+  std::string p = info.dli_fname;
+  const size_t slash = p.find_last_of('/');
+  return slash == std::string::npos ? "." : p.substr(0, slash);
+}
+
+// Loads libstinr_vulkan.so once: STINR_VULKAN_PLUGIN, else next to the executable, else next to
+// libstinr_core.so.
 const VulkanPluginApi* plugin(std::string* why) {
   static std::once_flag once;
   static const VulkanPluginApi* api = nullptr;
   static std::string error;
   std::call_once(once, [] {
     const char* env = std::getenv("STINR_VULKAN_PLUGIN");
-    const std::string path = env && *env ? env : exe_dir() + "/libstinr_vulkan.so";
+    std::string path = env && *env ? env : exe_dir() + "/libstinr_vulkan.so";
+    if (!(env && *env) && access(path.c_str(), F_OK) != 0) path = core_dir() + "/libstinr_vulkan.so";
     void* h = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (!h) {
       const char* e = dlerror();

@@ -1,0 +1,388 @@
+// The Python module `stinr`: the library's reconstruct, simulate, plan, evaluate and device list
+// on numpy arrays. Arrays are frames x H x W x channels float32 (or H x W, H x W x C, F x H x W),
+// the layout numpy users hold; results come back without a copy, as views of the library's
+// planar buffers (strides say where each value is). The work runs with the GIL released; the
+// progress callback and Ctrl-C are served between steps.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <set>
+
+#include "backend/select.hpp"
+#include "core/error.hpp"
+#include "core/metrics.hpp"
+#include "core/settings.hpp"
+#include "io/dataset.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "plan/plan.hpp"
+#include "plan/plan_json.hpp"
+#include "sim/optics.hpp"
+#include "sim/scenes.hpp"
+#include "sim/simulate.hpp"
+
+namespace py = pybind11;
+using namespace stinr;
+
+namespace {
+
+using Array = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+// A numpy array as a Video. `what` names the argument in errors. 2-D: one grey frame; 3-D:
+// H x W x C when the last axis is 1 or 3 and as_frames is false, else frames x H x W; 4-D:
+// frames x H x W x C.
+Video to_video(const py::handle& obj, const std::string& what, bool as_frames) {
+  Array a = Array::ensure(obj);
+  if (!a) throw py::type_error(what + ": expected an array of numbers");
+  const auto nd = a.ndim();
+  int F = 1, H = 0, W = 0, C = 1;
+  if (nd == 2) H = int(a.shape(0)), W = int(a.shape(1));
+  else if (nd == 3 && !as_frames && (a.shape(2) == 1 || a.shape(2) == 3)) H = int(a.shape(0)), W = int(a.shape(1)), C = int(a.shape(2));
+  else if (nd == 3) F = int(a.shape(0)), H = int(a.shape(1)), W = int(a.shape(2));
+  else if (nd == 4) F = int(a.shape(0)), H = int(a.shape(1)), W = int(a.shape(2)), C = int(a.shape(3));
+  else throw py::value_error(what + ": expected 2 to 4 dimensions, got " + std::to_string(nd));
+  if (C != 1 && C != 3) throw py::value_error(what + ": expected 1 or 3 channels, got " + std::to_string(C));
+  if (F < 1 || H < 1 || W < 1) throw py::value_error(what + ": an empty array");
+  Video v(Shape{F, C, H, W});
+  const float* p = a.data();
+  const size_t P = v.shape.plane();
+  for (int f = 0; f < F; ++f)
+    for (size_t i = 0; i < P; ++i)
+      for (int c = 0; c < C; ++c) {
+        const float x = p[(size_t(f) * P + i) * size_t(C) + size_t(c)];
+        if (!std::isfinite(x)) throw py::value_error(what + ": holds NaN or Inf");
+        v.plane(f, c)[i] = x;
+      }
+  return v;
+}
+
+// A Video as a frames x H x W x C array viewing its own buffer (kept alive by the array).
+py::array to_array(Video v) {
+  auto* owned = new Video(std::move(v));
+  py::capsule keep(owned, [](void* p) { delete static_cast<Video*>(p); });
+  const Shape& s = owned->shape;
+  const auto f = py::ssize_t(sizeof(float));
+  return py::array_t<float>({py::ssize_t(s.frames), py::ssize_t(s.height), py::ssize_t(s.width), py::ssize_t(s.channels)},
+                            {f * py::ssize_t(s.channels) * py::ssize_t(s.plane()), f * py::ssize_t(s.width), f,
+                             f * py::ssize_t(s.plane())},
+                            owned->data.data(), keep);
+}
+
+py::object json_to_py(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+py::dict metrics_dict(const VideoMetrics& m) {
+  py::dict d;
+  d["psnr_mean"] = m.psnr_mean, d["ssim_mean"] = m.ssim_mean, d["scale"] = m.scale;
+  d["psnr_static"] = m.static_region.psnr, d["psnr_moving"] = m.moving_region.psnr;
+  py::list psnr, ssim;
+  for (const auto& f : m.frames) psnr.append(f.psnr), ssim.append(f.ssim);
+  d["psnr"] = psnr, d["ssim"] = ssim;
+  return d;
+}
+
+template <class T>
+std::optional<T> take(py::dict& kw, const char* key) {
+  if (!kw.contains(key)) return std::nullopt;
+  py::object v = kw[key];
+  PyDict_DelItemString(kw.ptr(), key);
+  if (v.is_none()) return std::nullopt;
+  return v.cast<T>();
+}
+
+// The method's options from the keyword arguments; any left over does not apply to it.
+pipeline::Options options_from(const std::string& method, py::dict kw) {
+  pipeline::Options o;
+  o.method = method;
+  std::string accepted;
+  if (method == "fista" || method == "fista-avg") {
+    o.fista = {take<int>(kw, "iters"), take<float>(kw, "tv"), take<int>(kw, "window"), take<float>(kw, "step_scale")};
+    accepted = "iters, tv, window, step_scale";
+  } else if (method == "admm") {
+    o.admm = {take<int>(kw, "iters"), take<float>(kw, "tv"), take<float>(kw, "mu1"), take<float>(kw, "mu2"),
+              take<float>(kw, "mu3"), take<int>(kw, "window")};
+    accepted = "iters, tv, mu1, mu2, mu3, window";
+  } else if (method == "wiener") {
+    o.wiener = {take<float>(kw, "lambda_"), take<int>(kw, "window")};
+    accepted = "lambda_, window";
+  } else if (method == "inr") {
+    pipeline::InrOptions& i = o.inr;
+    i.preset = take<std::string>(kw, "preset");
+    i.motion = take<bool>(kw, "motion");
+    i.iters = take<int>(kw, "iters"), i.frames_per_step = take<int>(kw, "frames_per_step");
+    i.enc_max_freq = take<int>(kw, "enc_max_freq"), i.t_levels = take<int>(kw, "t_levels");
+    i.motion_xy_levels = take<int>(kw, "motion_xy_levels");
+    i.lr_object = take<float>(kw, "lr_object"), i.lr_motion = take<float>(kw, "lr_motion");
+    i.lr_decay = take<float>(kw, "lr_decay"), i.ema = take<float>(kw, "ema");
+    i.coarse_to_fine = take<float>(kw, "coarse_to_fine"), i.output = take<std::string>(kw, "output");
+    i.window = take<int>(kw, "window"), i.patience = take<int>(kw, "patience");
+    i.holdout = take<double>(kw, "holdout"), i.warm_start = take<int>(kw, "warm_start");
+    i.seed = take<uint64_t>(kw, "seed");
+    accepted = "preset, motion, iters, frames_per_step, enc_max_freq, t_levels, motion_xy_levels, lr_object, lr_motion, "
+               "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed";
+  } else {
+    bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener or inr");
+  }
+  for (auto item : kw)
+    throw py::type_error("reconstruct(): the option '" + item.first.cast<std::string>() + "' does not apply to method '" +
+                         method + "' (its options: " + accepted + ")");
+  return o;
+}
+
+// The library's observer for Python: the user's callback and Ctrl-C, each with the GIL taken,
+// at most every 0.1 s (and at the start and end of every loop).
+struct PyObserver {
+  py::object callback;
+  std::atomic<bool> interrupt{false};
+  bool keyboard = false;  // the interrupt came from Ctrl-C
+  std::string callback_error;  // or from an exception in the callback
+  std::string label;
+  int total = 0, last_it = 0;
+  double last_loss = -1;
+  std::chrono::steady_clock::time_point last{};
+  pipeline::Observer o;
+
+  void call(int it, double loss, bool force) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last < std::chrono::milliseconds(100)) return;
+    last = now;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {  // Ctrl-C: stop at the next step
+      PyErr_Clear();
+      keyboard = true;
+      interrupt = true;
+      return;
+    }
+    if (!callback.is_none()) {
+      try {
+        callback(label, it, total, loss >= 0 ? py::object(py::float_(loss)) : py::object(py::none()));
+      } catch (py::error_already_set& e) {  // an exception in the callback stops the run
+        callback_error = e.what();
+        interrupt = true;
+      }
+    }
+  }
+
+  explicit PyObserver(py::object cb) : callback(std::move(cb)) {
+    o.begin = [this](const std::string& l, int t) {
+      label = l, total = t, last_it = 0, last_loss = -1;
+      call(0, -1, true);
+    };
+    o.step = [this](int it, double loss) {
+      last_it = it;
+      if (loss >= 0) last_loss = loss;
+      call(it, loss, it == total);
+    };
+    o.end = [this] {  // a loop that stopped early still reports where it ended
+      if (last_it != total) call(last_it, last_loss, true);
+    };
+    o.message = [this](const std::string& m) {  // notes (the plan's reasons, rollbacks, early stops) to logging
+      py::gil_scoped_acquire gil;
+      try {
+        py::module_::import("logging").attr("getLogger")("stinr").attr("info")(m);
+      } catch (py::error_already_set&) {
+      }
+    };
+    o.interrupt = &interrupt;
+  }
+};
+
+py::object g_result_type;  // stinr.Reconstruction, a numpy.ndarray subclass with attributes
+
+py::object result_to_py(pipeline::Result r) {
+  py::object arr = to_array(std::move(r.frames)).attr("view")(g_result_type);
+  arr.attr("method") = r.method;
+  arr.attr("solver") = r.solver;
+  arr.attr("motion") = r.motion.data.empty() ? py::object(py::none()) : py::object(to_array(std::move(r.motion)));
+  py::dict loss;
+  const char* keys[] = {"batch", "iteration", "seconds", "data_residual", "objective", "psnr", "ssim"};
+  std::vector<std::vector<double>> cols(7);
+  for (const auto& p : r.loss) {
+    const double v[] = {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim};
+    for (int k = 0; k < 7; ++k) cols[size_t(k)].push_back(v[k]);
+  }
+  for (int k = 0; k < 7; ++k) loss[keys[k]] = py::array_t<double>(py::ssize_t(cols[size_t(k)].size()), cols[size_t(k)].data());
+  arr.attr("loss") = loss;
+  arr.attr("plan") = r.plan ? json_to_py(plan_json(*r.plan)) : py::object(py::none());
+  py::dict info;
+  info["seconds"] = r.seconds, info["data_residual"] = r.residual, info["zero_residual"] = r.zero_residual;
+  info["iterations"] = r.iterations, info["batches"] = r.batches, info["rollbacks"] = r.rollbacks;
+  info["window"] = r.window, info["output_scale"] = r.output_scale, info["measurement_scale"] = r.measurement_scale;
+  if (r.inr) {
+    info["steps"] = r.inr->steps, info["parameters"] = r.inr->parameters, info["early_stops"] = r.inr->early_stops;
+    info["held_out_step"] = r.inr->held_out_step, info["noise_floor"] = r.noise_floor;
+  } else if (r.method == "wiener") {
+    info["lambda"] = r.lambda;
+  } else {
+    info["tv"] = r.tv;
+  }
+  if (r.quality) info["quality"] = metrics_dict(*r.quality);
+  if (r.motion_error) info["motion_epe_px"] = r.motion_error->estimate.mean_px, info["motion_epe_zero_px"] = r.motion_error->zero_px;
+  arr.attr("info") = info;
+  return arr;
+}
+
+OpenedBackend open(const std::string& device) {
+  BackendRequest req;
+  req.device = device;
+  return open_backend(req);
+}
+
+py::object py_reconstruct(py::object psf, py::object meas, const std::string& method, const std::string& device,
+                       py::object progress, py::object truth, py::object weights, bool history, py::kwargs kw) {
+  pipeline::Options o = options_from(method, py::dict(kw));
+  pipeline::check_options(o);
+  o.history = history;
+  const Video p = to_video(psf, "psf", false), m = to_video(meas, "meas", true);
+  if (!truth.is_none()) o.truth = to_video(truth, "truth", true);
+  if (!weights.is_none()) o.weights = to_video(weights, "weights", true);
+  PyObserver obs(progress);
+  pipeline::Result r;
+  bool stopped = false;
+  {
+    py::gil_scoped_release nogil;
+    OpenedBackend be = open(device);
+    try {
+      r = pipeline::reconstruct(*be.backend, p, m, o, obs.o);
+    } catch (const pipeline::InrInterrupted&) {
+      stopped = true;
+    } catch (const pipeline::BaselineInterrupted&) {
+      stopped = true;
+    }
+  }
+  if (stopped) {
+    if (obs.keyboard) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw py::error_already_set();
+    }
+    throw std::runtime_error("reconstruct(): stopped because the progress callback raised: " + obs.callback_error);
+  }
+  return result_to_py(std::move(r));
+}
+
+py::dict py_simulate(const std::string& scene, int frames, std::pair<int, int> size, double photons, int channels, uint64_t seed,
+                  py::object psf, double read_noise, int bits, const std::string& device) {
+  if (!(photons > 0)) bad_setting("photons", num(photons), "must be > 0");
+  Video truth, h;
+  {
+    truth = render_scene(scene, frames, channels, size.first, size.second, seed);
+    h = psf.is_none() ? microlens_psf(size.first, size.second, channels, seed) : to_video(psf, "psf", false);
+  }
+  SensorModel sensor;
+  sensor.photons = photons, sensor.read_noise = read_noise, sensor.bits = bits;
+  Simulation sim;
+  {
+    py::gil_scoped_release nogil;
+    OpenedBackend be = open(device);
+    sim = stinr::simulate(*be.backend, truth, h, sensor, seed + 1);
+  }
+  py::dict d;
+  d["truth"] = to_array(std::move(sim.truth));
+  d["psf"] = to_array(std::move(sim.psf)).attr("__getitem__")(0);
+  d["meas"] = to_array(std::move(sim.sensor.counts));
+  d["motion"] = to_array(scene_motion(scene, frames, size.first, size.second, seed));
+  d["photon_scale"] = sim.sensor.photon_scale;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(stinr, m) {
+  m.doc() = "stinr: lensless (DiffuserCam) video reconstruction with a space-time INR and frame-by-frame baselines";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const stinr::Error& e) {
+      switch (e.kind()) {
+        case ErrorKind::BadInput: PyErr_SetString(PyExc_ValueError, e.what()); break;
+        case ErrorKind::Interrupted: PyErr_SetString(PyExc_KeyboardInterrupt, e.what()); break;
+        default: PyErr_SetString(PyExc_RuntimeError, e.what()); break;
+      }
+    }
+  });
+  py::object ndarray = py::module_::import("numpy").attr("ndarray");
+  py::dict ns;
+  ns["__module__"] = "stinr";
+  ns["__doc__"] =
+      "A reconstruction: frames x H x W x C float32 (numpy.ndarray), with .method, .solver (what ran), .motion "
+      "(frames x H x W x 2 or None), .loss (dict of arrays), .plan (dict or None) and .info (dict).";
+  g_result_type = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(&PyType_Type))("Reconstruction",
+                                                                                                py::make_tuple(ndarray), ns);
+  m.attr("Reconstruction") = g_result_type;
+  m.attr("methods") = pipeline::methods();
+  m.attr("scenes") = scene_names();
+
+  m.def("reconstruct", &py_reconstruct, py::arg("psf"), py::arg("meas"), py::arg("method") = "inr", py::kw_only(),
+        py::arg("device") = "auto", py::arg("progress") = py::none(), py::arg("truth") = py::none(),
+        py::arg("weights") = py::none(), py::arg("history") = true,
+        R"(Reconstruct a video from DiffuserCam measurements.
+
+psf: H x W or H x W x C, any normalisation. meas: F x H x W (x C), background removed, any scale.
+method: fista | fista-avg | admm | wiener | inr. Options by method (all optional):
+  fista, fista-avg: iters, tv, window, step_scale
+  admm: iters, tv, mu1, mu2, mu3, window
+  wiener: lambda_, window
+  inr: preset (auto|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
+       motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
+       holdout, warm_start, seed
+device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called
+at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and
+the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a
+Reconstruction (a float32 ndarray F x H x W x C).)");
+  m.def("simulate", &py_simulate, py::kw_only(), py::arg("scene") = "hydra", py::arg("frames") = 10,
+        py::arg("size") = std::pair<int, int>{64, 64}, py::arg("photons") = 10.0, py::arg("channels") = 1,
+        py::arg("seed") = 1, py::arg("psf") = py::none(), py::arg("read_noise") = 0.0, py::arg("bits") = 16,
+        py::arg("device") = "auto",
+        "Simulate a built-in scene through a PSF (the built-in microlens caustic by default) and a Poisson sensor. "
+        "Returns a dict: truth (F x H x W x C, [0, 1]), psf (H x W x C, sum 1), meas (counts), motion (F x H x W x 2, "
+        "pixels to frame 0), photon_scale.");
+  m.def(
+      "plan",
+      [](py::object meas, long saturated) { return json_to_py(plan_json(make_plan(to_video(meas, "meas", true), saturated))); },
+      py::arg("meas"), py::arg("saturated") = 0,
+      "The scene model stinr plans from the measurements (as measured, in counts): solver, model, window, noise, reasons.");
+  m.def(
+      "evaluate",
+      [](py::object truth, py::object rec, bool fit_scale) {
+        Video t = to_video(truth, "truth", true), r = to_video(rec, "rec", true);
+        if (!(t.shape == r.shape)) bad_setting("rec", r.shape.str(), "must have the truth's shape " + t.shape.str());
+        for (float& v : r.data) v = std::max(v, 0.f);
+        return metrics_dict(evaluate(t, r, fit_scale));
+      },
+      py::arg("truth"), py::arg("rec"), py::arg("fit_scale") = true,
+      "PSNR and SSIM per frame and their means, and PSNR over the static and moving pixels (as `stinr eval`).");
+  m.def(
+      "load",
+      [](const std::string& psf, const std::string& meas, const std::string& background, int downsample) {
+        const DataPair d = load_pair(psf, meas, {parse_background(background), downsample});
+        py::dict out;
+        out["psf"] = to_array(d.psf).attr("__getitem__")(0);
+        out["meas"] = to_array(d.meas);
+        out["weights"] = d.weights.data.empty() ? py::object(py::none()) : py::object(to_array(d.weights));
+        out["saturated"] = d.saturated;
+        return out;
+      },
+      py::arg("psf"), py::arg("meas"), py::kw_only(), py::arg("background") = "none", py::arg("downsample") = 1,
+      "Read a PSF and measurements (PNG, TIFF, .npy, or a folder of frames) as `stinr reconstruct` does: background "
+      "(none | corner | a value) subtracted, box-downsampled, the PSF to sum 1. Returns a dict: psf, meas, weights "
+      "(0 at saturated values, or None), saturated (their count).");
+  m.def("devices", [] {
+    std::string why;
+    py::list out;
+    for (const DeviceInfo& d : list_vulkan_devices("", &why)) {
+      py::dict e;
+      e["index"] = d.index, e["name"] = d.name, e["type"] = d.type, e["usable"] = d.rejected_because.empty();
+      e["rejected_because"] = d.rejected_because;
+      out.append(e);
+    }
+    py::dict cpu;
+    cpu["index"] = py::none(), cpu["name"] = "cpu", cpu["type"] = "cpu backend", cpu["usable"] = true;
+    cpu["rejected_because"] = why;
+    out.append(cpu);
+    return out;
+  }, "The Vulkan devices (each usable or why not) and the CPU backend, as `stinr info` lists them.");
+}

@@ -1,0 +1,163 @@
+"""The Python module against the library it wraps: shapes, options, errors, progress, the GIL.
+
+Run by ctest (tests/CMakeLists.txt) with the built module on PYTHONPATH; exits 77 (skipped)
+when the module or numpy is not there.
+"""
+import os
+import sys
+import threading
+import time
+import unittest
+
+try:
+    import numpy as np
+    import stinr
+except ImportError as e:  # no module built (pybind11-dev / python3-dev missing) or no numpy
+    print("skipped: " + str(e))
+    sys.exit(77)
+
+SHARED = os.environ.get("STINR_SHARED_DATA", "")
+
+
+def small(scene="hand", frames=4, size=(32, 32), photons=200, seed=1):
+    return stinr.simulate(scene=scene, frames=frames, size=size, photons=photons, seed=seed, device="cpu")
+
+
+class Reconstruct(unittest.TestCase):
+    def test_admm_shape_and_layout(self):
+        s = small()
+        r = stinr.reconstruct(s["psf"], s["meas"], method="admm", iters=20, device="cpu")
+        self.assertEqual(r.shape, (4, 32, 32, 1))
+        self.assertEqual(r.dtype, np.float32)
+        self.assertIsInstance(r, np.ndarray)
+        self.assertIsInstance(r, stinr.Reconstruction)
+        self.assertTrue(np.isfinite(r).all())
+        self.assertFalse(r.flags["OWNDATA"])  # a view of the library's buffer, not a copy
+        self.assertEqual(r.solver, "admm")
+        self.assertIsNone(r.motion)
+        self.assertIsNone(r.plan)
+        self.assertGreater(len(r.loss["objective"]), 2)
+        self.assertLess(r.info["data_residual"], r.info["zero_residual"])
+
+    def test_fista_matches_the_command_lines_defaults_and_improves_the_loss(self):
+        s = small()
+        r = stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=40, truth=s["truth"], device="cpu")
+        obj = r.loss["objective"]
+        self.assertLess(obj[-1], obj[0])
+        self.assertTrue(np.isfinite(r.loss["psnr"]).all())
+        self.assertGreater(r.info["quality"]["psnr_mean"], 10)
+        self.assertAlmostEqual(r.info["tv"], 3e-4, places=8)
+        # Same seed, same bits.
+        again = stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=40, device="cpu")
+        self.assertTrue(np.array_equal(np.asarray(r), np.asarray(again)))
+
+    def test_inr_motion_and_plan(self):
+        s = small(frames=4)
+        r = stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", iters=20, device="cpu")
+        self.assertEqual(r.shape, (4, 32, 32, 1))
+        self.assertEqual(r.motion.shape, (4, 32, 32, 2))
+        self.assertTrue(np.isfinite(r.motion).all())
+        self.assertEqual(r.info["steps"], 20)
+        self.assertIsNone(r.plan)
+        p = stinr.plan(s["meas"])
+        self.assertIn(p["solver"], ("inr", "fista", "fista-avg"))
+        self.assertTrue(len(p["reasons"]) > 0)
+
+    def test_auto_preset_reports_its_plan(self):
+        s = small(scene="static", frames=3, photons=1000)
+        r = stinr.reconstruct(s["psf"], s["meas"], method="inr", iters=30, device="cpu")
+        self.assertIsNotNone(r.plan)
+        self.assertEqual(r.solver, r.plan["solver"])
+
+    def test_colour_and_mono_psf(self):
+        s = stinr.simulate(scene="duck", frames=2, size=(32, 32), photons=500, channels=3, device="cpu")
+        mono = s["psf"][..., :1]
+        r = stinr.reconstruct(mono, s["meas"], method="wiener", device="cpu")
+        self.assertEqual(r.shape, (2, 32, 32, 3))
+
+    def test_weights_leave_values_out(self):
+        s = small()
+        w = np.ones_like(s["meas"])
+        w[:, :4] = 0
+        r = stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=10, weights=w, device="cpu")
+        self.assertTrue(np.isfinite(r).all())
+
+
+class Errors(unittest.TestCase):
+    def setUp(self):
+        self.s = small(frames=2)
+
+    def test_option_of_another_method(self):
+        with self.assertRaisesRegex(TypeError, "'tv' does not apply to method 'wiener'"):
+            stinr.reconstruct(self.s["psf"], self.s["meas"], method="wiener", tv=1e-3, device="cpu")
+
+    def test_value_out_of_range_names_the_setting(self):
+        with self.assertRaisesRegex(ValueError, "lr_object 2: must be"):
+            stinr.reconstruct(self.s["psf"], self.s["meas"], method="inr", lr_object=2.0, device="cpu")
+        with self.assertRaisesRegex(ValueError, "method 'nope'"):
+            stinr.reconstruct(self.s["psf"], self.s["meas"], method="nope", device="cpu")
+
+    def test_mismatched_shapes_and_bad_values(self):
+        with self.assertRaisesRegex(ValueError, "psf"):
+            stinr.reconstruct(np.ones((16, 16), np.float32), self.s["meas"], method="admm", device="cpu")
+        bad = self.s["meas"].copy()
+        bad[0, 0, 0, 0] = np.nan
+        with self.assertRaisesRegex(ValueError, "NaN"):
+            stinr.reconstruct(self.s["psf"], bad, method="admm", device="cpu")
+        with self.assertRaisesRegex(ValueError, "all zero"):
+            stinr.reconstruct(self.s["psf"], np.zeros_like(self.s["meas"]), method="fista", device="cpu")
+
+
+class Progress(unittest.TestCase):
+    def test_callback_sees_every_loop_and_can_stop_the_run(self):
+        s = small(frames=2)
+        seen = []
+        stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=30, device="cpu",
+                          progress=lambda label, it, total, loss: seen.append((label, it, total, loss)))
+        self.assertTrue(any(it == total == 30 for _, it, total, _ in seen))
+
+        def stop(label, it, total, loss):
+            if it >= 5:
+                raise RuntimeError("enough")
+        with self.assertRaisesRegex(RuntimeError, "enough"):
+            stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", iters=100000, device="cpu", progress=stop)
+
+    def test_the_gil_is_released_while_it_works(self):
+        s = small(frames=2, size=(48, 48))
+        ticks = []
+        done = threading.Event()
+
+        def work():
+            stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", iters=200, device="cpu")
+            done.set()
+        t = threading.Thread(target=work)
+        t.start()
+        while not done.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.01)
+        t.join()
+        self.assertGreater(len(ticks), 5)  # the main thread ran while the INR trained
+
+
+class Helpers(unittest.TestCase):
+    def test_evaluate_and_devices(self):
+        s = small(frames=2)
+        m = stinr.evaluate(s["truth"], s["truth"])
+        self.assertGreater(m["psnr_mean"], 60)
+        self.assertAlmostEqual(m["ssim_mean"], 1.0, places=4)
+        devs = stinr.devices()
+        self.assertEqual(devs[-1]["name"], "cpu")
+        self.assertIn("fista", stinr.methods)
+        self.assertEqual(s["motion"].shape, (2, 32, 32, 2))
+
+    @unittest.skipUnless(SHARED and os.path.isdir(os.path.join(SHARED, "diffusercam")), "no ../shared/data")
+    def test_load_the_real_capture(self):
+        d = os.path.join(SHARED, "diffusercam")
+        data = stinr.load(os.path.join(d, "psf_sample.tif"), os.path.join(d, "rawdata_hand_sample.tif"),
+                          background="corner", downsample=16)
+        self.assertEqual(data["psf"].shape[:2], data["meas"].shape[1:3])
+        self.assertAlmostEqual(float(data["psf"][..., 0].sum()), 1.0, places=3)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
