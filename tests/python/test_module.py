@@ -4,6 +4,7 @@ Run by ctest (tests/CMakeLists.txt) with the built module on PYTHONPATH; exits 7
 when the module or numpy is not there.
 """
 import os
+import signal
 import sys
 import threading
 import time
@@ -121,6 +122,16 @@ class Progress(unittest.TestCase):
                 raise RuntimeError("enough")
         with self.assertRaisesRegex(RuntimeError, "enough"):
             stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", iters=100000, device="cpu", progress=stop)
+
+    def test_ctrl_c_stops_the_run(self):
+        s = small(frames=2)
+        timer = threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT))
+        timer.start()
+        t0 = time.monotonic()
+        with self.assertRaises(KeyboardInterrupt):
+            stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", iters=10 ** 6, device="cpu")
+        timer.join()
+        self.assertLess(time.monotonic() - t0, 30)
 
     def test_the_gil_is_released_while_it_works(self):
         s = small(frames=2, size=(48, 48))
