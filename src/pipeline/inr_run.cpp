@@ -258,8 +258,9 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
     // resumed run validates where an uninterrupted one does.
     const int held_every = std::max(guard.check_every, (cfg.iterations / 60) / guard.check_every * guard.check_every);
     double last_loss = -1;  // of the last check, which is always the last step's
+    const std::string label = "inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
     std::optional<Progress> progress;
-    progress.emplace(obs, "inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1), cfg.iterations);
+    progress.emplace(obs, label, cfg.iterations);
     // The drive loop (recon/drive.hpp): the guard checks at fixed steps, so an interrupted and
     // resumed run checks (and rolls back) exactly where an uninterrupted one does; checkpoints,
     // validation and the early stops happen at those steps, after each advance.
@@ -273,8 +274,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
       return "lower lr_object (now " + num(cfg.lr_object * inr.lr_scale()) + ") and lr_motion (now " +
              num(cfg.lr_motion * inr.lr_scale()) + ")";
     };
-    Driver<InrDriven> d(driven, "inr frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1), best0, guard, dh,
-                        res.rollbacks);
+    Driver<InrDriven> d(driven, label, best0, guard, dh, res.rollbacks);
     // What a checkpoint holds besides the window's state.
     auto checkpoint = [&](const InrState& st) {
       InrCheckpoint c;
