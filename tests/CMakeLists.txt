@@ -8,7 +8,8 @@ get_property(spirv_dir GLOBAL PROPERTY STINR_SPIRV_INCLUDE_DIR)
 target_include_directories(stinr_tests PRIVATE ${spirv_dir})
 target_compile_definitions(stinr_tests PRIVATE
   STINR_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  STINR_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+  STINR_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  STINR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Under ctest: Vulkan validation layer and robust buffer access on, lavapipe's shader cache in
 # the build tree (the first dispatch of each shader compiles it).

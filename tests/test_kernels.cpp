@@ -1,6 +1,9 @@
 // The kernel check on every registered case, and checks of the check itself.
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 
@@ -24,8 +27,10 @@ TEST_CASE("every kernel matches the CPU reference on Vulkan") {
       CAPTURE(seed);
       const KernelResult r = check_kernel(c, *vk, test::cpu(), seed);
       CHECK_MESSAGE(r.pass, r.message);
-      if (c.parity == Parity::Exact) CHECK(r.max_ulp == 0);
-      else CHECK(r.max_rel_err <= c.bound);
+      if (r.parity == Parity::Exact) CHECK(r.max_ulp == 0);
+      else CHECK(r.max_rel_err <= r.bound);
+      // lavapipe is the CI reference: every op that is exact anywhere is exact on it.
+      if (reference_arithmetic(vk->kind(), vk->device_name())) CHECK(r.parity == c.parity);
     }
 }
 
@@ -42,6 +47,30 @@ TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules n
   CHECK(cases.erase("fft2_c2r") == 1);
   CHECK(cases == ops);
   CHECK(modules == ops);
+}
+
+TEST_CASE("parity per device: ops on division or sqrt are exact on the reference devices, bounded on a GPU") {
+  // Every shader that calls sqrt or a transcendental has a device bound on each of its cases,
+  // and only those: the rest are additions and multiplications in a fixed order, exact anywhere.
+  std::set<std::string> uses_rounding;
+  for (const auto& e : std::filesystem::directory_iterator(STINR_SOURCE_DIR "/shaders")) {
+    if (e.path().extension() != ".comp") continue;
+    std::ifstream f(e.path());
+    const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    for (const char* fn : {"sqrt(", "exp(", "log(", "pow(", "inversesqrt("})
+      if (text.find(fn) != std::string::npos) uses_rounding.insert(e.path().stem().string());
+  }
+  CHECK(uses_rounding.count("adam") == 1);
+  for (const KernelCase& c : kernel_cases()) {
+    CAPTURE(c.name);
+    CAPTURE(c.variant);
+    CHECK((c.device_bound > 0) == (uses_rounding.count(c.name) == 1 && c.parity == Parity::Exact));
+    CHECK(parity_on(c, BackendKind::Cpu, "cpu") == c.parity);
+    CHECK(parity_on(c, BackendKind::Vulkan, "llvmpipe (LLVM 15.0.6, 256 bits)") == c.parity);
+    const Parity gpu = parity_on(c, BackendKind::Vulkan, "NVIDIA H100 80GB HBM3");
+    CHECK(gpu == (c.device_bound > 0 ? Parity::Bounded : c.parity));
+    if (gpu == Parity::Bounded) CHECK(bound_on(c, BackendKind::Vulkan, "NVIDIA H100 80GB HBM3") > 0);
+  }
 }
 
 TEST_CASE("every kernel has a shader, a cpu_ref twin and a stated parity") {

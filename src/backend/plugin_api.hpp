@@ -8,7 +8,7 @@
 
 namespace stinr {
 
-constexpr int kVulkanPluginVersion = 2;  // 2: Backend::memory_bytes
+constexpr int kVulkanPluginVersion = 3;  // 2: Backend::memory_bytes; 3: DeviceInfo::float_controls
 
 struct VulkanPluginApi {
   int version;

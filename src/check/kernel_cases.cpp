@@ -9,6 +9,11 @@
 namespace stinr {
 namespace {
 
+// The bound of an op built on division and sqrt on a device that rounds them within Vulkan's
+// allowance (kDeviceArithmetic): a chain of at most a division, a sqrt and a few exact
+// multiplications, about 8 ULP of its result (4.8e-7 relative), with room.
+constexpr double kDeviceBound = 1e-6;
+
 std::string dims(std::initializer_list<long> v) {
   std::string s;
   for (long x : v) {
@@ -98,9 +103,11 @@ std::vector<KernelCase> kernel_cases() {
     cases.push_back({"fgp_dual", dims({planes, h, w}), Parity::Exact, 0, "",
                      {{2 * n, Role::In, big}, {n, Role::In, {}}, {2 * n, Role::Out, {}}},
                      [d](Backend& be, const std::vector<View>& v) { be.fgp_dual(d, v[0], v[1], v[2]); }});
+    cases.back().device_bound = kDeviceBound;
     cases.push_back({"fgp_dual", dims({planes, h, w}) + " in place", Parity::Exact, 0, "",
                      {{2 * n, Role::InOut, big}, {n, Role::In, {}}},
                      [d](Backend& be, const std::vector<View>& v) { be.fgp_dual(d, v[0], v[1], v[0]); }});
+    cases.back().device_bound = kDeviceBound;
   }
 
   // ADMM kernels on padded grids: a 2x2 grid (every neighbour wraps), awkward sizes with a
@@ -217,9 +224,11 @@ std::vector<KernelCase> kernel_cases() {
     const std::string v = std::to_string(n) + " x " + std::to_string(ch) + " kind " + std::to_string(kind);
     cases.push_back({"inr_output", v, Parity::Exact, 0, "", {{e, Role::In, wide}, {e, Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.inr_output(p, b[0], b[1]); }});
+    cases.back().device_bound = kDeviceBound;
     cases.push_back({"inr_output_backward", v, Parity::Exact, 0, "",
                      {{e, Role::In, wide}, {e, Role::In, {}}, {e, Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.inr_output_backward(p, b[0], b[1], b[2]); }});
+    cases.back().device_bound = kDeviceBound;
   }
   // Adam at step 1 and step 1000 (bias corrections 10 / 1000 and 1.58 / 1.58), v >= 0.
   for (auto [n, c1, c2] : {std::array<float, 3>{1, 10.f, 1000.f}, {100003, 1.58f, 1.58f}}) {
@@ -231,6 +240,7 @@ std::vector<KernelCase> kernel_cases() {
     cases.push_back({"adam", "n=" + std::to_string(p.n) + " c1=" + num(c1), Parity::Exact, 0, "",
                      {{p.n, Role::In, {}}, {p.n, Role::InOut, {}}, {p.n, Role::InOut, {}}, {p.n, Role::InOut, nonneg}},
                      [p](Backend& be, const std::vector<View>& b) { be.adam(p, b[0], b[1], b[2], b[3]); }});
+    cases.back().device_bound = kDeviceBound;
   }
 
   // FFT sizes: the 1x1 image's 2x2 grid, awkward mixed-radix sizes (75x100 -> 150x200, 3

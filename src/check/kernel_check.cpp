@@ -60,12 +60,26 @@ uint64_t ulp_distance(float a, float b) {
   return uint64_t(d < 0 ? -d : d);
 }
 
+bool reference_arithmetic(BackendKind kind, const std::string& device_name) {
+  return kind == BackendKind::Cpu || device_name.find("llvmpipe") != std::string::npos;
+}
+
+Parity parity_on(const KernelCase& c, BackendKind kind, const std::string& device_name) {
+  return c.parity == Parity::Exact && c.device_bound > 0 && !reference_arithmetic(kind, device_name) ? Parity::Bounded
+                                                                                                     : c.parity;
+}
+
+double bound_on(const KernelCase& c, BackendKind kind, const std::string& device_name) {
+  if (parity_on(c, kind, device_name) == Parity::Exact) return 0.0;
+  return c.parity == Parity::Bounded ? c.bound : c.device_bound;
+}
+
 KernelResult check_kernel(const KernelCase& c, Backend& test, Backend& ref, uint64_t seed) {
   KernelResult res;
   res.name = c.name;
   res.variant = c.variant;
-  res.parity = c.parity;
-  res.bound = c.parity == Parity::Exact ? 0.0 : c.bound;
+  res.parity = parity_on(c, test.kind(), test.device_name());
+  res.bound = bound_on(c, test.kind(), test.device_name());
   std::vector<std::vector<float>> init;
   for (size_t i = 0; i < c.buffers.size(); ++i) {
     const BufSpec& b = c.buffers[i];
@@ -111,14 +125,14 @@ KernelResult check_kernel(const KernelCase& c, Backend& test, Backend& ref, uint
     }
     res.max_rel_err = std::max(res.max_rel_err, max_ref > 0 ? max_err / max_ref : max_err);
   }
-  if (c.parity == Parity::Exact) {
+  if (res.parity == Parity::Exact) {
     res.pass = res.max_ulp == 0;
     if (!res.pass) res.message = where + ": exact op differs by up to " + std::to_string(res.max_ulp) + " ULP";
   } else {
-    res.pass = res.max_rel_err <= c.bound;
+    res.pass = res.max_rel_err <= res.bound;
     if (!res.pass)
       res.message = where + ": relative error " + std::to_string(res.max_rel_err) + " above bound " +
-                    std::to_string(c.bound);
+                    std::to_string(res.bound);
   }
   return res;
 }

@@ -37,11 +37,28 @@ struct KernelCase {
   std::function<void(Backend& be, const std::vector<View>& views)> run;
   // FFT plans take views at offset 0, so their buffers get a trailing guard zone only.
   bool offset_zero = false;
+  // An Exact op built on division, sqrt or a transcendental: exact on the reference devices
+  // (the CPU and lavapipe, which round them correctly), Bounded by device_bound elsewhere, where
+  // Vulkan allows a few ULP (kDeviceArithmetic). 0: exact on every device (additions and
+  // multiplications in a fixed order under `precise`).
+  double device_bound = 0;
 };
+
+// Why device_bound exists, for the reports.
+inline constexpr const char* kDeviceArithmetic =
+    "division and sqrt: Vulkan allows 2.5 ULP for x / y and about 4.5 ULP for sqrt (inherited from "
+    "1 / inversesqrt); lavapipe and the CPU round them correctly";
+
+// True where every op must be bit-exact against cpu_ref: the CPU backend and lavapipe (llvmpipe,
+// the CI reference). A GPU driver may round division and sqrt differently.
+bool reference_arithmetic(BackendKind kind, const std::string& device_name);
+// The parity a case is held to on a device, and its bound (0 for Exact).
+Parity parity_on(const KernelCase& c, BackendKind kind, const std::string& device_name);
+double bound_on(const KernelCase& c, BackendKind kind, const std::string& device_name);
 
 struct KernelResult {
   std::string name, variant;
-  Parity parity = Parity::Exact;
+  Parity parity = Parity::Exact;  // as held on the device under test (parity_on)
   double bound = 0;
   uint64_t max_ulp = 0;
   double max_rel_err = 0;

@@ -45,6 +45,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
       double max_rel = 0, bound = 0;
       bool pass = true;
       int cases = 0;
+      std::string reason;
     };
     std::map<std::string, Agg> agg;
     std::vector<std::string> order;
@@ -54,7 +55,9 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
       say(std::string(r.pass ? "  ok    " : "  FAIL  ") + c.name + " [" + c.variant + "] max_ulp " +
           std::to_string(r.max_ulp) + " max_rel_err " + sci(r.max_rel_err) + (r.pass ? "" : ": " + r.message));
       if (!agg.count(c.name)) order.push_back(c.name);
-      Agg& a = agg.try_emplace(c.name, Agg{c.parity}).first->second;
+      Agg& a = agg.try_emplace(c.name, Agg{r.parity}).first->second;
+      if (r.parity != c.parity) a.reason = kDeviceArithmetic;  // exact on the reference devices only
+      else if (c.parity == Parity::Bounded) a.reason = c.bound_reason;
       a.max_ulp = std::max(a.max_ulp, r.max_ulp);
       a.max_rel = std::max(a.max_rel, r.max_rel_err);
       a.bound = r.bound;
@@ -68,6 +71,7 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
       k.set("name", name).set("parity", a.parity == Parity::Exact ? "exact" : "bounded");
       k.set("max_ulp", double(a.max_ulp)).set("max_rel_err", a.max_rel).set("bound", a.bound);
       k.set("pass", a.pass).set("cases", a.cases);
+      if (!a.reason.empty()) k.set("bound_reason", a.reason);
       kernels.push(k);
       if (!a.pass) rep.failures++;
     }
@@ -153,6 +157,8 @@ SelftestReport run_selftest(Backend& test, Backend& ref, const SelftestOptions& 
   rep.json = Json::object();
   rep.json.set("backend", test.kind_name()).set("device", test.device_name()).set("seed", double(opt.seed));
   rep.json.set("kernels", kernels).set("adjoint", adjoint).set("operators", operators);
+  // Whether division and sqrt are held to bit-exactness here (kernel_check.hpp's reference_arithmetic).
+  rep.json.set("reference_arithmetic", reference_arithmetic(test.kind(), test.device_name()));
   rep.json.set("gradients", gradients);
   rep.json.set("validation_errors", double(verr)).set("failures", failures).set("pass", rep.pass);
   return rep;

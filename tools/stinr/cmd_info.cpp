@@ -26,6 +26,7 @@ void add_info(CLI::App& app, int& exit_code) {
       Json e = Json::object();
       e.set("name", d.name).set("type", d.type).set("selected", d.selected && ob.backend->kind() == BackendKind::Vulkan);
       if (!d.rejected_because.empty()) e.set("rejected_because", d.rejected_because);
+      if (!d.float_controls.empty()) e.set("float_controls", d.float_controls);
       devs.push(e);
     }
     j.set("devices", devs);
@@ -42,6 +43,8 @@ void add_info(CLI::App& app, int& exit_code) {
         std::printf("  [%d] %s (%s)%s%s\n", d.index, d.name.c_str(), d.type.c_str(),
                     d.selected && ob.backend->kind() == BackendKind::Vulkan ? "  <- selected" : "",
                     d.rejected_because.empty() ? "" : ("  -- " + d.rejected_because).c_str());
+      for (const auto& d : ob.devices)
+        if (!d.float_controls.empty()) std::printf("  [%d] float controls: %s\n", d.index, d.float_controls.c_str());
     }
     exit_code = 0;
   });
