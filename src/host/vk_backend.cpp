@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "core/memory.hpp"
+#include "host/memory_choice.hpp"
 #include "host/pipelines.hpp"
 #include "host/vk_check.hpp"
 
@@ -36,11 +37,6 @@ struct PushHeader {
 
 VulkanBuffer* vbuf(const View& v) { return static_cast<VulkanBuffer*>(v.buf); }
 
-uint32_t find_memory(const VkPhysicalDeviceMemoryProperties& mp, uint32_t bits, VkMemoryPropertyFlags want) {
-  for (uint32_t i = 0; i < mp.memoryTypeCount; ++i)
-    if ((bits & (1u << i)) && (mp.memoryTypes[i].propertyFlags & want) == want) return i;
-  return UINT32_MAX;
-}
 
 }  // namespace
 
@@ -145,16 +141,11 @@ BufferPtr VulkanBackend::alloc(size_t n) {
   VK_CHECK(vkCreateBuffer(ctx_->device, &bi, nullptr, &b->buffer));
   VkMemoryRequirements req;
   vkGetBufferMemoryRequirements(ctx_->device, b->buffer, &req);
-  // Device-local memory the host can map (lavapipe, integrated GPUs, resizable BAR) avoids
-  // staging copies; otherwise device-local memory with a staging buffer for transfers.
-  const auto host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
-  uint32_t type = find_memory(ctx_->mem_props, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT | host);
-  bool mappable = type != UINT32_MAX;
-  if (!mappable) type = find_memory(ctx_->mem_props, req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (type == UINT32_MAX) {
-    type = find_memory(ctx_->mem_props, req.memoryTypeBits, host);
-    mappable = true;
-  }
+  // The memory type by host/memory_choice.hpp's rule: mappable device-local memory where it is
+  // the device's main memory, else device-local memory with a staging buffer for transfers.
+  const MemoryChoice choice = choose_memory(ctx_->mem_props, req.memoryTypeBits);
+  const uint32_t type = choice.type;
+  const bool mappable = choice.mappable;
   if (type == UINT32_MAX) throw Error(ErrorKind::DeviceFailure, "no memory type for a storage buffer");
   VkMemoryAllocateInfo mi{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   mi.allocationSize = req.size;
