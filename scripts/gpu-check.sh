@@ -5,10 +5,10 @@
 #   bash scripts/gpu-check.sh OUT_DIR
 # Needs: the Vulkan loader (libvulkan.so.1; unpacked from .gpu/debs when missing) and the NVIDIA
 # driver's ICD file, found in the usual places or named by VK_DRIVER_FILES.
-# Writes 7 files (the device tool brings back at most 8): summary.txt (the GPU, driver, ICD, how
+# Writes 8 files (the device tool brings back at most 8): summary.txt (the GPU, driver, ICD, how
 # stinr ran, each step's exit code, seconds and last lines of stderr), info.json, selftest.json
 # (kernels exact or within their device bound), bench_conv.json, bench_inr_128.json,
-# bench_inr_256.json, bench_recon.json.
+# bench_inr_256.json, bench_recon.json, bench_kernels.json (fractions of the GPU's measured peak).
 set -u
 out=${1:?usage: gpu-check.sh OUT_DIR}
 mkdir -p "$out"
@@ -66,3 +66,4 @@ step bench_conv 60 bench conv --json --device vulkan
 step bench_inr_128 60 bench inr --json --preset paper --size 128 --steps 3 --device vulkan
 step bench_inr_256 60 bench inr --json --preset paper --size 256 --steps 3 --backends vulkan --device vulkan
 step bench_recon 60 bench recon --json --device vulkan
+step bench_kernels 60 bench kernels --json --device vulkan

@@ -50,14 +50,14 @@ TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules n
 }
 
 TEST_CASE("parity per device: ops on division or sqrt are exact on the reference devices, bounded on a GPU") {
-  // Every shader that calls sqrt or a transcendental has a device bound on each of its cases,
+  // Every shader that calls sqrt, fma or a transcendental has a device bound on each of its cases,
   // and only those: the rest are additions and multiplications in a fixed order, exact anywhere.
   std::set<std::string> uses_rounding;
   for (const auto& e : std::filesystem::directory_iterator(STINR_SOURCE_DIR "/shaders")) {
     if (e.path().extension() != ".comp") continue;
     std::ifstream f(e.path());
     const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
-    for (const char* fn : {"sqrt(", "exp(", "log(", "pow(", "inversesqrt("})
+    for (const char* fn : {"sqrt(", "exp(", "log(", "pow(", "inversesqrt(", "fma("})
       if (text.find(fn) != std::string::npos) uses_rounding.insert(e.path().stem().string());
   }
   CHECK(uses_rounding.count("adam") == 1);

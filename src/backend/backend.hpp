@@ -66,6 +66,7 @@ struct OpTiming {
   X(cmul, CmulParams, (const View& spec, const View& kernel), (spec, kernel)) \
   X(axpby, AxpbyParams, (const View& x, const View& y), (x, y)) \
   X(vmul, VmulParams, (const View& w, const View& y), (w, y)) \
+  X(fma_peak, FmaPeakParams, (const View& x, const View& y), (x, y)) \
   X(fgp_primal, FgpPrimalParams, (const View& b, const View& dual, const View& x), (b, dual, x)) \
   X(fgp_dual, FgpDualParams, (const View& dual_in, const View& x, const View& dual_out), (dual_in, x, dual_out)) \
   X(mlp_forward, MlpParams, (const View& in, const View& weights, const View& out), (in, weights, out)) \

@@ -49,6 +49,11 @@ void check_axpby(const AxpbyParams& p, const View& x, const View& y) {
   need(y, p.n, "axpby y");
 }
 
+void check_fma_peak(const FmaPeakParams& p, const View& x, const View& y) {
+  need(x, p.n, "fma_peak x");
+  need(y, p.n, "fma_peak y");
+}
+
 void check_vmul(const VmulParams& p, const View& w, const View& y) {
   need(w, p.n, "vmul w");
   need(y, p.n, "vmul y");

@@ -68,6 +68,9 @@ class CpuBackend final : public Backend {
   void do_axpby(const AxpbyParams& p, const View& x, const View& y) override {
     timed("axpby", [&] { cpu_ref::axpby(p, ptr(x), ptr(y)); });
   }
+  void do_fma_peak(const FmaPeakParams& p, const View& x, const View& y) override {
+    timed("fma_peak", [&] { cpu_ref::fma_peak(p, ptr(x), ptr(y)); });
+  }
   void do_vmul(const VmulParams& p, const View& w, const View& y) override {
     timed("vmul", [&] { cpu_ref::vmul(p, ptr(w), ptr(y)); });
   }

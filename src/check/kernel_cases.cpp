@@ -77,6 +77,16 @@ std::vector<KernelCase> kernel_cases() {
                      [p](Backend& be, const std::vector<View>& v) { be.axpby(p, v[0], v[1]); }});
   }
 
+  // The FMA microkernel: a tail of fewer than 16 elements, one and 37 steps of each chain.
+  for (auto [n, iters] : {std::array<uint32_t, 2>{1, 1}, {1000, 37}, {100003, 5}}) {
+    const FmaPeakParams p{n, iters};
+    cases.push_back({"fma_peak", "n=" + std::to_string(n) + " iters=" + std::to_string(iters), Parity::Bounded, 1e-5,
+                     "fma is one rounding on the CPU, but Vulkan lets it round the product on its own and lavapipe "
+                     "does (measured: up to 11 ULP after 37 chained steps); a benchmark kernel, not in any result",
+                     {{n, Role::In, {}}, {n, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& v) { be.fma_peak(p, v[0], v[1]); }});
+  }
+
   for (uint32_t n : {1u, 1000u, 100003u}) {
     const VmulParams p{n};
     cases.push_back({"vmul", "n=" + std::to_string(n), Parity::Exact, 0, "",

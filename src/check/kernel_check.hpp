@@ -37,7 +37,7 @@ struct KernelCase {
   std::function<void(Backend& be, const std::vector<View>& views)> run;
   // FFT plans take views at offset 0, so their buffers get a trailing guard zone only.
   bool offset_zero = false;
-  // An Exact op built on division, sqrt or a transcendental: exact on the reference devices
+  // An Exact op built on division, sqrt, fma or a transcendental: exact on the reference devices
   // (the CPU and lavapipe, which round them correctly), Bounded by device_bound elsewhere, where
   // Vulkan allows a few ULP (kDeviceArithmetic). 0: exact on every device (additions and
   // multiplications in a fixed order under `precise`).
@@ -46,8 +46,8 @@ struct KernelCase {
 
 // Why device_bound exists, for the reports.
 inline constexpr const char* kDeviceArithmetic =
-    "division and sqrt: Vulkan allows 2.5 ULP for x / y and about 4.5 ULP for sqrt (inherited from "
-    "1 / inversesqrt); lavapipe and the CPU round them correctly";
+    "division, sqrt and fma: Vulkan allows 2.5 ULP for x / y, about 4.5 ULP for sqrt (inherited from "
+    "1 / inversesqrt) and a separately rounded product in fma; lavapipe and the CPU round them correctly";
 
 // True where every op must be bit-exact against cpu_ref: the CPU backend and lavapipe (llvmpipe,
 // the CI reference). A GPU driver may round division and sqrt differently.

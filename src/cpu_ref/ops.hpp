@@ -13,6 +13,7 @@ void crop(const CropParams& p, const float* src, float* dst);
 void cmul(const CmulParams& p, float* spec, const float* kernel);
 void axpby(const AxpbyParams& p, const float* x, float* y);
 void vmul(const VmulParams& p, const float* w, float* y);
+void fma_peak(const FmaPeakParams& p, const float* x, float* y);
 void fgp_primal(const FgpPrimalParams& p, const float* b, const float* dual, float* x);
 void fgp_dual(const FgpDualParams& p, const float* dual_in, const float* x, float* dual_out);
 void admm_tv(const AdmmTvParams& p, const float* x, float* u, float* eta);

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "core/format.hpp"
 #include "core/memory.hpp"
 #include "host/memory_choice.hpp"
 #include "host/pipelines.hpp"
@@ -128,8 +129,8 @@ BufferPtr VulkanBackend::alloc(size_t n) {
   const VkDeviceSize bytes = std::max<VkDeviceSize>(4, VkDeviceSize(n) * 4);
   if (bytes > ctx_->props.limits.maxStorageBufferRange)
     throw Error(ErrorKind::OutOfResources,
-                "buffer of " + std::to_string(bytes >> 20) + " MiB exceeds the device's storage buffer range of " +
-                    std::to_string(ctx_->props.limits.maxStorageBufferRange >> 20) +
+                "buffer of " + num(double(bytes) / (1 << 20), 5) + " MiB exceeds the device's storage buffer range of " +
+                    num(double(ctx_->props.limits.maxStorageBufferRange) / (1 << 20), 5) +
                     " MiB: reconstruct fewer frames at once (--window) or downsample");
   auto b = std::make_unique<VulkanBuffer>(n);
   b->device = ctx_->device;
@@ -450,6 +451,10 @@ void VulkanBackend::do_admm_xspec(const AdmmXspecParams& p, const View& a, const
 }
 void VulkanBackend::do_axpby(const AxpbyParams& p, const View& x, const View& y) {
   dispatch("axpby", {x, y}, &p, sizeof p, p.n);
+}
+
+void VulkanBackend::do_fma_peak(const FmaPeakParams& p, const View& x, const View& y) {
+  dispatch("fma_peak", {x, y}, &p, sizeof p, p.n);
 }
 
 void VulkanBackend::do_vmul(const VmulParams& p, const View& w, const View& y) {

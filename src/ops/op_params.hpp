@@ -57,6 +57,16 @@ struct VmulParams {
   uint32_t n;
 };
 
+// fma_peak: the FMA microkernel the benchmarks measure a device's peak with (stinr bench
+// kernels): element i runs kFmaChains independent chains acc_k = fma(acc_k, a, b), iters times,
+// from acc_k = x[i] + k, then y[i] = sum of the chains in ascending k. 2 * kFmaChains * iters
+// flops per element; a close to 1 and b small keep every value normal.
+constexpr uint32_t kFmaChains = 8;
+struct FmaPeakParams {
+  uint32_t n, iters;
+  float a = 0.9999f, b = 1e-4f;
+};
+
 // The two halves of one FGP iteration (Beck & Teboulle 2009) for the prox of isotropic TV
 // with forward differences, on planes of h x w. Dual variables are stored per plane as a p
 // plane then a q plane (2 h w floats); p is zero on the last row and q on the last column.
@@ -201,6 +211,7 @@ struct AdamParams {
   float lr, b1, b2, eps, c1, c2;
 };
 
+static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(MlpFusedParams) == 20 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 

@@ -227,3 +227,7 @@ set_tests_properties(cli_outputs PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" PASS
 
 # The include order of src/ (docs/architecture.md): no folder includes one above it.
 add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/layers.sh ${PROJECT_SOURCE_DIR}/src)
+
+# bench kernels: the interface checked from outside (issue 12), small and on the CPU backend.
+stinr_cli_test(bench_kernels_json ARGS bench kernels --json --size 16 --repeats 1 --device cpu RC 0
+  OUT "\"backend\": \"cpu\",\n  \"device\": .*\"peak_gflops\": [0-9.e+]+,\n  \"peak_gbps\": [0-9.e+]+,\n  \"kernels\": \\[.*\"name\": \"mlp_fused_forward\",\n      \"shape\": .*\"seconds\": .*\"gflops\": .*\"gbps\": .*\"fraction_of_peak\": ")

@@ -246,6 +246,7 @@ void add_bench(CLI::App& app, int& exit_code) {
   add_bench_recon(*bench, exit_code);
   add_bench_inr(*bench, exit_code);
   add_bench_tradeoff(*bench, exit_code);
+  add_bench_kernels(*bench, exit_code);
   auto* conv = bench->add_subcommand("conv", "Forward model apply + adjoint on each backend, beside FFTW");
   struct Opts {
     bool json = false;
