@@ -231,3 +231,6 @@ add_test(NAME layers COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/layers.sh ${PROJECT_
 # bench kernels: the interface checked from outside (issue 12), small and on the CPU backend.
 stinr_cli_test(bench_kernels_json ARGS bench kernels --json --size 16 --repeats 1 --device cpu RC 0
   OUT "\"backend\": \"cpu\",\n  \"device\": .*\"peak_gflops\": [0-9.e+]+,\n  \"peak_gbps\": [0-9.e+]+,\n  \"kernels\": \\[.*\"name\": \"mlp_fused_forward\",\n      \"shape\": .*\"seconds\": .*\"gflops\": .*\"gbps\": .*\"fraction_of_peak\": ")
+stinr_cli_test(bench_step_json ARGS bench step --preset tiny --size 32 48 --steps 1 --device cpu --json RC 0
+  OUT "\"preset\": \"tiny\",\n  \"backend\": \"cpu\",\n  \"device\": .*\"size\": \\[\n    32,\n    48\n  \\],\n  \"frames_per_step\": 2,\n  \"seconds_per_step\": [0-9.e+-]+,\n  \"flops_per_step\": [0-9.e+]+,\n  \"dispatches_per_step\": [0-9]+")
+stinr_cli_test(bench_step_fp16 ARGS bench step --preset tiny --size 32 32 --precision fp16 RC 2 ERR "only fp32 is built")

@@ -3,6 +3,7 @@
 // beside FFTW when it is installed. A benchmark, never a test: compare ratios from one run.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 #include "backend/cpu_backend.hpp"
@@ -10,6 +11,7 @@
 #include "bench_fftw.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
+#include "core/fft_size.hpp"
 #include "core/json.hpp"
 #include "core/threads.hpp"
 #include "recon/diffuser_model.hpp"
@@ -238,6 +240,71 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
   });
 }
 
+// stinr bench step --preset P --size H W [--frames-per-step B] [--steps N] [--device D]
+// [--precision fp32] [--json]: one INR step on one backend, with its FLOPs and op calls.
+// FLOPs: 2 per multiply-add of both MLPs' layers, three times (forward, backward to the data,
+// to the weights) per point of each of the step's frames, plus the forward model and its
+// adjoint per frame (two FFT pairs at 2.5 N log2 N each and the spectrum products); the
+// encodings, the warp and Adam are left out.
+void add_bench_step(CLI::App& bench, int& exit_code) {
+  auto* cmd = bench.add_subcommand("step", "One INR step on one backend: seconds, FLOPs and op calls (dispatches on Vulkan)");
+  struct Opts {
+    bool json = false;
+    std::string preset = "paper", device, precision = "fp32";
+    std::vector<int> size{128, 128};
+    int steps = 3, frames_per_step = 2;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_flag("--json", o->json, "Machine-readable output");
+  cmd->add_option("--preset", o->preset, "paper | medium | small | tiny")->capture_default_str();
+  cmd->add_option("--size", o->size, "Frame size H W")->expected(2)->check(CLI::Range(8, 1024));
+  cmd->add_option("--frames-per-step", o->frames_per_step, "Frames per step")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
+  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
+  cmd->add_option("--precision", o->precision, "fp32 (fp16 is not built yet)")->capture_default_str();
+  cmd->callback([o, &exit_code] {
+    if (o->precision != "fp32")
+      bad_input("--precision " + o->precision + ": only fp32 is built (fp16 storage is planned: issue 12)");
+    InrConfig cfg = inr_preset(o->preset);
+    cfg.frames_per_step = o->frames_per_step;
+    cfg.iterations = o->steps + 1;
+    const int H = o->size[0], W = o->size[1], F = std::max(4, o->frames_per_step);
+    OpenedBackend ob = open_backend({o->device});
+    Backend& be = *ob.backend;
+    Inr inr(be, synthetic_psf(H, W, 1, 1), render_scene("hydra", F, 1, H, W, 1), cfg);
+    inr.step();  // warm-up (lavapipe compiles shaders at the first dispatch)
+    be.sync();
+    be.reset_timings();
+    const double s = median_of(o->steps, be, [&] { inr.step(); });
+    long calls = 0;
+    for (const auto& [name, t] : be.timings()) calls += t.count;
+    // FLOPs of one frame through both MLPs (forward), then the step's total.
+    auto mlp = [](double in, int depth, int width, double out) {
+      return 2.0 * (in * width + (depth - 1.0) * width * width + double(width) * out);
+    };
+    const double motion_in = 2 * (1 + 2 * cfg.motion_xy_levels) + (1 + 2 * cfg.t_levels), object_in = 2 * (1 + 2 * cfg.enc_levels);
+    const double per_point = (cfg.motion ? mlp(motion_in, cfg.motion_depth, cfg.motion_width, 2) : 0) +
+                             mlp(object_in, cfg.object_depth, cfg.object_width, 1);
+    const double ny = fft_size(2 * H - 1), nx = fft_size(2 * W - 1), N = nx * ny;
+    const double model = 2 * (2 * 2.5 * N * std::log2(N) + 6 * (nx / 2 + 1) * ny);
+    const double flops = o->frames_per_step * (3 * per_point * double(H) * W + model);
+    Json j = Json::object();
+    Json size = Json::array();
+    size.push(H).push(W);
+    j.set("preset", o->preset).set("backend", be.kind_name()).set("device", be.device_name()).set("size", size);
+    j.set("frames_per_step", o->frames_per_step).set("seconds_per_step", s).set("flops_per_step", flops);
+    j.set("dispatches_per_step", double(calls) / o->steps).set("precision", o->precision);
+    if (o->json) {
+      std::printf("%s\n", j.dump().c_str());
+    } else {
+      std::printf("INR step, preset %s, %dx%d, %d frame(s) per step, on %s (%s): %.4f s, %.3g FLOP (%.2f GFLOP/s), %.0f op calls\n",
+                  o->preset.c_str(), H, W, o->frames_per_step, be.kind_name().c_str(), be.device_name().c_str(), s, flops,
+                  flops / s / 1e9, double(calls) / o->steps);
+    }
+    exit_code = 0;
+  });
+}
+
 }  // namespace
 
 void add_bench(CLI::App& app, int& exit_code) {
@@ -247,6 +314,7 @@ void add_bench(CLI::App& app, int& exit_code) {
   add_bench_inr(*bench, exit_code);
   add_bench_tradeoff(*bench, exit_code);
   add_bench_kernels(*bench, exit_code);
+  add_bench_step(*bench, exit_code);
   auto* conv = bench->add_subcommand("conv", "Forward model apply + adjoint on each backend, beside FFTW");
   struct Opts {
     bool json = false;
