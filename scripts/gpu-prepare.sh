@@ -2,12 +2,11 @@
 # Prepares a GPU check (scripts/gpu-check.sh) on this machine, before a GPU machine is lent:
 # builds stinr, copies the binaries to .gpu/bin, and downloads into .gpu/debs the Debian
 # packages of every shared library they load that a bare GPU machine may lack (the Vulkan
-# loader, libtiff, libpng and theirs). Both folders are git-ignored (.git/info/exclude); carry
+# loader, libtiff, libpng and theirs). Both folders are git-ignored (.gitignore); carry
 # ".gpu" to the GPU machine and run: bash scripts/gpu-check.sh OUT_DIR
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh >/dev/null
-grep -qx '/.gpu/' .git/info/exclude 2>/dev/null || echo '/.gpu/' >>.git/info/exclude
 rm -rf .gpu && mkdir -p .gpu/bin .gpu/debs
 cp build/bin/stinr build/bin/libstinr_core.so build/bin/libstinr_vulkan.so .gpu/bin/
 # The packages that own the libraries the binaries load (libc6 and libstdc++6 included: a GPU
