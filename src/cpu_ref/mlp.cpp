@@ -1,10 +1,11 @@
 // Mirrors shaders/mlp_forward.comp, mlp_backward_data.comp and mlp_backward_weights.comp: every
 // output element is the same sum in the same ascending order, each product and sum rounded on
-// its own. The loops are arranged for the CPU (register blocks of 4 points or outputs by 8
-// consecutive elements, in 8-float vectors whose lanes are each the scalar operation: no
+// its own. The loops are arranged for the CPU (register blocks of 4 points or outputs by 16
+// consecutive elements, in 16-float vectors whose lanes are each the scalar operation: no
 // reassociation, and -ffp-contract=off keeps products and sums unfused) without changing any
-// element's order. The block kernels are compiled twice, for AVX2 and for the baseline
-// (target_clones picks one at load time): the same operations, so the same bits.
+// element's order. The block kernels work on 16 consecutive outputs or inputs per vector and
+// are compiled three times, for AVX-512, AVX2 and the baseline (target_clones picks one at load
+// time): the same operations, so the same bits.
 #include <algorithm>
 #include <vector>
 
@@ -14,21 +15,22 @@
 namespace stinr::cpu_ref {
 
 namespace {
-constexpr size_t kP = 4, kV = 8;
+constexpr size_t kP = 4, kV = 16;
 size_t round_up(size_t v, size_t m) { return (v + m - 1) / m * m; }
-typedef float v8 __attribute__((vector_size(32)));
+typedef float vec __attribute__((vector_size(4 * kV)));  // kV lanes: one zmm with AVX-512, two ymm with AVX2
 // The helpers below are inlined into their callers; GCC's note that passing a 32-byte vector
-// by value without AVX changes the ABI does not apply to functions nothing outside calls.
+// by value without AVX changes the ABI does not apply to functions nothing outside calls (64-byte
+// vectors now: the same holds).
 #pragma GCC diagnostic ignored "-Wpsabi"
-inline v8 load8(const float* p) {
-  v8 v;
+inline vec loadv(const float* p) {
+  vec v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store8(float* p, v8 v) { __builtin_memcpy(p, &v, sizeof v); }
+inline void storev(float* p, vec v) { __builtin_memcpy(p, &v, sizeof v); }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define STINR_CLONES __attribute__((target_clones("avx2", "default")))
+#define STINR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define STINR_CLONES
 #endif
@@ -36,37 +38,37 @@ inline void store8(float* p, v8 v) { __builtin_memcpy(p, &v, sizeof v); }
 // acc[q] (kV outputs j0.. of point q) = b + sum_i wt[i][j0..] x[q][i], ascending i.
 STINR_CLONES void forward_block(const float* wt, size_t Jp, size_t j0, const float* bias, const float* const* x,
                                 size_t I, float* acc) {
-  v8 a[kP];
-  for (size_t q = 0; q < kP; ++q) a[q] = load8(bias + j0);
+  vec a[kP];
+  for (size_t q = 0; q < kP; ++q) a[q] = loadv(bias + j0);
   for (size_t i = 0; i < I; ++i) {
-    const v8 w = load8(wt + i * Jp + j0);
+    const vec w = loadv(wt + i * Jp + j0);
     for (size_t q = 0; q < kP; ++q) a[q] = a[q] + w * x[q][i];
   }
-  for (size_t q = 0; q < kP; ++q) store8(acc + q * kV, a[q]);
+  for (size_t q = 0; q < kP; ++q) storev(acc + q * kV, a[q]);
 }
 
 // acc[q] (kV inputs i0.. of point q) = sum_j wp[j][i0..] d[q][j], ascending j.
 STINR_CLONES void backward_data_block(const float* wp, size_t Ip, size_t i0, const float* const* d, size_t J,
                                       float* acc) {
-  v8 a[kP] = {};
+  vec a[kP] = {};
   for (size_t j = 0; j < J; ++j) {
-    const v8 w = load8(wp + j * Ip + i0);
+    const vec w = loadv(wp + j * Ip + i0);
     for (size_t q = 0; q < kP; ++q) a[q] = a[q] + w * d[q][j];
   }
-  for (size_t q = 0; q < kP; ++q) store8(acc + q * kV, a[q]);
+  for (size_t q = 0; q < kP; ++q) storev(acc + q * kV, a[q]);
 }
 
 // s[q][i0..] += sum over nc points of d[n][q] a[n][i0..], ascending n; a rows of a_stride.
 STINR_CLONES void weights_block(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb,
                                 size_t nc, float* s, size_t s_stride) {
-  v8 acc[kP];
-  for (size_t q = 0; q < kP; ++q) acc[q] = load8(s + q * s_stride);
+  vec acc[kP];
+  for (size_t q = 0; q < kP; ++q) acc[q] = loadv(s + q * s_stride);
   for (size_t n = 0; n < nc; ++n) {
-    const v8 av = load8(a + n * a_stride);
+    const vec av = loadv(a + n * a_stride);
     const float* dn = d + n * d_stride;
     for (size_t q = 0; q < kP; ++q) acc[q] = acc[q] + (q < jb ? dn[q] : 0.f) * av;
   }
-  for (size_t q = 0; q < kP; ++q) store8(s + q * s_stride, acc[q]);
+  for (size_t q = 0; q < kP; ++q) storev(s + q * s_stride, acc[q]);
 }
 }  // namespace
 
