@@ -16,8 +16,9 @@ float display_scale(const Video& v, const Display& d) {
   return p > 0 && std::isfinite(p) ? 1.f / p : 1.f;
 }
 
-Video display_frames(const Video& v, const Display& d) {
+Video display_frames(const Video& v, const Display& d, float* scale) {
   const float s = display_scale(v, d);
+  if (scale) *scale = s;
   Video out = v;
   const double inv = 1.0 / d.gamma;
   for (float& x : out.data) {

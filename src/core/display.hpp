@@ -15,6 +15,7 @@ struct Display {
 float display_scale(const Video& v, const Display& d);
 
 // v on [0, 1] for writing at scale 1: negative values 0, values above the clip 1, then the gamma.
-Video display_frames(const Video& v, const Display& d);
+// scale (optional): the display_scale it used.
+Video display_frames(const Video& v, const Display& d, float* scale = nullptr);
 
 }  // namespace stinr

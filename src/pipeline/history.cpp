@@ -2,42 +2,50 @@
 
 #include <algorithm>
 
-#include "core/metrics.hpp"
+#include <cmath>
 
 namespace stinr::pipeline {
 
-double tv_isotropic(const Video& x) {
-  const Shape& s = x.shape;
-  double tv = 0;
+namespace {
+
+// The sum of term(f, c, i, j) over every pixel of every plane, in storage order.
+template <class Term>
+double sum_pixels(const Shape& s, Term term) {
+  double sum = 0;
   for (int f = 0; f < s.frames; ++f)
     for (int c = 0; c < s.channels; ++c)
       for (int i = 0; i < s.height; ++i)
-        for (int j = 0; j < s.width; ++j) {
-          const double v = x.at(f, c, i, j);
-          const double di = i + 1 < s.height ? x.at(f, c, i + 1, j) - v : 0.0;
-          const double dj = j + 1 < s.width ? x.at(f, c, i, j + 1) - v : 0.0;
-          tv += std::sqrt(di * di + dj * dj);
-        }
-  return tv;
+        for (int j = 0; j < s.width; ++j) sum += term(f, c, i, j);
+  return sum;
+}
+
+}  // namespace
+
+double tv_isotropic(const Video& x) {
+  const Shape& s = x.shape;
+  return sum_pixels(s, [&](int f, int c, int i, int j) {
+    const double v = x.at(f, c, i, j);
+    const double di = i + 1 < s.height ? x.at(f, c, i + 1, j) - v : 0.0;
+    const double dj = j + 1 < s.width ? x.at(f, c, i, j + 1) - v : 0.0;
+    return std::sqrt(di * di + dj * dj);
+  });
 }
 
 double tv_anisotropic_circular(const Video& x) {
   const Shape& s = x.shape;
-  double tv = 0;
-  for (int f = 0; f < s.frames; ++f)
-    for (int c = 0; c < s.channels; ++c)
-      for (int i = 0; i < s.height; ++i)
-        for (int j = 0; j < s.width; ++j) {
-          const double v = x.at(f, c, i, j);
-          tv += std::fabs(x.at(f, c, (i + 1) % s.height, j) - v) + std::fabs(x.at(f, c, i, (j + 1) % s.width) - v);
-        }
-  return tv;
+  return sum_pixels(s, [&](int f, int c, int i, int j) {
+    const double v = x.at(f, c, i, j);
+    return std::fabs(x.at(f, c, (i + 1) % s.height, j) - v) + std::fabs(x.at(f, c, i, (j + 1) % s.width) - v);
+  });
+}
+
+VideoMetrics quality(const Video& truth, Video x) {
+  for (float& v : x.data) v = std::max(v, 0.f);
+  return evaluate(truth, x, true);
 }
 
 void score(LossPoint& p, const Video& truth, const Video& x) {
-  Video clipped = x;
-  for (float& v : clipped.data) v = std::max(v, 0.f);
-  const VideoMetrics m = evaluate(truth, clipped, true);
+  const VideoMetrics m = quality(truth, x);
   p.psnr = m.psnr_mean, p.ssim = m.ssim_mean;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <vector>
 
+#include "core/metrics.hpp"
 #include "core/video.hpp"
 
 namespace stinr::pipeline {
@@ -24,8 +25,11 @@ double tv_isotropic(const Video& x);
 // Anisotropic TV with circular forward differences (ADMM's Psi, recon/admm.hpp).
 double tv_anisotropic_circular(const Video& x);
 
-// The PSNR and SSIM of frames x (clipped at 0, least-squares scale, as `stinr eval`) against
-// truth frames of the same shape, into p.
+// The quality of frames x against truth frames of the same shape as reconstructions are scored
+// everywhere (reconstruct's result, the history, bench tradeoff): negative values clipped at 0,
+// then core/metrics' evaluate with the least-squares scale fitted.
+VideoMetrics quality(const Video& truth, Video x);
+// Its PSNR and SSIM into p.
 void score(LossPoint& p, const Video& truth, const Video& x);
 
 }  // namespace stinr::pipeline

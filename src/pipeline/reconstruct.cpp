@@ -155,11 +155,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   // left as they are; the display scale maps the largest value to full scale.
   const float xmax = max_value(r.frames);
   r.output_scale = xmax > 0 ? 1.f / xmax : 1.f;
-  if (!o.truth.data.empty()) {
-    Video clipped = r.frames;
-    for (auto& v : clipped.data) v = std::max(v, 0.f);
-    r.quality = evaluate(o.truth, clipped, true);
-  }
+  if (!o.truth.data.empty()) r.quality = quality(o.truth, r.frames);
   if (!r.motion.data.empty() && r.batches == 1 && !o.truth.data.empty() && o.truth_motion.shape == r.motion.shape)
     r.motion_error = object_motion_error(r.motion, o.truth_motion, o.truth);
   return r;

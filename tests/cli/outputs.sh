@@ -4,13 +4,7 @@
 # Contents are checked with Debian's python3 + numpy when present (else only files and exit codes).
 # Ends with "N passed, N failed".
 set -u
-S=$1
-T=$2
-rm -rf "$T" && mkdir -p "$T" && cd "$T" || exit 1
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 have() { [ -e "$1" ] && ok || bad "missing $1"; }
 PY=/usr/bin/python3
 NUMPY=0

@@ -4,13 +4,7 @@
 #   robustness.sh STINR TMPDIR
 # Ends with "N passed, N failed".
 set -u
-S=$1
-T=$2
-rm -rf "$T" && mkdir -p "$T" && cd "$T" || exit 1
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 # expect RC PATTERN CMD...: exit code RC and stderr matching PATTERN (grep -E).
 expect() {

@@ -16,6 +16,7 @@
 #include "core/metrics.hpp"
 #include "core/threads.hpp"
 #include "pipeline/baselines.hpp"
+#include "pipeline/history.hpp"
 #include "pipeline/inr_run.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
@@ -102,11 +103,8 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
         const float ymax = max_value(meas);
         if (!(ymax > 0)) bad_input("--photons " + num(ph) + ": every simulated measurement is zero");
         for (float& v : meas.data) v /= ymax;
-        // As reconstruct --gt scores: negative values clipped, the least-squares scale fitted.
-        auto score = [&](Video x) {
-          for (float& v : x.data) v = std::max(v, 0.f);
-          return evaluate(truth, x, true);
-        };
+        // As reconstruct --gt scores (pipeline::quality).
+        auto score = [&](const Video& x) { return pipeline::quality(truth, x); };
         auto finish = [&](Run& r, const Video& rec) {
           const VideoMetrics m = score(rec);
           r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;

@@ -251,7 +251,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
     const bool inr_model = bool(r.inr);
     const double per_it = r.seconds / (double(std::max(1, r.iterations)) * std::max(1, r.batches));
-    const float shown_scale = display_scale(r.frames, display);
+    float shown_scale = 1;
+    const Video shown = display_frames(r.frames, display, &shown_scale);
     Json m = Json::object();
     m.set("method", method).set("backend", be.kind_name()).set("device", be.device_name());
     m.set("iterations", r.iterations).set("window", r.window);
@@ -286,7 +287,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     Json marker = Json::object();
     marker.set("made_by", "stinr reconstruct").set("method", method).set("psf", o->psf).set("meas", o->meas);
     publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
-      write_frames(tmp, display_frames(r.frames, display), 16, 1.f);
+      write_frames(tmp, shown, 16, 1.f);
       write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective");
       if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
       if (inr_model) {
