@@ -79,6 +79,10 @@ struct OpTiming {
   X(adam, AdamParams, (const View& grad, const View& param, const View& m, const View& v), (grad, param, m, v)) \
   X(encode, EncodeParams, (const View& in, const View& out), (in, out)) \
   X(encode_backward, EncodeParams, (const View& in, const View& grad_out, const View& grad_in), (in, grad_out, grad_in)) \
+  X(hash_encode, HashEncodeParams, (const View& in, const View& table, const View& out), (in, table, out)) \
+  X(hash_encode_backward, HashEncodeParams, (const View& in, const View& grad_out, const View& accum), (in, grad_out, accum)) \
+  X(hash_encode_backward_input, HashEncodeParams, (const View& in, const View& table, const View& grad_out, const View& grad_in), (in, table, grad_out, grad_in)) \
+  X(hash_grad_finalize, HashGradParams, (const View& accum, const View& grad), (accum, grad)) \
   X(admm_tv, AdmmTvParams, (const View& x, const View& u, const View& eta), (x, u, eta)) \
   X(admm_v, AdmmVParams, (const View& mx, const View& y, const View& xi, const View& v), (mx, y, xi, v)) \
   X(admm_r, AdmmRParams, (const View& x, const View& u, const View& eta, const View& wr), (x, u, eta, wr)) \

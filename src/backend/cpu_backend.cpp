@@ -110,6 +110,20 @@ class CpuBackend final : public Backend {
   void do_encode(const EncodeParams& p, const View& in, const View& out) override {
     timed("encode", [&] { cpu_ref::encode(p, ptr(in), ptr(out)); });
   }
+  void do_hash_encode(const HashEncodeParams& p, const View& in, const View& table, const View& out) override {
+    timed("hash_encode", [&] { cpu_ref::hash_encode(p, ptr(in), ptr(table), ptr(out)); });
+  }
+  void do_hash_encode_backward(const HashEncodeParams& p, const View& in, const View& grad_out, const View& accum) override {
+    timed("hash_encode_backward", [&] { cpu_ref::hash_encode_backward(p, ptr(in), ptr(grad_out), ptr(accum)); });
+  }
+  void do_hash_encode_backward_input(const HashEncodeParams& p, const View& in, const View& table, const View& grad_out,
+                                     const View& grad_in) override {
+    timed("hash_encode_backward_input",
+          [&] { cpu_ref::hash_encode_backward_input(p, ptr(in), ptr(table), ptr(grad_out), ptr(grad_in)); });
+  }
+  void do_hash_grad_finalize(const HashGradParams& p, const View& accum, const View& grad) override {
+    timed("hash_grad_finalize", [&] { cpu_ref::hash_grad_finalize(p, ptr(accum), ptr(grad)); });
+  }
   void do_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) override {
     timed("encode_backward", [&] { cpu_ref::encode_backward(p, ptr(in), ptr(grad_out), ptr(grad_in)); });
   }

@@ -244,6 +244,66 @@ GradientResult check_inr_output(Backend& be, uint32_t n, uint32_t ch, uint32_t k
   return r;
 }
 
+// The hash-grid encoding: L(p, table) = <g, hash_encode(p; table)>. L is linear in the table, so
+// the difference quotient is exact up to L's rounding (2^-24 |L| / h); it is multilinear in
+// each coordinate inside a cell, so coordinates are drawn at least 3 h (in cells) from every
+// level's cell boundaries, and one point lies outside [-1, 1], where the clamp gives 0.
+// Checks hash_encode_backward with hash_grad_finalize (dL/dtable) and
+// hash_encode_backward_input (dL/dp).
+std::vector<GradientResult> check_hash(Backend& be, const HashEncodeParams& p, uint64_t seed) {
+  const size_t np = size_t(p.n) * p.dims, nw = size_t(p.n) * p.width(), nt = p.params();
+  Rng rng(seed);
+  const double hx = std::ldexp(1.0, -9), ht = std::ldexp(1.0, -4);
+  std::vector<float> x(np), g(nw), t(nt), enc(nw), dx(np), dt(nt);
+  for (size_t i = 0; i < np; ++i) {
+    for (;;) {
+      const float v = std::ldexp(std::round(std::ldexp(rng.uniform(-0.95f, 0.95f), 20)), -20);
+      bool clear = true;
+      for (uint32_t l = 0; l < p.levels; ++l) {
+        const double u = (double(v) + 1) * 0.5 * p.resolution(l), margin = 3 * hx * 0.5 * p.resolution(l);
+        clear = clear && std::fabs(u - std::round(u)) > margin;
+      }
+      if (clear) {
+        x[i] = v;
+        break;
+      }
+    }
+  }
+  x[0] = 1.25f;  // outside: clamped
+  for (auto& v : g) v = rng.uniform(-1.f, 1.f);
+  for (auto& v : t) v = rng.uniform(-1.f, 1.f);
+  auto xb = be.alloc(np), gb = be.alloc(nw), tb = be.alloc(nt), ob = be.alloc(nw), db = be.alloc(np);
+  auto acc = be.alloc(2 * nt), dtb = be.alloc(nt);
+  be.upload(*xb, x.data());
+  be.upload(*gb, g.data());
+  be.upload(*tb, t.data());
+  be.hash_encode_backward_input(p, *xb, *tb, *gb, *db);
+  be.hash_encode_backward(p, *xb, *gb, *acc);
+  be.hash_grad_finalize({uint32_t(nt), 0}, *acc, *dtb);
+  be.download(*db, dx.data());
+  be.download(*dtb, dt.data());
+  auto loss = [&](const std::vector<float>& xs, const std::vector<float>& ts) {
+    be.upload(*xb, xs.data());
+    be.upload(*tb, ts.data());
+    be.hash_encode(p, *xb, *tb, *ob);
+    be.download(*ob, enc.data());
+    return dot(g, enc);
+  };
+  const std::string v = std::to_string(p.n) + " points x " + std::to_string(p.dims) + " dims, " + std::to_string(p.levels) +
+                        " levels, T 2^" + std::to_string(p.log2_size) +
+                        (p.alpha < float(p.levels) ? ", alpha " + std::to_string(p.alpha).substr(0, 4) : "");
+  GradientResult rx = compare(x, dx, every(np, 1), hx, [&](const std::vector<float>& xs) { return loss(xs, t); });
+  GradientResult rt = compare(t, dt, every(nt, std::max<size_t>(1, nt / 200)), ht, [&](const std::vector<float>& ts) { return loss(x, ts); });
+  rx.op = "hash_encode_backward_input", rt.op = "hash_encode_backward";
+  for (GradientResult* r : {&rx, &rt}) {
+    r->variant = v;
+    r->backend = be.kind_name();
+    r->tolerance = 1e-4;  // L's rounding over h: about 1e-5 of the gradient at h = 2^-9, less at 2^-4
+    r->pass = std::isfinite(r->error) && r->error <= r->tolerance;
+  }
+  return {rx, rt};
+}
+
 }  // namespace
 
 std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
@@ -260,6 +320,10 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
   for (const auto& r : check_mlp(be, 3, 15, 2, seed + 4)) out.push_back(r);
   out.push_back(check_mlp_fused(be, {6, 5, 8, 3, 3}, seed + 8));
   out.push_back(check_mlp_fused(be, {17, 11, 64, 2, 2}, seed + 9));  // the Motion MLP's shape, two tiles
+  // Hash grids: dense 2-D levels; hashed levels (a table of 2^6 entries); 3-D with coarse to fine.
+  for (const HashEncodeParams& h : {HashEncodeParams{9, 2, 3, 2, 12, 3, 1.5f}, HashEncodeParams{9, 2, 4, 2, 6, 4, 1.6f},
+                                    HashEncodeParams{7, 3, 3, 2, 8, 2, 1.5f, 1.6f}})
+    for (const auto& r : check_hash(be, h, seed + 10)) out.push_back(r);
   out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
   out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;

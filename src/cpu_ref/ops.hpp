@@ -29,6 +29,11 @@ void inr_output_backward(const InrOutputParams& p, const float* z, const float* 
 void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);
 void encode(const EncodeParams& p, const float* in, float* out);
 void encode_backward(const EncodeParams& p, const float* in, const float* grad_out, float* grad_in);
+void hash_encode(const HashEncodeParams& p, const float* in, const float* table, float* out);
+void hash_encode_backward(const HashEncodeParams& p, const float* in, const float* grad_out, float* accum);
+void hash_encode_backward_input(const HashEncodeParams& p, const float* in, const float* table, const float* grad_out,
+                                float* grad_in);
+void hash_grad_finalize(const HashGradParams& p, float* accum, float* grad);
 void admm_xspec(const AdmmXspecParams& p, float* a, float* b, const float* h, const float* rdiv);
 
 // Batched in-place 2-D real FFT on the packed layout of FftShape (our Stockham FFT, fft_plan.hpp).

@@ -433,6 +433,19 @@ void VulkanBackend::do_adam(const AdamParams& p, const View& grad, const View& p
 void VulkanBackend::do_encode(const EncodeParams& p, const View& in, const View& out) {
   dispatch("encode", {in, out}, &p, sizeof p, uint64_t(p.n) * p.dims);
 }
+void VulkanBackend::do_hash_encode(const HashEncodeParams& p, const View& in, const View& table, const View& out) {
+  dispatch("hash_encode", {in, table, out}, &p, sizeof p, uint64_t(p.n) * p.levels);
+}
+void VulkanBackend::do_hash_encode_backward(const HashEncodeParams& p, const View& in, const View& grad_out, const View& accum) {
+  dispatch("hash_encode_backward", {in, grad_out, accum}, &p, sizeof p, uint64_t(p.n) * p.levels);
+}
+void VulkanBackend::do_hash_encode_backward_input(const HashEncodeParams& p, const View& in, const View& table,
+                                                 const View& grad_out, const View& grad_in) {
+  dispatch("hash_encode_backward_input", {in, table, grad_out, grad_in}, &p, sizeof p, p.n);
+}
+void VulkanBackend::do_hash_grad_finalize(const HashGradParams& p, const View& accum, const View& grad) {
+  dispatch("hash_grad_finalize", {accum, grad}, &p, sizeof p, p.n);
+}
 void VulkanBackend::do_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
   dispatch("encode_backward", {in, grad_out, grad_in}, &p, sizeof p, uint64_t(p.n) * p.dims);
 }
