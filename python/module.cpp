@@ -122,8 +122,11 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
     i.window = take<int>(kw, "window"), i.patience = take<int>(kw, "patience");
     i.holdout = take<double>(kw, "holdout"), i.warm_start = take<int>(kw, "warm_start");
     i.seed = take<uint64_t>(kw, "seed");
+    i.object_grid = take<int>(kw, "object_grid"), i.motion_grid = take<int>(kw, "motion_grid");
+    i.lr_grid = take<float>(kw, "lr_grid");
     accepted = "preset, motion, iters, frames_per_step, enc_max_freq, t_levels, motion_xy_levels, lr_object, lr_motion, "
-               "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed";
+               "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed, object_grid, "
+               "motion_grid, lr_grid";
   } else {
     bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener or inr");
   }
@@ -326,9 +329,9 @@ method: fista | fista-avg | admm | wiener | inr. Options by method (all optional
   fista, fista-avg: iters, tv, window, step_scale
   admm: iters, tv, mu1, mu2, mu3, window
   wiener: lambda_, window
-  inr: preset (auto|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
+  inr: preset (auto|fast|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
        motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
-       holdout, warm_start, seed
+       holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side)
 device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called
 at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and
 the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a

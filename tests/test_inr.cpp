@@ -241,3 +241,87 @@ TEST_CASE("INR at the extremes: 8x8 frames, one frame, the encoding's top freque
     for (float v : inr.parameter_values()) REQUIRE(std::isfinite(v));
   }
 }
+
+// The hash grids (the fast preset's encoding) in every place they go: the Object MLP's input at
+// x' (the gradient then reaches the Motion MLP through the grid's coordinate gradient), at the
+// fixed grid of a static scene, and the Motion MLP's input at (x, y, t). Hashed levels too (a
+// table of 2^5 entries). The tables' gradients come from the fixed-point accumulator.
+TEST_CASE("INR with hash grids: the gradient of tables and MLPs matches finite differences, on every backend") {
+  const Problem pr = small_problem(12, 10, 3);
+  struct Variant {
+    const char* name;
+    bool motion;
+    int object_finest, motion_finest, log2_size;
+  };
+  for (const Variant& v : {Variant{"object grid", true, 8, 0, 12}, Variant{"static, hashed", false, 12, 0, 5},
+                           Variant{"object and motion grids", true, 6, 4, 12}})
+    for (Backend* be : test::backends()) {
+      const std::string name = v.name;
+      CAPTURE(name);
+      CAPTURE(be->kind_name());
+      InrConfig cfg = tiny();
+      cfg.motion = v.motion;
+      cfg.object_grid = grid_to(v.object_finest);
+      cfg.object_grid.log2_size = v.log2_size;
+      if (v.motion_finest > 0) cfg.motion_grid = grid_to(v.motion_finest);
+      Inr inr(*be, pr.psf, pr.meas, cfg);
+      REQUIRE(inr.grid_offset() < inr.parameters());
+      const GradientCheck gc = check_gradient(inr, 9, {2, 0}, 5);
+      CHECK(gc.mx > 0);
+      CHECK(gc.err < 2e-2 * gc.mx);
+      MESSAGE(name << " on " << be->kind_name() << ": gradient error " << gc.err / gc.mx << " over " << gc.checked
+                     << " parameters");
+      // The tables themselves: every one of their parameters against the difference quotient.
+      const std::vector<float> p = inr.parameter_values();
+      inr.gradient({2, 0});
+      const std::vector<float> g = inr.gradient_values();
+      double err = 0, mx = 0;
+      int nonzero = 0;
+      for (size_t i = inr.grid_offset(); i < p.size(); i += 3) {
+        std::vector<float> q = p;
+        const double h = 1e-3;
+        q[i] = float(p[i] + h);
+        inr.set_parameter_values(q);
+        const double lp = inr.batch_loss({2, 0});
+        q[i] = float(p[i] - h);
+        inr.set_parameter_values(q);
+        const double lm = inr.batch_loss({2, 0});
+        const double num = (lp - lm) / (double(float(p[i] + h)) - double(float(p[i] - h)));
+        err = std::max(err, std::fabs(num - g[i]));
+        mx = std::max(mx, std::fabs(num));
+        nonzero += g[i] != 0.f;
+      }
+      inr.set_parameter_values(p);
+      CHECK(nonzero > 10);
+      CHECK(err < 2e-2 * mx);
+      // Training from the preset's initialisation lowers the loss, and the same seed gives the
+      // same bits (the accumulator's order does not matter).
+      std::vector<float> runs[2];
+      for (auto& r : runs) {
+        Inr fresh(*be, pr.psf, pr.meas, cfg);
+        fresh.step();
+        const double first = fresh.loss();
+        while (!fresh.done()) fresh.step();
+        CHECK(fresh.loss() < first);
+        r = fresh.parameter_values();
+      }
+      CHECK(runs[0] == runs[1]);
+    }
+}
+
+TEST_CASE("Hash grid: the fast preset's grid reaches its finest level, and bad grids are refused before any work") {
+  for (int finest : {1, 4, 5, 16, 32, 64, 100, 512}) {
+    CAPTURE(finest);
+    const GridConfig g = grid_to(finest);
+    CHECK(g.finest() == finest);
+    CHECK(g.levels >= 1);
+    CHECK(g.growth <= 1.5f * 1.0001f);
+  }
+  CHECK(inr_preset("fast").object_grid.on());
+  CHECK(!inr_preset("paper").object_grid.on());
+  const Problem pr = small_problem(12, 10, 3);
+  InrConfig cfg = tiny();
+  cfg.object_grid = grid_to(8);
+  cfg.object_grid.log2_size = 30;  // beyond 32-bit indices
+  CHECK_THROWS_AS(Inr(test::cpu(), pr.psf, pr.meas, cfg), Error);
+}

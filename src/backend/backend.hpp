@@ -96,6 +96,10 @@ struct OpTiming {
 STINR_BACKEND_OPS(STINR_DECLARE_CHECK)
 #undef STINR_DECLARE_CHECK
 
+// The hash grid's shape (levels, table size, resolutions) that its kernels' 32-bit index
+// arithmetic holds; BadInput otherwise. Checked by the hash_* ops and by their callers up front.
+void check_hash_encode_shape(const HashEncodeParams& p);
+
 enum class BackendKind { Cpu, Vulkan };
 
 class Backend {

@@ -27,8 +27,10 @@ void fused_fits(const MlpFusedParams& p, const char* op) {
     bad_input(std::string(op) + ": needs depth >= 1 and layers 1 to " + std::to_string(kMlpFusedMaxWidth) + " wide");
 }
 
+}  // namespace
+
 // The hash grid's shape: what its kernels' index arithmetic (32-bit) holds.
-void check_hash_shape(const HashEncodeParams& p) {
+void check_hash_encode_shape(const HashEncodeParams& p) {
   if ((p.dims != 2 && p.dims != 3) || p.levels < 1 || p.levels > 32 || p.features < 1 || p.features > 8 ||
       p.log2_size < 1 || p.log2_size > 24 || p.base < 1 || !(p.growth >= 1 && p.growth <= 16))
     bad_input("hash_encode: needs 2 or 3 dims, 1-32 levels, 1-8 features, a table of 2^1 to 2^24 entries, a base "
@@ -37,8 +39,6 @@ void check_hash_shape(const HashEncodeParams& p) {
     bad_input("hash_encode: the finest level or the table is too large for 32-bit indices");
   if (p.stride != 0 && p.stride < p.width()) bad_input("hash_encode: rows narrower than the encoding");
 }
-
-}  // namespace
 
 void check_pad(const PadParams& p, const View& src, const View& dst) {
   need(dst, size_t(p.planes) * p.dst_h * p.dst_stride, "pad dst");
@@ -141,14 +141,14 @@ void check_encode(const EncodeParams& p, const View& in, const View& out) {
 }
 
 void check_hash_encode(const HashEncodeParams& p, const View& in, const View& table, const View& out) {
-  check_hash_shape(p);
+  check_hash_encode_shape(p);
   need(in, size_t(p.n) * p.dims, "hash_encode in");
   need(table, p.params(), "hash_encode table");
   need(out, p.span(), "hash_encode out");
 }
 
 void check_hash_encode_backward(const HashEncodeParams& p, const View& in, const View& grad_out, const View& accum) {
-  check_hash_shape(p);
+  check_hash_encode_shape(p);
   need(in, size_t(p.n) * p.dims, "hash_encode_backward in");
   need(grad_out, p.span(), "hash_encode_backward grad_out");
   need(accum, 2 * p.params(), "hash_encode_backward accum");
@@ -156,7 +156,7 @@ void check_hash_encode_backward(const HashEncodeParams& p, const View& in, const
 
 void check_hash_encode_backward_input(const HashEncodeParams& p, const View& in, const View& table, const View& grad_out,
                                       const View& grad_in) {
-  check_hash_shape(p);
+  check_hash_encode_shape(p);
   need(in, size_t(p.n) * p.dims, "hash_encode_backward_input in");
   need(table, p.params(), "hash_encode_backward_input table");
   need(grad_out, p.span(), "hash_encode_backward_input grad_out");

@@ -24,7 +24,45 @@ InrConfig inr_preset(const std::string& name) {
     c.motion_width = 16, c.object_width = 32, c.object_depth = 2;
     return c;
   }
-  bad_setting("preset", "'" + name + "'", "expected auto (the plan's), paper, medium, small or tiny");
+  if (name == "fast") {
+    c.motion_width = 32, c.object_width = 64, c.object_depth = 2;
+    c.object_grid = grid_to(16);
+    return c;
+  }
+  bad_setting("preset", "'" + name + "'", "expected auto (the plan's), fast, paper, medium, small or tiny");
+}
+
+int GridConfig::finest() const {
+  return levels > 0 ? int(grid_params(*this, 1, 2).resolution(uint32_t(levels - 1))) : 0;
+}
+
+GridConfig grid_to(int finest) {
+  GridConfig g;
+  g.base = std::max(1, std::min(4, finest));
+  const double ratio = double(std::max(finest, g.base)) / g.base;
+  g.levels = 1 + int(std::ceil(std::log(ratio) / std::log(1.5) - 1e-9));
+  // The growth that reaches `finest` at the last level, nudged up so the float products do.
+  g.growth = g.levels > 1 ? float(std::pow(ratio, 1.0 / (g.levels - 1)) * (1 + 1e-6)) : 1.f;
+  return g;
+}
+
+HashEncodeParams grid_params(const GridConfig& g, uint32_t n, uint32_t dims, float alpha) {
+  return {n, dims, uint32_t(g.levels), uint32_t(g.features), uint32_t(g.log2_size), uint32_t(g.base), g.growth, alpha, 0};
+}
+
+uint32_t motion_input_width(const InrConfig& c) {
+  if (c.motion_grid.on()) return uint32_t(c.motion_grid.levels * c.motion_grid.features);
+  return 2 * (1 + 2 * uint32_t(c.motion_xy_levels)) + (1 + 2 * uint32_t(c.t_levels));
+}
+
+uint32_t object_input_width(const InrConfig& c) {
+  if (c.object_grid.on()) return uint32_t(c.object_grid.levels * c.object_grid.features);
+  return 2 * (1 + 2 * uint32_t(c.enc_levels));
+}
+
+size_t grid_floats(const InrConfig& c) {
+  return (c.motion && c.motion_grid.on() ? grid_params(c.motion_grid, 1, 3).params() : 0) +
+         (c.object_grid.on() ? grid_params(c.object_grid, 1, 2).params() : 0);
 }
 
 float output_scale_from(const Video& estimate) {
@@ -37,18 +75,18 @@ float output_scale_from(const Video& estimate) {
 
 size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
   const size_t N = size_t(s.height) * s.width, C = size_t(s.channels);
-  const size_t motion_in = 2 * (1 + 2 * size_t(cfg.motion_xy_levels)) + (1 + 2 * size_t(cfg.t_levels));
-  const size_t object_in = 2 * (1 + 2 * size_t(cfg.enc_levels));
+  const size_t motion_in = motion_input_width(cfg), object_in = object_input_width(cfg);
   const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
   const size_t params = (cfg.motion ? mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) : 0) +
-                        ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1);
+                        ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1) + grid_floats(cfg);
   const size_t acts = N * ((cfg.motion ? size_t(cfg.motion_depth) * mw + 2 : 0) + size_t(cfg.object_depth) * ow + C);
   const size_t floats = params * (cfg.ema > 0 ? 5 : 4)          // parameters, gradient, Adam m and v, EMA
                         + 2 * acts                                // activations and their gradients
                         + N * (motion_in + object_in + 8 + 5 * C) // inputs, grid, scratch images
                         + N * std::max(object_in, std::max(mw, ow))  // dL/d(input)
                         + size_t(s.frames) * C * N               // the measurements
-                        + 16 * N * C;                            // the forward model (2x padding, spectra)
+                        + 16 * N * C                             // the forward model (2x padding, spectra)
+                        + 2 * grid_floats(cfg) + 3 * N;          // the grids' accumulator, (x, y, t)
   return floats * sizeof(float);
 }
 
@@ -66,9 +104,11 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   if (cfg.enc_levels < 0 || cfg.enc_levels > 24 || cfg.t_levels < 0 || cfg.t_levels > 24 || cfg.motion_xy_levels < 0 ||
       cfg.motion_xy_levels > 24)
     bad_input("INR: encoding levels must be 0..24");
+  for (const GridConfig* g : {&cfg.object_grid, &cfg.motion_grid})
+    if (g->on()) check_hash_encode_shape(grid_params(*g, 1, g == &cfg.motion_grid ? 3 : 2));
   if (cfg.frames_per_step < 1) bad_input("INR: frames per step must be >= 1");
   if (cfg.iterations < 0) bad_input("INR: iterations must be >= 0");
-  for (float v : {cfg.lr_object, cfg.lr_motion, cfg.lr_decay, cfg.output_scale})
+  for (float v : {cfg.lr_object, cfg.lr_motion, cfg.lr_grid, cfg.lr_decay, cfg.output_scale})
     if (!(v > 0) || !std::isfinite(v)) bad_input("INR: learning rates, decay and output scale must be finite and > 0");
   if (!(cfg.ema >= 0 && cfg.ema < 1)) bad_input("INR: --ema must be in [0, 1), got " + std::to_string(cfg.ema));
   if (size_t(s.height) * s.width > kMaxPoints)
@@ -76,8 +116,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
               std::to_string(kMaxPoints) + " pixels (use --downsample)");
   shape_ = s;
   N_ = uint32_t(s.height) * uint32_t(s.width);
-  motion_in_width_ = 2 * (1 + 2 * uint32_t(cfg.motion_xy_levels)) + (1 + 2 * uint32_t(cfg.t_levels));
-  object_in_width_ = 2 * (1 + 2 * uint32_t(cfg.enc_levels));
+  motion_in_width_ = motion_input_width(cfg);
+  object_in_width_ = object_input_width(cfg);
 
   // Layers and the flat parameter buffer: Motion MLP first, then Object MLP.
   auto add = [&](Net& net, uint32_t in, uint32_t out, bool relu) {
@@ -93,6 +133,12 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   in = object_in_width_;
   for (int l = 0; l < cfg.object_depth; ++l, in = uint32_t(cfg.object_width)) add(object_, in, uint32_t(cfg.object_width), true);
   add(object_, in, uint32_t(s.channels), false);
+  // The grids' tables after both MLPs: the motion grid's, then the object grid's.
+  grid_offset_ = n_params_;
+  motion_grid_offset_ = n_params_;
+  if (cfg.motion && cfg.motion_grid.on()) n_params_ += grid_params(cfg.motion_grid, 1, 3).params();
+  object_grid_offset_ = n_params_;
+  if (cfg.object_grid.on()) n_params_ += grid_params(cfg.object_grid, 1, 2).params();
 
   // Seeded initialisation: He-uniform for ReLU layers (variance 2 / in), biases 0; the Object
   // MLP's last layer U(-1/sqrt(in), 1/sqrt(in)); the Motion MLP's last layer 0, so motion
@@ -107,6 +153,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
       const float a = last ? 1.f / std::sqrt(float(L.in)) : std::sqrt(6.f / float(L.in));
       for (size_t i = 0; i < size_t(L.in) * L.out; ++i) p[L.offset + i] = rng.uniform(-a, a);
     }
+  // Tables: U(-1e-4, 1e-4), as Mueller et al.
+  for (size_t i = grid_offset_; i < n_params_; ++i) p[i] = rng.uniform(-1e-4f, 1e-4f);
   // The Object MLP's output bias: the sigmoid-shaped output starts at a tenth of its scale
   // (s(-4/3) = 0.1), a dark scene, rather than at half of it.
   if (cfg.output_kind == 0)
@@ -144,6 +192,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   be_.upload(*ones_, ones.data());
   tbuf_ = be_.alloc(N_);
   motion_in_ = be_.alloc(cfg.motion ? size_t(N_) * motion_in_width_ : 1);
+  if (n_params_ > grid_offset_) grid_acc_ = be_.alloc(2 * (n_params_ - grid_offset_));
+  if (cfg.motion && cfg.motion_grid.on()) xyt_ = be_.alloc(size_t(N_) * 3);
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
   for (Net* net : {&motion_, &object_}) {
     if (net->layers.empty()) continue;  // no Motion MLP
@@ -191,16 +241,28 @@ float Inr::alpha() const {
   if (!(cfg_.coarse_to_fine > 0) || cfg_.iterations < 1) return 1e30f;
   const double ramp = double(cfg_.coarse_to_fine) * cfg_.iterations;
   if (k_ >= ramp) return 1e30f;  // every level at full weight: the plain encoding
-  return float(double(cfg_.enc_levels) * double(k_) / ramp);
+  const int levels = cfg_.object_grid.on() ? cfg_.object_grid.levels : cfg_.enc_levels;
+  return float(double(levels) * double(k_) / ramp);
 }
 
 float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) / float(shape_.frames - 1) - 1.f : 0.f; }
 
+View Inr::table(const GridConfig& g, size_t offset, uint32_t dims) const {
+  return View(*params_, offset, grid_params(g, 1, dims).params());
+}
+
 void Inr::build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in) {
   const uint32_t W = motion_in_width_;
+  be_.axpby({n, frame_time(frame), 0.f}, View(*ones_, 0, n), View(*tbuf_, 0, n));  // t per point
+  if (cfg_.motion_grid.on()) {  // (x, y, t) rows, then the grid's features
+    be_.encode({n, 2, 0, 3}, grid, View(*xyt_, 0, size_t(n - 1) * 3 + 2));
+    be_.encode({n, 1, 0, 3}, View(*tbuf_, 0, n), View(*xyt_, 2, size_t(n - 1) * 3 + 1));
+    be_.hash_encode(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), table(cfg_.motion_grid, motion_grid_offset_, 3),
+                    motion_in.sub(0, size_t(n) * W));
+    return;
+  }
   const uint32_t xy = 2 * (1 + 2 * uint32_t(cfg_.motion_xy_levels));  // gamma(x, y), or x, y at 0 levels
   be_.encode({n, 2, uint32_t(cfg_.motion_xy_levels), W}, grid, motion_in.sub(0, size_t(n - 1) * W + xy));
-  be_.axpby({n, frame_time(frame), 0.f}, View(*ones_, 0, n), View(*tbuf_, 0, n));           // t per point
   be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(xy, size_t(n - 1) * W + W - xy));
 }
 
@@ -274,13 +336,20 @@ void Inr::render_frame(int frame) {
     // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
     const View xp = out(motion_, motion_.layers.size() - 1, n);
     be_.axpby({2 * n, 1.f, 1.f}, *grid_, xp);
-    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, *object_in_);
+    encode_object(n, xp);
   } else {  // a static scene: x' = x
-    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, *grid_, *object_in_);
+    encode_object(n, *grid_);
   }
   forward(object_, n, *object_in_);
   be_.inr_output({n, uint32_t(shape_.channels), cfg_.output_scale, cfg_.output_kind},
                  out(object_, object_.layers.size() - 1, n), *img_);
+}
+
+void Inr::encode_object(uint32_t n, const View& xp) {
+  if (cfg_.object_grid.on())
+    be_.hash_encode(grid_params(cfg_.object_grid, n, 2, alpha()), xp, table(cfg_.object_grid, object_grid_offset_, 2), *object_in_);
+  else
+    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, *object_in_);
 }
 
 void Inr::step() {
@@ -303,12 +372,16 @@ void Inr::step() {
   const double decay = std::pow(double(cfg_.lr_decay), frac);
   const double b1 = 0.9, b2 = 0.999;
   const float c1 = float(1.0 / (1.0 - std::pow(b1, k_))), c2 = float(1.0 / (1.0 - std::pow(b2, k_)));
-  const size_t nm = n_motion_params_, no = n_params_ - n_motion_params_;
+  const size_t nm = n_motion_params_, no = grid_offset_ - n_motion_params_, ng = n_params_ - grid_offset_;
   if (nm > 0)
     be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
            View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
   be_.adam({uint32_t(no), float(cfg_.lr_object * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
            View(*params_, nm, no), View(*adam_m_, nm, no), View(*adam_v_, nm, no));
+  if (ng > 0)
+    be_.adam({uint32_t(ng), float(cfg_.lr_grid * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2},
+             View(*grads_, grid_offset_, ng), View(*params_, grid_offset_, ng), View(*adam_m_, grid_offset_, ng),
+             View(*adam_v_, grid_offset_, ng));
   if (ema_) {
     const float d = std::min(cfg_.ema, float(1 + k_) / float(10 + k_));
     be_.axpby({uint32_t(n_params_), 1.f - d, d}, *params_, *ema_);  // ema = d ema + (1 - d) p
@@ -332,6 +405,11 @@ void Inr::gradient(const std::vector<int>& batch) {
     be_.axpby({uint32_t(C) * n, grad_scale, 0.f}, *gimg_, *gimg_);
     be_.inr_output_backward(op, out(object_, object_.layers.size() - 1, n), *gimg_, top_delta(object_, n));
     backward_frame(n, bi > 0);
+  }
+  // The tables' gradient was summed over the batch in fixed point: to floats once.
+  if (grid_acc_) {
+    const size_t ng = n_params_ - grid_offset_;
+    be_.hash_grad_finalize({uint32_t(ng), 0}, *grid_acc_, View(*grads_, grid_offset_, ng));
   }
 }
 
@@ -386,15 +464,36 @@ void Inr::restore(const InrState& s) {
 void Inr::backward_frame(uint32_t n, bool accumulate) {
   // The Object MLP from dz down to dL/d(its input), the encoding's backward to dL/dx', which
   // is dL/d(dx, dy), then the Motion MLP (whose input's gradient is not needed).
+  // A grid's table takes its gradient from dL/d(its features) (the MLP's input gradient).
+  const GridConfig& og = cfg_.object_grid;
+  const View dinput(*din_, 0, size_t(n) * object_in_width_);
   if (!cfg_.motion) {  // the encoding's input is the fixed grid: no gradient below the Object MLP
-    backward(object_, n, *object_in_, nullptr, accumulate);
+    backward(object_, n, *object_in_, og.on() ? &dinput : nullptr, accumulate);
+    if (og.on()) be_.hash_encode_backward(grid_params(og, n, 2, alpha()), *grid_, dinput, object_acc());
     return;
   }
-  const View dinput(*din_, 0, size_t(n) * object_in_width_);
   backward(object_, n, *object_in_, &dinput, accumulate);
-  be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, out(motion_, motion_.layers.size() - 1, n), dinput,
-                      top_delta(motion_, n));
-  backward(motion_, n, *motion_in_, nullptr, accumulate);
+  const View xp = out(motion_, motion_.layers.size() - 1, n);
+  if (og.on()) {
+    const HashEncodeParams gp = grid_params(og, n, 2, alpha());
+    be_.hash_encode_backward(gp, xp, dinput, object_acc());
+    be_.hash_encode_backward_input(gp, xp, table(og, object_grid_offset_, 2), dinput, top_delta(motion_, n));
+  } else {
+    be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, top_delta(motion_, n));
+  }
+  if (!cfg_.motion_grid.on()) {
+    backward(motion_, n, *motion_in_, nullptr, accumulate);
+    return;
+  }
+  const View dmotion(*din_, 0, size_t(n) * motion_in_width_);
+  backward(motion_, n, *motion_in_, &dmotion, accumulate);
+  be_.hash_encode_backward(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), dmotion,
+                           View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
+}
+
+View Inr::object_acc() const {
+  const size_t off = 2 * (object_grid_offset_ - grid_offset_);
+  return View(*grid_acc_, off, 2 * (n_params_ - object_grid_offset_));
 }
 
 double Inr::loss() { return last_batch_.empty() ? -1 : batch_loss(last_batch_); }

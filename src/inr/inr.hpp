@@ -31,6 +31,20 @@ constexpr uint32_t kInrMaxPixels = 65535u * 4u;
 // The smallest frame side the INR's driver takes (its tracked-point grid is 8 x 8).
 constexpr int kInrMinSide = 8;
 
+// A hash-grid encoding (HashEncodeParams, Mueller et al. 2022) in place of the sinusoidal one:
+// `levels` resolutions from `base` cells a side growing by `growth`, `features` floats per
+// level, tables of at most 2^log2_size entries (dense where a level's grid fits). levels = 0:
+// the sinusoidal encoding.
+struct GridConfig {
+  int levels = 0, features = 2, log2_size = 16, base = 4;
+  float growth = 1.5f;
+  bool on() const { return levels > 0; }
+  int finest() const;  // cells a side at the finest level
+};
+// The grid whose finest level has about `finest` cells a side: levels from min(4, finest) cells
+// growing by at most 1.5 (the fast preset's; the plan picks `finest` from the noise level).
+GridConfig grid_to(int finest);
+
 struct InrConfig {
   bool motion = true;                         // false: no Motion MLP, one object for every frame
                                               // (a static scene: the plan's choice, src/plan)
@@ -52,14 +66,26 @@ struct InrConfig {
   float output_scale = 1;                     // the output activation's scale
   uint32_t output_kind = 0;                   // InrOutputParams::kind: 0 sigmoid-shaped, 1 ReLU, 2 squareplus
   uint64_t seed = 1;
+  GridConfig object_grid;                     // on: the Object MLP's input is this grid's features at x'
+  GridConfig motion_grid;                     // on: the Motion MLP's input is this grid's features at (x, y, t)
+  float lr_grid = 1e-2f;                      // Adam's learning rate for the grids' tables
   bool fused_mlp = true;                      // mlp_fused_forward / _backward where the widths allow
                                               // (<= kMlpFusedMaxWidth), else a kernel per layer;
                                               // both give the same bits
 };
 
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
-// (2 x 32, 4 x 64) and "tiny" (2 x 16, 2 x 32, for tests). Throws BadInput for another name.
+// (2 x 32, 4 x 64), "tiny" (2 x 16, 2 x 32, for tests) and "fast" (a hash grid of finest level
+// 16 cells, whose finest level the plan sets, into an Object MLP of 2 x 64; Motion 2 x 32).
+// Throws BadInput for another name.
 InrConfig inr_preset(const std::string& name);
+
+// The widths of the MLPs' inputs (the encodings' outputs) and the grids' tables, in floats.
+uint32_t motion_input_width(const InrConfig& cfg);
+uint32_t object_input_width(const InrConfig& cfg);
+// The grid's kernel parameters for n points of `dims` coordinates at coarse-to-fine level alpha.
+HashEncodeParams grid_params(const GridConfig& g, uint32_t n, uint32_t dims, float alpha = 1e30f);
+size_t grid_floats(const InrConfig& cfg);
 
 // The output activation's scale from a quick reconstruction of the same data (the driver
 // uses 50 FISTA-TV iterations on the averaged measurements): 1.5 x its 99.9th percentile, so
@@ -122,6 +148,8 @@ class Inr {
   std::vector<float> gradient_values() const;
   void set_parameter_values(const std::vector<float>& p);  // and their average (ema)
   size_t motion_parameters() const { return n_motion_params_; }
+  // The grids' tables follow both MLPs in the parameter buffer (motion's, then object's).
+  size_t grid_offset() const { return grid_offset_; }
 
   // The optimiser's whole state (downloads), and its restoration (the same config and inputs).
   InrState state() const;
@@ -165,6 +193,11 @@ class Inr {
   uint32_t N_;  // pixels per frame
   Net motion_, object_;
   size_t n_params_ = 0, n_motion_params_ = 0;
+  size_t grid_offset_ = 0, motion_grid_offset_ = 0, object_grid_offset_ = 0;
+  BufferPtr grid_acc_, xyt_;  // the tables' fixed-point gradient; (x, y, t) rows for a motion grid
+  View table(const GridConfig& g, size_t offset, uint32_t dims) const;
+  View object_acc() const;                       // the object grid's part of grid_acc_
+  void encode_object(uint32_t n, const View& xp); // x' to the Object MLP's input
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_;
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;

@@ -64,6 +64,9 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   check_setting("coarse_to_fine", o.coarse_to_fine, {0, 1});
   check_setting("t_levels", o.t_levels, {0, 24});
   check_setting("motion_xy_levels", o.motion_xy_levels, {0, 24});
+  check_setting("object_grid", o.object_grid, {0, 1 << 16});
+  check_setting("motion_grid", o.motion_grid, {0, 1 << 10});
+  check_setting("lr_grid", o.lr_grid, {0, 1, true});
   check_setting("window", o.window, {0, 1e9});
   check_setting("patience", o.patience, {0, 1e9});
   check_setting("holdout", o.holdout, {0, 0.5});
@@ -74,6 +77,9 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
       bad_setting("enc_max_freq", std::to_string(f), "must be a power of 2 from 1 to 2^23 (cycles across the image)");
     cfg.enc_levels = int(std::lround(std::log2(double(f)))) + 1;
   }
+  if (o.object_grid) cfg.object_grid = *o.object_grid > 0 ? grid_to(*o.object_grid) : GridConfig{};
+  if (o.motion_grid) cfg.motion_grid = *o.motion_grid > 0 ? grid_to(*o.motion_grid) : GridConfig{};
+  if (o.lr_grid) cfg.lr_grid = *o.lr_grid;
   if (o.iters) cfg.iterations = *o.iters;
   if (o.frames_per_step) cfg.frames_per_step = *o.frames_per_step;
   cfg.seed = o.seed.value_or(1);
@@ -91,6 +97,16 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
     else bad_setting("output", "'" + *o.output + "'", "expected sigmoid, relu or squareplus");
   }
   return cfg;
+}
+
+InrOptions with_noise_grid(InrOptions o, const Plan& p, int frames, std::string* why) {
+  if (o.preset.value_or("auto") != "fast" || o.object_grid) return o;
+  o.object_grid = grid_finest(p);
+  if (why)
+    *why = "fast preset: a hash grid of finest level " + std::to_string(*o.object_grid) + " cells a side (" +
+           std::to_string(kGridCellsPerCycle) + " per cycle of the " + std::to_string(p.enc_max_freq) +
+           " cycles the plan resolves at " + num(p.noise.photons * frames, 3) + " photons per object)";
+  return o;
 }
 
 InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,

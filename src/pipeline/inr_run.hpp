@@ -24,6 +24,10 @@ namespace stinr::pipeline {
 // applied (SettingError names it). `frames`: the video's length (frames_per_step <= frames).
 InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, int frames);
 
+// The fast preset's object grid from the noise level (grid_finest of the plan), unless given;
+// the options unchanged for another preset. `why`: what was chosen, in words (empty if nothing).
+InrOptions with_noise_grid(InrOptions o, const Plan& plan, int frames, std::string* why = nullptr);
+
 // An INR run's settings, every one resolved.
 struct InrRun {
   InrConfig config;

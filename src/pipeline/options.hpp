@@ -30,11 +30,15 @@ struct WienerOptions {
 };
 
 struct InrOptions {
-  std::optional<std::string> preset;  // auto (default: the plan's model) | tiny | small | medium | paper
+  std::optional<std::string> preset;  // auto (default: the plan's model) | fast | tiny | small | medium | paper
   std::optional<bool> motion;         // a Motion MLP or one object for every frame (auto: forces the INR)
   std::optional<int> iters, frames_per_step;
   std::optional<int> enc_max_freq;    // cycles across the image at the highest level, a power of 2
   std::optional<int> t_levels, motion_xy_levels;
+  // Hash-grid encodings (GridConfig) in place of the sinusoidal ones, by their finest level's
+  // cells a side (0: sinusoidal). The fast preset's object grid: from the plan's noise level.
+  std::optional<int> object_grid, motion_grid;
+  std::optional<float> lr_grid;
   std::optional<float> lr_object, lr_motion, lr_decay, ema, coarse_to_fine;
   std::optional<std::string> output;  // sigmoid | relu | squareplus
   std::optional<int> window;          // frames reconstructed jointly (0: all); longer videos slide

@@ -80,6 +80,13 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
                (r.solver == "fista-avg" ? " (one object from the mean of all frames)" : " (frame by frame)") +
                "; setting motion on or off runs the INR instead");
   }
+  // The fast preset's grid follows the noise level: the plan's highest frequency, in cells.
+  InrOptions inr_opts = o.inr;
+  if (inr && preset == "fast" && !o.inr.object_grid) {
+    std::string why;
+    inr_opts = with_noise_grid(o.inr, make_plan(meas_in, r.saturated), s.frames, &why);
+    obs.note(why);
+  }
   // One scale for the whole video: measurements to a maximum of 1.
   const float ymax = max_value(meas_in);
   if (!(ymax > 0)) bad_setting("meas", s.str(), "the measurements are all zero (after background subtraction?)");
@@ -88,7 +95,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   r.measurement_scale = 1.f / ymax;
 
   if (r.solver == "inr") {
-    InrRun run = inr_run(be, psf, meas, o.inr, r.plan ? &*r.plan : nullptr, o.weights);
+    InrRun run = inr_run(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights);
     if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
       double mean = 0;
       for (float v : meas.data) mean += std::max(double(v), 0.0);

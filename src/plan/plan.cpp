@@ -212,6 +212,8 @@ Plan make_plan(const Video& meas, long saturated) {
   return p;
 }
 
+int grid_finest(const Plan& p) { return kGridCellsPerCycle * p.enc_max_freq; }
+
 InrConfig plan_config(const Plan& p) {
   InrConfig c = inr_preset("small");
   c.motion = p.motion;

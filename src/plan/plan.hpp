@@ -83,6 +83,12 @@ struct Plan {
 // saturated: how many values were clipped by the sensor (DataPair::saturated), for the record.
 Plan make_plan(const Video& meas, long saturated = 0);
 
+// The fast preset's object grid: the finest level's cells a side, kGridCellsPerCycle per cycle of
+// the plan's highest frequency (enc_max_freq, which follows the photons per object): a cell a
+// quarter of the finest period the noise resolves (measured: docs/inr.md, "The fast preset").
+constexpr int kGridCellsPerCycle = 4;
+int grid_finest(const Plan& p);
+
 // The INR configuration of a plan (the `small` preset's rates and schedules otherwise).
 InrConfig plan_config(const Plan& p);
 

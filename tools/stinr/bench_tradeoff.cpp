@@ -63,7 +63,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_option("--scenes", o->scenes, "Comma-separated built-in scenes")->capture_default_str();
   cmd->add_option("--photons", o->photons, "Comma-separated max photon levels")->capture_default_str();
-  cmd->add_option("--presets", o->presets, "Comma-separated: tiny, small, medium, paper, auto")->capture_default_str();
+  cmd->add_option("--presets", o->presets, "Comma-separated: tiny, small, medium, paper, fast, auto")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size H W")->expected(2)->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames per video")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--steps", o->steps, "Steps of the named presets (0: each preset's own; auto keeps the plan's)")
@@ -134,6 +134,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
           pipeline::InrOptions io;
           io.preset = preset, io.seed = o->seed;
           if (preset != "auto" && o->steps > 0) io.iters = o->steps;
+          io = pipeline::with_noise_grid(io, plan, o->frames);  // fast: the grid for this noise level
           // The plan's model, window and fitting under auto; the warm start's FISTA-TV counts in
           // the run's time.
           const auto a = Clock::now();

@@ -159,7 +159,7 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_flag("--ops", o->ops, "Also print each op's share of a step (its time over the timed steps)");
-  cmd->add_option("--preset", o->preset, "paper | medium | small | tiny")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "fast | paper | medium | small | tiny")->capture_default_str();
   cmd->add_option("--mlp", o->mlp, "MLP kernels: fused | per-layer | both")
       ->check(CLI::IsMember({"fused", "per-layer", "both"}))
       ->capture_default_str();
@@ -256,7 +256,7 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
   };
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
-  cmd->add_option("--preset", o->preset, "paper | medium | small | tiny")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "fast | paper | medium | small | tiny")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size H W")->expected(2)->check(CLI::Range(8, 1024));
   cmd->add_option("--frames-per-step", o->frames_per_step, "Frames per step")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
@@ -282,12 +282,16 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
     auto mlp = [](double in, int depth, int width, double out) {
       return 2.0 * (in * width + (depth - 1.0) * width * width + double(width) * out);
     };
-    const double motion_in = 2 * (1 + 2 * cfg.motion_xy_levels) + (1 + 2 * cfg.t_levels), object_in = 2 * (1 + 2 * cfg.enc_levels);
+    const double motion_in = motion_input_width(cfg), object_in = object_input_width(cfg);
     const double per_point = (cfg.motion ? mlp(motion_in, cfg.motion_depth, cfg.motion_width, 2) : 0) +
                              mlp(object_in, cfg.object_depth, cfg.object_width, 1);
     const double ny = fft_size(2 * H - 1), nx = fft_size(2 * W - 1), N = nx * ny;
     const double model = 2 * (2 * 2.5 * N * std::log2(N) + 6 * (nx / 2 + 1) * ny);
-    const double flops = o->frames_per_step * (3 * per_point * double(H) * W + model);
+    // A grid level: 2^dims corner weights and features forward, twice that backward (table and
+    // coordinates), about 4 flops per corner and feature.
+    auto grid = [](const GridConfig& g, int dims) { return g.on() ? 3.0 * 4 * g.levels * g.features * double(1 << dims) : 0.0; };
+    const double per_grid = grid(cfg.object_grid, 2) + (cfg.motion ? grid(cfg.motion_grid, 3) : 0);
+    const double flops = o->frames_per_step * ((3 * per_point + per_grid) * double(H) * W + model);
     Json j = Json::object();
     Json size = Json::array();
     size.push(H).push(W);

@@ -47,7 +47,7 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->add_option("--frames", o->frames, "Frames")->check(CLI::Range(2, 200))->capture_default_str();
   cmd->add_option("--photons", o->photons, "Largest noiseless value in photons (Poisson noise)")->capture_default_str();
   add_optional(cmd, "--iters", o->iters, "INR steps (default: the preset's; auto: the plan's)")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--preset", o->preset, "INR preset: auto (the plan's model) | paper | medium | small | tiny")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "INR preset: auto (the plan's model) | fast | paper | medium | small | tiny")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the scene, PSF, noise and INR")->capture_default_str();
   cmd->add_option("--device", o->device, "auto (the fastest) | cpu | vulkan | index | name");
   cmd->callback([o, &exit_code] {

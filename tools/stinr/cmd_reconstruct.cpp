@@ -78,7 +78,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)");
   add_optional(cmd, "--iters", o->iters, "Iterations (fista, fista-avg, admm: default 200; inr: steps, default the preset's)");
   add_optional(cmd, "--preset", o->inr.preset,
-               "inr: auto (default: the model `stinr plan` chooses from the data) | small (Motion 2x32, Object 4x64) | "
+               "inr: auto (default: the model `stinr plan` chooses from the data) | fast (a hash grid whose finest level "
+               "follows the noise level, Object 2x64, Motion 2x32) | small (Motion 2x32, Object 4x64) | "
                "medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
   add_optional(cmd, "--motion", o->motion, "inr: on | off: a Motion MLP, or one object for every frame (default the plan's: on for presets)");
   add_optional(cmd, "--patience", o->inr.patience,
@@ -101,6 +102,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--ema", s.ema, "inr: render with a moving average of the parameters of this decay, [0, 1), 0 = off");
   add_optional(cmd, "--t-levels", s.t_levels, "inr: levels of the time encoding, 0..24 (default the preset's)");
   add_optional(cmd, "--motion-xy-levels", s.motion_xy_levels, "inr: levels of the Motion MLP's (x, y) encoding, 0..24, 0 = raw (x, y)");
+  add_optional(cmd, "--object-grid", s.object_grid,
+               "inr: a hash-grid encoding for the Object MLP whose finest level has this many cells a side (0: the "
+               "sinusoidal encoding; default the preset's: fast's follows the noise level, others 0)");
+  add_optional(cmd, "--motion-grid", s.motion_grid,
+               "inr: a hash-grid encoding of (x, y, t) for the Motion MLP, finest level this many cells a side (0: sinusoidal, the default)");
+  add_optional(cmd, "--lr-grid", s.lr_grid, "inr: Adam learning rate of the hash grids' tables, (0, 1] (default 0.01)");
   add_optional(cmd, "--seed", s.seed, "inr: seed of the initialisation and of the frame order (default 1)");
   add_optional(cmd, "--tv", o->tv,
                "fista, fista-avg, admm: TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the "
@@ -138,6 +145,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--lr-object", bool(io.lr_object)}, {"--lr-motion", bool(io.lr_motion)}, {"--output", bool(io.output)},
                                {"--coarse-to-fine", bool(io.coarse_to_fine)}, {"--lr-decay", bool(io.lr_decay)}, {"--ema", bool(io.ema)},
                                {"--t-levels", bool(io.t_levels)}, {"--motion-xy-levels", bool(io.motion_xy_levels)},
+                               {"--object-grid", bool(io.object_grid)}, {"--motion-grid", bool(io.motion_grid)}, {"--lr-grid", bool(io.lr_grid)},
                                {"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}, {"--checkpoint-every", bool(o->checkpoint_every)},
                                {"--motion", bool(o->motion)}, {"--patience", bool(io.patience)},
                                {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)}})
@@ -271,6 +279,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("noise_floor", r.noise_floor).set("holdout", r.holdout).set("held_out_step", ir.held_out_step);
       m.set("rollbacks", ir.rollbacks).set("steps", ir.steps).set("early_stops", ir.early_stops).set("motion", c.motion);
       m.set("object", std::to_string(c.object_depth) + "x" + std::to_string(c.object_width));
+      m.set("object_grid", c.object_grid.finest()).set("motion_grid", c.motion && c.motion_grid.on() ? c.motion_grid.finest() : 0);
+      if (c.object_grid.on() || c.motion_grid.on()) m.set("lr_grid", double(c.lr_grid));
       if (r.plan) m.set("plan", plan_json(*r.plan));
     }
     if (method == "admm") m.set("mu1", double(r.mu1)).set("mu2", double(r.mu2)).set("mu3", double(r.mu3));
