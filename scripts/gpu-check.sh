@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # The GPU check, on a machine with an NVIDIA GPU and its driver (prepared here by
 # scripts/gpu-prepare.sh; carry .gpu): what the Vulkan driver offers, the kernel check on the GPU,
-# and the benchmarks, as JSON in OUT_DIR, in under 7 minutes (time limits: 6 min 45 s).
+# and the benchmarks, as JSON in OUT_DIR, in under 7 minutes (time limits: 6 min 55 s).
 #   bash scripts/gpu-check.sh OUT_DIR
 # Needs: the Vulkan loader (libvulkan.so.1; unpacked from .gpu/debs when missing) and the NVIDIA
 # driver's ICD file, found in the usual places or named by VK_DRIVER_FILES.
 # Writes 8 files (the device tool brings back at most 8): summary.txt (the GPU, driver, ICD, how
 # stinr ran, each step's exit code, seconds and last lines of stderr), info.json, selftest.json
 # (kernels exact or within their device bound), bench_conv.json, bench_step_128.json,
-# bench_step_256.json (the paper preset), bench_recon.json, bench_kernels.json (fractions of the GPU's measured peak).
+# bench_step_256.json (the paper preset), bench_step_fast_128.json, bench_step_fast_256.json, bench_recon.json, bench_kernels.json (fractions of the GPU's measured peak).
 set -u
 out=${1:?usage: gpu-check.sh OUT_DIR}
 mkdir -p "$out"
@@ -62,8 +62,10 @@ step() {  # step NAME SECONDS ARGS...: stinr ARGS, stdout to NAME.json, stderr's
 }
 step info 30 info --json --device vulkan
 step selftest 90 selftest --json --backend vulkan
-step bench_conv 45 bench conv --json --device vulkan
-step bench_step_128 60 bench step --json --preset paper --size 128 128 --steps 3 --device vulkan
-step bench_step_256 60 bench step --json --preset paper --size 256 256 --steps 3 --device vulkan
-step bench_recon 60 bench recon --json --device vulkan
+step bench_conv 40 bench conv --json --device vulkan
+step bench_step_128 50 bench step --json --preset paper --size 128 128 --steps 3 --device vulkan
+step bench_step_256 50 bench step --json --preset paper --size 256 256 --steps 3 --device vulkan
+step bench_step_fast_128 25 bench step --json --preset fast --size 128 128 --steps 5 --device vulkan
+step bench_step_fast_256 25 bench step --json --preset fast --size 256 256 --steps 5 --device vulkan
+step bench_recon 45 bench recon --json --device vulkan
 step bench_kernels 60 bench kernels --json --device vulkan

@@ -2,6 +2,7 @@
 // and hash_grad_finalize.comp: the arithmetic comes from the same source,
 // shaders/common/hash_grid.glsl, included here as C++.
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -31,26 +32,29 @@ Cell cell_of(const float* p, uint dims, uint res) {
 }
 }  // namespace
 
+// The CPU walks a block of points level by level (each level's geometry once per block); every
+// output is the same expression as the shader's, so the order of the loops does not matter.
 void hash_encode(const HashEncodeParams& p, const float* in, const float* table, float* out) {
   const uint D = p.dims, F = p.features, W = p.row();
-  parallel_for(size_t(p.n) * p.levels, [&](size_t i0, size_t i1) {
-    for (size_t i = i0; i < i1; ++i) {
-      const uint pt = uint(i / p.levels), l = uint(i % p.levels);
+  parallel_for(p.n, [&](size_t i0, size_t i1) {
+    for (uint l = 0; l < p.levels; ++l) {
       const StinrLevel L = stinr_grid_level(p.base, p.growth, p.log2_size, D, l);
-      const Cell x = cell_of(in + size_t(pt) * D, D, L.res);
       const float lw = stinr_grid_level_weight(p.alpha, l);
-      float* o = out + size_t(pt) * W + size_t(l) * F;
-      for (uint j = 0; j < F; ++j) {
-        float acc = 0.f;
-        for (uint k = 0; k < (1u << D); ++k) {
-          const uint e = L.first + stinr_grid_index(L, D, p.log2_size, x.c[0], x.c[1], x.c[2], k);
-          const float t = stinr_grid_weight(D, x.f[0], x.f[1], x.f[2], k) * table[size_t(e) * F + j];
-          acc = acc + t;
+      for (size_t pt = i0; pt < i1; ++pt) {
+        const Cell x = cell_of(in + pt * D, D, L.res);
+        float* o = out + pt * W + size_t(l) * F;
+        for (uint j = 0; j < F; ++j) {
+          float acc = 0.f;
+          for (uint k = 0; k < (1u << D); ++k) {
+            const uint e = L.first + stinr_grid_index(L, D, p.log2_size, x.c[0], x.c[1], x.c[2], k);
+            const float t = stinr_grid_weight(D, x.f[0], x.f[1], x.f[2], k) * table[size_t(e) * F + j];
+            acc = acc + t;
+          }
+          o[j] = lw * acc;
         }
-        o[j] = lw * acc;
       }
     }
-  }, 512);
+  }, 256);
 }
 
 void hash_encode_backward(const HashEncodeParams& p, const float* in, const float* grad_out, float* accum) {
@@ -86,12 +90,15 @@ void hash_encode_backward(const HashEncodeParams& p, const float* in, const floa
 
 void hash_encode_backward_input(const HashEncodeParams& p, const float* in, const float* table, const float* grad_out,
                                 float* grad_in) {
+  // Level by level over a block of points, each point's sum kept in ascending level order.
   const uint D = p.dims, F = p.features, W = p.row();
   parallel_for(p.n, [&](size_t i0, size_t i1) {
-    for (size_t pt = i0; pt < i1; ++pt) {
-      float grad[3] = {0, 0, 0};
-      for (uint l = 0; l < p.levels; ++l) {
-        const StinrLevel L = stinr_grid_level(p.base, p.growth, p.log2_size, D, l);
+    std::vector<float> grad((i1 - i0) * D, 0.f);
+    for (uint l = 0; l < p.levels; ++l) {
+      const StinrLevel L = stinr_grid_level(p.base, p.growth, p.log2_size, D, l);
+      const float half_res = 0.5f * float(L.res);
+      const float scale = stinr_grid_level_weight(p.alpha, l) * half_res;
+      for (size_t pt = i0; pt < i1; ++pt) {
         const Cell x = cell_of(in + pt * D, D, L.res);
         const float* g = grad_out + pt * W + size_t(l) * F;
         float s[3] = {0, 0, 0};
@@ -107,16 +114,15 @@ void hash_encode_backward_input(const HashEncodeParams& p, const float* in, cons
             s[d] = s[d] + t;
           }
         }
-        const float half_res = 0.5f * float(L.res);
-        const float scale = stinr_grid_level_weight(p.alpha, l) * half_res;
+        float* gp = &grad[(pt - i0) * D];
         for (uint d = 0; d < D; ++d)
           if (x.inside[d]) {
             const float t = scale * s[d];
-            grad[d] = grad[d] + t;
+            gp[d] = gp[d] + t;
           }
       }
-      for (uint d = 0; d < D; ++d) grad_in[pt * D + d] = grad[d];
     }
+    std::copy(grad.begin(), grad.end(), grad_in + i0 * D);
   }, 256);
 }
 

@@ -105,7 +105,20 @@ stinr_cli_test(reconstruct_inr_motion_off ARGS reconstruct --psf ${T}/sim/psf.pn
   --motion off --out ${T}/rec_still RC 0 CLEAN ${T}/rec_still FILES "${T}/rec_still/plan.json|${T}/rec_still/trajectories.csv")
 stinr_cli_test(reconstruct_inr_bad_motion ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --motion maybe --out ${T}/rec_bad_motion RC 2 ERR "--motion 'maybe'" ABSENT ${T}/rec_bad_motion)
-set_tests_properties(cli_reconstruct_inr_auto cli_reconstruct_inr_motion_off cli_reconstruct_inr_bad_motion PROPERTIES FIXTURES_REQUIRED sim_hydra)
+# --preset fast: a hash grid whose finest level the plan's noise level sets (said, and in the metrics).
+stinr_cli_test(reconstruct_inr_fast ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset fast
+  --iters 30 --out ${T}/rec_fast --gt ${T}/sim/gt --metrics-json ${T}/rec_fast.json --precision fp32 RC 0 CLEAN ${T}/rec_fast
+  ERR "fast preset: a hash grid of finest level [0-9]+ cells a side" OUT "PSNR [0-9.]+ dB"
+  FILES "${T}/rec_fast/frame_002.png|${T}/rec_fast.json")
+stinr_cli_test(reconstruct_inr_grids ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
+  --object-grid 12 --motion-grid 4 --lr-grid 0.02 --iters 10 --out ${T}/rec_grids --metrics-json ${T}/rec_grids.json RC 0
+  CLEAN ${T}/rec_grids FILES "${T}/rec_grids/frame_002.png")
+stinr_cli_test(reconstruct_inr_fp16 ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset fast
+  --precision fp16 --out ${T}/rec_fp16 RC 2 ERR "--precision 'fp16': not built yet" ABSENT ${T}/rec_fp16)
+stinr_cli_test(reconstruct_inr_bad_grid ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --object-grid -3 --out ${T}/rec_bad_grid RC 2 ERR "--object-grid -3" ABSENT ${T}/rec_bad_grid)
+set_tests_properties(cli_reconstruct_inr_auto cli_reconstruct_inr_motion_off cli_reconstruct_inr_bad_motion cli_reconstruct_inr_fast
+  cli_reconstruct_inr_grids cli_reconstruct_inr_fp16 cli_reconstruct_inr_bad_grid PROPERTIES FIXTURES_REQUIRED sim_hydra)
 stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge': expected auto" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr

@@ -123,6 +123,28 @@ std::vector<Row> measure(Backend& be, int S, int repeats) {
     rows.push_back({"encode", pts + ", 2 dims x " + std::to_string(p.levels) + " levels",
                     median_seconds(be, repeats, [&] { be.encode(p, *in, *out); }), 0, 4.0 * n * (2.0 + p.width()), false});
   }
+  {  // The fast preset's object grid at a bright scene's finest level (64 cells; 8 levels x 2
+    // features, tables of up to 2^16 entries): gathers of 4 corners a level, memory-bound.
+    const GridConfig g = grid_to(64);
+    const HashEncodeParams p = grid_params(g, n, 2);
+    auto in = random_buffer(be, size_t(n) * 2, 12, -1.f, 1.f), table = random_buffer(be, p.params(), 13, -1e-2f, 1e-2f);
+    auto out = be.alloc(size_t(n) * p.width()), acc = be.alloc(2 * p.params()), grad = be.alloc(p.params());
+    auto din = be.alloc(size_t(n) * 2);
+    const std::string shape = pts + ", " + std::to_string(p.levels) + " levels x " + std::to_string(p.features) + ", finest " +
+                              std::to_string(g.finest());
+    const double corners = 4.0 * n * p.levels * p.features;  // corner reads (or accumulator adds)
+    const double bytes = 4.0 * (2.0 * n + double(n) * p.width()) + 4.0 * corners;
+    rows.push_back({"hash_encode", shape, median_seconds(be, repeats, [&] { be.hash_encode(p, *in, *table, *out); }),
+                    2 * corners, bytes, false});
+    rows.push_back({"hash_encode_backward", shape, median_seconds(be, repeats, [&] { be.hash_encode_backward(p, *in, *out, *acc); }),
+                    2 * corners, bytes + 4.0 * corners, false});
+    rows.push_back({"hash_encode_backward_input", shape,
+                    median_seconds(be, repeats, [&] { be.hash_encode_backward_input(p, *in, *table, *out, *din); }), 4 * corners,
+                    bytes, false});
+    const HashGradParams fp{uint32_t(p.params()), 0};
+    rows.push_back({"hash_grad_finalize", std::to_string(fp.n) + " values",
+                    median_seconds(be, repeats, [&] { be.hash_grad_finalize(fp, *acc, *grad); }), 0, 16.0 * fp.n, false});
+  }
   {  // The forward model's FFT pair on one frame's padded grid, and the spectrum product.
     const int ny = fft_size(2 * S - 1), nx = fft_size(2 * S - 1);
     FftShape s{nx, ny, 1};

@@ -62,7 +62,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::optional<int> iters, window;
     std::optional<float> tv, lambda, mu1, mu2, mu3;
     pipeline::InrOptions inr;
-    std::optional<std::string> motion, save, video;
+    std::optional<std::string> motion, save, video, precision;
     std::optional<double> display_gamma, display_clip;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
@@ -120,6 +120,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                                num(pipeline::kDefaultWienerLambda) + ")");
   add_optional(cmd, "--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch (0 = all)");
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
+  add_optional(cmd, "--precision", o->precision, "inr: fp32, the only arithmetic built (fp16 storage is refused until it is)");
   add_prepare_flags(cmd, o->prep);
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
@@ -161,6 +162,11 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
     for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}})
       refuse_unless(method == "admm", bool(*v), flag, "--method admm");
+    refuse_unless(inr, bool(o->precision), "--precision", "--method inr");
+    if (o->precision && *o->precision != "fp32")
+      bad_input("--precision '" + *o->precision + "'" + origin("--precision") +
+                (*o->precision == "fp16" ? ": not built yet; the INR runs in fp32 (docs/benchmarks.md, \"Not built yet\")"
+                                         : ": expected fp32"));
     if (o->save && *o->save != "npy") bad_input("--save '" + *o->save + "'" + origin("--save") + ": expected npy");
     if (o->video) check_video(*o->video);
     check_in("--display-gamma", o->display_gamma, {0, 10, true});
