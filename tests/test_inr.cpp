@@ -325,3 +325,38 @@ TEST_CASE("Hash grid: the fast preset's grid reaches its finest level, and bad g
   cfg.object_grid.log2_size = 30;  // beyond 32-bit indices
   CHECK_THROWS_AS(Inr(test::cpu(), pr.psf, pr.meas, cfg), Error);
 }
+
+// A step's frames through the MLPs and the forward model at once (B x N points, one batched
+// FFT) against frame by frame: the same bits, parameters and frames, for the fused and the
+// per-layer MLP kernels, with grids, for a static scene, and with a batch that does not fill B.
+TEST_CASE("INR: the batched step gives the same bits as the step frame by frame, on every backend") {
+  const Problem pr = small_problem(12, 10, 5);
+  struct Variant {
+    const char* name;
+    bool fused, motion, grids;
+    int frames_per_step;
+  };
+  for (const Variant& v : {Variant{"fused", true, true, false, 2}, Variant{"per layer", false, true, false, 3},
+                           Variant{"grids", true, true, true, 2}, Variant{"static", true, false, false, 4}})
+    for (Backend* be : test::backends()) {
+      const std::string name = v.name;
+      CAPTURE(name);
+      CAPTURE(be->kind_name());
+      std::vector<float> params[2], frames[2];
+      for (int k = 0; k < 2; ++k) {
+        InrConfig cfg = tiny();
+        cfg.fused_mlp = v.fused, cfg.motion = v.motion, cfg.frames_per_step = v.frames_per_step;
+        if (v.grids) cfg.object_grid = grid_to(8), cfg.motion_grid = grid_to(4);
+        cfg.batched_step = k == 0;
+        Inr inr(*be, pr.psf, pr.meas, cfg);
+        while (!inr.done()) inr.step();
+        inr.gradient({4, 1, 3});  // three frames: a batch of B and one left, or one of 3 (or 4)
+        params[k] = inr.gradient_values();
+        const std::vector<float> p = inr.parameter_values();
+        params[k].insert(params[k].end(), p.begin(), p.end());
+        frames[k] = inr.render().data;
+      }
+      CHECK(params[0] == params[1]);
+      CHECK(frames[0] == frames[1]);
+    }
+}

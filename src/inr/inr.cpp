@@ -74,7 +74,9 @@ float output_scale_from(const Video& estimate) {
 }
 
 size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
-  const size_t N = size_t(s.height) * s.width, C = size_t(s.channels);
+  const size_t C = size_t(s.channels), frame = size_t(s.height) * s.width;
+  // Points held at once: a step's frames when batched.
+  const size_t B = cfg.batched_step ? size_t(std::max(1, std::min(cfg.frames_per_step, s.frames))) : 1, N = B * frame;
   const size_t motion_in = motion_input_width(cfg), object_in = object_input_width(cfg);
   const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
   const size_t params = (cfg.motion ? mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) : 0) +
@@ -84,8 +86,8 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
                         + 2 * acts                                // activations and their gradients
                         + N * (motion_in + object_in + 8 + 5 * C) // inputs, grid, scratch images
                         + N * std::max(object_in, std::max(mw, ow))  // dL/d(input)
-                        + size_t(s.frames) * C * N               // the measurements
-                        + 16 * N * C                             // the forward model (2x padding, spectra)
+                        + size_t(s.frames) * C * frame           // the measurements
+                        + 16 * (frame + (B > 1 ? N : 0)) * C     // the forward models (2x padding, spectra)
                         + 2 * grid_floats(cfg) + 3 * N;          // the grids' accumulator, (x, y, t)
   return floats * sizeof(float);
 }
@@ -116,6 +118,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
               std::to_string(kMaxPoints) + " pixels (use --downsample)");
   shape_ = s;
   N_ = uint32_t(s.height) * uint32_t(s.width);
+  B_ = cfg.batched_step ? uint32_t(std::min(cfg.frames_per_step, s.frames)) : 1u;
+  if (size_t(B_) * N_ > kMaxPoints) B_ = std::max(1u, kMaxPoints / N_);  // the MLP kernels' dispatch
   motion_in_width_ = motion_input_width(cfg);
   object_in_width_ = object_input_width(cfg);
 
@@ -180,28 +184,32 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
     weights_ = be_.alloc(weights.data.size());
     be_.upload(*weights_, weights.data.data());
   }
-  std::vector<float> grid(size_t(N_) * 2), ones(N_, 1.f);
-  for (int i = 0; i < s.height; ++i)
-    for (int j = 0; j < s.width; ++j) {
-      grid[2 * (size_t(i) * s.width + j)] = float(2 * j + 1) / float(s.width) - 1.f;
-      grid[2 * (size_t(i) * s.width + j) + 1] = float(2 * i + 1) / float(s.height) - 1.f;
-    }
+  // The pixel grid once per frame held at once (the warp adds it to B_ frames' motion).
+  std::vector<float> grid(size_t(B_) * N_ * 2), ones(N_, 1.f);
+  for (uint32_t b = 0; b < B_; ++b)
+    for (int i = 0; i < s.height; ++i)
+      for (int j = 0; j < s.width; ++j) {
+        const size_t k = size_t(b) * N_ + size_t(i) * s.width + j;
+        grid[2 * k] = float(2 * j + 1) / float(s.width) - 1.f;
+        grid[2 * k + 1] = float(2 * i + 1) / float(s.height) - 1.f;
+      }
   grid_ = be_.alloc(grid.size());
   be_.upload(*grid_, grid.data());
   ones_ = be_.alloc(N_);
   be_.upload(*ones_, ones.data());
-  tbuf_ = be_.alloc(N_);
-  motion_in_ = be_.alloc(cfg.motion ? size_t(N_) * motion_in_width_ : 1);
+  const uint32_t NB = B_ * N_;  // points held at once
+  tbuf_ = be_.alloc(NB);
+  motion_in_ = be_.alloc(cfg.motion ? size_t(NB) * motion_in_width_ : 1);
   if (n_params_ > grid_offset_) grid_acc_ = be_.alloc(2 * (n_params_ - grid_offset_));
-  if (cfg.motion && cfg.motion_grid.on()) xyt_ = be_.alloc(size_t(N_) * 3);
+  if (cfg.motion && cfg.motion_grid.on()) xyt_ = be_.alloc(size_t(NB) * 3);
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
   for (Net* net : {&motion_, &object_}) {
     if (net->layers.empty()) continue;  // no Motion MLP
-    net->fused = cfg.fused_mlp && net->shape(N_).fits();
+    net->fused = cfg.fused_mlp && net->shape(NB).fits();
     if (net->fused) {
       try {
-        net->acts = be_.alloc(net->shape(N_).acts());
-        net->deltas = be_.alloc(net->shape(N_).acts());
+        net->acts = be_.alloc(net->shape(NB).acts());
+        net->deltas = be_.alloc(net->shape(NB).acts());
       } catch (const Error& e) {
         // Every layer's outputs in one buffer can exceed a device's buffer range (lavapipe:
         // 128 MiB, which the paper's Object MLP passes at 128 x 128): one buffer per layer then.
@@ -213,14 +221,14 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
     }
     if (!net->fused) {
       for (const Layer& L : net->layers) {
-        net->layer_acts.push_back(be_.alloc(size_t(N_) * L.out));
+        net->layer_acts.push_back(be_.alloc(size_t(NB) * L.out));
         widest = std::max(widest, L.out);
       }
     }
   }
-  din_ = be_.alloc(size_t(N_) * widest);  // dL/d(an MLP's input)
-  object_in_ = be_.alloc(size_t(N_) * object_in_width_);
-  const size_t img = size_t(N_) * s.channels;
+  din_ = be_.alloc(size_t(NB) * widest);  // dL/d(an MLP's input)
+  object_in_ = be_.alloc(size_t(NB) * object_in_width_);
+  const size_t img = size_t(NB) * s.channels;
   img_ = be_.alloc(img);
   resid_ = be_.alloc(img);
   gimg_ = be_.alloc(img);
@@ -228,12 +236,13 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   // deltas buffer) and two layer gradients to alternate between.
   if (!object_.fused) dz_ = be_.alloc(img);
   const bool motion_layers = cfg.motion && !motion_.fused;
-  if (motion_layers) dxp_ = be_.alloc(size_t(N_) * 2);
+  if (motion_layers) dxp_ = be_.alloc(size_t(NB) * 2);
   if (!object_.fused || motion_layers) {
-    delta_a_ = be_.alloc(size_t(N_) * widest);
-    delta_b_ = be_.alloc(size_t(N_) * widest);
+    delta_a_ = be_.alloc(size_t(NB) * widest);
+    delta_b_ = be_.alloc(size_t(NB) * widest);
   }
   A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
+  if (B_ > 1) A_batch_ = std::make_unique<DiffuserModel>(be_, psf, int(B_));
   shuffle_state_ = cfg.seed ^ 0x5DEECE66Dull;
 }
 
@@ -251,18 +260,19 @@ View Inr::table(const GridConfig& g, size_t offset, uint32_t dims) const {
   return View(*params_, offset, grid_params(g, 1, dims).params());
 }
 
-void Inr::build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in) {
-  const uint32_t W = motion_in_width_;
-  be_.axpby({n, frame_time(frame), 0.f}, View(*ones_, 0, n), View(*tbuf_, 0, n));  // t per point
+void Inr::build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in) {
+  const uint32_t W = motion_in_width_, n = uint32_t(frames.size()) * per_frame;
+  for (size_t b = 0; b < frames.size(); ++b)  // t per point
+    be_.axpby({per_frame, frame_time(frames[b]), 0.f}, View(*ones_, 0, per_frame), View(*tbuf_, b * per_frame, per_frame));
   if (cfg_.motion_grid.on()) {  // (x, y, t) rows, then the grid's features
-    be_.encode({n, 2, 0, 3}, grid, View(*xyt_, 0, size_t(n - 1) * 3 + 2));
+    be_.encode({n, 2, 0, 3}, coords, View(*xyt_, 0, size_t(n - 1) * 3 + 2));
     be_.encode({n, 1, 0, 3}, View(*tbuf_, 0, n), View(*xyt_, 2, size_t(n - 1) * 3 + 1));
     be_.hash_encode(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), table(cfg_.motion_grid, motion_grid_offset_, 3),
                     motion_in.sub(0, size_t(n) * W));
     return;
   }
   const uint32_t xy = 2 * (1 + 2 * uint32_t(cfg_.motion_xy_levels));  // gamma(x, y), or x, y at 0 levels
-  be_.encode({n, 2, uint32_t(cfg_.motion_xy_levels), W}, grid, motion_in.sub(0, size_t(n - 1) * W + xy));
+  be_.encode({n, 2, uint32_t(cfg_.motion_xy_levels), W}, coords, motion_in.sub(0, size_t(n - 1) * W + xy));
   be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(xy, size_t(n - 1) * W + W - xy));
 }
 
@@ -296,8 +306,16 @@ void Inr::forward(Net& net, uint32_t n, const View& in) {
   }
 }
 
-void Inr::backward(Net& net, uint32_t n, const View& in, const View* din, bool accumulate) {
-  const uint32_t acc = accumulate ? 1u : 0u;
+void Inr::weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate) {
+  // One sum per frame, in the order of the batch: the same sums as frame by frame.
+  const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
+  for (uint32_t b = 0; b < nb; ++b)
+    be_.mlp_backward_weights({N_, L.in, L.out, L.in, L.out, accumulate || b > 0 ? 1u : 0u},
+                             delta.sub(size_t(b) * N_ * L.out, size_t(N_) * L.out), a_in.sub(size_t(b) * N_ * L.in, size_t(N_) * L.in), g);
+}
+
+void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool accumulate) {
+  const uint32_t n = nb * N_;
   if (net.fused) {
     // Every layer's delta in one dispatch, then each layer's weight gradient from it.
     const MlpFusedParams p = net.shape(n);
@@ -305,9 +323,8 @@ void Inr::backward(Net& net, uint32_t n, const View& in, const View* din, bool a
                            View(*net.deltas, 0, p.acts()), din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
     for (size_t l = 0; l < net.layers.size(); ++l) {
       const Layer& L = net.layers[l];
-      be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc},
-                               View(*net.deltas, p.act_offset(uint32_t(l)), size_t(n) * L.out),
-                               l > 0 ? out(net, l - 1, n) : in, View(*grads_, L.offset, size_t(L.out) * (L.in + 1)));
+      weight_gradients(L, View(*net.deltas, p.act_offset(uint32_t(l)), size_t(n) * L.out), l > 0 ? out(net, l - 1, n) : in, nb,
+                       accumulate);
     }
     return;
   }
@@ -317,7 +334,7 @@ void Inr::backward(Net& net, uint32_t n, const View& in, const View* din, bool a
     const Layer& L = net.layers[l];
     const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
     const View a_in = l > 0 ? out(net, l - 1, n) : in;
-    be_.mlp_backward_weights({n, L.in, L.out, L.in, L.out, acc}, delta, a_in, View(*grads_, L.offset, w.count));
+    weight_gradients(L, delta, a_in, nb, accumulate);
     if (l == 0 && !din) break;
     // The input's gradient, masked by the ReLU below (none below the first layer).
     be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u}, delta, w, a_in, l > 0 ? spare : *din);
@@ -326,24 +343,31 @@ void Inr::backward(Net& net, uint32_t n, const View& in, const View* din, bool a
   }
 }
 
-void Inr::render_frame(int frame) {
-  const uint32_t n = N_;
+void Inr::render_batch(const std::vector<int>& frames) {
+  const uint32_t nb = uint32_t(frames.size()), n = nb * N_;
   // Coordinates and time, the Motion MLP, the warp x' = (x, y) + (dx, dy), the encoding, the
   // Object MLP and the output activation; every layer's output stays for the backward pass.
+  const View grid(*grid_, 0, size_t(n) * 2);
   if (cfg_.motion) {
-    build_motion_input(frame, n, *grid_, *motion_in_);
+    build_motion_input(frames, N_, grid, *motion_in_);
     forward(motion_, n, *motion_in_);
     // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
     const View xp = out(motion_, motion_.layers.size() - 1, n);
-    be_.axpby({2 * n, 1.f, 1.f}, *grid_, xp);
+    be_.axpby({2 * n, 1.f, 1.f}, grid, xp);
     encode_object(n, xp);
   } else {  // a static scene: x' = x
-    encode_object(n, *grid_);
+    encode_object(n, grid);
   }
   forward(object_, n, *object_in_);
-  be_.inr_output({n, uint32_t(shape_.channels), cfg_.output_scale, cfg_.output_kind},
-                 out(object_, object_.layers.size() - 1, n), *img_);
+  // Point-major rows to planar frames, frame by frame (a frame's channels are its planes).
+  const uint32_t C = uint32_t(shape_.channels);
+  const View z = out(object_, object_.layers.size() - 1, n);
+  for (uint32_t b = 0; b < nb; ++b)
+    be_.inr_output({N_, C, cfg_.output_scale, cfg_.output_kind}, z.sub(size_t(b) * N_ * C, size_t(N_) * C),
+                   View(*img_, size_t(b) * C * N_, size_t(C) * N_));
 }
+
+DiffuserModel& Inr::model(size_t frames) { return frames == 1 ? *A_ : *A_batch_; }
 
 void Inr::encode_object(uint32_t n, const View& xp) {
   if (cfg_.object_grid.on())
@@ -390,21 +414,31 @@ void Inr::step() {
 }
 
 void Inr::gradient(const std::vector<int>& batch) {
-  const int C = shape_.channels;
+  const uint32_t C = uint32_t(shape_.channels), plane = C * N_;
   const float grad_scale = 2.f / (float(batch.size()) * float(C) * float(N_));
-  for (size_t bi = 0; bi < batch.size(); ++bi) {
-    const int f = batch[bi];
-    const uint32_t n = N_;
-    render_frame(f);  // into img_, keeping every activation for the backward pass
-    const InrOutputParams op{n, uint32_t(C), cfg_.output_scale, cfg_.output_kind};
-    A_->apply(*img_, *resid_);
-    const View y(*meas_, size_t(f) * C * n, size_t(C) * n);
-    be_.axpby({uint32_t(C) * n, -1.f, 1.f}, y, *resid_);  // r = A img - y
-    if (weights_) be_.vmul({uint32_t(C) * n}, View(*weights_, size_t(f) * C * n, size_t(C) * n), *resid_);  // r = w r
-    A_->adjoint(*resid_, *gimg_);
-    be_.axpby({uint32_t(C) * n, grad_scale, 0.f}, *gimg_, *gimg_);
-    be_.inr_output_backward(op, out(object_, object_.layers.size() - 1, n), *gimg_, top_delta(object_, n));
-    backward_frame(n, bi > 0);
+  // B_ frames at a time (a step's, when batched), one at a time for what is left, in order.
+  for (size_t b0 = 0; b0 < batch.size();) {
+    const size_t take = batch.size() - b0 >= B_ ? B_ : 1;
+    const std::vector<int> frames(batch.begin() + long(b0), batch.begin() + long(b0 + take));
+    const uint32_t nb = uint32_t(take), n = nb * N_;
+    render_batch(frames);  // into img_, keeping every activation for the backward pass
+    DiffuserModel& A = model(take);
+    const View img(*img_, 0, size_t(nb) * plane), resid(*resid_, 0, size_t(nb) * plane), gimg(*gimg_, 0, size_t(nb) * plane);
+    A.apply(img, resid);
+    for (uint32_t b = 0; b < nb; ++b) {  // r = w (A img - y)
+      const size_t f = size_t(frames[b]);
+      const View r = resid.sub(size_t(b) * plane, plane);
+      be_.axpby({plane, -1.f, 1.f}, View(*meas_, f * plane, plane), r);
+      if (weights_) be_.vmul({plane}, View(*weights_, f * plane, plane), r);
+    }
+    A.adjoint(resid, gimg);
+    be_.axpby({nb * plane, grad_scale, 0.f}, gimg, gimg);
+    const View z = out(object_, object_.layers.size() - 1, n), dz = top_delta(object_, n);
+    for (uint32_t b = 0; b < nb; ++b)
+      be_.inr_output_backward({N_, C, cfg_.output_scale, cfg_.output_kind}, z.sub(size_t(b) * N_ * C, size_t(N_) * C),
+                              gimg.sub(size_t(b) * plane, plane), dz.sub(size_t(b) * N_ * C, size_t(N_) * C));
+    backward_batch(nb, b0 > 0);
+    b0 += take;
   }
   // The tables' gradient was summed over the batch in fixed point: to floats once.
   if (grid_acc_) {
@@ -461,18 +495,19 @@ void Inr::restore(const InrState& s) {
   if (ema_) be_.upload(*ema_, s.ema.data());
 }
 
-void Inr::backward_frame(uint32_t n, bool accumulate) {
+void Inr::backward_batch(uint32_t nb, bool accumulate) {
   // The Object MLP from dz down to dL/d(its input), the encoding's backward to dL/dx', which
-  // is dL/d(dx, dy), then the Motion MLP (whose input's gradient is not needed).
+  // is dL/d(dx, dy), then the Motion MLP (whose input's gradient only a motion grid needs).
   // A grid's table takes its gradient from dL/d(its features) (the MLP's input gradient).
+  const uint32_t n = nb * N_;
   const GridConfig& og = cfg_.object_grid;
   const View dinput(*din_, 0, size_t(n) * object_in_width_);
   if (!cfg_.motion) {  // the encoding's input is the fixed grid: no gradient below the Object MLP
-    backward(object_, n, *object_in_, og.on() ? &dinput : nullptr, accumulate);
-    if (og.on()) be_.hash_encode_backward(grid_params(og, n, 2, alpha()), *grid_, dinput, object_acc());
+    backward(object_, nb, *object_in_, og.on() ? &dinput : nullptr, accumulate);
+    if (og.on()) be_.hash_encode_backward(grid_params(og, n, 2, alpha()), View(*grid_, 0, size_t(n) * 2), dinput, object_acc());
     return;
   }
-  backward(object_, n, *object_in_, &dinput, accumulate);
+  backward(object_, nb, *object_in_, &dinput, accumulate);
   const View xp = out(motion_, motion_.layers.size() - 1, n);
   if (og.on()) {
     const HashEncodeParams gp = grid_params(og, n, 2, alpha());
@@ -482,11 +517,11 @@ void Inr::backward_frame(uint32_t n, bool accumulate) {
     be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, top_delta(motion_, n));
   }
   if (!cfg_.motion_grid.on()) {
-    backward(motion_, n, *motion_in_, nullptr, accumulate);
+    backward(motion_, nb, *motion_in_, nullptr, accumulate);
     return;
   }
   const View dmotion(*din_, 0, size_t(n) * motion_in_width_);
-  backward(motion_, n, *motion_in_, &dmotion, accumulate);
+  backward(motion_, nb, *motion_in_, &dmotion, accumulate);
   be_.hash_encode_backward(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), dmotion,
                            View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
 }
@@ -508,12 +543,13 @@ double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask) {
   const uint32_t n = uint32_t(C) * N_;
   double s = 0;
   std::vector<float> r(n);
+  const View img(*img_, 0, n), resid(*resid_, 0, n);
   for (int f : frames) {
     render_frame(f);
-    A_->apply(*img_, *resid_);
-    be_.axpby({n, -1.f, 1.f}, View(*meas_, size_t(f) * n, n), *resid_);
-    if (mask) be_.vmul({n}, View(*mask, size_t(f) * n, n), *resid_);
-    be_.download(*resid_, r.data());
+    A_->apply(img, resid);
+    be_.axpby({n, -1.f, 1.f}, View(*meas_, size_t(f) * n, n), resid);
+    if (mask) be_.vmul({n}, View(*mask, size_t(f) * n, n), resid);
+    be_.download(resid, r.data());
     for (float v : r) s += double(v) * v;
   }
   return s;
@@ -550,7 +586,7 @@ Video Inr::render() {
     Video out(shape_);
     for (int f = 0; f < shape_.frames; ++f) {
       render_frame(f);
-      be_.download(*img_, out.plane(f, 0));
+      be_.download(View(*img_, 0, size_t(shape_.channels) * N_), out.plane(f, 0));
     }
     return out;
   });
@@ -563,7 +599,7 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   auto pts = be_.alloc(xy.size());
   be_.upload(*pts, xy.data());
   return with_averaged([&] {
-    build_motion_input(frame, n, *pts, *motion_in_);
+    build_motion_input({frame}, n, *pts, *motion_in_);
     forward(motion_, n, *motion_in_);
     std::vector<float> d(xy.size());
     be_.download(out(motion_, motion_.layers.size() - 1, n), d.data());

@@ -9,12 +9,14 @@
 // frame i of F at t = 2 i / (F - 1) - 1 (0 for one frame). gamma is the sinusoidal encoding
 // of EncodeParams (src/ops/op_params.hpp).
 //
-// A step takes the next B frames of a shuffled order (a new order each epoch, seeded) and,
-// frame by frame (the loss is separable over frames): renders the frame, applies the forward
-// model, forms the gradient (2 / M) A^T (A img - y) of the mean squared error over the M
-// measurement values of the batch, back-propagates through the output activation, the Object
-// MLP, its encoding, the warp and the Motion MLP, and accumulates the weight gradients in
-// frame order; then one Adam update per MLP. Activations are kept for one frame only.
+// A step takes the next B frames of a shuffled order (a new order each epoch, seeded) and, all B
+// at once (B x N points through the MLPs, one batched FFT; InrConfig::batched_step): renders
+// them, applies the forward model, forms the gradient (2 / M) A^T (A img - y) of the mean
+// squared error over the M measurement values of the batch, back-propagates through the output
+// activation, the Object MLP, its encoding, the warp and the Motion MLP, and accumulates each
+// frame's weight-gradient sum in frame order (the same sums, so the same bits, as frame by
+// frame); then one Adam update per MLP (and one for the grids' tables). Activations are kept for
+// the B frames.
 #include <memory>
 #include <string>
 #include <vector>
@@ -69,6 +71,9 @@ struct InrConfig {
   GridConfig object_grid;                     // on: the Object MLP's input is this grid's features at x'
   GridConfig motion_grid;                     // on: the Motion MLP's input is this grid's features at (x, y, t)
   float lr_grid = 1e-2f;                      // Adam's learning rate for the grids' tables
+  bool batched_step = true;                   // a step's frames through the MLPs and the forward model
+                                              // together (B x N points, one batched FFT); false:
+                                              // frame by frame. Both give the same bits (tested)
   bool fused_mlp = true;                      // mlp_fused_forward / _backward where the widths allow
                                               // (<= kMlpFusedMaxWidth), else a kernel per layer;
                                               // both give the same bits
@@ -105,9 +110,9 @@ struct InrState {
 };
 
 // Bytes an Inr of this config holds for frames of `meas` (parameters and Adam state,
-// activations and their gradients for one frame, the measurements, the forward model's padded
+// activations and their gradients for a step's frames, the measurements, the forward model's padded
 // buffers): an upper bound, 5-9% above what the CPU backend's constructor allocated at three
-// sizes (paper 128x128: 300 against 286 MiB): checked before it runs.
+// sizes frame by frame (paper 128x128: 300 against 286 MiB): checked before it runs.
 size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
 
 class Inr {
@@ -178,10 +183,17 @@ class Inr {
   void forward(Net& net, uint32_t n, const View& in);
   // Weight gradients (accumulated when asked) and, when din is given, dL/d(input), from
   // dL/d(output) at top_delta(net, n).
-  void backward(Net& net, uint32_t n, const View& in, const View* din, bool accumulate);
-  void render_frame(int frame);                            // into img_, all activations kept
-  void backward_frame(uint32_t n, bool accumulate);
-  void build_motion_input(int frame, uint32_t n, const View& grid, const View& motion_in);
+  void backward(Net& net, uint32_t nb, const View& in, const View* din, bool accumulate);
+  // Renders frames (at most B_) into img_ (frame after frame), all activations kept.
+  void render_batch(const std::vector<int>& frames);
+  void render_frame(int frame) { render_batch({frame}); }
+  // From dL/d(Object MLP output) of nb rendered frames: the weight gradients (each frame's sum
+  // added in frame order; the first written unless accumulate) and the grids' accumulators.
+  void backward_batch(uint32_t nb, bool accumulate);
+  void weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate);
+  // The Motion MLP's input for per_frame points of each frame, at coords (nb x per_frame x 2).
+  void build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in);
+  DiffuserModel& model(size_t frames);  // the forward model for 1 or B_ frames
   float frame_time(int f) const;
   float alpha() const;  // the coarse-to-fine level of step k_
   std::vector<float> get(const Buffer& b) const;
@@ -191,6 +203,7 @@ class Inr {
   InrConfig cfg_;
   Shape shape_;
   uint32_t N_;  // pixels per frame
+  uint32_t B_;  // frames held at once (InrConfig::batched_step: a step's; else 1)
   Net motion_, object_;
   size_t n_params_ = 0, n_motion_params_ = 0;
   size_t grid_offset_ = 0, motion_grid_offset_ = 0, object_grid_offset_ = 0;
@@ -199,7 +212,7 @@ class Inr {
   View object_acc() const;                       // the object grid's part of grid_acc_
   void encode_object(uint32_t n, const View& xp); // x' to the Object MLP's input
   uint32_t motion_in_width_, object_in_width_;
-  std::unique_ptr<DiffuserModel> A_;
+  std::unique_ptr<DiffuserModel> A_, A_batch_;  // one frame; B_ frames
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
   double residual_energy(const std::vector<int>& frames, Buffer* mask);
   BufferPtr weights_;  // null: every value counts

@@ -253,6 +253,7 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
     std::string preset = "paper", device, precision = "fp32";
     std::vector<int> size{128, 128};
     int steps = 3, frames_per_step = 2;
+    bool frame_by_frame = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
@@ -262,12 +263,14 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
   cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
   cmd->add_option("--precision", o->precision, "fp32 (fp16 is not built yet)")->capture_default_str();
+  cmd->add_flag("--frame-by-frame", o->frame_by_frame, "Each frame of a step on its own (the unbatched step, for comparison)");
   cmd->callback([o, &exit_code] {
     if (o->precision != "fp32")
       bad_input("--precision " + o->precision + ": only fp32 is built (fp16 storage is planned: issue 12)");
     InrConfig cfg = inr_preset(o->preset);
     cfg.frames_per_step = o->frames_per_step;
     cfg.iterations = o->steps + 1;
+    cfg.batched_step = !o->frame_by_frame;
     const int H = o->size[0], W = o->size[1], F = std::max(4, o->frames_per_step);
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
@@ -297,7 +300,7 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
     size.push(H).push(W);
     j.set("preset", o->preset).set("backend", be.kind_name()).set("device", be.device_name()).set("size", size);
     j.set("frames_per_step", o->frames_per_step).set("seconds_per_step", s).set("flops_per_step", flops);
-    j.set("dispatches_per_step", double(calls) / o->steps).set("precision", o->precision);
+    j.set("dispatches_per_step", double(calls) / o->steps).set("precision", o->precision).set("batched", !o->frame_by_frame);
     if (o->json) {
       std::printf("%s\n", j.dump().c_str());
     } else {
