@@ -4,10 +4,15 @@
 // src/backend/op_params.hpp), the sum in ascending i. Mirrors cpu_ref::mlp_forward
 // (src/cpu_ref/mlp.cpp). Parity: exact (precise: every product and sum rounded on its own).
 // Bindings: 0 in (n rows of in_stride), 1 weights (W out x in, then b), 2 out (n rows of
-// out_stride). Grid: x < out_dim, y < n; local size 64 x 4 (the 64 outputs of a row of a
-// workgroup read the same input values).
+// out_stride).
+// Tiled for a GPU: a workgroup of 16 x 16 invocations owns 64 points x 64 outputs, each
+// invocation 4 points (ty + 16 a) x 4 consecutive outputs (4 tx + b) in registers. Slices of 16
+// inputs of the points' rows and of the weights go through shared memory (loads coalesced along
+// the rows), and the weights are read back as vec4. Every sum still runs over ascending i, one
+// product and one sum at a time, only over the real inputs (no padding terms), so the bits are
+// those of one invocation per output. Grid: x = ceil(out_dim / 64), y = ceil(n / 64) workgroups.
 #include "common/stinr.glsl"
-layout(local_size_x = 64, local_size_y = 4) in;
+layout(local_size_x = 16, local_size_y = 16) in;
 layout(std430, binding = 0) readonly buffer In { float inp[]; };
 layout(std430, binding = 1) readonly buffer Wt { float w[]; };
 layout(std430, binding = 2) writeonly buffer Out { float outp[]; };
@@ -15,15 +20,51 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint relu;
 } pc;
 
+const uint TP = 64u, TJ = 64u, TK = 16u;
+shared float xs[TP][TK + 1u];  // the points' inputs k0.. (padded row: no bank conflicts)
+shared vec4 ws[TK][TJ / 4u];   // the weights W[j][k0 + k], 4 outputs a vec4
+
 void main() {
-  const uint j = gl_GlobalInvocationID.x, n = gl_GlobalInvocationID.y;
-  if (j >= pc.out_dim || n >= pc.n) return;
-  const uint row = pc.base0 + n * pc.in_stride, wr = pc.base1 + j * pc.in_dim;
-  precise float acc = w[pc.base1 + pc.out_dim * pc.in_dim + j];
-  for (uint i = 0u; i < pc.in_dim; ++i) {
-    precise float t = w[wr + i] * inp[row + i];
-    acc = acc + t;
+  const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y, t = ty * 16u + tx;
+  const uint p0 = gl_WorkGroupID.y * TP, j0 = gl_WorkGroupID.x * TJ;
+  precise float acc[4][4];
+  for (uint b = 0u; b < 4u; ++b) {
+    const uint j = min(j0 + 4u * tx + b, pc.out_dim - 1u);
+    for (uint a = 0u; a < 4u; ++a) acc[a][b] = w[pc.base1 + pc.out_dim * pc.in_dim + j];
   }
-  if (pc.relu != 0u && !(acc > 0.0)) acc = 0.0;
-  outp[pc.base2 + n * pc.out_stride + j] = acc;
+  for (uint k0 = 0u; k0 < pc.in_dim; k0 += TK) {
+    const uint kn = min(TK, pc.in_dim - k0);
+    // 256 invocations load 64 x 16 inputs and 16 x 64 weights, 4 values each.
+    for (uint r = 0u; r < 4u; ++r) {
+      const uint e = r * 256u + t, q = e / TK, k = e % TK;
+      const uint pt = min(p0 + q, pc.n - 1u), kk = min(k0 + k, pc.in_dim - 1u);
+      xs[q][k] = inp[pc.base0 + pt * pc.in_stride + kk];
+      const uint jl = e / TK, kw = e % TK;  // weights: 64 outputs x 16 inputs, input fastest
+      const uint j = min(j0 + jl, pc.out_dim - 1u);
+      ws[kw][jl / 4u][jl % 4u] = w[pc.base1 + j * pc.in_dim + min(k0 + kw, pc.in_dim - 1u)];
+    }
+    barrier();
+    for (uint k = 0u; k < kn; ++k) {
+      const vec4 wv = ws[k][tx];
+      for (uint a = 0u; a < 4u; ++a) {
+        const float x = xs[ty + 16u * a][k];
+        for (uint b = 0u; b < 4u; ++b) {
+          precise float prod = wv[b] * x;
+          acc[a][b] = acc[a][b] + prod;
+        }
+      }
+    }
+    barrier();
+  }
+  for (uint a = 0u; a < 4u; ++a) {
+    const uint pt = p0 + ty + 16u * a;
+    if (pt >= pc.n) continue;
+    for (uint b = 0u; b < 4u; ++b) {
+      const uint j = j0 + 4u * tx + b;
+      if (j >= pc.out_dim) continue;
+      float v = acc[a][b];
+      if (pc.relu != 0u && !(v > 0.0)) v = 0.0;
+      outp[pc.base2 + pt * pc.out_stride + j] = v;
+    }
+  }
 }

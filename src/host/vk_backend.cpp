@@ -401,11 +401,14 @@ void VulkanBackend::do_fgp_dual(const FgpDualParams& p, const View& dual_in, con
   dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
 }
 void VulkanBackend::do_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
-  dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, p.out_dim, p.n, 1);
+  // Tiles of 64 points x 64 outputs (the grid is given in invocations of the 64 x 4 layout).
+  const uint64_t gx = (uint64_t(p.out_dim) + 63) / 64, gy = (uint64_t(p.n) + 63) / 64;
+  dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
 void VulkanBackend::do_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
                                       const View& din) {
-  dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, p.in_dim, p.n, 1);
+  const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.n) + 63) / 64;  // tiles of 64 x 64
+  dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
 // The fused MLP ops: one invocation per point.
 void VulkanBackend::do_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
