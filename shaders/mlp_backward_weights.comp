@@ -2,50 +2,69 @@
 #extension GL_GOOGLE_include_directive : require
 // mlp_backward_weights: dW[j][i] = sum_n dout[n][j] in[n][i], db[j] = sum_n dout[n][j], n
 // ascending, added once to the old gradient when accumulate != 0 (MlpGradParams in
-// src/backend/op_params.hpp). A deterministic reduction: each invocation owns input i (i ==
-// in_dim: the bias, whose input is 1 and x * 1 = x exactly) for a block of 16 outputs j and sums
-// the whole batch in order, so no float atomics and no partial sums whose order could vary. The
-// block is the workgroup's, so the dout loads have addresses the same for every invocation (one
-// load for a SIMD group on lavapipe, a broadcast on a GPU) and each in[n][i] is loaded once for
-// 16 products. Mirrors cpu_ref::mlp_backward_weights (src/cpu_ref/mlp.cpp). Parity: exact
-// (precise).
-// Bindings: 0 dout, 1 in, 2 grad (W then b). Grid: workgroups of 256 invocations, (x: inputs
-// 256 at a time, y: blocks of 16 outputs).
+// src/backend/op_params.hpp). A deterministic reduction: each weight's whole sum belongs to one
+// invocation, so no float atomics and no partial sums whose order could vary. Mirrors
+// cpu_ref::mlp_backward_weights (src/cpu_ref/mlp.cpp). Parity: exact (precise).
+// Bindings: 0 dout, 1 in, 2 grad (W then b).
+// Tiled: a workgroup of 16 x 16 owns 64 outputs j x 64 inputs i (column in_dim is the bias,
+// whose input is 1 and d x 1 = d exactly), each invocation 4 outputs (ty + 16 a) x 4
+// consecutive inputs (4 tx + b); slices of 16 points of dout and of the inputs go through
+// shared memory, the inputs read back as vec4. Grid: x = ceil((in_dim + 1) / 64), y =
+// ceil(out_dim / 64) workgroups.
 #include "common/stinr.glsl"
-layout(local_size_x = 64, local_size_y = 4) in;
+layout(local_size_x = 16, local_size_y = 16) in;
 layout(std430, binding = 0) readonly buffer D { float dout[]; };
-layout(std430, binding = 1) readonly buffer A { float a[]; };
+layout(std430, binding = 1) readonly buffer A { float act[]; };
 layout(std430, binding = 2) buffer G { float grad[]; };
 layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint accumulate;
 } pc;
 
-const uint C = 16u;  // outputs per invocation
+const uint TJ = 64u, TI = 64u, TN = 16u;
+shared float ds[TN][TJ + 1u];  // dout[n0 + k][j0 + jl]
+shared vec4 xs[TN][TI / 4u];   // in[n0 + k][i0 + il] (1 in the bias column), 4 inputs a vec4
 
 void main() {
-  const uint i = gl_WorkGroupID.x * 256u + gl_LocalInvocationIndex;
-  const uint j0 = gl_WorkGroupID.y * C;
-  if (i > pc.in_dim) return;
-  precise float acc[C];
-  for (uint c = 0u; c < C; ++c) acc[c] = 0.0;
-  for (uint n = 0u; n < pc.n; ++n) {
-    const float x = i < pc.in_dim ? a[pc.base1 + n * pc.in_stride + i] : 1.0;
-    const uint drow = pc.base0 + n * pc.out_stride;
-    for (uint c = 0u; c < C; ++c) {
-      const uint j = min(j0 + c, pc.out_dim - 1u);  // past the end: a valid, unused value
-      precise float t = dout[drow + j] * x;
-      acc[c] = acc[c] + t;
+  const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y, t = ty * 16u + tx;
+  const uint i0 = gl_WorkGroupID.x * TI, j0 = gl_WorkGroupID.y * TJ;
+  precise float acc[4][4];
+  for (uint a = 0u; a < 4u; ++a)
+    for (uint b = 0u; b < 4u; ++b) acc[a][b] = 0.0;
+  for (uint n0 = 0u; n0 < pc.n; n0 += TN) {
+    const uint kn = min(TN, pc.n - n0);
+    for (uint r = 0u; r < 4u; ++r) {
+      const uint e = r * 256u + t, k = e / 64u, l = e % 64u;  // 16 points x 64 columns, columns fastest
+      const uint pt = min(n0 + k, pc.n - 1u);
+      ds[k][l] = dout[pc.base0 + pt * pc.out_stride + min(j0 + l, pc.out_dim - 1u)];
+      const uint i = i0 + l;
+      xs[k][l / 4u][l % 4u] = i < pc.in_dim ? act[pc.base1 + pt * pc.in_stride + i] : 1.0;
     }
+    barrier();
+    for (uint k = 0u; k < kn; ++k) {
+      const vec4 xv = xs[k][tx];
+      for (uint a = 0u; a < 4u; ++a) {
+        const float d = ds[k][ty + 16u * a];
+        for (uint b = 0u; b < 4u; ++b) {
+          precise float prod = d * xv[b];
+          acc[a][b] = acc[a][b] + prod;
+        }
+      }
+    }
+    barrier();
   }
-  for (uint c = 0u; c < C; ++c) {
-    const uint j = j0 + c;
-    if (j >= pc.out_dim) break;
-    const uint g = pc.base2 + (i < pc.in_dim ? j * pc.in_dim + i : pc.out_dim * pc.in_dim + j);
-    if (pc.accumulate != 0u) {
-      precise float s = grad[g] + acc[c];
-      grad[g] = s;
-    } else {
-      grad[g] = acc[c];
+  for (uint a = 0u; a < 4u; ++a) {
+    const uint j = j0 + ty + 16u * a;
+    if (j >= pc.out_dim) continue;
+    for (uint b = 0u; b < 4u; ++b) {
+      const uint i = i0 + 4u * tx + b;
+      if (i > pc.in_dim) continue;
+      const uint g = pc.base2 + (i < pc.in_dim ? j * pc.in_dim + i : pc.out_dim * pc.in_dim + j);
+      if (pc.accumulate != 0u) {
+        precise float s = grad[g] + acc[a][b];
+        grad[g] = s;
+      } else {
+        grad[g] = acc[a][b];
+      }
     }
   }
 }

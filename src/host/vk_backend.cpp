@@ -419,9 +419,9 @@ void VulkanBackend::do_mlp_fused_backward(const MlpFusedParams& p, const View& w
   dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n);
 }
 void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
-  // Workgroups of 64 x 4: x covers in_dim + 1 inputs 256 at a time, y blocks of 16 outputs
-  // (the grid is given in invocations of the 64 x 4 layout).
-  const uint64_t gx = (uint64_t(p.in_dim) + 1 + 255) / 256, gy = (uint64_t(p.out_dim) + 15) / 16;
+  // Tiles of 64 inputs (and the bias column) x 64 outputs (the grid is given in invocations of
+  // the 64 x 4 layout).
+  const uint64_t gx = (uint64_t(p.in_dim) + 1 + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
   dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
 void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
