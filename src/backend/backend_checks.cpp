@@ -120,6 +120,18 @@ void check_mlp_backward_weights(const MlpGradParams& p, const View& dout, const 
   need(grad, size_t(p.out_dim) * (p.in_dim + 1), "mlp_backward_weights grad");
 }
 
+void check_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts, const View& in,
+                                      const View& grad) {
+  fused_fits(p.net, "mlp_fused_backward_weights");
+  if (p.frames < 1 || p.net.n % p.frames != 0)
+    bad_input("mlp_fused_backward_weights: " + std::to_string(p.net.n) + " points are not " + std::to_string(p.frames) +
+              " frames of equal size");
+  need(deltas, p.net.acts(), "mlp_fused_backward_weights deltas");
+  need(acts, p.net.act_offset(p.net.depth), "mlp_fused_backward_weights acts");
+  need(in, size_t(p.net.n) * p.net.in_dim, "mlp_fused_backward_weights in");
+  need(grad, p.net.weights(), "mlp_fused_backward_weights grad");
+}
+
 void check_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   need(z, size_t(p.n) * p.channels, "inr_output z");
   need(img, size_t(p.n) * p.channels, "inr_output img");

@@ -98,6 +98,11 @@ class CpuBackend final : public Backend {
   void do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) override {
     timed("mlp_backward_weights", [&] { cpu_ref::mlp_backward_weights(p, ptr(dout), ptr(in), ptr(grad)); });
   }
+  void do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts, const View& in,
+                                     const View& grad) override {
+    timed("mlp_fused_backward_weights",
+          [&] { cpu_ref::mlp_fused_backward_weights(p, ptr(deltas), ptr(acts), ptr(in), ptr(grad)); });
+  }
   void do_inr_output(const InrOutputParams& p, const View& z, const View& img) override {
     timed("inr_output", [&] { cpu_ref::inr_output(p, ptr(z), ptr(img)); });
   }

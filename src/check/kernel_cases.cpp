@@ -289,6 +289,20 @@ std::vector<KernelCase> kernel_cases() {
                       {size_t(n) * in, Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_backward(p, b[0], b[1], b[2], b[3]); }});
   }
+  // Every layer's weight gradient in one op: one frame, two and three frames (the batched step),
+  // with and without accumulating onto an earlier gradient, the widest layers allowed.
+  for (auto [n, in, width, depth, out, frames, acc] :
+       {std::array<uint32_t, 7>{1, 1, 1, 1, 1, 1, 0}, {300, 14, 256, 8, 1, 1, 1}, {1002, 14, 64, 4, 3, 2, 0},
+        {519, 11, 64, 2, 2, 3, 1}, {40, 256, 256, 1, 256, 2, 0}}) {
+    const MlpFusedGradParams p{{n, in, width, depth, out}, frames, acc};
+    const std::string v = std::to_string(frames) + " frame(s) x " + std::to_string(n / frames) + " x " + std::to_string(in) +
+                          " -> " + std::to_string(depth) + " x " + std::to_string(width) + " -> " + std::to_string(out) +
+                          (acc ? " accumulate" : "");
+    cases.push_back({"mlp_fused_backward_weights", v, Parity::Exact, 0, "",
+                     {{p.net.acts(), Role::In, {}}, {p.net.act_offset(depth), Role::In, {}}, {size_t(n) * in, Role::In, {}},
+                      {p.net.weights(), acc ? Role::InOut : Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_backward_weights(p, b[0], b[1], b[2], b[3]); }});
+  }
   // The output activation, z from -8 to 8 (saturation on both sides) at 1 and 3 channels.
   for (auto [n, ch, kind] : {std::array<uint32_t, 3>{1, 1, 0}, {4099, 1, 0}, {1000, 3, 0}, {4099, 1, 1}, {1000, 3, 2}}) {
     const InrOutputParams p{n, ch, 1.7f, kind};

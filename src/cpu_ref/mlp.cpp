@@ -197,3 +197,21 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
 }
 
 }  // namespace stinr::cpu_ref
+
+namespace stinr::cpu_ref {
+
+void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in,
+                                float* grad) {
+  // One mlp_backward_weights per layer and frame, in frame order: the same sums by construction.
+  const MlpFusedParams& net = p.net;
+  const size_t n = p.frame_points();
+  for (uint32_t l = 0; l <= net.depth; ++l) {
+    const uint32_t I = net.layer_in(l), J = net.layer_out(l);
+    const float* a = l == 0 ? in : acts + net.act_offset(l - 1);
+    for (uint32_t f = 0; f < p.frames; ++f)
+      mlp_backward_weights({uint32_t(n), I, J, I, J, p.accumulate || f > 0 ? 1u : 0u}, deltas + net.act_offset(l) + f * n * J,
+                           a + f * n * I, grad + net.weight_offset(l));
+  }
+}
+
+}  // namespace stinr::cpu_ref

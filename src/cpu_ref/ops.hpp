@@ -24,6 +24,7 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
 void mlp_fused_forward(const MlpFusedParams& p, const float* in, const float* weights, float* acts);
 void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const float* acts, float* deltas, float* din);
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad);
+void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in, float* grad);
 void inr_output(const InrOutputParams& p, const float* z, float* img);
 void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);
 void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);

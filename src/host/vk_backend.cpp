@@ -424,6 +424,15 @@ void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& 
   const uint64_t gx = (uint64_t(p.in_dim) + 1 + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
   dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
+void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts,
+                                                  const View& in, const View& grad) {
+  // Tiles of 64 inputs x 64 outputs of the widest layer, z: the layer (tiles past a narrower
+  // layer's edge return at once).
+  const uint32_t wide_in = std::max(p.net.in_dim, p.net.width), wide_out = std::max(p.net.width, p.net.out_dim);
+  const uint64_t gx = (uint64_t(wide_in) + 1 + 63) / 64, gy = (uint64_t(wide_out) + 63) / 64;
+  dispatch("mlp_fused_backward_weights", {deltas, acts, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY),
+           p.net.depth + 1);
+}
 void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
 }

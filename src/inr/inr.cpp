@@ -321,11 +321,10 @@ void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool 
     const MlpFusedParams p = net.shape(n);
     be_.mlp_fused_backward(p, View(*params_, net.layers.front().offset, p.weights()), View(*net.acts, 0, p.acts()),
                            View(*net.deltas, 0, p.acts()), din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
-    for (size_t l = 0; l < net.layers.size(); ++l) {
-      const Layer& L = net.layers[l];
-      weight_gradients(L, View(*net.deltas, p.act_offset(uint32_t(l)), size_t(n) * L.out), l > 0 ? out(net, l - 1, n) : in, nb,
-                       accumulate);
-    }
+    // Every layer's weight gradient, each frame's sum in frame order, in one op.
+    be_.mlp_fused_backward_weights({p, nb, accumulate ? 1u : 0u}, View(*net.deltas, 0, p.acts()),
+                                   View(*net.acts, 0, p.act_offset(p.depth)), in.sub(0, size_t(n) * p.in_dim),
+                                   View(*grads_, net.layers.front().offset, p.weights()));
     return;
   }
   View delta = top_delta(net, n);

@@ -245,6 +245,18 @@ struct MlpFusedParams {
            width <= kMlpFusedMaxWidth && out_dim <= kMlpFusedMaxWidth;
   }
 };
+// mlp_fused_backward_weights: every layer's weight gradient of a fused MLP in one op, for
+// `frames` frames of n points each (the fused layout over frames x n points): layer l's input
+// is `in` (l = 0) or acts' region l - 1, its output gradient deltas' region l. Each frame's sum is
+// mlp_backward_weights' over that frame's n points, in frame order, into grad (every layer's W
+// then b, as the weights): the first frame's written (or added when accumulate != 0), the
+// others added: the bits of one mlp_backward_weights per layer and frame.
+struct MlpFusedGradParams {
+  MlpFusedParams net;  // net.n: points of all frames (frames x n)
+  uint32_t frames, accumulate;
+  uint32_t frame_points() const { return frames ? net.n / frames : 0; }
+};
+
 // The INR's output activation, which maps the Object MLP's z (n points x channels,
 // point-major) to planar images (channels x n): img[c][k] = scale * s(z[k][c]), with s by kind:
 //   0 sigmoid-shaped: s(z) = 1/2 + 1/2 z / sqrt(1 + z^2), onto (0, 1);
@@ -268,6 +280,7 @@ struct AdamParams {
 
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");
+static_assert(sizeof(MlpFusedGradParams) == 28, "push-constant layouts are mirrored in shaders/");
 static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(MlpFusedParams) == 20 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 

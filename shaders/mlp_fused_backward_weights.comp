@@ -1,0 +1,83 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// mlp_fused_backward_weights: every layer's weight gradient of a fused MLP in one dispatch, for
+// `frames` frames of n points (MlpFusedGradParams in src/ops/op_params.hpp): workgroup z is the
+// layer; within it the tiles of mlp_backward_weights.comp (64 outputs x 64 inputs, slices of 16
+// points in shared memory), one sum per frame over its points in ascending order, the first
+// frame's written (or added when accumulate != 0), the next ones added: the bits of one
+// mlp_backward_weights per layer and frame. Mirrors cpu_ref::mlp_fused_backward_weights
+// (src/cpu_ref/mlp.cpp). Parity: exact (precise).
+// Bindings: 0 deltas (the fused layout), 1 acts (the fused layout), 2 in (points x in_dim),
+// 3 grad (every layer's W then b). Grid: x, y tiles of the widest layer, z = depth + 1.
+#include "common/stinr.glsl"
+layout(local_size_x = 16, local_size_y = 16) in;
+layout(std430, binding = 0) readonly buffer D { float deltas[]; };
+layout(std430, binding = 1) readonly buffer Acts { float acts[]; };
+layout(std430, binding = 2) readonly buffer In { float inp[]; };
+layout(std430, binding = 3) buffer G { float grad[]; };
+layout(push_constant) uniform PC {
+  STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint frames; uint accumulate;
+} pc;
+
+const uint TJ = 64u, TI = 64u, TN = 16u;
+shared float ds[TN][TJ + 1u];
+shared vec4 xs[TN][TI / 4u];
+
+// Layer l's input value at (point, column): the MLP's input, or the layer below's output.
+float layer_in(uint l, uint pt, uint i, uint I) {
+  return l == 0u ? inp[pc.base2 + pt * I + i] : acts[pc.base1 + (l - 1u) * pc.n * pc.width + pt * I + i];
+}
+
+void main() {
+  const uint l = gl_WorkGroupID.z;
+  const uint I = l == 0u ? pc.in_dim : pc.width, J = l == pc.depth ? pc.out_dim : pc.width;
+  const uint i0 = gl_WorkGroupID.x * TI, j0 = gl_WorkGroupID.y * TJ;
+  if (i0 > I || j0 >= J) return;  // past this layer's edge: the whole workgroup
+  uint woff = 0u;  // the layer's W in grad: the layers below's W and b
+  for (uint k = 0u; k < l; ++k) woff += (k == pc.depth ? pc.out_dim : pc.width) * ((k == 0u ? pc.in_dim : pc.width) + 1u);
+  const uint doff = pc.base0 + l * pc.n * pc.width, np = pc.n / pc.frames;
+  const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y, t = ty * 16u + tx;
+  for (uint f = 0u; f < pc.frames; ++f) {
+    precise float acc[4][4];
+    for (uint a = 0u; a < 4u; ++a)
+      for (uint b = 0u; b < 4u; ++b) acc[a][b] = 0.0;
+    const uint first = f * np;
+    for (uint n0 = 0u; n0 < np; n0 += TN) {
+      const uint kn = min(TN, np - n0);
+      for (uint r = 0u; r < 4u; ++r) {
+        const uint e = r * 256u + t, k = e / 64u, c = e % 64u;
+        const uint pt = first + min(n0 + k, np - 1u);
+        ds[k][c] = deltas[doff + pt * J + min(j0 + c, J - 1u)];
+        const uint i = i0 + c;
+        xs[k][c / 4u][c % 4u] = i < I ? layer_in(l, pt, i, I) : 1.0;
+      }
+      barrier();
+      for (uint k = 0u; k < kn; ++k) {
+        const vec4 xv = xs[k][tx];
+        for (uint a = 0u; a < 4u; ++a) {
+          const float d = ds[k][ty + 16u * a];
+          for (uint b = 0u; b < 4u; ++b) {
+            precise float prod = d * xv[b];
+            acc[a][b] = acc[a][b] + prod;
+          }
+        }
+      }
+      barrier();
+    }
+    for (uint a = 0u; a < 4u; ++a) {
+      const uint j = j0 + ty + 16u * a;
+      if (j >= J) continue;
+      for (uint b = 0u; b < 4u; ++b) {
+        const uint i = i0 + 4u * tx + b;
+        if (i > I) continue;
+        const uint g = pc.base3 + woff + (i < I ? j * I + i : J * I + j);
+        if (pc.accumulate != 0u || f > 0u) {
+          precise float s = grad[g] + acc[a][b];
+          grad[g] = s;
+        } else {
+          grad[g] = acc[a][b];
+        }
+      }
+    }
+  }
+}
