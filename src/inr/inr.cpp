@@ -27,6 +27,7 @@ InrConfig inr_preset(const std::string& name) {
   if (name == "fast") {
     c.motion_width = 32, c.object_width = 64, c.object_depth = 2;
     c.object_grid = grid_to(16);
+    c.iterations = 2000;  // at most: the fast preset stops on its held-out loss (pipeline/inr_run)
     return c;
   }
   bad_setting("preset", "'" + name + "'", "expected auto (the plan's), fast, paper, medium, small or tiny");

@@ -81,7 +81,8 @@ struct InrConfig {
 
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
 // (2 x 32, 4 x 64), "tiny" (2 x 16, 2 x 32, for tests) and "fast" (a hash grid of finest level
-// 16 cells, whose finest level the plan sets, into an Object MLP of 2 x 64; Motion 2 x 32).
+// 16 cells, whose finest level the plan sets, into an Object MLP of 2 x 64; Motion 2 x 32; up to
+// 2000 steps, which its driver stops on a held-out loss).
 // Throws BadInput for another name.
 InrConfig inr_preset(const std::string& name);
 

@@ -117,8 +117,11 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
   const std::optional<InrConfig> base = plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt;
   run.config = inr_config(o, base, meas.shape.frames);
   run.window = o.window.value_or(plan ? plan->window : 0);
+  // The fast preset fits with validation: the held-out loss keeps its best parameters and stops
+  // it (measured: docs/inr.md, "The fast preset"); other presets without, unless asked.
+  const bool fast = run.preset == "fast";
   run.patience = o.patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
-  run.holdout = o.holdout.value_or(plan ? plan->holdout : 0);
+  run.holdout = o.holdout.value_or(plan ? plan->holdout : fast ? kHoldout : 0);
   run.warm_start_steps = o.warm_start.value_or(plan ? plan->warm_start_steps : 0);
   run.weights = weights;
   if (run.warm_start_steps > 0)

@@ -56,7 +56,8 @@ struct InrRun {
 // The run from its options. Under the `auto` preset (plan given), the plan's model, window,
 // validation and warm start (FISTA-TV frame by frame at the plan's weight) unless an option
 // says otherwise; with a named preset, validation and warm start are off unless given (the
-// warm start then uses FISTA-TV's default weight). psf, meas and weights as for run_inr.
+// warm start then uses FISTA-TV's default weight), except the fast preset's validation (kHoldout
+// of the values held out, on by default). psf, meas and weights as for run_inr.
 InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
                const Video& weights);
 
