@@ -105,7 +105,10 @@ InrOptions with_noise_grid(InrOptions o, const Plan& p, int frames, std::string*
   if (why)
     *why = "fast preset: a hash grid of finest level " + std::to_string(*o.object_grid) + " cells a side (" +
            std::to_string(kGridCellsPerCycle) + " per cycle of the " + std::to_string(p.enc_max_freq) +
-           " cycles the plan resolves at " + num(p.noise.photons * frames, 3) + " photons per object)";
+           " cycles the plan resolves at " + num(p.noise.photons * frames, 3) + " photons per object)" +
+           (p.solver != "inr" ? "; the plan itself would use " + p.solver + " here (--preset auto), which measured better "
+                                "than the INR for such data (docs/inr.md)"
+                              : "");
   return o;
 }
 
