@@ -89,7 +89,8 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
                         + N * std::max(object_in, std::max(mw, ow))  // dL/d(input)
                         + size_t(s.frames) * C * frame           // the measurements
                         + 16 * (frame + (B > 1 ? N : 0)) * C     // the forward models (2x padding, spectra)
-                        + 2 * grid_floats(cfg) + 3 * N;          // the grids' accumulator, (x, y, t)
+                        + 2 * grid_floats(cfg)                   // the grids' accumulator
+                        + (cfg.motion && cfg.motion_grid.on() ? 3 * N : 0);  // (x, y, t) rows
   return floats * sizeof(float);
 }
 

@@ -154,12 +154,27 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
   {  // The memory budget, before anything is allocated: the INR's buffers on the backend's memory.
     Shape w = s;
     w.frames = window;
-    const double need = double(inr_memory_bytes(w, cfg)), have = double(be.memory_bytes());
+    double need = double(inr_memory_bytes(w, cfg));
+    const double have = double(be.memory_bytes());
+    if (have > 0 && need > 0.9 * have && cfg.batched_step) {
+      // A step's frames together hold their activations together: frame by frame needs less.
+      InrConfig one = cfg;
+      one.batched_step = false;
+      const double less = double(inr_memory_bytes(w, one));
+      if (less < need) {
+        if (less <= 0.9 * have)
+          obs.note("the INR runs each step frame by frame: the batched step needs about " + num(need / (1 << 20), 4) +
+                   " MiB of the " + num(have / (1 << 20), 4) + " MiB available (same results, slower on a GPU)");
+        cfg.batched_step = false;
+        need = less;
+      }
+    }
     if (have > 0 && need > 0.9 * have) {
       auto mib = [](double b) { return num(b / (1 << 20), 4) + " MiB"; };
       std::string fits;  // what would fit: a smaller preset, more downsampling
       for (const char* p : {"medium", "small", "tiny"}) {
         InrConfig c = inr_preset(p);
+        c.batched_step = false;  // the least it needs
         c.enc_levels = cfg.enc_levels, c.t_levels = cfg.t_levels, c.motion_xy_levels = cfg.motion_xy_levels, c.ema = cfg.ema;
         const double b = double(inr_memory_bytes(w, c));
         if (b <= 0.9 * have && b < need) {

@@ -128,6 +128,14 @@ $S simulate --scene hydra --frames 2 --size 128 128 --photons 200 --seed 3 --out
  expect 0 "" $S reconstruct --psf msim/psf.png --meas msim/meas --method inr --preset medium --iters 1 --device cpu --out mem
  echo "$pass $fail" >"$T/subshell")
 read -r pass fail <"$T/subshell"
+rm -rf mem
+# Where the batched step (2 frames' activations) does not fit but frame by frame does, it runs
+# frame by frame and says so.
+(ulimit -v 600000
+ expect 0 "the INR runs each step frame by frame: the batched step needs about" $S reconstruct --psf msim/psf.png \
+   --meas msim/meas --method inr --preset paper --iters 1 --device cpu --out mem
+ echo "$pass $fail" >"$T/subshell")
+read -r pass fail <"$T/subshell"
 
 # 7. Checkpoint and resume, bit-identical, on each backend given in STINR_ROBUST_BACKENDS.
 for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
