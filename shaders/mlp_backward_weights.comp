@@ -6,10 +6,10 @@
 // invocation, so no float atomics and no partial sums whose order could vary. Mirrors
 // cpu_ref::mlp_backward_weights (src/cpu_ref/mlp.cpp). Parity: exact (precise).
 // Bindings: 0 dout, 1 in, 2 grad (W then b).
-// Tiled: a workgroup of 16 x 16 owns 64 outputs j x 64 inputs i (column in_dim is the bias,
-// whose input is 1 and d x 1 = d exactly), each invocation 4 outputs (ty + 16 a) x 4
-// consecutive inputs (4 tx + b); slices of 16 points of dout and of the inputs go through
-// shared memory, the inputs read back as vec4. Grid: x = ceil((in_dim + 1) / 64), y =
+// Tiled: a workgroup of 16 x 16 owns 64 outputs j x 64 inputs i, each invocation 4 outputs
+// (ty + 16 a) x 4 consecutive inputs (4 tx + b); the first tile's tx = 0 invocations also sum
+// the bias's gradient (its input is 1 and d x 1 = d exactly: the same sums); slices of 16 points of dout and of the inputs go through
+// shared memory, the inputs read back as vec4. Grid: x = ceil(in_dim / 64), y =
 // ceil(out_dim / 64) workgroups.
 #include "common/stinr.glsl"
 layout(local_size_x = 16, local_size_y = 16) in;
@@ -27,9 +27,11 @@ shared vec4 xs[TN][TI / 4u];   // in[n0 + k][i0 + il] (1 in the bias column), 4 
 void main() {
   const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y, t = ty * 16u + tx;
   const uint i0 = gl_WorkGroupID.x * TI, j0 = gl_WorkGroupID.y * TJ;
+  const bool first_tile = i0 == 0u && tx == 0u;  // also sums the bias's gradient
   precise float acc[4][4];
   for (uint a = 0u; a < 4u; ++a)
     for (uint b = 0u; b < 4u; ++b) acc[a][b] = 0.0;
+  precise float bias[4] = float[4](0.0, 0.0, 0.0, 0.0);  // first_tile: db
   for (uint n0 = 0u; n0 < pc.n; n0 += TN) {
     const uint kn = min(TN, pc.n - n0);
     for (uint r = 0u; r < 4u; ++r) {
@@ -37,7 +39,7 @@ void main() {
       const uint pt = min(n0 + k, pc.n - 1u);
       ds[k][l] = dout[pc.base0 + pt * pc.out_stride + min(j0 + l, pc.out_dim - 1u)];
       const uint i = i0 + l;
-      xs[k][l / 4u][l % 4u] = i < pc.in_dim ? act[pc.base1 + pt * pc.in_stride + i] : 1.0;
+      xs[k][l / 4u][l % 4u] = act[pc.base1 + pt * pc.in_stride + min(i, pc.in_dim - 1u)];
     }
     barrier();
     for (uint k = 0u; k < kn; ++k) {
@@ -48,6 +50,7 @@ void main() {
           precise float prod = d * xv[b];
           acc[a][b] = acc[a][b] + prod;
         }
+        if (first_tile) bias[a] = bias[a] + d;  // d x 1 = d exactly
       }
     }
     barrier();
@@ -57,13 +60,22 @@ void main() {
     if (j >= pc.out_dim) continue;
     for (uint b = 0u; b < 4u; ++b) {
       const uint i = i0 + 4u * tx + b;
-      if (i > pc.in_dim) continue;
-      const uint g = pc.base2 + (i < pc.in_dim ? j * pc.in_dim + i : pc.out_dim * pc.in_dim + j);
+      if (i >= pc.in_dim) continue;
+      const uint g = pc.base2 + j * pc.in_dim + i;
       if (pc.accumulate != 0u) {
         precise float s = grad[g] + acc[a][b];
         grad[g] = s;
       } else {
         grad[g] = acc[a][b];
+      }
+    }
+    if (first_tile) {
+      const uint g = pc.base2 + pc.out_dim * pc.in_dim + j;
+      if (pc.accumulate != 0u) {
+        precise float s = grad[g] + bias[a];
+        grad[g] = s;
+      } else {
+        grad[g] = bias[a];
       }
     }
   }

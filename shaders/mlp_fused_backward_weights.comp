@@ -32,15 +32,17 @@ void main() {
   const uint l = gl_WorkGroupID.z;
   const uint I = l == 0u ? pc.in_dim : pc.width, J = l == pc.depth ? pc.out_dim : pc.width;
   const uint i0 = gl_WorkGroupID.x * TI, j0 = gl_WorkGroupID.y * TJ;
-  if (i0 > I || j0 >= J) return;  // past this layer's edge: the whole workgroup
+  if (i0 >= I || j0 >= J) return;  // past this layer's edge: the whole workgroup
   uint woff = 0u;  // the layer's W in grad: the layers below's W and b
   for (uint k = 0u; k < l; ++k) woff += (k == pc.depth ? pc.out_dim : pc.width) * ((k == 0u ? pc.in_dim : pc.width) + 1u);
   const uint doff = pc.base0 + l * pc.n * pc.width, np = pc.n / pc.frames;
   const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y, t = ty * 16u + tx;
+  const bool first_tile = i0 == 0u && tx == 0u;  // also sums the bias's gradient
   for (uint f = 0u; f < pc.frames; ++f) {
     precise float acc[4][4];
     for (uint a = 0u; a < 4u; ++a)
       for (uint b = 0u; b < 4u; ++b) acc[a][b] = 0.0;
+    precise float bias[4] = float[4](0.0, 0.0, 0.0, 0.0);  // first_tile: db
     const uint first = f * np;
     for (uint n0 = 0u; n0 < np; n0 += TN) {
       const uint kn = min(TN, np - n0);
@@ -49,7 +51,7 @@ void main() {
         const uint pt = first + min(n0 + k, np - 1u);
         ds[k][c] = deltas[doff + pt * J + min(j0 + c, J - 1u)];
         const uint i = i0 + c;
-        xs[k][c / 4u][c % 4u] = i < I ? layer_in(l, pt, i, I) : 1.0;
+        xs[k][c / 4u][c % 4u] = layer_in(l, pt, min(i, I - 1u), I);
       }
       barrier();
       for (uint k = 0u; k < kn; ++k) {
@@ -60,6 +62,7 @@ void main() {
             precise float prod = d * xv[b];
             acc[a][b] = acc[a][b] + prod;
           }
+          if (first_tile) bias[a] = bias[a] + d;  // d x 1 = d exactly
         }
       }
       barrier();
@@ -69,13 +72,22 @@ void main() {
       if (j >= J) continue;
       for (uint b = 0u; b < 4u; ++b) {
         const uint i = i0 + 4u * tx + b;
-        if (i > I) continue;
-        const uint g = pc.base3 + woff + (i < I ? j * I + i : J * I + j);
+        if (i >= I) continue;
+        const uint g = pc.base3 + woff + j * I + i;
         if (pc.accumulate != 0u || f > 0u) {
           precise float s = grad[g] + acc[a][b];
           grad[g] = s;
         } else {
           grad[g] = acc[a][b];
+        }
+      }
+      if (first_tile) {
+        const uint g = pc.base3 + woff + J * I + j;
+        if (pc.accumulate != 0u || f > 0u) {
+          precise float s = grad[g] + bias[a];
+          grad[g] = s;
+        } else {
+          grad[g] = bias[a];
         }
       }
     }

@@ -419,9 +419,9 @@ void VulkanBackend::do_mlp_fused_backward(const MlpFusedParams& p, const View& w
   dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n);
 }
 void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
-  // Tiles of 64 inputs (and the bias column) x 64 outputs (the grid is given in invocations of
-  // the 64 x 4 layout).
-  const uint64_t gx = (uint64_t(p.in_dim) + 1 + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
+  // Tiles of 64 inputs x 64 outputs, the first also summing the bias (the grid is given in
+  // invocations of the 64 x 4 layout).
+  const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
   dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
 }
 void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts,
@@ -429,7 +429,7 @@ void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, c
   // Tiles of 64 inputs x 64 outputs of the widest layer, z: the layer (tiles past a narrower
   // layer's edge return at once).
   const uint32_t wide_in = std::max(p.net.in_dim, p.net.width), wide_out = std::max(p.net.width, p.net.out_dim);
-  const uint64_t gx = (uint64_t(wide_in) + 1 + 63) / 64, gy = (uint64_t(wide_out) + 63) / 64;
+  const uint64_t gx = (uint64_t(wide_in) + 63) / 64, gy = (uint64_t(wide_out) + 63) / 64;
   dispatch("mlp_fused_backward_weights", {deltas, acts, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY),
            p.net.depth + 1);
 }
