@@ -101,6 +101,14 @@ void add_demo(CLI::App& app, int& exit_code) {
     }
     const pipeline::InrResult& ir = *inr.inr;
     rows.push_back({"inr", inr.frames, inr.seconds, *inr.quality});
+    // The fast preset beside it (a hash grid; its own schedule and validation), unless it was asked for.
+    if (o->preset != "fast") {
+      pipeline::Options pf = po;
+      pf.inr = pipeline::InrOptions{};
+      pf.inr.preset = "fast", pf.inr.seed = o->seed, pf.inr.motion = true, pf.inr.iters = o->iters;
+      const pipeline::Result fast = pipeline::reconstruct(be, sim.psf, meas, pf, observer.observer());
+      rows.push_back({"inr-fast", fast.frames, fast.seconds, *fast.quality});
+    }
 
     Json methods = Json::object();
     for (const Row& r : rows) {
@@ -142,8 +150,9 @@ void add_demo(CLI::App& app, int& exit_code) {
     for (const Row& r : rows)
       std::printf("%-10s %9.2f %8.4f %10.1f %12.2f %12.2f\n", r.method.c_str(), r.m.psnr_mean, r.m.ssim_mean, r.seconds,
                   r.m.static_region.psnr, r.m.moving_region.psnr);
-    std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | INR), "
-                "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1, o->out.c_str());
+    std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | INR%s), "
+                "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1,
+                rows.back().method == "inr-fast" ? " | INR, fast preset" : "", o->out.c_str());
     exit_code = 0;
   });
 }
