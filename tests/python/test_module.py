@@ -64,6 +64,17 @@ class Reconstruct(unittest.TestCase):
         self.assertIn(p["solver"], ("inr", "fista", "fista-avg"))
         self.assertTrue(len(p["reasons"]) > 0)
 
+    def test_fast_preset_and_grid_options(self):
+        s = small(frames=4)
+        r = stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="fast", iters=20, device="cpu")
+        self.assertEqual(r.shape, (4, 32, 32, 1))
+        self.assertTrue(np.isfinite(np.asarray(r)).all())
+        g = stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", object_grid=8, motion_grid=4,
+                              lr_grid=0.02, iters=5, device="cpu")
+        self.assertEqual(g.shape, (4, 32, 32, 1))
+        with self.assertRaises(ValueError):
+            stinr.reconstruct(s["psf"], s["meas"], method="inr", object_grid=-1, device="cpu")
+
     def test_auto_preset_reports_its_plan(self):
         s = small(scene="static", frames=3, photons=1000)
         r = stinr.reconstruct(s["psf"], s["meas"], method="inr", iters=30, device="cpu")
