@@ -8,8 +8,8 @@
 // Bindings: 0 dout, 1 in, 2 grad (W then b).
 // Tiled: a workgroup of 16 x 16 owns 64 outputs j x 64 inputs i, each invocation 4 outputs
 // (ty + 16 a) x 4 consecutive inputs (4 tx + b); the first tile's tx = 0 invocations also sum
-// the bias's gradient (its input is 1 and d x 1 = d exactly: the same sums); slices of 16 points of dout and of the inputs go through
-// shared memory, the inputs read back as vec4. Grid: x = ceil(in_dim / 64), y =
+// the bias's gradient (its input is 1 and d x 1 = d exactly: the same sums); slices of 32 points of dout and of the inputs go through
+// shared memory (16 KiB, Vulkan's guaranteed minimum), the inputs read back as vec4. Grid: x = ceil(in_dim / 64), y =
 // ceil(out_dim / 64) workgroups.
 #include "common/stinr.glsl"
 layout(local_size_x = 16, local_size_y = 16) in;
@@ -20,8 +20,8 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint accumulate;
 } pc;
 
-const uint TJ = 64u, TI = 64u, TN = 16u;
-shared float ds[TN][TJ + 1u];  // dout[n0 + k][j0 + jl]
+const uint TJ = 64u, TI = 64u, TN = 32u;
+shared float ds[TN][TJ];  // dout[n0 + k][j0 + jl]
 shared vec4 xs[TN][TI / 4u];   // in[n0 + k][i0 + il] (1 in the bias column), 4 inputs a vec4
 
 void main() {
@@ -34,8 +34,8 @@ void main() {
   precise float bias[4] = float[4](0.0, 0.0, 0.0, 0.0);  // first_tile: db
   for (uint n0 = 0u; n0 < pc.n; n0 += TN) {
     const uint kn = min(TN, pc.n - n0);
-    for (uint r = 0u; r < 4u; ++r) {
-      const uint e = r * 256u + t, k = e / 64u, l = e % 64u;  // 16 points x 64 columns, columns fastest
+    for (uint r = 0u; r < 8u; ++r) {  // TN x 64 values, 8 per invocation
+      const uint e = r * 256u + t, k = e / 64u, l = e % 64u;  // TN points x 64 columns, columns fastest
       const uint pt = min(n0 + k, pc.n - 1u);
       ds[k][l] = dout[pc.base0 + pt * pc.out_stride + min(j0 + l, pc.out_dim - 1u)];
       const uint i = i0 + l;

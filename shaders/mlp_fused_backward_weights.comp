@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // mlp_fused_backward_weights: every layer's weight gradient of a fused MLP in one dispatch, for
 // `frames` frames of n points (MlpFusedGradParams in src/ops/op_params.hpp): workgroup z is the
-// layer; within it the tiles of mlp_backward_weights.comp (64 outputs x 64 inputs, slices of 16
+// layer; within it the tiles of mlp_backward_weights.comp (64 outputs x 64 inputs, slices of 32
 // points in shared memory), one sum per frame over its points in ascending order, the first
 // frame's written (or added when accumulate != 0), the next ones added: the bits of one
 // mlp_backward_weights per layer and frame. Mirrors cpu_ref::mlp_fused_backward_weights
@@ -19,8 +19,8 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint frames; uint accumulate;
 } pc;
 
-const uint TJ = 64u, TI = 64u, TN = 16u;
-shared float ds[TN][TJ + 1u];
+const uint TJ = 64u, TI = 64u, TN = 32u;
+shared float ds[TN][TJ];
 shared vec4 xs[TN][TI / 4u];
 
 // Layer l's input value at (point, column): the MLP's input, or the layer below's output.
@@ -46,7 +46,7 @@ void main() {
     const uint first = f * np;
     for (uint n0 = 0u; n0 < np; n0 += TN) {
       const uint kn = min(TN, np - n0);
-      for (uint r = 0u; r < 4u; ++r) {
+      for (uint r = 0u; r < 8u; ++r) {  // TN x 64 values, 8 per invocation
         const uint e = r * 256u + t, k = e / 64u, c = e % 64u;
         const uint pt = first + min(n0 + k, np - 1u);
         ds[k][c] = deltas[doff + pt * J + min(j0 + c, J - 1u)];
