@@ -12,7 +12,7 @@ struct DeviceInfo {
   std::string type;  // "discrete", "integrated", "virtual", "cpu", "other"
   bool selected = false;
   std::string rejected_because;  // empty when usable
-  std::string float_controls;    // the fp32 float-control properties, in words (usable devices)
+  std::string float_controls;    // the fp32 float-control modes stinr requests there, in words
 };
 
 struct VulkanOptions {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "host/float_controls.hpp"
 #include "host/vk_check.hpp"
 
 namespace stinr::vk {
@@ -55,34 +56,6 @@ int compute_family(VkPhysicalDevice pd) {
   return best;
 }
 
-bool has_device_extension(VkPhysicalDevice pd, const char* name) {
-  uint32_t n = 0;
-  vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, nullptr);
-  std::vector<VkExtensionProperties> ext(n);
-  vkEnumerateDeviceExtensionProperties(pd, nullptr, &n, ext.data());
-  for (auto& e : ext)
-    if (std::strcmp(e.extensionName, name) == 0) return true;
-  return false;
-}
-
-// Which fp32 float-control modes (denormals, rounding, signed zeros and non-finite values) a shader
-// could request (Vulkan 1.2, or VK_KHR_shader_float_controls). stinr's shaders request none yet:
-// they run under the device's defaults; the kernel check is what holds their results.
-std::string float_controls(VkPhysicalDevice pd, const VkPhysicalDeviceProperties& p) {
-  if (p.apiVersion < VK_API_VERSION_1_2 && !has_device_extension(pd, "VK_KHR_shader_float_controls"))
-    return "not reported (no Vulkan 1.2 or VK_KHR_shader_float_controls)";
-  VkPhysicalDeviceFloatControlsProperties fc{};
-  fc.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FLOAT_CONTROLS_PROPERTIES;
-  VkPhysicalDeviceProperties2 p2{};
-  p2.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2;
-  p2.pNext = &fc;
-  vkGetPhysicalDeviceProperties2(pd, &p2);
-  auto yn = [](VkBool32 b) { return b ? "yes" : "no"; };
-  return std::string("fp32 modes a shader can ask for: preserve denormals ") + yn(fc.shaderDenormPreserveFloat32) +
-         ", flush denormals " + yn(fc.shaderDenormFlushToZeroFloat32) + ", round to nearest even " +
-         yn(fc.shaderRoundingModeRTEFloat32) + ", keep signed zeros and non-finite values " +
-         yn(fc.shaderSignedZeroInfNanPreserveFloat32) + "; stinr's shaders ask for none (the device's defaults)";
-}
 
 // Why this device cannot run stinr ("" if it can).
 std::string rejection(VkPhysicalDevice pd, const VkPhysicalDeviceProperties& p) {
@@ -144,7 +117,7 @@ int choose(VkInstance inst, const VulkanOptions& opts, std::vector<VkPhysicalDev
     d.name = p.deviceName;
     d.type = type_name(p.deviceType);
     d.rejected_because = rejection(pds[i], p);
-    if (d.rejected_because.empty()) d.float_controls = float_controls(pds[i], p);
+    if (d.rejected_because.empty()) choose_float_modes(pds[i], &d.float_controls);
     if (d.rejected_because.empty() && !want.empty()) {
       const bool match = by_index ? std::stoi(want) == int(i) : d.name.find(want) != std::string::npos;
       if (!match) d.rejected_because = "not the requested device '" + want + "'";
@@ -241,7 +214,12 @@ Context::Context(const VulkanOptions& opts) {
     // Out-of-bounds accesses are silent heap corruption on lavapipe (buffers are host
     // memory); tests turn robust access on so they fail loudly and early instead.
     features.robustBufferAccess = opts.robust && supported.robustBufferAccess;
+    float_modes = choose_float_modes(physical);
+    std::vector<const char*> exts;
+    if (float_modes.any()) exts.push_back(VK_KHR_SHADER_FLOAT_CONTROLS_EXTENSION_NAME);
     VkDeviceCreateInfo di{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
+    di.enabledExtensionCount = uint32_t(exts.size());
+    di.ppEnabledExtensionNames = exts.data();
     di.queueCreateInfoCount = 1;
     di.pQueueCreateInfos = &qi;
     di.pEnabledFeatures = &features;

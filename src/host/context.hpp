@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "backend/device_info.hpp"
+#include "host/float_controls.hpp"
 
 namespace stinr::vk {
 
@@ -30,6 +31,7 @@ class Context {
   uint32_t queue_family = 0;
   VkPhysicalDeviceProperties props{};
   VkPhysicalDeviceMemoryProperties mem_props{};
+  FloatModes float_modes;        // requested in every stinr shader (host/float_controls.hpp)
   bool timestamps = false;       // the queue family writes timestamps
   // Set when a batch did not finish in time (or the driver reported the device lost): work
   // may still be running and reading our memory, so from then on nothing is freed or

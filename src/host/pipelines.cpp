@@ -8,7 +8,7 @@
 
 namespace stinr::vk {
 
-Pipelines::Pipelines(VkDevice device) : device_(device) {
+Pipelines::Pipelines(VkDevice device, FloatModes modes) : device_(device), modes_(modes) {
   VkPipelineCacheCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO};
   VK_CHECK(vkCreatePipelineCache(device_, &ci, nullptr, &cache_));
 }
@@ -55,8 +55,9 @@ const Pipeline& Pipelines::get(const std::string& op, uint32_t bindings) {
   pl.pPushConstantRanges = &pcr;
   VK_CHECK(vkCreatePipelineLayout(device_, &pl, nullptr, &p.layout));
   VkShaderModuleCreateInfo sm{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-  sm.codeSize = mod->count * sizeof(uint32_t);
-  sm.pCode = mod->words;
+  const std::vector<uint32_t> code = with_float_modes(mod->words, mod->count, modes_);
+  sm.codeSize = code.size() * sizeof(uint32_t);
+  sm.pCode = code.data();
   VkShaderModule module;
   VK_CHECK(vkCreateShaderModule(device_, &sm, nullptr, &module));
   VkComputePipelineCreateInfo cp{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};

@@ -1,11 +1,14 @@
 #pragma once
 // Compute pipelines built from the SPIR-V embedded at build time (cmake/StinrShaders.cmake),
-// one per shaders/<op>.comp, created on first use. Every op binds only storage buffers
+// one per shaders/<op>.comp, created on first use, with the device's float modes requested
+// (host/float_controls.hpp). Every op binds only storage buffers
 // (bindings 0..n-1) and one push-constant block of at most kMaxPushBytes.
 #include <vulkan/vulkan.h>
 
 #include <map>
 #include <string>
+
+#include "host/float_controls.hpp"
 
 namespace stinr::vk {
 
@@ -22,12 +25,13 @@ struct Pipeline {
 
 class Pipelines {
  public:
-  explicit Pipelines(VkDevice device);
+  Pipelines(VkDevice device, FloatModes modes);
   ~Pipelines();
   const Pipeline& get(const std::string& op, uint32_t bindings);
 
  private:
   VkDevice device_;
+  FloatModes modes_;
   VkPipelineCache cache_ = VK_NULL_HANDLE;
   std::map<std::string, Pipeline> pipelines_;
 };

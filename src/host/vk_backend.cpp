@@ -53,7 +53,7 @@ VulkanBuffer::~VulkanBuffer() {
 VulkanBackend::VulkanBackend(const VulkanOptions& opts)
     : ctx_(std::make_unique<Context>(opts)), timeout_s_(batch_timeout_s()) {
   VkDevice dev = ctx_->device;
-  pipelines_ = std::make_unique<Pipelines>(dev);
+  pipelines_ = std::make_unique<Pipelines>(dev, ctx_->float_modes);
   VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pi.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   pi.queueFamilyIndex = ctx_->queue_family;
