@@ -37,8 +37,8 @@ FloatModes choose_float_modes(VkPhysicalDevice pd, std::string* described) {
   m.rte = fc.shaderRoundingModeRTEFloat32 && fc.roundingModeIndependence != VK_SHADER_FLOAT_CONTROLS_INDEPENDENCE_NONE;
   if (described) {
     auto yn = [](bool b) { return b ? "yes" : "no"; };
-    std::string s = std::string("fp32 modes stinr's shaders ask for, where the device has them: keep signed zeros, "
-                                "infinities and NaN ") + yn(m.sz_inf_nan) + ", preserve denormals " +
+    std::string s = std::string("fp32 modes stinr's shaders ask for, where the device has them: keep signed zeros and "
+                                "non-finite values ") + yn(m.sz_inf_nan) + ", preserve denormals " +
                     yn(m.denorm_preserve) + ", round to nearest even " + yn(m.rte);
     if (!m.any()) s += " (none: the device's defaults)";
     *described = s;
