@@ -175,6 +175,12 @@ void check_hash_encode_backward_input(const HashEncodeParams& p, const View& in,
   need(grad_in, size_t(p.n) * p.dims, "hash_encode_backward_input grad_in");
 }
 
+void check_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {
+  if (p.parts == 0) bad_input("sum_partials: no partial sums (parts = 0)");
+  need(parts, size_t(p.n) * p.parts, "sum_partials parts");
+  need(out, p.n, "sum_partials out");
+}
+
 void check_hash_grad_finalize(const HashGradParams& p, const View& accum, const View& grad) {
   need(accum, 2 * size_t(p.n), "hash_grad_finalize accum");
   need(grad, p.n, "hash_grad_finalize grad");

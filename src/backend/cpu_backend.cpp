@@ -126,6 +126,9 @@ class CpuBackend final : public Backend {
     timed("hash_encode_backward_input",
           [&] { cpu_ref::hash_encode_backward_input(p, ptr(in), ptr(table), ptr(grad_out), ptr(grad_in)); });
   }
+  void do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) override {
+    timed("sum_partials", [&] { cpu_ref::sum_partials(p, ptr(parts), ptr(out)); });
+  }
   void do_hash_grad_finalize(const HashGradParams& p, const View& accum, const View& grad) override {
     timed("hash_grad_finalize", [&] { cpu_ref::hash_grad_finalize(p, ptr(accum), ptr(grad)); });
   }

@@ -293,7 +293,7 @@ std::vector<KernelCase> kernel_cases() {
   // with and without accumulating onto an earlier gradient, the widest layers allowed.
   for (auto [n, in, width, depth, out, frames, acc] :
        {std::array<uint32_t, 7>{1, 1, 1, 1, 1, 1, 0}, {300, 14, 256, 8, 1, 1, 1}, {1002, 14, 64, 4, 3, 2, 0},
-        {519, 11, 64, 2, 2, 3, 1}, {40, 256, 256, 1, 256, 2, 0}}) {
+        {519, 11, 64, 2, 2, 3, 1}, {40, 256, 256, 1, 256, 2, 0}, {1024, 14, 64, 2, 3, 2, 1}}) {
     const MlpFusedGradParams p{{n, in, width, depth, out}, frames, acc};
     const std::string v = std::to_string(frames) + " frame(s) x " + std::to_string(n / frames) + " x " + std::to_string(in) +
                           " -> " + std::to_string(depth) + " x " + std::to_string(width) + " -> " + std::to_string(out) +
@@ -302,6 +302,13 @@ std::vector<KernelCase> kernel_cases() {
                      {{p.net.acts(), Role::In, {}}, {p.net.act_offset(depth), Role::In, {}}, {size_t(n) * in, Role::In, {}},
                       {p.net.weights(), acc ? Role::InOut : Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_backward_weights(p, b[0], b[1], b[2], b[3]); }});
+  }
+  // The weight gradients' second pass: one part (a copy, or one sum), several, a long vector.
+  for (auto [n, parts, acc] : {std::array<uint32_t, 3>{1, 1, 0}, {1, 1, 1}, {1000, 7, 0}, {1000, 7, 1}, {100003, 3, 1}}) {
+    const SumPartialsParams p{n, parts, acc};
+    cases.push_back({"sum_partials", "n=" + std::to_string(n) + " parts=" + std::to_string(parts) + (acc ? " accumulate" : ""),
+                     Parity::Exact, 0, "", {{size_t(n) * parts, Role::In, {}}, {n, acc ? Role::InOut : Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.sum_partials(p, b[0], b[1]); }});
   }
   // The output activation, z from -8 to 8 (saturation on both sides) at 1 and 3 channels.
   for (auto [n, ch, kind] : {std::array<uint32_t, 3>{1, 1, 0}, {4099, 1, 0}, {1000, 3, 0}, {4099, 1, 1}, {1000, 3, 2}}) {

@@ -149,51 +149,61 @@ void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const flo
 }
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {
-  // Column i == I is the bias, whose input is 1 (d * 1 = d exactly, as in the shader). Blocks
-  // of kP outputs by kV inputs stay in registers over a chunk of kN points and are carried in
-  // s from chunk to chunk, so every weight still sums the points in ascending order while a
-  // chunk of the inputs is reused from cache by all of a thread's outputs.
-  constexpr size_t kN = 64;
+  // Column i == I is the bias, whose input is 1 (d * 1 = d exactly, as in the shader). Each
+  // chunk of kMlpGradChunk points is summed from zero into s, in slices of kN points: blocks of
+  // kP outputs by kV inputs stay in registers over a slice and are carried in s from slice to
+  // slice, so every weight sums the chunk's points in ascending order while a slice of the
+  // inputs is reused from cache by all of a thread's outputs; then s is folded into grad.
+  constexpr size_t kN = 64, kC = kMlpGradChunk;
+  static_assert(kC % kN == 0, "slices tile a chunk");
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I + 1, kV), Jp = round_up(J, kP);
-  parallel_for(Jp / kP, [&](size_t b0, size_t b1) {
-    std::vector<float> s((b1 - b0) * kP * Ip, 0.f);
-    std::vector<float> tail(kN * kV);  // the last, partial block of columns of a chunk
-    for (size_t n0 = 0; n0 < p.n; n0 += kN) {
-      const size_t nc = std::min(kN, size_t(p.n) - n0);
-      for (size_t i0 = 0; i0 < Ip; i0 += kV) {
-        const bool full = i0 + kV <= I;  // no bias or padding column in this block
-        if (!full)
-          for (size_t n = 0; n < nc; ++n)
-            for (size_t c = 0; c < kV; ++c) {
-              const size_t i = i0 + c;
-              tail[n * kV + c] = i < I ? in[(n0 + n) * p.in_stride + i] : (i == I ? 1.f : 0.f);
+  parallel_for(
+      Jp / kP,
+      [&](size_t b0, size_t b1) {
+        std::vector<float> s((b1 - b0) * kP * Ip);
+        std::vector<float> tail(kN * kV);                     // the last, partial block of columns of a slice
+        for (size_t c0 = 0; c0 == 0 || c0 < p.n; c0 += kC) {  // n = 0: one empty chunk, a zero sum
+          const size_t c1 = std::min(c0 + kC, size_t(p.n));
+          std::fill(s.begin(), s.end(), 0.f);
+          for (size_t n0 = c0; n0 < c1; n0 += kN) {
+            const size_t nc = std::min(kN, c1 - n0);
+            for (size_t i0 = 0; i0 < Ip; i0 += kV) {
+              const bool full = i0 + kV <= I;  // no bias or padding column in this block
+              if (!full)
+                for (size_t n = 0; n < nc; ++n)
+                  for (size_t c = 0; c < kV; ++c) {
+                    const size_t i = i0 + c;
+                    tail[n * kV + c] = i < I ? in[(n0 + n) * p.in_stride + i] : (i == I ? 1.f : 0.f);
+                  }
+              const float* a = full ? in + n0 * p.in_stride + i0 : tail.data();
+              const size_t a_stride = full ? p.in_stride : kV;
+              for (size_t b = b0; b < b1; ++b) {
+                const size_t j0 = b * kP, jb = std::min(kP, J - j0);
+                weights_block(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
+                              s.data() + (b - b0) * kP * Ip + i0, Ip);
+              }
             }
-        const float* a = full ? in + n0 * p.in_stride + i0 : tail.data();
-        const size_t a_stride = full ? p.in_stride : kV;
-        for (size_t b = b0; b < b1; ++b) {
-          const size_t j0 = b * kP, jb = std::min(kP, J - j0);
-          weights_block(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
-                        s.data() + (b - b0) * kP * Ip + i0, Ip);
+          }
+          const bool add = p.accumulate || c0 > 0;  // the first chunk starts the sum unless accumulating
+          for (size_t b = b0; b < b1; ++b) {
+            const size_t j0 = b * kP, jb = std::min(kP, J - j0);
+            for (size_t q = 0; q < jb; ++q) {
+              const size_t j = j0 + q;
+              const float* sq = s.data() + ((b - b0) * kP + q) * Ip;
+              float* gw = grad + j * I;
+              float* gb = grad + J * I + j;
+              if (add) {
+                for (size_t i = 0; i < I; ++i) gw[i] = gw[i] + sq[i];
+                *gb = *gb + sq[I];
+              } else {
+                std::copy(sq, sq + I, gw);
+                *gb = sq[I];
+              }
+            }
+          }
         }
-      }
-    }
-    for (size_t b = b0; b < b1; ++b) {
-      const size_t j0 = b * kP, jb = std::min(kP, J - j0);
-      for (size_t q = 0; q < jb; ++q) {
-        const size_t j = j0 + q;
-        const float* sq = s.data() + ((b - b0) * kP + q) * Ip;
-        float* gw = grad + j * I;
-        float* gb = grad + J * I + j;
-        if (p.accumulate) {
-          for (size_t i = 0; i < I; ++i) gw[i] = gw[i] + sq[i];
-          *gb = *gb + sq[I];
-        } else {
-          std::copy(sq, sq + I, gw);
-          *gb = sq[I];
-        }
-      }
-    }
-  }, 1);
+      },
+      1);
 }
 
 }  // namespace stinr::cpu_ref

@@ -25,6 +25,7 @@ void mlp_fused_forward(const MlpFusedParams& p, const float* in, const float* we
 void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const float* acts, float* deltas, float* din);
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad);
 void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in, float* grad);
+void sum_partials(const SumPartialsParams& p, const float* parts, float* out);
 void inr_output(const InrOutputParams& p, const float* z, float* img);
 void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);
 void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);

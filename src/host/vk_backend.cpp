@@ -29,6 +29,34 @@ double batch_timeout_s() {
   return 600;
 }
 
+// The chunked weight gradients' pass 1 writes one partial per chunk into a scratch buffer of at
+// most kGradScratchFloats floats (32 MiB); STINR_VK_GRAD_CHUNKS caps the chunks of one pass
+// (a test sets it low to cross many passes; the bits do not depend on it).
+constexpr size_t kGradScratchFloats = size_t(1) << 23;
+uint32_t grad_chunks_cap() {
+  const char* e = std::getenv("STINR_VK_GRAD_CHUNKS");
+  if (e && *e) {
+    char* end = nullptr;
+    const long v = std::strtol(e, &end, 10);
+    if (end && *end == 0 && v >= 1 && v <= 65535) return uint32_t(v);
+    throw Error(ErrorKind::BadInput, std::string("STINR_VK_GRAD_CHUNKS='") + e + "': expected a count of chunks, 1 to 65535");
+  }
+  return 65535;
+}
+
+// Push constants of the weight gradients' pass 1 (shaders/mlp_backward_weights.comp and
+// mlp_fused_backward_weights.comp): the op's parameters, then the pass's first chunk and the
+// distance between two chunks' partials in the output (0 when the lone chunk goes straight
+// into the gradient).
+struct MlpGradPass {
+  MlpGradParams p;
+  uint32_t chunk0, chunk_stride;
+};
+struct MlpFusedGradPass {
+  MlpFusedGradParams p;
+  uint32_t chunk0, chunk_stride;
+};
+
 // Push constants of every shader start with this header (shaders/common/stinr.glsl): the
 // element offset of each bound view inside its aligned binding, and the invocation count.
 struct PushHeader {
@@ -51,7 +79,7 @@ VulkanBuffer::~VulkanBuffer() {
 }
 
 VulkanBackend::VulkanBackend(const VulkanOptions& opts)
-    : ctx_(std::make_unique<Context>(opts)), timeout_s_(batch_timeout_s()) {
+    : ctx_(std::make_unique<Context>(opts)), timeout_s_(batch_timeout_s()), grad_chunks_cap_(grad_chunks_cap()) {
   VkDevice dev = ctx_->device;
   pipelines_ = std::make_unique<Pipelines>(dev, ctx_->float_modes);
   VkCommandPoolCreateInfo pi{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
@@ -84,11 +112,13 @@ VulkanBackend::~VulkanBackend() {
     (void)ctx_.release();
     (void)pipelines_.release();
     (void)staging_.release();
+    (void)scratch_.release();
     return;
   }
   VkDevice dev = ctx_->device;
   if (dev) vkDeviceWaitIdle(dev);
   staging_.reset();
+  scratch_.reset();
   pipelines_.reset();
   if (queries_) vkDestroyQueryPool(dev, queries_, nullptr);
   if (descriptors_) vkDestroyDescriptorPool(dev, descriptors_, nullptr);
@@ -418,20 +448,69 @@ void VulkanBackend::do_mlp_fused_backward(const MlpFusedParams& p, const View& w
                                        const View& deltas, const View& din) {
   dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n);
 }
+View VulkanBackend::scratch(size_t n) {
+  if (!scratch_ || scratch_->size() < n) {
+    sync();  // work already recorded may still use the old buffer
+    scratch_.reset();
+    scratch_ = alloc(n);
+  }
+  return View(*scratch_, 0, n);
+}
+uint32_t VulkanBackend::grad_chunks_per_pass(uint32_t chunks, size_t chunk_floats) const {
+  const size_t fit = std::max<size_t>(1, kGradScratchFloats / std::max<size_t>(1, chunk_floats));
+  return uint32_t(std::min<size_t>({chunks, fit, grad_chunks_cap_}));
+}
 void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
-  // Tiles of 64 inputs x 64 outputs, the first also summing the bias (the grid is given in
-  // invocations of the 64 x 4 layout).
+  // Pass 1: tiles of 64 inputs x 64 outputs, the first also summing the bias (the grid is given
+  // in invocations of the 64 x 4 layout), z: a chunk of points. A lone chunk goes straight into
+  // the gradient; otherwise each pass's partials go to scratch and sum_partials (pass 2) adds
+  // them in chunk order, so the gradient is the same fold whatever the chunks per pass.
   const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
-  dispatch("mlp_backward_weights", {dout, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
+  const uint32_t chunks = std::max(1u, p.chunks());
+  const size_t floats = size_t(p.out_dim) * (p.in_dim + 1);
+  if (chunks == 1) {
+    const MlpGradPass pass{p, 0, 0};
+    dispatch("mlp_backward_weights", {dout, in, grad}, &pass, sizeof pass, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
+    return;
+  }
+  const uint32_t per = grad_chunks_per_pass(chunks, floats);
+  const View parts = scratch(floats * per);
+  for (uint32_t c0 = 0; c0 < chunks; c0 += per) {
+    const uint32_t nc = std::min(per, chunks - c0);
+    MlpGradPass pass{p, c0, uint32_t(floats)};
+    pass.p.accumulate = 0;
+    dispatch("mlp_backward_weights", {dout, in, parts}, &pass, sizeof pass, gx * kLocal2dX, uint32_t(gy * kLocal2dY), nc);
+    do_sum_partials({uint32_t(floats), nc, p.accumulate || c0 > 0 ? 1u : 0u}, parts, grad);
+  }
 }
 void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts,
                                                   const View& in, const View& grad) {
-  // Tiles of 64 inputs x 64 outputs of the widest layer, z: the layer (tiles past a narrower
-  // layer's edge return at once).
+  // Pass 1: tiles of 64 inputs x 64 outputs of the widest layer, z: (chunk, layer) (tiles past
+  // a narrower layer's edge return at once); pass 2 as in do_mlp_backward_weights, over every
+  // layer's weights at once.
   const uint32_t wide_in = std::max(p.net.in_dim, p.net.width), wide_out = std::max(p.net.width, p.net.out_dim);
   const uint64_t gx = (uint64_t(wide_in) + 63) / 64, gy = (uint64_t(wide_out) + 63) / 64;
-  dispatch("mlp_fused_backward_weights", {deltas, acts, in, grad}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY),
-           p.net.depth + 1);
+  const uint32_t layers = p.net.depth + 1, chunks = std::max(1u, p.frames * p.frame_chunks());
+  const size_t floats = p.net.weights();
+  if (chunks == 1) {
+    const MlpFusedGradPass pass{p, 0, 0};
+    dispatch("mlp_fused_backward_weights", {deltas, acts, in, grad}, &pass, sizeof pass, gx * kLocal2dX,
+             uint32_t(gy * kLocal2dY), layers);
+    return;
+  }
+  const uint32_t per = std::min(grad_chunks_per_pass(chunks, floats), ctx_->props.limits.maxComputeWorkGroupCount[2] / layers);
+  const View parts = scratch(floats * per);
+  for (uint32_t c0 = 0; c0 < chunks; c0 += per) {
+    const uint32_t nc = std::min(per, chunks - c0);
+    MlpFusedGradPass pass{p, c0, uint32_t(floats)};
+    pass.p.accumulate = 0;
+    dispatch("mlp_fused_backward_weights", {deltas, acts, in, parts}, &pass, sizeof pass, gx * kLocal2dX,
+             uint32_t(gy * kLocal2dY), nc * layers);
+    do_sum_partials({uint32_t(floats), nc, p.accumulate || c0 > 0 ? 1u : 0u}, parts, grad);
+  }
+}
+void VulkanBackend::do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {
+  dispatch("sum_partials", {parts, out}, &p, sizeof p, p.n);
 }
 void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);

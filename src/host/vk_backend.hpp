@@ -72,6 +72,10 @@ class VulkanBackend final : public Backend {
   void check_alive() const;
   uint32_t max_dispatches_per_batch() const;
   void staging_copy(VulkanBuffer& b, size_t offset_bytes, size_t bytes, void* host, bool to_device);
+  // A view of n floats of the backend's own scratch buffer (the weight gradients' partials),
+  // grown on demand; chunks of chunk_floats partials each that one pass may hold.
+  View scratch(size_t n);
+  uint32_t grad_chunks_per_pass(uint32_t chunks, size_t chunk_floats) const;
 
   std::unique_ptr<Context> ctx_;
   std::unique_ptr<Pipelines> pipelines_;
@@ -87,6 +91,8 @@ class VulkanBackend final : public Backend {
   std::vector<std::string> query_names_;  // query i+1 ends the work named query_names_[i]
   std::map<std::string, OpTiming> timings_;
   std::unique_ptr<VulkanBuffer> staging_;
+  BufferPtr scratch_;
+  uint32_t grad_chunks_cap_;  // STINR_VK_GRAD_CHUNKS, read once
 };
 
 }  // namespace stinr::vk

@@ -205,11 +205,24 @@ struct MlpParams {
 };
 // mlp_backward_data: din[n][i] = sum_j W[j][i] dout[n][j], then 0 where relu != 0 and the
 // layer's input activation a[n][i] <= 0 (the ReLU of the layer below). Same MlpParams.
-// mlp_backward_weights: dW[j][i] = sum_n dout[n][j] in[n][i], db[j] = sum_n dout[n][j], the
-// sums over n ascending, added to the gradient buffer's old value when accumulate != 0
-// (grad + sum, once), so batches of frames reduce in a fixed order.
+// mlp_backward_weights: dW[j][i] = sum_n dout[n][j] in[n][i], db[j] = sum_n dout[n][j], summed
+// in chunks of kMlpGradChunk consecutive points (the last may be shorter): each chunk's partial
+// sum runs over its points in ascending order from zero, and the partials are added to the
+// gradient in ascending chunk order, g = ((g + p_0) + p_1) + ..., starting from the gradient
+// buffer's old value when accumulate != 0, else from p_0. The chunk size is fixed, not the
+// device's: a GPU sums the chunks in parallel (pass 1) and adds the partials in order (pass 2,
+// sum_partials), a CPU thread folds each chunk as it goes, and both give the same bits; and
+// 256-term partials round less than one serial sum over a frame's points.
+constexpr uint32_t kMlpGradChunk = 256;
 struct MlpGradParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, accumulate;
+  uint32_t chunks() const { return (n + kMlpGradChunk - 1) / kMlpGradChunk; }
+};
+// sum_partials: out[i] = fold of `parts` partial sums stored part after part (parts[k n + i]),
+// k ascending: out = ((out + p_0) + p_1) + ... when accumulate != 0, else (p_0 + p_1) + ...
+// The second pass of the chunked weight gradients on the Vulkan backend.
+struct SumPartialsParams {
+  uint32_t n, parts, accumulate;
 };
 // A whole MLP in one op (mlp_fused_forward, mlp_fused_backward): in_dim -> depth hidden ReLU
 // layers of width -> out_dim, linear last layer, over n points. Weights: each layer's W then b,
@@ -248,13 +261,15 @@ struct MlpFusedParams {
 // mlp_fused_backward_weights: every layer's weight gradient of a fused MLP in one op, for
 // `frames` frames of n points each (the fused layout over frames x n points): layer l's input
 // is `in` (l = 0) or acts' region l - 1, its output gradient deltas' region l. Each frame's sum is
-// mlp_backward_weights' over that frame's n points, in frame order, into grad (every layer's W
-// then b, as the weights): the first frame's written (or added when accumulate != 0), the
-// others added: the bits of one mlp_backward_weights per layer and frame.
+// mlp_backward_weights' over that frame's n points (its chunks of kMlpGradChunk points start at
+// the frame's first point), in frame order, into grad (every layer's W then b, as the weights):
+// the first frame's written (or added when accumulate != 0), the others added: the bits of one
+// mlp_backward_weights per layer and frame.
 struct MlpFusedGradParams {
   MlpFusedParams net;  // net.n: points of all frames (frames x n)
   uint32_t frames, accumulate;
   uint32_t frame_points() const { return frames ? net.n / frames : 0; }
+  uint32_t frame_chunks() const { return (frame_points() + kMlpGradChunk - 1) / kMlpGradChunk; }
 };
 
 // The INR's output activation, which maps the Object MLP's z (n points x channels,
@@ -280,7 +295,7 @@ struct AdamParams {
 
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");
-static_assert(sizeof(MlpFusedGradParams) == 28, "push-constant layouts are mirrored in shaders/");
+static_assert(sizeof(MlpFusedGradParams) == 28 && sizeof(SumPartialsParams) == 12, "push-constant layouts are mirrored in shaders/");
 static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(MlpFusedParams) == 20 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 

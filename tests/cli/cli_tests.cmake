@@ -25,6 +25,13 @@ stinr_cli_test(selftest_cpu_no_driver ARGS selftest --backend cpu RC 0 ENV "${NO
 stinr_cli_test(selftest_json ARGS selftest --json RC 0
   OUT "\"kernels\": \\[.*\"adjoint\": \\[.*\"pass\": true\n}")
 stinr_cli_test(usage_bad_backend ARGS selftest --backend metal RC 2)
+# The chunked weight gradients give the same bits whatever the chunks per pass: one, three.
+stinr_cli_test(grad_chunks_one ARGS selftest --backend vulkan --filter backward_weights RC 0
+  ENV "STINR_VK_GRAD_CHUNKS=1" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
+stinr_cli_test(grad_chunks_three ARGS selftest --backend vulkan --filter backward_weights RC 0
+  ENV "STINR_VK_GRAD_CHUNKS=3" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
+stinr_cli_test(grad_chunks_bad ARGS selftest --backend vulkan --filter backward_weights RC 2
+  ENV "STINR_VK_GRAD_CHUNKS=0" ERR "STINR_VK_GRAD_CHUNKS='0'")
 stinr_cli_test(usage_no_subcommand ARGS RC 2)
 stinr_cli_test(usage_unknown_device ARGS info --device no-such-gpu RC 2 ERR "not the requested device")
 stinr_cli_test(bench_bad_repeats ARGS bench conv --repeats 0 RC 2)
