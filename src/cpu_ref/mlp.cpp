@@ -1,14 +1,20 @@
 // Mirrors shaders/mlp_forward.comp, mlp_backward_data.comp and mlp_backward_weights.comp: every
 // output element is the same sum in the same ascending order, each product and sum rounded on
 // its own. The loops are arranged for the CPU (register blocks of 4 points or outputs by 16
-// consecutive elements, in 16-float vectors whose lanes are each the scalar operation: no
+// consecutive elements, in vectors whose lanes are each the scalar operation: no
 // reassociation, and -ffp-contract=off keeps products and sums unfused) without changing any
-// element's order. The block kernels work on 16 consecutive outputs or inputs per vector and
-// are compiled three times, for AVX-512, AVX2 and the baseline (target_clones picks one at load
-// time): the same operations, so the same bits.
+// element's order. The block kernels work on 16 consecutive outputs or inputs at a time, held
+// as parts of the widest vector the CPU has: one 16-lane vector with AVX-512, two of 8 lanes
+// with AVX2, four of 4 otherwise (chosen once at run time). Each width gets its own vector type
+// because GCC lowers a vector wider than the target's registers through the stack (measured:
+// a 64-byte vector in the AVX2 build ran the MLP kernels at 11-12% of the FMA peak). The same
+// operations on every lane, so the same bits at every width.
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/threads.hpp"
 #include "cpu_ref/ops.hpp"
 
@@ -17,58 +23,129 @@ namespace stinr::cpu_ref {
 namespace {
 constexpr size_t kP = 4, kV = 16;
 size_t round_up(size_t v, size_t m) { return (v + m - 1) / m * m; }
-typedef float vec __attribute__((vector_size(4 * kV)));  // kV lanes: one zmm with AVX-512, two ymm with AVX2
-// The helpers below are inlined into their callers; GCC's note that passing a 32-byte vector
-// by value without AVX changes the ABI does not apply to functions nothing outside calls (64-byte
-// vectors now: the same holds).
+// GCC notes that passing a wide vector by value changes the ABI; these helpers are inlined into
+// functions nothing outside calls, so it does not apply.
 #pragma GCC diagnostic ignored "-Wpsabi"
-inline vec loadv(const float* p) {
-  vec v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void storev(float* p, vec v) { __builtin_memcpy(p, &v, sizeof v); }
+#define STINR_INLINE inline __attribute__((always_inline))
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define STINR_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
-#else
-#define STINR_CLONES
-#endif
+// kV consecutive floats as kV / L vectors of L lanes.
+template <int L>
+struct Block {
+  typedef float part __attribute__((vector_size(4 * L)));
+  static constexpr int kParts = int(kV) / L;
+  part v[kParts];
+};
+// Part by part (one copy of the whole block goes through the stack).
+template <int L>
+STINR_INLINE Block<L> loadv(const float* p) {
+  Block<L> b;
+  for (int k = 0; k < Block<L>::kParts; ++k) __builtin_memcpy(&b.v[k], p + k * L, sizeof b.v[k]);
+  return b;
+}
+template <int L>
+STINR_INLINE void storev(float* p, const Block<L>& b) {
+  for (int k = 0; k < Block<L>::kParts; ++k) __builtin_memcpy(p + k * L, &b.v[k], sizeof b.v[k]);
+}
+// acc + w x, lane by lane: a product and a sum, each rounded.
+template <int L>
+STINR_INLINE Block<L> madd(const Block<L>& acc, const Block<L>& w, float x) {
+  Block<L> r;
+  for (int k = 0; k < Block<L>::kParts; ++k) r.v[k] = acc.v[k] + w.v[k] * x;
+  return r;
+}
 
 // acc[q] (kV outputs j0.. of point q) = b + sum_i wt[i][j0..] x[q][i], ascending i.
-STINR_CLONES void forward_block(const float* wt, size_t Jp, size_t j0, const float* bias, const float* const* x,
-                                size_t I, float* acc) {
-  vec a[kP];
-  for (size_t q = 0; q < kP; ++q) a[q] = loadv(bias + j0);
+template <int L>
+STINR_INLINE void forward_block(const float* wt, size_t Jp, size_t j0, const float* bias, const float* const* x, size_t I,
+                                float* acc) {
+  Block<L> a[kP];
+  for (size_t q = 0; q < kP; ++q) a[q] = loadv<L>(bias + j0);
   for (size_t i = 0; i < I; ++i) {
-    const vec w = loadv(wt + i * Jp + j0);
-    for (size_t q = 0; q < kP; ++q) a[q] = a[q] + w * x[q][i];
+    const Block<L> w = loadv<L>(wt + i * Jp + j0);
+    for (size_t q = 0; q < kP; ++q) a[q] = madd(a[q], w, x[q][i]);
   }
   for (size_t q = 0; q < kP; ++q) storev(acc + q * kV, a[q]);
 }
 
 // acc[q] (kV inputs i0.. of point q) = sum_j wp[j][i0..] d[q][j], ascending j.
-STINR_CLONES void backward_data_block(const float* wp, size_t Ip, size_t i0, const float* const* d, size_t J,
+template <int L>
+STINR_INLINE void backward_data_block(const float* wp, size_t Ip, size_t i0, const float* const* d, size_t J,
                                       float* acc) {
-  vec a[kP] = {};
+  Block<L> a[kP] = {};
   for (size_t j = 0; j < J; ++j) {
-    const vec w = loadv(wp + j * Ip + i0);
-    for (size_t q = 0; q < kP; ++q) a[q] = a[q] + w * d[q][j];
+    const Block<L> w = loadv<L>(wp + j * Ip + i0);
+    for (size_t q = 0; q < kP; ++q) a[q] = madd(a[q], w, d[q][j]);
   }
   for (size_t q = 0; q < kP; ++q) storev(acc + q * kV, a[q]);
 }
 
 // s[q][i0..] += sum over nc points of d[n][q] a[n][i0..], ascending n; a rows of a_stride.
-STINR_CLONES void weights_block(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb,
-                                size_t nc, float* s, size_t s_stride) {
-  vec acc[kP];
-  for (size_t q = 0; q < kP; ++q) acc[q] = loadv(s + q * s_stride);
+template <int L>
+STINR_INLINE void weights_block(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb, size_t nc,
+                                float* s, size_t s_stride) {
+  Block<L> acc[kP];
+  for (size_t q = 0; q < kP; ++q) acc[q] = loadv<L>(s + q * s_stride);
   for (size_t n = 0; n < nc; ++n) {
-    const vec av = loadv(a + n * a_stride);
+    const Block<L> av = loadv<L>(a + n * a_stride);
     const float* dn = d + n * d_stride;
-    for (size_t q = 0; q < kP; ++q) acc[q] = acc[q] + (q < jb ? dn[q] : 0.f) * av;
+    for (size_t q = 0; q < kP; ++q) acc[q] = madd(acc[q], av, q < jb ? dn[q] : 0.f);
   }
   for (size_t q = 0; q < kP; ++q) storev(s + q * s_stride, acc[q]);
+}
+
+// One entry point per block kernel and width, compiled for its instruction set; width() picks
+// the widest the CPU runs.
+// STINR_CPU_VECTOR_LANES (4, 8 or 16) asks for a narrower width than the CPU's, so that a test
+// can run each width's kernels on one machine.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define STINR_WIDTHS(X) X(16, "avx512f") X(8, "avx2") X(4, "default")
+#define STINR_TARGET(t) __attribute__((target(t)))
+int widest() { return __builtin_cpu_supports("avx512f") ? 16 : __builtin_cpu_supports("avx2") ? 8 : 4; }
+#else
+#define STINR_WIDTHS(X) X(4, "default")
+#define STINR_TARGET(t)
+int widest() { return 4; }
+#endif
+int width() {
+  const int w = widest();
+  const char* e = std::getenv("STINR_CPU_VECTOR_LANES");
+  if (!e || !*e) return w;
+  const std::string v = e;
+  if (v != "4" && v != "8" && v != "16")
+    throw Error(ErrorKind::BadInput, "STINR_CPU_VECTOR_LANES='" + v + "': expected 4, 8 or 16");
+  return std::min(w, std::stoi(v));
+}
+#define STINR_ENTRY(L, t)                                                                                          \
+  STINR_TARGET(t) void forward_block_##L(const float* wt, size_t Jp, size_t j0, const float* bias,                \
+                                         const float* const* x, size_t I, float* acc) {                           \
+    forward_block<L>(wt, Jp, j0, bias, x, I, acc);                                                               \
+  }                                                                                                                \
+  STINR_TARGET(t) void backward_data_block_##L(const float* wp, size_t Ip, size_t i0, const float* const* d,       \
+                                               size_t J, float* acc) {                                            \
+    backward_data_block<L>(wp, Ip, i0, d, J, acc);                                                               \
+  }                                                                                                                \
+  STINR_TARGET(t) void weights_block_##L(const float* a, size_t a_stride, const float* d, size_t d_stride,         \
+                                         size_t jb, size_t nc, float* s, size_t s_stride) {                       \
+    weights_block<L>(a, a_stride, d, d_stride, jb, nc, s, s_stride);                                             \
+  }
+STINR_WIDTHS(STINR_ENTRY)
+#undef STINR_ENTRY
+
+struct BlockKernels {
+  decltype(&forward_block_4) forward;
+  decltype(&backward_data_block_4) backward_data;
+  decltype(&weights_block_4) weights;
+};
+const BlockKernels& kernels() {
+  static const BlockKernels k = [] {
+    const int w = width();
+#define STINR_PICK(L, t) \
+  if (w == L) return BlockKernels{&forward_block_##L, &backward_data_block_##L, &weights_block_##L};
+    STINR_WIDTHS(STINR_PICK)
+#undef STINR_PICK
+    return BlockKernels{&forward_block_4, &backward_data_block_4, &weights_block_4};
+  }();
+  return k;
 }
 }  // namespace
 
@@ -87,7 +164,7 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
       const float* x[kP];
       for (size_t q = 0; q < kP; ++q) x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
       for (size_t j0 = 0; j0 < Jp; j0 += kV) {
-        forward_block(wt.data(), Jp, j0, bp.data(), x, I, acc);
+        kernels().forward(wt.data(), Jp, j0, bp.data(), x, I, acc);
         const size_t cb = std::min(kV, J - j0);
         for (size_t q = 0; q < nb; ++q) {
           float* o = out + (n0 + q) * p.out_stride + j0;
@@ -110,7 +187,7 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
       const float* d[kP];
       for (size_t q = 0; q < kP; ++q) d[q] = q < nb ? dout + (n0 + q) * p.out_stride : zero.data();
       for (size_t i0 = 0; i0 < Ip; i0 += kV) {
-        backward_data_block(wp.data(), Ip, i0, d, J, acc);
+        kernels().backward_data(wp.data(), Ip, i0, d, J, acc);
         const size_t cb = std::min(kV, I - i0);
         for (size_t q = 0; q < nb; ++q) {
           float* o = din + (n0 + q) * p.in_stride + i0;
@@ -179,7 +256,7 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
               const size_t a_stride = full ? p.in_stride : kV;
               for (size_t b = b0; b < b1; ++b) {
                 const size_t j0 = b * kP, jb = std::min(kP, J - j0);
-                weights_block(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
+                kernels().weights(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
                               s.data() + (b - b0) * kP * Ip + i0, Ip);
               }
             }

@@ -30,6 +30,12 @@ stinr_cli_test(grad_chunks_one ARGS selftest --backend vulkan --filter backward_
   ENV "STINR_VK_GRAD_CHUNKS=1" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
 stinr_cli_test(grad_chunks_three ARGS selftest --backend vulkan --filter backward_weights RC 0
   ENV "STINR_VK_GRAD_CHUNKS=3" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
+# The CPU reference's MLP kernels at each vector width the machine runs (4, 8 lanes; 16 where it
+# has AVX-512, the default there): the same bits as lavapipe's.
+stinr_cli_test(cpu_lanes_4 ARGS selftest --backend vulkan --filter mlp RC 0
+  ENV "STINR_CPU_VECTOR_LANES=4" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
+stinr_cli_test(cpu_lanes_8 ARGS selftest --backend vulkan --filter mlp RC 0
+  ENV "STINR_CPU_VECTOR_LANES=8" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
 stinr_cli_test(grad_chunks_bad ARGS selftest --backend vulkan --filter backward_weights RC 2
   ENV "STINR_VK_GRAD_CHUNKS=0" ERR "STINR_VK_GRAD_CHUNKS='0'")
 stinr_cli_test(usage_no_subcommand ARGS RC 2)
