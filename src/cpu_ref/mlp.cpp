@@ -98,12 +98,10 @@ STINR_INLINE void weights_block(const float* a, size_t a_stride, const float* d,
 // STINR_CPU_VECTOR_LANES (4, 8 or 16) asks for a narrower width than the CPU's, so that a test
 // can run each width's kernels on one machine.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define STINR_WIDTHS(X) X(16, "avx512f") X(8, "avx2") X(4, "default")
-#define STINR_TARGET(t) __attribute__((target(t)))
+#define STINR_WIDTHS(X) X(16, __attribute__((target("avx512f")))) X(8, __attribute__((target("avx2")))) X(4, )
 int widest() { return __builtin_cpu_supports("avx512f") ? 16 : __builtin_cpu_supports("avx2") ? 8 : 4; }
 #else
-#define STINR_WIDTHS(X) X(4, "default")
-#define STINR_TARGET(t)
+#define STINR_WIDTHS(X) X(4, )
 int widest() { return 4; }
 #endif
 int width() {
@@ -115,18 +113,18 @@ int width() {
     throw Error(ErrorKind::BadInput, "STINR_CPU_VECTOR_LANES='" + v + "': expected 4, 8 or 16");
   return std::min(w, std::stoi(v));
 }
-#define STINR_ENTRY(L, t)                                                                                          \
-  STINR_TARGET(t) void forward_block_##L(const float* wt, size_t Jp, size_t j0, const float* bias,                \
-                                         const float* const* x, size_t I, float* acc) {                           \
-    forward_block<L>(wt, Jp, j0, bias, x, I, acc);                                                               \
-  }                                                                                                                \
-  STINR_TARGET(t) void backward_data_block_##L(const float* wp, size_t Ip, size_t i0, const float* const* d,       \
-                                               size_t J, float* acc) {                                            \
-    backward_data_block<L>(wp, Ip, i0, d, J, acc);                                                               \
-  }                                                                                                                \
-  STINR_TARGET(t) void weights_block_##L(const float* a, size_t a_stride, const float* d, size_t d_stride,         \
-                                         size_t jb, size_t nc, float* s, size_t s_stride) {                       \
-    weights_block<L>(a, a_stride, d, d_stride, jb, nc, s, s_stride);                                             \
+#define STINR_ENTRY(L, attr)                                                                                          \
+  attr void forward_block_##L(const float* wt, size_t Jp, size_t j0, const float* bias, const float* const* x,        \
+                              size_t I, float* acc) {                                                                 \
+    forward_block<L>(wt, Jp, j0, bias, x, I, acc);                                                                    \
+  }                                                                                                                   \
+  attr void backward_data_block_##L(const float* wp, size_t Ip, size_t i0, const float* const* d, size_t J,           \
+                                    float* acc) {                                                                     \
+    backward_data_block<L>(wp, Ip, i0, d, J, acc);                                                                    \
+  }                                                                                                                   \
+  attr void weights_block_##L(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb, size_t nc, \
+                              float* s, size_t s_stride) {                                                            \
+    weights_block<L>(a, a_stride, d, d_stride, jb, nc, s, s_stride);                                                  \
   }
 STINR_WIDTHS(STINR_ENTRY)
 #undef STINR_ENTRY
@@ -139,7 +137,7 @@ struct BlockKernels {
 const BlockKernels& kernels() {
   static const BlockKernels k = [] {
     const int w = width();
-#define STINR_PICK(L, t) \
+#define STINR_PICK(L, attr) \
   if (w == L) return BlockKernels{&forward_block_##L, &backward_data_block_##L, &weights_block_##L};
     STINR_WIDTHS(STINR_PICK)
 #undef STINR_PICK
