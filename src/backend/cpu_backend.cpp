@@ -43,7 +43,9 @@ class CpuFft final : public FftPlan {
 class CpuBackend final : public Backend {
  public:
   BackendKind kind() const override { return BackendKind::Cpu; }
-  std::string device_name() const override { return "cpu_ref (" + std::to_string(cpu_threads()) + " threads)"; }
+  std::string device_name() const override {
+    return "cpu_ref (" + std::to_string(cpu_threads()) + " threads, " + cpu_ref::mlp_vector_path() + ")";
+  }
   uint64_t memory_bytes() const override { return available_host_memory_bytes(); }
   BufferPtr alloc(size_t n) override {
     try {

@@ -133,19 +133,25 @@ struct BlockKernels {
   decltype(&forward_block_4) forward;
   decltype(&backward_data_block_4) backward_data;
   decltype(&weights_block_4) weights;
+  int lanes;
 };
 const BlockKernels& kernels() {
   static const BlockKernels k = [] {
     const int w = width();
 #define STINR_PICK(L, attr) \
-  if (w == L) return BlockKernels{&forward_block_##L, &backward_data_block_##L, &weights_block_##L};
+  if (w == L) return BlockKernels{&forward_block_##L, &backward_data_block_##L, &weights_block_##L, L};
     STINR_WIDTHS(STINR_PICK)
 #undef STINR_PICK
-    return BlockKernels{&forward_block_4, &backward_data_block_4, &weights_block_4};
+    return BlockKernels{&forward_block_4, &backward_data_block_4, &weights_block_4, 4};
   }();
   return k;
 }
 }  // namespace
+
+std::string mlp_vector_path() {
+  const int w = kernels().lanes;
+  return std::string(w == 16 ? "AVX-512" : w == 8 ? "AVX2" : "baseline") + ", " + std::to_string(w) + " lanes";
+}
 
 void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
   const size_t I = p.in_dim, J = p.out_dim, Jp = round_up(J, kV);

@@ -4,6 +4,8 @@
 // This file is also the CPU fallback users run: loops are threaded over planes or rows and
 // written so the compiler can vectorise them without reordering arithmetic
 // (-ffp-contract=off, never -ffast-math). Nothing here includes Vulkan.
+#include <string>
+
 #include "ops/op_params.hpp"
 
 namespace stinr::cpu_ref {
@@ -26,6 +28,9 @@ void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const flo
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad);
 void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in, float* grad);
 void sum_partials(const SumPartialsParams& p, const float* parts, float* out);
+// The vector path the MLP kernels run on this CPU, in words ("AVX2, 8 lanes"); BadInput for a
+// bad STINR_CPU_VECTOR_LANES.
+std::string mlp_vector_path();
 void inr_output(const InrOutputParams& p, const float* z, float* img);
 void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);
 void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);

@@ -36,6 +36,8 @@ stinr_cli_test(cpu_lanes_4 ARGS selftest --backend vulkan --filter mlp RC 0
   ENV "STINR_CPU_VECTOR_LANES=4" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
 stinr_cli_test(cpu_lanes_8 ARGS selftest --backend vulkan --filter mlp RC 0
   ENV "STINR_CPU_VECTOR_LANES=8" OUT "mlp_fused_backward_weights.*PASS: 0 failure")
+stinr_cli_test(cpu_lanes_info ARGS info RC 0 ENV "STINR_CPU_VECTOR_LANES=4" OUT "device: +cpu_ref \\([0-9]+ threads, baseline, 4 lanes\\)")
+stinr_cli_test(cpu_lanes_bad ARGS info RC 2 ENV "STINR_CPU_VECTOR_LANES=3" ERR "STINR_CPU_VECTOR_LANES='3': expected 4, 8 or 16")
 stinr_cli_test(grad_chunks_bad ARGS selftest --backend vulkan --filter backward_weights RC 2
   ENV "STINR_VK_GRAD_CHUNKS=0" ERR "STINR_VK_GRAD_CHUNKS='0'")
 stinr_cli_test(usage_no_subcommand ARGS RC 2)
