@@ -42,9 +42,9 @@ void main() {
   uint woff = 0u;  // the layer's W in grad: the layers below's W and b
   for (uint k = 0u; k < l; ++k) woff += (k == pc.depth ? pc.out_dim : pc.width) * ((k == 0u ? pc.in_dim : pc.width) + 1u);
   const uint doff = pc.base0 + l * pc.n * pc.width, np = pc.n / pc.frames;
-  const uint cpf = (np + CHUNK - 1u) / CHUNK, g = pc.chunk0 + zc;  // chunks per frame; this chunk
-  const uint first = (g / max(cpf, 1u)) * np + (g % max(cpf, 1u)) * CHUNK;  // its first point
-  const uint cn = min(CHUNK, np - min(np, (g % max(cpf, 1u)) * CHUNK));     // and its points
+  const uint cpf = max((np + CHUNK - 1u) / CHUNK, 1u), g = pc.chunk0 + zc;  // chunks per frame; this chunk
+  const uint in_frame = (g % cpf) * CHUNK;  // its first point in its frame
+  const uint first = (g / cpf) * np + in_frame, cn = min(CHUNK, np - min(np, in_frame));  // in the batch; its points
   const uint tx = gl_LocalInvocationID.x, ty = gl_LocalInvocationID.y, t = ty * 16u + tx;
   const bool first_tile = i0 == 0u && tx == 0u;  // also sums the bias's gradient
   precise float acc[4][4];

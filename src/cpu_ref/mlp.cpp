@@ -161,6 +161,7 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
   for (size_t j = 0; j < J; ++j)
     for (size_t i = 0; i < I; ++i) wt[i * Jp + j] = weights[j * I + i];
   std::copy(bias, bias + J, bp.begin());
+  const auto forward = kernels().forward;  // picked once per op, not per block
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
     float acc[kP * kV];
     for (size_t b = b0; b < b1; ++b) {
@@ -168,7 +169,7 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
       const float* x[kP];
       for (size_t q = 0; q < kP; ++q) x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
       for (size_t j0 = 0; j0 < Jp; j0 += kV) {
-        kernels().forward(wt.data(), Jp, j0, bp.data(), x, I, acc);
+        forward(wt.data(), Jp, j0, bp.data(), x, I, acc);
         const size_t cb = std::min(kV, J - j0);
         for (size_t q = 0; q < nb; ++q) {
           float* o = out + (n0 + q) * p.out_stride + j0;
@@ -184,6 +185,7 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
   // W padded with zero columns: row j holds W[j][.], contiguous over i.
   std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
   for (size_t j = 0; j < J; ++j) std::copy(weights + j * I, weights + (j + 1) * I, wp.begin() + long(j * Ip));
+  const auto backward_data = kernels().backward_data;
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
     float acc[kP * kV];
     for (size_t b = b0; b < b1; ++b) {
@@ -191,7 +193,7 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
       const float* d[kP];
       for (size_t q = 0; q < kP; ++q) d[q] = q < nb ? dout + (n0 + q) * p.out_stride : zero.data();
       for (size_t i0 = 0; i0 < Ip; i0 += kV) {
-        kernels().backward_data(wp.data(), Ip, i0, d, J, acc);
+        backward_data(wp.data(), Ip, i0, d, J, acc);
         const size_t cb = std::min(kV, I - i0);
         for (size_t q = 0; q < nb; ++q) {
           float* o = din + (n0 + q) * p.in_stride + i0;
@@ -238,6 +240,7 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
   constexpr size_t kN = 64, kC = kMlpGradChunk;
   static_assert(kC % kN == 0, "slices tile a chunk");
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I + 1, kV), Jp = round_up(J, kP);
+  const auto block = kernels().weights;
   parallel_for(
       Jp / kP,
       [&](size_t b0, size_t b1) {
@@ -260,8 +263,8 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
               const size_t a_stride = full ? p.in_stride : kV;
               for (size_t b = b0; b < b1; ++b) {
                 const size_t j0 = b * kP, jb = std::min(kP, J - j0);
-                kernels().weights(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
-                              s.data() + (b - b0) * kP * Ip + i0, Ip);
+                block(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,
+                      s.data() + (b - b0) * kP * Ip + i0, Ip);
               }
             }
           }

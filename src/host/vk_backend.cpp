@@ -456,58 +456,50 @@ View VulkanBackend::scratch(size_t n) {
   }
   return View(*scratch_, 0, n);
 }
-uint32_t VulkanBackend::grad_chunks_per_pass(uint32_t chunks, size_t chunk_floats) const {
-  const size_t fit = std::max<size_t>(1, kGradScratchFloats / std::max<size_t>(1, chunk_floats));
-  return uint32_t(std::min<size_t>({chunks, fit, grad_chunks_cap_}));
-}
-void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
-  // Pass 1: tiles of 64 inputs x 64 outputs, the first also summing the bias (the grid is given
-  // in invocations of the 64 x 4 layout), z: a chunk of points. A lone chunk goes straight into
-  // the gradient; otherwise each pass's partials go to scratch and sum_partials (pass 2) adds
-  // them in chunk order, so the gradient is the same fold whatever the chunks per pass.
-  const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
-  const uint32_t chunks = std::max(1u, p.chunks());
-  const size_t floats = size_t(p.out_dim) * (p.in_dim + 1);
-  if (chunks == 1) {
-    const MlpGradPass pass{p, 0, 0};
-    dispatch("mlp_backward_weights", {dout, in, grad}, &pass, sizeof pass, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
+void VulkanBackend::chunked_gradient(uint32_t chunks, size_t floats, uint32_t max_per_pass, const View& grad,
+                                     bool accumulate, const GradPass& pass1) {
+  // A lone chunk goes straight into the gradient; otherwise each pass's partials go to scratch
+  // and sum_partials (pass 2) adds them in chunk order, so the gradient is the same fold
+  // whatever the chunks per pass.
+  if (chunks <= 1) {
+    pass1(0, 1, grad, 0, accumulate);
     return;
   }
-  const uint32_t per = grad_chunks_per_pass(chunks, floats);
+  const size_t fit = std::max<size_t>(1, kGradScratchFloats / std::max<size_t>(1, floats));
+  const uint32_t per = uint32_t(std::min<size_t>({chunks, fit, grad_chunks_cap_, max_per_pass}));
   const View parts = scratch(floats * per);
   for (uint32_t c0 = 0; c0 < chunks; c0 += per) {
     const uint32_t nc = std::min(per, chunks - c0);
-    MlpGradPass pass{p, c0, uint32_t(floats)};
-    pass.p.accumulate = 0;
-    dispatch("mlp_backward_weights", {dout, in, parts}, &pass, sizeof pass, gx * kLocal2dX, uint32_t(gy * kLocal2dY), nc);
-    do_sum_partials({uint32_t(floats), nc, p.accumulate || c0 > 0 ? 1u : 0u}, parts, grad);
+    pass1(c0, nc, parts, uint32_t(floats), false);
+    do_sum_partials({uint32_t(floats), nc, accumulate || c0 > 0 ? 1u : 0u}, parts, grad);
   }
+}
+void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
+  // Pass 1: tiles of 64 inputs x 64 outputs, the first also summing the bias (the grid is given
+  // in invocations of the 64 x 4 layout), z: a chunk of points.
+  const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
+  chunked_gradient(p.chunks(), size_t(p.out_dim) * (p.in_dim + 1), UINT32_MAX, grad, p.accumulate != 0,
+                   [&](uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool acc) {
+                     MlpGradPass pass{p, c0, stride};
+                     pass.p.accumulate = acc ? 1u : 0u;
+                     dispatch("mlp_backward_weights", {dout, in, out}, &pass, sizeof pass, gx * kLocal2dX,
+                              uint32_t(gy * kLocal2dY), nc);
+                   });
 }
 void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts,
                                                   const View& in, const View& grad) {
   // Pass 1: tiles of 64 inputs x 64 outputs of the widest layer, z: (chunk, layer) (tiles past
-  // a narrower layer's edge return at once); pass 2 as in do_mlp_backward_weights, over every
-  // layer's weights at once.
+  // a narrower layer's edge return at once); pass 2 over every layer's weights at once.
   const uint32_t wide_in = std::max(p.net.in_dim, p.net.width), wide_out = std::max(p.net.width, p.net.out_dim);
   const uint64_t gx = (uint64_t(wide_in) + 63) / 64, gy = (uint64_t(wide_out) + 63) / 64;
-  const uint32_t layers = p.net.depth + 1, chunks = std::max(1u, p.frames * p.frame_chunks());
-  const size_t floats = p.net.weights();
-  if (chunks == 1) {
-    const MlpFusedGradPass pass{p, 0, 0};
-    dispatch("mlp_fused_backward_weights", {deltas, acts, in, grad}, &pass, sizeof pass, gx * kLocal2dX,
-             uint32_t(gy * kLocal2dY), layers);
-    return;
-  }
-  const uint32_t per = std::min(grad_chunks_per_pass(chunks, floats), ctx_->props.limits.maxComputeWorkGroupCount[2] / layers);
-  const View parts = scratch(floats * per);
-  for (uint32_t c0 = 0; c0 < chunks; c0 += per) {
-    const uint32_t nc = std::min(per, chunks - c0);
-    MlpFusedGradPass pass{p, c0, uint32_t(floats)};
-    pass.p.accumulate = 0;
-    dispatch("mlp_fused_backward_weights", {deltas, acts, in, parts}, &pass, sizeof pass, gx * kLocal2dX,
-             uint32_t(gy * kLocal2dY), nc * layers);
-    do_sum_partials({uint32_t(floats), nc, p.accumulate || c0 > 0 ? 1u : 0u}, parts, grad);
-  }
+  const uint32_t layers = p.net.depth + 1;
+  chunked_gradient(p.frames * p.frame_chunks(), p.net.weights(), ctx_->props.limits.maxComputeWorkGroupCount[2] / layers,
+                   grad, p.accumulate != 0, [&](uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool acc) {
+                     MlpFusedGradPass pass{p, c0, stride};
+                     pass.p.accumulate = acc ? 1u : 0u;
+                     dispatch("mlp_fused_backward_weights", {deltas, acts, in, out}, &pass, sizeof pass, gx * kLocal2dX,
+                              uint32_t(gy * kLocal2dY), nc * layers);
+                   });
 }
 void VulkanBackend::do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {
   dispatch("sum_partials", {parts, out}, &p, sizeof p, p.n);

@@ -73,9 +73,15 @@ class VulkanBackend final : public Backend {
   uint32_t max_dispatches_per_batch() const;
   void staging_copy(VulkanBuffer& b, size_t offset_bytes, size_t bytes, void* host, bool to_device);
   // A view of n floats of the backend's own scratch buffer (the weight gradients' partials),
-  // grown on demand; chunks of chunk_floats partials each that one pass may hold.
+  // grown on demand.
   View scratch(size_t n);
-  uint32_t grad_chunks_per_pass(uint32_t chunks, size_t chunk_floats) const;
+  // A weight gradient of `floats` values summed over `chunks` chunks of points: pass1(c0, nc,
+  // out, stride, accumulate) records the partials of chunks c0.. c0 + nc - 1 into out, chunk k's
+  // at (k - c0) * stride (or, for a lone chunk, straight into grad, stride 0); the partials are
+  // then added into grad in chunk order. At most max_per_pass chunks a pass.
+  using GradPass = std::function<void(uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool accumulate)>;
+  void chunked_gradient(uint32_t chunks, size_t floats, uint32_t max_per_pass, const View& grad, bool accumulate,
+                        const GradPass& pass1);
 
   std::unique_ptr<Context> ctx_;
   std::unique_ptr<Pipelines> pipelines_;
