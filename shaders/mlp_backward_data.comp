@@ -3,6 +3,7 @@
 // mlp_backward_data: din[n][i] = sum_j W[j][i] dout[n][j] (ascending j, from 0), zeroed where
 // relu != 0 and the layer's input a[n][i] <= 0 (MlpParams in src/backend/op_params.hpp).
 // Mirrors cpu_ref::mlp_backward_data (src/cpu_ref/mlp.cpp). Parity: exact (precise).
+// fp16 (hflags): the weights and the mask's activations may be halves; dout and din are fp32.
 // Bindings: 0 dout (n rows of out_stride), 1 weights, 2 in (the layer's input, n rows of
 // in_stride), 3 din (n rows of in_stride).
 // Tiled as mlp_forward: a workgroup of 16 x 16 owns 64 points x 64 inputs, each invocation 4
@@ -11,14 +12,19 @@
 // the real outputs in ascending j, one product and one sum at a time: the bits of one
 // invocation per element. Grid: x = ceil(in_dim / 64), y = ceil(n / 64) workgroups.
 #include "common/stinr.glsl"
+#include "common/half.glsl"
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(std430, binding = 0) readonly buffer D { float dout[]; };
-layout(std430, binding = 1) readonly buffer Wt { float w[]; };
-layout(std430, binding = 2) readonly buffer A { float act[]; };
+layout(std430, binding = 1) readonly buffer Wt { uint w[]; };
+layout(std430, binding = 2) readonly buffer A { uint act[]; };
 layout(std430, binding = 3) writeonly buffer DI { float din[]; };
 layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint relu;
+  uint hflags;  // 1 the mask's activations, 2 the weights: stored as halves
 } pc;
+
+float w_at(uint e) { return (pc.hflags & 2u) != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
+float act_at(uint e) { return (pc.hflags & 1u) != 0u ? stinr_half_word(act[pc.base2 + e / 2u], e) : uintBitsToFloat(act[pc.base2 + e]); }
 
 const uint TP = 64u, TI = 64u, TK = 16u;
 shared float ds[TP][TK + 1u];  // the points' dout[j0 + k]
@@ -37,7 +43,7 @@ void main() {
       const uint q = e / TK, k = e % TK;  // dout: 64 points x 16 outputs, outputs fastest
       ds[q][k] = dout[pc.base0 + min(p0 + q, pc.n - 1u) * pc.out_stride + min(k0 + k, pc.out_dim - 1u)];
       const uint kw = e / TI, il = e % TI;  // W: 16 rows x 64 inputs, inputs fastest
-      ws[kw][il / 4u][il % 4u] = w[pc.base1 + min(k0 + kw, pc.out_dim - 1u) * pc.in_dim + min(i0 + il, pc.in_dim - 1u)];
+      ws[kw][il / 4u][il % 4u] = w_at(min(k0 + kw, pc.out_dim - 1u) * pc.in_dim + min(i0 + il, pc.in_dim - 1u));
     }
     barrier();
     for (uint k = 0u; k < kn; ++k) {
@@ -60,7 +66,7 @@ void main() {
       if (i >= pc.in_dim) continue;
       const uint k = pt * pc.in_stride + i;
       float v = acc[a][b];
-      if (pc.relu != 0u && !(act[pc.base2 + k] > 0.0)) v = 0.0;
+      if (pc.relu != 0u && !(act_at(k) > 0.0)) v = 0.0;
       din[pc.base3 + k] = v;
     }
   }

@@ -8,6 +8,7 @@
 // to the old value when accumulate != 0). A deterministic reduction: each partial belongs to
 // one invocation and is added in a fixed order, so no float atomics. Mirrors
 // cpu_ref::mlp_backward_weights (src/cpu_ref/mlp.cpp). Parity: exact (precise).
+// fp16 (hflags): `in` may be halves, widened exactly when staged; dout and the sums are fp32.
 // Bindings: 0 dout, 1 in, 2 out (W then b, per chunk).
 // Tiled: a workgroup of 16 x 16 owns 64 outputs j x 64 inputs i, each invocation 4 outputs
 // (ty + 16 a) x 4 consecutive inputs (4 tx + b); the first tile's tx = 0 invocations also sum
@@ -15,14 +16,18 @@
 // shared memory (16 KiB, Vulkan's guaranteed minimum), the inputs read back as vec4. Grid: x = ceil(in_dim / 64), y =
 // ceil(out_dim / 64), z = the chunks of this pass.
 #include "common/stinr.glsl"
+#include "common/half.glsl"
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(std430, binding = 0) readonly buffer D { float dout[]; };
-layout(std430, binding = 1) readonly buffer A { float act[]; };
+layout(std430, binding = 1) readonly buffer A { uint act[]; };
 layout(std430, binding = 2) buffer G { float grad[]; };
 layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint accumulate;
+  uint hflags;  // 1: `in` stored as halves
   uint chunk0; uint chunk_stride;  // the host's pass parameters (MlpGradPass in src/host/vk_backend.cpp)
 } pc;
+
+float act_at(uint e) { return (pc.hflags & 1u) != 0u ? stinr_half_word(act[pc.base1 + e / 2u], e) : uintBitsToFloat(act[pc.base1 + e]); }
 
 const uint TJ = 64u, TI = 64u, TN = 32u, CHUNK = 256u;  // CHUNK: kMlpGradChunk, a multiple of TN
 shared float ds[TN][TJ];  // dout[n0 + k][j0 + jl]
@@ -44,7 +49,7 @@ void main() {
       const uint pt = min(n0 + k, p1 - 1u);
       ds[k][l] = dout[pc.base0 + pt * pc.out_stride + min(j0 + l, pc.out_dim - 1u)];
       const uint i = i0 + l;
-      xs[k][l / 4u][l % 4u] = act[pc.base1 + pt * pc.in_stride + min(i, pc.in_dim - 1u)];
+      xs[k][l / 4u][l % 4u] = act_at(pt * pc.in_stride + min(i, pc.in_dim - 1u));
     }
     barrier();
     for (uint k = 0u; k < kn; ++k) {

@@ -3,6 +3,8 @@
 // mlp_forward: one dense layer, out[n][j] = act(b[j] + sum_i W[j][i] in[n][i]) (MlpParams in
 // src/backend/op_params.hpp), the sum in ascending i. Mirrors cpu_ref::mlp_forward
 // (src/cpu_ref/mlp.cpp). Parity: exact (precise: every product and sum rounded on its own).
+// fp16 (hflags, MlpParams::half): in, weights and out each fp32 or halves (common/half.glsl),
+// widened exactly when staged and rounded once when stored; the sums stay fp32.
 // Bindings: 0 in (n rows of in_stride), 1 weights (W out x in, then b), 2 out (n rows of
 // out_stride).
 // Tiled for a GPU: a workgroup of 16 x 16 invocations owns 64 points x 64 outputs, each
@@ -12,13 +14,19 @@
 // product and one sum at a time, only over the real inputs (no padding terms), so the bits are
 // those of one invocation per output. Grid: x = ceil(out_dim / 64), y = ceil(n / 64) workgroups.
 #include "common/stinr.glsl"
+#include "common/half.glsl"
 layout(local_size_x = 16, local_size_y = 16) in;
-layout(std430, binding = 0) readonly buffer In { float inp[]; };
-layout(std430, binding = 1) readonly buffer Wt { float w[]; };
-layout(std430, binding = 2) writeonly buffer Out { float outp[]; };
+layout(std430, binding = 0) readonly buffer In { uint inp[]; };
+layout(std430, binding = 1) readonly buffer Wt { uint w[]; };
+layout(std430, binding = 2) writeonly buffer Out { uint outp[]; };
 layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint relu;
+  uint hflags;  // 1 in, 2 weights, 4 out: stored as halves (kHalfIn, kHalfWeights, kHalfOut)
 } pc;
+
+// Element e of a view, fp32 or (flag set) halves.
+float in_at(uint e) { return (pc.hflags & 1u) != 0u ? stinr_half_word(inp[pc.base0 + e / 2u], e) : uintBitsToFloat(inp[pc.base0 + e]); }
+float w_at(uint e) { return (pc.hflags & 2u) != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
 
 const uint TP = 64u, TJ = 64u, TK = 16u;
 shared float xs[TP][TK + 1u];  // the points' inputs k0.. (padded row: no bank conflicts)
@@ -30,7 +38,7 @@ void main() {
   precise float acc[4][4];
   for (uint b = 0u; b < 4u; ++b) {
     const uint j = min(j0 + 4u * tx + b, pc.out_dim - 1u);
-    for (uint a = 0u; a < 4u; ++a) acc[a][b] = w[pc.base1 + pc.out_dim * pc.in_dim + j];
+    for (uint a = 0u; a < 4u; ++a) acc[a][b] = w_at(pc.out_dim * pc.in_dim + j);
   }
   for (uint k0 = 0u; k0 < pc.in_dim; k0 += TK) {
     const uint kn = min(TK, pc.in_dim - k0);
@@ -38,10 +46,10 @@ void main() {
     for (uint r = 0u; r < 4u; ++r) {
       const uint e = r * 256u + t, q = e / TK, k = e % TK;
       const uint pt = min(p0 + q, pc.n - 1u), kk = min(k0 + k, pc.in_dim - 1u);
-      xs[q][k] = inp[pc.base0 + pt * pc.in_stride + kk];
+      xs[q][k] = in_at(pt * pc.in_stride + kk);
       const uint jl = e / TK, kw = e % TK;  // weights: 64 outputs x 16 inputs, input fastest
       const uint j = min(j0 + jl, pc.out_dim - 1u);
-      ws[kw][jl / 4u][jl % 4u] = w[pc.base1 + j * pc.in_dim + min(k0 + kw, pc.in_dim - 1u)];
+      ws[kw][jl / 4u][jl % 4u] = w_at(j * pc.in_dim + min(k0 + kw, pc.in_dim - 1u));
     }
     barrier();
     for (uint k = 0u; k < kn; ++k) {
@@ -59,12 +67,18 @@ void main() {
   for (uint a = 0u; a < 4u; ++a) {
     const uint pt = p0 + ty + 16u * a;
     if (pt >= pc.n) continue;
+    float v[4];
     for (uint b = 0u; b < 4u; ++b) {
-      const uint j = j0 + 4u * tx + b;
-      if (j >= pc.out_dim) continue;
-      float v = acc[a][b];
-      if (pc.relu != 0u && !(v > 0.0)) v = 0.0;
-      outp[pc.base2 + pt * pc.out_stride + j] = v;
+      v[b] = acc[a][b];
+      if (pc.relu != 0u && !(v[b] > 0.0)) v[b] = 0.0;
     }
+    const uint e = pt * pc.out_stride + j0 + 4u * tx;
+    if ((pc.hflags & 4u) != 0u) {  // two outputs a word (even widths and strides)
+      for (uint b = 0u; b < 4u; b += 2u)
+        if (j0 + 4u * tx + b < pc.out_dim) outp[pc.base2 + (e + b) / 2u] = stinr_pack2(v[b], v[b + 1u]);
+      continue;
+    }
+    for (uint b = 0u; b < 4u; ++b)
+      if (j0 + 4u * tx + b < pc.out_dim) outp[pc.base2 + e + b] = floatBitsToUint(v[b]);
   }
 }

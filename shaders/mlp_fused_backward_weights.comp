@@ -11,17 +11,19 @@
 // gradient (added to the old value when accumulate != 0): the bits of one mlp_backward_weights
 // per layer and frame. Mirrors cpu_ref::mlp_fused_backward_weights (src/cpu_ref/mlp.cpp).
 // Parity: exact (precise).
+// fp16 (hflags): the hidden layers' activations are halves; deltas and sums are fp32.
 // Bindings: 0 deltas (the fused layout), 1 acts (the fused layout), 2 in (points x in_dim),
 // 3 out (every layer's W then b, per chunk). Grid: x, y tiles of the widest layer, z = (depth +
 // 1) x the chunks of this pass.
 #include "common/stinr.glsl"
+#include "common/half.glsl"
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(std430, binding = 0) readonly buffer D { float deltas[]; };
-layout(std430, binding = 1) readonly buffer Acts { float acts[]; };
+layout(std430, binding = 1) readonly buffer Acts { uint acts[]; };
 layout(std430, binding = 2) readonly buffer In { float inp[]; };
 layout(std430, binding = 3) buffer G { float grad[]; };
 layout(push_constant) uniform PC {
-  STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint frames; uint accumulate;
+  STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint hflags; uint frames; uint accumulate;
   uint chunk0; uint chunk_stride;  // the host's pass parameters (MlpFusedGradPass in src/host/vk_backend.cpp)
 } pc;
 
@@ -30,8 +32,12 @@ shared float ds[TN][TJ];
 shared vec4 xs[TN][TI / 4u];
 
 // Layer l's input value at (point, column): the MLP's input, or the layer below's output.
+// Layer l's input: `in` for the first, else the layer below's activations (halves when hflags).
 float layer_in(uint l, uint pt, uint i, uint I) {
-  return l == 0u ? inp[pc.base2 + pt * I + i] : acts[pc.base1 + (l - 1u) * pc.n * pc.width + pt * I + i];
+  if (l == 0u) return inp[pc.base2 + pt * I + i];
+  const uint e = pt * I + i;
+  if (pc.hflags == 0u) return uintBitsToFloat(acts[pc.base1 + (l - 1u) * pc.n * pc.width + e]);
+  return stinr_half_word(acts[pc.base1 + (l - 1u) * (pc.n * pc.width / 2u) + e / 2u], e);
 }
 
 void main() {

@@ -76,6 +76,7 @@ struct OpTiming {
   X(mlp_fused_backward, MlpFusedParams, (const View& weights, const View& acts, const View& deltas, const View& din), (weights, acts, deltas, din)) \
   X(mlp_fused_backward_weights, MlpFusedGradParams, (const View& deltas, const View& acts, const View& in, const View& grad), (deltas, acts, in, grad)) \
   X(sum_partials, SumPartialsParams, (const View& parts, const View& out), (parts, out)) \
+  X(pack_half, PackHalfParams, (const View& in, const View& out), (in, out)) \
   X(inr_output, InrOutputParams, (const View& z, const View& img), (z, img)) \
   X(inr_output_backward, InrOutputParams, (const View& z, const View& dimg, const View& dz), (z, dimg, dz)) \
   X(adam, AdamParams, (const View& grad, const View& param, const View& m, const View& v), (grad, param, m, v)) \

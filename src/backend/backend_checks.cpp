@@ -21,8 +21,21 @@ void need(const View& v, size_t n, const char* what) {
     bad_input(std::string(what) + " view holds " + std::to_string(v.count) + " floats, op needs " + std::to_string(n));
 }
 
+// Float slots of a tensor of `elements` values, halves when `half`.
+size_t slots(size_t elements, bool half) { return half ? half_slots(elements) : elements; }
+
+// A half output is written two elements a word: its rows start at even elements and hold an
+// even number of them, so no word is shared with another row or with the caller's padding.
+void half_rows(uint32_t stride, uint32_t width, const char* what) {
+  if (stride % 2 != 0 || width % 2 != 0)
+    bad_input(std::string(what) + ": fp16 output rows need an even width and stride (got " + std::to_string(width) +
+              " and " + std::to_string(stride) + ")");
+}
+
 // The fused kernels keep a layer in registers: the same contract on every backend.
 void fused_fits(const MlpFusedParams& p, const char* op) {
+  if (p.half && p.width % 2 != 0)
+    bad_input(std::string(op) + ": fp16 hidden layers need an even width (got " + std::to_string(p.width) + ")");
   if (!p.fits())
     bad_input(std::string(op) + ": needs depth >= 1 and layers 1 to " + std::to_string(kMlpFusedMaxWidth) + " wide");
 }
@@ -85,38 +98,41 @@ void check_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, 
 }
 
 void check_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
-  need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_forward in");
-  need(weights, p.weights(), "mlp_forward weights");
-  need(out, rows(p.n, p.out_stride, p.out_dim), "mlp_forward out");
+  if (p.half & kHalfOut) half_rows(p.out_stride, p.out_dim, "mlp_forward");
+  need(in, slots(rows(p.n, p.in_stride, p.in_dim), p.half & kHalfIn), "mlp_forward in");
+  need(weights, slots(p.weights(), p.half & kHalfWeights), "mlp_forward weights");
+  need(out, slots(rows(p.n, p.out_stride, p.out_dim), p.half & kHalfOut), "mlp_forward out");
 }
 
 void check_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
                              const View& din) {
+  if (p.half & kHalfOut) bad_input("mlp_backward_data: its output (a gradient) is fp32");
   need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_data dout");
-  need(weights, p.weights(), "mlp_backward_data weights");
-  need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data in");
+  need(weights, slots(p.weights(), p.half & kHalfWeights), "mlp_backward_data weights");
+  need(in, slots(rows(p.n, p.in_stride, p.in_dim), p.half & kHalfIn), "mlp_backward_data in");
   need(din, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_data din");
 }
 
 void check_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
   fused_fits(p, "mlp_fused_forward");
   need(in, size_t(p.n) * p.in_dim, "mlp_fused_forward in");
-  need(weights, p.weights(), "mlp_fused_forward weights");
+  need(weights, p.weight_slots(), "mlp_fused_forward weights");
   need(acts, p.acts(), "mlp_fused_forward acts");
 }
 
 void check_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts, const View& deltas,
                               const View& din) {
   fused_fits(p, "mlp_fused_backward");
-  need(weights, p.weights(), "mlp_fused_backward weights");
+  need(weights, p.weight_slots(), "mlp_fused_backward weights");
   need(acts, p.acts(), "mlp_fused_backward acts");
-  need(deltas, p.acts(), "mlp_fused_backward deltas");
+  need(deltas, p.deltas(), "mlp_fused_backward deltas");
   need(din, size_t(p.n) * p.in_dim, "mlp_fused_backward din");
 }
 
 void check_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
   need(dout, rows(p.n, p.out_stride, p.out_dim), "mlp_backward_weights dout");
-  need(in, rows(p.n, p.in_stride, p.in_dim), "mlp_backward_weights in");
+  if (p.half & ~kHalfIn) bad_input("mlp_backward_weights: only its input activations can be fp16");
+  need(in, slots(rows(p.n, p.in_stride, p.in_dim), p.half & kHalfIn), "mlp_backward_weights in");
   need(grad, size_t(p.out_dim) * (p.in_dim + 1), "mlp_backward_weights grad");
 }
 
@@ -126,10 +142,15 @@ void check_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& d
   if (p.frames < 1 || p.net.n % p.frames != 0)
     bad_input("mlp_fused_backward_weights: " + std::to_string(p.net.n) + " points are not " + std::to_string(p.frames) +
               " frames of equal size");
-  need(deltas, p.net.acts(), "mlp_fused_backward_weights deltas");
+  need(deltas, p.net.deltas(), "mlp_fused_backward_weights deltas");
   need(acts, p.net.act_offset(p.net.depth), "mlp_fused_backward_weights acts");
   need(in, size_t(p.net.n) * p.net.in_dim, "mlp_fused_backward_weights in");
   need(grad, p.net.weights(), "mlp_fused_backward_weights grad");
+}
+
+void check_pack_half(const PackHalfParams& p, const View& in, const View& out) {
+  need(in, p.n, "pack_half in");
+  need(out, p.words(), "pack_half out");
 }
 
 void check_inr_output(const InrOutputParams& p, const View& z, const View& img) {

@@ -131,6 +131,9 @@ class CpuBackend final : public Backend {
   void do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) override {
     timed("sum_partials", [&] { cpu_ref::sum_partials(p, ptr(parts), ptr(out)); });
   }
+  void do_pack_half(const PackHalfParams& p, const View& in, const View& out) override {
+    timed("pack_half", [&] { cpu_ref::pack_half(p, ptr(in), ptr(out)); });
+  }
   void do_hash_grad_finalize(const HashGradParams& p, const View& accum, const View& grad) override {
     timed("hash_grad_finalize", [&] { cpu_ref::hash_grad_finalize(p, ptr(accum), ptr(grad)); });
   }

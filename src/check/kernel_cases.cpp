@@ -1,10 +1,12 @@
 // The registry of kernel-check cases: every op at small, awkward and realistic sizes.
+#include <cmath>
 #include <cstring>
 #include <string>
 
 #include "check/kernel_check.hpp"
 #include "core/format.hpp"
 #include "core/rng.hpp"
+#include "cpu_ref/half.hpp"
 #include "cpu_ref/ops.hpp"
 
 namespace stinr {
@@ -14,6 +16,17 @@ namespace {
 // allowance (kDeviceArithmetic): a chain of at most a division, a sqrt and a few exact
 // multiplications, about 8 ULP of its result (4.8e-7 relative), with room.
 constexpr double kDeviceBound = 1e-6;
+
+// Packed halves of uniform [lo, hi) values: what a half tensor holds (op_params.hpp).
+auto halves(float lo, float hi) {
+  return [lo, hi](std::vector<float>& d, uint64_t seed) {
+    Rng rng(seed);
+    for (auto& x : d) {
+      const float a = rng.uniform(lo, hi);
+      x = cpu_ref::pack2(a, rng.uniform(lo, hi));
+    }
+  };
+}
 
 std::string dims(std::initializer_list<long> v) {
   std::string s;
@@ -272,34 +285,84 @@ std::vector<KernelCase> kernel_cases() {
                        [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
     }
   }
+  // fp16 storage (--precision fp16): the Object MLP's first (fp32 encoding in), hidden and
+  // last (fp32 z out) layers, a strided layer and the smallest; half tensors filled with halves.
+  for (auto [n, in, out, relu, pad, h] : {std::array<uint32_t, 6>{1, 2, 2, 1, 0, kHalfIn | kHalfWeights | kHalfOut},
+                                          {1000, 34, 256, 1, 0, kHalfWeights | kHalfOut},
+                                          {777, 256, 256, 1, 0, kHalfIn | kHalfWeights | kHalfOut},
+                                          {300, 256, 3, 0, 0, kHalfIn | kHalfWeights},
+                                          {513, 16, 64, 1, 2, kHalfIn | kHalfWeights | kHalfOut}}) {
+    const MlpParams p{n, in, out, in + pad, out + pad, relu, h};
+    const size_t ni = size_t(n - 1) * p.in_stride + in, no = size_t(n - 1) * p.out_stride + out;
+    const size_t ni_slots = h & kHalfIn ? half_slots(ni) : ni, w_slots = half_slots(p.weights());
+    const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(out) + (relu ? " relu" : "") +
+                          (pad ? " strided" : "") + " fp16" + (h & kHalfIn ? " in" : "") + " weights" + (h & kHalfOut ? " out" : "");
+    const BufSpec::Fill in_fill = h & kHalfIn ? BufSpec::Fill(halves(-1.f, 1.f)) : BufSpec::Fill();
+    const Role out_role = pad ? Role::InOut : Role::Out;
+    cases.push_back({"mlp_forward", v, Parity::Exact, 0, "",
+                     {{ni_slots, Role::In, in_fill}, {w_slots, Role::In, halves(-0.5f, 0.5f)},
+                      {h & kHalfOut ? half_slots(no) : no, out_role, h & kHalfOut ? BufSpec::Fill(halves(-1.f, 1.f)) : BufSpec::Fill()}},
+                     [p](Backend& be, const std::vector<View>& b) { be.mlp_forward(p, b[0], b[1], b[2]); }});
+    MlpParams d = p;
+    d.half = h & (kHalfIn | kHalfWeights);
+    cases.push_back({"mlp_backward_data", v, Parity::Exact, 0, "",
+                     {{no, Role::In, {}}, {w_slots, Role::In, halves(-0.5f, 0.5f)}, {ni_slots, Role::In, in_fill}, {ni, out_role, {}}},
+                     [d](Backend& be, const std::vector<View>& b) { be.mlp_backward_data(d, b[0], b[1], b[2], b[3]); }});
+    const MlpGradParams g{n, in, out, in + pad, out + pad, 1, h & kHalfIn};
+    cases.push_back({"mlp_backward_weights", v + " accumulate", Parity::Exact, 0, "",
+                     {{no, Role::In, {}}, {ni_slots, Role::In, in_fill}, {p.weights(), Role::InOut, {}}},
+                     [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
+  }
+  // Saturation, ties, subnormal halves, signed zeros and odd counts through pack_half.
+  for (uint32_t n : {1u, 2u, 1001u, 65537u}) {
+    auto extremes = [](std::vector<float>& d, uint64_t seed) {
+      Rng rng(seed);
+      const float special[] = {0.f, -0.f, 65504.f, 65519.f, 65520.f, 1e9f, -1e9f, 6.1e-5f, 5.96e-8f, 2.98e-8f, 1e-10f,
+                               -3e-6f, 1.f + 1.f / 2048.f, 1.f + 3.f / 2048.f, 2049.f, 2051.f, 1.1754944e-38f};
+      for (size_t i = 0; i < d.size(); ++i) {
+        const uint64_t r = rng.next();
+        d[i] = r % 4 == 0 ? special[(r >> 8) % (sizeof special / sizeof *special)]
+                          : std::ldexp(rng.uniform(-1.f, 1.f), int((r >> 16) % 48) - 30);
+      }
+    };
+    const PackHalfParams p{n};
+    cases.push_back({"pack_half", "n=" + std::to_string(n), Parity::Exact, 0, "", {{n, Role::In, extremes}, {p.words(), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.pack_half(p, b[0], b[1]); }});
+  }
   // Fused MLPs: the Object MLP of the paper (8 x 256) and of the small preset over a partial
   // last tile, the Motion MLP (2 x 64 to 2), a single point and the widest layers allowed.
-  for (auto [n, in, width, depth, out] : {std::array<uint32_t, 5>{1, 1, 1, 1, 1}, {300, 14, 256, 8, 1},
-                                          {1001, 14, 64, 4, 3}, {517, 11, 64, 2, 2}, {40, 256, 256, 1, 256}}) {
-    const MlpFusedParams p{n, in, width, depth, out};
+  // fp16 storage: weights and hidden layers as halves (the first and last fp32 cases' shapes).
+  for (auto [n, in, width, depth, out, half] :
+       {std::array<uint32_t, 6>{1, 1, 1, 1, 1, 0}, {300, 14, 256, 8, 1, 0}, {1001, 14, 64, 4, 3, 0}, {517, 11, 64, 2, 2, 0},
+        {40, 256, 256, 1, 256, 0}, {1, 1, 2, 1, 1, 1}, {300, 14, 256, 8, 1, 1}, {1001, 14, 64, 4, 3, 1}, {517, 11, 64, 2, 2, 1}}) {
+    const MlpFusedParams p{n, in, width, depth, out, half};
     const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(depth) + " x " +
-                          std::to_string(width) + " -> " + std::to_string(out);
+                          std::to_string(width) + " -> " + std::to_string(out) + (half ? " fp16" : "");
+    const BufSpec::Fill w_fill = half ? BufSpec::Fill(halves(-0.5f, 0.5f)) : BufSpec::Fill();
+    const BufSpec::Fill a_fill = half ? BufSpec::Fill(halves(-1.f, 1.f)) : BufSpec::Fill();
     // The ReLUs' inputs from N(0, 1)-like weights keep about half of each layer alive.
     cases.push_back({"mlp_fused_forward", v, Parity::Exact, 0, "",
-                     {{size_t(n) * in, Role::In, {}}, {p.weights(), Role::In, {}}, {p.acts(), Role::Out, {}}},
+                     {{size_t(n) * in, Role::In, {}}, {p.weight_slots(), Role::In, w_fill}, {p.acts(), Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_forward(p, b[0], b[1], b[2]); }});
     // deltas: the last region is read, the rest written (InOut keeps the check honest about both).
     cases.push_back({"mlp_fused_backward", v, Parity::Exact, 0, "",
-                     {{p.weights(), Role::In, {}}, {p.acts(), Role::In, {}}, {p.acts(), Role::InOut, {}},
+                     {{p.weight_slots(), Role::In, w_fill}, {p.acts(), Role::In, a_fill}, {p.deltas(), Role::InOut, {}},
                       {size_t(n) * in, Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_backward(p, b[0], b[1], b[2], b[3]); }});
   }
   // Every layer's weight gradient in one op: one frame, two and three frames (the batched step),
   // with and without accumulating onto an earlier gradient, the widest layers allowed.
-  for (auto [n, in, width, depth, out, frames, acc] :
-       {std::array<uint32_t, 7>{1, 1, 1, 1, 1, 1, 0}, {300, 14, 256, 8, 1, 1, 1}, {1002, 14, 64, 4, 3, 2, 0},
-        {519, 11, 64, 2, 2, 3, 1}, {40, 256, 256, 1, 256, 2, 0}, {1024, 14, 64, 2, 3, 2, 1}}) {
-    const MlpFusedGradParams p{{n, in, width, depth, out}, frames, acc};
+  for (auto [n, in, width, depth, out, frames, acc, half] :
+       {std::array<uint32_t, 8>{1, 1, 1, 1, 1, 1, 0, 0}, {300, 14, 256, 8, 1, 1, 1, 0}, {1002, 14, 64, 4, 3, 2, 0, 0},
+        {519, 11, 64, 2, 2, 3, 1, 0}, {40, 256, 256, 1, 256, 2, 0, 0}, {1024, 14, 64, 2, 3, 2, 1, 0},
+        {300, 14, 256, 8, 1, 1, 1, 1}, {1002, 14, 64, 4, 3, 2, 0, 1}, {519, 11, 64, 2, 2, 3, 1, 1}}) {
+    const MlpFusedGradParams p{{n, in, width, depth, out, half}, frames, acc};
     const std::string v = std::to_string(frames) + " frame(s) x " + std::to_string(n / frames) + " x " + std::to_string(in) +
                           " -> " + std::to_string(depth) + " x " + std::to_string(width) + " -> " + std::to_string(out) +
-                          (acc ? " accumulate" : "");
+                          (acc ? " accumulate" : "") + (half ? " fp16" : "");
+    const BufSpec::Fill a_fill = half ? BufSpec::Fill(halves(-1.f, 1.f)) : BufSpec::Fill();
     cases.push_back({"mlp_fused_backward_weights", v, Parity::Exact, 0, "",
-                     {{p.net.acts(), Role::In, {}}, {p.net.act_offset(depth), Role::In, {}}, {size_t(n) * in, Role::In, {}},
+                     {{p.net.deltas(), Role::In, {}}, {p.net.act_offset(depth), Role::In, a_fill}, {size_t(n) * in, Role::In, {}},
                       {p.net.weights(), acc ? Role::InOut : Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.mlp_fused_backward_weights(p, b[0], b[1], b[2], b[3]); }});
   }

@@ -23,7 +23,8 @@ struct BufSpec {
   size_t count;
   Role role;
   // Fills an In/InOut buffer from the case's seeded RNG stream; null -> uniform [-1, 1).
-  std::function<void(std::vector<float>&, uint64_t seed)> fill;
+  using Fill = std::function<void(std::vector<float>&, uint64_t seed)>;
+  Fill fill;
 };
 
 struct KernelCase {

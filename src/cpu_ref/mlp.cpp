@@ -10,12 +10,14 @@
 // a 64-byte vector in the AVX2 build ran the MLP kernels at 11-12% of the FMA peak). The same
 // operations on every lane, so the same bits at every width.
 #include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/threads.hpp"
+#include "cpu_ref/half.hpp"
 #include "cpu_ref/ops.hpp"
 
 namespace stinr::cpu_ref {
@@ -148,12 +150,15 @@ const BlockKernels& kernels() {
 }
 }  // namespace
 
+int vector_lanes() { return kernels().lanes; }
+
 std::string mlp_vector_path() {
   const int w = kernels().lanes;
   return std::string(w == 16 ? "AVX-512" : w == 8 ? "AVX2" : "baseline") + ", " + std::to_string(w) + " lanes";
 }
 
-void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
+namespace {
+void forward_fp32(const MlpParams& p, const float* in, const float* weights, float* out) {
   const size_t I = p.in_dim, J = p.out_dim, Jp = round_up(J, kV);
   const float* bias = weights + I * J;
   // W transposed and padded with zero columns: row i holds W[.][i], contiguous over j.
@@ -180,7 +185,7 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
   }, 4);
 }
 
-void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
+void backward_data_fp32(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I, kV);
   // W padded with zero columns: row j holds W[j][.], contiguous over i.
   std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
@@ -210,28 +215,80 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
   }, 4);
 }
 
+size_t rows(uint32_t n, uint32_t stride, uint32_t width) { return n ? size_t(n - 1) * stride + width : 0; }
+
+// fp16 tensors (MlpParams::half) are widened to fp32 copies, exactly, for the fp32 kernels, and
+// their outputs narrowed after (half.cpp): the shaders read and write halves at the same points
+// of the same sums, so the bits agree.
+std::vector<float> widen(const float* packed, size_t n) {
+  std::vector<float> v(n);
+  parallel_for(n, [&](size_t e0, size_t e1) { widen_halves(packed, e0, e1, v.data()); }, 4096);
+  return v;
+}
+// Rows of fp32 results into a half tensor, two elements a word (even widths and strides:
+// backend_checks.cpp), the words between rows left as they were.
+void narrow_rows(const float* v, uint32_t n, uint32_t stride, uint32_t width, float* packed) {
+  parallel_for(n, [&](size_t q0, size_t q1) {
+    for (size_t q = q0; q < q1; ++q) narrow_halves(v, q * stride, q * stride + width, packed);
+  }, 64);
+}
+}  // namespace
+
+void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
+  if (!p.half) return forward_fp32(p, in, weights, out);
+  std::vector<float> x, w, y;
+  if (p.half & kHalfIn) x = widen(in, rows(p.n, p.in_stride, p.in_dim));
+  if (p.half & kHalfWeights) w = widen(weights, p.weights());
+  if (p.half & kHalfOut) y.resize(rows(p.n, p.out_stride, p.out_dim));
+  forward_fp32(p, p.half & kHalfIn ? x.data() : in, p.half & kHalfWeights ? w.data() : weights,
+               p.half & kHalfOut ? y.data() : out);
+  if (p.half & kHalfOut) narrow_rows(y.data(), p.n, p.out_stride, p.out_dim, out);
+}
+
+void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
+  if (!p.half) return backward_data_fp32(p, dout, weights, in, din);
+  std::vector<float> w, a;
+  if (p.half & kHalfWeights) w = widen(weights, p.weights());
+  if ((p.half & kHalfIn) && p.relu) a = widen(in, rows(p.n, p.in_stride, p.in_dim));
+  backward_data_fp32(p, dout, p.half & kHalfWeights ? w.data() : weights, (p.half & kHalfIn) && p.relu ? a.data() : in, din);
+}
+
 // The fused ops, layer by layer through the per-layer loops above: every element is the same
 // sum, in the same order, as in shaders/mlp_fused_forward.comp and mlp_fused_backward.comp.
+// fp16 weights are widened once for the whole net (a layer's halves need not start a word).
 void mlp_fused_forward(const MlpFusedParams& p, const float* in, const float* weights, float* acts) {
+  std::vector<float> w;
+  if (p.half) w = widen(weights, p.weights());
   const float* x = in;
   for (uint32_t l = 0; l <= p.depth; ++l) {
     float* out = acts + p.act_offset(l);
-    mlp_forward(p.layer(l), x, weights + p.weight_offset(l), out);
+    MlpParams lp = p.layer(l);
+    lp.half &= ~kHalfWeights;
+    mlp_forward(lp, x, (p.half ? w.data() : weights) + p.weight_offset(l), out);
     x = out;
   }
 }
 
 void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const float* acts, float* deltas, float* din) {
+  std::vector<float> w;
+  if (p.half) w = widen(weights, p.weights());
   for (uint32_t l = p.depth + 1; l-- > 0;) {
     MlpParams lp = p.layer(l);
     lp.relu = l > 0 ? 1u : 0u;  // mask by the ReLU of the layer below, if any
+    lp.half &= kHalfIn;         // the mask is read as halves; weights widened above; gradients fp32
     const float* below = l > 0 ? acts + p.act_offset(l - 1) : nullptr;
-    float* d = l > 0 ? deltas + p.act_offset(l - 1) : din;
-    mlp_backward_data(lp, deltas + p.act_offset(l), weights + p.weight_offset(l), below, d);
+    float* d = l > 0 ? deltas + p.delta_offset(l - 1) : din;
+    mlp_backward_data(lp, deltas + p.delta_offset(l), (p.half ? w.data() : weights) + p.weight_offset(l), below, d);
   }
 }
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {
+  if (p.half & kHalfIn) {
+    MlpGradParams q = p;
+    q.half = 0;
+    const std::vector<float> a = widen(in, rows(p.n, p.in_stride, p.in_dim));
+    return mlp_backward_weights(q, dout, a.data(), grad);
+  }
   // Column i == I is the bias, whose input is 1 (d * 1 = d exactly, as in the shader). Each
   // chunk of kMlpGradChunk points is summed from zero into s, in slices of kN points: blocks of
   // kP outputs by kV inputs stay in registers over a slice and are carried in s from slice to
@@ -301,10 +358,12 @@ void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas
   const size_t n = p.frame_points();
   for (uint32_t l = 0; l <= net.depth; ++l) {
     const uint32_t I = net.layer_in(l), J = net.layer_out(l);
+    const bool half = net.half && l > 0;  // fp16 hidden layers: frame f's rows start at half f n I (I even)
     const float* a = l == 0 ? in : acts + net.act_offset(l - 1);
     for (uint32_t f = 0; f < p.frames; ++f)
-      mlp_backward_weights({uint32_t(n), I, J, I, J, p.accumulate || f > 0 ? 1u : 0u}, deltas + net.act_offset(l) + f * n * J,
-                           a + f * n * I, grad + net.weight_offset(l));
+      mlp_backward_weights({uint32_t(n), I, J, I, J, p.accumulate || f > 0 ? 1u : 0u, half ? kHalfIn : 0u},
+                           deltas + net.delta_offset(l) + f * n * J, a + (half ? f * n * I / 2 : f * n * I),
+                           grad + net.weight_offset(l));
   }
 }
 

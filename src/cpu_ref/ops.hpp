@@ -28,9 +28,11 @@ void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const flo
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad);
 void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in, float* grad);
 void sum_partials(const SumPartialsParams& p, const float* parts, float* out);
+void pack_half(const PackHalfParams& p, const float* in, float* out);
 // The vector path the MLP kernels run on this CPU, in words ("AVX2, 8 lanes"); BadInput for a
 // bad STINR_CPU_VECTOR_LANES.
 std::string mlp_vector_path();
+int vector_lanes();  // the MLP kernels' lanes per vector: 16, 8 or 4
 void inr_output(const InrOutputParams& p, const float* z, float* img);
 void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);
 void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);

@@ -504,6 +504,9 @@ void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, c
 void VulkanBackend::do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {
   dispatch("sum_partials", {parts, out}, &p, sizeof p, p.n);
 }
+void VulkanBackend::do_pack_half(const PackHalfParams& p, const View& in, const View& out) {
+  dispatch("pack_half", {in, out}, &p, sizeof p, p.words());
+}
 void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
 }

@@ -195,12 +195,33 @@ struct HashGradParams {
   uint32_t n, accumulate;
 };
 
+// Half-precision storage (--precision fp16). A tensor of n halves takes (n + 1) / 2 float slots
+// of a buffer, two halves a 32-bit word: element e in the low 16 bits of word e / 2 when e is
+// even, the high 16 bits when odd (GLSL's packHalf2x16 / unpackHalf2x16). A view's offset stays
+// in float slots, so a half tensor starts at an even element. Widening is exact; narrowing
+// saturates at +-65504 (kHalfMax: a finite value never becomes inf), then rounds to nearest
+// even and keeps subnormal halves; NaN stays NaN. Both faces convert in integer arithmetic
+// (src/cpu_ref/half.hpp, shaders/common/half.glsl): the same bits on every device.
+constexpr float kHalfMax = 65504.f;
+constexpr size_t half_slots(size_t n) { return (n + 1) / 2; }
+// pack_half: out word k = (half(in[2k]), half(in[2k + 1])), the high half 0 past n.
+struct PackHalfParams {
+  uint32_t n;
+  size_t words() const { return half_slots(n); }
+};
+// Which of an MLP op's tensors are half-precision (MlpParams::half, MlpGradParams::half): the
+// layer's input activations (mlp_forward's in, mlp_backward_data's ReLU mask `in`,
+// mlp_backward_weights' in), its weights (W and b), its output (mlp_forward's out). Gradients
+// (dout, din, dW) stay fp32 and every sum accumulates in fp32.
+constexpr uint32_t kHalfIn = 1, kHalfWeights = 2, kHalfOut = 4;
+
 // One dense layer of an MLP over n points, point-major activations (row n of a matrix of
 // in_stride / out_stride floats). Parameters: W (out_dim x in_dim, row-major) then b (out_dim),
 // contiguous. Every sum runs in ascending index order, each product and sum rounded on its own.
 // mlp_forward: out[n][j] = act(b[j] + sum_i W[j][i] in[n][i]), act = ReLU when relu != 0.
 struct MlpParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, relu;
+  uint32_t half = 0;  // kHalfIn | kHalfWeights | kHalfOut (below): those tensors stored as halves
   size_t weights() const { return size_t(out_dim) * (in_dim + 1); }
 };
 // mlp_backward_data: din[n][i] = sum_j W[j][i] dout[n][j], then 0 where relu != 0 and the
@@ -216,6 +237,7 @@ struct MlpParams {
 constexpr uint32_t kMlpGradChunk = 256;
 struct MlpGradParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, accumulate;
+  uint32_t half = 0;  // kHalfIn: `in` stored as halves
   uint32_t chunks() const { return (n + kMlpGradChunk - 1) / kMlpGradChunk; }
 };
 // sum_partials: out[i] = fold of `parts` partial sums stored part after part (parts[k n + i]),
@@ -238,6 +260,9 @@ struct SumPartialsParams {
 constexpr uint32_t kMlpFusedMaxWidth = 256;
 struct MlpFusedParams {
   uint32_t n, in_dim, width, depth, out_dim;
+  // != 0: weights and the hidden layers' outputs (acts regions l < depth) stored as halves, each
+  // region n * width halves (width even); the input, the last region and the deltas stay fp32.
+  uint32_t half = 0;
   uint32_t layer_in(uint32_t l) const { return l == 0 ? in_dim : width; }
   uint32_t layer_out(uint32_t l) const { return l == depth ? out_dim : width; }
   size_t layer_weights(uint32_t l) const { return size_t(layer_out(l)) * (layer_in(l) + 1); }
@@ -247,15 +272,24 @@ struct MlpFusedParams {
     return o;
   }
   size_t weights() const { return weight_offset(depth + 1); }
-  size_t act_offset(uint32_t l) const { return size_t(l) * n * width; }
+  // acts' region l, in float slots (a half region holds n * width halves).
+  size_t act_offset(uint32_t l) const { return size_t(l) * (half ? half_slots(size_t(n) * width) : size_t(n) * width); }
   size_t acts() const { return act_offset(depth) + size_t(n) * out_dim; }
+  // deltas' region l (always fp32).
+  size_t delta_offset(uint32_t l) const { return size_t(l) * n * width; }
+  size_t deltas() const { return delta_offset(depth) + size_t(n) * out_dim; }
+  // The weights' float slots (halves when half).
+  size_t weight_slots() const { return half ? half_slots(weights()) : weights(); }
+  // Layer l as a per-layer op: fp16 inputs above the first layer, fp16 weights, fp16 outputs
+  // below the last.
   MlpParams layer(uint32_t l) const {
     const uint32_t i = layer_in(l), o = layer_out(l);
-    return {n, i, o, i, o, l < depth ? 1u : 0u};
+    const uint32_t h = half ? kHalfWeights | (l > 0 ? kHalfIn : 0u) | (l < depth ? kHalfOut : 0u) : 0u;
+    return {n, i, o, i, o, l < depth ? 1u : 0u, h};
   }
   bool fits() const {
     return depth >= 1 && in_dim >= 1 && out_dim >= 1 && width >= 1 && in_dim <= kMlpFusedMaxWidth &&
-           width <= kMlpFusedMaxWidth && out_dim <= kMlpFusedMaxWidth;
+           width <= kMlpFusedMaxWidth && out_dim <= kMlpFusedMaxWidth && (!half || width % 2 == 0);
   }
 };
 // mlp_fused_backward_weights: every layer's weight gradient of a fused MLP in one op, for
@@ -295,8 +329,8 @@ struct AdamParams {
 
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");
-static_assert(sizeof(MlpFusedGradParams) == 28 && sizeof(SumPartialsParams) == 12, "push-constant layouts are mirrored in shaders/");
-static_assert(sizeof(MlpParams) == 24 && sizeof(MlpGradParams) == 24 && sizeof(MlpFusedParams) == 20 && sizeof(InrOutputParams) == 16 &&
+static_assert(sizeof(MlpFusedGradParams) == 32 && sizeof(SumPartialsParams) == 12, "push-constant layouts are mirrored in shaders/");
+static_assert(sizeof(MlpParams) == 28 && sizeof(MlpGradParams) == 28 && sizeof(MlpFusedParams) == 24 && sizeof(PackHalfParams) == 4 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&
