@@ -123,10 +123,10 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
     i.holdout = take<double>(kw, "holdout"), i.warm_start = take<int>(kw, "warm_start");
     i.seed = take<uint64_t>(kw, "seed");
     i.object_grid = take<int>(kw, "object_grid"), i.motion_grid = take<int>(kw, "motion_grid");
-    i.lr_grid = take<float>(kw, "lr_grid");
+    i.lr_grid = take<float>(kw, "lr_grid"), i.precision = take<std::string>(kw, "precision");
     accepted = "preset, motion, iters, frames_per_step, enc_max_freq, t_levels, motion_xy_levels, lr_object, lr_motion, "
                "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed, object_grid, "
-               "motion_grid, lr_grid";
+               "motion_grid, lr_grid, precision";
   } else {
     bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener or inr");
   }
@@ -218,6 +218,7 @@ py::object result_to_py(pipeline::Result r) {
   if (r.inr) {
     info["steps"] = r.inr->steps, info["parameters"] = r.inr->parameters, info["early_stops"] = r.inr->early_stops;
     info["held_out_step"] = r.inr->held_out_step, info["noise_floor"] = r.noise_floor;
+    info["precision"] = r.inr->config.half_storage ? "fp16" : "fp32";
   } else if (r.method == "wiener") {
     info["lambda"] = r.lambda;
   } else {
@@ -331,7 +332,8 @@ method: fista | fista-avg | admm | wiener | inr. Options by method (all optional
   wiener: lambda_, window
   inr: preset (auto|fast|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
        motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
-       holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side)
+       holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side),
+       precision (fp32 | fp16: weights and hidden activations stored as halves)
 device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called
 at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and
 the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a

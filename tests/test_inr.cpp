@@ -113,14 +113,17 @@ TEST_CASE("INR: the same seed gives the same bits, on every backend") {
   }
 }
 
-TEST_CASE("INR: the fused MLP ops and the per-layer ops give the same bits, on every backend") {
+TEST_CASE("INR: the fused MLP ops and the per-layer ops give the same bits, on every backend, in fp32 and fp16") {
   const Problem pr = small_problem(12, 10, 3);
-  for (Backend* be : test::backends()) {
+  for (Backend* be : test::backends())
+  for (bool half : {false, true}) {
     CAPTURE(be->kind_name());
+    CAPTURE(half);
     std::vector<float> params[2], frames[2];
     for (int k = 0; k < 2; ++k) {
       InrConfig cfg = tiny();
       cfg.fused_mlp = k == 0;
+      cfg.half_storage = half;
       Inr inr(*be, pr.psf, pr.meas, cfg);
       while (!inr.done()) inr.step();
       params[k] = inr.parameter_values();
@@ -335,9 +338,11 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
     const char* name;
     bool fused, motion, grids;
     int frames_per_step;
+    bool half = false;
   };
   for (const Variant& v : {Variant{"fused", true, true, false, 2}, Variant{"per layer", false, true, false, 3},
-                           Variant{"grids", true, true, true, 2}, Variant{"static", true, false, false, 4}})
+                           Variant{"grids", true, true, true, 2}, Variant{"static", true, false, false, 4},
+                           Variant{"fp16 fused", true, true, false, 2, true}, Variant{"fp16 per layer", false, true, false, 3, true}})
     for (Backend* be : test::backends()) {
       const std::string name = v.name;
       CAPTURE(name);
@@ -348,6 +353,7 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
         cfg.fused_mlp = v.fused, cfg.motion = v.motion, cfg.frames_per_step = v.frames_per_step;
         if (v.grids) cfg.object_grid = grid_to(8), cfg.motion_grid = grid_to(4);
         cfg.batched_step = k == 0;
+        cfg.half_storage = v.half;
         Inr inr(*be, pr.psf, pr.meas, cfg);
         while (!inr.done()) inr.step();
         inr.gradient({4, 1, 3});  // three frames: a batch of B and one left, or one of 3 (or 4)
@@ -359,4 +365,48 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
       CHECK(params[0] == params[1]);
       CHECK(frames[0] == frames[1]);
     }
+}
+
+TEST_CASE("INR in fp16 storage: near fp32, its gradient the straight-through one, odd widths refused") {
+  const Problem pr = small_problem(12, 10, 3);
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    std::vector<float> params[2], frames[2];
+    for (int k = 0; k < 2; ++k) {
+      InrConfig cfg = tiny();
+      cfg.half_storage = k == 1;
+      Inr inr(*be, pr.psf, pr.meas, cfg);
+      while (!inr.done()) inr.step();
+      params[k] = inr.parameter_values();
+      frames[k] = inr.render().data;
+      for (float v : frames[k]) REQUIRE(std::isfinite(v));
+    }
+    // Different bits (halves were stored), close values: 10 steps apart by rounding only.
+    CHECK(params[0] != params[1]);
+    double d = 0, m = 0;
+    for (size_t i = 0; i < frames[0].size(); ++i) {
+      d = std::max(d, std::fabs(double(frames[0][i]) - frames[1][i]));
+      m = std::max(m, std::fabs(double(frames[0][i])));
+    }
+    MESSAGE(be->kind_name() << ": fp16 frames within " << d / m << " of fp32 (max norm)");
+    CHECK(d < 2e-2 * m);
+    // The gradient: the fp32 parameters' gradient through the half copy (each half weight's
+    // derivative passed straight to its fp32 parameter). Finite differences see the loss of
+    // rounded weights, a staircase of half ULPs (2^-11 relative) under the step h = 1e-3: a
+    // looser tolerance than fp32's.
+    for (bool fused : {true, false}) {
+      CAPTURE(fused);
+      InrConfig cfg = tiny();
+      cfg.half_storage = true, cfg.fused_mlp = fused;
+      Inr inr(*be, pr.psf, pr.meas, cfg);
+      const GradientCheck gc = check_gradient(inr, 5, {2, 0}, 7);
+      MESSAGE(be->kind_name() << std::string(fused ? " fused" : " per layer") << ": fp16 INR gradient error " << gc.err / gc.mx << " over "
+                              << gc.checked << " parameters");
+      CHECK(gc.mx > 0);
+      CHECK(gc.err < 5e-2 * gc.mx);
+    }
+    InrConfig odd = tiny();
+    odd.half_storage = true, odd.object_width = 13;
+    CHECK_THROWS_WITH_AS(Inr(*be, pr.psf, pr.meas, odd), doctest::Contains("needs even widths"), Error);
+  }
 }

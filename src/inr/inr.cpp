@@ -24,9 +24,11 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
   const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
   const size_t params = (cfg.motion ? mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) : 0) +
                         ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1) + grid_floats(cfg);
-  const size_t acts = N * ((cfg.motion ? size_t(cfg.motion_depth) * mw + 2 : 0) + size_t(cfg.object_depth) * ow + C);
+  const size_t hidden = N * ((cfg.motion ? size_t(cfg.motion_depth) * mw : 0) + size_t(cfg.object_depth) * ow);
+  const size_t acts = hidden + N * ((cfg.motion ? 2 : 0) + C);
   const size_t floats = params * (cfg.ema > 0 ? 5 : 4)          // parameters, gradient, Adam m and v, EMA
-                        + 2 * acts                                // activations and their gradients
+                        + (cfg.half_storage ? params / 2 + 1 : 0) // their half copy
+                        + 2 * acts - (cfg.half_storage ? hidden / 2 : 0)  // activations (hidden: halves) and their gradients
                         + N * (motion_in + object_in + 8 + 5 * C) // inputs, grid, scratch images
                         + N * std::max(object_in, std::max(mw, ow))  // dL/d(input)
                         + size_t(s.frames) * C * frame           // the measurements
@@ -54,6 +56,9 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
     if (g->on()) check_hash_encode_shape(grid_params(*g, 1, g == &cfg.motion_grid ? 3 : 2));
   if (cfg.frames_per_step < 1) bad_input("INR: frames per step must be >= 1");
   if (cfg.iterations < 0) bad_input("INR: iterations must be >= 0");
+  if (cfg.half_storage && ((cfg.motion && cfg.motion_width % 2 != 0) || cfg.object_width % 2 != 0))
+    bad_input("INR: --precision fp16 stores hidden layers two values a word and needs even widths (Motion MLP " +
+              std::to_string(cfg.motion_width) + ", Object MLP " + std::to_string(cfg.object_width) + ")");
   for (float v : {cfg.lr_object, cfg.lr_motion, cfg.lr_grid, cfg.lr_decay, cfg.output_scale})
     if (!(v > 0) || !std::isfinite(v)) bad_input("INR: learning rates, decay and output scale must be finite and > 0");
   if (!(cfg.ema >= 0 && cfg.ema < 1)) bad_input("INR: --ema must be in [0, 1), got " + std::to_string(cfg.ema));
@@ -149,11 +154,12 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
   for (Net* net : {&motion_, &object_}) {
     if (net->layers.empty()) continue;  // no Motion MLP
+    net->half = cfg.half_storage;
     net->fused = cfg.fused_mlp && net->shape(NB).fits();
     if (net->fused) {
       try {
         net->acts = be_.alloc(net->shape(NB).acts());
-        net->deltas = be_.alloc(net->shape(NB).acts());
+        net->deltas = be_.alloc(net->shape(NB).deltas());
       } catch (const Error& e) {
         // Every layer's outputs in one buffer can exceed a device's buffer range (lavapipe:
         // 128 MiB, which the paper's Object MLP passes at 128 x 128): one buffer per layer then.
@@ -164,11 +170,28 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
       }
     }
     if (!net->fused) {
-      for (const Layer& L : net->layers) {
-        net->layer_acts.push_back(be_.alloc(size_t(NB) * L.out));
+      for (size_t l = 0; l < net->layers.size(); ++l) {
+        const Layer& L = net->layers[l];
+        const size_t count = size_t(NB) * L.out;
+        net->layer_acts.push_back(be_.alloc(net->half_out(l) ? half_slots(count) : count));
         widest = std::max(widest, L.out);
       }
     }
+  }
+  if (cfg.half_storage) {  // the half copy: one block per fused net (its layers back to back), else per layer
+    size_t slots = 0;
+    for (Net* net : {&motion_, &object_}) {
+      if (net->fused) {
+        net->hoffset = slots;
+        slots += net->shape(NB).weight_slots();
+      } else {
+        for (Layer& L : net->layers) {
+          L.hoffset = slots;
+          slots += half_slots(size_t(L.out) * (L.in + 1));
+        }
+      }
+    }
+    hparams_ = be_.alloc(std::max<size_t>(slots, 1));
   }
   din_ = be_.alloc(size_t(NB) * widest);  // dL/d(an MLP's input)
   object_in_ = be_.alloc(size_t(NB) * object_in_width_);
@@ -221,41 +244,69 @@ void Inr::build_motion_input(const std::vector<int>& frames, uint32_t per_frame,
 }
 
 MlpFusedParams Inr::Net::shape(uint32_t n) const {
-  return {n, layers.front().in, layers.front().out, uint32_t(layers.size() - 1), layers.back().out};
+  return {n, layers.front().in, layers.front().out, uint32_t(layers.size() - 1), layers.back().out, half ? 1u : 0u};
+}
+
+uint32_t Inr::Net::flags(size_t l) const {
+  if (!half) return 0;
+  return kHalfWeights | (l > 0 ? kHalfIn : 0u) | (half_out(l) ? kHalfOut : 0u);
 }
 
 View Inr::out(const Net& net, size_t l, uint32_t n) const {
-  const size_t count = size_t(n) * net.layers[l].out;
-  return net.fused ? View(*net.acts, net.shape(n).act_offset(uint32_t(l)), count) : View(*net.layer_acts[l], 0, count);
+  const size_t count = size_t(n) * net.layers[l].out, slots = net.half_out(l) ? half_slots(count) : count;
+  return net.fused ? View(*net.acts, net.shape(n).act_offset(uint32_t(l)), slots) : View(*net.layer_acts[l], 0, slots);
 }
 
 View Inr::top_delta(const Net& net, uint32_t n) const {
   const size_t count = size_t(n) * net.layers.back().out;
-  if (net.fused) return View(*net.deltas, net.shape(n).act_offset(uint32_t(net.layers.size() - 1)), count);
+  if (net.fused) return View(*net.deltas, net.shape(n).delta_offset(uint32_t(net.layers.size() - 1)), count);
   return View(&net == &motion_ ? *dxp_ : *dz_, 0, count);
 }
 
-void Inr::forward(Net& net, uint32_t n, const View& in) {
-  const View weights(*params_, net.layers.front().offset, net.shape(n).weights());
+View Inr::weights(const Net& net, size_t l) const {
+  const Layer& L = net.layers[l];
+  const size_t count = size_t(L.out) * (L.in + 1);
+  return net.half ? View(*hparams_, L.hoffset, half_slots(count)) : View(*params_, L.offset, count);
+}
+
+void Inr::pack_weights(const Net& net) {
+  if (!net.half) return;
   if (net.fused) {
-    be_.mlp_fused_forward(net.shape(n), in, weights, View(*net.acts, 0, net.shape(n).acts()));
+    const size_t count = net.shape(1).weights();
+    be_.pack_half({uint32_t(count)}, View(*params_, net.layers.front().offset, count), View(*hparams_, net.hoffset, half_slots(count)));
+    return;
+  }
+  for (const Layer& L : net.layers) {
+    const size_t count = size_t(L.out) * (L.in + 1);
+    be_.pack_half({uint32_t(count)}, View(*params_, L.offset, count), View(*hparams_, L.hoffset, half_slots(count)));
+  }
+}
+
+void Inr::forward(Net& net, uint32_t n, const View& in) {
+  pack_weights(net);  // the parameters as they are now (after the last step, or averaged)
+  if (net.fused) {
+    const MlpFusedParams p = net.shape(n);
+    const View w = net.half ? View(*hparams_, net.hoffset, p.weight_slots()) : View(*params_, net.layers.front().offset, p.weights());
+    be_.mlp_fused_forward(p, in, w, View(*net.acts, 0, p.acts()));
     return;
   }
   View x = in;
   for (size_t l = 0; l < net.layers.size(); ++l) {
     const Layer& L = net.layers[l];
-    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u}, x,
-                    View(*params_, L.offset, size_t(L.out) * (L.in + 1)), out(net, l, n));
+    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u, net.flags(l)}, x, weights(net, l), out(net, l, n));
     x = out(net, l, n);
   }
 }
 
-void Inr::weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate) {
-  // One sum per frame, in the order of the batch: the same sums as frame by frame.
+void Inr::weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate, bool half_in) {
+  // One sum per frame, in the order of the batch: the same sums as frame by frame. A frame's
+  // half rows start at an even element (the widths are even).
   const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
+  const size_t in_count = size_t(N_) * L.in;
   for (uint32_t b = 0; b < nb; ++b)
-    be_.mlp_backward_weights({N_, L.in, L.out, L.in, L.out, accumulate || b > 0 ? 1u : 0u},
-                             delta.sub(size_t(b) * N_ * L.out, size_t(N_) * L.out), a_in.sub(size_t(b) * N_ * L.in, size_t(N_) * L.in), g);
+    be_.mlp_backward_weights({N_, L.in, L.out, L.in, L.out, accumulate || b > 0 ? 1u : 0u, half_in ? kHalfIn : 0u},
+                             delta.sub(size_t(b) * N_ * L.out, size_t(N_) * L.out),
+                             half_in ? a_in.sub(b * in_count / 2, half_slots(in_count)) : a_in.sub(b * in_count, in_count), g);
 }
 
 void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool accumulate) {
@@ -263,10 +314,11 @@ void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool 
   if (net.fused) {
     // Every layer's delta in one dispatch, then each layer's weight gradient from it.
     const MlpFusedParams p = net.shape(n);
-    be_.mlp_fused_backward(p, View(*params_, net.layers.front().offset, p.weights()), View(*net.acts, 0, p.acts()),
-                           View(*net.deltas, 0, p.acts()), din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
+    const View w = net.half ? View(*hparams_, net.hoffset, p.weight_slots()) : View(*params_, net.layers.front().offset, p.weights());
+    be_.mlp_fused_backward(p, w, View(*net.acts, 0, p.acts()), View(*net.deltas, 0, p.deltas()),
+                           din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
     // Every layer's weight gradient, each frame's sum in frame order, in one op.
-    be_.mlp_fused_backward_weights({p, nb, accumulate ? 1u : 0u}, View(*net.deltas, 0, p.acts()),
+    be_.mlp_fused_backward_weights({p, nb, accumulate ? 1u : 0u}, View(*net.deltas, 0, p.deltas()),
                                    View(*net.acts, 0, p.act_offset(p.depth)), in.sub(0, size_t(n) * p.in_dim),
                                    View(*grads_, net.layers.front().offset, p.weights()));
     return;
@@ -275,12 +327,13 @@ void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool 
   View spare(*delta_a_), other(*delta_b_);
   for (size_t l = net.layers.size(); l-- > 0;) {
     const Layer& L = net.layers[l];
-    const View w(*params_, L.offset, size_t(L.out) * (L.in + 1));
     const View a_in = l > 0 ? out(net, l - 1, n) : in;
-    weight_gradients(L, delta, a_in, nb, accumulate);
+    const bool half_in = net.half && l > 0;  // the layer below's outputs, as halves
+    weight_gradients(L, delta, a_in, nb, accumulate, half_in);
     if (l == 0 && !din) break;
     // The input's gradient, masked by the ReLU below (none below the first layer).
-    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u}, delta, w, a_in, l > 0 ? spare : *din);
+    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u, net.flags(l) & (kHalfIn | kHalfWeights)}, delta,
+                          weights(net, l), a_in, l > 0 ? spare : *din);
     delta = spare;
     std::swap(spare, other);
   }

@@ -77,6 +77,11 @@ struct InrConfig {
   bool fused_mlp = true;                      // mlp_fused_forward / _backward where the widths allow
                                               // (<= kMlpFusedMaxWidth), else a kernel per layer;
                                               // both give the same bits
+  bool half_storage = false;                  // --precision fp16: the MLPs' weights (a half copy
+                                              // of the fp32 parameters, made before each forward
+                                              // pass) and hidden activations stored as halves;
+                                              // inputs, outputs, gradients, sums and Adam in fp32.
+                                              // Needs even hidden widths
 };
 
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
@@ -169,6 +174,7 @@ class Inr {
     uint32_t in, out;
     size_t offset;  // of W in the parameter buffer; b follows W
     bool relu;
+    size_t hoffset = 0;  // half_storage: its half copy's first float slot in hparams_ (per-layer path)
   };
   // One MLP: its layers (contiguous in the parameter buffer from layers[0].offset) and where
   // their outputs live: one buffer for all (the fused ops' layout) or one per layer.
@@ -177,8 +183,14 @@ class Inr {
     bool fused = false;
     BufferPtr acts, deltas;            // fused: every layer's output and its gradient
     std::vector<BufferPtr> layer_acts; // per layer
+    bool half = false;                 // half_storage: weights and hidden outputs as halves
+    size_t hoffset = 0;                // half: the fused path's half copy of all its weights in hparams_
     MlpFusedParams shape(uint32_t n) const;
+    uint32_t flags(size_t l) const;    // layer l's MlpParams::half on the per-layer path
+    bool half_out(size_t l) const { return half && l + 1 < layers.size(); }  // hidden outputs
   };
+  View weights(const Net& net, size_t l) const;  // layer l's weights as its ops read them
+  void pack_weights(const Net& net);             // half: the half copy of the net's weights
   View out(const Net& net, size_t l, uint32_t n) const;   // layer l's output for n points
   View top_delta(const Net& net, uint32_t n) const;       // where dL/d(net output) goes
   void forward(Net& net, uint32_t n, const View& in);
@@ -191,7 +203,7 @@ class Inr {
   // From dL/d(Object MLP output) of nb rendered frames: the weight gradients (each frame's sum
   // added in frame order; the first written unless accumulate) and the grids' accumulators.
   void backward_batch(uint32_t nb, bool accumulate);
-  void weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate);
+  void weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate, bool half_in);
   // The Motion MLP's input for per_frame points of each frame, at coords (nb x per_frame x 2).
   void build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in);
   DiffuserModel& model(size_t frames);  // the forward model for 1 or B_ frames
@@ -207,6 +219,7 @@ class Inr {
   uint32_t B_;  // frames held at once (InrConfig::batched_step: a step's; else 1)
   Net motion_, object_;
   size_t n_params_ = 0, n_motion_params_ = 0;
+  BufferPtr hparams_;  // half_storage: the MLPs' weights as halves (Layer::hoffset, Net::hoffset)
   size_t grid_offset_ = 0, motion_grid_offset_ = 0, object_grid_offset_ = 0;
   BufferPtr grid_acc_, xyt_;  // the tables' fixed-point gradient; (x, y, t) rows for a motion grid
   View table(const GridConfig& g, size_t offset, uint32_t dims) const;

@@ -90,6 +90,11 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   if (o.t_levels) cfg.t_levels = *o.t_levels;
   if (o.motion_xy_levels) cfg.motion_xy_levels = *o.motion_xy_levels;
   if (o.coarse_to_fine) cfg.coarse_to_fine = *o.coarse_to_fine;
+  if (o.precision) {
+    if (*o.precision != "fp32" && *o.precision != "fp16")
+      bad_setting("precision", "'" + *o.precision + "'", "expected fp32 or fp16");
+    cfg.half_storage = *o.precision == "fp16";
+  }
   if (o.output) {
     if (*o.output == "sigmoid") cfg.output_kind = 0;
     else if (*o.output == "relu") cfg.output_kind = 1;
@@ -151,6 +156,9 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
               " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
+  if (cfg.half_storage && be.kind() == BackendKind::Cpu)
+    obs.note("fp16 on the CPU backend: weights and hidden activations are stored as halves, with the bits a GPU gets; it "
+             "saves their memory but converts every tensor it touches, so it runs slower than fp32 here (docs/inr.md)");
   {  // The memory budget, before anything is allocated: the INR's buffers on the backend's memory.
     Shape w = s;
     w.frames = window;

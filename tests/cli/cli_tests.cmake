@@ -128,12 +128,16 @@ stinr_cli_test(reconstruct_inr_fast ARGS reconstruct --psf ${T}/sim/psf.png --me
 stinr_cli_test(reconstruct_inr_grids ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
   --object-grid 12 --motion-grid 4 --lr-grid 0.02 --iters 10 --out ${T}/rec_grids --metrics-json ${T}/rec_grids.json RC 0
   CLEAN ${T}/rec_grids FILES "${T}/rec_grids/frame_002.png")
-stinr_cli_test(reconstruct_inr_fp16 ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset fast
-  --precision fp16 --out ${T}/rec_fp16 RC 2 ERR "--precision 'fp16': not built yet" ABSENT ${T}/rec_fp16)
+# --precision fp16: half-precision storage runs end to end (its bits: test_inr, the kernel check).
+stinr_cli_test(reconstruct_inr_fp16 ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
+  --iters 20 --precision fp16 --out ${T}/rec_fp16 --gt ${T}/sim/gt --metrics-json ${T}/rec_fp16.json RC 0 CLEAN ${T}/rec_fp16
+  OUT "PSNR [0-9.]+ dB" FILES "${T}/rec_fp16/frame_002.png|${T}/rec_fp16.json")
+stinr_cli_test(reconstruct_inr_bad_precision ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
+  --precision fp8 --out ${T}/rec_fp8 RC 2 ERR "--precision 'fp8'.*expected fp32 or fp16" ABSENT ${T}/rec_fp8)
 stinr_cli_test(reconstruct_inr_bad_grid ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --object-grid -3 --out ${T}/rec_bad_grid RC 2 ERR "--object-grid -3" ABSENT ${T}/rec_bad_grid)
 set_tests_properties(cli_reconstruct_inr_auto cli_reconstruct_inr_motion_off cli_reconstruct_inr_bad_motion cli_reconstruct_inr_fast
-  cli_reconstruct_inr_grids cli_reconstruct_inr_fp16 cli_reconstruct_inr_bad_grid PROPERTIES FIXTURES_REQUIRED sim_hydra)
+  cli_reconstruct_inr_grids cli_reconstruct_inr_fp16 cli_reconstruct_inr_bad_precision cli_reconstruct_inr_bad_grid PROPERTIES FIXTURES_REQUIRED sim_hydra)
 stinr_cli_test(reconstruct_inr_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
   --preset huge --out ${T}/rec_bad RC 2 ERR "--preset 'huge': expected auto" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr_bad_freq ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr
@@ -261,4 +265,6 @@ stinr_cli_test(bench_kernels_json ARGS bench kernels --json --size 16 --repeats 
   OUT "\"backend\": \"cpu\",\n  \"device\": .*\"peak_gflops\": [0-9.e+]+,\n  \"peak_gbps\": [0-9.e+]+,\n  \"kernels\": \\[.*\"name\": \"mlp_fused_forward\",\n      \"shape\": .*\"seconds\": .*\"gflops\": .*\"gbps\": .*\"fraction_of_peak\": ")
 stinr_cli_test(bench_step_json ARGS bench step --preset tiny --size 32 48 --steps 1 --device cpu --json RC 0
   OUT "\"preset\": \"tiny\",\n  \"backend\": \"cpu\",\n  \"device\": .*\"size\": \\[\n    32,\n    48\n  \\],\n  \"frames_per_step\": 2,\n  \"seconds_per_step\": [0-9.e+-]+,\n  \"flops_per_step\": [0-9.e+]+,\n  \"dispatches_per_step\": [0-9]+")
-stinr_cli_test(bench_step_fp16 ARGS bench step --preset tiny --size 32 32 --precision fp16 RC 2 ERR "only fp32 is built")
+stinr_cli_test(bench_step_fp16 ARGS bench step --preset tiny --size 32 32 --steps 1 --device cpu --precision fp16 --json RC 0
+  OUT "\"precision\": \"fp16\"")
+stinr_cli_test(bench_step_bad_precision ARGS bench step --preset tiny --size 32 32 --precision bf16 RC 2 ERR "--precision 'bf16': expected fp32 or fp16")

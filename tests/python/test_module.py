@@ -72,8 +72,13 @@ class Reconstruct(unittest.TestCase):
         g = stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", object_grid=8, motion_grid=4,
                               lr_grid=0.02, iters=5, device="cpu")
         self.assertEqual(g.shape, (4, 32, 32, 1))
+        h = stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="tiny", precision="fp16", iters=5, device="cpu")
+        self.assertTrue(np.isfinite(np.asarray(h)).all())
+        self.assertEqual(h.info["precision"], "fp16")
         with self.assertRaises(ValueError):
             stinr.reconstruct(s["psf"], s["meas"], method="inr", object_grid=-1, device="cpu")
+        with self.assertRaises(ValueError):
+            stinr.reconstruct(s["psf"], s["meas"], method="inr", precision="fp8", device="cpu")
 
     def test_auto_preset_reports_its_plan(self):
         s = small(scene="static", frames=3, photons=1000)

@@ -241,7 +241,7 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
 }
 
 // stinr bench step --preset P --size H W [--frames-per-step B] [--steps N] [--device D]
-// [--precision fp32] [--json]: one INR step on one backend, with its FLOPs and op calls.
+// [--precision fp32|fp16] [--json]: one INR step on one backend, with its FLOPs and op calls.
 // FLOPs: 2 per multiply-add of both MLPs' layers, three times (forward, backward to the data,
 // to the weights) per point of each of the step's frames, plus the forward model and its
 // adjoint per frame (two FFT pairs at 2.5 N log2 N each and the spectrum products); the
@@ -262,12 +262,13 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
   cmd->add_option("--frames-per-step", o->frames_per_step, "Frames per step")->check(CLI::Range(1, 64))->capture_default_str();
   cmd->add_option("--steps", o->steps, "Timed steps (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
-  cmd->add_option("--precision", o->precision, "fp32 (fp16 is not built yet)")->capture_default_str();
+  cmd->add_option("--precision", o->precision, "fp32 | fp16 (weights and hidden activations as halves)")->capture_default_str();
   cmd->add_flag("--frame-by-frame", o->frame_by_frame, "Each frame of a step on its own (the unbatched step, for comparison)");
   cmd->callback([o, &exit_code] {
-    if (o->precision != "fp32")
-      bad_input("--precision " + o->precision + ": only fp32 is built (fp16 storage is planned: issue 12)");
+    if (o->precision != "fp32" && o->precision != "fp16")
+      bad_input("--precision '" + o->precision + "': expected fp32 or fp16");
     InrConfig cfg = inr_preset(o->preset);
+    cfg.half_storage = o->precision == "fp16";
     cfg.frames_per_step = o->frames_per_step;
     cfg.iterations = o->steps + 1;
     cfg.batched_step = !o->frame_by_frame;

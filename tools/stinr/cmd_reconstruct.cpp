@@ -62,7 +62,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::optional<int> iters, window;
     std::optional<float> tv, lambda, mu1, mu2, mu3;
     pipeline::InrOptions inr;
-    std::optional<std::string> motion, save, video, precision;
+    std::optional<std::string> motion, save, video;
     std::optional<double> display_gamma, display_clip;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
@@ -120,7 +120,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                                num(pipeline::kDefaultWienerLambda) + ")");
   add_optional(cmd, "--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch (0 = all)");
   cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
-  add_optional(cmd, "--precision", o->precision, "inr: fp32, the only arithmetic built (fp16 storage is refused until it is)");
+  add_optional(cmd, "--precision", o->inr.precision,
+               "inr: fp32 (default) | fp16: the MLPs' weights and hidden activations stored as halves, sums in fp32 "
+               "(docs/inr.md, \"Half-precision storage\")");
   add_prepare_flags(cmd, o->prep);
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
@@ -146,7 +148,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--lr-object", bool(io.lr_object)}, {"--lr-motion", bool(io.lr_motion)}, {"--output", bool(io.output)},
                                {"--coarse-to-fine", bool(io.coarse_to_fine)}, {"--lr-decay", bool(io.lr_decay)}, {"--ema", bool(io.ema)},
                                {"--t-levels", bool(io.t_levels)}, {"--motion-xy-levels", bool(io.motion_xy_levels)},
-                               {"--object-grid", bool(io.object_grid)}, {"--motion-grid", bool(io.motion_grid)}, {"--lr-grid", bool(io.lr_grid)},
+                               {"--object-grid", bool(io.object_grid)}, {"--motion-grid", bool(io.motion_grid)}, {"--lr-grid", bool(io.lr_grid)}, {"--precision", bool(io.precision)},
                                {"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}, {"--checkpoint-every", bool(o->checkpoint_every)},
                                {"--motion", bool(o->motion)}, {"--patience", bool(io.patience)},
                                {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)}})
@@ -162,11 +164,6 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
     for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}})
       refuse_unless(method == "admm", bool(*v), flag, "--method admm");
-    refuse_unless(inr, bool(o->precision), "--precision", "--method inr");
-    if (o->precision && *o->precision != "fp32")
-      bad_input("--precision '" + *o->precision + "'" + origin("--precision") +
-                (*o->precision == "fp16" ? ": not built yet; the INR runs in fp32 (docs/benchmarks.md, \"Not built yet\")"
-                                         : ": expected fp32"));
     if (o->save && *o->save != "npy") bad_input("--save '" + *o->save + "'" + origin("--save") + ": expected npy");
     if (o->video) check_video(*o->video);
     check_in("--display-gamma", o->display_gamma, {0, 10, true});
@@ -285,6 +282,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       m.set("noise_floor", r.noise_floor).set("holdout", r.holdout).set("held_out_step", ir.held_out_step);
       m.set("rollbacks", ir.rollbacks).set("steps", ir.steps).set("early_stops", ir.early_stops).set("motion", c.motion);
       m.set("object", std::to_string(c.object_depth) + "x" + std::to_string(c.object_width));
+      m.set("precision", c.half_storage ? "fp16" : "fp32");
       m.set("object_grid", c.object_grid.finest()).set("motion_grid", c.motion && c.motion_grid.on() ? c.motion_grid.finest() : 0);
       if (c.object_grid.on() || c.motion_grid.on()) m.set("lr_grid", double(c.lr_grid));
       if (r.plan) m.set("plan", plan_json(*r.plan));
