@@ -23,10 +23,13 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint relu;
   uint hflags;  // 1 in, 2 weights, 4 out: stored as halves (kHalfIn, kHalfWeights, kHalfOut)
 } pc;
+// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
+// driver folds every test of it, so the fp32 pipeline has no fp16 code.
+layout(constant_id = 0) const uint HFLAGS = 0u;
 
 // Element e of a view, fp32 or (flag set) halves.
-float in_at(uint e) { return (pc.hflags & 1u) != 0u ? stinr_half_word(inp[pc.base0 + e / 2u], e) : uintBitsToFloat(inp[pc.base0 + e]); }
-float w_at(uint e) { return (pc.hflags & 2u) != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
+float in_at(uint e) { return (HFLAGS & 1u) != 0u ? stinr_half_word(inp[pc.base0 + e / 2u], e) : uintBitsToFloat(inp[pc.base0 + e]); }
+float w_at(uint e) { return (HFLAGS & 2u) != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
 
 const uint TP = 64u, TJ = 64u, TK = 16u;
 shared float xs[TP][TK + 1u];  // the points' inputs k0.. (padded row: no bank conflicts)
@@ -73,7 +76,7 @@ void main() {
       if (pc.relu != 0u && !(v[b] > 0.0)) v[b] = 0.0;
     }
     const uint e = pt * pc.out_stride + j0 + 4u * tx;
-    if ((pc.hflags & 4u) != 0u) {  // two outputs a word (even widths and strides)
+    if ((HFLAGS & 4u) != 0u) {  // two outputs a word (even widths and strides)
       for (uint b = 0u; b < 4u; b += 2u)
         if (j0 + 4u * tx + b < pc.out_dim) outp[pc.base2 + (e + b) / 2u] = stinr_pack2(v[b], v[b + 1u]);
       continue;

@@ -22,8 +22,8 @@ Pipelines::~Pipelines() {
   vkDestroyPipelineCache(device_, cache_, nullptr);
 }
 
-const Pipeline& Pipelines::get(const std::string& op, uint32_t bindings) {
-  auto it = pipelines_.find(op);
+const Pipeline& Pipelines::get(const std::string& op, uint32_t bindings, uint32_t variant) {
+  auto it = pipelines_.find({op, variant});
   if (it != pipelines_.end()) {
     if (it->second.bindings != bindings)
       throw Error(ErrorKind::DeviceFailure, "pipeline '" + op + "' used with a different binding count");
@@ -65,11 +65,15 @@ const Pipeline& Pipelines::get(const std::string& op, uint32_t bindings) {
   cp.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   cp.stage.module = module;
   cp.stage.pName = "main";
+  // Constant 0 is the variant (a module that declares no such constant ignores it).
+  const VkSpecializationMapEntry entry{0, 0, sizeof(uint32_t)};
+  const VkSpecializationInfo spec{1, &entry, sizeof variant, &variant};
+  cp.stage.pSpecializationInfo = &spec;
   cp.layout = p.layout;
   const VkResult r = vkCreateComputePipelines(device_, cache_, 1, &cp, nullptr, &p.pipeline);
   vkDestroyShaderModule(device_, module, nullptr);
   VK_CHECK(r);
-  return pipelines_.emplace(op, p).first->second;
+  return pipelines_.emplace(std::make_pair(op, variant), p).first->second;
 }
 
 }  // namespace stinr::vk

@@ -298,7 +298,7 @@ void VulkanBackend::after_work(const char* name) {
 }
 
 void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, const void* params,
-                             uint32_t params_size, uint64_t nx, uint32_t ny, uint32_t nz) {
+                             uint32_t params_size, uint64_t nx, uint32_t ny, uint32_t nz, uint32_t variant) {
   check_alive();
   const uint64_t invocations = ny ? nx * ny * nz : nx;
   if (invocations == 0) return;
@@ -319,7 +319,7 @@ void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, 
     throw Error(ErrorKind::OutOfResources, std::string(op) + ": grid of " + std::to_string(gx) + "x" + std::to_string(gy) +
                                                "x" + std::to_string(gz) + " workgroups exceeds the device's limits");
   if (sets_used_ >= max_dispatches_per_batch() || queries_used_ + 1 >= kQueriesPerBatch) sync();
-  const Pipeline& p = pipelines_->get(op, uint32_t(views.size()));
+  const Pipeline& p = pipelines_->get(op, uint32_t(views.size()), variant);
   VkCommandBuffer c = begin();
   VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
   ai.descriptorPool = descriptors_;
@@ -433,20 +433,20 @@ void VulkanBackend::do_fgp_dual(const FgpDualParams& p, const View& dual_in, con
 void VulkanBackend::do_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
   // Tiles of 64 points x 64 outputs (the grid is given in invocations of the 64 x 4 layout).
   const uint64_t gx = (uint64_t(p.out_dim) + 63) / 64, gy = (uint64_t(p.n) + 63) / 64;
-  dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
+  dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1, p.half);
 }
 void VulkanBackend::do_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
                                       const View& din) {
   const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.n) + 63) / 64;  // tiles of 64 x 64
-  dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1);
+  dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1, p.half);
 }
 // The fused MLP ops: one invocation per point.
 void VulkanBackend::do_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
-  dispatch("mlp_fused_forward", {in, weights, acts}, &p, sizeof p, p.n);
+  dispatch("mlp_fused_forward", {in, weights, acts}, &p, sizeof p, p.n, 0, 1, p.half);
 }
 void VulkanBackend::do_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts,
                                        const View& deltas, const View& din) {
-  dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n);
+  dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n, 0, 1, p.half);
 }
 View VulkanBackend::scratch(size_t n) {
   if (!scratch_ || scratch_->size() < n) {
@@ -483,7 +483,7 @@ void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& 
                      MlpGradPass pass{p, c0, stride};
                      pass.p.accumulate = acc ? 1u : 0u;
                      dispatch("mlp_backward_weights", {dout, in, out}, &pass, sizeof pass, gx * kLocal2dX,
-                              uint32_t(gy * kLocal2dY), nc);
+                              uint32_t(gy * kLocal2dY), nc, p.half);
                    });
 }
 void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts,
@@ -498,7 +498,7 @@ void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, c
                      MlpFusedGradPass pass{p, c0, stride};
                      pass.p.accumulate = acc ? 1u : 0u;
                      dispatch("mlp_fused_backward_weights", {deltas, acts, in, out}, &pass, sizeof pass, gx * kLocal2dX,
-                              uint32_t(gy * kLocal2dY), nc * layers);
+                              uint32_t(gy * kLocal2dY), nc * layers, p.net.half);
                    });
 }
 void VulkanBackend::do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {

@@ -64,8 +64,9 @@ class VulkanBackend final : public Backend {
  private:
   // 1-D ops (ny == 0): `nx` invocations of a local_size 256 shader, flattened over a 2-D
   // grid of workgroups. 3-D ops: an nx x ny x nz grid of a local_size (64, 4, 1) shader.
+  // variant: the pipeline's specialisation constant 0 (Pipelines).
   void dispatch(const char* op, std::initializer_list<View> views, const void* params, uint32_t params_size,
-                uint64_t nx, uint32_t ny = 0, uint32_t nz = 1);
+                uint64_t nx, uint32_t ny = 0, uint32_t nz = 1, uint32_t variant = 0);
   VkCommandBuffer begin();
   void after_work(const char* name);
   void submit_and_wait();
