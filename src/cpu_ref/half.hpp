@@ -56,10 +56,10 @@ inline float pack2(float lo, float hi) {
   return f;
 }
 
-// Elements [e0, e1) of a half tensor widened into out[e0, e1), and v[e0, e1) narrowed into its
-// words (e0 and e1 even). F16C where the vector path is AVX2 or wider, else the functions above:
-// the same bits (half.cpp).
-void widen_halves(const float* packed, size_t e0, size_t e1, float* out);
-void narrow_halves(const float* v, size_t e0, size_t e1, float* packed);
+// n elements of a half tensor from element e0 widened into out[0, n); v[0, n) narrowed into
+// elements e0.. of a half tensor (e0 and n even: whole words). F16C where the vector path is
+// AVX2 or wider, else the functions above: the same bits (half.cpp).
+void widen_halves(const float* packed, size_t e0, size_t n, float* out);
+void narrow_halves(const float* v, size_t n, float* packed, size_t e0);
 
 }  // namespace stinr::cpu_ref

@@ -157,42 +157,70 @@ std::string mlp_vector_path() {
   return std::string(w == 16 ? "AVX-512" : w == 8 ? "AVX2" : "baseline") + ", " + std::to_string(w) + " lanes";
 }
 
+// fp16 tensors (MlpParams::half) are widened, exactly, where the block kernels read them (a
+// block's rows, a slice's rows) and its outputs narrowed where they are written (half.cpp):
+// the shaders read and write halves at the same points of the same fp32 sums, so the bits
+// agree, and no whole tensor is converted.
 namespace {
-void forward_fp32(const MlpParams& p, const float* in, const float* weights, float* out) {
+std::vector<float> widen(const float* packed, size_t n) {
+  std::vector<float> v(n);
+  parallel_for(n, [&](size_t e0, size_t e1) { widen_halves(packed, e0, e1 - e0, v.data() + e0); }, 4096);
+  return v;
+}
+}  // namespace
+
+void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
   const size_t I = p.in_dim, J = p.out_dim, Jp = round_up(J, kV);
-  const float* bias = weights + I * J;
+  const bool half_in = p.half & kHalfIn, half_out = p.half & kHalfOut;
+  std::vector<float> wide;  // fp16 weights, widened
+  if (p.half & kHalfWeights) wide = widen(weights, p.weights());
+  const float* W = p.half & kHalfWeights ? wide.data() : weights;
+  const float* bias = W + I * J;
   // W transposed and padded with zero columns: row i holds W[.][i], contiguous over j.
   std::vector<float> wt(I * Jp, 0.f), bp(Jp, 0.f), zero(I, 0.f);
   for (size_t j = 0; j < J; ++j)
-    for (size_t i = 0; i < I; ++i) wt[i * Jp + j] = weights[j * I + i];
+    for (size_t i = 0; i < I; ++i) wt[i * Jp + j] = W[j * I + i];
   std::copy(bias, bias + J, bp.begin());
   const auto forward = kernels().forward;  // picked once per op, not per block
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
-    float acc[kP * kV];
+    float acc[kP * kV], o16[kV];
+    std::vector<float> rows(half_in ? kP * I : 0);  // fp16 input: the block's rows, widened
     for (size_t b = b0; b < b1; ++b) {
       const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
       const float* x[kP];
-      for (size_t q = 0; q < kP; ++q) x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
+      for (size_t q = 0; q < kP; ++q) {
+        x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
+        if (half_in && q < nb) {
+          widen_halves(in, (n0 + q) * p.in_stride, I, rows.data() + q * I);
+          x[q] = rows.data() + q * I;
+        }
+      }
       for (size_t j0 = 0; j0 < Jp; j0 += kV) {
         forward(wt.data(), Jp, j0, bp.data(), x, I, acc);
         const size_t cb = std::min(kV, J - j0);
         for (size_t q = 0; q < nb; ++q) {
-          float* o = out + (n0 + q) * p.out_stride + j0;
+          const size_t e = (n0 + q) * p.out_stride + j0;
+          float* o = half_out ? o16 : out + e;
           for (size_t c = 0; c < cb; ++c) o[c] = p.relu && !(acc[q * kV + c] > 0.f) ? 0.f : acc[q * kV + c];
+          if (half_out) narrow_halves(o16, cb, out, e);  // cb and e even (backend_checks.cpp)
         }
       }
     }
   }, 4);
 }
 
-void backward_data_fp32(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
+void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I, kV);
+  const bool half_in = (p.half & kHalfIn) && p.relu;  // the mask's activations as halves
+  std::vector<float> wide;
+  if (p.half & kHalfWeights) wide = widen(weights, p.weights());
+  const float* W = p.half & kHalfWeights ? wide.data() : weights;
   // W padded with zero columns: row j holds W[j][.], contiguous over i.
   std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
-  for (size_t j = 0; j < J; ++j) std::copy(weights + j * I, weights + (j + 1) * I, wp.begin() + long(j * Ip));
+  for (size_t j = 0; j < J; ++j) std::copy(W + j * I, W + (j + 1) * I, wp.begin() + long(j * Ip));
   const auto backward_data = kernels().backward_data;
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
-    float acc[kP * kV];
+    float acc[kP * kV], a16[kV];
     for (size_t b = b0; b < b1; ++b) {
       const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
       const float* d[kP];
@@ -201,10 +229,15 @@ void backward_data_fp32(const MlpParams& p, const float* dout, const float* weig
         backward_data(wp.data(), Ip, i0, d, J, acc);
         const size_t cb = std::min(kV, I - i0);
         for (size_t q = 0; q < nb; ++q) {
-          float* o = din + (n0 + q) * p.in_stride + i0;
+          const size_t e = (n0 + q) * p.in_stride + i0;
+          float* o = din + e;
           const float* r = acc + q * kV;
           if (p.relu != 0) {  // in may be null without the mask
-            const float* a = in + (n0 + q) * p.in_stride + i0;
+            const float* a = in + e;
+            if (half_in) {
+              widen_halves(in, e, cb, a16);
+              a = a16;
+            }
             for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : r[c];
           } else {
             for (size_t c = 0; c < cb; ++c) o[c] = r[c];
@@ -213,44 +246,6 @@ void backward_data_fp32(const MlpParams& p, const float* dout, const float* weig
       }
     }
   }, 4);
-}
-
-size_t rows(uint32_t n, uint32_t stride, uint32_t width) { return n ? size_t(n - 1) * stride + width : 0; }
-
-// fp16 tensors (MlpParams::half) are widened to fp32 copies, exactly, for the fp32 kernels, and
-// their outputs narrowed after (half.cpp): the shaders read and write halves at the same points
-// of the same sums, so the bits agree.
-std::vector<float> widen(const float* packed, size_t n) {
-  std::vector<float> v(n);
-  parallel_for(n, [&](size_t e0, size_t e1) { widen_halves(packed, e0, e1, v.data()); }, 4096);
-  return v;
-}
-// Rows of fp32 results into a half tensor, two elements a word (even widths and strides:
-// backend_checks.cpp), the words between rows left as they were.
-void narrow_rows(const float* v, uint32_t n, uint32_t stride, uint32_t width, float* packed) {
-  parallel_for(n, [&](size_t q0, size_t q1) {
-    for (size_t q = q0; q < q1; ++q) narrow_halves(v, q * stride, q * stride + width, packed);
-  }, 64);
-}
-}  // namespace
-
-void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
-  if (!p.half) return forward_fp32(p, in, weights, out);
-  std::vector<float> x, w, y;
-  if (p.half & kHalfIn) x = widen(in, rows(p.n, p.in_stride, p.in_dim));
-  if (p.half & kHalfWeights) w = widen(weights, p.weights());
-  if (p.half & kHalfOut) y.resize(rows(p.n, p.out_stride, p.out_dim));
-  forward_fp32(p, p.half & kHalfIn ? x.data() : in, p.half & kHalfWeights ? w.data() : weights,
-               p.half & kHalfOut ? y.data() : out);
-  if (p.half & kHalfOut) narrow_rows(y.data(), p.n, p.out_stride, p.out_dim, out);
-}
-
-void mlp_backward_data(const MlpParams& p, const float* dout, const float* weights, const float* in, float* din) {
-  if (!p.half) return backward_data_fp32(p, dout, weights, in, din);
-  std::vector<float> w, a;
-  if (p.half & kHalfWeights) w = widen(weights, p.weights());
-  if ((p.half & kHalfIn) && p.relu) a = widen(in, rows(p.n, p.in_stride, p.in_dim));
-  backward_data_fp32(p, dout, p.half & kHalfWeights ? w.data() : weights, (p.half & kHalfIn) && p.relu ? a.data() : in, din);
 }
 
 // The fused ops, layer by layer through the per-layer loops above: every element is the same
@@ -283,12 +278,6 @@ void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const flo
 }
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {
-  if (p.half & kHalfIn) {
-    MlpGradParams q = p;
-    q.half = 0;
-    const std::vector<float> a = widen(in, rows(p.n, p.in_stride, p.in_dim));
-    return mlp_backward_weights(q, dout, a.data(), grad);
-  }
   // Column i == I is the bias, whose input is 1 (d * 1 = d exactly, as in the shader). Each
   // chunk of kMlpGradChunk points is summed from zero into s, in slices of kN points: blocks of
   // kP outputs by kV inputs stay in registers over a slice and are carried in s from slice to
@@ -296,28 +285,35 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
   // inputs is reused from cache by all of a thread's outputs; then s is folded into grad.
   constexpr size_t kN = 64, kC = kMlpGradChunk;
   static_assert(kC % kN == 0, "slices tile a chunk");
+  // fp16 input: each thread widens a slice's rows once (its kN x I inputs), for all its blocks.
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I + 1, kV), Jp = round_up(J, kP);
+  const bool half_in = p.half & kHalfIn;
   const auto block = kernels().weights;
   parallel_for(
       Jp / kP,
       [&](size_t b0, size_t b1) {
         std::vector<float> s((b1 - b0) * kP * Ip);
         std::vector<float> tail(kN * kV);                     // the last, partial block of columns of a slice
+        std::vector<float> wide(half_in ? kN * I : 0);        // fp16: the slice's rows, widened
         for (size_t c0 = 0; c0 == 0 || c0 < p.n; c0 += kC) {  // n = 0: one empty chunk, a zero sum
           const size_t c1 = std::min(c0 + kC, size_t(p.n));
           std::fill(s.begin(), s.end(), 0.f);
           for (size_t n0 = c0; n0 < c1; n0 += kN) {
             const size_t nc = std::min(kN, c1 - n0);
+            if (half_in)
+              for (size_t n = 0; n < nc; ++n) widen_halves(in, (n0 + n) * p.in_stride, I, wide.data() + n * I);
+            const float* rows = half_in ? wide.data() : in + n0 * p.in_stride;  // the slice's first row
+            const size_t stride = half_in ? I : p.in_stride;
             for (size_t i0 = 0; i0 < Ip; i0 += kV) {
               const bool full = i0 + kV <= I;  // no bias or padding column in this block
               if (!full)
                 for (size_t n = 0; n < nc; ++n)
                   for (size_t c = 0; c < kV; ++c) {
                     const size_t i = i0 + c;
-                    tail[n * kV + c] = i < I ? in[(n0 + n) * p.in_stride + i] : (i == I ? 1.f : 0.f);
+                    tail[n * kV + c] = i < I ? rows[n * stride + i] : (i == I ? 1.f : 0.f);
                   }
-              const float* a = full ? in + n0 * p.in_stride + i0 : tail.data();
-              const size_t a_stride = full ? p.in_stride : kV;
+              const float* a = full ? rows + i0 : tail.data();
+              const size_t a_stride = full ? stride : kV;
               for (size_t b = b0; b < b1; ++b) {
                 const size_t j0 = b * kP, jb = std::min(kP, J - j0);
                 block(a, a_stride, dout + n0 * p.out_stride + j0, p.out_stride, jb, nc,

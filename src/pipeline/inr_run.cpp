@@ -158,7 +158,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
   if (cfg.half_storage && be.kind() == BackendKind::Cpu)
     obs.note("fp16 on the CPU backend: weights and hidden activations are stored as halves, with the bits a GPU gets; it "
-             "saves their memory but converts every tensor it touches, so it runs slower than fp32 here (docs/inr.md)");
+             "saves their memory, but its conversions make it run slower than fp32 here (docs/inr.md)");
   {  // The memory budget, before anything is allocated: the INR's buffers on the backend's memory.
     Shape w = s;
     w.frames = window;
