@@ -61,11 +61,14 @@ step() {  # step NAME SECONDS ARGS...: stinr ARGS, stdout to NAME.json, stderr's
   rm -f "$err"
 }
 step info 30 info --json --device vulkan
-step selftest 90 selftest --json --backend vulkan
+step selftest 85 selftest --json --backend vulkan
 step bench_conv 40 bench conv --json --device vulkan
-step bench_step_128 50 bench step --json --preset paper --size 128 128 --steps 3 --device vulkan
-step bench_step_256 50 bench step --json --preset paper --size 256 256 --steps 3 --device vulkan
+step bench_step_128 40 bench step --json --preset paper --size 128 128 --steps 3 --device vulkan
+step bench_step_256 40 bench step --json --preset paper --size 256 256 --steps 3 --device vulkan
 step bench_step_fast_128 25 bench step --json --preset fast --size 128 128 --steps 5 --device vulkan
 step bench_step_fast_256 25 bench step --json --preset fast --size 256 256 --steps 5 --device vulkan
-step bench_recon 45 bench recon --json --device vulkan
-step bench_kernels 60 bench kernels --json --device vulkan
+# fp16 storage beside fp32 (docs/inr.md, "Half-precision storage"): what halves buy on a GPU.
+step bench_step_128_fp16 25 bench step --json --preset paper --size 128 128 --steps 3 --device vulkan --precision fp16
+step bench_step_fast_256_fp16 15 bench step --json --preset fast --size 256 256 --steps 5 --device vulkan --precision fp16
+step bench_recon 40 bench recon --json --device vulkan
+step bench_kernels 50 bench kernels --json --device vulkan
