@@ -233,11 +233,8 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
           float* o = din + e;
           const float* r = acc + q * kV;
           if (p.relu != 0) {  // in may be null without the mask
-            const float* a = in + e;
-            if (half_in) {
-              widen_halves(in, e, cb, a16);
-              a = a16;
-            }
+            if (half_in) widen_halves(in, e, cb, a16);
+            const float* a = half_in ? a16 : in + e;
             for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : r[c];
           } else {
             for (size_t c = 0; c < cb; ++c) o[c] = r[c];

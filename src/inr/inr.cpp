@@ -269,6 +269,10 @@ View Inr::weights(const Net& net, size_t l) const {
   return net.half ? View(*hparams_, L.hoffset, half_slots(count)) : View(*params_, L.offset, count);
 }
 
+View Inr::fused_weights(const Net& net, const MlpFusedParams& p) const {
+  return net.half ? View(*hparams_, net.hoffset, p.weight_slots()) : View(*params_, net.layers.front().offset, p.weights());
+}
+
 void Inr::pack_weights(const Net& net) {
   if (!net.half) return;
   if (net.fused) {
@@ -286,7 +290,7 @@ void Inr::forward(Net& net, uint32_t n, const View& in) {
   pack_weights(net);  // the parameters as they are now (after the last step, or averaged)
   if (net.fused) {
     const MlpFusedParams p = net.shape(n);
-    const View w = net.half ? View(*hparams_, net.hoffset, p.weight_slots()) : View(*params_, net.layers.front().offset, p.weights());
+    const View w = fused_weights(net, p);
     be_.mlp_fused_forward(p, in, w, View(*net.acts, 0, p.acts()));
     return;
   }
@@ -314,7 +318,7 @@ void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool 
   if (net.fused) {
     // Every layer's delta in one dispatch, then each layer's weight gradient from it.
     const MlpFusedParams p = net.shape(n);
-    const View w = net.half ? View(*hparams_, net.hoffset, p.weight_slots()) : View(*params_, net.layers.front().offset, p.weights());
+    const View w = fused_weights(net, p);
     be_.mlp_fused_backward(p, w, View(*net.acts, 0, p.acts()), View(*net.deltas, 0, p.deltas()),
                            din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
     // Every layer's weight gradient, each frame's sum in frame order, in one op.

@@ -190,6 +190,7 @@ class Inr {
     bool half_out(size_t l) const { return half && l + 1 < layers.size(); }  // hidden outputs
   };
   View weights(const Net& net, size_t l) const;  // layer l's weights as its ops read them
+  View fused_weights(const Net& net, const MlpFusedParams& p) const;  // all of a fused net's
   void pack_weights(const Net& net);             // half: the half copy of the net's weights
   View out(const Net& net, size_t l, uint32_t n) const;   // layer l's output for n points
   View top_delta(const Net& net, uint32_t n) const;       // where dL/d(net output) goes
