@@ -77,6 +77,9 @@ struct OpTiming {
   X(mlp_fused_backward_weights, MlpFusedGradParams, (const View& deltas, const View& acts, const View& in, const View& grad), (deltas, acts, in, grad)) \
   X(sum_partials, SumPartialsParams, (const View& parts, const View& out), (parts, out)) \
   X(pack_half, PackHalfParams, (const View& in, const View& out), (in, out)) \
+  X(conv2d, Conv2dParams, (const View& in, const View& weights, const View& out), (in, weights, out)) \
+  X(conv2d_backward_data, Conv2dParams, (const View& dout, const View& weights, const View& din), (dout, weights, din)) \
+  X(conv2d_backward_weights, Conv2dParams, (const View& dout, const View& in, const View& grad), (dout, in, grad)) \
   X(inr_output, InrOutputParams, (const View& z, const View& img), (z, img)) \
   X(inr_output_backward, InrOutputParams, (const View& z, const View& dimg, const View& dz), (z, dimg, dz)) \
   X(adam, AdamParams, (const View& grad, const View& param, const View& m, const View& v), (grad, param, m, v)) \

@@ -148,6 +148,38 @@ void check_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& d
   need(grad, p.net.weights(), "mlp_fused_backward_weights grad");
 }
 
+// The convolution's shape: what its reflection padding and index arithmetic hold.
+void conv_shape(const Conv2dParams& p, const char* op) {
+  if ((p.k != 1 && p.k != 3) || (p.stride != 1 && p.stride != 2) || p.cin < 1 || p.cout < 1 || p.h < 1 || p.w < 1)
+    bad_input(std::string(op) + ": needs a 1x1 or 3x3 kernel, stride 1 or 2 and at least one channel and pixel");
+  if (p.k == 3 && (p.h < 2 || p.w < 2))
+    bad_input(std::string(op) + ": reflection padding needs planes of at least 2x2 (got " + std::to_string(p.h) + "x" +
+              std::to_string(p.w) + ")");
+  if (p.weights() >= (size_t(1) << 31) || p.in_size() >= (size_t(1) << 31) || size_t(p.cout) * p.h * p.w >= (size_t(1) << 31))
+    bad_input(std::string(op) + ": too large for 32-bit indices");
+}
+
+void check_conv2d(const Conv2dParams& p, const View& in, const View& weights, const View& out) {
+  conv_shape(p, "conv2d");
+  need(in, p.in_size(), "conv2d in");
+  need(weights, p.weights(), "conv2d weights");
+  need(out, p.out_size(), "conv2d out");
+}
+
+void check_conv2d_backward_data(const Conv2dParams& p, const View& dout, const View& weights, const View& din) {
+  conv_shape(p, "conv2d_backward_data");
+  need(dout, p.out_size(), "conv2d_backward_data dout");
+  need(weights, p.weights(), "conv2d_backward_data weights");
+  need(din, p.in_size(), "conv2d_backward_data din");
+}
+
+void check_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) {
+  conv_shape(p, "conv2d_backward_weights");
+  need(dout, p.out_size(), "conv2d_backward_weights dout");
+  need(in, p.in_size(), "conv2d_backward_weights in");
+  need(grad, p.weights(), "conv2d_backward_weights grad");
+}
+
 void check_pack_half(const PackHalfParams& p, const View& in, const View& out) {
   need(in, p.n, "pack_half in");
   need(out, p.words(), "pack_half out");

@@ -131,6 +131,15 @@ class CpuBackend final : public Backend {
   void do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) override {
     timed("sum_partials", [&] { cpu_ref::sum_partials(p, ptr(parts), ptr(out)); });
   }
+  void do_conv2d(const Conv2dParams& p, const View& in, const View& weights, const View& out) override {
+    timed("conv2d", [&] { cpu_ref::conv2d(p, ptr(in), ptr(weights), ptr(out)); });
+  }
+  void do_conv2d_backward_data(const Conv2dParams& p, const View& dout, const View& weights, const View& din) override {
+    timed("conv2d_backward_data", [&] { cpu_ref::conv2d_backward_data(p, ptr(dout), ptr(weights), ptr(din)); });
+  }
+  void do_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) override {
+    timed("conv2d_backward_weights", [&] { cpu_ref::conv2d_backward_weights(p, ptr(dout), ptr(in), ptr(grad)); });
+  }
   void do_pack_half(const PackHalfParams& p, const View& in, const View& out) override {
     timed("pack_half", [&] { cpu_ref::pack_half(p, ptr(in), ptr(out)); });
   }

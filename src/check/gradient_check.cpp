@@ -141,6 +141,45 @@ std::vector<GradientResult> check_mlp(Backend& be, uint32_t n, uint32_t in, uint
   return {rd, rw};
 }
 
+// A convolution: L(x, W) = <g, conv2d(x; W)>, linear in each coordinate, so the difference is
+// exact up to rounding. Checks conv2d_backward_data (dL/dx: every input, the reflected border
+// rows and columns included) and conv2d_backward_weights (dL/dW, dL/db).
+std::vector<GradientResult> check_conv2d(Backend& be, const Conv2dParams& p, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> x(p.in_size()), w(p.weights()), g(p.out_size()), o(p.out_size()), dx(x.size()), dw(w.size());
+  for (auto* v : {&x, &w, &g})
+    for (auto& e : *v) e = rng.uniform(-1.f, 1.f);
+  auto xb = be.alloc(x.size()), wb = be.alloc(w.size()), gb = be.alloc(g.size()), ob = be.alloc(o.size());
+  auto db = be.alloc(x.size()), dwb = be.alloc(w.size());
+  be.upload(*xb, x.data());
+  be.upload(*wb, w.data());
+  be.upload(*gb, g.data());
+  be.conv2d_backward_data(p, *gb, *wb, *db);
+  be.conv2d_backward_weights(p, *gb, *xb, *dwb);
+  be.download(*db, dx.data());
+  be.download(*dwb, dw.data());
+  auto loss = [&](const std::vector<float>& xs, const std::vector<float>& ws) {
+    be.upload(*xb, xs.data());
+    be.upload(*wb, ws.data());
+    be.conv2d(p, *xb, *wb, *ob);
+    be.download(*ob, o.data());
+    return dot(g, o);
+  };
+  GradientResult rd = compare(x, dx, every(x.size(), 1), std::ldexp(1.0, -6),
+                              [&](const std::vector<float>& xs) { return loss(xs, w); });
+  GradientResult rw = compare(w, dw, every(w.size(), 1), std::ldexp(1.0, -6),
+                              [&](const std::vector<float>& ws) { return loss(x, ws); });
+  rd.op = "conv2d_backward_data", rw.op = "conv2d_backward_weights";
+  for (GradientResult* r : {&rd, &rw}) {
+    r->variant = std::to_string(p.cin) + " -> " + std::to_string(p.cout) + ", " + std::to_string(p.h) + "x" + std::to_string(p.w) +
+                 ", " + std::to_string(p.k) + "x" + std::to_string(p.k) + ", stride " + std::to_string(p.stride);
+    r->backend = be.kind_name();
+    r->tolerance = 1e-4;  // linear: only float rounding
+    r->pass = std::isfinite(r->error) && r->error <= r->tolerance;
+  }
+  return {rd, rw};
+}
+
 // A whole MLP: L(x) = <g, mlp(x)>, through mlp_fused_forward; its gradient from
 // mlp_fused_backward's din (which chains through every layer's deltas). A ReLU network is
 // linear between kinks, so a stencil whose points all share the base point's ReLU pattern
@@ -324,6 +363,8 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
   for (const HashEncodeParams& h : {HashEncodeParams{9, 2, 3, 2, 12, 3, 1.5f}, HashEncodeParams{9, 2, 4, 2, 6, 4, 1.6f},
                                     HashEncodeParams{7, 3, 3, 2, 8, 2, 1.5f, 1.6f}})
     for (const auto& r : check_hash(be, h, seed + 10)) out.push_back(r);
+  for (const Conv2dParams& c : {Conv2dParams{2, 3, 5, 4, 3, 1, 0}, Conv2dParams{3, 2, 5, 6, 3, 2, 0}, Conv2dParams{3, 2, 4, 3, 1, 2, 0}})
+    for (const auto& r : check_conv2d(be, c, seed + 11)) out.push_back(r);
   out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
   out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;

@@ -313,6 +313,28 @@ std::vector<KernelCase> kernel_cases() {
                      {{no, Role::In, {}}, {ni_slots, Role::In, in_fill}, {p.weights(), Role::InOut, {}}},
                      [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
   }
+  // The untrained network's convolutions (issue 13): 3x3 and 1x1, stride 1 and 2, odd and even
+  // planes (stride 2 then reads the reflected row h), the smallest plane reflection allows, a
+  // single channel each way and a layer of the udn's width.
+  for (auto [cin, cout, h, w, k, s] : {std::array<uint32_t, 6>{3, 5, 7, 9, 3, 1}, {4, 6, 8, 8, 3, 2}, {5, 3, 9, 6, 3, 2},
+                                       {8, 4, 5, 7, 1, 1}, {6, 2, 7, 5, 1, 2}, {2, 2, 2, 2, 3, 1}, {1, 1, 2, 3, 3, 2},
+                                       {1, 1, 3, 3, 3, 1}, {16, 16, 32, 24, 3, 2}}) {
+    const std::string v = std::to_string(cin) + " -> " + std::to_string(cout) + " channels, " + std::to_string(h) + "x" +
+                          std::to_string(w) + ", " + std::to_string(k) + "x" + std::to_string(k) + ", stride " + std::to_string(s);
+    const Conv2dParams p{cin, cout, h, w, k, s, 0};
+    cases.push_back({"conv2d", v, Parity::Exact, 0, "", {{p.in_size(), Role::In, {}}, {p.weights(), Role::In, {}}, {p.out_size(), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.conv2d(p, b[0], b[1], b[2]); }});
+    cases.push_back({"conv2d_backward_data", v, Parity::Exact, 0, "",
+                     {{p.out_size(), Role::In, {}}, {p.weights(), Role::In, {}}, {p.in_size(), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.conv2d_backward_data(p, b[0], b[1], b[2]); }});
+    for (uint32_t acc : {0u, 1u}) {
+      Conv2dParams g = p;
+      g.accumulate = acc;
+      cases.push_back({"conv2d_backward_weights", v + (acc ? " accumulate" : ""), Parity::Exact, 0, "",
+                       {{p.out_size(), Role::In, {}}, {p.in_size(), Role::In, {}}, {p.weights(), acc ? Role::InOut : Role::Out, {}}},
+                       [g](Backend& be, const std::vector<View>& b) { be.conv2d_backward_weights(g, b[0], b[1], b[2]); }});
+    }
+  }
   // Saturation, ties, subnormal halves, signed zeros and odd counts through pack_half.
   for (uint32_t n : {1u, 2u, 1001u, 65537u}) {
     auto extremes = [](std::vector<float>& d, uint64_t seed) {

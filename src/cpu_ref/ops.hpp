@@ -29,6 +29,9 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
 void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in, float* grad);
 void sum_partials(const SumPartialsParams& p, const float* parts, float* out);
 void pack_half(const PackHalfParams& p, const float* in, float* out);
+void conv2d(const Conv2dParams& p, const float* in, const float* weights, float* out);
+void conv2d_backward_data(const Conv2dParams& p, const float* dout, const float* weights, float* din);
+void conv2d_backward_weights(const Conv2dParams& p, const float* dout, const float* in, float* grad);
 // The vector path the MLP kernels run on this CPU, in words ("AVX2, 8 lanes"); BadInput for a
 // bad STINR_CPU_VECTOR_LANES.
 std::string mlp_vector_path();

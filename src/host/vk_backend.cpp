@@ -504,6 +504,17 @@ void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, c
 void VulkanBackend::do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {
   dispatch("sum_partials", {parts, out}, &p, sizeof p, p.n);
 }
+// The convolutions: one invocation per output element (conv2d, conv2d_backward_data) or per
+// weight and bias (conv2d_backward_weights).
+void VulkanBackend::do_conv2d(const Conv2dParams& p, const View& in, const View& weights, const View& out) {
+  dispatch("conv2d", {in, weights, out}, &p, sizeof p, p.out_size());
+}
+void VulkanBackend::do_conv2d_backward_data(const Conv2dParams& p, const View& dout, const View& weights, const View& din) {
+  dispatch("conv2d_backward_data", {dout, weights, din}, &p, sizeof p, p.in_size());
+}
+void VulkanBackend::do_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) {
+  dispatch("conv2d_backward_weights", {dout, in, grad}, &p, sizeof p, p.weights());
+}
 void VulkanBackend::do_pack_half(const PackHalfParams& p, const View& in, const View& out) {
   dispatch("pack_half", {in, out}, &p, sizeof p, p.words());
 }

@@ -327,6 +327,31 @@ struct AdamParams {
   float lr, b1, b2, eps, c1, c2;
 };
 
+// 2-D convolution of one image's planes (the untrained network's layers, issue 13): in is cin
+// planes of h x w, out cout planes of oh x ow, the weights W (cout x cin x k x k, row-major)
+// then b (cout), as MlpParams' W then b. k = 1 or 3, padded by k / 2 by reflection (row -1
+// reads row 1, row h reads row h - 2), stride 1 or 2: oh = ceil(h / stride). Every sum runs in
+// a fixed order, each product and sum rounded on its own:
+//   conv2d: out[co][y][x] = b[co] + sum over (ci, ky, kx) ascending of
+//     W[co][ci][ky][kx] in[ci][r(s y + ky - p)][r(s x + kx - p)];
+//   conv2d_backward_data: din[ci][y][x] = sum over (co, ky, kx) ascending, then over the padded
+//     rows ry and columns rx that reflect onto (y, x), ascending, of W[co][ci][ky][kx]
+//     dout[co][oy][ox], where s oy = ry + p - ky and s ox = rx + p - kx (terms whose (oy, ox)
+//     is not an output are absent);
+//   conv2d_backward_weights: dW[co][ci][ky][kx] = sum over (oy, ox) in row-major order of
+//     dout[co][oy][ox] in[ci][r(s oy + ky - p)][r(s ox + kx - p)], db[co] = sum of dout[co],
+//     written, or added to the old gradient in one sum (g + total) when accumulate != 0.
+struct Conv2dParams {
+  uint32_t cin, cout, h, w, k, stride, accumulate;
+  uint32_t oh() const { return (h + stride - 1) / stride; }
+  uint32_t ow() const { return (w + stride - 1) / stride; }
+  uint32_t pad() const { return k / 2; }
+  size_t in_size() const { return size_t(cin) * h * w; }
+  size_t out_size() const { return size_t(cout) * oh() * ow(); }
+  size_t weights() const { return size_t(cout) * (size_t(cin) * k * k + 1); }
+};
+
+static_assert(sizeof(Conv2dParams) == 28, "pushed as is");
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");
 static_assert(sizeof(MlpFusedGradParams) == 32 && sizeof(SumPartialsParams) == 12, "push-constant layouts are mirrored in shaders/");

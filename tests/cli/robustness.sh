@@ -173,27 +173,25 @@ done
 # --preset auto (the plan) resumes bit-identically too: the plan is made again from the same data;
 # with validation (--holdout: its best loss, step and parameters are in the checkpoint) and a
 # warm start (done before the first checkpoint, not repeated on resume).
-C="$S $R --method inr --motion on --iters 300 --holdout 0.2 --warm-start 30 --device cpu"  # the sim is bright: force the INR
-$C --out autofull >/dev/null 2>&1 || bad "auto: uninterrupted run failed"
-$C --checkpoint-every 20 --out autokill >/dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 600); do [ -f autokill.checkpoint/state.txt ] && break; sleep 0.05; done
-kill -9 $pid 2>/dev/null
-wait $pid 2>/dev/null
-if [ -d autokill.checkpoint ]; then expect 0 "" $S reconstruct --resume autokill; else echo "note: auto run finished before the kill"; fi
-for f in autofull/*; do identical "$f" "autokill/$(basename "$f")" && ok || bad "auto: $(basename "$f") differs after kill and resume"; done
+# kill_resume NAME ARGS...: ARGS run whole into NAMEfull, and into NAMEkill with a checkpoint
+# every 20 steps, killed at the first and resumed: the same files.
+kill_resume() {
+  local name=$1
+  shift
+  "$@" --out ${name}full >/dev/null 2>&1 || bad "$name: uninterrupted run failed"
+  "$@" --checkpoint-every 20 --out ${name}kill >/dev/null 2>&1 &
+  local pid=$!
+  for _ in $(seq 1 600); do [ -f ${name}kill.checkpoint/state.txt ] && break; sleep 0.05; done
+  kill -9 $pid 2>/dev/null
+  wait $pid 2>/dev/null
+  if [ -d ${name}kill.checkpoint ]; then expect 0 "" $S reconstruct --resume ${name}kill; else echo "note: $name run finished before the kill"; fi
+  for f in ${name}full/*; do identical "$f" "${name}kill/$(basename "$f")" && ok || bad "$name: $(basename "$f") differs after kill and resume"; done
+}
+kill_resume auto $S $R --method inr --motion on --iters 300 --holdout 0.2 --warm-start 30 --device cpu  # the sim is bright: force the INR
 # fp16 storage resumes bit-identically too (--precision is among the recorded arguments; the
 # half copy of the weights is made again from the restored fp32 parameters).
-C="$S $R --method inr --preset tiny --iters 400 --precision fp16 --device cpu"
-$C --out hfull >/dev/null 2>&1 || bad "fp16: uninterrupted run failed"
-$C --checkpoint-every 20 --out hkill >/dev/null 2>&1 &
-pid=$!
-for _ in $(seq 1 600); do [ -f hkill.checkpoint/state.txt ] && break; sleep 0.05; done
-kill -9 $pid 2>/dev/null
-wait $pid 2>/dev/null
-if [ -d hkill.checkpoint ]; then expect 0 "" $S reconstruct --resume hkill; else echo "note: fp16 run finished before the kill"; fi
-for f in hfull/*; do identical "$f" "hkill/$(basename "$f")" && ok || bad "fp16: $(basename "$f") differs after kill and resume"; done
-cmp -s hfull/parameters.f32 full_cpu/parameters.f32 && bad "fp16: the same parameters as fp32" || ok
+kill_resume fp16 $S $R --method inr --preset tiny --iters 400 --precision fp16 --device cpu
+cmp -s fp16full/parameters.f32 full_cpu/parameters.f32 && bad "fp16: the same parameters as fp32" || ok
 # SIGINT during a frame-by-frame method: the frames so far, marked partial, exit 130.
 $S $R --method fista --iters 100000 --window 1 --device cpu --out fint >/dev/null 2>err_fint.txt &
 pid=$!

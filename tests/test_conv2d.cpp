@@ -1,0 +1,102 @@
+// The untrained network's convolution (issue 13) against an independent formulation: the input
+// padded by reflection first (as numpy.pad(mode="reflect")), then a plain strided correlation in
+// double; its adjoint identity; and the shapes it refuses before any work.
+#include <cmath>
+#include <vector>
+
+#include "core/error.hpp"
+#include "core/rng.hpp"
+#include "cpu_ref/ops.hpp"
+#include "helpers.hpp"
+
+using namespace stinr;
+
+namespace {
+
+// out in double, from an explicitly padded copy of in.
+std::vector<double> reference(const Conv2dParams& p, const std::vector<float>& in, const std::vector<float>& w) {
+  const int H = int(p.h), W = int(p.w), K = int(p.k), P = K / 2, S = int(p.stride);
+  const int PH = H + 2 * P, PW = W + 2 * P;
+  auto mirror = [](int i, int n) { return i < 0 ? -i : i >= n ? 2 * n - 2 - i : i; };
+  std::vector<double> padded(size_t(p.cin) * PH * PW);
+  for (uint32_t c = 0; c < p.cin; ++c)
+    for (int y = 0; y < PH; ++y)
+      for (int x = 0; x < PW; ++x)
+        padded[(size_t(c) * PH + y) * PW + x] = in[(size_t(c) * H + mirror(y - P, H)) * W + mirror(x - P, W)];
+  const int OH = int(p.oh()), OW = int(p.ow());
+  const size_t taps = size_t(p.cin) * K * K;
+  std::vector<double> out(p.out_size());
+  for (uint32_t co = 0; co < p.cout; ++co)
+    for (int oy = 0; oy < OH; ++oy)
+      for (int ox = 0; ox < OW; ++ox) {
+        double s = w[p.cout * taps + co];
+        for (uint32_t ci = 0; ci < p.cin; ++ci)
+          for (int ky = 0; ky < K; ++ky)
+            for (int kx = 0; kx < K; ++kx)
+              s += double(w[co * taps + (ci * K + ky) * K + kx]) * padded[(size_t(ci) * PH + S * oy + ky) * PW + S * ox + kx];
+        out[(size_t(co) * OH + oy) * OW + ox] = s;
+      }
+  return out;
+}
+
+std::vector<float> random(size_t n, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> v(n);
+  for (auto& x : v) x = rng.uniform(-1.f, 1.f);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("conv2d: reflection padding and stride as numpy.pad(mode='reflect') then a strided correlation") {
+  for (const Conv2dParams& p : {Conv2dParams{3, 4, 7, 9, 3, 1, 0}, Conv2dParams{2, 3, 8, 5, 3, 2, 0}, Conv2dParams{2, 2, 9, 7, 3, 2, 0},
+                                Conv2dParams{4, 2, 5, 6, 1, 2, 0}, Conv2dParams{1, 1, 2, 2, 3, 1, 0}, Conv2dParams{1, 2, 3, 2, 3, 2, 0}}) {
+    CAPTURE(p.h);
+    CAPTURE(p.w);
+    CAPTURE(p.k);
+    CAPTURE(p.stride);
+    const std::vector<float> in = random(p.in_size(), 1), w = random(p.weights(), 2);
+    std::vector<float> out(p.out_size());
+    cpu_ref::conv2d(p, in.data(), w.data(), out.data());
+    const std::vector<double> ref = reference(p, in, w);
+    double err = 0, mx = 0;
+    for (size_t i = 0; i < out.size(); ++i) {
+      err = std::max(err, std::fabs(out[i] - ref[i]));
+      mx = std::max(mx, std::fabs(ref[i]));
+    }
+    CHECK(err <= 1e-5 * mx);
+  }
+}
+
+TEST_CASE("conv2d: <conv(x), g> = <x, conv_backward_data(g)> with no bias, and db sums dout") {
+  for (const Conv2dParams& p : {Conv2dParams{3, 4, 7, 9, 3, 2, 0}, Conv2dParams{2, 3, 2, 3, 3, 1, 0}, Conv2dParams{3, 2, 6, 5, 1, 2, 0}}) {
+    CAPTURE(p.stride);
+    const std::vector<float> x = random(p.in_size(), 3), g = random(p.out_size(), 4);
+    std::vector<float> w = random(p.weights(), 5), y(p.out_size()), dx(p.in_size()), dw(p.weights());
+    for (size_t c = 0; c < p.cout; ++c) w[p.weights() - p.cout + c] = 0.f;  // no bias
+    cpu_ref::conv2d(p, x.data(), w.data(), y.data());
+    cpu_ref::conv2d_backward_data(p, g.data(), w.data(), dx.data());
+    cpu_ref::conv2d_backward_weights(p, g.data(), x.data(), dw.data());
+    double lhs = 0, rhs = 0, scale = 0;
+    for (size_t i = 0; i < y.size(); ++i) lhs += double(y[i]) * g[i], scale += std::fabs(double(y[i]) * g[i]);
+    for (size_t i = 0; i < x.size(); ++i) rhs += double(x[i]) * dx[i];
+    CHECK(std::fabs(lhs - rhs) <= 1e-5 * scale);
+    const size_t plane = size_t(p.oh()) * p.ow();
+    for (size_t c = 0; c < p.cout; ++c) {
+      double s = 0;
+      for (size_t i = 0; i < plane; ++i) s += g[c * plane + i];
+      CHECK(std::fabs(dw[p.weights() - p.cout + c] - s) <= 1e-5 * double(plane));
+    }
+  }
+}
+
+TEST_CASE("conv2d: shapes it cannot run are refused before any work, on every backend") {
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    auto a = be->alloc(64), b = be->alloc(64), c = be->alloc(64);
+    for (const Conv2dParams& p : {Conv2dParams{1, 1, 4, 4, 5, 1, 0}, Conv2dParams{1, 1, 4, 4, 3, 3, 0}, Conv2dParams{1, 1, 1, 4, 3, 1, 0},
+                                  Conv2dParams{0, 1, 4, 4, 3, 1, 0}})
+      CHECK_THROWS_AS(be->conv2d(p, *a, *b, *c), Error);
+    CHECK_THROWS_WITH_AS(be->conv2d({2, 2, 8, 8, 3, 1, 0}, *a, *b, *c), doctest::Contains("conv2d in view holds 64 floats, op needs 128"), Error);
+  }
+}
