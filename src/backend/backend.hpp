@@ -80,6 +80,10 @@ struct OpTiming {
   X(conv2d, Conv2dParams, (const View& in, const View& weights, const View& out), (in, weights, out)) \
   X(conv2d_backward_data, Conv2dParams, (const View& dout, const View& weights, const View& din), (dout, weights, din)) \
   X(conv2d_backward_weights, Conv2dParams, (const View& dout, const View& in, const View& grad), (dout, in, grad)) \
+  X(leaky_relu, LeakyReluParams, (const View& x, const View& y), (x, y)) \
+  X(leaky_relu_backward, LeakyReluParams, (const View& x, const View& dy, const View& dx), (x, dy, dx)) \
+  X(upsample2x, UpsampleParams, (const View& in, const View& out), (in, out)) \
+  X(upsample2x_backward, UpsampleParams, (const View& dout, const View& din), (dout, din)) \
   X(inr_output, InrOutputParams, (const View& z, const View& img), (z, img)) \
   X(inr_output_backward, InrOutputParams, (const View& z, const View& dimg, const View& dz), (z, dimg, dz)) \
   X(adam, AdamParams, (const View& grad, const View& param, const View& m, const View& v), (grad, param, m, v)) \

@@ -180,6 +180,29 @@ void check_conv2d_backward_weights(const Conv2dParams& p, const View& dout, cons
   need(grad, p.weights(), "conv2d_backward_weights grad");
 }
 
+void check_leaky_relu(const LeakyReluParams& p, const View& x, const View& y) {
+  need(x, p.n, "leaky_relu x");
+  need(y, p.n, "leaky_relu y");
+}
+
+void check_leaky_relu_backward(const LeakyReluParams& p, const View& x, const View& dy, const View& dx) {
+  need(x, p.n, "leaky_relu_backward x");
+  need(dy, p.n, "leaky_relu_backward dy");
+  need(dx, p.n, "leaky_relu_backward dx");
+}
+
+void check_upsample2x(const UpsampleParams& p, const View& in, const View& out) {
+  if (p.out_size() >= (size_t(1) << 31)) bad_input("upsample2x: too large for 32-bit indices");
+  need(in, p.in_size(), "upsample2x in");
+  need(out, p.out_size(), "upsample2x out");
+}
+
+void check_upsample2x_backward(const UpsampleParams& p, const View& dout, const View& din) {
+  if (p.out_size() >= (size_t(1) << 31)) bad_input("upsample2x_backward: too large for 32-bit indices");
+  need(dout, p.out_size(), "upsample2x_backward dout");
+  need(din, p.in_size(), "upsample2x_backward din");
+}
+
 void check_pack_half(const PackHalfParams& p, const View& in, const View& out) {
   need(in, p.n, "pack_half in");
   need(out, p.words(), "pack_half out");

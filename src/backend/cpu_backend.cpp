@@ -140,6 +140,18 @@ class CpuBackend final : public Backend {
   void do_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) override {
     timed("conv2d_backward_weights", [&] { cpu_ref::conv2d_backward_weights(p, ptr(dout), ptr(in), ptr(grad)); });
   }
+  void do_leaky_relu(const LeakyReluParams& p, const View& x, const View& y) override {
+    timed("leaky_relu", [&] { cpu_ref::leaky_relu(p, ptr(x), ptr(y)); });
+  }
+  void do_leaky_relu_backward(const LeakyReluParams& p, const View& x, const View& dy, const View& dx) override {
+    timed("leaky_relu_backward", [&] { cpu_ref::leaky_relu_backward(p, ptr(x), ptr(dy), ptr(dx)); });
+  }
+  void do_upsample2x(const UpsampleParams& p, const View& in, const View& out) override {
+    timed("upsample2x", [&] { cpu_ref::upsample2x(p, ptr(in), ptr(out)); });
+  }
+  void do_upsample2x_backward(const UpsampleParams& p, const View& dout, const View& din) override {
+    timed("upsample2x_backward", [&] { cpu_ref::upsample2x_backward(p, ptr(dout), ptr(din)); });
+  }
   void do_pack_half(const PackHalfParams& p, const View& in, const View& out) override {
     timed("pack_half", [&] { cpu_ref::pack_half(p, ptr(in), ptr(out)); });
   }

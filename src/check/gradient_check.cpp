@@ -180,6 +180,32 @@ std::vector<GradientResult> check_conv2d(Backend& be, const Conv2dParams& p, uin
   return {rd, rw};
 }
 
+// A layer with no parameters: L(x) = <g, f(x)> against f's backward op, `n` inputs with
+// |x| >= 0.125 (no stencil crosses leaky_relu's kink; f is linear in each coordinate then).
+GradientResult check_layer(Backend& be, const std::string& op, const std::string& variant, size_t n, size_t m,
+                           const std::function<void(const View& x, const View& y)>& f,
+                           const std::function<void(const View& x, const View& g, const View& dx)>& df, uint64_t seed) {
+  Rng rng(seed);
+  std::vector<float> x(n), g(m), y(m), dx(n);
+  for (auto& v : x) v = (rng.uniform() < 0.5f ? -1.f : 1.f) * rng.uniform(0.125f, 1.f);
+  for (auto& v : g) v = rng.uniform(-1.f, 1.f);
+  auto xb = be.alloc(n), gb = be.alloc(m), yb = be.alloc(m), db = be.alloc(n);
+  be.upload(*xb, x.data());
+  be.upload(*gb, g.data());
+  df(*xb, *gb, *db);
+  be.download(*db, dx.data());
+  GradientResult r = compare(x, dx, every(n, 1), std::ldexp(1.0, -6), [&](const std::vector<float>& xs) {
+    be.upload(*xb, xs.data());
+    f(*xb, *yb);
+    be.download(*yb, y.data());
+    return dot(g, y);
+  });
+  r.op = op, r.variant = variant, r.backend = be.kind_name();
+  r.tolerance = 1e-4;
+  r.pass = std::isfinite(r.error) && r.error <= r.tolerance;
+  return r;
+}
+
 // A whole MLP: L(x) = <g, mlp(x)>, through mlp_fused_forward; its gradient from
 // mlp_fused_backward's din (which chains through every layer's deltas). A ReLU network is
 // linear between kinks, so a stencil whose points all share the base point's ReLU pattern
@@ -365,6 +391,17 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
     for (const auto& r : check_hash(be, h, seed + 10)) out.push_back(r);
   for (const Conv2dParams& c : {Conv2dParams{2, 3, 5, 4, 3, 1, 0}, Conv2dParams{3, 2, 5, 6, 3, 2, 0}, Conv2dParams{3, 2, 4, 3, 1, 2, 0}})
     for (const auto& r : check_conv2d(be, c, seed + 11)) out.push_back(r);
+  const LeakyReluParams lr{40, 0.2f};
+  out.push_back(check_layer(be, "leaky_relu_backward", "40 values, slope 0.2", 40, 40,
+                            [&](const View& x, const View& y) { be.leaky_relu(lr, x, y); },
+                            [&](const View& x, const View& g, const View& dx) { be.leaky_relu_backward(lr, x, g, dx); }, seed + 12));
+  for (const UpsampleParams& u : {UpsampleParams{2, 3, 4}, UpsampleParams{1, 1, 5}})
+    out.push_back(check_layer(be, "upsample2x_backward", std::to_string(u.planes) + " planes of " + std::to_string(u.h) + "x" + std::to_string(u.w),
+                              u.in_size(), u.out_size(), [&](const View& x, const View& y) { be.upsample2x(u, x, y); },
+                              [&](const View& x, const View& g, const View& dx) {
+                                (void)x;
+                                be.upsample2x_backward(u, g, dx);
+                              }, seed + 13));
   out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
   out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;

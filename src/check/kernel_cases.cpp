@@ -335,6 +335,24 @@ std::vector<KernelCase> kernel_cases() {
                        [g](Backend& be, const std::vector<View>& b) { be.conv2d_backward_weights(g, b[0], b[1], b[2]); }});
     }
   }
+  // The untrained network's activation (slope 0.2, as the deep image prior) and upsampling: one
+  // element, odd and even planes, a plane of one row or one pixel (every tap clamped).
+  for (uint32_t n : {1u, 1000u, 100003u}) {
+    const LeakyReluParams p{n, 0.2f};
+    cases.push_back({"leaky_relu", "n=" + std::to_string(n), Parity::Exact, 0, "", {{n, Role::In, {}}, {n, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.leaky_relu(p, b[0], b[1]); }});
+    cases.push_back({"leaky_relu_backward", "n=" + std::to_string(n), Parity::Exact, 0, "",
+                     {{n, Role::In, {}}, {n, Role::In, {}}, {n, Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.leaky_relu_backward(p, b[0], b[1], b[2]); }});
+  }
+  for (auto [planes, h, w] : {std::array<uint32_t, 3>{1, 1, 1}, {2, 1, 5}, {3, 7, 9}, {4, 8, 8}, {16, 32, 24}}) {
+    const UpsampleParams p{planes, h, w};
+    const std::string v = std::to_string(planes) + " planes of " + std::to_string(h) + "x" + std::to_string(w);
+    cases.push_back({"upsample2x", v, Parity::Exact, 0, "", {{p.in_size(), Role::In, {}}, {p.out_size(), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.upsample2x(p, b[0], b[1]); }});
+    cases.push_back({"upsample2x_backward", v, Parity::Exact, 0, "", {{p.out_size(), Role::In, {}}, {p.in_size(), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.upsample2x_backward(p, b[0], b[1]); }});
+  }
   // Saturation, ties, subnormal halves, signed zeros and odd counts through pack_half.
   for (uint32_t n : {1u, 2u, 1001u, 65537u}) {
     auto extremes = [](std::vector<float>& d, uint64_t seed) {

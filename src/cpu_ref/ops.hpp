@@ -32,6 +32,10 @@ void pack_half(const PackHalfParams& p, const float* in, float* out);
 void conv2d(const Conv2dParams& p, const float* in, const float* weights, float* out);
 void conv2d_backward_data(const Conv2dParams& p, const float* dout, const float* weights, float* din);
 void conv2d_backward_weights(const Conv2dParams& p, const float* dout, const float* in, float* grad);
+void leaky_relu(const LeakyReluParams& p, const float* x, float* y);
+void leaky_relu_backward(const LeakyReluParams& p, const float* x, const float* dy, float* dx);
+void upsample2x(const UpsampleParams& p, const float* in, float* out);
+void upsample2x_backward(const UpsampleParams& p, const float* dout, float* din);
 // The vector path the MLP kernels run on this CPU, in words ("AVX2, 8 lanes"); BadInput for a
 // bad STINR_CPU_VECTOR_LANES.
 std::string mlp_vector_path();

@@ -515,6 +515,18 @@ void VulkanBackend::do_conv2d_backward_data(const Conv2dParams& p, const View& d
 void VulkanBackend::do_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) {
   dispatch("conv2d_backward_weights", {dout, in, grad}, &p, sizeof p, p.weights());
 }
+void VulkanBackend::do_leaky_relu(const LeakyReluParams& p, const View& x, const View& y) {
+  dispatch("leaky_relu", {x, y}, &p, sizeof p, p.n);
+}
+void VulkanBackend::do_leaky_relu_backward(const LeakyReluParams& p, const View& x, const View& dy, const View& dx) {
+  dispatch("leaky_relu_backward", {x, dy, dx}, &p, sizeof p, p.n);
+}
+void VulkanBackend::do_upsample2x(const UpsampleParams& p, const View& in, const View& out) {
+  dispatch("upsample2x", {in, out}, &p, sizeof p, p.out_size());
+}
+void VulkanBackend::do_upsample2x_backward(const UpsampleParams& p, const View& dout, const View& din) {
+  dispatch("upsample2x_backward", {dout, din}, &p, sizeof p, p.in_size());
+}
 void VulkanBackend::do_pack_half(const PackHalfParams& p, const View& in, const View& out) {
   dispatch("pack_half", {in, out}, &p, sizeof p, p.words());
 }

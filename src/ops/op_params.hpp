@@ -351,7 +351,26 @@ struct Conv2dParams {
   size_t weights() const { return size_t(cout) * (size_t(cin) * k * k + 1); }
 };
 
-static_assert(sizeof(Conv2dParams) == 28, "pushed as is");
+// leaky_relu: y[i] = x[i] > 0 ? x[i] : slope x[i]; leaky_relu_backward: dx[i] = x[i] > 0 ?
+// dy[i] : slope dy[i] (from the layer's input x). One product at most: exact.
+struct LeakyReluParams {
+  uint32_t n;
+  float slope;
+};
+// upsample2x: planes of h x w to 2h x 2w, bilinear with half-pixel centres (PyTorch's
+// align_corners = False). Along each axis output 2y takes (y - 1, 1/4) and (y, 3/4), output
+// 2y + 1 takes (y, 3/4) and (y + 1, 1/4), sources clamped to [0, h - 1]; the value is the sum
+// over the row taps, then the column taps, in that order, of (wy wx) in[ry][rx], the weight
+// product exact. upsample2x_backward: its adjoint, din[y][x] = sum over the output rows that
+// reference y (ascending, then their taps in order), then the columns likewise, of (wy wx)
+// dout[Y][X].
+struct UpsampleParams {
+  uint32_t planes, h, w;
+  size_t in_size() const { return size_t(planes) * h * w; }
+  size_t out_size() const { return 4 * in_size(); }
+};
+
+static_assert(sizeof(Conv2dParams) == 28 && sizeof(LeakyReluParams) == 8 && sizeof(UpsampleParams) == 12, "pushed as is");
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");
 static_assert(sizeof(MlpFusedGradParams) == 32 && sizeof(SumPartialsParams) == 12, "push-constant layouts are mirrored in shaders/");

@@ -1,6 +1,8 @@
-// The untrained network's convolution (issue 13) against an independent formulation: the input
-// padded by reflection first (as numpy.pad(mode="reflect")), then a plain strided correlation in
-// double; its adjoint identity; and the shapes it refuses before any work.
+// The untrained network's layers (issue 13) against independent formulations: the convolution
+// against the input padded by reflection first (as numpy.pad(mode="reflect")) and a plain
+// strided correlation in double, its adjoint identity and the shapes it refuses; the x2
+// upsampling against PyTorch's bilinear formula (align_corners = False) in double.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -98,5 +100,39 @@ TEST_CASE("conv2d: shapes it cannot run are refused before any work, on every ba
                                   Conv2dParams{0, 1, 4, 4, 3, 1, 0}})
       CHECK_THROWS_AS(be->conv2d(p, *a, *b, *c), Error);
     CHECK_THROWS_WITH_AS(be->conv2d({2, 2, 8, 8, 3, 1, 0}, *a, *b, *c), doctest::Contains("conv2d in view holds 64 floats, op needs 128"), Error);
+  }
+}
+
+TEST_CASE("upsample2x: PyTorch's bilinear x2 (align_corners = False), and its adjoint") {
+  for (const UpsampleParams& p : {UpsampleParams{2, 5, 7}, UpsampleParams{1, 1, 4}, UpsampleParams{1, 6, 1}, UpsampleParams{3, 2, 2}}) {
+    CAPTURE(p.h);
+    CAPTURE(p.w);
+    const std::vector<float> in = random(p.in_size(), 6), g = random(p.out_size(), 7);
+    std::vector<float> out(p.out_size()), din(p.in_size());
+    cpu_ref::upsample2x(p, in.data(), out.data());
+    cpu_ref::upsample2x_backward(p, g.data(), din.data());
+    // src = (dst + 1/2) / 2 - 1/2, clamped below at 0; the upper neighbour clamped to n - 1.
+    auto axis = [](int dst, int n, int& i0, int& i1, double& l1) {
+      const double src = std::max(0.0, (dst + 0.5) / 2 - 0.5);
+      i0 = int(src), i1 = std::min(i0 + 1, n - 1), l1 = src - i0;
+    };
+    double err = 0, lhs = 0, rhs = 0, scale = 0;
+    const int H = int(p.h), W = int(p.w);
+    for (uint32_t c = 0; c < p.planes; ++c)
+      for (int Y = 0; Y < 2 * H; ++Y)
+        for (int X = 0; X < 2 * W; ++X) {
+          int y0, y1, x0, x1;
+          double ly, lx;
+          axis(Y, H, y0, y1, ly);
+          axis(X, W, x0, x1, lx);
+          auto at = [&](int y, int x) { return double(in[(size_t(c) * H + y) * W + x]); };
+          const double ref = (1 - ly) * ((1 - lx) * at(y0, x0) + lx * at(y0, x1)) + ly * ((1 - lx) * at(y1, x0) + lx * at(y1, x1));
+          const size_t k = (size_t(c) * 2 * H + Y) * 2 * W + X;
+          err = std::max(err, std::fabs(out[k] - ref));
+          lhs += double(out[k]) * g[k], scale += std::fabs(double(out[k]) * g[k]);
+        }
+    CHECK(err <= 1e-6);
+    for (size_t i = 0; i < in.size(); ++i) rhs += double(in[i]) * din[i];
+    CHECK(std::fabs(lhs - rhs) <= 1e-5 * scale);
   }
 }
