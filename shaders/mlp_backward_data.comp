@@ -22,12 +22,9 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint relu;
   uint hflags;  // 1 the mask's activations, 2 the weights: stored as halves
 } pc;
-// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
-// driver folds every test of it, so the fp32 pipeline has no fp16 code.
-layout(constant_id = 0) const uint HFLAGS = 0u;
 
-float w_at(uint e) { return (HFLAGS & 2u) != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
-float act_at(uint e) { return (HFLAGS & 1u) != 0u ? stinr_half_word(act[pc.base2 + e / 2u], e) : uintBitsToFloat(act[pc.base2 + e]); }
+float w_at(uint e) { return STINR_LOAD(w, pc.base1, e, (HFLAGS & 2u) != 0u); }
+float act_at(uint e) { return STINR_LOAD(act, pc.base2, e, (HFLAGS & 1u) != 0u); }
 
 const uint TP = 64u, TI = 64u, TK = 16u;
 shared float ds[TP][TK + 1u];  // the points' dout[j0 + k]

@@ -26,11 +26,8 @@ layout(push_constant) uniform PC {
   uint hflags;  // 1: `in` stored as halves
   uint chunk0; uint chunk_stride;  // the host's pass parameters (MlpGradPass in src/host/vk_backend.cpp)
 } pc;
-// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
-// driver folds every test of it, so the fp32 pipeline has no fp16 code.
-layout(constant_id = 0) const uint HFLAGS = 0u;
 
-float act_at(uint e) { return (HFLAGS & 1u) != 0u ? stinr_half_word(act[pc.base1 + e / 2u], e) : uintBitsToFloat(act[pc.base1 + e]); }
+float act_at(uint e) { return STINR_LOAD(act, pc.base1, e, (HFLAGS & 1u) != 0u); }
 
 const uint TJ = 64u, TI = 64u, TN = 32u, CHUNK = 256u;  // CHUNK: kMlpGradChunk, a multiple of TN
 shared float ds[TN][TJ];  // dout[n0 + k][j0 + jl]

@@ -23,13 +23,10 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint out_dim; uint in_stride; uint out_stride; uint relu;
   uint hflags;  // 1 in, 2 weights, 4 out: stored as halves (kHalfIn, kHalfWeights, kHalfOut)
 } pc;
-// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
-// driver folds every test of it, so the fp32 pipeline has no fp16 code.
-layout(constant_id = 0) const uint HFLAGS = 0u;
 
 // Element e of a view, fp32 or (flag set) halves.
-float in_at(uint e) { return (HFLAGS & 1u) != 0u ? stinr_half_word(inp[pc.base0 + e / 2u], e) : uintBitsToFloat(inp[pc.base0 + e]); }
-float w_at(uint e) { return (HFLAGS & 2u) != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
+float in_at(uint e) { return STINR_LOAD(inp, pc.base0, e, (HFLAGS & 1u) != 0u); }
+float w_at(uint e) { return STINR_LOAD(w, pc.base1, e, (HFLAGS & 2u) != 0u); }
 
 const uint TP = 64u, TJ = 64u, TK = 16u;
 shared float xs[TP][TK + 1u];  // the points' inputs k0.. (padded row: no bank conflicts)

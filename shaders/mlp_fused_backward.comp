@@ -21,17 +21,13 @@ layout(std430, binding = 3) writeonly buffer DIn { float din[]; };
 layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint hflags;
 } pc;
-// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
-// driver folds every test of it, so the fp32 pipeline has no fp16 code.
-layout(constant_id = 0) const uint HFLAGS = 0u;
 
 const uint C = 16u;  // inputs per pass
 
-float w_at(uint e) { return HFLAGS != 0u ? stinr_half_word(w[pc.base0 + e / 2u], e) : uintBitsToFloat(w[pc.base0 + e]); }
+float w_at(uint e) { return STINR_LOAD(w, pc.base0, e, HFLAGS != 0u); }
 // Element e of hidden layer l's activations (acts' region l).
 float hidden_at(uint l, uint e) {
-  if (HFLAGS == 0u) return uintBitsToFloat(act[pc.base1 + l * pc.n * pc.width + e]);
-  return stinr_half_word(act[pc.base1 + l * (pc.n * pc.width / 2u) + e / 2u], e);
+  return STINR_LOAD(act, pc.base1 + l * stinr_region_slots(pc.n, pc.width, HFLAGS != 0u), e, HFLAGS != 0u);
 }
 
 void main() {

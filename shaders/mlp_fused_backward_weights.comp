@@ -26,9 +26,6 @@ layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint hflags; uint frames; uint accumulate;
   uint chunk0; uint chunk_stride;  // the host's pass parameters (MlpFusedGradPass in src/host/vk_backend.cpp)
 } pc;
-// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
-// driver folds every test of it, so the fp32 pipeline has no fp16 code.
-layout(constant_id = 0) const uint HFLAGS = 0u;
 
 const uint TJ = 64u, TI = 64u, TN = 32u, CHUNK = 256u;  // CHUNK: kMlpGradChunk, a multiple of TN
 shared float ds[TN][TJ];
@@ -39,8 +36,7 @@ shared vec4 xs[TN][TI / 4u];
 float layer_in(uint l, uint pt, uint i, uint I) {
   if (l == 0u) return inp[pc.base2 + pt * I + i];
   const uint e = pt * I + i;
-  if (HFLAGS == 0u) return uintBitsToFloat(acts[pc.base1 + (l - 1u) * pc.n * pc.width + e]);
-  return stinr_half_word(acts[pc.base1 + (l - 1u) * (pc.n * pc.width / 2u) + e / 2u], e);
+  return STINR_LOAD(acts, pc.base1 + (l - 1u) * stinr_region_slots(pc.n, pc.width, HFLAGS != 0u), e, HFLAGS != 0u);
 }
 
 void main() {

@@ -21,19 +21,16 @@ layout(std430, binding = 2) buffer Act { uint act[]; };
 layout(push_constant) uniform PC {
   STINR_HEADER uint n; uint in_dim; uint width; uint depth; uint out_dim; uint hflags;
 } pc;
-// The fp16 flags as the pipeline's specialisation constant (its value is pc.hflags): the
-// driver folds every test of it, so the fp32 pipeline has no fp16 code.
-layout(constant_id = 0) const uint HFLAGS = 0u;
 
 const uint C = 16u;  // outputs per pass
 
-float w_at(uint e) { return HFLAGS != 0u ? stinr_half_word(w[pc.base1 + e / 2u], e) : uintBitsToFloat(w[pc.base1 + e]); }
+float w_at(uint e) { return STINR_LOAD(w, pc.base1, e, HFLAGS != 0u); }
 // Region l of acts starts at float slot l * rs; element e of it (halves below the last layer).
-uint region_slots() { return HFLAGS != 0u ? pc.n * pc.width / 2u : pc.n * pc.width; }
+uint region_slots() { return stinr_region_slots(pc.n, pc.width, HFLAGS != 0u); }
 bool half_region(uint l) { return HFLAGS != 0u && l < pc.depth; }
 float act_at(uint l, uint e) {
   const uint r = pc.base2 + l * region_slots();
-  return half_region(l) ? stinr_half_word(act[r + e / 2u], e) : uintBitsToFloat(act[r + e]);
+  return STINR_LOAD(act, r, e, half_region(l));
 }
 
 void main() {

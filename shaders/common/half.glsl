@@ -31,3 +31,16 @@ float stinr_half_value(uint u) {
 float stinr_half_word(uint word, uint e) { return stinr_half_value((e & 1u) != 0u ? word >> 16 : word & 0xFFFFu); }
 
 uint stinr_pack2(float lo, float hi) { return stinr_half_bits(lo) | (stinr_half_bits(hi) << 16); }
+
+// The MLP shaders' fp16 flags (MlpParams::half, MlpFusedParams::half; their push constants carry
+// the same value as hflags) as the pipeline's specialisation constant 0, one pipeline per value
+// (src/host/pipelines.hpp): the driver folds every test of it, so the fp32 pipelines carry no
+// fp16 code. A shader that never reads it is unaffected.
+layout(constant_id = 0) const uint HFLAGS = 0u;
+
+// Element e of a view that starts at word `base` of buffer `buf`: fp32, or packed halves when
+// `halves`. The one fp32-or-half load of the MLP shaders.
+#define STINR_LOAD(buf, base, e, halves) ((halves) ? stinr_half_word(buf[(base) + (e) / 2u], (e)) : uintBitsToFloat(buf[(base) + (e)]))
+
+// Float slots of a hidden layer's region of n x width values (packed when `halves`; width even).
+uint stinr_region_slots(uint n, uint width, bool halves) { return halves ? n * width / 2u : n * width; }
