@@ -263,55 +263,40 @@ std::vector<KernelCase> kernel_cases() {
 
   // MLP layers at the paper's shapes (Object MLP: encoding -> 256, 256 -> 256, 256 -> C; Motion
   // MLP: 2 + encoded t -> 64, 64 -> 2), a 1x1x1 layer, and strided rows (the output then
-  // keeps the caller's values between rows: InOut).
-  for (auto [n, in, out, relu, pad] : {std::array<uint32_t, 5>{1, 1, 1, 1, 0}, {1000, 34, 256, 1, 0},
-                                       {777, 256, 256, 1, 0}, {300, 256, 3, 0, 0}, {513, 15, 64, 1, 3},
-                                       {129, 64, 2, 0, 5}}) {
-    const MlpParams p{n, in, out, in + pad, out + pad, relu};
-    const size_t ni = size_t(n - 1) * p.in_stride + in, no = size_t(n - 1) * p.out_stride + out;
-    const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(out) +
-                          (relu ? " relu" : "") + (pad ? " strided" : "");
-    const Role out_role = pad ? Role::InOut : Role::Out;
-    cases.push_back({"mlp_forward", v, Parity::Exact, 0, "",
-                     {{ni, Role::In, {}}, {p.weights(), Role::In, {}}, {no, out_role, {}}},
-                     [p](Backend& be, const std::vector<View>& b) { be.mlp_forward(p, b[0], b[1], b[2]); }});
-    cases.push_back({"mlp_backward_data", v, Parity::Exact, 0, "",
-                     {{no, Role::In, {}}, {p.weights(), Role::In, {}}, {ni, Role::In, {}}, {ni, out_role, {}}},
-                     [p](Backend& be, const std::vector<View>& b) { be.mlp_backward_data(p, b[0], b[1], b[2], b[3]); }});
-    for (uint32_t acc : {0u, 1u}) {
-      const MlpGradParams g{n, in, out, in + pad, out + pad, acc};
-      cases.push_back({"mlp_backward_weights", v + (acc ? " accumulate" : ""), Parity::Exact, 0, "",
-                       {{no, Role::In, {}}, {ni, Role::In, {}}, {p.weights(), acc ? Role::InOut : Role::Out, {}}},
-                       [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
-    }
-  }
-  // fp16 storage (--precision fp16): the Object MLP's first (fp32 encoding in), hidden and
-  // last (fp32 z out) layers, a strided layer and the smallest; half tensors filled with halves.
-  for (auto [n, in, out, relu, pad, h] : {std::array<uint32_t, 6>{1, 2, 2, 1, 0, kHalfIn | kHalfWeights | kHalfOut},
-                                          {1000, 34, 256, 1, 0, kHalfWeights | kHalfOut},
-                                          {777, 256, 256, 1, 0, kHalfIn | kHalfWeights | kHalfOut},
-                                          {300, 256, 3, 0, 0, kHalfIn | kHalfWeights},
-                                          {513, 16, 64, 1, 2, kHalfIn | kHalfWeights | kHalfOut}}) {
+  // keeps the caller's values between rows: InOut). Then fp16 storage (--precision fp16): the
+  // Object MLP's first (fp32 encoding in), hidden and last (fp32 z out) layers, a strided layer
+  // and the smallest, their half tensors filled with halves.
+  constexpr uint32_t kAll = kHalfIn | kHalfWeights | kHalfOut;
+  for (auto [n, in, out, relu, pad, h] :
+       {std::array<uint32_t, 6>{1, 1, 1, 1, 0, 0}, {1000, 34, 256, 1, 0, 0}, {777, 256, 256, 1, 0, 0}, {300, 256, 3, 0, 0, 0},
+        {513, 15, 64, 1, 3, 0}, {129, 64, 2, 0, 5, 0}, {1, 2, 2, 1, 0, kAll}, {1000, 34, 256, 1, 0, kHalfWeights | kHalfOut},
+        {777, 256, 256, 1, 0, kAll}, {300, 256, 3, 0, 0, kHalfIn | kHalfWeights}, {513, 16, 64, 1, 2, kAll}}) {
     const MlpParams p{n, in, out, in + pad, out + pad, relu, h};
+    const bool hi = h & kHalfIn, hw = h & kHalfWeights, ho = h & kHalfOut;
     const size_t ni = size_t(n - 1) * p.in_stride + in, no = size_t(n - 1) * p.out_stride + out;
-    const size_t ni_slots = h & kHalfIn ? half_slots(ni) : ni, w_slots = half_slots(p.weights());
+    auto slots = [](size_t e, bool half) { return half ? half_slots(e) : e; };
+    auto fill = [](bool half, float a) { return half ? BufSpec::Fill(halves(-a, a)) : BufSpec::Fill(); };
     const std::string v = std::to_string(n) + " x " + std::to_string(in) + " -> " + std::to_string(out) + (relu ? " relu" : "") +
-                          (pad ? " strided" : "") + " fp16" + (h & kHalfIn ? " in" : "") + " weights" + (h & kHalfOut ? " out" : "");
-    const BufSpec::Fill in_fill = h & kHalfIn ? BufSpec::Fill(halves(-1.f, 1.f)) : BufSpec::Fill();
+                          (pad ? " strided" : "") +
+                          (h ? std::string(" fp16") + (hi ? " in" : "") + " weights" + (ho ? " out" : "") : "");
     const Role out_role = pad ? Role::InOut : Role::Out;
     cases.push_back({"mlp_forward", v, Parity::Exact, 0, "",
-                     {{ni_slots, Role::In, in_fill}, {w_slots, Role::In, halves(-0.5f, 0.5f)},
-                      {h & kHalfOut ? half_slots(no) : no, out_role, h & kHalfOut ? BufSpec::Fill(halves(-1.f, 1.f)) : BufSpec::Fill()}},
+                     {{slots(ni, hi), Role::In, fill(hi, 1.f)}, {slots(p.weights(), hw), Role::In, fill(hw, 0.5f)},
+                      {slots(no, ho), out_role, fill(ho, 1.f)}},
                      [p](Backend& be, const std::vector<View>& b) { be.mlp_forward(p, b[0], b[1], b[2]); }});
     MlpParams d = p;
-    d.half = h & (kHalfIn | kHalfWeights);
+    d.half = h & (kHalfIn | kHalfWeights);  // its output is a gradient: fp32
     cases.push_back({"mlp_backward_data", v, Parity::Exact, 0, "",
-                     {{no, Role::In, {}}, {w_slots, Role::In, halves(-0.5f, 0.5f)}, {ni_slots, Role::In, in_fill}, {ni, out_role, {}}},
+                     {{no, Role::In, {}}, {slots(p.weights(), hw), Role::In, fill(hw, 0.5f)}, {slots(ni, hi), Role::In, fill(hi, 1.f)},
+                      {ni, out_role, {}}},
                      [d](Backend& be, const std::vector<View>& b) { be.mlp_backward_data(d, b[0], b[1], b[2], b[3]); }});
-    const MlpGradParams g{n, in, out, in + pad, out + pad, 1, h & kHalfIn};
-    cases.push_back({"mlp_backward_weights", v + " accumulate", Parity::Exact, 0, "",
-                     {{no, Role::In, {}}, {ni_slots, Role::In, in_fill}, {p.weights(), Role::InOut, {}}},
-                     [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
+    for (uint32_t acc : {0u, 1u}) {
+      if (h && !acc) continue;  // fp16: accumulating only
+      const MlpGradParams g{n, in, out, in + pad, out + pad, acc, h & kHalfIn};
+      cases.push_back({"mlp_backward_weights", v + (acc ? " accumulate" : ""), Parity::Exact, 0, "",
+                       {{no, Role::In, {}}, {slots(ni, hi), Role::In, fill(hi, 1.f)}, {p.weights(), acc ? Role::InOut : Role::Out, {}}},
+                       [g](Backend& be, const std::vector<View>& b) { be.mlp_backward_weights(g, b[0], b[1], b[2]); }});
+    }
   }
   // The untrained network's convolutions (issue 13): 3x3 and 1x1, stride 1 and 2, odd and even
   // planes (stride 2 then reads the reflected row h), the smallest plane reflection allows, a
