@@ -136,3 +136,64 @@ TEST_CASE("upsample2x: PyTorch's bilinear x2 (align_corners = False), and its ad
     CHECK(std::fabs(lhs - rhs) <= 1e-5 * scale);
   }
 }
+
+TEST_CASE("batch_norm: per-image statistics in double (PyTorch's training-mode BatchNorm2d, biased variance) and its gradient") {
+  for (const BatchNormParams& p : {BatchNormParams{3, 50, 1e-5f}, BatchNormParams{2, 70001, 1e-5f}, BatchNormParams{1, 1, 1e-5f}}) {
+    CAPTURE(p.n);
+    const size_t C = p.channels, n = p.n;
+    std::vector<float> x = random(p.size(), 8), a = random(2 * C, 9), g = random(p.size(), 10);
+    for (size_t i = 0; i < x.size(); ++i) x[i] = 3.f + 2.f * x[i];  // a mean far from zero
+    std::vector<float> y(p.size()), st(3 * C), grad(2 * C), dx = g;
+    cpu_ref::batch_norm(p, x.data(), a.data(), y.data(), st.data());
+    cpu_ref::batch_norm_backward(p, x.data(), st.data(), grad.data(), dx.data());
+    double ey = 0, edx = 0, eg = 0;
+    for (size_t c = 0; c < C; ++c) {
+      double m = 0, v = 0;
+      for (size_t i = 0; i < n; ++i) m += x[c * n + i];
+      m /= double(n);
+      for (size_t i = 0; i < n; ++i) v += (x[c * n + i] - m) * (x[c * n + i] - m);
+      v /= double(n);
+      const double inv = 1 / std::sqrt(v + 1e-5);
+      double sd = 0, sx = 0;
+      for (size_t i = 0; i < n; ++i) {
+        const double xh = (x[c * n + i] - m) * inv;
+        ey = std::max(ey, std::fabs(y[c * n + i] - (a[c] * xh + a[C + c])));
+        sd += g[c * n + i], sx += g[c * n + i] * xh;
+      }
+      eg = std::max({eg, std::fabs(grad[c] - sx) / std::max(1.0, std::fabs(sx)), std::fabs(grad[C + c] - sd) / std::max(1.0, std::fabs(sd))});
+      for (size_t i = 0; i < n; ++i) {  // dx = gamma inv (dy - mean(dy) - xh mean(dy xh))
+        const double xh = (x[c * n + i] - m) * inv;
+        edx = std::max(edx, std::fabs(dx[c * n + i] - a[c] * inv * (g[c * n + i] - sd / n - xh * sx / n)));
+      }
+    }
+    CHECK(ey <= 1e-4);
+    CHECK(edx <= 1e-4);
+    CHECK(eg <= 1e-4);
+  }
+}
+
+TEST_CASE("conv2d_backward_weights: a plane of several chunks gives the one-pass sum's value") {
+  const Conv2dParams p{2, 3, 150, 64, 3, 1, 0};  // 64 rows a chunk: 3 chunks
+  REQUIRE(p.grad_chunks() == 3);
+  const std::vector<float> x = random(p.in_size(), 11), d = random(p.out_size(), 12);
+  std::vector<float> dw(p.weights());
+  cpu_ref::conv2d_backward_weights(p, d.data(), x.data(), dw.data());
+  const size_t taps = size_t(p.cin) * 9;
+  double err = 0;
+  auto mirror = [](int i, int n) { return i < 0 ? -i : i >= n ? 2 * n - 2 - i : i; };
+  for (uint32_t co = 0; co < p.cout; ++co) {
+    double db = 0;
+    for (size_t i = 0; i < size_t(p.h) * p.w; ++i) db += d[co * p.h * p.w + i];
+    err = std::max(err, std::fabs(dw[p.cout * taps + co] - db));
+    for (uint32_t ci = 0; ci < p.cin; ++ci)
+      for (int ky = 0; ky < 3; ++ky)
+        for (int kx = 0; kx < 3; ++kx) {
+          double s = 0;
+          for (int oy = 0; oy < int(p.h); ++oy)
+            for (int ox = 0; ox < int(p.w); ++ox)
+              s += double(d[(co * p.h + oy) * p.w + ox]) * x[(ci * p.h + mirror(oy + ky - 1, p.h)) * p.w + mirror(ox + kx - 1, p.w)];
+          err = std::max(err, std::fabs(dw[co * taps + (ci * 3 + ky) * 3 + kx] - s));
+        }
+  }
+  CHECK(err <= 1e-3);  // sums of 9600 terms of magnitude < 1 in float
+}

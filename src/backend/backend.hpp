@@ -82,6 +82,8 @@ struct OpTiming {
   X(conv2d_backward_weights, Conv2dParams, (const View& dout, const View& in, const View& grad), (dout, in, grad)) \
   X(leaky_relu, LeakyReluParams, (const View& x, const View& y), (x, y)) \
   X(leaky_relu_backward, LeakyReluParams, (const View& x, const View& dy, const View& dx), (x, dy, dx)) \
+  X(batch_norm, BatchNormParams, (const View& x, const View& affine, const View& y, const View& stats), (x, affine, y, stats)) \
+  X(batch_norm_backward, BatchNormParams, (const View& x, const View& stats, const View& grad, const View& dy), (x, stats, grad, dy)) \
   X(upsample2x, UpsampleParams, (const View& in, const View& out), (in, out)) \
   X(upsample2x_backward, UpsampleParams, (const View& dout, const View& din), (dout, din)) \
   X(inr_output, InrOutputParams, (const View& z, const View& img), (z, img)) \

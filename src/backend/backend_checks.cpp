@@ -191,6 +191,25 @@ void check_leaky_relu_backward(const LeakyReluParams& p, const View& x, const Vi
   need(dx, p.n, "leaky_relu_backward dx");
 }
 
+void check_batch_norm(const BatchNormParams& p, const View& x, const View& affine, const View& y, const View& stats) {
+  if (p.n == 0) bad_input("batch_norm: a channel needs at least one value");
+  if (p.size() >= (size_t(1) << 31)) bad_input("batch_norm: too large for 32-bit indices");
+  if (!(p.eps > 0)) bad_input("batch_norm: eps must be positive");
+  need(x, p.size(), "batch_norm x");
+  need(affine, 2 * size_t(p.channels), "batch_norm affine");
+  need(y, p.size(), "batch_norm y");
+  need(stats, 3 * size_t(p.channels), "batch_norm stats");
+}
+
+void check_batch_norm_backward(const BatchNormParams& p, const View& x, const View& stats, const View& grad, const View& dy) {
+  if (p.n == 0) bad_input("batch_norm_backward: a channel needs at least one value");
+  if (p.size() >= (size_t(1) << 31)) bad_input("batch_norm_backward: too large for 32-bit indices");
+  need(x, p.size(), "batch_norm_backward x");
+  need(stats, 3 * size_t(p.channels), "batch_norm_backward stats");
+  need(grad, 2 * size_t(p.channels), "batch_norm_backward grad");
+  need(dy, p.size(), "batch_norm_backward dy");
+}
+
 void check_upsample2x(const UpsampleParams& p, const View& in, const View& out) {
   if (p.out_size() >= (size_t(1) << 31)) bad_input("upsample2x: too large for 32-bit indices");
   need(in, p.in_size(), "upsample2x in");

@@ -146,6 +146,12 @@ class CpuBackend final : public Backend {
   void do_leaky_relu_backward(const LeakyReluParams& p, const View& x, const View& dy, const View& dx) override {
     timed("leaky_relu_backward", [&] { cpu_ref::leaky_relu_backward(p, ptr(x), ptr(dy), ptr(dx)); });
   }
+  void do_batch_norm(const BatchNormParams& p, const View& x, const View& affine, const View& y, const View& stats) override {
+    timed("batch_norm", [&] { cpu_ref::batch_norm(p, ptr(x), ptr(affine), ptr(y), ptr(stats)); });
+  }
+  void do_batch_norm_backward(const BatchNormParams& p, const View& x, const View& stats, const View& grad, const View& dy) override {
+    timed("batch_norm_backward", [&] { cpu_ref::batch_norm_backward(p, ptr(x), ptr(stats), ptr(grad), ptr(dy)); });
+  }
   void do_upsample2x(const UpsampleParams& p, const View& in, const View& out) override {
     timed("upsample2x", [&] { cpu_ref::upsample2x(p, ptr(in), ptr(out)); });
   }

@@ -180,6 +180,42 @@ std::vector<GradientResult> check_conv2d(Backend& be, const Conv2dParams& p, uin
   return {rd, rw};
 }
 
+// Batch normalisation: L(x, gamma, beta) = <g, batch_norm(x)>, nonlinear in x through the
+// channel's mean and variance (the difference's truncation error is then O(h^4)). Checks
+// batch_norm_backward's dL/dx (in place over dy) and its dL/dgamma, dL/dbeta.
+std::vector<GradientResult> check_batch_norm(Backend& be, const BatchNormParams& p, uint64_t seed) {
+  Rng rng(seed);
+  const size_t n = p.size(), C = p.channels;
+  std::vector<float> x(n), a(2 * C), g(n), y(n), dx(n), da(2 * C);
+  for (auto* v : {&x, &a, &g})
+    for (auto& e : *v) e = rng.uniform(-1.f, 1.f);
+  auto xb = be.alloc(n), ab = be.alloc(2 * C), yb = be.alloc(n), sb = be.alloc(3 * C), gb = be.alloc(2 * C), db = be.alloc(n);
+  be.upload(*xb, x.data());
+  be.upload(*ab, a.data());
+  be.upload(*db, g.data());
+  be.batch_norm(p, *xb, *ab, *yb, *sb);
+  be.batch_norm_backward(p, *xb, *sb, *gb, *db);
+  be.download(*db, dx.data());
+  be.download(*gb, da.data());
+  auto loss = [&](const std::vector<float>& xs, const std::vector<float>& as) {
+    be.upload(*xb, xs.data());
+    be.upload(*ab, as.data());
+    be.batch_norm(p, *xb, *ab, *yb, *sb);
+    be.download(*yb, y.data());
+    return dot(g, y);
+  };
+  GradientResult rd = compare(x, dx, every(n, 1), std::ldexp(1.0, -7), [&](const std::vector<float>& xs) { return loss(xs, a); });
+  GradientResult ra = compare(a, da, every(2 * C, 1), std::ldexp(1.0, -7), [&](const std::vector<float>& as) { return loss(x, as); });
+  rd.op = "batch_norm_backward (dx)", ra.op = "batch_norm_backward (dgamma, dbeta)";
+  for (GradientResult* r : {&rd, &ra}) {
+    r->variant = std::to_string(p.channels) + " channels of " + std::to_string(p.n);
+    r->backend = be.kind_name();
+    r->tolerance = 1e-3;  // float rounding of a sum of n terms over h
+    r->pass = std::isfinite(r->error) && r->error <= r->tolerance;
+  }
+  return {rd, ra};
+}
+
 // A layer with no parameters: L(x) = <g, f(x)> against f's backward op, `n` inputs with
 // |x| >= 0.125 (no stencil crosses leaky_relu's kink; f is linear in each coordinate then).
 GradientResult check_layer(Backend& be, const std::string& op, const std::string& variant, size_t n, size_t m,
@@ -391,6 +427,8 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
     for (const auto& r : check_hash(be, h, seed + 10)) out.push_back(r);
   for (const Conv2dParams& c : {Conv2dParams{2, 3, 5, 4, 3, 1, 0}, Conv2dParams{3, 2, 5, 6, 3, 2, 0}, Conv2dParams{3, 2, 4, 3, 1, 2, 0}})
     for (const auto& r : check_conv2d(be, c, seed + 11)) out.push_back(r);
+  for (const BatchNormParams& b : {BatchNormParams{3, 10, 1e-5f}, BatchNormParams{2, 25, 1e-5f}})
+    for (const auto& r : check_batch_norm(be, b, seed + 14)) out.push_back(r);
   const LeakyReluParams lr{40, 0.2f};
   out.push_back(check_layer(be, "leaky_relu_backward", "40 values, slope 0.2", 40, 40,
                             [&](const View& x, const View& y) { be.leaky_relu(lr, x, y); },

@@ -300,10 +300,12 @@ std::vector<KernelCase> kernel_cases() {
   }
   // The untrained network's convolutions (issue 13): 3x3 and 1x1, stride 1 and 2, odd and even
   // planes (stride 2 then reads the reflected row h), the smallest plane reflection allows, a
-  // single channel each way and a layer of the udn's width.
+  // single channel each way, a layer of the udn's width, and planes whose weight gradient
+  // takes several chunks (4 of 40 rows; rows of 5000, one a chunk).
   for (auto [cin, cout, h, w, k, s] : {std::array<uint32_t, 6>{3, 5, 7, 9, 3, 1}, {4, 6, 8, 8, 3, 2}, {5, 3, 9, 6, 3, 2},
                                        {8, 4, 5, 7, 1, 1}, {6, 2, 7, 5, 1, 2}, {2, 2, 2, 2, 3, 1}, {1, 1, 2, 3, 3, 2},
-                                       {1, 1, 3, 3, 3, 1}, {16, 16, 32, 24, 3, 2}}) {
+                                       {1, 1, 3, 3, 3, 1}, {16, 16, 32, 24, 3, 2}, {1, 2, 150, 100, 3, 1},
+                                       {2, 1, 3, 5000, 1, 1}}) {
     const std::string v = std::to_string(cin) + " -> " + std::to_string(cout) + " channels, " + std::to_string(h) + "x" +
                           std::to_string(w) + ", " + std::to_string(k) + "x" + std::to_string(k) + ", stride " + std::to_string(s);
     const Conv2dParams p{cin, cout, h, w, k, s, 0};
@@ -329,6 +331,21 @@ std::vector<KernelCase> kernel_cases() {
     cases.push_back({"leaky_relu_backward", "n=" + std::to_string(n), Parity::Exact, 0, "",
                      {{n, Role::In, {}}, {n, Role::In, {}}, {n, Role::Out, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.leaky_relu_backward(p, b[0], b[1], b[2]); }});
+  }
+  // Batch normalisation with one image's statistics: one value a channel (variance 0), odd
+  // sizes, a channel of 100003 values and a layer of the udn's width; stats as the forward
+  // pass leaves them (inv and gamma inv of either sign are fine for the arithmetic).
+  for (auto [channels, n] : {std::array<uint32_t, 2>{1, 1}, {3, 63}, {5, 1000}, {2, 100003}, {128, 1024}}) {
+    const BatchNormParams p{channels, n, 1e-5f};
+    const std::string v = std::to_string(channels) + " channels of " + std::to_string(n);
+    cases.push_back({"batch_norm", v, Parity::Exact, 0, "",
+                     {{p.size(), Role::In, {}}, {2 * size_t(channels), Role::In, {}}, {p.size(), Role::Out, {}}, {3 * size_t(channels), Role::Out, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.batch_norm(p, b[0], b[1], b[2], b[3]); }});
+    cases.back().device_bound = kDeviceBound;
+    cases.push_back({"batch_norm_backward", v, Parity::Exact, 0, "",
+                     {{p.size(), Role::In, {}}, {3 * size_t(channels), Role::In, {}}, {2 * size_t(channels), Role::Out, {}}, {p.size(), Role::InOut, {}}},
+                     [p](Backend& be, const std::vector<View>& b) { be.batch_norm_backward(p, b[0], b[1], b[2], b[3]); }});
+    cases.back().device_bound = kDeviceBound;
   }
   for (auto [planes, h, w] : {std::array<uint32_t, 3>{1, 1, 1}, {2, 1, 5}, {3, 7, 9}, {4, 8, 8}, {16, 32, 24}}) {
     const UpsampleParams p{planes, h, w};

@@ -2,6 +2,7 @@
 // order of Conv2dParams in ops/op_params.hpp): one output element at a time, its sum in the
 // shaders' order, each product and sum rounded on its own. Threaded over output rows, input
 // rows and weights; not yet blocked for the vector unit (the MLP kernels' habits are next).
+#include <algorithm>
 #include <cstdint>
 
 #include "core/threads.hpp"
@@ -93,23 +94,29 @@ void conv2d_backward_data(const Conv2dParams& p, const float* dout, const float*
 void conv2d_backward_weights(const Conv2dParams& p, const float* dout, const float* in, float* grad) {
   const Geometry g(p);
   const size_t nw = p.cout * g.taps;  // then cout biases
+  const int rows = int(p.grad_rows());
   parallel_for(p.weights(), [&](size_t t0, size_t t1) {
     for (size_t t = t0; t < t1; ++t) {
-      float acc = 0.f;
-      if (t < nw) {
-        const size_t co = t / g.taps, rem = t % g.taps, ci = rem / (g.K * g.K);
-        const int ky = int(rem / g.K % g.K), kx = int(rem % g.K);
-        const float* d = dout + co * g.OH * g.OW;
-        const float* plane = in + ci * g.H * g.W;
-        for (int oy = 0; oy < g.OH; ++oy) {
-          const float* row = plane + size_t(reflect(g.S * oy + ky - g.P, g.H)) * g.W;
-          for (int ox = 0; ox < g.OW; ++ox) acc = acc + d[size_t(oy) * g.OW + ox] * row[reflect(g.S * ox + kx - g.P, g.W)];
+      float total = p.accumulate ? grad[t] : 0.f;
+      for (int r0 = 0; r0 < g.OH; r0 += rows) {
+        const int r1 = std::min(r0 + rows, g.OH);
+        float acc = 0.f;
+        if (t < nw) {
+          const size_t co = t / g.taps, rem = t % g.taps, ci = rem / (g.K * g.K);
+          const int ky = int(rem / g.K % g.K), kx = int(rem % g.K);
+          const float* d = dout + co * g.OH * g.OW;
+          const float* plane = in + ci * g.H * g.W;
+          for (int oy = r0; oy < r1; ++oy) {
+            const float* row = plane + size_t(reflect(g.S * oy + ky - g.P, g.H)) * g.W;
+            for (int ox = 0; ox < g.OW; ++ox) acc = acc + d[size_t(oy) * g.OW + ox] * row[reflect(g.S * ox + kx - g.P, g.W)];
+          }
+        } else {
+          const float* d = dout + (t - nw) * g.OH * g.OW;
+          for (size_t i = size_t(r0) * g.OW; i < size_t(r1) * g.OW; ++i) acc = acc + d[i];
         }
-      } else {
-        const float* d = dout + (t - nw) * g.OH * g.OW;
-        for (size_t i = 0; i < size_t(g.OH) * g.OW; ++i) acc = acc + d[i];
+        total = r0 == 0 && !p.accumulate ? acc : total + acc;
       }
-      grad[t] = p.accumulate ? grad[t] + acc : acc;
+      grad[t] = total;
     }
   }, 16);
 }

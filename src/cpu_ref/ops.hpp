@@ -34,6 +34,8 @@ void conv2d_backward_data(const Conv2dParams& p, const float* dout, const float*
 void conv2d_backward_weights(const Conv2dParams& p, const float* dout, const float* in, float* grad);
 void leaky_relu(const LeakyReluParams& p, const float* x, float* y);
 void leaky_relu_backward(const LeakyReluParams& p, const float* x, const float* dy, float* dx);
+void batch_norm(const BatchNormParams& p, const float* x, const float* affine, float* y, float* stats);
+void batch_norm_backward(const BatchNormParams& p, const float* x, const float* stats, float* grad, float* dy);
 void upsample2x(const UpsampleParams& p, const float* in, float* out);
 void upsample2x_backward(const UpsampleParams& p, const float* dout, float* din);
 // The vector path the MLP kernels run on this CPU, in words ("AVX2, 8 lanes"); BadInput for a

@@ -1,6 +1,7 @@
-// Mirrors shaders/leaky_relu*.comp and shaders/upsample2x*.comp (the untrained network's
-// layers, issue 13; the order of LeakyReluParams and UpsampleParams in ops/op_params.hpp).
+// Mirrors shaders/batch_norm*.comp, shaders/leaky_relu*.comp and shaders/upsample2x*.comp (the untrained network's
+// layers, issue 13; the order of BatchNormParams, LeakyReluParams and UpsampleParams in ops/op_params.hpp).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "core/threads.hpp"
@@ -46,6 +47,72 @@ void leaky_relu_backward(const LeakyReluParams& p, const float* x, const float* 
   parallel_for(p.n, [&](size_t i0, size_t i1) {
     for (size_t i = i0; i < i1; ++i) dx[i] = x[i] > 0.f ? dy[i] : p.slope * dy[i];
   }, 4096);
+}
+
+// A channel's sum as the shaders form it (shaders/common/batch_norm.glsl): 256 chunks of
+// ceil(n / 256) values, each summed in ascending order, then the chunk sums in ascending order.
+constexpr size_t kBnChunks = 256;
+
+template <class Term>
+float bn_sum(size_t n, const Term& term) {
+  const size_t len = (n + kBnChunks - 1) / kBnChunks;
+  float total = 0.f;
+  for (size_t j = 0; j < kBnChunks; ++j) {
+    const size_t i0 = std::min(j * len, n), i1 = std::min(i0 + len, n);
+    float s = 0.f;
+    for (size_t i = i0; i < i1; ++i) s = s + term(i);
+    total = total + s;
+  }
+  return total;
+}
+
+void batch_norm(const BatchNormParams& p, const float* x, const float* affine, float* y, float* stats) {
+  const size_t n = p.n;
+  const float fn = float(p.n);
+  parallel_for(p.channels, [&](size_t c0, size_t c1) {
+    for (size_t c = c0; c < c1; ++c) {
+      const float* xc = x + c * n;
+      const float mean = bn_sum(n, [&](size_t i) { return xc[i]; }) / fn;
+      const float var = bn_sum(n, [&](size_t i) {
+        const float d = xc[i] - mean;
+        return d * d;
+      }) / fn;
+      const float inv = 1.f / std::sqrt(var + p.eps);
+      const float gamma = affine[c], beta = affine[p.channels + c];
+      float* yc = y + c * n;
+      for (size_t i = 0; i < n; ++i) {
+        const float xh = (xc[i] - mean) * inv;
+        yc[i] = gamma * xh + beta;
+      }
+      stats[c] = mean;
+      stats[p.channels + c] = inv;
+      stats[2 * size_t(p.channels) + c] = gamma * inv;
+    }
+  }, 1);
+}
+
+void batch_norm_backward(const BatchNormParams& p, const float* x, const float* stats, float* grad, float* dy) {
+  const size_t n = p.n;
+  const float fn = float(p.n);
+  parallel_for(p.channels, [&](size_t c0, size_t c1) {
+    for (size_t c = c0; c < c1; ++c) {
+      const float* xc = x + c * n;
+      float* dc = dy + c * n;
+      const float mean = stats[c], inv = stats[p.channels + c], g = stats[2 * size_t(p.channels) + c];
+      const float sx = bn_sum(n, [&](size_t i) {
+        const float xh = (xc[i] - mean) * inv;
+        return dc[i] * xh;
+      });
+      const float sd = bn_sum(n, [&](size_t i) { return dc[i]; });
+      grad[c] = sx;
+      grad[p.channels + c] = sd;
+      const float a = sd / fn, b = sx / fn;
+      for (size_t i = 0; i < n; ++i) {
+        const float xh = (xc[i] - mean) * inv;
+        dc[i] = g * ((dc[i] - a) - xh * b);
+      }
+    }
+  }, 1);
 }
 
 void upsample2x(const UpsampleParams& p, const float* in, float* out) {

@@ -52,6 +52,10 @@ struct MlpGradPass {
   MlpGradParams p;
   uint32_t chunk0, chunk_stride;
 };
+struct Conv2dGradPass {
+  Conv2dParams p;
+  uint32_t chunk0, chunk_stride;
+};
 struct MlpFusedGradPass {
   MlpFusedGradParams p;
   uint32_t chunk0, chunk_stride;
@@ -513,13 +517,25 @@ void VulkanBackend::do_conv2d_backward_data(const Conv2dParams& p, const View& d
   dispatch("conv2d_backward_data", {dout, weights, din}, &p, sizeof p, p.in_size());
 }
 void VulkanBackend::do_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) {
-  dispatch("conv2d_backward_weights", {dout, in, grad}, &p, sizeof p, p.weights());
+  // Pass 1 over chunks of output rows (a lone chunk straight into grad), pass 2 sum_partials.
+  chunked_gradient(p.grad_chunks(), p.weights(), UINT32_MAX, grad, p.accumulate != 0,
+                   [&](uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool acc) {
+                     Conv2dGradPass pass{p, c0, stride};
+                     pass.p.accumulate = acc ? 1u : 0u;
+                     dispatch("conv2d_backward_weights", {dout, in, out}, &pass, sizeof pass, uint64_t(nc) * p.weights());
+                   });
 }
 void VulkanBackend::do_leaky_relu(const LeakyReluParams& p, const View& x, const View& y) {
   dispatch("leaky_relu", {x, y}, &p, sizeof p, p.n);
 }
 void VulkanBackend::do_leaky_relu_backward(const LeakyReluParams& p, const View& x, const View& dy, const View& dx) {
   dispatch("leaky_relu_backward", {x, dy, dx}, &p, sizeof p, p.n);
+}
+void VulkanBackend::do_batch_norm(const BatchNormParams& p, const View& x, const View& affine, const View& y, const View& stats) {
+  dispatch("batch_norm", {x, affine, y, stats}, &p, sizeof p, uint64_t(p.channels) * kLocalSize);  // a workgroup per channel
+}
+void VulkanBackend::do_batch_norm_backward(const BatchNormParams& p, const View& x, const View& stats, const View& grad, const View& dy) {
+  dispatch("batch_norm_backward", {x, stats, grad, dy}, &p, sizeof p, uint64_t(p.channels) * kLocalSize);  // a workgroup per channel
 }
 void VulkanBackend::do_upsample2x(const UpsampleParams& p, const View& in, const View& out) {
   dispatch("upsample2x", {in, out}, &p, sizeof p, p.out_size());

@@ -338,17 +338,40 @@ struct AdamParams {
 //     rows ry and columns rx that reflect onto (y, x), ascending, of W[co][ci][ky][kx]
 //     dout[co][oy][ox], where s oy = ry + p - ky and s ox = rx + p - kx (terms whose (oy, ox)
 //     is not an output are absent);
-//   conv2d_backward_weights: dW[co][ci][ky][kx] = sum over (oy, ox) in row-major order of
-//     dout[co][oy][ox] in[ci][r(s oy + ky - p)][r(s ox + kx - p)], db[co] = sum of dout[co],
-//     written, or added to the old gradient in one sum (g + total) when accumulate != 0.
+//   conv2d_backward_weights: dW[co][ci][ky][kx] = sum over (oy, ox) of dout[co][oy][ox]
+//     in[ci][r(s oy + ky - p)][r(s ox + kx - p)], db[co] = sum of dout[co], in chunks of
+//     grad_rows() output rows (about kConvGradChunk pixels, a fixed size, as the MLP weight
+//     gradients' chunks): each chunk's partial runs over its pixels in row-major order from
+//     zero, the partials fold in ascending chunk order, g = ((g + p_0) + p_1) + ..., from the
+//     old gradient when accumulate != 0, else from p_0. (A GPU sums the chunks in parallel; and
+//     lavapipe ends an invocation's loops after 65535 iterations, so no invocation may loop over
+//     a whole large plane: docs/kernels.md.)
+constexpr uint32_t kConvGradChunk = 4096;
 struct Conv2dParams {
   uint32_t cin, cout, h, w, k, stride, accumulate;
+  uint32_t grad_rows() const { return ow() >= kConvGradChunk ? 1 : kConvGradChunk / ow(); }
+  uint32_t grad_chunks() const { return (oh() + grad_rows() - 1) / grad_rows(); }
   uint32_t oh() const { return (h + stride - 1) / stride; }
   uint32_t ow() const { return (w + stride - 1) / stride; }
   uint32_t pad() const { return k / 2; }
   size_t in_size() const { return size_t(cin) * h * w; }
   size_t out_size() const { return size_t(cout) * oh() * ow(); }
   size_t weights() const { return size_t(cout) * (size_t(cin) * k * k + 1); }
+};
+
+// Batch normalisation with one image's statistics (the untrained network, batch size 1, as in
+// training mode): x is `channels` planes of n values; affine is gamma (channels) then beta.
+// One channel at a time, every sum in ascending index order:
+//   batch_norm: mean = (sum x) / n; var = (sum (x - mean)^2) / n; inv = 1 / sqrt(var + eps);
+//     y = gamma ((x - mean) inv) + beta; stats = mean (channels), inv (channels), gamma inv
+//     (channels), kept for the backward pass.
+//   batch_norm_backward: with xh = (x - mean) inv, dgamma = sum dy xh, dbeta = sum dy into
+//     grad (dgamma then dbeta), then dy is overwritten by dx = (gamma inv) ((dy - dbeta / n) -
+//     xh (dgamma / n)) (the gradient through the statistics included).
+struct BatchNormParams {
+  uint32_t channels, n;
+  float eps;
+  size_t size() const { return size_t(channels) * n; }
 };
 
 // leaky_relu: y[i] = x[i] > 0 ? x[i] : slope x[i]; leaky_relu_backward: dx[i] = x[i] > 0 ?

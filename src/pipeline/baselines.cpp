@@ -10,12 +10,14 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/settings.hpp"
+#include "inr/inr.hpp"
 #include "recon/admm.hpp"
 #include "recon/diffuser_model.hpp"
 #include "recon/weighted_operator.hpp"
 #include "recon/drive.hpp"
 #include "recon/fista.hpp"
 #include "recon/wiener.hpp"
+#include "pipeline/drive_progress.hpp"
 
 namespace stinr::pipeline {
 namespace {
@@ -31,24 +33,6 @@ Video unit_energy(const Video& psf) {
   return p;
 }
 
-// drive (recon/drive.hpp) with progress and a loss measured every 1/20 of the run; `measured`
-// is called with each measured loss (the history).
-template <class Alg>
-int run(Alg& alg, const std::string& label, int iters, double start, const DivergenceGuard& guard, const Observer& obs,
-        std::function<std::string()> settings, const std::function<void(int, double)>& measured) {
-  const Progress progress(obs, label, iters);
-  DriveHooks hooks;
-  hooks.loss_every = std::max(1, iters / 20);
-  hooks.on_step = [&](int it, double loss) {
-    if (loss >= 0 && measured) measured(it, loss);
-    progress.step(it, loss);
-  };
-  hooks.on_rollback = [&](const std::string& what) { obs.note(what); };
-  hooks.settings = std::move(settings);
-  if (obs.interrupt) hooks.stop = [&obs] { return obs.stopped(); };
-  return drive(alg, label, start, guard, hooks);
-}
-
 }  // namespace
 
 double zero_residual(const Video& meas) {
@@ -58,6 +42,15 @@ double zero_residual(const Video& meas) {
 }
 
 bool is_baseline(const std::string& m) { return m == "fista" || m == "fista-avg" || m == "admm" || m == "wiener"; }
+
+float output_scale_estimate(Backend& be, const Video& psf, const Video& meas) {
+  BaselineSpec s;
+  s.method = "fista-avg";
+  s.iters = 50;
+  s.tv = 1e-3f;
+  const BaselineResult r = run_baseline(be, psf, meas, s);
+  return output_scale_from(r.rec.frames(0, 1));  // every frame of it is the same image
+}
 
 BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o) {
   if (method != "fista" && method != "fista-avg") bad_setting("method", "'" + method + "'", "expected fista or fista-avg");
@@ -174,7 +167,7 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       cfg.iterations = spec.iters;
       cfg.step_scale = spec.fista_step_scale;
       Fista alg(A, *yb, cfg);
-      res.rollbacks += run(
+      res.rollbacks += drive_progress(
           alg, label, spec.iters, zero_residual(y), guard, obs,
           [&] {
             return "step " + num(alg.step_scale()) + "/L with L = " + num(alg.lipschitz()) + " from power iteration; tv " +
@@ -189,7 +182,7 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       cfg.mu1 = spec.mu1, cfg.mu2 = spec.mu2, cfg.mu3 = spec.mu3, cfg.tau = res.tv;
       cfg.iterations = spec.iters;
       Admm alg(be, psf_unit, *yb, n, cfg);
-      res.rollbacks += run(
+      res.rollbacks += drive_progress(
           alg, label, spec.iters, zero_residual(y), guard, obs,
           [&] {
             return "mu1 " + num(cfg.mu1) + ", mu2 " + num(cfg.mu2) + ", mu3 " + num(cfg.mu3) + ", tv " + num(res.tv) +

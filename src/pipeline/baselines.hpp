@@ -68,6 +68,11 @@ struct BaselineResult {
   std::vector<LossPoint> history;
 };
 
+// A network output's maximum (the INR's and the UDN's sigmoid-shaped activation): 1.5 x the
+// 99.9th percentile of a quick FISTA-TV reconstruction of the averaged measurements (50
+// iterations), so the object fits the activation's range whatever the data's scale.
+float output_scale_estimate(Backend& be, const Video& psf, const Video& meas);
+
 // psf: sum 1 per channel (load_pair); meas: scaled to a maximum of 1.
 // Thrown when the observer's interrupt was set: the frames before frames_done are finished; the
 // batch from frames_done holds its estimate at `iteration`; later frames are zero.

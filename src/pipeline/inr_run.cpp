@@ -18,18 +18,6 @@
 namespace stinr::pipeline {
 namespace {
 
-// The output activation's maximum: 1.5 x the 99.9th percentile of a quick FISTA-TV
-// reconstruction of the averaged measurements (50 iterations), so the object fits the
-// activation's range whatever the data's scale.
-float estimate_scale(Backend& be, const Video& psf, const Video& meas) {
-  BaselineSpec s;
-  s.method = "fista-avg";
-  s.iters = 50;
-  s.tv = 1e-3f;
-  const BaselineResult r = run_baseline(be, psf, meas, s);
-  return output_scale_from(r.rec.frames(0, 1));  // every frame of it is the same image
-}
-
 // The INR as an algorithm for the drive loop (recon/drive.hpp): its loss as the checked value, its
 // state for rollbacks, and a rollback halving both learning rates.
 struct InrDriven {
@@ -235,7 +223,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
     const int n = std::min(window, F - f0);
     const Video y = meas.frames(f0, n);
     // The sigmoid-shaped output saturates: give it headroom above the estimate.
-    cfg.output_scale = estimate_scale(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
+    cfg.output_scale = output_scale_estimate(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
     Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
     // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
     // the training loss; the parameters where their loss was lowest are the result.

@@ -29,6 +29,15 @@ struct WienerOptions {
   std::optional<int> window;
 };
 
+// udn: the untrained network, frame by frame (src/udn).
+struct UdnOptions {
+  std::optional<std::string> preset;  // udn-small (default) | udn-paper
+  std::optional<int> iters;           // Adam steps per frame (the preset's: 500, 2000)
+  std::optional<float> lr;            // Adam's learning rate (1e-3)
+  std::optional<bool> warm_start;     // start each frame from the previous frame's weights (off)
+  std::optional<uint64_t> seed;       // weights and input (default 1)
+};
+
 struct InrOptions {
   std::optional<std::string> preset;  // auto (default: the plan's model) | fast | tiny | small | medium | paper
   std::optional<bool> motion;         // a Motion MLP or one object for every frame (auto: forces the INR)

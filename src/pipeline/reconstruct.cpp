@@ -39,17 +39,18 @@ Video normalised_psf(const Video& psf, const Shape& m) {
 }  // namespace
 
 const std::vector<std::string>& methods() {
-  static const std::vector<std::string> m = {"fista", "fista-avg", "admm", "wiener", "inr"};
+  static const std::vector<std::string> m = {"fista", "fista-avg", "admm", "wiener", "udn", "inr"};
   return m;
 }
 
 void check_options(const Options& o, int frames) {
   const auto& m = methods();
   if (std::find(m.begin(), m.end(), o.method) == m.end())
-    bad_setting("method", "'" + o.method + "'", "expected fista, fista-avg, admm, wiener or inr");
+    bad_setting("method", "'" + o.method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
   if (o.method == "fista" || o.method == "fista-avg") baseline_spec(o.method, o.fista);
   else if (o.method == "admm") baseline_spec(o.admm);
   else if (o.method == "wiener") baseline_spec(o.wiener);
+  else if (o.method == "udn") udn_config(o.udn);
   else inr_config(o.inr, std::nullopt, frames > 0 ? frames : 1000000);
 }
 
@@ -127,6 +128,26 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
       }
     }
     r.inr = std::move(ir);
+  } else if (r.solver == "udn") {
+    UdnSpec spec;
+    spec.cfg = udn_config(o.udn);
+    spec.cfg.output_scale = 0;  // from the data
+    spec.history = o.history;
+    spec.truth = o.truth;
+    if (!o.weights.data.empty())
+      obs.note("udn: the saturated values are kept in its loss (only fista and the INR leave them out)");
+    BaselineResult b = run_udn(be, psf, meas, spec, obs);
+    r.frames = std::move(b.rec);
+    r.seconds = b.seconds;
+    r.iterations = b.iterations;
+    r.batches = b.batches;
+    r.window = 1;
+    r.residual = b.residual;
+    r.zero_residual = b.zero_residual;
+    r.rollbacks = b.rollbacks;
+    r.udn = spec.cfg;
+    r.loss = std::move(b.history);
+    check_result("udn", r.frames, r.residual, r.zero_residual);
   } else {
     BaselineSpec spec;
     if (inr) {  // the plan's frame-by-frame solver, with its weight

@@ -11,6 +11,7 @@
 //   fista-avg  FISTA-TV on the mean of `window` frames, one image for them (options.fista)
 //   admm       ADMM with anisotropic TV and non-negativity (Antipa et al. 2018; options.admm)
 //   wiener     the closed-form Wiener filter (options.wiener)
+//   udn        the untrained network (deep image prior), frame by frame (options.udn)
 //   inr        the space-time INR (options.inr); its `auto` preset (the default) plans the
 //              model from the data (src/plan) and may choose fista or fista-avg instead
 //              (Result::solver says which ran; options.inr.motion forces the INR).
@@ -30,6 +31,7 @@
 #include "pipeline/inr_run.hpp"
 #include "pipeline/observer.hpp"
 #include "pipeline/options.hpp"
+#include "pipeline/udn_run.hpp"
 #include "plan/plan.hpp"
 
 namespace stinr::pipeline {
@@ -42,6 +44,7 @@ struct Options {
   FistaOptions fista;
   AdmmOptions admm;
   WienerOptions wiener;
+  UdnOptions udn;
   InrOptions inr;
   // 0/1 per measurement value (0: saturated, left out of FISTA's and the INR's loss); empty: all count.
   Video weights;
@@ -72,6 +75,7 @@ struct Result {
   std::vector<LossPoint> loss;
   std::optional<Plan> plan;           // under the INR's auto preset
   std::optional<InrResult> inr;       // when the INR ran: its model, steps, tracks
+  std::optional<UdnConfig> udn;       // when the UDN ran: its network and optimiser
   double noise_floor = 0, holdout = 0;  // the INR's, as run
   std::optional<VideoMetrics> quality;           // against options.truth
   std::optional<ObjectMotionError> motion_error; // against options.truth_motion

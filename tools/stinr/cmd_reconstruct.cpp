@@ -1,4 +1,4 @@
-// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|inr --out DIR
+// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|udn|inr --out DIR
 //   [--force] [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
 //   [--downsample F] [--psf-downsample F] [--bg B | --bg-region R0 R1 C0 C1] [--background FILE]
 //   [--flip ud|lr|both] [--bgr] [--gt DIR] [--metrics-json FILE] [--save npy] [--video mp4|gif]
@@ -60,7 +60,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     bool force = false;
     PrepareFlags prep;
     std::optional<int> iters, window;
-    std::optional<float> tv, lambda, mu1, mu2, mu3;
+    std::optional<float> tv, lambda, mu1, mu2, mu3, lr;
+    bool udn_warm_start = false;
     pipeline::InrOptions inr;
     std::optional<std::string> motion, save, video;
     std::optional<double> display_gamma, display_clip;
@@ -72,12 +73,15 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--meas", o->meas, "Measurements: a folder of frames sorted by name, or one file")->required();
   cmd->add_option("--method", o->method,
                   "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "
-                  "2018, TV) | wiener (closed form) | inr (the space-time INR)")
+                  "2018, TV) | wiener (closed form) | udn (an untrained deep network per frame, the deep image prior) | inr "
+                  "(the space-time INR)")
       ->required();
   cmd->add_option("--out", o->out, "Output folder for frame_000.png ... (new, empty, or one stinr made)")->required();
   cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)");
-  add_optional(cmd, "--iters", o->iters, "Iterations (fista, fista-avg, admm: default 200; inr: steps, default the preset's)");
+  add_optional(cmd, "--iters", o->iters,
+               "Iterations (fista, fista-avg, admm: default 200; udn: Adam steps a frame and inr: steps, default the preset's)");
   add_optional(cmd, "--preset", o->inr.preset,
+               "udn: udn-small (default: 4 scales of 16 channels, 500 steps a frame) | udn-paper (5 scales of 128, 2000 steps). "
                "inr: auto (default: the model `stinr plan` chooses from the data) | fast (a hash grid whose finest level "
                "follows the noise level, Object 2x64, Motion 2x32) | small (Motion 2x32, Object 4x64) | "
                "medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
@@ -108,7 +112,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--motion-grid", s.motion_grid,
                "inr: a hash-grid encoding of (x, y, t) for the Motion MLP, finest level this many cells a side (0: sinusoidal, the default)");
   add_optional(cmd, "--lr-grid", s.lr_grid, "inr: Adam learning rate of the hash grids' tables, (0, 1] (default 0.01)");
-  add_optional(cmd, "--seed", s.seed, "inr: seed of the initialisation and of the frame order (default 1)");
+  add_optional(cmd, "--seed", s.seed, "inr, udn: seed of the initialisation (inr: and of the frame order; default 1)");
+  add_optional(cmd, "--lr", o->lr, "udn: Adam's learning rate, (0, 1] (default 1e-3)");
+  cmd->add_flag("--udn-warm-start", o->udn_warm_start,
+                "udn: start each frame from the previous frame's weights instead of fresh ones (default off)");
   add_optional(cmd, "--tv", o->tv,
                "fista, fista-avg, admm: TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the "
                "measurements scaled to a maximum of 1 (default " + num(pipeline::kDefaultTvFista) + "); admm: the tutorial's tau, the PSF and "
@@ -149,17 +156,23 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--coarse-to-fine", bool(io.coarse_to_fine)}, {"--lr-decay", bool(io.lr_decay)}, {"--ema", bool(io.ema)},
                                {"--t-levels", bool(io.t_levels)}, {"--motion-xy-levels", bool(io.motion_xy_levels)},
                                {"--object-grid", bool(io.object_grid)}, {"--motion-grid", bool(io.motion_grid)}, {"--lr-grid", bool(io.lr_grid)}, {"--precision", bool(io.precision)},
-                               {"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}, {"--checkpoint-every", bool(o->checkpoint_every)},
+                               {"--checkpoint-every", bool(o->checkpoint_every)},
                                {"--motion", bool(o->motion)}, {"--patience", bool(io.patience)},
                                {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)}})
       refuse_unless(inr, given, flag, "--method inr");
+    const bool udn = method == "udn";
+    for (auto [flag, given] : {std::pair{"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}})
+      refuse_unless(inr || udn, given, flag, "--method inr and udn");
+    refuse_unless(udn, bool(o->lr), "--lr", "--method udn");
+    refuse_unless(udn, o->udn_warm_start, "--udn-warm-start", "--method udn");
+    refuse_unless(!udn, bool(o->window), "--window", "fista, fista-avg, admm, wiener and inr (udn fits each frame on its own)");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
     if (o->motion) {
       if (*o->motion != "on" && *o->motion != "off")
         bad_input("--motion '" + *o->motion + "'" + origin("--motion") + ": expected on or off");
       io.motion = *o->motion == "on";
     }
-    refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm and inr");
+    refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm, udn and inr");
     refuse_unless(method == "fista" || method == "fista-avg" || method == "admm", bool(o->tv), "--tv", "fista, fista-avg and admm");
     refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
     for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}})
@@ -176,6 +189,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     po.fista = {o->iters, o->tv, o->window, std::nullopt};
     po.admm = {o->iters, o->tv, o->mu1, o->mu2, o->mu3, o->window};
     po.wiener = {o->lambda, o->window};
+    if (udn) po.udn = {io.preset, o->iters, o->lr, o->udn_warm_start ? std::optional<bool>(true) : std::nullopt, io.seed};
     io.iters = o->iters;
     io.window = o->window;
     po.inr = io;
@@ -288,6 +302,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       if (r.plan) m.set("plan", plan_json(*r.plan));
     }
     if (method == "admm") m.set("mu1", double(r.mu1)).set("mu2", double(r.mu2)).set("mu3", double(r.mu3));
+    if (r.udn) {
+      const UdnConfig& c = *r.udn;
+      m.set("preset", c.preset).set("scales", c.scales).set("channels_down", c.down).set("channels_up", c.up);
+      m.set("channels_skip", c.skip).set("input_channels", c.input_channels).set("lr", double(c.lr));
+      m.set("warm_start", c.warm_start).set("seed", double(c.seed));
+    }
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
     m.set("output_scale", double(shown_scale)).set("measurement_scale", double(r.measurement_scale)).set("data_residual", r.residual);
     m.set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
