@@ -109,6 +109,10 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
   } else if (method == "wiener") {
     o.wiener = {take<float>(kw, "lambda_"), take<int>(kw, "window")};
     accepted = "lambda_, window";
+  } else if (method == "udn") {
+    o.udn = {take<std::string>(kw, "preset"), take<int>(kw, "iters"), take<float>(kw, "lr"), take<bool>(kw, "warm_start"),
+             take<uint64_t>(kw, "seed")};
+    accepted = "preset, iters, lr, warm_start, seed";
   } else if (method == "inr") {
     pipeline::InrOptions& i = o.inr;
     i.preset = take<std::string>(kw, "preset");
@@ -128,7 +132,7 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
                "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed, object_grid, "
                "motion_grid, lr_grid, precision";
   } else {
-    bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener or inr");
+    bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
   }
   for (auto item : kw)
     throw py::type_error("reconstruct(): the option '" + item.first.cast<std::string>() + "' does not apply to method '" +
@@ -219,6 +223,8 @@ py::object result_to_py(pipeline::Result r) {
     info["steps"] = r.inr->steps, info["parameters"] = r.inr->parameters, info["early_stops"] = r.inr->early_stops;
     info["held_out_step"] = r.inr->held_out_step, info["noise_floor"] = r.noise_floor;
     info["precision"] = r.inr->config.half_storage ? "fp16" : "fp32";
+  } else if (r.udn) {
+    info["preset"] = r.udn->preset, info["lr"] = r.udn->lr, info["warm_start"] = r.udn->warm_start;
   } else if (r.method == "wiener") {
     info["lambda"] = r.lambda;
   } else {
@@ -326,10 +332,11 @@ PYBIND11_MODULE(stinr, m) {
         R"(Reconstruct a video from DiffuserCam measurements.
 
 psf: H x W or H x W x C, any normalisation. meas: F x H x W (x C), background removed, any scale.
-method: fista | fista-avg | admm | wiener | inr. Options by method (all optional):
+method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all optional):
   fista, fista-avg: iters, tv, window, step_scale
   admm: iters, tv, mu1, mu2, mu3, window
   wiener: lambda_, window
+  udn: preset (udn-small|udn-paper), iters (Adam steps a frame), lr, warm_start, seed
   inr: preset (auto|fast|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
        motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
        holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side),

@@ -11,41 +11,15 @@
 #include "recon/diffuser_model.hpp"
 
 namespace stinr::pipeline {
-namespace {
 
-// One frame's fit as an algorithm for the drive loop: a step is forward, residual, adjoint,
-// backward and Adam; data_residual() is 1/2 ||A x - y||^2 of the last forward pass (its
-// perturbed input), read back only when the loop asks.
-struct UdnFrame {
-  Backend& be;
-  Udn& net;
-  DiffuserModel& A;
-  const View y, r, dx;
-  int iters;
-  void step() {
-    residual();
-    A.adjoint(r, dx);
-    net.backward(dx);
-    net.adam_step();
-  }
-  // r = A net(input) - y.
-  void residual(bool perturb = true) {
-    net.forward(perturb);
-    A.apply(net.image(), r);
-    be.axpby({uint32_t(r.count), -1.f, 1.f}, y, r);
-  }
-  bool done() const { return net.steps() >= iters; }
-  int iteration() const { return net.steps(); }
-  double data_residual() {
-    std::vector<float> h(r.count);
-    be.download(r, h.data());
-    double s = 0;
-    for (float v : h) s += 0.5 * double(v) * v;
-    return s;
-  }
-};
 
-}  // namespace
+double UdnFrameFit::data_residual() {
+  std::vector<float> h(r.count);
+  be.download(r, h.data());
+  double s = 0;
+  for (float v : h) s += 0.5 * double(v) * v;
+  return s;
+}
 
 UdnConfig udn_config(const UdnOptions& o) {
   UdnConfig c = udn_preset(o.preset.value_or("udn-small"));
@@ -92,7 +66,7 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
     be.upload(*yb, y.data.data());
     if (f == 0 || !cfg.warm_start) net.reset(cfg.seed);
     else net.restart_optimiser();
-    UdnFrame alg{be, net, A, *yb, *rb, *db, cfg.iters};
+    UdnFrameFit alg{be, net, A, *yb, *rb, *db, cfg.iters};
     res.zero_residual += zero_residual(y);
     // The divergence guard's first "best": the network's own start (its output, half the
     // activation's range everywhere, is often farther from the data than the zero image).

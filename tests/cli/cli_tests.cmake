@@ -97,6 +97,15 @@ stinr_cli_test(reconstruct_admm ARGS reconstruct --psf ${T}/sim/psf.png --meas $
 stinr_cli_test(reconstruct_wiener ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method wiener
   --lambda 0.5 --out ${T}/rec_wiener --metrics-json ${T}/rec_wiener.json RC 0 CLEAN ${T}/rec_wiener
   FILES "${T}/rec_wiener/frame_002.png|${T}/rec_wiener.json" OUT "wiener, 3 frame")
+stinr_cli_test(reconstruct_udn ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method udn --iters 60
+  --lr 0.01 --out ${T}/rec_udn --gt ${T}/sim/gt --metrics-json ${T}/rec_udn.json RC 0 CLEAN ${T}/rec_udn
+  FILES "${T}/rec_udn/frame_002.png|${T}/rec_udn.json|${T}/rec_udn/loss.csv" ERR "udn frame 2\\] it 60/60" OUT "udn, 3 frame.*PSNR [0-9.]+ dB")
+stinr_cli_test(reconstruct_udn_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method udn
+  --preset paper --out ${T}/rec_bad RC 2 ERR "--preset 'paper': expected udn-small or udn-paper" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_udn_window ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method udn
+  --window 2 --out ${T}/rec_bad RC 2 ERR "--window" ABSENT ${T}/rec_bad)
+stinr_cli_test(reconstruct_lr_not_udn ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method fista
+  --lr 0.1 --out ${T}/rec_bad RC 2 ERR "--lr" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_inr ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
   --iters 20 --out ${T}/rec_inr --gt ${T}/sim/gt --metrics-json ${T}/rec_inr.json RC 0 CLEAN ${T}/rec_inr
   FILES "${T}/rec_inr/frame_002.png|${T}/rec_inr/trajectories.csv|${T}/rec_inr/trajectories.png|${T}/rec_inr/motion_002.npy|${T}/rec_inr.json"
@@ -160,7 +169,7 @@ stinr_cli_test(reconstruct_bad_tv ARGS reconstruct --psf ${T}/sim/psf.png --meas
 stinr_cli_test(reconstruct_psf_size ARGS reconstruct --psf ${T}/demo/psf.png --meas ${T}/sim/meas --method fista --iters 3
   --out ${T}/rec_psf2 RC 0 CLEAN ${T}/rec_psf2 ERR "the PSF is 2x the measurements' size: box-downsampled by 2")
 set_tests_properties(cli_reconstruct_fista cli_reconstruct_fista_avg cli_reconstruct_admm cli_reconstruct_wiener
-  cli_reconstruct_inr cli_reconstruct_inr_bad_preset cli_reconstruct_inr_bad_freq cli_reconstruct_bad_mu cli_reconstruct_bad_lambda cli_reconstruct_bad_method
+  cli_reconstruct_udn cli_reconstruct_udn_bad_preset cli_reconstruct_udn_window cli_reconstruct_lr_not_udn cli_reconstruct_inr cli_reconstruct_inr_bad_preset cli_reconstruct_inr_bad_freq cli_reconstruct_bad_mu cli_reconstruct_bad_lambda cli_reconstruct_bad_method
   cli_reconstruct_bad_tv cli_montage cli_montage_bad_rows PROPERTIES FIXTURES_REQUIRED sim_hydra)
 set_tests_properties(cli_reconstruct_psf_size PROPERTIES FIXTURES_REQUIRED "sim_hydra;demo_pictures")
 # Options from a config file; an unknown key is refused.

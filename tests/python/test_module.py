@@ -64,6 +64,20 @@ class Reconstruct(unittest.TestCase):
         self.assertIn(p["solver"], ("inr", "fista", "fista-avg"))
         self.assertTrue(len(p["reasons"]) > 0)
 
+    def test_udn_per_frame_same_bits(self):
+        s = small(frames=2)
+        r = stinr.reconstruct(s["psf"], s["meas"], method="udn", iters=40, lr=0.01, seed=3, device="cpu")
+        self.assertEqual(r.shape, (2, 32, 32, 1))
+        self.assertTrue(np.isfinite(r).all())
+        self.assertGreaterEqual(float(np.min(r)), 0.0)
+        self.assertEqual(r.info["preset"], "udn-small")
+        self.assertEqual(r.info["batches"], 2)
+        self.assertLess(r.info["data_residual"], r.info["zero_residual"])
+        again = stinr.reconstruct(s["psf"], s["meas"], method="udn", iters=40, lr=0.01, seed=3, device="cpu")
+        self.assertTrue(np.array_equal(np.asarray(r), np.asarray(again)))
+        with self.assertRaisesRegex(TypeError, "'tv' does not apply to method 'udn'"):
+            stinr.reconstruct(s["psf"], s["meas"], method="udn", tv=1e-3, device="cpu")
+
     def test_fast_preset_and_grid_options(self):
         s = small(frames=4)
         r = stinr.reconstruct(s["psf"], s["meas"], method="inr", preset="fast", iters=20, device="cpu")

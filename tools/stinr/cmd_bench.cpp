@@ -14,6 +14,7 @@
 #include "core/fft_size.hpp"
 #include "core/json.hpp"
 #include "core/threads.hpp"
+#include "pipeline/udn_run.hpp"
 #include "recon/diffuser_model.hpp"
 #include "inr/inr.hpp"
 #include "recon/admm.hpp"
@@ -87,6 +88,16 @@ double median_step(Backend& be, const std::string& method, const Video& psf, int
     wf.solve(*y, *x);
     return median_of(steps, be, [&] { wf.solve(*y, *x); });
   }
+  if (method == "udn-small" || method == "udn-paper") {  // one frame: the network fits each on its own
+    UdnConfig c = udn_preset(method);
+    Udn net(be, c, 1, p.height, p.width);
+    DiffuserModel A1(be, psf, 1);
+    auto r = be.alloc(size_t(p.height) * p.width), dx = be.alloc(size_t(p.height) * p.width);
+    pipeline::UdnFrameFit fit{be, net, A1, View(*y, 0, size_t(p.height) * p.width), *r, *dx, steps + 2};
+    fit.step();
+    fit.step();
+    return median_of(steps, be, [&] { fit.step(); });
+  }
   FistaConfig cfg;
   cfg.weight = 3e-4f;
   cfg.iterations = steps + 2;
@@ -101,10 +112,13 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
   struct Opts {
     bool json = false;
     int steps = 10, frames = 8;
-    std::string device;
+    std::string device, udn = "udn-small";
   };
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
+  cmd->add_option("--udn-preset", o->udn, "The untrained network's preset for its row (one Adam step on one frame)")
+      ->check(CLI::IsMember({"udn-small", "udn-paper"}))
+      ->capture_default_str();
   cmd->add_option("--steps", o->steps, "Timed iterations per case (median reported)")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--frames", o->frames, "Frames for the frame-by-frame method")->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--device", o->device, "Vulkan device: auto (a GPU only) | vulkan (any, lavapipe too) | index | name");
@@ -115,21 +129,23 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
     if (vk.backend->kind() == BackendKind::Vulkan) backends.push_back(vk.backend.get());
     Json rows = Json::array();
     if (!o->json)
-      std::printf("median of %d iterations, ms per iteration (fista: 20 FGP iterations per prox; wiener: one solve; cpu: %d threads)\n"
+      std::printf("median of %d iterations, ms per iteration (fista: 20 FGP iterations per prox; wiener: one solve; udn: one Adam step "
+                  "on one frame; cpu: %d threads)\n"
                   "%-9s %-10s %-7s %6s %12s %12s\n", o->steps, cpu_threads(), "size", "method", "backend", "frames",
                   "ms/iter", "frames*it/s");
     for (int n : {128, 256}) {
       const Video psf = synthetic_psf(n, n, 1, 1);
-      for (const char* method : {"fista", "fista-avg", "admm", "wiener"}) {
-        const int frames = std::string(method) == "fista-avg" ? 1 : o->frames;  // averaged: one image per window
+      for (const std::string& method : {std::string("fista"), std::string("fista-avg"), std::string("admm"), std::string("wiener"), o->udn}) {
+        const bool udn = method.rfind("udn", 0) == 0;
+        const int frames = method == "fista-avg" || udn ? 1 : o->frames;  // averaged: one image per window; udn: per frame
         for (Backend* be : backends) {
-          const double s = median_step(*be, std::string(method) == "fista-avg" ? "fista" : method, psf, frames, o->steps);
+          const double s = median_step(*be, method == "fista-avg" ? "fista" : method, psf, frames, o->steps);
           Json r = Json::object();
           r.set("size", std::to_string(n) + "x" + std::to_string(n)).set("method", method).set("backend", be->kind_name());
           r.set("frames", frames).set("seconds_per_iteration", s).set("frame_iterations_per_second", frames / s);
           rows.push(r);
           if (!o->json) {
-            std::printf("%-9s %-10s %-7s %6d %12.2f %12.1f\n", (std::to_string(n) + "x" + std::to_string(n)).c_str(), method,
+            std::printf("%-9s %-10s %-7s %6d %12.2f %12.1f\n", (std::to_string(n) + "x" + std::to_string(n)).c_str(), method.c_str(),
                         be->kind_name().c_str(), frames, 1e3 * s, frames / s);
             std::fflush(stdout);
           }

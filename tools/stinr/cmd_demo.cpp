@@ -1,8 +1,9 @@
 // stinr demo [--out DIR] [--size N] [--frames F] [--photons P] [--iters N] [--preset NAME]
-//   [--device D] [--seed S]
+//   [--device D] [--seed S] [--udn]
 // The main job: simulate the built-in hydra (mono, a microlens PSF, Poisson noise), reconstruct
-// it with FISTA-TV, averaged FISTA-TV and the space-time INR, and write the comparison montage
-// (truth | measurement | FISTA-TV | averaged | INR for a few frames), the INR's motion
+// it with FISTA-TV, averaged FISTA-TV (with --udn also the untrained network, udn-small) and the
+// space-time INR, and write the comparison montage (truth | measurement | FISTA-TV | averaged |
+// [UDN |] INR for a few frames), the INR's motion
 // trajectories, metrics.json (one entry per method), run.json (the settings, backend and INR
 // size) and a printed table of PSNR, SSIM and seconds.
 #include <algorithm>
@@ -31,10 +32,10 @@
 namespace stinr::cli {
 
 void add_demo(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("demo", "Simulated hydra reconstructed by FISTA-TV, averaged FISTA and the INR: montage, trajectories, metrics");
+  auto* cmd = app.add_subcommand("demo", "Simulated hydra reconstructed by FISTA-TV, averaged FISTA (--udn: and the untrained network) and the INR: montage, trajectories, metrics");
   struct Opts {
     std::string out = "stinr-demo", device, preset = "auto";
-    bool force = false;
+    bool force = false, udn = false;
     int size = 64, frames = 10;
     std::optional<int> iters;
     double photons = 10;
@@ -50,6 +51,9 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->add_option("--preset", o->preset, "INR preset: auto (the plan's model) | fast | paper | medium | small | tiny")->capture_default_str();
   cmd->add_option("--seed", o->seed, "Seed of the scene, PSF, noise and INR")->capture_default_str();
   cmd->add_option("--device", o->device, "auto (the fastest) | cpu | vulkan | index | name");
+  cmd->add_flag("--udn", o->udn,
+                "Also the untrained deep network (deep image prior, preset udn-small, frame by frame): about 2 more "
+                "minutes on 2 CPU cores at the default size (docs/baselines.md)");
   cmd->callback([o, &exit_code] {
     if (!(o->photons > 0)) bad_input("--photons must be > 0");
     if (o->preset != "auto") inr_preset(o->preset);  // a bad name fails before any work
@@ -84,6 +88,12 @@ void add_demo(CLI::App& app, int& exit_code) {
       po.fista.tv = 3e-3f;  // FISTA-TV's best weight at 10 photons on this hydra (docs/inr.md)
       const pipeline::Result r = pipeline::reconstruct(be, sim.psf, meas, po, observer.observer());
       rows.push_back({method, r.frames, r.seconds, *r.quality});
+    }
+    if (o->udn) {
+      po.method = "udn";
+      po.udn.seed = o->seed;
+      const pipeline::Result r = pipeline::reconstruct(be, sim.psf, meas, po, observer.observer());
+      rows.push_back({"udn", r.frames, r.seconds, *r.quality});
     }
     po.method = "inr";
     po.inr.preset = o->preset;
@@ -150,9 +160,11 @@ void add_demo(CLI::App& app, int& exit_code) {
     for (const Row& r : rows)
       std::printf("%-10s %9.2f %8.4f %10.1f %12.2f %12.2f\n", r.method.c_str(), r.m.psnr_mean, r.m.ssim_mean, r.seconds,
                   r.m.static_region.psnr, r.m.moving_region.psnr);
-    std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | INR%s), "
-                "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1,
+    std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | %sINR%s), "
+                "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1, o->udn ? "UDN | " : "",
                 rows.back().method == "inr-fast" ? " | INR, fast preset" : "", o->out.c_str());
+    if (!o->udn)
+      std::printf("demo: add --udn for the untrained deep network (deep image prior) beside them, about 2 minutes more\n");
     exit_code = 0;
   });
 }

@@ -268,10 +268,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       throw Error(ErrorKind::Interrupted,
                   "interrupted: " + done + (stop.frames_done < F ? ", the batch from frame " + std::to_string(stop.frames_done) +
                                                                        " stopped at iteration " + std::to_string(stop.iteration) +
-                                                                       " of " + std::to_string(o->iters.value_or(pipeline::kDefaultIters))
+                                                                       " of " + std::to_string(stop.partial.iterations)
                                                                  : std::string()) +
-                      "; the frames so far are in " + out.path + "/ (" + method +
-                      " keeps no checkpoint: rerun it, with --window to go in batches)");
+                      "; the frames so far are in " + out.path + "/ (" + method + " keeps no checkpoint: rerun it" +
+                      (udn ? ")" : ", with --window to go in batches)"));
     }
     // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
     const bool inr_model = bool(r.inr);
