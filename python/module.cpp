@@ -111,8 +111,8 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
     accepted = "lambda_, window";
   } else if (method == "udn") {
     o.udn = {take<std::string>(kw, "preset"), take<int>(kw, "iters"), take<float>(kw, "lr"), take<bool>(kw, "warm_start"),
-             take<uint64_t>(kw, "seed")};
-    accepted = "preset, iters, lr, warm_start, seed";
+             take<uint64_t>(kw, "seed"), take<bool>(kw, "noise_stop")};
+    accepted = "preset, iters, lr, warm_start, seed, noise_stop";
   } else if (method == "inr") {
     pipeline::InrOptions& i = o.inr;
     i.preset = take<std::string>(kw, "preset");
@@ -336,7 +336,8 @@ method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all op
   fista, fista-avg: iters, tv, window, step_scale
   admm: iters, tv, mu1, mu2, mu3, window
   wiener: lambda_, window
-  udn: preset (udn-small|udn-paper), iters (Adam steps a frame), lr, warm_start, seed
+  udn: preset (udn-small|udn-paper), iters (Adam steps a frame), lr, warm_start, seed,
+       noise_stop (stop a frame at the noise floor; default False)
   inr: preset (auto|fast|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
        motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
        holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side),

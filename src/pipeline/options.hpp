@@ -32,10 +32,11 @@ struct WienerOptions {
 // udn: the untrained network, frame by frame (src/udn).
 struct UdnOptions {
   std::optional<std::string> preset;  // udn-small (default) | udn-paper
-  std::optional<int> iters;           // Adam steps per frame (the preset's: 500, 2000)
-  std::optional<float> lr;            // Adam's learning rate (1e-3)
+  std::optional<int> iters;           // Adam steps per frame (the preset's: 1000, 2000)
+  std::optional<float> lr;            // Adam's learning rate (the preset's: 1e-2, 1e-3)
   std::optional<bool> warm_start;     // start each frame from the previous frame's weights (off)
   std::optional<uint64_t> seed;       // weights and input (default 1)
+  std::optional<bool> noise_stop;     // stop a frame at the noise floor (off)
 };
 
 struct InrOptions {

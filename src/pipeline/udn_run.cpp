@@ -21,6 +21,11 @@ double UdnFrameFit::data_residual() {
   return s;
 }
 
+std::string UdnFrameFit::halve(State& s) {
+  s.lr *= 0.5f;
+  return "the learning rate halved to " + num(s.lr);
+}
+
 UdnConfig udn_config(const UdnOptions& o) {
   UdnConfig c = udn_preset(o.preset.value_or("udn-small"));
   check_setting("iters", o.iters, {1, 1e7});
@@ -30,6 +35,7 @@ UdnConfig udn_config(const UdnOptions& o) {
   if (o.lr) c.lr = *o.lr;
   if (o.warm_start) c.warm_start = *o.warm_start;
   if (o.seed) c.seed = *o.seed;
+  if (o.noise_stop) c.noise_stop = *o.noise_stop;
   return c;
 }
 
@@ -61,12 +67,19 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
   res.rec = Video(s);
   res.iterations = cfg.iters;
   std::vector<float> x(n);
+  long steps = 0;
   for (int f = 0; f < s.frames; ++f, ++res.batches) {
     const Video y = meas.frames(f, 1);
     be.upload(*yb, y.data.data());
     if (f == 0 || !cfg.warm_start) net.reset(cfg.seed);
     else net.restart_optimiser();
+    net.set_lr(cfg.lr);  // a rollback in the frame before may have halved it
     UdnFrameFit alg{be, net, A, *yb, *rb, *db, cfg.iters};
+    if (cfg.noise_stop && spec.noise_gain > 0) {
+      double sum = 0;
+      for (float v : y.data) sum += std::max(0.f, v);
+      alg.floor = 0.5 * spec.noise_gain * sum;
+    }
     res.zero_residual += zero_residual(y);
     // The divergence guard's first "best": the network's own start (its output, half the
     // activation's range everywhere, is often farther from the data than the zero image).
@@ -86,6 +99,10 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
     res.rollbacks += drive_progress(
         alg, "udn frame " + std::to_string(f), cfg.iters, start, guard, obs,
         [&] { return "lr " + num(cfg.lr) + " (--lr); the PSF or the measurements may hold extreme values"; }, record);
+    if (alg.net.steps() < cfg.iters && !obs.stopped())
+      obs.note("udn frame " + std::to_string(f) + ": at the noise floor (" + num(alg.floor) + ") after " +
+               std::to_string(alg.net.steps()) + " steps");
+    steps += alg.net.steps();
     // The frame: the network at its unperturbed input.
     alg.residual(false);
     res.residual += alg.data_residual();
@@ -97,6 +114,7 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
       throw BaselineInterrupted{std::move(res), whole ? f + 1 : f, net.steps()};
     }
   }
+  res.iterations = int(std::lround(double(steps) / std::max(1, s.frames)));  // the mean steps a frame
   res.seconds = elapsed();
   return res;
 }

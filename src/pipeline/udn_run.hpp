@@ -2,6 +2,8 @@
 // The untrained network (src/udn) over a video, frame by frame: each frame's network fitted by
 // Adam to 1/2 ||A x - y||^2 through the same DiffuserModel as the other methods, with progress,
 // the loss history and interrupts as the frame-by-frame baselines have them. No I/O.
+#include <string>
+
 #include "backend/backend.hpp"
 #include "core/video.hpp"
 #include "pipeline/baselines.hpp"
@@ -22,8 +24,12 @@ struct UdnFrameFit {
   DiffuserModel& A;
   const View y, r, dx;
   int iters;
+  double floor = 0;      // stop once the residual is at most this (0: run every step)
+  int check_every = 10;  // steps between the residual checks against it
+  double last = 1e300;   // the residual at the last check
   void step() {
     residual();
+    if (floor > 0 && (net.steps() + 1) % check_every == 0) last = data_residual();
     A.adjoint(r, dx);
     net.backward(dx);
     net.adam_step();
@@ -34,7 +40,20 @@ struct UdnFrameFit {
     A.apply(net.image(), r);
     be.axpby({uint32_t(r.count), -1.f, 1.f}, y, r);
   }
-  bool done() const { return net.steps() >= iters; }
+  bool done() const { return net.steps() >= iters || last <= floor; }
+  // The divergence guard's rollback: back to a good state with the learning rate halved.
+  struct State {
+    int k = 0;
+    Udn::State net;
+    float lr = 0;
+  };
+  State state() { return {net.steps(), net.state(), net.lr()}; }
+  void restore(const State& s) {
+    net.restore(s.net);
+    net.set_lr(s.lr);
+    last = 1e300;
+  }
+  std::string halve(State& s);
   int iteration() const { return net.steps(); }
   double data_residual();
 };
@@ -44,6 +63,10 @@ UdnConfig udn_config(const UdnOptions& o);
 
 struct UdnSpec {
   UdnConfig cfg;  // output_scale: set by run_udn from the data when 0
+  // The measurements' Poisson gain in their units (variance = gain x mean; plan/plan.hpp's
+  // measure_noise scaled like them): with cfg.noise_stop, a frame stops once 1/2 ||A x - y||^2
+  // is at most 1/2 gain sum(y), what the noise alone leaves. 0: no stop.
+  double noise_gain = 0;
   bool history = false;
   Video truth;    // scores the history when given
 };

@@ -137,9 +137,9 @@ UdnConfig udn_preset(const std::string& name) {
   UdnConfig c;
   c.preset = name;
   if (name == "udn-paper") {
-    c.scales = 5, c.down = 128, c.up = 128, c.skip = 4, c.input_channels = 32, c.iters = 2000;
+    c.scales = 5, c.down = 128, c.up = 128, c.skip = 4, c.input_channels = 32, c.iters = 2000, c.lr = 1e-3f;
   } else if (name == "udn-small") {
-    c.scales = 4, c.down = 16, c.up = 16, c.skip = 4, c.input_channels = 8, c.iters = 500;
+    c.scales = 4, c.down = 16, c.up = 16, c.skip = 4, c.input_channels = 8, c.iters = 1000, c.lr = 1e-2f;
   } else {
     bad_setting("preset", "'" + name + "'", "expected udn-small or udn-paper with the method udn");
   }
@@ -273,6 +273,23 @@ void Udn::backward(const View& dimage) {
 void Udn::download_parameters(float* p) { be_.download(*params_, p); }
 void Udn::upload_parameters(const float* p) { be_.upload(*params_, p); }
 void Udn::download_gradient(float* g) { be_.download(*pgrad_, g); }
+
+Udn::State Udn::state() {
+  State s;
+  s.k = step_;
+  s.params.resize(params_count_), s.m.resize(params_count_), s.v.resize(params_count_);
+  be_.download(*params_, s.params.data());
+  be_.download(*m_, s.m.data());
+  be_.download(*v_, s.v.data());
+  return s;
+}
+
+void Udn::restore(const State& s) {
+  be_.upload(*params_, s.params.data());
+  be_.upload(*m_, s.m.data());
+  be_.upload(*v_, s.v.data());
+  step_ = s.k;
+}
 
 void Udn::adam_step() {
   ++step_;

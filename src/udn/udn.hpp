@@ -39,15 +39,21 @@ struct UdnConfig {
   float input_noise = 0.05f;  // std of the Gaussian added to the fixed input at each step
   float slope = 0.2f;         // LeakyReLU
   float bn_eps = 1e-5f;
-  float lr = 1e-3f, b1 = 0.9f, b2 = 0.999f, adam_eps = 1e-8f;
-  int iters = 500;            // Adam steps per frame
+  float lr = 1e-2f, b1 = 0.9f, b2 = 0.999f, adam_eps = 1e-8f;
+  int iters = 1000;           // Adam steps per frame
   bool warm_start = false;    // each frame after the first starts from the previous frame's weights
+  // Stop a frame once its data residual reaches the noise's expected share of it (Morozov's
+  // discrepancy principle), before the network fits the noise itself (pipeline/udn_run.hpp).
+  // Off by default: measured, it gained PSNR and lost SSIM (docs/baselines.md).
+  bool noise_stop = false;
   float output_scale = 1;     // the output activation's maximum
   uint64_t seed = 1;
 };
 
 // The presets: udn-paper (the UDN work's network: 5 scales of 128 channels, 4 skip channels, a
-// 32-channel input) and udn-small (4 scales of 16: minutes for 10 frames of 64 x 64 on 2 cores).
+// 32-channel input, Adam at 1e-3 for 2000 steps a frame) and udn-small (4 scales of 16, an
+// 8-channel input, Adam at 1e-2 for 1000 steps: about 3.5 minutes for 10 frames of 64 x 64 on
+// 2 CPU cores; docs/baselines.md has how its settings were chosen).
 const std::vector<std::string>& udn_presets();
 UdnConfig udn_preset(const std::string& name);  // BadInput (SettingError "preset") when unknown
 
@@ -85,6 +91,16 @@ class Udn {
   void download_parameters(float* p);
   void upload_parameters(const float* p);
   void download_gradient(float* g);
+  // Everything a step changes (parameters, Adam's moments and step count), for the divergence
+  // guard's rollbacks; and the learning rate a rollback halves.
+  struct State {
+    int k = 0;
+    std::vector<float> params, m, v;
+  };
+  State state();
+  void restore(const State& s);
+  void set_lr(float lr) { cfg_.lr = lr; }
+  float lr() const { return cfg_.lr; }
 
   size_t parameter_count() const { return params_count_; }
   int steps() const { return step_; }

@@ -52,7 +52,7 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->add_option("--seed", o->seed, "Seed of the scene, PSF, noise and INR")->capture_default_str();
   cmd->add_option("--device", o->device, "auto (the fastest) | cpu | vulkan | index | name");
   cmd->add_flag("--udn", o->udn,
-                "Also the untrained deep network (deep image prior, preset udn-small, frame by frame): about 2 more "
+                "Also the untrained deep network (deep image prior, preset udn-small, frame by frame): about 4 more "
                 "minutes on 2 CPU cores at the default size (docs/baselines.md)");
   cmd->callback([o, &exit_code] {
     if (!(o->photons > 0)) bad_input("--photons must be > 0");
@@ -164,7 +164,7 @@ void add_demo(CLI::App& app, int& exit_code) {
                 "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1, o->udn ? "UDN | " : "",
                 rows.back().method == "inr-fast" ? " | INR, fast preset" : "", o->out.c_str());
     if (!o->udn)
-      std::printf("demo: add --udn for the untrained deep network (deep image prior) beside them, about 2 minutes more\n");
+      std::printf("demo: add --udn for the untrained deep network (deep image prior) beside them, about 4 minutes more\n");
     exit_code = 0;
   });
 }

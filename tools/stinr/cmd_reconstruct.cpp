@@ -62,6 +62,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::optional<int> iters, window;
     std::optional<float> tv, lambda, mu1, mu2, mu3, lr;
     bool udn_warm_start = false;
+    std::optional<std::string> noise_stop;
     pipeline::InrOptions inr;
     std::optional<std::string> motion, save, video;
     std::optional<double> display_gamma, display_clip;
@@ -81,7 +82,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--iters", o->iters,
                "Iterations (fista, fista-avg, admm: default 200; udn: Adam steps a frame and inr: steps, default the preset's)");
   add_optional(cmd, "--preset", o->inr.preset,
-               "udn: udn-small (default: 4 scales of 16 channels, 500 steps a frame) | udn-paper (5 scales of 128, 2000 steps). "
+               "udn: udn-small (default: 4 scales of 16 channels, 1000 steps a frame at lr 1e-2) | udn-paper (5 scales of 128, "
+               "2000 steps at 1e-3). "
                "inr: auto (default: the model `stinr plan` chooses from the data) | fast (a hash grid whose finest level "
                "follows the noise level, Object 2x64, Motion 2x32) | small (Motion 2x32, Object 4x64) | "
                "medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
@@ -113,7 +115,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                "inr: a hash-grid encoding of (x, y, t) for the Motion MLP, finest level this many cells a side (0: sinusoidal, the default)");
   add_optional(cmd, "--lr-grid", s.lr_grid, "inr: Adam learning rate of the hash grids' tables, (0, 1] (default 0.01)");
   add_optional(cmd, "--seed", s.seed, "inr, udn: seed of the initialisation (inr: and of the frame order; default 1)");
-  add_optional(cmd, "--lr", o->lr, "udn: Adam's learning rate, (0, 1] (default 1e-3)");
+  add_optional(cmd, "--lr", o->lr, "udn: Adam's learning rate, (0, 1] (default the preset's)");
+  add_optional(cmd, "--noise-stop", o->noise_stop,
+               "udn: on | off (default): stop a frame once its data residual reaches what the measured noise alone "
+               "leaves (the discrepancy principle), before the network fits the noise");
   cmd->add_flag("--udn-warm-start", o->udn_warm_start,
                 "udn: start each frame from the previous frame's weights instead of fresh ones (default off)");
   add_optional(cmd, "--tv", o->tv,
@@ -165,6 +170,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       refuse_unless(inr || udn, given, flag, "--method inr and udn");
     refuse_unless(udn, bool(o->lr), "--lr", "--method udn");
     refuse_unless(udn, o->udn_warm_start, "--udn-warm-start", "--method udn");
+    refuse_unless(udn, bool(o->noise_stop), "--noise-stop", "--method udn");
+    if (o->noise_stop && *o->noise_stop != "on" && *o->noise_stop != "off")
+      bad_input("--noise-stop '" + *o->noise_stop + "'" + origin("--noise-stop") + ": expected on or off");
     refuse_unless(!udn, bool(o->window), "--window", "fista, fista-avg, admm, wiener and inr (udn fits each frame on its own)");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
     if (o->motion) {
@@ -189,7 +197,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     po.fista = {o->iters, o->tv, o->window, std::nullopt};
     po.admm = {o->iters, o->tv, o->mu1, o->mu2, o->mu3, o->window};
     po.wiener = {o->lambda, o->window};
-    if (udn) po.udn = {io.preset, o->iters, o->lr, o->udn_warm_start ? std::optional<bool>(true) : std::nullopt, io.seed};
+    if (udn)
+      po.udn = {io.preset, o->iters, o->lr, o->udn_warm_start ? std::optional<bool>(true) : std::nullopt, io.seed,
+                o->noise_stop ? std::optional<bool>(*o->noise_stop == "on") : std::nullopt};
     io.iters = o->iters;
     io.window = o->window;
     po.inr = io;
@@ -306,7 +316,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       const UdnConfig& c = *r.udn;
       m.set("preset", c.preset).set("scales", c.scales).set("channels_down", c.down).set("channels_up", c.up);
       m.set("channels_skip", c.skip).set("input_channels", c.input_channels).set("lr", double(c.lr));
-      m.set("warm_start", c.warm_start).set("seed", double(c.seed));
+      m.set("warm_start", c.warm_start).set("noise_stop", c.noise_stop).set("seed", double(c.seed));
     }
     m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
     m.set("output_scale", double(shown_scale)).set("measurement_scale", double(r.measurement_scale)).set("data_residual", r.residual);
