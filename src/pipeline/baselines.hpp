@@ -1,5 +1,6 @@
 #pragma once
-// The frame-by-frame methods (fista, fista-avg, admm, wiener) over a video: each method's
+// The frame-by-frame methods (fista, fista-avg, admm, wiener; the untrained network's run is
+// pipeline/udn_run.hpp) over a video: each method's
 // units, defaults, batching over frames, the data residual and the loss history. The
 // algorithms themselves are in src/recon; this layer does no I/O (progress and notes go to the
 // Observer).

@@ -13,8 +13,9 @@ declare -A allowed=(
   [host]="core ops backend"
   [recon]="core ops backend cpu_ref"
   [inr]="core ops backend recon"
+  [udn]="core ops backend"
   [plan]="core ops backend recon inr"
-  [pipeline]="core ops backend recon inr plan"
+  [pipeline]="core ops backend recon inr plan udn"
   [check]="core ops backend cpu_ref recon inr"
   [sim]="core ops backend cpu_ref recon"
 )

@@ -19,8 +19,8 @@ $S simulate --scene hand --frames 3 --size 32 48 --photons 300 --seed 3 --out si
 R="$S reconstruct --psf sim/psf.png --meas sim/meas"
 
 # --save npy: recon.npy (F x H x W x C float32, unscaled) and loss.csv / loss.png for every method.
-for m in fista fista-avg admm wiener; do
-  it=""; [ $m != wiener ] && it="--iters 30"
+for m in fista fista-avg admm wiener udn; do
+  it=""; [ $m != wiener ] && it="--iters 30"; [ $m = udn ] && it="--iters 60"
   $R --method $m $it --save npy --gt sim/gt --out r_$m --metrics-json r_$m.json >/dev/null 2>err.txt || bad "$m: $(tail -1 err.txt)"
   for f in recon.npy loss.csv loss.png frame_000.png; do have r_$m/$f; done
   [ ! -e r_$m/motion.npy ] && ok || bad "$m: motion.npy written"
