@@ -201,6 +201,15 @@ wait $pid
 rc=$?
 [ $rc = 130 ] && grep -q "interrupted: .*stopped at iteration" err_fint.txt && ok || bad "fista SIGINT: exit $rc: $(tail -1 err_fint.txt)"
 grep -q '"partial": true' fint/.stinr-output && [ -f fint/frame_003.png ] && ok || bad "fista SIGINT: no partial frames"
+# The same for the untrained network, frame by frame: its message names the frame and step.
+$S $R --method udn --iters 100000 --device cpu --out uint >/dev/null 2>err_uint.txt &
+pid=$!
+for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" err_uint.txt 2>/dev/null && break; sleep 0.05; done
+kill -INT $pid
+wait $pid
+rc=$?
+[ $rc = 130 ] && grep -q "interrupted: no frame is complete, the batch from frame 0 stopped at iteration [0-9]* of 100000.*udn keeps no checkpoint: rerun it)" err_uint.txt && ok || bad "udn SIGINT: exit $rc: $(tail -1 err_uint.txt)"
+grep -q '"partial": true' uint/.stinr-output && [ -f uint/frame_000.png ] && ok || bad "udn SIGINT: no partial frames"
 # A checkpoint from other inputs is refused.
 cp -r sim sim_b
 $S reconstruct --psf sim_b/psf.png --meas sim_b/meas --method inr --preset tiny --iters 2000 --device cpu --checkpoint-every 10 --out chg >/dev/null 2>&1 &

@@ -93,10 +93,12 @@ double median_step(Backend& be, const std::string& method, const Video& psf, int
     Udn net(be, c, 1, p.height, p.width);
     DiffuserModel A1(be, psf, 1);
     auto r = be.alloc(size_t(p.height) * p.width), dx = be.alloc(size_t(p.height) * p.width);
-    pipeline::UdnFrameFit fit{be, net, A1, View(*y, 0, size_t(p.height) * p.width), *r, *dx, steps + 2};
+    // One warm-up step and at most 3 timed ones: a step is a whole network's forward and backward
+    // pass (seconds on lavapipe at 256x256).
+    const int n = std::min(steps, 3);
+    pipeline::UdnFrameFit fit{be, net, A1, View(*y, 0, size_t(p.height) * p.width), *r, *dx, n + 1};
     fit.step();
-    fit.step();
-    return median_of(steps, be, [&] { fit.step(); });
+    return median_of(n, be, [&] { fit.step(); });
   }
   FistaConfig cfg;
   cfg.weight = 3e-4f;
@@ -130,7 +132,7 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
     Json rows = Json::array();
     if (!o->json)
       std::printf("median of %d iterations, ms per iteration (fista: 20 FGP iterations per prox; wiener: one solve; udn: one Adam step "
-                  "on one frame; cpu: %d threads)\n"
+                  "on one frame, at most 3 timed; cpu: %d threads)\n"
                   "%-9s %-10s %-7s %6s %12s %12s\n", o->steps, cpu_threads(), "size", "method", "backend", "frames",
                   "ms/iter", "frames*it/s");
     for (int n : {128, 256}) {
