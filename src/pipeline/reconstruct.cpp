@@ -135,8 +135,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     spec.noise_gain = measure_noise(meas_in).gain / ymax;  // in the scaled measurements' units
     spec.history = o.history;
     spec.truth = o.truth;
-    if (!o.weights.data.empty())
-      obs.note("udn: the saturated values are kept in its loss (only fista and the INR leave them out)");
+    spec.weights = o.weights;  // saturated values left out of the loss
     BaselineResult b = run_udn(be, psf, meas, spec, obs);
     r.frames = std::move(b.rec);
     r.seconds = b.seconds;

@@ -63,6 +63,9 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
   DiffuserModel A(be, psf, 1);
   const size_t n = size_t(s.channels) * s.plane();
   auto yb = be.alloc(n), rb = be.alloc(n), db = be.alloc(n);
+  if (!spec.weights.data.empty() && !(spec.weights.shape == s))
+    bad_setting("weights", spec.weights.shape.str(), "must have the measurements' shape " + s.str());
+  BufferPtr wb = spec.weights.data.empty() ? nullptr : be.alloc(n);
   BaselineResult res;
   res.rec = Video(s);
   res.iterations = cfg.iters;
@@ -75,16 +78,23 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
     else net.restart_optimiser();
     net.set_lr(cfg.lr);  // a rollback in the frame before may have halved it
     UdnFrameFit alg{be, net, A, *yb, *rb, *db, cfg.iters};
+    if (wb) {
+      be.upload(*wb, spec.weights.plane(f, 0));
+      alg.weights = View(*wb);
+    }
+    Video kept = y;  // the values the loss sees (W y)
+    if (wb)
+      for (size_t i = 0; i < kept.data.size(); ++i) kept.data[i] *= spec.weights.plane(f, 0)[i];
     if (cfg.noise_stop && spec.noise_gain > 0) {
       double sum = 0;
-      for (float v : y.data) sum += std::max(0.f, v);
+      for (float v : kept.data) sum += std::max(0.f, v);
       alg.floor = 0.5 * spec.noise_gain * sum;
     }
-    res.zero_residual += zero_residual(y);
+    res.zero_residual += zero_residual(kept);
     // The divergence guard's first "best": the network's own start (its output, half the
     // activation's range everywhere, is often farther from the data than the zero image).
     alg.residual(false);
-    const double start = std::max(zero_residual(y), alg.data_residual());
+    const double start = std::max(zero_residual(kept), alg.data_residual());
     auto record = [&](int it, double loss) {
       if (!spec.history) return;
       LossPoint p;

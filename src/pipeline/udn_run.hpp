@@ -24,6 +24,7 @@ struct UdnFrameFit {
   DiffuserModel& A;
   const View y, r, dx;
   int iters;
+  View weights;          // 0/1 per measurement value (0: saturated, left out of the loss); none when empty
   double floor = 0;      // stop once the residual is at most this (0: run every step)
   int check_every = 10;  // steps between the residual checks against it
   double last = 1e300;   // the residual at the last check
@@ -39,6 +40,7 @@ struct UdnFrameFit {
     net.forward(perturb);
     A.apply(net.image(), r);
     be.axpby({uint32_t(r.count), -1.f, 1.f}, y, r);
+    if (weights.count > 0) be.vmul({uint32_t(r.count)}, weights, r);
   }
   bool done() const { return net.steps() >= iters || last <= floor; }
   // The divergence guard's rollback: back to a good state with the learning rate halved.
@@ -69,6 +71,7 @@ struct UdnSpec {
   double noise_gain = 0;
   bool history = false;
   Video truth;    // scores the history when given
+  Video weights;  // 0/1 per measurement value (0: saturated, left out of the loss); empty: all count
 };
 
 // psf: sum 1 per channel; meas: scaled to a maximum of 1. The result as the baselines': rec,

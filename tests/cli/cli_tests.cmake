@@ -99,7 +99,7 @@ stinr_cli_test(reconstruct_wiener ARGS reconstruct --psf ${T}/sim/psf.png --meas
   FILES "${T}/rec_wiener/frame_002.png|${T}/rec_wiener.json" OUT "wiener, 3 frame")
 stinr_cli_test(reconstruct_udn ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method udn --iters 60
   --lr 0.01 --out ${T}/rec_udn --gt ${T}/sim/gt --metrics-json ${T}/rec_udn.json RC 0 CLEAN ${T}/rec_udn
-  FILES "${T}/rec_udn/frame_002.png|${T}/rec_udn.json|${T}/rec_udn/loss.csv" ERR "udn frame 2\\] it 60/60" OUT "udn, 3 frame.*PSNR [0-9.]+ dB")
+  FILES "${T}/rec_udn/frame_002.png|${T}/rec_udn.json|${T}/rec_udn/loss.csv" ERR "udn frame 2. it 60/60" OUT "udn, 3 frame.*PSNR [0-9.]+ dB")
 stinr_cli_test(reconstruct_udn_bad_preset ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method udn
   --preset paper --out ${T}/rec_bad RC 2 ERR "--preset 'paper': expected udn-small or udn-paper" ABSENT ${T}/rec_bad)
 stinr_cli_test(reconstruct_udn_window ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method udn
@@ -208,9 +208,12 @@ set_tests_properties(cli_simulate_saturated PROPERTIES FIXTURES_SETUP sim_sat)
 stinr_cli_test(reconstruct_saturated ARGS reconstruct --psf ${T}/sim_sat/psf.png --meas ${T}/sim_sat/meas --method fista
   --iters 10 --out ${T}/rec_sat --metrics-json ${T}/rec_sat.json RC 0 CLEAN ${T}/rec_sat
   ERR "warning: [0-9]+ measurement value\\(s\\) \\([0-9.]+%\\) are saturated.*left out of the loss")
+stinr_cli_test(reconstruct_saturated_udn ARGS reconstruct --psf ${T}/sim_sat/psf.png --meas ${T}/sim_sat/meas --method udn
+  --iters 30 --out ${T}/rec_sat_udn RC 0 CLEAN ${T}/rec_sat_udn FILES "${T}/rec_sat_udn/frame_002.png"
+  ERR "warning: [0-9]+ measurement value\\(s\\) .*are saturated.*they are left out of the loss")
 stinr_cli_test(plan_saturated ARGS plan --psf ${T}/sim_sat/psf.png --meas ${T}/sim_sat/meas --json RC 0
   OUT "\"saturated_values\": [1-9][0-9]*,.*saturated at the file's full scale: left out of the loss")
-set_tests_properties(cli_reconstruct_saturated cli_plan_saturated PROPERTIES FIXTURES_REQUIRED sim_sat)
+set_tests_properties(cli_reconstruct_saturated cli_reconstruct_saturated_udn cli_plan_saturated PROPERTIES FIXTURES_REQUIRED sim_sat)
 stinr_cli_test(simulate_bad_full_well ARGS simulate --scene hand --frames 3 --size 48 64 --photons 50 --full-well -1
   --out ${T}/sim_bad RC 2 ERR "--full-well -1" ABSENT ${T}/sim_bad)
 # The extremes (the scene-model issue): 1 and 1e5 photons, one frame, learning rates 1e-6 and

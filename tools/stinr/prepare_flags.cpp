@@ -49,7 +49,7 @@ void warn_about(const DataPair& d, const std::string& method) {
   if (d.saturated > 0)
     std::fprintf(stderr, "warning: %ld measurement value(s) (%.2f%%) are saturated (stored at the file's full scale): %s\n",
                  d.saturated, 100.0 * double(d.saturated) / double(d.meas.data.size()),
-                 method == "admm" || method == "wiener" ? "--method admm and wiener use them as measured; fista and inr leave them out"
+                 method == "admm" || method == "wiener" ? "--method admm and wiener use them as measured; fista, udn and inr leave them out"
                                                         : "they are left out of the loss");
   if (d.psf_resized > 1)
     std::fprintf(stderr, "note: the PSF is %dx the measurements' size: box-downsampled by %d to match\n", d.psf_resized,
