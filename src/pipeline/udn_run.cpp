@@ -74,10 +74,12 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
   for (int f = 0; f < s.frames; ++f, ++res.batches) {
     const Video y = meas.frames(f, 1);
     be.upload(*yb, y.data.data());
+    // A warm start keeps the weights and Adam's moments: restarting Adam on a fitted network
+    // throws it off (its first steps move every weight by about lr; measured on the hydra).
     if (f == 0 || !cfg.warm_start) net.reset(cfg.seed);
-    else net.restart_optimiser();
     net.set_lr(cfg.lr);  // a rollback in the frame before may have halved it
     UdnFrameFit alg{be, net, A, *yb, *rb, *db, cfg.iters};
+    alg.k0 = net.steps();
     if (wb) {
       be.upload(*wb, spec.weights.plane(f, 0));
       alg.weights = View(*wb);
@@ -109,10 +111,10 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
     res.rollbacks += drive_progress(
         alg, "udn frame " + std::to_string(f), cfg.iters, start, guard, obs,
         [&] { return "lr " + num(cfg.lr) + " (--lr); the PSF or the measurements may hold extreme values"; }, record);
-    if (alg.net.steps() < cfg.iters && !obs.stopped())
+    if (alg.iteration() < cfg.iters && !obs.stopped())
       obs.note("udn frame " + std::to_string(f) + ": at the noise floor (" + num(alg.floor) + ") after " +
-               std::to_string(alg.net.steps()) + " steps");
-    steps += alg.net.steps();
+               std::to_string(alg.iteration()) + " steps");
+    steps += alg.iteration();
     // The frame: the network at its unperturbed input.
     alg.residual(false);
     res.residual += alg.data_residual();
@@ -121,7 +123,7 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
     if (obs.stopped()) {
       res.seconds = elapsed();
       const bool whole = alg.done();
-      throw BaselineInterrupted{std::move(res), whole ? f + 1 : f, net.steps()};
+      throw BaselineInterrupted{std::move(res), whole ? f + 1 : f, alg.iteration()};
     }
   }
   res.iterations = int(std::lround(double(steps) / std::max(1, s.frames)));  // the mean steps a frame

@@ -25,12 +25,13 @@ struct UdnFrameFit {
   const View y, r, dx;
   int iters;
   View weights;          // 0/1 per measurement value (0: saturated, left out of the loss); none when empty
+  int k0 = 0;            // the network's Adam steps before this frame (a warm start goes on counting)
   double floor = 0;      // stop once the residual is at most this (0: run every step)
   int check_every = 10;  // steps between the residual checks against it
   double last = 1e300;   // the residual at the last check
   void step() {
     residual();
-    if (floor > 0 && (net.steps() + 1) % check_every == 0) last = data_residual();
+    if (floor > 0 && (iteration() + 1) % check_every == 0) last = data_residual();
     A.adjoint(r, dx);
     net.backward(dx);
     net.adam_step();
@@ -42,21 +43,21 @@ struct UdnFrameFit {
     be.axpby({uint32_t(r.count), -1.f, 1.f}, y, r);
     if (weights.count > 0) be.vmul({uint32_t(r.count)}, weights, r);
   }
-  bool done() const { return net.steps() >= iters || last <= floor; }
+  bool done() const { return iteration() >= iters || last <= floor; }
   // The divergence guard's rollback: back to a good state with the learning rate halved.
   struct State {
     int k = 0;
     Udn::State net;
     float lr = 0;
   };
-  State state() { return {net.steps(), net.state(), net.lr()}; }
+  State state() { return {iteration(), net.state(), net.lr()}; }
   void restore(const State& s) {
     net.restore(s.net);
     net.set_lr(s.lr);
     last = 1e300;
   }
   std::string halve(State& s);
-  int iteration() const { return net.steps(); }
+  int iteration() const { return net.steps() - k0; }
   double data_residual();
 };
 

@@ -41,7 +41,7 @@ struct UdnConfig {
   float bn_eps = 1e-5f;
   float lr = 1e-2f, b1 = 0.9f, b2 = 0.999f, adam_eps = 1e-8f;
   int iters = 1000;           // Adam steps per frame
-  bool warm_start = false;    // each frame after the first starts from the previous frame's weights
+  bool warm_start = false;    // each frame after the first goes on from the previous frame's weights and Adam state
   // Stop a frame once its data residual reaches the noise's expected share of it (Morozov's
   // discrepancy principle), before the network fits the noise itself (pipeline/udn_run.hpp).
   // Off by default: measured, it gained PSNR and lost SSIM (docs/baselines.md).
@@ -75,7 +75,7 @@ class Udn {
   // Fresh weights (PyTorch's default initialisation: U(+-1/sqrt(fan in)) for convolutions,
   // gamma 1 and beta 0 for BN) and a fresh input from `seed`; Adam's moments zeroed.
   void reset(uint64_t seed);
-  // Adam's moments and step count zeroed, the weights kept (a warm start).
+  // Adam's moments and step count zeroed, the weights kept.
   void restart_optimiser();
 
   // The image (channels x h x w) from the input perturbed by the next draw of the noise
