@@ -66,53 +66,57 @@ float bn_sum(size_t n, const Term& term) {
   return total;
 }
 
+// body(c) for every channel, the channels spread over the threads.
+template <class Body>
+void per_channel(const BatchNormParams& p, const Body& body) {
+  parallel_for(p.channels, [&](size_t c0, size_t c1) {
+    for (size_t c = c0; c < c1; ++c) body(c);
+  }, 1);
+}
+
 void batch_norm(const BatchNormParams& p, const float* x, const float* affine, float* y, float* stats) {
   const size_t n = p.n;
   const float fn = float(p.n);
-  parallel_for(p.channels, [&](size_t c0, size_t c1) {
-    for (size_t c = c0; c < c1; ++c) {
-      const float* xc = x + c * n;
-      const float mean = bn_sum(n, [&](size_t i) { return xc[i]; }) / fn;
-      const float var = bn_sum(n, [&](size_t i) {
-        const float d = xc[i] - mean;
-        return d * d;
-      }) / fn;
-      const float inv = 1.f / std::sqrt(var + p.eps);
-      const float gamma = affine[c], beta = affine[p.channels + c];
-      float* yc = y + c * n;
-      for (size_t i = 0; i < n; ++i) {
-        const float xh = (xc[i] - mean) * inv;
-        yc[i] = gamma * xh + beta;
-      }
-      stats[c] = mean;
-      stats[p.channels + c] = inv;
-      stats[2 * size_t(p.channels) + c] = gamma * inv;
+  per_channel(p, [&](size_t c) {
+    const float* xc = x + c * n;
+    const float mean = bn_sum(n, [&](size_t i) { return xc[i]; }) / fn;
+    const float var = bn_sum(n, [&](size_t i) {
+      const float d = xc[i] - mean;
+      return d * d;
+    }) / fn;
+    const float inv = 1.f / std::sqrt(var + p.eps);
+    const float gamma = affine[c], beta = affine[p.channels + c];
+    float* yc = y + c * n;
+    for (size_t i = 0; i < n; ++i) {
+      const float xh = (xc[i] - mean) * inv;
+      yc[i] = gamma * xh + beta;
     }
-  }, 1);
+    stats[c] = mean;
+    stats[p.channels + c] = inv;
+    stats[2 * size_t(p.channels) + c] = gamma * inv;
+  });
 }
 
 void batch_norm_backward(const BatchNormParams& p, const float* x, const float* stats, float* grad, float* dy) {
   const size_t n = p.n;
   const float fn = float(p.n);
-  parallel_for(p.channels, [&](size_t c0, size_t c1) {
-    for (size_t c = c0; c < c1; ++c) {
-      const float* xc = x + c * n;
-      float* dc = dy + c * n;
-      const float mean = stats[c], inv = stats[p.channels + c], g = stats[2 * size_t(p.channels) + c];
-      const float sx = bn_sum(n, [&](size_t i) {
-        const float xh = (xc[i] - mean) * inv;
-        return dc[i] * xh;
-      });
-      const float sd = bn_sum(n, [&](size_t i) { return dc[i]; });
-      grad[c] = sx;
-      grad[p.channels + c] = sd;
-      const float a = sd / fn, b = sx / fn;
-      for (size_t i = 0; i < n; ++i) {
-        const float xh = (xc[i] - mean) * inv;
-        dc[i] = g * ((dc[i] - a) - xh * b);
-      }
+  per_channel(p, [&](size_t c) {
+    const float* xc = x + c * n;
+    float* dc = dy + c * n;
+    const float mean = stats[c], inv = stats[p.channels + c], g = stats[2 * size_t(p.channels) + c];
+    const float sx = bn_sum(n, [&](size_t i) {
+      const float xh = (xc[i] - mean) * inv;
+      return dc[i] * xh;
+    });
+    const float sd = bn_sum(n, [&](size_t i) { return dc[i]; });
+    grad[c] = sx;
+    grad[p.channels + c] = sd;
+    const float a = sd / fn, b = sx / fn;
+    for (size_t i = 0; i < n; ++i) {
+      const float xh = (xc[i] - mean) * inv;
+      dc[i] = g * ((dc[i] - a) - xh * b);
     }
-  }, 1);
+  });
 }
 
 void upsample2x(const UpsampleParams& p, const float* in, float* out) {

@@ -193,21 +193,23 @@ kill_resume auto $S $R --method inr --motion on --iters 300 --holdout 0.2 --warm
 kill_resume fp16 $S $R --method inr --preset tiny --iters 400 --precision fp16 --device cpu
 cmp -s fp16full/parameters.f32 full_cpu/parameters.f32 && bad "fp16: the same parameters as fp32" || ok
 # SIGINT during a frame-by-frame method: the frames so far, marked partial, exit 130.
-$S $R --method fista --iters 100000 --window 1 --device cpu --out fint >/dev/null 2>err_fint.txt &
-pid=$!
-for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" err_fint.txt 2>/dev/null && break; sleep 0.05; done
-kill -INT $pid
-wait $pid
-rc=$?
+#   sigint OUT ARGS...: runs reconstruct ARGS --out OUT, interrupts it at its first progress line
+#   (100000 iterations), leaves its stderr in err_OUT.txt and its exit status in $rc.
+sigint() {
+  local out=$1
+  shift
+  $S $R "$@" --out "$out" >/dev/null 2>"err_$out.txt" &
+  local pid=$!
+  for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" "err_$out.txt" 2>/dev/null && break; sleep 0.05; done
+  kill -INT $pid
+  wait $pid
+  rc=$?
+}
+sigint fint --method fista --iters 100000 --window 1 --device cpu
 [ $rc = 130 ] && grep -q "interrupted: .*stopped at iteration" err_fint.txt && ok || bad "fista SIGINT: exit $rc: $(tail -1 err_fint.txt)"
 grep -q '"partial": true' fint/.stinr-output && [ -f fint/frame_003.png ] && ok || bad "fista SIGINT: no partial frames"
 # The same for the untrained network, frame by frame: its message names the frame and step.
-$S $R --method udn --iters 100000 --device cpu --out uint >/dev/null 2>err_uint.txt &
-pid=$!
-for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" err_uint.txt 2>/dev/null && break; sleep 0.05; done
-kill -INT $pid
-wait $pid
-rc=$?
+sigint uint --method udn --iters 100000 --device cpu
 [ $rc = 130 ] && grep -q "interrupted: no frame is complete, the batch from frame 0 stopped at iteration [0-9]* of 100000.*udn keeps no checkpoint: rerun it)" err_uint.txt && ok || bad "udn SIGINT: exit $rc: $(tail -1 err_uint.txt)"
 grep -q '"partial": true' uint/.stinr-output && [ -f uint/frame_000.png ] && ok || bad "udn SIGINT: no partial frames"
 # A checkpoint from other inputs is refused.
