@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // batch_norm: one image's per-channel statistics, then y = gamma ((x - mean) inv) + beta, and
-// stats = (mean, inv, gamma inv) for the backward pass (BatchNormParams in
+// stats = (mean, inv, (gamma inv) / n) for the backward pass (BatchNormParams in
 // src/ops/op_params.hpp). Mirrors cpu_ref::batch_norm (src/cpu_ref/udn_layers.cpp). Parity:
 // exact on lavapipe (its division and sqrt are correctly rounded), device-bounded elsewhere.
 // Bindings: 0 x, 1 affine (gamma, beta), 2 y, 3 stats. One workgroup per channel, its sums
@@ -39,7 +39,7 @@ void main() {
     y[y0 + i] = o;
   }
   if (j == 0u) {
-    precise const float g = gamma * inv;
+    precise const float g = (gamma * inv) / fn;
     stats[pc.base3 + c] = mean;
     stats[pc.base3 + pc.channels + c] = inv;
     stats[pc.base3 + 2u * pc.channels + c] = g;

@@ -1,10 +1,10 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // batch_norm_backward: dgamma = sum dy xh and dbeta = sum dy into grad, then dy is overwritten
-// by dx = (gamma inv) ((dy - dbeta / n) - xh (dgamma / n)), xh = (x - mean) inv
+// by dx = ((gamma inv) / n) ((n dy - dbeta) - xh dgamma), xh = (x - mean) inv
 // (BatchNormParams in src/ops/op_params.hpp). Mirrors cpu_ref::batch_norm_backward
-// (src/cpu_ref/udn_layers.cpp). Parity: exact on lavapipe (division), device-bounded elsewhere.
-// Bindings: 0 x, 1 stats (mean, inv, gamma inv), 2 grad, 3 dy (in: dL/dy, out: dL/dx). One
+// (src/cpu_ref/udn_layers.cpp). Parity: exact (products and sums only, under precise).
+// Bindings: 0 x, 1 stats (mean, inv, (gamma inv) / n), 2 grad, 3 dy (in: dL/dy, out: dL/dx). One
 // workgroup per channel over fixed chunks (common/batch_norm.glsl); each invocation reads its
 // chunk's dy before the barriers and overwrites only that chunk after them.
 #include "common/stinr.glsl"
@@ -38,10 +38,9 @@ void main() {
     grad[pc.base2 + pc.channels + c] = td;
   }
   const float fn = float(pc.n);
-  precise const float a = td / fn, b = tx / fn;
   for (uint i = i0; i < i1; ++i) {
     precise const float xh = (x[x0 + i] - mean) * inv;
-    precise const float o = g * ((dy[d0 + i] - a) - xh * b);
+    precise const float o = g * ((fn * dy[d0 + i] - td) - xh * tx);
     dy[d0 + i] = o;
   }
 }

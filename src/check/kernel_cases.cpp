@@ -345,7 +345,6 @@ std::vector<KernelCase> kernel_cases() {
     cases.push_back({"batch_norm_backward", v, Parity::Exact, 0, "",
                      {{p.size(), Role::In, {}}, {3 * size_t(channels), Role::In, {}}, {2 * size_t(channels), Role::Out, {}}, {p.size(), Role::InOut, {}}},
                      [p](Backend& be, const std::vector<View>& b) { be.batch_norm_backward(p, b[0], b[1], b[2], b[3]); }});
-    cases.back().device_bound = kDeviceBound;
   }
   for (auto [planes, h, w] : {std::array<uint32_t, 3>{1, 1, 1}, {2, 1, 5}, {3, 7, 9}, {4, 8, 8}, {16, 32, 24}}) {
     const UpsampleParams p{planes, h, w};

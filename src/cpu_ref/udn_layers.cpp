@@ -93,7 +93,7 @@ void batch_norm(const BatchNormParams& p, const float* x, const float* affine, f
     }
     stats[c] = mean;
     stats[p.channels + c] = inv;
-    stats[2 * size_t(p.channels) + c] = gamma * inv;
+    stats[2 * size_t(p.channels) + c] = (gamma * inv) / fn;
   });
 }
 
@@ -111,10 +111,9 @@ void batch_norm_backward(const BatchNormParams& p, const float* x, const float* 
     const float sd = bn_sum(n, [&](size_t i) { return dc[i]; });
     grad[c] = sx;
     grad[p.channels + c] = sd;
-    const float a = sd / fn, b = sx / fn;
     for (size_t i = 0; i < n; ++i) {
       const float xh = (xc[i] - mean) * inv;
-      dc[i] = g * ((dc[i] - a) - xh * b);
+      dc[i] = g * ((fn * dc[i] - sd) - xh * sx);
     }
   });
 }

@@ -363,11 +363,12 @@ struct Conv2dParams {
 // training mode): x is `channels` planes of n values; affine is gamma (channels) then beta.
 // One channel at a time, every sum in ascending index order:
 //   batch_norm: mean = (sum x) / n; var = (sum (x - mean)^2) / n; inv = 1 / sqrt(var + eps);
-//     y = gamma ((x - mean) inv) + beta; stats = mean (channels), inv (channels), gamma inv
+//     y = gamma ((x - mean) inv) + beta; stats = mean (channels), inv (channels), (gamma inv) / n
 //     (channels), kept for the backward pass.
 //   batch_norm_backward: with xh = (x - mean) inv, dgamma = sum dy xh, dbeta = sum dy into
-//     grad (dgamma then dbeta), then dy is overwritten by dx = (gamma inv) ((dy - dbeta / n) -
-//     xh (dgamma / n)) (the gradient through the statistics included).
+//     grad (dgamma then dbeta), then dy is overwritten by dx = ((gamma inv) / n) ((n dy - dbeta)
+//     - xh dgamma) (the gradient through the statistics included): products and sums only, so it
+//     is exact on every device; the forward pass's division and sqrt are not.
 struct BatchNormParams {
   uint32_t channels, n;
   float eps;

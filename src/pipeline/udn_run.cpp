@@ -12,7 +12,6 @@
 
 namespace stinr::pipeline {
 
-
 double UdnFrameFit::data_residual() {
   std::vector<float> h(r.count);
   be.download(r, h.data());
@@ -44,6 +43,8 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
   const Shape& s = meas.shape;
   if (!spec.truth.data.empty() && !(spec.truth.shape == s))
     bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + s.str());
+  if (!spec.weights.data.empty() && !(spec.weights.shape == s))
+    bad_setting("weights", spec.weights.shape.str(), "must have the measurements' shape " + s.str());
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   UdnConfig cfg = spec.cfg;
@@ -63,8 +64,6 @@ BaselineResult run_udn(Backend& be, const Video& psf, const Video& meas, const U
   DiffuserModel A(be, psf, 1);
   const size_t n = size_t(s.channels) * s.plane();
   auto yb = be.alloc(n), rb = be.alloc(n), db = be.alloc(n);
-  if (!spec.weights.data.empty() && !(spec.weights.shape == s))
-    bad_setting("weights", spec.weights.shape.str(), "must have the measurements' shape " + s.str());
   BufferPtr wb = spec.weights.data.empty() ? nullptr : be.alloc(n);
   BaselineResult res;
   res.rec = Video(s);

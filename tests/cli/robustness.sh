@@ -77,9 +77,11 @@ for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "-
 done
 printf '[reconstruct]\nlr-object = -1\n' >neg.toml
 expect 2 "from the config file neg.toml" $S --config neg.toml $R --method inr --out bad
-for a in "--lr-object 0.1" "--preset small" "--ema 0.5" "--seed 3" "--checkpoint-every 5" "--motion on" "--patience 10"; do
+for a in "--lr-object 0.1" "--ema 0.5" "--checkpoint-every 5" "--motion on" "--patience 10"; do
   expect 2 "applies to --method inr only" $S $R --method fista --out bad $a
 done
+for a in "--preset small" "--seed 3"; do expect 2 "applies to --method inr and udn only" $S $R --method fista --out bad $a; done
+for a in "--lr 0.1" "--udn-warm-start" "--noise-stop on"; do expect 2 "applies to --method udn only" $S $R --method inr --out bad $a; done
 expect 2 "applies to --method admm only" $S $R --method fista --out bad --mu1 1e-6
 expect 2 "applies to --method wiener only" $S $R --method fista --out bad --lambda 1
 expect 2 "applies to fista, fista-avg and admm only" $S $R --method inr --out bad --tv 1e-3
