@@ -132,7 +132,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     UdnSpec spec;
     spec.cfg = udn_config(o.udn);
     spec.cfg.output_scale = 0;  // from the data
-    spec.noise_gain = measure_noise(meas_in).gain / ymax;  // in the scaled measurements' units
+    if (spec.cfg.noise_stop) spec.noise_gain = measure_noise(meas_in).gain / ymax;  // in the scaled measurements' units
     spec.history = o.history;
     spec.truth = o.truth;
     spec.weights = o.weights;  // saturated values left out of the loss

@@ -203,10 +203,6 @@ void Udn::reset(uint64_t seed) {
   input0_.resize(g_->t[size_t(g_->input)].size());
   for (auto& v : input0_) v = 0.1f * rng.uniform();
   noise_ = Rng(rng.next());
-  restart_optimiser();
-}
-
-void Udn::restart_optimiser() {
   const std::vector<float> zero(params_count_, 0.f);
   be_.upload(*m_, zero.data());
   be_.upload(*v_, zero.data());

@@ -73,10 +73,8 @@ class Udn {
   ~Udn();
 
   // Fresh weights (PyTorch's default initialisation: U(+-1/sqrt(fan in)) for convolutions,
-  // gamma 1 and beta 0 for BN) and a fresh input from `seed`; Adam's moments zeroed.
+  // gamma 1 and beta 0 for BN) and a fresh input from `seed`; Adam's moments and step count zeroed.
   void reset(uint64_t seed);
-  // Adam's moments and step count zeroed, the weights kept.
-  void restart_optimiser();
 
   // The image (channels x h x w) from the input perturbed by the next draw of the noise
   // (perturb = false: the fixed input itself, for the final image).

@@ -88,15 +88,13 @@ double median_step(Backend& be, const std::string& method, const Video& psf, int
     wf.solve(*y, *x);
     return median_of(steps, be, [&] { wf.solve(*y, *x); });
   }
-  if (method == "udn-small" || method == "udn-paper") {  // one frame: the network fits each on its own
-    UdnConfig c = udn_preset(method);
-    Udn net(be, c, 1, p.height, p.width);
-    DiffuserModel A1(be, psf, 1);
-    auto r = be.alloc(size_t(p.height) * p.width), dx = be.alloc(size_t(p.height) * p.width);
+  if (method == "udn-small" || method == "udn-paper") {  // one frame (the caller's A and y): each is fitted alone
+    Udn net(be, udn_preset(method), 1, p.height, p.width);
+    auto r = be.alloc(y->size()), dx = be.alloc(y->size());
     // One warm-up step and at most 3 timed ones: a step is a whole network's forward and backward
     // pass (seconds on lavapipe at 256x256).
     const int n = std::min(steps, 3);
-    pipeline::UdnFrameFit fit{be, net, A1, View(*y, 0, size_t(p.height) * p.width), *r, *dx, n + 1};
+    pipeline::UdnFrameFit fit{be, net, A, *y, *r, *dx, n + 1};
     fit.step();
     return median_of(n, be, [&] { fit.step(); });
   }
