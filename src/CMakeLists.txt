@@ -9,7 +9,7 @@ add_library(stinr_core SHARED
   recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_config.cpp inr/motion_field.cpp udn/udn.cpp
   pipeline/history.cpp pipeline/baselines.cpp pipeline/udn_run.cpp pipeline/inr_run.cpp pipeline/result_check.cpp pipeline/reconstruct.cpp
   check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/gradient_check.cpp check/selftest.cpp
-  sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/simulate.cpp sim/optics.cpp)
+  sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/procedural.cpp sim/simulate.cpp sim/optics.cpp)
 target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # shaders/common/sincos_turns.glsl is compiled as C++ too (cpu_ref/encode.cpp cpu_ref/mlp.cpp cpu_ref/sum_partials.cpp cpu_ref/inr_output.cpp cpu_ref/adam.cpp): one source of sin/cos.
 target_include_directories(stinr_core PRIVATE ${PROJECT_SOURCE_DIR}/shaders)

@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "sim/builtin.hpp"
+#include "sim/procedural.hpp"
 
 namespace stinr {
 namespace {
@@ -160,11 +161,19 @@ P hydra_to_first(P p, const std::vector<std::vector<P>>& arms, const std::vector
 }  // namespace
 
 const std::vector<std::string>& scene_names() {
-  static const std::vector<std::string> names = {"hydra", "duck", "hand", "static"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n = {"hydra", "duck", "hand", "static"};
+    for (const std::string& c : scene_classes()) n.push_back(c);
+    return n;
+  }();
   return names;
 }
 
 namespace {
+bool is_procedural(const std::string& name) {
+  const auto& c = scene_classes();
+  return std::find(c.begin(), c.end(), name) != c.end();
+}
 void check_scene(const std::string& name, int frames, int channels, int height, int width) {
   const auto& names = scene_names();
   if (std::find(names.begin(), names.end(), name) == names.end()) {
@@ -181,6 +190,7 @@ void check_scene(const std::string& name, int frames, int channels, int height, 
 
 Video render_scene(const std::string& name, int frames, int channels, int height, int width, uint64_t seed) {
   check_scene(name, frames, channels, height, width);
+  if (is_procedural(name)) return procedural_scene({name, frames, channels, height, width, seed}).frames;
   Video v(Shape{frames, channels, height, width});
   if (name == "static") {
     const Video chart = test_chart(height, width, channels);
@@ -199,6 +209,7 @@ Video render_scene(const std::string& name, int frames, int channels, int height
 
 Video scene_motion(const std::string& name, int frames, int height, int width, uint64_t seed) {
   check_scene(name, frames, 1, height, width);
+  if (is_procedural(name)) return procedural_scene({name, frames, 1, height, width, seed}).motion;
   Video v(Shape{frames, 2, height, width});
   if (name == "static") return v;
   const double sz = std::min(height, width), px = 1.0 / sz;

@@ -7,6 +7,8 @@
 //   duck    a textured duck approaching the camera: it grows from 55% to 100% of its size
 //   hand    a rigid hand shape translating and rotating (by 0.7 rad over the video)
 //   static  the test chart, unchanged over time
+// and the procedural classes of sim/procedural.hpp (translate, rotate, deform, thin, movers,
+// still), each a family of scenes drawn from the seed.
 #include <cstdint>
 #include <string>
 #include <vector>
