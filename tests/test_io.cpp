@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/display.hpp"
+#include "core/json.hpp"
 #include "core/preprocess.hpp"
 #include "helpers.hpp"
 #include "io/dataset.hpp"
@@ -363,4 +364,29 @@ TEST_CASE(".npy videos: F x H x W x C float32 that read back as written") {
   Video m(Shape{3, 2, 4, 5}, 1.5f);  // a motion field: C = 2 is written, read_image takes 1 or 3 only
   write_npy_video(d + "/m.npy", m);
   CHECK(fs::file_size(d + "/m.npy") == 128 + 3 * 4 * 5 * 2 * 4);
+}
+
+TEST_CASE("Json::parse reads back what dump writes, and names the offset of an error") {
+  Json j = Json::object();
+  Json arr = Json::array();
+  arr.push(1.5).push(-2e-7).push("a \"quoted\"\nline\t\\").push(true).push(nullptr).push(Json::object());
+  j.set("name", "case 1").set("n", 42).set("values", arr).set("nan", std::nan(""));
+  for (int indent : {0, 2}) {
+    const Json r = Json::parse(j.dump(indent), "test.json");
+    CHECK(r.dump() == j.dump());
+    CHECK(r["name"].str() == "case 1");
+    CHECK(r["n"].number() == 42);
+    CHECK(r["values"].items().size() == 6);
+    CHECK(r["values"].items()[1].number() == doctest::Approx(-2e-7));
+    CHECK(r["values"].items()[2].str() == "a \"quoted\"\nline\t\\");
+    CHECK(r["values"].items()[3].boolean());
+    CHECK(r["nan"].is_null());               // a non-finite number was written as null
+    CHECK(r["nan"].number(-1) == -1);
+    CHECK(r["missing"].is_null());
+    CHECK(!r.has("missing"));
+  }
+  for (const char* bad : {"", "{", "{\"a\" 1}", "[1,]", "{\"a\": 1} x", "\"open", "[1 2]", "tru"}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH_AS(Json::parse(bad, "bad.json"), doctest::Contains("bad.json"), Error);
+  }
 }

@@ -227,6 +227,12 @@ void check_pack_half(const PackHalfParams& p, const View& in, const View& out) {
   need(out, p.words(), "pack_half out");
 }
 
+void check_tv_grad(const TvGradParams& p, const View& x, const View& g) {
+  if (p.width == 0 || p.height == 0 || p.planes == 0) bad_input("tv_grad: empty planes");
+  need(x, size_t(p.width) * p.height * p.planes, "tv_grad x");
+  need(g, size_t(p.width) * p.height * p.planes, "tv_grad g");
+}
+
 void check_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   need(z, size_t(p.n) * p.channels, "inr_output z");
   need(img, size_t(p.n) * p.channels, "inr_output img");

@@ -105,6 +105,9 @@ class CpuBackend final : public Backend {
     timed("mlp_fused_backward_weights",
           [&] { cpu_ref::mlp_fused_backward_weights(p, ptr(deltas), ptr(acts), ptr(in), ptr(grad)); });
   }
+  void do_tv_grad(const TvGradParams& p, const View& x, const View& g) override {
+    timed("tv_grad", [&] { cpu_ref::tv_grad(p, ptr(x), ptr(g)); });
+  }
   void do_inr_output(const InrOutputParams& p, const View& z, const View& img) override {
     timed("inr_output", [&] { cpu_ref::inr_output(p, ptr(z), ptr(img)); });
   }

@@ -405,6 +405,38 @@ std::vector<GradientResult> check_hash(Backend& be, const HashEncodeParams& p, u
   return {rx, rt};
 }
 
+// The smoothed TV prior: L(x) = weight TV(x) computed here in double (the formula of
+// TvGradParams), its gradient from tv_grad into zeros; planes of 5 x 4 and a single row.
+GradientResult check_tv_grad(Backend& be, const TvGradParams& p, uint64_t seed) {
+  const size_t W = p.width, H = p.height, n = W * H * p.planes;
+  Rng rng(seed);
+  std::vector<float> x(n), g(n, 0.f);
+  for (auto& v : x) v = std::ldexp(std::round(std::ldexp(rng.uniform(0.f, 1.f), 16)), -16);  // exact steps
+  auto xb = be.alloc(n), gb = be.alloc(n);
+  be.upload(*xb, x.data());
+  be.upload(*gb, g.data());
+  be.tv_grad(p, *xb, *gb);
+  be.download(*gb, g.data());
+  GradientResult r = compare(x, g, every(n, 1), std::ldexp(1.0, -9), [&](const std::vector<float>& v) {
+    double tv = 0;
+    for (size_t o = 0; o < n; o += W * H)
+      for (size_t i = 0; i < H; ++i)
+        for (size_t j = 0; j < W; ++j) {
+          const double c = v[o + i * W + j], dx = j + 1 < W ? v[o + i * W + j + 1] - c : 0, dy = i + 1 < H ? v[o + (i + 1) * W + j] - c : 0;
+          tv += std::sqrt(dx * dx + dy * dy + double(p.eps2));
+        }
+    return double(p.weight) * tv;
+  });
+  r.op = "tv_grad";
+  r.variant = std::to_string(p.planes) + " planes of " + std::to_string(H) + "x" + std::to_string(W) + ", eps2 " + std::to_string(p.eps2);
+  r.backend = be.kind_name();
+  // h = 2^-9 against curvature 1 / sqrt(eps2) = 10: truncation (10 h)^4 / 30 ~ 5e-8; the float
+  // gradient's own rounding about 1e-6.
+  r.tolerance = 1e-4;
+  r.pass = std::isfinite(r.error) && r.error <= r.tolerance;
+  return r;
+}
+
 }  // namespace
 
 std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
@@ -440,6 +472,8 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
                                 (void)x;
                                 be.upsample2x_backward(u, g, dx);
                               }, seed + 13));
+  out.push_back(check_tv_grad(be, {5, 4, 2, 0.7f, 1e-2f}, seed + 15));
+  out.push_back(check_tv_grad(be, {9, 1, 1, 1.3f, 1e-2f}, seed + 16));
   out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
   out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;

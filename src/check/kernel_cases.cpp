@@ -431,6 +431,17 @@ std::vector<KernelCase> kernel_cases() {
                      [p](Backend& be, const std::vector<View>& b) { be.inr_output_backward(p, b[0], b[1], b[2]); }});
     cases.back().device_bound = kDeviceBound;
   }
+  // The TV prior's gradient: one pixel (both differences 0), one row, one column, odd planes,
+  // two frames of 72 x 96; eps2 small (near the kinks) and large. Accumulated into g.
+  for (auto [w, h, planes] : {std::array<uint32_t, 3>{1, 1, 1}, {17, 1, 2}, {1, 13, 1}, {37, 23, 3}, {96, 72, 2}})
+    for (float eps2 : {1e-8f, 1e-2f}) {
+      const TvGradParams p{w, h, planes, 0.37f, eps2};
+      const size_t e = size_t(w) * h * planes;
+      cases.push_back({"tv_grad", std::to_string(planes) + " planes of " + std::to_string(h) + "x" + std::to_string(w) + ", eps2 " + num(eps2),
+                       Parity::Exact, 0, "", {{e, Role::In, {}}, {e, Role::InOut, {}}},
+                       [p](Backend& be, const std::vector<View>& b) { be.tv_grad(p, b[0], b[1]); }});
+      cases.back().device_bound = kDeviceBound;
+    }
   // Adam at step 1 and step 1000 (bias corrections 10 / 1000 and 1.58 / 1.58), v >= 0.
   for (auto [n, c1, c2] : {std::array<float, 3>{1, 10.f, 1000.f}, {100003, 1.58f, 1.58f}}) {
     const AdamParams p{uint32_t(n), 1e-3f, 0.9f, 0.999f, 1e-8f, c1, c2};

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+
+#include "core/error.hpp"
 
 namespace stinr {
 
@@ -88,6 +91,118 @@ void Json::write(std::string& out, int indent, int depth) const {
       out += '}';
       break;
   }
+}
+
+const Json& Json::operator[](const std::string& key) const {
+  static const Json null;
+  for (const auto& f : fields_)
+    if (f.first == key) return f.second;
+  return null;
+}
+
+bool Json::has(const std::string& key) const {
+  for (const auto& f : fields_)
+    if (f.first == key) return true;
+  return false;
+}
+
+namespace {
+struct Parser {
+  const std::string& t;
+  const std::string& what;
+  size_t i = 0;
+  [[noreturn]] void fail(const std::string& why) const { bad_input(what + ": " + why + " at offset " + std::to_string(i)); }
+  void space() {
+    while (i < t.size() && (t[i] == ' ' || t[i] == '\n' || t[i] == '\t' || t[i] == '\r')) ++i;
+  }
+  bool eat(char c) {
+    space();
+    if (i < t.size() && t[i] == c) return ++i, true;
+    return false;
+  }
+  void expect(char c) {
+    if (!eat(c)) fail(std::string("expected '") + c + "'");
+  }
+  std::string string() {
+    expect('"');
+    std::string s;
+    while (true) {
+      if (i >= t.size()) fail("unterminated string");
+      const char c = t[i++];
+      if (c == '"') return s;
+      if (c != '\\') {
+        s += c;
+        continue;
+      }
+      if (i >= t.size()) fail("unterminated escape");
+      const char e = t[i++];
+      switch (e) {
+        case 'n': s += '\n'; break;
+        case 't': s += '\t'; break;
+        case 'r': s += '\r'; break;
+        case 'b': s += '\b'; break;
+        case 'f': s += '\f'; break;
+        case 'u': {
+          if (i + 4 > t.size()) fail("short \\u escape");
+          const long v = std::strtol(t.substr(i, 4).c_str(), nullptr, 16);
+          i += 4;
+          if (v >= 0x80) fail("\\u escape above 0x7f");
+          s += char(v);
+          break;
+        }
+        default: s += e;
+      }
+    }
+  }
+  Json value(int depth) {
+    if (depth > 64) fail("nested too deeply");
+    space();
+    if (i >= t.size()) fail("unexpected end");
+    const char c = t[i];
+    if (c == '{') {
+      ++i;
+      Json o = Json::object();
+      if (eat('}')) return o;
+      do {
+        space();
+        const std::string k = string();
+        expect(':');
+        o.set(k, value(depth + 1));
+      } while (eat(','));
+      expect('}');
+      return o;
+    }
+    if (c == '[') {
+      ++i;
+      Json a = Json::array();
+      if (eat(']')) return a;
+      do a.push(value(depth + 1));
+      while (eat(','));
+      expect(']');
+      return a;
+    }
+    if (c == '"') return Json(string());
+    for (const char* word : {"true", "false", "null"})
+      if (t.compare(i, std::char_traits<char>::length(word), word) == 0) {
+        i += std::char_traits<char>::length(word);
+        return word[0] == 't' ? Json(true) : word[0] == 'f' ? Json(false) : Json();
+      }
+    const char* start = t.c_str() + i;
+    char* end = nullptr;
+    const double d = std::strtod(start, &end);
+    if (end == start) fail("unexpected character");
+    i += size_t(end - start);
+    return Json(d);
+  }
+};
+}  // namespace
+
+Json Json::parse(const std::string& text, const std::string& what) {
+  Parser p{text, what};
+  Json v = p.value(0);
+  p.space();
+  if (p.i != text.size()) p.fail("trailing characters");
+  return v;
 }
 
 std::string Json::dump(int indent) const {

@@ -31,6 +31,21 @@ class Json {
   Json& set(const std::string& key, Json v);          // objects; replaces an existing key
   std::string dump(int indent = 2) const;
 
+  // Reading back what dump() wrote (and any standard JSON): BadInput naming `what` and the
+  // offset of the first error. Strings keep \uXXXX escapes below 0x80 only (stinr writes no others).
+  static Json parse(const std::string& text, const std::string& what = "JSON");
+  Type type() const { return type_; }
+  bool is_null() const { return type_ == Type::Null; }
+  // The value, or `fallback` when this is not a number (null: a non-finite number written out).
+  double number(double fallback = 0) const { return type_ == Type::Number ? d_ : fallback; }
+  const std::string& str() const { return s_; }
+  bool boolean() const { return type_ == Type::Bool && b_; }
+  const std::vector<Json>& items() const { return items_; }
+  const std::vector<std::pair<std::string, Json>>& fields() const { return fields_; }
+  // An object's field, or a null value when absent (or this is not an object).
+  const Json& operator[](const std::string& key) const;
+  bool has(const std::string& key) const;
+
  private:
   void write(std::string& out, int indent, int depth) const;
   Type type_ = Type::Null;

@@ -546,6 +546,9 @@ void VulkanBackend::do_upsample2x_backward(const UpsampleParams& p, const View& 
 void VulkanBackend::do_pack_half(const PackHalfParams& p, const View& in, const View& out) {
   dispatch("pack_half", {in, out}, &p, sizeof p, p.words());
 }
+void VulkanBackend::do_tv_grad(const TvGradParams& p, const View& x, const View& g) {
+  dispatch("tv_grad", {x, g}, &p, sizeof p, uint64_t(p.width) * p.height * p.planes);
+}
 void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
 }

@@ -9,11 +9,23 @@
 namespace stinr {
 
 float output_scale_from(const Video& estimate) {
-  std::vector<float> v(estimate.data);
-  if (v.empty()) return 1.f;
-  std::sort(v.begin(), v.end());
-  const float p = v[std::min(v.size() - 1, size_t(0.999 * double(v.size())))];
-  return p > 0 && std::isfinite(p) ? 1.5f * p : 1.f;
+  const Shape& s = estimate.shape;
+  const size_t n = size_t(s.channels) * s.plane();
+  float top = 0;
+  for (int f = 0; f < s.frames && n > 0; ++f) {
+    std::vector<float> v(estimate.plane(f, 0), estimate.plane(f, 0) + n);
+    const size_t k = std::min(n - 1, size_t(0.999 * double(n)));
+    std::nth_element(v.begin(), v.begin() + long(k), v.end());
+    if (std::isfinite(v[k])) top = std::max(top, v[k]);
+  }
+  return top > 0 ? 1.5f * top : 1.f;
+}
+
+double at_ceiling(const Video& v, float ceiling) {
+  if (v.data.empty() || !(ceiling > 0)) return 0;
+  size_t k = 0;
+  for (float x : v.data) k += x >= 0.99f * ceiling;
+  return double(k) / double(v.data.size());
 }
 
 size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
@@ -415,6 +427,7 @@ void Inr::step() {
 
 void Inr::gradient(const std::vector<int>& batch) {
   const uint32_t C = uint32_t(shape_.channels), plane = C * N_;
+  step_points_ = uint32_t(batch.size()) * N_;
   const float grad_scale = 2.f / (float(batch.size()) * float(C) * float(N_));
   // B_ frames at a time (a step's, when batched), one at a time for what is left, in order.
   for (size_t b0 = 0; b0 < batch.size();) {
@@ -433,6 +446,10 @@ void Inr::gradient(const std::vector<int>& batch) {
     }
     A.adjoint(resid, gimg);
     be_.axpby({nb * plane, grad_scale, 0.f}, gimg, gimg);
+    if (cfg_.tv > 0) {  // + (2 / M) mu dTV/dx, every rendered frame's planes
+      const float eps = kTvEps * cfg_.output_scale;
+      be_.tv_grad({uint32_t(shape_.width), uint32_t(shape_.height), nb * C, grad_scale * cfg_.tv, eps * eps}, img, gimg);
+    }
     const View z = out(object_, object_.layers.size() - 1, n), dz = top_delta(object_, n);
     for (uint32_t b = 0; b < nb; ++b)
       be_.inr_output_backward({N_, C, cfg_.output_scale, cfg_.output_kind}, z.sub(size_t(b) * N_ * C, size_t(N_) * C),
@@ -516,6 +533,7 @@ void Inr::backward_batch(uint32_t nb, bool accumulate) {
   } else {
     be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, top_delta(motion_, n));
   }
+  add_motion_prior(n);
   if (!cfg_.motion_grid.on()) {
     backward(motion_, nb, *motion_in_, nullptr, accumulate);
     return;
@@ -524,6 +542,16 @@ void Inr::backward_batch(uint32_t nb, bool accumulate) {
   backward(motion_, nb, *motion_in_, &dmotion, accumulate);
   be_.hash_encode_backward(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), dmotion,
                            View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
+}
+
+void Inr::add_motion_prior(uint32_t n) {
+  if (!(cfg_.motion_l2 > 0)) return;
+  // d = x' - x: the gradient of lambda mean |d|^2 over the step's points, 2 lambda d / n, added
+  // as two fixed-order updates (x' then -x).
+  const float c = 2.f * cfg_.motion_l2 / float(step_points_);
+  const View top = top_delta(motion_, n);
+  be_.axpby({2 * n, c, 1.f}, out(motion_, motion_.layers.size() - 1, n), top);
+  be_.axpby({2 * n, -c, 1.f}, View(*grid_, 0, size_t(n) * 2), top);
 }
 
 View Inr::object_acc() const {

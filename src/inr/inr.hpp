@@ -68,6 +68,12 @@ struct InrConfig {
   float output_scale = 1;                     // the output activation's scale
   uint32_t output_kind = 0;                   // InrOutputParams::kind: 0 sigmoid-shaped, 1 ReLU, 2 squareplus
   uint64_t seed = 1;
+  // Priors (0: off). tv: mu of FISTA-TV's 1/2 ||A x - y||^2 + mu TV(x) on every rendered frame,
+  // in the same units, so the loss's gradient is (2 / M) (A^T r + mu dTV/dx); its TV is smoothed
+  // with eps = kTvEps x output_scale (tv_grad). motion_l2: lambda of lambda x mean |(dx, dy)|^2
+  // over a step's points, in the INR's coordinates (both in (-1, 1)), added to the loss.
+  float tv = 0;
+  float motion_l2 = 0;
   GridConfig object_grid;                     // on: the Object MLP's input is this grid's features at x'
   GridConfig motion_grid;                     // on: the Motion MLP's input is this grid's features at (x, y, t)
   float lr_grid = 1e-2f;                      // Adam's learning rate for the grids' tables
@@ -84,6 +90,10 @@ struct InrConfig {
                                               // Needs even hidden widths
 };
 
+// The TV prior's smoothing, relative to the output's scale: near-TV (edges kept) and smooth
+// enough for Adam.
+constexpr float kTvEps = 0.01f;
+
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
 // (2 x 32, 4 x 64), "tiny" (2 x 16, 2 x 32, for tests) and "fast" (a hash grid of finest level
 // 16 cells, whose finest level the plan sets, into an Object MLP of 2 x 64; Motion 2 x 32; up to
@@ -98,10 +108,18 @@ uint32_t object_input_width(const InrConfig& cfg);
 HashEncodeParams grid_params(const GridConfig& g, uint32_t n, uint32_t dims, float alpha = 1e30f);
 size_t grid_floats(const InrConfig& cfg);
 
-// The output activation's scale from a quick reconstruction of the same data (the driver
-// uses 50 FISTA-TV iterations on the averaged measurements): 1.5 x its 99.9th percentile, so
-// the object fits the sigmoid-shaped activation's range whatever the data's scale.
+// The output activation's scale (the sigmoid-shaped map's ceiling) from a quick reconstruction
+// of the same data, frame by frame (the driver uses the warm start's FISTA-TV frames, or 50
+// FISTA-TV iterations per frame): 1.5 x the largest of its frames' 99.9th percentiles, so the
+// brightest thing in any frame fits the activation's range whatever the data's scale, and a
+// moving object is not dimmed as it is in the mean of the frames.
 float output_scale_from(const Video& estimate);
+// The fraction of values at the ceiling (at least 0.99 x `ceiling`): above kCeilingFraction the
+// driver widens the ceiling by kWidening and fits again, at most kMaxWidenings times, and says so.
+double at_ceiling(const Video& v, float ceiling);
+constexpr double kCeilingFraction = 1e-3;
+constexpr float kWidening = 1.5f;
+constexpr int kMaxWidenings = 3;
 
 // Everything a step depends on besides the inputs and the config: enough to roll back, or to
 // resume bit-identically from a checkpoint. Parameters and Adam moments are the flat buffers
@@ -207,6 +225,9 @@ class Inr {
   void weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate, bool half_in);
   // The Motion MLP's input for per_frame points of each frame, at coords (nb x per_frame x 2).
   void build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in);
+  // dL/d(x') += 2 motion_l2 / step_points_ (x' - x): the motion prior's gradient at n points.
+  void add_motion_prior(uint32_t n);
+  uint32_t step_points_ = 1;  // points of the step being differentiated (the prior's mean)
   DiffuserModel& model(size_t frames);  // the forward model for 1 or B_ frames
   float frame_time(int f) const;
   float alpha() const;  // the coarse-to-fine level of step k_

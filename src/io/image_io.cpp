@@ -158,6 +158,20 @@ void write_text(const std::string& path, const std::string& text) {
   }
 }
 
+std::string read_text(const std::string& path, size_t max_bytes) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) bad_input(path + ": not a readable file");
+  const auto size = fs::file_size(path, ec);
+  if (ec || size > max_bytes) bad_input(path + ": cannot be read, or larger than " + std::to_string(max_bytes) + " bytes");
+  std::string text(size_t(size), '\0');
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) bad_input(path + ": cannot open it");
+  const size_t n = std::fread(text.data(), 1, text.size(), f);
+  std::fclose(f);
+  if (n != text.size()) bad_input(path + ": short read");
+  return text;
+}
+
 void io::check_size_claim(const std::string& path, double claim, double file_bytes, bool compressed,
                           const std::string& what) {
   const double limit = compressed ? 1100.0 * file_bytes + 65536.0 : file_bytes;

@@ -31,6 +31,9 @@ void write_frames(const std::string& dir, const Video& v, int bits, float scale)
 // existing path must be a regular file (check_replaceable_file, io/safe_output.hpp).
 void write_text(const std::string& path, const std::string& text);
 
+// The whole file as text; BadInput naming the path when it cannot be read or is over max_bytes.
+std::string read_text(const std::string& path, size_t max_bytes = size_t(64) << 20);
+
 // Integer pictures onto [0, 1] (value / full_scale); float data unchanged.
 Video to_unit(Video v);
 

@@ -114,6 +114,38 @@ std::string plan_output_file(const std::string& flag, const std::string& path, c
   return path;
 }
 
+std::string open_work_folder(const std::string& flag, const std::string& path, const std::string& made_by,
+                             const std::vector<std::string>& inputs) {
+  if (path.empty()) bad_input(flag + ": empty path");
+  const std::string p = normalised(path);
+  const fs::path out = resolved(p);
+  std::error_code ec;
+  if (out == out.root_path()) bad_input(flag + " " + path + ": the root folder cannot be an output");
+  if (is_ancestor_or_same(out, resolved(fs::current_path(ec).string())))
+    bad_input(flag + " " + path + ": is the current folder or a folder above it; choose a new folder");
+  refuse_inputs(out, inputs, flag, path);
+  const std::string marker = "{\"made_by\": \"" + made_by + "\"}\n";
+  const fs::file_status st = fs::symlink_status(p, ec);
+  if (fs::exists(st)) {
+    if (st.type() != fs::file_type::directory)
+      bad_input(flag + " " + path + ": exists and is " + kind_of(st) + ", not a folder; nothing was changed");
+    if (!fs::is_empty(p, ec)) {
+      std::string text;
+      if (fs::is_regular_file(out / kMarker, ec)) text = read_text((out / kMarker).string(), 4096);
+      if (text != marker)
+        bad_input(flag + " " + path + ": is not empty and was not made by " + made_by +
+                  "; choose a new folder (nothing was changed)");
+      return p;
+    }
+  } else {
+    check_parent_writable(p, flag);
+    fs::create_directory(p, ec);
+    if (ec) bad_input(flag + " " + path + ": cannot create it (" + ec.message() + ")");
+  }
+  write_text(p + "/" + kMarker, marker);
+  return p;
+}
+
 bool is_inside(const std::string& path, const std::string& folder) {
   const fs::path f = resolved(folder), p = resolved(path);
   return f != p && is_ancestor_or_same(f, p);

@@ -38,6 +38,14 @@ std::string plan_output_file(const std::string& flag, const std::string& path, c
 void publish_folder(const OutputFolder& out, const std::string& marker,
                     const std::function<void(const std::string& tmp)>& write);
 
+// A folder a long command fills bit by bit and may come back to (a benchmark's cases): created
+// with kMarker holding `marker` when absent or empty; reused when its kMarker says it was made by
+// `made_by`; refused otherwise, and refused where plan_output_folder refuses (the current folder
+// or above, an input, not a folder). Its files are written one by one, each by rename. Returns
+// the normalised path.
+std::string open_work_folder(const std::string& flag, const std::string& path, const std::string& made_by,
+                             const std::vector<std::string>& inputs);
+
 // Whether `path` lies inside the folder `folder` (both resolved as plan_output_folder does).
 bool is_inside(const std::string& path, const std::string& folder);
 

@@ -319,6 +319,18 @@ struct InrOutputParams {
   float scale;
   uint32_t kind;
 };
+// tv_grad: the gradient of a smoothed isotropic total variation, accumulated:
+//   g[e] += weight * dTV/dx[e],  TV = sum over planes and pixels of sqrt(dx^2 + dy^2 + eps2),
+// with forward differences dx = x[i][j+1] - x[i][j], dy = x[i+1][j] - x[i][j] (0 on the last
+// column and row: Neumann borders), planes of width x height, row-major, one after another. At
+// pixel (i, j), with q = dx^2 + dy^2 + eps2 and n = sqrt(q) of each pixel's own differences:
+//   dTV/dx[i][j] = -(dx + dy) / n (i, j) + dx / n (i, j - 1) [j > 0] + dy / n (i - 1, j) [i > 0],
+// summed in that order. The INR's object prior (src/inr): FISTA-TV's regulariser on the rendered
+// frames. Exact on lavapipe and the CPU (division and sqrt are correctly rounded there).
+struct TvGradParams {
+  uint32_t width, height, planes;
+  float weight, eps2;
+};
 // adam: for i < n, with g the gradient:
 //   m = b1 m + (1 - b1) g;  v = b2 v + (1 - b2) g g;  p = p - lr (m c1) / (sqrt(v c2) + eps),
 // c1 = 1 / (1 - b1^t), c2 = 1 / (1 - b2^t) (bias corrections, computed on the host).
@@ -394,6 +406,7 @@ struct UpsampleParams {
   size_t out_size() const { return 4 * in_size(); }
 };
 
+static_assert(sizeof(TvGradParams) == 20, "pushed as is");
 static_assert(sizeof(Conv2dParams) == 28 && sizeof(LeakyReluParams) == 8 && sizeof(UpsampleParams) == 12, "pushed as is");
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");

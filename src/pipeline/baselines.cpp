@@ -45,11 +45,10 @@ bool is_baseline(const std::string& m) { return m == "fista" || m == "fista-avg"
 
 float output_scale_estimate(Backend& be, const Video& psf, const Video& meas) {
   BaselineSpec s;
-  s.method = "fista-avg";
+  s.method = "fista";  // frame by frame: the mean of the frames would dim a moving object
   s.iters = 50;
   s.tv = 1e-3f;
-  const BaselineResult r = run_baseline(be, psf, meas, s);
-  return output_scale_from(r.rec.frames(0, 1));  // every frame of it is the same image
+  return output_scale_from(run_baseline(be, psf, meas, s).rec);
 }
 
 BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o) {

@@ -27,6 +27,7 @@ struct InrCheckpoint {
   std::vector<float> motion;  // motion fields of the finished windows (frames x 2 x H x W)
   std::vector<LossPoint> history;  // the loss history so far
   double seconds = 0;              // of work so far (the history's clock continues from it)
+  float output_scale = 0;          // the window's output ceiling as fitted (it may have been widened)
 };
 
 }  // namespace stinr::pipeline

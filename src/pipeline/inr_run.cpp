@@ -59,6 +59,10 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   check_setting("patience", o.patience, {0, 1e9});
   check_setting("holdout", o.holdout, {0, 0.5});
   check_setting("warm_start", o.warm_start, {0, 1e7});
+  check_setting("tv", o.tv, {0, 1e6});
+  check_setting("tv_factor", o.tv_factor, {0, 1e6});
+  check_setting("motion_prior", o.motion_prior, {0, 1e6});
+  if (o.tv && o.tv_factor) bad_setting("tv_factor", num(*o.tv_factor), "give tv or tv_factor, not both");
   if (o.enc_max_freq) {
     const int f = *o.enc_max_freq;
     if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
@@ -68,6 +72,7 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   if (o.object_grid) cfg.object_grid = *o.object_grid > 0 ? grid_to(*o.object_grid) : GridConfig{};
   if (o.motion_grid) cfg.motion_grid = *o.motion_grid > 0 ? grid_to(*o.motion_grid) : GridConfig{};
   if (o.lr_grid) cfg.lr_grid = *o.lr_grid;
+  if (o.tv) cfg.tv = *o.tv;
   if (o.iters) cfg.iterations = *o.iters;
   if (o.frames_per_step) cfg.frames_per_step = *o.frames_per_step;
   cfg.seed = o.seed.value_or(1);
@@ -120,6 +125,11 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
   run.holdout = o.holdout.value_or(plan ? plan->holdout : fast ? kHoldout : 0);
   run.warm_start_steps = o.warm_start.value_or(plan ? plan->warm_start_steps : 0);
   run.weights = weights;
+  if (o.tv_factor) {
+    if (!plan) bad_setting("tv_factor", num(*o.tv_factor), "scales the plan's weight: needs the preset auto (or give tv)");
+    run.config.tv = *o.tv_factor * plan->tv_frame;
+  }
+  run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   if (run.warm_start_steps > 0)
     run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights);
   return run;
@@ -144,6 +154,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
               " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
+  // The motion prior in the INR's coordinates: pixels are (W / 2, H / 2) of them.
+  if (spec.motion_prior > 0 && spec.noise_floor > 0) {
+    const double px = 0.25 * (s.width + s.height);
+    cfg.motion_l2 = float(spec.motion_prior * spec.noise_floor / s.channels * px * px);
+  }
   if (cfg.half_storage && be.kind() == BackendKind::Cpu)
     obs.note("fp16 on the CPU backend: weights and hidden activations are stored as halves, with the bits a GPU gets; it "
              "saves their memory, but its conversions make it run slower than fp32 here (docs/inr.md)");
@@ -222,8 +237,13 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
   for (int f0 = start; f0 < F; f0 += window, ++res.windows) {
     const int n = std::min(window, F - f0);
     const Video y = meas.frames(f0, n);
-    // The sigmoid-shaped output saturates: give it headroom above the estimate.
-    cfg.output_scale = output_scale_estimate(be, psf, y) * (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
+    // The output's ceiling (the sigmoid-shaped map saturates there): from per-frame FISTA-TV (the
+    // warm start's frames when there are some), so a moving bright object is not underestimated
+    // as the mean of the frames would; widened below whenever a fit reaches it.
+    const Video ws = spec.warm_start_steps > 0 && !spec.warm_start.data.empty() ? spec.warm_start.frames(f0, n) : Video();
+    cfg.output_scale = (ws.data.empty() ? output_scale_estimate(be, psf, y) : output_scale_from(ws)) *
+                       (cfg.output_kind == 0 ? 1.f : 1.f / 1.5f);
+    if (resume && f0 == start && resume->output_scale > 0) cfg.output_scale = resume->output_scale;
     Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
     // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
     // the training loss; the parameters where their loss was lowest are the result.
@@ -234,6 +254,40 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
       Rng rng(cfg.seed * 1000003ull + uint64_t(f0) + 17);
       for (size_t i = 0; i < held.data.size(); ++i)
         if (rng.uniform() < spec.holdout && w.data[i] != 0.f) held.data[i] = 1.f, w.data[i] = 0.f;
+    }
+    for (int attempt = 0;; ++attempt) {
+    const bool resuming = resume && f0 == start && attempt == 0;
+    // The warm start first: fitted to the FISTA-TV frames in the image domain (a delta PSF), its
+    // ceiling widened until its fit stays below it.
+    std::vector<float> warm;
+    if (spec.warm_start_steps > 0 && !ws.data.empty() && !resuming) {
+      Video delta(Shape{1, s.channels, s.height, s.width});
+      for (int c = 0; c < s.channels; ++c) delta.at(0, c, s.height / 2, s.width / 2) = 1.f;
+      for (int widen = 0;; ++widen) {
+        InrConfig pc = cfg;
+        pc.iterations = spec.warm_start_steps;
+        pc.tv = 0;  // its target, FISTA-TV's frames, carries the prior already
+        Inr pre(be, delta, ws, pc);
+        {  // the same drive loop and guard, towards the warm start's frames
+          const std::string label = "inr warm start " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
+          const Progress pp(obs, label, pc.iterations);
+          InrDriven pd{pre, pc};
+          DriveHooks wh;
+          wh.loss_every = std::max(1, pc.iterations / 5);
+          wh.on_step = [&](int it, double loss) { pp.step(it, loss); };
+          wh.on_rollback = [&](const std::string& what) { obs.note(what); };
+          wh.loss_name = "loss", wh.halved = "learning rates";
+          drive(pd, label, std::numeric_limits<double>::infinity(), guard, wh);
+        }
+        const double at = cfg.output_kind == 0 ? at_ceiling(pre.render(), cfg.output_scale) : 0;
+        if (at <= kCeilingFraction || widen >= kMaxWidenings) {
+          warm = pre.parameter_values();
+          break;
+        }
+        obs.note("inr: " + num(100 * at, 3) + "% of the warm start's values reached the output ceiling " + num(cfg.output_scale, 4) +
+                 ": widening it to " + num(cfg.output_scale * kWidening, 4));
+        cfg.output_scale *= kWidening;
+      }
     }
     Inr inr(be, psf, y, cfg, w);
     // The data term 1/2 ||A x - y||^2 of rendered frames of this window over the values in the
@@ -251,29 +305,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
       return sum;
     };
     if (!held.data.empty()) inr.set_holdout(held);
-    if (spec.warm_start_steps > 0 && !spec.warm_start.data.empty() && !(resume && f0 == start)) {
-      Video delta(Shape{1, s.channels, s.height, s.width});
-      for (int c = 0; c < s.channels; ++c) delta.at(0, c, s.height / 2, s.width / 2) = 1.f;
-      InrConfig pc = cfg;
-      pc.iterations = spec.warm_start_steps;
-      Inr pre(be, delta, spec.warm_start.frames(f0, n), pc);
-      {  // the same drive loop and guard, towards the warm start's frames
-        const std::string label = "inr warm start " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
-        const Progress pp(obs, label, pc.iterations);
-        InrDriven pd{pre, pc};
-        DriveHooks wh;
-        wh.loss_every = std::max(1, pc.iterations / 5);
-        wh.on_step = [&](int it, double loss) { pp.step(it, loss); };
-        wh.on_rollback = [&](const std::string& what) { obs.note(what); };
-        wh.loss_name = "loss", wh.halved = "learning rates";
-        drive(pd, label, std::numeric_limits<double>::infinity(), guard, wh);
-      }
-      inr.set_parameter_values(pre.parameter_values());
-    }
+    if (!warm.empty()) inr.set_parameter_values(warm);
     res.parameters = inr.parameters();
     // The divergence guard's best loss; on resume, the state and the guard's best from the checkpoint.
     double best0 = std::numeric_limits<double>::infinity();
-    if (resume && f0 == start) {
+    if (resuming) {
       inr.restore(resume->state);
       best0 = resume->best_loss;
       last_checkpoint_it = inr.iteration();
@@ -281,12 +317,12 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
     // The plateau test: the step at which the checked loss last fell by spec.plateau_tol.
     double plateau_best = std::numeric_limits<double>::infinity();
     int plateau_step = 0;
-    if (resume && f0 == start) plateau_best = resume->plateau_best, plateau_step = resume->plateau_step;
+    if (resuming) plateau_best = resume->plateau_best, plateau_step = resume->plateau_step;
     // The validation state: the lowest held-out loss so far, its step and parameters.
     double held_best = std::numeric_limits<double>::infinity();
     int held_step = 0;
     std::vector<float> held_params;
-    if (resume && f0 == start) held_best = resume->holdout_best, held_step = resume->holdout_step, held_params = resume->holdout_params;
+    if (resuming) held_best = resume->holdout_best, held_step = resume->holdout_step, held_params = resume->holdout_params;
     // Every 60th of the schedule, on the guard's check steps (multiples of its interval), so a
     // resumed run validates where an uninterrupted one does.
     const int held_every = std::max(guard.check_every, (cfg.iterations / 60) / guard.check_every * guard.check_every);
@@ -314,7 +350,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
       c.window_f0 = f0, c.steps_done = res.steps, c.rollbacks = d.rollbacks(), c.best_loss = d.best();
       c.plateau_best = plateau_best, c.plateau_step = plateau_step;
       c.holdout_best = held_best, c.holdout_step = held_step, c.holdout_params = held_params;
-      c.residual = res.residual, c.state = st, c.history = res.history;
+      c.residual = res.residual, c.state = st, c.history = res.history, c.output_scale = cfg.output_scale;
       c.seconds = seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
       c.motion.assign(res.motion.data.begin(), res.motion.data.begin() + long(size_t(f0) * 2 * s.plane()));
@@ -394,6 +430,20 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
     res.final_loss = last_loss;
     res.steps += inr.iteration();
     const Video r = inr.render();
+    // A fit that reaches the ceiling is clipped there (a flat, textureless object): widen and fit
+    // the window again (rare once the ceiling comes from per-frame FISTA-TV).
+    if (const double at = cfg.output_kind == 0 ? at_ceiling(r, cfg.output_scale) : 0; at > kCeilingFraction) {
+      if (attempt < kMaxWidenings) {
+        obs.note("inr: " + num(100 * at, 3) + "% of the values of frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1) +
+                 " are at the output ceiling " + num(cfg.output_scale, 4) + ": widening it to " +
+                 num(cfg.output_scale * kWidening, 4) + " and fitting the window again");
+        cfg.output_scale *= kWidening;
+        continue;
+      }
+      obs.note("inr: " + num(100 * at, 3) + "% of the values of frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1) +
+               " are still at the output ceiling after " + std::to_string(kMaxWidenings) + " widenings");
+    }
+    res.ceiling_fraction = std::max(res.ceiling_fraction, cfg.output_kind == 0 ? at_ceiling(r, cfg.output_scale) : 0.0);
     std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
     res.residual += window_residual(r);
     // The Motion MLP's field at every pixel centre, in pixels (canonical: inr/motion_field.hpp).
@@ -410,6 +460,8 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
     }
     res.parameter_values = inr.parameter_values();
     res.config = cfg;
+    break;
+    }  // attempts
   }
   res.seconds = seconds_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.seconds_per_step = res.steps > 0 ? res.seconds / res.steps : 0;

@@ -48,6 +48,9 @@ struct InrRun {
   // there. Frames of the measurements' shape, in the INR's units (a baseline's estimate).
   Video warm_start;
   int warm_start_steps = 0;
+  // The motion prior's weight, relative to the noise (InrOptions::motion_prior): run_inr sets
+  // InrConfig::motion_l2 from it and noise_floor (0 when either is 0).
+  float motion_prior = 0;
   Video weights;  // 0/1 per measurement value (DataPair::weights): 0s are out of the loss; empty: all count
   bool history = false;  // record the loss history (about 20 points per window), scored against truth when given
   Video truth;
@@ -73,6 +76,7 @@ struct InrResult {
   int steps = 0, windows = 0;
   int early_stops = 0;                        // windows that stopped at a loss plateau (or validation)
   int held_out_step = 0;                      // of the last window: the step whose parameters are kept (validation)
+  double ceiling_fraction = 0;                // the largest fraction of a window's values at its output ceiling
   InrConfig config;                           // of the last window
   int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)
   std::vector<float> parameter_values;        // of the last window: Motion MLP then Object MLP

@@ -57,6 +57,13 @@ struct InrOptions {
   std::optional<double> holdout;      // validation fraction, [0, 0.5] (auto: the plan's 0.1; presets: 0)
   std::optional<int> warm_start;      // steps fitted to FISTA-TV's frames first (auto: the plan's 500; presets: 0)
   std::optional<uint64_t> seed;       // initialisation, frame order, held-out set (default 1)
+  // The object prior: FISTA-TV's weight mu on every rendered frame (tv: absolute, in FISTA's
+  // units; tv_factor: times the plan's frame-by-frame weight). Off unless given or planned.
+  std::optional<float> tv, tv_factor;
+  // The motion prior: mean |(dx, dy)|^2 in pixels, weighted by motion_prior x the noise
+  // variance of a measurement value / channels (a Gaussian prior of standard deviation
+  // 1 / sqrt(motion_prior) pixels); needs the plan's noise estimate. Off unless given or planned.
+  std::optional<float> motion_prior;
 };
 
 }  // namespace stinr::pipeline

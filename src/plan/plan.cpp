@@ -199,6 +199,7 @@ Plan make_plan(const Video& meas, long saturated) {
   p.max_steps = 3000;
   p.warm_start_steps = kWarmStartSteps;
   p.warm_start_tv = tv_for(n.photons);
+  p.tv_frame = tv_for(n.photons);
   p.holdout = kHoldout;
   p.reasons.push_back("the INR: " + std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
                       num(tv_for(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +
@@ -222,6 +223,7 @@ InrConfig plan_config(const Plan& p) {
   c.enc_levels = int(std::lround(std::log2(double(p.enc_max_freq)))) + 1;
   c.frames_per_step = p.frames_per_step;
   c.iterations = p.max_steps;
+  c.tv = p.inr_tv;
   return c;
 }
 

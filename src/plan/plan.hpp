@@ -70,6 +70,9 @@ struct Plan {
   // loss are kept).
   int warm_start_steps = 0;
   float warm_start_tv = 3e-4f;  // frame by frame: the weight for the photons of one frame
+  float tv_frame = 3e-4f;       // the same rule's weight for one frame's photons (tv_factor scales it)
+  float inr_tv = 0;             // the INR's TV prior on its rendered frames (InrConfig::tv)
+  float motion_prior = 0;       // the INR's motion prior (InrOptions::motion_prior)
   double holdout = 0;
   int frames_per_step = 2;
   NoiseStats noise;

@@ -52,10 +52,10 @@ struct Look {
   Texture tex;
   double value(int channel, int channels, P u) const { return bright * tex.at(u) * (channels == 1 ? 1.0 : rgb[channel]); }
 };
-Look look(Rng& r, double bright, double tex_floor, double saturation) {
+Look look(Rng& r, double bright, double tex_floor, double saturation, double period_lo = 4, double period_hi = 16) {
   Look l;
   l.bright = bright;
-  l.tex = texture(r, tex_floor);
+  l.tex = texture(r, tex_floor, period_lo, period_hi);
   const double h = uni(r, 0, 6), s = saturation;  // HSV with value 1
   const double c = s, x = c * (1 - std::fabs(std::fmod(h, 2.0) - 1)), m = 1 - c;
   const int sector = int(h);
@@ -186,7 +186,8 @@ Scene make_scene(const SceneCase& c, Rng& r) {
   const P mid{c.width / 2.0, c.height / 2.0};
   const bool still = c.klass == "still";
   sc.background = r.uniform() < (still ? 0.5f : 1.f / 3.f);
-  if (sc.background) sc.bg = look(r, uni(r, 0.12, 0.3), 0.2, sat * 0.5);
+  // A dim, smooth background (periods of 12-40 px): a dish, a slide, a wall behind the object.
+  if (sc.background) sc.bg = look(r, uni(r, 0.12, 0.3), 0.5, sat * 0.5, 12, 40);
   char text[256];
   if (c.klass == "translate") {
     Body b;

@@ -12,7 +12,8 @@
 //
 // Every object has a texture (a sum of plane waves of periods 4-16 px), a colour (or its grey
 // value when mono) and a brightness; a third of the moving scenes and half of the still ones lie
-// on a dim textured background that does not move. Values in [0, 1], antialiased over one pixel.
+// on a dim background that does not move, textured more smoothly (periods of 12-40 px). Values
+// in [0, 1], antialiased over one pixel.
 // Coordinates: pixel units, pixel centres at (x + 0.5, y + 0.5).
 #include <cstdint>
 #include <string>

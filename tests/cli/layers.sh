@@ -18,6 +18,7 @@ declare -A allowed=(
   [pipeline]="core ops backend recon inr plan udn"
   [check]="core ops backend cpu_ref recon inr"
   [sim]="core ops backend cpu_ref recon"
+  [quality]="core ops backend recon inr plan pipeline sim"
 )
 bad=0
 for dir in */; do

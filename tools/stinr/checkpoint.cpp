@@ -16,7 +16,7 @@ namespace stinr::cli {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kVersion = 4;  // 2: the plateau test's state; 3: dense motion fields, validation; 4: the loss history
+constexpr int kVersion = 5;  // 2: the plateau test's state; 3: dense motion fields, validation; 4: the loss history; 5: the output ceiling
 
 std::string hex(double v) {
   char b[64];
@@ -77,7 +77,7 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   text += "inputs_hash " + std::to_string(c.inputs_hash) + "\n";
   text += "window_f0 " + std::to_string(c.window_f0) + "\nsteps_done " + std::to_string(c.steps_done) + "\n";
   text += "rollbacks " + std::to_string(c.rollbacks) + "\nbest_loss " + hex(c.best_loss) + "\n";
-  text += "residual " + hex(c.residual) + "\n";
+  text += "residual " + hex(c.residual) + "\noutput_scale " + hex(c.output_scale) + "\n";
   text += "plateau_best " + hex(c.plateau_best) + "\nplateau_step " + std::to_string(c.plateau_step) + "\n";
   text += "holdout_best " + hex(c.holdout_best) + "\nholdout_step " + std::to_string(c.holdout_step) + "\n";
   text += "k " + std::to_string(s.k) + "\nshuffle_state " + std::to_string(s.shuffle_state) + "\n";
@@ -171,7 +171,7 @@ InrCheckpoint read_checkpoint(const std::string& out) {
     if (i64("version") != kVersion) bad_input(path + ": checkpoint format " + num("version") + ", this stinr reads " + std::to_string(kVersion));
     c.inputs_hash = u64("inputs_hash");
     c.window_f0 = int(i64("window_f0")), c.steps_done = int(i64("steps_done")), c.rollbacks = int(i64("rollbacks"));
-    c.best_loss = dbl("best_loss"), c.residual = dbl("residual");
+    c.best_loss = dbl("best_loss"), c.residual = dbl("residual"), c.output_scale = float(dbl("output_scale"));
     c.plateau_best = dbl("plateau_best"), c.plateau_step = int(i64("plateau_step"));
     c.holdout_best = dbl("holdout_best"), c.holdout_step = int(i64("holdout_step"));
     InrState& s = c.state;

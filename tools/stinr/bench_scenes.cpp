@@ -1,0 +1,215 @@
+// stinr bench scenes --split tune|test --out DIR [--classes ...] [--photons ...] [--psfs ...]
+//                    [--part K/N] [--variant NAME --set OPTION=VALUE ...] [--real-psf FILE]
+// stinr bench scenes --summary DIR [--variant NAME]
+// The procedural scene benchmark (docs/quality.md): each case of the split simulated, FISTA-TV
+// and averaged FISTA-TV at their best weights (chosen on the truth), and stinr's default
+// (`reconstruct --method inr`, the plan; a variant with --set), scored against the truth. DIR is
+// a work folder the benchmark fills case by case and comes back to: a case already there is
+// not run again (baselines and each variant apart), so an interrupted run continues and a new
+// variant reuses the baselines. A benchmark, never a test.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "backend/select.hpp"
+#include "commands.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/json.hpp"
+#include "core/preprocess.hpp"
+#include "core/threads.hpp"
+#include "io/image_io.hpp"
+#include "io/montage.hpp"
+#include "io/safe_output.hpp"
+#include "options.hpp"
+#include "pipeline/option_names.hpp"
+#include "quality/scene_bench.hpp"
+#include "quality/summary.hpp"
+#include "sim/procedural.hpp"
+
+namespace stinr::cli {
+namespace {
+namespace fs = std::filesystem;
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string t; std::getline(in, t, ',');)
+    if (!t.empty()) out.push_back(t);
+  return out;
+}
+
+bool listed(const std::vector<std::string>& list, const std::string& v) {
+  return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
+}
+
+// The montage of a case: rows are the first, middle and last frames; columns truth, the first
+// measurement frame's scale for the measurement, FISTA-TV and averaged FISTA at their best
+// weights, and the variant.
+void write_case_montage(const std::string& path, const quality::CaseData& d, const Video& fista, const Video& avg,
+                        const Video& variant) {
+  const int F = d.c.frames;
+  std::vector<std::vector<Tile>> rows;
+  const float mscale = max_value(d.meas) > 0 ? 1.f / max_value(d.meas) : 1.f;
+  for (int f : {0, F / 2, F - 1}) {
+    rows.push_back({Tile{&d.truth, f, 1.f}, Tile{&d.meas, f, mscale}, Tile{&fista, f, 0}, Tile{&avg, f, 0}, Tile{&variant, f, 0}});
+    // One scale per method for all its frames, so brightness changes over time show.
+    for (size_t k = 2; k < rows.back().size(); ++k) {
+      const float m = max_value(*rows.back()[k].video);
+      rows.back()[k].scale = m > 0 ? 1.f / m : 1.f;
+    }
+  }
+  write_png(path, compose_montage(rows), 0, 8, 1.f);
+}
+
+}  // namespace
+
+void add_bench_scenes(CLI::App& bench, int& exit_code) {
+  auto* cmd = bench.add_subcommand("scenes", "The procedural scene benchmark: FISTA-TV at its best weight, averaged FISTA and the "
+                                             "default INR on seeded scenes with a held-out test split (docs/quality.md)");
+  struct Opts {
+    std::string split = "tune", out, summary, classes, photons, psfs, part = "1/1", variant = "default", real_psf, device = "cpu";
+    std::vector<std::string> sets;
+    bool montages = true, baselines = true;
+  };
+  auto o = std::make_shared<Opts>();
+  cmd->add_option("--split", o->split, "tune (defaults are chosen on it) or test (reported as it falls)")->capture_default_str();
+  cmd->add_option("--out", o->out, "Work folder: new, or one this benchmark made (finished cases are kept and skipped)");
+  cmd->add_option("--summary", o->summary, "Print the summary of a work folder's cases (with --variant) and run nothing");
+  cmd->add_option("--classes", o->classes, "Comma-separated scene classes (default: all)");
+  cmd->add_option("--photons", o->photons, "Comma-separated photon levels among 10, 50, 200, 1000 (default: all)");
+  cmd->add_option("--psfs", o->psfs, "Comma-separated PSFs among microlens, real8, real16 (default: all; real ones need the real PSF)");
+  cmd->add_option("--part", o->part, "Run only part K of N of the selected cases (K/N, cases dealt round-robin)")->capture_default_str();
+  cmd->add_option("--variant", o->variant, "Name of the run of --method inr being measured (default: stinr's defaults)")->capture_default_str();
+  cmd->add_option("--set", o->sets, "OPTION=VALUE for the variant (the INR's options by their Python names); repeatable");
+  cmd->add_flag("!--no-baselines", o->baselines, "Skip the FISTA-TV sweeps (the summary then needs them from an earlier run)");
+  cmd->add_flag("!--no-montages", o->montages, "Do not write a montage per case");
+  cmd->add_option("--real-psf", o->real_psf, "The real DiffuserCam PSF (default: ../shared/data/diffusercam/psf_sample.tif when present)");
+  cmd->add_option("--device", o->device, "cpu | auto | vulkan | index | name")->capture_default_str();
+  cmd->callback([o, &exit_code] {
+    if (!o->summary.empty()) {
+      std::vector<Json> records;
+      const std::string dir = o->summary + "/cases";
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec)) bad_input("--summary " + o->summary + ": holds no cases/ folder of a scene benchmark");
+      std::vector<std::string> files;
+      for (const auto& e : fs::directory_iterator(dir, ec)) files.push_back(e.path().string());
+      std::sort(files.begin(), files.end());
+      for (const std::string& f : files) {
+        const std::string suffix = "." + o->variant + ".json";
+        if (f.size() < suffix.size() || f.compare(f.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        const std::string base = f.substr(0, f.size() - suffix.size());
+        if (!fs::exists(base + ".baselines.json", ec)) continue;
+        Json rec = Json::object();
+        rec.set("case", Json::parse(read_text(base + ".case.json"), base + ".case.json"));
+        rec.set("baselines", Json::parse(read_text(base + ".baselines.json"), base + ".baselines.json"));
+        rec.set("default", Json::parse(read_text(f), f));
+        records.push_back(rec);
+      }
+      if (records.empty()) bad_input("--summary " + o->summary + ": no case has both baselines and the variant '" + o->variant + "'");
+      std::printf("%s", quality::summary_markdown(records, o->variant).c_str());
+      exit_code = 0;
+      return;
+    }
+    if (o->out.empty()) bad_input("give --out DIR (or --summary DIR)");
+    // Everything checked before any work: the selection, the variant's options, the PSF.
+    const std::vector<std::string> classes = split_list(o->classes), psfs = split_list(o->psfs), photon_list = split_list(o->photons);
+    for (const std::string& c : classes)
+      if (std::find(scene_classes().begin(), scene_classes().end(), c) == scene_classes().end())
+        bad_input("--classes " + c + ": not a scene class (translate, rotate, deform, thin, movers, still)");
+    for (const std::string& p : psfs) quality::real_psf_factor(p);
+    int part = 1, parts = 1;
+    if (std::sscanf(o->part.c_str(), "%d/%d", &part, &parts) != 2 || parts < 1 || part < 1 || part > parts)
+      bad_input("--part " + o->part + ": expected K/N with 1 <= K <= N");
+    if (o->variant.empty() || o->variant.find_first_of("/. ") != std::string::npos)
+      bad_input("--variant '" + o->variant + "': a name without '/', '.' or spaces");
+    if (o->variant == "default" && !o->sets.empty()) bad_input("--set needs --variant NAME: 'default' is stinr's defaults");
+    pipeline::InrOptions inr;
+    for (const std::string& s : o->sets) {
+      const size_t eq = s.find('=');
+      if (eq == std::string::npos || eq == 0) bad_input("--set " + s + ": expected OPTION=VALUE");
+      pipeline::set_inr_option(inr, s.substr(0, eq), s.substr(eq + 1));
+    }
+    pipeline::Options check;
+    check.inr = inr;
+    pipeline::check_options(check);
+    std::vector<quality::BenchCase> cases;
+    for (const quality::BenchCase& c : quality::bench_cases(o->split)) {
+      bool ph = photon_list.empty();
+      for (const std::string& p : photon_list) ph = ph || std::atof(p.c_str()) == c.photons;
+      if (listed(classes, c.klass) && listed(psfs, c.psf) && ph) cases.push_back(c);
+    }
+    std::vector<quality::BenchCase> mine;
+    for (size_t i = 0; i < cases.size(); ++i)
+      if (int(i % size_t(parts)) == part - 1) mine.push_back(cases[i]);
+    if (mine.empty()) bad_input("no case matches the selection (--classes, --photons, --psfs, --part)");
+    std::string real_path = o->real_psf;
+    if (real_path.empty()) {
+      const std::string shared = "../shared/data/diffusercam/psf_sample.tif";
+      std::error_code ec;
+      if (fs::exists(shared, ec)) real_path = shared;
+    }
+    bool need_real = false;
+    for (const auto& c : mine) need_real = need_real || quality::real_psf_factor(c.psf) > 0;
+    if (need_real && real_path.empty())
+      bad_input("cases through the real PSF need ../shared/data/diffusercam/psf_sample.tif or --real-psf FILE (or --psfs microlens)");
+    Video real;
+    if (need_real) {
+      real = to_unit(read_image(real_path));
+      subtract_background(real, parse_background("corner"), real_path);
+    }
+    const std::string dir = open_work_folder("--out", o->out, "stinr bench scenes", {real_path, config_file()});
+    std::error_code ec;
+    fs::create_directories(dir + "/cases", ec);
+    if (o->montages) fs::create_directories(dir + "/montages", ec);
+    OpenedBackend ob = open_backend({o->device});
+    Backend& be = *ob.backend;
+    std::printf("bench scenes: split %s, %zu case(s) (part %d/%d), variant %s, %s (%s, %d CPU threads)\n", o->split.c_str(), mine.size(),
+                part, parts, o->variant.c_str(), be.kind_name().c_str(), be.device_name().c_str(), cpu_threads());
+    std::printf("%-36s %-9s %14s %14s %14s %8s %8s %8s\n", "case", "solver", "default", "FISTA-TV best", "averaged best", "d FISTA",
+                "moving", "seconds");
+    std::fflush(stdout);
+    for (const quality::BenchCase& c : mine) {
+      const std::string base = dir + "/cases/" + c.id;
+      const std::string vfile = base + "." + o->variant + ".json", bfile = base + ".baselines.json";
+      const bool have_b = fs::exists(bfile, ec), have_v = fs::exists(vfile, ec);
+      if (have_v && (have_b || !o->baselines)) continue;
+      const quality::CaseData d = quality::make_case(be, c, real);
+      write_text(base + ".case.json", quality::case_json(d).dump() + "\n");
+      Json b;
+      Video fista_best, avg_best;
+      if (have_b || !o->baselines) {
+        if (have_b) b = Json::parse(read_text(bfile), bfile);
+      } else {
+        const quality::Sweep f = quality::tv_sweep(be, d, "fista"), a = quality::tv_sweep(be, d, "fista-avg");
+        b = Json::object();
+        b.set("fista", quality::sweep_json(f)).set("fista_avg", quality::sweep_json(a));
+        write_text(bfile, b.dump() + "\n");
+        fista_best = f.best_frames, avg_best = a.best_frames;
+      }
+      const quality::DefaultRun r = quality::run_default(be, d, inr);
+      write_text(vfile, quality::default_json(r).dump() + "\n");
+      if (o->montages && !b.is_null()) {
+        // The baselines' best frames again when they came from an earlier run (one run each).
+        auto again = [&](const char* key, const char* method) {
+          pipeline::Options po;
+          po.method = method, po.history = false, po.fista.tv = float(b[key]["best"]["tv"].number());
+          return pipeline::reconstruct(be, d.psf, d.meas, po).frames;
+        };
+        if (fista_best.data.empty()) fista_best = again("fista", "fista");
+        if (avg_best.data.empty()) avg_best = again("fista_avg", "fista-avg");
+        write_case_montage(dir + "/montages/" + c.id + "." + o->variant + ".png", d, fista_best, avg_best, r.result.frames);
+      }
+      const double fp = b.is_null() ? NAN : b["fista"]["best"]["psnr"].number(), ap = b.is_null() ? NAN : b["fista_avg"]["best"]["psnr"].number();
+      const double fs_ = b.is_null() ? NAN : b["fista"]["best"]["ssim"].number(), as = b.is_null() ? NAN : b["fista_avg"]["best"]["ssim"].number();
+      std::printf("%-36s %-9s %6.2f / %.3f %6.2f / %.3f %6.2f / %.3f %+8.2f %8.2f %8.1f\n", c.id.c_str(), r.score.solver.c_str(),
+                  r.score.q.psnr, r.score.q.ssim, fp, fs_, ap, as, r.score.q.psnr - fp, r.score.q.psnr_moving, r.score.seconds);
+      std::fflush(stdout);
+    }
+    exit_code = 0;
+  });
+}
+
+}  // namespace stinr::cli
