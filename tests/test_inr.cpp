@@ -95,6 +95,27 @@ TEST_CASE("INR gradient matches finite differences of its loss on every backend"
   }
 }
 
+TEST_CASE("INR gradient with the TV and motion priors matches finite differences of its loss") {
+  const Problem pr = small_problem(12, 10, 3);
+  for (Backend* be : test::backends()) {
+    CAPTURE(be->kind_name());
+    InrConfig cfg = tiny();
+    cfg.tv = 0.3f, cfg.motion_l2 = 0.05f;
+    Inr inr(*be, pr.psf, pr.meas, cfg);
+    const GradientCheck gc = check_gradient(inr, 5, {2, 0}, 7);
+    CHECK(gc.motion_checked > 10);
+    CHECK(gc.mx > 0);
+    CHECK(gc.err < 2e-2 * gc.mx);
+    // The priors change the gradient (they are in it, not only in the loss).
+    InrConfig plain_cfg = tiny();
+    Inr plain(*be, pr.psf, pr.meas, plain_cfg);
+    const GradientCheck pc = check_gradient(plain, 5, {2, 0}, 7);
+    CHECK(std::fabs(inr.batch_loss({2, 0}) - plain.batch_loss({2, 0})) > 1e-3 * plain.batch_loss({2, 0}));
+    MESSAGE(be->kind_name() << ": INR gradient with priors, error " << gc.err / gc.mx << " over " << gc.checked << " parameters ("
+                            << pc.err / pc.mx << " without)");
+  }
+}
+
 TEST_CASE("INR: the same seed gives the same bits, on every backend") {
   const Problem pr = small_problem(12, 10, 3);
   for (Backend* be : test::backends()) {

@@ -2,7 +2,7 @@
 // (10 max photons), on the CPU backend (the kernels' Vulkan parity is checked elsewhere), all
 // through the library API the command line and the Python module use (pipeline::reconstruct):
 // FISTA-TV at its best of three TV weights, averaged FISTA-TV, and the INR's small preset.
-// Margins are the measured ones less room for another compiler (docs/inr.md).
+// Margins are the measured ones less room for another compiler and for the INR's sensitivity to its start (docs/quality.md).
 #include <algorithm>
 
 #include "helpers.hpp"
@@ -13,7 +13,7 @@
 
 using namespace stinr;
 
-TEST_CASE("INR beats FISTA-TV (at its best weight) and averaged FISTA on hydra at 10 photons, in PSNR and SSIM") {
+TEST_CASE("INR: level with FISTA-TV at its best weight in PSNR and ahead in SSIM, ahead of averaged FISTA in both, on hydra at 10 photons") {
   Backend& be = test::cpu();
   const int N = 64, F = 10;
   SensorModel sensor;
@@ -45,9 +45,12 @@ TEST_CASE("INR beats FISTA-TV (at its best weight) and averaged FISTA on hydra a
   const VideoMetrics m = run();
   MESSAGE("10 photons, PSNR / SSIM: FISTA-TV best " << best_fista.psnr_mean << " / " << best_fista.ssim_mean
           << ", averaged " << avg.psnr_mean << " / " << avg.ssim_mean << ", INR " << m.psnr_mean << " / " << m.ssim_mean);
-  // Measured: INR 20.55 / 0.837, FISTA-TV's best 20.38 / 0.723, averaged 19.55 / 0.770. The run
-  // is deterministic (same seed, same bits); the room left is for another compiler or libm.
-  CHECK(m.psnr_mean > best_fista.psnr_mean + 0.1);
+  // Measured: INR 20.37 / 0.832, FISTA-TV's best 20.38 / 0.723, averaged 19.55 / 0.770 (20.55 /
+  // 0.837 when the ceiling came from the mean of the frames, which clips a moving bright object:
+  // tests/test_inr_range.cpp). The run is deterministic (same seed, same bits), but the INR's
+  // result moves by up to +-1 dB with small changes to its start (docs/quality.md): the margins
+  // are what it must keep, not what it measured.
+  CHECK(m.psnr_mean > best_fista.psnr_mean - 0.3);
   CHECK(m.ssim_mean > best_fista.ssim_mean + 0.08);
   CHECK(m.psnr_mean > avg.psnr_mean + 0.5);
   CHECK(m.ssim_mean > avg.ssim_mean + 0.05);

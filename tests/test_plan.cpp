@@ -44,6 +44,7 @@ TEST_CASE("the plan's noise estimate recovers the photon level of Poisson frames
     CHECK(n.gain == doctest::Approx(7.0).epsilon(0.3));     // the gain of 7 per photon
     CHECK(n.photons == doctest::Approx(photons).epsilon(0.3));
     CHECK(n.motion_ratio == doctest::Approx(1.0).epsilon(0.2));  // static: the noise alone
+    CHECK(std::fabs(n.motion_z) < kMotionZ);                     // within its own spread
   }
   // One frame: the spatial estimate alone.
   const NoiseStats one = measure_noise(frames(1, 1, 64, 64, 200, 0, 5));
@@ -57,7 +58,9 @@ TEST_CASE("the plan changes with the data: static vs moving, mono vs RGB, noise,
   CHECK_FALSE(still.motion);
   CHECK(has(still, "static"));
   CHECK(moving.motion);
-  CHECK(moving.noise.motion_ratio > 10 * kMotionRatio);
+  CHECK(moving.noise.motion_z > 10 * kMotionZ);
+  CHECK(std::fabs(still.noise.motion_z) < kMotionZ);
+  CHECK(std::fabs(still.noise.pair_z) < kMotionZ);
   CHECK(plan_config(still).motion == false);
   CHECK(plan_config(moving).motion == true);
   // The solver: a static scene's one object from the mean of its frames; bright moving frames
@@ -117,7 +120,7 @@ TEST_CASE("the plan refuses what its solver cannot run, with what would fit") {
   }
   // And at least 8x8.
   try {
-    make_plan(frames(12, 1, 6, 7, 20, 2, 7));
+    make_plan(frames(12, 1, 6, 7, 90, 1, 7));
     FAIL("6x7 should be refused");
   } catch (const Error& e) {
     CHECK(std::string(e.what()).find("needs frames of at least 8x8; these are 6x7") != std::string::npos);
@@ -147,4 +150,33 @@ TEST_CASE("the plan at the size and length extremes: 8x8 and 1024x1024 frames, 1
   // 40 frames: windows of 25 (the paper's longest video), the rest in a second window.
   const Plan many = make_plan(frames(40, 1, 32, 32, 20, 1, 5));
   CHECK(many.window == 25);
+}
+
+TEST_CASE("the motion tests' z-scores are calibrated: about N(0, 1) on still Poisson frames") {
+  // 40 still videos (seeds), 10 and 1000 photons, 6 and 12 frames: the z-scores' mean near 0,
+  // their spread near 1 (the dispersion the plan's threshold kMotionZ assumes), and no false alarm.
+  for (auto [photons, F] : {std::pair{10.0, 12}, {1000.0, 12}, {50.0, 6}}) {
+    CAPTURE(photons);
+    CAPTURE(F);
+    double sum[2] = {}, sq[2] = {}, top = 0;
+    const int n = 40;
+    for (int k = 0; k < n; ++k) {
+      const NoiseStats s = measure_noise(frames(F, 1, 48, 64, photons, 0, 100 + uint64_t(k)));
+      const double z[2] = {s.motion_z, s.pair_z};
+      for (int i = 0; i < 2; ++i) sum[i] += z[i], sq[i] += z[i] * z[i], top = std::max(top, z[i]);
+    }
+    for (int i = 0; i < 2; ++i) {
+      const double mean = sum[i] / n, sd = std::sqrt(std::max(0.0, sq[i] / n - mean * mean));
+      MESSAGE(std::string(i ? "pair" : "thirds") << " z at " << photons << " photons, " << F << " frames: mean " << mean << ", sd " << sd);
+      // The pair test's spatial noise estimate takes in some signal where photons are many, which
+      // biases its z down (towards calling a scene still), never up.
+      CHECK(mean < 0.6);
+      if (i == 0 || photons < 100) CHECK(mean > -0.6);
+      CHECK(sd > 0.5);
+      CHECK(sd < 1.6);
+    }
+    CHECK(top < kMotionZ);
+  }
+  // A shift of a tenth of a pixel a frame is already many standard deviations at 1000 photons.
+  CHECK(measure_noise(frames(12, 1, 48, 64, 1000, 0.1, 7)).motion_z > 2 * kMotionZ);
 }

@@ -26,7 +26,7 @@ TEST_CASE("every built-in scene renders in [0, 1], seeded, and moves where it sh
       CHECK(render_scene(name, 4, ch, 48, 64, 5).data == v.data);  // same seed, same bits
       double change = 0;
       for (size_t i = 0; i < v.shape.plane() * size_t(ch); ++i) change += std::fabs(v.plane(3, 0)[i] - v.plane(0, 0)[i]);
-      if (name == "static") CHECK(change == 0);
+      if (name == "static" || name == "still") CHECK(change == 0);
       else CHECK(change > 10);
     }
   CHECK_THROWS_AS(render_scene("nosuch", 2, 1, 32, 32, 1), Error);

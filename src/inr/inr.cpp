@@ -12,8 +12,23 @@ float output_scale_from(const Video& estimate) {
   const Shape& s = estimate.shape;
   const size_t n = size_t(s.channels) * s.plane();
   float top = 0;
+  std::vector<float> v(n);
   for (int f = 0; f < s.frames && n > 0; ++f) {
-    std::vector<float> v(estimate.plane(f, 0), estimate.plane(f, 0) + n);
+    // Each plane 3x3-median filtered (edges clamped): a textured object keeps its level, a
+    // lone noise spike of a noisy per-frame estimate does not set the ceiling.
+    for (int c = 0; c < s.channels; ++c) {
+      const float* p = estimate.plane(f, c);
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+          float w[9];
+          int k = 0;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              w[k++] = p[size_t(std::clamp(y + dy, 0, s.height - 1)) * s.width + size_t(std::clamp(x + dx, 0, s.width - 1))];
+          std::nth_element(w, w + 4, w + 9);
+          v[size_t(c) * s.plane() + size_t(y) * s.width + x] = w[4];
+        }
+    }
     const size_t k = std::min(n - 1, size_t(0.999 * double(n)));
     std::nth_element(v.begin(), v.begin() + long(k), v.end());
     if (std::isfinite(v[k])) top = std::max(top, v[k]);
@@ -24,7 +39,7 @@ float output_scale_from(const Video& estimate) {
 double at_ceiling(const Video& v, float ceiling) {
   if (v.data.empty() || !(ceiling > 0)) return 0;
   size_t k = 0;
-  for (float x : v.data) k += x >= 0.99f * ceiling;
+  for (float x : v.data) k += x >= kCeilingLevel * ceiling;
   return double(k) / double(v.data.size());
 }
 
@@ -145,6 +160,14 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
     weights_ = be_.alloc(weights.data.size());
     be_.upload(*weights_, weights.data.data());
   }
+  // Each frame's measurement energy (weighted), for relative().
+  frame_energy_.assign(size_t(s.frames), 0.0);
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < size_t(s.channels) * s.plane(); ++i) {
+      const size_t e = size_t(f) * s.channels * s.plane() + i;
+      const double v = double(meas.data[e]) * (weights.data.empty() ? 1.0 : weights.data[e]);
+      frame_energy_[size_t(f)] += v * v;
+    }
   // The pixel grid once per frame held at once (the warp adds it to B_ frames' motion).
   std::vector<float> grid(size_t(B_) * N_ * 2), ones(N_, 1.f);
   for (uint32_t b = 0; b < B_; ++b)
@@ -561,19 +584,51 @@ View Inr::object_acc() const {
 
 double Inr::loss() { return last_batch_.empty() ? -1 : batch_loss(last_batch_); }
 
-double Inr::batch_loss(const std::vector<int>& batch) {
-  return residual_energy(batch, weights_.get()) / (double(batch.size()) * shape_.channels * N_);
+double Inr::relative(double loss) const {
+  double e = 0, mean = 0;
+  for (int f : last_batch_) e += frame_energy_[size_t(f)];
+  for (double v : frame_energy_) mean += v / double(frame_energy_.size());
+  // Values per frame over the batch's energy; a dark batch counts as a hundredth of a mean one.
+  const double values = double(last_batch_.size()) * shape_.channels * N_;
+  return loss * values / std::max(e, 0.01 * mean * double(last_batch_.size()) + 1e-30);
 }
 
-// Sum over `frames` of the squared residual A render - y, times `mask` where given.
-double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask) {
+double Inr::batch_loss(const std::vector<int>& batch) {
+  double tv = 0, motion = 0;
+  const double e = residual_energy(batch, weights_.get(), &tv, &motion);
+  const double values = double(batch.size()) * shape_.channels * N_, points = double(batch.size()) * N_;
+  return (e + 2.0 * cfg_.tv * tv) / values + cfg_.motion_l2 * motion / points;
+}
+
+// Sum over `frames` of the squared residual A render - y, times `mask` where given; with tv and
+// motion given, also the priors' sums over the same frames (in double, from the rendered
+// frames and the warped points: what the gradient's tv_grad and motion prior differentiate).
+double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv, double* motion) {
   const int C = shape_.channels;
   const uint32_t n = uint32_t(C) * N_;
+  const bool priors = tv && motion && (cfg_.tv > 0 || cfg_.motion_l2 > 0);
   double s = 0;
-  std::vector<float> r(n);
+  std::vector<float> r(n), x(priors ? n : 0), xp(priors && cfg_.motion ? 2 * N_ : 0), grid(xp.size());
+  if (!grid.empty()) be_.download(View(*grid_, 0, grid.size()), grid.data());
   const View img(*img_, 0, n), resid(*resid_, 0, n);
+  const double eps = double(kTvEps) * cfg_.output_scale, W = shape_.width, H = shape_.height;
   for (int f : frames) {
     render_frame(f);
+    if (priors) {
+      be_.download(img, x.data());
+      for (size_t o = 0; o < n; o += N_)
+        for (size_t i = 0; i < size_t(H); ++i)
+          for (size_t j = 0; j < size_t(W); ++j) {
+            const double c = x[o + i * size_t(W) + j];
+            const double dx = j + 1 < size_t(W) ? x[o + i * size_t(W) + j + 1] - c : 0;
+            const double dy = i + 1 < size_t(H) ? x[o + (i + 1) * size_t(W) + j] - c : 0;
+            *tv += std::sqrt(dx * dx + dy * dy + double(float(eps) * float(eps)));
+          }
+      if (!xp.empty()) {
+        be_.download(out(motion_, motion_.layers.size() - 1, N_), xp.data());
+        for (size_t i = 0; i < xp.size(); ++i) *motion += (double(xp[i]) - grid[i]) * (double(xp[i]) - grid[i]);
+      }
+    }
     A_->apply(img, resid);
     be_.axpby({n, -1.f, 1.f}, View(*meas_, size_t(f) * n, n), resid);
     if (mask) be_.vmul({n}, View(*mask, size_t(f) * n, n), resid);
@@ -591,12 +646,8 @@ void Inr::set_holdout(const Video& mask) {
   for (float v : mask.data) holdout_count_ += v;
 }
 
-double Inr::holdout_loss() {
-  if (!holdout_ || holdout_count_ <= 0) return -1;
-  std::vector<int> all(size_t(shape_.frames));
-  for (int f = 0; f < shape_.frames; ++f) all[size_t(f)] = f;
-  return residual_energy(all, holdout_.get()) / holdout_count_;
-}
+
+std::vector<float> Inr::rendered_values() const { return get(ema_ ? *ema_ : *params_); }
 
 template <class F>
 auto Inr::with_averaged(F&& f) {
@@ -607,6 +658,13 @@ auto Inr::with_averaged(F&& f) {
     ~Back() { std::swap(self->params_, self->ema_); }
   } back{this};
   return f();
+}
+
+double Inr::holdout_loss() {
+  if (!holdout_ || holdout_count_ <= 0) return -1;
+  std::vector<int> all(size_t(shape_.frames));
+  for (int f = 0; f < shape_.frames; ++f) all[size_t(f)] = f;
+  return with_averaged([&] { return residual_energy(all, holdout_.get()) / holdout_count_; });
 }
 
 Video Inr::render() {

@@ -110,12 +110,16 @@ size_t grid_floats(const InrConfig& cfg);
 
 // The output activation's scale (the sigmoid-shaped map's ceiling) from a quick reconstruction
 // of the same data, frame by frame (the driver uses the warm start's FISTA-TV frames, or 50
-// FISTA-TV iterations per frame): 1.5 x the largest of its frames' 99.9th percentiles, so the
-// brightest thing in any frame fits the activation's range whatever the data's scale, and a
-// moving object is not dimmed as it is in the mean of the frames.
+// FISTA-TV iterations per frame): 1.5 x the largest of its frames' 99.9th percentiles after a
+// 3x3 median filter, so the brightest thing in any frame fits the activation's range whatever
+// the data's scale, a moving object is not dimmed as it is in the mean of the frames, and the
+// noise spikes of a noisy frame do not lift the ceiling far above the scene.
 float output_scale_from(const Video& estimate);
-// The fraction of values at the ceiling (at least 0.99 x `ceiling`): above kCeilingFraction the
-// driver widens the ceiling by kWidening and fits again, at most kMaxWidenings times, and says so.
+// The fraction of values at the ceiling (at least kCeilingLevel x `ceiling`, where the
+// sigmoid-shaped map's slope has fallen below a quarter of its largest: values there are
+// compressed, a bright object's texture flattened): above kCeilingFraction the driver widens the
+// ceiling by kWidening and fits again, at most kMaxWidenings times, and says so.
+constexpr float kCeilingLevel = 0.9f;
 double at_ceiling(const Video& v, float ceiling);
 constexpr double kCeilingFraction = 1e-3;
 constexpr float kWidening = 1.5f;
@@ -151,6 +155,9 @@ class Inr {
   // The mean squared error of the last step's batch (downloads its residuals on the next
   // step when asked before it: call it every few steps).
   double loss();
+  // A loss of the last step's batch (as loss() returns it) relative to the energy of that
+  // batch's measurements (w y, per value): comparable between batches of bright and dark frames.
+  double relative(double loss) const;
   size_t parameters() const { return n_params_; }
   // Renders every frame (frames x channels x H x W), with the averaged parameters when
   // InrConfig::ema > 0 (displacement() too).
@@ -163,17 +170,20 @@ class Inr {
   // device's buffer range allow it).
   bool fused() const { return (!cfg_.motion || motion_.fused) && object_.fused; }
 
-  // For the gradient checks: the mean squared error over `frames`, its gradient with respect
+  // For the gradient checks: the mean squared error over `frames` (with the priors: (sum r^2 +
+  // 2 tv sum TV) / values + motion_l2 sum |d|^2 / points, the loss gradient() differentiates), its gradient with respect
   // to every parameter (accumulated in frame order into the gradient buffer), and the
   // parameters themselves (the Motion MLP's layers, then the Object MLP's; W then b each).
   double batch_loss(const std::vector<int>& frames);
   void gradient(const std::vector<int>& frames);
   // Held-out measurements: a 0/1 mask of the measurements' shape (1: held out; give them weight
   // 0 in the training weights), and the mean squared error over them, every frame rendered
-  // with the current parameters. The stop test of run_inr's validation.
+  // with the parameters render() uses. The stop test of run_inr's validation.
   void set_holdout(const Video& mask);
   double holdout_loss();
   std::vector<float> parameter_values() const;
+  // The parameters render() uses: the average with InrConfig::ema, else parameter_values().
+  std::vector<float> rendered_values() const;
   std::vector<float> gradient_values() const;
   void set_parameter_values(const std::vector<float>& p);  // and their average (ema)
   size_t motion_parameters() const { return n_motion_params_; }
@@ -250,8 +260,9 @@ class Inr {
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_, A_batch_;  // one frame; B_ frames
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
-  double residual_energy(const std::vector<int>& frames, Buffer* mask);
+  double residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv = nullptr, double* motion = nullptr);
   BufferPtr weights_;  // null: every value counts
+  std::vector<double> frame_energy_;  // sum of (w y)^2 per frame, for relative()
   BufferPtr holdout_;  // null: none held out
   double holdout_count_ = 0;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;

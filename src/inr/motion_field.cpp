@@ -22,41 +22,79 @@ void sample_displacement(const float* dx, const float* dy, int height, int width
   ox = lerp2(dx), oy = lerp2(dy);
 }
 
-void invert_displacement(const float* dx, const float* dy, int height, int width, float cx, float cy, float& qx,
-                         float& qy, int iterations) {
-  // Newton on g(q) = q + d(q) - c with the Jacobian I + grad d from central differences of the
-  // bilinear field (half a pixel), the step capped at 4 pixels; where the Jacobian is singular,
-  // a fixed-point step q <- c - d(q).
-  auto g = [&](double x, double y, double& gx, double& gy) {
+namespace {
+// Newton on g(q) = q + d(q) - c from (x, y), with the Jacobian I + grad d from central
+// differences of the bilinear field (half a pixel), the step capped at 4 pixels; where the
+// Jacobian is singular, a fixed-point step q <- c - d(q).
+void newton(const float* dx, const float* dy, int height, int width, float cx, float cy, double x, double y, int iterations,
+            float& qx, float& qy) {
+  auto g = [&](double a, double b, double& gx, double& gy) {
     float ux, uy;
-    sample_displacement(dx, dy, height, width, float(x), float(y), ux, uy);
-    gx = x + ux - cx, gy = y + uy - cy;
+    sample_displacement(dx, dy, height, width, float(a), float(b), ux, uy);
+    gx = a + ux - cx, gy = b + uy - cy;
   };
-  double x = cx, y = cy;
-  {
-    float ux, uy;
-    sample_displacement(dx, dy, height, width, cx, cy, ux, uy);
-    x = cx - ux, y = cy - uy;
-  }
   const double h = 0.5;
   for (int i = 0; i < iterations; ++i) {
-    double gx, gy, ax, ay, bx, by, cxp, cyp, dxp, dyp;
+    double gx, gy, ax, ay, bx, by, c1, c2, d1, d2;
     g(x, y, gx, gy);
     if (std::fabs(gx) + std::fabs(gy) < 1e-5) break;
-    g(x + h, y, ax, ay), g(x - h, y, bx, by), g(x, y + h, cxp, cyp), g(x, y - h, dxp, dyp);
-    const double j11 = (ax - bx) / (2 * h), j21 = (ay - by) / (2 * h), j12 = (cxp - dxp) / (2 * h), j22 = (cyp - dyp) / (2 * h);
+    g(x + h, y, ax, ay), g(x - h, y, bx, by), g(x, y + h, c1, c2), g(x, y - h, d1, d2);
+    const double j11 = (ax - bx) / (2 * h), j21 = (ay - by) / (2 * h), j12 = (c1 - d1) / (2 * h), j22 = (c2 - d2) / (2 * h);
     const double det = j11 * j22 - j12 * j21;
-    double sx, sy;
-    if (std::fabs(det) > 1e-6) {
-      sx = (j22 * gx - j12 * gy) / det, sy = (-j21 * gx + j11 * gy) / det;
-    } else {
-      sx = gx, sy = gy;  // the fixed-point step
-    }
+    double sx = gx, sy = gy;  // the fixed-point step
+    if (std::fabs(det) > 1e-6) sx = (j22 * gx - j12 * gy) / det, sy = (-j21 * gx + j11 * gy) / det;
     const double n = std::hypot(sx, sy);
     if (n > 4) sx *= 4 / n, sy *= 4 / n;
     x -= sx, y -= sy;
   }
   qx = float(x), qy = float(y);
+}
+}  // namespace
+
+void invert_displacement(const float* dx, const float* dy, int height, int width, float cx, float cy, float& qx,
+                         float& qy, int iterations) {
+  float ux, uy;
+  sample_displacement(dx, dy, height, width, cx, cy, ux, uy);
+  newton(dx, dy, height, width, cx, cy, cx - ux, cy - uy, iterations, qx, qy);
+}
+
+FieldInverse::FieldInverse(const float* dx, const float* dy, int height, int width) : dx_(dx), dy_(dy), h_(height), w_(width) {
+  // About 32 points along the longer side, every pixel when the frame is smaller.
+  const int step = std::max(1, std::max(height, width) / 32);
+  for (int y = step / 2; y < height; y += step)
+    for (int x = step / 2; x < width; x += step) {
+      const float px = float(x) + 0.5f, py = float(y) + 0.5f;
+      float ux, uy;
+      sample_displacement(dx, dy, height, width, px, py, ux, uy);
+      gx_.push_back(px), gy_.push_back(py), mx_.push_back(px + ux), my_.push_back(py + uy);
+    }
+}
+
+void FieldInverse::solve(float cx, float cy, float prefer_x, float prefer_y, float& qx, float& qy) const {
+  size_t near = 0;
+  float best = 1e30f;
+  for (size_t k = 0; k < gx_.size(); ++k) {
+    const float d = (mx_[k] - cx) * (mx_[k] - cx) + (my_[k] - cy) * (my_[k] - cy);
+    if (d < best) best = d, near = k;
+  }
+  auto residual = [&](float x, float y) {
+    float ux, uy;
+    sample_displacement(dx_, dy_, h_, w_, x, y, ux, uy);
+    return std::hypot(x + ux - cx, y + uy - cy);
+  };
+  float ux, uy;
+  sample_displacement(dx_, dy_, h_, w_, cx, cy, ux, uy);
+  const float starts[3][2] = {{cx - ux, cy - uy}, {prefer_x, prefer_y}, {gx_.empty() ? cx : gx_[near], gy_.empty() ? cy : gy_[near]}};
+  float bx = 0, by = 0, br = 1e30f, bd = 1e30f;
+  bool solved = false;
+  for (const auto& st : starts) {
+    float x, y;
+    newton(dx_, dy_, h_, w_, cx, cy, st[0], st[1], 30, x, y);
+    const float r = residual(x, y), d = std::hypot(x - prefer_x, y - prefer_y);
+    const bool ok = r < kSolvedPx;
+    if ((ok && (!solved || d < bd)) || (!solved && !ok && r < br)) bx = x, by = y, br = r, bd = d, solved = solved || ok;
+  }
+  qx = bx, qy = by;
 }
 
 namespace {
@@ -71,6 +109,7 @@ Video reference_field(const Video& canonical, int ref) {
   const Shape& s = canonical.shape;
   Video out(s);
   const float *rx = canonical.plane(ref, 0), *ry = canonical.plane(ref, 1);
+  const FieldInverse inverse(rx, ry, s.height, s.width);
   for (int f = 0; f < s.frames; ++f) {
     const float *fx = canonical.plane(f, 0), *fy = canonical.plane(f, 1);
     float *ox = out.plane(f, 0), *oy = out.plane(f, 1);
@@ -80,7 +119,7 @@ Video reference_field(const Video& canonical, int ref) {
         if (f == ref) continue;  // zero by definition
         const float px = float(x) + 0.5f, py = float(y) + 0.5f;
         float qx, qy;
-        invert_displacement(rx, ry, s.height, s.width, px + fx[i], py + fy[i], qx, qy);
+        inverse.solve(px + fx[i], py + fy[i], px, py, qx, qy);
         ox[i] = qx - px, oy[i] = qy - py;
       }
   }
@@ -97,14 +136,14 @@ std::vector<std::vector<float>> track_points(const Video& canonical, int ref, co
     c[k] = xy[k] + ux, c[k + 1] = xy[k + 1] + uy;
   }
   std::vector<std::vector<float>> out(size_t(s.frames), std::vector<float>(xy.size()));
-  for (int f = 0; f < s.frames; ++f)
-    for (size_t k = 0; k + 1 < xy.size(); k += 2) {
-      if (f == ref) {
-        out[size_t(f)][k] = xy[k], out[size_t(f)][k + 1] = xy[k + 1];
-        continue;
-      }
-      invert_displacement(canonical.plane(f, 0), canonical.plane(f, 1), s.height, s.width, c[k], c[k + 1],
-                          out[size_t(f)][k], out[size_t(f)][k + 1]);
+  out[size_t(ref)] = xy;
+  // Outwards from the reference frame, each frame's solution preferring the point's position in
+  // the frame before it (motion is continuous in time).
+  for (int dir : {1, -1})
+    for (int f = ref + dir; f >= 0 && f < s.frames; f += dir) {
+      const FieldInverse inverse(canonical.plane(f, 0), canonical.plane(f, 1), s.height, s.width);
+      const std::vector<float>& prev = out[size_t(f - dir)];
+      for (size_t k = 0; k + 1 < xy.size(); k += 2) inverse.solve(c[k], c[k + 1], prev[k], prev[k + 1], out[size_t(f)][k], out[size_t(f)][k + 1]);
     }
   return out;
 }

@@ -20,11 +20,30 @@ namespace stinr {
 void invert_displacement(const float* dx, const float* dy, int height, int width, float cx, float cy, float& qx,
                          float& qy, int iterations = 30);
 
+// The inverse of one frame's map q -> q + d(q) (dx, dy planes of H x W), robust where that map
+// is not one-to-one (a smooth field fitted to a moving object over a still background can fold
+// the background): Newton's method (invert_displacement) from three starts (q = c - d(c), the
+// caller's preferred point, and the nearest of a coarse grid of the map's values to c); of the
+// solutions that reach c within kSolvedPx, the one nearest the preferred point (the least
+// motion), else the closest. The grid is computed once per field.
+constexpr float kSolvedPx = 0.05f;
+class FieldInverse {
+ public:
+  FieldInverse(const float* dx, const float* dy, int height, int width);
+  void solve(float cx, float cy, float prefer_x, float prefer_y, float& qx, float& qy) const;
+
+ private:
+  const float *dx_, *dy_;
+  int h_, w_;
+  std::vector<float> gx_, gy_, mx_, my_;  // coarse grid points and where the map sends them
+};
+
 // The field sampled at (x, y) pixels (bilinear, clamped): 2 values.
 void sample_displacement(const float* dx, const float* dy, int height, int width, float x, float y, float& ox,
                          float& oy);
 
-// The reference field, relative to frame `ref`, of a canonical field.
+// The reference field, relative to frame `ref`, of a canonical field (each pixel's solution by
+// FieldInverse, preferring the pixel itself).
 Video reference_field(const Video& canonical, int ref);
 
 // Tracks of material points: the positions, in every frame, of the points that frame `ref`

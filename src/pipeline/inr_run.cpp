@@ -26,7 +26,17 @@ struct InrDriven {
   void step() { inr.step(); }
   bool done() const { return inr.done(); }
   int iteration() const { return inr.iteration(); }
-  double data_residual() { return inr.loss(); }
+  double data_residual() {
+    loss = inr.loss();
+    return loss;
+  }
+  // The guard's value: the batch's loss relative to its measurements' energy, so that batches of
+  // bright and dark frames compare (recon/drive.hpp); from the loss data_residual() just computed.
+  // Batches are of different frames, some fitted better than others (a fast object early in a
+  // fit): no ratio of two of them is divergence while the fit beats the zero image (1).
+  double guard_value() const { return inr.relative(loss); }
+  double guard_floor() const { return 1.0; }
+  double loss = 0;
   InrState state() const { return inr.state(); }
   void restore(const InrState& s) { inr.restore(s); }
   std::string halve(InrState& s) const {
@@ -281,7 +291,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
         }
         const double at = cfg.output_kind == 0 ? at_ceiling(pre.render(), cfg.output_scale) : 0;
         if (at <= kCeilingFraction || widen >= kMaxWidenings) {
-          warm = pre.parameter_values();
+          warm = pre.rendered_values();
           break;
         }
         obs.note("inr: " + num(100 * at, 3) + "% of the warm start's values reached the output ceiling " + num(cfg.output_scale, 4) +
@@ -376,7 +386,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
         plateau = spec.patience > 0 && it - plateau_step >= spec.patience && !inr.done();
         if (!held.data.empty() && (it % held_every == 0 || inr.done())) {
           const double hl = inr.holdout_loss();
-          if (hl < held_best) held_best = hl, held_step = it, held_params = inr.parameter_values();
+          if (hl < held_best) held_best = hl, held_step = it, held_params = inr.rendered_values();
           held_stop = it - held_step >= std::max(1, int(spec.holdout_patience * cfg.iterations)) && !inr.done();
         }
         if (d.shown() && spec.history) {  // the rendered window's residual (and quality), its loss as the objective

@@ -7,6 +7,7 @@
 #include "core/format.hpp"
 #include "core/settings.hpp"
 #include "pipeline/result_check.hpp"
+#include "pipeline/tv_choice.hpp"
 
 namespace stinr::pipeline {
 namespace {
@@ -150,10 +151,15 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     check_result("udn", r.frames, r.residual, r.zero_residual);
   } else {
     BaselineSpec spec;
-    if (inr) {  // the plan's frame-by-frame solver, with its weight
+    if (inr) {  // the plan's frame-by-frame solver, its weight by validation (unless given)
       FistaOptions f;
       f.iters = o.inr.iters;
-      f.tv = r.plan->tv;
+      f.tv = o.inr.tv;
+      if (!f.tv) {
+        const int n = std::min(s.frames, kTvChoiceFrames);  // a long video's first frames tell
+        f.tv = choose_tv(be, psf, meas.frames(0, n), r.solver, r.plan->tv,
+                         o.weights.data.empty() ? Video() : o.weights.frames(0, n), o.inr.seed.value_or(1), obs).tv;
+      }
       f.window = r.solver == "fista-avg" ? 0 : o.inr.window.value_or(r.plan->window);
       spec = baseline_spec(r.solver, f);
     } else if (o.method == "admm") {

@@ -100,6 +100,21 @@ NoiseStats measure_noise(const Video& meas) {
       }
     }
     st.motion_ratio = noise_energy > 0 ? diff_energy / noise_energy : 0;
+    // The ratios' spread under no motion. Values count by their noise variance (the mean, for
+    // Poisson counts): M_eff = (sum m)^2 / sum m^2. Thirds: the difference of two means of k
+    // frames (relative variance 2 / M_eff) over the within-third variance (2 (k - 1) degrees of
+    // freedom a value; the noise model's when k = 1). Pair: F - 1 consecutive differences, each
+    // sharing a frame with the next (relative variance 3 / ((F - 1) M_eff)), over the Haar
+    // estimate from F frames of M / 4 blocks (8 / (F M_eff)).
+    double msum = 0, m2sum = 0;
+    for (double m : mean) msum += std::max(m, 0.0), m2sum += std::max(m, 0.0) * std::max(m, 0.0);
+    const double meff = m2sum > 0 ? msum * msum / m2sum : 0;
+    if (meff > 0) {
+      const double sd_thirds = std::sqrt(2.0 / meff + (k > 1 ? 1.0 / ((k - 1) * meff) : 0.0));
+      const double sd_pair = std::sqrt(3.0 / ((s.frames - 1) * meff) + 8.0 / (s.frames * meff));
+      st.motion_z = (st.motion_ratio - 1) / sd_thirds;
+      st.pair_z = st.pair_ratio > 0 ? (st.pair_ratio - 1) / sd_pair : 0;
+    }
   } else {
     st.gain = st.gain_spatial;
   }
@@ -134,11 +149,11 @@ Plan make_plan(const Video& meas, long saturated) {
     p.motion = false;
     p.reasons.push_back("one frame: no motion to model");
   } else {
-    const bool slow = n.motion_ratio > kMotionRatio, fast = n.pair_ratio > kPairRatio;
+    const bool slow = n.motion_z > kMotionZ, fast = n.pair_z > kMotionZ;
     p.motion = slow || fast;
     p.reasons.push_back("the first and last thirds of the frames differ by " + num(n.motion_ratio, 3) +
-                        "x the energy their noise alone gives (motion above " + num(kMotionRatio, 3) +
-                        "), consecutive frames by " + num(n.pair_ratio, 3) + "x (above " + num(kPairRatio, 3) + "): " +
+                        "x the energy their noise alone gives (" + num(n.motion_z, 2) + " standard deviations above 1), consecutive frames by " +
+                        num(n.pair_ratio, 3) + "x (" + num(n.pair_z, 2) + "); motion above " + num(kMotionZ, 2) + ": " +
                         (p.motion ? "moving, a Motion MLP of 2 x 32" : "static, no Motion MLP and one object from every frame"));
   }
   // Noise: photons per frame, and per object when the frames are fitted together.

@@ -14,7 +14,8 @@
 // Motion: the energy of the difference between the mean of the first third of the frames and
 // that of the last third, against what their noise alone gives, estimated from the spread of
 // the frames inside each third (the noise model's 2 g mean when a third is one frame); a scene
-// is moving when the ratio is above kMotionRatio.
+// is moving when that ratio, or the consecutive-frame one, is kMotionZ of its standard
+// deviations above 1.
 #include <string>
 #include <vector>
 
@@ -29,16 +30,24 @@ struct NoiseStats {
   double photons = 0;          // photons at the brightest pixel of a frame
   double pair_ratio = 0;       // consecutive-frame change / the spatial noise estimate (1: static)
   double motion_ratio = 0;     // first-vs-last-third difference energy / the noise's (1: static); 0 for one frame
+  // The ratios in standard deviations of their own spread under no motion (z-scores: about
+  // N(0, 1) for a still scene), from the number of values they sum (an effective count that
+  // weighs values by their noise variance, the mean under the Poisson model) and the degrees of
+  // freedom of each estimate. 0 for one frame.
+  double motion_z = 0, pair_z = 0;
 };
 
 // `meas`: frames x channels x H x W in any units (linear in photons, background removed).
 NoiseStats measure_noise(const Video& meas);
 
-// Motion is a thirds ratio above kMotionRatio (slow drift) or a consecutive-frame ratio above
-// kPairRatio (fast or oscillating motion, which averages out over a third). Measured on the
-// built-in scenes at 10-1000 photons (docs/inr.md): static scenes 0.99-1.02 and 0.93-1.01.
-constexpr double kMotionRatio = 1.3;
-constexpr double kPairRatio = 1.05;
+// Motion is a thirds ratio (slow drift) or a consecutive-frame ratio (fast or oscillating
+// motion, which averages out over a third) more than kMotionZ of its own standard deviations
+// above 1 (NoiseStats::motion_z, pair_z): a false alarm about once in 700 still videos if the
+// ratios are Gaussian. Chosen on the scene benchmark's tuning split (docs/quality.md): its 12
+// still scenes read |z| <= 2.6 at 10-1000 photons, every drifting, turning, growing and crossing
+// scene 3.0 or more. The fixed ratios of the last release (thirds 1.3, pair 1.05) missed three
+// of those 30 at 10-50 photons (z 3.0-5.6: a larger PSF spreads a change over more pixels).
+constexpr double kMotionZ = 3.0;
 
 // Photons at a frame's brightest pixel above which each frame alone resolves the scene: the plan
 // then reconstructs frame by frame (FISTA-TV): on the built-in scenes the INR led FISTA-TV at

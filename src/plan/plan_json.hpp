@@ -23,6 +23,7 @@ inline Json plan_json(const Plan& p) {
   j.set("photons_estimate", p.noise.photons).set("noise_gain", p.noise.gain);
   j.set("noise_gain_spatial", p.noise.gain_spatial).set("noise_gain_temporal", p.noise.gain_temporal);
   j.set("motion_ratio", p.noise.motion_ratio).set("pair_ratio", p.noise.pair_ratio);
+  j.set("motion_z", p.noise.motion_z).set("pair_z", p.noise.pair_z);
   j.set("saturated_values", double(p.saturated));
   Json r = Json::array();
   for (const auto& s : p.reasons) r.push(s);

@@ -139,6 +139,7 @@ Json default_json(const DefaultRun& r) {
     Json p = Json::object();
     p.set("solver", res.plan->solver).set("photons", res.plan->noise.photons).set("thirds", res.plan->noise.motion_ratio);
     p.set("pair", res.plan->noise.pair_ratio).set("tv", double(res.plan->tv)).set("enc_max_freq", res.plan->enc_max_freq);
+    p.set("thirds_z", res.plan->noise.motion_z).set("pair_z", res.plan->noise.pair_z);
     j.set("plan", p);
   }
   if (res.inr) {

@@ -50,7 +50,9 @@ MotionQuality motion_quality(const Video& est, const Video& tf, const Video& tru
   if (n > 0) q.epe_object = object / double(n), q.zero_object = zero_object / double(n);
   if (q.moving_px > 0) q.epe_moving = moving / double(q.moving_px), q.zero_moving = zero / double(q.moving_px);
   if (q.still_px > 0) q.epe_still = still / double(q.still_px);
-  // Tracks from frame 0: points whose 3 x 3 neighbourhood is on the object there.
+  // Tracks from frame 0: points whose 3 x 3 neighbourhood is on the object there, at pixel
+  // centres, followed by each field (a reference field is a canonical one whose object
+  // coordinates are frame 0's: inr/motion_field.hpp).
   if (t.frames >= 3) {
     std::vector<float> start;
     for (int y = 1; y + 1 < t.height; y += 3)
@@ -58,16 +60,11 @@ MotionQuality motion_quality(const Video& est, const Video& tf, const Video& tru
         bool inside = true;
         for (int dy = -1; dy <= 1 && inside; ++dy)
           for (int dx = -1; dx <= 1 && inside; ++dx) inside = on(0, size_t(y + dy) * t.width + size_t(x + dx));
-        if (inside) start.push_back(float(x)), start.push_back(float(y));
+        if (inside) start.push_back(float(x) + 0.5f), start.push_back(float(y) + 0.5f);
       }
     q.tracks = long(start.size() / 2);
     auto accel = [&](const Video& field) {
-      // Frame f shows the point frame 0 shows at q where p + D_f(p) = q: solve for p.
-      std::vector<std::vector<float>> pos(size_t(t.frames), start);
-      for (int f = 1; f < t.frames; ++f)
-        for (size_t k = 0; k < start.size() / 2; ++k)
-          invert_displacement(field.plane(f, 0), field.plane(f, 1), t.height, t.width, start[2 * k], start[2 * k + 1],
-                              pos[size_t(f)][2 * k], pos[size_t(f)][2 * k + 1]);
+      const std::vector<std::vector<float>> pos = track_points(field, 0, start);
       double sum = 0;
       long count = 0;
       for (int f = 1; f + 1 < t.frames; ++f)

@@ -3,7 +3,8 @@
 // adapter in pipeline/inr_run.cpp): step / done / iteration / data_residual, with the
 // divergence guard (recon/divergence.hpp). The loss is computed at the guard's check steps
 // (each of the first 10, then every guard.check_every), every hooks.loss_every steps and the
-// last. On divergence an algorithm with state() / restore() goes back to its last good state
+// last. An algorithm may give the guard another value than its data residual (guard_value(),
+// and guard_floor(), below which a finite value is never divergence). On divergence an algorithm with state() / restore() goes back to its last good state
 // with the step halved (its halve(state) when it has one: the INR halves its learning rates), at
 // most guard.max_rollbacks times in all; one without (ADMM: no step size to halve, it converges
 // for any penalties, and repeating its steps repeats the blow-up) stops at once. Stopping is
@@ -70,9 +71,17 @@ class Driver {
       return true;
     }
     loss_ = alg_.data_residual();
-    if (guard_.diverged(loss_, best_)) {
+    // What the guard compares: data_residual(), or the algorithm's guard_value() when it has one
+    // (the INR's loss relative to its batch's energy: its batches hold different frames).
+    double g = loss_, floor = 0;
+    if constexpr (requires(Alg& a) { a.guard_value(); }) g = alg_.guard_value();
+    // Below the algorithm's guard_floor() (when it has one) a finite value is never divergence.
+    if constexpr (requires(Alg& a) { a.guard_floor(); }) floor = alg_.guard_floor();
+    if (guard_.diverged(g, best_) && !(std::isfinite(g) && g <= floor)) {
       const std::string what = label_ + ": " + hooks_.loss_name + " " + num(loss_) + " at iteration " + std::to_string(it) +
-                               (std::isfinite(loss_) ? " (more than " + num(guard_.explode) + "x the best, " + num(best_) + ")" : "");
+                               (std::isfinite(g) ? " (" + (g != loss_ ? "relative to its frames' energy " + num(g) + ", " : std::string()) +
+                                                       "more than " + num(guard_.explode) + "x the best, " + num(best_) + ")"
+                                                 : "");
       if constexpr (can_roll_back) {
         if (rollbacks_ < guard_.max_rollbacks) {
           ++rollbacks_;
@@ -89,7 +98,7 @@ class Driver {
         throw Error(ErrorKind::Numerics, what + ": diverged" + settings());
       }
     }
-    best_ = std::min(best_, loss_);
+    best_ = std::min(best_, g);
     if constexpr (can_roll_back) good_ = alg_.state();
     checked_ = true;
     if (hooks_.on_step) hooks_.on_step(it, shown_ ? loss_ : -1);

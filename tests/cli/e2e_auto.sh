@@ -3,9 +3,9 @@
 # photons, 48x64, 8 frames, reconstructed by `--method inr` (the plan: the INR with its warm
 # start and validation) and by frame-by-frame FISTA-TV at the plan's weight. Pins the margins
 # measured at this release: the INR ahead by at least 0.2 dB PSNR and 0.02 SSIM (it measured
-# 25.24 / 0.882 against 24.82 / 0.833; the schedule before the warm start and validation reached
+# 25.41 / 0.893 against 24.82 / 0.833; the schedule before the warm start and validation reached
 # 23.52 / 0.862 and fails this), its motion endpoint error on the object below half of no
-# motion's (1.91 against 6.68 px).
+# motion's (2.13 against 6.68 px).
 #   e2e_auto.sh STINR TMPDIR
 set -u
 S=$1

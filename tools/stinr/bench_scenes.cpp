@@ -27,6 +27,7 @@
 #include "pipeline/option_names.hpp"
 #include "quality/scene_bench.hpp"
 #include "quality/summary.hpp"
+#include "plan/plan_json.hpp"
 #include "sim/procedural.hpp"
 
 namespace stinr::cli {
@@ -72,7 +73,8 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
   struct Opts {
     std::string split = "tune", out, summary, classes, photons, psfs, part = "1/1", variant = "default", real_psf, device = "cpu";
     std::vector<std::string> sets;
-    bool montages = true, baselines = true;
+    bool montages = true, baselines = true, plan_only = false;
+    std::string export_dir;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--split", o->split, "tune (defaults are chosen on it) or test (reported as it falls)")->capture_default_str();
@@ -86,6 +88,10 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
   cmd->add_option("--set", o->sets, "OPTION=VALUE for the variant (the INR's options by their Python names); repeatable");
   cmd->add_flag("!--no-baselines", o->baselines, "Skip the FISTA-TV sweeps (the summary then needs them from an earlier run)");
   cmd->add_flag("!--no-montages", o->montages, "Do not write a montage per case");
+  cmd->add_option("--export", o->export_dir,
+                  "Write each selected case as `stinr simulate` would (EXPORT/ID/{gt,meas}/, psf.png) and run nothing, for "
+                  "`stinr reconstruct` on one case");
+  cmd->add_flag("--plan-only", o->plan_only, "Only simulate each case and make its plan (cases/ID.plan.json): the motion tests' evidence");
   cmd->add_option("--real-psf", o->real_psf, "The real DiffuserCam PSF (default: ../shared/data/diffusercam/psf_sample.tif when present)");
   cmd->add_option("--device", o->device, "cpu | auto | vulkan | index | name")->capture_default_str();
   cmd->callback([o, &exit_code] {
@@ -113,7 +119,7 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       exit_code = 0;
       return;
     }
-    if (o->out.empty()) bad_input("give --out DIR (or --summary DIR)");
+    if (o->out.empty() && o->export_dir.empty()) bad_input("give --out DIR (or --summary DIR, or --export DIR)");
     // Everything checked before any work: the selection, the variant's options, the PSF.
     const std::vector<std::string> classes = split_list(o->classes), psfs = split_list(o->psfs), photon_list = split_list(o->photons);
     for (const std::string& c : classes)
@@ -160,6 +166,24 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       real = to_unit(read_image(real_path));
       subtract_background(real, parse_background("corner"), real_path);
     }
+    if (!o->export_dir.empty()) {
+      OpenedBackend ob = open_backend({o->device});
+      for (const quality::BenchCase& c : mine) {
+        const quality::CaseData d = quality::make_case(*ob.backend, c, real);
+        const OutputFolder out = plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false);
+        const float pmax = max_value(d.psf);
+        publish_folder(out, "{\"made_by\": \"stinr bench scenes --export\"}\n", [&](const std::string& tmp) {
+          write_frames(tmp + "/gt", d.truth, 8, 1.f);
+          write_motion(tmp + "/gt", d.truth_motion);
+          write_frames(tmp + "/meas", d.meas, 16, 1.f / 65535.f);
+          write_png(tmp + "/psf.png", d.psf, 0, 16, pmax > 0 ? 1.f / pmax : 1.f);
+          write_text(tmp + "/case.json", quality::case_json(d).dump() + "\n");
+        });
+        std::printf("wrote %s\n", out.path.c_str());
+      }
+      exit_code = 0;
+      return;
+    }
     const std::string dir = open_work_folder("--out", o->out, "stinr bench scenes", {real_path, config_file()});
     std::error_code ec;
     fs::create_directories(dir + "/cases", ec);
@@ -175,7 +199,17 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       const std::string base = dir + "/cases/" + c.id;
       const std::string vfile = base + "." + o->variant + ".json", bfile = base + ".baselines.json";
       const bool have_b = fs::exists(bfile, ec), have_v = fs::exists(vfile, ec);
-      if (have_v && (have_b || !o->baselines)) continue;
+      if (!o->plan_only && have_v && (have_b || !o->baselines)) continue;
+      if (o->plan_only) {
+        const quality::CaseData d = quality::make_case(be, c, real);
+        write_text(base + ".case.json", quality::case_json(d).dump() + "\n");
+        const Plan p = make_plan(d.meas);
+        write_text(base + ".plan.json", plan_json(p).dump() + "\n");
+        std::printf("%-36s %-9s thirds %.3f (z %.1f) pair %.3f (z %.1f) photons %.1f\n", c.id.c_str(), p.solver.c_str(), p.noise.motion_ratio,
+                    p.noise.motion_z, p.noise.pair_ratio, p.noise.pair_z, p.noise.photons);
+        std::fflush(stdout);
+        continue;
+      }
       const quality::CaseData d = quality::make_case(be, c, real);
       write_text(base + ".case.json", quality::case_json(d).dump() + "\n");
       Json b;

@@ -122,9 +122,15 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_flag("--udn-warm-start", o->udn_warm_start,
                 "udn: start each frame from the previous frame's weights instead of fresh ones (default off)");
   add_optional(cmd, "--tv", o->tv,
-               "fista, fista-avg, admm: TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the "
-               "measurements scaled to a maximum of 1 (default " + num(pipeline::kDefaultTvFista) + "); admm: the tutorial's tau, the PSF and "
+               "fista, fista-avg, admm, inr: TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the "
+               "measurements scaled to a maximum of 1 (default " + num(pipeline::kDefaultTvFista) + "); inr: the same mu on every "
+               "rendered frame (default the plan's); admm: the tutorial's tau, the PSF and "
                "each frame of unit L2 norm (default " + num(pipeline::kDefaultTvAdmm) + ")");
+  add_optional(cmd, "--tv-factor", o->inr.tv_factor,
+               "inr: the TV prior's weight as a multiple of the plan's frame-by-frame FISTA-TV weight (instead of --tv)");
+  add_optional(cmd, "--motion-prior", o->inr.motion_prior,
+               "inr: weight of the motion prior, a Gaussian of standard deviation 1/sqrt(W) pixels on (dx, dy) "
+               "against the measurements' noise (0: off; default the plan's)");
   add_optional(cmd, "--mu1", o->mu1, "admm: penalty of v = Mx (default 1e-6)");
   add_optional(cmd, "--mu2", o->mu2, "admm: penalty of u = Psi x (default 1e-5)");
   add_optional(cmd, "--mu3", o->mu3, "admm: penalty of w = x, non-negativity (default 4e-5)");
@@ -163,7 +169,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--object-grid", bool(io.object_grid)}, {"--motion-grid", bool(io.motion_grid)}, {"--lr-grid", bool(io.lr_grid)}, {"--precision", bool(io.precision)},
                                {"--checkpoint-every", bool(o->checkpoint_every)},
                                {"--motion", bool(o->motion)}, {"--patience", bool(io.patience)},
-                               {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)}})
+                               {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)},
+                               {"--tv-factor", bool(io.tv_factor)}, {"--motion-prior", bool(io.motion_prior)}})
       refuse_unless(inr, given, flag, "--method inr");
     const bool udn = method == "udn";
     for (auto [flag, given] : {std::pair{"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}})
@@ -181,7 +188,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       io.motion = *o->motion == "on";
     }
     refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm, udn and inr");
-    refuse_unless(method == "fista" || method == "fista-avg" || method == "admm", bool(o->tv), "--tv", "fista, fista-avg and admm");
+    refuse_unless(method == "fista" || method == "fista-avg" || method == "admm" || inr, bool(o->tv), "--tv",
+                  "fista, fista-avg, admm and inr");
     refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
     for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}})
       refuse_unless(method == "admm", bool(*v), flag, "--method admm");
@@ -202,6 +210,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                 o->noise_stop ? std::optional<bool>(*o->noise_stop == "on") : std::nullopt};
     io.iters = o->iters;
     io.window = o->window;
+    if (inr) io.tv = o->tv;
     po.inr = io;
     pipeline::check_options(po);  // every value, before the data is read
     const PrepareOptions prep = prepare_options(o->prep);

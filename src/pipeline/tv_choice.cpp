@@ -1,0 +1,61 @@
+#include "pipeline/tv_choice.hpp"
+
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/rng.hpp"
+#include "pipeline/baselines.hpp"
+#include "recon/diffuser_model.hpp"
+
+namespace stinr::pipeline {
+
+TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre,
+                   const Video& weights, uint64_t seed, const Observer& obs) {
+  if (method != "fista" && method != "fista-avg") bad_input("choose_tv: method '" + method + "' is not fista or fista-avg");
+  if (!(centre > 0) || !std::isfinite(centre)) bad_input("choose_tv: the centre weight must be finite and > 0");
+  const Shape& s = meas.shape;
+  // The held-out pixels: one draw per channel and pixel, shared by every frame.
+  std::vector<bool> held(size_t(s.channels) * s.plane());
+  Rng rng(seed * 0x2545F4914F6CDD1Dull + 99);
+  for (size_t i = 0; i < held.size(); ++i) held[i] = rng.uniform() < kTvHoldout;
+  Video w(s, 1.f);
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < held.size(); ++i) {
+      float& v = w.plane(f, 0)[i];
+      v = held[i] ? 0.f : (weights.data.empty() ? 1.f : weights.plane(f, 0)[i]);
+    }
+  DiffuserModel A(be, psf, s.frames);
+  auto xb = be.alloc(meas.data.size()), ab = be.alloc(meas.data.size());
+  std::vector<float> ax(meas.data.size());
+  TvChoice c;
+  double best = 0;
+  for (int k = -2; k <= 2; ++k) {
+    BaselineSpec spec;
+    spec.method = method, spec.iters = kTvChoiceIters, spec.window = 0, spec.weights = w;
+    spec.tv = float(centre * std::pow(10.0, 0.5 * k));
+    const BaselineResult r = run_baseline(be, psf, meas, spec);
+    be.upload(*xb, r.rec.data.data());
+    A.apply(*xb, *ab);
+    be.download(*ab, ax.data());
+    double err = 0;
+    long n = 0;
+    for (int f = 0; f < s.frames; ++f)
+      for (size_t i = 0; i < held.size(); ++i) {
+        const size_t e = size_t(f) * held.size() + i;
+        if (!held[i] || (!weights.data.empty() && weights.data[e] == 0.f)) continue;  // saturated values say nothing
+        err += double(ax[e] - meas.data[e]) * (ax[e] - meas.data[e]), ++n;
+      }
+    err = n > 0 ? err / double(n) : 0;
+    c.candidates.push_back(spec.tv);
+    c.held_out.push_back(err);
+    if (c.candidates.size() == 1 || err < best) best = err, c.tv = spec.tv;
+  }
+  std::string list;
+  for (size_t i = 0; i < c.candidates.size(); ++i) list += (i ? ", " : "") + num(c.candidates[i], 3) + " (" + num(c.held_out[i], 4) + ")";
+  obs.note("tv by validation (" + method + ", " + num(100 * kTvHoldout, 3) + "% of the pixels held out): " + num(c.tv, 3) +
+           " of " + list);
+  return c;
+}
+
+}  // namespace stinr::pipeline

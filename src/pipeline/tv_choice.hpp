@@ -1,0 +1,33 @@
+#pragma once
+// FISTA-TV's weight chosen from the data by validation, for the plan's frame-by-frame and
+// averaged solvers: a seeded fraction of the sensor pixels is held out of the data term (the
+// same pixels in every frame, so the mean of the frames holds them out too), FISTA-TV runs at
+// each candidate weight on the rest, and the weight whose reconstruction predicts the held-out
+// values best through the forward model wins. Each sensor value's noise is independent of the
+// others', so fitting noise in the kept values does not predict the held-out ones, and
+// smoothing away real detail does not either. No I/O.
+#include <string>
+#include <vector>
+
+#include "backend/backend.hpp"
+#include "core/video.hpp"
+#include "pipeline/observer.hpp"
+
+namespace stinr::pipeline {
+
+struct TvChoice {
+  float tv = 0;                       // the chosen weight
+  std::vector<float> candidates;      // every weight tried
+  std::vector<double> held_out;       // mean squared prediction error on the held-out values, per weight
+};
+
+// The candidates: centre x 10^(k / 2), k = -2..2 (a tenth to ten times the plan's rule), each run
+// for `iters` iterations of `method` (fista or fista-avg) with `fraction` of the pixels held out.
+// psf, meas and weights as for run_baseline (meas scaled to a maximum of 1).
+constexpr double kTvHoldout = 0.1;
+constexpr int kTvChoiceIters = 100;
+constexpr int kTvChoiceFrames = 25;  // at most this many frames (the first) are used to choose
+TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre,
+                   const Video& weights = {}, uint64_t seed = 1, const Observer& obs = {});
+
+}  // namespace stinr::pipeline
