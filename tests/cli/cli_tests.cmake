@@ -280,3 +280,7 @@ stinr_cli_test(bench_step_json ARGS bench step --preset tiny --size 32 48 --step
 stinr_cli_test(bench_step_fp16 ARGS bench step --preset tiny --size 32 32 --steps 1 --device cpu --precision fp16 --json RC 0
   OUT "\"precision\": \"fp16\"")
 stinr_cli_test(bench_step_bad_precision ARGS bench step --preset tiny --size 32 32 --precision bf16 RC 2 ERR "--precision 'bf16': expected fp32 or fp16")
+
+# stinr bench scenes on one small case, its summary and resume, and its refusals (tests/cli/bench_scenes.sh).
+add_test(NAME cli_bench_scenes COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_scenes.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/bench_scenes_tmp)
+set_tests_properties(cli_bench_scenes PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 600 PASS_REGULAR_EXPRESSION "bench_scenes: passed")
