@@ -45,6 +45,16 @@ double texture_correlation(const Video& truth, const Video& rec) {
   return n > 10 && ct > 0 && cr > 0 ? c / std::sqrt(ct * cr) : 0;
 }
 
+// reconstruct() options for the INR with its Motion MLP and a short schedule.
+pipeline::Options motion_inr(int iters, int warm_start) {
+  pipeline::Options o;
+  o.method = "inr";
+  o.inr.motion = true;
+  o.inr.iters = iters, o.inr.warm_start = warm_start;
+  o.history = false;
+  return o;
+}
+
 }  // namespace
 
 TEST_CASE("the output ceiling: from the brightest frame, never the mean of the frames") {
@@ -68,11 +78,7 @@ TEST_CASE("the output ceiling: from the brightest frame, never the mean of the f
 TEST_CASE("INR: a bright textured object drifting across the field keeps its texture, below the ceiling") {
   Backend& be = test::cpu();
   const Case c = drifting(48, 64, 8, 50, 5);
-  pipeline::Options o;
-  o.method = "inr";
-  o.inr.motion = true;
-  o.inr.iters = 500, o.inr.warm_start = 300;
-  o.history = false;
+  const pipeline::Options o = motion_inr(500, 300);
   const pipeline::Result r = pipeline::reconstruct(be, c.sim.psf, c.sim.sensor.counts, o);
   REQUIRE(r.inr);
   const double corr = texture_correlation(c.sim.truth, r.frames);
@@ -114,11 +120,7 @@ TEST_CASE("INR: batches of well- and badly-fitted frames are not divergence") {
   // compares losses relative to each batch's energy and only above the zero image's.
   Backend& be = test::cpu();
   const Case c = drifting(40, 56, 25, 50, 1005);
-  pipeline::Options o;
-  o.method = "inr";
-  o.inr.motion = true;
-  o.inr.iters = 100, o.inr.warm_start = 500;
-  o.history = false;
+  const pipeline::Options o = motion_inr(100, 500);
   pipeline::Result r;
   CHECK_NOTHROW(r = pipeline::reconstruct(be, c.sim.psf, c.sim.sensor.counts, o));
   CHECK(r.rollbacks == 0);
