@@ -82,7 +82,7 @@ TEST_CASE("the TV weight by held-out pixels: five candidates around the centre, 
   Video meas = sim.sensor.counts;
   const float top = max_value(meas);
   for (float& v : meas.data) v /= top;
-  const pipeline::TvChoice c = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f);
+  const pipeline::TvChoice c = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, pipeline::kTvChoiceMaxIters);
   REQUIRE(c.candidates.size() == 5);
   REQUIRE(c.held_out.size() == 5);
   for (size_t i = 0; i < 5; ++i) {
@@ -94,11 +94,12 @@ TEST_CASE("the TV weight by held-out pixels: five candidates around the centre, 
   for (size_t i = 1; i < 5; ++i)
     if (c.held_out[i] < c.held_out[k]) k = i;
   CHECK(c.tv == c.candidates[k]);  // the best prediction of the held-out values wins
-  const pipeline::TvChoice again = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f);
+  const pipeline::TvChoice again = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, pipeline::kTvChoiceMaxIters);
   CHECK(again.held_out == c.held_out);  // same seed, same bits
   // Centred far above any sensible weight (the image flattened): the held-out values say so and
   // the smallest candidate wins.
-  const pipeline::TvChoice high = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 3.f);
+  const pipeline::TvChoice high = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 3.f, pipeline::kTvChoiceMaxIters);
   CHECK(high.tv == high.candidates.front());
   CHECK(high.held_out.back() > high.held_out.front());
+  CHECK_THROWS_AS(pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, 0), Error);
 }

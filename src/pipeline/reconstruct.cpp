@@ -157,7 +157,8 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
       f.tv = o.inr.tv;
       if (!f.tv) {
         const int n = std::min(s.frames, kTvChoiceFrames);  // a long video's first frames tell
-        f.tv = choose_tv(be, psf, meas.frames(0, n), r.solver, r.plan->tv,
+        const int iters = std::min(f.iters.value_or(kDefaultIters), kTvChoiceMaxIters);
+        f.tv = choose_tv(be, psf, meas.frames(0, n), r.solver, r.plan->tv, iters,
                          o.weights.data.empty() ? Video() : o.weights.frames(0, n), o.inr.seed.value_or(1), obs).tv;
       }
       f.window = r.solver == "fista-avg" ? 0 : o.inr.window.value_or(r.plan->window);

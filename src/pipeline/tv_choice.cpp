@@ -10,10 +10,11 @@
 
 namespace stinr::pipeline {
 
-TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre,
+TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
                    const Video& weights, uint64_t seed, const Observer& obs) {
   if (method != "fista" && method != "fista-avg") bad_input("choose_tv: method '" + method + "' is not fista or fista-avg");
   if (!(centre > 0) || !std::isfinite(centre)) bad_input("choose_tv: the centre weight must be finite and > 0");
+  if (iters < 1) bad_input("choose_tv: iters must be at least 1, not " + std::to_string(iters));
   const Shape& s = meas.shape;
   // The held-out pixels: one draw per channel and pixel, shared by every frame.
   std::vector<bool> held(size_t(s.channels) * s.plane());
@@ -32,7 +33,7 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
   double best = 0;
   for (int k = -2; k <= 2; ++k) {
     BaselineSpec spec;
-    spec.method = method, spec.iters = kTvChoiceIters, spec.window = 0, spec.weights = w;
+    spec.method = method, spec.iters = iters, spec.window = 0, spec.weights = w;
     spec.tv = float(centre * std::pow(10.0, 0.5 * k));
     const BaselineResult r = run_baseline(be, psf, meas, spec);
     be.upload(*xb, r.rec.data.data());
@@ -53,7 +54,8 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
   }
   std::string list;
   for (size_t i = 0; i < c.candidates.size(); ++i) list += (i ? ", " : "") + num(c.candidates[i], 3) + " (" + num(c.held_out[i], 4) + ")";
-  obs.note("tv by validation (" + method + ", " + num(100 * kTvHoldout, 3) + "% of the pixels held out): " + num(c.tv, 3) +
+  obs.note("tv by validation (" + method + ", " + std::to_string(iters) + " iterations, " + num(100 * kTvHoldout, 3) +
+           "% of the pixels held out): " + num(c.tv, 3) +
            " of " + list);
   return c;
 }

@@ -178,9 +178,11 @@ Plan make_plan(const Video& meas, long saturated) {
                       (s.frames > 25 ? " (windows of 25, the paper's longest)" : " (all of them)"));
   // The solver: the INR only where it measured best (docs/inr.md): a static scene is one
   // object, best fitted from the mean of all frames; bright frames resolve the scene alone.
-  auto tv_for = [](double photons) {
-    return float(std::clamp(kTvScale * std::pow(std::max(photons, 1e-3), -kTvPower), 1e-6, 1e-1));
+  auto rule = [](double scale, double power, double photons) {
+    return float(std::clamp(scale * std::pow(std::max(photons, 1e-3), -power), 1e-6, 1e-1));
   };
+  auto tv_for = [&](double photons) { return rule(kTvScale, kTvPower, photons); };
+  auto tv_inr = [&](double photons) { return rule(kInrTvScale, kInrTvPower, photons); };
   if (!p.motion) {
     p.solver = "fista-avg";
     p.tv = tv_for(per_object);
@@ -193,7 +195,7 @@ Plan make_plan(const Video& meas, long saturated) {
                         " photons per frame (at least " + num(kFramePhotons, 3) + ") resolve each frame alone");
   } else {
     p.solver = "inr";
-    p.tv = tv_for(n.photons);  // FISTA-TV frame by frame, as the warm start runs it
+    p.tv = tv_inr(n.photons);  // FISTA-TV frame by frame, as the warm start runs it
     p.reasons.push_back("solver: the space-time INR: moving, and " + num(n.photons, 3) + " photons per frame (below " +
                         num(kFramePhotons, 3) + ") are too few for each frame alone");
     // What the INR cannot run is refused here, before any work, with what would fit.
@@ -213,11 +215,11 @@ Plan make_plan(const Video& meas, long saturated) {
   p.frames_per_step = std::min(2, s.frames);
   p.max_steps = 3000;
   p.warm_start_steps = kWarmStartSteps;
-  p.warm_start_tv = tv_for(n.photons);
-  p.tv_frame = tv_for(n.photons);
+  p.warm_start_tv = tv_inr(n.photons);
+  p.tv_frame = tv_inr(n.photons);
   p.holdout = kHoldout;
   p.reasons.push_back("the INR: " + std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
-                      num(tv_for(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +
+                      num(tv_inr(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +
                       " on the measurements with the learning rates decaying to a tenth; " + num(100 * p.holdout, 3) +
                       "% of the values held out: the parameters where their loss was lowest are kept, and it stops when "
                       "that loss has not fallen for a quarter of the steps");

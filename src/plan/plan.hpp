@@ -53,7 +53,16 @@ constexpr double kMotionZ = 3.0;
 // then reconstructs frame by frame (FISTA-TV): on the built-in scenes the INR led FISTA-TV at
 // 10-50 photons and trailed it on all three moving scenes at 200 and 1000 (docs/inr.md).
 constexpr double kFramePhotons = 100;
-constexpr double kTvScale = 0.017, kTvPower = 0.75;
+// FISTA-TV's weight for the plan's frame-by-frame and averaged solvers, before the held-out
+// choice around it (pipeline/tv_choice.hpp): kTvScale x photons^-kTvPower, photons per frame
+// (frame by frame) or per frame x frames (the mean). Fitted on the scene benchmark's tuning
+// split (docs/quality.md) to the best weight on the truth of its 72 cases frame by frame and its
+// 12 still ones averaged: 0.026 x p^-0.685 by least squares in log10, 0.28 decades rms, and this
+// rounding fits as well. The last release's 0.017 x p^-0.75 (fitted on the built-in scenes) lay
+// 0.33 decades below the tuning split's best on average.
+constexpr double kTvScale = 0.024, kTvPower = 0.67;
+// The INR's warm start and TV prior keep the rule they were tuned with (docs/inr.md).
+constexpr double kInrTvScale = 0.017, kInrTvPower = 0.75;
 // The INR's fitting (docs/inr.md, "Warm start and validation").
 constexpr int kWarmStartSteps = 500;
 constexpr double kHoldout = 0.1;
@@ -63,8 +72,7 @@ struct Plan {
   // one object, FISTA-TV on the mean of every frame), "fista" (moving, bright: frame by frame).
   std::string solver = "inr";
   // FISTA-TV's weight for the "fista" and "fista-avg" solvers, from the photons each
-  // reconstruction sees (kTvScale * photons^-kTvPower: fitted to the best of five weights on the
-  // built-in scenes at 10, 50 and 1000 photons, docs/inr.md).
+  // reconstruction sees (kTvScale * photons^-kTvPower), the centre of the held-out choice.
   float tv = 3e-4f;
   bool motion = true;
   int channels = 1;
