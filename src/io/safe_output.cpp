@@ -79,28 +79,29 @@ void refuse_inputs(const fs::path& out, const std::vector<std::string>& inputs, 
 
 }  // namespace
 
-OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<std::string>& inputs, bool force) {
-  if (out_arg.empty()) bad_input("--out: empty path");
+OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<std::string>& inputs, bool force,
+                                const std::string& flag, const std::string& force_flag) {
+  if (out_arg.empty()) bad_input(flag + ": empty path");
   OutputFolder of;
   of.path = normalised(out_arg);
   const fs::path out = resolved(of.path);
   std::error_code ec;
-  if (out == out.root_path()) bad_input("--out " + out_arg + ": the root folder cannot be an output");
+  if (out == out.root_path()) bad_input(flag + " " + out_arg + ": the root folder cannot be an output");
   if (is_ancestor_or_same(out, resolved(fs::current_path(ec).string())))
-    bad_input("--out " + out_arg + ": is the current folder or a folder above it; choose a new folder");
-  refuse_inputs(out, inputs, "--out", out_arg);
+    bad_input(flag + " " + out_arg + ": is the current folder or a folder above it; choose a new folder");
+  refuse_inputs(out, inputs, flag, out_arg);
   const fs::file_status st = fs::symlink_status(of.path, ec);
   if (fs::exists(st)) {
     if (st.type() != fs::file_type::directory)
-      bad_input("--out " + out_arg + ": exists and is " + kind_of(st) + ", not a folder; nothing was changed");
+      bad_input(flag + " " + out_arg + ": exists and is " + kind_of(st) + ", not a folder; nothing was changed");
     const bool ours = fs::exists(fs::path(of.path) / kMarker, ec);
     const bool empty = fs::is_empty(of.path, ec);
     if (!ours && !empty && !force)
-      bad_input("--out " + out_arg + ": is a folder stinr did not make and is not empty; choose a new folder, "
-                "or pass --force to replace it");
+      bad_input(flag + " " + out_arg + ": is a folder stinr did not make and is not empty; choose a new folder" +
+                (force_flag.empty() ? std::string() : ", or pass " + force_flag + " to replace it"));
     of.replaces = true;
   }
-  check_parent_writable(of.path, "--out");
+  check_parent_writable(of.path, flag);
   return of;
 }
 

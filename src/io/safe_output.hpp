@@ -25,8 +25,10 @@ struct OutputFolder {
 };
 
 // Checks `out` against every rule above; `inputs` are the files and folders the command reads.
-// Throws BadInput (nothing touched) when `out` may not be written.
-OutputFolder plan_output_folder(const std::string& out, const std::vector<std::string>& inputs, bool force);
+// Throws BadInput (nothing touched) when `out` may not be written. The messages name `flag`, and
+// `force_flag` where there is one (empty: the command cannot replace a folder it did not make).
+OutputFolder plan_output_folder(const std::string& out, const std::vector<std::string>& inputs, bool force,
+                                const std::string& flag = "--out", const std::string& force_flag = "--force");
 
 // Checks a single output file (given as `flag`, for the message): absent or a regular file, not an input, its folder writable.
 // Returns the normalised path.

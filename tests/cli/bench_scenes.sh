@@ -31,4 +31,12 @@ grep -q -- "--part 3/2" err.txt || fail "--part 3/2 not named: $(cat err.txt)"
 $S bench scenes --split train --out p 2>err.txt && fail "--split train accepted"
 $S bench scenes --split test --classes spin --out p 2>err.txt && fail "--classes spin accepted"
 [ ! -e p ] || fail "p/ written by a refused run"
+# --export writes one dataset folder per case; a case's folder that stinr did not make is refused, named by --export.
+$S bench scenes $sel --export x >export.log 2>&1 || fail "export: $(tail -3 export.log)"
+[ -s "x/$id/psf.png" ] && [ -d "x/$id/meas" ] && [ -d "x/$id/gt" ] || fail "export: x/$id incomplete"
+mkdir -p y/$id && echo keep >y/$id/notes.txt
+$S bench scenes $sel --export y 2>err.txt && fail "--export over a folder it did not make"
+grep -q -- "--export y/$id: is a folder stinr did not make" err.txt || fail "--export not named: $(cat err.txt)"
+grep -q -- "--force" err.txt && fail "names --force, which bench scenes does not have: $(cat err.txt)"
+[ "$(ls y/$id)" = notes.txt ] || fail "y/$id changed"
 echo "bench_scenes: passed"

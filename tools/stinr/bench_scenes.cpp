@@ -167,10 +167,26 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       subtract_background(real, parse_background("corner"), real_path);
     }
     if (!o->export_dir.empty()) {
+      // Every case's folder is checked before any work; EXPORT itself is made when absent (and
+      // removed again if a case's folder is refused).
+      const bool made = !fs::exists(fs::symlink_status(o->export_dir));
+      if (made) {
+        plan_output_folder(o->export_dir, {real_path}, false, "--export", "");
+        fs::create_directories(o->export_dir);
+      }
+      std::vector<OutputFolder> outs;
+      try {
+        for (const quality::BenchCase& c : mine) outs.push_back(plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false, "--export", ""));
+      } catch (...) {
+        std::error_code ec;
+        if (made) fs::remove(o->export_dir, ec);
+        throw;
+      }
       OpenedBackend ob = open_backend({o->device});
-      for (const quality::BenchCase& c : mine) {
+      for (size_t k = 0; k < mine.size(); ++k) {
+        const quality::BenchCase& c = mine[k];
         const quality::CaseData d = quality::make_case(*ob.backend, c, real);
-        const OutputFolder out = plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false);
+        const OutputFolder& out = outs[k];
         const float pmax = max_value(d.psf);
         publish_folder(out, "{\"made_by\": \"stinr bench scenes --export\"}\n", [&](const std::string& tmp) {
           write_frames(tmp + "/gt", d.truth, 8, 1.f);
