@@ -73,7 +73,7 @@ TEST_CASE("scores: a perfect reconstruction and the true motion score perfectly;
   CHECK_THROWS_AS(quality::motion_quality(Video(Shape{6, 2, 40, 55}), s.motion, s.frames), Error);
 }
 
-TEST_CASE("the TV weight by held-out pixels: five candidates around the centre, seeded, and never an over-smoothing one") {
+TEST_CASE("the TV weight by held-out pixels: candidates around the centre, seeded, and never an over-smoothing one") {
   Backend& be = test::cpu();
   const ProceduralScene s = procedural_scene({"still", 6, 1, 40, 56, 4});
   SensorModel sensor;
@@ -83,22 +83,23 @@ TEST_CASE("the TV weight by held-out pixels: five candidates around the centre, 
   const float top = max_value(meas);
   for (float& v : meas.data) v /= top;
   const pipeline::TvChoice c = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, pipeline::kTvChoiceMaxIters);
-  REQUIRE(c.candidates.size() == 5);
-  REQUIRE(c.held_out.size() == 5);
-  for (size_t i = 0; i < 5; ++i) {
-    CHECK(c.candidates[i] == doctest::Approx(1e-3 * std::pow(10.0, 0.5 * (double(i) - 2))).epsilon(1e-5));
+  const size_t n = 2 * pipeline::kTvChoiceSteps + 1;
+  REQUIRE(c.candidates.size() == n);
+  REQUIRE(c.held_out.size() == n);
+  for (size_t i = 0; i < n; ++i) {
+    CHECK(c.candidates[i] == doctest::Approx(1e-3 * std::pow(10.0, 0.5 * (double(i) - pipeline::kTvChoiceSteps))).epsilon(1e-5));
     CHECK(std::isfinite(c.held_out[i]));
     CHECK(c.held_out[i] > 0);
   }
   size_t k = 0;
-  for (size_t i = 1; i < 5; ++i)
+  for (size_t i = 1; i < n; ++i)
     if (c.held_out[i] < c.held_out[k]) k = i;
   CHECK(c.tv == c.candidates[k]);  // the best prediction of the held-out values wins
   const pipeline::TvChoice again = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, pipeline::kTvChoiceMaxIters);
   CHECK(again.held_out == c.held_out);  // same seed, same bits
   // Centred far above any sensible weight (the image flattened): the held-out values say so and
   // the smallest candidate wins.
-  const pipeline::TvChoice high = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 3.f, pipeline::kTvChoiceMaxIters);
+  const pipeline::TvChoice high = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 0.1f, pipeline::kTvChoiceMaxIters);
   CHECK(high.tv == high.candidates.front());
   CHECK(high.held_out.back() > high.held_out.front());
   CHECK_THROWS_AS(pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, 0), Error);

@@ -31,7 +31,7 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
   std::vector<float> ax(meas.data.size());
   TvChoice c;
   double best = 0;
-  for (int k = -2; k <= 2; ++k) {
+  for (int k = -kTvChoiceSteps; k <= kTvChoiceSteps; ++k) {
     BaselineSpec spec;
     spec.method = method, spec.iters = iters, spec.window = 0, spec.weights = w;
     spec.tv = float(centre * std::pow(10.0, 0.5 * k));

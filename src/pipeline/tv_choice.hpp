@@ -21,13 +21,14 @@ struct TvChoice {
   std::vector<double> held_out;       // mean squared prediction error on the held-out values, per weight
 };
 
-// The candidates: centre x 10^(k / 2), k = -2..2 (a tenth to ten times the plan's rule), each run
+// The candidates: centre x 10^(k / 2), k = -kTvChoiceSteps..kTvChoiceSteps, each run
 // for `iters` iterations of `method` (fista or fista-avg) with kTvHoldout of the pixels held out.
 // `iters` should be the final solve's: stopping early smooths too, so at fewer iterations than
 // the final solve a small weight looks better than it is (on the tuning split, 100 iterations
 // before a 200-iteration solve chose a tenth of the best weight on two still scenes, -3.6 and
 // -2.9 dB; docs/quality.md). psf, meas and weights as for run_baseline (meas scaled to a maximum of 1).
 constexpr double kTvHoldout = 0.1;
+constexpr int kTvChoiceSteps = 1;      // half-decades each side of the centre
 constexpr int kTvChoiceMaxIters = 200;  // the final solve's iterations, up to this many (FISTA's default)
 constexpr int kTvChoiceFrames = 25;     // at most this many frames (the first) are used to choose
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
