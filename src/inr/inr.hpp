@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "inr/output_range.hpp"
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "inr/output_range.hpp"  // the driver widens the output ceiling with these
 #include "recon/diffuser_model.hpp"
 
 namespace stinr {

@@ -51,7 +51,7 @@ Sweep tv_sweep(Backend& be, const CaseData& d, const std::string& method, const 
 struct DefaultRun {
   MethodScore score;
   pipeline::Result result;
-  double at_ceiling = 0;                   // fraction of the INR's values at its ceiling (inr/inr.hpp: at_ceiling)
+  double at_ceiling = 0;                   // fraction of the INR's values at its ceiling (inr/output_range.hpp: at_ceiling)
   std::optional<MotionQuality> motion;     // when the INR ran with a Motion MLP over one window
 };
 DefaultRun run_default(Backend& be, const CaseData& d, const pipeline::InrOptions& inr, const pipeline::Observer& obs = {});

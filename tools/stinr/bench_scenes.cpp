@@ -176,7 +176,8 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       }
       std::vector<OutputFolder> outs;
       try {
-        for (const quality::BenchCase& c : mine) outs.push_back(plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false, "--export", ""));
+        for (const quality::BenchCase& c : mine)
+          outs.push_back(plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false, "--export", ""));
       } catch (...) {
         std::error_code ec;
         if (made) fs::remove(o->export_dir, ec);
