@@ -42,8 +42,10 @@ std::vector<std::string> list_frames(const std::string& dir);
 
 // Writes one frame of `v` as PNG, bits 8 or 16, value -> round(clamp(value * scale, 0, 1) *
 // (2^bits - 1)); NaN is written as 0. Written to a temporary file and renamed, so a failed
-// write leaves nothing behind. Grey for 1 channel, RGB for 3.
-void write_png(const std::string& path, const Video& v, int frame, int bits, float scale);
+// write leaves nothing behind. Grey for 1 channel, RGB for 3. A non-empty `software` is written
+// as the PNG's Software text: what made it (file_made_by, io/safe_output.hpp, reads it back).
+void write_png(const std::string& path, const Video& v, int frame, int bits, float scale,
+               const std::string& software = "");
 
 // One frame of `v` as a float32 .npy of shape (H, W) for one channel, (H, W, C) otherwise,
 // through a temporary file as write_text.

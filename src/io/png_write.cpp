@@ -12,7 +12,7 @@
 
 namespace stinr {
 
-void write_png(const std::string& path, const Video& v, int frame, int bits, float scale) {
+void write_png(const std::string& path, const Video& v, int frame, int bits, float scale, const std::string& software) {
   if (bits != 8 && bits != 16) bad_input("write_png: bits must be 8 or 16");
   if (frame < 0 || frame >= v.shape.frames) bad_input("write_png: frame out of range");
   if (v.shape.channels != 1 && v.shape.channels != 3) bad_input("write_png: 1 or 3 channels");
@@ -43,6 +43,12 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
     png_init_io(png, f);
     png_set_IHDR(png, info, png_uint_32(W), png_uint_32(H), bits, C == 1 ? PNG_COLOR_TYPE_GRAY : PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_text text{};
+    std::string key = "Software", value = software;  // libpng takes non-const pointers
+    text.compression = PNG_TEXT_COMPRESSION_NONE;
+    text.key = key.data();
+    text.text = value.data();
+    if (!software.empty()) png_set_text(png, info, &text, 1);
     png_write_info(png, info);
     for (int y = 0; y < H; ++y) png_write_row(png, &rows[size_t(y) * W * bpp]);
     png_write_end(png, nullptr);

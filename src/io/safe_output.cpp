@@ -2,9 +2,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "core/error.hpp"
+#include "core/json.hpp"
 #include "io/image_io.hpp"
 
 namespace stinr {
@@ -71,19 +76,105 @@ void refuse_inputs(const fs::path& out, const std::vector<std::string>& inputs, 
                    const std::string& path) {
   for (const std::string& in : inputs) {
     if (in.empty()) continue;
-    if (is_ancestor_or_same(out, resolved(in)))
-      bad_input(what + " " + path + ": " + (resolved(in) == out ? "is" : "holds") + " the input " + in +
-                "; choose another output");
+    const fs::path r = resolved(in);
+    if (is_ancestor_or_same(out, r))
+      bad_input(what + " " + path + ": " + (r == out ? "is" : "holds") + " the input " + in + "; choose another output");
+    std::error_code ec;
+    if (fs::is_directory(r, ec) && is_ancestor_or_same(r, out))
+      bad_input(what + " " + path + ": is inside the input folder " + in + "; choose another output");
+  }
+}
+
+// Every file under `dir`, as paths relative to it (folders are not listed, their files are).
+std::set<std::string> files_under(const fs::path& dir) {
+  std::set<std::string> names;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    std::error_code e2;
+    if (it->is_directory(e2) && !it->is_symlink(e2)) continue;
+    names.insert(it->path().lexically_relative(dir).string());
+  }
+  return names;
+}
+
+// The kMarker of `dir` parsed (a null value when absent or not JSON).
+Json read_marker(const std::string& dir) {
+  std::error_code ec;
+  const fs::path m = fs::path(dir) / kMarker;
+  if (!fs::is_regular_file(fs::symlink_status(m, ec))) return Json();
+  try {
+    return Json::parse(read_text(m.string(), 1 << 20), m.string());
+  } catch (const Error&) {
+    return Json();
   }
 }
 
 }  // namespace
 
+std::string not_own_folder(const std::string& path, const std::string& made_by) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec)) || fs::is_empty(path, ec)) return "";
+  const Json m = read_marker(path);
+  if (m.type() != Json::Type::Object) return "is a folder stinr did not make and is not empty";
+  const std::string by = m["made_by"].str();
+  if (by != made_by) return "holds the output of '" + (by.empty() ? std::string("something else") : by) + "', not of '" + made_by + "'";
+  if (!m.has("files")) return "";  // written before stinr listed its files: taken as its own
+  std::set<std::string> listed = {kMarker};
+  for (const Json& f : m["files"].items()) listed.insert(f.str());
+  std::vector<std::string> added;
+  for (const std::string& f : files_under(path))
+    if (!listed.count(f)) added.push_back(f);
+  if (added.empty()) return "";
+  std::string list;
+  for (size_t i = 0; i < added.size() && i < 3; ++i) list += (i ? ", " : "") + added[i];
+  if (added.size() > 3) list += " and " + std::to_string(added.size() - 3) + " more";
+  return "holds files stinr did not write there (" + list + ")";
+}
+
+FolderMarker folder_marker(const std::string& path) {
+  const Json m = read_marker(path);
+  FolderMarker f;
+  if (m.type() == Json::Type::Object) f.made_by = m["made_by"].str(), f.partial = m["partial"].boolean();
+  return f;
+}
+
+std::string file_made_by(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(path, ec))) return "";
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  std::string head(1 << 16, '\0');
+  head.resize(std::fread(head.data(), 1, head.size(), f));
+  std::fclose(f);
+  static const char kPng[] = "\x89PNG\r\n\x1a\n";
+  if (head.compare(0, 8, kPng, 8) == 0) {  // chunks: length, type, data, CRC; tEXt is "key\0text"
+    for (size_t at = 8; at + 12 <= head.size();) {
+      const auto* b = reinterpret_cast<const unsigned char*>(head.data() + at);
+      const size_t len = size_t(b[0]) << 24 | size_t(b[1]) << 16 | size_t(b[2]) << 8 | b[3];
+      const std::string type = head.substr(at + 4, 4);
+      if (type == "IDAT" || type == "IEND" || at + 12 + len > head.size()) break;
+      const std::string data = head.substr(at + 8, len);
+      if (type == "tEXt" && data.compare(0, 9, std::string("Software\0", 9)) == 0) return data.substr(9);
+      at += 12 + len;
+    }
+    return "";
+  }
+  if (fs::file_size(path, ec) > head.size()) return "";  // stinr's JSON files are small
+  try {
+    const Json j = Json::parse(head, path);
+    return j.type() == Json::Type::Object ? j["made_by"].str() : "";
+  } catch (const Error&) {
+    return "";
+  }
+}
+
 OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<std::string>& inputs, bool force,
-                                const std::string& flag, const std::string& force_flag) {
+                                const std::string& made_by, const std::string& flag, const std::string& force_flag) {
   if (out_arg.empty()) bad_input(flag + ": empty path");
   OutputFolder of;
   of.path = normalised(out_arg);
+  of.made_by = made_by;
   const fs::path out = resolved(of.path);
   std::error_code ec;
   if (out == out.root_path()) bad_input(flag + " " + out_arg + ": the root folder cannot be an output");
@@ -94,23 +185,33 @@ OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<st
   if (fs::exists(st)) {
     if (st.type() != fs::file_type::directory)
       bad_input(flag + " " + out_arg + ": exists and is " + kind_of(st) + ", not a folder; nothing was changed");
-    const bool ours = fs::exists(fs::path(of.path) / kMarker, ec);
-    const bool empty = fs::is_empty(of.path, ec);
-    if (!ours && !empty && !force)
-      bad_input(flag + " " + out_arg + ": is a folder stinr did not make and is not empty; choose a new folder" +
-                (force_flag.empty() ? std::string() : ", or pass " + force_flag + " to replace it"));
+    if (const std::string why = not_own_folder(of.path, made_by); !why.empty() && !force)
+      bad_input(flag + " " + out_arg + ": " + why + "; choose a new folder" +
+                (force_flag.empty() ? std::string() : ", or pass " + force_flag + " to replace it") +
+                " (nothing was changed)");
     of.replaces = true;
   }
   check_parent_writable(of.path, flag);
   return of;
 }
 
-std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs) {
+std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs,
+                             const std::string& made_by, bool force, const std::string& force_flag) {
   if (path.empty()) bad_input(flag + ": empty path");
   if (path.back() == '/') bad_input(flag + " " + path + ": names a folder, expected a file");
   if (const std::string k = unreplaceable(path); !k.empty())
     bad_input(flag + " " + path + ": exists and is " + k + "; stinr replaces only regular files");
   refuse_inputs(resolved(path), inputs, flag, path);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(path, ec)) && !force) {
+    const std::string by = file_made_by(path);
+    if (by != made_by)
+      bad_input(flag + " " + path + ": exists and " +
+                (by.empty() ? std::string("is not a file stinr wrote") : "was written by '" + by + "', not by '" + made_by + "'") +
+                "; choose another name" +
+                (force_flag.empty() ? std::string() : ", or pass " + force_flag + " to replace it") +
+                " (nothing was changed)");
+  }
   check_parent_writable(path, flag);
   return path;
 }
@@ -167,7 +268,12 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
     fs::create_directories(tmp, ec);
     if (ec) bad_input(out.path + ": cannot create " + tmp + " (" + ec.message() + ")");
     write(tmp);
-    write_text(tmp + "/" + kMarker, marker);
+    Json m = Json::parse(marker, "the output marker");
+    if (!m.has("made_by")) m.set("made_by", out.made_by);
+    Json files = Json::array();
+    for (const std::string& f : files_under(tmp)) files.push(f);
+    m.set("files", files);
+    write_text(tmp + "/" + kMarker, m.dump() + "\n");
     // The old output (checked by plan_output_folder) goes aside first, so a kill between the
     // two renames leaves it under `old`, never lost.
     const fs::file_status st = fs::symlink_status(out.path, ec);

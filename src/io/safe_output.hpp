@@ -1,42 +1,65 @@
 #pragma once
-// Outputs that cannot destroy anything. Every command that writes checks its output paths
-// before any work (plan_output_folder / plan_output_file: BadInput naming the path and the
-// reason), then publishes the finished folder by rename (publish_folder):
-//   - a new folder is built in a temporary sibling and renamed into place when complete;
-//   - an existing folder is replaced only if stinr made it (it holds kMarker) or it is empty,
-//     or with force = true; it is first renamed aside, then deleted once the new one is in
-//     place, so a kill at any moment leaves the old or the new output, never neither;
-//   - never refused away by force: the current folder or any folder above it, an input file or
-//     a folder holding one, an existing file where a folder is wanted, a symlink.
-// Single files (metrics JSON, montages) must be absent or regular files; a symlink, FIFO or
-// device is refused, and the file is written beside and renamed over it.
+// One output policy for every path stinr writes (docs/robustness.md, "Outputs"). Every command
+// plans its outputs before any work (plan_output_folder / plan_output_file: BadInput naming the
+// path and the reason, nothing touched), then publishes each by rename:
+//   - a folder is built in a temporary sibling and renamed into place when complete
+//     (publish_folder); its kMarker records what made it and every file it holds;
+//   - an existing folder or file is replaced only when it is stinr's own output of the same
+//     kind (a folder: its kMarker names the same maker and lists every file in it; a file: its
+//     "made_by" field or PNG Software text names the same maker), or when it is empty, or with
+//     force = true;
+//   - never, force or not: the current folder or a folder above it, the root, an input file, a
+//     folder holding an input, a path inside an input folder, a symlink, FIFO or device, a file
+//     where a folder is wanted or a folder where a file is wanted.
+// A folder being replaced is renamed aside first and deleted once the new one is in place, so a
+// kill at any moment leaves the old or the new output, never neither.
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace stinr {
 
-// The file stinr writes into each output folder: what made it (JSON: command, settings).
+// The file stinr writes into each output folder (JSON): "made_by" (the command), its settings,
+// and "files" (every file it wrote there, so that files someone added are noticed).
 inline constexpr const char* kMarker = ".stinr-output";
 
 struct OutputFolder {
-  std::string path;     // normalised: no trailing slash
+  std::string path;       // normalised: no trailing slash
   bool replaces = false;  // an existing folder will be replaced
+  std::string made_by;    // what publish_folder records as its maker ("stinr reconstruct", ...)
 };
 
-// Checks `out` against every rule above; `inputs` are the files and folders the command reads.
-// Throws BadInput (nothing touched) when `out` may not be written. The messages name `flag`, and
-// `force_flag` where there is one (empty: the command cannot replace a folder it did not make).
+// Checks `out` against every rule above for an output made by `made_by`; `inputs` are the files
+// and folders the command reads. Throws BadInput (nothing touched) when `out` may not be written.
+// The messages name `flag`, and `force_flag` where there is one (empty: the command cannot
+// replace what it did not make, and force must be false).
 OutputFolder plan_output_folder(const std::string& out, const std::vector<std::string>& inputs, bool force,
-                                const std::string& flag = "--out", const std::string& force_flag = "--force");
+                                const std::string& made_by, const std::string& flag = "--out",
+                                const std::string& force_flag = "--force");
 
-// Checks a single output file (given as `flag`, for the message): absent or a regular file, not an input, its folder writable.
-// Returns the normalised path.
-std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs);
+// The same for a single output file (`flag`, for the messages): absent, or a regular file that
+// `made_by` wrote (or force); not an input, not inside an input folder; its folder writable.
+// Returns the path.
+std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs,
+                             const std::string& made_by, bool force = false, const std::string& force_flag = "");
 
-// Builds the folder: write(tmp) fills a temporary sibling, `marker` (JSON text) is written
-// into it as kMarker, and it replaces the planned folder. If anything throws, the temporary
-// folder is removed and the old output is left as it was.
+// Why the existing folder `path` is not `made_by`'s own output (so that replacing it needs
+// force), or "" when it is, or is empty, or is absent.
+std::string not_own_folder(const std::string& path, const std::string& made_by);
+// The maker an existing file records: a JSON object's "made_by", a PNG's Software text; "" when
+// it records none (or cannot be read).
+std::string file_made_by(const std::string& path);
+// The maker and the "partial" flag a folder's kMarker records ("" and false without one).
+struct FolderMarker {
+  std::string made_by;
+  bool partial = false;
+};
+FolderMarker folder_marker(const std::string& path);
+
+// Builds the folder: write(tmp) fills a temporary sibling, `marker` (a JSON object's text; its
+// "made_by" defaults to out.made_by, and "files" lists what write put there) is written into it
+// as kMarker, and it replaces the planned folder. If anything throws, the temporary folder is
+// removed and the old output is left as it was.
 void publish_folder(const OutputFolder& out, const std::string& marker,
                     const std::function<void(const std::string& tmp)>& write);
 

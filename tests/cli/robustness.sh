@@ -69,6 +69,61 @@ expect 2 "does not exist" $S $R --method inr --preset tiny --iters 50 --out rec3
 [ ! -e rec3 ] && ok || bad "rec3 written before the metrics path was refused"
 ls *.part 2>/dev/null && bad ".part files left" || ok
 
+# 3b. One output policy (issue 24): replaced without --force only when stinr wrote it, as the
+# same kind of output, and nobody added files; never inside an input folder; the checkpoint
+# folder too; an interrupted rerun keeps the finished output.
+mkdir o1.checkpoint && echo precious >o1.checkpoint/thesis.txt
+expect 2 "o1.checkpoint: is a folder stinr did not make .*pass --force" $S $R --method inr --preset tiny --iters 20 --checkpoint-every 0 --out o1
+[ "$(cat o1.checkpoint/thesis.txt)" = precious ] && [ ! -e o1 ] && ok || bad "o1.checkpoint emptied or o1 written"
+echo precious >o2.checkpoint
+expect 2 "o2.checkpoint: exists and is not a folder" $S $R --method inr --preset tiny --iters 20 --out o2 --force
+[ "$(cat o2.checkpoint)" = precious ] && ok || bad "o2.checkpoint replaced"
+$S $R --method inr --preset tiny --iters 5000 --checkpoint-every 10 --device cpu --out o3 >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do [ -f o3.checkpoint/state.txt ] && break; sleep 0.05; done
+kill -9 $pid; wait $pid 2>/dev/null
+snapshot o3.checkpoint
+expect 2 "o3.checkpoint: holds the checkpoint of an earlier run \(step [0-9]+\); continue it with: stinr reconstruct --resume o3" \
+  $S $R --method inr --preset tiny --iters 20 --out o3
+same o3.checkpoint
+expect 0 "" $S $R --method inr --preset tiny --iters 20 --out o3 --force
+[ -f o3/frame_000.png ] && [ ! -e o3.checkpoint ] && ok || bad "--force did not discard the old checkpoint"
+expect 2 "is inside the input folder sim/meas" $S $R --method fista --iters 3 --out m1 --metrics-json sim/meas/frame_000.png
+expect 2 "is inside the input folder sim/meas" $S $R --method fista --iters 3 --out sim/meas/sub
+expect 2 "is not a file stinr wrote" $S montage --out sim/gt/frame_000.png sim/meas/frame_000.png
+same sim
+echo notes >notes.txt
+expect 2 "notes.txt: exists and is not a file stinr wrote; choose another name, or pass --force" \
+  $S $R --method fista --iters 3 --out m1 --metrics-json notes.txt
+[ "$(cat notes.txt)" = notes ] && [ ! -e m1 ] && ok || bad "notes.txt replaced or m1 written"
+expect 0 "" $S $R --method fista --iters 3 --out m1 --metrics-json m1.json
+expect 0 "" $S $R --method fista --iters 4 --out m1 --metrics-json m1.json   # its own metrics: replaced
+grep -q '"iterations": 4' m1.json && ok || bad "m1.json not replaced"
+expect 2 "frame_000.png is one of the files --out m1 holds" $S $R --method fista --iters 3 --out m1 --metrics-json m1/frame_000.png
+expect 0 "" $S $R --method fista --iters 3 --out m1 --metrics-json m1/metrics.json
+[ -f m1/metrics.json ] && grep -q '"metrics.json"' m1/.stinr-output && ok || bad "metrics.json not published with m1/"
+expect 2 "was written by 'stinr reconstruct', not by 'stinr montage'" $S montage --out m1.json sim/gt/frame_000.png
+expect 0 "" $S montage --out mont.png sim/gt/frame_000.png
+expect 0 "" $S montage --out mont.png sim/gt/frame_001.png                       # its own montage: replaced
+expect 0 "" $S montage --out notes.txt sim/gt/frame_001.png --force
+expect 2 "holds the output of 'stinr simulate', not of 'stinr reconstruct'" $S $R --method fista --iters 3 --out work/sim
+same work
+echo mine >m1/added.txt
+expect 2 "holds files stinr did not write there \(added.txt\)" $S $R --method fista --iters 3 --out m1
+[ -f m1/added.txt ] && ok || bad "m1/added.txt lost"
+rm m1/added.txt
+# An interrupted rerun over a finished output: the old one stays, the partial frames go beside.
+snapshot m1
+$S $R --method fista --iters 100000 --window 1 --device cpu --out m1 >/dev/null 2>err_m1.txt &
+pid=$!
+for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" err_m1.txt 2>/dev/null && break; sleep 0.05; done
+kill -INT $pid; wait $pid; rc=$?
+[ $rc = 130 ] && grep -q "the frames so far are in m1.partial/ (m1/ still holds the earlier result)" err_m1.txt && ok || bad "rerun SIGINT: exit $rc: $(tail -1 err_m1.txt)"
+same m1
+grep -q '"partial": true' m1.partial/.stinr-output && ok || bad "no m1.partial/"
+expect 0 "" $S $R --method fista --iters 3 --out m1
+[ ! -e m1.partial ] && ok || bad "m1.partial/ left after a complete rerun"
+
 # 4. Invalid values are refused by name, never replaced by the default.
 for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "--lr-decay nan" "--ema -0.5" \
   "--frames-per-step -2" "--enc-max-freq -8" "--coarse-to-fine -1" "--motion-xy-levels -1" "--lr-object 1e6" \
@@ -212,7 +267,7 @@ sigint fint --method fista --iters 100000 --window 1 --device cpu
 grep -q '"partial": true' fint/.stinr-output && [ -f fint/frame_003.png ] && ok || bad "fista SIGINT: no partial frames"
 # The same for the untrained network, frame by frame: its message names the frame and step.
 sigint uint --method udn --iters 100000 --device cpu
-[ $rc = 130 ] && grep -q "interrupted: no frame is complete, the batch from frame 0 stopped at iteration [0-9]* of 100000.*udn keeps no checkpoint: rerun it)" err_uint.txt && ok || bad "udn SIGINT: exit $rc: $(tail -1 err_uint.txt)"
+[ $rc = 130 ] && grep -q "interrupted: no frame is complete, the batch from frame 0 stopped at iteration [0-9]* of 100000.*udn keeps no checkpoint: rerun it$" err_uint.txt && ok || bad "udn SIGINT: exit $rc: $(tail -1 err_uint.txt)"
 grep -q '"partial": true' uint/.stinr-output && [ -f uint/frame_000.png ] && ok || bad "udn SIGINT: no partial frames"
 # A checkpoint from other inputs is refused.
 cp -r sim sim_b

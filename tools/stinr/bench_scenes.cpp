@@ -171,13 +171,13 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       // removed again if a case's folder is refused).
       const bool made = !fs::exists(fs::symlink_status(o->export_dir));
       if (made) {
-        plan_output_folder(o->export_dir, {real_path}, false, "--export", "");
+        plan_output_folder(o->export_dir, {real_path}, false, "stinr bench scenes --export", "--export", "");
         fs::create_directories(o->export_dir);
       }
       std::vector<OutputFolder> outs;
       try {
         for (const quality::BenchCase& c : mine)
-          outs.push_back(plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false, "--export", ""));
+          outs.push_back(plan_output_folder(o->export_dir + "/" + c.id, {real_path}, false, "stinr bench scenes --export", "--export", ""));
       } catch (...) {
         std::error_code ec;
         if (made) fs::remove(o->export_dir, ec);

@@ -22,6 +22,7 @@
 #include "io/montage.hpp"
 #include "io/plot.hpp"
 #include "io/safe_output.hpp"
+#include "options.hpp"
 #include "plan/plan.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
@@ -58,6 +59,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
     std::vector<int> size = {48, 64};
     int frames = 8, steps = 0, points = 12;
     uint64_t seed = 1;
+    bool force = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
@@ -71,6 +73,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
   cmd->add_option("--points", o->points, "Points per curve")->check(CLI::Range(2, 200))->capture_default_str();
   cmd->add_option("--seed", o->seed, "Scene, PSF and noise seed")->capture_default_str();
   cmd->add_option("--plot", o->plot, "Write the curves as a PNG: one panel per scene and photon level");
+  cmd->add_flag("--force", o->force, "Replace --plot even when it is not a plot this benchmark wrote");
   cmd->add_option("--device", o->device, "cpu | auto | vulkan | index | name")->capture_default_str();
   cmd->callback([o, &exit_code] {
     const std::vector<std::string> scenes = split(o->scenes), presets = split(o->presets);
@@ -86,7 +89,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
       if (p != "auto") inr_preset(p);  // BadInput names an unknown preset
     const int H = o->size[0], W = o->size[1];
     for (const std::string& s : scenes) render_scene(s, 1, 1, H, W, o->seed);  // names and size, before any work
-    const std::string plot = o->plot.empty() ? "" : plan_output_file("--plot", o->plot, {});
+    const std::string plot = o->plot.empty() ? "" : plan_output_file("--plot", o->plot, {config_file()}, "stinr bench tradeoff", o->force, "--force");
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
     std::vector<Run> runs;
@@ -202,7 +205,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
         rows.emplace_back();
         for (size_t j = 0; j < photons.size(); ++j) rows.back().push_back(Tile{&panels[i * photons.size() + j], 0, 1.f});
       }
-      write_png(plot, compose_montage(rows), 0, 8, 1.f);
+      write_png(plot, compose_montage(rows), 0, 8, 1.f, "stinr bench tradeoff");
       if (!o->json) std::printf("wrote %s\n", plot.c_str());
     }
     exit_code = 0;

@@ -44,6 +44,38 @@ std::string checkpoint_dir(const std::string& out) {
   return o + ".checkpoint";
 }
 
+void plan_checkpoint(const std::string& out, const std::vector<std::string>& inputs, bool force) {
+  const std::string dir = checkpoint_dir(out);
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  const std::string where = "; --out " + out + " keeps its checkpoint there";
+  if (fs::exists(st) && st.type() != fs::file_type::directory)
+    bad_input(dir + ": exists and is not a folder" + where + ": move it away (nothing was changed)");
+  if (fs::exists(st) && !force) {
+    if (const std::string why = not_own_folder(dir, kCheckpointMaker); !why.empty())
+      bad_input(dir + ": " + why + where + ": move it away, or pass --force to replace it (nothing was changed)");
+    if (fs::exists(fs::path(dir) / "state.txt", ec)) {
+      std::string step;
+      try {
+        const InrCheckpoint c = read_checkpoint(out);
+        step = " (step " + std::to_string(c.steps_done + c.state.k) + ")";
+      } catch (const Error&) {
+      }
+      bad_input(dir + ": holds the checkpoint of an earlier run" + step + "; continue it with: stinr reconstruct --resume " +
+                out + ", or pass --force to discard it and start again (nothing was changed)");
+    }
+  }
+  // The rules every output keeps (not the current folder, an input, inside an input folder).
+  plan_output_folder(dir, inputs, true, kCheckpointMaker, "the checkpoint folder of --out " + out + ",");
+}
+
+void remove_checkpoint(const std::string& out) {
+  const std::string dir = checkpoint_dir(out);
+  std::error_code ec;
+  if (fs::is_directory(fs::symlink_status(dir, ec)) && folder_marker(dir).made_by == kCheckpointMaker)
+    fs::remove_all(dir, ec);
+}
+
 uint64_t hash_inputs(const std::vector<std::string>& paths) {
   uint64_t h = 1469598103934665603ull;
   auto feed = [&](const std::string& file) {
@@ -88,14 +120,17 @@ void write_checkpoint(const std::string& out, const std::vector<std::string>& ar
   text += "holdout_params " + std::to_string(c.holdout_params.size()) + "\n";
   text += "seconds " + hex(c.seconds) + "\nhistory " + std::to_string(c.history.size());
   for (const auto& p : c.history)
-    for (double v : {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim}) text += " " + hex(v);
+    for (double v : {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim}) {
+      text += ' ';
+      text += hex(v);
+    }
   text += "\n";
   std::vector<float> a;
   put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
   std::string argl;
   for (const std::string& x : args) argl += x + "\n";
-  const OutputFolder dir{checkpoint_dir(out), true};
-  publish_folder(dir, "{\"made_by\": \"stinr reconstruct checkpoint\"}\n", [&](const std::string& tmp) {
+  const OutputFolder dir{checkpoint_dir(out), true, kCheckpointMaker};
+  publish_folder(dir, "{}", [&](const std::string& tmp) {
     write_text(tmp + "/args.txt", argl);
     write_text(tmp + "/state.txt", text);
     write_floats(tmp + "/arrays.f32", a);

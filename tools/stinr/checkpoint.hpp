@@ -20,6 +20,17 @@ namespace stinr::cli {
 using pipeline::InrCheckpoint;
 
 std::string checkpoint_dir(const std::string& out);
+// What a checkpoint folder's kMarker names as its maker.
+inline constexpr const char* kCheckpointMaker = "stinr reconstruct checkpoint";
+
+// Before an INR run that writes `out` (not a resume): OUT.checkpoint must be absent, empty, or
+// stinr's own checkpoint folder, and a checkpoint of an earlier run in it (one --resume could
+// continue) is discarded only with force; anything else stinr did not make there is replaced
+// only with force, and a file of that name never. BadInput naming the folder and the way out.
+void plan_checkpoint(const std::string& out, const std::vector<std::string>& inputs, bool force);
+// After a complete run: removes OUT.checkpoint when it is stinr's own checkpoint folder (never
+// anything else that sits there).
+void remove_checkpoint(const std::string& out);
 
 // FNV-1a over the bytes of every input file (a folder: every file in it, sorted by name).
 uint64_t hash_inputs(const std::vector<std::string>& paths);

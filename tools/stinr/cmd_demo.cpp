@@ -57,7 +57,7 @@ void add_demo(CLI::App& app, int& exit_code) {
   cmd->callback([o, &exit_code] {
     if (!(o->photons > 0)) bad_input("--photons must be > 0");
     if (o->preset != "auto") inr_preset(o->preset);  // a bad name fails before any work
-    const OutputFolder out = plan_output_folder(o->out, {config_file()}, o->force);
+    const OutputFolder out = plan_output_folder(o->out, {config_file()}, o->force, "stinr demo");
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
     const int N = o->size, F = o->frames;

@@ -46,7 +46,7 @@ void add_forward(CLI::App& app, int& exit_code) {
     check_downsample_factor(o->downsample, "--downsample " + std::to_string(o->downsample));
     const Background bg = parse_background(o->bg);
     if (!o->meas.empty() && o->psf.empty()) bad_input("--meas needs --psf (the PSF it was captured with)");
-    const OutputFolder out = plan_output_folder(o->out, {o->psf, o->meas, config_file()}, o->force);
+    const OutputFolder out = plan_output_folder(o->out, {o->psf, o->meas, config_file()}, o->force, "stinr forward");
     Video psf, real;
     const PrepareOptions prep{bg, o->downsample};
     if (!o->meas.empty()) {

@@ -18,15 +18,17 @@ void add_montage(CLI::App& app, int& exit_code) {
     std::string out;
     std::vector<std::string> images;
     int rows = 1;
+    bool force = false;
   };
   auto o = std::make_shared<Opts>();
   cmd->add_option("--out", o->out, "Output PNG")->required();
   cmd->add_option("--rows", o->rows, "Rows of tiles (the images are split evenly)")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_flag("--force", o->force, "Replace --out even when it is not a montage stinr wrote");
   cmd->add_option("images", o->images, "Input images (PNG, TIFF, NPY), in order")->required();
   cmd->callback([o, &exit_code] {
     const int n = int(o->images.size());
     if (n % o->rows != 0) bad_input(std::to_string(n) + " images do not split into " + std::to_string(o->rows) + " rows");
-    o->out = plan_output_file("--out", o->out, o->images);
+    o->out = plan_output_file("--out", o->out, o->images, "stinr montage", o->force, "--force");
     std::vector<Video> v;
     v.reserve(size_t(n));
     for (const auto& p : o->images) v.push_back(to_unit(read_image(p)));
@@ -34,7 +36,7 @@ void add_montage(CLI::App& app, int& exit_code) {
     std::vector<std::vector<Tile>> rows(size_t(o->rows));
     for (int i = 0; i < n; ++i) rows[size_t(i / per_row)].push_back({&v[size_t(i)], 0, 0.f});
     const Video m = compose_montage(rows);
-    write_png(o->out, m, 0, 8, 1.f);
+    write_png(o->out, m, 0, 8, 1.f, "stinr montage");
     std::printf("montage: %d image(s) in %d row(s); wrote %s\n", n, o->rows, o->out.c_str());
     exit_code = 0;
   });

@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 
 #include "backend/select.hpp"
 #include "commands.hpp"
@@ -37,6 +38,12 @@
 namespace stinr::cli {
 namespace {
 
+constexpr const char* kMadeBy = "stinr reconstruct";  // the maker its folders and metrics record
+
+std::string partial_path(const OutputFolder& out, const std::optional<OutputFolder>& partial) {
+  return partial ? partial->path + "/ (" + out.path + "/ still holds the earlier result)" : out.path + "/";
+}
+
 // The frames of an interrupted run, published like a result but marked partial (`progress`
 // adds how far it got to the marker), scaled to their largest finite value.
 void publish_partial(const OutputFolder& out, const Video& rec, const std::string& method, const Display& display,
@@ -44,7 +51,7 @@ void publish_partial(const OutputFolder& out, const Video& rec, const std::strin
   Video finite = rec;
   for (float& v : finite.data) v = std::isfinite(v) ? v : 0.f;
   Json marker = Json::object();
-  marker.set("made_by", "stinr reconstruct").set("method", method).set("partial", true);
+  marker.set("made_by", kMadeBy).set("method", method).set("partial", true);
   progress(marker);
   publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
     write_frames(tmp, display_frames(finite, display), 16, 1.f);
@@ -216,15 +223,33 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     const PrepareOptions prep = prepare_options(o->prep);
     const std::vector<std::string> inputs = {o->psf, o->meas, o->gt, o->prep.background, config_file()};
     // 2. The outputs: planned (refused, nothing touched) before any work.
-    const OutputFolder out = plan_output_folder(o->out, inputs, o->force);
-    // The metrics file may sit directly in the output folder (written after it is published).
-    if (!o->metrics.empty() && is_inside(o->metrics, out.path)) {
-      if (std::filesystem::path(o->metrics).filename() == kMarker ||
-          std::filesystem::absolute(o->metrics).parent_path() != std::filesystem::absolute(out.path))
-        bad_input("--metrics-json " + o->metrics + ": inside --out, it must be a file directly in " + out.path);
-    } else if (!o->metrics.empty()) {
-      o->metrics = plan_output_file("--metrics-json", o->metrics, inputs);
+    const OutputFolder out = plan_output_folder(o->out, inputs, o->force, kMadeBy);
+    // A rerun over a finished output replaces it only when it finishes: an interrupted one puts
+    // its frames beside it, in OUT.partial (planned now, so that nothing is refused then).
+    const FolderMarker old = folder_marker(out.path);
+    std::optional<OutputFolder> partial_out;
+    if (out.replaces && !std::filesystem::is_empty(out.path) && !(old.made_by == kMadeBy && old.partial)) {
+      const std::string p = out.path + ".partial";
+      if (const std::string why = not_own_folder(p, kMadeBy); !why.empty())
+        bad_input(p + ": " + why + "; an interrupted rerun of --out " + out.path +
+                  " would keep its frames there: move it away (nothing was changed)");
+      partial_out = plan_output_folder(p, inputs, false, kMadeBy, "--out " + out.path + "'s partial folder", "");
     }
+    // The metrics file may sit directly in the output folder (written into it as it is built),
+    // under a name the output does not use.
+    bool metrics_inside = false;
+    if (!o->metrics.empty() && is_inside(o->metrics, out.path)) {
+      const std::string name = std::filesystem::path(o->metrics).filename().string();
+      if (std::filesystem::absolute(o->metrics).parent_path() != std::filesystem::absolute(out.path))
+        bad_input("--metrics-json " + o->metrics + ": inside --out, it must be a file directly in " + out.path);
+      if (is_output_name(name))
+        bad_input("--metrics-json " + o->metrics + ": " + name + " is one of the files --out " + out.path +
+                  " holds; choose another name");
+      metrics_inside = true;
+    } else if (!o->metrics.empty()) {
+      o->metrics = plan_output_file("--metrics-json", o->metrics, inputs, kMadeBy, o->force, "--force");
+    }
+    if (inr && o->resumed_from.empty()) plan_checkpoint(out.path, inputs, o->force);
     // 3. The data.
     DataPair d = load_pair(o->psf, o->meas, prep);
     warn_about(d, method);
@@ -270,17 +295,17 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       r = pipeline::reconstruct(be, d.psf, d.meas, po, observer.observer());
     } catch (pipeline::InrInterrupted& stop) {
       // The frames so far, marked partial; then exit 130.
-      publish_partial(out, stop.partial.rec, method, display, [&](Json& m) { m.set("step", stop.step); });
+      publish_partial(partial_out.value_or(out), stop.partial.rec, method, display, [&](Json& m) { m.set("step", stop.step); });
       throw Error(ErrorKind::Interrupted, "interrupted at step " + std::to_string(stop.step) + " of frames from " +
                                               std::to_string(stop.window_f0) + (po.inr_hooks.checkpoint ? "; the state is in " +
                                               checkpoint_dir(out.path) + "/, continue with: stinr reconstruct --resume " +
                                               out.path : "; no checkpoint (--checkpoint-every 0)") +
-                                              "; the frames so far are in " + out.path + "/");
+                                              "; the frames so far are in " + partial_path(out, partial_out));
     } catch (pipeline::BaselineInterrupted& stop) {
       // The frames so far, marked partial; then exit 130. The frame-by-frame methods keep no
       // checkpoint: a rerun (--window to go in batches) redoes them.
       const int F = d.meas.shape.frames;
-      publish_partial(out, stop.partial.rec, method, display,
+      publish_partial(partial_out.value_or(out), stop.partial.rec, method, display,
                       [&](Json& m) { m.set("frames_complete", stop.frames_done).set("iteration", stop.iteration); });
       const std::string done = stop.frames_done > 0 ? "frames 0-" + std::to_string(stop.frames_done - 1) + " are complete"
                                                     : "no frame is complete";
@@ -289,8 +314,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                                                        " stopped at iteration " + std::to_string(stop.iteration) +
                                                                        " of " + std::to_string(stop.partial.iterations)
                                                                  : std::string()) +
-                      "; the frames so far are in " + out.path + "/ (" + method + " keeps no checkpoint: rerun it" +
-                      (udn ? ")" : ", with --window to go in batches)"));
+                      "; the frames so far are in " + partial_path(out, partial_out) + "; " + method + " keeps no checkpoint: rerun it" +
+                      (udn ? "" : ", with --window to go in batches"));
     }
     // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
     const bool inr_model = bool(r.inr);
@@ -298,7 +323,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     float shown_scale = 1;
     const Video shown = display_frames(r.frames, display, &shown_scale);
     Json m = Json::object();
-    m.set("method", method).set("backend", be.kind_name()).set("device", be.device_name());
+    m.set("made_by", kMadeBy).set("method", method).set("backend", be.kind_name()).set("device", be.device_name());
     m.set("iterations", r.iterations).set("window", r.window);
     m.set("frames", d.meas.shape.frames).set("saturated_values", double(d.saturated));
     if (method == "wiener") m.set("lambda", double(r.lambda));
@@ -338,7 +363,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     }
     if (r.motion_error) m.set("motion_epe_px", r.motion_error->estimate.mean_px).set("motion_epe_zero_px", r.motion_error->zero_px);
     Json marker = Json::object();
-    marker.set("made_by", "stinr reconstruct").set("method", method).set("psf", o->psf).set("meas", o->meas);
+    marker.set("made_by", kMadeBy).set("method", method).set("psf", o->psf).set("meas", o->meas);
     publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
       write_frames(tmp, shown, 16, 1.f);
       write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective");
@@ -353,12 +378,15 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
         if (!r.motion.data.empty()) write_npy_video(tmp + "/motion.npy", r.motion);
       }
       if (o->video) write_video(tmp, *o->video, r.frames.shape.frames);
+      if (metrics_inside) write_text(tmp + "/" + std::filesystem::path(o->metrics).filename().string(), m.dump() + "\n");
     });
-    if (inr_model) {  // the run is complete: its checkpoint is no longer needed
+    // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.
+    if (inr_model) remove_checkpoint(out.path);
+    if (const FolderMarker p = folder_marker(out.path + ".partial"); p.made_by == kMadeBy && p.partial) {
       std::error_code ec;
-      std::filesystem::remove_all(checkpoint_dir(out.path), ec);
+      std::filesystem::remove_all(out.path + ".partial", ec);
     }
-    if (!o->metrics.empty()) write_text(o->metrics, m.dump() + "\n");
+    if (!o->metrics.empty() && !metrics_inside) write_text(o->metrics, m.dump() + "\n");
     std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", method.c_str(),
                 d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());
     exit_code = 0;

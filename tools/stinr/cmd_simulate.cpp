@@ -70,7 +70,7 @@ void add_simulate(CLI::App& app, int& exit_code) {
     check_sensor(sensor);
     const int H = o->size[0], W = o->size[1];
     const Background bg = parse_background(o->bg);
-    const OutputFolder out = plan_output_folder(o->out, {o->video, o->psf, config_file()}, o->force);
+    const OutputFolder out = plan_output_folder(o->out, {o->video, o->psf, config_file()}, o->force, "stinr simulate");
     Video truth;
     if (!o->scene.empty()) {
       truth = render_scene(o->scene, o->frames, o->channels, H, W, o->seed);

@@ -178,4 +178,10 @@ void write_trajectories(const std::string& dir, const pipeline::InrResult& r) {
   write_png(dir + "/trajectories.png", img, 0, 8, 1.f);
 }
 
+bool is_output_name(const std::string& name) {
+  for (const char* prefix : {"frame_", "motion", "recon.", "loss.", "trajectories.", ".stinr", ".ffmpeg"})
+    if (name.rfind(prefix, 0) == 0) return true;
+  return name == "plan.json" || name == "parameters.f32";
+}
+
 }  // namespace stinr::cli

@@ -29,4 +29,8 @@ void write_video(const std::string& dir, const std::string& format, int frames);
 // (blue first, yellow last), over the first frame in grey and the last in magenta.
 void write_trajectories(const std::string& dir, const pipeline::InrResult& r);
 
+// Whether `name` is (or may be) one of the files a reconstruction writes into its folder: the
+// frames, motion files, the arrays, loss, plan, trajectories, parameters, video, kMarker.
+bool is_output_name(const std::string& name);
+
 }  // namespace stinr::cli
