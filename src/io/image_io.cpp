@@ -1,6 +1,10 @@
 #include "io/image_io.hpp"
 
+#include <sys/stat.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <cmath>
 #include <filesystem>
@@ -34,10 +38,31 @@ void check_finite(const Video& v, const std::string& path) {
 
 }  // namespace
 
+uint64_t check_input_file(const std::string& path, uint64_t max_bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    const int e = errno;
+    struct stat l {};
+    if (e == ELOOP) bad_input(path + ": a loop of symbolic links, not a file");
+    if (e == ENOENT && ::lstat(path.c_str(), &l) == 0) bad_input(path + ": a symbolic link to nothing (it points to a missing file)");
+    if (e == ENOENT) bad_input(path + ": no such file");
+    bad_input(path + ": cannot read it (" + std::strerror(e) + ")");
+  }
+  if (S_ISDIR(st.st_mode)) bad_input(path + ": is a folder, expected a file");
+  if (!S_ISREG(st.st_mode))
+    bad_input(path + ": is " +
+              (S_ISFIFO(st.st_mode) ? "a FIFO (named pipe)" : S_ISSOCK(st.st_mode) ? "a socket" : "a device") +
+              ", not a regular file; stinr reads only files");
+  if (uint64_t(st.st_size) > max_bytes)
+    bad_input(path + ": " + std::to_string(uint64_t(st.st_size)) + " bytes, more than the " + std::to_string(max_bytes) +
+              " stinr reads from one file");
+  return uint64_t(st.st_size);
+}
+
 Video read_image(const std::string& path) {
   std::error_code ec;
-  if (!fs::exists(path, ec)) bad_input(path + ": no such file");
   if (fs::is_directory(path, ec)) bad_input(path + ": is a folder, expected an image file");
+  check_input_file(path);
   const std::string ext = lower_ext(path);
   Video v;
   if (ext == ".png") v = io::read_png(path);
@@ -51,8 +76,13 @@ Video read_image(const std::string& path) {
 std::vector<std::string> list_frames(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && supported(lower_ext(e.path().string()))) files.push_back(e.path().string());
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!supported(lower_ext(e.path().string()))) continue;
+    std::error_code fe;
+    const bool regular = e.is_regular_file(fe);
+    if (fe || (!regular && !e.is_directory(fe))) check_input_file(e.path().string());  // names what it is
+    if (regular) files.push_back(e.path().string());
+  }
   if (ec) bad_input(dir + ": cannot list folder (" + ec.message() + ")");
   std::sort(files.begin(), files.end());
   // A folder stinr wrote holds frame_*.png beside other pictures (trajectories.png): where
@@ -159,10 +189,7 @@ void write_text(const std::string& path, const std::string& text) {
 }
 
 std::string read_text(const std::string& path, size_t max_bytes) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) bad_input(path + ": not a readable file");
-  const auto size = fs::file_size(path, ec);
-  if (ec || size > max_bytes) bad_input(path + ": cannot be read, or larger than " + std::to_string(max_bytes) + " bytes");
+  const uint64_t size = check_input_file(path, max_bytes);
   std::string text(size_t(size), '\0');
   FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) bad_input(path + ": cannot open it");

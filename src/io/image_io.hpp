@@ -4,6 +4,7 @@
 // choice (core/preprocess.hpp). Every reader rejects with Error(BadInput) naming the file and
 // what is wrong: missing, unreadable, corrupt, unsupported depth or layout, NaN/Inf.
 #include <functional>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,13 @@ void write_frames(const std::string& dir, const Video& v, int bits, float scale)
 // Writes `text` to path through a temporary file, so a reader never sees half of it. An
 // existing path must be a regular file (check_replaceable_file, io/safe_output.hpp).
 void write_text(const std::string& path, const std::string& text);
+
+// Every file stinr reads is checked first, without opening it (so that a FIFO never blocks):
+// BadInput naming `path` unless it is a regular file (a symlink to one is fine) of at most
+// max_bytes; a folder, FIFO, device, socket, dangling link or link loop is named as such.
+// Returns its size.
+inline constexpr uint64_t kMaxInputBytes = uint64_t(16) << 30;  // 16 GiB: a long raw video in one file
+uint64_t check_input_file(const std::string& path, uint64_t max_bytes = kMaxInputBytes);
 
 // The whole file as text; BadInput naming the path when it cannot be read or is over max_bytes.
 std::string read_text(const std::string& path, size_t max_bytes = size_t(64) << 20);

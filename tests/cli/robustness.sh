@@ -124,6 +124,31 @@ grep -q '"partial": true' m1.partial/.stinr-output && ok || bad "no m1.partial/"
 expect 0 "" $S $R --method fista --iters 3 --out m1
 [ ! -e m1.partial ] && ok || bad "m1.partial/ left after a complete rerun"
 
+# 3c. Special files are refused by name without being opened (a FIFO would block, a device never
+# end); a closed pipe on stdout or stderr does not stop the work.
+mkfifo sp.png sp.toml
+ln -s /dev/urandom rand.png
+ln -s loop_b.png loop_a.png && ln -s loop_a.png loop_b.png
+cp -r sim simfifo && mkfifo simfifo/meas/zz.png
+expect 2 "sp.png: is a FIFO" timeout 20 $S reconstruct --psf sp.png --meas sim/meas --method fista --out sp1
+expect 2 "sp.toml: is a FIFO" timeout 20 $S --config sp.toml $R --method fista --out sp1
+expect 2 "/dev/zero: is a device" timeout 20 $S --config /dev/zero $R --method fista --out sp1
+expect 2 "rand.png: is a device" timeout 20 $S reconstruct --psf rand.png --meas sim/meas --method fista --out sp1
+expect 2 "loop_a.png: a loop of symbolic links" timeout 20 $S reconstruct --psf loop_a.png --meas sim/meas --method fista --out sp1
+expect 2 "simfifo/meas/zz.png: is a FIFO" timeout 20 $S reconstruct --psf sim/psf.png --meas simfifo/meas --method fista --out sp1
+expect 2 "sp.png: is a FIFO" timeout 20 $S plan --psf sp.png --meas sim/meas
+expect 2 "sp.png: is a FIFO" timeout 20 $S eval --gt sp.png --rec sim/gt/frame_000.png
+[ ! -e sp1 ] && ok || bad "sp1 written"
+$S $R --method fista --iters 20 --device cpu --out piped 2>&1 | head -1 >/dev/null
+rc=${PIPESTATUS[0]}
+[ $rc = 0 ] && [ -f piped/frame_003.png ] && ok || bad "reconstruct into a closed pipe: exit $rc"
+$S $R --method inr --preset tiny --iters 30 --device cpu --out piped_inr 2>&1 | head -1 >/dev/null
+rc=${PIPESTATUS[0]}
+[ $rc = 0 ] && [ -f piped_inr/parameters.f32 ] && ok || bad "INR into a closed pipe: exit $rc"
+$S reconstruct --help | head -1 >/dev/null
+rc=${PIPESTATUS[0]}
+[ $rc = 0 ] && ok || bad "--help into a closed pipe: exit $rc"
+
 # 4. Invalid values are refused by name, never replaced by the default.
 for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "--lr-decay nan" "--ema -0.5" \
   "--frames-per-step -2" "--enc-max-freq -8" "--coarse-to-fine -1" "--motion-xy-levels -1" "--lr-object 1e6" \

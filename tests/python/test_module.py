@@ -191,6 +191,18 @@ class Helpers(unittest.TestCase):
         self.assertIn("fista", stinr.methods)
         self.assertEqual(s["motion"].shape, (2, 32, 32, 2))
 
+    def test_load_refuses_special_files_without_blocking(self):
+        import tempfile
+        with tempfile.TemporaryDirectory() as t:
+            fifo = os.path.join(t, "p.png")
+            os.mkfifo(fifo)
+            with self.assertRaisesRegex(ValueError, "p.png: is a FIFO"):
+                stinr.load(fifo, fifo)
+            link = os.path.join(t, "u.png")
+            os.symlink("/dev/urandom", link)
+            with self.assertRaisesRegex(ValueError, "u.png: is a device"):
+                stinr.load(link, link)
+
     @unittest.skipUnless(SHARED and os.path.isdir(os.path.join(SHARED, "diffusercam")), "no ../shared/data")
     def test_load_the_real_capture(self):
         d = os.path.join(SHARED, "diffusercam")

@@ -11,6 +11,7 @@
 #include "checkpoint.hpp"
 #include "options.hpp"
 #include "core/error.hpp"
+#include "io/image_io.hpp"
 
 namespace {
 
@@ -60,6 +61,8 @@ int run_cli(const std::vector<std::string>& given) {
   stinr::cli::add_montage(app, code);
   stinr::cli::remember_args(given);
   try {
+    // A config file is checked before CLI11 opens it: a FIFO would block, /dev/zero never end.
+    if (const std::string cfg = stinr::cli::config_file(); !cfg.empty()) stinr::check_input_file(cfg, 1 << 20);
     const bool resume = std::find(given.begin(), given.end(), "reconstruct") != given.end() &&
                         std::any_of(given.begin(), given.end(), [](const std::string& x) { return x.rfind("--resume", 0) == 0; });
     if (resume) {

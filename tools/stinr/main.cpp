@@ -1,9 +1,15 @@
 // stinr: space-time implicit neural representations for lensless video.
 // Exit codes: 0 success, 1 a self test failed, 2 bad input or usage (nothing touched), 3 out of
 // resources or unrecoverable numerics, 4 device failure, 130 interrupted (docs/robustness.md).
+#include <csignal>
 #include <string>
 #include <vector>
 
 #include "app.hpp"
 
-int main(int argc, char** argv) { return stinr::cli::run_cli(std::vector<std::string>(argv + (argc > 0 ? 1 : 0), argv + argc)); }
+int main(int argc, char** argv) {
+  // A closed pipe on stdout or stderr (`stinr ... | head -1`) must not end the work: writes to
+  // it fail quietly (EPIPE) and the run goes on to publish its outputs.
+  std::signal(SIGPIPE, SIG_IGN);
+  return stinr::cli::run_cli(std::vector<std::string>(argv + (argc > 0 ? 1 : 0), argv + argc));
+}
