@@ -13,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <type_traits>
 
 #include "backend/select.hpp"
 #include "core/error.hpp"
@@ -85,13 +86,41 @@ py::dict metrics_dict(const VideoMetrics& m) {
   return d;
 }
 
+// A keyword's value, read strictly: TypeError naming the keyword when it is not of the option's
+// type (a bool is not a number, 20.5 and '20' are not integers, 'yes' is not a bool), ValueError
+// for a negative unsigned value (seed=-1); None is "not given".
 template <class T>
 std::optional<T> take(py::dict& kw, const char* key) {
   if (!kw.contains(key)) return std::nullopt;
   py::object v = kw[key];
   PyDict_DelItemString(kw.ptr(), key);
   if (v.is_none()) return std::nullopt;
-  return v.cast<T>();
+  const std::string shown = std::string(key) + "=" + py::repr(v).cast<std::string>();
+  const bool is_bool = PyBool_Check(v.ptr()) || (py::hasattr(v, "dtype") && py::str(v.attr("dtype")).cast<std::string>() == "bool");
+  const bool is_text = PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr());
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!is_bool) throw py::type_error(shown + ": expected True or False");
+    return v.cast<bool>();
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!PyUnicode_Check(v.ptr())) throw py::type_error(shown + ": expected a string");
+    return v.cast<std::string>();
+  } else if constexpr (std::is_integral_v<T>) {
+    if (is_bool || is_text || !PyIndex_Check(v.ptr())) throw py::type_error(shown + ": expected an integer");
+    const py::int_ i(v);
+    if (std::is_unsigned_v<T> && i < py::int_(0)) throw py::value_error(shown + ": must be a non-negative integer");
+    try {
+      return i.cast<T>();
+    } catch (const py::cast_error&) {
+      throw py::value_error(shown + ": out of range");
+    }
+  } else {
+    if (is_bool || is_text) throw py::type_error(shown + ": expected a number");
+    try {
+      return T(v.cast<double>());
+    } catch (const py::cast_error&) {
+      throw py::type_error(shown + ": expected a number");
+    }
+  }
 }
 
 // The method's options from the keyword arguments; any left over does not apply to it.
@@ -365,6 +394,7 @@ Reconstruction (a float32 ndarray F x H x W x C).)");
       [](py::object truth, py::object rec, bool fit_scale) {
         Video t = to_video(truth, "truth", true), r = to_video(rec, "rec", true);
         if (!(t.shape == r.shape)) bad_setting("rec", r.shape.str(), "must have the truth's shape " + t.shape.str());
+        check_truth_varies(t, "truth");
         for (float& v : r.data) v = std::max(v, 0.f);
         return metrics_dict(evaluate(t, r, fit_scale));
       },

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace stinr {
 namespace {
@@ -127,6 +128,13 @@ VideoMetrics evaluate(const Video& truth, const Video& rec, bool fit_scale) {
     m.ssim_mean += fm.ssim / s.frames;
   }
   return m;
+}
+
+void check_truth_varies(const Video& truth, const std::string& what) {
+  const auto [lo, hi] = std::minmax_element(truth.data.begin(), truth.data.end());
+  if (truth.data.empty() || !(*hi > *lo))
+    bad_input(what + ": the truth is constant (" + num(truth.data.empty() ? 0.0 : double(*hi)) +
+              "), so PSNR and SSIM against it mean nothing");
 }
 
 }  // namespace stinr

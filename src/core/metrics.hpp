@@ -38,5 +38,8 @@ struct VideoMetrics {
 // scale); then values are clipped to [0, 1] as an 8/16-bit picture of them would be.
 // Shapes must agree (BadInput otherwise).
 VideoMetrics evaluate(const Video& truth, const Video& rec, bool fit_scale);
+// BadInput naming `what` when the truth is empty or constant: PSNR against it is undefined (its
+// range is zero) and SSIM degenerates, so `stinr eval` and Python's evaluate() refuse it.
+void check_truth_varies(const Video& truth, const std::string& what);
 
 }  // namespace stinr

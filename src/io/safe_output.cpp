@@ -1,5 +1,7 @@
 #include "io/safe_output.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/json.hpp"
+#include "io/durable_file.hpp"
 #include "io/image_io.hpp"
 
 namespace stinr {
@@ -163,7 +166,10 @@ std::string file_made_by(const std::string& path) {
   if (fs::file_size(path, ec) > head.size()) return "";  // stinr's JSON files are small
   try {
     const Json j = Json::parse(head, path);
-    return j.type() == Json::Type::Object ? j["made_by"].str() : "";
+    if (j.type() != Json::Type::Object) return "";
+    // The metrics of a stinr from before they recorded their maker: its own fields.
+    if (!j.has("made_by") && j.has("method") && j.has("backend") && j.has("seconds_total")) return "stinr reconstruct";
+    return j["made_by"].str();
   } catch (const Error&) {
     return "";
   }
@@ -181,6 +187,7 @@ OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<st
   if (is_ancestor_or_same(out, resolved(fs::current_path(ec).string())))
     bad_input(flag + " " + out_arg + ": is the current folder or a folder above it; choose a new folder");
   refuse_inputs(out, inputs, flag, out_arg);
+  of.recovered = recover_stale_outputs(of.path);
   const fs::file_status st = fs::symlink_status(of.path, ec);
   if (fs::exists(st)) {
     if (st.type() != fs::file_type::directory)
@@ -246,6 +253,69 @@ std::string open_work_folder(const std::string& flag, const std::string& path, c
   }
   write_text(p + "/" + kMarker, marker);
   return p;
+}
+
+OutputLock::OutputLock(const std::string& out) : path_(normalised(out) + ".lock") {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(path_, ec);
+  if (fs::exists(st)) {
+    if (st.type() != fs::file_type::regular)
+      bad_input(path_ + ": exists and is " + kind_of(st) + "; stinr keeps the lock of " + out + " there: move it away");
+    const std::string text = read_text(path_, 4096);
+    if (!text.empty() && text.rfind("stinr lock pid ", 0) != 0)
+      bad_input(path_ + ": exists and stinr did not write it; stinr keeps the lock of " + out + " there: move it away");
+  }
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) bad_input(path_ + ": cannot create the lock of " + out);
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    std::string holder = read_text(path_, 4096);
+    while (!holder.empty() && holder.back() == '\n') holder.pop_back();
+    ::close(fd_);
+    fd_ = -1;
+    bad_input(out + ": another stinr run is writing it (" + (holder.empty() ? path_ + " is locked" : holder.substr(11)) +
+              "); wait for it to finish or stop it (nothing was changed)");
+  }
+  const std::string mine = "stinr lock pid " + std::to_string(getpid()) + "\n";
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, mine.data(), mine.size(), 0) != ssize_t(mine.size()))
+    bad_input(path_ + ": cannot write the lock of " + out);
+}
+
+OutputLock::~OutputLock() {
+  if (fd_ < 0) return;
+  ::unlink(path_.c_str());  // while still held: a run that starts now makes a new one
+  ::close(fd_);
+}
+
+std::string recover_stale_outputs(const std::string& out_arg) {
+  const fs::path out = normalised(out_arg);
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  const std::string stem = out.filename().string();
+  std::error_code ec;
+  std::vector<std::pair<fs::path, bool>> stale;  // (path, is the new one)
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* kind : {".stinr-new-", ".stinr-old-"}) {
+      const std::string pre = stem + kind;
+      if (name.rfind(pre, 0) != 0) continue;
+      const std::string pid = name.substr(pre.size());
+      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || process_alive(std::stol(pid))) continue;
+      stale.emplace_back(e.path(), kind[7] == 'n');
+    }
+  }
+  if (stale.empty()) return "";
+  std::string did;
+  if (!fs::exists(fs::symlink_status(out, ec))) {
+    for (bool want_new : {true, false})
+      for (const auto& [p, is_new] : stale)
+        if (did.empty() && is_new == want_new && (!is_new || fs::exists(p / kMarker, ec))) {
+          fs::rename(p, out, ec);
+          if (!ec) did = out.string() + ": put back from " + p.filename().string() + " (a run was killed while publishing it)";
+        }
+  }
+  for (const auto& [p, is_new] : stale)
+    if (fs::exists(fs::symlink_status(p, ec))) fs::remove_all(p, ec);
+  if (did.empty()) did = out.string() + ": removed the temporary folders of a run that was killed";
+  return did;
 }
 
 bool is_inside(const std::string& path, const std::string& folder) {

@@ -27,10 +27,11 @@ struct OutputFolder {
   std::string path;       // normalised: no trailing slash
   bool replaces = false;  // an existing folder will be replaced
   std::string made_by;    // what publish_folder records as its maker ("stinr reconstruct", ...)
+  std::string recovered;  // what recover_stale_outputs did first ("" when nothing)
 };
 
 // Checks `out` against every rule above for an output made by `made_by`; `inputs` are the files
-// and folders the command reads. Throws BadInput (nothing touched) when `out` may not be written.
+// and folders the command reads. First, recover_stale_outputs(out) (below). Throws BadInput (nothing touched) when `out` may not be written.
 // The messages name `flag`, and `force_flag` where there is one (empty: the command cannot
 // replace what it did not make, and force must be false).
 OutputFolder plan_output_folder(const std::string& out, const std::vector<std::string>& inputs, bool force,
@@ -70,6 +71,28 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
 // the normalised path.
 std::string open_work_folder(const std::string& flag, const std::string& path, const std::string& made_by,
                              const std::vector<std::string>& inputs);
+
+// The lock of an output while a run writes it: OUT.lock, a file holding "stinr lock pid N",
+// held with flock(2) for the life of this object (the kernel drops it when the process dies, so
+// a killed run leaves no live lock) and removed at the end. BadInput naming the running process
+// when another run holds it, or when OUT.lock is something stinr did not write.
+class OutputLock {
+ public:
+  explicit OutputLock(const std::string& out);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+// Temporaries a killed run left beside `out` (OUT.stinr-new-PID, OUT.stinr-old-PID of a dead
+// PID): when OUT is missing because the kill fell between publish_folder's two renames, the
+// complete new output (it holds kMarker) or else the old one is put back as OUT; the rest is
+// removed. Returns what it did, for a note ("" when nothing).
+std::string recover_stale_outputs(const std::string& out);
 
 // Whether `path` lies inside the folder `folder` (both resolved as plan_output_folder does).
 bool is_inside(const std::string& path, const std::string& folder);

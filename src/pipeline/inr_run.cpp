@@ -73,6 +73,13 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   check_setting("tv_factor", o.tv_factor, {0, 1e6});
   check_setting("motion_prior", o.motion_prior, {0, 1e6});
   if (o.tv && o.tv_factor) bad_setting("tv_factor", num(*o.tv_factor), "give tv or tv_factor, not both");
+  if (o.motion && !*o.motion) {  // settings of the Motion MLP, given for a model without one
+    const char* why = "applies to a model with motion, and motion is off";
+    if (o.lr_motion) bad_setting("lr_motion", num(*o.lr_motion), why);
+    if (o.motion_xy_levels) bad_setting("motion_xy_levels", std::to_string(*o.motion_xy_levels), why);
+    if (o.motion_grid) bad_setting("motion_grid", std::to_string(*o.motion_grid), why);
+    if (o.motion_prior) bad_setting("motion_prior", num(*o.motion_prior), why);
+  }
   if (o.enc_max_freq) {
     const int f = *o.enc_max_freq;
     if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
@@ -133,6 +140,22 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
   const bool fast = run.preset == "fast";
   run.patience = o.patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
   run.holdout = o.holdout.value_or(plan ? plan->holdout : fast ? kHoldout : 0);
+  if (run.holdout > 0) {  // enough held-out values in every window for their loss to mean something
+    const Shape& s = meas.shape;
+    const int win = run.window > 0 ? std::min(run.window, s.frames) : s.frames, last = s.frames % win ? s.frames % win : win;
+    double kept = 0;  // of the smallest window (the last), the values in the loss
+    for (size_t i = size_t(s.frames - last) * s.channels * s.plane(); i < meas.data.size(); ++i)
+      kept += weights.data.empty() || weights.data[i] > 0.f;
+    const double held = run.holdout * kept;
+    if (held < kMinHeldOut) {
+      if (o.holdout)
+        bad_setting("holdout", num(run.holdout), "holds out about " + num(held, 3) + " of a window's " + num(kept, 6) +
+                                                     " measurement values; validation needs at least " + std::to_string(kMinHeldOut) +
+                                                     ": give at least " + num(kMinHeldOut / std::max(kept, 1.0), 2) +
+                                                     " (at most 0.5), or 0 to turn it off");
+      run.holdout = 0;  // the default's fraction of data this small: no validation
+    }
+  }
   run.warm_start_steps = o.warm_start.value_or(plan ? plan->warm_start_steps : 0);
   run.weights = weights;
   if (o.tv_factor) {
@@ -399,13 +422,17 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
           res.history.push_back(p);
         }
       }
-      // A checkpoint holds the last checked state: resuming replays the steps after it.
-      if (save || stop) {
+      // A checkpoint holds the last checked state: resuming replays the steps after it. Never at
+      // a step where the window stops early: a run resumed from there would take the steps after
+      // it before testing again, and stop later than the uninterrupted one (an interrupt there
+      // lets the window end; the next window's first step honours it).
+      const bool early = plateau || held_stop;
+      if ((save || stop) && !early) {
         if (hooks.checkpoint) checkpoint(d.good());
         last_checkpoint = std::chrono::steady_clock::now();
         last_checkpoint_it = it;
       }
-      if (stop) {
+      if (stop && !early) {
         progress.reset();
         inr.restore(d.good());
         const Video r = inr.render();  // the current frames of this window; later ones stay 0

@@ -60,7 +60,11 @@ struct InrRun {
 // validation and warm start (FISTA-TV frame by frame at the plan's weight) unless an option
 // says otherwise; with a named preset, validation and warm start are off unless given (the
 // warm start then uses FISTA-TV's default weight), except the fast preset's validation (kHoldout
-// of the values held out, on by default). psf, meas and weights as for run_inr.
+// of the values held out, on by default). psf, meas and weights as for run_inr. A holdout that
+// would leave fewer than kMinHeldOut values out of a window (the last, smallest one) is refused
+// when given, and turned off when it is the default: the held-out loss of fewer values is too
+// noisy to choose parameters by (its relative spread is about sqrt(2 / count), 14% at 100).
+constexpr int kMinHeldOut = 100;
 InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
                const Video& weights);
 

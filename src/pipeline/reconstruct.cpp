@@ -63,6 +63,15 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     if (!std::isfinite(v)) bad_setting("meas", s.str(), "holds a non-finite value");
   if (!o.weights.data.empty() && !(o.weights.shape == s))
     bad_setting("weights", o.weights.shape.str(), "must have the measurements' shape " + s.str());
+  if (!o.weights.data.empty()) {
+    size_t in_loss = 0;
+    for (float w : o.weights.data) {
+      if (!(w >= 0.f && w <= 1.f)) bad_setting("weights", num(double(w)), "every weight must be in [0, 1] (0: left out, 1: kept)");
+      in_loss += w > 0.f;
+    }
+    if (in_loss == 0)
+      bad_setting("weights", "of " + s.str(), "every measurement value has weight 0 (saturated values get 0): nothing is left to fit");
+  }
   if (!o.truth.data.empty() && !(o.truth.shape == s))
     bad_setting("truth", o.truth.shape.str(), "must have the measurements' shape " + s.str());
   const Video psf = normalised_psf(psf_in, s);

@@ -80,7 +80,7 @@ expect 2 "o2.checkpoint: exists and is not a folder" $S $R --method inr --preset
 [ "$(cat o2.checkpoint)" = precious ] && ok || bad "o2.checkpoint replaced"
 $S $R --method inr --preset tiny --iters 5000 --checkpoint-every 10 --device cpu --out o3 >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 1 600); do [ -f o3.checkpoint/state.txt ] && break; sleep 0.05; done
+for _ in $(seq 1 600); do [ -f o3.checkpoint/checkpoint.bin ] && break; sleep 0.05; done
 kill -9 $pid; wait $pid 2>/dev/null
 snapshot o3.checkpoint
 expect 2 "o3.checkpoint: holds the checkpoint of an earlier run \(step [0-9]+\); continue it with: stinr reconstruct --resume o3" \
@@ -169,6 +169,27 @@ expect 2 "applies to --scene" $S simulate --video sim/gt --frames 2 --size 24 32
 expect 2 "applies to --psf FILE" $S simulate --scene hydra --frames 2 --size 24 32 --photons 10 --bg corner --out bad
 [ ! -e bad ] && ok || bad "bad/ written"
 
+# 4b. Values read strictly (issue 24): no empty value read as 0, no octal, no wrapped sign; options
+# of the Motion MLP refused without motion; a display gamma that means nothing refused.
+for a in --iters --tv --checkpoint-every --seed; do
+  expect 2 "^$a: an empty value: give a number" $S $R --method inr --preset tiny --out bad "$a" ""
+done
+expect 2 "^--iters: 1 required INT missing" $S $R --method inr --preset tiny --out bad --iters=
+expect 2 "^--iters: '010': a leading zero \(C would read it as octal\)" $S $R --method fista --out bad --iters 010
+expect 2 "^--iters: '0x10': expected a whole number" $S $R --method fista --out bad --iters 0x10
+expect 2 "^--tv: '0x1p-3': hexadecimal" $S $R --method fista --out bad --tv 0x1p-3
+expect 2 "^--seed: '-1': must not be negative" $S $R --method inr --preset tiny --out bad --seed -1
+expect 2 "^--iters: ' 5': spaces around the number" $S $R --method fista --out bad --iters " 5"
+printf '[reconstruct]\niters = "010"\n' >octal.toml
+expect 2 "leading zero .*\(from the config file octal.toml\)" $S --config octal.toml $R --method fista --out bad
+expect 2 "^stinr: error: --lr-motion 0.01: applies to a model with motion, and motion is off" \
+  $S $R --method inr --preset tiny --motion off --lr-motion 0.01 --out bad
+expect 2 "^stinr: error: --motion-prior 0.1: applies to a model with motion" $S $R --method inr --motion off --motion-prior 0.1 --out bad
+expect 2 "^stinr: error: --display-gamma 1e-300: must be a finite number in \[0.1, 10\]" $S $R --method fista --display-gamma 1e-300 --out bad
+expect 2 "^stinr: error: --holdout 0.0001: holds out about 0.307 of a window's 3072 measurement values; validation needs at least 100" \
+  $S $R --method inr --preset tiny --holdout 1e-4 --out bad
+[ ! -e bad ] && ok || bad "bad/ written"
+
 # 5. No exit 0 with garbage.
 expect 2 "every measurement is zero" $S simulate --scene hydra --frames 2 --size 24 32 --photons 1e-6 --seed 1 --out zero
 [ ! -e zero ] && ok || bad "zero/ written"
@@ -189,6 +210,20 @@ EOF
 expect 2 "not a list of non-negative integers" $S eval --gt neg.npy --rec neg.npy
 expect 2 "data truncated: shape \(10000, 10000\) needs 400000000 bytes" $S eval --gt huge.npy --rec huge.npy
 expect 2 "the truth is constant" $S eval --gt const.npy --rec const.npy
+python3 - <<'EOF' || true
+import struct, zlib, os
+def png16(path, w, h, v):
+    raw = b"".join(b"\0" + struct.pack(">H", v) * w for _ in range(h))
+    chunk = lambda t, d: struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xffffffff)
+    open(path, "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 16, 0, 0, 0, 0)) +
+                           chunk(b"IDAT", zlib.compress(raw)) + chunk(b"IEND", b""))
+os.makedirs("satmeas", exist_ok=True)
+for i in range(3): png16("satmeas/f%d.png" % i, 32, 24, 65535)
+EOF
+for m in inr fista udn; do
+  expect 2 "satmeas: every value is saturated" $S reconstruct --psf sim/psf.png --meas satmeas --method $m --out sat_$m
+  [ ! -e sat_$m ] && ok || bad "sat_$m written"
+done
 expect 2 "at least 8x8" $S reconstruct --psf psf6.npy --meas meas6.npy --method inr --preset tiny --out t6
 [ ! -e t6 ] && ok || bad "t6/ written"
 # The divergence guard: a huge rate rolls back, halving it, and the run either recovers or
@@ -226,7 +261,7 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   # SIGKILL at a step we do not choose (a checkpoint every 20 steps), then --resume.
   $C --checkpoint-every 20 --out kill_$dev >/dev/null 2>&1 &
   pid=$!
-  for _ in $(seq 1 600); do [ -f kill_$dev.checkpoint/state.txt ] && break; sleep 0.05; done
+  for _ in $(seq 1 600); do [ -f kill_$dev.checkpoint/checkpoint.bin ] && break; sleep 0.05; done
   sleep 0.$((RANDOM % 5))
   kill -9 $pid 2>/dev/null
   wait $pid 2>/dev/null
@@ -263,7 +298,7 @@ kill_resume() {
   "$@" --out ${name}full >/dev/null 2>&1 || bad "$name: uninterrupted run failed"
   "$@" --checkpoint-every 20 --out ${name}kill >/dev/null 2>&1 &
   local pid=$!
-  for _ in $(seq 1 600); do [ -f ${name}kill.checkpoint/state.txt ] && break; sleep 0.05; done
+  for _ in $(seq 1 600); do [ -f ${name}kill.checkpoint/checkpoint.bin ] && break; sleep 0.05; done
   kill -9 $pid 2>/dev/null
   wait $pid 2>/dev/null
   if [ -d ${name}kill.checkpoint ]; then expect 0 "" $S reconstruct --resume ${name}kill; else echo "note: $name run finished before the kill"; fi
@@ -294,11 +329,89 @@ grep -q '"partial": true' fint/.stinr-output && [ -f fint/frame_003.png ] && ok 
 sigint uint --method udn --iters 100000 --device cpu
 [ $rc = 130 ] && grep -q "interrupted: no frame is complete, the batch from frame 0 stopped at iteration [0-9]* of 100000.*udn keeps no checkpoint: rerun it$" err_uint.txt && ok || bad "udn SIGINT: exit $rc: $(tail -1 err_uint.txt)"
 grep -q '"partial": true' uint/.stinr-output && [ -f uint/frame_000.png ] && ok || bad "udn SIGINT: no partial frames"
+# A kill right after each checkpoint a run writes (STINR_TEST_KILL_AFTER_CHECKPOINT=k, k = 1, 2,
+# ... until the run ends on its own), resumed: the same files as the uninterrupted run, whichever
+# step the kill falls on, the step of an early stop included.
+#   kill_every NAME ARGS...
+kill_every() {
+  local name=$1 k rc d f
+  shift
+  "$@" --out ${name}_full >/dev/null 2>&1 || { bad "$name: uninterrupted run failed"; return; }
+  for k in $(seq 1 60); do
+    rm -rf ${name}_k ${name}_k.checkpoint
+    (STINR_TEST_KILL_AFTER_CHECKPOINT=$k exec "$@" --out ${name}_k >/dev/null 2>&1)
+    rc=$?
+    [ $rc = 0 ] && break
+    [ $rc = 137 ] || { bad "$name: kill after checkpoint $k: exit $rc"; return; }
+    $S reconstruct --resume ${name}_k >/dev/null 2>err_$name.txt || { bad "$name: resume after checkpoint $k: $(tail -1 err_$name.txt)"; continue; }
+    d=""
+    for f in ${name}_full/*; do identical "$f" "${name}_k/$(basename "$f")" || d="$d $(basename "$f")"; done
+    [ -z "$d" ] && ok || bad "$name: killed after checkpoint $k and resumed:$d differ"
+  done
+  [ $k -gt 2 ] && ok || bad "$name: only $((k - 1)) checkpoint(s) exercised"
+}
+I="$S $R --method inr --preset tiny --save npy --device cpu"
+kill_every patience $I --iters 3000 --patience 60 --checkpoint-every 20
+kill_every windows $I --window 2 --holdout 0.2 --checkpoint-every 50 --iters 800
+kill_every half $I --precision fp16 --iters 200 --checkpoint-every 40
+kill_every grids $I --object-grid 12 --motion-grid 4 --iters 200 --checkpoint-every 40
+# Damage to a checkpoint is refused by name, never resumed into another result: a flipped byte
+# anywhere (each section's checksum), and values out of range under valid checksums.
+(STINR_TEST_KILL_AFTER_CHECKPOINT=2 exec $I --iters 400 --checkpoint-every 20 --out dmg >/dev/null 2>&1)
+cp dmg.checkpoint/checkpoint.bin dmg_good.bin
+python3 - <<'EOF' >dmg_cases.txt
+import re, zlib
+raw = open("dmg_good.bin", "rb").read()
+def sections(b):
+    head, rest = b.split(b"\n", 1)
+    out = {}
+    for name in (b"args", b"state", b"arrays"):
+        line, rest = rest.split(b"\n", 1)
+        _, n, _ = line.split(b" ")
+        out[name], rest = rest[:int(n)], rest[int(n):]
+    return head, out
+def build(head, sec):
+    b = head + b"\n"
+    for name in (b"args", b"state", b"arrays"):
+        b += name + b" %d %08x\n" % (len(sec[name]), zlib.crc32(sec[name])) + sec[name]
+    return b + b"end %08x\n" % zlib.crc32(b)
+head, sec = sections(raw)
+n = 0
+for at in (3, len(raw) // 3, len(raw) // 2, len(raw) - 30, len(raw) - 3):  # flipped bits
+    b = bytearray(raw); b[at] ^= 0x01
+    open("dmg_%d.bin" % n, "wb").write(b); print(n, "checksum|damaged checkpoint|format"); n += 1
+for key, value in ((b"k", b"4294967296"), (b"lr_scale", b"0x0p+0"), (b"holdout_step", b"-999999"),
+                   (b"params", b"100000000"), (b"order_pos", b"99"), (b"window_f0", b"-1")):
+    s = dict(sec)
+    s[b"state"] = re.sub(rb"(?m)^" + key + rb" .*$", key + b" " + value, s[b"state"])
+    open("dmg_%d.bin" % n, "wb").write(build(head, s)); print(n, "damaged checkpoint \\('" + key.decode() + "'"); n += 1
+open("dmg_%d.bin" % n, "wb").write(raw[: len(raw) // 2]); print(n, "damaged checkpoint")
+EOF
+while read -r i pat; do
+  cp dmg_$i.bin dmg.checkpoint/checkpoint.bin
+  expect 2 "$pat" $S reconstruct --resume dmg
+  [ ! -e dmg ] && ok || bad "damaged checkpoint $i: dmg/ written"
+done <dmg_cases.txt
+cp dmg_good.bin dmg.checkpoint/checkpoint.bin
+expect 0 "" $S reconstruct --resume dmg
+# One run at a time: a second run or a resume on a live output is refused, naming the process.
+$I --iters 100000 --checkpoint-every 20 --out live >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do [ -f live.checkpoint/checkpoint.bin ] && break; sleep 0.05; done
+expect 2 "live: another stinr run is writing it \(pid $pid\)" $I --iters 10 --out live --force
+expect 2 "live: another stinr run is writing it \(pid $pid\)" $S reconstruct --resume live
+kill -9 $pid; wait $pid 2>/dev/null
+[ -f live.lock ] && grep -q "stinr lock pid $pid" live.lock && ok || bad "live.lock does not name the run"
+# A kill between publish's two renames: the next run puts the complete output back first.
+$S $R --method fista --iters 3 --device cpu --out pub >/dev/null 2>&1
+mv pub pub.stinr-new-99999999
+expect 2 "no such file" $S reconstruct --psf sim/psf.png --meas nothere --method fista --out pub
+[ -f pub/frame_000.png ] && [ ! -e pub.stinr-new-99999999 ] && ok || bad "pub/ not recovered"
 # A checkpoint from other inputs is refused.
 cp -r sim sim_b
 $S reconstruct --psf sim_b/psf.png --meas sim_b/meas --method inr --preset tiny --iters 2000 --device cpu --checkpoint-every 10 --out chg >/dev/null 2>&1 &
 pid=$!
-for _ in $(seq 1 600); do [ -f chg.checkpoint/state.txt ] && break; sleep 0.05; done
+for _ in $(seq 1 600); do [ -f chg.checkpoint/checkpoint.bin ] && break; sleep 0.05; done
 kill -9 $pid; wait $pid 2>/dev/null
 cp sim/meas/frame_001.png sim_b/meas/frame_000.png
 expect 2 "changed since the checkpoint" $S reconstruct --resume chg

@@ -139,6 +139,34 @@ class Errors(unittest.TestCase):
             stinr.reconstruct(self.s["psf"], np.zeros_like(self.s["meas"]), method="fista", device="cpu")
 
 
+    def test_keyword_types_are_strict_and_named(self):
+        p, m = self.s["psf"], self.s["meas"]
+        for kw, err, pat in [({"iters": 20.5}, TypeError, "iters=20.5: expected an integer"),
+                             ({"iters": "20"}, TypeError, "iters='20': expected an integer"),
+                             ({"iters": True}, TypeError, "iters=True: expected an integer"),
+                             ({"seed": -1}, ValueError, "seed=-1: must be a non-negative integer"),
+                             ({"motion": "yes"}, TypeError, "motion='yes': expected True or False"),
+                             ({"tv": "1e-3"}, TypeError, "tv='1e-3': expected a number"),
+                             ({"motion": False, "lr_motion": 0.01}, ValueError, "lr_motion 0.01: applies to a model with motion"),
+                             ({"holdout": 1e-4}, ValueError, "holdout 0.0001: holds out about")]:
+            with self.subTest(kw=kw), self.assertRaisesRegex(err, pat):
+                stinr.reconstruct(p, m, method="inr", preset="tiny", device="cpu", **kw)
+        r = stinr.reconstruct(p, m, method="inr", preset="tiny", iters=np.int64(2), device="cpu")
+        self.assertEqual(r.shape, m.shape)
+
+    def test_weights_are_checked(self):
+        p, m = self.s["psf"], self.s["meas"]
+        with self.assertRaisesRegex(ValueError, "every measurement value has weight 0"):
+            stinr.reconstruct(p, m, method="inr", preset="tiny", weights=np.zeros_like(m), device="cpu")
+        with self.assertRaisesRegex(ValueError, "weights 2: every weight must be in \\[0, 1\\]"):
+            stinr.reconstruct(p, m, method="fista", weights=np.full_like(m, 2.0), device="cpu")
+
+    def test_evaluate_refuses_a_constant_truth(self):
+        t = np.full((2, 16, 16, 1), 0.5, np.float32)
+        with self.assertRaisesRegex(ValueError, "truth: the truth is constant"):
+            stinr.evaluate(t, t)
+
+
 class Progress(unittest.TestCase):
     def test_callback_sees_every_loop_and_can_stop_the_run(self):
         s = small(frames=2)

@@ -59,6 +59,7 @@ int run_cli(const std::vector<std::string>& given) {
   stinr::cli::add_reconstruct(app, code);
   stinr::cli::add_eval(app, code);
   stinr::cli::add_montage(app, code);
+  stinr::cli::strict_numbers(app);
   stinr::cli::remember_args(given);
   try {
     // A config file is checked before CLI11 opens it: a FIFO would block, /dev/zero never end.

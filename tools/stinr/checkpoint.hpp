@@ -1,14 +1,17 @@
 #pragma once
-// Checkpoints of an INR run (reconstruct --method inr), in OUT.checkpoint/:
-//   args.txt     the reconstruct command line it was started with, one argument per line
-//   state.txt    "key value" lines: format version, the inputs' hash, the window being fitted,
-//                the optimiser's counters and frame order, the divergence guard's best loss,
-//                the sums of the windows already done (floats as C99 hex, so exact)
-//   arrays.f32   little-endian float32: parameters, Adam m, Adam v, the EMA (when on), then the
-//                rendered frames and motion fields of the windows already done
-// Written atomically (a new folder renamed over the old one), so a kill at any moment leaves
-// a complete checkpoint. Resuming restores every bit of the state: a run killed and resumed
-// ends bit-identical to one never interrupted (tests/cli/robustness.sh).
+// Checkpoints of an INR run (reconstruct --method inr), in OUT.checkpoint/checkpoint.bin, one
+// file of sections, each "NAME BYTES CRC32" and its bytes, after the line "stinr checkpoint 6":
+//   args     the reconstruct command line it was started with, one argument per line
+//   state    "key value" lines: the inputs' hash, the window being fitted, the optimiser's
+//            counters and frame order, the divergence guard's best loss, the early stops' and
+//            validation's state, the sums of the windows already done (floats as C99 hex, exact)
+//   arrays   little-endian float32: parameters, Adam m, Adam v, the EMA (when on), the rendered
+//            frames and motion fields of the windows already done, validation's best parameters
+// and "end CRC32" of everything before it. Written in one step (write_file_durably: fsync, one
+// rename), so a kill or power cut at any moment leaves the previous checkpoint or this one,
+// whole. Reading checks every checksum, every count against the bytes there, and every value
+// against its range before anything is sized by it; damage is BadInput naming the file. A
+// run killed and resumed ends bit-identical to one never interrupted (tests/cli/robustness.sh).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +31,9 @@ inline constexpr const char* kCheckpointMaker = "stinr reconstruct checkpoint";
 // continue) is discarded only with force; anything else stinr did not make there is replaced
 // only with force, and a file of that name never. BadInput naming the folder and the way out.
 void plan_checkpoint(const std::string& out, const std::vector<std::string>& inputs, bool force);
+// Removes checkpoint.bin.part-PID files of dead processes from OUT.checkpoint (a run killed
+// while writing its checkpoint leaves one).
+void clean_checkpoint_temporaries(const std::string& out);
 // After a complete run: removes OUT.checkpoint when it is stinr's own checkpoint folder (never
 // anything else that sits there).
 void remove_checkpoint(const std::string& out);

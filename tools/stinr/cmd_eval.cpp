@@ -32,12 +32,7 @@ void add_eval(CLI::App& app, int& exit_code) {
     if (gt.shape.frames != rec.shape.frames)
       bad_input(o->gt + " holds " + std::to_string(gt.shape.frames) + " frames but " + o->rec + " holds " +
                 std::to_string(rec.shape.frames));
-    // PSNR against a constant truth is undefined (its peak-to-peak range is zero) and SSIM
-    // degenerates: refuse rather than print 100 dB.
-    const auto [lo, hi] = std::minmax_element(gt.data.begin(), gt.data.end());
-    if (gt.data.empty() || !(*hi > *lo))
-      bad_input("--gt " + o->gt + ": the truth is constant (" + num(gt.data.empty() ? 0.0 : double(*hi)) +
-                "), so PSNR and SSIM against it mean nothing");
+    check_truth_varies(gt, "--gt " + o->gt);
     const VideoMetrics m = evaluate(gt, rec, !o->no_fit);
     // The motion's endpoint error on the object when both folders hold motion fields.
     std::optional<ObjectMotionError> me;

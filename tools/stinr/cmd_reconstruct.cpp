@@ -9,6 +9,8 @@
 // loss history, the arrays and video asked for, and the metrics.
 #include <algorithm>
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -155,7 +157,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                       "for the INR, OUT/motion.npy (frames x H x W x 2: dx, dy in pixels to frame 0)");
   add_optional(cmd, "--video", o->video, "mp4 | gif: also write OUT/recon.mp4 or OUT/recon.gif of the frames (needs ffmpeg)");
   add_optional(cmd, "--display-gamma", o->display_gamma,
-               "PNG frames and video: shown value = scaled value^(1/G), (0, 10] (default 1: linear; 2.2 lifts dark captures)");
+               "PNG frames and video: shown value = scaled value^(1/G), [0.1, 10] (default 1: linear; 2.2 lifts dark captures)");
   add_optional(cmd, "--display-clip", o->display_clip,
                "PNG frames and video: this percentile of the values maps to full scale, (0, 100] (default 100: the "
                "maximum; 99.9 keeps one bright spot from darkening a real capture)");
@@ -202,7 +204,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       refuse_unless(method == "admm", bool(*v), flag, "--method admm");
     if (o->save && *o->save != "npy") bad_input("--save '" + *o->save + "'" + origin("--save") + ": expected npy");
     if (o->video) check_video(*o->video);
-    check_in("--display-gamma", o->display_gamma, {0, 10, true});
+    check_in("--display-gamma", o->display_gamma, {0.1, 10});
     check_in("--display-clip", o->display_clip, {0, 100, true});
     Display display;
     display.gamma = o->display_gamma.value_or(1), display.clip_percentile = o->display_clip.value_or(100);
@@ -249,10 +251,16 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     } else if (!o->metrics.empty()) {
       o->metrics = plan_output_file("--metrics-json", o->metrics, inputs, kMadeBy, o->force, "--force");
     }
+    // One run at a time writes OUT (and its checkpoint): a second run or resume is refused now.
+    const OutputLock lock(out.path);
+    if (!out.recovered.empty()) std::fprintf(stderr, "stinr: %s\n", out.recovered.c_str());
     if (inr && o->resumed_from.empty()) plan_checkpoint(out.path, inputs, o->force);
+    if (inr && !o->resumed_from.empty()) clean_checkpoint_temporaries(out.path);
     // 3. The data.
     DataPair d = load_pair(o->psf, o->meas, prep);
     warn_about(d, method);
+    if (d.saturated > 0 && size_t(d.saturated) == d.meas.data.size())
+      bad_input("--meas " + o->meas + ": every value is saturated (stored at the file's full scale): nothing is left to fit");
     pipeline::check_options(po, d.meas.shape.frames);  // frames per step against the video's length
     if (!o->gt.empty()) {
       po.truth = to_unit(read_frames(o->gt));
@@ -280,9 +288,14 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (inr) {
       pipeline::InrHooks& hooks = po.inr_hooks;
       const std::vector<std::string> args = original_args();
-      hooks.checkpoint = [hash, args, path = out.path](InrCheckpoint c) {
+      // STINR_TEST_KILL_AFTER_CHECKPOINT=N (tests only): the process dies as by SIGKILL right
+      // after its Nth checkpoint, so that a test can stop a run at every checkpoint it writes.
+      const char* kill_env = std::getenv("STINR_TEST_KILL_AFTER_CHECKPOINT");
+      const long kill_after = kill_env ? std::strtol(kill_env, nullptr, 10) : 0;
+      hooks.checkpoint = [hash, args, path = out.path, kill_after, written = 0L](InrCheckpoint c) mutable {
         c.inputs_hash = hash;
         write_checkpoint(path, args, c);
+        if (++written == kill_after) std::raise(SIGKILL);
       };
       hooks.checkpoint_every = o->checkpoint_every.value_or(-1);
       if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;

@@ -23,6 +23,12 @@ std::string config_file();
 // "" when `flag` appears on the command line, else " (from the config file F)".
 std::string origin(const std::string& flag);
 
+// Every numeric option of `app` and its subcommands reads its value strictly, before CLI11
+// converts it: an empty value, surrounding spaces, hexadecimal, a leading zero ("010", which C
+// reads as octal 8) or a fraction where an integer is wanted, and a sign on an unsigned value
+// ("--seed -1", which would wrap to 1.8e19) are errors naming the option.
+void strict_numbers(CLI::App& app);
+
 // An option stored only when given (from the command line or the config file).
 template <class T>
 CLI::Option* add_optional(CLI::App* cmd, const std::string& flag, std::optional<T>& v, const std::string& desc) {

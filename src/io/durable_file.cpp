@@ -1,0 +1,62 @@
+#include "io/durable_file.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/safe_output.hpp"
+
+namespace stinr {
+
+uint32_t crc32_of(const void* data, size_t n) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  const auto* p = static_cast<const Bytef*>(data);
+  while (n > 0) {  // zlib takes uInt lengths
+    const uInt k = uInt(std::min<size_t>(n, size_t(1) << 30));
+    c = crc32(c, p, k);
+    p += k, n -= k;
+  }
+  return uint32_t(c);
+}
+
+void write_file_durably(const std::string& path, const std::string& bytes) {
+  check_replaceable_file(path);
+  const std::string tmp = path + ".part-" + std::to_string(getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) bad_input(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
+  size_t done = 0;
+  int err = 0;
+  while (done < bytes.size()) {
+    const ssize_t w = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      err = w < 0 ? errno : ENOSPC;
+      break;
+    }
+    done += size_t(w);
+  }
+  if (!err && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && !err) err = errno;
+  if (!err && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err) {
+    ::unlink(tmp.c_str());
+    bad_input(path + ": writing failed (" + std::string(std::strerror(err)) + ")");
+  }
+  const std::string dir = std::filesystem::absolute(path).parent_path().string();
+  if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {
+    ::fsync(dfd);  // the rename itself on the disk
+    ::close(dfd);
+  }
+}
+
+bool process_alive(long pid) { return pid > 0 && (::kill(pid_t(pid), 0) == 0 || errno == EPERM); }
+
+}  // namespace stinr

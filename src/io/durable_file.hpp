@@ -1,0 +1,22 @@
+#pragma once
+// Files that survive a crash whole or not at all, and checksums to tell a damaged one.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace stinr {
+
+// CRC-32 (zlib's, the polynomial of gzip and PNG) of `n` bytes.
+uint32_t crc32_of(const void* data, size_t n);
+inline uint32_t crc32_of(const std::string& s) { return crc32_of(s.data(), s.size()); }
+
+// Writes `bytes` to `path` in one step: into PATH.part-PID, flushed to the disk (fsync), renamed
+// over `path`, and the folder's entry flushed too; so after a crash or power cut `path` holds the
+// old bytes or the new ones, never a mix. BadInput naming `path` on any failure (the temporary
+// file removed). An existing `path` must be a regular file.
+void write_file_durably(const std::string& path, const std::string& bytes);
+
+// Whether the process `pid` is alive (a temporary file named after a dead one is stale).
+bool process_alive(long pid);
+
+}  // namespace stinr
