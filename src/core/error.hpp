@@ -11,6 +11,7 @@ enum class ErrorKind : int {
   OutOfResources = 3,  // memory, buffer or device limits exceeded
   Numerics = 3,        // unrecoverable numerics: divergence, a constant or useless result
   DeviceFailure = 4,   // the Vulkan device or driver failed
+  WriteFailed = 5,     // an output could not be written: disk full, file too large, I/O error
   Interrupted = 130,   // SIGINT / SIGTERM: the state was saved (reconstruct --resume)
 };
 
@@ -25,5 +26,6 @@ class Error : public std::runtime_error {
 };
 
 [[noreturn]] inline void bad_input(const std::string& what) { throw Error(ErrorKind::BadInput, what); }
+[[noreturn]] inline void write_failed(const std::string& what) { throw Error(ErrorKind::WriteFailed, what); }
 
 }  // namespace stinr

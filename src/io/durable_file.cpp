@@ -31,7 +31,7 @@ void write_file_durably(const std::string& path, const std::string& bytes) {
   check_replaceable_file(path);
   const std::string tmp = path + ".part-" + std::to_string(getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) bad_input(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
+  if (fd < 0) write_failed(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
   size_t done = 0;
   int err = 0;
   while (done < bytes.size()) {
@@ -48,7 +48,7 @@ void write_file_durably(const std::string& path, const std::string& bytes) {
   if (!err && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
   if (err) {
     ::unlink(tmp.c_str());
-    bad_input(path + ": writing failed (" + std::string(std::strerror(err)) + ")");
+    write_failed(path + ": writing failed (" + std::string(std::strerror(err)) + ")");
   }
   const std::string dir = std::filesystem::absolute(path).parent_path().string();
   if (const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC); dfd >= 0) {

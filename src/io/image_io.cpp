@@ -174,17 +174,21 @@ void write_text(const std::string& path, const std::string& text) {
   check_replaceable_file(path);  // never over a symlink, FIFO or device
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) bad_input(path + ": cannot create file");
+  if (!f) write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
+  errno = 0;
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-  if (std::fclose(f) != 0 || !ok) {
+  int err = errno;
+  if (std::fclose(f) != 0 && !err) err = errno;
+  if (err == 0 && !ok) err = EIO;
+  if (err != 0) {
     std::remove(tmp.c_str());
-    bad_input(path + ": writing failed (disk full?)");
+    write_failed(path + ": writing failed (" + std::string(std::strerror(err)) + ")");
   }
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {
     fs::remove(tmp, ec);
-    bad_input(path + ": cannot move the written file into place");
+    write_failed(path + ": cannot move the written file into place");
   }
 }
 

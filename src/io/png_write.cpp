@@ -1,7 +1,9 @@
 // PNG writer on libpng (8- and 16-bit; stb_image_write has no 16-bit PNG).
 #include <png.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -34,7 +36,7 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
   check_replaceable_file(path);  // never over a symlink, FIFO or device
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) bad_input(path + ": cannot create file");
+  if (!f) write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   volatile bool ok = png && info;  // volatile: read after a longjmp from libpng
@@ -53,17 +55,19 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
     for (int y = 0; y < H; ++y) png_write_row(png, &rows[size_t(y) * W * bpp]);
     png_write_end(png, nullptr);
   }
+  int err = ok ? 0 : errno;
   png_destroy_write_struct(&png, &info);
   const bool closed = std::fclose(f) == 0;
+  if (!closed && !err) err = errno;
   std::error_code ec;
   if (!ok || !closed) {
     std::filesystem::remove(tmp, ec);
-    bad_input(path + ": writing PNG failed (disk full or unwritable?)");
+    write_failed(path + ": writing PNG failed (" + std::string(std::strerror(err ? err : EIO)) + ")");
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    bad_input(path + ": cannot move the written PNG into place");
+    write_failed(path + ": cannot move the written PNG into place");
   }
 }
 

@@ -336,7 +336,7 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
   fs::remove_all(tmp, ec);
   try {
     fs::create_directories(tmp, ec);
-    if (ec) bad_input(out.path + ": cannot create " + tmp + " (" + ec.message() + ")");
+    if (ec) write_failed(out.path + ": cannot create " + tmp + " (" + ec.message() + ")");
     write(tmp);
     Json m = Json::parse(marker, "the output marker");
     if (!m.has("made_by")) m.set("made_by", out.made_by);
@@ -352,12 +352,12 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
       if (st.type() != fs::file_type::directory || !out.replaces)
         bad_input(out.path + ": appeared while stinr was working; nothing was replaced");
       fs::rename(out.path, old, ec);
-      if (ec) bad_input(out.path + ": cannot move the old output aside (" + ec.message() + ")");
+      if (ec) write_failed(out.path + ": cannot move the old output aside (" + ec.message() + ")");
     }
     fs::rename(tmp, out.path, ec);
     if (ec) {
       if (had) fs::rename(old, out.path, ec);
-      bad_input(out.path + ": cannot move the output into place");
+      write_failed(out.path + ": cannot move the output into place");
     }
     if (had) fs::remove_all(old, ec);
   } catch (...) {

@@ -128,7 +128,7 @@ InrOptions with_noise_grid(InrOptions o, const Plan& p, int frames, std::string*
 }
 
 InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights) {
+               const Video& weights, const Observer& obs) {
   InrRun run;
   run.preset = o.preset.value_or("auto");
   if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");
@@ -164,15 +164,23 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
   }
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   if (run.warm_start_steps > 0)
-    run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights);
+    run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights, obs);
   return run;
 }
 
-Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights) {
+Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights,
+                        const Observer& obs) {
   BaselineSpec ws;
   ws.method = "fista", ws.iters = 200, ws.window = 0;
   ws.tv = tv, ws.weights = weights;
-  Video x = run_baseline(be, psf, meas, ws).rec;
+  Video x;
+  try {
+    x = run_baseline(be, psf, meas, ws, obs).rec;
+  } catch (const BaselineInterrupted& stop) {
+    throw Error(ErrorKind::Interrupted, "interrupted in the INR's warm start (its FISTA-TV frames, iteration " +
+                                            std::to_string(stop.iteration) +
+                                            "), before the INR's first step: nothing to resume or keep; rerun it");
+  }
   for (float& v : x.data) v = std::max(v, 0.f);
   return x;
 }
@@ -310,7 +318,14 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
           wh.on_step = [&](int it, double loss) { pp.step(it, loss); };
           wh.on_rollback = [&](const std::string& what) { obs.note(what); };
           wh.loss_name = "loss", wh.halved = "learning rates";
+          wh.stop = [&] { return obs.stopped(); };
           drive(pd, label, std::numeric_limits<double>::infinity(), guard, wh);
+          if (obs.stopped())
+            throw Error(ErrorKind::Interrupted, "interrupted in the INR's warm start of frames " + std::to_string(f0) + "-" +
+                                                    std::to_string(f0 + n - 1) + " (" + std::to_string(pre.iteration()) + " of " +
+                                                    std::to_string(pc.iterations) + " steps), before " +
+                                                    (f0 > 0 || resume ? "the window's first step" : "the INR's first step") +
+                                                    ": the last checkpoint (if any) is where a resume starts; rerun or resume it");
         }
         const double at = cfg.output_kind == 0 ? at_ceiling(pre.render(), cfg.output_scale) : 0;
         if (at <= kCeilingFraction || widen >= kMaxWidenings) {

@@ -65,12 +65,15 @@ struct InrRun {
 // when given, and turned off when it is the default: the held-out loss of fewer values is too
 // noisy to choose parameters by (its relative spread is about sqrt(2 / count), 14% at 100).
 constexpr int kMinHeldOut = 100;
+// `obs` sees the warm start's FISTA-TV loop (its progress, and an interrupt: Error Interrupted,
+// nothing to resume before the INR's first step).
 InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights);
+               const Video& weights, const Observer& obs = {});
 
 // The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
-// weights), clipped at 0.
-Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights);
+// weights), clipped at 0. An interrupt seen by `obs` is Error(Interrupted).
+Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights,
+                        const Observer& obs = {});
 
 struct InrResult {
   Video rec;

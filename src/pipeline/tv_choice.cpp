@@ -35,7 +35,13 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
     BaselineSpec spec;
     spec.method = method, spec.iters = iters, spec.window = 0, spec.weights = w;
     spec.tv = float(centre * std::pow(10.0, 0.5 * k));
-    const BaselineResult r = run_baseline(be, psf, meas, spec);
+    BaselineResult r;
+    try {
+      r = run_baseline(be, psf, meas, spec, obs);
+    } catch (const BaselineInterrupted&) {
+      throw Error(ErrorKind::Interrupted, "interrupted while choosing the TV weight (candidate " + num(spec.tv, 3) +
+                                              "), before the reconstruction: nothing to keep; rerun it");
+    }
     be.upload(*xb, r.rec.data.data());
     A.apply(*xb, *ab);
     be.download(*ab, ax.data());

@@ -149,6 +149,30 @@ $S reconstruct --help | head -1 >/dev/null
 rc=${PIPESTATUS[0]}
 [ $rc = 0 ] && ok || bad "--help into a closed pipe: exit $rc"
 
+# 3d. A write that fails is exit 5 with nothing half-published: over the file size limit (SIGXFSZ
+# ignored, so the write fails with EFBIG) the output is not published and no temporary is left.
+(ulimit -f 8
+ expect 5 "writing failed \(File too large\)" $S $R --method fista --iters 3 --device cpu --save npy --out big
+ echo "$pass $fail" >"$T/subshell")
+read -r pass fail <"$T/subshell"
+[ ! -e big ] && ! ls -d big.stinr-* 2>/dev/null && ok || bad "big/ or its temporaries left after a failed write"
+# SIGINT in the default INR's warm start (FISTA-TV frames, then the INR fitted to them) ends the
+# run within a second, exit 130, saying nothing is left to resume.
+$S simulate --scene hydra --frames 8 --size 96 128 --photons 50 --seed 3 --out wsim >/dev/null 2>&1
+for phase in "fista frames" "inr warm start"; do
+  rm -rf wint
+  $S reconstruct --psf wsim/psf.png --meas wsim/meas --method inr --motion on --warm-start 100000 --device cpu --out wint 2>err_w.txt &
+  pid=$!
+  for _ in $(seq 1 1200); do grep -q "\[$phase" err_w.txt 2>/dev/null && break; sleep 0.05; done
+  t0=$(date +%s%N)
+  kill -INT $pid
+  wait $pid
+  rc=$?
+  ms=$((($(date +%s%N) - t0) / 1000000))
+  [ $rc = 130 ] && [ $ms -lt 1000 ] && grep -q "interrupted in the INR's warm start" err_w.txt && ok ||
+    bad "SIGINT in the warm start ($phase): exit $rc after $ms ms: $(tail -1 err_w.txt)"
+done
+
 # 4. Invalid values are refused by name, never replaced by the default.
 for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "--lr-decay nan" "--ema -0.5" \
   "--frames-per-step -2" "--enc-max-freq -8" "--coarse-to-fine -1" "--motion-xy-levels -1" "--lr-object 1e6" \

@@ -191,6 +191,17 @@ class Progress(unittest.TestCase):
         timer.join()
         self.assertLess(time.monotonic() - t0, 30)
 
+    def test_ctrl_c_in_the_warm_start_stops_within_a_second(self):
+        # The default path's warm start (FISTA-TV frames, then the INR fitted to them) sees Ctrl-C too.
+        s = small(frames=8, size=(96, 128), photons=50)
+        fired = []
+        timer = threading.Timer(1.0, lambda: (fired.append(time.monotonic()), os.kill(os.getpid(), signal.SIGINT)))
+        timer.start()
+        with self.assertRaisesRegex(KeyboardInterrupt, "warm start"):
+            stinr.reconstruct(s["psf"], s["meas"], method="inr", motion=True, warm_start=100000, device="cpu")
+        timer.join()
+        self.assertLess(time.monotonic() - fired[0], 1.0)
+
     def test_the_gil_is_released_while_it_works(self):
         s = small(frames=2, size=(48, 48))
         ticks = []

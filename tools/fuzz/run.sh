@@ -25,7 +25,7 @@ for t in $targets; do
   case $t in
     fuzz_loaders)
       "${cxx[@]}" "$root/tools/fuzz/fuzz_loaders.cpp" "$src/io/image_io.cpp" "$src/io/png_read.cpp" "$src/io/png_write.cpp" \
-        "$src/io/tiff_read.cpp" "$src/io/npy.cpp" "$src/io/safe_output.cpp" "$src/core/video.cpp" "$src/core/json.cpp" -ltiff -lpng -o "$out/$t"
+        "$src/io/tiff_read.cpp" "$src/io/npy.cpp" "$src/io/safe_output.cpp" "$src/core/video.cpp" "$src/core/json.cpp" "$src/io/durable_file.cpp" -ltiff -lpng -lz -o "$out/$t"
       /usr/bin/python3 "$root/tools/fuzz/seeds.py" loaders "$out/$t.seeds" ;;
     fuzz_options)
       [ -f "$build/bin/libstinr_core.so" ] || { echo "fuzz: $build/bin/libstinr_core.so not built"; exit 1; }

@@ -292,9 +292,20 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       // after its Nth checkpoint, so that a test can stop a run at every checkpoint it writes.
       const char* kill_env = std::getenv("STINR_TEST_KILL_AFTER_CHECKPOINT");
       const long kill_after = kill_env ? std::strtol(kill_env, nullptr, 10) : 0;
-      hooks.checkpoint = [hash, args, path = out.path, kill_after, written = 0L](InrCheckpoint c) mutable {
+      // A checkpoint that cannot be written (disk full) costs only the work since the last one:
+      // said once, and the run goes on.
+      hooks.checkpoint = [hash, args, path = out.path, kill_after, written = 0L, warned = false](InrCheckpoint c) mutable {
         c.inputs_hash = hash;
-        write_checkpoint(path, args, c);
+        try {
+          write_checkpoint(path, args, c);
+        } catch (const Error& e) {
+          if (e.kind() != ErrorKind::WriteFailed) throw;
+          if (!warned)
+            std::fprintf(stderr, "warning: %s; the run goes on, and a resume would start from the last checkpoint written\n",
+                         e.what());
+          warned = true;
+          return;
+        }
         if (++written == kill_after) std::raise(SIGKILL);
       };
       hooks.checkpoint_every = o->checkpoint_every.value_or(-1);
