@@ -186,14 +186,17 @@ stinr_cli_test(bench_recon_bad_steps ARGS bench recon --steps 0 RC 2)
 # SIGINT / --resume ending bit-identical to an uninterrupted run on the CPU backend and lavapipe.
 add_test(NAME cli_robustness COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/robustness.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/robust_tmp)
 set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};STINR_ROBUST_BACKENDS=cpu vulkan" TIMEOUT 900)
-# libFuzzer runs (tools/fuzz/run.sh): the loaders, and command lines and config files through the
+# libFuzzer runs (tools/fuzz/run.sh): the loaders, checkpoint files through the resume reader, and command lines and config files through the
 # whole CLI; a fixed seed, run count and fresh corpus, so a run is deterministic. Skipped without clang++.
-foreach(target_runs fuzz_loaders:20000 fuzz_options:10000)
-  string(REPLACE ":" ";" tr ${target_runs})
-  list(GET tr 0 fuzz_target)
+# The two CLI targets share one build of tools/stinr, so they run in one entry.
+foreach(target_runs fuzz_loaders:20000:fuzz_loaders "fuzz_options:10000:fuzz_options fuzz_checkpoint")
+  string(REPLACE ":" ";" tr "${target_runs}")
+  list(GET tr 0 fuzz_name)
   list(GET tr 1 fuzz_runs)
-  add_test(NAME ${fuzz_target} COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run.sh ${CMAKE_BINARY_DIR} ${fuzz_runs} ${fuzz_target})
-  set_tests_properties(${fuzz_target} PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "clang\\+\\+ not installed")
+  list(GET tr 2 fuzz_targets)
+  separate_arguments(fuzz_targets)
+  add_test(NAME ${fuzz_name} COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run.sh ${CMAKE_BINARY_DIR} ${fuzz_runs} ${fuzz_targets})
+  set_tests_properties(${fuzz_name} PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "clang\\+\\+ not installed")
 endforeach()
 # A Vulkan batch that does not finish in time: exit 4 with the device named, never SIGSEGV (the
 # default INR path's crash: docs/robustness.md).

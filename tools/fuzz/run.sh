@@ -4,7 +4,8 @@
 # corpus every time, so a run is deterministic:
 #   fuzz_loaders  PNG, TIFF and .npy through read_image (the loaders compiled with clang);
 #   fuzz_options  command lines and config files through the whole CLI (tools/stinr compiled
-#                 with clang, linked against BUILD_DIR's libstinr_core.so).
+#                 with clang, linked against BUILD_DIR's libstinr_core.so);
+#   fuzz_checkpoint  checkpoint files through the resume reader (the same build).
 # Skips (exit 0, says so) when clang++ is not installed.
 #   tools/fuzz/run.sh BUILD_DIR [RUNS] [TARGETS...]
 set -euo pipefail
@@ -12,7 +13,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(cd "${1:-$root/build}" && pwd)
 runs=${2:-20000}
 shift $(( $# > 2 ? 2 : $# ))
-targets=${*:-fuzz_loaders fuzz_options}
+targets=${*:-fuzz_loaders fuzz_options fuzz_checkpoint}
 out=$build/fuzz
 if ! command -v clang++ >/dev/null; then echo "fuzz: clang++ not installed, skipped"; echo "0 passed, 0 failed"; exit 0; fi
 src="$root/src"
@@ -27,14 +28,18 @@ for t in $targets; do
       "${cxx[@]}" "$root/tools/fuzz/fuzz_loaders.cpp" "$src/io/image_io.cpp" "$src/io/png_read.cpp" "$src/io/png_write.cpp" \
         "$src/io/tiff_read.cpp" "$src/io/npy.cpp" "$src/io/safe_output.cpp" "$src/core/video.cpp" "$src/core/json.cpp" "$src/io/durable_file.cpp" -ltiff -lpng -lz -o "$out/$t"
       /usr/bin/python3 "$root/tools/fuzz/seeds.py" loaders "$out/$t.seeds" ;;
-    fuzz_options)
+    fuzz_options|fuzz_checkpoint)
       [ -f "$build/bin/libstinr_core.so" ] || { echo "fuzz: $build/bin/libstinr_core.so not built"; exit 1; }
       export obj="$out/obj"
-      rm -rf "$obj" && mkdir -p "$obj"
-      ls "$root"/tools/stinr/*.cpp "$root/tools/fuzz/fuzz_options.cpp" | grep -v '/main\.cpp$' |
-        xargs -P "$(nproc)" -I{} sh -c '"$@" -c "$0" -o "$obj/$(basename "$0" .cpp).o"' {} "${cxx[@]}" -I"$root/tools/stinr"
-      "${cxx[@]}" "$obj"/*.o -L"$build/bin" -lstinr_core -Wl,-rpath,"$build/bin" -ldl -o "$out/$t"
-      /usr/bin/python3 "$root/tools/fuzz/seeds.py" options "$out/$t.seeds" ;;
+      if [ -z "${cli_objects_built:-}" ]; then  # tools/stinr once per run of this script, for both targets
+        rm -rf "$obj" && mkdir -p "$obj"
+        ls "$root"/tools/stinr/*.cpp | grep -v '/main\.cpp$' |
+          xargs -P "$(nproc)" -I{} sh -c '"$@" -c "$0" -o "$obj/$(basename "$0" .cpp).o"' {} "${cxx[@]}" -I"$root/tools/stinr"
+        cli_objects_built=1
+      fi
+      "${cxx[@]}" -I"$root/tools/stinr" -c "$root/tools/fuzz/$t.cpp" -o "$out/$t.o"
+      "${cxx[@]}" "$obj"/*.o "$out/$t.o" -L"$build/bin" -lstinr_core -Wl,-rpath,"$build/bin" -ldl -o "$out/$t"
+      /usr/bin/python3 "$root/tools/fuzz/seeds.py" "${t#fuzz_}" "$out/$t.seeds" ;;
     *) echo "fuzz: unknown target $t"; exit 2 ;;
   esac
   # New inputs go to the first folder (emptied above); the seeds are read from the second.
