@@ -165,7 +165,15 @@ TEST_CASE("bad files get a clear error that names them") {
   const std::string claim = error_of([&] { read_image(d + "/claim.png"); });
   CHECK(claim.find("claim.png: corrupt PNG (chunk 'IDAT'") != std::string::npos);
   CHECK(claim.find("claims 2088055063 bytes") != std::string::npos);
-  CHECK(error_of([&] { write_png(d + "/no/such/dir/out.png", v, 0, 8, 1.f); }).find("cannot create") != std::string::npos);
+  // A write that fails is a write error (exit 5), not bad input: the commands refuse such a path
+  // before any work (plan_output_file), so this is what the disk said at the end.
+  try {
+    write_png(d + "/no/such/dir/out.png", v, 0, 8, 1.f);
+    FAIL("wrote into a missing folder");
+  } catch (const Error& e) {
+    CHECK(e.kind() == ErrorKind::WriteFailed);
+    CHECK(std::string(e.what()).find("cannot create it (No such file or directory)") != std::string::npos);
+  }
 }
 
 TEST_CASE("folders of frames: sorted by name, shapes must agree, empty is an error") {
