@@ -9,7 +9,7 @@ packages=(
   g++ make cmake pkg-config                      # toolchain
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers  # lavapipe, loader, validation
   glslang-tools glslang-dev spirv-tools libvkfft-dev         # shaders and VkFFT
-  libtiff-dev libpng-dev libstb-dev libcli11-dev doctest-dev
+  libtiff-dev libpng-dev zlib1g-dev libstb-dev libcli11-dev doctest-dev  # zlib: checkpoint checksums
   pybind11-dev python3-dev python3-numpy         # the Python module and its tests
   ffmpeg                                         # reconstruct --video
 )
