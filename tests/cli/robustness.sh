@@ -88,6 +88,14 @@ expect 2 "o3.checkpoint: holds the checkpoint of an earlier run \(step [0-9]+\);
 same o3.checkpoint
 expect 0 "" $S $R --method inr --preset tiny --iters 20 --out o3 --force
 [ -f o3/frame_000.png ] && [ ! -e o3.checkpoint ] && ok || bad "--force did not discard the old checkpoint"
+# A checkpoint of an earlier stinr's format (5: state.txt, args.txt, arrays.f32) is neither
+# resumed into garbage nor discarded silently.
+mkdir o5.checkpoint && echo '{"made_by": "stinr reconstruct checkpoint"}' >o5.checkpoint/.stinr-output
+echo "version 5" >o5.checkpoint/state.txt && echo reconstruct >o5.checkpoint/args.txt
+expect 2 "o5.checkpoint holds a checkpoint in the format of an earlier stinr \(5\)" $S reconstruct --resume o5
+expect 2 "o5.checkpoint: holds the checkpoint of an earlier run, in the format of an earlier stinr \(5\)" \
+  $S $R --method inr --preset tiny --iters 5 --out o5
+[ -f o5.checkpoint/state.txt ] && ok || bad "o5.checkpoint discarded"
 expect 2 "is inside the input folder sim/meas" $S $R --method fista --iters 3 --out m1 --metrics-json sim/meas/frame_000.png
 expect 2 "is inside the input folder sim/meas" $S $R --method fista --iters 3 --out sim/meas/sub
 expect 2 "is not a file stinr wrote" $S montage --out sim/gt/frame_000.png sim/meas/frame_000.png

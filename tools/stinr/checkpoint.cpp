@@ -123,6 +123,9 @@ void plan_checkpoint(const std::string& out, const std::vector<std::string>& inp
   if (fs::exists(st) && !force) {
     if (const std::string why = not_own_folder(dir, kCheckpointMaker); !why.empty())
       bad_input(dir + ": " + why + where + ": move it away, or pass --force to replace it (nothing was changed)");
+    if (fs::exists(fs::path(dir) / "state.txt", ec) && !fs::exists(fs::path(dir) / kFile, ec))
+      bad_input(dir + ": holds the checkpoint of an earlier run, in the format of an earlier stinr (5), which this one "
+                "cannot resume; pass --force to discard it and start again (nothing was changed)");
     if (fs::exists(fs::path(dir) / kFile, ec)) {
       std::string step;
       try {
@@ -220,6 +223,9 @@ void write_floats(const std::string& path, const std::vector<float>& v) {
 std::vector<std::string> read_checkpoint_args(const std::string& out) {
   const std::string path = checkpoint_dir(out) + "/" + kFile;
   std::error_code ec;
+  if (!fs::exists(fs::symlink_status(path, ec)) && fs::exists(checkpoint_dir(out) + "/state.txt", ec))
+    bad_input("--resume " + out + ": " + checkpoint_dir(out) + " holds a checkpoint in the format of an earlier stinr (5); "
+              "this one reads format " + std::to_string(kVersion) + " and cannot continue it: start again with --force");
   if (!fs::exists(fs::symlink_status(path, ec))) bad_input("--resume " + out + ": no checkpoint (" + path + " is missing)");
   std::istringstream f(read_sections(path)["args"]);
   std::vector<std::string> a;
