@@ -59,4 +59,10 @@ void write_file_durably(const std::string& path, const std::string& bytes) {
 
 bool process_alive(long pid) { return pid > 0 && (::kill(pid_t(pid), 0) == 0 || errno == EPERM); }
 
+bool left_by_dead_process(const std::string& name, const std::string& prefix) {
+  if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;
+  const std::string pid = name.substr(prefix.size());
+  return pid.size() <= 18 && pid.find_first_not_of("0123456789") == std::string::npos && !process_alive(std::stol(pid));
+}
+
 }  // namespace stinr

@@ -18,5 +18,8 @@ void write_file_durably(const std::string& path, const std::string& bytes);
 
 // Whether the process `pid` is alive (a temporary file named after a dead one is stale).
 bool process_alive(long pid);
+// Whether `name` is `prefix` followed by the decimal PID of a process that is no longer alive:
+// a temporary (PATH.part-PID, OUT.stinr-new-PID) that a killed run left behind.
+bool left_by_dead_process(const std::string& name, const std::string& prefix);
 
 }  // namespace stinr

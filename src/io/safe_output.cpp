@@ -294,13 +294,8 @@ std::string recover_stale_outputs(const std::string& out_arg) {
   std::vector<std::pair<fs::path, bool>> stale;  // (path, is the new one)
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string name = e.path().filename().string();
-    for (const char* kind : {".stinr-new-", ".stinr-old-"}) {
-      const std::string pre = stem + kind;
-      if (name.rfind(pre, 0) != 0) continue;
-      const std::string pid = name.substr(pre.size());
-      if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos || process_alive(std::stol(pid))) continue;
-      stale.emplace_back(e.path(), kind[7] == 'n');
-    }
+    for (const bool is_new : {true, false})
+      if (left_by_dead_process(name, stem + (is_new ? ".stinr-new-" : ".stinr-old-"))) stale.emplace_back(e.path(), is_new);
   }
   if (stale.empty()) return "";
   std::string did;

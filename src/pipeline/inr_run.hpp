@@ -65,6 +65,9 @@ struct InrRun {
 // when given, and turned off when it is the default: the held-out loss of fewer values is too
 // noisy to choose parameters by (its relative spread is about sqrt(2 / count), 14% at 100).
 constexpr int kMinHeldOut = 100;
+// That rule: `holdout` when a window (of `window` frames, 0: all) keeps at least kMinHeldOut
+// values out of the loss; else BadInput when it was `given`, 0 when it is a default.
+double checked_holdout(double holdout, bool given, int window, const Video& meas, const Video& weights);
 // `obs` sees the warm start's FISTA-TV loop (its progress, and an interrupt: Error Interrupted,
 // nothing to resume before the INR's first step).
 InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,

@@ -101,15 +101,11 @@ void clean_checkpoint_temporaries(const std::string& out) {
   const std::string dir = checkpoint_dir(out), pre = std::string(kFile) + ".part-";
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(dir, ec))) return;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.rfind(pre, 0) != 0) continue;
-    const std::string pid = name.substr(pre.size());
-    if (!pid.empty() && pid.find_first_not_of("0123456789") == std::string::npos && !process_alive(std::stol(pid))) {
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (left_by_dead_process(e.path().filename().string(), pre)) {
       std::error_code e2;
       fs::remove(e.path(), e2);
     }
-  }
 }
 
 void plan_checkpoint(const std::string& out, const std::vector<std::string>& inputs, bool force) {
@@ -335,7 +331,6 @@ InrCheckpoint read_checkpoint(const std::string& out) {
   c.holdout_best = real("holdout_best", 0, 1e300, true), c.holdout_step = int(whole("holdout_step", 0, st.k));
   st.shuffle_state = u64("shuffle_state"), st.order_pos = u64("order_pos");
   st.lr_scale = float(real("lr_scale", 1e-30, 1));
-  if (!(st.lr_scale > 0)) damaged("lr_scale", "is not positive");
   st.order = ints("order", kBig), st.last_batch = ints("last_batch", kBig);
   if (st.order_pos > st.order.size()) damaged("order_pos", "is past the frame order");
   for (int x : st.last_batch)

@@ -228,15 +228,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     const OutputFolder out = plan_output_folder(o->out, inputs, o->force, kMadeBy);
     // A rerun over a finished output replaces it only when it finishes: an interrupted one puts
     // its frames beside it, in OUT.partial (planned now, so that nothing is refused then).
-    const FolderMarker old = folder_marker(out.path);
-    std::optional<OutputFolder> partial_out;
-    if (out.replaces && !std::filesystem::is_empty(out.path) && !(old.made_by == kMadeBy && old.partial)) {
-      const std::string p = out.path + ".partial";
-      if (const std::string why = not_own_folder(p, kMadeBy); !why.empty())
-        bad_input(p + ": " + why + "; an interrupted rerun of --out " + out.path +
-                  " would keep its frames there: move it away (nothing was changed)");
-      partial_out = plan_output_folder(p, inputs, false, kMadeBy, "--out " + out.path + "'s partial folder", "");
-    }
+    const std::optional<OutputFolder> partial_out = plan_partial_folder(out, inputs, kMadeBy);
     // The metrics file may sit directly in the output folder (written into it as it is built),
     // under a name the output does not use.
     bool metrics_inside = false;
@@ -406,10 +398,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     });
     // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.
     if (inr_model) remove_checkpoint(out.path);
-    if (const FolderMarker p = folder_marker(out.path + ".partial"); p.made_by == kMadeBy && p.partial) {
-      std::error_code ec;
-      std::filesystem::remove_all(out.path + ".partial", ec);
-    }
+    remove_partial_folder(out, kMadeBy);
     if (!o->metrics.empty() && !metrics_inside) write_text(o->metrics, m.dump() + "\n");
     std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", method.c_str(),
                 d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());

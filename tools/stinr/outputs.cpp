@@ -184,4 +184,24 @@ bool is_output_name(const std::string& name) {
   return name == "plan.json" || name == "parameters.f32";
 }
 
+std::optional<OutputFolder> plan_partial_folder(const OutputFolder& out, const std::vector<std::string>& inputs,
+                                                const std::string& made_by) {
+  const FolderMarker old = folder_marker(out.path);
+  std::error_code ec;
+  if (!out.replaces || std::filesystem::is_empty(out.path, ec) || (old.made_by == made_by && old.partial)) return std::nullopt;
+  const std::string p = out.path + ".partial";
+  if (const std::string why = not_own_folder(p, made_by); !why.empty())
+    bad_input(p + ": " + why + "; an interrupted rerun of --out " + out.path +
+              " would keep its frames there: move it away (nothing was changed)");
+  return plan_output_folder(p, inputs, false, made_by, "--out " + out.path + "'s partial folder", "");
+}
+
+void remove_partial_folder(const OutputFolder& out, const std::string& made_by) {
+  const std::string p = out.path + ".partial";
+  if (const FolderMarker m = folder_marker(p); m.made_by == made_by && m.partial) {
+    std::error_code ec;
+    std::filesystem::remove_all(p, ec);
+  }
+}
+
 }  // namespace stinr::cli

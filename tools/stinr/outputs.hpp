@@ -2,8 +2,11 @@
 // The files a reconstruction writes besides its frames (all into the output folder being
 // published): the loss history (loss.csv, loss.png), float arrays (recon.npy, motion.npy), a
 // video of the frames (ffmpeg), and the INR's trajectories (trajectories.csv, .png).
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "io/safe_output.hpp"
 
 #include "pipeline/history.hpp"
 #include "pipeline/inr_run.hpp"
@@ -32,5 +35,13 @@ void write_trajectories(const std::string& dir, const pipeline::InrResult& r);
 // Whether `name` is (or may be) one of the files a reconstruction writes into its folder: the
 // frames, motion files, the arrays, loss, plan, trajectories, parameters, video, kMarker.
 bool is_output_name(const std::string& name);
+
+// Where an interrupted rerun over `out` puts its frames: OUT.partial (planned, as made_by's),
+// when `out` holds a finished output it would replace; none when `out` is new, empty or itself
+// partial frames (which the next frames replace). BadInput when OUT.partial is not made_by's.
+std::optional<OutputFolder> plan_partial_folder(const OutputFolder& out, const std::vector<std::string>& inputs,
+                                                const std::string& made_by);
+// After a complete run: removes OUT.partial when it holds made_by's partial frames.
+void remove_partial_folder(const OutputFolder& out, const std::string& made_by);
 
 }  // namespace stinr::cli
