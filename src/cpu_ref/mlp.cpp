@@ -23,7 +23,11 @@
 namespace stinr::cpu_ref {
 
 namespace {
-constexpr size_t kP = 4, kV = 16;
+// kV consecutive elements a block; kPMax points (or outputs) at most a block: Q = 8 with the
+// 32 AVX-512 registers, 4 otherwise (blocks(L): 8 blocks of two AVX2 or four baseline vectors
+// would not fit their 16 registers).
+constexpr size_t kPMax = 8, kV = 16;
+constexpr int blocks(int L) { return L == 16 ? 8 : 4; }
 size_t round_up(size_t v, size_t m) { return (v + m - 1) / m * m; }
 // GCC notes that passing a wide vector by value changes the ABI; these helpers are inlined into
 // functions nothing outside calls, so it does not apply.
@@ -57,42 +61,70 @@ STINR_INLINE Block<L> madd(const Block<L>& acc, const Block<L>& w, float x) {
 }
 
 // acc[q] (kV outputs j0.. of point q) = b + sum_i wt[i][j0..] x[q][i], ascending i.
-template <int L>
+template <int L, int Q = blocks(L)>
 STINR_INLINE void forward_block(const float* wt, size_t Jp, size_t j0, const float* bias, const float* const* x, size_t I,
                                 float* acc) {
-  Block<L> a[kP];
-  for (size_t q = 0; q < kP; ++q) a[q] = loadv<L>(bias + j0);
+  Block<L> a[Q];
+  for (int q = 0; q < Q; ++q) a[q] = loadv<L>(bias + j0);
   for (size_t i = 0; i < I; ++i) {
     const Block<L> w = loadv<L>(wt + i * Jp + j0);
-    for (size_t q = 0; q < kP; ++q) a[q] = madd(a[q], w, x[q][i]);
+    for (int q = 0; q < Q; ++q) a[q] = madd(a[q], w, x[q][i]);
   }
-  for (size_t q = 0; q < kP; ++q) storev(acc + q * kV, a[q]);
+  for (int q = 0; q < Q; ++q) storev(acc + q * kV, a[q]);
 }
 
 // acc[q] (kV inputs i0.. of point q) = sum_j wp[j][i0..] d[q][j], ascending j.
-template <int L>
+template <int L, int Q = blocks(L)>
 STINR_INLINE void backward_data_block(const float* wp, size_t Ip, size_t i0, const float* const* d, size_t J,
                                       float* acc) {
-  Block<L> a[kP] = {};
+  Block<L> a[Q] = {};
   for (size_t j = 0; j < J; ++j) {
     const Block<L> w = loadv<L>(wp + j * Ip + i0);
-    for (size_t q = 0; q < kP; ++q) a[q] = madd(a[q], w, d[q][j]);
+    for (int q = 0; q < Q; ++q) a[q] = madd(a[q], w, d[q][j]);
   }
-  for (size_t q = 0; q < kP; ++q) storev(acc + q * kV, a[q]);
+  for (int q = 0; q < Q; ++q) storev(acc + q * kV, a[q]);
 }
 
 // s[q][i0..] += sum over nc points of d[n][q] a[n][i0..], ascending n; a rows of a_stride.
-template <int L>
+template <int L, int Q = blocks(L)>
 STINR_INLINE void weights_block(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb, size_t nc,
                                 float* s, size_t s_stride) {
-  Block<L> acc[kP];
-  for (size_t q = 0; q < kP; ++q) acc[q] = loadv<L>(s + q * s_stride);
+  Block<L> acc[Q];
+  for (int q = 0; q < Q; ++q) acc[q] = loadv<L>(s + q * s_stride);
   for (size_t n = 0; n < nc; ++n) {
     const Block<L> av = loadv<L>(a + n * a_stride);
     const float* dn = d + n * d_stride;
-    for (size_t q = 0; q < kP; ++q) acc[q] = madd(acc[q], av, q < jb ? dn[q] : 0.f);
+    for (int q = 0; q < Q; ++q) acc[q] = madd(acc[q], av, size_t(q) < jb ? dn[q] : 0.f);
   }
-  for (size_t q = 0; q < kP; ++q) storev(s + q * s_stride, acc[q]);
+  for (int q = 0; q < Q; ++q) storev(s + q * s_stride, acc[q]);
+}
+
+// The epilogues of a full block of kV values, without a branch per element (a ReLU's signs are
+// data, and a mispredicted branch per value cost the backward pass more than its sums):
+//   relu: o[c] = x[c] > 0 ? x[c] : 0 (NaN and -0 give +0, as !(x > 0) ? 0 : x does);
+//   mask: o[c] = a[c] > 0 ? r[c] : 0.
+// Selections, not arithmetic: the bits are those of the scalar loops.
+template <int L>
+STINR_INLINE void relu_block(const float* x, float* o) {
+  typedef int ipart __attribute__((vector_size(4 * L)));
+  const Block<L> b = loadv<L>(x);
+  Block<L> r;
+  for (int k = 0; k < Block<L>::kParts; ++k) {
+    const ipart m = b.v[k] > 0.f;
+    r.v[k] = (typename Block<L>::part)((ipart)b.v[k] & m);
+  }
+  storev(o, r);
+}
+template <int L>
+STINR_INLINE void mask_block(const float* r, const float* a, float* o) {
+  typedef int ipart __attribute__((vector_size(4 * L)));
+  const Block<L> rv = loadv<L>(r), av = loadv<L>(a);
+  Block<L> out;
+  for (int k = 0; k < Block<L>::kParts; ++k) {
+    const ipart m = av.v[k] > 0.f;
+    out.v[k] = (typename Block<L>::part)((ipart)rv.v[k] & m);
+  }
+  storev(o, out);
 }
 
 // One entry point per block kernel and width, compiled for its instruction set; width() picks
@@ -127,7 +159,9 @@ int width() {
   attr void weights_block_##L(const float* a, size_t a_stride, const float* d, size_t d_stride, size_t jb, size_t nc, \
                               float* s, size_t s_stride) {                                                            \
     weights_block<L>(a, a_stride, d, d_stride, jb, nc, s, s_stride);                                                  \
-  }
+  }                                                                                                                   \
+  attr void relu_block_##L(const float* x, float* o) { relu_block<L>(x, o); }                                         \
+  attr void mask_block_##L(const float* r, const float* a, float* o) { mask_block<L>(r, a, o); }
 STINR_WIDTHS(STINR_ENTRY)
 #undef STINR_ENTRY
 
@@ -135,16 +169,19 @@ struct BlockKernels {
   decltype(&forward_block_4) forward;
   decltype(&backward_data_block_4) backward_data;
   decltype(&weights_block_4) weights;
+  decltype(&relu_block_4) relu;
+  decltype(&mask_block_4) mask;
   int lanes;
+  size_t points;  // Q, the points (or outputs) of a block: blocks(lanes)
 };
 const BlockKernels& kernels() {
   static const BlockKernels k = [] {
     const int w = width();
 #define STINR_PICK(L, attr) \
-  if (w == L) return BlockKernels{&forward_block_##L, &backward_data_block_##L, &weights_block_##L, L};
+  if (w == L) return BlockKernels{&forward_block_##L, &backward_data_block_##L, &weights_block_##L, &relu_block_##L, &mask_block_##L, L, size_t(blocks(L))};
     STINR_WIDTHS(STINR_PICK)
 #undef STINR_PICK
-    return BlockKernels{&forward_block_4, &backward_data_block_4, &weights_block_4, 4};
+    return BlockKernels{&forward_block_4, &backward_data_block_4, &weights_block_4, &relu_block_4, &mask_block_4, 4, size_t(blocks(4))};
   }();
   return k;
 }
@@ -182,12 +219,14 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
     for (size_t i = 0; i < I; ++i) wt[i * Jp + j] = W[j * I + i];
   std::copy(bias, bias + J, bp.begin());
   const auto forward = kernels().forward;  // picked once per op, not per block
+  const auto relu = kernels().relu;
+  const size_t kP = kernels().points;
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
-    float acc[kP * kV], o16[kV];
+    float acc[kPMax * kV], o16[kV];
     std::vector<float> rows(half_in ? kP * I : 0);  // fp16 input: the block's rows, widened
     for (size_t b = b0; b < b1; ++b) {
       const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
-      const float* x[kP];
+      const float* x[kPMax];
       for (size_t q = 0; q < kP; ++q) {
         x[q] = q < nb ? in + (n0 + q) * p.in_stride : zero.data();
         if (half_in && q < nb) {
@@ -201,7 +240,9 @@ void mlp_forward(const MlpParams& p, const float* in, const float* weights, floa
         for (size_t q = 0; q < nb; ++q) {
           const size_t e = (n0 + q) * p.out_stride + j0;
           float* o = half_out ? o16 : out + e;
-          for (size_t c = 0; c < cb; ++c) o[c] = p.relu && !(acc[q * kV + c] > 0.f) ? 0.f : acc[q * kV + c];
+          if (p.relu && cb == kV) relu(acc + q * kV, o);
+          else
+            for (size_t c = 0; c < cb; ++c) o[c] = p.relu && !(acc[q * kV + c] > 0.f) ? 0.f : acc[q * kV + c];
           if (half_out) narrow_halves(o16, cb, out, e);  // cb and e even (backend_checks.cpp)
         }
       }
@@ -219,11 +260,13 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
   std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
   for (size_t j = 0; j < J; ++j) std::copy(W + j * I, W + (j + 1) * I, wp.begin() + long(j * Ip));
   const auto backward_data = kernels().backward_data;
+  const auto mask = kernels().mask;
+  const size_t kP = kernels().points;
   parallel_for((size_t(p.n) + kP - 1) / kP, [&](size_t b0, size_t b1) {
-    float acc[kP * kV], a16[kV];
+    float acc[kPMax * kV], a16[kV];
     for (size_t b = b0; b < b1; ++b) {
       const size_t n0 = b * kP, nb = std::min(kP, size_t(p.n) - n0);
-      const float* d[kP];
+      const float* d[kPMax];
       for (size_t q = 0; q < kP; ++q) d[q] = q < nb ? dout + (n0 + q) * p.out_stride : zero.data();
       for (size_t i0 = 0; i0 < Ip; i0 += kV) {
         backward_data(wp.data(), Ip, i0, d, J, acc);
@@ -235,9 +278,11 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
           if (p.relu != 0) {  // in may be null without the mask
             if (half_in) widen_halves(in, e, cb, a16);
             const float* a = half_in ? a16 : in + e;
-            for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : r[c];
+            if (cb == kV) mask(r, a, o);
+            else
+              for (size_t c = 0; c < cb; ++c) o[c] = !(a[c] > 0.f) ? 0.f : r[c];
           } else {
-            for (size_t c = 0; c < cb; ++c) o[c] = r[c];
+            std::copy(r, r + cb, o);
           }
         }
       }
@@ -283,6 +328,7 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
   constexpr size_t kN = 64, kC = kMlpGradChunk;
   static_assert(kC % kN == 0, "slices tile a chunk");
   // fp16 input: each thread widens a slice's rows once (its kN x I inputs), for all its blocks.
+  const size_t kP = kernels().points;
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I + 1, kV), Jp = round_up(J, kP);
   const bool half_in = p.half & kHalfIn;
   const auto block = kernels().weights;
