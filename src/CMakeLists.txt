@@ -32,6 +32,10 @@ target_compile_definitions(stinr_vulkan PRIVATE VKFFT_BACKEND=0)
 set_source_files_properties(host/vkfft_plan.cpp PROPERTIES COMPILE_OPTIONS "-w")
 # The FFT passes pass 32-byte vectors between always-inlined helpers in both target clones.
 set_source_files_properties(cpu_ref/fft_plan.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+# The encoding's sin/cos loops vectorise only where GCC may assume FP operations do not trap
+# (its vector floor). -fno-trapping-math changes no value (no reassociation, no contraction:
+# -ffp-contract=off still holds); the kernel check compares these bits with lavapipe's.
+set_source_files_properties(cpu_ref/encode.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 target_link_libraries(stinr_vulkan PRIVATE stinr_core Vulkan::Vulkan
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 set_target_properties(stinr_vulkan PROPERTIES PREFIX "lib" OUTPUT_NAME stinr_vulkan)

@@ -11,7 +11,7 @@
 // too, so the highest frequencies lose nothing beyond the rounding of p itself. On
 // f in [-1/8, 1/8] (angles up to pi/4) odd and even Taylor polynomials of degree 9 and 10 in
 // f, coefficients (2 pi)^n / n! rounded to float, are within 2^-24 of the true values
-// before their own rounding; the quadrant q mod 4 picks sign and swap.
+// before their own rounding.
 const float STINR_S1 = 6.2831854820251465f;
 const float STINR_S3 = -41.34170150756836f;
 const float STINR_S5 = 81.6052474975586f;
@@ -30,18 +30,12 @@ void stinr_sincos_turns(float u, STINR_OUT(float) s, STINR_OUT(float) c) {
   STINR_PRECISE float x2 = f * f;
   STINR_PRECISE float sp = f * (STINR_S1 + x2 * (STINR_S3 + x2 * (STINR_S5 + x2 * (STINR_S7 + x2 * STINR_S9))));
   STINR_PRECISE float cp = 1.0f + x2 * (STINR_C2 + x2 * (STINR_C4 + x2 * (STINR_C6 + x2 * (STINR_C8 + x2 * STINR_C10))));
+  // The quadrant q mod 4 as selections, not branches (a vectorising compiler keeps them in
+  // lanes): odd quadrants swap sine and cosine, quadrants 2 and 3 negate the sine, 1 and 2 the
+  // cosine. Negation is exact.
   int quadrant = int(q) & 3;
-  if (quadrant == 0) {
-    s = sp;
-    c = cp;
-  } else if (quadrant == 1) {
-    s = cp;
-    c = -sp;
-  } else if (quadrant == 2) {
-    s = -sp;
-    c = -cp;
-  } else {
-    s = -cp;
-    c = sp;
-  }
+  float a = (quadrant & 1) != 0 ? cp : sp;
+  float b = (quadrant & 1) != 0 ? sp : cp;
+  s = (quadrant & 2) != 0 ? -a : a;
+  c = ((quadrant + 1) & 2) != 0 ? -b : b;
 }

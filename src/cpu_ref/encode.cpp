@@ -1,5 +1,6 @@
 // Mirrors shaders/encode.comp and shaders/encode_backward.comp: the same sin/cos source
 // (shaders/common/sincos_turns.glsl, included here as C++) and the same order of operations.
+#include <algorithm>
 #include <cmath>
 
 #include "core/threads.hpp"
@@ -14,6 +15,37 @@ using std::floor;
 #undef STINR_OUT
 #undef STINR_PRECISE
 constexpr float kPi = 3.14159265358979f;
+// sin and cos of 2 pi u[j] for n values: one loop GCC vectorises for each instruction set
+// (vector floor and selects; this file is compiled with -fno-trapping-math for the vector
+// floor), the same operations in every lane, so the same bits as the shader at every width.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define STINR_SINCOS_WIDTHS(X) X(avx512, __attribute__((target("avx512f")))) X(avx2, __attribute__((target("avx2")))) X(base, )
+#else
+#define STINR_SINCOS_WIDTHS(X) X(base, )
+#endif
+#define STINR_SINCOS_ENTRY(name, attr)                                 \
+  attr void sincos_##name(const float* __restrict u, size_t n, float* __restrict s, float* __restrict c) { \
+    for (size_t j = 0; j < n; ++j) {                                   \
+      float a, b;                                                      \
+      stinr_sincos_turns(u[j], a, b);                                  \
+      s[j] = a, c[j] = b;                                              \
+    }                                                                  \
+  }
+STINR_SINCOS_WIDTHS(STINR_SINCOS_ENTRY)
+#undef STINR_SINCOS_ENTRY
+using SincosFn = void (*)(const float*, size_t, float*, float*);
+SincosFn sincos_many() {
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+  // The width the MLP kernels use (STINR_CPU_VECTOR_LANES may ask for less, for tests).
+  const int lanes = vector_lanes();
+  if (lanes >= 16) return &sincos_avx512;
+  if (lanes >= 8) return &sincos_avx2;
+#endif
+  return &sincos_base;
+}
+// Values a chunk: the block the sines are computed in before they are written out.
+constexpr size_t kChunk = 256;
+
 inline float level_weight(float alpha, uint32_t k) {
   const float a = alpha - float(k);
   return a < 0.f ? 0.f : (a > 1.f ? 1.f : a);
@@ -21,44 +53,58 @@ inline float level_weight(float alpha, uint32_t k) {
 }  // namespace
 
 void encode(const EncodeParams& p, const float* in, float* out) {
-  const size_t D = p.dims, W = p.row();
-  parallel_for(size_t(p.n) * D, [&](size_t i0, size_t i1) {
-    for (size_t i = i0; i < i1; ++i) {
-      const size_t pt = i / D, d = i % D;
-      const float v = in[i];
-      float* o = out + pt * W;
-      o[d] = v;
+  const size_t D = p.dims, W = p.row(), L = p.levels;
+  const SincosFn sincos = sincos_many();
+  parallel_for((size_t(p.n) * D + kChunk - 1) / kChunk, [&](size_t c0, size_t c1) {
+    float u[kChunk], s[kChunk], c[kChunk];
+    for (size_t ch = c0; ch < c1; ++ch) {
+      const size_t i0 = ch * kChunk, m = std::min(kChunk, size_t(p.n) * D - i0);
+      for (size_t j = 0; j < m; ++j) {
+        const size_t i = i0 + j;
+        out[(i / D) * W + i % D] = in[i];
+      }
       float half = 0.5f;  // 2^(k-1)
-      for (uint32_t k = 0; k < p.levels; ++k, half *= 2.f) {
-        float s, c;
-        stinr_sincos_turns(v * half, s, c);
-        const float w = level_weight(p.alpha, k);
-        o[D + 2 * (k * D + d)] = w * s;
-        o[D + 2 * (k * D + d) + 1] = w * c;
+      for (size_t k = 0; k < L; ++k, half *= 2.f) {
+        for (size_t j = 0; j < m; ++j) u[j] = in[i0 + j] * half;
+        sincos(u, m, s, c);
+        const float w = level_weight(p.alpha, uint32_t(k));
+        for (size_t j = 0; j < m; ++j) {
+          const size_t i = i0 + j;
+          float* o = out + (i / D) * W + D + 2 * (k * D + i % D);
+          o[0] = w * s[j];
+          o[1] = w * c[j];
+        }
       }
     }
-  }, 1024);
+  }, 4);
 }
 
 void encode_backward(const EncodeParams& p, const float* in, const float* grad_out, float* grad_in) {
-  const size_t D = p.dims, W = p.row();
-  parallel_for(size_t(p.n) * D, [&](size_t i0, size_t i1) {
-    for (size_t i = i0; i < i1; ++i) {
-      const size_t pt = i / D, d = i % D;
-      const float v = in[i];
-      const float* g = grad_out + pt * W;
-      float acc = g[d];
-      float half = 0.5f, w = kPi;
-      for (uint32_t k = 0; k < p.levels; ++k, half *= 2.f, w *= 2.f) {
-        float s, c;
-        stinr_sincos_turns(v * half, s, c);
-        const float term = g[D + 2 * (k * D + d)] * c - g[D + 2 * (k * D + d) + 1] * s;
-        const float wt = level_weight(p.alpha, k);
-        acc = acc + w * (wt * term);
+  const size_t D = p.dims, W = p.row(), L = p.levels;
+  const SincosFn sincos = sincos_many();
+  parallel_for((size_t(p.n) * D + kChunk - 1) / kChunk, [&](size_t c0, size_t c1) {
+    float u[kChunk], s[kChunk], c[kChunk], acc[kChunk];
+    for (size_t ch = c0; ch < c1; ++ch) {
+      const size_t i0 = ch * kChunk, m = std::min(kChunk, size_t(p.n) * D - i0);
+      for (size_t j = 0; j < m; ++j) {
+        const size_t i = i0 + j;
+        acc[j] = grad_out[(i / D) * W + i % D];
       }
-      grad_in[i] = acc;
+      float half = 0.5f, w = kPi;
+      for (size_t k = 0; k < L; ++k, half *= 2.f, w *= 2.f) {
+        for (size_t j = 0; j < m; ++j) u[j] = in[i0 + j] * half;
+        sincos(u, m, s, c);
+        const float wt = level_weight(p.alpha, uint32_t(k));
+        for (size_t j = 0; j < m; ++j) {
+          const size_t i = i0 + j;
+          const float* g = grad_out + (i / D) * W + D + 2 * (k * D + i % D);
+          const float term = g[0] * c[j] - g[1] * s[j];
+          acc[j] = acc[j] + w * (wt * term);
+        }
+      }
+      std::copy(acc, acc + m, grad_in + i0);
     }
-  }, 1024);
+  }, 4);
 }
 
 }  // namespace stinr::cpu_ref
