@@ -36,6 +36,8 @@ set_source_files_properties(cpu_ref/fft_plan.cpp PROPERTIES COMPILE_OPTIONS "-Wn
 # (its vector floor). -fno-trapping-math changes no value (no reassociation, no contraction:
 # -ffp-contract=off still holds); the kernel check compares these bits with lavapipe's.
 set_source_files_properties(cpu_ref/encode.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
+# FGP's dual step vectorises only without errno for sqrt (a value of sqrt is the same either way).
+set_source_files_properties(cpu_ref/fgp.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 target_link_libraries(stinr_vulkan PRIVATE stinr_core Vulkan::Vulkan
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 set_target_properties(stinr_vulkan PROPERTIES PREFIX "lib" OUTPUT_NAME stinr_vulkan)

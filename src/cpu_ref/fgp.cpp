@@ -1,5 +1,6 @@
 // Mirrors shaders/fgp_primal.comp and shaders/fgp_dual.comp: the same operations per pixel, in
 // the same order.
+#include <algorithm>
 #include <cmath>
 
 #include "core/threads.hpp"
@@ -8,36 +9,51 @@
 namespace stinr::cpu_ref {
 
 namespace {
+constexpr size_t kFgpChunk = 256;
 // One row of each pass: loops GCC vectorises, compiled once per instruction set (below) and
 // picked by the MLP kernels' width. Sums, products, sqrt and division are correctly rounded in
 // every lane, so every width gives the same bits.
 #define STINR_FGP_ROWS(name, attr)                                                                                  \
   attr void primal_row_##name(const FgpPrimalParams& p, size_t i, const float* __restrict b, const float* P,       \
                               const float* Q, float* __restrict x) {                                              \
-    for (size_t j = 0; j < p.w; ++j) {                                                                            \
-      const size_t k = i * p.w + j;                                                                               \
+    /* The parameters in locals: a float store could alias them, which would keep the loop scalar. */          \
+    const size_t w = p.w, h = p.h;                                                                                \
+    const float lambda = p.lambda;                                                                                \
+    const bool nonneg = p.nonneg != 0;                                                                            \
+    for (size_t j = 0; j < w; ++j) {                                                                              \
+      const size_t k = i * w + j;                                                                                 \
       /* L(p, q): p and q here, minus p above and q to the left (absent terms are zero; p is */                  \
       /* zero on the last row and q on the last column by convention). */                                        \
-      float l = (i + 1 < p.h ? P[k] : 0.f) + (j + 1 < p.w ? Q[k] : 0.f);                                           \
-      if (i > 0) l = l - P[k - p.w];                                                                              \
+      float l = (i + 1 < h ? P[k] : 0.f) + (j + 1 < w ? Q[k] : 0.f);                                               \
+      if (i > 0) l = l - P[k - w];                                                                                \
       if (j > 0) l = l - Q[k - 1];                                                                                \
-      float v = b[k] - p.lambda * l;                                                                              \
-      if (p.nonneg != 0 && !(v > 0.f)) v = 0.f;                                                                   \
+      float v = b[k] - lambda * l;                                                                                \
+      if (nonneg && !(v > 0.f)) v = 0.f;                                                                          \
       x[k] = v;                                                                                                   \
     }                                                                                                             \
   }                                                                                                               \
+  /* R may be P (the dual step runs in place): each chunk of R is copied first, so the loop */      \
+  /* that writes P reads only the copy and x, and vectorises. */                                    \
   attr void dual_row_##name(const FgpDualParams& p, size_t i, size_t hw, const float* X, const float* R,           \
-                            float* __restrict P) {                                                                \
-    for (size_t j = 0; j < p.w; ++j) {                                                                            \
-      const size_t k = i * p.w + j;                                                                               \
-      const float gx = i + 1 < p.h ? X[k] - X[k + p.w] : 0.f; /* L^T(x), p part */                                 \
-      const float gy = j + 1 < p.w ? X[k] - X[k + 1] : 0.f;   /* q part */                                        \
-      const float a = i + 1 < p.h ? R[k] + p.step * gx : 0.f;                                                     \
-      const float c = j + 1 < p.w ? R[hw + k] + p.step * gy : 0.f;                                                \
-      const float n = std::sqrt(a * a + c * c);                                                                   \
-      const float d = n > 1.f ? n : 1.f;                                                                          \
-      P[k] = a / d;                                                                                               \
-      P[hw + k] = c / d;                                                                                          \
+                            float* P) {                                                                           \
+    const size_t w = p.w, h = p.h; /* in locals, as above */                                                     \
+    const float step = p.step;                                                                                    \
+    float r0[kFgpChunk], r1[kFgpChunk];                                                                           \
+    for (size_t j0 = 0; j0 < w; j0 += kFgpChunk) {                                                                \
+      const size_t m = std::min(kFgpChunk, w - j0), k0 = i * w + j0;                                               \
+      std::copy(R + k0, R + k0 + m, r0);                                                                          \
+      std::copy(R + hw + k0, R + hw + k0 + m, r1);                                                                \
+      for (size_t t = 0; t < m; ++t) {                                                                            \
+        const size_t j = j0 + t, k = k0 + t;                                                                      \
+        const float gx = i + 1 < h ? X[k] - X[k + w] : 0.f; /* L^T(x), p part */                                   \
+        const float gy = j + 1 < w ? X[k] - X[k + 1] : 0.f; /* q part */                                          \
+        const float a = i + 1 < h ? r0[t] + step * gx : 0.f;                                                      \
+        const float c = j + 1 < w ? r1[t] + step * gy : 0.f;                                                      \
+        const float n = std::sqrt(a * a + c * c);                                                                 \
+        const float d = n > 1.f ? n : 1.f;                                                                        \
+        P[k] = a / d;                                                                                             \
+        P[hw + k] = c / d;                                                                                        \
+      }                                                                                                           \
     }                                                                                                             \
   }
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
