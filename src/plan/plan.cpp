@@ -218,11 +218,15 @@ Plan make_plan(const Video& meas, long saturated) {
   p.warm_start_tv = tv_inr(n.photons);
   p.tv_frame = tv_inr(n.photons);
   p.holdout = kHoldout;
+  p.motion_prior = kMotionPrior;
   p.reasons.push_back("the INR: " + std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
                       num(tv_inr(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +
                       " on the measurements with the learning rates decaying to a tenth; " + num(100 * p.holdout, 3) +
                       "% of the values held out: the parameters where their loss was lowest are kept, and it stops when "
-                      "that loss has not fallen for a quarter of the steps");
+                      "that loss has not fallen for a quarter of the steps" +
+                      (p.motion ? "; the motion held at rest where the data do not move it (a prior of " +
+                                      num(1.0 / std::sqrt(double(kMotionPrior)), 3) + " px)"
+                                : std::string()));
   p.saturated = saturated;
   if (saturated > 0)
     p.reasons.push_back(std::to_string(saturated) + " measurement value(s) (" + num(100.0 * double(saturated) / double(meas.data.size()), 3) +

@@ -66,6 +66,12 @@ constexpr double kInrTvScale = 0.017, kInrTvPower = 0.75;
 // The INR's fitting (docs/inr.md, "Warm start and validation").
 constexpr int kWarmStartSteps = 500;
 constexpr double kHoldout = 0.1;
+// The INR's motion prior (InrOptions::motion_prior): a Gaussian of 1 / sqrt(kMotionPrior) = 100
+// pixels on the displacement, weighed against the noise. Where the data pins the motion it
+// hardly moves it; where they cannot (a dim or flat still background) it keeps the field at
+// rest instead of letting it follow the moving object. Chosen on the scene benchmark's tuning
+// split (docs/inr.md, "Priors and schedules tried"): 1e-4 against none and 1e-3.
+constexpr float kMotionPrior = 1e-4f;
 
 struct Plan {
   // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-avg" (static:
