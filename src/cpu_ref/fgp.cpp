@@ -14,8 +14,8 @@ constexpr size_t kFgpChunk = 256;
 // picked by the MLP kernels' width. Sums, products, sqrt and division are correctly rounded in
 // every lane, so every width gives the same bits.
 #define STINR_FGP_ROWS(name, attr)                                                                                  \
-  attr void primal_row_##name(const FgpPrimalParams& p, size_t i, const float* __restrict b, const float* P,       \
-                              const float* Q, float* __restrict x) {                                              \
+  attr void primal_row_##name(const FgpPrimalParams& p, size_t i, const float* b, const float* P,                  \
+                              const float* Q, float* x) {                                                         \
     /* The parameters in locals: a float store could alias them, which would keep the loop scalar. */          \
     const size_t w = p.w, h = p.h;                                                                                \
     const float lambda = p.lambda;                                                                                \
