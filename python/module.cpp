@@ -372,7 +372,7 @@ method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all op
        motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
        holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side),
        precision (fp32 | fp16: weights and hidden activations stored as halves), tv (the TV prior's
-       weight on the rendered frames) or tv_factor (times the plan's), motion_prior
+       weight on the rendered frames) or tv_factor (times the plan's), motion_prior (the plan: 1e-4; 0: off)
 device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called
 at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and
 the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a
