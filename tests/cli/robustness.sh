@@ -82,6 +82,9 @@ $S $R --method inr --preset tiny --iters 5000 --checkpoint-every 10 --device cpu
 pid=$!
 for _ in $(seq 1 600); do [ -f o3.checkpoint/checkpoint.bin ] && break; sleep 0.05; done
 kill -9 $pid; wait $pid 2>/dev/null
+# A temporary the kill could have left mid-write (its PID gone): a refused run keeps it too.
+sh -c 'exit 0' & dead=$!; wait $dead
+echo partial >o3.checkpoint/checkpoint.bin.part-$dead
 snapshot o3.checkpoint
 expect 2 "o3.checkpoint: holds the checkpoint of an earlier run \(step [0-9]+\); continue it with: stinr reconstruct --resume o3" \
   $S $R --method inr --preset tiny --iters 20 --out o3

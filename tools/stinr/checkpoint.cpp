@@ -111,7 +111,6 @@ void clean_checkpoint_temporaries(const std::string& out) {
 void plan_checkpoint(const std::string& out, const std::vector<std::string>& inputs, bool force) {
   const std::string dir = checkpoint_dir(out);
   std::error_code ec;
-  clean_checkpoint_temporaries(out);
   const fs::file_status st = fs::symlink_status(dir, ec);
   const std::string where = "; --out " + out + " keeps its checkpoint there";
   if (fs::exists(st) && st.type() != fs::file_type::directory)
@@ -135,6 +134,8 @@ void plan_checkpoint(const std::string& out, const std::vector<std::string>& inp
   }
   // The rules every output keeps (not the current folder, an input, inside an input folder).
   plan_output_folder(dir, inputs, true, kCheckpointMaker, "the checkpoint folder of --out " + out + ",");
+  // Only a run that goes ahead removes a killed run's temporaries: a refused one changes nothing.
+  clean_checkpoint_temporaries(out);
 }
 
 void remove_checkpoint(const std::string& out) {
