@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/threads.hpp"
+#include "cpu_ref/clones.hpp"
 #include "cpu_ref/ops.hpp"
 
 namespace stinr::cpu_ref {
@@ -33,28 +34,26 @@ struct Geometry {
         taps(size_t(p.cin) * p.k * p.k) {}
 };
 
-// The vector loops below are built for AVX-512, AVX2 and the baseline ISA, chosen at run time.
-// Each lane is one output element (or one weight) doing its own sum in its own order, so the
-// vector width cannot change a bit (-ffp-contract=off: no fused multiply-add on either face).
-#define STINR_CONV_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+// The vector loops below (cpu_ref/clones.hpp): each lane is one output element (or one weight)
+// doing its own sum in its own order.
 
 // acc[i] = acc[i] + w * src[i], i < n.
-STINR_CONV_CLONES void axpy(float* __restrict acc, const float* __restrict src, float w, int n) {
+STINR_VECTOR_CLONES void axpy(float* __restrict acc, const float* __restrict src, float w, int n) {
   for (int i = 0; i < n; ++i) acc[i] = acc[i] + w * src[i];
 }
 // acc[i] = acc[i] + w * src[2 i], i < n.
-STINR_CONV_CLONES void axpy2(float* __restrict acc, const float* __restrict src, float w, int n) {
+STINR_VECTOR_CLONES void axpy2(float* __restrict acc, const float* __restrict src, float w, int n) {
   for (int i = 0; i < n; ++i) acc[i] = acc[i] + w * src[2 * i];
 }
 // acc[2 i] = acc[2 i] + w * src[i], i < n (stride 2's backward pass: every other column).
-STINR_CONV_CLONES void axpy_every2(float* __restrict acc, const float* __restrict src, float w, int n) {
+STINR_VECTOR_CLONES void axpy_every2(float* __restrict acc, const float* __restrict src, float w, int n) {
   for (int i = 0; i < n; ++i) acc[2 * i] = acc[2 * i] + w * src[i];
 }
 // acc[c] = acc[c] + d[c] * v, c < n (the weight gradient: one lane per output channel).
-STINR_CONV_CLONES void axpy_lanes(float* __restrict acc, const float* __restrict d, float v, int n) {
+STINR_VECTOR_CLONES void axpy_lanes(float* __restrict acc, const float* __restrict d, float v, int n) {
   for (int c = 0; c < n; ++c) acc[c] = acc[c] + d[c] * v;
 }
-STINR_CONV_CLONES void add_lanes(float* __restrict acc, const float* __restrict d, int n) {
+STINR_VECTOR_CLONES void add_lanes(float* __restrict acc, const float* __restrict d, int n) {
   for (int c = 0; c < n; ++c) acc[c] = acc[c] + d[c];
 }
 
@@ -82,10 +81,10 @@ inline __attribute__((always_inline)) void fused_body(float* __restrict acc, int
     acc[i] = a;
   }
 }
-STINR_CONV_CLONES void fused9_s1(float* acc, int n, const float* const* src, const float* w) { fused_body<9, 1>(acc, n, src, w); }
-STINR_CONV_CLONES void fused9_s2(float* acc, int n, const float* const* src, const float* w) { fused_body<9, 2>(acc, n, src, w); }
-STINR_CONV_CLONES void fused8_s1(float* acc, int n, const float* const* src, const float* w) { fused_body<8, 1>(acc, n, src, w); }
-STINR_CONV_CLONES void fused8_s2(float* acc, int n, const float* const* src, const float* w) { fused_body<8, 2>(acc, n, src, w); }
+STINR_VECTOR_CLONES void fused9_s1(float* acc, int n, const float* const* src, const float* w) { fused_body<9, 1>(acc, n, src, w); }
+STINR_VECTOR_CLONES void fused9_s2(float* acc, int n, const float* const* src, const float* w) { fused_body<9, 2>(acc, n, src, w); }
+STINR_VECTOR_CLONES void fused8_s1(float* acc, int n, const float* const* src, const float* w) { fused_body<8, 1>(acc, n, src, w); }
+STINR_VECTOR_CLONES void fused8_s2(float* acc, int n, const float* const* src, const float* w) { fused_body<8, 2>(acc, n, src, w); }
 void fused(int T, int S, float* acc, int n, const float* const* src, const float* w) {
   if (n <= 0) return;
   if (T == 9) (S == 1 ? fused9_s1 : fused9_s2)(acc, n, src, w);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/threads.hpp"
+#include "cpu_ref/clones.hpp"
 #include "cpu_ref/ops.hpp"
 
 namespace stinr::cpu_ref {
@@ -15,33 +16,14 @@ using std::floor;
 #undef STINR_OUT
 #undef STINR_PRECISE
 constexpr float kPi = 3.14159265358979f;
-// sin and cos of 2 pi u[j] for n values: one loop GCC vectorises for each instruction set
-// (vector floor and selects; this file is compiled with -fno-trapping-math for the vector
-// floor), the same operations in every lane, so the same bits as the shader at every width.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define STINR_SINCOS_WIDTHS(X) X(avx512, __attribute__((target("avx512f")))) X(avx2, __attribute__((target("avx2")))) X(base, )
-#else
-#define STINR_SINCOS_WIDTHS(X) X(base, )
-#endif
-#define STINR_SINCOS_ENTRY(name, attr)                                 \
-  attr void sincos_##name(const float* __restrict u, size_t n, float* __restrict s, float* __restrict c) { \
-    for (size_t j = 0; j < n; ++j) {                                   \
-      float a, b;                                                      \
-      stinr_sincos_turns(u[j], a, b);                                  \
-      s[j] = a, c[j] = b;                                              \
-    }                                                                  \
+// sin and cos of 2 pi u[j] for n values: one vector loop (cpu_ref/clones.hpp; this file is
+// compiled with -fno-trapping-math for the vector floor), the same operations in every lane.
+STINR_VECTOR_CLONES void sincos_many(const float* __restrict u, size_t n, float* __restrict s, float* __restrict c) {
+  for (size_t j = 0; j < n; ++j) {
+    float a, b;
+    stinr_sincos_turns(u[j], a, b);
+    s[j] = a, c[j] = b;
   }
-STINR_SINCOS_WIDTHS(STINR_SINCOS_ENTRY)
-#undef STINR_SINCOS_ENTRY
-using SincosFn = void (*)(const float*, size_t, float*, float*);
-SincosFn sincos_many() {
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-  // The width the MLP kernels use (STINR_CPU_VECTOR_LANES may ask for less, for tests).
-  const int lanes = vector_lanes();
-  if (lanes >= 16) return &sincos_avx512;
-  if (lanes >= 8) return &sincos_avx2;
-#endif
-  return &sincos_base;
 }
 // Values a chunk: the block the sines are computed in before they are written out.
 constexpr size_t kChunk = 256;
@@ -54,7 +36,6 @@ inline float level_weight(float alpha, uint32_t k) {
 
 void encode(const EncodeParams& p, const float* in, float* out) {
   const size_t D = p.dims, W = p.row(), L = p.levels;
-  const SincosFn sincos = sincos_many();
   parallel_for((size_t(p.n) * D + kChunk - 1) / kChunk, [&](size_t c0, size_t c1) {
     float u[kChunk], s[kChunk], c[kChunk];
     for (size_t ch = c0; ch < c1; ++ch) {
@@ -66,7 +47,7 @@ void encode(const EncodeParams& p, const float* in, float* out) {
       float half = 0.5f;  // 2^(k-1)
       for (size_t k = 0; k < L; ++k, half *= 2.f) {
         for (size_t j = 0; j < m; ++j) u[j] = in[i0 + j] * half;
-        sincos(u, m, s, c);
+        sincos_many(u, m, s, c);
         const float w = level_weight(p.alpha, uint32_t(k));
         for (size_t j = 0; j < m; ++j) {
           const size_t i = i0 + j;
@@ -81,7 +62,6 @@ void encode(const EncodeParams& p, const float* in, float* out) {
 
 void encode_backward(const EncodeParams& p, const float* in, const float* grad_out, float* grad_in) {
   const size_t D = p.dims, W = p.row(), L = p.levels;
-  const SincosFn sincos = sincos_many();
   parallel_for((size_t(p.n) * D + kChunk - 1) / kChunk, [&](size_t c0, size_t c1) {
     float u[kChunk], s[kChunk], c[kChunk], acc[kChunk];
     for (size_t ch = c0; ch < c1; ++ch) {
@@ -93,7 +73,7 @@ void encode_backward(const EncodeParams& p, const float* in, const float* grad_o
       float half = 0.5f, w = kPi;
       for (size_t k = 0; k < L; ++k, half *= 2.f, w *= 2.f) {
         for (size_t j = 0; j < m; ++j) u[j] = in[i0 + j] * half;
-        sincos(u, m, s, c);
+        sincos_many(u, m, s, c);
         const float wt = level_weight(p.alpha, uint32_t(k));
         for (size_t j = 0; j < m; ++j) {
           const size_t i = i0 + j;
