@@ -16,6 +16,10 @@
 
 namespace stinr {
 
+namespace {
+constexpr const char* kPart = ".part-";  // PATH.part-PID: write_file_durably's temporary
+}  // namespace
+
 uint32_t crc32_of(const void* data, size_t n) {
   uLong c = crc32(0L, Z_NULL, 0);
   const auto* p = static_cast<const Bytef*>(data);
@@ -29,7 +33,7 @@ uint32_t crc32_of(const void* data, size_t n) {
 
 void write_file_durably(const std::string& path, const std::string& bytes) {
   check_replaceable_file(path);
-  const std::string tmp = path + ".part-" + std::to_string(getpid());
+  const std::string tmp = path + kPart + std::to_string(getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) write_failed(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
   size_t done = 0;
@@ -58,6 +62,11 @@ void write_file_durably(const std::string& path, const std::string& bytes) {
 }
 
 bool process_alive(long pid) { return pid > 0 && (::kill(pid_t(pid), 0) == 0 || errno == EPERM); }
+
+bool dead_temporary(const std::string& name, const std::string& stem) {
+  const size_t at = stem.empty() ? name.rfind(kPart) : stem.size();
+  return at != std::string::npos && left_by_dead_process(name, (stem.empty() ? name.substr(0, at) : stem) + kPart);
+}
 
 bool left_by_dead_process(const std::string& name, const std::string& prefix) {
   if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) return false;

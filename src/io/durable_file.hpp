@@ -21,5 +21,8 @@ bool process_alive(long pid);
 // Whether `name` is `prefix` followed by the decimal PID of a process that is no longer alive:
 // a temporary (PATH.part-PID, OUT.stinr-new-PID) that a killed run left behind.
 bool left_by_dead_process(const std::string& name, const std::string& prefix);
+// Whether `name` (a file name or a relative path) is a temporary write_file_durably left
+// behind: `stem`.part-PID with PID gone, or any NAME.part-PID when `stem` is empty.
+bool dead_temporary(const std::string& name, const std::string& stem = "");
 
 }  // namespace stinr

@@ -129,8 +129,7 @@ std::string not_own_folder(const std::string& path, const std::string& made_by) 
   for (const std::string& f : files_under(path)) {
     // A temporary a killed stinr left mid-write (NAME.part-PID, its PID gone) is stinr's own:
     // the run that goes ahead removes it.
-    const size_t part = f.rfind(".part-");
-    if (part != std::string::npos && left_by_dead_process(f, f.substr(0, part + 6))) continue;
+    if (dead_temporary(f)) continue;
     if (!listed.count(f)) added.push_back(f);
   }
   if (added.empty()) return "";

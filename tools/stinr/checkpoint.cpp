@@ -98,11 +98,11 @@ std::string checkpoint_dir(const std::string& out) {
 }
 
 void clean_checkpoint_temporaries(const std::string& out) {
-  const std::string dir = checkpoint_dir(out), pre = std::string(kFile) + ".part-";
+  const std::string dir = checkpoint_dir(out);
   std::error_code ec;
   if (!fs::is_directory(fs::symlink_status(dir, ec))) return;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (left_by_dead_process(e.path().filename().string(), pre)) {
+    if (dead_temporary(e.path().filename().string(), kFile)) {
       std::error_code e2;
       fs::remove(e.path(), e2);
     }
