@@ -1,8 +1,10 @@
 #include "quality/cases.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/rng.hpp"
 #include "sim/procedural.hpp"
 
@@ -68,6 +70,23 @@ std::vector<BenchCase> bench_cases(const std::string& split) {
         c.id = id;
         out.push_back(c);
       }
+  return out;
+}
+
+std::vector<BenchCase> select_cases(const std::string& split, const CaseFilter& f) {
+  auto has = [](const auto& list, const auto& v) { return list.empty() || std::find(list.begin(), list.end(), v) != list.end(); };
+  for (const std::string& c : f.classes)
+    if (std::find(scene_classes().begin(), scene_classes().end(), c) == scene_classes().end())
+      bad_input("--classes " + c + ": not a scene class (translate, rotate, deform, thin, movers, still)");
+  for (const std::string& p : f.psfs) real_psf_factor(p);
+  for (double p : f.photons)
+    if (std::find(bench_photons().begin(), bench_photons().end(), p) == bench_photons().end())
+      bad_input("--photons " + num(p) + ": the benchmark's photon levels are 10, 50, 200, 1000");
+  std::vector<BenchCase> out;
+  for (const BenchCase& c : bench_cases(split))
+    if (has(f.classes, c.klass) && has(f.psfs, c.psf) && has(f.photons, c.photons) && (!f.standard_only || c.standard()))
+      out.push_back(c);
+  if (out.empty()) bad_input("no case of the " + split + " split matches the selection (--classes, --photons, --psfs)");
   return out;
 }
 

@@ -35,4 +35,15 @@ struct BenchCase {
 // Every case of a split: classes x photons x PSFs, in that order. BadInput for another split.
 std::vector<BenchCase> bench_cases(const std::string& split);
 
+// A selection of a split's cases; an empty list selects every value. standard_only keeps the
+// 72 x 96 x 12-frame cases (the time target's size).
+struct CaseFilter {
+  std::vector<std::string> classes, psfs;
+  std::vector<double> photons;
+  bool standard_only = false;
+};
+// The split's cases the filter keeps, in bench_cases' order. BadInput naming the value for an
+// unknown class, PSF kind or photon level, or when no case is left.
+std::vector<BenchCase> select_cases(const std::string& split, const CaseFilter& filter);
+
 }  // namespace stinr::quality

@@ -287,3 +287,6 @@ stinr_cli_test(bench_step_bad_precision ARGS bench step --preset tiny --size 32 
 # stinr bench scenes on one small case, its summary and resume, and its refusals (tests/cli/bench_scenes.sh).
 add_test(NAME cli_bench_scenes COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_scenes.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/bench_scenes_tmp)
 set_tests_properties(cli_bench_scenes PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 600 PASS_REGULAR_EXPRESSION "bench_scenes: passed")
+# stinr bench tradeoff on one benchmark case: rows, Pareto front, summary, JSON, plot, refusals (tests/cli/bench_tradeoff.sh).
+add_test(NAME cli_bench_tradeoff COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_tradeoff.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/bench_tradeoff_tmp)
+set_tests_properties(cli_bench_tradeoff PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 600 PASS_REGULAR_EXPRESSION "bench_tradeoff: passed")

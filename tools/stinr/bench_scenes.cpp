@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "backend/select.hpp"
+#include "bench_common.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -33,18 +34,6 @@
 namespace stinr::cli {
 namespace {
 namespace fs = std::filesystem;
-
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string t; std::getline(in, t, ',');)
-    if (!t.empty()) out.push_back(t);
-  return out;
-}
-
-bool listed(const std::vector<std::string>& list, const std::string& v) {
-  return list.empty() || std::find(list.begin(), list.end(), v) != list.end();
-}
 
 // The montage of a case: rows are the first, middle and last frames; columns truth, the first
 // measurement frame's scale for the measurement, FISTA-TV and averaged FISTA at their best
@@ -121,11 +110,9 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
     }
     if (o->out.empty() && o->export_dir.empty()) bad_input("give --out DIR (or --summary DIR, or --export DIR)");
     // Everything checked before any work: the selection, the variant's options, the PSF.
-    const std::vector<std::string> classes = split_list(o->classes), psfs = split_list(o->psfs), photon_list = split_list(o->photons);
-    for (const std::string& c : classes)
-      if (std::find(scene_classes().begin(), scene_classes().end(), c) == scene_classes().end())
-        bad_input("--classes " + c + ": not a scene class (translate, rotate, deform, thin, movers, still)");
-    for (const std::string& p : psfs) quality::real_psf_factor(p);
+    quality::CaseFilter filter;
+    filter.classes = split_list(o->classes), filter.psfs = split_list(o->psfs);
+    filter.photons = parse_photons("--photons", o->photons);
     int part = 1, parts = 1;
     if (std::sscanf(o->part.c_str(), "%d/%d", &part, &parts) != 2 || parts < 1 || part < 1 || part > parts)
       bad_input("--part " + o->part + ": expected K/N with 1 <= K <= N");
@@ -141,31 +128,13 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
     pipeline::Options check;
     check.inr = inr;
     pipeline::check_options(check);
-    std::vector<quality::BenchCase> cases;
-    for (const quality::BenchCase& c : quality::bench_cases(o->split)) {
-      bool ph = photon_list.empty();
-      for (const std::string& p : photon_list) ph = ph || std::atof(p.c_str()) == c.photons;
-      if (listed(classes, c.klass) && listed(psfs, c.psf) && ph) cases.push_back(c);
-    }
+    const std::vector<quality::BenchCase> cases = quality::select_cases(o->split, filter);
     std::vector<quality::BenchCase> mine;
     for (size_t i = 0; i < cases.size(); ++i)
       if (int(i % size_t(parts)) == part - 1) mine.push_back(cases[i]);
     if (mine.empty()) bad_input("no case matches the selection (--classes, --photons, --psfs, --part)");
-    std::string real_path = o->real_psf;
-    if (real_path.empty()) {
-      const std::string shared = "../shared/data/diffusercam/psf_sample.tif";
-      std::error_code ec;
-      if (fs::exists(shared, ec)) real_path = shared;
-    }
-    bool need_real = false;
-    for (const auto& c : mine) need_real = need_real || quality::real_psf_factor(c.psf) > 0;
-    if (need_real && real_path.empty())
-      bad_input("cases through the real PSF need ../shared/data/diffusercam/psf_sample.tif or --real-psf FILE (or --psfs microlens)");
-    Video real;
-    if (need_real) {
-      real = to_unit(read_image(real_path));
-      subtract_background(real, parse_background("corner"), real_path);
-    }
+    const std::string real_path = real_psf_path(o->real_psf);
+    const Video real = load_real_psf(mine, real_path);
     if (!o->export_dir.empty()) {
       // Every case's folder is checked before any work; EXPORT itself is made when absent (and
       // removed again if a case's folder is refused).

@@ -1,29 +1,35 @@
 // stinr bench tradeoff [--json] [--plot FILE] [--scenes ...] [--photons ...] [--presets ...]
-// The speed/accuracy trade: each INR preset (and `auto`, the plan) on built-in scenes simulated
-// at several photon levels, PSNR recorded against wall time along each run, beside FISTA-TV
-// (frame by frame, the plan's noise-chosen weight) as one point. Wall time excludes the curve's
-// own evaluations. A benchmark, never a test: figures go to docs/benchmarks.md.
+// stinr bench tradeoff --split tune|test [--classes ...] [--psfs ...] [--photons ...] [--standard]
+// The speed/accuracy trade: each INR preset (and `auto`, the plan: what `reconstruct --method
+// inr` runs) on built-in scenes simulated at several photon levels, or on the procedural scene
+// benchmark's cases (quality/cases.hpp), PSNR recorded against wall time along each run, beside
+// FISTA-TV frame by frame and averaged FISTA at the plan's weights as one point each. Every run
+// goes through pipeline::reconstruct, planning and warm start in its time; the curve's own
+// evaluations are left out. Each case ends with the runs on its Pareto front (final PSNR against
+// wall time), the whole with each run's count of fronts. A benchmark, never a test: figures go
+// to docs/benchmarks.md.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 
 #include "backend/select.hpp"
+#include "bench_common.hpp"
 #include "commands.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json.hpp"
 #include "core/metrics.hpp"
 #include "core/threads.hpp"
-#include "pipeline/baselines.hpp"
 #include "pipeline/history.hpp"
-#include "pipeline/inr_run.hpp"
+#include "pipeline/reconstruct.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
 #include "io/plot.hpp"
 #include "io/safe_output.hpp"
 #include "options.hpp"
 #include "plan/plan.hpp"
+#include "quality/scene_bench.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
@@ -33,29 +39,55 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string t; std::getline(in, t, ',');)
-    if (!t.empty()) out.push_back(t);
-  return out;
-}
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// One video to reconstruct: a built-in scene at one photon level, or a benchmark case.
+struct Case {
+  std::string name;
+  double photons = 0;
+  Video truth, psf, counts;  // [0, 1]; sum 1 per channel; digital numbers
+};
 
 struct Run {
   std::string preset, scene, solver;
   double photons = 0;
   std::vector<std::pair<double, double>> curve;  // (seconds, psnr)
   double final_psnr = 0, final_ssim = 0, seconds = 0;
+  bool front = false;  // on its case's Pareto front
+  std::string failed;  // why the run gave no result (a preset too short for the case: the residual check)
 };
+
+// A run is on the front when no other run of its case is at least as fast and as good, and
+// strictly one of the two.
+void mark_front(std::vector<Run>& runs, size_t first) {
+  for (size_t i = first; i < runs.size(); ++i) {
+    runs[i].front = runs[i].failed.empty();
+    for (size_t j = first; j < runs.size(); ++j) {
+      const Run &a = runs[i], &b = runs[j];
+      if (j != i && b.failed.empty() && b.seconds <= a.seconds && b.final_psnr >= a.final_psnr &&
+          (b.seconds < a.seconds || b.final_psnr > a.final_psnr))
+        runs[i].front = false;
+    }
+  }
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 }  // namespace
 
 void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
-  auto* cmd = bench.add_subcommand("tradeoff", "PSNR against wall time for each INR preset and FISTA-TV on built-in scenes");
+  auto* cmd = bench.add_subcommand("tradeoff", "PSNR against wall time for each INR preset, FISTA-TV and averaged FISTA on built-in "
+                                               "scenes or the scene benchmark's cases, with each case's Pareto front");
   struct Opts {
-    bool json = false;
-    std::string scenes = "hydra,duck,hand", photons = "10,50,1000", presets = "tiny,small,medium,paper,auto";
-    std::string plot, device = "cpu";
+    bool json = false, standard = false;
+    std::string scenes = "hydra,duck,hand", photons, presets = "tiny,small,medium,paper,auto";
+    std::string split, classes, psfs, real_psf;
+    std::string plot, device = "auto";
     std::vector<int> size = {48, 64};
     int frames = 8, steps = 0, points = 12;
     uint64_t seed = 1;
@@ -63,149 +95,229 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
   };
   auto o = std::make_shared<Opts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
-  cmd->add_option("--scenes", o->scenes, "Comma-separated built-in scenes")->capture_default_str();
-  cmd->add_option("--photons", o->photons, "Comma-separated max photon levels")->capture_default_str();
+  auto* scenes = cmd->add_option("--scenes", o->scenes, "Comma-separated built-in scenes")->capture_default_str();
+  cmd->add_option("--photons", o->photons, "Comma-separated max photon levels (default: 10,50,1000; with --split: every level)");
   cmd->add_option("--presets", o->presets, "Comma-separated: tiny, small, medium, paper, fast, auto")->capture_default_str();
-  cmd->add_option("--size", o->size, "Frame size H W")->expected(2)->capture_default_str();
-  cmd->add_option("--frames", o->frames, "Frames per video")->check(CLI::Range(1, 100))->capture_default_str();
+  auto* size = cmd->add_option("--size", o->size, "Frame size H W")->expected(2)->capture_default_str();
+  auto* frames = cmd->add_option("--frames", o->frames, "Frames per video")->check(CLI::Range(1, 100))->capture_default_str();
   cmd->add_option("--steps", o->steps, "Steps of the named presets (0: each preset's own; auto keeps the plan's)")
       ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--points", o->points, "Points per curve")->check(CLI::Range(2, 200))->capture_default_str();
-  cmd->add_option("--seed", o->seed, "Scene, PSF and noise seed")->capture_default_str();
-  cmd->add_option("--plot", o->plot, "Write the curves as a PNG: one panel per scene and photon level");
+  auto* seed = cmd->add_option("--seed", o->seed, "Scene, PSF and noise seed of the built-in scenes")->capture_default_str();
+  auto* split = cmd->add_option("--split", o->split, "Run the scene benchmark's cases of this split (tune, test) instead of built-in scenes");
+  cmd->add_option("--classes", o->classes, "With --split: comma-separated scene classes (default: all)")->needs(split);
+  cmd->add_option("--psfs", o->psfs, "With --split: comma-separated PSFs among microlens, real8, real16 (default: all)")->needs(split);
+  cmd->add_flag("--standard", o->standard, "With --split: only the 72 x 96, 12-frame cases (the time target's size)")->needs(split);
+  cmd->add_option("--real-psf", o->real_psf, "With --split: the real DiffuserCam PSF (default: ../shared/data/diffusercam/psf_sample.tif)")
+      ->needs(split);
+  for (CLI::Option* x : {scenes, size, frames, seed}) split->excludes(x);
+  cmd->add_option("--plot", o->plot, "Write the curves as a PNG: one panel per case");
   cmd->add_flag("--force", o->force, "Replace --plot even when it is not a plot this benchmark wrote");
-  cmd->add_option("--device", o->device, "cpu | auto | vulkan | index | name")->capture_default_str();
+  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name")->capture_default_str();
   cmd->callback([o, &exit_code] {
-    const std::vector<std::string> scenes = split(o->scenes), presets = split(o->presets);
-    std::vector<double> photons;
-    for (const std::string& p : split(o->photons)) {
-      char* end = nullptr;
-      const double v = std::strtod(p.c_str(), &end);
-      if (end == p.c_str() || *end || !(v > 0) || v > 1e9) bad_input("--photons " + p + ": a photon level must be a number in (0, 1e9]");
-      photons.push_back(v);
-    }
-    if (scenes.empty() || presets.empty() || photons.empty()) bad_input("--scenes, --photons and --presets each need a value");
+    // Everything checked before any work: presets, photon levels, scenes or cases, the PSF, --plot.
+    const std::vector<std::string> presets = split_list(o->presets);
+    const std::vector<double> photons = parse_photons("--photons", o->photons.empty() && o->split.empty() ? "10,50,1000" : o->photons);
+    if (presets.empty()) bad_input("--presets needs a value");
     for (const std::string& p : presets)
       if (p != "auto") inr_preset(p);  // BadInput names an unknown preset
-    const int H = o->size[0], W = o->size[1];
-    for (const std::string& s : scenes) render_scene(s, 1, 1, H, W, o->seed);  // names and size, before any work
-    const std::string plot = o->plot.empty() ? "" : plan_output_file("--plot", o->plot, {config_file()}, "stinr bench tradeoff", o->force, "--force");
+    std::vector<quality::BenchCase> bench_cases;
+    std::vector<std::string> scene_names;
+    Video real;
+    std::string real_path;
+    if (!o->split.empty()) {
+      quality::CaseFilter f;
+      f.classes = split_list(o->classes), f.psfs = split_list(o->psfs), f.photons = photons, f.standard_only = o->standard;
+      bench_cases = quality::select_cases(o->split, f);
+      real_path = real_psf_path(o->real_psf);
+      real = load_real_psf(bench_cases, real_path);
+    } else {
+      scene_names = split_list(o->scenes);
+      if (scene_names.empty() || photons.empty()) bad_input("--scenes and --photons each need a value");
+      for (const std::string& s : scene_names) render_scene(s, 1, 1, o->size[0], o->size[1], o->seed);  // names and size
+    }
+    const std::string plot = o->plot.empty() ? "" : plan_output_file("--plot", o->plot, {config_file(), real_path}, "stinr bench tradeoff", o->force, "--force");
     OpenedBackend ob = open_backend({o->device});
     Backend& be = *ob.backend;
+    // The cases, simulated one at a time as they are run.
+    const size_t ncases = o->split.empty() ? scene_names.size() * photons.size() : bench_cases.size();
+    auto make = [&](size_t k) {
+      Case c;
+      if (o->split.empty()) {
+        const std::string& scene = scene_names[k / photons.size()];
+        c.photons = photons[k % photons.size()];
+        c.name = scene;
+        c.truth = render_scene(scene, o->frames, 1, o->size[0], o->size[1], o->seed);
+        Simulation sim = simulate(be, c.truth, microlens_psf(o->size[0], o->size[1], 1, o->seed), SensorModel{c.photons, 0, 16}, o->seed + 1);
+        c.psf = std::move(sim.psf), c.counts = std::move(sim.sensor.counts);
+      } else {
+        quality::CaseData d = quality::make_case(be, bench_cases[k], real);
+        c.name = d.c.id, c.photons = d.c.photons;
+        c.truth = std::move(d.truth), c.psf = std::move(d.psf), c.counts = std::move(d.meas);
+      }
+      if (!(max_value(c.counts) > 0)) bad_input(c.name + " at " + num(c.photons) + " photons: every simulated measurement is zero");
+      return c;
+    };
+    if (!o->json) {
+      if (o->split.empty())
+        std::printf("bench tradeoff: built-in scenes, %dx%d, %d frames, seed %llu", o->size[0], o->size[1], o->frames,
+                    (unsigned long long)o->seed);
+      else
+        std::printf("bench tradeoff: split %s, %zu case(s)", o->split.c_str(), ncases);
+      std::printf(", %s (%s, %d CPU threads)\n%-36s %-6s %8s %-10s %10s %8s %8s %s\n", be.kind_name().c_str(), be.device_name().c_str(),
+                  cpu_threads(), "case", "photons", "preset", "solver", "seconds", "PSNR", "SSIM", "front");
+    }
+    std::FILE* rows = o->json ? stderr : stdout;  // --json: the rows go to stderr as progress
     std::vector<Run> runs;
-    if (!o->json)
-      std::printf("bench tradeoff: %dx%d, %d frames, seed %llu, %s (%s, %d CPU threads)\n%-8s %-6s %8s %-10s %10s %8s %8s\n", H, W,
-                  o->frames, (unsigned long long)o->seed, be.kind_name().c_str(), be.device_name().c_str(), cpu_threads(),
-                  "scene", "photons", "preset", "solver", "seconds", "PSNR", "SSIM");
-    for (const std::string& scene : scenes)
-      for (double ph : photons) {
-        const Video truth = render_scene(scene, o->frames, 1, H, W, o->seed);
-        Simulation sim = simulate(be, truth, microlens_psf(H, W, 1, o->seed), SensorModel{ph, 0, 16}, o->seed + 1);
-        const Plan plan = make_plan(sim.sensor.counts);
-        Video meas = sim.sensor.counts;
-        const float ymax = max_value(meas);
-        if (!(ymax > 0)) bad_input("--photons " + num(ph) + ": every simulated measurement is zero");
-        for (float& v : meas.data) v /= ymax;
-        // As reconstruct --gt scores (pipeline::quality).
-        auto score = [&](const Video& x) { return pipeline::quality(truth, x); };
-        auto finish = [&](Run& r, const Video& rec) {
-          const VideoMetrics m = score(rec);
-          r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;
-          if (r.curve.empty() || r.curve.back().first < r.seconds) r.curve.push_back({r.seconds, r.final_psnr});
-          std::FILE* to = o->json ? stderr : stdout;  // --json: the rows go to stderr as progress
-          std::fprintf(to, "%-8s %-6s %8s %-10s %10.2f %8.2f %8.4f\n", scene.c_str(), num(ph).c_str(), r.preset.c_str(),
-                       r.solver.c_str(), r.seconds, r.final_psnr, r.final_ssim);
-          std::fflush(to);
-          runs.push_back(r);
-        };
-        auto baseline = [&](Run r, const std::string& method) {
-          pipeline::BaselineSpec bs;
-          // FISTA-TV frame by frame at the weight for one frame's photons; the plan's own solver
-          // (averaged FISTA for a static scene) at the plan's weight.
-          bs.method = method, bs.tv = method == "fista" ? plan.warm_start_tv : plan.tv, bs.window = 0;
-          const pipeline::BaselineResult b = pipeline::run_baseline(be, sim.psf, meas, bs);
-          r.solver = method, r.seconds = b.seconds;
-          finish(r, b.rec);
-        };
-        baseline(Run{"fista-tv", scene, "", ph, {}, 0, 0, 0}, "fista");
-        for (const std::string& preset : presets) {
-          Run r{preset, scene, "inr", ph, {}, 0, 0, 0};
-          if (preset == "auto" && plan.solver != "inr") {
-            baseline(r, plan.solver);
-            continue;
+    for (size_t k = 0; k < ncases; ++k) {
+      const Case c = make(k);
+      const Plan plan = make_plan(c.counts);
+      const size_t first = runs.size();
+      auto finish = [&](Run r, const Video& rec) {
+        const VideoMetrics m = pipeline::quality(c.truth, rec);
+        r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;
+        if (r.curve.empty() || r.curve.back().first < r.seconds) r.curve.push_back({r.seconds, r.final_psnr});
+        runs.push_back(r);
+      };
+      // FISTA-TV frame by frame at the weight for one frame's photons, averaged FISTA at the
+      // plan's weight for the mean of the frames (the plan's solvers for a still scene and at
+      // high light).
+      for (const char* method : {"fista", "fista-avg"}) {
+        pipeline::Options po;
+        po.method = method, po.history = false;
+        po.fista.tv = std::string(method) == "fista" ? plan.warm_start_tv : plan.tv;
+        const auto t0 = Clock::now();
+        const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
+        Run r{method == std::string("fista") ? "fista-tv" : "averaged", c.name, method, c.photons, {}, 0, 0, since(t0), false};
+        finish(r, res.frames);
+      }
+      for (const std::string& preset : presets) {
+        pipeline::Options po;
+        po.method = "inr", po.history = false;
+        po.inr.preset = preset, po.inr.seed = 1;
+        if (preset != "auto" && o->steps > 0) po.inr.iters = o->steps;
+        // Points spaced evenly in log(steps), from step 10 (or 1) to the run's last.
+        Run r{preset, c.name, "inr", c.photons, {}, 0, 0, 0, false};
+        double next = 0, ratio = 1, paused = 0;
+        Video so_far(c.truth.shape);
+        const auto t0 = Clock::now();
+        po.inr_hooks.observe_every = 1;
+        po.inr_hooks.observe = [&](int step, Inr& inr, int f0) {
+          const int iters = inr.config().iterations;
+          if (next == 0) {
+            next = std::min(10, iters);
+            ratio = std::pow(double(iters) / next, 1.0 / (o->points - 1));
           }
-          pipeline::InrOptions io;
-          io.preset = preset, io.seed = o->seed;
-          if (preset != "auto" && o->steps > 0) io.iters = o->steps;
-          io = pipeline::with_noise_grid(io, plan, o->frames);  // fast: the grid for this noise level
-          // The plan's model, window and fitting under auto; the warm start's FISTA-TV counts in
-          // the run's time.
+          if (step + 1e-9 < next) return;
+          // The next point past this step (every step when the run has no more points than steps).
+          while (ratio > 1 + 1e-9 && next <= step + 1e-9) next *= ratio;
+          next = std::max(next, step + 1.0);
           const auto a = Clock::now();
-          const pipeline::InrRun run = pipeline::inr_run(be, sim.psf, meas, io, preset == "auto" ? &plan : nullptr, Video());
-          const double before = std::chrono::duration<double>(Clock::now() - a).count();
-          const int iters = run.config.iterations;
-          pipeline::InrHooks hooks;
-          // Points spaced evenly in log(steps), from step 10 (or 1) to the last.
-          hooks.observe_every = 1;
-          const double first = std::min(10, iters), ratio = std::pow(double(iters) / first, 1.0 / (o->points - 1));
-          double next = first;
-          const auto t0 = Clock::now();
-          double paused = -before;
-          Video so_far(truth.shape);
-          hooks.observe = [&](int step, Inr& inr, int f0) {
-            if (step + 1e-9 < next) return;
-            while (next <= step + 1e-9) next *= ratio;
-            const auto a = Clock::now();
-            const Video w = inr.render();
-            std::copy(w.data.begin(), w.data.end(), so_far.plane(f0, 0));
-            const double t = std::chrono::duration<double>(a - t0).count() - paused;
-            r.curve.push_back({t, score(so_far).psnr_mean});
-            paused += std::chrono::duration<double>(Clock::now() - a).count();
-          };
-          const pipeline::InrResult ir = pipeline::run_inr(be, sim.psf, meas, run, hooks);
-          r.seconds = std::chrono::duration<double>(Clock::now() - t0).count() - paused;
-          finish(r, ir.rec);
+          const Video w = inr.render();
+          std::copy(w.data.begin(), w.data.end(), so_far.plane(f0, 0));
+          r.curve.push_back({std::chrono::duration<double>(a - t0).count() - paused, pipeline::quality(c.truth, so_far).psnr_mean});
+          paused += since(a);
+        };
+        try {
+          const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
+          r.seconds = since(t0) - paused;
+          r.solver = res.solver;  // auto: the plan's choice
+          finish(r, res.frames);
+        } catch (const Error& e) {
+          if (e.kind() != ErrorKind::Numerics) throw;
+          r.seconds = since(t0) - paused, r.failed = e.what(), r.final_psnr = r.final_ssim = NAN, r.curve.clear();
+          runs.push_back(r);
         }
       }
+      mark_front(runs, first);
+      for (size_t i = first; i < runs.size(); ++i) {
+        const Run& r = runs[i];
+        if (!r.failed.empty())
+          std::fprintf(rows, "%-36s %-6s %8s %-10s %10.2f failed: %s\n", r.scene.c_str(), num(r.photons).c_str(), r.preset.c_str(),
+                       r.solver.c_str(), r.seconds, r.failed.c_str());
+        else
+          std::fprintf(rows, "%-36s %-6s %8s %-10s %10.2f %8.2f %8.4f %s\n", r.scene.c_str(), num(r.photons).c_str(),
+                       r.preset.c_str(), r.solver.c_str(), r.seconds, r.final_psnr, r.final_ssim, r.front ? "yes" : "-");
+      }
+      std::fflush(rows);
+    }
+    // Per run name over the cases: fronts, mean PSNR, median seconds.
+    std::vector<std::string> names = {"fista-tv", "averaged"};
+    names.insert(names.end(), presets.begin(), presets.end());
+    Json summary = Json::array();
+    if (!o->json)
+      std::printf("\n%-10s %10s %10s %12s %7s  (%zu case(s); mean PSNR over the runs that gave a result)\n", "run", "on front",
+                  "mean PSNR", "median s", "failed", ncases);
+    for (const std::string& n : names) {
+      int fronts = 0, count = 0, failed = 0;
+      double psnr = 0;
+      std::vector<double> secs;
+      for (const Run& r : runs) {
+        if (r.preset != n) continue;
+        ++count, fronts += r.front, secs.push_back(r.seconds);
+        if (r.failed.empty()) psnr += r.final_psnr;
+        else ++failed;
+      }
+      if (count == 0) continue;
+      const double mean = count > failed ? psnr / (count - failed) : NAN;
+      if (!o->json) std::printf("%-10s %6d/%-3d %10.2f %12.2f %7d\n", n.c_str(), fronts, count, mean, median(secs), failed);
+      Json row = Json::object().set("run", n).set("on_front", fronts).set("cases", count).set("failed", failed);
+      if (std::isfinite(mean)) row.set("mean_psnr", mean);
+      summary.push(row.set("median_seconds", median(secs)));
+    }
     if (o->json) {
       Json js = Json::array();
       for (const Run& r : runs) {
         Json c = Json::array();
         for (const auto& [t, p] : r.curve) c.push(Json::object().set("seconds", t).set("psnr", p));
-        js.push(Json::object()
-                    .set("preset", r.preset).set("scene", r.scene).set("photons", r.photons).set("solver", r.solver)
-                    .set("curve", c).set("final_psnr", r.final_psnr).set("final_ssim", r.final_ssim)
-                    .set("seconds_total", r.seconds));
+        Json jr = Json::object();
+        jr.set("preset", r.preset).set("scene", r.scene).set("photons", r.photons).set("solver", r.solver).set("curve", c);
+        if (r.failed.empty()) jr.set("final_psnr", r.final_psnr).set("final_ssim", r.final_ssim);
+        else jr.set("failed", r.failed);
+        js.push(jr.set("seconds_total", r.seconds).set("on_front", r.front));
       }
       Json j = Json::object();
-      j.set("benchmark", "tradeoff").set("height", H).set("width", W).set("frames", o->frames).set("seed", double(o->seed));
-      j.set("backend", be.kind_name()).set("device", be.device_name()).set("cpu_threads", cpu_threads()).set("runs", js);
+      j.set("benchmark", "tradeoff");
+      if (o->split.empty())
+        j.set("height", o->size[0]).set("width", o->size[1]).set("frames", o->frames).set("seed", double(o->seed));
+      else
+        j.set("split", o->split);
+      j.set("backend", be.kind_name()).set("device", be.device_name()).set("cpu_threads", cpu_threads());
+      j.set("runs", js).set("summary", summary);
       std::printf("%s\n", j.dump().c_str());
     }
     if (!plot.empty()) {
-      // One panel per (scene, photons): rows are scenes, columns photon levels.
+      // One panel per case, in rows of the photon levels' count (built-in scenes) or of three.
       std::vector<Video> panels;
-      for (const std::string& scene : scenes)
-        for (double ph : photons) {
-          std::vector<PlotSeries> ss;
-          int k = 0;
-          for (const Run& r : runs) {
-            if (r.scene != scene || r.photons != ph) continue;
-            PlotSeries s;
-            s.label = r.preset + (r.solver != "inr" && r.preset != "fista-tv" ? " (" + r.solver + ")" : "");
-            for (const auto& [t, p] : r.curve) s.x.push_back(std::max(t, 1e-3)), s.y.push_back(p);
-            s.markers_only = r.solver != "inr";
-            s.colour = r.preset == "fista-tv" ? std::array<float, 3>{0, 0, 0} : plot_colour(k++);
-            ss.push_back(s);
-          }
-          panels.push_back(plot_lines(ss, {scene + ", " + num(ph) + " photons", "seconds (log)", "PSNR dB", true, 520, 360}));
+      for (size_t k = 0, i = 0; k < ncases; ++k) {
+        std::vector<PlotSeries> ss;
+        const std::string& name = runs[i].scene;
+        const double ph = runs[i].photons;
+        for (; i < runs.size() && runs[i].scene == name && runs[i].photons == ph; ++i) {
+          const Run& r = runs[i];
+          if (!r.failed.empty()) continue;
+          PlotSeries s;
+          s.label = r.preset + (r.preset == "auto" && r.solver != "inr" ? " (" + r.solver + ")" : "");
+          for (const auto& [t, p] : r.curve) s.x.push_back(std::max(t, 1e-3)), s.y.push_back(p);
+          s.markers_only = r.solver != "inr";
+          // One colour per preset in every panel, whichever runs failed.
+          const int colour = int(std::find(presets.begin(), presets.end(), r.preset) - presets.begin());
+          s.colour = r.preset == "fista-tv" ? std::array<float, 3>{0, 0, 0}
+                     : r.preset == "averaged" ? std::array<float, 3>{0.5f, 0.5f, 0.5f}
+                                               : plot_colour(colour);
+          ss.push_back(s);
         }
-      std::vector<std::vector<Tile>> rows;
-      for (size_t i = 0; i < scenes.size(); ++i) {
-        rows.emplace_back();
-        for (size_t j = 0; j < photons.size(); ++j) rows.back().push_back(Tile{&panels[i * photons.size() + j], 0, 1.f});
+        // A benchmark case's id names its photons; the split is in the command.
+        const std::string title = o->split.empty() ? name + ", " + num(ph) + " photons" : name.substr(o->split.size() + 1);
+        panels.push_back(plot_lines(ss, {title, "seconds (log)", "PSNR dB", true, 520, 360}));
       }
-      write_png(plot, compose_montage(rows), 0, 8, 1.f, "stinr bench tradeoff");
+      const size_t cols = o->split.empty() ? photons.size() : std::min<size_t>(3, ncases);
+      std::vector<std::vector<Tile>> grid;
+      for (size_t k = 0; k < panels.size(); ++k) {
+        if (k % cols == 0) grid.emplace_back();
+        grid.back().push_back(Tile{&panels[k], 0, 1.f});
+      }
+      write_png(plot, compose_montage(grid), 0, 8, 1.f, "stinr bench tradeoff");
       if (!o->json) std::printf("wrote %s\n", plot.c_str());
     }
     exit_code = 0;
