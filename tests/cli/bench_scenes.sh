@@ -22,6 +22,15 @@ grep -q "Still scenes (1 cases)" summary.md || fail "no targets"
 before=$(stat -c %Y "w/cases/$id.default.json")
 $S bench scenes $sel --out w >again.log 2>&1 || fail "resume"
 [ "$(stat -c %Y "w/cases/$id.default.json")" = "$before" ] || fail "a done case was run again"
+# A variant that fails its numerics check on a case is recorded and reported, not the end of the run.
+bad="--variant bad --set preset=tiny --set motion=true --set iters=300 --set lr_object=1"
+$S bench scenes $sel --out w $bad --no-montages >bad.log 2>&1 || fail "a failing variant ended the benchmark: $(tail -3 bad.log)"
+grep -q "^$id  *failed: inr: " bad.log || fail "the failure is not reported: $(cat bad.log)"
+[ -s "w/cases/$id.bad.failed.json" ] && [ ! -e "w/cases/$id.bad.json" ] || fail "the failure is not recorded"
+$S bench scenes --summary w --variant bad >bad.md 2>&1 || fail "summary of a failed variant: $(cat bad.md)"
+grep -q "^- $id: inr: " bad.md || fail "the summary does not list the failed case: $(cat bad.md)"
+$S bench scenes $sel --out w $bad --no-montages >bad2.log 2>&1 || fail "resume after a failure"
+grep -q "failed" bad2.log && fail "a recorded failure was run again"
 # Refused before any work: a folder stinr did not make, a bad part, an unknown split or class.
 mkdir mine && echo keep >mine/notes.txt
 $S bench scenes $sel --out mine >/dev/null 2>&1 && fail "wrote into a folder it did not make"

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "backend/select.hpp"
@@ -103,8 +104,19 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
         rec.set("default", Json::parse(read_text(f), f));
         records.push_back(rec);
       }
-      if (records.empty()) bad_input("--summary " + o->summary + ": no case has both baselines and the variant '" + o->variant + "'");
-      std::printf("%s", quality::summary_markdown(records, o->variant).c_str());
+      std::string failed;
+      for (const std::string& f : files) {
+        const std::string suffix = "." + o->variant + ".failed.json";
+        if (f.size() >= suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0) {
+          const Json j = Json::parse(read_text(f), f);
+          failed += "- " + j["id"].str() + ": " + j["failed"].str() + "\n";
+        }
+      }
+      if (records.empty() && failed.empty())
+        bad_input("--summary " + o->summary + ": no case has both baselines and the variant '" + o->variant + "'");
+      if (!records.empty()) std::printf("%s", quality::summary_markdown(records, o->variant).c_str());
+      // Failed cases are in no table: each is a miss of every target.
+      if (!failed.empty()) std::printf("\nFailed (the run stopped at its numerics check; in no table above):\n%s", failed.c_str());
       exit_code = 0;
       return;
     }
@@ -184,7 +196,9 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
     for (const quality::BenchCase& c : mine) {
       const std::string base = dir + "/cases/" + c.id;
       const std::string vfile = base + "." + o->variant + ".json", bfile = base + ".baselines.json";
-      const bool have_b = fs::exists(bfile, ec), have_v = fs::exists(vfile, ec);
+      // A variant that failed its numerics check on this case (recorded, not run again).
+      const std::string ffile = base + "." + o->variant + ".failed.json";
+      const bool have_b = fs::exists(bfile, ec), have_v = fs::exists(vfile, ec) || fs::exists(ffile, ec);
       if (!o->plan_only && have_v && (have_b || !o->baselines)) continue;
       if (o->plan_only) {
         const quality::CaseData d = quality::make_case(be, c, real);
@@ -209,7 +223,18 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
         write_text(bfile, b.dump() + "\n");
         fista_best = f.best_frames, avg_best = a.best_frames;
       }
-      const quality::DefaultRun r = quality::run_default(be, d, inr);
+      std::optional<quality::DefaultRun> run;
+      try {
+        run = quality::run_default(be, d, inr);
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::Numerics) throw;
+        // Recorded and reported by the summary as a miss; the other cases go on.
+        write_text(ffile, Json::object().set("id", c.id).set("variant", o->variant).set("failed", e.what()).dump() + "\n");
+        std::printf("%-36s failed: %s\n", c.id.c_str(), e.what());
+        std::fflush(stdout);
+        continue;
+      }
+      const quality::DefaultRun& r = *run;
       write_text(vfile, quality::default_json(r).dump() + "\n");
       if (o->montages && !b.is_null()) {
         // The baselines' best frames again when they came from an earlier run (one run each).
