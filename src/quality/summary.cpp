@@ -73,14 +73,14 @@ std::string sci(double v) {
 }
 std::string frac(long k, long n) { return std::to_string(k) + " of " + std::to_string(n); }
 
+}  // namespace
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
   const size_t m = v.size() / 2;
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
-
-}  // namespace
 
 std::string summary_markdown(const std::vector<Json>& records, const std::string& variant) {
   std::vector<Row> rows;

@@ -13,6 +13,10 @@ namespace stinr::quality {
 // "fista_avg": sweep_json}) and "default" (default_json). Markdown text.
 std::string summary_markdown(const std::vector<Json>& records, const std::string& variant);
 
+// The median of the values (the mean of the middle two for an even count; 0 for none), as the
+// summary's and `bench tradeoff`'s seconds are reported.
+double median(std::vector<double> v);
+
 // The targets, as the summary checks them (docs/quality.md, "Targets").
 constexpr double kMovingMargin = 1.0;   // dB over max(FISTA-TV best, averaged best), 10-50 photons
 constexpr double kMovingFloor = -0.5;   // dB against FISTA-TV best, never below

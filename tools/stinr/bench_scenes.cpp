@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include "backend/select.hpp"
 #include "bench_common.hpp"
@@ -20,7 +19,6 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/json.hpp"
-#include "core/preprocess.hpp"
 #include "core/threads.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
@@ -93,10 +91,17 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
       std::vector<std::string> files;
       for (const auto& e : fs::directory_iterator(dir, ec)) files.push_back(e.path().string());
       std::sort(files.begin(), files.end());
+      // Each case's record of the variant, or of its failure (in no table: each is a miss of every target).
+      const std::string done = "." + o->variant + ".json", failed_suffix = "." + o->variant + ".failed.json";
+      std::string failed;
       for (const std::string& f : files) {
-        const std::string suffix = "." + o->variant + ".json";
-        if (f.size() < suffix.size() || f.compare(f.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-        const std::string base = f.substr(0, f.size() - suffix.size());
+        if (f.ends_with(failed_suffix)) {
+          const Json j = Json::parse(read_text(f), f);
+          failed += "- " + j["id"].str() + ": " + j["failed"].str() + "\n";
+          continue;
+        }
+        if (!f.ends_with(done)) continue;
+        const std::string base = f.substr(0, f.size() - done.size());
         if (!fs::exists(base + ".baselines.json", ec)) continue;
         Json rec = Json::object();
         rec.set("case", Json::parse(read_text(base + ".case.json"), base + ".case.json"));
@@ -104,18 +109,9 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
         rec.set("default", Json::parse(read_text(f), f));
         records.push_back(rec);
       }
-      std::string failed;
-      for (const std::string& f : files) {
-        const std::string suffix = "." + o->variant + ".failed.json";
-        if (f.size() >= suffix.size() && f.compare(f.size() - suffix.size(), suffix.size(), suffix) == 0) {
-          const Json j = Json::parse(read_text(f), f);
-          failed += "- " + j["id"].str() + ": " + j["failed"].str() + "\n";
-        }
-      }
       if (records.empty() && failed.empty())
         bad_input("--summary " + o->summary + ": no case has both baselines and the variant '" + o->variant + "'");
       if (!records.empty()) std::printf("%s", quality::summary_markdown(records, o->variant).c_str());
-      // Failed cases are in no table: each is a miss of every target.
       if (!failed.empty()) std::printf("\nFailed (the run stopped at its numerics check; in no table above):\n%s", failed.c_str());
       exit_code = 0;
       return;

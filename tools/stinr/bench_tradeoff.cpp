@@ -30,6 +30,7 @@
 #include "options.hpp"
 #include "plan/plan.hpp"
 #include "quality/scene_bench.hpp"
+#include "quality/summary.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
@@ -69,13 +70,6 @@ void mark_front(std::vector<Run>& runs, size_t first) {
         runs[i].front = false;
     }
   }
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 }  // namespace
@@ -182,13 +176,14 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
       // FISTA-TV frame by frame at the weight for one frame's photons, averaged FISTA at the
       // plan's weight for the mean of the frames (the plan's solvers for a still scene and at
       // high light).
-      for (const char* method : {"fista", "fista-avg"}) {
+      for (const std::string method : {"fista", "fista-avg"}) {
+        const bool frames = method == "fista";
         pipeline::Options po;
         po.method = method, po.history = false;
-        po.fista.tv = std::string(method) == "fista" ? plan.warm_start_tv : plan.tv;
+        po.fista.tv = frames ? plan.warm_start_tv : plan.tv;
         const auto t0 = Clock::now();
         const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
-        Run r{method == std::string("fista") ? "fista-tv" : "averaged", c.name, method, c.photons, {}, 0, 0, since(t0), false};
+        Run r{frames ? "fista-tv" : "averaged", c.name, method, c.photons, {}, 0, 0, since(t0), false};
         finish(r, res.frames);
       }
       for (const std::string& preset : presets) {
@@ -260,10 +255,10 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
       }
       if (count == 0) continue;
       const double mean = count > failed ? psnr / (count - failed) : NAN;
-      if (!o->json) std::printf("%-10s %6d/%-3d %10.2f %12.2f %7d\n", n.c_str(), fronts, count, mean, median(secs), failed);
+      if (!o->json) std::printf("%-10s %6d/%-3d %10.2f %12.2f %7d\n", n.c_str(), fronts, count, mean, quality::median(secs), failed);
       Json row = Json::object().set("run", n).set("on_front", fronts).set("cases", count).set("failed", failed);
       if (std::isfinite(mean)) row.set("mean_psnr", mean);
-      summary.push(row.set("median_seconds", median(secs)));
+      summary.push(row.set("median_seconds", quality::median(secs)));
     }
     if (o->json) {
       Json js = Json::array();
