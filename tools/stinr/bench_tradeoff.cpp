@@ -97,7 +97,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
   cmd->add_option("--steps", o->steps, "Steps of the named presets (0: each preset's own; auto keeps the plan's)")
       ->check(CLI::Range(0, 100000))->capture_default_str();
   cmd->add_option("--points", o->points, "Points per curve")->check(CLI::Range(2, 200))->capture_default_str();
-  auto* seed = cmd->add_option("--seed", o->seed, "Scene, PSF and noise seed of the built-in scenes")->capture_default_str();
+  auto* seed = cmd->add_option("--seed", o->seed, "Scene, PSF, noise and INR seed of the built-in scenes")->capture_default_str();
   auto* split = cmd->add_option("--split", o->split, "Run the scene benchmark's cases of this split (tune, test) instead of built-in scenes");
   cmd->add_option("--classes", o->classes, "With --split: comma-separated scene classes (default: all)")->needs(split);
   cmd->add_option("--psfs", o->psfs, "With --split: comma-separated PSFs among microlens, real8, real16 (default: all)")->needs(split);
@@ -189,7 +189,7 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
       for (const std::string& preset : presets) {
         pipeline::Options po;
         po.method = "inr", po.history = false;
-        po.inr.preset = preset, po.inr.seed = 1;
+        po.inr.preset = preset, po.inr.seed = o->split.empty() ? o->seed : 1;  // a benchmark case: the default's seed, as bench scenes
         if (preset != "auto" && o->steps > 0) po.inr.iters = o->steps;
         // Points spaced evenly in log(steps), from step 10 (or 1) to the run's last.
         Run r{preset, c.name, "inr", c.photons, {}, 0, 0, 0, false};
