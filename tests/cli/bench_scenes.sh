@@ -31,6 +31,10 @@ $S bench scenes --summary w --variant bad >bad.md 2>&1 || fail "summary of a fai
 grep -q "^- $id: inr: " bad.md || fail "the summary does not list the failed case: $(cat bad.md)"
 $S bench scenes $sel --out w $bad --no-montages >bad2.log 2>&1 || fail "resume after a failure"
 grep -q "failed" bad2.log && fail "a recorded failure was run again"
+# Without baselines their columns read "-", never nan (no output prints NaN).
+$S bench scenes $sel --out nb --no-baselines --no-montages >nb.log 2>&1 || fail "--no-baselines: $(tail -3 nb.log)"
+grep -qi "nan" nb.log && fail "nan printed: $(cat nb.log)"
+grep -q "^$id  *fista-avg  *[0-9.]* / [0-9.]*  *- *- *- " nb.log || fail "no row with '-' baselines: $(cat nb.log)"
 # Refused before any work: a folder stinr did not make, a bad part, an unknown split or class.
 mkdir mine && echo keep >mine/notes.txt
 $S bench scenes $sel --out mine >/dev/null 2>&1 && fail "wrote into a folder it did not make"

@@ -243,10 +243,16 @@ void add_bench_scenes(CLI::App& bench, int& exit_code) {
         if (avg_best.data.empty()) avg_best = again("fista_avg", "fista-avg");
         write_case_montage(dir + "/montages/" + c.id + "." + o->variant + ".png", d, fista_best, avg_best, r.result.frames);
       }
-      const double fp = b.is_null() ? NAN : b["fista"]["best"]["psnr"].number(), ap = b.is_null() ? NAN : b["fista_avg"]["best"]["psnr"].number();
-      const double fs_ = b.is_null() ? NAN : b["fista"]["best"]["ssim"].number(), as = b.is_null() ? NAN : b["fista_avg"]["best"]["ssim"].number();
-      std::printf("%-36s %-9s %6.2f / %.3f %6.2f / %.3f %6.2f / %.3f %+8.2f %8.2f %8.1f\n", c.id.c_str(), r.score.solver.c_str(),
-                  r.score.q.psnr, r.score.q.ssim, fp, fs_, ap, as, r.score.q.psnr - fp, r.score.q.psnr_moving, r.score.seconds);
+      // Without baselines (--no-baselines and none recorded) their columns read "-", never nan.
+      char fb[32] = "             -", ab[32] = "             -", dfb[16] = "       -";
+      if (!b.is_null()) {
+        const double fp = b["fista"]["best"]["psnr"].number(), ap = b["fista_avg"]["best"]["psnr"].number();
+        std::snprintf(fb, sizeof fb, "%6.2f / %.3f", fp, b["fista"]["best"]["ssim"].number());
+        std::snprintf(ab, sizeof ab, "%6.2f / %.3f", ap, b["fista_avg"]["best"]["ssim"].number());
+        std::snprintf(dfb, sizeof dfb, "%+8.2f", r.score.q.psnr - fp);
+      }
+      std::printf("%-36s %-9s %6.2f / %.3f %s %s %s %8.2f %8.1f\n", c.id.c_str(), r.score.solver.c_str(), r.score.q.psnr,
+                  r.score.q.ssim, fb, ab, dfb, r.score.q.psnr_moving, r.score.seconds);
       std::fflush(stdout);
     }
     exit_code = 0;
