@@ -116,6 +116,39 @@ TEST_CASE("INR gradient with the TV and motion priors matches finite differences
   }
 }
 
+TEST_CASE("INR gradient with the motion-TV prior matches finite differences of its loss, whole steps and in chunks") {
+  const Problem pr = small_problem(12, 10, 4);
+  for (Backend* be : test::backends())
+    for (bool batched : {true, false}) {
+      CAPTURE(be->kind_name());
+      CAPTURE(batched);
+      InrConfig cfg = tiny();
+      cfg.frames_per_step = 3, cfg.batched_step = batched;
+      cfg.motion_tv = 0.05f, cfg.motion_tv_eps = 0.05f;
+      Inr inr(*be, pr.psf, pr.meas, cfg);
+      const GradientCheck gc = check_gradient(inr, 5, {2, 0, 3}, 9);
+      CHECK(gc.motion_checked > 10);
+      CHECK(gc.mx > 0);
+      CHECK(gc.err < 2e-2 * gc.mx);
+      // The prior is in the loss and the gradient: the Motion MLP's gradient changes with it.
+      InrConfig plain_cfg = cfg;
+      plain_cfg.motion_tv = 0;
+      Inr plain(*be, pr.psf, pr.meas, plain_cfg);
+      std::vector<float> p(inr.parameters());
+      Rng rng(5);  // check_gradient's parameters
+      for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
+      plain.set_parameter_values(p);
+      plain.gradient({2, 0, 3});
+      const std::vector<float> g0 = plain.gradient_values(), g1 = inr.gradient_values();
+      double diff = 0;
+      for (size_t i = 0; i < inr.motion_parameters(); ++i) diff = std::max(diff, double(std::fabs(g1[i] - g0[i])));
+      CHECK(diff > 1e-3 * gc.mx);
+      CHECK(inr.batch_loss({2, 0, 3}) > plain.batch_loss({2, 0, 3}));
+      MESSAGE(be->kind_name() << (batched ? " batched" : " in chunks") << ": INR gradient with the motion-TV prior, error "
+                              << gc.err / gc.mx << " over " << gc.checked << " parameters");
+    }
+}
+
 TEST_CASE("INR: the same seed gives the same bits, on every backend") {
   const Problem pr = small_problem(12, 10, 3);
   for (Backend* be : test::backends()) {
@@ -360,10 +393,12 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
     bool fused, motion, grids;
     int frames_per_step;
     bool half = false;
+    float motion_tv = 0;
   };
   for (const Variant& v : {Variant{"fused", true, true, false, 2}, Variant{"per layer", false, true, false, 3},
                            Variant{"grids", true, true, true, 2}, Variant{"static", true, false, false, 4},
-                           Variant{"fp16 fused", true, true, false, 2, true}, Variant{"fp16 per layer", false, true, false, 3, true}})
+                           Variant{"fp16 fused", true, true, false, 2, true}, Variant{"fp16 per layer", false, true, false, 3, true},
+                           Variant{"motion tv", true, true, false, 3, false, 0.05f}, Variant{"motion tv per layer", false, true, false, 2, false, 0.05f}})
     for (Backend* be : test::backends()) {
       const std::string name = v.name;
       CAPTURE(name);
@@ -375,6 +410,7 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
         if (v.grids) cfg.object_grid = grid_to(8), cfg.motion_grid = grid_to(4);
         cfg.batched_step = k == 0;
         cfg.half_storage = v.half;
+        cfg.motion_tv = v.motion_tv;
         Inr inr(*be, pr.psf, pr.meas, cfg);
         while (!inr.done()) inr.step();
         inr.gradient({4, 1, 3});  // three frames: a batch of B and one left, or one of 3 (or 4)

@@ -89,6 +89,7 @@ struct OpTiming {
   X(inr_output, InrOutputParams, (const View& z, const View& img), (z, img)) \
   X(inr_output_backward, InrOutputParams, (const View& z, const View& dimg, const View& dz), (z, dimg, dz)) \
   X(tv_grad, TvGradParams, (const View& x, const View& g), (x, g)) \
+  X(motion_tv_grad, MotionTvGradParams, (const View& x, const View& g), (x, g)) \
   X(adam, AdamParams, (const View& grad, const View& param, const View& m, const View& v), (grad, param, m, v)) \
   X(encode, EncodeParams, (const View& in, const View& out), (in, out)) \
   X(encode_backward, EncodeParams, (const View& in, const View& grad_out, const View& grad_in), (in, grad_out, grad_in)) \

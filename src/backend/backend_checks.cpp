@@ -233,6 +233,12 @@ void check_tv_grad(const TvGradParams& p, const View& x, const View& g) {
   need(g, size_t(p.width) * p.height * p.planes, "tv_grad g");
 }
 
+void check_motion_tv_grad(const MotionTvGradParams& p, const View& x, const View& g) {
+  if (p.points == 0 || p.frames == 0) bad_input("motion_tv_grad: no points");
+  need(x, size_t(p.points) * p.frames * 2, "motion_tv_grad x");
+  need(g, size_t(p.points) * p.frames * 2, "motion_tv_grad g");
+}
+
 void check_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   need(z, size_t(p.n) * p.channels, "inr_output z");
   need(img, size_t(p.n) * p.channels, "inr_output img");

@@ -108,6 +108,9 @@ class CpuBackend final : public Backend {
   void do_tv_grad(const TvGradParams& p, const View& x, const View& g) override {
     timed("tv_grad", [&] { cpu_ref::tv_grad(p, ptr(x), ptr(g)); });
   }
+  void do_motion_tv_grad(const MotionTvGradParams& p, const View& x, const View& g) override {
+    timed("motion_tv_grad", [&] { cpu_ref::motion_tv_grad(p, ptr(x), ptr(g)); });
+  }
   void do_inr_output(const InrOutputParams& p, const View& z, const View& img) override {
     timed("inr_output", [&] { cpu_ref::inr_output(p, ptr(z), ptr(img)); });
   }

@@ -437,6 +437,36 @@ GradientResult check_tv_grad(Backend& be, const TvGradParams& p, uint64_t seed) 
   return r;
 }
 
+// The motion-TV prior: L(x) = weight TVt(x) in double (the formula of MotionTvGradParams), its
+// gradient from motion_tv_grad into zeros; 3 frames of 4 points, and one frame (no pairs: 0).
+GradientResult check_motion_tv_grad(Backend& be, const MotionTvGradParams& p, uint64_t seed) {
+  const size_t P = p.points, F = p.frames, n = 2 * P * F;
+  Rng rng(seed);
+  std::vector<float> x(n), g(n, 0.f);
+  for (auto& v : x) v = std::ldexp(std::round(std::ldexp(rng.uniform(-0.5f, 0.5f), 16)), -16);
+  auto xb = be.alloc(n), gb = be.alloc(n);
+  be.upload(*xb, x.data());
+  be.upload(*gb, g.data());
+  be.motion_tv_grad(p, *xb, *gb);
+  be.download(*gb, g.data());
+  GradientResult r = compare(x, g, every(n, 1), std::ldexp(1.0, -9), [&](const std::vector<float>& v) {
+    double tv = 0;
+    for (size_t f = 0; f + 1 < F; ++f)
+      for (size_t i = 0; i < P; ++i) {
+        const double ax = double(v[2 * ((f + 1) * P + i)]) - v[2 * (f * P + i)];
+        const double ay = double(v[2 * ((f + 1) * P + i) + 1]) - v[2 * (f * P + i) + 1];
+        tv += std::sqrt(ax * ax + ay * ay + double(p.eps2));
+      }
+    return double(p.weight) * tv;
+  });
+  r.op = "motion_tv_grad";
+  r.variant = std::to_string(F) + " frames of " + std::to_string(P) + " points, eps2 " + std::to_string(p.eps2);
+  r.backend = be.kind_name();
+  r.tolerance = 1e-4;  // as tv_grad's: the same curvature (eps2 1e-2) and step
+  r.pass = std::isfinite(r.error) && r.error <= r.tolerance;
+  return r;
+}
+
 }  // namespace
 
 std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
@@ -474,6 +504,8 @@ std::vector<GradientResult> gradient_checks(Backend& be, uint64_t seed) {
                               }, seed + 13));
   out.push_back(check_tv_grad(be, {5, 4, 2, 0.7f, 1e-2f}, seed + 15));
   out.push_back(check_tv_grad(be, {9, 1, 1, 1.3f, 1e-2f}, seed + 16));
+  out.push_back(check_motion_tv_grad(be, {4, 3, 0.9f, 1e-2f}, seed + 17));
+  out.push_back(check_motion_tv_grad(be, {6, 2, 1.1f, 1e-2f}, seed + 18));
   out.push_back(check_inr_output(be, 9, 3, 0, seed + 5));
   out.push_back(check_inr_output(be, 9, 3, 2, seed + 6));
   return out;

@@ -442,6 +442,17 @@ std::vector<KernelCase> kernel_cases() {
                        [p](Backend& be, const std::vector<View>& b) { be.tv_grad(p, b[0], b[1]); }});
       cases.back().device_bound = kDeviceBound;
     }
+  // The motion-TV prior's gradient: one frame (no pairs), two and three frames, a frame pair of
+  // 72 x 96 points; eps2 small (near the kink) and large. Accumulated into g.
+  for (auto [points, frames] : {std::array<uint32_t, 2>{5, 1}, {1, 2}, {257, 3}, {6912, 2}})
+    for (float eps2 : {1e-8f, 1e-2f}) {
+      const MotionTvGradParams p{points, frames, 0.37f, eps2};
+      const size_t e = size_t(points) * frames * 2;
+      cases.push_back({"motion_tv_grad", std::to_string(frames) + " frames of " + std::to_string(points) + " points, eps2 " + num(eps2),
+                       Parity::Exact, 0, "", {{e, Role::In, {}}, {e, Role::InOut, {}}},
+                       [p](Backend& be, const std::vector<View>& b) { be.motion_tv_grad(p, b[0], b[1]); }});
+      cases.back().device_bound = kDeviceBound;
+    }
   // Adam at step 1 and step 1000 (bias corrections 10 / 1000 and 1.58 / 1.58), v >= 0.
   for (auto [n, c1, c2] : {std::array<float, 3>{1, 10.f, 1000.f}, {100003, 1.58f, 1.58f}}) {
     const AdamParams p{uint32_t(n), 1e-3f, 0.9f, 0.999f, 1e-8f, c1, c2};

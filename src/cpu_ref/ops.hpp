@@ -43,6 +43,7 @@ void upsample2x_backward(const UpsampleParams& p, const float* dout, float* din)
 std::string mlp_vector_path();
 int vector_lanes();  // the MLP kernels' lanes per vector: 16, 8 or 4
 void tv_grad(const TvGradParams& p, const float* x, float* g);
+void motion_tv_grad(const MotionTvGradParams& p, const float* x, float* g);
 void inr_output(const InrOutputParams& p, const float* z, float* img);
 void inr_output_backward(const InrOutputParams& p, const float* z, const float* dimg, float* dz);
 void adam(const AdamParams& p, const float* grad, float* param, float* m, float* v);

@@ -549,6 +549,10 @@ void VulkanBackend::do_pack_half(const PackHalfParams& p, const View& in, const 
 void VulkanBackend::do_tv_grad(const TvGradParams& p, const View& x, const View& g) {
   dispatch("tv_grad", {x, g}, &p, sizeof p, uint64_t(p.width) * p.height * p.planes);
 }
+
+void VulkanBackend::do_motion_tv_grad(const MotionTvGradParams& p, const View& x, const View& g) {
+  dispatch("motion_tv_grad", {x, g}, &p, sizeof p, uint64_t(p.points) * p.frames);
+}
 void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
   dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
 }

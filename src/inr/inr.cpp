@@ -26,7 +26,10 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
                         + size_t(s.frames) * C * frame           // the measurements
                         + 16 * (frame + (B > 1 ? N : 0)) * C     // the forward models (2x padding, spectra)
                         + 2 * grid_floats(cfg)                   // the grids' accumulator
-                        + (cfg.motion && cfg.motion_grid.on() ? 3 * N : 0);  // (x, y, t) rows
+                        + (cfg.motion && cfg.motion_grid.on() ? 3 * N : 0)  // (x, y, t) rows
+                        + (cfg.motion && cfg.motion_tv > 0 && !cfg.batched_step
+                               ? 4 * size_t(std::max(1, std::min(cfg.frames_per_step, s.frames))) * frame
+                               : 0);  // the motion-TV prior's x' and gradient across chunks
   return floats * sizeof(float);
 }
 
@@ -54,6 +57,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   for (float v : {cfg.lr_object, cfg.lr_motion, cfg.lr_grid, cfg.lr_decay, cfg.output_scale})
     if (!(v > 0) || !std::isfinite(v)) bad_input("INR: learning rates, decay and output scale must be finite and > 0");
   if (!(cfg.ema >= 0 && cfg.ema < 1)) bad_input("INR: --ema must be in [0, 1), got " + std::to_string(cfg.ema));
+  if (!(cfg.motion_tv >= 0) || !std::isfinite(cfg.motion_tv) || !(cfg.motion_tv_eps > 0) || !std::isfinite(cfg.motion_tv_eps))
+    bad_input("INR: the motion-TV weight must be finite and >= 0 and its smoothing finite and > 0");
   if (size_t(s.height) * s.width > kMaxPoints)
     bad_input("INR: frames of " + std::to_string(s.height) + "x" + std::to_string(s.width) + " exceed " +
               std::to_string(kMaxPoints) + " pixels (use --downsample)");
@@ -208,6 +213,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
     delta_a_ = be_.alloc(size_t(NB) * widest);
     delta_b_ = be_.alloc(size_t(NB) * widest);
   }
+  if (cfg.motion && cfg.motion_tv > 0 && B_ < uint32_t(std::min(cfg.frames_per_step, s.frames)))
+    motion_tv_buffers(size_t(std::min(cfg.frames_per_step, s.frames)));  // a step's frames in chunks
   A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
   if (B_ > 1) A_batch_ = std::make_unique<DiffuserModel>(be_, psf, int(B_));
   shuffle_state_ = cfg.seed ^ 0x5DEECE66Dull;
@@ -416,6 +423,7 @@ void Inr::step() {
 void Inr::gradient(const std::vector<int>& batch) {
   const uint32_t C = uint32_t(shape_.channels), plane = C * N_;
   step_points_ = uint32_t(batch.size()) * N_;
+  if (cfg_.motion && cfg_.motion_tv > 0 && batch.size() > B_) motion_tv_batch(batch);
   const float grad_scale = 2.f / (float(batch.size()) * float(C) * float(N_));
   // B_ frames at a time (a step's, when batched), one at a time for what is left, in order.
   for (size_t b0 = 0; b0 < batch.size();) {
@@ -442,7 +450,7 @@ void Inr::gradient(const std::vector<int>& batch) {
     for (uint32_t b = 0; b < nb; ++b)
       be_.inr_output_backward({N_, C, cfg_.output_scale, cfg_.output_kind}, z.sub(size_t(b) * N_ * C, size_t(N_) * C),
                               gimg.sub(size_t(b) * plane, plane), dz.sub(size_t(b) * N_ * C, size_t(N_) * C));
-    backward_batch(nb, b0 > 0);
+    backward_batch(nb, b0 > 0, b0, batch.size());
     b0 += take;
   }
   // The tables' gradient was summed over the batch in fixed point: to floats once.
@@ -500,7 +508,7 @@ void Inr::restore(const InrState& s) {
   if (ema_) be_.upload(*ema_, s.ema.data());
 }
 
-void Inr::backward_batch(uint32_t nb, bool accumulate) {
+void Inr::backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames) {
   // The Object MLP from dz down to dL/d(its input), the encoding's backward to dL/dx', which
   // is dL/d(dx, dy), then the Motion MLP (whose input's gradient only a motion grid needs).
   // A grid's table takes its gradient from dL/d(its features) (the MLP's input gradient).
@@ -521,7 +529,7 @@ void Inr::backward_batch(uint32_t nb, bool accumulate) {
   } else {
     be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, top_delta(motion_, n));
   }
-  add_motion_prior(n);
+  add_motion_prior(n, b0, nb, frames);
   if (!cfg_.motion_grid.on()) {
     backward(motion_, nb, *motion_in_, nullptr, accumulate);
     return;
@@ -532,14 +540,50 @@ void Inr::backward_batch(uint32_t nb, bool accumulate) {
                            View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
 }
 
-void Inr::add_motion_prior(uint32_t n) {
-  if (!(cfg_.motion_l2 > 0)) return;
-  // d = x' - x: the gradient of lambda mean |d|^2 over the step's points, 2 lambda d / n, added
-  // as two fixed-order updates (x' then -x).
-  const float c = 2.f * cfg_.motion_l2 / float(step_points_);
+void Inr::add_motion_prior(uint32_t n, size_t b0, uint32_t nb, size_t frames) {
   const View top = top_delta(motion_, n);
-  be_.axpby({2 * n, c, 1.f}, out(motion_, motion_.layers.size() - 1, n), top);
-  be_.axpby({2 * n, -c, 1.f}, View(*grid_, 0, size_t(n) * 2), top);
+  if (cfg_.motion_l2 > 0) {
+    // d = x' - x: the gradient of lambda mean |d|^2 over the step's points, 2 lambda d / n,
+    // added as two fixed-order updates (x' then -x).
+    const float c = 2.f * cfg_.motion_l2 / float(step_points_);
+    be_.axpby({2 * n, c, 1.f}, out(motion_, motion_.layers.size() - 1, n), top);
+    be_.axpby({2 * n, -c, 1.f}, View(*grid_, 0, size_t(n) * 2), top);
+  }
+  if (!(cfg_.motion_tv > 0) || frames < 2) return;
+  if (nb == frames)  // the whole step at once: from its x' (the same bits as through gxp_)
+    be_.motion_tv_grad(motion_tv_params(nb), out(motion_, motion_.layers.size() - 1, n), top);
+  else  // top + 1 g: the same sum as motion_tv_grad's g + weight d, since g = 0 + weight d there
+    be_.axpby({2 * n, 1.f, 1.f}, View(*gxp_, b0 * N_ * 2, size_t(n) * 2), top);
+}
+
+MotionTvGradParams Inr::motion_tv_params(uint32_t frames) const {
+  const float eps = cfg_.motion_tv_eps;
+  return {N_, frames, cfg_.motion_tv / float(step_points_), eps * eps};
+}
+
+void Inr::motion_tv_buffers(size_t frames) {
+  const size_t m = frames * N_ * 2;
+  if (xpb_ && xpb_->size() >= m) return;
+  if (xpb_) be_.sync();  // a larger step than the last (gradient() of a longer list): the old ones may be in use
+  xpb_ = be_.alloc(m);
+  gxp_ = be_.alloc(m);
+  const std::vector<float> zeros(m, 0.f);
+  be_.upload(*xpb_, zeros.data());
+  be_.upload(*gxp_, zeros.data());
+}
+
+void Inr::motion_tv_batch(const std::vector<int>& batch) {
+  motion_tv_buffers(batch.size());
+  const View grid(*grid_, 0, size_t(N_) * 2), xp = out(motion_, motion_.layers.size() - 1, N_);
+  for (size_t b = 0; b < batch.size(); ++b) {  // x' = x + d, as render_batch computes it
+    build_motion_input({batch[b]}, N_, grid, *motion_in_);
+    forward(motion_, N_, *motion_in_);
+    be_.axpby({2 * N_, 1.f, 1.f}, grid, xp);
+    be_.axpby({2 * N_, 1.f, 0.f}, xp, View(*xpb_, b * N_ * 2, size_t(N_) * 2));
+  }
+  const size_t m = batch.size() * N_ * 2;
+  be_.axpby({uint32_t(m), 0.f, 0.f}, View(*xpb_, 0, m), View(*gxp_, 0, m));  // zeros (x' is finite)
+  be_.motion_tv_grad(motion_tv_params(uint32_t(batch.size())), View(*xpb_, 0, m), View(*gxp_, 0, m));
 }
 
 View Inr::object_acc() const {
@@ -559,21 +603,21 @@ double Inr::relative(double loss) const {
 }
 
 double Inr::batch_loss(const std::vector<int>& batch) {
-  double tv = 0, motion = 0;
-  const double e = residual_energy(batch, weights_.get(), &tv, &motion);
+  double tv = 0, motion = 0, motion_tv = 0;
+  const double e = residual_energy(batch, weights_.get(), &tv, &motion, &motion_tv);
   const double values = double(batch.size()) * shape_.channels * N_, points = double(batch.size()) * N_;
-  return (e + 2.0 * cfg_.tv * tv) / values + cfg_.motion_l2 * motion / points;
+  return (e + 2.0 * cfg_.tv * tv) / values + (cfg_.motion_l2 * motion + cfg_.motion_tv * motion_tv) / points;
 }
 
 // Sum over `frames` of the squared residual A render - y, times `mask` where given; with tv and
 // motion given, also the priors' sums over the same frames (in double, from the rendered
 // frames and the warped points: what the gradient's tv_grad and motion prior differentiate).
-double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv, double* motion) {
+double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv, double* motion, double* motion_tv) {
   const int C = shape_.channels;
   const uint32_t n = uint32_t(C) * N_;
-  const bool priors = tv && motion && (cfg_.tv > 0 || cfg_.motion_l2 > 0);
+  const bool priors = tv && motion && motion_tv && (cfg_.tv > 0 || cfg_.motion_l2 > 0 || cfg_.motion_tv > 0);
   double s = 0;
-  std::vector<float> r(n), x(priors ? n : 0), xp(priors && cfg_.motion ? 2 * N_ : 0), grid(xp.size());
+  std::vector<float> r(n), x(priors ? n : 0), xp(priors && cfg_.motion ? 2 * N_ : 0), grid(xp.size()), last_xp;
   if (!grid.empty()) be_.download(View(*grid_, 0, grid.size()), grid.data());
   const View img(*img_, 0, n), resid(*resid_, 0, n);
   const double eps = double(kTvEps) * cfg_.output_scale, W = shape_.width, H = shape_.height;
@@ -592,6 +636,14 @@ double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask, double
       if (!xp.empty()) {
         be_.download(out(motion_, motion_.layers.size() - 1, N_), xp.data());
         for (size_t i = 0; i < xp.size(); ++i) *motion += (double(xp[i]) - grid[i]) * (double(xp[i]) - grid[i]);
+        if (!last_xp.empty()) {  // the pair (previous frame, this one) of the motion-TV prior
+          const double e2 = double(cfg_.motion_tv_eps) * cfg_.motion_tv_eps;
+          for (size_t i = 0; i < xp.size(); i += 2) {
+            const double ax = double(xp[i]) - last_xp[i], ay = double(xp[i + 1]) - last_xp[i + 1];
+            *motion_tv += std::sqrt(ax * ax + ay * ay + e2);
+          }
+        }
+        last_xp = xp;
       }
     }
     A_->apply(img, resid);

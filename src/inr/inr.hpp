@@ -73,8 +73,13 @@ struct InrConfig {
   // in the same units, so the loss's gradient is (2 / M) (A^T r + mu dTV/dx); its TV is smoothed
   // with eps = kTvEps x output_scale (tv_grad). motion_l2: lambda of lambda x mean |(dx, dy)|^2
   // over a step's points, in the INR's coordinates (both in (-1, 1)), added to the loss.
+  // motion_tv: mu_t of mu_t x sum over a step's consecutive frames (f, f + 1) and pixels of
+  // sqrt(|x'_{f+1} - x'_f|^2 + eps_t^2) / the step's points, the warped points' smoothed TV in
+  // time (motion_tv_grad), with eps_t = motion_tv_eps in the same coordinates: still parts pay
+  // for any movement, moving parts their speed (not its square, as motion_l2).
   float tv = 0;
   float motion_l2 = 0;
+  float motion_tv = 0, motion_tv_eps = 0.01f;
   GridConfig object_grid;                     // on: the Object MLP's input is this grid's features at x'
   GridConfig motion_grid;                     // on: the Motion MLP's input is this grid's features at (x, y, t)
   float lr_grid = 1e-2f;                      // Adam's learning rate for the grids' tables
@@ -156,7 +161,8 @@ class Inr {
   bool fused() const { return (!cfg_.motion || motion_.fused) && object_.fused; }
 
   // For the gradient checks: the mean squared error over `frames` (with the priors: (sum r^2 +
-  // 2 tv sum TV) / values + motion_l2 sum |d|^2 / points, the loss gradient() differentiates), its gradient with respect
+  // 2 tv sum TV) / values + (motion_l2 sum |d|^2 + motion_tv sum TVt) / points, the loss
+  // gradient() differentiates; TVt over consecutive frames of `frames`), its gradient with respect
   // to every parameter (accumulated in frame order into the gradient buffer), and the
   // parameters themselves (the Motion MLP's layers, then the Object MLP's; W then b each).
   double batch_loss(const std::vector<int>& frames);
@@ -215,13 +221,21 @@ class Inr {
   void render_batch(const std::vector<int>& frames);
   void render_frame(int frame) { render_batch({frame}); }
   // From dL/d(Object MLP output) of nb rendered frames: the weight gradients (each frame's sum
-  // added in frame order; the first written unless accumulate) and the grids' accumulators.
-  void backward_batch(uint32_t nb, bool accumulate);
+  // added in frame order; the first written unless accumulate) and the grids' accumulators;
+  // they are frames [b0, b0 + nb) of a step of `frames` (the motion-TV prior couples them).
+  void backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames);
   void weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate, bool half_in);
   // The Motion MLP's input for per_frame points of each frame, at coords (nb x per_frame x 2).
   void build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in);
-  // dL/d(x') += 2 motion_l2 / step_points_ (x' - x): the motion prior's gradient at n points.
-  void add_motion_prior(uint32_t n);
+  // dL/d(x') += 2 motion_l2 / step_points_ (x' - x): the motion prior's gradient at n points;
+  // then the motion-TV prior's, for the step's frames [b0, b0 + nb): from x' there when they
+  // are the whole step, else from gxp_ (motion_tv_batch, before the step's first chunk).
+  void add_motion_prior(uint32_t n, size_t b0, uint32_t nb, size_t frames);
+  // The motion-TV prior's gradient for a step whose frames go through the MLPs in several
+  // chunks: every frame's x' (one Motion MLP pass each) into xpb_, the gradient into gxp_.
+  void motion_tv_batch(const std::vector<int>& batch);
+  void motion_tv_buffers(size_t frames);  // xpb_ and gxp_ for a step of `frames`, zeroed
+  MotionTvGradParams motion_tv_params(uint32_t frames) const;
   uint32_t step_points_ = 1;  // points of the step being differentiated (the prior's mean)
   DiffuserModel& model(size_t frames);  // the forward model for 1 or B_ frames
   float frame_time(int f) const;
@@ -245,13 +259,15 @@ class Inr {
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_, A_batch_;  // one frame; B_ frames
   BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
-  double residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv = nullptr, double* motion = nullptr);
+  double residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv = nullptr, double* motion = nullptr,
+                         double* motion_tv = nullptr);
   BufferPtr weights_;  // null: every value counts
   std::vector<double> frame_energy_;  // sum of (w y)^2 per frame, for relative()
   BufferPtr holdout_;  // null: none held out
   double holdout_count_ = 0;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
   BufferPtr object_in_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_, din_;
+  BufferPtr xpb_, gxp_;  // the motion-TV prior across chunks: a step's x' and its gradient
   std::vector<int> order_;
   size_t order_pos_ = 0;
   std::vector<int> last_batch_;

@@ -331,6 +331,19 @@ struct TvGradParams {
   uint32_t width, height, planes;
   float weight, eps2;
 };
+// motion_tv_grad: the gradient of a smoothed total variation in time of the warped points,
+// accumulated: x is `frames` blocks of `points` 2-vectors (x, y), one after another, and
+//   g[f][i] += weight * dTVt/dx[f][i],  TVt = sum over f < frames - 1 and i of n_f(i),
+//   n_f(i) = sqrt(|x[f + 1][i] - x[f][i]|^2 + eps2) = sqrt((ax^2 + ay^2) + eps2),
+// so, per component, dTVt/dx[f][i] = a_{f-1} / n_{f-1} [f > 0] - a_f / n_f [f < frames - 1],
+// summed in that order from 0 (a_f = x[f + 1][i] - x[f][i]). The INR's motion-TV prior
+// (src/inr): the frames of a step, in their order, whose still parts then do not move between
+// frames (L1-like: a moving part pays its speed, not its square). Exact on lavapipe and the
+// CPU (division and sqrt are correctly rounded there).
+struct MotionTvGradParams {
+  uint32_t points, frames;
+  float weight, eps2;
+};
 // adam: for i < n, with g the gradient:
 //   m = b1 m + (1 - b1) g;  v = b2 v + (1 - b2) g g;  p = p - lr (m c1) / (sqrt(v c2) + eps),
 // c1 = 1 / (1 - b1^t), c2 = 1 / (1 - b2^t) (bias corrections, computed on the host).
@@ -406,7 +419,7 @@ struct UpsampleParams {
   size_t out_size() const { return 4 * in_size(); }
 };
 
-static_assert(sizeof(TvGradParams) == 20, "pushed as is");
+static_assert(sizeof(TvGradParams) == 20 && sizeof(MotionTvGradParams) == 16, "pushed as is");
 static_assert(sizeof(Conv2dParams) == 28 && sizeof(LeakyReluParams) == 8 && sizeof(UpsampleParams) == 12, "pushed as is");
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
 static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");

@@ -69,6 +69,7 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
     run.config.tv = *o.tv_factor * plan->tv_frame;
   }
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
+  run.motion_tv = o.motion_tv.value_or(plan ? plan->motion_tv : 0.f);
   if (run.warm_start_steps > 0)
     run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights, obs);
   return run;
@@ -105,6 +106,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
   if (spec.motion_prior > 0 && spec.noise_floor > 0) {
     const double px = 0.25 * (s.width + s.height);
     cfg.motion_l2 = float(spec.motion_prior * spec.noise_floor / s.channels * px * px);
+  }
+  if (spec.motion_tv > 0 && spec.noise_floor > 0) {  // |dx'| = |d pixels| / px
+    const double px = 0.25 * (s.width + s.height);
+    cfg.motion_tv = float(spec.motion_tv * spec.noise_floor / s.channels * px);
+    cfg.motion_tv_eps = float(kMotionTvEpsPx / px);
   }
   if (cfg.half_storage && be.kind() == BackendKind::Cpu)
     obs.note("fp16 on the CPU backend: weights and hidden activations are stored as halves, with the bits a GPU gets; it "

@@ -29,6 +29,9 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
 InrOptions with_noise_grid(InrOptions o, const Plan& plan, int frames, std::string* why = nullptr);
 
 // An INR run's settings, every one resolved.
+// The motion-TV prior's smoothing in pixels: near-L1 above a tenth of a pixel a frame.
+constexpr double kMotionTvEpsPx = 0.1;
+
 struct InrRun {
   InrConfig config;
   std::string preset = "auto";  // the name, for messages
@@ -51,6 +54,9 @@ struct InrRun {
   // The motion prior's weight, relative to the noise (InrOptions::motion_prior): run_inr sets
   // InrConfig::motion_l2 from it and noise_floor (0 when either is 0).
   float motion_prior = 0;
+  // The motion-TV prior's weight, relative to the noise (InrOptions::motion_tv): run_inr sets
+  // InrConfig::motion_tv from it and noise_floor, smoothed by kMotionTvEpsPx.
+  float motion_tv = 0;
   Video weights;  // 0/1 per measurement value (DataPair::weights): 0s are out of the loss; empty: all count
   bool history = false;  // record the loss history (about 20 points per window), scored against truth when given
   Video truth;

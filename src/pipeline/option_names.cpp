@@ -62,6 +62,7 @@ const std::vector<std::pair<std::string, Setter>>& table() {
       {"tv", field(&InrOptions::tv)},
       {"tv_factor", field(&InrOptions::tv_factor)},
       {"motion_prior", field(&InrOptions::motion_prior)},
+      {"motion_tv", field(&InrOptions::motion_tv)},
   };
   return t;
 }

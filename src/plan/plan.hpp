@@ -96,6 +96,7 @@ struct Plan {
   float tv_frame = 3e-4f;       // the same rule's weight for one frame's photons (tv_factor scales it)
   float inr_tv = 0;             // the INR's TV prior on its rendered frames (InrConfig::tv)
   float motion_prior = 0;       // the INR's motion prior (InrOptions::motion_prior)
+  float motion_tv = 0;          // the INR's motion-TV prior (InrOptions::motion_tv)
   double holdout = 0;
   int frames_per_step = 2;
   NoiseStats noise;
