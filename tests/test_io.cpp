@@ -2,6 +2,7 @@
 // a message naming the file, nothing half-written.
 #include <tiffio.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -35,6 +36,32 @@ void write_tiff(const std::string& path, int h, int w, int spp, int fmt, const s
   TIFFSetField(t, TIFFTAG_PHOTOMETRIC, spp == 1 ? PHOTOMETRIC_MINISBLACK : PHOTOMETRIC_RGB);
   TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, 4);
   for (int y = 0; y < h; ++y) TIFFWriteScanline(t, const_cast<T*>(&px[size_t(y) * w * spp]), uint32_t(y), 0);
+  TIFFClose(t);
+}
+
+// A stack: one page per entry of `sizes` (h, w), 16-bit grey, page k's pixel i = 1000 k + i;
+// `reduced` marks a page as a reduced-resolution image (a thumbnail).
+void write_tiff_stack(const std::string& path, const std::vector<std::array<int, 2>>& sizes, int reduced = -1) {
+  TIFF* t = TIFFOpen(path.c_str(), "w");
+  REQUIRE(t);
+  for (size_t k = 0; k < sizes.size(); ++k) {
+    const int h = sizes[k][0], w = sizes[k][1];
+    TIFFSetField(t, TIFFTAG_IMAGEWIDTH, w);
+    TIFFSetField(t, TIFFTAG_IMAGELENGTH, h);
+    TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, 1);
+    TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, 16);
+    TIFFSetField(t, TIFFTAG_SAMPLEFORMAT, SAMPLEFORMAT_UINT);
+    TIFFSetField(t, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
+    TIFFSetField(t, TIFFTAG_PHOTOMETRIC, PHOTOMETRIC_MINISBLACK);
+    TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, 2);
+    if (int(k) == reduced) TIFFSetField(t, TIFFTAG_SUBFILETYPE, FILETYPE_REDUCEDIMAGE);
+    std::vector<uint16_t> row(static_cast<size_t>(w));
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) row[size_t(x)] = uint16_t(1000 * k + size_t(y) * w + x);
+      TIFFWriteScanline(t, row.data(), uint32_t(y), 0);
+    }
+    TIFFWriteDirectory(t);
+  }
   TIFFClose(t);
 }
 
@@ -109,6 +136,28 @@ TEST_CASE("TIFF 8/16-bit and float32, grey and RGB") {
   f32[2] = std::nanf("");
   write_tiff(d + "/nan.tif", 2, 2, 1, SAMPLEFORMAT_IEEEFP, f32);
   CHECK(error_of([&] { read_image(d + "/nan.tif"); }).find("not finite") != std::string::npos);
+}
+
+TEST_CASE("TIFF stacks: every page a frame, thumbnails skipped, a page of another size refused by number") {
+  const std::string d = test::tmp_dir("tiff_stack");
+  write_tiff_stack(d + "/stack.tif", {{4, 6}, {4, 6}, {4, 6}});
+  Video v = read_image(d + "/stack.tif");
+  REQUIRE(v.shape == Shape{3, 1, 4, 6});
+  CHECK(v.full_scale == 65535.f);
+  for (int k = 0; k < 3; ++k) CHECK(v.at(k, 0, 3, 5) == float(1000 * k + 23));
+  CHECK(read_frames(d + "/stack.tif").shape.frames == 3);  // --meas FILE: the stack is the video
+  write_tiff_stack(d + "/thumb.tif", {{4, 6}, {2, 3}, {4, 6}}, 1);
+  v = read_image(d + "/thumb.tif");
+  REQUIRE(v.shape == Shape{2, 1, 4, 6});
+  CHECK(v.at(1, 0, 0, 0) == 2000.f);  // the third page, after the thumbnail
+  write_tiff_stack(d + "/mixed.tif", {{4, 6}, {4, 6}, {5, 6}});
+  const std::string e = error_of([&] { read_image(d + "/mixed.tif"); });
+  CHECK(e.find("mixed.tif: page 3 of 3: is 6x5") != std::string::npos);
+  CHECK(e.find("the first page 6x4") != std::string::npos);
+  // In a folder of frames each file must still be one image.
+  const std::string f = test::tmp_dir("tiff_stack_folder");
+  write_tiff_stack(f + "/frame_000.tif", {{4, 6}, {4, 6}});
+  CHECK(error_of([&] { read_frames(f); }).find("must be a single image, got 2 frames") != std::string::npos);
 }
 
 TEST_CASE(".npy float32, uint16, (H,W,C) and (N,H,W,C)") {

@@ -24,6 +24,47 @@ void on_tiff_warning(const char*, const char*, va_list) {}  // unknown tags etc.
 
 }  // namespace
 
+namespace {
+
+// One page's layout; every page of a stack must have the first's.
+struct PageFormat {
+  uint32_t w = 0, h = 0;
+  uint16_t bits = 0, spp = 1, fmt = SAMPLEFORMAT_UINT;
+  bool operator==(const PageFormat& o) const { return w == o.w && h == o.h && bits == o.bits && spp == o.spp && fmt == o.fmt; }
+  std::string str() const {
+    return std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(spp) + " sample(s) of " + std::to_string(bits) +
+           "-bit " + (fmt == SAMPLEFORMAT_IEEEFP ? "float" : fmt == SAMPLEFORMAT_INT ? "signed" : "unsigned");
+  }
+};
+
+// The current page's layout, checked; `where` names it in messages ("" for a single page).
+PageFormat page_format(TIFF* tif, const std::string& where) {
+  PageFormat p;
+  uint16_t planar = PLANARCONFIG_CONTIG;
+  TIFFGetField(tif, TIFFTAG_IMAGEWIDTH, &p.w);
+  TIFFGetField(tif, TIFFTAG_IMAGELENGTH, &p.h);
+  TIFFGetFieldDefaulted(tif, TIFFTAG_BITSPERSAMPLE, &p.bits);
+  TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLESPERPIXEL, &p.spp);
+  TIFFGetFieldDefaulted(tif, TIFFTAG_SAMPLEFORMAT, &p.fmt);
+  TIFFGetFieldDefaulted(tif, TIFFTAG_PLANARCONFIG, &planar);
+  if (p.w == 0 || p.h == 0 || p.w > (1u << 16) || p.h > (1u << 16))
+    bad_input(where + "TIFF size " + std::to_string(p.w) + "x" + std::to_string(p.h) + " out of range");
+  const bool ok_depth = (p.fmt == SAMPLEFORMAT_UINT && (p.bits == 8 || p.bits == 16)) || (p.fmt == SAMPLEFORMAT_IEEEFP && p.bits == 32);
+  if (!ok_depth)
+    bad_input(where + "unsupported TIFF sample format (" + std::to_string(p.bits) + "-bit " +
+              (p.fmt == SAMPLEFORMAT_IEEEFP ? "float" : p.fmt == SAMPLEFORMAT_INT ? "signed" : "unsigned") +
+              "); stinr reads 8/16-bit unsigned and 32-bit float");
+  if (p.spp != 1 && p.spp != 3 && p.spp != 4)
+    bad_input(where + "TIFF with " + std::to_string(p.spp) + " samples per pixel not supported (1, 3 or 4)");
+  if (planar != PLANARCONFIG_CONTIG && p.spp > 1) bad_input(where + "planar-separate TIFF not supported");
+  if (TIFFIsTiled(tif)) bad_input(where + "tiled TIFF not supported (save as strips)");
+  return p;
+}
+
+}  // namespace
+
+// Every full-resolution page is a frame (a stack as tifffile, ImageJ and camera software write
+// video); reduced-resolution pages (thumbnails, pyramid levels) are skipped.
 Video read_tiff(const std::string& path) {
   TIFFSetErrorHandler(on_tiff_error);
   TIFFSetWarningHandler(on_tiff_warning);
@@ -32,49 +73,59 @@ Video read_tiff(const std::string& path) {
   else bad_input(path + ": cannot open");
   std::unique_ptr<TIFF, void (*)(TIFF*)> tif(TIFFOpen(path.c_str(), "r"), &TIFFClose);
   if (!tif) bad_input(path + ": not a readable TIFF (" + tiff_error + ")");
-  uint32_t w = 0, h = 0;
-  uint16_t bits = 0, spp = 1, fmt = SAMPLEFORMAT_UINT, planar = PLANARCONFIG_CONTIG;
-  TIFFGetField(tif.get(), TIFFTAG_IMAGEWIDTH, &w);
-  TIFFGetField(tif.get(), TIFFTAG_IMAGELENGTH, &h);
-  TIFFGetFieldDefaulted(tif.get(), TIFFTAG_BITSPERSAMPLE, &bits);
-  TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SAMPLESPERPIXEL, &spp);
-  TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SAMPLEFORMAT, &fmt);
-  TIFFGetFieldDefaulted(tif.get(), TIFFTAG_PLANARCONFIG, &planar);
-  if (w == 0 || h == 0 || w > (1u << 16) || h > (1u << 16)) bad_input(path + ": TIFF size " + std::to_string(w) + "x" + std::to_string(h) + " out of range");
-  const bool ok_depth = (fmt == SAMPLEFORMAT_UINT && (bits == 8 || bits == 16)) || (fmt == SAMPLEFORMAT_IEEEFP && bits == 32);
-  if (!ok_depth)
-    bad_input(path + ": unsupported TIFF sample format (" + std::to_string(bits) + "-bit " +
-              (fmt == SAMPLEFORMAT_IEEEFP ? "float" : fmt == SAMPLEFORMAT_INT ? "signed" : "unsigned") +
-              "); stinr reads 8/16-bit unsigned and 32-bit float");
-  if (spp != 1 && spp != 3 && spp != 4) bad_input(path + ": TIFF with " + std::to_string(spp) + " samples per pixel not supported (1, 3 or 4)");
-  if (planar != PLANARCONFIG_CONTIG && spp > 1) bad_input(path + ": planar-separate TIFF not supported");
-  if (TIFFIsTiled(tif.get())) bad_input(path + ": tiled TIFF not supported (save as strips)");
-  const int channels = spp == 1 ? 1 : 3;
-  uint16_t compression = COMPRESSION_NONE;
-  TIFFGetFieldDefaulted(tif.get(), TIFFTAG_COMPRESSION, &compression);
+  const int pages = TIFFNumberOfDirectories(tif.get());
+  if (pages < 1) bad_input(path + ": a TIFF without pages (" + tiff_error + ")");
   std::error_code fec;
   const auto file_bytes = std::filesystem::file_size(path, fec);
-  if (!fec)
-    check_size_claim(path, double(w) * h * spp * (bits / 8), double(file_bytes), compression != COMPRESSION_NONE,
-                     "TIFF header claims " + std::to_string(w) + "x" + std::to_string(h) + "x" + std::to_string(spp) +
-                         " samples");
-  Video v(Shape{1, channels, int(h), int(w)});
-  v.full_scale = bits == 8 ? 255.f : bits == 16 ? 65535.f : 0.f;
-  std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif.get())));
-  if (line.size() < size_t(w) * spp * (bits / 8)) bad_input(path + ": inconsistent TIFF scanline size");
-  for (uint32_t y = 0; y < h; ++y) {
-    if (TIFFReadScanline(tif.get(), line.data(), y, 0) < 0)
-      bad_input(path + ": corrupt or truncated TIFF at row " + std::to_string(y) + " (" + tiff_error + ")");
-    for (uint32_t x = 0; x < w; ++x)
-      for (int c = 0; c < channels; ++c) {
-        const size_t i = size_t(x) * spp + size_t(c);
-        float val;
-        if (bits == 8) val = line[i];
-        else if (bits == 16) { uint16_t u; std::memcpy(&u, &line[i * 2], 2); val = u; }
-        else std::memcpy(&val, &line[i * 4], 4);
-        v.at(0, c, int(y), int(x)) = val;
-      }
+  Video v;
+  PageFormat first;
+  bool have_first = false;
+  double claimed = 0;  // every page's samples, against what the file can hold
+  for (int page = 0; page < pages; ++page) {
+    if (page > 0 && !TIFFReadDirectory(tif.get()))
+      bad_input(path + ": corrupt TIFF: page " + std::to_string(page + 1) + " of " + std::to_string(pages) + " cannot be read (" +
+                tiff_error + ")");
+    uint32_t subfile = 0;
+    TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SUBFILETYPE, &subfile);
+    if (pages > 1 && (subfile & FILETYPE_REDUCEDIMAGE)) continue;
+    const std::string where = path + ": " + (pages > 1 ? "page " + std::to_string(page + 1) + " of " + std::to_string(pages) + ": " : "");
+    const PageFormat p = page_format(tif.get(), where);
+    if (!have_first) {
+      first = p, have_first = true;
+      v.shape = Shape{0, p.spp == 1 ? 1 : 3, int(p.h), int(p.w)};
+      v.full_scale = p.bits == 8 ? 255.f : p.bits == 16 ? 65535.f : 0.f;
+    } else if (!(p == first)) {
+      bad_input(where + "is " + p.str() + ", the first page " + first.str() + " (every page of a stack is a frame of one video)");
+    }
+    uint16_t compression = COMPRESSION_NONE;
+    TIFFGetFieldDefaulted(tif.get(), TIFFTAG_COMPRESSION, &compression);
+    claimed += double(p.w) * p.h * p.spp * (p.bits / 8);
+    if (!fec)
+      check_size_claim(path, claimed, double(file_bytes), compression != COMPRESSION_NONE,
+                       "TIFF header claims " + (pages > 1 ? "pages of " : std::string()) + std::to_string(p.w) + "x" +
+                           std::to_string(p.h) + "x" + std::to_string(p.spp) + " samples" +
+                           (pages > 1 ? " up to page " + std::to_string(page + 1) : std::string()));
+    const int channels = v.shape.channels;
+    std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif.get())));
+    if (line.size() < size_t(p.w) * p.spp * (p.bits / 8)) bad_input(where + "inconsistent TIFF scanline size");
+    const size_t plane = size_t(p.w) * p.h, base = v.data.size();
+    v.data.resize(base + plane * size_t(channels));
+    for (uint32_t y = 0; y < p.h; ++y) {
+      if (TIFFReadScanline(tif.get(), line.data(), y, 0) < 0)
+        bad_input(where + "corrupt or truncated TIFF at row " + std::to_string(y) + " (" + tiff_error + ")");
+      for (uint32_t x = 0; x < p.w; ++x)
+        for (int c = 0; c < channels; ++c) {
+          const size_t i = size_t(x) * p.spp + size_t(c);
+          float val;
+          if (p.bits == 8) val = line[i];
+          else if (p.bits == 16) { uint16_t u; std::memcpy(&u, &line[i * 2], 2); val = u; }
+          else std::memcpy(&val, &line[i * 4], 4);
+          v.data[base + size_t(c) * plane + size_t(y) * p.w + x] = val;
+        }
+    }
+    v.shape.frames++;
   }
+  if (!have_first) bad_input(path + ": a TIFF whose " + std::to_string(pages) + " pages are all reduced-resolution images");
   return v;
 }
 
