@@ -68,6 +68,11 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
     if (!plan) bad_setting("tv_factor", num(*o.tv_factor), "scales the plan's weight: needs the preset auto (or give tv)");
     run.config.tv = *o.tv_factor * plan->tv_frame;
   }
+  // The motion priors are weighed against the plan's noise estimate: without a plan they would
+  // do nothing, so they are refused rather than ignored.
+  const char* needs_plan = "is weighed against the plan's noise estimate: needs the preset auto";
+  if (!plan && o.motion_prior && *o.motion_prior > 0) bad_setting("motion_prior", num(*o.motion_prior), needs_plan);
+  if (!plan && o.motion_tv && *o.motion_tv > 0) bad_setting("motion_tv", num(*o.motion_tv), needs_plan);
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   run.motion_tv = o.motion_tv.value_or(plan ? plan->motion_tv : 0.f);
   if (run.warm_start_steps > 0)

@@ -62,12 +62,13 @@ struct InrOptions {
   std::optional<float> tv, tv_factor;
   // The motion prior: mean |(dx, dy)|^2 in pixels, weighted by motion_prior x the noise
   // variance of a measurement value / channels (a Gaussian prior of standard deviation
-  // 1 / sqrt(motion_prior) pixels); needs the plan's noise estimate. Off unless given or planned.
+  // 1 / sqrt(motion_prior) pixels); needs the plan's noise estimate (refused with a named
+  // preset). Off unless given or planned.
   std::optional<float> motion_prior;
   // The motion-TV prior: the mean over a step's points of |x'_{f+1} - x'_f| in pixels between
   // its consecutive frames (smoothed by 0.1 px), weighted by motion_tv x the noise variance of a
   // measurement value / channels: still parts pay for any movement, moving ones their speed.
-  // Needs the plan's noise estimate. Off unless given or planned.
+  // Needs the plan's noise estimate (refused with a named preset). Off unless given or planned.
   std::optional<float> motion_tv;
 };
 

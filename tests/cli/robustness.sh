@@ -221,6 +221,10 @@ expect 2 "^stinr: error: --lr-motion 0.01: applies to a model with motion, and m
   $S $R --method inr --preset tiny --motion off --lr-motion 0.01 --out bad
 expect 2 "^stinr: error: --motion-prior 0.1: applies to a model with motion" $S $R --method inr --motion off --motion-prior 0.1 --out bad
 expect 2 "^stinr: error: --motion-tv 0.01: applies to a model with motion" $S $R --method inr --motion off --motion-tv 0.01 --out bad
+# The motion priors are weighed against the plan's noise estimate: refused with a named preset, not ignored.
+expect 2 "^stinr: error: --motion-prior 0.001: is weighed against the plan's noise estimate: needs the preset auto" \
+  $S $R --method inr --preset tiny --motion-prior 1e-3 --out bad
+expect 2 "^stinr: error: --motion-tv 0.01: is weighed against the plan's noise estimate" $S $R --method inr --preset small --motion-tv 0.01 --out bad
 expect 2 "^stinr: error: --display-gamma 1e-300: must be a finite number in \[0.1, 10\]" $S $R --method fista --display-gamma 1e-300 --out bad
 expect 2 "^stinr: error: --holdout 0.0001: holds out about 0.307 of a window's 3072 measurement values; validation needs at least 100" \
   $S $R --method inr --preset tiny --holdout 1e-4 --out bad

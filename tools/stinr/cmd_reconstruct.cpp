@@ -139,10 +139,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                "inr: the TV prior's weight as a multiple of the plan's frame-by-frame FISTA-TV weight (instead of --tv)");
   add_optional(cmd, "--motion-prior", o->inr.motion_prior,
                "inr: weight of the motion prior, a Gaussian of standard deviation 1/sqrt(W) pixels on (dx, dy) "
-               "against the measurements' noise (0: off; default the plan's)");
+               "against the measurements' noise (0: off; default the plan's; needs --preset auto)");
   add_optional(cmd, "--motion-tv", o->inr.motion_tv,
                "inr: weight of the motion-TV prior, a Laplacian of scale 1/W pixels on the movement between "
-               "consecutive frames against the measurements' noise (0: off; default the plan's)");
+               "consecutive frames against the measurements' noise (0: off; default the plan's; needs --preset auto)");
   add_optional(cmd, "--mu1", o->mu1, "admm: penalty of v = Mx (default 1e-6)");
   add_optional(cmd, "--mu2", o->mu2, "admm: penalty of u = Psi x (default 1e-5)");
   add_optional(cmd, "--mu3", o->mu3, "admm: penalty of w = x, non-negativity (default 4e-5)");
