@@ -73,6 +73,25 @@ TEST_CASE("scores: a perfect reconstruction and the true motion score perfectly;
   CHECK_THROWS_AS(quality::motion_quality(Video(Shape{6, 2, 40, 55}), s.motion, s.frames), Error);
 }
 
+TEST_CASE("the TV weight's refinement: the held-out errors' parabola, a quarter decade at most, ends kept") {
+  pipeline::TvChoice c;
+  c.candidates = {1e-4f, float(1e-4 * std::sqrt(10.0)), 1e-3f};
+  auto refined = [&](std::vector<double> e, float best) {
+    c.held_out = e, c.best_candidate = best;
+    pipeline::refine_tv_choice(c);
+    return double(c.tv);
+  };
+  // A parabola in log weight with its vertex a tenth of a decade above the middle candidate.
+  auto par = [](double x) { return 1.0 + (x - 0.1) * (x - 0.1); };
+  const double r = refined({par(-0.5), par(0), par(0.5)}, c.candidates[1]);
+  CHECK(r == doctest::Approx(c.candidates[1] * std::pow(10.0, 0.1)).epsilon(1e-5));
+  CHECK(refined({2, 1, 2}, c.candidates[1]) == doctest::Approx(c.candidates[1]));  // symmetric: the middle
+  CHECK(refined({1, 1, 3}, c.candidates[1]) == doctest::Approx(c.candidates[1] * std::pow(10.0, -0.25)).epsilon(1e-5));  // a quarter decade
+  CHECK(refined({1, 2, 3}, c.candidates[0]) == c.candidates[0]);  // an end: kept
+  CHECK(refined({3, 2, 1}, c.candidates[2]) == c.candidates[2]);
+  CHECK(refined({1, 1, 1}, c.candidates[1]) == c.candidates[1]);  // flat: no parabola
+}
+
 TEST_CASE("the TV weight by held-out pixels: candidates around the centre, seeded, and never an over-smoothing one") {
   Backend& be = test::cpu();
   const ProceduralScene s = procedural_scene({"still", 6, 1, 40, 56, 4});
@@ -94,13 +113,23 @@ TEST_CASE("the TV weight by held-out pixels: candidates around the centre, seede
   size_t k = 0;
   for (size_t i = 1; i < n; ++i)
     if (c.held_out[i] < c.held_out[k]) k = i;
-  CHECK(c.tv == c.candidates[k]);  // the best prediction of the held-out values wins
+  CHECK(c.best_candidate == c.candidates[k]);  // the best prediction of the held-out values wins
+  // ... refined to the parabola's vertex through its neighbours' errors when it is an inner one.
+  if (k > 0 && k + 1 < n) {
+    const double em = c.held_out[k - 1], e0 = c.held_out[k], ep = c.held_out[k + 1];
+    const double d = 0.5 * (em - ep) / (em - 2 * e0 + ep);
+    CHECK(c.tv == doctest::Approx(c.candidates[k] * std::pow(10.0, 0.5 * d)).epsilon(1e-5));
+  } else {
+    CHECK(c.tv == c.best_candidate);
+  }
+  CHECK(c.tv >= c.candidates.front() * 0.99f);
+  CHECK(c.tv <= c.candidates.back() * 1.01f);
   const pipeline::TvChoice again = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, pipeline::kTvChoiceMaxIters);
   CHECK(again.held_out == c.held_out);  // same seed, same bits
   // Centred far above any sensible weight (the image flattened): the held-out values say so and
   // the smallest candidate wins.
   const pipeline::TvChoice high = pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 0.1f, pipeline::kTvChoiceMaxIters);
-  CHECK(high.tv == high.candidates.front());
+  CHECK(high.tv == high.candidates.front());  // an end of the range: not refined
   CHECK(high.held_out.back() > high.held_out.front());
   CHECK_THROWS_AS(pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, 0), Error);
 }

@@ -1,5 +1,6 @@
 #include "pipeline/tv_choice.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -9,6 +10,20 @@
 #include "recon/diffuser_model.hpp"
 
 namespace stinr::pipeline {
+
+void refine_tv_choice(TvChoice& c) {
+  c.tv = c.best_candidate;
+  const size_t n = c.candidates.size();
+  size_t k = 0;
+  while (k < n && c.candidates[k] != c.best_candidate) ++k;
+  if (n != c.held_out.size() || k == 0 || k + 1 >= n) return;  // an end of the range (or none): as it is
+  const double em = c.held_out[k - 1], e0 = c.held_out[k], ep = c.held_out[k + 1], den = em - 2 * e0 + ep;
+  if (!(den > 0) || !std::isfinite(den)) return;
+  // The candidates are kTvChoiceStep decades apart; e0 <= em, ep puts the vertex within half a
+  // step of candidate k.
+  const double d = std::clamp(0.5 * (em - ep) / den, -0.5, 0.5);
+  c.tv = float(c.candidates[k] * std::pow(10.0, kTvChoiceStep * d));
+}
 
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
                    const Video& weights, uint64_t seed, const Observer& obs) {
@@ -34,7 +49,7 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
   for (int k = -kTvChoiceSteps; k <= kTvChoiceSteps; ++k) {
     BaselineSpec spec;
     spec.method = method, spec.iters = iters, spec.window = 0, spec.weights = w;
-    spec.tv = float(centre * std::pow(10.0, 0.5 * k));
+    spec.tv = float(centre * std::pow(10.0, kTvChoiceStep * k));
     BaselineResult r;
     try {
       r = run_baseline(be, psf, meas, spec, obs);
@@ -56,13 +71,14 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
     err = n > 0 ? err / double(n) : 0;
     c.candidates.push_back(spec.tv);
     c.held_out.push_back(err);
-    if (c.candidates.size() == 1 || err < best) best = err, c.tv = spec.tv;
+    if (c.candidates.size() == 1 || err < best) best = err, c.best_candidate = spec.tv;
   }
+  refine_tv_choice(c);
   std::string list;
   for (size_t i = 0; i < c.candidates.size(); ++i) list += (i ? ", " : "") + num(c.candidates[i], 3) + " (" + num(c.held_out[i], 4) + ")";
   obs.note("tv by validation (" + method + ", " + std::to_string(iters) + " iterations, " + num(100 * kTvHoldout, 3) +
            "% of the pixels held out): " + num(c.tv, 3) +
-           " of " + list);
+           (c.tv != c.best_candidate ? " (between the candidates: the held-out errors' parabola)" : "") + " of " + list);
   return c;
 }
 

@@ -16,21 +16,29 @@
 namespace stinr::pipeline {
 
 struct TvChoice {
-  float tv = 0;                       // the chosen weight
+  float tv = 0;                       // the chosen weight (refine_tv_choice: between candidates)
+  float best_candidate = 0;           // the candidate whose held-out error was lowest
   std::vector<float> candidates;      // every weight tried
   std::vector<double> held_out;       // mean squared prediction error on the held-out values, per weight
 };
 
-// The candidates: centre x 10^(k / 2), k = -kTvChoiceSteps..kTvChoiceSteps, each run
+// The candidates: centre x 10^(kTvChoiceStep k), k = -kTvChoiceSteps..kTvChoiceSteps, each run
 // for `iters` iterations of `method` (fista or fista-avg) with kTvHoldout of the pixels held out.
 // `iters` should be the final solve's: stopping early smooths too, so at fewer iterations than
 // the final solve a small weight looks better than it is (on the tuning split, 100 iterations
 // before a 200-iteration solve chose a tenth of the best weight on two still scenes, -3.6 and
 // -2.9 dB; docs/quality.md). psf, meas and weights as for run_baseline (meas scaled to a maximum of 1).
 constexpr double kTvHoldout = 0.1;
-constexpr int kTvChoiceSteps = 1;      // half-decades each side of the centre
+constexpr int kTvChoiceSteps = 1;      // candidates each side of the centre
+constexpr double kTvChoiceStep = 0.5;  // decades between candidates
 constexpr int kTvChoiceMaxIters = 200;  // the final solve's iterations, up to this many (FISTA's default)
 constexpr int kTvChoiceFrames = 25;     // at most this many frames (the first) are used to choose
+// Where an inner candidate is best, the weight is refined to the vertex of the parabola
+// through the three held-out errors around it (in log weight: at most a quarter decade from
+// it), with no further solve; at an end of the range, that candidate. On the tuning split's 48
+// cases where the plan runs FISTA-TV or averaged FISTA this gained 0.06 and 0.08 dB on average
+// over the best candidate alone (docs/quality.md).
+void refine_tv_choice(TvChoice& c);
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
                    const Video& weights = {}, uint64_t seed = 1, const Observer& obs = {});
 
