@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <utility>
 
 #include "core/rng.hpp"
 
@@ -405,18 +406,26 @@ std::vector<GradientResult> check_hash(Backend& be, const HashEncodeParams& p, u
   return {rx, rt};
 }
 
+// A prior's gradient kernel run on n seeded values in [lo, hi) on a grid of 2^-16 (exact
+// steps), accumulating into zeros: the values and the gradient, for compare().
+std::pair<std::vector<float>, std::vector<float>> prior_gradient(Backend& be, size_t n, uint64_t seed, float lo, float hi,
+                                                                 const std::function<void(const View&, const View&)>& op) {
+  Rng rng(seed);
+  std::vector<float> x(n), g(n, 0.f);
+  for (auto& v : x) v = std::ldexp(std::round(std::ldexp(rng.uniform(lo, hi), 16)), -16);
+  auto xb = be.alloc(n), gb = be.alloc(n);
+  be.upload(*xb, x.data());
+  be.upload(*gb, g.data());
+  op(*xb, *gb);
+  be.download(*gb, g.data());
+  return {x, g};
+}
+
 // The smoothed TV prior: L(x) = weight TV(x) computed here in double (the formula of
 // TvGradParams), its gradient from tv_grad into zeros; planes of 5 x 4 and a single row.
 GradientResult check_tv_grad(Backend& be, const TvGradParams& p, uint64_t seed) {
   const size_t W = p.width, H = p.height, n = W * H * p.planes;
-  Rng rng(seed);
-  std::vector<float> x(n), g(n, 0.f);
-  for (auto& v : x) v = std::ldexp(std::round(std::ldexp(rng.uniform(0.f, 1.f), 16)), -16);  // exact steps
-  auto xb = be.alloc(n), gb = be.alloc(n);
-  be.upload(*xb, x.data());
-  be.upload(*gb, g.data());
-  be.tv_grad(p, *xb, *gb);
-  be.download(*gb, g.data());
+  const auto [x, g] = prior_gradient(be, n, seed, 0.f, 1.f, [&](const View& xb, const View& gb) { be.tv_grad(p, xb, gb); });
   GradientResult r = compare(x, g, every(n, 1), std::ldexp(1.0, -9), [&](const std::vector<float>& v) {
     double tv = 0;
     for (size_t o = 0; o < n; o += W * H)
@@ -441,14 +450,8 @@ GradientResult check_tv_grad(Backend& be, const TvGradParams& p, uint64_t seed) 
 // gradient from motion_tv_grad into zeros; 3 frames of 4 points, and one frame (no pairs: 0).
 GradientResult check_motion_tv_grad(Backend& be, const MotionTvGradParams& p, uint64_t seed) {
   const size_t P = p.points, F = p.frames, n = 2 * P * F;
-  Rng rng(seed);
-  std::vector<float> x(n), g(n, 0.f);
-  for (auto& v : x) v = std::ldexp(std::round(std::ldexp(rng.uniform(-0.5f, 0.5f), 16)), -16);
-  auto xb = be.alloc(n), gb = be.alloc(n);
-  be.upload(*xb, x.data());
-  be.upload(*gb, g.data());
-  be.motion_tv_grad(p, *xb, *gb);
-  be.download(*gb, g.data());
+  const auto [x, g] =
+      prior_gradient(be, n, seed, -0.5f, 0.5f, [&](const View& xb, const View& gb) { be.motion_tv_grad(p, xb, gb); });
   GradientResult r = compare(x, g, every(n, 1), std::ldexp(1.0, -9), [&](const std::vector<float>& v) {
     double tv = 0;
     for (size_t f = 0; f + 1 < F; ++f)

@@ -107,13 +107,10 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
               " pixels, got " + std::to_string(meas.shape.height) + "x" + std::to_string(meas.shape.width));
   const Shape& s = meas.shape;
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
-  // The motion prior in the INR's coordinates: pixels are (W / 2, H / 2) of them.
-  if (spec.motion_prior > 0 && spec.noise_floor > 0) {
-    const double px = 0.25 * (s.width + s.height);
-    cfg.motion_l2 = float(spec.motion_prior * spec.noise_floor / s.channels * px * px);
-  }
-  if (spec.motion_tv > 0 && spec.noise_floor > 0) {  // |dx'| = |d pixels| / px
-    const double px = 0.25 * (s.width + s.height);
+  // The motion priors in the INR's coordinates, where a pixel is 1 / px (the image spans 2).
+  const double px = 0.25 * (s.width + s.height);
+  if (spec.motion_prior > 0 && spec.noise_floor > 0) cfg.motion_l2 = float(spec.motion_prior * spec.noise_floor / s.channels * px * px);
+  if (spec.motion_tv > 0 && spec.noise_floor > 0) {
     cfg.motion_tv = float(spec.motion_tv * spec.noise_floor / s.channels * px);
     cfg.motion_tv_eps = float(kMotionTvEpsPx / px);
   }

@@ -14,8 +14,7 @@ namespace stinr::pipeline {
 void refine_tv_choice(TvChoice& c) {
   c.tv = c.best_candidate;
   const size_t n = c.candidates.size();
-  size_t k = 0;
-  while (k < n && c.candidates[k] != c.best_candidate) ++k;
+  const size_t k = size_t(std::find(c.candidates.begin(), c.candidates.end(), c.best_candidate) - c.candidates.begin());
   if (n != c.held_out.size() || k == 0 || k + 1 >= n) return;  // an end of the range (or none): as it is
   const double em = c.held_out[k - 1], e0 = c.held_out[k], ep = c.held_out[k + 1], den = em - 2 * e0 + ep;
   if (!(den > 0) || !std::isfinite(den)) return;

@@ -255,7 +255,11 @@ void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
       }
       if (count == 0) continue;
       const double mean = count > failed ? psnr / (count - failed) : NAN;
-      if (!o->json) std::printf("%-10s %6d/%-3d %10.2f %12.2f %7d\n", n.c_str(), fronts, count, mean, quality::median(secs), failed);
+      if (!o->json) {  // a run that failed on every case has no mean: "-", never nan
+        char m[32] = "         -";
+        if (std::isfinite(mean)) std::snprintf(m, sizeof m, "%10.2f", mean);
+        std::printf("%-10s %6d/%-3d %s %12.2f %7d\n", n.c_str(), fronts, count, m, quality::median(secs), failed);
+      }
       Json row = Json::object().set("run", n).set("on_front", fronts).set("cases", count).set("failed", failed);
       if (std::isfinite(mean)) row.set("mean_psnr", mean);
       summary.push(row.set("median_seconds", quality::median(secs)));
