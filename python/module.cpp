@@ -158,10 +158,10 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
     i.object_grid = take<int>(kw, "object_grid"), i.motion_grid = take<int>(kw, "motion_grid");
     i.lr_grid = take<float>(kw, "lr_grid"), i.precision = take<std::string>(kw, "precision");
     i.tv = take<float>(kw, "tv"), i.tv_factor = take<float>(kw, "tv_factor"), i.motion_prior = take<float>(kw, "motion_prior");
-    i.motion_tv = take<float>(kw, "motion_tv");
+    i.motion_tv = take<float>(kw, "motion_tv"), i.motion_gate = take<float>(kw, "motion_gate");
     accepted = "preset, motion, iters, frames_per_step, enc_max_freq, t_levels, motion_xy_levels, lr_object, lr_motion, "
                "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed, object_grid, "
-               "motion_grid, lr_grid, precision, tv, tv_factor, motion_prior, motion_tv";
+               "motion_grid, lr_grid, precision, tv, tv_factor, motion_prior, motion_tv, motion_gate";
   } else {
     bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
   }
@@ -374,7 +374,7 @@ method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all op
        holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side),
        precision (fp32 | fp16: weights and hidden activations stored as halves), tv (the TV prior's
        weight on the rendered frames) or tv_factor (times the plan's), motion_prior (the plan: 1e-4; 0: off), motion_tv (the
-       motion-TV prior's weight; 0: off)
+       motion-TV prior's weight; 0: off), motion_gate (the motion gate's weight: a static/dynamic split; 0: off)
 device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called
 at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and
 the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a

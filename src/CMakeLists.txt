@@ -6,7 +6,7 @@ add_library(stinr_core SHARED
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp io/plot.cpp io/dataset.cpp io/safe_output.cpp io/durable_file.cpp
   cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/vmul.cpp cpu_ref/fma_peak.cpp cpu_ref/fft2.cpp cpu_ref/fft_plan.cpp cpu_ref/fgp.cpp cpu_ref/admm.cpp cpu_ref/encode.cpp cpu_ref/hash_grid.cpp cpu_ref/mlp.cpp cpu_ref/sum_partials.cpp cpu_ref/pack_half.cpp cpu_ref/half.cpp cpu_ref/conv2d.cpp cpu_ref/udn_layers.cpp cpu_ref/inr_output.cpp cpu_ref/tv_grad.cpp cpu_ref/motion_tv_grad.cpp cpu_ref/adam.cpp
   backend/backend_checks.cpp backend/cpu_backend.cpp backend/select.cpp
-  recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp
+  recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_motion_priors.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp
   pipeline/history.cpp pipeline/baselines.cpp pipeline/udn_run.cpp pipeline/inr_run.cpp pipeline/inr_options.cpp pipeline/trajectories.cpp pipeline/result_check.cpp pipeline/reconstruct.cpp pipeline/option_names.cpp pipeline/tv_choice.cpp
   quality/cases.cpp quality/score.cpp quality/scene_bench.cpp quality/summary.cpp
   check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/gradient_check.cpp check/selftest.cpp

@@ -149,6 +149,66 @@ TEST_CASE("INR gradient with the motion-TV prior matches finite differences of i
     }
 }
 
+TEST_CASE("INR with the motion gate: its gradient matches finite differences, whole steps and in chunks; the gate scales the motion") {
+  const Problem pr = small_problem(12, 10, 4);
+  for (Backend* be : test::backends())
+    for (bool batched : {true, false}) {
+      CAPTURE(be->kind_name());
+      CAPTURE(batched);
+      InrConfig cfg = tiny();
+      cfg.frames_per_step = 3, cfg.batched_step = batched;
+      cfg.motion_gate = 2.f, cfg.motion_l2 = 0.05f;  // a gate prior of the data term's size, from step 0
+      cfg.gate_delay = 0;
+      Inr inr(*be, pr.psf, pr.meas, cfg);
+      REQUIRE(inr.parameters() - inr.gate_offset() == gate_grid_params(pr.meas.shape, 1).params());  // 3 x 3 vertices, x and y
+      const GradientCheck gc = check_gradient(inr, 5, {2, 0, 3}, 9);
+      CHECK(gc.motion_checked > 10);
+      CHECK(gc.mx > 0);
+      CHECK(gc.err < 2e-2 * gc.mx);
+      // The gates' own gradient: one logit moves one pixel's loss by too little for float
+      // differences, so along a random direction over all of them (seeded), against g . v.
+      std::vector<float> p = inr.parameter_values();
+      inr.gradient({2, 0, 3});
+      const std::vector<float> g = inr.gradient_values();
+      std::vector<float> v(p.size(), 0.f);
+      Rng dir(9);
+      double gv = 0, gabs = 0;
+      for (size_t i = inr.gate_offset(); i < p.size(); ++i) {
+        v[i] = dir.uniform(-1.f, 1.f);
+        gv += double(g[i]) * v[i], gabs += std::fabs(double(g[i]) * v[i]);
+      }
+      const double h = 1e-3;
+      std::vector<float> q = p;
+      for (size_t i = 0; i < p.size(); ++i) q[i] = float(p[i] + h * v[i]);
+      inr.set_parameter_values(q);
+      const double lp = inr.batch_loss({2, 0, 3});
+      for (size_t i = 0; i < p.size(); ++i) q[i] = float(p[i] - h * v[i]);
+      inr.set_parameter_values(q);
+      const double lm = inr.batch_loss({2, 0, 3});
+      inr.set_parameter_values(p);
+      const double num = (lp - lm) / (2 * h), err = std::fabs(num - gv);
+      CHECK(gabs > 0);
+      CHECK(err < 2e-2 * gabs);
+      // A closed gate holds its pixel still; an open one passes the Motion MLP's displacement.
+      const std::vector<float> xy = {-0.9f, -0.9f, 0.3f, 0.1f};
+      const std::vector<float> before = inr.displacement(xy, 1);
+      std::vector<float> closed = p;
+      for (size_t i = inr.gate_offset(); i < p.size(); ++i) closed[i] = -1e4f;
+      inr.set_parameter_values(closed);
+      const std::vector<float> after = inr.displacement(xy, 1);
+      for (size_t i = 0; i < xy.size(); ++i) {
+        CHECK(std::fabs(before[i]) > 1e-3f);
+        CHECK(std::fabs(after[i]) < 1e-6f * std::fabs(before[i]) + 1e-9f);
+      }
+      MESSAGE(be->kind_name() << (batched ? " batched" : " in chunks") << ": INR gradient with the motion gate, error "
+                              << gc.err / gc.mx << " over " << gc.checked << " parameters, the gates' " << err / gabs << " along a direction");
+    }
+  // The gate and the motion-TV prior are refused together, before any work.
+  InrConfig both = tiny();
+  both.motion_gate = 0.1f, both.motion_tv = 0.1f;
+  CHECK_THROWS_AS(Inr(test::cpu(), pr.psf, pr.meas, both), Error);
+}
+
 TEST_CASE("INR: the same seed gives the same bits, on every backend") {
   const Problem pr = small_problem(12, 10, 3);
   for (Backend* be : test::backends()) {
@@ -393,12 +453,13 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
     bool fused, motion, grids;
     int frames_per_step;
     bool half = false;
-    float motion_tv = 0;
+    float motion_tv = 0, motion_gate = 0;
   };
   for (const Variant& v : {Variant{"fused", true, true, false, 2}, Variant{"per layer", false, true, false, 3},
                            Variant{"grids", true, true, true, 2}, Variant{"static", true, false, false, 4},
                            Variant{"fp16 fused", true, true, false, 2, true}, Variant{"fp16 per layer", false, true, false, 3, true},
-                           Variant{"motion tv", true, true, false, 3, false, 0.05f}, Variant{"motion tv per layer", false, true, false, 2, false, 0.05f}})
+                           Variant{"motion tv", true, true, false, 3, false, 0.05f}, Variant{"motion tv per layer", false, true, false, 2, false, 0.05f},
+                           Variant{"motion gate", true, true, false, 3, false, 0, 0.05f}, Variant{"motion gate per layer", false, true, true, 2, false, 0, 0.05f}})
     for (Backend* be : test::backends()) {
       const std::string name = v.name;
       CAPTURE(name);
@@ -410,7 +471,7 @@ TEST_CASE("INR: the batched step gives the same bits as the step frame by frame,
         if (v.grids) cfg.object_grid = grid_to(8), cfg.motion_grid = grid_to(4);
         cfg.batched_step = k == 0;
         cfg.half_storage = v.half;
-        cfg.motion_tv = v.motion_tv;
+        cfg.motion_tv = v.motion_tv, cfg.motion_gate = v.motion_gate;
         Inr inr(*be, pr.psf, pr.meas, cfg);
         while (!inr.done()) inr.step();
         inr.gradient({4, 1, 3});  // three frames: a batch of B and one left, or one of 3 (or 4)

@@ -15,7 +15,8 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
   const size_t motion_in = motion_input_width(cfg), object_in = object_input_width(cfg);
   const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
   const size_t params = (cfg.motion ? mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) : 0) +
-                        ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1) + grid_floats(cfg);
+                        ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1) + grid_floats(cfg) +
+                        (cfg.motion && cfg.motion_gate > 0 ? gate_grid_params(s, 1).params() : 0);
   const size_t hidden = N * ((cfg.motion ? size_t(cfg.motion_depth) * mw : 0) + size_t(cfg.object_depth) * ow);
   const size_t acts = hidden + N * ((cfg.motion ? 2 : 0) + C);
   const size_t floats = params * (cfg.ema > 0 ? 5 : 4)          // parameters, gradient, Adam m and v, EMA
@@ -29,7 +30,8 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
                         + (cfg.motion && cfg.motion_grid.on() ? 3 * N : 0)  // (x, y, t) rows
                         + (cfg.motion && cfg.motion_tv > 0 && !cfg.batched_step
                                ? 4 * size_t(std::max(1, std::min(cfg.frames_per_step, s.frames))) * frame
-                               : 0);  // the motion-TV prior's x' and gradient across chunks
+                               : 0)  // the motion-TV prior's x' and gradient across chunks
+                        + (cfg.motion && cfg.motion_gate > 0 ? 2 * N + 8 * frame + 2 * gate_grid_params(s, 1).params() : 0);  // the gate's
   return floats * sizeof(float);
 }
 
@@ -59,6 +61,10 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   if (!(cfg.ema >= 0 && cfg.ema < 1)) bad_input("INR: --ema must be in [0, 1), got " + std::to_string(cfg.ema));
   if (!(cfg.motion_tv >= 0) || !std::isfinite(cfg.motion_tv) || !(cfg.motion_tv_eps > 0) || !std::isfinite(cfg.motion_tv_eps))
     bad_input("INR: the motion-TV weight must be finite and >= 0 and its smoothing finite and > 0");
+  if (!(cfg.motion_gate >= 0) || !std::isfinite(cfg.motion_gate) || !(cfg.lr_gate > 0) || !std::isfinite(cfg.lr_gate) ||
+      !(cfg.gate_delay >= 0 && cfg.gate_delay <= 0.5f))
+    bad_input("INR: the motion gate's weight must be finite and >= 0, its learning rate finite and > 0, its delay in [0, 0.5]");
+  if (cfg.motion_gate > 0 && cfg.motion_tv > 0) bad_input("INR: the motion gate and the motion-TV prior do not go together");
   if (size_t(s.height) * s.width > kMaxPoints)
     bad_input("INR: frames of " + std::to_string(s.height) + "x" + std::to_string(s.width) + " exceed " +
               std::to_string(kMaxPoints) + " pixels (use --downsample)");
@@ -89,6 +95,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   if (cfg.motion && cfg.motion_grid.on()) n_params_ += grid_params(cfg.motion_grid, 1, 3).params();
   object_grid_offset_ = n_params_;
   if (cfg.object_grid.on()) n_params_ += grid_params(cfg.object_grid, 1, 2).params();
+  gate_offset_ = n_params_;
+  if (gated()) n_params_ += gate_grid_params(s, 1).params();
 
   // Seeded initialisation: He-uniform for ReLU layers (variance 2 / in), biases 0; the Object
   // MLP's last layer U(-1/sqrt(in), 1/sqrt(in)); the Motion MLP's last layer 0, so motion
@@ -104,7 +112,8 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
       for (size_t i = 0; i < size_t(L.in) * L.out; ++i) p[L.offset + i] = rng.uniform(-a, a);
     }
   // Tables: U(-1e-4, 1e-4), as Mueller et al.
-  for (size_t i = grid_offset_; i < n_params_; ++i) p[i] = rng.uniform(-1e-4f, 1e-4f);
+  for (size_t i = grid_offset_; i < gate_offset_; ++i) p[i] = rng.uniform(-1e-4f, 1e-4f);
+  for (size_t i = gate_offset_; i < n_params_; ++i) p[i] = kGateInit;
   // The Object MLP's output bias: the sigmoid-shaped output starts at a tenth of its scale
   // (s(-4/3) = 0.1), a dark scene, rather than at half of it.
   if (cfg.output_kind == 0)
@@ -139,7 +148,7 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
       frame_energy_[size_t(f)] += v * v;
     }
   // The pixel grid once per frame held at once (the warp adds it to B_ frames' motion).
-  std::vector<float> grid(size_t(B_) * N_ * 2), ones(N_, 1.f);
+  std::vector<float> grid(size_t(B_) * N_ * 2), ones(size_t(N_) * 2, 1.f);
   for (uint32_t b = 0; b < B_; ++b)
     for (int i = 0; i < s.height; ++i)
       for (int j = 0; j < s.width; ++j) {
@@ -149,12 +158,22 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
       }
   grid_ = be_.alloc(grid.size());
   be_.upload(*grid_, grid.data());
-  ones_ = be_.alloc(N_);
+  ones_ = be_.alloc(ones.size());
   be_.upload(*ones_, ones.data());
   const uint32_t NB = B_ * N_;  // points held at once
   tbuf_ = be_.alloc(NB);
   motion_in_ = be_.alloc(cfg.motion ? size_t(NB) * motion_in_width_ : 1);
-  if (n_params_ > grid_offset_) grid_acc_ = be_.alloc(2 * (n_params_ - grid_offset_));
+  if (gate_offset_ > grid_offset_) grid_acc_ = be_.alloc(2 * (gate_offset_ - grid_offset_));
+  if (gated()) {
+    const std::vector<float> zeros(2 * (n_params_ - gate_offset_), 0.f);
+    gate_acc_ = be_.alloc(zeros.size());
+    be_.upload(*gate_acc_, zeros.data());
+    ga_ = be_.alloc(size_t(N_) * 2);
+    gv_ = be_.alloc(size_t(N_) * 2);
+    dm_ = be_.alloc(size_t(NB) * 2);
+    gacc_ = be_.alloc(size_t(N_) * 2);
+    gs_ = be_.alloc(size_t(N_) * 2);
+  }
   if (cfg.motion && cfg.motion_grid.on()) xyt_ = be_.alloc(size_t(NB) * 3);
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
   for (Net* net : {&motion_, &object_}) {
@@ -360,6 +379,7 @@ void Inr::render_batch(const std::vector<int>& frames) {
     forward(motion_, n, *motion_in_);
     // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
     const View xp = out(motion_, motion_.layers.size() - 1, n);
+    if (gated()) gate_forward(nb);
     be_.axpby({2 * n, 1.f, 1.f}, grid, xp);
     encode_object(n, xp);
   } else {  // a static scene: x' = x
@@ -403,7 +423,8 @@ void Inr::step() {
   const double decay = std::pow(double(cfg_.lr_decay), frac);
   const double b1 = 0.9, b2 = 0.999;
   const float c1 = float(1.0 / (1.0 - std::pow(b1, k_))), c2 = float(1.0 / (1.0 - std::pow(b2, k_)));
-  const size_t nm = n_motion_params_, no = grid_offset_ - n_motion_params_, ng = n_params_ - grid_offset_;
+  const size_t nm = n_motion_params_, no = grid_offset_ - n_motion_params_, ng = gate_offset_ - grid_offset_,
+               na = n_params_ - gate_offset_;
   if (nm > 0)
     be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
            View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
@@ -413,6 +434,10 @@ void Inr::step() {
     be_.adam({uint32_t(ng), float(cfg_.lr_grid * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2},
              View(*grads_, grid_offset_, ng), View(*params_, grid_offset_, ng), View(*adam_m_, grid_offset_, ng),
              View(*adam_v_, grid_offset_, ng));
+  if (na > 0)
+    be_.adam({uint32_t(na), float(cfg_.lr_gate * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2},
+             View(*grads_, gate_offset_, na), View(*params_, gate_offset_, na), View(*adam_m_, gate_offset_, na),
+             View(*adam_v_, gate_offset_, na));
   if (ema_) {
     const float d = std::min(cfg_.ema, float(1 + k_) / float(10 + k_));
     be_.axpby({uint32_t(n_params_), 1.f - d, d}, *params_, *ema_);  // ema = d ema + (1 - d) p
@@ -424,6 +449,7 @@ void Inr::gradient(const std::vector<int>& batch) {
   const uint32_t C = uint32_t(shape_.channels), plane = C * N_;
   step_points_ = uint32_t(batch.size()) * N_;
   if (cfg_.motion && cfg_.motion_tv > 0 && batch.size() > B_) motion_tv_batch(batch);
+  if (gated()) be_.axpby({2 * N_, 0.f, 0.f}, *gacc_, *gacc_);  // zeros (the sums are finite)
   const float grad_scale = 2.f / (float(batch.size()) * float(C) * float(N_));
   // B_ frames at a time (a step's, when batched), one at a time for what is left, in order.
   for (size_t b0 = 0; b0 < batch.size();) {
@@ -455,9 +481,10 @@ void Inr::gradient(const std::vector<int>& batch) {
   }
   // The tables' gradient was summed over the batch in fixed point: to floats once.
   if (grid_acc_) {
-    const size_t ng = n_params_ - grid_offset_;
+    const size_t ng = gate_offset_ - grid_offset_;
     be_.hash_grad_finalize({uint32_t(ng), 0}, *grid_acc_, View(*grads_, grid_offset_, ng));
   }
+  if (gated()) gate_finalize();
 }
 
 std::vector<float> Inr::get(const Buffer& b) const {
@@ -540,55 +567,9 @@ void Inr::backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames)
                            View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
 }
 
-void Inr::add_motion_prior(uint32_t n, size_t b0, uint32_t nb, size_t frames) {
-  const View top = top_delta(motion_, n);
-  if (cfg_.motion_l2 > 0) {
-    // d = x' - x: the gradient of lambda mean |d|^2 over the step's points, 2 lambda d / n,
-    // added as two fixed-order updates (x' then -x).
-    const float c = 2.f * cfg_.motion_l2 / float(step_points_);
-    be_.axpby({2 * n, c, 1.f}, out(motion_, motion_.layers.size() - 1, n), top);
-    be_.axpby({2 * n, -c, 1.f}, View(*grid_, 0, size_t(n) * 2), top);
-  }
-  if (!(cfg_.motion_tv > 0) || frames < 2) return;
-  if (nb == frames)  // the whole step at once: from its x' (the same bits as through gxp_)
-    be_.motion_tv_grad(motion_tv_params(nb), out(motion_, motion_.layers.size() - 1, n), top);
-  else  // top + 1 g: the same sum as motion_tv_grad's g + weight d, since g = 0 + weight d there
-    be_.axpby({2 * n, 1.f, 1.f}, View(*gxp_, b0 * N_ * 2, size_t(n) * 2), top);
-}
-
-MotionTvGradParams Inr::motion_tv_params(uint32_t frames) const {
-  const float eps = cfg_.motion_tv_eps;
-  return {N_, frames, cfg_.motion_tv / float(step_points_), eps * eps};
-}
-
-void Inr::motion_tv_buffers(size_t frames) {
-  const size_t m = frames * N_ * 2;
-  if (xpb_ && xpb_->size() >= m) return;
-  if (xpb_) be_.sync();  // a larger step than the last (gradient() of a longer list): the old ones may be in use
-  xpb_ = be_.alloc(m);
-  gxp_ = be_.alloc(m);
-  const std::vector<float> zeros(m, 0.f);
-  be_.upload(*xpb_, zeros.data());
-  be_.upload(*gxp_, zeros.data());
-}
-
-void Inr::motion_tv_batch(const std::vector<int>& batch) {
-  motion_tv_buffers(batch.size());
-  const View grid(*grid_, 0, size_t(N_) * 2), xp = out(motion_, motion_.layers.size() - 1, N_);
-  for (size_t b = 0; b < batch.size(); ++b) {  // x' = x + d, as render_batch computes it
-    build_motion_input({batch[b]}, N_, grid, *motion_in_);
-    forward(motion_, N_, *motion_in_);
-    be_.axpby({2 * N_, 1.f, 1.f}, grid, xp);
-    be_.axpby({2 * N_, 1.f, 0.f}, xp, View(*xpb_, b * N_ * 2, size_t(N_) * 2));
-  }
-  const size_t m = batch.size() * N_ * 2;
-  be_.axpby({uint32_t(m), 0.f, 0.f}, View(*xpb_, 0, m), View(*gxp_, 0, m));  // zeros (x' is finite)
-  be_.motion_tv_grad(motion_tv_params(uint32_t(batch.size())), View(*xpb_, 0, m), View(*gxp_, 0, m));
-}
-
 View Inr::object_acc() const {
   const size_t off = 2 * (object_grid_offset_ - grid_offset_);
-  return View(*grid_acc_, off, 2 * (n_params_ - object_grid_offset_));
+  return View(*grid_acc_, off, 2 * (gate_offset_ - object_grid_offset_));
 }
 
 double Inr::loss() { return last_batch_.empty() ? -1 : batch_loss(last_batch_); }
@@ -606,7 +587,14 @@ double Inr::batch_loss(const std::vector<int>& batch) {
   double tv = 0, motion = 0, motion_tv = 0;
   const double e = residual_energy(batch, weights_.get(), &tv, &motion, &motion_tv);
   const double values = double(batch.size()) * shape_.channels * N_, points = double(batch.size()) * N_;
-  return (e + 2.0 * cfg_.tv * tv) / values + (cfg_.motion_l2 * motion + cfg_.motion_tv * motion_tv) / points;
+  double gate = 0;
+  if (gated()) {  // the gate's values of the last render (the same parameters)
+    std::vector<float> g(size_t(N_) * 2);
+    be_.download(*gv_, g.data());
+    for (float v : g) gate += double(v) / double(g.size());
+  }
+  return (e + 2.0 * cfg_.tv * tv) / values + (cfg_.motion_l2 * motion + cfg_.motion_tv * motion_tv) / points +
+         double(gate_weight()) * gate;
 }
 
 // Sum over `frames` of the squared residual A render - y, times `mask` where given; with tv and
@@ -634,8 +622,13 @@ double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask, double
             *tv += std::sqrt(dx * dx + dy * dy + double(float(eps) * float(eps)));
           }
       if (!xp.empty()) {
-        be_.download(out(motion_, motion_.layers.size() - 1, N_), xp.data());
-        for (size_t i = 0; i < xp.size(); ++i) *motion += (double(xp[i]) - grid[i]) * (double(xp[i]) - grid[i]);
+        if (gated()) {  // the prior weighs the raw (dx, dy)
+          be_.download(View(*dm_, 0, xp.size()), xp.data());
+          for (float v : xp) *motion += double(v) * v;
+        } else {
+          be_.download(out(motion_, motion_.layers.size() - 1, N_), xp.data());
+          for (size_t i = 0; i < xp.size(); ++i) *motion += (double(xp[i]) - grid[i]) * (double(xp[i]) - grid[i]);
+        }
         if (!last_xp.empty()) {  // the pair (previous frame, this one) of the motion-TV prior
           const double e2 = double(cfg_.motion_tv_eps) * cfg_.motion_tv_eps;
           for (size_t i = 0; i < xp.size(); i += 2) {
@@ -706,6 +699,7 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
     forward(motion_, n, *motion_in_);
     std::vector<float> d(xy.size());
     be_.download(out(motion_, motion_.layers.size() - 1, n), d.data());
+    if (gated()) apply_gate(xy, d);
     return d;
   });
 }

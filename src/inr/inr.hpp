@@ -77,9 +77,20 @@ struct InrConfig {
   // sqrt(|x'_{f+1} - x'_f|^2 + eps_t^2) / the step's points, the warped points' smoothed TV in
   // time (motion_tv_grad), with eps_t = motion_tv_eps in the same coordinates: still parts pay
   // for any movement, moving parts their speed (not its square, as motion_l2).
+  // motion_gate: a static/dynamic split. > 0: the displacement is g(x, y) (dx, dy), a gate
+  // g = s(a) in (0, 1) per axis (s the sigmoid-shaped output map, InrOutputParams kind 0) of
+  // logits a(x, y) interpolated bilinearly on a coarse grid (gate_grid_params: cells of about
+  // kGateCellPx pixels; its vertices start at kGateInit) times the Motion MLP's output, and the loss
+  // gains motion_gate x the mean gate over pixels and axes (a sparsity prior: a part moves only
+  // where the data pay for it, and is exactly still elsewhere); motion_l2 then weighs the
+  // Motion MLP's raw (dx, dy), which pins the scale between gate and field. lr_gate: the logits'
+  // Adam learning rate. gate_delay: the sparsity prior is off for this fraction of the steps,
+  // then ramps up linearly over as many (the gate's gradient is d x dL/dx', 0 while the field is:
+  // a prior from step 0 closes every gate before any motion is learned). Not with motion_tv.
   float tv = 0;
   float motion_l2 = 0;
   float motion_tv = 0, motion_tv_eps = 0.01f;
+  float motion_gate = 0, lr_gate = 3e-2f, gate_delay = 0.3f;
   GridConfig object_grid;                     // on: the Object MLP's input is this grid's features at x'
   GridConfig motion_grid;                     // on: the Motion MLP's input is this grid's features at (x, y, t)
   float lr_grid = 1e-2f;                      // Adam's learning rate for the grids' tables
@@ -99,6 +110,13 @@ struct InrConfig {
 // The TV prior's smoothing, relative to the output's scale: near-TV (edges kept) and smooth
 // enough for Adam.
 constexpr float kTvEps = 0.01f;
+// The motion gate's logits at step 0: s(3) = 0.974, every part free to move from the start.
+constexpr float kGateInit = 3.f;
+// The motion gate's cells, in pixels on the frame's longer side: coarse enough that a region's
+// evidence, not one pixel's noise, opens or closes it.
+constexpr double kGateCellPx = 8;
+// The gate's grid (one dense level, features x and y) for n points of frames of shape s.
+HashEncodeParams gate_grid_params(const Shape& s, uint32_t n);
 
 // Named presets: "paper" (Motion 2 x 64, Object 8 x 256), "medium" (2 x 64, 4 x 128), "small"
 // (2 x 32, 4 x 64), "tiny" (2 x 16, 2 x 32, for tests) and "fast" (a hash grid of finest level
@@ -152,8 +170,8 @@ class Inr {
   // Renders every frame (frames x channels x H x W), with the averaged parameters when
   // InrConfig::ema > 0 (displacement() too).
   Video render();
-  // The Motion MLP's displacement (dx, dy) at points (x, y) in the INR's coordinates, at time
-  // t of frame `frame`: 2 floats per point.
+  // The displacement (dx, dy) at points (x, y) in the INR's coordinates, at time t of frame
+  // `frame`: 2 floats per point (the Motion MLP's, times the motion gate where there is one).
   std::vector<float> displacement(const std::vector<float>& xy, int frame);
   const InrConfig& config() const { return cfg_; }
   // Whether both MLPs run on the fused kernels (InrConfig::fused_mlp, and the layers and the
@@ -178,8 +196,10 @@ class Inr {
   std::vector<float> gradient_values() const;
   void set_parameter_values(const std::vector<float>& p);  // and their average (ema)
   size_t motion_parameters() const { return n_motion_params_; }
-  // The grids' tables follow both MLPs in the parameter buffer (motion's, then object's).
+  // The grids' tables follow both MLPs in the parameter buffer (motion's, then object's), then
+  // the motion gate's grid of logits (InrConfig::motion_gate; none without it).
   size_t grid_offset() const { return grid_offset_; }
+  size_t gate_offset() const { return gate_offset_; }
 
   // The optimiser's whole state (downloads), and its restoration (the same config and inputs).
   InrState state() const;
@@ -251,7 +271,20 @@ class Inr {
   Net motion_, object_;
   size_t n_params_ = 0, n_motion_params_ = 0;
   BufferPtr hparams_;  // half_storage: the MLPs' weights as halves (Layer::hoffset, Net::hoffset)
-  size_t grid_offset_ = 0, motion_grid_offset_ = 0, object_grid_offset_ = 0;
+  size_t grid_offset_ = 0, motion_grid_offset_ = 0, object_grid_offset_ = 0, gate_offset_ = 0;
+  // The motion gate (InrConfig::motion_gate): its logits and values at the pixels (ga_, gv_:
+  // 2 N), the Motion MLP's raw output for the frames held (dm_, 2 N a frame: the gate's gradient
+  // needs it), the gate's gradient summed over a step's frames (gacc_), scratch (gs_) and the
+  // table's fixed-point gradient (gate_acc_).
+  BufferPtr ga_, gv_, dm_, gacc_, gs_, gate_acc_;
+  bool gated() const { return cfg_.motion && cfg_.motion_gate > 0; }
+  View gate_table() const;
+  void gate_values();                          // ga_ and gv_ from the table
+  void gate_forward(uint32_t nb);              // x' = x + g (dx, dy) for nb frames, from the raw output
+  void gate_backward(uint32_t nb);             // dL/dx' to dL/d(dx, dy), the gate's share into gacc_
+  void gate_finalize();                        // the sparsity prior, then the logits' gradient
+  float gate_weight() const;                   // the sparsity prior's weight at step k_ (gate_delay)
+  void apply_gate(const std::vector<float>& xy, std::vector<float>& d);  // d *= g at points xy
   BufferPtr grid_acc_, xyt_;  // the tables' fixed-point gradient; (x, y, t) rows for a motion grid
   View table(const GridConfig& g, size_t offset, uint32_t dims) const;
   View object_acc() const;                       // the object grid's part of grid_acc_

@@ -35,7 +35,10 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   check_setting("tv_factor", o.tv_factor, {0, 1e6});
   check_setting("motion_prior", o.motion_prior, {0, 1e6});
   check_setting("motion_tv", o.motion_tv, {0, 1e6});
+  check_setting("motion_gate", o.motion_gate, {0, 1e6});
   if (o.tv && o.tv_factor) bad_setting("tv_factor", num(*o.tv_factor), "give tv or tv_factor, not both");
+  if (o.motion_gate && *o.motion_gate > 0 && o.motion_tv && *o.motion_tv > 0)
+    bad_setting("motion_gate", num(*o.motion_gate), "does not go with the motion-TV prior (" + num(*o.motion_tv) + "): give one of them");
   if (o.motion && !*o.motion) {  // settings of the Motion MLP, given for a model without one
     const char* why = "applies to a model with motion, and motion is off";
     if (o.lr_motion) bad_setting("lr_motion", num(*o.lr_motion), why);
@@ -43,6 +46,7 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
     if (o.motion_grid) bad_setting("motion_grid", std::to_string(*o.motion_grid), why);
     if (o.motion_prior) bad_setting("motion_prior", num(*o.motion_prior), why);
     if (o.motion_tv) bad_setting("motion_tv", num(*o.motion_tv), why);
+    if (o.motion_gate) bad_setting("motion_gate", num(*o.motion_gate), why);
   }
   if (o.enc_max_freq) {
     const int f = *o.enc_max_freq;

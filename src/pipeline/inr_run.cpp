@@ -73,8 +73,10 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
   const char* needs_plan = "is weighed against the plan's noise estimate: needs the preset auto";
   if (!plan && o.motion_prior && *o.motion_prior > 0) bad_setting("motion_prior", num(*o.motion_prior), needs_plan);
   if (!plan && o.motion_tv && *o.motion_tv > 0) bad_setting("motion_tv", num(*o.motion_tv), needs_plan);
+  if (!plan && o.motion_gate && *o.motion_gate > 0) bad_setting("motion_gate", num(*o.motion_gate), needs_plan);
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   run.motion_tv = o.motion_tv.value_or(plan ? plan->motion_tv : 0.f);
+  run.motion_gate = o.motion_gate.value_or(plan ? plan->motion_gate : 0.f);
   if (run.warm_start_steps > 0)
     run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights, obs);
   return run;
@@ -114,6 +116,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun
     cfg.motion_tv = float(spec.motion_tv * spec.noise_floor / s.channels * px);
     cfg.motion_tv_eps = float(kMotionTvEpsPx / px);
   }
+  if (spec.motion_gate > 0 && spec.noise_floor > 0) cfg.motion_gate = float(spec.motion_gate * spec.noise_floor / s.channels);
   if (cfg.half_storage && be.kind() == BackendKind::Cpu)
     obs.note("fp16 on the CPU backend: weights and hidden activations are stored as halves, with the bits a GPU gets; it "
              "saves their memory, but its conversions make it run slower than fp32 here (docs/inr.md)");

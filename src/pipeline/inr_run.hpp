@@ -57,6 +57,9 @@ struct InrRun {
   // The motion-TV prior's weight, relative to the noise (InrOptions::motion_tv): run_inr sets
   // InrConfig::motion_tv from it and noise_floor, smoothed by kMotionTvEpsPx.
   float motion_tv = 0;
+  // The motion gate's weight, relative to the noise (InrOptions::motion_gate): run_inr sets
+  // InrConfig::motion_gate from it and noise_floor.
+  float motion_gate = 0;
   Video weights;  // 0/1 per measurement value (DataPair::weights): 0s are out of the loss; empty: all count
   bool history = false;  // record the loss history (about 20 points per window), scored against truth when given
   Video truth;

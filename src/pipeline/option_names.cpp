@@ -63,6 +63,7 @@ const std::vector<std::pair<std::string, Setter>>& table() {
       {"tv_factor", field(&InrOptions::tv_factor)},
       {"motion_prior", field(&InrOptions::motion_prior)},
       {"motion_tv", field(&InrOptions::motion_tv)},
+      {"motion_gate", field(&InrOptions::motion_gate)},
   };
   return t;
 }

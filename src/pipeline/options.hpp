@@ -70,6 +70,11 @@ struct InrOptions {
   // measurement value / channels: still parts pay for any movement, moving ones their speed.
   // Needs the plan's noise estimate (refused with a named preset). Off unless given or planned.
   std::optional<float> motion_tv;
+  // A static/dynamic split: the displacement gated per pixel and axis by g in (0, 1), the loss
+  // gaining motion_gate x the noise variance of a measurement value / channels x the mean gate,
+  // so a part moves only where the data pay for it. Needs the plan's noise estimate; not with
+  // motion_tv. Off unless given or planned.
+  std::optional<float> motion_gate;
 };
 
 }  // namespace stinr::pipeline

@@ -97,6 +97,7 @@ struct Plan {
   float inr_tv = 0;             // the INR's TV prior on its rendered frames (InrConfig::tv)
   float motion_prior = 0;       // the INR's motion prior (InrOptions::motion_prior)
   float motion_tv = 0;          // the INR's motion-TV prior (InrOptions::motion_tv)
+  float motion_gate = 0;        // the INR's motion gate (InrOptions::motion_gate)
   double holdout = 0;
   int frames_per_step = 2;
   NoiseStats noise;

@@ -187,12 +187,12 @@ done
 # 4. Invalid values are refused by name, never replaced by the default.
 for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "--lr-decay nan" "--ema -0.5" \
   "--frames-per-step -2" "--enc-max-freq -8" "--coarse-to-fine -1" "--motion-xy-levels -1" "--lr-object 1e6" \
-  "--lr-motion 1e6" "--frames-per-step 9" "--checkpoint-every -3" "--tv -1" "--tv-factor nan" "--motion-prior -0.1" "--motion-tv -1e-3" "--motion-tv inf"; do
+  "--lr-motion 1e6" "--frames-per-step 9" "--checkpoint-every -3" "--tv -1" "--tv-factor nan" "--motion-prior -0.1" "--motion-tv -1e-3" "--motion-tv inf" "--motion-gate -1" "--motion-gate nan"; do
   expect 2 "^stinr: error: ${a%% *} .*must be" $S $R --method inr --preset tiny --out bad $a
 done
 printf '[reconstruct]\nlr-object = -1\n' >neg.toml
 expect 2 "from the config file neg.toml" $S --config neg.toml $R --method inr --out bad
-for a in "--lr-object 0.1" "--ema 0.5" "--checkpoint-every 5" "--motion on" "--patience 10" "--tv-factor 0.3" "--motion-prior 0.01" "--motion-tv 0.01"; do
+for a in "--lr-object 0.1" "--ema 0.5" "--checkpoint-every 5" "--motion on" "--patience 10" "--tv-factor 0.3" "--motion-prior 0.01" "--motion-tv 0.01" "--motion-gate 1"; do
   expect 2 "applies to --method inr only" $S $R --method fista --out bad $a
 done
 for a in "--preset small" "--seed 3"; do expect 2 "applies to --method inr and udn only" $S $R --method fista --out bad $a; done
@@ -221,10 +221,14 @@ expect 2 "^stinr: error: --lr-motion 0.01: applies to a model with motion, and m
   $S $R --method inr --preset tiny --motion off --lr-motion 0.01 --out bad
 expect 2 "^stinr: error: --motion-prior 0.1: applies to a model with motion" $S $R --method inr --motion off --motion-prior 0.1 --out bad
 expect 2 "^stinr: error: --motion-tv 0.01: applies to a model with motion" $S $R --method inr --motion off --motion-tv 0.01 --out bad
+expect 2 "^stinr: error: --motion-gate 1: applies to a model with motion" $S $R --method inr --motion off --motion-gate 1 --out bad
+expect 2 "^stinr: error: --motion-gate 1: does not go with the motion-TV prior \(0.01\): give one of them" \
+  $S $R --method inr --motion-gate 1 --motion-tv 0.01 --out bad
 # The motion priors are weighed against the plan's noise estimate: refused with a named preset, not ignored.
 expect 2 "^stinr: error: --motion-prior 0.001: is weighed against the plan's noise estimate: needs the preset auto" \
   $S $R --method inr --preset tiny --motion-prior 1e-3 --out bad
 expect 2 "^stinr: error: --motion-tv 0.01: is weighed against the plan's noise estimate" $S $R --method inr --preset small --motion-tv 0.01 --out bad
+expect 2 "^stinr: error: --motion-gate 1: is weighed against the plan's noise estimate" $S $R --method inr --preset small --motion-gate 1 --out bad
 expect 2 "^stinr: error: --display-gamma 1e-300: must be a finite number in \[0.1, 10\]" $S $R --method fista --display-gamma 1e-300 --out bad
 expect 2 "^stinr: error: --holdout 0.0001: holds out about 0.307 of a window's 3072 measurement values; validation needs at least 100" \
   $S $R --method inr --preset tiny --holdout 1e-4 --out bad

@@ -143,6 +143,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--motion-tv", o->inr.motion_tv,
                "inr: weight of the motion-TV prior, a Laplacian of scale 1/W pixels on the movement between "
                "consecutive frames against the measurements' noise (0: off; default the plan's; needs --preset auto)");
+  add_optional(cmd, "--motion-gate", o->inr.motion_gate,
+               "inr: a static/dynamic split: the motion gated on a coarse grid, the gates' mean weighed W x the measurements' "
+               "noise, so a part moves only where the data pay for it (0: off; default the plan's, off: measured "
+               "worse, docs/inr.md)");
   add_optional(cmd, "--mu1", o->mu1, "admm: penalty of v = Mx (default 1e-6)");
   add_optional(cmd, "--mu2", o->mu2, "admm: penalty of u = Psi x (default 1e-5)");
   add_optional(cmd, "--mu3", o->mu3, "admm: penalty of w = x, non-negativity (default 4e-5)");
@@ -183,7 +187,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                                {"--motion", bool(o->motion)}, {"--patience", bool(io.patience)},
                                {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)},
                                {"--tv-factor", bool(io.tv_factor)}, {"--motion-prior", bool(io.motion_prior)},
-                               {"--motion-tv", bool(io.motion_tv)}})
+                               {"--motion-tv", bool(io.motion_tv)}, {"--motion-gate", bool(io.motion_gate)}})
       refuse_unless(inr, given, flag, "--method inr");
     const bool udn = method == "udn";
     for (auto [flag, given] : {std::pair{"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}})
