@@ -79,7 +79,9 @@ py::object json_to_py(const Json& j) { return py::module_::import("json").attr("
 py::dict metrics_dict(const VideoMetrics& m) {
   py::dict d;
   d["psnr_mean"] = m.psnr_mean, d["ssim_mean"] = m.ssim_mean, d["scale"] = m.scale;
-  d["psnr_static"] = m.static_region.psnr, d["psnr_moving"] = m.moving_region.psnr;
+  // None where the truth has no pixels of the region (a still scene has no moving ones), never a 0.
+  auto region = [](const RegionMetrics& r) { return r.pixels > 0 ? py::object(py::float_(r.psnr)) : py::object(py::none()); };
+  d["psnr_static"] = region(m.static_region), d["psnr_moving"] = region(m.moving_region);
   py::list psnr, ssim;
   for (const auto& f : m.frames) psnr.append(f.psnr), ssim.append(f.ssim);
   d["psnr"] = psnr, d["ssim"] = ssim;

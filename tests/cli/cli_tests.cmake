@@ -64,7 +64,7 @@ stinr_cli_test(vulkan_required_no_loader ARGS selftest --backend vulkan RC 4
 # eval on the demo's pictures (the demo test makes them).
 set_tests_properties(cli_forward PROPERTIES FIXTURES_SETUP demo_pictures)
 stinr_cli_test(eval_identity ARGS eval --gt ${T}/demo/scene.png --rec ${T}/demo/scene.png --json RC 0
-  OUT "\"psnr_mean\": 100,.*\"ssim_mean\": 1,.*\"frames\": \\[.*\"regions\"")
+  OUT "\"psnr_mean\": 100,.*\"ssim_mean\": 1,.*\"frames\": \\[.*\"regions\".*\"moving\": \\{.*\"psnr\": null")
 stinr_cli_test(eval_missing ARGS eval --gt ${T}/demo/scene.png --rec ${T}/no_such_dir RC 2 ERR "no_such_dir: no such file")
 stinr_cli_test(eval_needs_gt ARGS eval --rec ${T}/demo/scene.png RC 2)
 set_tests_properties(cli_eval_identity cli_eval_missing PROPERTIES FIXTURES_REQUIRED demo_pictures)
@@ -230,7 +230,8 @@ stinr_cli_test(simulate_1frame ARGS simulate --scene hand --frames 1 --size 32 3
 set_tests_properties(cli_simulate_1photon cli_simulate_1e5photons cli_simulate_1frame PROPERTIES FIXTURES_SETUP sim_extremes)
 # 1 photon: the plan calls it static (averaged FISTA); the INR forced on it still runs, finite.
 stinr_cli_test(reconstruct_1photon_auto ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
-  --method inr --iters 50 --out ${T}/rec_1ph RC 0 CLEAN ${T}/rec_1ph ERR "reconstructing with fista-avg" OUT "PSNR [0-9.]+ dB")
+  --method inr --iters 50 --out ${T}/rec_1ph RC 0 CLEAN ${T}/rec_1ph ERR "reconstructing with fista-avg"
+  OUT "reconstruct: inr \\(the plan ran fista-avg\\), .*PSNR [0-9.]+ dB")
 stinr_cli_test(reconstruct_1photon_inr ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
   --method inr --motion on --preset tiny --iters 30 --out ${T}/rec_1ph_inr RC 0 CLEAN ${T}/rec_1ph_inr OUT "PSNR [0-9.]+ dB"
   FILES "${T}/rec_1ph_inr/frame_005.png|${T}/rec_1ph_inr/motion_005.npy")

@@ -225,6 +225,10 @@ class Helpers(unittest.TestCase):
         m = stinr.evaluate(s["truth"], s["truth"])
         self.assertGreater(m["psnr_mean"], 60)
         self.assertAlmostEqual(m["ssim_mean"], 1.0, places=4)
+        # One frame has no moving pixels: their PSNR is None, never a 0 that reads as a score.
+        one = stinr.evaluate(s["truth"][:1], s["truth"][:1])
+        self.assertIsNone(one["psnr_moving"])
+        self.assertIsNotNone(one["psnr_static"])
         devs = stinr.devices()
         self.assertEqual(devs[-1]["name"], "cpu")
         self.assertIn("fista", stinr.methods)

@@ -124,7 +124,7 @@ void add_demo(CLI::App& app, int& exit_code) {
     for (const Row& r : rows) {
       Json m = Json::object();
       m.set("psnr_mean", r.m.psnr_mean).set("ssim_mean", r.m.ssim_mean).set("seconds_total", r.seconds);
-      m.set("psnr_static", r.m.static_region.psnr).set("psnr_moving", r.m.moving_region.psnr);
+      m.set("psnr_static", region_psnr(r.m.static_region)).set("psnr_moving", region_psnr(r.m.moving_region));
       methods.set(r.method, m);
     }
     Json j = Json::object();
@@ -158,8 +158,8 @@ void add_demo(CLI::App& app, int& exit_code) {
     });
     std::printf("\n%-10s %9s %8s %10s %12s %12s\n", "method", "PSNR dB", "SSIM", "seconds", "static dB", "moving dB");
     for (const Row& r : rows)
-      std::printf("%-10s %9.2f %8.4f %10.1f %12.2f %12.2f\n", r.method.c_str(), r.m.psnr_mean, r.m.ssim_mean, r.seconds,
-                  r.m.static_region.psnr, r.m.moving_region.psnr);
+      std::printf("%-10s %9.2f %8.4f %10.1f %12s %12s\n", r.method.c_str(), r.m.psnr_mean, r.m.ssim_mean, r.seconds,
+                  region_psnr_text(r.m.static_region).c_str(), region_psnr_text(r.m.moving_region).c_str());
     std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | %sINR%s), "
                 "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1, o->udn ? "UDN | " : "",
                 rows.back().method == "inr-fast" ? " | INR, fast preset" : "", o->out.c_str());

@@ -10,6 +10,7 @@
 #include "core/json.hpp"
 #include "core/metrics.hpp"
 #include "inr/motion_field.hpp"
+#include "outputs.hpp"
 #include "io/image_io.hpp"
 
 namespace stinr::cli {
@@ -49,8 +50,8 @@ void add_eval(CLI::App& app, int& exit_code) {
       j.set("psnr_mean", m.psnr_mean).set("ssim_mean", m.ssim_mean).set("frames", frames);
       j.set("fit_scale", !o->no_fit).set("scale", m.scale);
       Json regions = Json::object();
-      regions.set("static", Json::object().set("psnr", m.static_region.psnr).set("pixels", double(m.static_region.pixels)));
-      regions.set("moving", Json::object().set("psnr", m.moving_region.psnr).set("pixels", double(m.moving_region.pixels)));
+      regions.set("static", Json::object().set("psnr", region_psnr(m.static_region)).set("pixels", double(m.static_region.pixels)));
+      regions.set("moving", Json::object().set("psnr", region_psnr(m.moving_region)).set("pixels", double(m.moving_region.pixels)));
       j.set("regions", regions);
       if (me) j.set("motion_epe_px", me->estimate.mean_px).set("motion_epe_zero_px", me->zero_px).set("motion_pixels", double(me->estimate.pixels));
       std::printf("%s\n", j.dump().c_str());
@@ -59,8 +60,8 @@ void add_eval(CLI::App& app, int& exit_code) {
       for (size_t i = 0; i < m.frames.size(); ++i) std::printf("%-6zu %8.2f %7.4f\n", i, m.frames[i].psnr, m.frames[i].ssim);
       std::printf("%-6s %8.2f %7.4f   (reconstruction scaled by %.6g%s)\n", "mean", m.psnr_mean, m.ssim_mean, m.scale,
                   o->no_fit ? "" : ", the least-squares fit");
-      std::printf("static pixels %ld: PSNR %.2f dB; moving pixels %ld: PSNR %.2f dB\n", m.static_region.pixels,
-                  m.static_region.psnr, m.moving_region.pixels, m.moving_region.psnr);
+      std::printf("static pixels %ld: PSNR %s dB; moving pixels %ld: PSNR %s dB\n", m.static_region.pixels,
+                  region_psnr_text(m.static_region).c_str(), m.moving_region.pixels, region_psnr_text(m.moving_region).c_str());
       if (me)
         std::printf("motion on the object (%ld pixels): endpoint error %.3f px (no motion: %.3f px)\n", me->estimate.pixels,
                     me->estimate.mean_px, me->zero_px);

@@ -382,7 +382,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     char quality[96] = "";
     if (r.quality) {
       m.set("psnr_mean", r.quality->psnr_mean).set("ssim_mean", r.quality->ssim_mean).set("eval_scale", r.quality->scale);
-      m.set("psnr_static", r.quality->static_region.psnr).set("psnr_moving", r.quality->moving_region.psnr);
+      m.set("psnr_static", region_psnr(r.quality->static_region)).set("psnr_moving", region_psnr(r.quality->moving_region));
       std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
     }
     if (r.motion_error) m.set("motion_epe_px", r.motion_error->estimate.mean_px).set("motion_epe_zero_px", r.motion_error->zero_px);
@@ -408,7 +408,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (inr_model) remove_checkpoint(out.path);
     remove_partial_folder(out, kMadeBy);
     if (!o->metrics.empty() && !metrics_inside) write_text(o->metrics, m.dump() + "\n");
-    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", method.c_str(),
+    // Under the plan, --method inr may run a baseline (a still scene, bright data): say which ran.
+    const std::string ran = r.solver.empty() || r.solver == method ? method : method + " (the plan ran " + r.solver + ")";
+    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", ran.c_str(),
                 d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());
     exit_code = 0;
   });

@@ -204,4 +204,13 @@ void remove_partial_folder(const OutputFolder& out, const std::string& made_by) 
   }
 }
 
+Json region_psnr(const RegionMetrics& r) { return r.pixels > 0 ? Json(r.psnr) : Json(); }
+
+std::string region_psnr_text(const RegionMetrics& r) {
+  if (r.pixels <= 0) return "-";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", r.psnr);
+  return b;
+}
+
 }  // namespace stinr::cli

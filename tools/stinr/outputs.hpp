@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/json.hpp"
+#include "core/metrics.hpp"
 #include "io/safe_output.hpp"
 
 #include "pipeline/history.hpp"
@@ -31,6 +33,11 @@ void write_video(const std::string& dir, const std::string& format, int frames);
 // on_object) and trajectories.png: the paths of the points on the object, coloured by time
 // (blue first, yellow last), over the first frame in grey and the last in magenta.
 void write_trajectories(const std::string& dir, const pipeline::InrResult& r);
+
+// A region's PSNR for metrics files: null where the truth has no pixels of that region (a
+// still scene has no moving ones), never a 0 that reads as a score; and as text, "-" there.
+Json region_psnr(const RegionMetrics& r);
+std::string region_psnr_text(const RegionMetrics& r);
 
 // Whether `name` is (or may be) one of the files a reconstruction writes into its folder: the
 // frames, motion files, the arrays, loss, plan, trajectories, parameters, video, kMarker.
