@@ -154,7 +154,7 @@ Plan make_plan(const Video& meas, long saturated) {
     p.reasons.push_back("the first and last thirds of the frames differ by " + num(n.motion_ratio, 3) +
                         "x the energy their noise alone gives (" + num(n.motion_z, 2) + " standard deviations above 1), consecutive frames by " +
                         num(n.pair_ratio, 3) + "x (" + num(n.pair_z, 2) + "); motion above " + num(kMotionZ, 2) + ": " +
-                        (p.motion ? "moving, a Motion MLP of 2 x 32" : "static, no Motion MLP and one object from every frame"));
+                        (p.motion ? "moving" : "static, one object from every frame"));
   }
   // Noise: photons per frame, and per object when the frames are fitted together.
   const double per_object = n.photons * s.frames;
@@ -166,15 +166,18 @@ Plan make_plan(const Video& meas, long saturated) {
   const int side_cap = pow2_floor(std::min(s.height, s.width) / 4.0);
   const int by_noise = per_object < 500 ? 4 : per_object < 5000 ? 8 : 16;
   p.enc_max_freq = std::max(1, std::min(by_noise, side_cap));
-  p.reasons.push_back("encoding up to " + std::to_string(p.enc_max_freq) + " cycles across the image (" +
+  // The INR's sizes and schedule: said after the solver, and as unused where it is not the INR.
+  std::vector<std::string> inr_lines;
+  if (p.motion) inr_lines.push_back("a Motion MLP of 2 x 32");
+  inr_lines.push_back("encoding up to " + std::to_string(p.enc_max_freq) + " cycles across the image (" +
                       std::to_string(by_noise) + " for " + num(per_object, 3) + " photons per object" +
                       (side_cap < by_noise ? ", capped at a quarter of the smaller side, " + std::to_string(side_cap) : "") + ")");
   p.object_depth = 4;
   p.object_width = p.enc_max_freq >= 16 ? 128 : 64;
-  p.reasons.push_back("Object MLP " + std::to_string(p.object_depth) + " x " + std::to_string(p.object_width) +
+  inr_lines.push_back("Object MLP " + std::to_string(p.object_depth) + " x " + std::to_string(p.object_width) +
                       (p.object_width > 64 ? " (fine detail to represent)" : " (what the noise resolves)"));
   p.window = std::min(s.frames, 25);
-  p.reasons.push_back(std::to_string(p.window) + " frame(s) reconstructed together" +
+  inr_lines.push_back(std::to_string(p.window) + " frame(s) reconstructed together" +
                       (s.frames > 25 ? " (windows of 25, the paper's longest)" : " (all of them)"));
   // The solver: the INR only where it measured best (docs/inr.md): a static scene is one
   // object, best fitted from the mean of all frames; bright frames resolve the scene alone.
@@ -219,7 +222,7 @@ Plan make_plan(const Video& meas, long saturated) {
   p.tv_frame = tv_inr(n.photons);
   p.holdout = kHoldout;
   p.motion_prior = kMotionPrior;
-  p.reasons.push_back("the INR: " + std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
+  inr_lines.push_back(std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " +
                       num(tv_inr(n.photons), 3) + "), then up to " + std::to_string(p.max_steps) +
                       " on the measurements with the learning rates decaying to a tenth; " + num(100 * p.holdout, 3) +
                       "% of the values held out: the parameters where their loss was lowest are kept, and it stops when "
@@ -227,6 +230,13 @@ Plan make_plan(const Video& meas, long saturated) {
                       (p.motion ? "; the motion held at rest where the data do not move it (a prior of " +
                                       num(1.0 / std::sqrt(double(kMotionPrior)), 3) + " px)"
                                 : std::string()));
+  if (p.solver == "inr") {
+    for (const std::string& l : inr_lines) p.reasons.push_back("the INR: " + l);
+  } else {
+    std::string all;
+    for (const std::string& l : inr_lines) all += (all.empty() ? "" : "; ") + l;
+    p.reasons.push_back("the INR, not run (--motion on or off runs it): " + all);
+  }
   p.saturated = saturated;
   if (saturated > 0)
     p.reasons.push_back(std::to_string(saturated) + " measurement value(s) (" + num(100.0 * double(saturated) / double(meas.data.size()), 3) +

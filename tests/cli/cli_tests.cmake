@@ -239,6 +239,9 @@ stinr_cli_test(reconstruct_1photon_inr ARGS reconstruct --psf ${T}/sim_1ph/psf.p
 stinr_cli_test(reconstruct_1e5photons_auto ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --gt ${T}/sim_1e5/gt
   --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista \\(frame by frame\\)" OUT "PSNR [0-9.]+ dB")
 # One frame: nothing to move; the INR forced on it fits the one frame.
+# A plan that picks a baseline says the INR's sizes are not used, after its solver line.
+stinr_cli_test(plan_static_inr_unused ARGS plan --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas RC 0
+  OUT "solver: one object from the mean of all frames[^\n]*\n  - the INR, not run \\(--motion on or off runs it\\): encoding up to")
 stinr_cli_test(plan_1frame ARGS plan --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --json RC 0 OUT "\"motion\": false,.*one frame: no motion to model")
 stinr_cli_test(reconstruct_1frame_inr ARGS reconstruct --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --method inr --motion on
   --preset tiny --iters 30 --out ${T}/rec_1f RC 0 CLEAN ${T}/rec_1f FILES "${T}/rec_1f/frame_000.png")
@@ -252,7 +255,7 @@ stinr_cli_test(reconstruct_lr_one ARGS reconstruct --psf ${T}/sim_1e5/psf.png --
 # The encoding's top frequency at 2^15 cycles: finite, written.
 stinr_cli_test(reconstruct_enc_2e15 ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --method inr --motion on
   --preset tiny --iters 30 --enc-max-freq 32768 --out ${T}/rec_enc15 RC 0 CLEAN ${T}/rec_enc15 FILES "${T}/rec_enc15/frame_005.png")
-set_tests_properties(cli_reconstruct_1photon_auto cli_reconstruct_1photon_inr cli_reconstruct_1e5photons_auto cli_plan_1frame
+set_tests_properties(cli_reconstruct_1photon_auto cli_reconstruct_1photon_inr cli_reconstruct_1e5photons_auto cli_plan_1frame cli_plan_static_inr_unused
   cli_reconstruct_1frame_inr cli_reconstruct_lr_tiny cli_reconstruct_lr_one cli_reconstruct_enc_2e15 PROPERTIES FIXTURES_REQUIRED sim_extremes)
 # Validation and warm start (the INR's stop at the best held-out loss; FISTA-TV's frames first).
 stinr_cli_test(reconstruct_inr_holdout ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --preset tiny
