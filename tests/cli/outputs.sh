@@ -47,6 +47,14 @@ if command -v ffmpeg >/dev/null; then
   head -c 6 v_gif/recon.gif 2>/dev/null | grep -q "GIF89a" && ok || bad "recon.gif is not a GIF"
   $R --method fista --iters 5 --video mp4 --out v_mp4 >/dev/null 2>err.txt || bad "mp4: $(tail -1 err.txt)"
   head -c 12 v_mp4/recon.mp4 2>/dev/null | grep -q "ftyp" && ok || bad "recon.mp4 is not an MP4"
+  # --fps sets the video's frame rate (ffprobe comes with ffmpeg).
+  $R --method fista --iters 5 --video mp4 --fps 25 --out v_fps >/dev/null 2>err.txt || bad "--fps 25: $(tail -1 err.txt)"
+  if command -v ffprobe >/dev/null; then
+    rate=$(ffprobe -v error -select_streams v:0 -show_entries stream=r_frame_rate -of csv=p=0 v_fps/recon.mp4)
+    [ "$rate" = "25/1" ] && ok || bad "--fps 25 gave a frame rate of '$rate'"
+    rate=$(ffprobe -v error -select_streams v:0 -show_entries stream=r_frame_rate -of csv=p=0 v_mp4/recon.mp4)
+    [ "$rate" = "10/1" ] && ok || bad "the default frame rate is '$rate', not 10/1"
+  fi
 else
   echo "note: no ffmpeg: checking the message only"
 fi

@@ -230,6 +230,8 @@ expect 2 "^stinr: error: --motion-prior 0.001: is weighed against the plan's noi
 expect 2 "^stinr: error: --motion-tv 0.01: is weighed against the plan's noise estimate" $S $R --method inr --preset small --motion-tv 0.01 --out bad
 expect 2 "^stinr: error: --motion-gate 1: is weighed against the plan's noise estimate" $S $R --method inr --preset small --motion-gate 1 --out bad
 expect 2 "^stinr: error: --display-gamma 1e-300: must be a finite number in \[0.1, 10\]" $S $R --method fista --display-gamma 1e-300 --out bad
+expect 2 "^stinr: error: --fps 0: must be a finite number in \[0.1, 240\]" $S $R --method fista --video gif --fps 0 --out bad
+expect 2 "^stinr: error: --fps 25: applies to --video" $S $R --method fista --fps 25 --out bad
 expect 2 "^stinr: error: --holdout 0.0001: holds out about 0.307 of a window's 3072 measurement values; validation needs at least 100" \
   $S $R --method inr --preset tiny --holdout 1e-4 --out bad
 [ ! -e bad ] && ok || bad "bad/ written"

@@ -1,7 +1,7 @@
 // stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|udn|inr --out DIR
 //   [--force] [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
 //   [--downsample F] [--psf-downsample F] [--bg B | --bg-region R0 R1 C0 C1] [--background FILE]
-//   [--flip ud|lr|both] [--bgr] [--gt DIR] [--metrics-json FILE] [--save npy] [--video mp4|gif]
+//   [--flip ud|lr|both] [--bgr] [--gt DIR] [--metrics-json FILE] [--save npy] [--video mp4|gif [--fps F]]
 //   [--display-gamma G] [--display-clip P] [INR options]
 // Every option is checked, and every output path planned (io/safe_output.hpp), before any work.
 // Only parsing and writing: the options go into pipeline::Options, pipeline::reconstruct does
@@ -74,7 +74,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::optional<std::string> noise_stop;
     pipeline::InrOptions inr;
     std::optional<std::string> motion, save, video;
-    std::optional<double> display_gamma, display_clip;
+    std::optional<double> display_gamma, display_clip, fps;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
   };
@@ -163,6 +163,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   add_optional(cmd, "--save", o->save, "npy: also write OUT/recon.npy (float32, frames x H x W x channels, unscaled) and, "
                                       "for the INR, OUT/motion.npy (frames x H x W x 2: dx, dy in pixels to frame 0)");
   add_optional(cmd, "--video", o->video, "mp4 | gif: also write OUT/recon.mp4 or OUT/recon.gif of the frames (needs ffmpeg)");
+  add_optional(cmd, "--fps", o->fps, "--video: frames per second, [0.1, 240] (default 10)");
   add_optional(cmd, "--display-gamma", o->display_gamma,
                "PNG frames and video: shown value = scaled value^(1/G), [0.1, 10] (default 1: linear; 2.2 lifts dark captures)");
   add_optional(cmd, "--display-clip", o->display_clip,
@@ -211,6 +212,8 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}})
       refuse_unless(method == "admm", bool(*v), flag, "--method admm");
     if (o->save && *o->save != "npy") bad_input("--save '" + *o->save + "'" + origin("--save") + ": expected npy");
+    if (o->fps && !o->video) bad_input("--fps " + num(*o->fps) + ": applies to --video (give --video mp4 or gif)");
+    check_in("--fps", o->fps, {0.1, 240});
     if (o->video) check_video(*o->video);
     check_in("--display-gamma", o->display_gamma, {0.1, 10});
     check_in("--display-clip", o->display_clip, {0, 100, true});
@@ -401,7 +404,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
         write_npy_video(tmp + "/recon.npy", r.frames);
         if (!r.motion.data.empty()) write_npy_video(tmp + "/motion.npy", r.motion);
       }
-      if (o->video) write_video(tmp, *o->video, r.frames.shape.frames);
+      if (o->video) write_video(tmp, *o->video, r.frames.shape.frames, o->fps.value_or(kVideoFps));
       if (metrics_inside) write_text(tmp + "/" + std::filesystem::path(o->metrics).filename().string(), m.dump() + "\n");
     });
     // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.

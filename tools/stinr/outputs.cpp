@@ -71,14 +71,16 @@ void check_video(const std::string& format) {
     bad_input("--video " + format + ": needs the ffmpeg program, which is not on PATH (Debian: apt-get install ffmpeg)");
 }
 
-void write_video(const std::string& dir, const std::string& format, int frames) {
+void write_video(const std::string& dir, const std::string& format, int frames, double fps) {
   const std::string ffmpeg = find_ffmpeg();
   if (ffmpeg.empty()) bad_input("--video: ffmpeg is not on PATH");
   // The frames' names (frame_000.png ...: more digits past 1000 frames) as write_frames makes them.
   const int digits = std::max(3, int(std::to_string(std::max(0, frames - 1)).size()));
   const std::string pattern = dir + "/frame_%0" + std::to_string(digits) + "d.png";
   const std::string out = dir + "/recon." + format, log = dir + "/.ffmpeg.log";
-  std::vector<std::string> args = {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-framerate", "10", "-i", pattern};
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.6g", fps);
+  std::vector<std::string> args = {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern};
   if (format == "mp4")
     args.insert(args.end(), {"-vf", "scale=trunc((iw+1)/2)*2:trunc((ih+1)/2)*2:flags=neighbor", "-c:v", "libx264",
                              "-pix_fmt", "yuv420p", "-crf", "18"});

@@ -25,9 +25,10 @@ void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& 
 std::string find_ffmpeg();
 // BadInput unless format is mp4 or gif and ffmpeg is installed (checked before any work).
 void check_video(const std::string& format);
-// dir/recon.<format> from dir/frame_*.png (10 frames per second; mp4: H.264, sizes made even).
-// Error(BadInput) with ffmpeg's own message when it fails.
-void write_video(const std::string& dir, const std::string& format, int frames);
+// dir/recon.<format> from dir/frame_*.png at fps frames per second (mp4: H.264, sizes made
+// even). Error(BadInput) with ffmpeg's own message when it fails.
+constexpr double kVideoFps = 10;
+void write_video(const std::string& dir, const std::string& format, int frames, double fps = kVideoFps);
 
 // trajectories.csv (point, window, frame, x, y, dx, dy in pixels from the window's first frame,
 // on_object) and trajectories.png: the paths of the points on the object, coloured by time
