@@ -70,6 +70,26 @@ InrConfig tiny() {
   return c;
 }
 
+// The priors' checks: on every backend, a step of 3 frames whole (batched) and in chunks.
+template <class F>
+void for_each_step_layout(F&& f) {
+  for (Backend* be : test::backends())
+    for (bool batched : {true, false}) {
+      CAPTURE(be->kind_name());
+      CAPTURE(batched);
+      InrConfig cfg = tiny();
+      cfg.frames_per_step = 3, cfg.batched_step = batched;
+      f(*be, batched, cfg);
+    }
+}
+
+// The Motion MLP was checked, and the gradient is within 2% of the largest difference.
+void check_matches(const GradientCheck& gc) {
+  CHECK(gc.motion_checked > 10);
+  CHECK(gc.mx > 0);
+  CHECK(gc.err < 2e-2 * gc.mx);
+}
+
 }  // namespace
 
 TEST_CASE("INR gradient matches finite differences of its loss on every backend") {
@@ -103,9 +123,7 @@ TEST_CASE("INR gradient with the TV and motion priors matches finite differences
     cfg.tv = 0.3f, cfg.motion_l2 = 0.05f;
     Inr inr(*be, pr.psf, pr.meas, cfg);
     const GradientCheck gc = check_gradient(inr, 5, {2, 0}, 7);
-    CHECK(gc.motion_checked > 10);
-    CHECK(gc.mx > 0);
-    CHECK(gc.err < 2e-2 * gc.mx);
+    check_matches(gc);
     // The priors change the gradient (they are in it, not only in the loss).
     InrConfig plain_cfg = tiny();
     Inr plain(*be, pr.psf, pr.meas, plain_cfg);
@@ -118,91 +136,77 @@ TEST_CASE("INR gradient with the TV and motion priors matches finite differences
 
 TEST_CASE("INR gradient with the motion-TV prior matches finite differences of its loss, whole steps and in chunks") {
   const Problem pr = small_problem(12, 10, 4);
-  for (Backend* be : test::backends())
-    for (bool batched : {true, false}) {
-      CAPTURE(be->kind_name());
-      CAPTURE(batched);
-      InrConfig cfg = tiny();
-      cfg.frames_per_step = 3, cfg.batched_step = batched;
-      cfg.motion_tv = 0.05f, cfg.motion_tv_eps = 0.05f;
-      Inr inr(*be, pr.psf, pr.meas, cfg);
-      const GradientCheck gc = check_gradient(inr, 5, {2, 0, 3}, 9);
-      CHECK(gc.motion_checked > 10);
-      CHECK(gc.mx > 0);
-      CHECK(gc.err < 2e-2 * gc.mx);
-      // The prior is in the loss and the gradient: the Motion MLP's gradient changes with it.
-      InrConfig plain_cfg = cfg;
-      plain_cfg.motion_tv = 0;
-      Inr plain(*be, pr.psf, pr.meas, plain_cfg);
-      std::vector<float> p(inr.parameters());
-      Rng rng(5);  // check_gradient's parameters
-      for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
-      plain.set_parameter_values(p);
-      plain.gradient({2, 0, 3});
-      const std::vector<float> g0 = plain.gradient_values(), g1 = inr.gradient_values();
-      double diff = 0;
-      for (size_t i = 0; i < inr.motion_parameters(); ++i) diff = std::max(diff, double(std::fabs(g1[i] - g0[i])));
-      CHECK(diff > 1e-3 * gc.mx);
-      CHECK(inr.batch_loss({2, 0, 3}) > plain.batch_loss({2, 0, 3}));
-      MESSAGE(be->kind_name() << (batched ? " batched" : " in chunks") << ": INR gradient with the motion-TV prior, error "
-                              << gc.err / gc.mx << " over " << gc.checked << " parameters");
-    }
+  for_each_step_layout([&](Backend& be, bool batched, InrConfig cfg) {
+    cfg.motion_tv = 0.05f, cfg.motion_tv_eps = 0.05f;
+    Inr inr(be, pr.psf, pr.meas, cfg);
+    const GradientCheck gc = check_gradient(inr, 5, {2, 0, 3}, 9);
+    check_matches(gc);
+    // The prior is in the loss and the gradient: the Motion MLP's gradient changes with it.
+    InrConfig plain_cfg = cfg;
+    plain_cfg.motion_tv = 0;
+    Inr plain(be, pr.psf, pr.meas, plain_cfg);
+    std::vector<float> p(inr.parameters());
+    Rng rng(5);  // check_gradient's parameters
+    for (auto& v : p) v = rng.uniform(-0.5f, 0.5f);
+    plain.set_parameter_values(p);
+    plain.gradient({2, 0, 3});
+    const std::vector<float> g0 = plain.gradient_values(), g1 = inr.gradient_values();
+    double diff = 0;
+    for (size_t i = 0; i < inr.motion_parameters(); ++i) diff = std::max(diff, double(std::fabs(g1[i] - g0[i])));
+    CHECK(diff > 1e-3 * gc.mx);
+    CHECK(inr.batch_loss({2, 0, 3}) > plain.batch_loss({2, 0, 3}));
+    MESSAGE(be.kind_name() << (batched ? " batched" : " in chunks") << ": INR gradient with the motion-TV prior, error "
+                           << gc.err / gc.mx << " over " << gc.checked << " parameters");
+  });
 }
 
 TEST_CASE("INR with the motion gate: its gradient matches finite differences, whole steps and in chunks; the gate scales the motion") {
   const Problem pr = small_problem(12, 10, 4);
-  for (Backend* be : test::backends())
-    for (bool batched : {true, false}) {
-      CAPTURE(be->kind_name());
-      CAPTURE(batched);
-      InrConfig cfg = tiny();
-      cfg.frames_per_step = 3, cfg.batched_step = batched;
-      cfg.motion_gate = 2.f, cfg.motion_l2 = 0.05f;  // a gate prior of the data term's size, from step 0
-      cfg.gate_delay = 0;
-      Inr inr(*be, pr.psf, pr.meas, cfg);
-      REQUIRE(inr.parameters() - inr.gate_offset() == gate_grid_params(pr.meas.shape, 1).params());  // 3 x 3 vertices, x and y
-      const GradientCheck gc = check_gradient(inr, 5, {2, 0, 3}, 9);
-      CHECK(gc.motion_checked > 10);
-      CHECK(gc.mx > 0);
-      CHECK(gc.err < 2e-2 * gc.mx);
-      // The gates' own gradient: one logit moves one pixel's loss by too little for float
-      // differences, so along a random direction over all of them (seeded), against g . v.
-      std::vector<float> p = inr.parameter_values();
-      inr.gradient({2, 0, 3});
-      const std::vector<float> g = inr.gradient_values();
-      std::vector<float> v(p.size(), 0.f);
-      Rng dir(9);
-      double gv = 0, gabs = 0;
-      for (size_t i = inr.gate_offset(); i < p.size(); ++i) {
-        v[i] = dir.uniform(-1.f, 1.f);
-        gv += double(g[i]) * v[i], gabs += std::fabs(double(g[i]) * v[i]);
-      }
-      const double h = 1e-3;
-      std::vector<float> q = p;
-      for (size_t i = 0; i < p.size(); ++i) q[i] = float(p[i] + h * v[i]);
-      inr.set_parameter_values(q);
-      const double lp = inr.batch_loss({2, 0, 3});
-      for (size_t i = 0; i < p.size(); ++i) q[i] = float(p[i] - h * v[i]);
-      inr.set_parameter_values(q);
-      const double lm = inr.batch_loss({2, 0, 3});
-      inr.set_parameter_values(p);
-      const double num = (lp - lm) / (2 * h), err = std::fabs(num - gv);
-      CHECK(gabs > 0);
-      CHECK(err < 2e-2 * gabs);
-      // A closed gate holds its pixel still; an open one passes the Motion MLP's displacement.
-      const std::vector<float> xy = {-0.9f, -0.9f, 0.3f, 0.1f};
-      const std::vector<float> before = inr.displacement(xy, 1);
-      std::vector<float> closed = p;
-      for (size_t i = inr.gate_offset(); i < p.size(); ++i) closed[i] = -1e4f;
-      inr.set_parameter_values(closed);
-      const std::vector<float> after = inr.displacement(xy, 1);
-      for (size_t i = 0; i < xy.size(); ++i) {
-        CHECK(std::fabs(before[i]) > 1e-3f);
-        CHECK(std::fabs(after[i]) < 1e-6f * std::fabs(before[i]) + 1e-9f);
-      }
-      MESSAGE(be->kind_name() << (batched ? " batched" : " in chunks") << ": INR gradient with the motion gate, error "
-                              << gc.err / gc.mx << " over " << gc.checked << " parameters, the gates' " << err / gabs << " along a direction");
+  for_each_step_layout([&](Backend& be, bool batched, InrConfig cfg) {
+    cfg.motion_gate = 2.f, cfg.motion_l2 = 0.05f;  // a gate prior of the data term's size, from step 0
+    cfg.gate_delay = 0;
+    Inr inr(be, pr.psf, pr.meas, cfg);
+    REQUIRE(inr.parameters() - inr.gate_offset() == gate_grid_params(pr.meas.shape, 1).params());  // 3 x 3 vertices, x and y
+    const GradientCheck gc = check_gradient(inr, 5, {2, 0, 3}, 9);
+    check_matches(gc);
+    // The gates' own gradient: one logit moves one pixel's loss by too little for float
+    // differences, so along a random direction over all of them (seeded), against g . v.
+    std::vector<float> p = inr.parameter_values();
+    inr.gradient({2, 0, 3});
+    const std::vector<float> g = inr.gradient_values();
+    std::vector<float> v(p.size(), 0.f);
+    Rng dir(9);
+    double gv = 0, gabs = 0;
+    for (size_t i = inr.gate_offset(); i < p.size(); ++i) {
+      v[i] = dir.uniform(-1.f, 1.f);
+      gv += double(g[i]) * v[i], gabs += std::fabs(double(g[i]) * v[i]);
     }
+    const double h = 1e-3;
+    std::vector<float> q = p;
+    for (size_t i = 0; i < p.size(); ++i) q[i] = float(p[i] + h * v[i]);
+    inr.set_parameter_values(q);
+    const double lp = inr.batch_loss({2, 0, 3});
+    for (size_t i = 0; i < p.size(); ++i) q[i] = float(p[i] - h * v[i]);
+    inr.set_parameter_values(q);
+    const double lm = inr.batch_loss({2, 0, 3});
+    inr.set_parameter_values(p);
+    const double num = (lp - lm) / (2 * h), err = std::fabs(num - gv);
+    CHECK(gabs > 0);
+    CHECK(err < 2e-2 * gabs);
+    // A closed gate holds its pixel still; an open one passes the Motion MLP's displacement.
+    const std::vector<float> xy = {-0.9f, -0.9f, 0.3f, 0.1f};
+    const std::vector<float> before = inr.displacement(xy, 1);
+    std::vector<float> closed = p;
+    for (size_t i = inr.gate_offset(); i < p.size(); ++i) closed[i] = -1e4f;
+    inr.set_parameter_values(closed);
+    const std::vector<float> after = inr.displacement(xy, 1);
+    for (size_t i = 0; i < xy.size(); ++i) {
+      CHECK(std::fabs(before[i]) > 1e-3f);
+      CHECK(std::fabs(after[i]) < 1e-6f * std::fabs(before[i]) + 1e-9f);
+    }
+    MESSAGE(be.kind_name() << (batched ? " batched" : " in chunks") << ": INR gradient with the motion gate, error "
+                           << gc.err / gc.mx << " over " << gc.checked << " parameters, the gates' " << err / gabs << " along a direction");
+  });
   // The gate and the motion-TV prior are refused together, before any work.
   InrConfig both = tiny();
   both.motion_gate = 0.1f, both.motion_tv = 0.1f;

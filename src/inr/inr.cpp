@@ -697,10 +697,14 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   return with_averaged([&] {
     build_motion_input({frame}, n, *pts, *motion_in_);
     forward(motion_, n, *motion_in_);
-    std::vector<float> d(xy.size());
-    be_.download(out(motion_, motion_.layers.size() - 1, n), d.data());
-    if (gated()) apply_gate(xy, d);
-    return d;
+    const View d = out(motion_, motion_.layers.size() - 1, n);
+    if (gated()) {  // times the gate at the same points
+      gate_values(*pts, n);
+      be_.vmul({2 * n}, View(*gv_, 0, size_t(n) * 2), d);
+    }
+    std::vector<float> v(xy.size());
+    be_.download(d, v.data());
+    return v;
   });
 }
 

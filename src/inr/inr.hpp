@@ -279,12 +279,11 @@ class Inr {
   BufferPtr ga_, gv_, dm_, gacc_, gs_, gate_acc_;
   bool gated() const { return cfg_.motion && cfg_.motion_gate > 0; }
   View gate_table() const;
-  void gate_values();                          // ga_ and gv_ from the table
+  void gate_values(const View& xy, uint32_t n); // ga_ and gv_ at n points (at most N_) from the table
   void gate_forward(uint32_t nb);              // x' = x + g (dx, dy) for nb frames, from the raw output
   void gate_backward(uint32_t nb);             // dL/dx' to dL/d(dx, dy), the gate's share into gacc_
   void gate_finalize();                        // the sparsity prior, then the logits' gradient
   float gate_weight() const;                   // the sparsity prior's weight at step k_ (gate_delay)
-  void apply_gate(const std::vector<float>& xy, std::vector<float>& d);  // d *= g at points xy
   BufferPtr grid_acc_, xyt_;  // the tables' fixed-point gradient; (x, y, t) rows for a motion grid
   View table(const GridConfig& g, size_t offset, uint32_t dims) const;
   View object_acc() const;                       // the object grid's part of grid_acc_

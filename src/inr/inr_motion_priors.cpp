@@ -39,15 +39,15 @@ void Inr::add_motion_prior(uint32_t n, size_t b0, uint32_t nb, size_t frames) {
 
 View Inr::gate_table() const { return View(*params_, gate_offset_, n_params_ - gate_offset_); }
 
-void Inr::gate_values() {
-  const uint32_t m = 2 * N_;
-  be_.hash_encode(gate_grid_params(shape_, N_), View(*grid_, 0, m), gate_table(), *ga_);  // the logits at the pixels
-  be_.inr_output({m, 1, 1.f, 0}, *ga_, *gv_);  // g = s(a), point-major like (dx, dy)
+void Inr::gate_values(const View& xy, uint32_t n) {
+  const uint32_t m = 2 * n;
+  be_.hash_encode(gate_grid_params(shape_, n), xy.sub(0, m), gate_table(), View(*ga_, 0, m));  // the logits at the points
+  be_.inr_output({m, 1, 1.f, 0}, View(*ga_, 0, m), View(*gv_, 0, m));  // g = s(a), point-major like (dx, dy)
 }
 
 void Inr::gate_forward(uint32_t nb) {
   const uint32_t m = 2 * N_;
-  gate_values();
+  gate_values(View(*grid_, 0, size_t(m)), N_);
   const View d = out(motion_, motion_.layers.size() - 1, nb * N_);
   be_.axpby({nb * m, 1.f, 0.f}, d, View(*dm_, 0, size_t(nb) * m));  // the raw output, for the backward pass
   for (uint32_t b = 0; b < nb; ++b) be_.vmul({m}, *gv_, d.sub(size_t(b) * m, m));
@@ -106,25 +106,6 @@ void Inr::motion_tv_batch(const std::vector<int>& batch) {
   const size_t m = batch.size() * N_ * 2;
   be_.axpby({uint32_t(m), 0.f, 0.f}, View(*xpb_, 0, m), View(*gxp_, 0, m));  // zeros (x' is finite)
   be_.motion_tv_grad(motion_tv_params(uint32_t(batch.size())), View(*xpb_, 0, m), View(*gxp_, 0, m));
-}
-
-void Inr::apply_gate(const std::vector<float>& xy, std::vector<float>& d) {
-  // The gate between pixel centres, bilinear (exact at the centres), held at the border.
-  std::vector<float> g(size_t(N_) * 2);
-  gate_values();  // from the parameters in place
-  be_.download(*gv_, g.data());
-  const int W = shape_.width, H = shape_.height;
-  for (size_t k = 0; k + 1 < xy.size(); k += 2) {
-    const float u = std::clamp(((xy[k] + 1.f) * float(W) - 1.f) / 2.f, 0.f, float(W - 1));
-    const float v = std::clamp(((xy[k + 1] + 1.f) * float(H) - 1.f) / 2.f, 0.f, float(H - 1));
-    const int j = std::min(int(u), W - 1), i = std::min(int(v), H - 1), j1 = std::min(j + 1, W - 1), i1 = std::min(i + 1, H - 1);
-    const float fu = u - float(j), fv = v - float(i);
-    for (size_t c = 0; c < 2; ++c) {
-      auto at = [&](int y, int x) { return g[2 * (size_t(y) * size_t(W) + size_t(x)) + c]; };
-      const float top = at(i, j) + fu * (at(i, j1) - at(i, j)), bottom = at(i1, j) + fu * (at(i1, j1) - at(i1, j));
-      d[k + c] *= top + fv * (bottom - top);
-    }
-  }
 }
 
 }  // namespace stinr

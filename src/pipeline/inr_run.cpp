@@ -71,9 +71,8 @@ InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOption
   // The motion priors are weighed against the plan's noise estimate: without a plan they would
   // do nothing, so they are refused rather than ignored.
   const char* needs_plan = "is weighed against the plan's noise estimate: needs the preset auto";
-  if (!plan && o.motion_prior && *o.motion_prior > 0) bad_setting("motion_prior", num(*o.motion_prior), needs_plan);
-  if (!plan && o.motion_tv && *o.motion_tv > 0) bad_setting("motion_tv", num(*o.motion_tv), needs_plan);
-  if (!plan && o.motion_gate && *o.motion_gate > 0) bad_setting("motion_gate", num(*o.motion_gate), needs_plan);
+  for (const auto& [name, v] : {std::pair{"motion_prior", o.motion_prior}, {"motion_tv", o.motion_tv}, {"motion_gate", o.motion_gate}})
+    if (!plan && v && *v > 0) bad_setting(name, num(*v), needs_plan);
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   run.motion_tv = o.motion_tv.value_or(plan ? plan->motion_tv : 0.f);
   run.motion_gate = o.motion_gate.value_or(plan ? plan->motion_gate : 0.f);
