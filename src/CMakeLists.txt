@@ -1,15 +1,18 @@
 # stinr_core: everything that runs without Vulkan (core, io, cpu_ref, the CPU backend,
 # operators, checks, built-in data). Shared, so the Vulkan plugin and the executables use one
 # copy of it.
+# The CPU reference: every cpu_ref/*.cpp (one per kernel op, the FFT and helpers), so a new op's
+# CPU twin joins the build without an edit here.
+file(GLOB STINR_CPU_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpu_ref/*.cpp)
 add_library(stinr_core SHARED
   core/video.cpp core/display.cpp core/fft_size.cpp core/json.cpp core/memory.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp io/plot.cpp io/dataset.cpp io/safe_output.cpp io/durable_file.cpp
-  cpu_ref/pad.cpp cpu_ref/crop.cpp cpu_ref/cmul.cpp cpu_ref/axpby.cpp cpu_ref/vmul.cpp cpu_ref/fma_peak.cpp cpu_ref/fft2.cpp cpu_ref/fft_plan.cpp cpu_ref/fgp.cpp cpu_ref/admm.cpp cpu_ref/encode.cpp cpu_ref/hash_grid.cpp cpu_ref/mlp.cpp cpu_ref/sum_partials.cpp cpu_ref/pack_half.cpp cpu_ref/half.cpp cpu_ref/conv2d.cpp cpu_ref/udn_layers.cpp cpu_ref/inr_output.cpp cpu_ref/tv_grad.cpp cpu_ref/motion_tv_grad.cpp cpu_ref/adam.cpp
+  ${STINR_CPU_REF_SOURCES}
   backend/backend_checks.cpp backend/cpu_backend.cpp backend/select.cpp
   recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_motion_priors.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp
   pipeline/history.cpp pipeline/baselines.cpp pipeline/udn_run.cpp pipeline/inr_run.cpp pipeline/inr_options.cpp pipeline/trajectories.cpp pipeline/result_check.cpp pipeline/reconstruct.cpp pipeline/option_names.cpp pipeline/tv_choice.cpp
   quality/cases.cpp quality/score.cpp quality/scene_bench.cpp quality/summary.cpp
-  check/kernel_check.cpp check/kernel_cases.cpp check/adjoint_check.cpp check/gradient_check.cpp check/selftest.cpp
+  check/kernel_check.cpp check/kernel_cases.cpp check/cases_basic.cpp check/cases_tv.cpp check/cases_encoding.cpp check/cases_mlp.cpp check/cases_udn.cpp check/cases_fft.cpp check/adjoint_check.cpp check/gradient_check.cpp check/selftest.cpp
   sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/procedural.cpp sim/simulate.cpp sim/optics.cpp)
 target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # shaders/common/sincos_turns.glsl is compiled as C++ too (cpu_ref/encode.cpp cpu_ref/mlp.cpp cpu_ref/sum_partials.cpp cpu_ref/inr_output.cpp cpu_ref/adam.cpp): one source of sin/cos.

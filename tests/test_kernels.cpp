@@ -37,7 +37,7 @@ TEST_CASE("every kernel matches the CPU reference on Vulkan") {
 TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules name the same kernels") {
   // A shader without a case is never checked; a case or an op without a shader cannot run on Vulkan.
   std::set<std::string> ops, cases, modules;
-#define STINR_OP_NAME(name, P, decl, args) ops.insert(#name);
+#define STINR_OP_NAME(name, P, decl, args, grid) ops.insert(#name);
   STINR_BACKEND_OPS(STINR_OP_NAME)
 #undef STINR_OP_NAME
   for (const KernelCase& c : kernel_cases()) cases.insert(c.name);

@@ -11,12 +11,11 @@
 #include <string>
 
 #include "host/float_controls.hpp"
+#include "ops/op_params.hpp"  // the shaders' local sizes
 
 namespace stinr::vk {
 
 constexpr uint32_t kMaxPushBytes = 128;
-constexpr uint32_t kLocalSize = 256;  // local_size_x of 1-D shaders
-constexpr uint32_t kLocal2dX = 64, kLocal2dY = 4;  // local size of 3-D (x, row, plane) shaders
 
 struct Pipeline {
   VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;

@@ -302,8 +302,10 @@ void VulkanBackend::after_work(const char* name) {
 }
 
 void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, const void* params,
-                             uint32_t params_size, uint64_t nx, uint32_t ny, uint32_t nz, uint32_t variant) {
+                             uint32_t params_size, Grid g) {
   check_alive();
+  const uint64_t nx = g.nx;
+  const uint32_t ny = g.ny, nz = g.nz, variant = g.variant;
   const uint64_t invocations = ny ? nx * ny * nz : nx;
   if (invocations == 0) return;
   if (invocations > UINT32_MAX) throw Error(ErrorKind::OutOfResources, std::string(op) + ": too many elements for one dispatch");
@@ -419,39 +421,16 @@ void VulkanBackend::sync() {
   submit_and_wait();
 }
 
-void VulkanBackend::do_pad(const PadParams& p, const View& src, const View& dst) {
-  dispatch("pad", {src, dst}, &p, sizeof p, p.dst_stride, p.dst_h, p.planes);
-}
-void VulkanBackend::do_crop(const CropParams& p, const View& src, const View& dst) {
-  dispatch("crop", {src, dst}, &p, sizeof p, p.w, p.h, p.planes);
-}
-void VulkanBackend::do_cmul(const CmulParams& p, const View& spec, const View& kernel) {
-  dispatch("cmul", {spec, kernel}, &p, sizeof p, p.row, p.rows, p.planes);
-}
-void VulkanBackend::do_fgp_primal(const FgpPrimalParams& p, const View& b, const View& dual, const View& x) {
-  dispatch("fgp_primal", {b, dual, x}, &p, sizeof p, p.w, p.h, p.planes);
-}
-void VulkanBackend::do_fgp_dual(const FgpDualParams& p, const View& dual_in, const View& x, const View& dual_out) {
-  dispatch("fgp_dual", {dual_in, x, dual_out}, &p, sizeof p, p.w, p.h, p.planes);
-}
-void VulkanBackend::do_mlp_forward(const MlpParams& p, const View& in, const View& weights, const View& out) {
-  // Tiles of 64 points x 64 outputs (the grid is given in invocations of the 64 x 4 layout).
-  const uint64_t gx = (uint64_t(p.out_dim) + 63) / 64, gy = (uint64_t(p.n) + 63) / 64;
-  dispatch("mlp_forward", {in, weights, out}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1, p.half);
-}
-void VulkanBackend::do_mlp_backward_data(const MlpParams& p, const View& dout, const View& weights, const View& in,
-                                      const View& din) {
-  const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.n) + 63) / 64;  // tiles of 64 x 64
-  dispatch("mlp_backward_data", {dout, weights, in, din}, &p, sizeof p, gx * kLocal2dX, uint32_t(gy * kLocal2dY), 1, p.half);
-}
-// The fused MLP ops: one invocation per point.
-void VulkanBackend::do_mlp_fused_forward(const MlpFusedParams& p, const View& in, const View& weights, const View& acts) {
-  dispatch("mlp_fused_forward", {in, weights, acts}, &p, sizeof p, p.n, 0, 1, p.half);
-}
-void VulkanBackend::do_mlp_fused_backward(const MlpFusedParams& p, const View& weights, const View& acts,
-                                       const View& deltas, const View& din) {
-  dispatch("mlp_fused_backward", {weights, acts, deltas, din}, &p, sizeof p, p.n, 0, 1, p.half);
-}
+// Every op of the grid list is one dispatch of its shader on the grid its row gives.
+#define STINR_VK_GRID_OP(name, P, decl, args, grid)                                  \
+  void VulkanBackend::do_##name(const P& p, STINR_UNPAREN decl) {                    \
+    dispatch(#name, {STINR_UNPAREN args}, &p, sizeof p, Grid{STINR_UNPAREN grid}); \
+  }
+STINR_GRID_OPS(STINR_VK_GRID_OP)
+#undef STINR_VK_GRID_OP
+
+// The chunked weight gradients: pass 1 writes each chunk's partial sums (a lone chunk straight
+// into the gradient), pass 2 (sum_partials) adds them in chunk order.
 View VulkanBackend::scratch(size_t n) {
   if (!scratch_ || scratch_->size() < n) {
     sync();  // work already recorded may still use the old buffer
@@ -481,13 +460,13 @@ void VulkanBackend::chunked_gradient(uint32_t chunks, size_t floats, uint32_t ma
 void VulkanBackend::do_mlp_backward_weights(const MlpGradParams& p, const View& dout, const View& in, const View& grad) {
   // Pass 1: tiles of 64 inputs x 64 outputs, the first also summing the bias (the grid is given
   // in invocations of the 64 x 4 layout), z: a chunk of points.
-  const uint64_t gx = (uint64_t(p.in_dim) + 63) / 64, gy = (uint64_t(p.out_dim) + 63) / 64;
+  const uint64_t gx = tiles64(p.in_dim), gy = tiles64(p.out_dim);
   chunked_gradient(p.chunks(), size_t(p.out_dim) * (p.in_dim + 1), UINT32_MAX, grad, p.accumulate != 0,
                    [&](uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool acc) {
                      MlpGradPass pass{p, c0, stride};
                      pass.p.accumulate = acc ? 1u : 0u;
-                     dispatch("mlp_backward_weights", {dout, in, out}, &pass, sizeof pass, gx * kLocal2dX,
-                              uint32_t(gy * kLocal2dY), nc, p.half);
+                     dispatch("mlp_backward_weights", {dout, in, out}, &pass, sizeof pass,
+                              Grid{gx * kLocal2dX, uint32_t(gy * kLocal2dY), nc, p.half});
                    });
 }
 void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, const View& deltas, const View& acts,
@@ -495,26 +474,15 @@ void VulkanBackend::do_mlp_fused_backward_weights(const MlpFusedGradParams& p, c
   // Pass 1: tiles of 64 inputs x 64 outputs of the widest layer, z: (chunk, layer) (tiles past
   // a narrower layer's edge return at once); pass 2 over every layer's weights at once.
   const uint32_t wide_in = std::max(p.net.in_dim, p.net.width), wide_out = std::max(p.net.width, p.net.out_dim);
-  const uint64_t gx = (uint64_t(wide_in) + 63) / 64, gy = (uint64_t(wide_out) + 63) / 64;
+  const uint64_t gx = tiles64(wide_in), gy = tiles64(wide_out);
   const uint32_t layers = p.net.depth + 1;
   chunked_gradient(p.frames * p.frame_chunks(), p.net.weights(), ctx_->props.limits.maxComputeWorkGroupCount[2] / layers,
                    grad, p.accumulate != 0, [&](uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool acc) {
                      MlpFusedGradPass pass{p, c0, stride};
                      pass.p.accumulate = acc ? 1u : 0u;
-                     dispatch("mlp_fused_backward_weights", {deltas, acts, in, out}, &pass, sizeof pass, gx * kLocal2dX,
-                              uint32_t(gy * kLocal2dY), nc * layers, p.net.half);
+                     dispatch("mlp_fused_backward_weights", {deltas, acts, in, out}, &pass, sizeof pass,
+                              Grid{gx * kLocal2dX, uint32_t(gy * kLocal2dY), nc * layers, p.net.half});
                    });
-}
-void VulkanBackend::do_sum_partials(const SumPartialsParams& p, const View& parts, const View& out) {
-  dispatch("sum_partials", {parts, out}, &p, sizeof p, p.n);
-}
-// The convolutions: one invocation per output element (conv2d, conv2d_backward_data) or per
-// weight and bias (conv2d_backward_weights).
-void VulkanBackend::do_conv2d(const Conv2dParams& p, const View& in, const View& weights, const View& out) {
-  dispatch("conv2d", {in, weights, out}, &p, sizeof p, p.out_size());
-}
-void VulkanBackend::do_conv2d_backward_data(const Conv2dParams& p, const View& dout, const View& weights, const View& din) {
-  dispatch("conv2d_backward_data", {dout, weights, din}, &p, sizeof p, p.in_size());
 }
 void VulkanBackend::do_conv2d_backward_weights(const Conv2dParams& p, const View& dout, const View& in, const View& grad) {
   // Pass 1 over chunks of output rows (a lone chunk straight into grad), pass 2 sum_partials.
@@ -522,88 +490,8 @@ void VulkanBackend::do_conv2d_backward_weights(const Conv2dParams& p, const View
                    [&](uint32_t c0, uint32_t nc, const View& out, uint32_t stride, bool acc) {
                      Conv2dGradPass pass{p, c0, stride};
                      pass.p.accumulate = acc ? 1u : 0u;
-                     dispatch("conv2d_backward_weights", {dout, in, out}, &pass, sizeof pass, uint64_t(nc) * p.weights());
+                     dispatch("conv2d_backward_weights", {dout, in, out}, &pass, sizeof pass, Grid{uint64_t(nc) * p.weights()});
                    });
-}
-void VulkanBackend::do_leaky_relu(const LeakyReluParams& p, const View& x, const View& y) {
-  dispatch("leaky_relu", {x, y}, &p, sizeof p, p.n);
-}
-void VulkanBackend::do_leaky_relu_backward(const LeakyReluParams& p, const View& x, const View& dy, const View& dx) {
-  dispatch("leaky_relu_backward", {x, dy, dx}, &p, sizeof p, p.n);
-}
-void VulkanBackend::do_batch_norm(const BatchNormParams& p, const View& x, const View& affine, const View& y, const View& stats) {
-  dispatch("batch_norm", {x, affine, y, stats}, &p, sizeof p, uint64_t(p.channels) * kLocalSize);  // a workgroup per channel
-}
-void VulkanBackend::do_batch_norm_backward(const BatchNormParams& p, const View& x, const View& stats, const View& grad, const View& dy) {
-  dispatch("batch_norm_backward", {x, stats, grad, dy}, &p, sizeof p, uint64_t(p.channels) * kLocalSize);  // a workgroup per channel
-}
-void VulkanBackend::do_upsample2x(const UpsampleParams& p, const View& in, const View& out) {
-  dispatch("upsample2x", {in, out}, &p, sizeof p, p.out_size());
-}
-void VulkanBackend::do_upsample2x_backward(const UpsampleParams& p, const View& dout, const View& din) {
-  dispatch("upsample2x_backward", {dout, din}, &p, sizeof p, p.in_size());
-}
-void VulkanBackend::do_pack_half(const PackHalfParams& p, const View& in, const View& out) {
-  dispatch("pack_half", {in, out}, &p, sizeof p, p.words());
-}
-void VulkanBackend::do_tv_grad(const TvGradParams& p, const View& x, const View& g) {
-  dispatch("tv_grad", {x, g}, &p, sizeof p, uint64_t(p.width) * p.height * p.planes);
-}
-
-void VulkanBackend::do_motion_tv_grad(const MotionTvGradParams& p, const View& x, const View& g) {
-  dispatch("motion_tv_grad", {x, g}, &p, sizeof p, uint64_t(p.points) * p.frames);
-}
-void VulkanBackend::do_inr_output(const InrOutputParams& p, const View& z, const View& img) {
-  dispatch("inr_output", {z, img}, &p, sizeof p, uint64_t(p.n) * p.channels);
-}
-void VulkanBackend::do_inr_output_backward(const InrOutputParams& p, const View& z, const View& dimg, const View& dz) {
-  dispatch("inr_output_backward", {z, dimg, dz}, &p, sizeof p, uint64_t(p.n) * p.channels);
-}
-void VulkanBackend::do_adam(const AdamParams& p, const View& grad, const View& param, const View& m, const View& v) {
-  dispatch("adam", {grad, param, m, v}, &p, sizeof p, p.n);
-}
-void VulkanBackend::do_encode(const EncodeParams& p, const View& in, const View& out) {
-  dispatch("encode", {in, out}, &p, sizeof p, uint64_t(p.n) * p.dims);
-}
-void VulkanBackend::do_hash_encode(const HashEncodeParams& p, const View& in, const View& table, const View& out) {
-  dispatch("hash_encode", {in, table, out}, &p, sizeof p, uint64_t(p.n) * p.levels);
-}
-void VulkanBackend::do_hash_encode_backward(const HashEncodeParams& p, const View& in, const View& grad_out, const View& accum) {
-  dispatch("hash_encode_backward", {in, grad_out, accum}, &p, sizeof p, uint64_t(p.n) * p.levels);
-}
-void VulkanBackend::do_hash_encode_backward_input(const HashEncodeParams& p, const View& in, const View& table,
-                                                 const View& grad_out, const View& grad_in) {
-  dispatch("hash_encode_backward_input", {in, table, grad_out, grad_in}, &p, sizeof p, p.n);
-}
-void VulkanBackend::do_hash_grad_finalize(const HashGradParams& p, const View& accum, const View& grad) {
-  dispatch("hash_grad_finalize", {accum, grad}, &p, sizeof p, p.n);
-}
-void VulkanBackend::do_encode_backward(const EncodeParams& p, const View& in, const View& grad_out, const View& grad_in) {
-  dispatch("encode_backward", {in, grad_out, grad_in}, &p, sizeof p, uint64_t(p.n) * p.dims);
-}
-void VulkanBackend::do_admm_tv(const AdmmTvParams& p, const View& x, const View& u, const View& eta) {
-  dispatch("admm_tv", {x, u, eta}, &p, sizeof p, p.nx, p.ny, p.planes);
-}
-void VulkanBackend::do_admm_v(const AdmmVParams& p, const View& mx, const View& y, const View& xi, const View& v) {
-  dispatch("admm_v", {mx, y, xi, v}, &p, sizeof p, p.stride, p.ny, p.planes);
-}
-void VulkanBackend::do_admm_r(const AdmmRParams& p, const View& x, const View& u, const View& eta, const View& wr) {
-  dispatch("admm_r", {x, u, eta, wr}, &p, sizeof p, p.stride, p.ny, p.planes);
-}
-void VulkanBackend::do_admm_xspec(const AdmmXspecParams& p, const View& a, const View& b, const View& h,
-                               const View& rdiv) {
-  dispatch("admm_xspec", {a, b, h, rdiv}, &p, sizeof p, p.row, p.rows, p.planes);
-}
-void VulkanBackend::do_axpby(const AxpbyParams& p, const View& x, const View& y) {
-  dispatch("axpby", {x, y}, &p, sizeof p, p.n);
-}
-
-void VulkanBackend::do_fma_peak(const FmaPeakParams& p, const View& x, const View& y) {
-  dispatch("fma_peak", {x, y}, &p, sizeof p, p.n);
-}
-
-void VulkanBackend::do_vmul(const VmulParams& p, const View& w, const View& y) {
-  dispatch("vmul", {w, y}, &p, sizeof p, p.n);
 }
 
 }  // namespace stinr::vk

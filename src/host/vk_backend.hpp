@@ -57,7 +57,7 @@ class VulkanBackend final : public Backend {
   void record_external(const char* name, const std::function<void(VkCommandBuffer)>& rec);
 
  protected:
-#define STINR_VK_IMPL(name, P, decl, args) void do_##name(const P& p, STINR_UNPAREN decl) override;
+#define STINR_VK_IMPL(name, P, decl, args, grid) void do_##name(const P& p, STINR_UNPAREN decl) override;
   STINR_BACKEND_OPS(STINR_VK_IMPL)
 #undef STINR_VK_IMPL
 
@@ -65,8 +65,7 @@ class VulkanBackend final : public Backend {
   // 1-D ops (ny == 0): `nx` invocations of a local_size 256 shader, flattened over a 2-D
   // grid of workgroups. 3-D ops: an nx x ny x nz grid of a local_size (64, 4, 1) shader.
   // variant: the pipeline's specialisation constant 0 (Pipelines).
-  void dispatch(const char* op, std::initializer_list<View> views, const void* params, uint32_t params_size,
-                uint64_t nx, uint32_t ny = 0, uint32_t nz = 1, uint32_t variant = 0);
+  void dispatch(const char* op, std::initializer_list<View> views, const void* params, uint32_t params_size, Grid g);
   VkCommandBuffer begin();
   void after_work(const char* name);
   void submit_and_wait();

@@ -434,4 +434,72 @@ static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(Cmul
               sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16,
               "push-constant layouts are mirrored in shaders/");
 
+
+// The grid an op is dispatched on, in invocations (host/vk_backend.cpp): ny == 0 for a 1-D op
+// of nx invocations of a local size kLocalSize shader; else nx x ny x nz invocations of a
+// (kLocal2dX, kLocal2dY, 1) one. variant: the pipeline's specialisation constant 0 (fp16).
+// The local sizes are the shaders' (shaders/common/*.glsl), mirrored here.
+constexpr uint32_t kLocalSize = 256;
+constexpr uint32_t kLocal2dX = 64, kLocal2dY = 4;
+struct Grid {
+  uint64_t nx = 0;
+  uint32_t ny = 0, nz = 1, variant = 0;
+};
+// Tiles of 64 along n, as the tiled MLP shaders cover them.
+constexpr uint64_t tiles64(uint64_t n) { return (n + 63) / 64; }
+
+// Every kernel op, once, a row each: its name (shaders/<name>.comp, cpu_ref::<name>), its
+// parameters, its buffers (In: read; Out: written, or read and written), the same names as
+// passed on, and its grid. From this list come the backends' public ops and view checks
+// (backend/backend.hpp), the CPU reference's declarations (cpu_ref/ops.hpp), the CPU backend's
+// do_<op> (a call of cpu_ref::<op>) and the Vulkan backend's (one dispatch on that grid). The
+// ops whose weight gradients are summed over chunks in two passes (STINR_CHUNKED_OPS) have
+// hand-written Vulkan bodies instead, and no grid. docs/kernels.md, "Adding an op".
+// clang-format off
+#define STINR_GRID_OPS(X) \
+  X(pad, PadParams, (In src, Out dst), (src, dst), (p.dst_stride, p.dst_h, p.planes)) \
+  X(crop, CropParams, (In src, Out dst), (src, dst), (p.w, p.h, p.planes)) \
+  X(cmul, CmulParams, (Out spec, In kernel), (spec, kernel), (p.row, p.rows, p.planes)) \
+  X(axpby, AxpbyParams, (In x, Out y), (x, y), (p.n)) \
+  X(vmul, VmulParams, (In w, Out y), (w, y), (p.n)) \
+  X(fma_peak, FmaPeakParams, (In x, Out y), (x, y), (p.n)) \
+  X(fgp_primal, FgpPrimalParams, (In b, In dual, Out x), (b, dual, x), (p.w, p.h, p.planes)) \
+  X(fgp_dual, FgpDualParams, (In dual_in, In x, Out dual_out), (dual_in, x, dual_out), (p.w, p.h, p.planes)) \
+  X(mlp_forward, MlpParams, (In in, In weights, Out out), (in, weights, out), (tiles64(p.out_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half)) \
+  X(mlp_backward_data, MlpParams, (In dout, In weights, In in, Out din), (dout, weights, in, din), (tiles64(p.in_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half)) \
+  X(mlp_fused_forward, MlpFusedParams, (In in, In weights, Out acts), (in, weights, acts), (p.n, 0, 1, p.half)) \
+  X(mlp_fused_backward, MlpFusedParams, (In weights, In acts, Out deltas, Out din), (weights, acts, deltas, din), (p.n, 0, 1, p.half)) \
+  X(sum_partials, SumPartialsParams, (In parts, Out out), (parts, out), (p.n)) \
+  X(pack_half, PackHalfParams, (In in, Out out), (in, out), (p.words())) \
+  X(conv2d, Conv2dParams, (In in, In weights, Out out), (in, weights, out), (p.out_size())) \
+  X(conv2d_backward_data, Conv2dParams, (In dout, In weights, Out din), (dout, weights, din), (p.in_size())) \
+  X(leaky_relu, LeakyReluParams, (In x, Out y), (x, y), (p.n)) \
+  X(leaky_relu_backward, LeakyReluParams, (In x, In dy, Out dx), (x, dy, dx), (p.n)) \
+  X(batch_norm, BatchNormParams, (In x, In affine, Out y, Out stats), (x, affine, y, stats), (uint64_t(p.channels) * kLocalSize)) \
+  X(batch_norm_backward, BatchNormParams, (In x, In stats, Out grad, Out dy), (x, stats, grad, dy), (uint64_t(p.channels) * kLocalSize)) \
+  X(upsample2x, UpsampleParams, (In in, Out out), (in, out), (p.out_size())) \
+  X(upsample2x_backward, UpsampleParams, (In dout, Out din), (dout, din), (p.in_size())) \
+  X(inr_output, InrOutputParams, (In z, Out img), (z, img), (uint64_t(p.n) * p.channels)) \
+  X(inr_output_backward, InrOutputParams, (In z, In dimg, Out dz), (z, dimg, dz), (uint64_t(p.n) * p.channels)) \
+  X(tv_grad, TvGradParams, (In x, Out g), (x, g), (uint64_t(p.width) * p.height * p.planes)) \
+  X(motion_tv_grad, MotionTvGradParams, (In x, Out g), (x, g), (uint64_t(p.points) * p.frames)) \
+  X(adam, AdamParams, (In grad, Out param, Out m, Out v), (grad, param, m, v), (p.n)) \
+  X(encode, EncodeParams, (In in, Out out), (in, out), (uint64_t(p.n) * p.dims)) \
+  X(encode_backward, EncodeParams, (In in, In grad_out, Out grad_in), (in, grad_out, grad_in), (uint64_t(p.n) * p.dims)) \
+  X(hash_encode, HashEncodeParams, (In in, In table, Out out), (in, table, out), (uint64_t(p.n) * p.levels)) \
+  X(hash_encode_backward, HashEncodeParams, (In in, In grad_out, Out accum), (in, grad_out, accum), (uint64_t(p.n) * p.levels)) \
+  X(hash_encode_backward_input, HashEncodeParams, (In in, In table, In grad_out, Out grad_in), (in, table, grad_out, grad_in), (p.n)) \
+  X(hash_grad_finalize, HashGradParams, (Out accum, Out grad), (accum, grad), (p.n)) \
+  X(admm_tv, AdmmTvParams, (In x, Out u, Out eta), (x, u, eta), (p.nx, p.ny, p.planes)) \
+  X(admm_v, AdmmVParams, (Out mx, In y, Out xi, Out v), (mx, y, xi, v), (p.stride, p.ny, p.planes)) \
+  X(admm_r, AdmmRParams, (Out x, In u, In eta, Out wr), (x, u, eta, wr), (p.stride, p.ny, p.planes)) \
+  X(admm_xspec, AdmmXspecParams, (Out a, Out b, In h, In rdiv), (a, b, h, rdiv), (p.row, p.rows, p.planes))
+#define STINR_CHUNKED_OPS(X) \
+  X(mlp_backward_weights, MlpGradParams, (In dout, In in, Out grad), (dout, in, grad), ()) \
+  X(mlp_fused_backward_weights, MlpFusedGradParams, (In deltas, In acts, In in, Out grad), (deltas, acts, in, grad), ()) \
+  X(conv2d_backward_weights, Conv2dParams, (In dout, In in, Out grad), (dout, in, grad), ())
+#define STINR_BACKEND_OPS(X) STINR_GRID_OPS(X) STINR_CHUNKED_OPS(X)
+// clang-format on
+#define STINR_UNPAREN(...) __VA_ARGS__
+
 }  // namespace stinr
