@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -20,7 +21,9 @@
 #include "core/metrics.hpp"
 #include "core/settings.hpp"
 #include "io/dataset.hpp"
+#include "pipeline/option_table.hpp"
 #include "pipeline/reconstruct.hpp"
+#include "pipeline/result_json.hpp"
 #include "plan/plan.hpp"
 #include "plan/plan_json.hpp"
 #include "sim/optics.hpp"
@@ -125,51 +128,36 @@ std::optional<T> take(py::dict& kw, const char* key) {
   }
 }
 
-// The method's options from the keyword arguments; any left over does not apply to it.
+// The method's options from the keyword arguments, by the library's table
+// (pipeline/option_table.hpp): one it does not take is a TypeError listing those it does.
 pipeline::Options options_from(const std::string& method, py::dict kw) {
   pipeline::Options o;
   o.method = method;
-  std::string accepted;
-  if (method == "fista" || method == "fista-avg") {
-    o.fista = {take<int>(kw, "iters"), take<float>(kw, "tv"), take<int>(kw, "window"), take<float>(kw, "step_scale")};
-    accepted = "iters, tv, window, step_scale";
-  } else if (method == "admm") {
-    o.admm = {take<int>(kw, "iters"), take<float>(kw, "tv"), take<float>(kw, "mu1"), take<float>(kw, "mu2"),
-              take<float>(kw, "mu3"), take<int>(kw, "window")};
-    accepted = "iters, tv, mu1, mu2, mu3, window";
-  } else if (method == "wiener") {
-    o.wiener = {take<float>(kw, "lambda_"), take<int>(kw, "window")};
-    accepted = "lambda_, window";
-  } else if (method == "udn") {
-    o.udn = {take<std::string>(kw, "preset"), take<int>(kw, "iters"), take<float>(kw, "lr"), take<bool>(kw, "warm_start"),
-             take<uint64_t>(kw, "seed"), take<bool>(kw, "noise_stop")};
-    accepted = "preset, iters, lr, warm_start, seed, noise_stop";
-  } else if (method == "inr") {
-    pipeline::InrOptions& i = o.inr;
-    i.preset = take<std::string>(kw, "preset");
-    i.motion = take<bool>(kw, "motion");
-    i.iters = take<int>(kw, "iters"), i.frames_per_step = take<int>(kw, "frames_per_step");
-    i.enc_max_freq = take<int>(kw, "enc_max_freq"), i.t_levels = take<int>(kw, "t_levels");
-    i.motion_xy_levels = take<int>(kw, "motion_xy_levels");
-    i.lr_object = take<float>(kw, "lr_object"), i.lr_motion = take<float>(kw, "lr_motion");
-    i.lr_decay = take<float>(kw, "lr_decay"), i.ema = take<float>(kw, "ema");
-    i.coarse_to_fine = take<float>(kw, "coarse_to_fine"), i.output = take<std::string>(kw, "output");
-    i.window = take<int>(kw, "window"), i.patience = take<int>(kw, "patience");
-    i.holdout = take<double>(kw, "holdout"), i.warm_start = take<int>(kw, "warm_start");
-    i.seed = take<uint64_t>(kw, "seed");
-    i.object_grid = take<int>(kw, "object_grid"), i.motion_grid = take<int>(kw, "motion_grid");
-    i.lr_grid = take<float>(kw, "lr_grid"), i.precision = take<std::string>(kw, "precision");
-    i.tv = take<float>(kw, "tv"), i.tv_factor = take<float>(kw, "tv_factor"), i.motion_prior = take<float>(kw, "motion_prior");
-    i.motion_tv = take<float>(kw, "motion_tv"), i.motion_gate = take<float>(kw, "motion_gate");
-    accepted = "preset, motion, iters, frames_per_step, enc_max_freq, t_levels, motion_xy_levels, lr_object, lr_motion, "
-               "lr_decay, ema, coarse_to_fine, output, window, patience, holdout, warm_start, seed, object_grid, "
-               "motion_grid, lr_grid, precision, tv, tv_factor, motion_prior, motion_tv, motion_gate";
-  } else {
+  const auto& m = pipeline::methods();
+  if (std::find(m.begin(), m.end(), method) == m.end())
     bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
+  for (const py::handle& name : py::list(kw.attr("keys")())) {
+    const std::string key = name.cast<std::string>();
+    const pipeline::OptionSpec* s = pipeline::find_option(key);
+    if (s && std::string(s->name) == "lambda" && key != "lambda_") s = nullptr;  // `lambda` is a Python keyword: lambda_
+    if (!s || !pipeline::option_applies(*s, method)) {
+      std::string accepted;
+      for (const std::string& n : pipeline::options_of(method)) accepted += (accepted.empty() ? "" : ", ") + (n == "lambda" ? "lambda_" : n);
+      throw py::type_error("reconstruct(): the option '" + key + "' does not apply to method '" + method + "' (its options: " +
+                           accepted + ")");
+    }
+    std::optional<pipeline::OptionValue> v;
+    const char* k = key.c_str();
+    switch (pipeline::option_type(*s)) {
+      case 0: if (auto x = take<int>(kw, k)) v = *x; break;
+      case 1: if (auto x = take<float>(kw, k)) v = *x; break;
+      case 2: if (auto x = take<double>(kw, k)) v = *x; break;
+      case 3: if (auto x = take<std::string>(kw, k)) v = *x; break;
+      case 4: if (auto x = take<bool>(kw, k)) v = *x; break;
+      default: if (auto x = take<uint64_t>(kw, k)) v = *x; break;
+    }
+    if (v) pipeline::set_option(o, *s, *v);
   }
-  for (auto item : kw)
-    throw py::type_error("reconstruct(): the option '" + item.first.cast<std::string>() + "' does not apply to method '" +
-                         method + "' (its options: " + accepted + ")");
   return o;
 }
 
@@ -231,9 +219,36 @@ struct PyObserver {
   }
 };
 
+// reconstruct()'s docstring, its options by method from the library's table.
+const std::string& reconstruct_doc() {
+  static const std::string d = [] {
+    std::string t =
+        "Reconstruct a video from DiffuserCam measurements.\n\n"
+        "psf: H x W or H x W x C, any normalisation. meas: F x H x W (x C), background removed, any scale.\n"
+        "method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all optional; what each does:\n"
+        "docs/options.md, the same table as `stinr reconstruct --help`):\n";
+    for (const std::string& m : pipeline::methods()) {
+      std::string line = "  " + m + ":";
+      for (const std::string& n : pipeline::options_of(m)) line += " " + (n == "lambda" ? std::string("lambda_") : n) + ",";
+      line.pop_back();
+      t += line + "\n";
+    }
+    t += "device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called\n"
+         "at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and\n"
+         "the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a\n"
+         "Reconstruction (a float32 ndarray F x H x W x C).";
+    return t;
+  }();
+  return d;
+}
+
 py::object g_result_type;  // stinr.Reconstruction, a numpy.ndarray subclass with attributes
 
-py::object result_to_py(pipeline::Result r) {
+py::object result_to_py(pipeline::Result r, const pipeline::Options& o) {
+  // The library's record of the run, the keys of `stinr reconstruct`'s metrics.json, and the
+  // quality against truth in full (every frame's PSNR and SSIM).
+  py::dict info = json_to_py(pipeline::result_json(r, o));
+  if (r.quality) info["quality"] = metrics_dict(*r.quality);
   py::object arr = to_array(std::move(r.frames)).attr("view")(g_result_type);
   arr.attr("method") = r.method;
   arr.attr("solver") = r.solver;
@@ -248,23 +263,6 @@ py::object result_to_py(pipeline::Result r) {
   for (int k = 0; k < 7; ++k) loss[keys[k]] = py::array_t<double>(py::ssize_t(cols[size_t(k)].size()), cols[size_t(k)].data());
   arr.attr("loss") = loss;
   arr.attr("plan") = r.plan ? json_to_py(plan_json(*r.plan)) : py::object(py::none());
-  py::dict info;
-  info["seconds"] = r.seconds, info["data_residual"] = r.residual, info["zero_residual"] = r.zero_residual;
-  info["iterations"] = r.iterations, info["batches"] = r.batches, info["rollbacks"] = r.rollbacks;
-  info["window"] = r.window, info["output_scale"] = r.output_scale, info["measurement_scale"] = r.measurement_scale;
-  if (r.inr) {
-    info["steps"] = r.inr->steps, info["parameters"] = r.inr->parameters, info["early_stops"] = r.inr->early_stops;
-    info["held_out_step"] = r.inr->held_out_step, info["noise_floor"] = r.noise_floor;
-    info["precision"] = r.inr->config.half_storage ? "fp16" : "fp32";
-  } else if (r.udn) {
-    info["preset"] = r.udn->preset, info["lr"] = r.udn->lr, info["warm_start"] = r.udn->warm_start;
-  } else if (r.method == "wiener") {
-    info["lambda"] = r.lambda;
-  } else {
-    info["tv"] = r.tv;
-  }
-  if (r.quality) info["quality"] = metrics_dict(*r.quality);
-  if (r.motion_error) info["motion_epe_px"] = r.motion_error->estimate.mean_px, info["motion_epe_zero_px"] = r.motion_error->zero_px;
   arr.attr("info") = info;
   return arr;
 }
@@ -304,7 +302,7 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
     }
     throw std::runtime_error("reconstruct(): stopped because the progress callback raised: " + obs.callback_error);
   }
-  return result_to_py(std::move(r));
+  return result_to_py(std::move(r), o);
 }
 
 py::dict py_simulate(const std::string& scene, int frames, std::pair<int, int> size, double photons, int channels, uint64_t seed,
@@ -362,25 +360,7 @@ PYBIND11_MODULE(stinr, m) {
   m.def("reconstruct", &py_reconstruct, py::arg("psf"), py::arg("meas"), py::arg("method") = "inr", py::kw_only(),
         py::arg("device") = "auto", py::arg("progress") = py::none(), py::arg("truth") = py::none(),
         py::arg("weights") = py::none(), py::arg("history") = true,
-        R"(Reconstruct a video from DiffuserCam measurements.
-
-psf: H x W or H x W x C, any normalisation. meas: F x H x W (x C), background removed, any scale.
-method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all optional):
-  fista, fista-avg: iters, tv, window, step_scale
-  admm: iters, tv, mu1, mu2, mu3, window
-  wiener: lambda_, window
-  udn: preset (udn-small|udn-paper), iters (Adam steps a frame), lr, warm_start, seed,
-       noise_stop (stop a frame at the noise floor; default False)
-  inr: preset (auto|fast|tiny|small|medium|paper), motion, iters, frames_per_step, enc_max_freq, t_levels,
-       motion_xy_levels, lr_object, lr_motion, lr_decay, ema, coarse_to_fine, output, window, patience,
-       holdout, warm_start, seed, object_grid, motion_grid, lr_grid (hash grids: finest cells a side),
-       precision (fp32 | fp16: weights and hidden activations stored as halves), tv (the TV prior's
-       weight on the rendered frames) or tv_factor (times the plan's), motion_prior (the plan: 1e-4; 0: off), motion_tv (the
-       motion-TV prior's weight; 0: off), motion_gate (the motion gate's weight: a static/dynamic split; 0: off)
-device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called
-at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and
-the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a
-Reconstruction (a float32 ndarray F x H x W x C).)");
+        reconstruct_doc().c_str());
   m.def("simulate", &py_simulate, py::kw_only(), py::arg("scene") = "hydra", py::arg("frames") = 10,
         py::arg("size") = std::pair<int, int>{64, 64}, py::arg("photons") = 10.0, py::arg("channels") = 1,
         py::arg("seed") = 1, py::arg("psf") = py::none(), py::arg("read_noise") = 0.0, py::arg("bits") = 16,

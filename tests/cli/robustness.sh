@@ -195,7 +195,7 @@ expect 2 "from the config file neg.toml" $S --config neg.toml $R --method inr --
 for a in "--lr-object 0.1" "--ema 0.5" "--checkpoint-every 5" "--motion on" "--patience 10" "--tv-factor 0.3" "--motion-prior 0.01" "--motion-tv 0.01" "--motion-gate 1"; do
   expect 2 "applies to --method inr only" $S $R --method fista --out bad $a
 done
-for a in "--preset small" "--seed 3"; do expect 2 "applies to --method inr and udn only" $S $R --method fista --out bad $a; done
+for a in "--preset small" "--seed 3"; do expect 2 "applies to --method udn and inr only" $S $R --method fista --out bad $a; done
 for a in "--lr 0.1" "--udn-warm-start" "--noise-stop on"; do expect 2 "applies to --method udn only" $S $R --method inr --out bad $a; done
 expect 2 "applies to --method admm only" $S $R --method fista --out bad --mu1 1e-6
 expect 2 "applies to --method wiener only" $S $R --method fista --out bad --lambda 1

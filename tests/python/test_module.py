@@ -39,6 +39,9 @@ class Reconstruct(unittest.TestCase):
         self.assertIsNone(r.plan)
         self.assertGreater(len(r.loss["objective"]), 2)
         self.assertLess(r.info["data_residual"], r.info["zero_residual"])
+        # .info is the library's record of the run, the keys of the command line's metrics.json.
+        for key in ("method", "solver", "iterations", "window", "seconds_total", "seconds_per_iteration", "tv", "mu1"):
+            self.assertIn(key, r.info)
 
     def test_fista_matches_the_command_lines_defaults_and_improves_the_loss(self):
         s = small()
@@ -77,6 +80,13 @@ class Reconstruct(unittest.TestCase):
         self.assertTrue(np.array_equal(np.asarray(r), np.asarray(again)))
         with self.assertRaisesRegex(TypeError, "'tv' does not apply to method 'udn'"):
             stinr.reconstruct(s["psf"], s["meas"], method="udn", tv=1e-3, device="cpu")
+        # The UDN's warm start is a switch named apart from the INR's warm_start (a step count).
+        w = stinr.reconstruct(s["psf"], s["meas"], method="udn", iters=5, udn_warm_start=True, device="cpu")
+        self.assertTrue(w.info["udn_warm_start"])
+        with self.assertRaisesRegex(TypeError, "'warm_start' does not apply to method 'udn'.*udn_warm_start"):
+            stinr.reconstruct(s["psf"], s["meas"], method="udn", warm_start=True, device="cpu")
+        with self.assertRaisesRegex(TypeError, "udn_warm_start=1: expected True or False"):
+            stinr.reconstruct(s["psf"], s["meas"], method="udn", udn_warm_start=1, device="cpu")
 
     def test_fast_preset_and_grid_options(self):
         s = small(frames=4)

@@ -27,9 +27,11 @@
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/safe_output.hpp"
+#include "method_flags.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
 #include "pipeline/reconstruct.hpp"
+#include "pipeline/result_json.hpp"
 #include "prepare_flags.hpp"
 #include "progress.hpp"
 #include "checkpoint.hpp"
@@ -68,149 +70,69 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     std::string psf, meas, method, out, device, gt, metrics;
     bool force = false;
     PrepareFlags prep;
-    std::optional<int> iters, window;
-    std::optional<float> tv, lambda, mu1, mu2, mu3, lr;
-    bool udn_warm_start = false;
-    std::optional<std::string> noise_stop;
-    pipeline::InrOptions inr;
-    std::optional<std::string> motion, save, video;
+    MethodFlags flags;  // every method's options (pipeline/option_table.hpp)
+    std::optional<std::string> save, video;
     std::optional<double> display_gamma, display_clip, fps;
     std::optional<int> checkpoint_every;
     std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
   };
   auto o = std::make_shared<Opts>();
-  cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required();
-  cmd->add_option("--meas", o->meas, "Measurements: a folder of frames sorted by name, or one file")->required();
+  const char* kInput = "Input and preprocessing";
+  const char* kOutput = "Output";
+  const char* kRun = "Run control";
+  cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required()->group(kInput);
+  cmd->add_option("--meas", o->meas, "Measurements: a folder of frames sorted by name, or one file")->required()->group(kInput);
+  add_prepare_flags(cmd, o->prep);
+  for (const char* f : {"--bg", "--bg-region", "--background", "--downsample", "--psf-downsample", "--flip", "--bgr"})
+    cmd->get_option(f)->group(kInput);
+  cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics")->group(kInput);
   cmd->add_option("--method", o->method,
                   "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "
                   "2018, TV) | wiener (closed form) | udn (an untrained deep network per frame, the deep image prior) | inr "
                   "(the space-time INR)")
-      ->required();
-  cmd->add_option("--out", o->out, "Output folder for frame_000.png ... (new, empty, or one stinr made)")->required();
-  cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)");
-  add_optional(cmd, "--iters", o->iters,
-               "Iterations (fista, fista-avg, admm: default 200; udn: Adam steps a frame and inr: steps, default the preset's)");
-  add_optional(cmd, "--preset", o->inr.preset,
-               "udn: udn-small (default: 4 scales of 16 channels, 1000 steps a frame at lr 1e-2) | udn-paper (5 scales of 128, "
-               "2000 steps at 1e-3). "
-               "inr: auto (default: the model `stinr plan` chooses from the data) | fast (a hash grid whose finest level "
-               "follows the noise level, Object 2x64, Motion 2x32) | small (Motion 2x32, Object 4x64) | "
-               "medium (2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)");
-  add_optional(cmd, "--motion", o->motion, "inr: on | off: a Motion MLP, or one object for every frame (default the plan's: on for presets)");
-  add_optional(cmd, "--patience", o->inr.patience,
-               "inr: stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many "
-               "steps, 0: never (the default)");
-  add_optional(cmd, "--holdout", o->inr.holdout,
-               "inr: validation: hold this fraction of the measurement values out of the loss, keep the parameters where "
-               "their loss was lowest and stop when it stops falling (0: off; default: the plan's 0.1 with auto, 0 with a preset)");
-  add_optional(cmd, "--warm-start", o->inr.warm_start,
-               "inr: first fit the INR for this many steps to FISTA-TV's frames (the plan's weight; with a named preset "
-               "the default weight), then to the measurements; 0: off (default: the plan's 500 with auto, 0 with a preset)");
-  pipeline::InrOptions& s = o->inr;
-  add_optional(cmd, "--frames-per-step", s.frames_per_step, "inr: frames per optimisation step, 1..frames (default the preset's)");
-  add_optional(cmd, "--enc-max-freq", s.enc_max_freq, "inr: the spatial encoding's highest frequency, in cycles across the image (a power of 2)");
-  add_optional(cmd, "--lr-object", s.lr_object, "inr: Adam learning rate of the Object MLP, (0, 1] (default the preset's)");
-  add_optional(cmd, "--lr-motion", s.lr_motion, "inr: Adam learning rate of the Motion MLP, (0, 1] (default the preset's)");
-  add_optional(cmd, "--output", s.output, "inr: output activation sigmoid | relu | squareplus (default the preset's)");
-  add_optional(cmd, "--coarse-to-fine", s.coarse_to_fine, "inr: fraction of the steps over which the spatial encoding's levels switch on, [0, 1] (0 = off)");
-  add_optional(cmd, "--lr-decay", s.lr_decay, "inr: factor the learning rates reach by the last step, (0, 1] (default the preset's)");
-  add_optional(cmd, "--ema", s.ema, "inr: render with a moving average of the parameters of this decay, [0, 1), 0 = off");
-  add_optional(cmd, "--t-levels", s.t_levels, "inr: levels of the time encoding, 0..24 (default the preset's)");
-  add_optional(cmd, "--motion-xy-levels", s.motion_xy_levels, "inr: levels of the Motion MLP's (x, y) encoding, 0..24, 0 = raw (x, y)");
-  add_optional(cmd, "--object-grid", s.object_grid,
-               "inr: a hash-grid encoding for the Object MLP whose finest level has this many cells a side (0: the "
-               "sinusoidal encoding; default the preset's: fast's follows the noise level, others 0)");
-  add_optional(cmd, "--motion-grid", s.motion_grid,
-               "inr: a hash-grid encoding of (x, y, t) for the Motion MLP, finest level this many cells a side (0: sinusoidal, the default)");
-  add_optional(cmd, "--lr-grid", s.lr_grid, "inr: Adam learning rate of the hash grids' tables, (0, 1] (default 0.01)");
-  add_optional(cmd, "--seed", s.seed, "inr, udn: seed of the initialisation (inr: and of the frame order; default 1)");
-  add_optional(cmd, "--lr", o->lr, "udn: Adam's learning rate, (0, 1] (default the preset's)");
-  add_optional(cmd, "--noise-stop", o->noise_stop,
-               "udn: on | off (default): stop a frame once its data residual reaches what the measured noise alone "
-               "leaves (the discrepancy principle), before the network fits the noise");
-  cmd->add_flag("--udn-warm-start", o->udn_warm_start,
-                "udn: start each frame from the previous frame's weights instead of fresh ones (default off)");
-  add_optional(cmd, "--tv", o->tv,
-               "fista, fista-avg, admm, inr: TV weight. fista: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the "
-               "measurements scaled to a maximum of 1 (default " + num(pipeline::kDefaultTvFista) + "); inr: the same mu on every "
-               "rendered frame (default the plan's); admm: the tutorial's tau, the PSF and "
-               "each frame of unit L2 norm (default " + num(pipeline::kDefaultTvAdmm) + ")");
-  add_optional(cmd, "--tv-factor", o->inr.tv_factor,
-               "inr: the TV prior's weight as a multiple of the plan's frame-by-frame FISTA-TV weight (instead of --tv)");
-  add_optional(cmd, "--motion-prior", o->inr.motion_prior,
-               "inr: weight of the motion prior, a Gaussian of standard deviation 1/sqrt(W) pixels on (dx, dy) "
-               "against the measurements' noise (0: off; default the plan's; needs --preset auto)");
-  add_optional(cmd, "--motion-tv", o->inr.motion_tv,
-               "inr: weight of the motion-TV prior, a Laplacian of scale 1/W pixels on the movement between "
-               "consecutive frames against the measurements' noise (0: off; default the plan's; needs --preset auto)");
-  add_optional(cmd, "--motion-gate", o->inr.motion_gate,
-               "inr: a static/dynamic split: the motion gated on a coarse grid, the gates' mean weighed W x the measurements' "
-               "noise, so a part moves only where the data pay for it (0: off; default the plan's, off: measured "
-               "worse, docs/inr.md)");
-  add_optional(cmd, "--mu1", o->mu1, "admm: penalty of v = Mx (default 1e-6)");
-  add_optional(cmd, "--mu2", o->mu2, "admm: penalty of u = Psi x (default 1e-5)");
-  add_optional(cmd, "--mu3", o->mu3, "admm: penalty of w = x, non-negativity (default 4e-5)");
-  add_optional(cmd, "--lambda", o->lambda, "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default " +
-                                               num(pipeline::kDefaultWienerLambda) + ")");
-  add_optional(cmd, "--window", o->window, "fista-avg: frames averaged together (0 = all); other methods: frames per batch (0 = all)");
-  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name");
-  add_optional(cmd, "--precision", o->inr.precision,
-               "inr: fp32 (default) | fp16: the MLPs' weights and hidden activations stored as halves, sums in fp32 "
-               "(docs/inr.md, \"Half-precision storage\")");
-  add_prepare_flags(cmd, o->prep);
-  cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics");
-  cmd->add_option("--metrics-json", o->metrics, "Write the metrics here");
+      ->required()
+      ->group("Method");
+  add_method_flags(cmd, o->flags, "Method", "Method");
+  add_method_flags(cmd, o->flags, "INR", "INR (--method inr)");
+  add_method_flags(cmd, o->flags, "UDN", "UDN (--method udn)");
+  cmd->add_option("--out", o->out, "Output folder for frame_000.png ... (new, empty, or one stinr made)")->required()->group(kOutput);
+  cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)")
+      ->group(kOutput);
+  cmd->add_option("--metrics-json", o->metrics, "Write the metrics here")->group(kOutput);
   add_optional(cmd, "--save", o->save, "npy: also write OUT/recon.npy (float32, frames x H x W x channels, unscaled) and, "
-                                      "for the INR, OUT/motion.npy (frames x H x W x 2: dx, dy in pixels to frame 0)");
-  add_optional(cmd, "--video", o->video, "mp4 | gif: also write OUT/recon.mp4 or OUT/recon.gif of the frames (needs ffmpeg)");
-  add_optional(cmd, "--fps", o->fps, "--video: frames per second, [0.1, 240] (default 10)");
+                                      "for the INR, OUT/motion.npy (frames x H x W x 2: dx, dy in pixels to frame 0)")->group(kOutput);
+  add_optional(cmd, "--video", o->video, "mp4 | gif: also write OUT/recon.mp4 or OUT/recon.gif of the frames (needs ffmpeg)")
+      ->group(kOutput);
+  add_optional(cmd, "--fps", o->fps, "--video: frames per second, [0.1, 240] (default 10)")->group(kOutput);
   add_optional(cmd, "--display-gamma", o->display_gamma,
-               "PNG frames and video: shown value = scaled value^(1/G), [0.1, 10] (default 1: linear; 2.2 lifts dark captures)");
+               "PNG frames and video: shown value = scaled value^(1/G), [0.1, 10] (default 1: linear; 2.2 lifts dark captures)")
+      ->group(kOutput);
   add_optional(cmd, "--display-clip", o->display_clip,
                "PNG frames and video: this percentile of the values maps to full scale, (0, 100] (default 100: the "
-               "maximum; 99.9 keeps one bright spot from darkening a real capture)");
+               "maximum; 99.9 keeps one bright spot from darkening a real capture)")
+      ->group(kOutput);
+  cmd->add_option("--device", o->device, "auto (the fastest: a GPU, else the CPU backend) | cpu | vulkan | index | name")->group(kRun);
   add_optional(cmd, "--checkpoint-every", o->checkpoint_every,
-               "inr: write OUT.checkpoint/ every N steps (0 = never; default about every minute of work)");
+               "inr: write OUT.checkpoint/ every N steps (0 = never; default about every minute of work)")
+      ->group(kRun);
   cmd->add_option("--resume", o->resumed_from,
                   "inr: continue the run whose output folder is DIR from DIR.checkpoint/ (the other options come from "
-                  "the checkpoint; only --device may be given)");
+                  "the checkpoint; only --device may be given)")
+      ->group(kRun);
+  cmd->footer(
+      "Example (a capture of your own, the plan choosing the model):\n"
+      "  stinr reconstruct --psf psf.tif --meas raw/ --bg corner --downsample 4 --method inr --out rec\n"
+      "Every option is also a key of --config FILE (TOML, a [reconstruct] section); docs/options.md lists the methods' "
+      "options.");
   cmd->callback([o, &exit_code] {
     // 1. Every option, before reading or writing anything.
     const std::string& method = o->method;
     const bool inr = method == "inr";
-    pipeline::InrOptions& io = o->inr;
-    for (auto [flag, given] : {std::pair{"--frames-per-step", bool(io.frames_per_step)}, {"--enc-max-freq", bool(io.enc_max_freq)},
-                               {"--lr-object", bool(io.lr_object)}, {"--lr-motion", bool(io.lr_motion)}, {"--output", bool(io.output)},
-                               {"--coarse-to-fine", bool(io.coarse_to_fine)}, {"--lr-decay", bool(io.lr_decay)}, {"--ema", bool(io.ema)},
-                               {"--t-levels", bool(io.t_levels)}, {"--motion-xy-levels", bool(io.motion_xy_levels)},
-                               {"--object-grid", bool(io.object_grid)}, {"--motion-grid", bool(io.motion_grid)}, {"--lr-grid", bool(io.lr_grid)}, {"--precision", bool(io.precision)},
-                               {"--checkpoint-every", bool(o->checkpoint_every)},
-                               {"--motion", bool(o->motion)}, {"--patience", bool(io.patience)},
-                               {"--warm-start", bool(io.warm_start)}, {"--holdout", bool(io.holdout)},
-                               {"--tv-factor", bool(io.tv_factor)}, {"--motion-prior", bool(io.motion_prior)},
-                               {"--motion-tv", bool(io.motion_tv)}, {"--motion-gate", bool(io.motion_gate)}})
-      refuse_unless(inr, given, flag, "--method inr");
     const bool udn = method == "udn";
-    for (auto [flag, given] : {std::pair{"--preset", bool(io.preset)}, {"--seed", bool(io.seed)}})
-      refuse_unless(inr || udn, given, flag, "--method inr and udn");
-    refuse_unless(udn, bool(o->lr), "--lr", "--method udn");
-    refuse_unless(udn, o->udn_warm_start, "--udn-warm-start", "--method udn");
-    refuse_unless(udn, bool(o->noise_stop), "--noise-stop", "--method udn");
-    if (o->noise_stop && *o->noise_stop != "on" && *o->noise_stop != "off")
-      bad_input("--noise-stop '" + *o->noise_stop + "'" + origin("--noise-stop") + ": expected on or off");
-    refuse_unless(!udn, bool(o->window), "--window", "fista, fista-avg, admm, wiener and inr (udn fits each frame on its own)");
+    refuse_unless(inr, bool(o->checkpoint_every), "--checkpoint-every", "--method inr");
     check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
-    if (o->motion) {
-      if (*o->motion != "on" && *o->motion != "off")
-        bad_input("--motion '" + *o->motion + "'" + origin("--motion") + ": expected on or off");
-      io.motion = *o->motion == "on";
-    }
-    refuse_unless(method != "wiener", bool(o->iters), "--iters", "fista, fista-avg, admm, udn and inr");
-    refuse_unless(method == "fista" || method == "fista-avg" || method == "admm" || inr, bool(o->tv), "--tv",
-                  "fista, fista-avg, admm and inr");
-    refuse_unless(method == "wiener", bool(o->lambda), "--lambda", "--method wiener");
-    for (auto [flag, v] : {std::pair{"--mu1", &o->mu1}, {"--mu2", &o->mu2}, {"--mu3", &o->mu3}})
-      refuse_unless(method == "admm", bool(*v), flag, "--method admm");
+    // The library's options: each method's own, from the table (a flag the method does not take is refused).
+    pipeline::Options po = method_options(o->flags, method);
     if (o->save && *o->save != "npy") bad_input("--save '" + *o->save + "'" + origin("--save") + ": expected npy");
     if (o->fps && !o->video) bad_input("--fps " + num(*o->fps) + ": applies to --video (give --video mp4 or gif)");
     check_in("--fps", o->fps, {0.1, 240});
@@ -219,19 +141,6 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     check_in("--display-clip", o->display_clip, {0, 100, true});
     Display display;
     display.gamma = o->display_gamma.value_or(1), display.clip_percentile = o->display_clip.value_or(100);
-    // The library's options: each method's own struct (SettingError names a bad one by its flag).
-    pipeline::Options po;
-    po.method = method;
-    po.fista = {o->iters, o->tv, o->window, std::nullopt};
-    po.admm = {o->iters, o->tv, o->mu1, o->mu2, o->mu3, o->window};
-    po.wiener = {o->lambda, o->window};
-    if (udn)
-      po.udn = {io.preset, o->iters, o->lr, o->udn_warm_start ? std::optional<bool>(true) : std::nullopt, io.seed,
-                o->noise_stop ? std::optional<bool>(*o->noise_stop == "on") : std::nullopt};
-    io.iters = o->iters;
-    io.window = o->window;
-    if (inr) io.tv = o->tv;
-    po.inr = io;
     pipeline::check_options(po);  // every value, before the data is read
     const PrepareOptions prep = prepare_options(o->prep);
     const std::vector<std::string> inputs = {o->psf, o->meas, o->gt, o->prep.background, config_file()};
@@ -349,46 +258,15 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     const double per_it = r.seconds / (double(std::max(1, r.iterations)) * std::max(1, r.batches));
     float shown_scale = 1;
     const Video shown = display_frames(r.frames, display, &shown_scale);
+    // The library's record of the run (the same keys as Python's .info), then what only the command line knows.
     Json m = Json::object();
-    m.set("made_by", kMadeBy).set("method", method).set("backend", be.kind_name()).set("device", be.device_name());
-    m.set("iterations", r.iterations).set("window", r.window);
-    m.set("frames", d.meas.shape.frames).set("saturated_values", double(d.saturated));
-    if (method == "wiener") m.set("lambda", double(r.lambda));
-    else if (!inr) m.set("tv", double(r.tv));
-    if (inr && !inr_model) m.set("preset", "auto").set("solver", r.solver).set("plan", plan_json(*r.plan));
-    if (inr_model) {
-      const pipeline::InrResult& ir = *r.inr;
-      const InrConfig& c = ir.config;
-      m.set("preset", io.preset.value_or("auto")).set("parameters", double(ir.parameters)).set("seconds_per_step", ir.seconds_per_step);
-      m.set("frames_per_step", c.frames_per_step).set("enc_levels", c.enc_levels).set("enc_max_freq", 1 << std::max(0, c.enc_levels - 1));
-      m.set("t_levels", c.t_levels).set("lr_object", double(c.lr_object)).set("lr_motion", double(c.lr_motion));
-      m.set("lr_decay", double(c.lr_decay)).set("ema", double(c.ema)).set("motion_xy_levels", c.motion_xy_levels);
-      m.set("inr_output_scale", double(c.output_scale)).set("seed", double(c.seed)).set("loss", ir.final_loss);
-      m.set("noise_floor", r.noise_floor).set("holdout", r.holdout).set("held_out_step", ir.held_out_step);
-      m.set("rollbacks", ir.rollbacks).set("steps", ir.steps).set("early_stops", ir.early_stops).set("motion", c.motion);
-      m.set("object", std::to_string(c.object_depth) + "x" + std::to_string(c.object_width));
-      m.set("precision", c.half_storage ? "fp16" : "fp32");
-      m.set("object_grid", c.object_grid.finest()).set("motion_grid", c.motion && c.motion_grid.on() ? c.motion_grid.finest() : 0);
-      if (c.object_grid.on() || c.motion_grid.on()) m.set("lr_grid", double(c.lr_grid));
-      if (r.plan) m.set("plan", plan_json(*r.plan));
-    }
-    if (method == "admm") m.set("mu1", double(r.mu1)).set("mu2", double(r.mu2)).set("mu3", double(r.mu3));
-    if (r.udn) {
-      const UdnConfig& c = *r.udn;
-      m.set("preset", c.preset).set("scales", c.scales).set("channels_down", c.down).set("channels_up", c.up);
-      m.set("channels_skip", c.skip).set("input_channels", c.input_channels).set("lr", double(c.lr));
-      m.set("warm_start", c.warm_start).set("noise_stop", c.noise_stop).set("seed", double(c.seed));
-    }
-    m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
-    m.set("output_scale", double(shown_scale)).set("measurement_scale", double(r.measurement_scale)).set("data_residual", r.residual);
-    m.set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
+    m.set("made_by", kMadeBy);
+    const Json record = pipeline::result_json(r, po);
+    for (const auto& [k, v] : record.fields()) m.set(k, v);
+    m.set("backend", be.kind_name()).set("device", be.device_name());
+    m.set("output_scale", double(shown_scale)).set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
     char quality[96] = "";
-    if (r.quality) {
-      m.set("psnr_mean", r.quality->psnr_mean).set("ssim_mean", r.quality->ssim_mean).set("eval_scale", r.quality->scale);
-      m.set("psnr_static", region_psnr(r.quality->static_region)).set("psnr_moving", region_psnr(r.quality->moving_region));
-      std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
-    }
-    if (r.motion_error) m.set("motion_epe_px", r.motion_error->estimate.mean_px).set("motion_epe_zero_px", r.motion_error->zero_px);
+    if (r.quality) std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
     Json marker = Json::object();
     marker.set("made_by", kMadeBy).set("method", method).set("psf", o->psf).set("meas", o->meas);
     publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {

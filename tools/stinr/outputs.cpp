@@ -206,7 +206,6 @@ void remove_partial_folder(const OutputFolder& out, const std::string& made_by) 
   }
 }
 
-Json region_psnr(const RegionMetrics& r) { return r.pixels > 0 ? Json(r.psnr) : Json(); }
 
 std::string region_psnr_text(const RegionMetrics& r) {
   if (r.pixels <= 0) return "-";

@@ -12,6 +12,7 @@
 
 #include "pipeline/history.hpp"
 #include "pipeline/inr_run.hpp"
+#include "pipeline/result_json.hpp"
 
 namespace stinr::cli {
 
@@ -37,7 +38,7 @@ void write_trajectories(const std::string& dir, const pipeline::InrResult& r);
 
 // A region's PSNR for metrics files: null where the truth has no pixels of that region (a
 // still scene has no moving ones), never a 0 that reads as a score; and as text, "-" there.
-Json region_psnr(const RegionMetrics& r);
+using pipeline::region_psnr;
 std::string region_psnr_text(const RegionMetrics& r);
 
 // Whether `name` is (or may be) one of the files a reconstruction writes into its folder: the
