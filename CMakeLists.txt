@@ -33,6 +33,14 @@ find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
+# The version and commit `stinr --version` and every run record report, refreshed at every build.
+set(STINR_VERSION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/stinr_version.hpp)
+add_custom_target(stinr_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${STINR_VERSION_HEADER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/StinrVersion.cmake
+  BYPRODUCTS ${STINR_VERSION_HEADER}
+  COMMENT "stinr version")
+
 # Executables, libstinr_core.so and the libstinr_vulkan.so plugin side by side: stinr finds
 # the plugin next to itself.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

@@ -5,7 +5,7 @@
 # CPU twin joins the build without an edit here.
 file(GLOB STINR_CPU_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpu_ref/*.cpp)
 add_library(stinr_core SHARED
-  core/video.cpp core/display.cpp core/fft_size.cpp core/json.cpp core/memory.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
+  core/video.cpp core/version.cpp core/display.cpp core/fft_size.cpp core/json.cpp core/memory.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/montage.cpp io/plot.cpp io/dataset.cpp io/safe_output.cpp io/durable_file.cpp
   ${STINR_CPU_REF_SOURCES}
   backend/backend_checks.cpp backend/cpu_backend.cpp backend/select.cpp
@@ -15,6 +15,9 @@ add_library(stinr_core SHARED
   check/kernel_check.cpp check/kernel_cases.cpp check/cases_basic.cpp check/cases_tv.cpp check/cases_encoding.cpp check/cases_mlp.cpp check/cases_udn.cpp check/cases_fft.cpp check/adjoint_check.cpp check/gradient_check.cpp check/selftest.cpp
   sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/procedural.cpp sim/simulate.cpp sim/optics.cpp)
 target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(stinr_core stinr_version)
+get_filename_component(stinr_generated_dir ${STINR_VERSION_HEADER} DIRECTORY)
+set_source_files_properties(core/version.cpp PROPERTIES INCLUDE_DIRECTORIES ${stinr_generated_dir})
 # shaders/common/sincos_turns.glsl is compiled as C++ too (cpu_ref/encode.cpp cpu_ref/mlp.cpp cpu_ref/sum_partials.cpp cpu_ref/inr_output.cpp cpu_ref/adam.cpp): one source of sin/cos.
 target_include_directories(stinr_core PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(stinr_core

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/version.hpp"
 #include "plan/plan_json.hpp"
 
 namespace stinr::pipeline {
@@ -11,7 +12,7 @@ Json region_psnr(const RegionMetrics& r) { return r.pixels > 0 ? Json(r.psnr) : 
 Json result_json(const Result& r, const Options& o) {
   const bool inr = r.method == "inr";
   Json m = Json::object();
-  m.set("method", r.method).set("solver", r.solver);
+  m.set("method", r.method).set("solver", r.solver).set("stinr_version", version()).set("commit", commit());
   m.set("iterations", r.iterations).set("batches", r.batches).set("window", r.window);
   m.set("frames", r.frames.shape.frames).set("saturated_values", double(r.saturated));
   if (r.method == "wiener") m.set("lambda", double(r.lambda));

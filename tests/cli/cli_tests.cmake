@@ -17,6 +17,11 @@ function(stinr_cli_test name)
   set_tests_properties(cli_${name} PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}")
 endfunction()
 
+# The version and the commit it was built from (a hash, +dirty, or unknown outside a checkout).
+stinr_cli_test(version ARGS --version RC 0 OUT "^stinr [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit ([0-9a-f]+(\\+dirty)?|unknown)\\)")
+# reconstruct --help: the options in groups, every method's from the library's table, and an example.
+stinr_cli_test(reconstruct_help ARGS reconstruct --help RC 0
+  OUT "Input and preprocessing:.*Method:.*--step-scale.*INR \\(--method inr\\):.*--lr-object.*UDN \\(--method udn\\):.*--udn-warm-start.*Output:.*Run control:.*Example")
 stinr_cli_test(info_json ARGS info --json RC 0
   OUT "\"backend\": \"(vulkan|cpu)\".*\"devices\": \\[.*\"cpu_threads\": [1-9]")
 stinr_cli_test(info_no_driver ARGS info --json RC 0 ENV "${NO_DRIVER}"

@@ -11,6 +11,7 @@
 #include "checkpoint.hpp"
 #include "options.hpp"
 #include "core/error.hpp"
+#include "core/version.hpp"
 #include "io/image_io.hpp"
 
 namespace {
@@ -44,6 +45,7 @@ int run_cli(const std::vector<std::string>& given) {
   CLI::App app{"stinr: space-time INR reconstruction for DiffuserCam video, on Vulkan or the CPU"};
   app.name("stinr");
   app.require_subcommand(1);
+  app.set_version_flag("--version", stinr::version_line(), "Print the version and the commit stinr was built from, and exit");
   // Any option can come from a file: TOML or INI, a [subcommand] section per subcommand
   // (e.g. [reconstruct] tv = 1e-3). Options given on the command line win.
   app.set_config("--config", "", "Read options from a TOML/INI file");
@@ -80,6 +82,8 @@ int run_cli(const std::vector<std::string>& given) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     return config_aware(app, e);
