@@ -24,6 +24,8 @@
 #include "pipeline/option_table.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/result_json.hpp"
+#include "run/checkpoint_file.hpp"
+#include "run/checkpointed.hpp"
 #include "plan/plan.hpp"
 #include "plan/plan_json.hpp"
 #include "sim/optics.hpp"
@@ -235,7 +237,10 @@ const std::string& reconstruct_doc() {
     }
     t += "device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called\n"
          "at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and\n"
-         "the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out). Returns a\n"
+         "the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out).\n"
+         "checkpoint: a file (new) the INR's state is written to every checkpoint_every steps (default: about\n"
+         "every minute of work) and when the run is stopped; removed when it completes. resume=True continues\n"
+         "from it with the same inputs (its options are the checkpoint's), ending with the same bits. Returns a\n"
          "Reconstruction (a float32 ndarray F x H x W x C).";
     return t;
   }();
@@ -274,13 +279,25 @@ OpenedBackend open(const std::string& device) {
 }
 
 py::object py_reconstruct(py::object psf, py::object meas, const std::string& method, const std::string& device,
-                       py::object progress, py::object truth, py::object weights, bool history, py::kwargs kw) {
+                       py::object progress, py::object truth, py::object weights, bool history, py::object checkpoint,
+                       std::optional<int> checkpoint_every, bool resume, py::kwargs kw) {
+  if (resume && py::len(kw) > 0)
+    throw py::type_error("reconstruct(): resume=True takes the method's options from the checkpoint; give none (got '" +
+                         py::str(py::list(kw.attr("keys")())[0]).cast<std::string>() + "')");
   pipeline::Options o = options_from(method, py::dict(kw));
   pipeline::check_options(o);
   o.history = history;
   const Video p = to_video(psf, "psf", false), m = to_video(meas, "meas", true);
   if (!truth.is_none()) o.truth = to_video(truth, "truth", true);
   if (!weights.is_none()) o.weights = to_video(weights, "weights", true);
+  run::CheckpointSpec ck;
+  if (!checkpoint.is_none()) ck.path = py::str(py::module_::import("os").attr("fspath")(checkpoint)).cast<std::string>();
+  if (checkpoint_every && ck.path.empty()) throw py::type_error("reconstruct(): checkpoint_every needs checkpoint=PATH");
+  if (checkpoint_every && *checkpoint_every < 0) throw py::value_error("checkpoint_every=" + std::to_string(*checkpoint_every) + ": must be >= 0 (0: never)");
+  ck.every = checkpoint_every.value_or(-1);
+  ck.resume = resume;
+  ck.inputs_hash = run::hash_videos({&p, &m, o.weights.data.empty() ? nullptr : &o.weights});
+  run::plan_checkpoint_file(ck, o);  // refusals before any work
   PyObserver obs(progress);
   pipeline::Result r;
   bool stopped = false;
@@ -288,7 +305,7 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
     py::gil_scoped_release nogil;
     OpenedBackend be = open(device);
     try {
-      r = pipeline::reconstruct(*be.backend, p, m, o, obs.o);
+      r = run::reconstruct_checkpointed(*be.backend, p, m, o, ck, obs.o);
     } catch (const pipeline::InrInterrupted&) {
       stopped = true;
     } catch (const pipeline::BaselineInterrupted&) {
@@ -300,7 +317,8 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
       PyErr_SetNone(PyExc_KeyboardInterrupt);
       throw py::error_already_set();
     }
-    throw std::runtime_error("reconstruct(): stopped because the progress callback raised: " + obs.callback_error);
+    throw std::runtime_error("reconstruct(): stopped because the progress callback raised: " + obs.callback_error +
+                             (ck.path.empty() ? std::string() : "; the state is in " + ck.path + ", resume=True continues it"));
   }
   return result_to_py(std::move(r), o);
 }
@@ -359,7 +377,8 @@ PYBIND11_MODULE(stinr, m) {
 
   m.def("reconstruct", &py_reconstruct, py::arg("psf"), py::arg("meas"), py::arg("method") = "inr", py::kw_only(),
         py::arg("device") = "auto", py::arg("progress") = py::none(), py::arg("truth") = py::none(),
-        py::arg("weights") = py::none(), py::arg("history") = true,
+        py::arg("weights") = py::none(), py::arg("history") = true, py::arg("checkpoint") = py::none(),
+        py::arg("checkpoint_every") = py::none(), py::arg("resume") = false,
         reconstruct_doc().c_str());
   m.def("simulate", &py_simulate, py::kw_only(), py::arg("scene") = "hydra", py::arg("frames") = 10,
         py::arg("size") = std::pair<int, int>{64, 64}, py::arg("photons") = 10.0, py::arg("channels") = 1,

@@ -19,6 +19,7 @@ declare -A allowed=(
   [check]="core ops backend cpu_ref recon inr"
   [sim]="core ops backend cpu_ref recon"
   [quality]="core ops backend recon inr plan pipeline sim"
+  [run]="core io ops backend recon inr plan udn pipeline"
 )
 bad=0
 for dir in */; do

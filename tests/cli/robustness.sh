@@ -411,14 +411,14 @@ raw = open("dmg_good.bin", "rb").read()
 def sections(b):
     head, rest = b.split(b"\n", 1)
     out = {}
-    for name in (b"args", b"state", b"arrays"):
+    for name in (b"options", b"caller", b"state", b"arrays"):
         line, rest = rest.split(b"\n", 1)
         _, n, _ = line.split(b" ")
         out[name], rest = rest[:int(n)], rest[int(n):]
     return head, out
 def build(head, sec):
     b = head + b"\n"
-    for name in (b"args", b"state", b"arrays"):
+    for name in (b"options", b"caller", b"state", b"arrays"):
         b += name + b" %d %08x\n" % (len(sec[name]), zlib.crc32(sec[name])) + sec[name]
     return b + b"end %08x\n" % zlib.crc32(b)
 head, sec = sections(raw)
@@ -431,6 +431,14 @@ for key, value in ((b"k", b"4294967296"), (b"lr_scale", b"0x0p+0"), (b"holdout_s
     s = dict(sec)
     s[b"state"] = re.sub(rb"(?m)^" + key + rb" .*$", key + b" " + value, s[b"state"])
     open("dmg_%d.bin" % n, "wb").write(build(head, s)); print(n, "damaged checkpoint \\('" + key.decode() + "'"); n += 1
+for bad_line, why in ((b"iters 12x", "'options' holds iters '12x': expected an integer"),
+                      (b"no_such 1", "'options' holds no_such"), (b"tv", "'options' holds a line that is not NAME VALUE")):
+    s = dict(sec)
+    s[b"options"] = sec[b"options"] + bad_line + b"\n"
+    open("dmg_%d.bin" % n, "wb").write(build(head, s)); print(n, re.escape("damaged checkpoint (" + why)); n += 1
+s = dict(sec)
+s[b"options"] = s[b"options"].replace(b"method inr", b"method magic")
+open("dmg_%d.bin" % n, "wb").write(build(head, s)); print(n, "damaged checkpoint \\('options' names no method"); n += 1
 open("dmg_%d.bin" % n, "wb").write(raw[: len(raw) // 2]); print(n, "damaged checkpoint")
 EOF
 while read -r i pat; do

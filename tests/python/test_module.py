@@ -5,6 +5,7 @@ when the module or numpy is not there.
 """
 import os
 import signal
+import tempfile
 import sys
 import threading
 import time
@@ -87,6 +88,40 @@ class Reconstruct(unittest.TestCase):
             stinr.reconstruct(s["psf"], s["meas"], method="udn", warm_start=True, device="cpu")
         with self.assertRaisesRegex(TypeError, "udn_warm_start=1: expected True or False"):
             stinr.reconstruct(s["psf"], s["meas"], method="udn", udn_warm_start=1, device="cpu")
+
+    def test_checkpoint_and_resume_end_with_the_same_bits(self):
+        s = small(frames=3)
+        args = dict(method="inr", preset="tiny", motion=True, iters=300, device="cpu")
+        full = stinr.reconstruct(s["psf"], s["meas"], **args)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "run.ckpt")
+
+            def stop(label, it, total, loss):
+                if label.startswith("inr") and it >= 40:
+                    raise ValueError("enough")
+            with self.assertRaisesRegex(RuntimeError, "the state is in .*run.ckpt, resume=True continues it"):
+                stinr.reconstruct(s["psf"], s["meas"], checkpoint=path, checkpoint_every=10, progress=stop, **args)
+            self.assertTrue(os.path.isfile(path))
+            # The checkpoint is never overwritten by a new run, and a resume takes no options of its own.
+            with self.assertRaisesRegex(ValueError, "holds the checkpoint of an earlier run"):
+                stinr.reconstruct(s["psf"], s["meas"], checkpoint=path, **args)
+            with self.assertRaisesRegex(TypeError, "resume=True takes the method's options from the checkpoint"):
+                stinr.reconstruct(s["psf"], s["meas"], method="inr", checkpoint=path, resume=True, iters=5)
+            with self.assertRaisesRegex(ValueError, "made from other inputs"):
+                stinr.reconstruct(s["psf"], s["meas"] + 1, method="inr", checkpoint=path, resume=True, device="cpu")
+            again = stinr.reconstruct(s["psf"], s["meas"], method="inr", checkpoint=path, resume=True, device="cpu")
+            self.assertTrue(np.array_equal(np.asarray(again), np.asarray(full)))
+            self.assertFalse(os.path.exists(path))  # removed once complete
+            # A file of the user's at that path is refused, untouched.
+            mine = os.path.join(d, "mine.txt")
+            with open(mine, "w") as f:
+                f.write("mine")
+            with self.assertRaisesRegex(ValueError, "not a stinr checkpoint"):
+                stinr.reconstruct(s["psf"], s["meas"], checkpoint=mine, **args)
+            with open(mine) as f:
+                self.assertEqual(f.read(), "mine")
+            with self.assertRaisesRegex(ValueError, "only the INR"):
+                stinr.reconstruct(s["psf"], s["meas"], method="fista", checkpoint=os.path.join(d, "x"), device="cpu")
 
     def test_fast_preset_and_grid_options(self):
         s = small(frames=4)

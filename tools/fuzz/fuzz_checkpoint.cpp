@@ -1,6 +1,6 @@
 // libFuzzer target for the checkpoint reader: each input is written as OUT.checkpoint/
-// checkpoint.bin and read back as `reconstruct --resume OUT` reads it (its arguments, then its
-// state). The reader may refuse the input (BadInput naming the file), never crash, hang,
+// checkpoint.bin and read back as `reconstruct --resume OUT` reads it (its options, its caller's
+// arguments and its state). The reader may refuse the input (BadInput naming the file), never crash, hang,
 // allocate far beyond the file's size, or accept values a run cannot write. Built and run by
 // tools/fuzz/run.sh.
 #include <unistd.h>
@@ -23,8 +23,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::fwrite(data, 1, size, f);
   std::fclose(f);
   try {
-    (void)stinr::cli::read_checkpoint_args(out);
-    const stinr::cli::InrCheckpoint c = stinr::cli::read_checkpoint(out);
+    const stinr::run::CheckpointRecord r = stinr::cli::read_checkpoint(out);
+    const stinr::cli::InrCheckpoint& c = r.state;
     // What was accepted is what a run can write.
     const auto& s = c.state;
     if (s.k < 0 || c.holdout_step < 0 || c.holdout_step > s.k || c.plateau_step > s.k || !(s.lr_scale > 0) ||

@@ -35,6 +35,8 @@ for t in $targets; do
         rm -rf "$obj" && mkdir -p "$obj"
         ls "$root"/tools/stinr/*.cpp | grep -v '/main\.cpp$' |
           xargs -P "$(nproc)" -I{} sh -c '"$@" -c "$0" -o "$obj/$(basename "$0" .cpp).o"' {} "${cxx[@]}" -I"$root/tools/stinr"
+        # The checkpoint reader lives in the library (src/run): compiled here too, so it is instrumented.
+        "${cxx[@]}" -c "$src/run/checkpoint_file.cpp" -o "$obj/run_checkpoint_file.o"
         cli_objects_built=1
       fi
       "${cxx[@]}" -I"$root/tools/stinr" -c "$root/tools/fuzz/$t.cpp" -o "$out/$t.o"

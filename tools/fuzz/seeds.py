@@ -1,7 +1,7 @@
 """Writes the fuzz targets' seed corpora (tools/fuzz/run.sh): small valid inputs to mutate.
    seeds.py loaders DIR   a .npy, a PNG and a TIFF, each prefixed by its extension byte
    seeds.py options DIR   command lines and config files for the CLI fuzz target
-   seeds.py checkpoint DIR   small valid checkpoint files (format 6) for the resume reader"""
+   seeds.py checkpoint DIR   small valid checkpoint files (format 7) for the resume reader"""
 import struct
 import sys
 import zlib
@@ -55,20 +55,21 @@ def options(d):
 
 
 def checkpoint(d):
-    # The sections of tools/stinr/checkpoint.cpp, each "NAME BYTES CRC32\n" and its bytes, with
+    # The sections of src/run/checkpoint_file.cpp, each "NAME BYTES CRC32\n" and its bytes, with
     # arrays of a few floats (the reader does not know the model's size).
     def file(np_, ne, nr, nm, nh, k, hist):
         state = "".join(f"{key} {value}\n" for key, value in [
-            ("version", 6), ("inputs_hash", 12345), ("window_f0", 0), ("steps_done", 0), ("rollbacks", 0),
+            ("version", 7), ("inputs_hash", 12345), ("window_f0", 0), ("steps_done", 0), ("rollbacks", 0),
             ("best_loss", "0x1p-3"), ("residual", "0x0p+0"), ("output_scale", "0x1.8p+1"), ("plateau_best", "inf"),
             ("plateau_step", 0), ("holdout_best", "inf"), ("holdout_step", 0), ("k", k), ("shuffle_state", 99),
             ("order_pos", 1), ("lr_scale", "0x1p+0"), ("order", "2 1 0"), ("last_batch", "1 0"), ("params", np_),
             ("ema", ne), ("rec", nr), ("motion", nm), ("holdout_params", nh), ("seconds", "0x1p+1"),
             ("history", " ".join([str(hist)] + ["0x1p+0"] * (7 * hist)))])
-        args = "reconstruct\n--psf\np.png\n--meas\nm\n--method\ninr\n--out\no\n"
+        options = "method inr\npreset tiny\nlr_object 0x1.0624dep-9\nmotion on\n"
+        caller = "reconstruct\n--psf\np.png\n--meas\nm\n--method\ninr\n--out\no\n"
         arrays = struct.pack(f"<{3 * np_ + ne + nr + nm + nh}f", *[0.5] * (3 * np_ + ne + nr + nm + nh))
-        b = b"stinr checkpoint 6\n"
-        for name, body in (("args", args.encode()), ("state", state.encode()), ("arrays", arrays)):
+        b = b"stinr checkpoint 7\n"
+        for name, body in (("options", options.encode()), ("caller", caller.encode()), ("state", state.encode()), ("arrays", arrays)):
             b += f"{name} {len(body)} {zlib.crc32(body):08x}\n".encode() + body
         return b + f"end {zlib.crc32(b):08x}\n".encode()
     for i, a in enumerate([(4, 0, 0, 0, 0, 10, 0), (3, 3, 2, 4, 3, 20, 2), (8, 0, 6, 0, 8, 0, 1)]):

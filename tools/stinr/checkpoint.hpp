@@ -1,22 +1,14 @@
 #pragma once
-// Checkpoints of an INR run (reconstruct --method inr), in OUT.checkpoint/checkpoint.bin, one
-// file of sections, each "NAME BYTES CRC32" and its bytes, after the line "stinr checkpoint 6":
-//   args     the reconstruct command line it was started with, one argument per line
-//   state    "key value" lines: the inputs' hash, the window being fitted, the optimiser's
-//            counters and frame order, the divergence guard's best loss, the early stops' and
-//            validation's state, the sums of the windows already done (floats as C99 hex, exact)
-//   arrays   little-endian float32: parameters, Adam m, Adam v, the EMA (when on), the rendered
-//            frames and motion fields of the windows already done, validation's best parameters
-// and "end CRC32" of everything before it. Written in one step (write_file_durably: fsync, one
-// rename), so a kill or power cut at any moment leaves the previous checkpoint or this one,
-// whole. Reading checks every checksum, every count against the bytes there, and every value
-// against its range before anything is sized by it; damage is BadInput naming the file. A
-// run killed and resumed ends bit-identical to one never interrupted (tests/cli/robustness.sh).
+// The command line's checkpoints of an INR run (reconstruct --method inr): the file
+// (run/checkpoint_file.hpp: the library's options, the command line's own arguments, the state)
+// in OUT.checkpoint/checkpoint.bin, the folder beside the output it belongs to, and resume. A run
+// killed and resumed ends bit-identical to one never interrupted (tests/cli/robustness.sh).
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "pipeline/inr_checkpoint.hpp"
+#include "run/checkpoint_file.hpp"
 
 namespace stinr::cli {
 
@@ -41,13 +33,16 @@ void remove_checkpoint(const std::string& out);
 // FNV-1a over the bytes of every input file (a folder: every file in it, sorted by name).
 uint64_t hash_inputs(const std::vector<std::string>& paths);
 
-void write_checkpoint(const std::string& out, const std::vector<std::string>& args, const InrCheckpoint& c);
+void write_checkpoint(const std::string& out, const run::CheckpointRecord& r);
 // Reads what write_checkpoint wrote; BadInput naming the file when it is missing or damaged.
-InrCheckpoint read_checkpoint(const std::string& out);
-std::vector<std::string> read_checkpoint_args(const std::string& out);
+run::CheckpointRecord read_checkpoint(const std::string& out);
+// The arguments of a command line without the methods' options (those of the option table, and
+// their values): what a checkpoint keeps as its caller's, beside the library's options.
+std::vector<std::string> caller_args(const std::vector<std::string>& args);
 
 // `reconstruct --resume DIR [--device D]` (the arguments after the program's name): `parse` is
-// the command line the checkpoint was made with, plus --device D and --resume DIR; `recorded`
+// the checkpoint's caller arguments (the command line without the methods' options, which come
+// from the checkpoint's options), plus --device D and --resume DIR; `recorded`
 // is what later checkpoints of the resumed run record (without an overridden --device). BadInput
 // when any other option is given.
 struct ResumeCommandLine {

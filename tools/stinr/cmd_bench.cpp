@@ -14,12 +14,10 @@
 #include "core/fft_size.hpp"
 #include "core/json.hpp"
 #include "core/threads.hpp"
-#include "pipeline/udn_run.hpp"
+#include "pipeline/method_step.hpp"
 #include "recon/diffuser_model.hpp"
 #include "inr/inr.hpp"
-#include "recon/admm.hpp"
-#include "recon/fista.hpp"
-#include "recon/wiener.hpp"
+#include "inr/inr_flops.hpp"
 #include "sim/scenes.hpp"
 #include "sim/builtin.hpp"
 
@@ -64,9 +62,8 @@ double median_of(int steps, Backend& be, Step&& step) {
   return t[t.size() / 2];
 }
 
-// Median seconds of one iteration of `method` on `frames` frames of hydra, after 2 warm-up
-// iterations (lavapipe compiles shaders at the first dispatch); set-up (FISTA's power
-// iteration, the spectra) is not timed. Wiener: one closed-form solve.
+// Median seconds of one iteration of `method` on `frames` frames of hydra (pipeline::method_step:
+// set-up and warm-up not timed).
 double median_step(Backend& be, const std::string& method, const Video& psf, int frames, int steps) {
   const Shape& p = psf.shape;
   const Video truth = render_scene("hydra", frames, 1, p.height, p.width, 1);
@@ -74,37 +71,9 @@ double median_step(Backend& be, const std::string& method, const Video& psf, int
   auto x = be.alloc(truth.data.size()), y = be.alloc(truth.data.size());
   be.upload(*x, truth.data.data());
   A.apply(*x, *y);
-  if (method == "admm") {
-    AdmmConfig cfg;
-    cfg.iterations = steps + 2;
-    Admm alg(be, psf, *y, frames, cfg);
-    alg.step();
-    alg.step();
-    return median_of(steps, be, [&] { alg.step(); });
-  }
-  if (method == "wiener") {
-    Wiener wf(be, psf, frames, 1.f);
-    wf.solve(*y, *x);
-    wf.solve(*y, *x);
-    return median_of(steps, be, [&] { wf.solve(*y, *x); });
-  }
-  if (method == "udn-small" || method == "udn-paper") {  // one frame (the caller's A and y): each is fitted alone
-    Udn net(be, udn_preset(method), 1, p.height, p.width);
-    auto r = be.alloc(y->size()), dx = be.alloc(y->size());
-    // One warm-up step and at most 3 timed ones: a step is a whole network's forward and backward
-    // pass (seconds on lavapipe at 256x256).
-    const int n = std::min(steps, 3);
-    pipeline::UdnFrameFit fit{be, net, A, *y, *r, *dx, n + 1};
-    fit.step();
-    return median_of(n, be, [&] { fit.step(); });
-  }
-  FistaConfig cfg;
-  cfg.weight = 3e-4f;
-  cfg.iterations = steps + 2;
-  Fista f(A, *y, cfg);
-  f.step();
-  f.step();
-  return median_of(steps, be, [&] { f.step(); });
+  pipeline::MethodStep m = pipeline::method_step(be, method, psf, A, *y, frames, steps);
+  for (int i = 0; i < m.warm_up; ++i) m.step();
+  return median_of(std::min(steps, m.max_steps), be, m.step);
 }
 
 void add_bench_recon(CLI::App& bench, int& exit_code) {
@@ -298,20 +267,7 @@ void add_bench_step(CLI::App& bench, int& exit_code) {
     const double s = median_of(o->steps, be, [&] { inr.step(); });
     long calls = 0;
     for (const auto& [name, t] : be.timings()) calls += t.count;
-    // FLOPs of one frame through both MLPs (forward), then the step's total.
-    auto mlp = [](double in, int depth, int width, double out) {
-      return 2.0 * (in * width + (depth - 1.0) * width * width + double(width) * out);
-    };
-    const double motion_in = motion_input_width(cfg), object_in = object_input_width(cfg);
-    const double per_point = (cfg.motion ? mlp(motion_in, cfg.motion_depth, cfg.motion_width, 2) : 0) +
-                             mlp(object_in, cfg.object_depth, cfg.object_width, 1);
-    const double ny = fft_size(2 * H - 1), nx = fft_size(2 * W - 1), N = nx * ny;
-    const double model = 2 * (2 * 2.5 * N * std::log2(N) + 6 * (nx / 2 + 1) * ny);
-    // A grid level: 2^dims corner weights and features forward, twice that backward (table and
-    // coordinates), about 4 flops per corner and feature.
-    auto grid = [](const GridConfig& g, int dims) { return g.on() ? 3.0 * 4 * g.levels * g.features * double(1 << dims) : 0.0; };
-    const double per_grid = grid(cfg.object_grid, 2) + (cfg.motion ? grid(cfg.motion_grid, 3) : 0);
-    const double flops = o->frames_per_step * ((3 * per_point + per_grid) * double(H) * W + model);
+    const double flops = inr_step_flops(cfg, H, W, o->frames_per_step);  // the model's count (inr/inr_flops.hpp)
     Json j = Json::object();
     Json size = Json::array();
     size.push(H).push(W);

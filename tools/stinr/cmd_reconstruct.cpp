@@ -183,14 +183,21 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
     if (d.saturated > 0) po.weights = d.weights;
     // The inputs' hash ties a checkpoint to the data it was made from.
     const uint64_t hash = inr ? hash_inputs(inputs) : 0;
-    InrCheckpoint resume;
+    run::CheckpointRecord resume;
     if (!o->resumed_from.empty()) {
       if (!inr) bad_input("--resume " + o->resumed_from + ": the checkpoint is not of an INR run");
       if (std::filesystem::weakly_canonical(std::filesystem::absolute(o->resumed_from)) !=
           std::filesystem::weakly_canonical(std::filesystem::absolute(out.path)))
         bad_input("--resume " + o->resumed_from + ": its checkpoint belongs to the run writing " + out.path);
       resume = read_checkpoint(out.path);
-      if (resume.inputs_hash != hash)
+      if (resume.options.method != method)
+        bad_input("--resume " + o->resumed_from + ": the checkpoint is of a " + resume.options.method + " run");
+      // The method's options are the checkpoint's (the library's record), not the command line's.
+      resume.options.truth = std::move(po.truth), resume.options.truth_motion = std::move(po.truth_motion);
+      resume.options.weights = std::move(po.weights);
+      po = std::move(resume.options);
+      pipeline::check_options(po, d.meas.shape.frames);
+      if (resume.state.inputs_hash != hash)
         bad_input("--resume " + o->resumed_from + ": the inputs (" + o->psf + ", " + o->meas +
                   ") changed since the checkpoint was written");
     }
@@ -206,10 +213,16 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       const long kill_after = kill_env ? std::strtol(kill_env, nullptr, 10) : 0;
       // A checkpoint that cannot be written (disk full) costs only the work since the last one:
       // said once, and the run goes on.
-      hooks.checkpoint = [hash, args, path = out.path, kill_after, written = 0L, warned = false](InrCheckpoint c) mutable {
+      // The checkpoint records the library's options and, as the command line's own, the
+      // arguments without them (the files, preprocessing and outputs).
+      pipeline::Options recorded;  // the method's options only
+      recorded.method = po.method, recorded.fista = po.fista, recorded.admm = po.admm, recorded.wiener = po.wiener;
+      recorded.udn = po.udn, recorded.inr = po.inr;
+      hooks.checkpoint = [hash, opts = recorded, caller = caller_args(args), path = out.path, kill_after, written = 0L,
+                          warned = false](InrCheckpoint c) mutable {
         c.inputs_hash = hash;
         try {
-          write_checkpoint(path, args, c);
+          write_checkpoint(path, run::CheckpointRecord{opts, caller, std::move(c)});
         } catch (const Error& e) {
           if (e.kind() != ErrorKind::WriteFailed) throw;
           if (!warned)
@@ -222,7 +235,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       };
       hooks.checkpoint_every = o->checkpoint_every.value_or(-1);
       if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
-      hooks.resume = o->resumed_from.empty() ? nullptr : &resume;
+      hooks.resume = o->resumed_from.empty() ? nullptr : &resume.state;
     }
     const StderrObserver observer(&interrupt_flag());
     const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the method runs
