@@ -99,7 +99,7 @@ TEST_CASE("INR: a ceiling set too low is widened until the fit stays below it, a
   for (float& v : meas.data) v /= ymax;
   pipeline::InrOptions io;
   io.preset = "small", io.motion = true, io.iters = 300, io.warm_start = 200;
-  pipeline::InrRun run = pipeline::inr_run(be, c.sim.psf, meas, io, nullptr, Video());
+  pipeline::InrSpec run = pipeline::inr_spec(be, c.sim.psf, meas, io, nullptr, Video());
   const float top = output_scale_from(run.warm_start) / 1.5f;  // the frames' 99.9th percentile
   for (float& v : run.warm_start.data) v = std::min(v, 0.2f * top);  // the ceiling estimate comes from these: far too low
   std::vector<std::string> notes;

@@ -39,7 +39,8 @@ namespace {
 constexpr uint32_t kMaxPoints = kInrMaxPixels;
 }
 
-Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg, const Video& weights) : be_(be), cfg_(cfg) {
+Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg, const Video& weights)
+    : be_(be), cfg_(cfg), motion_(be, store_), object_(be, store_) {
   const Shape& s = meas.shape;
   if (s.frames < 1) bad_input("INR: no measurement frames");
   if (psf.shape.height != s.height || psf.shape.width != s.width)
@@ -76,10 +77,7 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   object_in_width_ = object_input_width(cfg);
 
   // Layers and the flat parameter buffer: Motion MLP first, then Object MLP.
-  auto add = [&](Net& net, uint32_t in, uint32_t out, bool relu) {
-    net.layers.push_back({in, out, n_params_, relu});
-    n_params_ += size_t(out) * (in + 1);
-  };
+  auto add = [&](Mlp& net, uint32_t in, uint32_t out, bool relu) { net.add_layer(in, out, relu, &n_params_); };
   uint32_t in = motion_in_width_;
   if (cfg.motion) {
     for (int l = 0; l < cfg.motion_depth; ++l, in = uint32_t(cfg.motion_width)) add(motion_, in, uint32_t(cfg.motion_width), true);
@@ -104,9 +102,9 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   std::vector<float> p(n_params_, 0.f);
   Rng rng(cfg.seed);
   for (const auto* net : {&motion_, &object_})
-    for (size_t l = 0; l < net->layers.size(); ++l) {
-      const Layer& L = net->layers[l];
-      const bool last = l + 1 == net->layers.size();
+    for (size_t l = 0; l < net->layers().size(); ++l) {
+      const Mlp::Layer& L = net->layers()[l];
+      const bool last = l + 1 == net->layers().size();
       if (last && net == &motion_) continue;
       const float a = last ? 1.f / std::sqrt(float(L.in)) : std::sqrt(6.f / float(L.in));
       for (size_t i = 0; i < size_t(L.in) * L.out; ++i) p[L.offset + i] = rng.uniform(-a, a);
@@ -116,20 +114,16 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   for (size_t i = gate_offset_; i < n_params_; ++i) p[i] = kGateInit;
   // The Object MLP's output bias: the sigmoid-shaped output starts at a tenth of its scale
   // (s(-4/3) = 0.1), a dark scene, rather than at half of it.
-  if (cfg.output_kind == 0)
-    for (uint32_t c = 0; c < object_.layers.back().out; ++c)
-      p[object_.layers.back().offset + size_t(object_.layers.back().out) * object_.layers.back().in + c] = -4.f / 3.f;
-  params_ = be_.alloc(n_params_);
-  be_.upload(*params_, p.data());
+  if (cfg.output_kind == kOutputSigmoid)
+    for (uint32_t c = 0; c < object_.layers().back().out; ++c)
+      p[object_.layers().back().offset + size_t(object_.layers().back().out) * object_.layers().back().in + c] = -4.f / 3.f;
+  store_.params = be_.alloc(n_params_);
+  be_.upload(*store_.params, p.data());
   std::fill(p.begin(), p.end(), 0.f);
-  grads_ = be_.alloc(n_params_);
-  adam_m_ = be_.alloc(n_params_);
-  adam_v_ = be_.alloc(n_params_);
-  for (Buffer* b : {grads_.get(), adam_m_.get(), adam_v_.get()}) be_.upload(*b, p.data());
-  if (cfg.ema > 0) {
-    ema_ = be_.alloc(n_params_);
-    be_.axpby({uint32_t(n_params_), 1.f, 0.f}, *params_, *ema_);  // the average starts at the initialisation
-  }
+  store_.grads = be_.alloc(n_params_);
+  be_.upload(*store_.grads, p.data());
+  adam_ = std::make_unique<Adam>(be_, n_params_, cfg.adam);
+  if (cfg.ema > 0) avg_ = std::make_unique<ParameterAverage>(be_, *store_.params, cfg.ema);  // from the initialisation
 
   // Data and constant inputs.
   meas_ = be_.alloc(meas.data.size());
@@ -176,46 +170,16 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   }
   if (cfg.motion && cfg.motion_grid.on()) xyt_ = be_.alloc(size_t(NB) * 3);
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
-  for (Net* net : {&motion_, &object_}) {
-    if (net->layers.empty()) continue;  // no Motion MLP
-    net->half = cfg.half_storage;
-    net->fused = cfg.fused_mlp && net->shape(NB).fits();
-    if (net->fused) {
-      try {
-        net->acts = be_.alloc(net->shape(NB).acts());
-        net->deltas = be_.alloc(net->shape(NB).deltas());
-      } catch (const Error& e) {
-        // Every layer's outputs in one buffer can exceed a device's buffer range (lavapipe:
-        // 128 MiB, which the paper's Object MLP passes at 128 x 128): one buffer per layer then.
-        if (e.kind() != ErrorKind::OutOfResources) throw;
-        net->fused = false;
-        net->acts.reset();
-        net->deltas.reset();
-      }
-    }
-    if (!net->fused) {
-      for (size_t l = 0; l < net->layers.size(); ++l) {
-        const Layer& L = net->layers[l];
-        const size_t count = size_t(NB) * L.out;
-        net->layer_acts.push_back(be_.alloc(net->half_out(l) ? half_slots(count) : count));
-        widest = std::max(widest, L.out);
-      }
-    }
+  for (Mlp* net : {&motion_, &object_}) {
+    if (net->empty()) continue;  // no Motion MLP
+    net->plan(NB, N_, cfg.fused_mlp, cfg.half_storage);
+    if (!net->fused()) widest = std::max(widest, uint32_t(net->widest()));
   }
   if (cfg.half_storage) {  // the half copy: one block per fused net (its layers back to back), else per layer
     size_t slots = 0;
-    for (Net* net : {&motion_, &object_}) {
-      if (net->fused) {
-        net->hoffset = slots;
-        slots += net->shape(NB).weight_slots();
-      } else {
-        for (Layer& L : net->layers) {
-          L.hoffset = slots;
-          slots += half_slots(size_t(L.out) * (L.in + 1));
-        }
-      }
-    }
-    hparams_ = be_.alloc(std::max<size_t>(slots, 1));
+    for (Mlp* net : {&motion_, &object_})
+      if (!net->empty()) net->place_half(&slots);
+    store_.hparams = be_.alloc(std::max<size_t>(slots, 1));
   }
   din_ = be_.alloc(size_t(NB) * widest);  // dL/d(an MLP's input)
   object_in_ = be_.alloc(size_t(NB) * object_in_width_);
@@ -223,12 +187,9 @@ Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg,
   img_ = be_.alloc(img);
   resid_ = be_.alloc(img);
   gimg_ = be_.alloc(img);
-  // The per-layer path's scratch: the nets' output gradients (the fused path keeps them in its
-  // deltas buffer) and two layer gradients to alternate between.
-  if (!object_.fused) dz_ = be_.alloc(img);
-  const bool motion_layers = cfg.motion && !motion_.fused;
-  if (motion_layers) dxp_ = be_.alloc(size_t(NB) * 2);
-  if (!object_.fused || motion_layers) {
+  // The per-layer path's scratch: two layer gradients to alternate between.
+  const bool motion_layers = cfg.motion && !motion_.fused();
+  if (!object_.fused() || motion_layers) {
     delta_a_ = be_.alloc(size_t(NB) * widest);
     delta_b_ = be_.alloc(size_t(NB) * widest);
   }
@@ -250,7 +211,7 @@ float Inr::alpha() const {
 float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) / float(shape_.frames - 1) - 1.f : 0.f; }
 
 View Inr::table(const GridConfig& g, size_t offset, uint32_t dims) const {
-  return View(*params_, offset, grid_params(g, 1, dims).params());
+  return View(*store_.params, offset, grid_params(g, 1, dims).params());
 }
 
 void Inr::build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in) {
@@ -269,106 +230,6 @@ void Inr::build_motion_input(const std::vector<int>& frames, uint32_t per_frame,
   be_.encode({n, 1, uint32_t(cfg_.t_levels), W}, View(*tbuf_, 0, n), motion_in.sub(xy, size_t(n - 1) * W + W - xy));
 }
 
-MlpFusedParams Inr::Net::shape(uint32_t n) const {
-  return {n, layers.front().in, layers.front().out, uint32_t(layers.size() - 1), layers.back().out, half ? 1u : 0u};
-}
-
-uint32_t Inr::Net::flags(size_t l) const {
-  if (!half) return 0;
-  return kHalfWeights | (l > 0 ? kHalfIn : 0u) | (half_out(l) ? kHalfOut : 0u);
-}
-
-View Inr::out(const Net& net, size_t l, uint32_t n) const {
-  const size_t count = size_t(n) * net.layers[l].out, slots = net.half_out(l) ? half_slots(count) : count;
-  return net.fused ? View(*net.acts, net.shape(n).act_offset(uint32_t(l)), slots) : View(*net.layer_acts[l], 0, slots);
-}
-
-View Inr::top_delta(const Net& net, uint32_t n) const {
-  const size_t count = size_t(n) * net.layers.back().out;
-  if (net.fused) return View(*net.deltas, net.shape(n).delta_offset(uint32_t(net.layers.size() - 1)), count);
-  return View(&net == &motion_ ? *dxp_ : *dz_, 0, count);
-}
-
-View Inr::weights(const Net& net, size_t l) const {
-  const Layer& L = net.layers[l];
-  const size_t count = size_t(L.out) * (L.in + 1);
-  return net.half ? View(*hparams_, L.hoffset, half_slots(count)) : View(*params_, L.offset, count);
-}
-
-View Inr::fused_weights(const Net& net, const MlpFusedParams& p) const {
-  return net.half ? View(*hparams_, net.hoffset, p.weight_slots()) : View(*params_, net.layers.front().offset, p.weights());
-}
-
-void Inr::pack_weights(const Net& net) {
-  if (!net.half) return;
-  if (net.fused) {
-    const size_t count = net.shape(1).weights();
-    be_.pack_half({uint32_t(count)}, View(*params_, net.layers.front().offset, count), View(*hparams_, net.hoffset, half_slots(count)));
-    return;
-  }
-  for (const Layer& L : net.layers) {
-    const size_t count = size_t(L.out) * (L.in + 1);
-    be_.pack_half({uint32_t(count)}, View(*params_, L.offset, count), View(*hparams_, L.hoffset, half_slots(count)));
-  }
-}
-
-void Inr::forward(Net& net, uint32_t n, const View& in) {
-  pack_weights(net);  // the parameters as they are now (after the last step, or averaged)
-  if (net.fused) {
-    const MlpFusedParams p = net.shape(n);
-    const View w = fused_weights(net, p);
-    be_.mlp_fused_forward(p, in, w, View(*net.acts, 0, p.acts()));
-    return;
-  }
-  View x = in;
-  for (size_t l = 0; l < net.layers.size(); ++l) {
-    const Layer& L = net.layers[l];
-    be_.mlp_forward({n, L.in, L.out, L.in, L.out, L.relu ? 1u : 0u, net.flags(l)}, x, weights(net, l), out(net, l, n));
-    x = out(net, l, n);
-  }
-}
-
-void Inr::weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate, bool half_in) {
-  // One sum per frame, in the order of the batch: the same sums as frame by frame. A frame's
-  // half rows start at an even element (the widths are even).
-  const View g(*grads_, L.offset, size_t(L.out) * (L.in + 1));
-  const size_t in_count = size_t(N_) * L.in;
-  for (uint32_t b = 0; b < nb; ++b)
-    be_.mlp_backward_weights({N_, L.in, L.out, L.in, L.out, accumulate || b > 0 ? 1u : 0u, half_in ? kHalfIn : 0u},
-                             delta.sub(size_t(b) * N_ * L.out, size_t(N_) * L.out),
-                             half_in ? a_in.sub(b * in_count / 2, half_slots(in_count)) : a_in.sub(b * in_count, in_count), g);
-}
-
-void Inr::backward(Net& net, uint32_t nb, const View& in, const View* din, bool accumulate) {
-  const uint32_t n = nb * N_;
-  if (net.fused) {
-    // Every layer's delta in one dispatch, then each layer's weight gradient from it.
-    const MlpFusedParams p = net.shape(n);
-    const View w = fused_weights(net, p);
-    be_.mlp_fused_backward(p, w, View(*net.acts, 0, p.acts()), View(*net.deltas, 0, p.deltas()),
-                           din ? *din : View(*din_, 0, size_t(n) * p.in_dim));
-    // Every layer's weight gradient, each frame's sum in frame order, in one op.
-    be_.mlp_fused_backward_weights({p, nb, accumulate ? 1u : 0u}, View(*net.deltas, 0, p.deltas()),
-                                   View(*net.acts, 0, p.act_offset(p.depth)), in.sub(0, size_t(n) * p.in_dim),
-                                   View(*grads_, net.layers.front().offset, p.weights()));
-    return;
-  }
-  View delta = top_delta(net, n);
-  View spare(*delta_a_), other(*delta_b_);
-  for (size_t l = net.layers.size(); l-- > 0;) {
-    const Layer& L = net.layers[l];
-    const View a_in = l > 0 ? out(net, l - 1, n) : in;
-    const bool half_in = net.half && l > 0;  // the layer below's outputs, as halves
-    weight_gradients(L, delta, a_in, nb, accumulate, half_in);
-    if (l == 0 && !din) break;
-    // The input's gradient, masked by the ReLU below (none below the first layer).
-    be_.mlp_backward_data({n, L.in, L.out, L.in, L.out, l > 0 ? 1u : 0u, net.flags(l) & (kHalfIn | kHalfWeights)}, delta,
-                          weights(net, l), a_in, l > 0 ? spare : *din);
-    delta = spare;
-    std::swap(spare, other);
-  }
-}
-
 void Inr::render_batch(const std::vector<int>& frames) {
   const uint32_t nb = uint32_t(frames.size()), n = nb * N_;
   // Coordinates and time, the Motion MLP, the warp x' = (x, y) + (dx, dy), the encoding, the
@@ -376,19 +237,19 @@ void Inr::render_batch(const std::vector<int>& frames) {
   const View grid(*grid_, 0, size_t(n) * 2);
   if (cfg_.motion) {
     build_motion_input(frames, N_, grid, *motion_in_);
-    forward(motion_, n, *motion_in_);
+    motion_.forward(n, *motion_in_);
     // The motion output becomes x' in place (the backward pass needs x', not (dx, dy)).
-    const View xp = out(motion_, motion_.layers.size() - 1, n);
+    const View xp = motion_.output(n);
     if (gated()) gate_forward(nb);
     be_.axpby({2 * n, 1.f, 1.f}, grid, xp);
     encode_object(n, xp);
   } else {  // a static scene: x' = x
     encode_object(n, grid);
   }
-  forward(object_, n, *object_in_);
+  object_.forward(n, *object_in_);
   // Point-major rows to planar frames, frame by frame (a frame's channels are its planes).
   const uint32_t C = uint32_t(shape_.channels);
-  const View z = out(object_, object_.layers.size() - 1, n);
+  const View z = object_.output(n);
   for (uint32_t b = 0; b < nb; ++b)
     be_.inr_output({N_, C, cfg_.output_scale, cfg_.output_kind}, z.sub(size_t(b) * N_ * C, size_t(N_) * C),
                    View(*img_, size_t(b) * C * N_, size_t(C) * N_));
@@ -417,31 +278,18 @@ void Inr::step() {
     batch.push_back(order_[order_pos_++]);
   }
   gradient(batch);
-  // Adam, one update per MLP, learning rates decaying exponentially to lr * lr_decay.
+  // Adam, one group per part (the Motion MLP, the Object MLP, the grids' tables, the gate's
+  // logits), learning rates decaying exponentially to lr * lr_decay.
   ++k_;
-  const double frac = cfg_.iterations > 1 ? double(k_ - 1) / double(cfg_.iterations - 1) : 0.0;
-  const double decay = std::pow(double(cfg_.lr_decay), frac);
-  const double b1 = 0.9, b2 = 0.999;
-  const float c1 = float(1.0 / (1.0 - std::pow(b1, k_))), c2 = float(1.0 / (1.0 - std::pow(b2, k_)));
-  const size_t nm = n_motion_params_, no = grid_offset_ - n_motion_params_, ng = gate_offset_ - grid_offset_,
-               na = n_params_ - gate_offset_;
-  if (nm > 0)
-    be_.adam({uint32_t(nm), float(cfg_.lr_motion * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, 0, nm),
-           View(*params_, 0, nm), View(*adam_m_, 0, nm), View(*adam_v_, 0, nm));
-  be_.adam({uint32_t(no), float(cfg_.lr_object * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2}, View(*grads_, nm, no),
-           View(*params_, nm, no), View(*adam_m_, nm, no), View(*adam_v_, nm, no));
-  if (ng > 0)
-    be_.adam({uint32_t(ng), float(cfg_.lr_grid * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2},
-             View(*grads_, grid_offset_, ng), View(*params_, grid_offset_, ng), View(*adam_m_, grid_offset_, ng),
-             View(*adam_v_, grid_offset_, ng));
-  if (na > 0)
-    be_.adam({uint32_t(na), float(cfg_.lr_gate * decay * lr_scale_), float(b1), float(b2), 1e-8f, c1, c2},
-             View(*grads_, gate_offset_, na), View(*params_, gate_offset_, na), View(*adam_m_, gate_offset_, na),
-             View(*adam_v_, gate_offset_, na));
-  if (ema_) {
-    const float d = std::min(cfg_.ema, float(1 + k_) / float(10 + k_));
-    be_.axpby({uint32_t(n_params_), 1.f - d, d}, *params_, *ema_);  // ema = d ema + (1 - d) p
-  }
+  const double decay = exponential_decay(double(cfg_.lr_decay), k_, cfg_.iterations);
+  auto lr = [&](float base) { return float(base * decay * lr_scale_); };
+  const size_t nm = n_motion_params_;
+  adam_->update(k_, *store_.grads, *store_.params,
+                {{0, nm, lr(cfg_.lr_motion)},
+                 {nm, grid_offset_ - nm, lr(cfg_.lr_object)},
+                 {grid_offset_, gate_offset_ - grid_offset_, lr(cfg_.lr_grid)},
+                 {gate_offset_, n_params_ - gate_offset_, lr(cfg_.lr_gate)}});
+  if (avg_) avg_->update(k_, *store_.params);
   last_batch_ = batch;
 }
 
@@ -472,7 +320,7 @@ void Inr::gradient(const std::vector<int>& batch) {
       const float eps = kTvEps * cfg_.output_scale;
       be_.tv_grad({uint32_t(shape_.width), uint32_t(shape_.height), nb * C, grad_scale * cfg_.tv, eps * eps}, img, gimg);
     }
-    const View z = out(object_, object_.layers.size() - 1, n), dz = top_delta(object_, n);
+    const View z = object_.output(n), dz = object_.top_delta(n);
     for (uint32_t b = 0; b < nb; ++b)
       be_.inr_output_backward({N_, C, cfg_.output_scale, cfg_.output_kind}, z.sub(size_t(b) * N_ * C, size_t(N_) * C),
                               gimg.sub(size_t(b) * plane, plane), dz.sub(size_t(b) * N_ * C, size_t(N_) * C));
@@ -482,7 +330,7 @@ void Inr::gradient(const std::vector<int>& batch) {
   // The tables' gradient was summed over the batch in fixed point: to floats once.
   if (grid_acc_) {
     const size_t ng = gate_offset_ - grid_offset_;
-    be_.hash_grad_finalize({uint32_t(ng), 0}, *grid_acc_, View(*grads_, grid_offset_, ng));
+    be_.hash_grad_finalize({uint32_t(ng), 0}, *grid_acc_, View(*store_.grads, grid_offset_, ng));
   }
   if (gated()) gate_finalize();
 }
@@ -492,12 +340,12 @@ std::vector<float> Inr::get(const Buffer& b) const {
   be_.download(View(const_cast<Buffer&>(b)), v.data());
   return v;
 }
-std::vector<float> Inr::parameter_values() const { return get(*params_); }
-std::vector<float> Inr::gradient_values() const { return get(*grads_); }
+std::vector<float> Inr::parameter_values() const { return get(*store_.params); }
+std::vector<float> Inr::gradient_values() const { return get(*store_.grads); }
 void Inr::set_parameter_values(const std::vector<float>& p) {
   if (p.size() != n_params_) bad_input("INR: wrong number of parameters");
-  be_.upload(*params_, p.data());
-  if (ema_) be_.upload(*ema_, p.data());  // the average restarts there too
+  be_.upload(*store_.params, p.data());
+  if (avg_) be_.upload(*avg_->values(), p.data());  // the average restarts there too
 }
 
 InrState Inr::state() const {
@@ -508,16 +356,16 @@ InrState Inr::state() const {
   s.order_pos = order_pos_;
   s.last_batch = last_batch_;
   s.lr_scale = lr_scale_;
-  s.params = get(*params_);
-  s.adam_m = get(*adam_m_);
-  s.adam_v = get(*adam_v_);
-  if (ema_) s.ema = get(*ema_);
+  s.params = get(*store_.params);
+  s.adam_m = get(adam_->m());
+  s.adam_v = get(adam_->v());
+  if (avg_) s.ema = get(*avg_->values());
   return s;
 }
 
 void Inr::restore(const InrState& s) {
   const bool ok = s.params.size() == n_params_ && s.adam_m.size() == n_params_ && s.adam_v.size() == n_params_ &&
-                  s.ema.size() == (ema_ ? n_params_ : 0) && s.k >= 0 && s.order_pos <= s.order.size();
+                  s.ema.size() == (avg_ ? n_params_ : 0) && s.k >= 0 && s.order_pos <= s.order.size();
   if (!ok) bad_input("INR: the saved state does not match this model (" + std::to_string(n_params_) + " parameters)");
   for (int f : s.order)
     if (f < 0 || f >= shape_.frames) bad_input("INR: the saved frame order names frame " + std::to_string(f));
@@ -529,10 +377,10 @@ void Inr::restore(const InrState& s) {
   order_pos_ = size_t(s.order_pos);
   last_batch_ = s.last_batch;
   lr_scale_ = s.lr_scale;
-  be_.upload(*params_, s.params.data());
-  be_.upload(*adam_m_, s.adam_m.data());
-  be_.upload(*adam_v_, s.adam_v.data());
-  if (ema_) be_.upload(*ema_, s.ema.data());
+  be_.upload(*store_.params, s.params.data());
+  be_.upload(adam_->m(), s.adam_m.data());
+  be_.upload(adam_->v(), s.adam_v.data());
+  if (avg_) be_.upload(*avg_->values(), s.ema.data());
 }
 
 void Inr::backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames) {
@@ -543,26 +391,26 @@ void Inr::backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames)
   const GridConfig& og = cfg_.object_grid;
   const View dinput(*din_, 0, size_t(n) * object_in_width_);
   if (!cfg_.motion) {  // the encoding's input is the fixed grid: no gradient below the Object MLP
-    backward(object_, nb, *object_in_, og.on() ? &dinput : nullptr, accumulate);
+    object_.backward(nb, *object_in_, og.on() ? &dinput : nullptr, accumulate, scratch());
     if (og.on()) be_.hash_encode_backward(grid_params(og, n, 2, alpha()), View(*grid_, 0, size_t(n) * 2), dinput, object_acc());
     return;
   }
-  backward(object_, nb, *object_in_, &dinput, accumulate);
-  const View xp = out(motion_, motion_.layers.size() - 1, n);
+  object_.backward(nb, *object_in_, &dinput, accumulate, scratch());
+  const View xp = motion_.output(n);
   if (og.on()) {
     const HashEncodeParams gp = grid_params(og, n, 2, alpha());
     be_.hash_encode_backward(gp, xp, dinput, object_acc());
-    be_.hash_encode_backward_input(gp, xp, table(og, object_grid_offset_, 2), dinput, top_delta(motion_, n));
+    be_.hash_encode_backward_input(gp, xp, table(og, object_grid_offset_, 2), dinput, motion_.top_delta(n));
   } else {
-    be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, top_delta(motion_, n));
+    be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, motion_.top_delta(n));
   }
   add_motion_prior(n, b0, nb, frames);
   if (!cfg_.motion_grid.on()) {
-    backward(motion_, nb, *motion_in_, nullptr, accumulate);
+    motion_.backward(nb, *motion_in_, nullptr, accumulate, scratch());
     return;
   }
   const View dmotion(*din_, 0, size_t(n) * motion_in_width_);
-  backward(motion_, nb, *motion_in_, &dmotion, accumulate);
+  motion_.backward(nb, *motion_in_, &dmotion, accumulate, scratch());
   be_.hash_encode_backward(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), dmotion,
                            View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
 }
@@ -626,7 +474,7 @@ double Inr::residual_energy(const std::vector<int>& frames, Buffer* mask, double
           be_.download(View(*dm_, 0, xp.size()), xp.data());
           for (float v : xp) *motion += double(v) * v;
         } else {
-          be_.download(out(motion_, motion_.layers.size() - 1, N_), xp.data());
+          be_.download(motion_.output(N_), xp.data());
           for (size_t i = 0; i < xp.size(); ++i) *motion += (double(xp[i]) - grid[i]) * (double(xp[i]) - grid[i]);
         }
         if (!last_xp.empty()) {  // the pair (previous frame, this one) of the motion-TV prior
@@ -657,15 +505,15 @@ void Inr::set_holdout(const Video& mask) {
 }
 
 
-std::vector<float> Inr::rendered_values() const { return get(ema_ ? *ema_ : *params_); }
+std::vector<float> Inr::rendered_values() const { return get(avg_ ? *avg_->values() : *store_.params); }
 
 template <class F>
 auto Inr::with_averaged(F&& f) {
-  if (!ema_) return f();
-  std::swap(params_, ema_);
+  if (!avg_) return f();
+  std::swap(store_.params, avg_->values());
   struct Back {
     Inr* self;
-    ~Back() { std::swap(self->params_, self->ema_); }
+    ~Back() { std::swap(self->store_.params, self->avg_->values()); }
   } back{this};
   return f();
 }
@@ -696,8 +544,8 @@ std::vector<float> Inr::displacement(const std::vector<float>& xy, int frame) {
   be_.upload(*pts, xy.data());
   return with_averaged([&] {
     build_motion_input({frame}, n, *pts, *motion_in_);
-    forward(motion_, n, *motion_in_);
-    const View d = out(motion_, motion_.layers.size() - 1, n);
+    motion_.forward(n, *motion_in_);
+    const View d = motion_.output(n);
     if (gated()) {  // times the gate at the same points
       gate_values(*pts, n);
       be_.vmul({2 * n}, View(*gv_, 0, size_t(n) * 2), d);

@@ -23,6 +23,8 @@
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "inr/mlp.hpp"
+#include "optim/adam.hpp"
 #include "inr/output_range.hpp"  // the driver widens the output ceiling with these
 #include "recon/diffuser_model.hpp"
 
@@ -61,13 +63,14 @@ struct InrConfig {
   int iterations = 1000;                      // steps
   float lr_object = 3e-3f, lr_motion = 1e-2f; // Adam learning rates at step 0 (measured: docs/inr.md)
   float lr_decay = 0.1f;                      // factor reached at the last step (exponential)
+  AdamConfig adam;                            // Adam's betas and epsilon (0.9, 0.999, 1e-8)
   float ema = 0;                              // > 0: render with an exponential moving average of
                                               // the parameters, decay min(ema, (1 + k) / (10 + k))
                                               // at step k (Polyak averaging); 0: the last step's
   float coarse_to_fine = 0;                   // fraction of the steps over which the spatial levels
                                               // switch on one by one (0: all from the start)
   float output_scale = 1;                     // the output activation's scale
-  uint32_t output_kind = 0;                   // InrOutputParams::kind: 0 sigmoid-shaped, 1 ReLU, 2 squareplus
+  InrOutputKind output_kind = kOutputSigmoid;  // sigmoid-shaped, ReLU or squareplus (InrOutputParams)
   uint64_t seed = 1;
   // Priors (0: off). tv: mu of FISTA-TV's 1/2 ||A x - y||^2 + mu TV(x) on every rendered frame,
   // in the same units, so the loss's gradient is (2 / M) (A^T r + mu dTV/dx); its TV is smoothed
@@ -176,7 +179,7 @@ class Inr {
   const InrConfig& config() const { return cfg_; }
   // Whether both MLPs run on the fused kernels (InrConfig::fused_mlp, and the layers and the
   // device's buffer range allow it).
-  bool fused() const { return (!cfg_.motion || motion_.fused) && object_.fused; }
+  bool fused() const { return (!cfg_.motion || motion_.fused()) && object_.fused(); }
 
   // For the gradient checks: the mean squared error over `frames` (with the priors: (sum r^2 +
   // 2 tv sum TV) / values + (motion_l2 sum |d|^2 + motion_tv sum TVt) / points, the loss
@@ -209,34 +212,7 @@ class Inr {
   float lr_scale() const { return lr_scale_; }
 
  private:
-  struct Layer {
-    uint32_t in, out;
-    size_t offset;  // of W in the parameter buffer; b follows W
-    bool relu;
-    size_t hoffset = 0;  // half_storage: its half copy's first float slot in hparams_ (per-layer path)
-  };
-  // One MLP: its layers (contiguous in the parameter buffer from layers[0].offset) and where
-  // their outputs live: one buffer for all (the fused ops' layout) or one per layer.
-  struct Net {
-    std::vector<Layer> layers;
-    bool fused = false;
-    BufferPtr acts, deltas;            // fused: every layer's output and its gradient
-    std::vector<BufferPtr> layer_acts; // per layer
-    bool half = false;                 // half_storage: weights and hidden outputs as halves
-    size_t hoffset = 0;                // half: the fused path's half copy of all its weights in hparams_
-    MlpFusedParams shape(uint32_t n) const;
-    uint32_t flags(size_t l) const;    // layer l's MlpParams::half on the per-layer path
-    bool half_out(size_t l) const { return half && l + 1 < layers.size(); }  // hidden outputs
-  };
-  View weights(const Net& net, size_t l) const;  // layer l's weights as its ops read them
-  View fused_weights(const Net& net, const MlpFusedParams& p) const;  // all of a fused net's
-  void pack_weights(const Net& net);             // half: the half copy of the net's weights
-  View out(const Net& net, size_t l, uint32_t n) const;   // layer l's output for n points
-  View top_delta(const Net& net, uint32_t n) const;       // where dL/d(net output) goes
-  void forward(Net& net, uint32_t n, const View& in);
-  // Weight gradients (accumulated when asked) and, when din is given, dL/d(input), from
-  // dL/d(output) at top_delta(net, n).
-  void backward(Net& net, uint32_t nb, const View& in, const View* din, bool accumulate);
+  Mlp::Scratch scratch() const { return {din_.get(), delta_a_.get(), delta_b_.get()}; }
   // Renders frames (at most B_) into img_ (frame after frame), all activations kept.
   void render_batch(const std::vector<int>& frames);
   void render_frame(int frame) { render_batch({frame}); }
@@ -244,7 +220,6 @@ class Inr {
   // added in frame order; the first written unless accumulate) and the grids' accumulators;
   // they are frames [b0, b0 + nb) of a step of `frames` (the motion-TV prior couples them).
   void backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames);
-  void weight_gradients(const Layer& L, const View& delta, const View& a_in, uint32_t nb, bool accumulate, bool half_in);
   // The Motion MLP's input for per_frame points of each frame, at coords (nb x per_frame x 2).
   void build_motion_input(const std::vector<int>& frames, uint32_t per_frame, const View& coords, const View& motion_in);
   // dL/d(x') += 2 motion_l2 / step_points_ (x' - x): the motion prior's gradient at n points;
@@ -268,9 +243,11 @@ class Inr {
   Shape shape_;
   uint32_t N_;  // pixels per frame
   uint32_t B_;  // frames held at once (InrConfig::batched_step: a step's; else 1)
-  Net motion_, object_;
+  // Parameters, gradient and the weights' half copy (half_storage), one flat layout: the Motion
+  // MLP's layers, the Object MLP's, the grids' tables, the gate's logits.
+  ParamBuffers store_;
+  Mlp motion_, object_;
   size_t n_params_ = 0, n_motion_params_ = 0;
-  BufferPtr hparams_;  // half_storage: the MLPs' weights as halves (Layer::hoffset, Net::hoffset)
   size_t grid_offset_ = 0, motion_grid_offset_ = 0, object_grid_offset_ = 0, gate_offset_ = 0;
   // The motion gate (InrConfig::motion_gate): its logits and values at the pixels (ga_, gv_:
   // 2 N), the Motion MLP's raw output for the frames held (dm_, 2 N a frame: the gate's gradient
@@ -290,7 +267,8 @@ class Inr {
   void encode_object(uint32_t n, const View& xp); // x' to the Object MLP's input
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_, A_batch_;  // one frame; B_ frames
-  BufferPtr params_, grads_, adam_m_, adam_v_, ema_;
+  std::unique_ptr<Adam> adam_;             // the optimiser over every part's parameters
+  std::unique_ptr<ParameterAverage> avg_;  // InrConfig::ema > 0: the parameters render() uses
   double residual_energy(const std::vector<int>& frames, Buffer* mask, double* tv = nullptr, double* motion = nullptr,
                          double* motion_tv = nullptr);
   BufferPtr weights_;  // null: every value counts
@@ -298,7 +276,7 @@ class Inr {
   BufferPtr holdout_;  // null: none held out
   double holdout_count_ = 0;
   BufferPtr meas_, grid_, ones_, tbuf_, motion_in_;
-  BufferPtr object_in_, img_, resid_, gimg_, dz_, delta_a_, delta_b_, dxp_, din_;
+  BufferPtr object_in_, img_, resid_, gimg_, delta_a_, delta_b_, din_;
   BufferPtr xpb_, gxp_;  // the motion-TV prior across chunks: a step's x' and its gradient
   std::vector<int> order_;
   size_t order_pos_ = 0;

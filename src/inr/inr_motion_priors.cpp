@@ -17,7 +17,7 @@ HashEncodeParams gate_grid_params(const Shape& s, uint32_t n) {
 }
 
 void Inr::add_motion_prior(uint32_t n, size_t b0, uint32_t nb, size_t frames) {
-  const View top = top_delta(motion_, n);
+  const View top = motion_.top_delta(n);
   if (gated()) {  // dL/dx' to dL/d(dx, dy), then the prior on the raw (dx, dy): 2 lambda d / n
     gate_backward(nb);
     if (cfg_.motion_l2 > 0) be_.axpby({2 * n, 2.f * cfg_.motion_l2 / float(step_points_), 1.f}, View(*dm_, 0, size_t(n) * 2), top);
@@ -27,17 +27,17 @@ void Inr::add_motion_prior(uint32_t n, size_t b0, uint32_t nb, size_t frames) {
     // d = x' - x: the gradient of lambda mean |d|^2 over the step's points, 2 lambda d / n,
     // added as two fixed-order updates (x' then -x).
     const float c = 2.f * cfg_.motion_l2 / float(step_points_);
-    be_.axpby({2 * n, c, 1.f}, out(motion_, motion_.layers.size() - 1, n), top);
+    be_.axpby({2 * n, c, 1.f}, motion_.output(n), top);
     be_.axpby({2 * n, -c, 1.f}, View(*grid_, 0, size_t(n) * 2), top);
   }
   if (!(cfg_.motion_tv > 0) || frames < 2) return;
   if (nb == frames)  // the whole step at once: from its x' (the same bits as through gxp_)
-    be_.motion_tv_grad(motion_tv_params(nb), out(motion_, motion_.layers.size() - 1, n), top);
+    be_.motion_tv_grad(motion_tv_params(nb), motion_.output(n), top);
   else  // top + 1 g: the same sum as motion_tv_grad's g + weight d, since g = 0 + weight d there
     be_.axpby({2 * n, 1.f, 1.f}, View(*gxp_, b0 * N_ * 2, size_t(n) * 2), top);
 }
 
-View Inr::gate_table() const { return View(*params_, gate_offset_, n_params_ - gate_offset_); }
+View Inr::gate_table() const { return View(*store_.params, gate_offset_, n_params_ - gate_offset_); }
 
 void Inr::gate_values(const View& xy, uint32_t n) {
   const uint32_t m = 2 * n;
@@ -48,14 +48,14 @@ void Inr::gate_values(const View& xy, uint32_t n) {
 void Inr::gate_forward(uint32_t nb) {
   const uint32_t m = 2 * N_;
   gate_values(View(*grid_, 0, size_t(m)), N_);
-  const View d = out(motion_, motion_.layers.size() - 1, nb * N_);
+  const View d = motion_.output(nb * N_);
   be_.axpby({nb * m, 1.f, 0.f}, d, View(*dm_, 0, size_t(nb) * m));  // the raw output, for the backward pass
   for (uint32_t b = 0; b < nb; ++b) be_.vmul({m}, *gv_, d.sub(size_t(b) * m, m));
 }
 
 void Inr::gate_backward(uint32_t nb) {
   const uint32_t m = 2 * N_;
-  const View top = top_delta(motion_, nb * N_);
+  const View top = motion_.top_delta(nb * N_);
   for (uint32_t b = 0; b < nb; ++b) {  // dL/dg += d * dL/dx', frame by frame in order; dL/dd = g * dL/dx'
     be_.axpby({m, 1.f, 0.f}, View(*dm_, size_t(b) * m, m), *gs_);
     be_.vmul({m}, top.sub(size_t(b) * m, m), *gs_);
@@ -75,7 +75,7 @@ void Inr::gate_finalize() {
   be_.inr_output_backward({m, 1, 1.f, 0}, *ga_, *gacc_, *gs_);                   // dL/da at the pixels
   const HashEncodeParams gp = gate_grid_params(shape_, N_);
   be_.hash_encode_backward(gp, View(*grid_, 0, m), *gs_, *gate_acc_);
-  be_.hash_grad_finalize({uint32_t(n_params_ - gate_offset_), 0}, *gate_acc_, View(*grads_, gate_offset_, n_params_ - gate_offset_));
+  be_.hash_grad_finalize({uint32_t(n_params_ - gate_offset_), 0}, *gate_acc_, View(*store_.grads, gate_offset_, n_params_ - gate_offset_));
 }
 
 MotionTvGradParams Inr::motion_tv_params(uint32_t frames) const {
@@ -96,10 +96,10 @@ void Inr::motion_tv_buffers(size_t frames) {
 
 void Inr::motion_tv_batch(const std::vector<int>& batch) {
   motion_tv_buffers(batch.size());
-  const View grid(*grid_, 0, size_t(N_) * 2), xp = out(motion_, motion_.layers.size() - 1, N_);
+  const View grid(*grid_, 0, size_t(N_) * 2), xp = motion_.output(N_);
   for (size_t b = 0; b < batch.size(); ++b) {  // x' = x + d, as render_batch computes it
     build_motion_input({batch[b]}, N_, grid, *motion_in_);
-    forward(motion_, N_, *motion_in_);
+    motion_.forward(N_, *motion_in_);
     be_.axpby({2 * N_, 1.f, 1.f}, grid, xp);
     be_.axpby({2 * N_, 1.f, 0.f}, xp, View(*xpb_, b * N_ * 2, size_t(N_) * 2));
   }

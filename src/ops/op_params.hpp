@@ -314,10 +314,12 @@ struct MlpFusedGradParams {
 // All are built from sqrt and division only, so they are exact on every backend (exp is not
 // correctly rounded on GPUs). inr_output_backward: dz[k][c] = dimg[c][k] * scale * s'(z):
 // 1/2 / ((1 + z^2) sqrt(1 + z^2)), (z > 0 ? 1 : 0), 1/2 (1 + z / sqrt(1 + z^2)).
+// The kinds, as the shaders take them.
+enum InrOutputKind : uint32_t { kOutputSigmoid = 0, kOutputRelu = 1, kOutputSquareplus = 2 };
 struct InrOutputParams {
   uint32_t n, channels;
   float scale;
-  uint32_t kind;
+  uint32_t kind;  // InrOutputKind
 };
 // tv_grad: the gradient of a smoothed isotropic total variation, accumulated:
 //   g[e] += weight * dTV/dx[e],  TV = sum over planes and pixels of sqrt(dx^2 + dy^2 + eps2),

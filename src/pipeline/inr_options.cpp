@@ -74,9 +74,9 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
     cfg.half_storage = *o.precision == "fp16";
   }
   if (o.output) {
-    if (*o.output == "sigmoid") cfg.output_kind = 0;
-    else if (*o.output == "relu") cfg.output_kind = 1;
-    else if (*o.output == "squareplus") cfg.output_kind = 2;
+    if (*o.output == "sigmoid") cfg.output_kind = kOutputSigmoid;
+    else if (*o.output == "relu") cfg.output_kind = kOutputRelu;
+    else if (*o.output == "squareplus") cfg.output_kind = kOutputSquareplus;
     else bad_setting("output", "'" + *o.output + "'", "expected sigmoid, relu or squareplus");
   }
   return cfg;

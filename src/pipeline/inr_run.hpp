@@ -32,7 +32,7 @@ InrOptions with_noise_grid(InrOptions o, const Plan& plan, int frames, std::stri
 // The motion-TV prior's smoothing in pixels: near-L1 above a tenth of a pixel a frame.
 constexpr double kMotionTvEpsPx = 0.1;
 
-struct InrRun {
+struct InrSpec {
   InrConfig config;
   std::string preset = "auto";  // the name, for messages
   int window = 0;               // frames reconstructed jointly (0 = all); longer videos slide
@@ -79,7 +79,7 @@ constexpr int kMinHeldOut = 100;
 double checked_holdout(double holdout, bool given, int window, const Video& meas, const Video& weights);
 // `obs` sees the warm start's FISTA-TV loop (its progress, and an interrupt: Error Interrupted,
 // nothing to resume before the INR's first step).
-InrRun inr_run(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
+InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
                const Video& weights, const Observer& obs = {});
 
 // The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
@@ -122,7 +122,7 @@ struct InrHooks {
 };
 
 // psf: sum 1 per channel; meas: scaled to a maximum of 1 (as the baselines).
-InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrRun& run, const InrHooks& hooks = {},
+InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& run, const InrHooks& hooks = {},
                   const Observer& observer = {}, const DivergenceGuard& guard = {});
 
 // Thrown by run_inr when interrupted: the frames rendered so far (later windows are 0).

@@ -106,7 +106,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   r.measurement_scale = 1.f / ymax;
 
   if (r.solver == "inr") {
-    InrRun run = inr_run(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs);
+    InrSpec run = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs);
     if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
       double mean = 0;
       for (float v : meas.data) mean += std::max(double(v), 0.0);

@@ -171,8 +171,7 @@ Udn::Udn(Backend& be, const UdnConfig& cfg, int channels, int h, int w)
   stats_ = be.alloc(std::max<size_t>(1, g_->stats));
   params_ = be.alloc(params_count_);
   pgrad_ = be.alloc(params_count_);
-  m_ = be.alloc(params_count_);
-  v_ = be.alloc(params_count_);
+  adam_ = std::make_unique<Adam>(be, params_count_, AdamConfig{double(cfg_.b1), double(cfg_.b2), cfg_.adam_eps});
   scratch_ = be.alloc(std::max<size_t>(1, g_->scratch));
   const size_t img = size_t(C_) * h_ * w_;
   cropped_ = be.alloc(img);
@@ -204,8 +203,8 @@ void Udn::reset(uint64_t seed) {
   for (auto& v : input0_) v = 0.1f * rng.uniform();
   noise_ = Rng(rng.next());
   const std::vector<float> zero(params_count_, 0.f);
-  be_.upload(*m_, zero.data());
-  be_.upload(*v_, zero.data());
+  be_.upload(adam_->m(), zero.data());
+  be_.upload(adam_->v(), zero.data());
   step_ = 0;
 }
 
@@ -275,23 +274,21 @@ Udn::State Udn::state() {
   s.k = step_;
   s.params.resize(params_count_), s.m.resize(params_count_), s.v.resize(params_count_);
   be_.download(*params_, s.params.data());
-  be_.download(*m_, s.m.data());
-  be_.download(*v_, s.v.data());
+  be_.download(adam_->m(), s.m.data());
+  be_.download(adam_->v(), s.v.data());
   return s;
 }
 
 void Udn::restore(const State& s) {
   be_.upload(*params_, s.params.data());
-  be_.upload(*m_, s.m.data());
-  be_.upload(*v_, s.v.data());
+  be_.upload(adam_->m(), s.m.data());
+  be_.upload(adam_->v(), s.v.data());
   step_ = s.k;
 }
 
 void Udn::adam_step() {
   ++step_;
-  const float c1 = float(1.0 / (1.0 - std::pow(double(cfg_.b1), step_)));
-  const float c2 = float(1.0 / (1.0 - std::pow(double(cfg_.b2), step_)));
-  be_.adam({uint32_t(params_count_), cfg_.lr, cfg_.b1, cfg_.b2, cfg_.adam_eps, c1, c2}, *pgrad_, *params_, *m_, *v_);
+  adam_->update(step_, *pgrad_, *params_, {{0, params_count_, cfg_.lr}});
 }
 
 }  // namespace stinr

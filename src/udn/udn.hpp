@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "backend/backend.hpp"
+#include "optim/adam.hpp"
 #include "core/rng.hpp"
 
 namespace stinr {
@@ -114,7 +115,8 @@ class Udn {
   int C_, h_, w_, H_, W_;
   std::unique_ptr<UdnGraph> g_;  // the layers and the arenas' layout (udn.cpp)
   size_t params_count_ = 0;
-  BufferPtr acts_, grads_, stats_, params_, pgrad_, m_, v_, scratch_, cropped_, dcropped_, image_buf_;
+  BufferPtr acts_, grads_, stats_, params_, pgrad_, scratch_, cropped_, dcropped_, image_buf_;
+  std::unique_ptr<Adam> adam_;  // the optimiser the INR shares (optim/adam.hpp)
   View image_;
   std::vector<float> input0_, input_host_;
   Rng noise_{0};
