@@ -154,6 +154,10 @@ struct InrState {
 // sizes frame by frame (paper 128x128: 300 against 286 MiB): checked before it runs.
 size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
 
+// The config's values and the frames' size checked (BadInput naming the value): what Inr's
+// constructor refuses before it allocates.
+void check_inr_config(const InrConfig& cfg, const Shape& meas, const Shape& psf);
+
 class Inr {
  public:
   // psf: one frame (1 or 3 channels); meas: F frames, normalised by the caller.
@@ -212,6 +216,8 @@ class Inr {
   float lr_scale() const { return lr_scale_; }
 
  private:
+  void layout_parameters();
+  void allocate(const Video& psf, const Video& meas, const Video& weights);
   Mlp::Scratch scratch() const { return {din_.get(), delta_a_.get(), delta_b_.get()}; }
   // Renders frames (at most B_) into img_ (frame after frame), all activations kept.
   void render_batch(const std::vector<int>& frames);

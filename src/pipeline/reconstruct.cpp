@@ -37,6 +37,109 @@ Video normalised_psf(const Video& psf, const Shape& m) {
   return out;
 }
 
+// The INR on the scaled measurements (its noise floor from the plan), into r.
+void reconstruct_inr(Backend& be, const Video& psf, const Video& meas, float ymax, const InrOptions& inr_opts, const Options& o,
+                     const Observer& obs, Result& r) {
+  const Shape& s = meas.shape;
+  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs);
+  if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
+    double mean = 0;
+    for (float v : meas.data) mean += std::max(double(v), 0.0);
+    spec.noise_floor = r.plan->noise.gain / ymax * mean / double(std::max<size_t>(1, meas.data.size()));
+  }
+  spec.history = o.history;
+  spec.truth = o.truth;
+  r.noise_floor = spec.noise_floor, r.holdout = spec.holdout;
+  r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
+  InrResult ir = run_inr(be, psf, meas, spec, o.inr_hooks, obs);
+  r.frames = ir.rec;
+  r.seconds = ir.seconds;
+  r.iterations = ir.steps / std::max(1, ir.windows);
+  r.batches = ir.windows;
+  r.residual = ir.residual;
+  r.zero_residual = zero_residual(meas);
+  r.rollbacks = ir.rollbacks;
+  r.loss = ir.history;
+  check_result("inr", r.frames, r.residual, r.zero_residual);
+  check_trajectories(ir);
+  // The motion as reference fields to each window's first frame: windows have their own object
+  // coordinates, so a later window cannot be related to frame 0.
+  if (ir.config.motion) {
+    r.motion = Video(ir.motion.shape);
+    for (int f0 = 0; f0 < s.frames; f0 += r.window) {
+      const int n = std::min(r.window, s.frames - f0);
+      const Video ref = reference_field(ir.motion.frames(f0, n), 0);
+      std::copy(ref.data.begin(), ref.data.end(), r.motion.plane(f0, 0));
+    }
+  }
+  r.inr = std::move(ir);
+}
+
+// The untrained network frame by frame, into r.
+void reconstruct_udn(Backend& be, const Video& psf, const Video& meas, const Video& meas_in, float ymax, const Options& o,
+                     const Observer& obs, Result& r) {
+  UdnSpec spec;
+  spec.cfg = udn_config(o.udn);
+  spec.cfg.output_scale = 0;  // from the data
+  if (spec.cfg.noise_stop) spec.noise_gain = measure_noise(meas_in).gain / ymax;  // in the scaled measurements' units
+  spec.history = o.history;
+  spec.truth = o.truth;
+  spec.weights = o.weights;  // saturated values left out of the loss
+  BaselineResult b = run_udn(be, psf, meas, spec, obs);
+  r.frames = std::move(b.rec);
+  r.seconds = b.seconds;
+  r.iterations = b.iterations;
+  r.batches = b.batches;
+  r.window = 1;
+  r.residual = b.residual;
+  r.zero_residual = b.zero_residual;
+  r.rollbacks = b.rollbacks;
+  r.udn = spec.cfg;
+  r.loss = std::move(b.history);
+  check_result("udn", r.frames, r.residual, r.zero_residual);
+}
+
+// A frame-by-frame baseline (or the plan's choice under the INR's auto preset), into r.
+void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, const Options& o, const Observer& obs, Result& r) {
+  const Shape& s = meas.shape;
+  const bool inr = o.method == "inr";
+  BaselineSpec spec;
+  if (inr) {  // the plan's frame-by-frame solver, its weight by validation (unless given)
+    FistaOptions f;
+    f.iters = o.inr.iters;
+    f.tv = o.inr.tv;
+    if (!f.tv) {
+      const int n = std::min(s.frames, kTvChoiceFrames);  // a long video's first frames tell
+      const int iters = std::min(f.iters.value_or(kDefaultIters), kTvChoiceMaxIters);
+      f.tv = choose_tv(be, psf, meas.frames(0, n), r.solver, r.plan->tv, iters,
+                       o.weights.data.empty() ? Video() : o.weights.frames(0, n), o.inr.seed.value_or(1), obs).tv;
+    }
+    f.window = r.solver == "fista-avg" ? 0 : o.inr.window.value_or(r.plan->window);
+    spec = baseline_spec(r.solver, f);
+  } else if (o.method == "admm") {
+    spec = baseline_spec(o.admm);
+  } else if (o.method == "wiener") {
+    spec = baseline_spec(o.wiener);
+  } else {
+    spec = baseline_spec(o.method, o.fista);
+  }
+  spec.weights = o.weights;
+  spec.history = o.history;
+  spec.truth = o.truth;
+  r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
+  BaselineResult b = run_baseline(be, psf, meas, spec, obs);
+  r.frames = std::move(b.rec);
+  r.seconds = b.seconds;
+  r.iterations = b.iterations;
+  r.batches = b.batches;
+  r.residual = b.residual;
+  r.zero_residual = b.zero_residual;
+  r.rollbacks = b.rollbacks;
+  r.tv = b.tv, r.lambda = b.lambda, r.mu1 = spec.mu1, r.mu2 = spec.mu2, r.mu3 = spec.mu3;
+  r.loss = std::move(b.history);
+  check_result(o.method, r.frames, r.residual, r.zero_residual);
+}
+
 }  // namespace
 
 const std::vector<std::string>& methods() {
@@ -105,96 +208,9 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   for (float& v : meas.data) v /= ymax;
   r.measurement_scale = 1.f / ymax;
 
-  if (r.solver == "inr") {
-    InrSpec run = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs);
-    if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
-      double mean = 0;
-      for (float v : meas.data) mean += std::max(double(v), 0.0);
-      run.noise_floor = r.plan->noise.gain / ymax * mean / double(std::max<size_t>(1, meas.data.size()));
-    }
-    run.history = o.history;
-    run.truth = o.truth;
-    r.noise_floor = run.noise_floor, r.holdout = run.holdout;
-    r.window = run.window > 0 ? std::min(run.window, s.frames) : s.frames;
-    InrResult ir = run_inr(be, psf, meas, run, o.inr_hooks, obs);
-    r.frames = ir.rec;
-    r.seconds = ir.seconds;
-    r.iterations = ir.steps / std::max(1, ir.windows);
-    r.batches = ir.windows;
-    r.residual = ir.residual;
-    r.zero_residual = zero_residual(meas);
-    r.rollbacks = ir.rollbacks;
-    r.loss = ir.history;
-    check_result("inr", r.frames, r.residual, r.zero_residual);
-    check_trajectories(ir);
-    // The motion as reference fields to each window's first frame: windows have their own object
-    // coordinates, so a later window cannot be related to frame 0.
-    if (ir.config.motion) {
-      r.motion = Video(ir.motion.shape);
-      for (int f0 = 0; f0 < s.frames; f0 += r.window) {
-        const int n = std::min(r.window, s.frames - f0);
-        const Video ref = reference_field(ir.motion.frames(f0, n), 0);
-        std::copy(ref.data.begin(), ref.data.end(), r.motion.plane(f0, 0));
-      }
-    }
-    r.inr = std::move(ir);
-  } else if (r.solver == "udn") {
-    UdnSpec spec;
-    spec.cfg = udn_config(o.udn);
-    spec.cfg.output_scale = 0;  // from the data
-    if (spec.cfg.noise_stop) spec.noise_gain = measure_noise(meas_in).gain / ymax;  // in the scaled measurements' units
-    spec.history = o.history;
-    spec.truth = o.truth;
-    spec.weights = o.weights;  // saturated values left out of the loss
-    BaselineResult b = run_udn(be, psf, meas, spec, obs);
-    r.frames = std::move(b.rec);
-    r.seconds = b.seconds;
-    r.iterations = b.iterations;
-    r.batches = b.batches;
-    r.window = 1;
-    r.residual = b.residual;
-    r.zero_residual = b.zero_residual;
-    r.rollbacks = b.rollbacks;
-    r.udn = spec.cfg;
-    r.loss = std::move(b.history);
-    check_result("udn", r.frames, r.residual, r.zero_residual);
-  } else {
-    BaselineSpec spec;
-    if (inr) {  // the plan's frame-by-frame solver, its weight by validation (unless given)
-      FistaOptions f;
-      f.iters = o.inr.iters;
-      f.tv = o.inr.tv;
-      if (!f.tv) {
-        const int n = std::min(s.frames, kTvChoiceFrames);  // a long video's first frames tell
-        const int iters = std::min(f.iters.value_or(kDefaultIters), kTvChoiceMaxIters);
-        f.tv = choose_tv(be, psf, meas.frames(0, n), r.solver, r.plan->tv, iters,
-                         o.weights.data.empty() ? Video() : o.weights.frames(0, n), o.inr.seed.value_or(1), obs).tv;
-      }
-      f.window = r.solver == "fista-avg" ? 0 : o.inr.window.value_or(r.plan->window);
-      spec = baseline_spec(r.solver, f);
-    } else if (o.method == "admm") {
-      spec = baseline_spec(o.admm);
-    } else if (o.method == "wiener") {
-      spec = baseline_spec(o.wiener);
-    } else {
-      spec = baseline_spec(o.method, o.fista);
-    }
-    spec.weights = o.weights;
-    spec.history = o.history;
-    spec.truth = o.truth;
-    r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
-    BaselineResult b = run_baseline(be, psf, meas, spec, obs);
-    r.frames = std::move(b.rec);
-    r.seconds = b.seconds;
-    r.iterations = b.iterations;
-    r.batches = b.batches;
-    r.residual = b.residual;
-    r.zero_residual = b.zero_residual;
-    r.rollbacks = b.rollbacks;
-    r.tv = b.tv, r.lambda = b.lambda, r.mu1 = spec.mu1, r.mu2 = spec.mu2, r.mu3 = spec.mu3;
-    r.loss = std::move(b.history);
-    check_result(o.method, r.frames, r.residual, r.zero_residual);
-  }
+  if (r.solver == "inr") reconstruct_inr(be, psf, meas, ymax, inr_opts, o, obs, r);
+  else if (r.solver == "udn") reconstruct_udn(be, psf, meas, meas_in, ymax, o, obs, r);
+  else reconstruct_baseline(be, psf, meas, o, obs, r);
   // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
   // left as they are; the display scale maps the largest value to full scale.
   const float xmax = max_value(r.frames);

@@ -62,21 +62,254 @@ void publish_partial(const OutputFolder& out, const Video& rec, const std::strin
   });
 }
 
+// The command's flags: the files and their preprocessing, the methods' options (the library's
+// table), the outputs and the run control.
+struct Flags {
+  std::string psf, meas, method, out, device, gt, metrics;
+  bool force = false;
+  PrepareFlags prep;
+  MethodFlags flags;  // every method's options (pipeline/option_table.hpp)
+  std::optional<std::string> save, video;
+  std::optional<double> display_gamma, display_clip, fps;
+  std::optional<int> checkpoint_every;
+  std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
+};
+
+// The outputs, planned before any work (refused, nothing touched): the folder, the folder an
+// interrupted rerun's frames go to, and where the metrics file goes.
+struct Outputs {
+  OutputFolder out;
+  std::optional<OutputFolder> partial;  // OUT.partial: an interrupted rerun's frames beside a finished OUT
+  bool metrics_inside = false;          // the metrics file sits directly in OUT
+};
+Outputs plan_outputs(Flags& o, const std::vector<std::string>& inputs) {
+  Outputs r{plan_output_folder(o.out, inputs, o.force, kMadeBy), std::nullopt, false};
+  const OutputFolder& out = r.out;
+  // A rerun over a finished output replaces it only when it finishes: an interrupted one puts
+  // its frames beside it, in OUT.partial (planned now, so that nothing is refused then).
+  r.partial = plan_partial_folder(out, inputs, kMadeBy);
+  // The metrics file may sit directly in the output folder (written into it as it is built),
+  // under a name the output does not use.
+  if (!o.metrics.empty() && is_inside(o.metrics, out.path)) {
+    const std::string name = std::filesystem::path(o.metrics).filename().string();
+    if (std::filesystem::absolute(o.metrics).parent_path() != std::filesystem::absolute(out.path))
+      bad_input("--metrics-json " + o.metrics + ": inside --out, it must be a file directly in " + out.path);
+    if (is_output_name(name))
+      bad_input("--metrics-json " + o.metrics + ": " + name + " is one of the files --out " + out.path +
+                " holds; choose another name");
+    r.metrics_inside = true;
+  } else if (!o.metrics.empty()) {
+    o.metrics = plan_output_file("--metrics-json", o.metrics, inputs, kMadeBy, o.force, "--force");
+  }
+  return r;
+}
+
+// The INR's checkpoints into OUT.checkpoint/: the library's options and, as the command line's
+// own, the arguments without them (the files, preprocessing and outputs). A checkpoint that
+// cannot be written (disk full) costs only the work since the last one: said once, and the run
+// goes on.
+pipeline::InrHooks checkpoint_hooks(const pipeline::Options& po, const Flags& o, const std::string& out, uint64_t hash,
+                                    const InrCheckpoint* resume) {
+  pipeline::InrHooks hooks;
+  const std::vector<std::string> args = original_args();
+  // STINR_TEST_KILL_AFTER_CHECKPOINT=N (tests only): the process dies as by SIGKILL right
+  // after its Nth checkpoint, so that a test can stop a run at every checkpoint it writes.
+  const char* kill_env = std::getenv("STINR_TEST_KILL_AFTER_CHECKPOINT");
+  const long kill_after = kill_env ? std::strtol(kill_env, nullptr, 10) : 0;
+  // A checkpoint that cannot be written (disk full) costs only the work since the last one:
+  // said once, and the run goes on.
+  // The checkpoint records the library's options and, as the command line's own, the
+  // arguments without them (the files, preprocessing and outputs).
+  pipeline::Options recorded;  // the method's options only
+  recorded.method = po.method, recorded.fista = po.fista, recorded.admm = po.admm, recorded.wiener = po.wiener;
+  recorded.udn = po.udn, recorded.inr = po.inr;
+  hooks.checkpoint = [hash, opts = recorded, caller = caller_args(args), path = out, kill_after, written = 0L,
+                      warned = false](InrCheckpoint c) mutable {
+    c.inputs_hash = hash;
+    try {
+      write_checkpoint(path, run::CheckpointRecord{opts, caller, std::move(c)});
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::WriteFailed) throw;
+      if (!warned)
+        std::fprintf(stderr, "warning: %s; the run goes on, and a resume would start from the last checkpoint written\n",
+                     e.what());
+      warned = true;
+      return;
+    }
+    if (++written == kill_after) std::raise(SIGKILL);
+  };
+  hooks.checkpoint_every = o.checkpoint_every.value_or(-1);
+  if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
+  hooks.resume = resume;
+  return hooks;
+}
+
+// The method, its progress on stderr and SIGINT / SIGTERM: an interrupted run publishes its
+// frames so far, marked partial, and ends with Error Interrupted (exit 130) saying what is kept.
+pipeline::Result run_method(Backend& be, const DataPair& d, const pipeline::Options& po, const Outputs& outs, const Display& display) {
+  const std::string& method = po.method;
+  const bool udn = method == "udn";
+  const OutputFolder& out = outs.out;
+  const StderrObserver observer(&interrupt_flag());
+  const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the method runs
+  try {
+    return pipeline::reconstruct(be, d.psf, d.meas, po, observer.observer());
+  } catch (pipeline::InrInterrupted& stop) {
+    // The frames so far, marked partial; then exit 130.
+    publish_partial(outs.partial.value_or(out), stop.partial.rec, method, display, [&](Json& m) { m.set("step", stop.step); });
+    throw Error(ErrorKind::Interrupted, "interrupted at step " + std::to_string(stop.step) + " of frames from " +
+                                            std::to_string(stop.window_f0) + (po.inr_hooks.checkpoint ? "; the state is in " +
+                                            checkpoint_dir(out.path) + "/, continue with: stinr reconstruct --resume " +
+                                            out.path : "; no checkpoint (--checkpoint-every 0)") +
+                                            "; the frames so far are in " + partial_path(out, outs.partial));
+  } catch (pipeline::BaselineInterrupted& stop) {
+    // The frames so far, marked partial; then exit 130. The frame-by-frame methods keep no
+    // checkpoint: a rerun (--window to go in batches) redoes them.
+    const int F = d.meas.shape.frames;
+    publish_partial(outs.partial.value_or(out), stop.partial.rec, method, display,
+                    [&](Json& m) { m.set("frames_complete", stop.frames_done).set("iteration", stop.iteration); });
+    const std::string done = stop.frames_done > 0 ? "frames 0-" + std::to_string(stop.frames_done - 1) + " are complete"
+                                                  : "no frame is complete";
+    throw Error(ErrorKind::Interrupted,
+                "interrupted: " + done + (stop.frames_done < F ? ", the batch from frame " + std::to_string(stop.frames_done) +
+                                                                     " stopped at iteration " + std::to_string(stop.iteration) +
+                                                                     " of " + std::to_string(stop.partial.iterations)
+                                                               : std::string()) +
+                    "; the frames so far are in " + partial_path(out, outs.partial) + "; " + method + " keeps no checkpoint: rerun it" +
+                    (udn ? "" : ", with --window to go in batches"));
+  }
+}
+
+// The files: the frames, the loss, the plan, the INR's tracks, motion and parameters, the
+// arrays and video asked for, and the metrics; then the checkpoint and partial frames removed.
+void write_result(const pipeline::Result& r, const pipeline::Options& po, const Backend& be, const Flags& o,
+                  const Outputs& outs, const Display& display, int frames) {
+  // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
+  const bool inr_model = bool(r.inr);
+  const OutputFolder& out = outs.out;
+  const std::string& method = po.method;
+  const double per_it = r.seconds / (double(std::max(1, r.iterations)) * std::max(1, r.batches));
+  float shown_scale = 1;
+  const Video shown = display_frames(r.frames, display, &shown_scale);
+  // The library's record of the run (the same keys as Python's .info), then what only the command line knows.
+  Json m = Json::object();
+  m.set("made_by", kMadeBy);
+  const Json record = pipeline::result_json(r, po);
+  for (const auto& [k, v] : record.fields()) m.set(k, v);
+  m.set("backend", be.kind_name()).set("device", be.device_name());
+  m.set("output_scale", double(shown_scale)).set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
+  char quality[96] = "";
+  if (r.quality) std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
+  Json marker = Json::object();
+  marker.set("made_by", kMadeBy).set("method", method).set("psf", o.psf).set("meas", o.meas);
+  publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
+    write_frames(tmp, shown, 16, 1.f);
+    write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective");
+    if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
+    if (inr_model) {
+      write_trajectories(tmp, *r.inr);
+      if (!r.motion.data.empty() && r.batches == 1) write_motion(tmp, r.motion);  // to frame 0 (stinr eval reads it)
+      write_floats(tmp + "/parameters.f32", r.inr->parameter_values);
+    }
+    if (o.save) {
+      write_npy_video(tmp + "/recon.npy", r.frames);
+      if (!r.motion.data.empty()) write_npy_video(tmp + "/motion.npy", r.motion);
+    }
+    if (o.video) write_video(tmp, *o.video, r.frames.shape.frames, o.fps.value_or(kVideoFps));
+    if (outs.metrics_inside) write_text(tmp + "/" + std::filesystem::path(o.metrics).filename().string(), m.dump() + "\n");
+  });
+  // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.
+  if (inr_model) remove_checkpoint(out.path);
+  remove_partial_folder(out, kMadeBy);
+  if (!o.metrics.empty() && !outs.metrics_inside) write_text(o.metrics, m.dump() + "\n");
+  // Under the plan, --method inr may run a baseline (a still scene, bright data): say which ran.
+  const std::string ran = r.solver.empty() || r.solver == method ? method : method + " (the plan ran " + r.solver + ")";
+  std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", ran.c_str(),
+              frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());
+}
+
+// `reconstruct --resume OUT`: the checkpoint of OUT's run, for these inputs; its options replace
+// the method's in po (the library's record, not the command line's).
+run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64_t hash, pipeline::Options& po, int frames) {
+  const std::string& method = o.method;
+  const bool inr = method == "inr";
+  run::CheckpointRecord resume;
+  if (!inr) bad_input("--resume " + o.resumed_from + ": the checkpoint is not of an INR run");
+  if (std::filesystem::weakly_canonical(std::filesystem::absolute(o.resumed_from)) !=
+      std::filesystem::weakly_canonical(std::filesystem::absolute(out)))
+    bad_input("--resume " + o.resumed_from + ": its checkpoint belongs to the run writing " + out);
+  resume = read_checkpoint(out);
+  if (resume.options.method != method)
+    bad_input("--resume " + o.resumed_from + ": the checkpoint is of a " + resume.options.method + " run");
+  // The method's options are the checkpoint's (the library's record), not the command line's.
+  resume.options.truth = std::move(po.truth), resume.options.truth_motion = std::move(po.truth_motion);
+  resume.options.weights = std::move(po.weights);
+  po = std::move(resume.options);
+  pipeline::check_options(po, frames);
+  if (resume.state.inputs_hash != hash)
+    bad_input("--resume " + o.resumed_from + ": the inputs (" + o.psf + ", " + o.meas +
+              ") changed since the checkpoint was written");
+  return resume;
+}
+
+// reconstruct: 1. every option, 2. the outputs planned, 3. the data (and a resume's checkpoint),
+// 4. the work, 5. the files.
+void reconstruct_command(Flags& o) {
+  // 1. Every option, before reading or writing anything.
+  const std::string& method = o.method;
+  const bool inr = method == "inr";
+  refuse_unless(inr, bool(o.checkpoint_every), "--checkpoint-every", "--method inr");
+  check_in("--checkpoint-every", o.checkpoint_every, {0, 1e9});
+  // The library's options: each method's own, from the table (a flag the method does not take is refused).
+  pipeline::Options po = method_options(o.flags, method);
+  if (o.save && *o.save != "npy") bad_input("--save '" + *o.save + "'" + origin("--save") + ": expected npy");
+  if (o.fps && !o.video) bad_input("--fps " + num(*o.fps) + ": applies to --video (give --video mp4 or gif)");
+  check_in("--fps", o.fps, {0.1, 240});
+  if (o.video) check_video(*o.video);
+  check_in("--display-gamma", o.display_gamma, {0.1, 10});
+  check_in("--display-clip", o.display_clip, {0, 100, true});
+  Display display;
+  display.gamma = o.display_gamma.value_or(1), display.clip_percentile = o.display_clip.value_or(100);
+  pipeline::check_options(po);  // every value, before the data is read
+  const PrepareOptions prep = prepare_options(o.prep);
+  const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.background, config_file()};
+  const Outputs outs = plan_outputs(o, inputs);
+  const OutputFolder& out = outs.out;
+  // One run at a time writes OUT (and its checkpoint): a second run or resume is refused now.
+  const OutputLock lock(out.path);
+  if (!out.recovered.empty()) std::fprintf(stderr, "stinr: %s\n", out.recovered.c_str());
+  if (inr && o.resumed_from.empty()) plan_checkpoint(out.path, inputs, o.force);
+  if (inr && !o.resumed_from.empty()) clean_checkpoint_temporaries(out.path);
+  // 3. The data.
+  DataPair d = load_pair(o.psf, o.meas, prep);
+  warn_about(d, method);
+  if (d.saturated > 0 && size_t(d.saturated) == d.meas.data.size())
+    bad_input("--meas " + o.meas + ": every value is saturated (stored at the file's full scale): nothing is left to fit");
+  pipeline::check_options(po, d.meas.shape.frames);  // frames per step against the video's length
+  if (!o.gt.empty()) {
+    po.truth = to_unit(read_frames(o.gt));
+    if (!(po.truth.shape == d.meas.shape))
+      bad_input("--gt " + o.gt + " is " + po.truth.shape.str() + " but the measurements are " + d.meas.shape.str());
+    po.truth_motion = read_motion(o.gt);
+  }
+  if (d.saturated > 0) po.weights = d.weights;
+  // The inputs' hash ties a checkpoint to the data it was made from.
+  const uint64_t hash = inr ? hash_inputs(inputs) : 0;
+  run::CheckpointRecord resume;
+  if (!o.resumed_from.empty()) resume = read_resume(o, out.path, hash, po, d.meas.shape.frames);
+  // 4. The work.
+  OpenedBackend ob = open_backend({o.device});
+  Backend& be = *ob.backend;
+  if (inr) po.inr_hooks = checkpoint_hooks(po, o, out.path, hash, o.resumed_from.empty() ? nullptr : &resume.state);
+  const pipeline::Result r = run_method(be, d, po, outs, display);
+  write_result(r, po, be, o, outs, display, d.meas.shape.frames);
+}
+
 }  // namespace
 
 void add_reconstruct(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand("reconstruct", "Reconstruct frames from DiffuserCam measurements");
-  struct Opts {
-    std::string psf, meas, method, out, device, gt, metrics;
-    bool force = false;
-    PrepareFlags prep;
-    MethodFlags flags;  // every method's options (pipeline/option_table.hpp)
-    std::optional<std::string> save, video;
-    std::optional<double> display_gamma, display_clip, fps;
-    std::optional<int> checkpoint_every;
-    std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<Flags>();
   const char* kInput = "Input and preprocessing";
   const char* kOutput = "Output";
   const char* kRun = "Run control";
@@ -125,187 +358,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       "Every option is also a key of --config FILE (TOML, a [reconstruct] section); docs/options.md lists the methods' "
       "options.");
   cmd->callback([o, &exit_code] {
-    // 1. Every option, before reading or writing anything.
-    const std::string& method = o->method;
-    const bool inr = method == "inr";
-    const bool udn = method == "udn";
-    refuse_unless(inr, bool(o->checkpoint_every), "--checkpoint-every", "--method inr");
-    check_in("--checkpoint-every", o->checkpoint_every, {0, 1e9});
-    // The library's options: each method's own, from the table (a flag the method does not take is refused).
-    pipeline::Options po = method_options(o->flags, method);
-    if (o->save && *o->save != "npy") bad_input("--save '" + *o->save + "'" + origin("--save") + ": expected npy");
-    if (o->fps && !o->video) bad_input("--fps " + num(*o->fps) + ": applies to --video (give --video mp4 or gif)");
-    check_in("--fps", o->fps, {0.1, 240});
-    if (o->video) check_video(*o->video);
-    check_in("--display-gamma", o->display_gamma, {0.1, 10});
-    check_in("--display-clip", o->display_clip, {0, 100, true});
-    Display display;
-    display.gamma = o->display_gamma.value_or(1), display.clip_percentile = o->display_clip.value_or(100);
-    pipeline::check_options(po);  // every value, before the data is read
-    const PrepareOptions prep = prepare_options(o->prep);
-    const std::vector<std::string> inputs = {o->psf, o->meas, o->gt, o->prep.background, config_file()};
-    // 2. The outputs: planned (refused, nothing touched) before any work.
-    const OutputFolder out = plan_output_folder(o->out, inputs, o->force, kMadeBy);
-    // A rerun over a finished output replaces it only when it finishes: an interrupted one puts
-    // its frames beside it, in OUT.partial (planned now, so that nothing is refused then).
-    const std::optional<OutputFolder> partial_out = plan_partial_folder(out, inputs, kMadeBy);
-    // The metrics file may sit directly in the output folder (written into it as it is built),
-    // under a name the output does not use.
-    bool metrics_inside = false;
-    if (!o->metrics.empty() && is_inside(o->metrics, out.path)) {
-      const std::string name = std::filesystem::path(o->metrics).filename().string();
-      if (std::filesystem::absolute(o->metrics).parent_path() != std::filesystem::absolute(out.path))
-        bad_input("--metrics-json " + o->metrics + ": inside --out, it must be a file directly in " + out.path);
-      if (is_output_name(name))
-        bad_input("--metrics-json " + o->metrics + ": " + name + " is one of the files --out " + out.path +
-                  " holds; choose another name");
-      metrics_inside = true;
-    } else if (!o->metrics.empty()) {
-      o->metrics = plan_output_file("--metrics-json", o->metrics, inputs, kMadeBy, o->force, "--force");
-    }
-    // One run at a time writes OUT (and its checkpoint): a second run or resume is refused now.
-    const OutputLock lock(out.path);
-    if (!out.recovered.empty()) std::fprintf(stderr, "stinr: %s\n", out.recovered.c_str());
-    if (inr && o->resumed_from.empty()) plan_checkpoint(out.path, inputs, o->force);
-    if (inr && !o->resumed_from.empty()) clean_checkpoint_temporaries(out.path);
-    // 3. The data.
-    DataPair d = load_pair(o->psf, o->meas, prep);
-    warn_about(d, method);
-    if (d.saturated > 0 && size_t(d.saturated) == d.meas.data.size())
-      bad_input("--meas " + o->meas + ": every value is saturated (stored at the file's full scale): nothing is left to fit");
-    pipeline::check_options(po, d.meas.shape.frames);  // frames per step against the video's length
-    if (!o->gt.empty()) {
-      po.truth = to_unit(read_frames(o->gt));
-      if (!(po.truth.shape == d.meas.shape))
-        bad_input("--gt " + o->gt + " is " + po.truth.shape.str() + " but the measurements are " + d.meas.shape.str());
-      po.truth_motion = read_motion(o->gt);
-    }
-    if (d.saturated > 0) po.weights = d.weights;
-    // The inputs' hash ties a checkpoint to the data it was made from.
-    const uint64_t hash = inr ? hash_inputs(inputs) : 0;
-    run::CheckpointRecord resume;
-    if (!o->resumed_from.empty()) {
-      if (!inr) bad_input("--resume " + o->resumed_from + ": the checkpoint is not of an INR run");
-      if (std::filesystem::weakly_canonical(std::filesystem::absolute(o->resumed_from)) !=
-          std::filesystem::weakly_canonical(std::filesystem::absolute(out.path)))
-        bad_input("--resume " + o->resumed_from + ": its checkpoint belongs to the run writing " + out.path);
-      resume = read_checkpoint(out.path);
-      if (resume.options.method != method)
-        bad_input("--resume " + o->resumed_from + ": the checkpoint is of a " + resume.options.method + " run");
-      // The method's options are the checkpoint's (the library's record), not the command line's.
-      resume.options.truth = std::move(po.truth), resume.options.truth_motion = std::move(po.truth_motion);
-      resume.options.weights = std::move(po.weights);
-      po = std::move(resume.options);
-      pipeline::check_options(po, d.meas.shape.frames);
-      if (resume.state.inputs_hash != hash)
-        bad_input("--resume " + o->resumed_from + ": the inputs (" + o->psf + ", " + o->meas +
-                  ") changed since the checkpoint was written");
-    }
-    // 4. The work.
-    OpenedBackend ob = open_backend({o->device});
-    Backend& be = *ob.backend;
-    if (inr) {
-      pipeline::InrHooks& hooks = po.inr_hooks;
-      const std::vector<std::string> args = original_args();
-      // STINR_TEST_KILL_AFTER_CHECKPOINT=N (tests only): the process dies as by SIGKILL right
-      // after its Nth checkpoint, so that a test can stop a run at every checkpoint it writes.
-      const char* kill_env = std::getenv("STINR_TEST_KILL_AFTER_CHECKPOINT");
-      const long kill_after = kill_env ? std::strtol(kill_env, nullptr, 10) : 0;
-      // A checkpoint that cannot be written (disk full) costs only the work since the last one:
-      // said once, and the run goes on.
-      // The checkpoint records the library's options and, as the command line's own, the
-      // arguments without them (the files, preprocessing and outputs).
-      pipeline::Options recorded;  // the method's options only
-      recorded.method = po.method, recorded.fista = po.fista, recorded.admm = po.admm, recorded.wiener = po.wiener;
-      recorded.udn = po.udn, recorded.inr = po.inr;
-      hooks.checkpoint = [hash, opts = recorded, caller = caller_args(args), path = out.path, kill_after, written = 0L,
-                          warned = false](InrCheckpoint c) mutable {
-        c.inputs_hash = hash;
-        try {
-          write_checkpoint(path, run::CheckpointRecord{opts, caller, std::move(c)});
-        } catch (const Error& e) {
-          if (e.kind() != ErrorKind::WriteFailed) throw;
-          if (!warned)
-            std::fprintf(stderr, "warning: %s; the run goes on, and a resume would start from the last checkpoint written\n",
-                         e.what());
-          warned = true;
-          return;
-        }
-        if (++written == kill_after) std::raise(SIGKILL);
-      };
-      hooks.checkpoint_every = o->checkpoint_every.value_or(-1);
-      if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
-      hooks.resume = o->resumed_from.empty() ? nullptr : &resume.state;
-    }
-    const StderrObserver observer(&interrupt_flag());
-    const InterruptScope signals;  // SIGINT / SIGTERM set the flag while the method runs
-    pipeline::Result r;
-    try {
-      r = pipeline::reconstruct(be, d.psf, d.meas, po, observer.observer());
-    } catch (pipeline::InrInterrupted& stop) {
-      // The frames so far, marked partial; then exit 130.
-      publish_partial(partial_out.value_or(out), stop.partial.rec, method, display, [&](Json& m) { m.set("step", stop.step); });
-      throw Error(ErrorKind::Interrupted, "interrupted at step " + std::to_string(stop.step) + " of frames from " +
-                                              std::to_string(stop.window_f0) + (po.inr_hooks.checkpoint ? "; the state is in " +
-                                              checkpoint_dir(out.path) + "/, continue with: stinr reconstruct --resume " +
-                                              out.path : "; no checkpoint (--checkpoint-every 0)") +
-                                              "; the frames so far are in " + partial_path(out, partial_out));
-    } catch (pipeline::BaselineInterrupted& stop) {
-      // The frames so far, marked partial; then exit 130. The frame-by-frame methods keep no
-      // checkpoint: a rerun (--window to go in batches) redoes them.
-      const int F = d.meas.shape.frames;
-      publish_partial(partial_out.value_or(out), stop.partial.rec, method, display,
-                      [&](Json& m) { m.set("frames_complete", stop.frames_done).set("iteration", stop.iteration); });
-      const std::string done = stop.frames_done > 0 ? "frames 0-" + std::to_string(stop.frames_done - 1) + " are complete"
-                                                    : "no frame is complete";
-      throw Error(ErrorKind::Interrupted,
-                  "interrupted: " + done + (stop.frames_done < F ? ", the batch from frame " + std::to_string(stop.frames_done) +
-                                                                       " stopped at iteration " + std::to_string(stop.iteration) +
-                                                                       " of " + std::to_string(stop.partial.iterations)
-                                                                 : std::string()) +
-                      "; the frames so far are in " + partial_path(out, partial_out) + "; " + method + " keeps no checkpoint: rerun it" +
-                      (udn ? "" : ", with --window to go in batches"));
-    }
-    // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
-    const bool inr_model = bool(r.inr);
-    const double per_it = r.seconds / (double(std::max(1, r.iterations)) * std::max(1, r.batches));
-    float shown_scale = 1;
-    const Video shown = display_frames(r.frames, display, &shown_scale);
-    // The library's record of the run (the same keys as Python's .info), then what only the command line knows.
-    Json m = Json::object();
-    m.set("made_by", kMadeBy);
-    const Json record = pipeline::result_json(r, po);
-    for (const auto& [k, v] : record.fields()) m.set(k, v);
-    m.set("backend", be.kind_name()).set("device", be.device_name());
-    m.set("output_scale", double(shown_scale)).set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
-    char quality[96] = "";
-    if (r.quality) std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
-    Json marker = Json::object();
-    marker.set("made_by", kMadeBy).set("method", method).set("psf", o->psf).set("meas", o->meas);
-    publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
-      write_frames(tmp, shown, 16, 1.f);
-      write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective");
-      if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
-      if (inr_model) {
-        write_trajectories(tmp, *r.inr);
-        if (!r.motion.data.empty() && r.batches == 1) write_motion(tmp, r.motion);  // to frame 0 (stinr eval reads it)
-        write_floats(tmp + "/parameters.f32", r.inr->parameter_values);
-      }
-      if (o->save) {
-        write_npy_video(tmp + "/recon.npy", r.frames);
-        if (!r.motion.data.empty()) write_npy_video(tmp + "/motion.npy", r.motion);
-      }
-      if (o->video) write_video(tmp, *o->video, r.frames.shape.frames, o->fps.value_or(kVideoFps));
-      if (metrics_inside) write_text(tmp + "/" + std::filesystem::path(o->metrics).filename().string(), m.dump() + "\n");
-    });
-    // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.
-    if (inr_model) remove_checkpoint(out.path);
-    remove_partial_folder(out, kMadeBy);
-    if (!o->metrics.empty() && !metrics_inside) write_text(o->metrics, m.dump() + "\n");
-    // Under the plan, --method inr may run a baseline (a still scene, bright data): say which ran.
-    const std::string ran = r.solver.empty() || r.solver == method ? method : method + " (the plan ran " + r.solver + ")";
-    std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", ran.c_str(),
-                d.meas.shape.frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());
+    reconstruct_command(*o);
     exit_code = 0;
   });
 }
