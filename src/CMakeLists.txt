@@ -13,7 +13,7 @@ add_library(stinr_core SHARED
   pipeline/history.cpp pipeline/baselines.cpp pipeline/udn_run.cpp pipeline/inr_run.cpp pipeline/inr_services.cpp pipeline/inr_options.cpp pipeline/trajectories.cpp pipeline/result_check.cpp pipeline/reconstruct.cpp pipeline/option_names.cpp pipeline/option_table.cpp pipeline/result_json.cpp pipeline/method_step.cpp
   run/checkpoint_file.cpp run/checkpointed.cpp pipeline/tv_choice.cpp
   quality/cases.cpp quality/score.cpp quality/scene_bench.cpp quality/summary.cpp
-  check/kernel_check.cpp check/kernel_cases.cpp check/cases_basic.cpp check/cases_tv.cpp check/cases_encoding.cpp check/cases_mlp.cpp check/cases_udn.cpp check/cases_fft.cpp check/adjoint_check.cpp check/gradient_check.cpp check/selftest.cpp
+  check/kernel_check.cpp check/kernel_cases.cpp check/cases_basic.cpp check/cases_tv.cpp check/cases_encoding.cpp check/cases_mlp.cpp check/cases_udn.cpp check/cases_fft.cpp check/adjoint_check.cpp check/gradient_check.cpp check/gradient_check_udn.cpp check/selftest.cpp
   sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/procedural.cpp sim/simulate.cpp sim/optics.cpp)
 target_include_directories(stinr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(stinr_core stinr_version)
@@ -28,7 +28,7 @@ target_link_libraries(stinr_core
 # libstinr_vulkan.so: the Vulkan backend, loaded at run time (src/backend/select.cpp) so that
 # stinr still starts, on the CPU backend, where no Vulkan loader is installed.
 add_library(stinr_vulkan MODULE
-  host/vk_check.cpp host/context.cpp host/float_controls.cpp host/spirv_modes.cpp host/pipelines.cpp host/vk_backend.cpp host/vkfft_plan.cpp
+  host/vk_check.cpp host/context.cpp host/float_controls.cpp host/spirv_modes.cpp host/pipelines.cpp host/vk_backend.cpp host/vk_ops.cpp host/vkfft_plan.cpp
   host/plugin.cpp)
 add_dependencies(stinr_vulkan stinr_shaders)
 get_property(spirv_dir GLOBAL PROPERTY STINR_SPIRV_INCLUDE_DIR)
