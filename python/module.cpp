@@ -294,7 +294,7 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
   if (!checkpoint.is_none()) ck.path = py::str(py::module_::import("os").attr("fspath")(checkpoint)).cast<std::string>();
   if (checkpoint_every && ck.path.empty()) throw py::type_error("reconstruct(): checkpoint_every needs checkpoint=PATH");
   if (checkpoint_every && *checkpoint_every < 0) throw py::value_error("checkpoint_every=" + std::to_string(*checkpoint_every) + ": must be >= 0 (0: never)");
-  ck.every = checkpoint_every.value_or(-1);
+  ck.every = checkpoint_every;
   ck.resume = resume;
   ck.inputs_hash = run::hash_videos({&p, &m, o.weights.data.empty() ? nullptr : &o.weights});
   run::plan_checkpoint_file(ck, o);  // refusals before any work

@@ -106,12 +106,12 @@ struct InrResult {
   std::vector<LossPoint> history;
 };
 
-// What a driver around run_inr asks of it: checkpoints (every `checkpoint_every` steps; < 0:
+// What a driver around run_inr asks of it: checkpoints (every `checkpoint_every` steps; none:
 // every `checkpoint_seconds` of work; 0: never) and a resume state. When the observer's
 // interrupt is set, run_inr hands over a checkpoint and throws InrInterrupted with the frames so far.
 struct InrHooks {
   std::function<void(InrCheckpoint)> checkpoint;  // takes the checkpoint (inputs_hash for the driver to set)
-  int checkpoint_every = -1;
+  std::optional<int> checkpoint_every;  // none: about every checkpoint_seconds of work
   double checkpoint_seconds = 60;
   const InrCheckpoint* resume = nullptr;
   // Called after every `observe_every`-th step of a window (and its last) with the model and the

@@ -5,6 +5,7 @@
 // its motion field. No I/O: notes go to the Observer.
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,13 +63,13 @@ struct ValidationStop {
   }
 };
 
-// When a checkpoint is due: every `every` steps (> 0), or every `seconds` of work (every < 0).
+// When a checkpoint is due: every `every` steps (> 0; 0: never), or every `seconds` of work (none).
 struct CheckpointClock {
   std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
   int last_it = 0;
-  bool due(int it, int every, double seconds) const {
+  bool due(int it, std::optional<int> every, double seconds) const {
     const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
-    return every > 0 ? it - last_it >= every : every < 0 && since >= seconds;
+    return every ? *every > 0 && it - last_it >= *every : since >= seconds;
   }
   void reset(int it) {
     last = std::chrono::steady_clock::now();

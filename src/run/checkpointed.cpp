@@ -15,7 +15,7 @@ void plan_checkpoint_file(const CheckpointSpec& c, pipeline::Options& o) {
     return;
   }
   if (o.method != "inr") bad_input("checkpoint " + c.path + ": only the INR (method inr) keeps checkpoints");
-  if (c.every < -1) bad_input("checkpoint_every " + std::to_string(c.every) + ": must be >= 0 (0: never)");
+  if (c.every && *c.every < 0) bad_input("checkpoint_every " + std::to_string(*c.every) + ": must be >= 0 (0: never)");
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(c.path, ec);
   if (!c.resume) {
@@ -51,7 +51,7 @@ pipeline::Result reconstruct_checkpointed(Backend& be, const Video& psf, const V
   pipeline::InrHooks& hooks = o.inr_hooks;
   hooks.checkpoint_every = c.every, hooks.checkpoint_seconds = c.seconds;
   hooks.resume = resume ? &resume->state : nullptr;
-  if (c.every != 0)
+  if (c.every != 0)  // none or a count
     hooks.checkpoint = [&c, &obs, recorded, warned = false](pipeline::InrCheckpoint s) mutable {
       s.inputs_hash = c.inputs_hash;
       try {

@@ -5,6 +5,7 @@
 // interrupted. The file is never one the caller had: an existing path is refused unless it is a
 // stinr checkpoint being resumed; it is removed when the run completes.
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "backend/backend.hpp"
@@ -14,7 +15,7 @@ namespace stinr::run {
 
 struct CheckpointSpec {
   std::string path;         // the checkpoint file ("" : no checkpoints)
-  int every = -1;           // steps between checkpoints; -1: about every `seconds` of work
+  std::optional<int> every; // steps between checkpoints (0: never); none: about every `seconds` of work
   double seconds = 60;
   bool resume = false;      // continue from `path`: its options replace the method's options given
   uint64_t inputs_hash = 0; // of the inputs (hash_videos): a resume refuses other data

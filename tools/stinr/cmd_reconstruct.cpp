@@ -138,7 +138,7 @@ pipeline::InrHooks checkpoint_hooks(const pipeline::Options& po, const Flags& o,
     }
     if (++written == kill_after) std::raise(SIGKILL);
   };
-  hooks.checkpoint_every = o.checkpoint_every.value_or(-1);
+  hooks.checkpoint_every = o.checkpoint_every;
   if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
   hooks.resume = resume;
   return hooks;
