@@ -160,23 +160,26 @@ void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
   }
   if (cfg.motion && cfg.motion_tv > 0 && B_ < uint32_t(std::min(cfg.frames_per_step, s.frames)))
     motion_tv_buffers(size_t(std::min(cfg.frames_per_step, s.frames)));  // a step's frames in chunks
+  // The encodings: the Object MLP's of x' (a grid's gradient into grid_acc_ after the motion
+  // grid's), and the Motion MLP's grid of (x, y, t) when it has one.
+  const GridConfig& og = cfg.object_grid;
+  object_enc_ = og.on() ? grid_encoding(be_, og, 2, store_, object_grid_offset_,
+                                        View(*grid_acc_, 2 * (object_grid_offset_ - grid_offset_), 2 * (gate_offset_ - object_grid_offset_)))
+                        : frequency_encoding(be_, 2, uint32_t(cfg.enc_levels));
+  if (cfg.motion && cfg.motion_grid.on())
+    motion_grid_enc_ = grid_encoding(be_, cfg.motion_grid, 3, store_, motion_grid_offset_,
+                                     View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
   A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
   if (B_ > 1) A_batch_ = std::make_unique<DiffuserModel>(be_, psf, int(B_));
 }
 
 float Inr::alpha() const {
-  if (!(cfg_.coarse_to_fine > 0) || cfg_.iterations < 1) return 1e30f;
-  const double ramp = double(cfg_.coarse_to_fine) * cfg_.iterations;
-  if (k_ >= ramp) return 1e30f;  // every level at full weight: the plain encoding
   const int levels = cfg_.object_grid.on() ? cfg_.object_grid.levels : cfg_.enc_levels;
-  return float(double(levels) * double(k_) / ramp);
+  return CoarseToFine{cfg_.coarse_to_fine, cfg_.iterations, levels}.alpha(k_);
 }
 
 float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) / float(shape_.frames - 1) - 1.f : 0.f; }
 
-View Inr::table(const GridConfig& g, size_t offset, uint32_t dims) const {
-  return View(*store_.params, offset, grid_params(g, 1, dims).params());
-}
 
 
 

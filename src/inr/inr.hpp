@@ -23,6 +23,7 @@
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "inr/encoding.hpp"
 #include "inr/mlp.hpp"
 #include "optim/adam.hpp"
 #include "inr/output_range.hpp"  // the driver widens the output ceiling with these
@@ -267,9 +268,9 @@ class Inr {
   void gate_backward(uint32_t nb);             // dL/dx' to dL/d(dx, dy), the gate's share into gacc_
   void gate_finalize();                        // the sparsity prior, then the logits' gradient
   float gate_weight() const;                   // the sparsity prior's weight at step k_ (gate_delay)
+  std::unique_ptr<Encoding> object_enc_;       // of x' (sinusoidal or a grid)
+  std::unique_ptr<Encoding> motion_grid_enc_;  // of (x, y, t), when the Motion MLP has a grid
   BufferPtr grid_acc_, xyt_;  // the tables' fixed-point gradient; (x, y, t) rows for a motion grid
-  View table(const GridConfig& g, size_t offset, uint32_t dims) const;
-  View object_acc() const;                       // the object grid's part of grid_acc_
   void encode_object(uint32_t n, const View& xp); // x' to the Object MLP's input
   uint32_t motion_in_width_, object_in_width_;
   std::unique_ptr<DiffuserModel> A_, A_batch_;  // one frame; B_ frames

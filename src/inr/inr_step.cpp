@@ -17,8 +17,7 @@ void Inr::build_motion_input(const std::vector<int>& frames, uint32_t per_frame,
   if (cfg_.motion_grid.on()) {  // (x, y, t) rows, then the grid's features
     be_.encode({n, 2, 0, 3}, coords, View(*xyt_, 0, size_t(n - 1) * 3 + 2));
     be_.encode({n, 1, 0, 3}, View(*tbuf_, 0, n), View(*xyt_, 2, size_t(n - 1) * 3 + 1));
-    be_.hash_encode(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), table(cfg_.motion_grid, motion_grid_offset_, 3),
-                    motion_in.sub(0, size_t(n) * W));
+    motion_grid_enc_->forward(n, View(*xyt_, 0, size_t(n) * 3), motion_in.sub(0, size_t(n) * W), 1e30f);
     return;
   }
   const uint32_t xy = 2 * (1 + 2 * uint32_t(cfg_.motion_xy_levels));  // gamma(x, y), or x, y at 0 levels
@@ -53,12 +52,7 @@ void Inr::render_batch(const std::vector<int>& frames) {
 
 DiffuserModel& Inr::model(size_t frames) { return frames == 1 ? *A_ : *A_batch_; }
 
-void Inr::encode_object(uint32_t n, const View& xp) {
-  if (cfg_.object_grid.on())
-    be_.hash_encode(grid_params(cfg_.object_grid, n, 2, alpha()), xp, table(cfg_.object_grid, object_grid_offset_, 2), *object_in_);
-  else
-    be_.encode({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, *object_in_);
-}
+void Inr::encode_object(uint32_t n, const View& xp) { object_enc_->forward(n, xp, *object_in_, alpha()); }
 
 void Inr::step() {
   const int F = shape_.frames, B = std::min(cfg_.frames_per_step, F);
@@ -136,22 +130,16 @@ void Inr::backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames)
   // is dL/d(dx, dy), then the Motion MLP (whose input's gradient only a motion grid needs).
   // A grid's table takes its gradient from dL/d(its features) (the MLP's input gradient).
   const uint32_t n = nb * N_;
-  const GridConfig& og = cfg_.object_grid;
   const View dinput(*din_, 0, size_t(n) * object_in_width_);
   if (!cfg_.motion) {  // the encoding's input is the fixed grid: no gradient below the Object MLP
-    object_.backward(nb, *object_in_, og.on() ? &dinput : nullptr, accumulate, scratch());
-    if (og.on()) be_.hash_encode_backward(grid_params(og, n, 2, alpha()), View(*grid_, 0, size_t(n) * 2), dinput, object_acc());
+    const bool trained = object_enc_->trained();
+    object_.backward(nb, *object_in_, trained ? &dinput : nullptr, accumulate, scratch());
+    if (trained) object_enc_->backward(n, View(*grid_, 0, size_t(n) * 2), dinput, nullptr, alpha());
     return;
   }
   object_.backward(nb, *object_in_, &dinput, accumulate, scratch());
-  const View xp = motion_.output(n);
-  if (og.on()) {
-    const HashEncodeParams gp = grid_params(og, n, 2, alpha());
-    be_.hash_encode_backward(gp, xp, dinput, object_acc());
-    be_.hash_encode_backward_input(gp, xp, table(og, object_grid_offset_, 2), dinput, motion_.top_delta(n));
-  } else {
-    be_.encode_backward({n, 2, uint32_t(cfg_.enc_levels), 0, alpha()}, xp, dinput, motion_.top_delta(n));
-  }
+  const View xp = motion_.output(n), dxp = motion_.top_delta(n);
+  object_enc_->backward(n, xp, dinput, &dxp, alpha());
   add_motion_prior(n, b0, nb, frames);
   if (!cfg_.motion_grid.on()) {
     motion_.backward(nb, *motion_in_, nullptr, accumulate, scratch());
@@ -159,13 +147,8 @@ void Inr::backward_batch(uint32_t nb, bool accumulate, size_t b0, size_t frames)
   }
   const View dmotion(*din_, 0, size_t(n) * motion_in_width_);
   motion_.backward(nb, *motion_in_, &dmotion, accumulate, scratch());
-  be_.hash_encode_backward(grid_params(cfg_.motion_grid, n, 3), View(*xyt_, 0, size_t(n) * 3), dmotion,
-                           View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
+  motion_grid_enc_->backward(n, View(*xyt_, 0, size_t(n) * 3), dmotion, nullptr, 1e30f);
 }
 
-View Inr::object_acc() const {
-  const size_t off = 2 * (object_grid_offset_ - grid_offset_);
-  return View(*grid_acc_, off, 2 * (gate_offset_ - object_grid_offset_));
-}
 
 }  // namespace stinr
