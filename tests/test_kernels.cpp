@@ -9,6 +9,7 @@
 
 #include "backend/cpu_backend.hpp"
 #include "check/kernel_check.hpp"
+#include "core/error.hpp"
 #include "helpers.hpp"
 #include "stinr_spirv.hpp"
 
@@ -37,7 +38,7 @@ TEST_CASE("every kernel matches the CPU reference on Vulkan") {
 TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules name the same kernels") {
   // A shader without a case is never checked; a case or an op without a shader cannot run on Vulkan.
   std::set<std::string> ops, cases, modules;
-#define STINR_OP_NAME(name, P, decl, args, grid) ops.insert(#name);
+#define STINR_OP_NAME(name, P, decl, args, ...) ops.insert(#name);
   STINR_BACKEND_OPS(STINR_OP_NAME)
 #undef STINR_OP_NAME
   for (const KernelCase& c : kernel_cases()) cases.insert(c.name);
@@ -47,6 +48,66 @@ TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules n
   CHECK(cases.erase("fft2_c2r") == 1);
   CHECK(cases == ops);
   CHECK(modules == ops);
+}
+
+TEST_CASE("every op refuses a short view of each of its buffers, the same way on both backends") {
+  // The view checks come from the op list's sizes (ops/op_params.hpp): an empty view of any
+  // buffer an op reads or writes is BadInput naming the op, before anything runs.
+  std::vector<Backend*> backends = {&test::cpu()};
+  if (Backend* vk = test::vulkan()) backends.push_back(vk);
+  std::set<std::string> ops, seen;
+#define STINR_OP_NAME(name, P, decl, args, ...) ops.insert(#name);
+  STINR_BACKEND_OPS(STINR_OP_NAME)
+#undef STINR_OP_NAME
+  for (const KernelCase& c : kernel_cases()) {
+    if (c.offset_zero || !seen.insert(c.name).second) continue;  // the FFT's plans; one case per op
+    for (Backend* be : backends)
+      for (size_t i = 0; i < c.buffers.size(); ++i) {
+        CAPTURE(c.name);
+        CAPTURE(c.variant);
+        CAPTURE(be->kind_name());
+        CAPTURE(i);
+        std::vector<BufferPtr> bufs;
+        std::vector<View> views;
+        for (const BufSpec& b : c.buffers) {
+          bufs.push_back(be->alloc(b.count));
+          views.emplace_back(*bufs.back());
+        }
+        views[i] = View(*bufs[i], 0, 0);
+        std::string message;
+        try {
+          c.run(*be, views);
+        } catch (const Error& e) {
+          message = e.what();
+        }
+        // The op named, or the next one a case runs (hash_encode_backward's gradient is
+        // hash_grad_finalize's output).
+        CHECK(ops.count(message.substr(0, message.find(' '))) == 1);
+        CHECK(message.find(" view holds 0 floats, op needs ") != std::string::npos);
+      }
+  }
+  CHECK(seen.size() > 30);
+}
+
+TEST_CASE("a Vulkan buffer freed while work recorded on it is unsubmitted: that work runs first") {
+  // An op that throws after earlier ones were recorded unwinds and frees their buffers before
+  // any sync; the batch must not be submitted later naming freed memory.
+  Backend* vk = test::vulkan();
+  if (!vk) {
+    MESSAGE("skipped: no Vulkan device");
+    return;
+  }
+  const uint32_t n = 4096;
+  BufferPtr y = vk->alloc(n);
+  std::vector<float> host(n, 1.f), out(n);
+  vk->upload(*y, host.data());
+  {
+    BufferPtr x = vk->alloc(n);
+    vk->upload(*x, host.data());
+    vk->axpby({n, 2.f, 3.f}, *x, *y);  // recorded, not yet run
+  }
+  vk->download(*y, out.data());
+  CHECK(out == std::vector<float>(n, 5.f));
 }
 
 TEST_CASE("parity per device: ops on division or sqrt are exact on the reference devices, bounded on a GPU") {

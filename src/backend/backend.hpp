@@ -63,7 +63,7 @@ using Out = const View&;
 
 // The view checks of every op (backend_checks.cpp): each view lies inside its buffer and holds
 // at least what the op's parameters make it read or write.
-#define STINR_DECLARE_CHECK(name, P, decl, args, grid) void check_##name(const P& p, STINR_UNPAREN decl);
+#define STINR_DECLARE_CHECK(name, P, decl, args, ...) void check_##name(const P& p, STINR_UNPAREN decl);
 STINR_BACKEND_OPS(STINR_DECLARE_CHECK)
 #undef STINR_DECLARE_CHECK
 
@@ -94,7 +94,7 @@ class Backend {
   // Kernels (each is shaders/<op>.comp and cpu_ref::<op>; see docs/kernels.md). Each public op
   // checks every view against its parameters (backend_checks.cpp: the same rule and message on
   // every backend, BadInput before anything runs), then calls the backend's do_<op>.
-#define STINR_PUBLIC_OP(name, P, decl, args, grid) \
+#define STINR_PUBLIC_OP(name, P, decl, args, ...) \
   void name(const P& p, STINR_UNPAREN decl) {  \
     check_##name(p, STINR_UNPAREN args);       \
     do_##name(p, STINR_UNPAREN args);          \
@@ -110,7 +110,7 @@ class Backend {
 
  protected:
   // The backends' implementations, called only after the views were checked.
-#define STINR_DECLARE_IMPL(name, P, decl, args, grid) virtual void do_##name(const P& p, STINR_UNPAREN decl) = 0;
+#define STINR_DECLARE_IMPL(name, P, decl, args, ...) virtual void do_##name(const P& p, STINR_UNPAREN decl) = 0;
   STINR_BACKEND_OPS(STINR_DECLARE_IMPL)
 #undef STINR_DECLARE_IMPL
 };

@@ -65,7 +65,7 @@ class CpuBackend final : public Backend {
   void sync() override {}
 
   // Every op is its cpu_ref twin on the views' floats, timed.
-#define STINR_CPU_OP(name, P, decl, args, grid)                                                     \
+#define STINR_CPU_OP(name, P, decl, args, ...)                                                     \
   void do_##name(const P& p, STINR_UNPAREN decl) override {                                         \
     timed(#name, [&] { on_floats([&](auto*... f) { cpu_ref::name(p, f...); }, STINR_UNPAREN args); }); \
   }

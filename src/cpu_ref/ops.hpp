@@ -14,7 +14,7 @@ namespace stinr::cpu_ref {
 // written (or read and written).
 using In = const float*;
 using Out = float*;
-#define STINR_CPU_REF_OP(name, P, decl, args, grid) void name(const P& p, STINR_UNPAREN decl);
+#define STINR_CPU_REF_OP(name, P, decl, args, ...) void name(const P& p, STINR_UNPAREN decl);
 STINR_BACKEND_OPS(STINR_CPU_REF_OP)
 #undef STINR_CPU_REF_OP
 

@@ -55,6 +55,7 @@ VulkanBuffer* vbuf(const View& v) { return static_cast<VulkanBuffer*>(v.buf); }
 }  // namespace
 
 VulkanBuffer::~VulkanBuffer() {
+  if (owner) owner->finish_work_on(*this);
   // Work of a lost device may still read this memory: leak it rather than free it under a
   // running shader (seen: SIGSEGV inside llvmpipe's code when a batch timed out).
   if (lost && lost->load()) return;
@@ -92,7 +93,17 @@ VulkanBackend::VulkanBackend(const VulkanOptions& opts)
   }
 }
 
+void VulkanBackend::finish_work_on(const VulkanBuffer& b) noexcept {
+  if (closing_ || !recording_ || b.batch != batch_ || ctx_->lost.load()) return;
+  try {
+    submit_and_wait();
+  } catch (...) {
+    // The device was lost (Context::lost is set): the buffer is leaked, not freed.
+  }
+}
+
 VulkanBackend::~VulkanBackend() {
+  closing_ = true;
   if (ctx_->lost.load()) {  // see VulkanBuffer::~VulkanBuffer: nothing is destroyed
     (void)ctx_.release();
     (void)pipelines_.release();
@@ -150,6 +161,7 @@ BufferPtr VulkanBackend::alloc(size_t n) {
   auto b = std::make_unique<VulkanBuffer>(n);
   b->device = ctx_->device;
   b->lost = &ctx_->lost;
+  b->owner = this;
   VkBufferCreateInfo bi{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   bi.size = bytes;
   bi.usage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT;
@@ -176,7 +188,9 @@ BufferPtr VulkanBackend::alloc(size_t n) {
     std::memset(b->mapped, 0, bytes);
   } else {
     VkBuffer vb = b->buffer;
-    record_external("fill", [vb](VkCommandBuffer c) {
+    VulkanBuffer* filled = b.get();
+    record_external("fill", [this, vb, filled](VkCommandBuffer c) {
+      recorded(*filled);
       vkCmdFillBuffer(c, vb, 0, VK_WHOLE_SIZE, 0);
       VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};  // a transfer write, seen by later shaders
       mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
@@ -254,6 +268,7 @@ VkCommandBuffer VulkanBackend::begin() {
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
   VK_CHECK(vkBeginCommandBuffer(cmd_, &bi));
   recording_ = true;
+  ++batch_;
   query_names_.clear();
   queries_used_ = 0;
   if (queries_) {
@@ -327,6 +342,7 @@ void VulkanBackend::dispatch(const char* op, std::initializer_list<View> views, 
   for (const View& v : views) {
     const VkDeviceSize bytes = VkDeviceSize(v.offset) * 4, aligned = bytes / align * align;
     infos[i] = {vbuf(v)->buffer, aligned, VK_WHOLE_SIZE};
+    recorded(*vbuf(v));
     hdr.base[i] = uint32_t((bytes - aligned) / 4);
     writes[i] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     writes[i].dstSet = set;

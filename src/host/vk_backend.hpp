@@ -18,6 +18,8 @@
 
 namespace stinr::vk {
 
+class VulkanBackend;
+
 class VulkanBuffer final : public Buffer {
  public:
   VulkanBuffer(size_t n) : Buffer(n) {}
@@ -26,6 +28,11 @@ class VulkanBuffer final : public Buffer {
   void* mapped = nullptr;  // non-null when the memory is host visible and coherent
   VkDevice device = VK_NULL_HANDLE;
   const std::atomic<bool>* lost = nullptr;  // the Context's: a lost device's memory is never freed
+  // The backend that made it and the batch that last recorded work on it: a buffer freed while
+  // that batch is unsubmitted (an op that threw after earlier ones were recorded, say) first
+  // runs the batch, so no submitted command names freed memory.
+  VulkanBackend* owner = nullptr;
+  uint64_t batch = 0;
   ~VulkanBuffer() override;
 };
 
@@ -55,9 +62,13 @@ class VulkanBackend final : public Backend {
   // Records work that is not one of our shaders (VkFFT) into the current batch, followed by
   // the same barrier and timestamp as a dispatch.
   void record_external(const char* name, const std::function<void(VkCommandBuffer)>& rec);
+  // Marks b as used by the batch being recorded (dispatch does it for its views).
+  void recorded(VulkanBuffer& b) const { b.batch = batch_; }
+  // Called by a buffer being freed: runs the current batch when it recorded work on b.
+  void finish_work_on(const VulkanBuffer& b) noexcept;
 
  protected:
-#define STINR_VK_IMPL(name, P, decl, args, grid) void do_##name(const P& p, STINR_UNPAREN decl) override;
+#define STINR_VK_IMPL(name, P, decl, args, ...) void do_##name(const P& p, STINR_UNPAREN decl) override;
   STINR_BACKEND_OPS(STINR_VK_IMPL)
 #undef STINR_VK_IMPL
 
@@ -91,6 +102,8 @@ class VulkanBackend final : public Backend {
   VkDescriptorPool descriptors_ = VK_NULL_HANDLE;
   VkQueryPool queries_ = VK_NULL_HANDLE;
   bool recording_ = false;
+  bool closing_ = false;  // in the destructor: buffers freed now need no batch run
+  uint64_t batch_ = 0;    // counts batches begun: VulkanBuffer::batch
   uint32_t sets_used_ = 0, queries_used_ = 0;
   const char* last_op_ = "";  // the last op recorded (a name with static storage), for the timeout message
   double timeout_s_;          // STINR_VK_TIMEOUT_S, read once

@@ -32,7 +32,7 @@ struct MlpFusedGradPass {
 }  // namespace
 
 // Every op of the grid list is one dispatch of its shader on the grid its row gives.
-#define STINR_VK_GRID_OP(name, P, decl, args, grid)                                  \
+#define STINR_VK_GRID_OP(name, P, decl, args, grid, ...)                                  \
   void VulkanBackend::do_##name(const P& p, STINR_UNPAREN decl) {                    \
     dispatch(#name, {STINR_UNPAREN args}, &p, sizeof p, Grid{STINR_UNPAREN grid}); \
   }

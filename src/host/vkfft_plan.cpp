@@ -120,6 +120,7 @@ class VkFftPlan final : public FftPlan {
       a.last = vb->buffer;
     }
     be_.record_external(name, [&](VkCommandBuffer cmd) {
+      be_.recorded(*vb);
       VkFFTLaunchParams lp{};
       lp.commandBuffer = &cmd;
       lp.buffer = &a.slots[a.slot];

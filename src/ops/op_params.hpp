@@ -204,6 +204,11 @@ struct HashGradParams {
 // (src/cpu_ref/half.hpp, shaders/common/half.glsl): the same bits on every device.
 constexpr float kHalfMax = 65504.f;
 constexpr size_t half_slots(size_t n) { return (n + 1) / 2; }
+// Float slots of a tensor of n elements, halves when `half`.
+constexpr size_t slots(size_t n, bool half) { return half ? half_slots(n) : n; }
+// Elements that n rows of `width` spaced `stride` apart cover (the last row unpadded).
+constexpr size_t volume(uint64_t a, uint64_t b, uint64_t c) { return size_t(a * b * c); }
+constexpr size_t row_span(uint32_t n, uint32_t stride, uint32_t width) { return n ? size_t(n - 1) * stride + width : 0; }
 // pack_half: out word k = (half(in[2k]), half(in[2k + 1])), the high half 0 past n.
 struct PackHalfParams {
   uint32_t n;
@@ -223,6 +228,11 @@ struct MlpParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, relu;
   uint32_t half = 0;  // kHalfIn | kHalfWeights | kHalfOut (below): those tensors stored as halves
   size_t weights() const { return size_t(out_dim) * (in_dim + 1); }
+  size_t in_rows() const { return row_span(n, in_stride, in_dim); }
+  size_t out_rows() const { return row_span(n, out_stride, out_dim); }
+  size_t in_slots() const { return slots(in_rows(), half & kHalfIn); }
+  size_t out_slots() const { return slots(out_rows(), half & kHalfOut); }
+  size_t weight_slots() const { return slots(weights(), half & kHalfWeights); }
 };
 // mlp_backward_data: din[n][i] = sum_j W[j][i] dout[n][j], then 0 where relu != 0 and the
 // layer's input activation a[n][i] <= 0 (the ReLU of the layer below). Same MlpParams.
@@ -238,6 +248,9 @@ constexpr uint32_t kMlpGradChunk = 256;
 struct MlpGradParams {
   uint32_t n, in_dim, out_dim, in_stride, out_stride, accumulate;
   uint32_t half = 0;  // kHalfIn: `in` stored as halves
+  size_t in_slots() const { return slots(row_span(n, in_stride, in_dim), half & kHalfIn); }
+  size_t out_rows() const { return row_span(n, out_stride, out_dim); }
+  size_t weights() const { return size_t(out_dim) * (in_dim + 1); }
   uint32_t chunks() const { return (n + kMlpGradChunk - 1) / kMlpGradChunk; }
 };
 // sum_partials: out[i] = fold of `parts` partial sums stored part after part (parts[k n + i]),
@@ -452,54 +465,97 @@ constexpr uint64_t tiles64(uint64_t n) { return (n + 63) / 64; }
 
 // Every kernel op, once, a row each: its name (shaders/<name>.comp, cpu_ref::<name>), its
 // parameters, its buffers (In: read; Out: written, or read and written), the same names as
-// passed on, and its grid. From this list come the backends' public ops and view checks
-// (backend/backend.hpp), the CPU reference's declarations (cpu_ref/ops.hpp), the CPU backend's
-// do_<op> (a call of cpu_ref::<op>) and the Vulkan backend's (one dispatch on that grid). The
-// ops whose weight gradients are summed over chunks in two passes (STINR_CHUNKED_OPS) have
-// hand-written Vulkan bodies instead, and no grid. docs/kernels.md, "Adding an op".
+// passed on, its grid, the float slots each buffer's view must hold (in the buffers' order),
+// and the shape rule its parameters must meet beyond that (backend/backend_checks.cpp; `any`:
+// none). From this list come the backends' public ops and their view checks (backend/
+// backend.hpp, backend_checks.cpp), the CPU reference's declarations (cpu_ref/ops.hpp), the CPU
+// backend's do_<op> (a call of cpu_ref::<op>) and the Vulkan backend's (one dispatch on that
+// grid). The ops whose weight gradients are summed over chunks in two passes
+// (STINR_CHUNKED_OPS) have hand-written Vulkan bodies instead, and no grid.
+// docs/kernels.md, "Adding an op".
 // clang-format off
 #define STINR_GRID_OPS(X) \
-  X(pad, PadParams, (In src, Out dst), (src, dst), (p.dst_stride, p.dst_h, p.planes)) \
-  X(crop, CropParams, (In src, Out dst), (src, dst), (p.w, p.h, p.planes)) \
-  X(cmul, CmulParams, (Out spec, In kernel), (spec, kernel), (p.row, p.rows, p.planes)) \
-  X(axpby, AxpbyParams, (In x, Out y), (x, y), (p.n)) \
-  X(vmul, VmulParams, (In w, Out y), (w, y), (p.n)) \
-  X(fma_peak, FmaPeakParams, (In x, Out y), (x, y), (p.n)) \
-  X(fgp_primal, FgpPrimalParams, (In b, In dual, Out x), (b, dual, x), (p.w, p.h, p.planes)) \
-  X(fgp_dual, FgpDualParams, (In dual_in, In x, Out dual_out), (dual_in, x, dual_out), (p.w, p.h, p.planes)) \
-  X(mlp_forward, MlpParams, (In in, In weights, Out out), (in, weights, out), (tiles64(p.out_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half)) \
-  X(mlp_backward_data, MlpParams, (In dout, In weights, In in, Out din), (dout, weights, in, din), (tiles64(p.in_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half)) \
-  X(mlp_fused_forward, MlpFusedParams, (In in, In weights, Out acts), (in, weights, acts), (p.n, 0, 1, p.half)) \
-  X(mlp_fused_backward, MlpFusedParams, (In weights, In acts, Out deltas, Out din), (weights, acts, deltas, din), (p.n, 0, 1, p.half)) \
-  X(sum_partials, SumPartialsParams, (In parts, Out out), (parts, out), (p.n)) \
-  X(pack_half, PackHalfParams, (In in, Out out), (in, out), (p.words())) \
-  X(conv2d, Conv2dParams, (In in, In weights, Out out), (in, weights, out), (p.out_size())) \
-  X(conv2d_backward_data, Conv2dParams, (In dout, In weights, Out din), (dout, weights, din), (p.in_size())) \
-  X(leaky_relu, LeakyReluParams, (In x, Out y), (x, y), (p.n)) \
-  X(leaky_relu_backward, LeakyReluParams, (In x, In dy, Out dx), (x, dy, dx), (p.n)) \
-  X(batch_norm, BatchNormParams, (In x, In affine, Out y, Out stats), (x, affine, y, stats), (uint64_t(p.channels) * kLocalSize)) \
-  X(batch_norm_backward, BatchNormParams, (In x, In stats, Out grad, Out dy), (x, stats, grad, dy), (uint64_t(p.channels) * kLocalSize)) \
-  X(upsample2x, UpsampleParams, (In in, Out out), (in, out), (p.out_size())) \
-  X(upsample2x_backward, UpsampleParams, (In dout, Out din), (dout, din), (p.in_size())) \
-  X(inr_output, InrOutputParams, (In z, Out img), (z, img), (uint64_t(p.n) * p.channels)) \
-  X(inr_output_backward, InrOutputParams, (In z, In dimg, Out dz), (z, dimg, dz), (uint64_t(p.n) * p.channels)) \
-  X(tv_grad, TvGradParams, (In x, Out g), (x, g), (uint64_t(p.width) * p.height * p.planes)) \
-  X(motion_tv_grad, MotionTvGradParams, (In x, Out g), (x, g), (uint64_t(p.points) * p.frames)) \
-  X(adam, AdamParams, (In grad, Out param, Out m, Out v), (grad, param, m, v), (p.n)) \
-  X(encode, EncodeParams, (In in, Out out), (in, out), (uint64_t(p.n) * p.dims)) \
-  X(encode_backward, EncodeParams, (In in, In grad_out, Out grad_in), (in, grad_out, grad_in), (uint64_t(p.n) * p.dims)) \
-  X(hash_encode, HashEncodeParams, (In in, In table, Out out), (in, table, out), (uint64_t(p.n) * p.levels)) \
-  X(hash_encode_backward, HashEncodeParams, (In in, In grad_out, Out accum), (in, grad_out, accum), (uint64_t(p.n) * p.levels)) \
-  X(hash_encode_backward_input, HashEncodeParams, (In in, In table, In grad_out, Out grad_in), (in, table, grad_out, grad_in), (p.n)) \
-  X(hash_grad_finalize, HashGradParams, (Out accum, Out grad), (accum, grad), (p.n)) \
-  X(admm_tv, AdmmTvParams, (In x, Out u, Out eta), (x, u, eta), (p.nx, p.ny, p.planes)) \
-  X(admm_v, AdmmVParams, (Out mx, In y, Out xi, Out v), (mx, y, xi, v), (p.stride, p.ny, p.planes)) \
-  X(admm_r, AdmmRParams, (Out x, In u, In eta, Out wr), (x, u, eta, wr), (p.stride, p.ny, p.planes)) \
-  X(admm_xspec, AdmmXspecParams, (Out a, Out b, In h, In rdiv), (a, b, h, rdiv), (p.row, p.rows, p.planes))
+  X(pad, PadParams, (In src, Out dst), (src, dst), (p.dst_stride, p.dst_h, p.planes), \
+    (volume(p.planes, p.src_h, p.src_w), volume(p.planes, p.dst_h, p.dst_stride)), any) \
+  X(crop, CropParams, (In src, Out dst), (src, dst), (p.w, p.h, p.planes), \
+    (volume(p.planes, p.src_h, p.src_stride), volume(p.planes, p.h, p.w)), any) \
+  X(cmul, CmulParams, (Out spec, In kernel), (spec, kernel), (p.row, p.rows, p.planes), \
+    (2 * p.planes * p.plane_complex(), 2 * p.kernel_planes * p.plane_complex()), any) \
+  X(axpby, AxpbyParams, (In x, Out y), (x, y), (p.n), (p.n, p.n), any) \
+  X(vmul, VmulParams, (In w, Out y), (w, y), (p.n), (p.n, p.n), any) \
+  X(fma_peak, FmaPeakParams, (In x, Out y), (x, y), (p.n), (p.n, p.n), any) \
+  X(fgp_primal, FgpPrimalParams, (In b, In dual, Out x), (b, dual, x), (p.w, p.h, p.planes), \
+    (volume(p.planes, p.h, p.w), 2 * volume(p.planes, p.h, p.w), volume(p.planes, p.h, p.w)), any) \
+  X(fgp_dual, FgpDualParams, (In dual_in, In x, Out dual_out), (dual_in, x, dual_out), (p.w, p.h, p.planes), \
+    (2 * volume(p.planes, p.h, p.w), volume(p.planes, p.h, p.w), 2 * volume(p.planes, p.h, p.w)), any) \
+  X(mlp_forward, MlpParams, (In in, In weights, Out out), (in, weights, out), \
+    (tiles64(p.out_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half), \
+    (p.in_slots(), p.weight_slots(), p.out_slots()), half_out_rows) \
+  X(mlp_backward_data, MlpParams, (In dout, In weights, In in, Out din), (dout, weights, in, din), \
+    (tiles64(p.in_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half), \
+    (p.out_rows(), p.weight_slots(), p.in_slots(), p.in_rows()), fp32_out) \
+  X(mlp_fused_forward, MlpFusedParams, (In in, In weights, Out acts), (in, weights, acts), (p.n, 0, 1, p.half), \
+    (size_t(p.n) * p.in_dim, p.weight_slots(), p.acts()), fused_fits) \
+  X(mlp_fused_backward, MlpFusedParams, (In weights, In acts, Out deltas, Out din), (weights, acts, deltas, din), \
+    (p.n, 0, 1, p.half), (p.weight_slots(), p.acts(), p.deltas(), size_t(p.n) * p.in_dim), fused_fits) \
+  X(sum_partials, SumPartialsParams, (In parts, Out out), (parts, out), (p.n), (size_t(p.n) * p.parts, p.n), \
+    some_parts) \
+  X(pack_half, PackHalfParams, (In in, Out out), (in, out), (p.words()), (p.n, p.words()), any) \
+  X(conv2d, Conv2dParams, (In in, In weights, Out out), (in, weights, out), (p.out_size()), \
+    (p.in_size(), p.weights(), p.out_size()), conv_shape) \
+  X(conv2d_backward_data, Conv2dParams, (In dout, In weights, Out din), (dout, weights, din), (p.in_size()), \
+    (p.out_size(), p.weights(), p.in_size()), conv_shape) \
+  X(leaky_relu, LeakyReluParams, (In x, Out y), (x, y), (p.n), (p.n, p.n), any) \
+  X(leaky_relu_backward, LeakyReluParams, (In x, In dy, Out dx), (x, dy, dx), (p.n), (p.n, p.n, p.n), any) \
+  X(batch_norm, BatchNormParams, (In x, In affine, Out y, Out stats), (x, affine, y, stats), \
+    (uint64_t(p.channels) * kLocalSize), (p.size(), 2 * size_t(p.channels), p.size(), 3 * size_t(p.channels)), \
+    norm_shape) \
+  X(batch_norm_backward, BatchNormParams, (In x, In stats, Out grad, Out dy), (x, stats, grad, dy), \
+    (uint64_t(p.channels) * kLocalSize), (p.size(), 3 * size_t(p.channels), 2 * size_t(p.channels), p.size()), \
+    norm_backward_shape) \
+  X(upsample2x, UpsampleParams, (In in, Out out), (in, out), (p.out_size()), (p.in_size(), p.out_size()), \
+    upsample_shape) \
+  X(upsample2x_backward, UpsampleParams, (In dout, Out din), (dout, din), (p.in_size()), \
+    (p.out_size(), p.in_size()), upsample_shape) \
+  X(inr_output, InrOutputParams, (In z, Out img), (z, img), (uint64_t(p.n) * p.channels), \
+    (size_t(p.n) * p.channels, size_t(p.n) * p.channels), any) \
+  X(inr_output_backward, InrOutputParams, (In z, In dimg, Out dz), (z, dimg, dz), (uint64_t(p.n) * p.channels), \
+    (size_t(p.n) * p.channels, size_t(p.n) * p.channels, size_t(p.n) * p.channels), any) \
+  X(tv_grad, TvGradParams, (In x, Out g), (x, g), (uint64_t(p.width) * p.height * p.planes), \
+    (volume(p.width, p.height, p.planes), volume(p.width, p.height, p.planes)), tv_shape) \
+  X(motion_tv_grad, MotionTvGradParams, (In x, Out g), (x, g), (uint64_t(p.points) * p.frames), \
+    (volume(p.points, p.frames, 2), volume(p.points, p.frames, 2)), motion_tv_shape) \
+  X(adam, AdamParams, (In grad, Out param, Out m, Out v), (grad, param, m, v), (p.n), (p.n, p.n, p.n, p.n), any) \
+  X(encode, EncodeParams, (In in, Out out), (in, out), (uint64_t(p.n) * p.dims), (size_t(p.n) * p.dims, p.span()), \
+    any) \
+  X(encode_backward, EncodeParams, (In in, In grad_out, Out grad_in), (in, grad_out, grad_in), \
+    (uint64_t(p.n) * p.dims), (size_t(p.n) * p.dims, p.span(), size_t(p.n) * p.dims), any) \
+  X(hash_encode, HashEncodeParams, (In in, In table, Out out), (in, table, out), (uint64_t(p.n) * p.levels), \
+    (size_t(p.n) * p.dims, p.params(), p.span()), hash_shape) \
+  X(hash_encode_backward, HashEncodeParams, (In in, In grad_out, Out accum), (in, grad_out, accum), \
+    (uint64_t(p.n) * p.levels), (size_t(p.n) * p.dims, p.span(), 2 * p.params()), hash_shape) \
+  X(hash_encode_backward_input, HashEncodeParams, (In in, In table, In grad_out, Out grad_in), \
+    (in, table, grad_out, grad_in), (p.n), (size_t(p.n) * p.dims, p.params(), p.span(), size_t(p.n) * p.dims), \
+    hash_shape) \
+  X(hash_grad_finalize, HashGradParams, (Out accum, Out grad), (accum, grad), (p.n), (2 * size_t(p.n), p.n), any) \
+  X(admm_tv, AdmmTvParams, (In x, Out u, Out eta), (x, u, eta), (p.nx, p.ny, p.planes), \
+    (volume(p.planes, p.ny, p.stride), 2 * volume(p.planes, p.ny, p.nx), 2 * volume(p.planes, p.ny, p.nx)), any) \
+  X(admm_v, AdmmVParams, (Out mx, In y, Out xi, Out v), (mx, y, xi, v), (p.stride, p.ny, p.planes), \
+    (volume(p.planes, p.ny, p.stride), volume(p.planes, p.h, p.w), volume(p.planes, p.ny, p.nx), \
+     volume(p.planes, p.ny, p.nx)), any) \
+  X(admm_r, AdmmRParams, (Out x, In u, In eta, Out wr), (x, u, eta, wr), (p.stride, p.ny, p.planes), \
+    (volume(p.planes, p.ny, p.stride), 2 * volume(p.planes, p.ny, p.nx), 2 * volume(p.planes, p.ny, p.nx), \
+     2 * volume(p.planes, p.ny, p.nx)), any) \
+  X(admm_xspec, AdmmXspecParams, (Out a, Out b, In h, In rdiv), (a, b, h, rdiv), (p.row, p.rows, p.planes), \
+    (2 * p.planes * p.plane_complex(), 2 * p.planes * p.plane_complex(), 2 * p.kernel_planes * p.plane_complex(), \
+     p.kernel_planes * p.plane_complex()), any)
 #define STINR_CHUNKED_OPS(X) \
-  X(mlp_backward_weights, MlpGradParams, (In dout, In in, Out grad), (dout, in, grad), ()) \
-  X(mlp_fused_backward_weights, MlpFusedGradParams, (In deltas, In acts, In in, Out grad), (deltas, acts, in, grad), ()) \
-  X(conv2d_backward_weights, Conv2dParams, (In dout, In in, Out grad), (dout, in, grad), ())
+  X(mlp_backward_weights, MlpGradParams, (In dout, In in, Out grad), (dout, in, grad), (), \
+    (p.out_rows(), p.in_slots(), p.weights()), half_in_only) \
+  X(mlp_fused_backward_weights, MlpFusedGradParams, (In deltas, In acts, In in, Out grad), (deltas, acts, in, grad), (), \
+    (p.net.deltas(), p.net.act_offset(p.net.depth), size_t(p.net.n) * p.net.in_dim, p.net.weights()), frames_fit) \
+  X(conv2d_backward_weights, Conv2dParams, (In dout, In in, Out grad), (dout, in, grad), (), \
+    (p.out_size(), p.in_size(), p.weights()), conv_shape)
 #define STINR_BACKEND_OPS(X) STINR_GRID_OPS(X) STINR_CHUNKED_OPS(X)
 // clang-format on
 #define STINR_UNPAREN(...) __VA_ARGS__
