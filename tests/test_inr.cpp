@@ -9,6 +9,7 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "helpers.hpp"
+#include "backend/counting_backend.hpp"
 #include "inr/inr.hpp"
 #include "sim/builtin.hpp"
 
@@ -531,4 +532,41 @@ TEST_CASE("INR in fp16 storage: near fp32, its gradient the straight-through one
     odd.half_storage = true, odd.object_width = 13;
     CHECK_THROWS_WITH_AS(Inr(*be, pr.psf, pr.meas, odd), doctest::Contains("needs even widths"), Error);
   }
+}
+
+TEST_CASE("memory: the INR's estimate is what its parts allocate, counted on a backend that runs nothing") {
+  auto counting = make_counting_backend();
+  {
+    BufferPtr a = counting->alloc(10), b = counting->alloc(20);
+    a.reset();
+    CHECK(counting->live_floats() == 20);
+    CHECK(counting->peak_floats() == 30);
+  }
+  CHECK(counting->live_floats() == 0);
+
+  // Building only the frames a step holds and adding the rest of the measurements gives what
+  // the whole video's model counts.
+  InrConfig cfg = inr_preset("tiny");
+  cfg.motion = true;
+  cfg.frames_per_step = 2;
+  const Shape s{5, 3, 24, 20};
+  Video psf, meas;
+  psf.shape = {1, 3, 24, 20};
+  psf.data.assign(psf.shape.count(), 0.f);
+  meas.shape = s;
+  meas.data.assign(s.count(), 0.f);
+  auto whole = make_counting_backend();
+  {
+    Inr model(*whole, psf, meas, cfg);
+    model.step();
+    (void)model.loss();
+    (void)model.render();
+  }
+  CHECK(inr_memory_bytes(s, cfg) == whole->peak_floats() * sizeof(float));
+  // Frames beyond a step's add their measurements only; a batched step holds more than frame by frame.
+  const Shape longer{25, 3, 24, 20};
+  CHECK(inr_memory_bytes(longer, cfg) - inr_memory_bytes(s, cfg) == 20 * s.channels * s.plane() * sizeof(float));
+  InrConfig one = cfg;
+  one.batched_step = false;
+  CHECK(inr_memory_bytes(s, one) < inr_memory_bytes(s, cfg));
 }

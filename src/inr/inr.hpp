@@ -149,10 +149,12 @@ struct InrState {
   std::vector<float> params, adam_m, adam_v, ema;  // ema empty when InrConfig::ema == 0
 };
 
-// Bytes an Inr of this config holds for frames of `meas` (parameters and Adam state,
-// activations and their gradients for a step's frames, the measurements, the forward model's padded
-// buffers): an upper bound, 5-9% above what the CPU backend's constructor allocated at three
-// sizes frame by frame (paper 128x128: 300 against 286 MiB): checked before it runs.
+// Bytes of backend buffers an Inr of this config holds at its peak for frames of `meas`
+// (parameters, gradient, Adam state and average, activations and their gradients for a step's
+// frames, the measurements, the forward models' padded buffers): what its parts allocate when
+// built, stepped and rendered on a backend that runs nothing and counts (CountingBackend), so
+// nothing is kept in step by hand. Checked before it runs (fit_memory_budget). Not counted:
+// host copies of the video and the device's own work space (VkFFT's); hence the budget's 10%.
 size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
 
 // The config's values and the frames' size checked (BadInput naming the value): what Inr's

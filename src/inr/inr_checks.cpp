@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "backend/counting_backend.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 
@@ -14,30 +15,26 @@ constexpr uint32_t kMaxPoints = kInrMaxPixels;
 }
 
 size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
-  const size_t C = size_t(s.channels), frame = size_t(s.height) * s.width;
-  // Points held at once: a step's frames when batched.
-  const size_t B = cfg.batched_step ? size_t(std::max(1, std::min(cfg.frames_per_step, s.frames))) : 1, N = B * frame;
-  const size_t motion_in = motion_input_width(cfg), object_in = object_input_width(cfg);
-  const size_t mw = size_t(cfg.motion_width), ow = size_t(cfg.object_width);
-  const size_t params = (cfg.motion ? mw * (motion_in + 1) + (size_t(cfg.motion_depth) - 1) * mw * (mw + 1) + 2 * (mw + 1) : 0) +
-                        ow * (object_in + 1) + (size_t(cfg.object_depth) - 1) * ow * (ow + 1) + C * (ow + 1) + grid_floats(cfg) +
-                        (cfg.motion && cfg.motion_gate > 0 ? gate_grid_params(s, 1).params() : 0);
-  const size_t hidden = N * ((cfg.motion ? size_t(cfg.motion_depth) * mw : 0) + size_t(cfg.object_depth) * ow);
-  const size_t acts = hidden + N * ((cfg.motion ? 2 : 0) + C);
-  const size_t floats = params * (cfg.ema > 0 ? 5 : 4)          // parameters, gradient, Adam m and v, EMA
-                        + (cfg.half_storage ? params / 2 + 1 : 0) // their half copy
-                        + 2 * acts - (cfg.half_storage ? hidden / 2 : 0)  // activations (hidden: halves) and their gradients
-                        + N * (motion_in + object_in + 8 + 5 * C) // inputs, grid, scratch images
-                        + N * std::max(object_in, std::max(mw, ow))  // dL/d(input)
-                        + size_t(s.frames) * C * frame           // the measurements
-                        + 16 * (frame + (B > 1 ? N : 0)) * C     // the forward models (2x padding, spectra)
-                        + 2 * grid_floats(cfg)                   // the grids' accumulator
-                        + (cfg.motion && cfg.motion_grid.on() ? 3 * N : 0)  // (x, y, t) rows
-                        + (cfg.motion && cfg.motion_tv > 0 && !cfg.batched_step
-                               ? 4 * size_t(std::max(1, std::min(cfg.frames_per_step, s.frames))) * frame
-                               : 0)  // the motion-TV prior's x' and gradient across chunks
-                        + (cfg.motion && cfg.motion_gate > 0 ? 2 * N + 8 * frame + 2 * gate_grid_params(s, 1).params() : 0);  // the gate's
-  return floats * sizeof(float);
+  // The parts built, stepped and rendered on a backend that runs nothing and counts their
+  // buffers: the floats they hold at the peak, with no formula to keep in step with them. Only
+  // the frames a step holds are built (the step's buffers depend on them); the rest of the
+  // measurements, held whole, are added.
+  const int held = std::max(1, std::min(cfg.frames_per_step, s.frames));
+  Video psf, meas;
+  psf.shape = {1, s.channels, s.height, s.width};
+  psf.data.assign(psf.shape.count(), 0.f);
+  meas.shape = {held, s.channels, s.height, s.width};
+  meas.data.assign(meas.shape.count(), 0.f);
+  InrConfig dry = cfg;
+  dry.iterations = 1;
+  auto counting = make_counting_backend();
+  {
+    Inr model(*counting, psf, meas, dry);
+    model.step();
+    (void)model.loss();
+    (void)model.render();
+  }
+  return (counting->peak_floats() + size_t(s.frames - held) * s.channels * s.plane()) * sizeof(float);
 }
 
 void check_inr_config(const InrConfig& cfg, const Shape& s, const Shape& psf) {

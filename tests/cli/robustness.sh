@@ -285,7 +285,7 @@ else bad "diverge: exit $rc"; fi
 # counts as available; the CPU backend.)
 $S simulate --scene hydra --frames 2 --size 128 128 --photons 200 --seed 3 --out msim >/dev/null 2>&1 || bad "msim"
 (ulimit -v 250000
- expect 3 "the INR needs about 299.5 MiB .* this would fit: the preset medium" $S reconstruct --psf msim/psf.png --meas msim/meas \
+ expect 3 "the INR needs about 28[0-9.]* MiB .* this would fit: the preset medium" $S reconstruct --psf msim/psf.png --meas msim/meas \
    --method inr --preset paper --iters 1 --device cpu --out mem
  [ ! -e mem ] && ok || bad "mem/ written"
  expect 0 "" $S reconstruct --psf msim/psf.png --meas msim/meas --method inr --preset medium --iters 1 --device cpu --out mem
