@@ -53,10 +53,6 @@ float output_scale_estimate(Backend& be, const Video& psf, const Video& meas) {
 
 BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o) {
   if (method != "fista" && method != "fista-avg") bad_setting("method", "'" + method + "'", "expected fista or fista-avg");
-  check_setting("iters", o.iters, {1, 1e7});
-  check_setting("tv", o.tv, {0, 1e6});
-  check_setting("window", o.window, {0, 1e9});
-  check_setting("step_scale", o.step_scale, {0, 4, true});
   BaselineSpec s;
   s.method = method;
   s.iters = o.iters.value_or(kDefaultIters);
@@ -67,12 +63,6 @@ BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o) {
 }
 
 BaselineSpec baseline_spec(const AdmmOptions& o) {
-  check_setting("iters", o.iters, {1, 1e7});
-  check_setting("tv", o.tv, {0, 1e6});
-  check_setting("window", o.window, {0, 1e9});
-  check_setting("mu1", o.mu1, {0, 1e6, true});
-  check_setting("mu2", o.mu2, {0, 1e6, true});
-  check_setting("mu3", o.mu3, {0, 1e6, true});
   BaselineSpec s;
   s.method = "admm";
   s.iters = o.iters.value_or(kDefaultIters);
@@ -83,8 +73,6 @@ BaselineSpec baseline_spec(const AdmmOptions& o) {
 }
 
 BaselineSpec baseline_spec(const WienerOptions& o) {
-  check_setting("lambda", o.lambda, {0, 1e12, true});
-  check_setting("window", o.window, {0, 1e9});
   BaselineSpec s;
   s.method = "wiener";
   s.iters = 1;

@@ -15,27 +15,7 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   // auto without the plan (options are checked before the data is read): small stands in.
   InrConfig cfg = base ? *base : inr_preset(preset == "auto" ? "small" : preset);
   if (o.motion) cfg.motion = *o.motion;
-  check_setting("iters", o.iters, {1, 1e7});
   check_setting("frames_per_step", o.frames_per_step, {1, double(std::max(1, frames))});
-  check_setting("lr_object", o.lr_object, {0, 1, true});
-  check_setting("lr_motion", o.lr_motion, {0, 1, true});
-  check_setting("lr_decay", o.lr_decay, {0, 1, true});
-  check_setting("ema", o.ema, {0, 1, false, true});
-  check_setting("coarse_to_fine", o.coarse_to_fine, {0, 1});
-  check_setting("t_levels", o.t_levels, {0, 24});
-  check_setting("motion_xy_levels", o.motion_xy_levels, {0, 24});
-  check_setting("object_grid", o.object_grid, {0, 1 << 16});
-  check_setting("motion_grid", o.motion_grid, {0, 1 << 10});
-  check_setting("lr_grid", o.lr_grid, {0, 1, true});
-  check_setting("window", o.window, {0, 1e9});
-  check_setting("patience", o.patience, {0, 1e9});
-  check_setting("holdout", o.holdout, {0, 0.5});
-  check_setting("warm_start", o.warm_start, {0, 1e7});
-  check_setting("tv", o.tv, {0, 1e6});
-  check_setting("tv_factor", o.tv_factor, {0, 1e6});
-  check_setting("motion_prior", o.motion_prior, {0, 1e6});
-  check_setting("motion_tv", o.motion_tv, {0, 1e6});
-  check_setting("motion_gate", o.motion_gate, {0, 1e6});
   if (o.tv && o.tv_factor) bad_setting("tv_factor", num(*o.tv_factor), "give tv or tv_factor, not both");
   if (o.motion_gate && *o.motion_gate > 0 && o.motion_tv && *o.motion_tv > 0)
     bad_setting("motion_gate", num(*o.motion_gate), "does not go with the motion-TV prior (" + num(*o.motion_tv) + "): give one of them");

@@ -68,83 +68,91 @@ std::vector<OptionSpec> make_table() {
       // Every method's (or several methods') own.
       {"iters", "Method",
        "iterations: fista, fista-avg, admm " + std::to_string(kDefaultIters) + " by default; udn: Adam steps a frame and "
-       "inr: steps, the preset's by default", &iters},
+       "inr: steps, the preset's by default", &iters, Interval{1, 1e7}},
       {"tv", "Method",
        "TV weight. fista, fista-avg: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled to "
        "a maximum of 1 (default " + num(kDefaultTvFista) + "); inr: the same mu on every rendered frame (default the "
        "plan's); admm: the tutorial's tau, the PSF and each frame of unit L2 norm (default " + num(kDefaultTvAdmm) + ")",
-       &tv},
+       &tv, Interval{0, 1e6}},
       {"window", "Method", "fista-avg: frames averaged together (0 = all); the others: frames per batch (0 = all)", &window,
-       false, " (udn fits each frame on its own)"},
+       Interval{0, 1e9}, false, " (udn fits each frame on its own)"},
       {"preset", "Method",
        "udn: udn-small (default: 4 scales of 16 channels, 1000 steps a frame at lr 1e-2) | udn-paper (5 scales of 128, "
        "2000 steps at 1e-3). inr: auto (default: the model `stinr plan` chooses from the data) | fast (a hash grid whose "
        "finest level follows the noise level, Object 2x64, Motion 2x32) | small (Motion 2x32, Object 4x64) | medium "
        "(2x64, 4x128) | paper (2x64, 8x256) | tiny (2x16, 2x32)", &preset},
-      {"seed", "Method", "seed of the initialisation (inr: and of the frame order and the held-out values; default 1)", &seed},
-      {"step_scale", "Method", "fista: the step in units of 1/L, (0, 4] (default 1; above 1 it may diverge)", &step_scale},
-      {"mu1", "Method", "admm: penalty of v = Mx (default 1e-6)", &admm<&A::mu1>},
-      {"mu2", "Method", "admm: penalty of u = Psi x (default 1e-5)", &admm<&A::mu2>},
-      {"mu3", "Method", "admm: penalty of w = x, non-negativity (default 4e-5)", &admm<&A::mu3>},
+      {"seed", "Method", "seed of the initialisation (inr: and of the frame order and the held-out values; default 1)", &seed,
+       Interval{0, 18446744073709551616.0}},
+      {"step_scale", "Method", "fista: the step in units of 1/L (default 1; above 1 it may diverge)", &step_scale,
+       Interval{0, 4, true}},
+      {"mu1", "Method", "admm: penalty of v = Mx (default 1e-6)", &admm<&A::mu1>, Interval{0, 1e6, true}},
+      {"mu2", "Method", "admm: penalty of u = Psi x (default 1e-5)", &admm<&A::mu2>, Interval{0, 1e6, true}},
+      {"mu3", "Method", "admm: penalty of w = x, non-negativity (default 4e-5)", &admm<&A::mu3>, Interval{0, 1e6, true}},
       {"lambda", "Method",
        "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default " + num(kDefaultWienerLambda) +
-       ")", &lambda},
+       ")", &lambda, Interval{0, 1e12, true}},
       // The INR.
       {"motion", "INR", "a Motion MLP, or one object for every frame (default the plan's: on for presets)", &inr<&I::motion>},
       {"patience", "INR",
        "stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many steps, 0: never "
-       "(the default)", &inr<&I::patience>},
+       "(the default)", &inr<&I::patience>, Interval{0, 1e9}},
       {"holdout", "INR",
        "validation: hold this fraction of the measurement values out of the loss, keep the parameters where their loss was "
-       "lowest and stop when it stops falling, [0, 0.5] (0: off; default: the plan's 0.1 with auto, 0 with a preset)",
-       &inr<&I::holdout>},
+       "lowest and stop when it stops falling (0: off; default: the plan's 0.1 with auto, 0 with a preset)",
+       &inr<&I::holdout>, Interval{0, 0.5}},
       {"warm_start", "INR",
        "first fit the INR for this many steps to FISTA-TV's frames (the plan's weight; with a named preset the default "
        "weight), then to the measurements; 0: off (default: the plan's 500 with auto, 0 with a preset)",
-       &inr<&I::warm_start>},
+       &inr<&I::warm_start>, Interval{0, 1e7}},
       {"frames_per_step", "INR", "frames per optimisation step, 1..frames (default the preset's)", &inr<&I::frames_per_step>},
       {"enc_max_freq", "INR", "the spatial encoding's highest frequency, in cycles across the image (a power of 2)",
        &inr<&I::enc_max_freq>},
-      {"lr_object", "INR", "Adam learning rate of the Object MLP, (0, 1] (default the preset's)", &inr<&I::lr_object>},
-      {"lr_motion", "INR", "Adam learning rate of the Motion MLP, (0, 1] (default the preset's)", &inr<&I::lr_motion>},
+      {"lr_object", "INR", "Adam learning rate of the Object MLP (default the preset's)", &inr<&I::lr_object>,
+       Interval{0, 1, true}},
+      {"lr_motion", "INR", "Adam learning rate of the Motion MLP (default the preset's)", &inr<&I::lr_motion>,
+       Interval{0, 1, true}},
       {"output", "INR", "output activation sigmoid | relu | squareplus (default the preset's)", &inr<&I::output>},
-      {"coarse_to_fine", "INR", "fraction of the steps over which the spatial encoding's levels switch on, [0, 1] (0 = off)",
-       &inr<&I::coarse_to_fine>},
-      {"lr_decay", "INR", "factor the learning rates reach by the last step, (0, 1] (default the preset's)",
-       &inr<&I::lr_decay>},
-      {"ema", "INR", "render with a moving average of the parameters of this decay, [0, 1), 0 = off", &inr<&I::ema>},
-      {"t_levels", "INR", "levels of the time encoding, 0..24 (default the preset's)", &inr<&I::t_levels>},
-      {"motion_xy_levels", "INR", "levels of the Motion MLP's (x, y) encoding, 0..24, 0 = raw (x, y)",
-       &inr<&I::motion_xy_levels>},
+      {"coarse_to_fine", "INR", "fraction of the steps over which the spatial encoding's levels switch on (0 = off)",
+       &inr<&I::coarse_to_fine>, Interval{0, 1}},
+      {"lr_decay", "INR", "factor the learning rates reach by the last step (default the preset's)", &inr<&I::lr_decay>,
+       Interval{0, 1, true}},
+      {"ema", "INR", "render with a moving average of the parameters of this decay, 0 = off", &inr<&I::ema>,
+       Interval{0, 1, false, true}},
+      {"t_levels", "INR", "levels of the time encoding (default the preset's)", &inr<&I::t_levels>, Interval{0, 24}},
+      {"motion_xy_levels", "INR", "levels of the Motion MLP's (x, y) encoding, 0 = raw (x, y)",
+       &inr<&I::motion_xy_levels>, Interval{0, 24}},
       {"object_grid", "INR",
        "a hash-grid encoding for the Object MLP whose finest level has this many cells a side (0: the sinusoidal encoding; "
-       "default the preset's: fast's follows the noise level, others 0)", &inr<&I::object_grid>},
+       "default the preset's: fast's follows the noise level, others 0)", &inr<&I::object_grid>, Interval{0, 65536}},
       {"motion_grid", "INR",
        "a hash-grid encoding of (x, y, t) for the Motion MLP, finest level this many cells a side (0: sinusoidal, the "
-       "default)", &inr<&I::motion_grid>},
-      {"lr_grid", "INR", "Adam learning rate of the hash grids' tables, (0, 1] (default 0.01)", &inr<&I::lr_grid>},
+       "default)", &inr<&I::motion_grid>, Interval{0, 1024}},
+      {"lr_grid", "INR", "Adam learning rate of the hash grids' tables (default 0.01)", &inr<&I::lr_grid>,
+       Interval{0, 1, true}},
       {"precision", "INR",
        "fp32 (default) | fp16: the MLPs' weights and hidden activations stored as halves, sums in fp32 (docs/inr.md, "
        "\"Half-precision storage\")", &inr<&I::precision>},
       {"tv_factor", "INR", "the TV prior's weight as a multiple of the plan's frame-by-frame FISTA-TV weight (instead of tv)",
-       &inr<&I::tv_factor>},
+       &inr<&I::tv_factor>, Interval{0, 1e6}},
       {"motion_prior", "INR",
        "weight of the motion prior, a Gaussian of standard deviation 1/sqrt(W) pixels on (dx, dy) against the "
-       "measurements' noise (0: off; default the plan's; needs the auto preset)", &inr<&I::motion_prior>},
+       "measurements' noise (0: off; default the plan's; needs the auto preset)", &inr<&I::motion_prior>,
+       Interval{0, 1e6}},
       {"motion_tv", "INR",
        "weight of the motion-TV prior, a Laplacian of scale 1/W pixels on the movement between consecutive frames against "
-       "the measurements' noise (0: off; default the plan's; needs the auto preset)", &inr<&I::motion_tv>},
+       "the measurements' noise (0: off; default the plan's; needs the auto preset)", &inr<&I::motion_tv>,
+       Interval{0, 1e6}},
       {"motion_gate", "INR",
        "a static/dynamic split: the motion gated on a coarse grid, the gates' mean weighed W x the measurements' noise, so "
        "a part moves only where the data pay for it (0: off; default the plan's, off: measured worse, docs/inr.md)",
-       &inr<&I::motion_gate>},
+       &inr<&I::motion_gate>, Interval{0, 1e6}},
       // The untrained network.
-      {"lr", "UDN", "Adam's learning rate, (0, 1] (default the preset's)", &udn<&U::lr>},
+      {"lr", "UDN", "Adam's learning rate (default the preset's)", &udn<&U::lr>, Interval{0, 1, true}},
       {"noise_stop", "UDN",
        "stop a frame once its data residual reaches what the measured noise alone leaves (the discrepancy principle), "
        "before the network fits the noise (default off)", &udn<&U::noise_stop>},
       {"udn_warm_start", "UDN", "start each frame from the previous frame's weights instead of fresh ones (default off)",
-       &udn<&U::warm_start>, true},
+       &udn<&U::warm_start>, std::nullopt, true},
   };
 }
 
@@ -291,6 +299,22 @@ std::vector<std::pair<std::string, std::string>> given_options(const Options& gi
   return out;
 }
 
+std::string option_doc(const OptionSpec& s) { return s.doc + (s.range ? "; range " + s.range->str() : ""); }
+
+void check_option_ranges(const Options& given) {
+  Options o = given;  // OptionSpec::field takes a mutable Options; nothing is written
+  for (const OptionSpec& s : option_table()) {
+    if (!s.range) continue;
+    std::visit(
+        [&](auto* p) {
+          using T = typename std::remove_reference_t<decltype(*p)>::value_type;
+          if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>)
+            if (p) check_setting(s.name, *p, *s.range);
+        },
+        s.field(o));
+  }
+}
+
 std::string options_markdown() {
   std::string t = "| option (command line / Python) | methods | type | what it does |\n|---|---|---|---|\n";
   for (const OptionSpec& s : option_table()) {
@@ -300,7 +324,7 @@ std::string options_markdown() {
     std::string m;
     for (const std::string& x : option_methods(s)) m += (m.empty() ? "" : ", ") + x;
     const std::string type = s.bare_flag ? "flag / bool" : option_type(s) == 4 ? "on \\| off / bool" : option_type_name(s);
-    std::string doc = s.doc;
+    std::string doc = option_doc(s);
     for (size_t p = 0; (p = doc.find('|', p)) != std::string::npos; p += 2) doc.replace(p, 1, "\\|");
     t += "| `--" + flag + "` / `" + py + "` | " + m + " | " + type + " | " + doc + " |\n";
   }

@@ -7,14 +7,18 @@
 // records, and docs/options.md (checked against options_markdown() by a test).
 //
 // The name is the Python keyword (`lambda_` for `lambda`, a Python keyword) and, with '-' for
-// '_', the command line's flag. Ranges are checked where the options are used (baseline_spec,
-// udn_config, inr_config: SettingError names the option), so every caller gets the same rule.
+// '_', the command line's flag. A number's range is in its row too: check_option_ranges holds
+// every given value against it (pipeline::check_options, before any work; SettingError names
+// the option), and the help, the docstring and docs/options.md show it. What depends on the
+// data (frames per step against the video's length) or on several options together is checked
+// where the options are used (inr_config, baseline_spec, udn_config).
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "core/settings.hpp"
 #include "pipeline/reconstruct.hpp"
 
 namespace stinr::pipeline {
@@ -31,11 +35,17 @@ struct OptionSpec {
   const char* group;  // the help's group: "Method", "INR" or "UDN"
   std::string doc;    // what it does, its range and default, in words
   OptionField (*field)(Options& o);  // for o.method
+  std::optional<Interval> range;     // a number's accepted values (none: any, or checked in use)
   bool bare_flag = false;            // a switch given as a bare flag on the command line (else on | off)
   const char* note = "";             // added to the refusal ("udn fits each frame on its own")
 };
 
 const std::vector<OptionSpec>& option_table();
+// The row's text with its range: "Adam learning rate ... (default the preset's); range (0, 1]".
+std::string option_doc(const OptionSpec& s);
+// Every value o holds for its method, against its row's range: SettingError naming the first
+// option out of range.
+void check_option_ranges(const Options& o);
 // The row of `name` (a Python keyword: `lambda_` is `lambda`); null when there is none.
 const OptionSpec* find_option(const std::string& name);
 // The methods that take the option, in methods() order.

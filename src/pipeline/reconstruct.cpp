@@ -1,5 +1,7 @@
 #include "pipeline/reconstruct.hpp"
 
+#include "pipeline/option_table.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -151,6 +153,7 @@ void check_options(const Options& o, int frames) {
   const auto& m = methods();
   if (std::find(m.begin(), m.end(), o.method) == m.end())
     bad_setting("method", "'" + o.method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
+  check_option_ranges(o);
   if (o.method == "fista" || o.method == "fista-avg") baseline_spec(o.method, o.fista);
   else if (o.method == "admm") baseline_spec(o.admm);
   else if (o.method == "wiener") baseline_spec(o.wiener);

@@ -27,9 +27,6 @@ std::string UdnFrameFit::halve(State& s) {
 
 UdnConfig udn_config(const UdnOptions& o) {
   UdnConfig c = udn_preset(o.preset.value_or("udn-small"));
-  check_setting("iters", o.iters, {1, 1e7});
-  check_setting("lr", o.lr, {0, 1, true});
-  check_setting("seed", o.seed, {0, 1.8e19});
   if (o.iters) c.iters = *o.iters;
   if (o.lr) c.lr = *o.lr;
   if (o.warm_start) c.warm_start = *o.warm_start;

@@ -11,11 +11,11 @@ void add_method_flags(CLI::App* cmd, MethodFlags& f, const std::string& group, c
   for (const pipeline::OptionSpec& s : pipeline::option_table()) {
     if (group != s.group) continue;
     const std::string name = s.name, flag = flag_of(name);
-    std::string help = s.doc;
+    std::string help = pipeline::option_doc(s);
     if (group != "Method") {
       std::string m;
       for (const std::string& x : pipeline::option_methods(s)) m += (m.empty() ? "" : ", ") + x;
-      help = m + ": " + s.doc;
+      help = m + ": " + help;
     }
     auto& given = f.given;
     CLI::Option* opt = nullptr;
