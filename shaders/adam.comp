@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// adam: one Adam step with bias correction (AdamParams in src/backend/op_params.hpp):
+// adam: one Adam step with bias correction (AdamParams in src/ops/op_params.hpp):
 // m = b1 m + (1 - b1) g; v = b2 v + (1 - b2) g g; p -= lr (m c1) / (sqrt(v c2) + eps).
 // Mirrors cpu_ref::adam (src/cpu_ref/adam.cpp). Parity: exact (precise; sqrt and division
 // correctly rounded on lavapipe). Bindings: 0 grad, 1 param, 2 m, 3 v. local_size 256.

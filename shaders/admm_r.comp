@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // admm_r: the ADMM's non-negativity split, its dual, and the right-hand side of the x-update
-// (AdmmRParams in src/backend/op_params.hpp): rho += mu3 (x - w); w = max(rho inv_mu3 + x, 0)
+// (AdmmRParams in src/ops/admm_params.hpp): rho += mu3 (x - w); w = max(rho inv_mu3 + x, 0)
 // (or (mu3 x + rho) wdiv); r = (mu3 w - rho) + Psi^T(mu2 u - eta) overwrites x (0 in the
 // columns past nx). Mirrors cpu_ref::admm_r (src/cpu_ref/admm.cpp). Parity: exact (precise).
 // Bindings: 0 x / r (read/write, rows of `stride`; each pixel reads only its own x), 1 u and

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // admm_tv: the ADMM's TV dual and split-variable updates (AdmmTvParams in
-// src/backend/op_params.hpp): with d = Psi x (circular forward differences),
+// src/ops/admm_params.hpp): with d = Psi x (circular forward differences),
 // eta += mu2 (d - u), then u = soft(d + eta * inv_mu2, thresh). Mirrors cpu_ref::admm_tv
 // (src/cpu_ref/admm.cpp). Parity: exact (every operation rounded on its own: precise).
 // Bindings: 0 x (read, rows of `stride`), 1 u (read/write, 2 planes per plane), 2 eta (read/

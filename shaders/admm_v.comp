@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // admm_v: the ADMM's data split variable and its dual (AdmmVParams in
-// src/backend/op_params.hpp): xi += mu1 (Mx - v); v = (xi + mu1 Mx + C^T y) * div; then
+// src/ops/admm_params.hpp): xi += mu1 (Mx - v); v = (xi + mu1 Mx + C^T y) * div; then
 // q = mu1 v - xi overwrites Mx (0 in the columns past nx). Mirrors cpu_ref::admm_v
 // (src/cpu_ref/admm.cpp). Parity: exact (precise).
 // Bindings: 0 Mx / q (read/write, rows of `stride`), 1 y (read, h x w per plane), 2 xi and

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // admm_xspec: the ADMM's x-update in the Fourier domain (AdmmXspecParams in
-// src/backend/op_params.hpp): A = (A + conj(H) B) R, then B = H A, complex interleaved, R real.
+// src/ops/admm_params.hpp): A = (A + conj(H) B) R, then B = H A, complex interleaved, R real.
 // Mirrors cpu_ref::admm_xspec (src/cpu_ref/admm.cpp). Parity: exact (precise).
 // Bindings: 0 A and 1 B (read/write), 2 H (read, complex), 3 R (read, real); H and R have
 // kernel_planes planes. Grid: x < row, y < rows, z = plane; local size 64 x 4.

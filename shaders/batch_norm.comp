@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // batch_norm: one image's per-channel statistics, then y = gamma ((x - mean) inv) + beta, and
 // stats = (mean, inv, (gamma inv) / n) for the backward pass (BatchNormParams in
-// src/ops/op_params.hpp). Mirrors cpu_ref::batch_norm (src/cpu_ref/udn_layers.cpp). Parity:
+// src/ops/udn_params.hpp). Mirrors cpu_ref::batch_norm (src/cpu_ref/udn_layers.cpp). Parity:
 // exact on lavapipe (its division and sqrt are correctly rounded), device-bounded elsewhere.
 // Bindings: 0 x, 1 affine (gamma, beta), 2 y, 3 stats. One workgroup per channel, its sums
 // over fixed chunks (common/batch_norm.glsl).

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // batch_norm_backward: dgamma = sum dy xh and dbeta = sum dy into grad, then dy is overwritten
 // by dx = ((gamma inv) / n) ((n dy - dbeta) - xh dgamma), xh = (x - mean) inv
-// (BatchNormParams in src/ops/op_params.hpp). Mirrors cpu_ref::batch_norm_backward
+// (BatchNormParams in src/ops/udn_params.hpp). Mirrors cpu_ref::batch_norm_backward
 // (src/cpu_ref/udn_layers.cpp). Parity: exact (products and sums only, under precise).
 // Bindings: 0 x, 1 stats (mean, inv, (gamma inv) / n), 2 grad, 3 dy (in: dL/dy, out: dL/dx). One
 // workgroup per channel over fixed chunks (common/batch_norm.glsl); each invocation reads its

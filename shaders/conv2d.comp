@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // conv2d: out[co][y][x] = b[co] + sum over (ci, ky, kx) ascending of W[co][ci][ky][kx]
 // in[ci][r(s y + ky - p)][r(s x + kx - p)], reflection padding r (Conv2dParams in
-// src/ops/op_params.hpp). Mirrors cpu_ref::conv2d (src/cpu_ref/conv2d.cpp). Parity: exact
+// src/ops/udn_params.hpp). Mirrors cpu_ref::conv2d (src/cpu_ref/conv2d.cpp). Parity: exact
 // (precise: every product and sum rounded on its own). Bindings: 0 in (cin planes of h x w),
 // 1 weights (W, then b), 2 out (cout planes of oh x ow). One invocation per output element;
 // not yet tiled in shared memory.

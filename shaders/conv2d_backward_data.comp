@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // conv2d_backward_data: din[ci][y][x] = sum over (co, ky, kx) ascending, then over the padded
 // rows and columns that reflect onto (y, x) ascending, of W[co][ci][ky][kx] dout[co][oy][ox]
-// (Conv2dParams in src/ops/op_params.hpp): a gather, no atomics. Mirrors
+// (Conv2dParams in src/ops/udn_params.hpp): a gather, no atomics. Mirrors
 // cpu_ref::conv2d_backward_data (src/cpu_ref/conv2d.cpp). Parity: exact (precise).
 // Bindings: 0 dout (cout planes of oh x ow), 1 weights, 2 din (cin planes of h x w). One
 // invocation per input element.

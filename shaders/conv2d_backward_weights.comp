@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // conv2d_backward_weights, pass 1: one chunk of output rows' partial of dW[co][ci][ky][kx] =
 // sum of dout[co][oy][ox] in[ci][r(s oy + ky - p)][r(s ox + kx - p)] and db[co] = sum of
-// dout[co] (Conv2dParams in src/ops/op_params.hpp, its chunks). Mirrors cpu_ref::conv2d_backward_weights
+// dout[co] (Conv2dParams in src/ops/udn_params.hpp, its chunks). Mirrors cpu_ref::conv2d_backward_weights
 // (src/cpu_ref/conv2d.cpp). Parity: exact (precise). Bindings: 0 dout, 1 in, 2 grad (W, then
 // b) or, with several chunks, the partials (chunk after chunk, parts_stride apart; sum_partials
 // folds them). One invocation per (chunk, weight or bias), each summing its chunk's rows: no

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// encode: the INR's sinusoidal encoding (EncodeParams in src/backend/op_params.hpp).
+// encode: the INR's sinusoidal encoding (EncodeParams in src/ops/encoding_params.hpp).
 // Mirrors cpu_ref::encode (src/cpu_ref/encode.cpp); sin and cos come from the source both
 // share, common/sincos_turns.glsl. Parity: exact (precise; no built-in sin or cos).
 // Bindings: 0 in (n x dims, read), 1 out (n x width, write). One invocation per coordinate.

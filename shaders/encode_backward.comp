@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // encode_backward: the gradient of the sinusoidal encoding with respect to its input
-// (EncodeParams in src/backend/op_params.hpp): dp = g[p] + sum_k w_k (g[sin] cos - g[cos] sin),
+// (EncodeParams in src/ops/encoding_params.hpp): dp = g[p] + sum_k w_k (g[sin] cos - g[cos] sin),
 // k ascending, w_k = float(pi) 2^k. Mirrors cpu_ref::encode_backward (src/cpu_ref/encode.cpp).
 // Parity: exact (precise; sin and cos from common/sincos_turns.glsl).
 // Bindings: 0 in (n x dims, read), 1 grad_out (n x width, read), 2 grad_in (n x dims, write).

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // fgp_dual: (p, q) = P_P((r, s) + step L^T(x)), the dual half of an FGP iteration
-// (FgpDualParams in src/backend/op_params.hpp). Mirrors cpu_ref::fgp_dual (src/cpu_ref/fgp.cpp).
+// (FgpDualParams in src/ops/op_params.hpp). Mirrors cpu_ref::fgp_dual (src/cpu_ref/fgp.cpp).
 // Parity: exact if sqrt and division are correctly rounded on the device (they are on
 // lavapipe: the kernel check would show otherwise).
 // Bindings: 0 dual_in (read), 1 x (read), 2 dual_out (write; may alias dual_in: each pixel

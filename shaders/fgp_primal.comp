@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // fgp_primal: x = P_C(b - lambda L(p, q)), the primal half of an FGP iteration (FgpPrimalParams
-// in src/backend/op_params.hpp). Mirrors cpu_ref::fgp_primal (src/cpu_ref/fgp.cpp).
+// in src/ops/op_params.hpp). Mirrors cpu_ref::fgp_primal (src/cpu_ref/fgp.cpp).
 // Parity: exact (one product, fixed-order sums, a comparison; precise forbids contraction).
 // Bindings: 0 b (read), 1 dual (read: p plane then q plane per image plane), 2 x (write).
 // Grid: x < w, y < h, z = plane; local size 64 x 4.

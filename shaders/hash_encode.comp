@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// hash_encode: the multiresolution hash-grid encoding (HashEncodeParams in src/ops/op_params.hpp).
+// hash_encode: the multiresolution hash-grid encoding (HashEncodeParams in src/ops/encoding_params.hpp).
 // Mirrors cpu_ref::hash_encode (src/cpu_ref/hash_grid.cpp); both take their arithmetic from
 // common/hash_grid.glsl. Parity: exact (precise; each feature's corner sum in ascending order).
 // Bindings: 0 in (n x dims, read), 1 table (read), 2 out (n rows, write).

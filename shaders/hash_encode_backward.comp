@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // hash_encode_backward: dL/d(table) of the hash-grid encoding, added into a 64-bit fixed-point
-// accumulator (HashEncodeParams in src/ops/op_params.hpp). Mirrors cpu_ref::hash_encode_backward
+// accumulator (HashEncodeParams in src/ops/encoding_params.hpp). Mirrors cpu_ref::hash_encode_backward
 // (src/cpu_ref/hash_grid.cpp). Parity: exact: each contribution is rounded the same way on
 // both faces (common/hash_grid.glsl) and integer sums do not depend on the order the atomics
 // land in. The 64-bit add is two 32-bit atomics: the low word's carry goes into the high word.

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // hash_encode_backward_input: dL/d(coordinates) of the hash-grid encoding (HashEncodeParams in
-// src/ops/op_params.hpp): per coordinate d, the sum over levels ascending of (w_l res_l / 2) x
+// src/ops/encoding_params.hpp): per coordinate d, the sum over levels ascending of (w_l res_l / 2) x
 // the sum over corners ascending of dc_k/du_d (sum_j g_j table[k][j]); no term outside [-1, 1].
 // Mirrors cpu_ref::hash_encode_backward_input (src/cpu_ref/hash_grid.cpp). Parity: exact
 // (precise; fixed order). Bindings: 0 in (n x dims, read), 1 table (read), 2 grad_out (n rows,

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // hash_grad_finalize: the hash-grid table gradient's fixed-point accumulator to floats, written or
-// added into the gradient, and the accumulator zeroed (HashGradParams in src/ops/op_params.hpp).
+// added into the gradient, and the accumulator zeroed (HashGradParams in src/ops/encoding_params.hpp).
 // Mirrors cpu_ref::hash_grad_finalize (src/cpu_ref/hash_grid.cpp). Parity: exact (integer
 // negation, two int-to-float conversions, which Vulkan and C++ round to nearest, a product by
 // 2^32 and one sum, precise; a scaling by 2^-40).

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // inr_output: img[c][k] = scale * s(z[k][c]), s the sigmoid-shaped map, ReLU or squareplus (InrOutputParams
-// in src/backend/op_params.hpp): point-major network output to planar, non-negative images.
+// in src/ops/op_params.hpp): point-major network output to planar, non-negative images.
 // Mirrors cpu_ref::inr_output (src/cpu_ref/inr_output.cpp). Parity: exact (sqrt and division
 // are correctly rounded on lavapipe; the kernel check shows it). Bindings: 0 z, 1 img.
 // One invocation per image element. local_size 256.

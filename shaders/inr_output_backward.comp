@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // inr_output_backward: dz[k][c] = dimg[c][k] * scale * s'(z), by kind
-// (InrOutputParams in src/backend/op_params.hpp). Mirrors cpu_ref::inr_output_backward
+// (InrOutputParams in src/ops/op_params.hpp). Mirrors cpu_ref::inr_output_backward
 // (src/cpu_ref/inr_output.cpp). Parity: exact. Bindings: 0 z, 1 dimg, 2 dz. One invocation per
 // element of z. local_size 256.
 #include "common/stinr.glsl"

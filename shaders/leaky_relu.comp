@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// leaky_relu: y = x > 0 ? x : slope x (LeakyReluParams in src/ops/op_params.hpp). Mirrors
+// leaky_relu: y = x > 0 ? x : slope x (LeakyReluParams in src/ops/udn_params.hpp). Mirrors
 // cpu_ref::leaky_relu (src/cpu_ref/udn_layers.cpp). Parity: exact (one product). Bindings:
 // 0 x, 1 y. One invocation per element.
 #include "common/stinr.glsl"

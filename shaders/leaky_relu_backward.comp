@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // leaky_relu_backward: dx = x > 0 ? dy : slope dy, x the layer's input (LeakyReluParams in
-// src/ops/op_params.hpp). Mirrors cpu_ref::leaky_relu_backward (src/cpu_ref/udn_layers.cpp).
+// src/ops/udn_params.hpp). Mirrors cpu_ref::leaky_relu_backward (src/cpu_ref/udn_layers.cpp).
 // Parity: exact. Bindings: 0 x, 1 dy, 2 dx. One invocation per element.
 #include "common/stinr.glsl"
 layout(local_size_x = 256) in;

@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // mlp_backward_data: din[n][i] = sum_j W[j][i] dout[n][j] (ascending j, from 0), zeroed where
-// relu != 0 and the layer's input a[n][i] <= 0 (MlpParams in src/backend/op_params.hpp).
+// relu != 0 and the layer's input a[n][i] <= 0 (MlpParams in src/ops/op_params.hpp).
 // Mirrors cpu_ref::mlp_backward_data (src/cpu_ref/mlp.cpp). Parity: exact (precise).
 // fp16 (hflags): the weights and the mask's activations may be halves; dout and din are fp32.
 // Bindings: 0 dout (n rows of out_stride), 1 weights, 2 in (the layer's input, n rows of

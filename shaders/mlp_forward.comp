@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // mlp_forward: one dense layer, out[n][j] = act(b[j] + sum_i W[j][i] in[n][i]) (MlpParams in
-// src/backend/op_params.hpp), the sum in ascending i. Mirrors cpu_ref::mlp_forward
+// src/ops/op_params.hpp), the sum in ascending i. Mirrors cpu_ref::mlp_forward
 // (src/cpu_ref/mlp.cpp). Parity: exact (precise: every product and sum rounded on its own).
 // fp16 (hflags, MlpParams::half): in, weights and out each fp32 or halves (common/half.glsl),
 // widened exactly when staged and rounded once when stored; the sums stay fp32.

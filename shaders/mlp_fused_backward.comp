@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// mlp_fused_backward: a whole MLP's data gradient (MlpFusedParams in src/backend/op_params.hpp)
+// mlp_fused_backward: a whole MLP's data gradient (MlpFusedParams in src/ops/op_params.hpp)
 // in one dispatch, one invocation per point, top down. From dL/d(last output) (deltas' last
 // region) it writes every other region of deltas, dL/d(hidden layer l's output) masked by that
 // layer's ReLU (acts > 0), and din. Each layer's input gradients are made 16 at a time in

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// mlp_fused_forward: a whole MLP (MlpFusedParams in src/backend/op_params.hpp) in one dispatch,
+// mlp_fused_forward: a whole MLP (MlpFusedParams in src/ops/op_params.hpp) in one dispatch,
 // one invocation per point through every layer. Each layer's outputs are made 16 at a time in
 // registers: for each input i the point's activation is loaded once and multiplies 16 weights
 // whose addresses depend only on the loop (the same for every invocation: one load for a whole

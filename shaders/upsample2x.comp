@@ -1,7 +1,7 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // upsample2x: planes of h x w to 2h x 2w, bilinear with half-pixel centres, the sum over the
-// row taps then the column taps of (wy wx) in[ry][rx] (UpsampleParams in src/ops/op_params.hpp).
+// row taps then the column taps of (wy wx) in[ry][rx] (UpsampleParams in src/ops/udn_params.hpp).
 // Mirrors cpu_ref::upsample2x (src/cpu_ref/udn_layers.cpp). Parity: exact (the weights'
 // products are exact; each product and sum rounded on its own, `precise`). Bindings: 0 in,
 // 1 out. One invocation per output element.

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // upsample2x_backward: the adjoint of upsample2x, a gather: din[y][x] = sum over the output rows
 // that read y (ascending, then tap order), then the columns likewise, of (wy wx) dout[Y][X]
-// (UpsampleParams in src/ops/op_params.hpp). Mirrors cpu_ref::upsample2x_backward
+// (UpsampleParams in src/ops/udn_params.hpp). Mirrors cpu_ref::upsample2x_backward
 // (src/cpu_ref/udn_layers.cpp). Parity: exact (precise). Bindings: 0 dout, 1 din. One
 // invocation per input element.
 #include "common/stinr.glsl"

@@ -28,7 +28,7 @@ target_link_libraries(stinr_core
 # libstinr_vulkan.so: the Vulkan backend, loaded at run time (src/backend/select.cpp) so that
 # stinr still starts, on the CPU backend, where no Vulkan loader is installed.
 add_library(stinr_vulkan MODULE
-  host/vk_check.cpp host/context.cpp host/float_controls.cpp host/spirv_modes.cpp host/pipelines.cpp host/vk_backend.cpp host/vk_ops.cpp host/vkfft_plan.cpp
+  host/vk_check.cpp host/context.cpp host/float_controls.cpp host/spirv_modes.cpp host/pipelines.cpp host/vk_backend.cpp host/vk_memory.cpp host/vk_ops.cpp host/vkfft_plan.cpp
   host/plugin.cpp)
 add_dependencies(stinr_vulkan stinr_shaders)
 get_property(spirv_dir GLOBAL PROPERTY STINR_SPIRV_INCLUDE_DIR)

@@ -6,10 +6,10 @@
 #include <tuple>
 #include <vector>
 
+#include "backend/counting_backend.hpp"
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "helpers.hpp"
-#include "backend/counting_backend.hpp"
 #include "inr/inr.hpp"
 #include "sim/builtin.hpp"
 
@@ -555,14 +555,7 @@ TEST_CASE("memory: the INR's estimate is what its parts allocate, counted on a b
   psf.data.assign(psf.shape.count(), 0.f);
   meas.shape = s;
   meas.data.assign(s.count(), 0.f);
-  auto whole = make_counting_backend();
-  {
-    Inr model(*whole, psf, meas, cfg);
-    model.step();
-    (void)model.loss();
-    (void)model.render();
-  }
-  CHECK(inr_memory_bytes(s, cfg) == whole->peak_floats() * sizeof(float));
+  CHECK(inr_memory_bytes(s, cfg) == inr_counted_floats(psf, meas, cfg) * sizeof(float));
   // Frames beyond a step's add their measurements only; a batched step holds more than frame by frame.
   const Shape longer{25, 3, 24, 20};
   CHECK(inr_memory_bytes(longer, cfg) - inr_memory_bytes(s, cfg) == 20 * s.channels * s.plane() * sizeof(float));

@@ -15,6 +15,16 @@
 
 using namespace stinr;
 
+namespace {
+std::set<std::string> op_names() {
+  std::set<std::string> ops;
+#define STINR_OP_NAME(name, P, decl, args, ...) ops.insert(#name);
+  STINR_BACKEND_OPS(STINR_OP_NAME)
+#undef STINR_OP_NAME
+  return ops;
+}
+}  // namespace
+
 TEST_CASE("every kernel matches the CPU reference on Vulkan") {
   Backend* vk = test::vulkan();
   if (!vk) {
@@ -37,10 +47,8 @@ TEST_CASE("every kernel matches the CPU reference on Vulkan") {
 
 TEST_CASE("the op list, the kernel-check cases and the embedded SPIR-V modules name the same kernels") {
   // A shader without a case is never checked; a case or an op without a shader cannot run on Vulkan.
-  std::set<std::string> ops, cases, modules;
-#define STINR_OP_NAME(name, P, decl, args, ...) ops.insert(#name);
-  STINR_BACKEND_OPS(STINR_OP_NAME)
-#undef STINR_OP_NAME
+  const std::set<std::string> ops = op_names();
+  std::set<std::string> cases, modules;
   for (const KernelCase& c : kernel_cases()) cases.insert(c.name);
   for (const auto& m : spirv::modules) modules.insert(m.name);
   // The FFT's cases check VkFFT's plans (FftPlan), which have no shader of ours.
@@ -55,10 +63,8 @@ TEST_CASE("every op refuses a short view of each of its buffers, the same way on
   // buffer an op reads or writes is BadInput naming the op, before anything runs.
   std::vector<Backend*> backends = {&test::cpu()};
   if (Backend* vk = test::vulkan()) backends.push_back(vk);
-  std::set<std::string> ops, seen;
-#define STINR_OP_NAME(name, P, decl, args, ...) ops.insert(#name);
-  STINR_BACKEND_OPS(STINR_OP_NAME)
-#undef STINR_OP_NAME
+  const std::set<std::string> ops = op_names();
+  std::set<std::string> seen;
   for (const KernelCase& c : kernel_cases()) {
     if (c.offset_zero || !seen.insert(c.name).second) continue;  // the FFT's plans; one case per op
     for (Backend* be : backends)

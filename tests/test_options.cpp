@@ -58,6 +58,18 @@ TEST_CASE("the refusal names who takes an option") {
   CHECK_THROWS_WITH_AS(set_option_text(o, "what", "1"), doctest::Contains("no such option"), SettingError);
 }
 
+namespace {
+// A value of the row's type (int, float, double or unsigned) from a double.
+OptionValue value_of(const OptionSpec& s, double v) {
+  switch (option_type(s)) {
+    case 0: return int(v);
+    case 1: return float(v);
+    case 2: return v;
+    default: return uint64_t(v);
+  }
+}
+}  // namespace
+
 TEST_CASE("every number's range is in its row, and check_options holds each method's values to it") {
   // For each row with a range and each method that takes it: a value just outside is refused by
   // check_options, naming the option and the range; the value at a closed end is taken.
@@ -69,31 +81,22 @@ TEST_CASE("every number's range is in its row, and check_options holds each meth
     CAPTURE(name);
     CHECK(option_doc(s).find("; range " + s.range->str()) != std::string::npos);
     CHECK(options_markdown().find("; range " + s.range->str()) != std::string::npos);
+    const bool integral = option_type(s) == 0 || option_type(s) == 5;
+    const double bad = s.range->lo_open ? s.range->lo : s.range->lo - (integral ? 1 : 1e-3 * std::max(1.0, std::abs(s.range->lo)));
     for (const std::string& m : option_methods(s)) {
       CAPTURE(m);
-      const bool integral = option_type(s) == 0 || option_type(s) == 5;
-      const double below = s.range->lo - (integral ? 1 : 1e-3 * std::max(1.0, std::abs(s.range->lo)));
-      Options o;
-      o.method = m;
-      if (s.range->lo_open || below >= 0 || !(option_type(s) == 5)) {
-        // (an unsigned row cannot hold a value below 0: its text "-1" is refused by the parser)
-        const double bad = s.range->lo_open ? s.range->lo : below;
-        if (!(option_type(s) == 5 && bad < 0)) {
-          set_option(o, s, option_type(s) == 0   ? OptionValue(int(bad))
-                           : option_type(s) == 1 ? OptionValue(float(bad))
-                           : option_type(s) == 2 ? OptionValue(double(bad))
-                                                 : OptionValue(uint64_t(bad)));
-          CHECK_THROWS_WITH_AS(check_options(o, 1000), doctest::Contains((std::string(s.name) + " ").c_str()), SettingError);
-          CHECK_THROWS_WITH_AS(check_options(o, 1000), doctest::Contains(s.range->str().c_str()), SettingError);
-        }
+      // (an unsigned row cannot hold a value below 0: its text "-1" is refused by the parser)
+      if (!(option_type(s) == 5 && bad < 0)) {
+        Options o;
+        o.method = m;
+        set_option(o, s, value_of(s, bad));
+        CHECK_THROWS_WITH_AS(check_options(o, 1000), doctest::Contains((name + " ").c_str()), SettingError);
+        CHECK_THROWS_WITH_AS(check_options(o, 1000), doctest::Contains(s.range->str().c_str()), SettingError);
       }
-      if (!s.range->hi_open && s.range->hi < 1e6 && std::string(s.name) != "frames_per_step") {
+      if (!s.range->hi_open && s.range->hi < 1e6) {
         Options top;
         top.method = m;
-        set_option(top, s, option_type(s) == 0   ? OptionValue(int(s.range->hi))
-                           : option_type(s) == 1 ? OptionValue(float(s.range->hi))
-                           : option_type(s) == 2 ? OptionValue(double(s.range->hi))
-                                                 : OptionValue(uint64_t(s.range->hi)));
+        set_option(top, s, value_of(s, s.range->hi));
         CHECK_NOTHROW(check_options(top, 1000));
       }
     }

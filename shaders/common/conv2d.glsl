@@ -1,4 +1,4 @@
-// The convolutions' geometry (Conv2dParams in src/ops/op_params.hpp), shared by
+// The convolutions' geometry (Conv2dParams in src/ops/udn_params.hpp), shared by
 // shaders/conv2d*.comp; mirrors the helpers of src/cpu_ref/conv2d.cpp.
 
 // Reflection padding: -1 -> 1, n -> n - 2.

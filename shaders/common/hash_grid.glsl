@@ -1,4 +1,4 @@
-// The hash-grid encoding's arithmetic (HashEncodeParams in src/ops/op_params.hpp), written once
+// The hash-grid encoding's arithmetic (HashEncodeParams in src/ops/encoding_params.hpp), written once
 // for GLSL and C++ so that both faces round the same operations in the same order. Included by
 // shaders/hash_*.comp and src/cpu_ref/hash_grid.cpp, which define STINR_PRECISE (GLSL:
 // precise; C++: nothing, with -ffp-contract=off), STINR_OUT(T) (GLSL: out T; C++: T&) and

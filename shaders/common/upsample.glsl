@@ -1,4 +1,4 @@
-// The bilinear x2 upsampling's taps (UpsampleParams in src/ops/op_params.hpp), shared by
+// The bilinear x2 upsampling's taps (UpsampleParams in src/ops/udn_params.hpp), shared by
 // shaders/upsample2x*.comp; mirrors the helpers of src/cpu_ref/udn_layers.cpp.
 
 // Output index Y of an axis of n sources: its two (source, weight) taps.

@@ -12,13 +12,15 @@
 namespace stinr {
 namespace {
 
-// The view lies inside its buffer and holds at least n floats. `what`: "op buffer".
-void need(const View& v, size_t n, const std::string& what) {
-  if (!v.buf) bad_input(what + ": no buffer");
+// The view of buffer `buf` of op `op` lies inside its buffer and holds at least n floats. The
+// message is built only when it fails (this runs on every op call).
+void need(const View& v, size_t n, const char* op, const std::string& buf) {
+  auto what = [&] { return std::string(op) + " " + buf; };
+  if (!v.buf) bad_input(what() + ": no buffer");
   if (v.offset > v.buf->size() || v.count > v.buf->size() - v.offset)
-    bad_input(what + ": view [" + std::to_string(v.offset) + ", " + std::to_string(v.offset + v.count) +
+    bad_input(what() + ": view [" + std::to_string(v.offset) + ", " + std::to_string(v.offset + v.count) +
               ") lies outside its buffer of " + std::to_string(v.buf->size()) + " floats");
-  if (v.count < n) bad_input(what + " view holds " + std::to_string(v.count) + " floats, op needs " + std::to_string(n));
+  if (v.count < n) bad_input(what() + " view holds " + std::to_string(v.count) + " floats, op needs " + std::to_string(n));
 }
 
 // The op's buffer names, from its row's "(a, b, c)".
@@ -130,7 +132,7 @@ void check_hash_encode_shape(const HashEncodeParams& p) {
     constexpr size_t n = sizeof(views) / sizeof(views[0]);                                       \
     static_assert(n == sizeof(need_floats) / sizeof(need_floats[0]), #name ": a size per buffer"); \
     static const std::array<std::string, n> names = buffer_names<n>(#args);                      \
-    for (size_t i = 0; i < n; ++i) need(views[i], need_floats[i], std::string(#name " ") + names[i]); \
+    for (size_t i = 0; i < n; ++i) need(views[i], need_floats[i], #name, names[i]);                \
   }
 STINR_BACKEND_OPS(STINR_VIEW_CHECK)
 #undef STINR_VIEW_CHECK

@@ -33,7 +33,14 @@ class SettingError : public Error {
 struct Interval {
   double lo, hi;
   bool lo_open = false, hi_open = false;
-  std::string str() const { return std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]"); }
+  std::string str() const {  // appended piece by piece: GCC 12 warns (-Wrestrict, wrongly) on the chained +
+    std::string t = lo_open ? "(" : "[";
+    t += num(lo);
+    t += ", ";
+    t += num(hi);
+    t += hi_open ? ")" : "]";
+    return t;
+  }
   bool holds(double v) const {
     return v == v && v - v == 0 && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
   }

@@ -1,6 +1,7 @@
 #pragma once
-// The Vulkan backend. Ops record into one command buffer per batch of work; the batch is
-// submitted when the host needs data back (download, sync), when it holds
+// The Vulkan backend (vk_backend.cpp: recording and submission; vk_memory.cpp: buffers and
+// transfers; vk_ops.cpp: the ops' bodies). Ops record into one command buffer per batch of
+// work; the batch is submitted when the host needs data back (download, sync), when it holds
 // max_dispatches_per_batch() dispatches, or when a per-batch pool runs out. Each wait is
 // bounded (STINR_VK_TIMEOUT_S, default 600 s): a batch that does not finish marks the device
 // lost (Context::lost) and throws DeviceFailure; nothing is freed after that.
@@ -35,6 +36,8 @@ class VulkanBuffer final : public Buffer {
   uint64_t batch = 0;
   ~VulkanBuffer() override;
 };
+// The Vulkan buffer under a view (every buffer of a VulkanBackend is one).
+inline VulkanBuffer* as_vulkan(const View& v) { return static_cast<VulkanBuffer*>(v.buf); }
 
 class Pipelines;
 

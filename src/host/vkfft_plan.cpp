@@ -108,7 +108,7 @@ class VkFftPlan final : public FftPlan {
     // VkFFT 1.2.26 ignored launch-time buffer offsets on lavapipe (output = input), so plans
     // take views that start their buffer (backend.hpp, FftPlan).
     if (d.offset != 0) bad_input(std::string(name) + ": FFT views must start at offset 0 of their buffer");
-    auto* vb = static_cast<VulkanBuffer*>(d.buf);
+    auto* vb = as_vulkan(d);
     // VkFFT rebinds its descriptor sets only when the VkBuffer* it is given differs from the
     // last one (it compares pointers, not handles), so a new buffer goes in the other slot.
     // Sets already recorded in this batch must not change under it: a new buffer first

@@ -155,7 +155,13 @@ struct InrState {
 // built, stepped and rendered on a backend that runs nothing and counts (CountingBackend), so
 // nothing is kept in step by hand. Checked before it runs (fit_memory_budget). Not counted:
 // host copies of the video and the device's own work space (VkFFT's); hence the budget's 10%.
+// The count takes the fused MLP buffers where the config asks for them; a device whose buffer
+// range refuses them falls back to a buffer per layer (Mlp::plan), which holds about as much
+// or less (two layer gradients to alternate between instead of one per layer).
 size_t inr_memory_bytes(const Shape& meas, const InrConfig& cfg);
+// The floats of backend buffers an Inr built on these inputs holds at its peak over a step, a
+// loss and a render, counted on a CountingBackend: what inr_memory_bytes adds up.
+size_t inr_counted_floats(const Video& psf, const Video& meas, const InrConfig& cfg);
 
 // The config's values and the frames' size checked (BadInput naming the value): what Inr's
 // constructor refuses before it allocates.

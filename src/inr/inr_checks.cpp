@@ -14,17 +14,7 @@ namespace {
 constexpr uint32_t kMaxPoints = kInrMaxPixels;
 }
 
-size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
-  // The parts built, stepped and rendered on a backend that runs nothing and counts their
-  // buffers: the floats they hold at the peak, with no formula to keep in step with them. Only
-  // the frames a step holds are built (the step's buffers depend on them); the rest of the
-  // measurements, held whole, are added.
-  const int held = std::max(1, std::min(cfg.frames_per_step, s.frames));
-  Video psf, meas;
-  psf.shape = {1, s.channels, s.height, s.width};
-  psf.data.assign(psf.shape.count(), 0.f);
-  meas.shape = {held, s.channels, s.height, s.width};
-  meas.data.assign(meas.shape.count(), 0.f);
+size_t inr_counted_floats(const Video& psf, const Video& meas, const InrConfig& cfg) {
   InrConfig dry = cfg;
   dry.iterations = 1;
   auto counting = make_counting_backend();
@@ -34,7 +24,19 @@ size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
     (void)model.loss();
     (void)model.render();
   }
-  return (counting->peak_floats() + size_t(s.frames - held) * s.channels * s.plane()) * sizeof(float);
+  return counting->peak_floats();
+}
+
+size_t inr_memory_bytes(const Shape& s, const InrConfig& cfg) {
+  // Only the frames a step holds are built (the step's buffers depend on them); the rest of the
+  // measurements, held whole, are added.
+  const int held = std::max(1, std::min(cfg.frames_per_step, s.frames));
+  Video psf, meas;
+  psf.shape = {1, s.channels, s.height, s.width};
+  psf.data.assign(psf.shape.count(), 0.f);
+  meas.shape = {held, s.channels, s.height, s.width};
+  meas.data.assign(meas.shape.count(), 0.f);
+  return (inr_counted_floats(psf, meas, cfg) + size_t(s.frames - held) * s.channels * s.plane()) * sizeof(float);
 }
 
 void check_inr_config(const InrConfig& cfg, const Shape& s, const Shape& psf) {

@@ -6,6 +6,12 @@
 #include <cstddef>
 #include <cstdint>
 
+// The parameters of three op families, each in its own file: ADMM's, the encodings' (sinusoidal
+// and hash grid) and the untrained network's layers.
+#include "ops/admm_params.hpp"
+#include "ops/encoding_params.hpp"
+#include "ops/udn_params.hpp"
+
 namespace stinr {
 
 // Packed layout of a batched real 2-D FFT of nx x ny (x fastest), in place: each real row
@@ -87,113 +93,7 @@ struct FgpDualParams {
   float step;
 };
 
-// The ADMM of Antipa et al. 2018 (recon/admm.hpp) on a padded grid of ny x nx per plane: x, the
-// convolved image Mx and the FFT work planes in the packed FFT layout (rows of `stride`
-// floats, stride >= nx; the kernels that write them write 0 to the columns past nx), every
-// other variable dense (ny x nx; two of them, a row plane then a column plane, for Psi).
-// Psi x = (x[i+1][j] - x[i][j], x[i][j+1] - x[i][j]) with circular indices, and
-//   Psi^T (a, b)[i][j] = (a[i-1][j] - a[i][j]) + (b[i][j-1] - b[i][j]).
-// admm_tv: with d = Psi x, eta += mu2 (d - u); then u = soft(d + eta * inv_mu2, thresh),
-// soft(t, c) = sign(t) max(|t| - c, 0) (the tutorial's anisotropic TV, thresh = tau / mu2).
-struct AdmmTvParams {
-  uint32_t planes, ny, nx, stride;
-  float mu2, inv_mu2, thresh;
-};
-// admm_v: xi += mu1 (Mx - v); v = (xi + mu1 Mx + C^T y) * (inside ? div_in : div_out); then
-// q = mu1 v - xi overwrites Mx. C is the crop to the sensor window, the top-left h x w; y is
-// dense h x w per plane. div_in = 1 / (1 + mu1), div_out = 1 / mu1.
-struct AdmmVParams {
-  uint32_t planes, ny, nx, stride, h, w;
-  float mu1, div_in, div_out;
-};
-// admm_r: rho += mu3 (x - w); w = max(rho * inv_mu3 + x, 0) when nonneg != 0, else
-// (mu3 x + rho) * wdiv (the prox of a quadratic wt/2 ||w||^2, wdiv = 1 / (mu3 + wt)); then
-// r = (mu3 w - rho) + Psi^T(mu2 u - eta) overwrites x. w and rho: one buffer, per plane a w
-// plane then a rho plane.
-struct AdmmRParams {
-  uint32_t planes, ny, nx, stride, nonneg;
-  float mu2, mu3, inv_mu3, wdiv;
-};
-// admm_xspec, on half spectra (rows x row complex per plane, the kernels H and the real R with
-// one plane per kernel plane, plane p using p % kernel_planes):
-//   A = (A + conj(H) B) R;  B = H A.
-// With A = F r and B = F q this is the x-update's spectrum and, in B, that of M x.
-struct AdmmXspecParams {
-  uint32_t planes, kernel_planes, row, rows;
-  uint64_t plane_complex() const { return uint64_t(row) * rows; }
-};
 
-// The sinusoidal encoding of the space-time INR, per point (n points of `dims` coordinates,
-// dense, point-major) and level k < levels:
-//   out[i] = [p_0 .. p_(D-1), then for k, for d: sin(2^k pi p_d), cos(2^k pi p_d)],
-// width() = D (1 + 2 L) floats per point, sin and cos from shaders/common/sincos_turns.glsl,
-// written in rows of row() = stride floats (0: width()), so an encoding can fill columns of a
-// wider input matrix (the view's offset picks the first column). levels = 0 copies p.
-// encode_backward: dp_d = g[p_d] + sum over k ascending of w_k (g[sin] cos - g[cos] sin),
-// w_k = float(pi) 2^k (doubling is exact), each term rounded in that order.
-// Coarse to fine (as BARF, Lin et al. 2021): level k is weighted by w_k = clamp(alpha - k, 0, 1)
-// (alpha >= levels: every weight 1, the plain encoding; the identity columns always 1), and
-// encode_backward applies the same weights.
-struct EncodeParams {
-  uint32_t n, dims, levels, stride;
-  float alpha = 1e30f;
-  uint32_t width() const { return dims * (1 + 2 * levels); }
-  uint32_t row() const { return stride ? stride : width(); }
-  size_t span() const { return n ? size_t(n - 1) * row() + width() : 0; }  // floats the wide side covers
-};
-
-// The multiresolution hash-grid encoding (Mueller et al. 2022) of n points of `dims` (2 or 3)
-// coordinates in [-1, 1] (dense rows), written in rows of row() = stride floats (0: width()):
-//   out[pt][l F + j] = w_l * sum over the 2^dims cell corners k ascending of c_k table_l[idx_k][j],
-// l < levels, j < features. Level l has res_l = floor(base * growth^l) cells a side (the power
-// as l float products, each rounded); the coordinate maps to u_d = clamp((p_d + 1) / 2, 0, 1)
-// res_l, cell c_d = min(floor(u_d), res_l - 1), fraction f_d = u_d - c_d, corner weight c_k the
-// product over d ascending of f_d or 1 - f_d. A level's table holds min(T, (res_l + 1)^dims)
-// entries of `features` floats, T = 2^log2_size: dense indexing (sum_d x_d (res_l + 1)^d) where
-// the grid fits, else the spatial hash x_0 ^ x_1 2654435761 ^ x_2 805459861 mod T. Tables are
-// level after level (entry-major). w_l = clamp(alpha - l, 0, 1): coarse to fine, as EncodeParams.
-// The shared arithmetic is shaders/common/hash_grid.glsl, included by both faces.
-// hash_encode_backward: dL/d(table) as 64-bit fixed point (kHashFixedBits fractional bits, two
-// uint words per value, low then high) added into an accumulator: each contribution
-// (w_l g[pt][l F + j]) c_k, clamped to +-2^61 units, rounded to the nearest unit; integer sums
-// do not depend on their order, so atomics give the same bits as any serial order.
-// hash_grad_finalize (HashGradParams): grad[i] = (or +=) the accumulator's value as a float
-// (magnitude's high word x 2^32 + its low word, each converted to float, times 2^-kHashFixedBits),
-// and the accumulator is zeroed for the next step.
-// hash_encode_backward_input: dL/dp_d = sum over levels ascending of (w_l res_l / 2) sum over
-// corners ascending of (dc_k/du_d) (sum_j g_j table[idx_k][j]) where p_d is inside [-1, 1], else
-// no term (the clamp).
-constexpr uint32_t kHashFixedBits = 40;
-struct HashEncodeParams {
-  uint32_t n, dims, levels, features, log2_size, base;
-  float growth, alpha = 1e30f;
-  uint32_t stride = 0;
-  uint32_t width() const { return levels * features; }
-  uint32_t row() const { return stride ? stride : width(); }
-  size_t span() const { return n ? size_t(n - 1) * row() + width() : 0; }
-  uint32_t table_size() const { return 1u << log2_size; }
-  // Entries of level l and the table's floats (the host's copy of the shaders' arithmetic).
-  uint32_t resolution(uint32_t l) const {
-    float s = float(base);
-    for (uint32_t i = 0; i < l; ++i) s = s * growth;
-    return uint32_t(s);
-  }
-  uint32_t level_entries(uint32_t l) const {
-    const uint64_t r = uint64_t(resolution(l)) + 1;
-    uint64_t e = 1;
-    for (uint32_t d = 0; d < dims; ++d) e = std::min<uint64_t>(e * r, table_size());
-    return uint32_t(e);
-  }
-  size_t params() const {
-    size_t e = 0;
-    for (uint32_t l = 0; l < levels; ++l) e += level_entries(l);
-    return e * features;
-  }
-};
-// n accumulator values (2 n uint words) to n floats.
-struct HashGradParams {
-  uint32_t n, accumulate;
-};
 
 // Half-precision storage (--precision fp16). A tensor of n halves takes (n + 1) / 2 float slots
 // of a buffer, two halves a 32-bit word: element e in the low 16 bits of word e / 2 when e is
@@ -367,83 +267,12 @@ struct AdamParams {
   float lr, b1, b2, eps, c1, c2;
 };
 
-// 2-D convolution of one image's planes (the untrained network's layers, issue 13): in is cin
-// planes of h x w, out cout planes of oh x ow, the weights W (cout x cin x k x k, row-major)
-// then b (cout), as MlpParams' W then b. k = 1 or 3, padded by k / 2 by reflection (row -1
-// reads row 1, row h reads row h - 2), stride 1 or 2: oh = ceil(h / stride). Every sum runs in
-// a fixed order, each product and sum rounded on its own:
-//   conv2d: out[co][y][x] = b[co] + sum over (ci, ky, kx) ascending of
-//     W[co][ci][ky][kx] in[ci][r(s y + ky - p)][r(s x + kx - p)];
-//   conv2d_backward_data: din[ci][y][x] = sum over (co, ky, kx) ascending, then over the padded
-//     rows ry and columns rx that reflect onto (y, x), ascending, of W[co][ci][ky][kx]
-//     dout[co][oy][ox], where s oy = ry + p - ky and s ox = rx + p - kx (terms whose (oy, ox)
-//     is not an output are absent);
-//   conv2d_backward_weights: dW[co][ci][ky][kx] = sum over (oy, ox) of dout[co][oy][ox]
-//     in[ci][r(s oy + ky - p)][r(s ox + kx - p)], db[co] = sum of dout[co], in chunks of
-//     grad_rows() output rows (about kConvGradChunk pixels, a fixed size, as the MLP weight
-//     gradients' chunks): each chunk's partial runs over its pixels in row-major order from
-//     zero, the partials fold in ascending chunk order, g = ((g + p_0) + p_1) + ..., from the
-//     old gradient when accumulate != 0, else from p_0. (A GPU sums the chunks in parallel; and
-//     lavapipe ends an invocation's loops after 65535 iterations, so no invocation may loop over
-//     a whole large plane: docs/kernels.md.)
-constexpr uint32_t kConvGradChunk = 4096;
-struct Conv2dParams {
-  uint32_t cin, cout, h, w, k, stride, accumulate;
-  uint32_t grad_rows() const { return ow() >= kConvGradChunk ? 1 : kConvGradChunk / ow(); }
-  uint32_t grad_chunks() const { return (oh() + grad_rows() - 1) / grad_rows(); }
-  uint32_t oh() const { return (h + stride - 1) / stride; }
-  uint32_t ow() const { return (w + stride - 1) / stride; }
-  uint32_t pad() const { return k / 2; }
-  size_t in_size() const { return size_t(cin) * h * w; }
-  size_t out_size() const { return size_t(cout) * oh() * ow(); }
-  size_t weights() const { return size_t(cout) * (size_t(cin) * k * k + 1); }
-};
-
-// Batch normalisation with one image's statistics (the untrained network, batch size 1, as in
-// training mode): x is `channels` planes of n values; affine is gamma (channels) then beta.
-// One channel at a time, every sum in ascending index order:
-//   batch_norm: mean = (sum x) / n; var = (sum (x - mean)^2) / n; inv = 1 / sqrt(var + eps);
-//     y = gamma ((x - mean) inv) + beta; stats = mean (channels), inv (channels), (gamma inv) / n
-//     (channels), kept for the backward pass.
-//   batch_norm_backward: with xh = (x - mean) inv, dgamma = sum dy xh, dbeta = sum dy into
-//     grad (dgamma then dbeta), then dy is overwritten by dx = ((gamma inv) / n) ((n dy - dbeta)
-//     - xh dgamma) (the gradient through the statistics included): products and sums only, so it
-//     is exact on every device; the forward pass's division and sqrt are not.
-struct BatchNormParams {
-  uint32_t channels, n;
-  float eps;
-  size_t size() const { return size_t(channels) * n; }
-};
-
-// leaky_relu: y[i] = x[i] > 0 ? x[i] : slope x[i]; leaky_relu_backward: dx[i] = x[i] > 0 ?
-// dy[i] : slope dy[i] (from the layer's input x). One product at most: exact.
-struct LeakyReluParams {
-  uint32_t n;
-  float slope;
-};
-// upsample2x: planes of h x w to 2h x 2w, bilinear with half-pixel centres (PyTorch's
-// align_corners = False). Along each axis output 2y takes (y - 1, 1/4) and (y, 3/4), output
-// 2y + 1 takes (y, 3/4) and (y + 1, 1/4), sources clamped to [0, h - 1]; the value is the sum
-// over the row taps, then the column taps, in that order, of (wy wx) in[ry][rx], the weight
-// product exact. upsample2x_backward: its adjoint, din[y][x] = sum over the output rows that
-// reference y (ascending, then their taps in order), then the columns likewise, of (wy wx)
-// dout[Y][X].
-struct UpsampleParams {
-  uint32_t planes, h, w;
-  size_t in_size() const { return size_t(planes) * h * w; }
-  size_t out_size() const { return 4 * in_size(); }
-};
 
 static_assert(sizeof(TvGradParams) == 20 && sizeof(MotionTvGradParams) == 16, "pushed as is");
-static_assert(sizeof(Conv2dParams) == 28 && sizeof(LeakyReluParams) == 8 && sizeof(UpsampleParams) == 12, "pushed as is");
 static_assert(sizeof(FmaPeakParams) == 16, "FmaPeakParams is pushed as is");
-static_assert(sizeof(HashEncodeParams) == 36 && sizeof(HashGradParams) == 8, "push-constant layouts are mirrored in shaders/");
 static_assert(sizeof(MlpFusedGradParams) == 32 && sizeof(SumPartialsParams) == 12, "push-constant layouts are mirrored in shaders/");
 static_assert(sizeof(MlpParams) == 28 && sizeof(MlpGradParams) == 28 && sizeof(MlpFusedParams) == 24 && sizeof(PackHalfParams) == 4 && sizeof(InrOutputParams) == 16 &&
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
-
-static_assert(sizeof(AdmmTvParams) == 28 && sizeof(AdmmVParams) == 36 && sizeof(AdmmRParams) == 36 &&
-              sizeof(AdmmXspecParams) == 16 && sizeof(EncodeParams) == 20, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 20 &&
               sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16,

@@ -197,6 +197,10 @@ std::string to_text(const T& v) {
   }
 }
 
+// The field of o that s names, to read only: OptionSpec::field takes a mutable Options (set_option
+// writes through it), and copying o instead would copy its weights video.
+OptionField read_field(const OptionSpec& s, const Options& o) { return s.field(const_cast<Options&>(o)); }
+
 OptionField field_for(const OptionSpec& s, const std::string& method) {
   Options o;
   o.method = method;
@@ -287,22 +291,20 @@ void set_option_text(Options& o, const std::string& name, const std::string& tex
       s->field(o));
 }
 
-std::vector<std::pair<std::string, std::string>> given_options(const Options& given) {
-  Options o = given;
+std::vector<std::pair<std::string, std::string>> given_options(const Options& o) {
   std::vector<std::pair<std::string, std::string>> out;
   for (const OptionSpec& s : option_table())
     std::visit(
         [&](auto* p) {
           if (p && *p) out.emplace_back(s.name, to_text(**p));
         },
-        s.field(o));
+        read_field(s, o));
   return out;
 }
 
 std::string option_doc(const OptionSpec& s) { return s.doc + (s.range ? "; range " + s.range->str() : ""); }
 
-void check_option_ranges(const Options& given) {
-  Options o = given;  // OptionSpec::field takes a mutable Options; nothing is written
+void check_option_ranges(const Options& o) {
   for (const OptionSpec& s : option_table()) {
     if (!s.range) continue;
     std::visit(
@@ -311,7 +313,7 @@ void check_option_ranges(const Options& given) {
           if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>)
             if (p) check_setting(s.name, *p, *s.range);
         },
-        s.field(o));
+        read_field(s, o));
   }
 }
 

@@ -9,7 +9,7 @@
 // The name is the Python keyword (`lambda_` for `lambda`, a Python keyword) and, with '-' for
 // '_', the command line's flag. A number's range is in its row too: check_option_ranges holds
 // every given value against it (pipeline::check_options, before any work; SettingError names
-// the option), and the help, the docstring and docs/options.md show it. What depends on the
+// the option), and the command line's help and docs/options.md show it (option_doc). What depends on the
 // data (frames per step against the video's length) or on several options together is checked
 // where the options are used (inr_config, baseline_spec, udn_config).
 #include <cstdint>
@@ -33,7 +33,7 @@ using OptionValue = std::variant<int, float, double, std::string, bool, uint64_t
 struct OptionSpec {
   const char* name;
   const char* group;  // the help's group: "Method", "INR" or "UDN"
-  std::string doc;    // what it does, its range and default, in words
+  std::string doc;    // what it does and its default, in words (option_doc adds the range)
   OptionField (*field)(Options& o);  // for o.method
   std::optional<Interval> range;     // a number's accepted values (none: any, or checked in use)
   bool bare_flag = false;            // a switch given as a bare flag on the command line (else on | off)

@@ -1,13 +1,12 @@
 #include "pipeline/reconstruct.hpp"
 
-#include "pipeline/option_table.hpp"
-
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/settings.hpp"
+#include "pipeline/option_table.hpp"
 #include "pipeline/result_check.hpp"
 #include "pipeline/tv_choice.hpp"
 

@@ -10,7 +10,13 @@
 # checkpoint format is the same). Exit 0 when nothing differs. Takes about 2 minutes on 2 cores.
 set -u
 old=$(cd "$1" && pwd) new=$(cd "$2" && pwd) work=$3
-mkdir -p "$work" && work=$(cd "$work" && pwd)
+# WORK_DIR is new or empty, or one this script made before (its old/, new/ and resume/ are
+# replaced): nothing else in it is ever deleted.
+if [ -d "$work" ] && [ -n "$(ls -A "$work")" ] && [ ! -f "$work/.same_bits" ]; then
+  echo "same_bits: $work holds files this script did not make; give a new or empty folder" >&2
+  exit 2
+fi
+mkdir -p "$work" && touch "$work/.same_bits" && work=$(cd "$work" && pwd)
 one() {  # one BIN OUT
   local B=$1 O=$2
   rm -rf "$O" && mkdir -p "$O"
