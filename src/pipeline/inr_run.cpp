@@ -15,6 +15,7 @@
 #include "recon/diffuser_model.hpp"
 #include "pipeline/inr_driven.hpp"
 #include "pipeline/inr_services.hpp"
+#include "pipeline/inr_window.hpp"
 #include "recon/drive.hpp"
 
 namespace stinr::pipeline {
@@ -71,18 +72,6 @@ Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float 
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// What run_inr carries from window to window: the result so far, the clock (seconds of work
-// before a resume continue), and the checkpoint clock.
-struct RunState {
-  InrResult res;
-  double seconds_before = 0;
-  Clock::time_point t0 = Clock::now();
-  CheckpointClock checkpoints;
-  double elapsed() const { return seconds_before + std::chrono::duration<double>(Clock::now() - t0).count(); }
-};
-
 // The finished windows from a checkpoint, into st; returns the frame the run goes on from.
 int restore_finished(const InrCheckpoint& c, int window, RunState& st) {
   InrResult& res = st.res;
@@ -100,172 +89,6 @@ int restore_finished(const InrCheckpoint& c, int window, RunState& st) {
   res.history = c.history;
   st.seconds_before = c.seconds;
   return start;
-}
-
-// One window [f0, f0 + y.frames): the warm start, then the INR on the measurements through the
-// drive loop with the plateau and validation stops, checkpoints and the history, the kept
-// parameters, and a fit again with a wider ceiling when it reached the output ceiling. `resume`:
-// this window's checkpoint, or null. Its frames, motion and sums go into st.res.
-void fit_window(Backend& be, const Video& psf, const Video& y, int f0, const InrSpec& spec, const InrHooks& hooks,
-                const Observer& obs, const DivergenceGuard& guard, const InrCheckpoint* resume, InrConfig& cfg, RunState& st) {
-  InrResult& res = st.res;
-  const int n = y.shape.frames;
-  const std::string frames = std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
-  // The output's ceiling (the sigmoid-shaped map saturates there): from per-frame FISTA-TV (the
-  // warm start's frames when there are some), so a moving bright object is not underestimated
-  // as the mean of the frames would; widened below whenever a fit reaches it.
-  const Video ws = spec.warm_start_steps > 0 && !spec.warm_start.data.empty() ? spec.warm_start.frames(f0, n) : Video();
-  cfg.output_scale = (ws.data.empty() ? output_scale_estimate(be, psf, y) : output_scale_from(ws)) *
-                     (cfg.output_kind == kOutputSigmoid ? 1.f : 1.f / 1.5f);
-  if (resume && resume->output_scale > 0) cfg.output_scale = resume->output_scale;
-  Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
-  // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
-  // the training loss; the parameters where their loss was lowest are the result.
-  const Video held = hold_out(w, y.shape, spec.holdout, cfg.seed, f0);
-  for (int attempt = 0;; ++attempt) {
-    const bool resuming = resume && attempt == 0;
-    std::vector<float> warm;
-    if (spec.warm_start_steps > 0 && !ws.data.empty() && !resuming)
-      warm = warm_start_fit(be, cfg, ws, spec.warm_start_steps, f0, hooks.resume != nullptr, guard, obs);
-    Inr inr(be, psf, y, cfg, w);
-    WindowResidual window_residual(be, psf, y, w);
-    if (!held.data.empty()) inr.set_holdout(held);
-    if (!warm.empty()) inr.set_parameter_values(warm);
-    res.parameters = inr.parameters();
-    // The divergence guard's best loss, the stops' state; on resume, all from the checkpoint.
-    double best0 = std::numeric_limits<double>::infinity();
-    PlateauStop plateau;
-    ValidationStop validation;
-    if (resuming) {
-      inr.restore(resume->state);
-      best0 = resume->best_loss;
-      st.checkpoints.last_it = inr.iteration();
-      plateau.best = resume->plateau_best, plateau.step = resume->plateau_step;
-      validation.best = resume->holdout_best, validation.step = resume->holdout_step, validation.params = resume->holdout_params;
-    }
-    // Every 60th of the schedule, on the guard's check steps (multiples of its interval), so a
-    // resumed run validates where an uninterrupted one does.
-    const int held_every = std::max(guard.check_every, (cfg.iterations / 60) / guard.check_every * guard.check_every);
-    double last_loss = -1;  // of the last check, which is always the last step's
-    const std::string label = "inr frames " + frames;
-    std::optional<Progress> progress;
-    progress.emplace(obs, label, cfg.iterations);
-    // The drive loop (recon/drive.hpp): the guard checks at fixed steps, so an interrupted and
-    // resumed run checks (and rolls back) exactly where an uninterrupted one does; checkpoints,
-    // validation and the early stops happen at those steps, after each advance.
-    InrDriven driven{inr, cfg};
-    DriveHooks drive_hooks;
-    drive_hooks.loss_every = std::max(1, cfg.iterations / 20);
-    drive_hooks.on_step = [&](int it, double loss) { progress->step(it, loss); };
-    drive_hooks.on_rollback = [&](const std::string& what) { obs.note(what); };
-    drive_hooks.loss_name = "loss", drive_hooks.halved = "learning rates";
-    drive_hooks.settings = [&] {
-      return "lower lr_object (now " + num(cfg.lr_object * inr.lr_scale()) + ") and lr_motion (now " +
-             num(cfg.lr_motion * inr.lr_scale()) + ")";
-    };
-    Driver<InrDriven> d(driven, label, best0, guard, drive_hooks, res.rollbacks);
-    // What a checkpoint holds besides the window's state.
-    auto checkpoint = [&](const InrState& state) {
-      InrCheckpoint c;
-      const Shape& s = res.rec.shape;
-      c.window_f0 = f0, c.steps_done = res.steps, c.rollbacks = d.rollbacks(), c.best_loss = d.best();
-      c.plateau_best = plateau.best, c.plateau_step = plateau.step;
-      c.holdout_best = validation.best, c.holdout_step = validation.step, c.holdout_params = validation.params;
-      c.residual = res.residual, c.state = state, c.history = res.history, c.output_scale = cfg.output_scale;
-      c.seconds = st.elapsed();
-      c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0) * s.channels * s.plane()));
-      c.motion.assign(res.motion.data.begin(), res.motion.data.begin() + long(size_t(f0) * 2 * s.plane()));
-      hooks.checkpoint(std::move(c));
-    };
-    while (d.advance()) {
-      const int it = inr.iteration();
-      const bool check = d.checked() || d.rolled_back();
-      if (hooks.observe && hooks.observe_every > 0 && (it % hooks.observe_every == 0 || inr.done())) hooks.observe(it, inr, f0);
-      const bool stop = obs.stopped();
-      const bool save = hooks.checkpoint && check && !inr.done() &&
-                        st.checkpoints.due(it, hooks.checkpoint_every, hooks.checkpoint_seconds);
-      bool plateaued = false, validated = false;
-      if (d.checked()) {
-        const double loss = d.loss();
-        last_loss = loss;
-        plateaued = plateau.test(it, loss, spec.noise_floor, spec.plateau_tol, spec.patience, inr.done());
-        if (!held.data.empty() && (it % held_every == 0 || inr.done()))
-          validated = validation.test(inr, it, int(spec.holdout_patience * cfg.iterations), inr.done());
-        if (d.shown() && spec.history) {  // the rendered window's residual (and quality), its loss as the objective
-          LossPoint p;
-          p.batch = res.windows, p.iteration = it, p.objective = loss;
-          const Video r = inr.render();
-          p.data_residual = window_residual(r);
-          if (!spec.truth.data.empty()) score(p, spec.truth.frames(f0, n), r);
-          p.seconds = st.elapsed();
-          res.history.push_back(p);
-        }
-      }
-      // A checkpoint holds the last checked state: resuming replays the steps after it. Never at
-      // a step where the window stops early: a run resumed from there would take the steps after
-      // it before testing again, and stop later than the uninterrupted one (an interrupt there
-      // lets the window end; the next window's first step honours it).
-      const bool early = plateaued || validated;
-      if ((save || stop) && !early) {
-        if (hooks.checkpoint) checkpoint(d.good());
-        st.checkpoints.reset(it);
-      }
-      if (stop && !early) {
-        progress.reset();
-        inr.restore(d.good());
-        const Video r = inr.render();  // the current frames of this window; later ones stay 0
-        std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
-        res.config = cfg;
-        res.rollbacks = d.rollbacks();
-        throw InrInterrupted{std::move(res), d.good().k, f0};
-      }
-      if (plateaued) {
-        ++res.early_stops;
-        progress->step(it, last_loss);
-        obs.note("inr: the loss" + std::string(spec.noise_floor > 0 ? " above the noise floor" : "") + " has not fallen by " +
-                 num(100 * spec.plateau_tol) + "% since step " + std::to_string(plateau.step) + ": stopping at step " +
-                 std::to_string(it) + " of " + std::to_string(cfg.iterations));
-        break;
-      }
-      if (validated) {
-        ++res.early_stops;
-        obs.note("inr: the held-out loss has not fallen since step " + std::to_string(validation.step) + ": stopping at step " +
-                 std::to_string(it) + " of " + std::to_string(cfg.iterations));
-        break;
-      }
-    }
-    res.rollbacks = d.rollbacks();
-    progress.reset();
-    if (!validation.params.empty() && validation.step != inr.iteration()) {
-      inr.set_parameter_values(validation.params);
-      obs.note("inr: frames " + frames + " from step " + std::to_string(validation.step) + ", where the held-out loss was lowest");
-    }
-    res.held_out_step = validation.step;
-    res.final_loss = last_loss;
-    res.steps += inr.iteration();
-    const Video r = inr.render();
-    // A fit that reaches the ceiling is clipped there (a flat, textureless object): widen and fit
-    // the window again (rare once the ceiling comes from per-frame FISTA-TV).
-    const double at = cfg.output_kind == kOutputSigmoid ? at_ceiling(r, cfg.output_scale) : 0;
-    if (at > kCeilingFraction) {
-      if (attempt < kMaxWidenings) {
-        obs.note("inr: " + num(100 * at, 3) + "% of the values of frames " + frames + " are at the output ceiling " +
-                 num(cfg.output_scale, 4) + ": widening it to " + num(cfg.output_scale * kWidening, 4) +
-                 " and fitting the window again");
-        cfg.output_scale *= kWidening;
-        continue;
-      }
-      obs.note("inr: " + num(100 * at, 3) + "% of the values of frames " + frames + " are still at the output ceiling after " +
-               std::to_string(kMaxWidenings) + " widenings");
-    }
-    res.ceiling_fraction = std::max(res.ceiling_fraction, at);
-    std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0, 0));
-    res.residual += window_residual(r);
-    window_motion(inr, f0, n, res.motion);
-    res.parameter_values = inr.parameter_values();
-    res.config = cfg;
-    return;
-  }
 }
 
 }  // namespace
@@ -291,9 +114,9 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   st.res.motion = Video(Shape{F, 2, s.height, s.width});
   st.res.window = window;
   const int start = hooks.resume ? restore_finished(*hooks.resume, window, st) : 0;
+  const WindowInputs in{be, psf, spec, hooks, obs, guard};
   for (int f0 = start; f0 < F; f0 += window, ++st.res.windows)
-    fit_window(be, psf, meas.frames(f0, std::min(window, F - f0)), f0, spec, hooks, obs, guard,
-               hooks.resume && f0 == start ? hooks.resume : nullptr, cfg, st);
+    fit_window(in, meas.frames(f0, std::min(window, F - f0)), f0, hooks.resume && f0 == start ? hooks.resume : nullptr, cfg, st);
   st.res.seconds = st.elapsed();
   st.res.seconds_per_step = st.res.steps > 0 ? st.res.seconds / st.res.steps : 0;
   return std::move(st.res);
