@@ -81,6 +81,151 @@ BaselineSpec baseline_spec(const WienerOptions& o) {
   return s;
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A window's measurements and weights as its solver takes them: averaged FISTA's mean of the
+// frames (and the product of their weights), W y for the weighted FISTA, ADMM's unit norm.
+struct BatchData {
+  Video y, w;
+};
+
+BatchData batch_data(const Video& meas, const BaselineSpec& spec, int f0, int n) {
+  const Shape& s = meas.shape;
+  const bool avg = spec.method == "fista-avg";
+  BatchData b{meas.frames(f0, n), spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n)};
+  Video &y = b.y, &w = b.w;
+  if (avg) {  // the mean of the window's measurements, reconstructed once
+    Video mean(Shape{1, s.channels, s.height, s.width});
+    for (int f = 0; f < n; ++f)
+      for (size_t i = 0; i < mean.data.size(); ++i) mean.data[i] += y.plane(f, 0)[i] / float(n);
+    y = std::move(mean);
+    if (!w.data.empty()) {
+      Video all(Shape{1, s.channels, s.height, s.width}, 1.f);
+      for (int f = 0; f < n; ++f)
+        for (size_t i = 0; i < all.data.size(); ++i) all.data[i] *= w.plane(f, 0)[i];
+      w = std::move(all);
+    }
+  }
+  if (!w.data.empty() && (spec.method == "fista" || avg))
+    for (size_t i = 0; i < y.data.size(); ++i) y.data[i] *= w.data[i];  // W y: the kept values
+  if (spec.method == "admm") {  // the tutorial's units: each frame of unit L2 norm on average
+    double e = 0;
+    for (float v : y.data) e += double(v) * v;
+    if (e > 0)
+      for (auto& v : y.data) v = float(v / std::sqrt(e / n));
+  }
+  return b;
+}
+
+// One window's solve by the spec's method: its estimate into x, its sums and history into res.
+class BaselineBatch {
+ public:
+  BaselineBatch(Backend& be, const BaselineSpec& spec, const Observer& obs, const DivergenceGuard& guard, int f0, int n,
+                const BatchData& d, BaselineResult& res, Clock::time_point t0)
+      : be_(be), spec_(spec), obs_(obs), guard_(guard), f0_(f0), n_(n), y_(d.y), w_(d.w), res_(res), t0_(t0),
+        label_(spec.method + " frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1)), yb_(be.alloc(d.y.data.size())) {
+    be.upload(*yb_, y_.data.data());
+  }
+
+  // The iteration an interrupt stopped the batch at, or -1 when it finished.
+  int fista(const Video& psf, std::vector<float>& x) {
+    DiffuserModel model(be_, psf, y_.shape.frames);
+    std::unique_ptr<WeightedOperator> weighted;
+    if (!w_.data.empty()) weighted = std::make_unique<WeightedOperator>(model, w_.data);
+    LinearOperator& A = weighted ? static_cast<LinearOperator&>(*weighted) : model;
+    FistaConfig cfg;
+    cfg.weight = res_.tv;
+    cfg.iterations = spec_.iters;
+    cfg.step_scale = spec_.fista_step_scale;
+    Fista alg(A, *yb_, cfg);
+    res_.rollbacks += drive_progress(
+        alg, label_, spec_.iters, zero_residual(y_), guard_, obs_,
+        [&] {
+          return "step " + num(alg.step_scale()) + "/L with L = " + num(alg.lipschitz()) + " from power iteration; tv " +
+                 num(res_.tv) + "; the PSF or the measurements may hold extreme values";
+        },
+        [&](int it, double loss) { record(it, loss, alg.x(), res_.tv, true); });
+    res_.residual += alg.data_residual();
+    be_.download(alg.x(), x.data());
+    return alg.done() ? -1 : alg.iteration();
+  }
+
+  int admm(const Video& psf_unit, std::vector<float>& x) {
+    AdmmConfig cfg;
+    cfg.mu1 = spec_.mu1, cfg.mu2 = spec_.mu2, cfg.mu3 = spec_.mu3, cfg.tau = res_.tv;
+    cfg.iterations = spec_.iters;
+    Admm alg(be_, psf_unit, *yb_, n_, cfg);
+    res_.rollbacks += drive_progress(
+        alg, label_, spec_.iters, zero_residual(y_), guard_, obs_,
+        [&] {
+          return "mu1 " + num(cfg.mu1) + ", mu2 " + num(cfg.mu2) + ", mu3 " + num(cfg.mu3) + ", tv " + num(res_.tv) +
+                 "; ADMM has no step size to halve: try the default penalties, or the method fista";
+        },
+        [&](int it, double loss) { record(it, loss, alg.estimate(), res_.tv, false); });
+    res_.residual += alg.data_residual();
+    be_.download(alg.estimate(), x.data());
+    return alg.done() ? -1 : alg.iteration();
+  }
+
+  void wiener(const Video& psf_unit, std::vector<float>& x) {
+    Wiener wf(be_, psf_unit, n_, res_.lambda);
+    auto xb = be_.alloc(y_.data.size());
+    wf.solve(*yb_, *xb);
+    be_.download(*xb, x.data());
+    // The data term of the forward model for the cropped estimate.
+    DiffuserModel A(be_, psf_unit, n_);
+    auto axb = be_.alloc(y_.data.size());
+    A.apply(*xb, *axb);
+    std::vector<float> ax(x.size());
+    be_.download(*axb, ax.data());
+    double r = 0;
+    for (size_t i = 0; i < ax.size(); ++i) r += 0.5 * double(ax[i] - y_.data[i]) * (ax[i] - y_.data[i]);
+    res_.residual += r;
+    if (spec_.history) {  // one point: the closed form's residual plus lambda/2 ||x||^2
+      double x2 = 0;
+      for (float v : x) x2 += double(v) * v;
+      record(1, r, *xb, 0, true);
+      res_.history.back().objective = r + 0.5 * res_.lambda * x2;
+    }
+  }
+
+ private:
+  // A history point: the loss as measured, the objective from the estimate `xv` (y's shape).
+  void record(int it, double residual, const View& xv, double regulariser_weight, bool isotropic) {
+    if (!spec_.history) return;
+    const Shape& s = res_.rec.shape;
+    const bool avg = spec_.method == "fista-avg";
+    LossPoint p;
+    p.batch = res_.batches, p.iteration = it, p.data_residual = residual;
+    p.seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    Video xe(y_.shape);
+    be_.download(xv, xe.data.data());
+    p.objective = residual + regulariser_weight * (isotropic ? tv_isotropic(xe) : tv_anisotropic_circular(xe));
+    if (!spec_.truth.data.empty()) {
+      Video all(spec_.truth.frames(f0_, n_).shape);
+      for (int f = 0; f < n_; ++f)
+        std::copy(xe.plane(avg ? 0 : f, 0), xe.plane(avg ? 0 : f, 0) + size_t(s.channels) * s.plane(), all.plane(f, 0));
+      score(p, spec_.truth.frames(f0_, n_), all);
+    }
+    res_.history.push_back(p);
+  }
+
+  Backend& be_;
+  const BaselineSpec& spec_;
+  const Observer& obs_;
+  const DivergenceGuard& guard_;
+  const int f0_, n_;
+  const Video &y_, &w_;
+  BaselineResult& res_;
+  const Clock::time_point t0_;
+  const std::string label_;
+  BufferPtr yb_;
+};
+
+}  // namespace
+
 BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec,
                             const Observer& obs, const DivergenceGuard& guard) {
   if (!is_baseline(spec.method)) bad_input("unknown baseline method '" + spec.method + "'");
@@ -96,121 +241,30 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   if (!spec.truth.data.empty() && !(spec.truth.shape == s))
     bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + s.str());
   const Video psf_unit = unit_energy(psf);
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = Clock::now();
   for (int f0 = 0; f0 < F; f0 += window, ++res.batches) {
     const int n = std::min(window, F - f0);
-    Video y = meas.frames(f0, n);
-    Video w = spec.weights.data.empty() ? Video() : spec.weights.frames(f0, n);
-    if (avg) {  // the mean of the window's measurements, reconstructed once
-      Video mean(Shape{1, s.channels, s.height, s.width});
-      for (int f = 0; f < n; ++f)
-        for (size_t i = 0; i < mean.data.size(); ++i) mean.data[i] += y.plane(f, 0)[i] / float(n);
-      y = std::move(mean);
-      if (!w.data.empty()) {
-        Video all(Shape{1, s.channels, s.height, s.width}, 1.f);
-        for (int f = 0; f < n; ++f)
-          for (size_t i = 0; i < all.data.size(); ++i) all.data[i] *= w.plane(f, 0)[i];
-        w = std::move(all);
-      }
-    }
-    if (!w.data.empty() && (spec.method == "fista" || avg))
-      for (size_t i = 0; i < y.data.size(); ++i) y.data[i] *= w.data[i];  // W y: the kept values
-    if (spec.method == "admm") {  // the tutorial's units: each frame of unit L2 norm on average
-      double e = 0;
-      for (float v : y.data) e += double(v) * v;
-      if (e > 0)
-        for (auto& v : y.data) v = float(v / std::sqrt(e / n));
-    }
-    res.zero_residual += zero_residual(y);
-    auto yb = be.alloc(y.data.size());
-    be.upload(*yb, y.data.data());
-    std::vector<float> x(y.data.size());
+    const BatchData d = batch_data(meas, spec, f0, n);
+    res.zero_residual += zero_residual(d.y);
+    std::vector<float> x(d.y.data.size());
     int stopped_at = -1;  // the iteration an interrupt stopped this batch at
-    const std::string label = spec.method + " frames " + std::to_string(f0) + "-" + std::to_string(f0 + n - 1);
-    // A history point: the loss as measured, the objective from the estimate `xv` (y's shape).
-    auto record = [&](int it, double residual, const View& xv, double regulariser_weight, bool isotropic) {
-      if (!spec.history) return;
-      LossPoint p;
-      p.batch = res.batches, p.iteration = it, p.data_residual = residual;
-      p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      Video xe(y.shape);
-      be.download(xv, xe.data.data());
-      p.objective = residual + regulariser_weight * (isotropic ? tv_isotropic(xe) : tv_anisotropic_circular(xe));
-      if (!spec.truth.data.empty()) {
-        Video all(spec.truth.frames(f0, n).shape);
-        for (int f = 0; f < n; ++f)
-          std::copy(xe.plane(avg ? 0 : f, 0), xe.plane(avg ? 0 : f, 0) + size_t(s.channels) * s.plane(), all.plane(f, 0));
-        score(p, spec.truth.frames(f0, n), all);
-      }
-      res.history.push_back(p);
-    };
-    if (spec.method == "fista" || avg) {
-      DiffuserModel model(be, psf, y.shape.frames);
-      std::unique_ptr<WeightedOperator> weighted;
-      if (!w.data.empty()) weighted = std::make_unique<WeightedOperator>(model, w.data);
-      LinearOperator& A = weighted ? static_cast<LinearOperator&>(*weighted) : model;
-      FistaConfig cfg;
-      cfg.weight = res.tv;
-      cfg.iterations = spec.iters;
-      cfg.step_scale = spec.fista_step_scale;
-      Fista alg(A, *yb, cfg);
-      res.rollbacks += drive_progress(
-          alg, label, spec.iters, zero_residual(y), guard, obs,
-          [&] {
-            return "step " + num(alg.step_scale()) + "/L with L = " + num(alg.lipschitz()) + " from power iteration; tv " +
-                   num(res.tv) + "; the PSF or the measurements may hold extreme values";
-          },
-          [&](int it, double loss) { record(it, loss, alg.x(), res.tv, true); });
-      res.residual += alg.data_residual();
-      be.download(alg.x(), x.data());
-      stopped_at = alg.done() ? -1 : alg.iteration();
-    } else if (spec.method == "admm") {
-      AdmmConfig cfg;
-      cfg.mu1 = spec.mu1, cfg.mu2 = spec.mu2, cfg.mu3 = spec.mu3, cfg.tau = res.tv;
-      cfg.iterations = spec.iters;
-      Admm alg(be, psf_unit, *yb, n, cfg);
-      res.rollbacks += drive_progress(
-          alg, label, spec.iters, zero_residual(y), guard, obs,
-          [&] {
-            return "mu1 " + num(cfg.mu1) + ", mu2 " + num(cfg.mu2) + ", mu3 " + num(cfg.mu3) + ", tv " + num(res.tv) +
-                   "; ADMM has no step size to halve: try the default penalties, or the method fista";
-          },
-          [&](int it, double loss) { record(it, loss, alg.estimate(), res.tv, false); });
-      res.residual += alg.data_residual();
-      be.download(alg.estimate(), x.data());
-      stopped_at = alg.done() ? -1 : alg.iteration();
-    } else {
-      Wiener wf(be, psf_unit, n, res.lambda);
-      auto xb = be.alloc(y.data.size());
-      wf.solve(*yb, *xb);
-      be.download(*xb, x.data());
-      // The data term of the forward model for the cropped estimate.
-      DiffuserModel A(be, psf_unit, n);
-      auto axb = be.alloc(y.data.size());
-      A.apply(*xb, *axb);
-      std::vector<float> ax(x.size());
-      be.download(*axb, ax.data());
-      double r = 0;
-      for (size_t i = 0; i < ax.size(); ++i) r += 0.5 * double(ax[i] - y.data[i]) * (ax[i] - y.data[i]);
-      res.residual += r;
-      if (spec.history) {  // one point: the closed form's residual plus lambda/2 ||x||^2
-        double x2 = 0;
-        for (float v : x) x2 += double(v) * v;
-        record(1, r, *xb, 0, true);
-        res.history.back().objective = r + 0.5 * res.lambda * x2;
-      }
+    {
+      BaselineBatch batch(be, spec, obs, guard, f0, n, d, res, t0);
+      if (spec.method == "fista" || avg) stopped_at = batch.fista(psf, x);
+      else if (spec.method == "admm") stopped_at = batch.admm(psf_unit, x);
+      else batch.wiener(psf_unit, x);
     }
     for (int f = 0; f < n; ++f) {
       const float* src = x.data() + (avg ? 0 : size_t(f) * s.channels * s.plane());
       std::copy(src, src + size_t(s.channels) * s.plane(), res.rec.plane(f0 + f, 0));
     }
     if (obs.stopped()) {
-      res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       const bool whole = stopped_at < 0;  // this batch finished before the signal was seen
       throw BaselineInterrupted{std::move(res), whole ? f0 + n : f0, whole ? spec.iters : stopped_at};
     }
   }
-  res.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return res;
 }
 

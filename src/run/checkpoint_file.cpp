@@ -119,54 +119,57 @@ std::string encode_checkpoint(const CheckpointRecord& r) {
   return file;
 }
 
-CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& path) {
-  std::map<std::string, std::string> sec = read_sections(bytes, path);
-  std::map<std::string, std::string> kv;
-  {
-    std::istringstream f(sec["state"]);
+namespace {
+
+constexpr long long kBig = 1000000000LL;  // steps, frames, counts: far above any run
+
+// The state section's KEY VALUE lines, each value checked against what a run can write before
+// anything is sized by it.
+class StateReader {
+ public:
+  StateReader(const std::string& text, const std::string& path) : path_(path) {
+    std::istringstream f(text);
     for (std::string line; std::getline(f, line);) {
       const size_t sp = line.find(' ');
-      if (sp != std::string::npos) kv[line.substr(0, sp)] = line.substr(sp + 1);
+      if (sp != std::string::npos) kv_[line.substr(0, sp)] = line.substr(sp + 1);
     }
   }
-  // Every value is checked against what a run can write before anything is sized by it.
-  auto damaged = [&](const std::string& key, const std::string& why) {
-    bad_input(path + ": damaged checkpoint ('" + key + "' " + why + "); it cannot be resumed: start the run again (reconstruct --force replaces it)");
-  };
-  auto num = [&](const char* key) -> std::string {
-    auto it = kv.find(key);
-    if (it == kv.end()) damaged(key, "is missing");
+  [[noreturn]] void damaged(const std::string& key, const std::string& why) const {
+    bad_input(path_ + ": damaged checkpoint ('" + key + "' " + why + "); it cannot be resumed: start the run again (reconstruct --force replaces it)");
+  }
+  const std::string& text(const char* key) const {
+    auto it = kv_.find(key);
+    if (it == kv_.end()) damaged(key, "is missing");
     return it->second;
-  };
-  auto whole = [&](const char* key, long long lo, long long hi) -> long long {
-    const std::string v = num(key);
+  }
+  long long whole(const char* key, long long lo, long long hi) const {
+    const std::string& v = text(key);
     char* end = nullptr;
     errno = 0;
     const long long x = std::strtoll(v.c_str(), &end, 10);
     if (v.empty() || *end || errno || x < lo || x > hi) damaged(key, "is " + v.substr(0, 40) + ", not an integer in [" +
                                                                 std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return x;
-  };
-  auto u64 = [&](const char* key) -> uint64_t {
-    const std::string v = num(key);
+  }
+  uint64_t u64(const char* key) const {
+    const std::string& v = text(key);
     char* end = nullptr;
     errno = 0;
     const unsigned long long x = std::strtoull(v.c_str(), &end, 10);
     if (v.empty() || v[0] == '-' || *end || errno) damaged(key, "is not an unsigned integer");
     return x;
-  };
+  }
   // A float as C99 hex; `inf_ok`: +infinity is a state a run writes (no loss checked yet).
-  auto real = [&](const char* key, double lo, double hi, bool inf_ok = false) -> double {
-    const std::string v = num(key);
+  double real(const char* key, double lo, double hi, bool inf_ok = false) const {
+    const std::string& v = text(key);
     char* end = nullptr;
     const double x = std::strtod(v.c_str(), &end);
     if (v.empty() || *end || std::isnan(x) || (std::isinf(x) && !(inf_ok && x > 0)) || (std::isfinite(x) && (x < lo || x > hi)))
       damaged(key, "is " + v.substr(0, 40) + ", out of range");
     return x;
-  };
-  constexpr long long kBig = 1000000000LL;  // steps, frames, counts: far above any run
-  auto ints = [&](const char* key, long long hi) {
-    std::istringstream in(num(key));
+  }
+  std::vector<int> ints(const char* key, long long hi) const {
+    std::istringstream in(text(key));
     long long n = -1;
     in >> n;
     if (!in || n < 0 || n > kBig) damaged(key, "has a bad count");
@@ -180,47 +183,10 @@ CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& 
     std::string rest;
     if (in >> rest) damaged(key, "holds more values than its count");
     return v;
-  };
-  CheckpointRecord record;
-  // The library's options, each read back exactly by the option table (a damaged value is refused).
-  {
-    std::istringstream f(sec["options"]);
-    std::string line;
-    if (!std::getline(f, line) || line.rfind("method ", 0) != 0) damaged("options", "lacks the method");
-    record.options.method = line.substr(7);
-    const auto& m = pipeline::methods();
-    if (std::find(m.begin(), m.end(), record.options.method) == m.end()) damaged("options", "names no method");
-    while (std::getline(f, line)) {
-      const size_t sp = line.find(' ');
-      if (sp == std::string::npos) damaged("options", "holds a line that is not NAME VALUE");
-      try {
-        pipeline::set_option_text(record.options, line.substr(0, sp), line.substr(sp + 1));
-      } catch (const SettingError& e) {
-        damaged("options", std::string("holds ") + e.what());
-      }
-    }
-    std::istringstream g(sec["caller"]);
-    for (std::string l; std::getline(g, l);) record.caller.push_back(l);
   }
-  InrCheckpoint& c = record.state;
-  c.inputs_hash = u64("inputs_hash");
-  c.window_f0 = int(whole("window_f0", 0, kBig)), c.steps_done = int(whole("steps_done", 0, kBig));
-  c.rollbacks = int(whole("rollbacks", 0, kBig));
-  c.best_loss = real("best_loss", 0, 1e300, true), c.residual = real("residual", 0, 1e300);
-  c.output_scale = float(real("output_scale", 1e-30, 1e30));
-  InrState& st = c.state;
-  st.k = int(whole("k", 0, kBig));
-  c.plateau_best = real("plateau_best", 0, 1e300, true), c.plateau_step = int(whole("plateau_step", 0, st.k));
-  c.holdout_best = real("holdout_best", 0, 1e300, true), c.holdout_step = int(whole("holdout_step", 0, st.k));
-  st.shuffle_state = u64("shuffle_state"), st.order_pos = u64("order_pos");
-  st.lr_scale = float(real("lr_scale", 1e-30, 1));
-  st.order = ints("order", kBig), st.last_batch = ints("last_batch", kBig);
-  if (st.order_pos > st.order.size()) damaged("order_pos", "is past the frame order");
-  for (int x : st.last_batch)
-    if (x >= int(std::max<size_t>(st.order.size(), 1))) damaged("last_batch", "names a frame past the order");
-  c.seconds = real("seconds", 0, 1e12);
-  {
-    std::istringstream in(num("history"));
+  std::vector<pipeline::LossPoint> history() const {
+    std::vector<pipeline::LossPoint> h;
+    std::istringstream in(text("history"));
     long long n = -1;
     in >> n;
     if (!in || n < 0 || n > kBig) damaged("history", "has a bad count");
@@ -237,19 +203,47 @@ CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& 
       pipeline::LossPoint p;
       p.batch = int(d[0]), p.iteration = int(d[1]), p.seconds = d[2], p.data_residual = d[3], p.objective = d[4];
       p.psnr = d[5], p.ssim = d[6];
-      c.history.push_back(p);
+      h.push_back(p);
+    }
+    return h;
+  }
+
+ private:
+  std::string path_;
+  std::map<std::string, std::string> kv_;
+};
+
+// The library's options, each read back exactly by the option table (a damaged value is refused).
+void decode_options(const std::string& opts, const std::string& caller, const StateReader& r, CheckpointRecord& record) {
+  std::istringstream f(opts);
+  std::string line;
+  if (!std::getline(f, line) || line.rfind("method ", 0) != 0) r.damaged("options", "lacks the method");
+  record.options.method = line.substr(7);
+  const auto& m = pipeline::methods();
+  if (std::find(m.begin(), m.end(), record.options.method) == m.end()) r.damaged("options", "names no method");
+  while (std::getline(f, line)) {
+    const size_t sp = line.find(' ');
+    if (sp == std::string::npos) r.damaged("options", "holds a line that is not NAME VALUE");
+    try {
+      pipeline::set_option_text(record.options, line.substr(0, sp), line.substr(sp + 1));
+    } catch (const SettingError& e) {
+      r.damaged("options", std::string("holds ") + e.what());
     }
   }
-  // The arrays: their counts must add up to the section's bytes exactly, checked before they are split.
-  const uint64_t np = u64("params"), ne = u64("ema"), nr = u64("rec"), nm = u64("motion"), nh = u64("holdout_params");
-  const std::string& a = sec["arrays"];
+  std::istringstream g(caller);
+  for (std::string l; std::getline(g, l);) record.caller.push_back(l);
+}
+
+// The arrays: their counts must add up to the section's bytes exactly, checked before they are split.
+void decode_arrays(const std::string& a, const StateReader& r, InrCheckpoint& c) {
+  const uint64_t np = r.u64("params"), ne = r.u64("ema"), nr = r.u64("rec"), nm = r.u64("motion"), nh = r.u64("holdout_params");
   const long double total = 3.0L * np + ne + nr + nm + nh;
   if (total * 4 != (long double)a.size())
-    damaged("params", "and the other counts need " + std::to_string((unsigned long long)(total * 4)) + " bytes, arrays holds " +
-                          std::to_string(a.size()));
-  if (np == 0) damaged("params", "is 0");
-  if (ne != 0 && ne != np) damaged("ema", "is neither 0 nor the parameters' count");
-  if (nh != 0 && nh != np) damaged("holdout_params", "is neither 0 nor the parameters' count");
+    r.damaged("params", "and the other counts need " + std::to_string((unsigned long long)(total * 4)) + " bytes, arrays holds " +
+                            std::to_string(a.size()));
+  if (np == 0) r.damaged("params", "is 0");
+  if (ne != 0 && ne != np) r.damaged("ema", "is neither 0 nor the parameters' count");
+  if (nh != 0 && nh != np) r.damaged("holdout_params", "is neither 0 nor the parameters' count");
   size_t at = 0;
   auto take = [&](uint64_t count) {
     const size_t n = size_t(count);
@@ -257,11 +251,40 @@ CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& 
     std::memcpy(v.data(), a.data() + at, n * sizeof(float));
     at += n * sizeof(float);
     for (float x : v)
-      if (!std::isfinite(x)) damaged("arrays", "hold a value that is not finite");
+      if (!std::isfinite(x)) r.damaged("arrays", "hold a value that is not finite");
     return v;
   };
+  InrState& st = c.state;
   st.params = take(np), st.adam_m = take(np), st.adam_v = take(np), st.ema = take(ne), c.rec = take(nr), c.motion = take(nm);
   c.holdout_params = take(nh);
+}
+
+}  // namespace
+
+CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& path) {
+  std::map<std::string, std::string> sec = read_sections(bytes, path);
+  const StateReader r(sec["state"], path);
+  CheckpointRecord record;
+  decode_options(sec["options"], sec["caller"], r, record);
+  InrCheckpoint& c = record.state;
+  c.inputs_hash = r.u64("inputs_hash");
+  c.window_f0 = int(r.whole("window_f0", 0, kBig)), c.steps_done = int(r.whole("steps_done", 0, kBig));
+  c.rollbacks = int(r.whole("rollbacks", 0, kBig));
+  c.best_loss = r.real("best_loss", 0, 1e300, true), c.residual = r.real("residual", 0, 1e300);
+  c.output_scale = float(r.real("output_scale", 1e-30, 1e30));
+  InrState& st = c.state;
+  st.k = int(r.whole("k", 0, kBig));
+  c.plateau_best = r.real("plateau_best", 0, 1e300, true), c.plateau_step = int(r.whole("plateau_step", 0, st.k));
+  c.holdout_best = r.real("holdout_best", 0, 1e300, true), c.holdout_step = int(r.whole("holdout_step", 0, st.k));
+  st.shuffle_state = r.u64("shuffle_state"), st.order_pos = r.u64("order_pos");
+  st.lr_scale = float(r.real("lr_scale", 1e-30, 1));
+  st.order = r.ints("order", kBig), st.last_batch = r.ints("last_batch", kBig);
+  if (st.order_pos > st.order.size()) r.damaged("order_pos", "is past the frame order");
+  for (int x : st.last_batch)
+    if (x >= int(std::max<size_t>(st.order.size(), 1))) r.damaged("last_batch", "names a frame past the order");
+  c.seconds = r.real("seconds", 0, 1e12);
+  c.history = r.history();
+  decode_arrays(sec["arrays"], r, c);
   return record;
 }
 
