@@ -57,9 +57,8 @@ double median_seconds(Backend& be, int repeats, const std::function<void()>& run
   return t[t.size() / 2];
 }
 
-std::vector<Row> measure(Backend& be, int S, int repeats) {
-  std::vector<Row> rows;
-  const uint32_t n = uint32_t(S) * uint32_t(S);  // points of one frame
+// Each group of kernels appends its rows; n is the points of one frame.
+void measure_peaks(Backend& be, int repeats, std::vector<Row>& rows) {
   {  // The arithmetic peak: 2^18 elements x 8 chains x 512 FMAs.
     const FmaPeakParams p{1u << 18, 512};
     auto x = random_buffer(be, p.n, 1), y = be.alloc(p.n);
@@ -72,53 +71,62 @@ std::vector<Row> measure(Backend& be, int S, int repeats) {
     rows.push_back({"axpby", "2^23", median_seconds(be, repeats, [&] { be.axpby(p, *x, *y); }), 3.0 * p.n, 12.0 * p.n,
                     false});
   }
+}
+
+// One hidden layer of the paper's Object MLP, W x W, forward, backward to the data, to the weights.
+void measure_mlp_layer(Backend& be, uint32_t n, int repeats, std::vector<Row>& rows) {
+  const InrConfig paper = inr_preset("paper");
+  const uint32_t W = uint32_t(paper.object_width);
+  const MlpParams p{n, W, W, W, W, 1};
+  auto in = random_buffer(be, size_t(n) * W, 4, 0.f, 1.f), w = random_buffer(be, p.weights(), 5, -0.1f, 0.1f);
+  auto out = be.alloc(size_t(n) * W), din = be.alloc(size_t(n) * W), g = be.alloc(p.weights());
+  const double f = 2.0 * n * W * W, bytes = 4.0 * (2.0 * n * W + double(p.weights()));
+  const std::string shape = std::to_string(n) + " points, " + std::to_string(W) + " -> " + std::to_string(W);
+  rows.push_back({"mlp_forward", shape, median_seconds(be, repeats, [&] { be.mlp_forward(p, *in, *w, *out); }), f, bytes});
+  rows.push_back({"mlp_backward_data", shape,
+                  median_seconds(be, repeats, [&] { be.mlp_backward_data(p, *out, *w, *in, *din); }), f, bytes});
+  const MlpGradParams gp{n, W, W, W, W, 0};
+  rows.push_back({"mlp_backward_weights", shape,
+                  median_seconds(be, repeats, [&] { be.mlp_backward_weights(gp, *out, *in, *g); }),
+                  2.0 * n * W * (W + 1.0), bytes});
+}
+
+// The whole Object MLP (paper: 8 x 256 on the encoded (x, y)), forward and back. Its activations
+// may exceed a device's storage-buffer range (lavapipe's 128 MiB at 128x128): then on half the
+// points, until they fit.
+void measure_mlp_fused(Backend& be, uint32_t n, int repeats, std::vector<Row>& rows) {
   const InrConfig paper = inr_preset("paper");
   const uint32_t W = uint32_t(paper.object_width), D = uint32_t(paper.object_depth);
   const uint32_t in_dim = 2u * (1u + 2u * uint32_t(paper.enc_levels));
-  const std::string pts = std::to_string(n) + " points";
-  {  // One hidden layer of the Object MLP, W x W, forward, backward to the data, to the weights.
-    const MlpParams p{n, W, W, W, W, 1};
-    auto in = random_buffer(be, size_t(n) * W, 4, 0.f, 1.f), w = random_buffer(be, p.weights(), 5, -0.1f, 0.1f);
-    auto out = be.alloc(size_t(n) * W), din = be.alloc(size_t(n) * W), g = be.alloc(p.weights());
-    const double f = 2.0 * n * W * W, bytes = 4.0 * (2.0 * n * W + double(p.weights()));
-    const std::string shape = pts + ", " + std::to_string(W) + " -> " + std::to_string(W);
-    rows.push_back({"mlp_forward", shape, median_seconds(be, repeats, [&] { be.mlp_forward(p, *in, *w, *out); }), f, bytes});
-    rows.push_back({"mlp_backward_data", shape,
-                    median_seconds(be, repeats, [&] { be.mlp_backward_data(p, *out, *w, *in, *din); }), f, bytes});
-    const MlpGradParams gp{n, W, W, W, W, 0};
-    rows.push_back({"mlp_backward_weights", shape,
-                    median_seconds(be, repeats, [&] { be.mlp_backward_weights(gp, *out, *in, *g); }),
-                    2.0 * n * W * (W + 1.0), bytes});
-  }
-  {  // The whole Object MLP (paper: 8 x 256 on the encoded (x, y)), forward and back. Its
-    // activations may exceed a device's storage-buffer range (lavapipe's 128 MiB at 128x128):
-    // then on half the points, until they fit.
-    MlpFusedParams p{n, in_dim, W, D, 1};
-    BufferPtr acts;
-    for (;;) {
-      try {
-        acts = be.alloc(p.acts());
-        break;
-      } catch (const Error& e) {
-        if (e.kind() != ErrorKind::OutOfResources || p.n < 2) throw;
-        p.n /= 2;
-      }
+  MlpFusedParams p{n, in_dim, W, D, 1};
+  BufferPtr acts;
+  for (;;) {
+    try {
+      acts = be.alloc(p.acts());
+      break;
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::OutOfResources || p.n < 2) throw;
+      p.n /= 2;
     }
-    const std::string pts = std::to_string(p.n) + " points";
-    auto in = random_buffer(be, size_t(p.n) * in_dim, 6), w = random_buffer(be, p.weights(), 7, -0.1f, 0.1f);
-    auto deltas = random_buffer(be, p.acts(), 8), din = be.alloc(size_t(p.n) * in_dim);
-    double f = 0;
-    for (uint32_t l = 0; l <= D; ++l) f += 2.0 * p.n * p.layer_in(l) * p.layer_out(l);
-    const double bytes = 4.0 * (double(p.acts()) + double(p.weights()) + double(p.n) * in_dim);
-    const std::string shape = pts + ", " + std::to_string(in_dim) + " -> " + std::to_string(D) + " x " + std::to_string(W) + " -> 1";
-    rows.push_back({"mlp_fused_forward", shape,
-                    median_seconds(be, repeats, [&] { be.mlp_fused_forward(p, *in, *w, *acts); }), f, bytes});
-    be.mlp_fused_forward(p, *in, *w, *acts);  // the activations the backward pass masks by
-    rows.push_back({"mlp_fused_backward", shape,
-                    median_seconds(be, repeats, [&] { be.mlp_fused_backward(p, *w, *acts, *deltas, *din); }), f, bytes});
   }
+  const std::string pts = std::to_string(p.n) + " points";
+  auto in = random_buffer(be, size_t(p.n) * in_dim, 6), w = random_buffer(be, p.weights(), 7, -0.1f, 0.1f);
+  auto deltas = random_buffer(be, p.acts(), 8), din = be.alloc(size_t(p.n) * in_dim);
+  double f = 0;
+  for (uint32_t l = 0; l <= D; ++l) f += 2.0 * p.n * p.layer_in(l) * p.layer_out(l);
+  const double bytes = 4.0 * (double(p.acts()) + double(p.weights()) + double(p.n) * in_dim);
+  const std::string shape = pts + ", " + std::to_string(in_dim) + " -> " + std::to_string(D) + " x " + std::to_string(W) + " -> 1";
+  rows.push_back({"mlp_fused_forward", shape,
+                  median_seconds(be, repeats, [&] { be.mlp_fused_forward(p, *in, *w, *acts); }), f, bytes});
+  be.mlp_fused_forward(p, *in, *w, *acts);  // the activations the backward pass masks by
+  rows.push_back({"mlp_fused_backward", shape,
+                  median_seconds(be, repeats, [&] { be.mlp_fused_backward(p, *w, *acts, *deltas, *din); }), f, bytes});
+}
+
+void measure_encodings(Backend& be, uint32_t n, int repeats, std::vector<Row>& rows) {
+  const std::string pts = std::to_string(n) + " points";
   {  // The spatial encoding of (x, y) at the paper's levels.
-    const EncodeParams p{n, 2, uint32_t(paper.enc_levels), 0};
+    const EncodeParams p{n, 2, uint32_t(inr_preset("paper").enc_levels), 0};
     auto in = random_buffer(be, size_t(n) * 2, 9), out = be.alloc(size_t(n) * p.width());
     rows.push_back({"encode", pts + ", 2 dims x " + std::to_string(p.levels) + " levels",
                     median_seconds(be, repeats, [&] { be.encode(p, *in, *out); }), 0, 4.0 * n * (2.0 + p.width()), false});
@@ -145,22 +153,34 @@ std::vector<Row> measure(Backend& be, int S, int repeats) {
     rows.push_back({"hash_grad_finalize", std::to_string(fp.n) + " values",
                     median_seconds(be, repeats, [&] { be.hash_grad_finalize(fp, *acc, *grad); }), 0, 16.0 * fp.n, false});
   }
-  {  // The forward model's FFT pair on one frame's padded grid, and the spectrum product.
-    const int ny = fft_size(2 * S - 1), nx = fft_size(2 * S - 1);
-    FftShape s{nx, ny, 1};
-    auto plan = be.make_fft(s);
-    const size_t floats = size_t(ny) * s.row_stride();
-    auto data = random_buffer(be, floats, 10);
-    const double N = double(nx) * ny;
-    rows.push_back({"fft2 r2c + c2r", std::to_string(nx) + " x " + std::to_string(ny),
-                    median_seconds(be, repeats, [&] { plan->forward(*data); plan->inverse(*data); }),
-                    2 * 2.5 * N * std::log2(N), 2 * 2 * 4.0 * double(floats)});
-    const CmulParams cp{1, 1, uint32_t(nx / 2 + 1), uint32_t(ny), 0};
-    auto kernel = random_buffer(be, floats, 11);
-    rows.push_back({"cmul", std::to_string(nx / 2 + 1) + " x " + std::to_string(ny) + " complex",
-                    median_seconds(be, repeats, [&] { be.cmul(cp, *data, *kernel); }), 6.0 * cp.plane_complex(),
-                    3 * 8.0 * double(cp.plane_complex()), false});
-  }
+}
+
+// The forward model's FFT pair on one frame's padded grid (S x S frames), and the spectrum product.
+void measure_fft(Backend& be, int S, int repeats, std::vector<Row>& rows) {
+  const int ny = fft_size(2 * S - 1), nx = fft_size(2 * S - 1);
+  FftShape s{nx, ny, 1};
+  auto plan = be.make_fft(s);
+  const size_t floats = size_t(ny) * s.row_stride();
+  auto data = random_buffer(be, floats, 10);
+  const double N = double(nx) * ny;
+  rows.push_back({"fft2 r2c + c2r", std::to_string(nx) + " x " + std::to_string(ny),
+                  median_seconds(be, repeats, [&] { plan->forward(*data); plan->inverse(*data); }),
+                  2 * 2.5 * N * std::log2(N), 2 * 2 * 4.0 * double(floats)});
+  const CmulParams cp{1, 1, uint32_t(nx / 2 + 1), uint32_t(ny), 0};
+  auto kernel = random_buffer(be, floats, 11);
+  rows.push_back({"cmul", std::to_string(nx / 2 + 1) + " x " + std::to_string(ny) + " complex",
+                  median_seconds(be, repeats, [&] { be.cmul(cp, *data, *kernel); }), 6.0 * cp.plane_complex(),
+                  3 * 8.0 * double(cp.plane_complex()), false});
+}
+
+std::vector<Row> measure(Backend& be, int S, int repeats) {
+  std::vector<Row> rows;
+  const uint32_t n = uint32_t(S) * uint32_t(S);  // points of one frame
+  measure_peaks(be, repeats, rows);
+  measure_mlp_layer(be, n, repeats, rows);
+  measure_mlp_fused(be, n, repeats, rows);
+  measure_encodings(be, n, repeats, rows);
+  measure_fft(be, S, repeats, rows);
   return rows;
 }
 

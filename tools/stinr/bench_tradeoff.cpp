@@ -42,11 +42,88 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+struct Opts {
+  bool json = false, standard = false;
+  std::string scenes = "hydra,duck,hand", photons, presets = "tiny,small,medium,paper,auto";
+  std::string split, classes, psfs, real_psf;
+  std::string plot, device = "auto";
+  std::vector<int> size = {48, 64};
+  int frames = 8, steps = 0, points = 12;
+  uint64_t seed = 1;
+  bool force = false;
+};
+
+void add_options(CLI::App* cmd, Opts& o) {
+  cmd->add_flag("--json", o.json, "Machine-readable output");
+  auto* scenes = cmd->add_option("--scenes", o.scenes, "Comma-separated built-in scenes")->capture_default_str();
+  cmd->add_option("--photons", o.photons, "Comma-separated max photon levels (default: 10,50,1000; with --split: every level)");
+  cmd->add_option("--presets", o.presets, "Comma-separated: tiny, small, medium, paper, fast, auto")->capture_default_str();
+  auto* size = cmd->add_option("--size", o.size, "Frame size H W")->expected(2)->capture_default_str();
+  auto* frames = cmd->add_option("--frames", o.frames, "Frames per video")->check(CLI::Range(1, 100))->capture_default_str();
+  cmd->add_option("--steps", o.steps, "Steps of the named presets (0: each preset's own; auto keeps the plan's)")
+      ->check(CLI::Range(0, 100000))->capture_default_str();
+  cmd->add_option("--points", o.points, "Points per curve")->check(CLI::Range(2, 200))->capture_default_str();
+  auto* seed = cmd->add_option("--seed", o.seed, "Scene, PSF, noise and INR seed of the built-in scenes")->capture_default_str();
+  auto* split = cmd->add_option("--split", o.split, "Run the scene benchmark's cases of this split (tune, test) instead of built-in scenes");
+  cmd->add_option("--classes", o.classes, "With --split: comma-separated scene classes (default: all)")->needs(split);
+  cmd->add_option("--psfs", o.psfs, "With --split: comma-separated PSFs among microlens, real8, real16 (default: all)")->needs(split);
+  cmd->add_flag("--standard", o.standard, "With --split: only the 72 x 96, 12-frame cases (the time target's size)")->needs(split);
+  cmd->add_option("--real-psf", o.real_psf, "With --split: the real DiffuserCam PSF (default: ../shared/data/diffusercam/psf_sample.tif)")
+      ->needs(split);
+  for (CLI::Option* x : {scenes, size, frames, seed}) split->excludes(x);
+  cmd->add_option("--plot", o.plot, "Write the curves as a PNG: one panel per case");
+  cmd->add_flag("--force", o.force, "Replace --plot even when it is not a plot this benchmark wrote");
+  cmd->add_option("--device", o.device, "auto | cpu | vulkan | index | name")->capture_default_str();
+}
+
 // One video to reconstruct: a built-in scene at one photon level, or a benchmark case.
 struct Case {
   std::string name;
   double photons = 0;
   Video truth, psf, counts;  // [0, 1]; sum 1 per channel; digital numbers
+};
+
+// The cases to run, checked before any work and simulated one at a time as they are run.
+struct Cases {
+  const Opts& o;
+  std::vector<double> photons;
+  std::vector<quality::BenchCase> bench;
+  std::vector<std::string> scenes;
+  Video real;
+  std::string real_path;
+
+  Cases(const Opts& opts, const std::vector<double>& ph) : o(opts), photons(ph) {
+    if (!o.split.empty()) {
+      quality::CaseFilter f;
+      f.classes = split_list(o.classes), f.psfs = split_list(o.psfs), f.photons = photons, f.standard_only = o.standard;
+      bench = quality::select_cases(o.split, f);
+      real_path = real_psf_path(o.real_psf);
+      real = load_real_psf(bench, real_path);
+    } else {
+      scenes = split_list(o.scenes);
+      if (scenes.empty() || photons.empty()) bad_input("--scenes and --photons each need a value");
+      for (const std::string& s : scenes) render_scene(s, 1, 1, o.size[0], o.size[1], o.seed);  // names and size
+    }
+  }
+  size_t count() const { return o.split.empty() ? scenes.size() * photons.size() : bench.size(); }
+
+  Case make(Backend& be, size_t k) const {
+    Case c;
+    if (o.split.empty()) {
+      const std::string& scene = scenes[k / photons.size()];
+      c.photons = photons[k % photons.size()];
+      c.name = scene;
+      c.truth = render_scene(scene, o.frames, 1, o.size[0], o.size[1], o.seed);
+      Simulation sim = simulate(be, c.truth, microlens_psf(o.size[0], o.size[1], 1, o.seed), SensorModel{c.photons, 0, 16}, o.seed + 1);
+      c.psf = std::move(sim.psf), c.counts = std::move(sim.sensor.counts);
+    } else {
+      quality::CaseData d = quality::make_case(be, bench[k], real);
+      c.name = d.c.id, c.photons = d.c.photons;
+      c.truth = std::move(d.truth), c.psf = std::move(d.psf), c.counts = std::move(d.meas);
+    }
+    if (!(max_value(c.counts) > 0)) bad_input(c.name + " at " + num(c.photons) + " photons: every simulated measurement is zero");
+    return c;
+  }
 };
 
 struct Run {
@@ -72,253 +149,219 @@ void mark_front(std::vector<Run>& runs, size_t first) {
   }
 }
 
+// The run's final quality, and the curve's last point at its end.
+Run finished(Run r, const Case& c, const Video& rec) {
+  const VideoMetrics m = pipeline::quality(c.truth, rec);
+  r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;
+  if (r.curve.empty() || r.curve.back().first < r.seconds) r.curve.push_back({r.seconds, r.final_psnr});
+  return r;
+}
+
+// FISTA-TV frame by frame at the weight for one frame's photons, averaged FISTA at the plan's
+// weight for the mean of the frames (the plan's solvers for a still scene and at high light).
+void run_baselines(Backend& be, const Case& c, const Plan& plan, std::vector<Run>& runs) {
+  for (const std::string method : {"fista", "fista-avg"}) {
+    const bool frames = method == "fista";
+    pipeline::Options po;
+    po.method = method, po.history = false;
+    po.fista.tv = frames ? plan.warm_start_tv : plan.tv;
+    const auto t0 = Clock::now();
+    const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
+    Run r{frames ? "fista-tv" : "averaged", c.name, method, c.photons, {}, 0, 0, since(t0), false};
+    runs.push_back(finished(r, c, res.frames));
+  }
+}
+
+// One INR preset, its curve's points spaced evenly in log(steps) from step 10 (or 1) to the
+// run's last; the time spent rendering and scoring them is left out of the curve and the total.
+Run run_preset(Backend& be, const Case& c, const Opts& o, const std::string& preset) {
+  pipeline::Options po;
+  po.method = "inr", po.history = false;
+  po.inr.preset = preset, po.inr.seed = o.split.empty() ? o.seed : 1;  // a benchmark case: the default's seed, as bench scenes
+  if (preset != "auto" && o.steps > 0) po.inr.iters = o.steps;
+  Run r{preset, c.name, "inr", c.photons, {}, 0, 0, 0, false};
+  double next = 0, ratio = 1, paused = 0;
+  Video so_far(c.truth.shape);
+  const auto t0 = Clock::now();
+  po.inr_hooks.observe_every = 1;
+  po.inr_hooks.observe = [&](int step, Inr& inr, int f0) {
+    const int iters = inr.config().iterations;
+    if (next == 0) {
+      next = std::min(10, iters);
+      ratio = std::pow(double(iters) / next, 1.0 / (o.points - 1));
+    }
+    if (step + 1e-9 < next) return;
+    // The next point past this step (every step when the run has no more points than steps).
+    while (ratio > 1 + 1e-9 && next <= step + 1e-9) next *= ratio;
+    next = std::max(next, step + 1.0);
+    const auto a = Clock::now();
+    const Video w = inr.render();
+    std::copy(w.data.begin(), w.data.end(), so_far.plane(f0, 0));
+    r.curve.push_back({std::chrono::duration<double>(a - t0).count() - paused, pipeline::quality(c.truth, so_far).psnr_mean});
+    paused += since(a);
+  };
+  try {
+    const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
+    r.seconds = since(t0) - paused;
+    r.solver = res.solver;  // auto: the plan's choice
+    return finished(r, c, res.frames);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::Numerics) throw;
+    r.seconds = since(t0) - paused, r.failed = e.what(), r.final_psnr = r.final_ssim = NAN, r.curve.clear();
+    return r;
+  }
+}
+
+void print_rows(std::FILE* rows, const std::vector<Run>& runs, size_t first) {
+  for (size_t i = first; i < runs.size(); ++i) {
+    const Run& r = runs[i];
+    if (!r.failed.empty())
+      std::fprintf(rows, "%-36s %-6s %8s %-10s %10.2f failed: %s\n", r.scene.c_str(), num(r.photons).c_str(), r.preset.c_str(),
+                   r.solver.c_str(), r.seconds, r.failed.c_str());
+    else
+      std::fprintf(rows, "%-36s %-6s %8s %-10s %10.2f %8.2f %8.4f %s\n", r.scene.c_str(), num(r.photons).c_str(),
+                   r.preset.c_str(), r.solver.c_str(), r.seconds, r.final_psnr, r.final_ssim, r.front ? "yes" : "-");
+  }
+  std::fflush(rows);
+}
+
+// Per run name over the cases: fronts, mean PSNR, median seconds (printed unless --json).
+Json summarise(const std::vector<Run>& runs, const std::vector<std::string>& presets, size_t ncases, bool print) {
+  std::vector<std::string> names = {"fista-tv", "averaged"};
+  names.insert(names.end(), presets.begin(), presets.end());
+  Json summary = Json::array();
+  if (print)
+    std::printf("\n%-10s %10s %10s %12s %7s  (%zu case(s); mean PSNR over the runs that gave a result)\n", "run", "on front",
+                "mean PSNR", "median s", "failed", ncases);
+  for (const std::string& n : names) {
+    int fronts = 0, count = 0, failed = 0;
+    double psnr = 0;
+    std::vector<double> secs;
+    for (const Run& r : runs) {
+      if (r.preset != n) continue;
+      ++count, fronts += r.front, secs.push_back(r.seconds);
+      if (r.failed.empty()) psnr += r.final_psnr;
+      else ++failed;
+    }
+    if (count == 0) continue;
+    const double mean = count > failed ? psnr / (count - failed) : NAN;
+    if (print) {  // a run that failed on every case has no mean: "-", never nan
+      char m[32] = "         -";
+      if (std::isfinite(mean)) std::snprintf(m, sizeof m, "%10.2f", mean);
+      std::printf("%-10s %6d/%-3d %s %12.2f %7d\n", n.c_str(), fronts, count, m, quality::median(secs), failed);
+    }
+    Json row = Json::object().set("run", n).set("on_front", fronts).set("cases", count).set("failed", failed);
+    if (std::isfinite(mean)) row.set("mean_psnr", mean);
+    summary.push(row.set("median_seconds", quality::median(secs)));
+  }
+  return summary;
+}
+
+void print_json(const std::vector<Run>& runs, const Json& summary, const Opts& o, Backend& be) {
+  Json js = Json::array();
+  for (const Run& r : runs) {
+    Json c = Json::array();
+    for (const auto& [t, p] : r.curve) c.push(Json::object().set("seconds", t).set("psnr", p));
+    Json jr = Json::object();
+    jr.set("preset", r.preset).set("scene", r.scene).set("photons", r.photons).set("solver", r.solver).set("curve", c);
+    if (r.failed.empty()) jr.set("final_psnr", r.final_psnr).set("final_ssim", r.final_ssim);
+    else jr.set("failed", r.failed);
+    js.push(jr.set("seconds_total", r.seconds).set("on_front", r.front));
+  }
+  Json j = Json::object();
+  j.set("benchmark", "tradeoff");
+  if (o.split.empty())
+    j.set("height", o.size[0]).set("width", o.size[1]).set("frames", o.frames).set("seed", double(o.seed));
+  else
+    j.set("split", o.split);
+  j.set("backend", be.kind_name()).set("device", be.device_name()).set("cpu_threads", cpu_threads());
+  j.set("runs", js).set("summary", summary);
+  std::printf("%s\n", j.dump().c_str());
+}
+
+// One panel per case, in rows of the photon levels' count (built-in scenes) or of three.
+void write_plot(const std::string& plot, const std::vector<Run>& runs, const std::vector<std::string>& presets, const Opts& o,
+                size_t ncases, size_t nphotons) {
+  std::vector<Video> panels;
+  for (size_t k = 0, i = 0; k < ncases; ++k) {
+    std::vector<PlotSeries> ss;
+    const std::string& name = runs[i].scene;
+    const double ph = runs[i].photons;
+    for (; i < runs.size() && runs[i].scene == name && runs[i].photons == ph; ++i) {
+      const Run& r = runs[i];
+      if (!r.failed.empty()) continue;
+      PlotSeries s;
+      s.label = r.preset + (r.preset == "auto" && r.solver != "inr" ? " (" + r.solver + ")" : "");
+      for (const auto& [t, p] : r.curve) s.x.push_back(std::max(t, 1e-3)), s.y.push_back(p);
+      s.markers_only = r.solver != "inr";
+      // One colour per preset in every panel, whichever runs failed.
+      const int colour = int(std::find(presets.begin(), presets.end(), r.preset) - presets.begin());
+      s.colour = r.preset == "fista-tv" ? std::array<float, 3>{0, 0, 0}
+                 : r.preset == "averaged" ? std::array<float, 3>{0.5f, 0.5f, 0.5f}
+                                           : plot_colour(colour);
+      ss.push_back(s);
+    }
+    // A benchmark case's id names its photons; the split is in the command.
+    const std::string title = o.split.empty() ? name + ", " + num(ph) + " photons" : name.substr(o.split.size() + 1);
+    panels.push_back(plot_lines(ss, {title, "seconds (log)", "PSNR dB", true, 520, 360}));
+  }
+  const size_t cols = o.split.empty() ? nphotons : std::min<size_t>(3, ncases);
+  std::vector<std::vector<Tile>> grid;
+  for (size_t k = 0; k < panels.size(); ++k) {
+    if (k % cols == 0) grid.emplace_back();
+    grid.back().push_back(Tile{&panels[k], 0, 1.f});
+  }
+  write_png(plot, compose_montage(grid), 0, 8, 1.f, "stinr bench tradeoff");
+  if (!o.json) std::printf("wrote %s\n", plot.c_str());
+}
+
+void run(const Opts& o) {
+  // Everything checked before any work: presets, photon levels, scenes or cases, the PSF, --plot.
+  const std::vector<std::string> presets = split_list(o.presets);
+  const std::vector<double> photons = parse_photons("--photons", o.photons.empty() && o.split.empty() ? "10,50,1000" : o.photons);
+  if (presets.empty()) bad_input("--presets needs a value");
+  for (const std::string& p : presets)
+    if (p != "auto") inr_preset(p);  // BadInput names an unknown preset
+  const Cases cases(o, photons);
+  const std::string plot =
+      o.plot.empty() ? "" : plan_output_file("--plot", o.plot, {config_file(), cases.real_path}, "stinr bench tradeoff", o.force, "--force");
+  OpenedBackend ob = open_backend({o.device});
+  Backend& be = *ob.backend;
+  const size_t ncases = cases.count();
+  if (!o.json) {
+    if (o.split.empty())
+      std::printf("bench tradeoff: built-in scenes, %dx%d, %d frames, seed %llu", o.size[0], o.size[1], o.frames,
+                  (unsigned long long)o.seed);
+    else
+      std::printf("bench tradeoff: split %s, %zu case(s)", o.split.c_str(), ncases);
+    std::printf(", %s (%s, %d CPU threads)\n%-36s %-6s %8s %-10s %10s %8s %8s %s\n", be.kind_name().c_str(), be.device_name().c_str(),
+                cpu_threads(), "case", "photons", "preset", "solver", "seconds", "PSNR", "SSIM", "front");
+  }
+  std::FILE* rows = o.json ? stderr : stdout;  // --json: the rows go to stderr as progress
+  std::vector<Run> runs;
+  for (size_t k = 0; k < ncases; ++k) {
+    const Case c = cases.make(be, k);
+    const Plan plan = make_plan(c.counts);
+    const size_t first = runs.size();
+    run_baselines(be, c, plan, runs);
+    for (const std::string& preset : presets) runs.push_back(run_preset(be, c, o, preset));
+    mark_front(runs, first);
+    print_rows(rows, runs, first);
+  }
+  const Json summary = summarise(runs, presets, ncases, !o.json);
+  if (o.json) print_json(runs, summary, o, be);
+  if (!plot.empty()) write_plot(plot, runs, presets, o, ncases, photons.size());
+}
+
 }  // namespace
 
 void add_bench_tradeoff(CLI::App& bench, int& exit_code) {
   auto* cmd = bench.add_subcommand("tradeoff", "PSNR against wall time for each INR preset, FISTA-TV and averaged FISTA on built-in "
                                                "scenes or the scene benchmark's cases, with each case's Pareto front");
-  struct Opts {
-    bool json = false, standard = false;
-    std::string scenes = "hydra,duck,hand", photons, presets = "tiny,small,medium,paper,auto";
-    std::string split, classes, psfs, real_psf;
-    std::string plot, device = "auto";
-    std::vector<int> size = {48, 64};
-    int frames = 8, steps = 0, points = 12;
-    uint64_t seed = 1;
-    bool force = false;
-  };
   auto o = std::make_shared<Opts>();
-  cmd->add_flag("--json", o->json, "Machine-readable output");
-  auto* scenes = cmd->add_option("--scenes", o->scenes, "Comma-separated built-in scenes")->capture_default_str();
-  cmd->add_option("--photons", o->photons, "Comma-separated max photon levels (default: 10,50,1000; with --split: every level)");
-  cmd->add_option("--presets", o->presets, "Comma-separated: tiny, small, medium, paper, fast, auto")->capture_default_str();
-  auto* size = cmd->add_option("--size", o->size, "Frame size H W")->expected(2)->capture_default_str();
-  auto* frames = cmd->add_option("--frames", o->frames, "Frames per video")->check(CLI::Range(1, 100))->capture_default_str();
-  cmd->add_option("--steps", o->steps, "Steps of the named presets (0: each preset's own; auto keeps the plan's)")
-      ->check(CLI::Range(0, 100000))->capture_default_str();
-  cmd->add_option("--points", o->points, "Points per curve")->check(CLI::Range(2, 200))->capture_default_str();
-  auto* seed = cmd->add_option("--seed", o->seed, "Scene, PSF, noise and INR seed of the built-in scenes")->capture_default_str();
-  auto* split = cmd->add_option("--split", o->split, "Run the scene benchmark's cases of this split (tune, test) instead of built-in scenes");
-  cmd->add_option("--classes", o->classes, "With --split: comma-separated scene classes (default: all)")->needs(split);
-  cmd->add_option("--psfs", o->psfs, "With --split: comma-separated PSFs among microlens, real8, real16 (default: all)")->needs(split);
-  cmd->add_flag("--standard", o->standard, "With --split: only the 72 x 96, 12-frame cases (the time target's size)")->needs(split);
-  cmd->add_option("--real-psf", o->real_psf, "With --split: the real DiffuserCam PSF (default: ../shared/data/diffusercam/psf_sample.tif)")
-      ->needs(split);
-  for (CLI::Option* x : {scenes, size, frames, seed}) split->excludes(x);
-  cmd->add_option("--plot", o->plot, "Write the curves as a PNG: one panel per case");
-  cmd->add_flag("--force", o->force, "Replace --plot even when it is not a plot this benchmark wrote");
-  cmd->add_option("--device", o->device, "auto | cpu | vulkan | index | name")->capture_default_str();
+  add_options(cmd, *o);
   cmd->callback([o, &exit_code] {
-    // Everything checked before any work: presets, photon levels, scenes or cases, the PSF, --plot.
-    const std::vector<std::string> presets = split_list(o->presets);
-    const std::vector<double> photons = parse_photons("--photons", o->photons.empty() && o->split.empty() ? "10,50,1000" : o->photons);
-    if (presets.empty()) bad_input("--presets needs a value");
-    for (const std::string& p : presets)
-      if (p != "auto") inr_preset(p);  // BadInput names an unknown preset
-    std::vector<quality::BenchCase> bench_cases;
-    std::vector<std::string> scene_names;
-    Video real;
-    std::string real_path;
-    if (!o->split.empty()) {
-      quality::CaseFilter f;
-      f.classes = split_list(o->classes), f.psfs = split_list(o->psfs), f.photons = photons, f.standard_only = o->standard;
-      bench_cases = quality::select_cases(o->split, f);
-      real_path = real_psf_path(o->real_psf);
-      real = load_real_psf(bench_cases, real_path);
-    } else {
-      scene_names = split_list(o->scenes);
-      if (scene_names.empty() || photons.empty()) bad_input("--scenes and --photons each need a value");
-      for (const std::string& s : scene_names) render_scene(s, 1, 1, o->size[0], o->size[1], o->seed);  // names and size
-    }
-    const std::string plot = o->plot.empty() ? "" : plan_output_file("--plot", o->plot, {config_file(), real_path}, "stinr bench tradeoff", o->force, "--force");
-    OpenedBackend ob = open_backend({o->device});
-    Backend& be = *ob.backend;
-    // The cases, simulated one at a time as they are run.
-    const size_t ncases = o->split.empty() ? scene_names.size() * photons.size() : bench_cases.size();
-    auto make = [&](size_t k) {
-      Case c;
-      if (o->split.empty()) {
-        const std::string& scene = scene_names[k / photons.size()];
-        c.photons = photons[k % photons.size()];
-        c.name = scene;
-        c.truth = render_scene(scene, o->frames, 1, o->size[0], o->size[1], o->seed);
-        Simulation sim = simulate(be, c.truth, microlens_psf(o->size[0], o->size[1], 1, o->seed), SensorModel{c.photons, 0, 16}, o->seed + 1);
-        c.psf = std::move(sim.psf), c.counts = std::move(sim.sensor.counts);
-      } else {
-        quality::CaseData d = quality::make_case(be, bench_cases[k], real);
-        c.name = d.c.id, c.photons = d.c.photons;
-        c.truth = std::move(d.truth), c.psf = std::move(d.psf), c.counts = std::move(d.meas);
-      }
-      if (!(max_value(c.counts) > 0)) bad_input(c.name + " at " + num(c.photons) + " photons: every simulated measurement is zero");
-      return c;
-    };
-    if (!o->json) {
-      if (o->split.empty())
-        std::printf("bench tradeoff: built-in scenes, %dx%d, %d frames, seed %llu", o->size[0], o->size[1], o->frames,
-                    (unsigned long long)o->seed);
-      else
-        std::printf("bench tradeoff: split %s, %zu case(s)", o->split.c_str(), ncases);
-      std::printf(", %s (%s, %d CPU threads)\n%-36s %-6s %8s %-10s %10s %8s %8s %s\n", be.kind_name().c_str(), be.device_name().c_str(),
-                  cpu_threads(), "case", "photons", "preset", "solver", "seconds", "PSNR", "SSIM", "front");
-    }
-    std::FILE* rows = o->json ? stderr : stdout;  // --json: the rows go to stderr as progress
-    std::vector<Run> runs;
-    for (size_t k = 0; k < ncases; ++k) {
-      const Case c = make(k);
-      const Plan plan = make_plan(c.counts);
-      const size_t first = runs.size();
-      auto finish = [&](Run r, const Video& rec) {
-        const VideoMetrics m = pipeline::quality(c.truth, rec);
-        r.final_psnr = m.psnr_mean, r.final_ssim = m.ssim_mean;
-        if (r.curve.empty() || r.curve.back().first < r.seconds) r.curve.push_back({r.seconds, r.final_psnr});
-        runs.push_back(r);
-      };
-      // FISTA-TV frame by frame at the weight for one frame's photons, averaged FISTA at the
-      // plan's weight for the mean of the frames (the plan's solvers for a still scene and at
-      // high light).
-      for (const std::string method : {"fista", "fista-avg"}) {
-        const bool frames = method == "fista";
-        pipeline::Options po;
-        po.method = method, po.history = false;
-        po.fista.tv = frames ? plan.warm_start_tv : plan.tv;
-        const auto t0 = Clock::now();
-        const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
-        Run r{frames ? "fista-tv" : "averaged", c.name, method, c.photons, {}, 0, 0, since(t0), false};
-        finish(r, res.frames);
-      }
-      for (const std::string& preset : presets) {
-        pipeline::Options po;
-        po.method = "inr", po.history = false;
-        po.inr.preset = preset, po.inr.seed = o->split.empty() ? o->seed : 1;  // a benchmark case: the default's seed, as bench scenes
-        if (preset != "auto" && o->steps > 0) po.inr.iters = o->steps;
-        // Points spaced evenly in log(steps), from step 10 (or 1) to the run's last.
-        Run r{preset, c.name, "inr", c.photons, {}, 0, 0, 0, false};
-        double next = 0, ratio = 1, paused = 0;
-        Video so_far(c.truth.shape);
-        const auto t0 = Clock::now();
-        po.inr_hooks.observe_every = 1;
-        po.inr_hooks.observe = [&](int step, Inr& inr, int f0) {
-          const int iters = inr.config().iterations;
-          if (next == 0) {
-            next = std::min(10, iters);
-            ratio = std::pow(double(iters) / next, 1.0 / (o->points - 1));
-          }
-          if (step + 1e-9 < next) return;
-          // The next point past this step (every step when the run has no more points than steps).
-          while (ratio > 1 + 1e-9 && next <= step + 1e-9) next *= ratio;
-          next = std::max(next, step + 1.0);
-          const auto a = Clock::now();
-          const Video w = inr.render();
-          std::copy(w.data.begin(), w.data.end(), so_far.plane(f0, 0));
-          r.curve.push_back({std::chrono::duration<double>(a - t0).count() - paused, pipeline::quality(c.truth, so_far).psnr_mean});
-          paused += since(a);
-        };
-        try {
-          const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
-          r.seconds = since(t0) - paused;
-          r.solver = res.solver;  // auto: the plan's choice
-          finish(r, res.frames);
-        } catch (const Error& e) {
-          if (e.kind() != ErrorKind::Numerics) throw;
-          r.seconds = since(t0) - paused, r.failed = e.what(), r.final_psnr = r.final_ssim = NAN, r.curve.clear();
-          runs.push_back(r);
-        }
-      }
-      mark_front(runs, first);
-      for (size_t i = first; i < runs.size(); ++i) {
-        const Run& r = runs[i];
-        if (!r.failed.empty())
-          std::fprintf(rows, "%-36s %-6s %8s %-10s %10.2f failed: %s\n", r.scene.c_str(), num(r.photons).c_str(), r.preset.c_str(),
-                       r.solver.c_str(), r.seconds, r.failed.c_str());
-        else
-          std::fprintf(rows, "%-36s %-6s %8s %-10s %10.2f %8.2f %8.4f %s\n", r.scene.c_str(), num(r.photons).c_str(),
-                       r.preset.c_str(), r.solver.c_str(), r.seconds, r.final_psnr, r.final_ssim, r.front ? "yes" : "-");
-      }
-      std::fflush(rows);
-    }
-    // Per run name over the cases: fronts, mean PSNR, median seconds.
-    std::vector<std::string> names = {"fista-tv", "averaged"};
-    names.insert(names.end(), presets.begin(), presets.end());
-    Json summary = Json::array();
-    if (!o->json)
-      std::printf("\n%-10s %10s %10s %12s %7s  (%zu case(s); mean PSNR over the runs that gave a result)\n", "run", "on front",
-                  "mean PSNR", "median s", "failed", ncases);
-    for (const std::string& n : names) {
-      int fronts = 0, count = 0, failed = 0;
-      double psnr = 0;
-      std::vector<double> secs;
-      for (const Run& r : runs) {
-        if (r.preset != n) continue;
-        ++count, fronts += r.front, secs.push_back(r.seconds);
-        if (r.failed.empty()) psnr += r.final_psnr;
-        else ++failed;
-      }
-      if (count == 0) continue;
-      const double mean = count > failed ? psnr / (count - failed) : NAN;
-      if (!o->json) {  // a run that failed on every case has no mean: "-", never nan
-        char m[32] = "         -";
-        if (std::isfinite(mean)) std::snprintf(m, sizeof m, "%10.2f", mean);
-        std::printf("%-10s %6d/%-3d %s %12.2f %7d\n", n.c_str(), fronts, count, m, quality::median(secs), failed);
-      }
-      Json row = Json::object().set("run", n).set("on_front", fronts).set("cases", count).set("failed", failed);
-      if (std::isfinite(mean)) row.set("mean_psnr", mean);
-      summary.push(row.set("median_seconds", quality::median(secs)));
-    }
-    if (o->json) {
-      Json js = Json::array();
-      for (const Run& r : runs) {
-        Json c = Json::array();
-        for (const auto& [t, p] : r.curve) c.push(Json::object().set("seconds", t).set("psnr", p));
-        Json jr = Json::object();
-        jr.set("preset", r.preset).set("scene", r.scene).set("photons", r.photons).set("solver", r.solver).set("curve", c);
-        if (r.failed.empty()) jr.set("final_psnr", r.final_psnr).set("final_ssim", r.final_ssim);
-        else jr.set("failed", r.failed);
-        js.push(jr.set("seconds_total", r.seconds).set("on_front", r.front));
-      }
-      Json j = Json::object();
-      j.set("benchmark", "tradeoff");
-      if (o->split.empty())
-        j.set("height", o->size[0]).set("width", o->size[1]).set("frames", o->frames).set("seed", double(o->seed));
-      else
-        j.set("split", o->split);
-      j.set("backend", be.kind_name()).set("device", be.device_name()).set("cpu_threads", cpu_threads());
-      j.set("runs", js).set("summary", summary);
-      std::printf("%s\n", j.dump().c_str());
-    }
-    if (!plot.empty()) {
-      // One panel per case, in rows of the photon levels' count (built-in scenes) or of three.
-      std::vector<Video> panels;
-      for (size_t k = 0, i = 0; k < ncases; ++k) {
-        std::vector<PlotSeries> ss;
-        const std::string& name = runs[i].scene;
-        const double ph = runs[i].photons;
-        for (; i < runs.size() && runs[i].scene == name && runs[i].photons == ph; ++i) {
-          const Run& r = runs[i];
-          if (!r.failed.empty()) continue;
-          PlotSeries s;
-          s.label = r.preset + (r.preset == "auto" && r.solver != "inr" ? " (" + r.solver + ")" : "");
-          for (const auto& [t, p] : r.curve) s.x.push_back(std::max(t, 1e-3)), s.y.push_back(p);
-          s.markers_only = r.solver != "inr";
-          // One colour per preset in every panel, whichever runs failed.
-          const int colour = int(std::find(presets.begin(), presets.end(), r.preset) - presets.begin());
-          s.colour = r.preset == "fista-tv" ? std::array<float, 3>{0, 0, 0}
-                     : r.preset == "averaged" ? std::array<float, 3>{0.5f, 0.5f, 0.5f}
-                                               : plot_colour(colour);
-          ss.push_back(s);
-        }
-        // A benchmark case's id names its photons; the split is in the command.
-        const std::string title = o->split.empty() ? name + ", " + num(ph) + " photons" : name.substr(o->split.size() + 1);
-        panels.push_back(plot_lines(ss, {title, "seconds (log)", "PSNR dB", true, 520, 360}));
-      }
-      const size_t cols = o->split.empty() ? photons.size() : std::min<size_t>(3, ncases);
-      std::vector<std::vector<Tile>> grid;
-      for (size_t k = 0; k < panels.size(); ++k) {
-        if (k % cols == 0) grid.emplace_back();
-        grid.back().push_back(Tile{&panels[k], 0, 1.f});
-      }
-      write_png(plot, compose_montage(grid), 0, 8, 1.f, "stinr bench tradeoff");
-      if (!o->json) std::printf("wrote %s\n", plot.c_str());
-    }
+    run(*o);
     exit_code = 0;
   });
 }

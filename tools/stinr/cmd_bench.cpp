@@ -131,17 +131,100 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
   });
 }
 
+
+struct InrBenchOpts {
+  bool json = false;
+  int steps = 3, size = 128, frames_per_step = 2;
+  std::string preset = "paper", device, backends = "cpu,vulkan", mlp = "both";
+  bool ops = false;
+};
+
+// The backends named in --backends (a Vulkan one only where --device opens a Vulkan device).
+struct BenchBackends {
+  std::unique_ptr<Backend> cpu;
+  OpenedBackend vk;
+  std::vector<Backend*> list;
+};
+
+void open_bench_backends(const std::string& names, const std::string& device, BenchBackends& b) {
+  if (names.find("cpu") != std::string::npos) {
+    b.cpu = make_cpu_backend();
+    b.list.push_back(b.cpu.get());
+  }
+  if (names.find("vulkan") != std::string::npos) {
+    b.vk = open_backend({device.empty() ? "auto" : device});
+    if (b.vk.backend->kind() == BackendKind::Vulkan) b.list.push_back(b.vk.backend.get());
+  }
+}
+
+// One backend and MLP mode: the median step, each op's share; a row printed unless --json.
+Json time_inr_step(Backend& be, InrConfig cfg, bool fused, const Video& psf, const Video& meas, const InrBenchOpts& o) {
+  cfg.fused_mlp = fused;
+  Inr inr(be, psf, meas, cfg);
+  inr.step();  // warm-up (lavapipe compiles shaders at the first dispatch)
+  be.sync();
+  be.reset_timings();
+  const double s = median_of(o.steps, be, [&] { inr.step(); });
+  const char* mode = inr.fused() ? "fused" : fused ? "per-layer*" : "per-layer";
+  Json r = Json::object();
+  r.set("backend", be.kind_name()).set("device", be.device_name()).set("preset", o.preset).set("mlp", mode);
+  r.set("size", o.size).set("frames_per_step", o.frames_per_step).set("parameters", double(inr.parameters()));
+  r.set("seconds_per_step", s).set("frames_per_second", o.frames_per_step / s);
+  // Each op's total over the timed steps, largest first.
+  std::vector<std::pair<double, std::string>> ops;
+  double total = 0;
+  for (const auto& [name, t] : be.timings()) {
+    ops.push_back({t.total_ms, name});
+    total += t.total_ms;
+  }
+  std::sort(ops.rbegin(), ops.rend());
+  Json jo = Json::object();
+  for (const auto& [ms, name] : ops) jo.set(name, ms / o.steps / 1e3);
+  r.set("op_seconds_per_step", jo);
+  if (!o.json) {
+    std::printf("%-8s %-10s %12zu %14.3f %12.2f\n", be.kind_name().c_str(), mode, inr.parameters(), s, o.frames_per_step / s);
+    if (o.ops)
+      for (const auto& [ms, name] : ops)
+        if (total > 0 && ms > 0.01 * total) std::printf("    %-22s %5.1f%%\n", name.c_str(), 100 * ms / total);
+    std::fflush(stdout);
+  }
+  return r;
+}
+
+void bench_inr(const InrBenchOpts& o) {
+  InrConfig cfg = inr_preset(o.preset);
+  cfg.frames_per_step = o.frames_per_step;
+  cfg.iterations = o.steps + 1;
+  const int N = o.size, F = std::max(4, o.frames_per_step);
+  const Video psf = synthetic_psf(N, N, 1, 1);
+  const Video meas = render_scene("hydra", F, 1, N, N, 1);
+  BenchBackends backends;
+  open_bench_backends(o.backends, o.device, backends);
+  Json rows = Json::array();
+  if (!o.json)
+    std::printf("INR step, preset %s, %dx%d, %d frame(s) per step, median of %d steps (cpu: %d threads)\n%-8s %-10s %12s %14s %12s\n",
+                o.preset.c_str(), N, N, o.frames_per_step, o.steps, cpu_threads(), "backend", "mlp", "parameters",
+                "s / step", "frames / s");
+  std::vector<bool> fused_modes;
+  if (o.mlp != "per-layer") fused_modes.push_back(true);
+  if (o.mlp != "fused") fused_modes.push_back(false);
+  for (Backend* be : backends.list)
+    for (bool fused : fused_modes) rows.push(time_inr_step(*be, cfg, fused, psf, meas, o));
+  if (!o.json && o.mlp != "per-layer")
+    std::printf("(per-layer*: fused asked for, but a layer is wider than %u or the outputs exceed the device's buffer range)\n",
+                kMlpFusedMaxWidth);
+  if (o.json) {
+    Json j = Json::object();
+    j.set("benchmark", "inr").set("cpu_threads", cpu_threads()).set("rows", rows);
+    std::printf("%s\n", j.dump().c_str());
+  }
+}
+
 // stinr bench inr: seconds per INR step (B frames through both MLPs, the forward model and
 // back, and Adam) per backend, median of --steps timed steps after one warm-up step.
 void add_bench_inr(CLI::App& bench, int& exit_code) {
   auto* cmd = bench.add_subcommand("inr", "Seconds per INR optimisation step on each backend");
-  struct Opts {
-    bool json = false;
-    int steps = 3, size = 128, frames_per_step = 2;
-    std::string preset = "paper", device, backends = "cpu,vulkan", mlp = "both";
-    bool ops = false;
-  };
-  auto o = std::make_shared<Opts>();
+  auto o = std::make_shared<InrBenchOpts>();
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->add_flag("--ops", o->ops, "Also print each op's share of a step (its time over the timed steps)");
   cmd->add_option("--preset", o->preset, "fast | paper | medium | small | tiny")->capture_default_str();
@@ -154,73 +237,7 @@ void add_bench_inr(CLI::App& bench, int& exit_code) {
   cmd->add_option("--backends", o->backends, "Comma-separated: cpu, vulkan")->capture_default_str();
   cmd->add_option("--device", o->device, "Vulkan device: auto (a GPU only) | vulkan (any, lavapipe too) | index | name");
   cmd->callback([o, &exit_code] {
-    InrConfig cfg = inr_preset(o->preset);
-    cfg.frames_per_step = o->frames_per_step;
-    cfg.iterations = o->steps + 1;
-    const int N = o->size, F = std::max(4, o->frames_per_step);
-    const Video psf = synthetic_psf(N, N, 1, 1);
-    Video meas = render_scene("hydra", F, 1, N, N, 1);
-    std::vector<std::unique_ptr<Backend>> owned;
-    std::vector<Backend*> backends;
-    OpenedBackend vk;
-    if (o->backends.find("cpu") != std::string::npos) {
-      owned.push_back(make_cpu_backend());
-      backends.push_back(owned.back().get());
-    }
-    if (o->backends.find("vulkan") != std::string::npos) {
-      vk = open_backend({o->device.empty() ? "auto" : o->device});
-      if (vk.backend->kind() == BackendKind::Vulkan) backends.push_back(vk.backend.get());
-    }
-    Json rows = Json::array();
-    if (!o->json)
-      std::printf("INR step, preset %s, %dx%d, %d frame(s) per step, median of %d steps (cpu: %d threads)\n%-8s %-10s %12s %14s %12s\n",
-                  o->preset.c_str(), N, N, o->frames_per_step, o->steps, cpu_threads(), "backend", "mlp", "parameters",
-                  "s / step", "frames / s");
-    std::vector<bool> fused_modes;
-    if (o->mlp != "per-layer") fused_modes.push_back(true);
-    if (o->mlp != "fused") fused_modes.push_back(false);
-    for (Backend* be : backends)
-      for (bool fused : fused_modes) {
-        cfg.fused_mlp = fused;
-        Inr inr(*be, psf, meas, cfg);
-        inr.step();  // warm-up (lavapipe compiles shaders at the first dispatch)
-        be->sync();
-        be->reset_timings();
-        const double s = median_of(o->steps, *be, [&] { inr.step(); });
-        const char* mode = inr.fused() ? "fused" : fused ? "per-layer*" : "per-layer";
-        Json r = Json::object();
-        r.set("backend", be->kind_name()).set("device", be->device_name()).set("preset", o->preset).set("mlp", mode);
-        r.set("size", N).set("frames_per_step", o->frames_per_step).set("parameters", double(inr.parameters()));
-        r.set("seconds_per_step", s).set("frames_per_second", o->frames_per_step / s);
-        // Each op's total over the timed steps, largest first.
-        std::vector<std::pair<double, std::string>> ops;
-        double total = 0;
-        for (const auto& [name, t] : be->timings()) {
-          ops.push_back({t.total_ms, name});
-          total += t.total_ms;
-        }
-        std::sort(ops.rbegin(), ops.rend());
-        Json jo = Json::object();
-        for (const auto& [ms, name] : ops) jo.set(name, ms / o->steps / 1e3);
-        r.set("op_seconds_per_step", jo);
-        rows.push(r);
-        if (!o->json) {
-          std::printf("%-8s %-10s %12zu %14.3f %12.2f\n", be->kind_name().c_str(), mode, inr.parameters(), s,
-                      o->frames_per_step / s);
-          if (o->ops)
-            for (const auto& [ms, name] : ops)
-              if (total > 0 && ms > 0.01 * total) std::printf("    %-22s %5.1f%%\n", name.c_str(), 100 * ms / total);
-          std::fflush(stdout);
-        }
-      }
-    if (!o->json && o->mlp != "per-layer")
-      std::printf("(per-layer*: fused asked for, but a layer is wider than %u or the outputs exceed the device's buffer range)\n",
-                  kMlpFusedMaxWidth);
-    if (o->json) {
-      Json j = Json::object();
-      j.set("benchmark", "inr").set("cpu_threads", cpu_threads()).set("rows", rows);
-      std::printf("%s\n", j.dump().c_str());
-    }
+    bench_inr(*o);
     exit_code = 0;
   });
 }
