@@ -143,3 +143,17 @@ TEST_CASE("udn: a small frame's data residual falls well below its start; the im
     }
   }
 }
+
+TEST_CASE("memory: the UDN's estimate is what a run allocates, counted on a backend that runs nothing") {
+  const UdnConfig small = udn_preset("udn-small"), paper = udn_preset("udn-paper");
+  const Shape s{1, 1, 64, 64};
+  const size_t plain = pipeline::udn_memory_bytes(small, s, false);
+  // The weights add one frame's buffer; a bigger network or frame needs more.
+  CHECK(pipeline::udn_memory_bytes(small, s, true) - plain == s.plane() * sizeof(float));
+  CHECK(pipeline::udn_memory_bytes(paper, s, false) > plain);
+  CHECK(pipeline::udn_memory_bytes(small, Shape{1, 3, 64, 64}, false) > plain);
+  CHECK(pipeline::udn_memory_bytes(small, Shape{1, 1, 128, 128}, false) > plain);
+  // At least the network's parameters, their gradient and Adam's two moments.
+  Udn net(test::cpu(), small, 1, 64, 64);
+  CHECK(plain > 4 * net.parameter_count() * sizeof(float));
+}

@@ -75,6 +75,11 @@ struct UdnSpec {
   Video weights;  // 0/1 per measurement value (0: saturated, left out of the loss); empty: all count
 };
 
+// Bytes of device memory a run on frames of s's shape allocates at its peak: the network, the
+// forward model and a frame's buffers, counted by building them and taking a step on a
+// CountingBackend (the budget check, before anything is allocated).
+size_t udn_memory_bytes(const UdnConfig& cfg, const Shape& s, bool weighted);
+
 // psf: sum 1 per channel; meas: scaled to a maximum of 1. The result as the baselines': rec,
 // residual (at the unperturbed input), iterations per frame, batches = frames. An interrupt
 // throws BaselineInterrupted with the frames so far.

@@ -151,12 +151,6 @@ int udn_side(int n, int scales) {
   return std::max(2 * m, (n + m - 1) / m * m);
 }
 
-size_t udn_memory_bytes(const UdnConfig& cfg, int channels, int h, int w) {
-  const UdnGraph g(cfg, channels, udn_side(h, cfg.scales), udn_side(w, cfg.scales));
-  const size_t img = size_t(channels) * h * w;
-  return 4 * (2 * g.arena + g.stats + 4 * g.params + g.scratch + 3 * img);
-}
-
 Udn::Udn(Backend& be, const UdnConfig& cfg, int channels, int h, int w)
     : be_(be), cfg_(cfg), C_(channels), h_(h), w_(w), H_(udn_side(h, cfg.scales)), W_(udn_side(w, cfg.scales)) {
   if (cfg.scales < 1 || cfg.scales > 8) bad_setting("scales", std::to_string(cfg.scales), "must be 1 to 8");

@@ -62,9 +62,6 @@ UdnConfig udn_preset(const std::string& name);  // BadInput (SettingError "prese
 // (the coarsest scale's 3x3 convolutions reflect, which needs two rows).
 int udn_side(int n, int scales);
 
-// Bytes of device memory the network holds for `channels` planes of h x w (the budget check).
-size_t udn_memory_bytes(const UdnConfig& cfg, int channels, int h, int w);
-
 struct UdnGraph;
 
 class Udn {
