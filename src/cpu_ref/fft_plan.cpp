@@ -24,6 +24,64 @@ constexpr int kV = 8;
 }
 [[gnu::always_inline]] inline void store(float* p, vf v) { std::memcpy(p, &v, sizeof v); }
 
+// The P-point DFT of one vector of lanes: x (twiddled inputs) -> y. sgn: the sign of i in the
+// exponent; cosv, sinv: cos and sin of 2 pi r / P (odd P).
+template <int P>
+[[gnu::always_inline]] inline void butterfly(const vf* xr, const vf* xi, vf* yr, vf* yi, float sgn, const float* cosv,
+                                             const float* sinv) {
+  if constexpr (P == 2) {
+    yr[0] = xr[0] + xr[1];
+    yi[0] = xi[0] + xi[1];
+    yr[1] = xr[0] - xr[1];
+    yi[1] = xi[0] - xi[1];
+  } else if constexpr (P == 4) {
+    const vf t0r = xr[0] + xr[2], t0i = xi[0] + xi[2];
+    const vf t1r = xr[0] - xr[2], t1i = xi[0] - xi[2];
+    const vf t2r = xr[1] + xr[3], t2i = xi[1] + xi[3];
+    // (x1 - x3) times sgn * i
+    const vf t3r = -sgn * (xi[1] - xi[3]), t3i = sgn * (xr[1] - xr[3]);
+    yr[0] = t0r + t2r;
+    yi[0] = t0i + t2i;
+    yr[1] = t1r + t3r;
+    yi[1] = t1i + t3i;
+    yr[2] = t0r - t2r;
+    yi[2] = t0i - t2i;
+    yr[3] = t1r - t3r;
+    yi[3] = t1i - t3i;
+  } else {
+    // Odd prime P: y_k = A_k + sgn i B_k, y_(P-k) = A_k - sgn i B_k with
+    // A_k = x_0 + sum_r cos(2 pi r k / P)(x_r + x_(P-r)), B_k = sum_r sin(2 pi r k / P)(x_r - x_(P-r)).
+    constexpr int H = (P - 1) / 2;
+    vf pr[H], pi[H], qr[H], qi[H];
+    vf y0r = xr[0], y0i = xi[0];
+    for (int r = 1; r <= H; ++r) {
+      pr[r - 1] = xr[r] + xr[P - r];
+      pi[r - 1] = xi[r] + xi[P - r];
+      qr[r - 1] = xr[r] - xr[P - r];
+      qi[r - 1] = xi[r] - xi[P - r];
+      y0r = y0r + pr[r - 1];
+      y0i = y0i + pi[r - 1];
+    }
+    yr[0] = y0r;
+    yi[0] = y0i;
+    for (int kk = 1; kk <= H; ++kk) {
+      vf ar = xr[0], ai = xi[0], br = {}, bi = {};
+      for (int r = 1; r <= H; ++r) {
+        const float c = cosv[(r * kk) % P], s = sinv[(r * kk) % P];
+        ar = ar + c * pr[r - 1];
+        ai = ai + c * pi[r - 1];
+        br = br + s * qr[r - 1];
+        bi = bi + s * qi[r - 1];
+      }
+      // sgn i (br + i bi) = (-sgn bi, sgn br)
+      yr[kk] = ar - sgn * bi;
+      yi[kk] = ai + sgn * br;
+      yr[P - kk] = ar + sgn * bi;
+      yi[P - kk] = ai - sgn * br;
+    }
+  }
+}
+
 // One radix-P pass of the Stockham algorithm (Govindaraju et al. 2008, "High performance
 // discrete Fourier transforms on graphics processors"): for j < m = n / P with k = j mod ns,
 // v_r = in[j + r m] * w^(r k), v = DFT_P(v), out[(j / ns) ns P + k + r ns] = v_r.
@@ -57,57 +115,7 @@ template <int P>
         xi[r] = a * wi[r] + c * wr[r];
       }
       vf yr[P], yi[P];
-      if constexpr (P == 2) {
-        yr[0] = xr[0] + xr[1];
-        yi[0] = xi[0] + xi[1];
-        yr[1] = xr[0] - xr[1];
-        yi[1] = xi[0] - xi[1];
-      } else if constexpr (P == 4) {
-        const vf t0r = xr[0] + xr[2], t0i = xi[0] + xi[2];
-        const vf t1r = xr[0] - xr[2], t1i = xi[0] - xi[2];
-        const vf t2r = xr[1] + xr[3], t2i = xi[1] + xi[3];
-        // (x1 - x3) times sgn * i
-        const vf t3r = -sgn * (xi[1] - xi[3]), t3i = sgn * (xr[1] - xr[3]);
-        yr[0] = t0r + t2r;
-        yi[0] = t0i + t2i;
-        yr[1] = t1r + t3r;
-        yi[1] = t1i + t3i;
-        yr[2] = t0r - t2r;
-        yi[2] = t0i - t2i;
-        yr[3] = t1r - t3r;
-        yi[3] = t1i - t3i;
-      } else {
-        // Odd prime P: y_k = A_k + sgn i B_k, y_(P-k) = A_k - sgn i B_k with
-        // A_k = x_0 + sum_r cos(2 pi r k / P)(x_r + x_(P-r)), B_k = sum_r sin(2 pi r k / P)(x_r - x_(P-r)).
-        constexpr int H = (P - 1) / 2;
-        vf pr[H], pi[H], qr[H], qi[H];
-        vf y0r = xr[0], y0i = xi[0];
-        for (int r = 1; r <= H; ++r) {
-          pr[r - 1] = xr[r] + xr[P - r];
-          pi[r - 1] = xi[r] + xi[P - r];
-          qr[r - 1] = xr[r] - xr[P - r];
-          qi[r - 1] = xi[r] - xi[P - r];
-          y0r = y0r + pr[r - 1];
-          y0i = y0i + pi[r - 1];
-        }
-        yr[0] = y0r;
-        yi[0] = y0i;
-        for (int kk = 1; kk <= H; ++kk) {
-          vf ar = xr[0], ai = xi[0], br = {}, bi = {};
-          for (int r = 1; r <= H; ++r) {
-            const float c = cosv[(r * kk) % P], s = sinv[(r * kk) % P];
-            ar = ar + c * pr[r - 1];
-            ai = ai + c * pi[r - 1];
-            br = br + s * qr[r - 1];
-            bi = bi + s * qi[r - 1];
-          }
-          // sgn i (br + i bi) = (-sgn bi, sgn br)
-          yr[kk] = ar - sgn * bi;
-          yi[kk] = ai + sgn * br;
-          yr[P - kk] = ar + sgn * bi;
-          yi[P - kk] = ai - sgn * br;
-        }
-      }
+      butterfly<P>(xr, xi, yr, yi, sgn, cosv, sinv);
       for (int r = 0; r < P; ++r) {
         store(dr0 + size_t(r) * out_step + b, yr[r]);
         store(di0 + size_t(r) * out_step + b, yi[r]);

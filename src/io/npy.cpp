@@ -14,9 +14,16 @@
 
 namespace stinr::io {
 
-Video read_npy(const std::string& path, bool field) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) bad_input(path + ": cannot open");
+namespace {
+
+// The header's dictionary: dtype, order and shape, read strictly.
+struct NpyHeader {
+  std::string descr, dims;  // dims: the shape's text, for messages
+  std::vector<long> shape;
+  int bytes = 0;            // of an element
+};
+
+std::string read_header_text(std::ifstream& f, const std::string& path) {
   char magic[8];
   if (!f.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) bad_input(path + ": not a .npy file (bad magic)");
   const int major = uint8_t(magic[6]);
@@ -35,67 +42,64 @@ Video read_npy(const std::string& path, bool field) {
   if (hlen > (1u << 20)) bad_input(path + ": .npy header too long");
   std::string header(hlen, '\0');
   if (!f.read(header.data(), hlen)) bad_input(path + ": truncated .npy header");
+  return header;
+}
 
+NpyHeader parse_header(const std::string& header, const std::string& path) {
+  NpyHeader h;
   std::smatch m;
   if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([^']*)'")))
     bad_input(path + ": .npy header has no 'descr'");
-  const std::string descr = m[1];
+  h.descr = m[1];
   if (std::regex_search(header, m, std::regex("'fortran_order'\\s*:\\s*True")))
     bad_input(path + ": Fortran-ordered .npy arrays are not supported (save with C order)");
   if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")))
     bad_input(path + ": .npy header has no 'shape'");
   // The shape strictly: comma-separated non-negative integers, a trailing comma allowed
   // ("(32, -32)" or "(3x4)" is refused, not read as something else).
-  std::vector<long> shape;
-  const std::string dims = m[1];
+  h.dims = m[1];
   std::vector<std::string> toks(1);
-  for (char c : dims) {
+  for (char c : h.dims) {
     if (c == ',') toks.emplace_back();
     else if (c != ' ') toks.back() += c;
   }
   if (toks.back().empty()) toks.pop_back();  // "(5,)" or "()"
   for (const std::string& t : toks) {
     if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
-      bad_input(path + ": .npy shape '(" + dims + ")' is not a list of non-negative integers");
-    shape.push_back(std::stol(t));
+      bad_input(path + ": .npy shape '(" + h.dims + ")' is not a list of non-negative integers");
+    h.shape.push_back(std::stol(t));
   }
+  if (h.descr == "<f4") h.bytes = 4;
+  else if (h.descr == "<f8") h.bytes = 8;
+  else if (h.descr == "<u2") h.bytes = 2;
+  else if (h.descr == "|u1" || h.descr == "<u1") h.bytes = 1;
+  else bad_input(path + ": .npy dtype '" + h.descr + "' not supported (float32, float64, uint16, uint8)");
+  return h;
+}
 
-  int bytes = 0;
-  if (descr == "<f4") bytes = 4;
-  else if (descr == "<f8") bytes = 8;
-  else if (descr == "<u2") bytes = 2;
-  else if (descr == "|u1" || descr == "<u1") bytes = 1;
-  else bad_input(path + ": .npy dtype '" + descr + "' not supported (float32, float64, uint16, uint8)");
-
+// The array's shape as frames x channels x H x W: (H,W), (H,W,C), (N,H,W), (N,H,W,C); a motion
+// field is (H,W,2).
+Shape video_shape(const NpyHeader& h, bool field, const std::string& path) {
+  const std::vector<long>& shape = h.shape;
   Shape s;
   if (field) {
     if (shape.size() != 3 || shape[2] != 2)
-      bad_input(path + ": .npy shape '(" + dims + ")' is not a motion field: (H,W,2) expected (dx, dy per pixel)");
+      bad_input(path + ": .npy shape '(" + h.dims + ")' is not a motion field: (H,W,2) expected (dx, dy per pixel)");
     s = {1, 2, int(shape[0]), int(shape[1])};
   } else if (shape.size() == 2) s = {1, 1, int(shape[0]), int(shape[1])};
   else if (shape.size() == 3 && (shape[2] == 1 || shape[2] == 3)) s = {1, int(shape[2]), int(shape[0]), int(shape[1])};
   else if (shape.size() == 3) s = {int(shape[0]), 1, int(shape[1]), int(shape[2])};
   else if (shape.size() == 4 && (shape[3] == 1 || shape[3] == 3)) s = {int(shape[0]), int(shape[3]), int(shape[1]), int(shape[2])};
-  else bad_input(path + ": .npy shape '(" + dims + ")' not supported: (H,W), (H,W,C), (N,H,W) or (N,H,W,C) with C 1 or 3");
+  else bad_input(path + ": .npy shape '(" + h.dims + ")' not supported: (H,W), (H,W,C), (N,H,W) or (N,H,W,C) with C 1 or 3");
   for (long d : shape)
     if (d < 1 || d > (1 << 20)) bad_input(path + ": .npy dimension " + std::to_string(d) + " out of range");
   if (s.count() > (size_t(1) << 32)) bad_input(path + ": .npy array too large");
+  return s;
+}
 
-  // The file must hold the data the header claims before anything that size is allocated.
-  const std::streamoff data_at = f.tellg();
-  f.seekg(0, std::ios::end);
-  const std::streamoff file_bytes = f.tellg();
-  f.seekg(data_at);
-  const size_t need = s.count() * size_t(bytes);
-  if (data_at < 0 || file_bytes < data_at || size_t(file_bytes - data_at) < need)
-    bad_input(path + ": .npy data truncated: shape (" + dims + ") needs " + std::to_string(need) + " bytes, the file holds " +
-              std::to_string(std::max<std::streamoff>(0, file_bytes - data_at)));
-  std::vector<char> raw(need);
-  if (!f.read(raw.data(), std::streamsize(raw.size())))
-    bad_input(path + ": .npy data truncated (expected " + std::to_string(raw.size()) + " bytes for shape (" + dims + "))");
-  Video v(s);
-  v.full_scale = bytes == 1 ? 255.f : (bytes == 2 ? 65535.f : 0.f);
-  // Interleaved (.., H, W, C) -> planar (.., C, H, W).
+// Interleaved (.., H, W, C) elements -> planar (.., C, H, W) floats.
+void to_planar(const std::vector<char>& raw, int bytes, Video& v) {
+  const Shape& s = v.shape;
   const size_t C = size_t(s.channels), HW = s.plane();
   for (size_t fr = 0; fr < size_t(s.frames); ++fr)
     for (size_t p = 0; p < HW; ++p)
@@ -108,6 +112,30 @@ Video read_npy(const std::string& path, bool field) {
         else val = float(uint8_t(raw[src]));
         v.data[(fr * C + c) * HW + p] = val;
       }
+}
+
+}  // namespace
+
+Video read_npy(const std::string& path, bool field) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) bad_input(path + ": cannot open");
+  const NpyHeader h = parse_header(read_header_text(f, path), path);
+  const Shape s = video_shape(h, field, path);
+  // The file must hold the data the header claims before anything that size is allocated.
+  const std::streamoff data_at = f.tellg();
+  f.seekg(0, std::ios::end);
+  const std::streamoff file_bytes = f.tellg();
+  f.seekg(data_at);
+  const size_t need = s.count() * size_t(h.bytes);
+  if (data_at < 0 || file_bytes < data_at || size_t(file_bytes - data_at) < need)
+    bad_input(path + ": .npy data truncated: shape (" + h.dims + ") needs " + std::to_string(need) + " bytes, the file holds " +
+              std::to_string(std::max<std::streamoff>(0, file_bytes - data_at)));
+  std::vector<char> raw(need);
+  if (!f.read(raw.data(), std::streamsize(raw.size())))
+    bad_input(path + ": .npy data truncated (expected " + std::to_string(raw.size()) + " bytes for shape (" + h.dims + "))");
+  Video v(s);
+  v.full_scale = h.bytes == 1 ? 255.f : (h.bytes == 2 ? 65535.f : 0.f);
+  to_planar(raw, h.bytes, v);
   return v;
 }
 

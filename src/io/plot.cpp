@@ -72,76 +72,90 @@ std::array<float, 3> plot_colour(int i) {
   return c[size_t(i) % (sizeof c / sizeof c[0])];
 }
 
-Video plot_lines(const std::vector<PlotSeries>& series, const PlotSpec& spec) {
-  if (spec.width < 200 || spec.height < 150) bad_input("plot: " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too small (at least 200x150)");
-  auto ok = [&](double x, double y) { return std::isfinite(x) && std::isfinite(y) && (!spec.log_x || x > 0); };
+namespace {
+
+bool drawable(const PlotSpec& spec, double x, double y) { return std::isfinite(x) && std::isfinite(y) && (!spec.log_x || x > 0); }
+
+// The plotting area and the data range it shows (log10 of x on a log axis), with the maps from
+// data to pixels.
+struct Axes {
+  const PlotSpec& spec;
   double xlo = INFINITY, xhi = -INFINITY, ylo = INFINITY, yhi = -INFINITY;
-  for (const auto& s : series)
-    for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
-      if (ok(s.x[i], s.y[i])) {
-        const double x = spec.log_x ? std::log10(s.x[i]) : s.x[i];
-        xlo = std::min(xlo, x), xhi = std::max(xhi, x), ylo = std::min(ylo, s.y[i]), yhi = std::max(yhi, s.y[i]);
-      }
-  if (!(xlo <= xhi)) bad_input("plot: no series has a point to draw");
-  if (spec.log_x) xlo = std::floor(xlo), xhi = std::max(std::ceil(xhi), xlo + 1);
-  else if (xhi - xlo < 1e-12) xlo -= 0.5, xhi += 0.5;
-  if (yhi - ylo < 1e-12) ylo -= 0.5, yhi += 0.5;
-  const double ypad = 0.05 * (yhi - ylo);
-  ylo -= ypad, yhi += ypad;
+  int left = 64, right = 16, top = 16, bottom = 46, pw = 0, ph = 0;
 
-  Canvas cv(spec.width, spec.height);
-  const int left = 64, right = 16, top = spec.title.empty() ? 16 : 34, bottom = 46;
-  const int pw = spec.width - left - right, ph = spec.height - top - bottom;
-  auto X = [&](double x) { return left + (((spec.log_x ? std::log10(x) : x) - xlo) / (xhi - xlo)) * pw; };
-  auto Y = [&](double y) { return top + ph - ((y - ylo) / (yhi - ylo)) * ph; };
-  const std::array<float, 3> black{0, 0, 0}, grid{0.88f, 0.88f, 0.88f}, grey{0.3f, 0.3f, 0.3f};
+  Axes(const std::vector<PlotSeries>& series, const PlotSpec& sp) : spec(sp) {
+    for (const auto& s : series)
+      for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i)
+        if (drawable(spec, s.x[i], s.y[i])) {
+          const double x = spec.log_x ? std::log10(s.x[i]) : s.x[i];
+          xlo = std::min(xlo, x), xhi = std::max(xhi, x), ylo = std::min(ylo, s.y[i]), yhi = std::max(yhi, s.y[i]);
+        }
+    if (!(xlo <= xhi)) bad_input("plot: no series has a point to draw");
+    if (spec.log_x) xlo = std::floor(xlo), xhi = std::max(std::ceil(xhi), xlo + 1);
+    else if (xhi - xlo < 1e-12) xlo -= 0.5, xhi += 0.5;
+    if (yhi - ylo < 1e-12) ylo -= 0.5, yhi += 0.5;
+    const double ypad = 0.05 * (yhi - ylo);
+    ylo -= ypad, yhi += ypad;
+    top = spec.title.empty() ? 16 : 34;
+    pw = spec.width - left - right, ph = spec.height - top - bottom;
+  }
+  double X(double x) const { return left + (((spec.log_x ? std::log10(x) : x) - xlo) / (xhi - xlo)) * pw; }
+  double Y(double y) const { return top + ph - ((y - ylo) / (yhi - ylo)) * ph; }
+};
 
-  // Grid and ticks.
-  for (double t : nice_ticks(ylo, yhi, 6)) {
-    const double y = Y(t);
-    cv.line(left, y, left + pw, y, grid);
+const std::array<float, 3> kBlack{0, 0, 0}, kGrid{0.88f, 0.88f, 0.88f}, kGrey{0.3f, 0.3f, 0.3f};
+
+// Grid, ticks, frame, title and labels.
+void draw_axes(Canvas& cv, const Axes& ax) {
+  const PlotSpec& spec = ax.spec;
+  const int left = ax.left, top = ax.top, pw = ax.pw, ph = ax.ph;
+  for (double t : nice_ticks(ax.ylo, ax.yhi, 6)) {
+    const double y = ax.Y(t);
+    cv.line(left, y, left + pw, y, kGrid);
     const std::string l = tick_label(t);
-    cv.text(left - 6 - Canvas::text_width(l), int(y) - 3, l, grey);
+    cv.text(left - 6 - Canvas::text_width(l), int(y) - 3, l, kGrey);
   }
   std::vector<double> xt;
-  if (spec.log_x) for (double d = xlo; d <= xhi + 1e-9; d += 1) xt.push_back(std::pow(10.0, d));
-  else xt = nice_ticks(xlo, xhi, 7);
+  if (spec.log_x) for (double d = ax.xlo; d <= ax.xhi + 1e-9; d += 1) xt.push_back(std::pow(10.0, d));
+  else xt = nice_ticks(ax.xlo, ax.xhi, 7);
   for (double t : xt) {
-    const double x = X(t);
-    cv.line(x, top, x, top + ph, grid);
+    const double x = ax.X(t);
+    cv.line(x, top, x, top + ph, kGrid);
     const std::string l = tick_label(t);
-    cv.text(int(x) - Canvas::text_width(l) / 2, top + ph + 6, l, grey);
+    cv.text(int(x) - Canvas::text_width(l) / 2, top + ph + 6, l, kGrey);
   }
   if (spec.log_x)  // minor ticks at 2..9 x 10^k
-    for (double d = xlo; d < xhi; d += 1)
+    for (double d = ax.xlo; d < ax.xhi; d += 1)
       for (int m = 2; m < 10; ++m) {
-        const double x = X(m * std::pow(10.0, d));
-        cv.line(x, top + ph - 4, x, top + ph, grey);
+        const double x = ax.X(m * std::pow(10.0, d));
+        cv.line(x, top + ph - 4, x, top + ph, kGrey);
       }
-  cv.line(left, top, left, top + ph, black);
-  cv.line(left, top + ph, left + pw, top + ph, black);
-  cv.line(left, top, left + pw, top, black);
-  cv.line(left + pw, top, left + pw, top + ph, black);
-  if (!spec.title.empty()) cv.text(left + (pw - Canvas::text_width(spec.title, 2)) / 2, 8, spec.title, black, 2);
-  cv.text(left + (pw - Canvas::text_width(spec.x_label)) / 2, spec.height - 16, spec.x_label, black);
+  cv.line(left, top, left, top + ph, kBlack);
+  cv.line(left, top + ph, left + pw, top + ph, kBlack);
+  cv.line(left, top, left + pw, top, kBlack);
+  cv.line(left + pw, top, left + pw, top + ph, kBlack);
+  if (!spec.title.empty()) cv.text(left + (pw - Canvas::text_width(spec.title, 2)) / 2, 8, spec.title, kBlack, 2);
+  cv.text(left + (pw - Canvas::text_width(spec.x_label)) / 2, spec.height - 16, spec.x_label, kBlack);
   // The y label, written vertically one character under another at the left edge.
   for (size_t i = 0; i < spec.y_label.size(); ++i)
-    cv.text(4, top + ph / 2 - int(spec.y_label.size()) * 4 + int(i) * 8, std::string(1, spec.y_label[i]), black);
+    cv.text(4, top + ph / 2 - int(spec.y_label.size()) * 4 + int(i) * 8, std::string(1, spec.y_label[i]), kBlack);
+}
 
-  // Series.
+// Each series as a line through its points, or as diamond markers.
+void draw_series(Canvas& cv, const Axes& ax, const std::vector<PlotSeries>& series) {
   for (const auto& s : series) {
     bool have = false;
     double px = 0, py = 0;
     for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!ok(s.x[i], s.y[i])) { have = false; continue; }
-      const double x = X(s.x[i]), y = Y(s.y[i]);
+      if (!drawable(ax.spec, s.x[i], s.y[i])) { have = false; continue; }
+      const double x = ax.X(s.x[i]), y = ax.Y(s.y[i]);
       if (s.markers_only) {
         for (int d = -6; d <= 6; ++d) {
           const int w = 6 - std::abs(d);
           cv.line(x - w, y + d, x + w, y + d, s.colour);
         }
-        cv.line(x - 7, y, x, y - 7, black), cv.line(x, y - 7, x + 7, y, black);
-        cv.line(x + 7, y, x, y + 7, black), cv.line(x, y + 7, x - 7, y, black);
+        cv.line(x - 7, y, x, y - 7, kBlack), cv.line(x, y - 7, x + 7, y, kBlack);
+        cv.line(x + 7, y, x, y + 7, kBlack), cv.line(x, y + 7, x - 7, y, kBlack);
       } else {
         if (have) cv.line(px, py, x, y, s.colour, 2);
         cv.line(x - 2, y, x + 2, y, s.colour, 2);
@@ -149,21 +163,35 @@ Video plot_lines(const std::vector<PlotSeries>& series, const PlotSpec& spec) {
       have = true, px = x, py = y;
     }
   }
-  // Legend, at the bottom right inside the axes.
+}
+
+// The legend, at the bottom right inside the axes.
+void draw_legend(Canvas& cv, const Axes& ax, const std::vector<PlotSeries>& series) {
   int lw = 0;
   for (const auto& s : series) lw = std::max(lw, Canvas::text_width(s.label));
-  const int lh = 12 * int(series.size()) + 8, lx = left + pw - lw - 40, ly = top + ph - lh - 8;
+  const int lh = 12 * int(series.size()) + 8, lx = ax.left + ax.pw - lw - 40, ly = ax.top + ax.ph - lh - 8;
   for (int y = ly; y < ly + lh; ++y) cv.line(lx, y, lx + lw + 32, y, {1, 1, 1});
-  cv.line(lx, ly, lx + lw + 32, ly, grey), cv.line(lx, ly + lh, lx + lw + 32, ly + lh, grey);
-  cv.line(lx, ly, lx, ly + lh, grey), cv.line(lx + lw + 32, ly, lx + lw + 32, ly + lh, grey);
+  cv.line(lx, ly, lx + lw + 32, ly, kGrey), cv.line(lx, ly + lh, lx + lw + 32, ly + lh, kGrey);
+  cv.line(lx, ly, lx, ly + lh, kGrey), cv.line(lx + lw + 32, ly, lx + lw + 32, ly + lh, kGrey);
   for (size_t i = 0; i < series.size(); ++i) {
     const int y = ly + 8 + 12 * int(i);
     if (series[i].markers_only)
       for (int d = -3; d <= 3; ++d) cv.line(lx + 12 - (3 - std::abs(d)), y + 3 + d, lx + 12 + (3 - std::abs(d)), y + 3 + d, series[i].colour);
     else
       cv.line(lx + 5, y + 3, lx + 20, y + 3, series[i].colour, 2);
-    cv.text(lx + 26, y, series[i].label, black);
+    cv.text(lx + 26, y, series[i].label, kBlack);
   }
+}
+
+}  // namespace
+
+Video plot_lines(const std::vector<PlotSeries>& series, const PlotSpec& spec) {
+  if (spec.width < 200 || spec.height < 150) bad_input("plot: " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " is too small (at least 200x150)");
+  const Axes ax(series, spec);
+  Canvas cv(spec.width, spec.height);
+  draw_axes(cv, ax);
+  draw_series(cv, ax, series);
+  draw_legend(cv, ax, series);
   return std::move(cv.img);
 }
 

@@ -82,13 +82,11 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-std::string summary_markdown(const std::vector<Json>& records, const std::string& variant) {
-  std::vector<Row> rows;
-  for (const Json& r : records) rows.push_back(row_of(r));
-  std::string out = "# Scene benchmark: " + std::to_string(rows.size()) + " case(s), variant " + variant + "\n\n";
-  out += "PSNR dB / SSIM after the scale fit; FISTA-TV and averaged FISTA at their best weights on the truth; d = default "
-         "- max(FISTA-TV best, averaged best); moving and still: PSNR on those pixels (default / FISTA-TV, default / "
-         "averaged); EPE: the motion's endpoint error on the moving object (no motion's), |motion| on its still parts.\n\n";
+namespace {
+
+// One line per case.
+std::string case_table(const std::vector<Row>& rows) {
+  std::string out;
   out += "| case | scene | solver | default | FISTA-TV best (tv) | averaged best (tv) | d | moving | still | EPE moving (none) | still EPE | accel (true) | s |\n";
   out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& w : rows) {
@@ -100,8 +98,12 @@ std::string summary_markdown(const std::vector<Json>& records, const std::string
            (w.motion && w.epe_still_px > 0 ? f2(w.epe_still) : "-") + " | " +
            (w.motion ? f2(w.accel) + " (" + f2(w.accel_true) + ")" : "-") + " | " + std::to_string(int(std::lround(w.seconds))) + " |\n";
   }
+  return out;
+}
+
+std::string class_means(const std::vector<Row>& rows) {
   // Means by class and photon level.
-  out += "\n## Means by class and photons\n\n| class | photons | cases | default - FISTA-TV best | default - max(best, averaged) | SSIM - FISTA-TV's | INR runs |\n|---|---|---|---|---|---|---|\n";
+  std::string out = "\n## Means by class and photons\n\n| class | photons | cases | default - FISTA-TV best | default - max(best, averaged) | SSIM - FISTA-TV's | INR runs |\n|---|---|---|---|---|---|---|\n";
   std::map<std::pair<std::string, double>, std::vector<const Row*>> groups;
   for (const Row& w : rows) groups[{w.klass, w.photons}].push_back(&w);
   for (const auto& [key, g] : groups) {
@@ -112,10 +114,13 @@ std::string summary_markdown(const std::vector<Json>& records, const std::string
     out += "| " + key.first + " | " + f2(key.second).substr(0, f2(key.second).size() - 3) + " | " + std::to_string(g.size()) + " | " +
            sgn(df / n) + " | " + sgn(db / n) + " | " + sgn(ds / n) + " | " + std::to_string(inr) + " |\n";
   }
-  // The targets.
+  return out;
+}
+
+// The targets, each as the fraction of its cases that meet it; the cases below a floor into misses.
+std::string targets(const std::vector<Row>& rows, std::vector<std::string>& misses) {
   long n_low = 0, all4 = 0, k_psnr = 0, k_ssim = 0, k_moving = 0, k_still = 0, k_floor = 0, n_bright = 0, k_bright = 0, n_still = 0,
        k_stillscene = 0, n_motion = 0, k_epe = 0, n_still_epe = 0, k_still_epe = 0, n_ceiling = 0, k_ceiling = 0;
-  std::vector<std::string> misses;
   for (const Row& w : rows) {
     if (w.moving_scene() && w.photons <= 50) {
       ++n_low;
@@ -137,7 +142,7 @@ std::string summary_markdown(const std::vector<Json>& records, const std::string
     if (w.motion && w.epe_still_px > 0) ++n_still_epe, k_still_epe += w.epe_still <= kStillEpe;
     if (w.solver == "inr") ++n_ceiling, k_ceiling += w.at_ceiling <= 1e-3;
   }
-  out += "\n## Targets\n\n";
+  std::string out = "\n## Targets\n\n";
   out += "- Moving scenes at 10-50 photons (" + std::to_string(n_low) + " cases): all four met in " + frac(all4, n_low) +
          " (target: 90%); PSNR >= max(FISTA-TV best, averaged best) + " + f2(kMovingMargin) + " dB in " + frac(k_psnr, n_low) +
          "; SSIM above both in " + frac(k_ssim, n_low) + "; moving pixels >= FISTA-TV's in " + frac(k_moving, n_low) +
@@ -150,6 +155,12 @@ std::string summary_markdown(const std::vector<Json>& records, const std::string
   out += "- Motion: endpoint error on the moving object below no motion's in " + frac(k_epe, n_motion) + "; |motion| on the still parts at most " +
          f2(kStillEpe) + " px in " + frac(k_still_epe, n_still_epe) + ".\n";
   out += "- Output range: at most 0.1% of values at the INR's ceiling in " + frac(k_ceiling, n_ceiling) + " INR runs.\n";
+  return out;
+}
+
+// The default INR's time on the standard-size cases, beside FISTA-TV's.
+std::string timing(const std::vector<Row>& rows) {
+  std::string out;
   std::vector<double> t, tf;
   for (const Row& w : rows)
     if (w.standard && w.solver == "inr") t.push_back(w.seconds), tf.push_back(w.f_seconds);
@@ -158,6 +169,21 @@ std::string summary_markdown(const std::vector<Json>& records, const std::string
     out += "- Time: the default INR on the " + std::to_string(t.size()) + " cases of 72x96 x 12 frames: median " + f2(median(t)) +
            " s (" + f2(t.front()) + " to " + f2(t.back()) + "), FISTA-TV at one weight beside it: median " + f2(median(tf)) + " s.\n";
   }
+  return out;
+}
+
+}  // namespace
+
+std::string summary_markdown(const std::vector<Json>& records, const std::string& variant) {
+  std::vector<Row> rows;
+  for (const Json& r : records) rows.push_back(row_of(r));
+  std::string out = "# Scene benchmark: " + std::to_string(rows.size()) + " case(s), variant " + variant + "\n\n";
+  out += "PSNR dB / SSIM after the scale fit; FISTA-TV and averaged FISTA at their best weights on the truth; d = default "
+         "- max(FISTA-TV best, averaged best); moving and still: PSNR on those pixels (default / FISTA-TV, default / "
+         "averaged); EPE: the motion's endpoint error on the moving object (no motion's), |motion| on its still parts.\n\n";
+  out += case_table(rows) + class_means(rows);
+  std::vector<std::string> misses;
+  out += targets(rows, misses) + timing(rows);
   if (!misses.empty()) {
     out += "\nBelow the floor:\n";
     for (const std::string& m : misses) out += "- " + m + "\n";

@@ -177,98 +177,121 @@ void path(Rng& r, Body& b, const SceneCase& c, double travel, double margin) {
   b.moves = travel > 0;
 }
 
+// One bright textured object drifting across the field. Its description into text.
+void translate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+  Body b;
+  b.shape = outline(r, S * uni(r, 0.12, 0.22), false);
+  b.look = look(r, uni(r, 0.85, 1.0), uni(r, 0.35, 0.6), sat);
+  path(r, b, c, uni(r, 0.35, 0.7) * c.width, b.shape.extent() + 1);
+  b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + uni(r, -0.3, 0.3);
+  sc.bodies.push_back(b);
+  std::snprintf(text, n_text, "a bright textured object (%.0f px across) drifting %.0f px", 2 * b.shape.a,
+                len(b.c1 - b.c0));
+}
+
+// A textured bar turning about a slowly moving centre. Its description into text.
+void rotate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+  Body b;
+  b.shape = outline(r, S * uni(r, 0.25, 0.4), true);
+  b.look = look(r, uni(r, 0.8, 1.0), uni(r, 0.35, 0.6), sat);
+  const double turn = uni(r, 40, 100) * kPi / 180 * (r.uniform() < 0.5f ? -1 : 1);
+  b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + turn;
+  path(r, b, c, uni(r, 0, 0.1) * S, b.shape.extent() + 1);
+  b.moves = true;
+  sc.bodies.push_back(b);
+  std::snprintf(text, n_text, "a textured bar (%.0f px long) turning %.0f degrees", 2 * b.shape.a, turn * 180 / kPi);
+}
+
+// A textured blob growing or shrinking, its outline wobbling. Its description into text.
+void deform_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+  Body b;
+  b.shape = outline(r, S * uni(r, 0.2, 0.3), false);
+  if (b.shape.form == Form::Box || b.shape.form == Form::Ellipse) b.shape.form = Form::Blob;
+  b.look = look(r, uni(r, 0.8, 1.0), uni(r, 0.35, 0.6), sat);
+  const double g = uni(r, 0.6, 0.8);
+  const bool grows = r.uniform() < 0.7f;
+  b.g0 = grows ? g : 1.0, b.g1 = grows ? 1.0 : g;
+  b.wob = uni(r, 0.04, 0.12), b.wob_k = 2 + pick(r, 3), b.wob_w = 2 * kPi * uni(r, 0.5, 1.5), b.wob_ph = uni(r, 0, 2 * kPi);
+  b.deforms = b.moves = true;
+  path(r, b, c, uni(r, 0, 0.12) * S, b.shape.extent() * 1.15 + 1);
+  b.turn0 = b.turn1 = uni(r, -kPi, kPi);
+  sc.bodies.push_back(b);
+  std::snprintf(text, n_text, "a textured blob %s from %.0f%% to %.0f%% of its size, wobbling", grows ? "growing" : "shrinking",
+                100 * b.g0 / std::max(b.g0, b.g1), 100 * b.g1 / std::max(b.g0, b.g1));
+}
+
+// A still body with one to three beating flagella (thin motion). Its description into text.
+void thin_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+  const P mid{c.width / 2.0, c.height / 2.0};
+  Body b;
+  b.shape.form = Form::Ellipse;
+  b.shape.a = S * uni(r, 0.12, 0.18), b.shape.b = b.shape.a * uni(r, 0.55, 0.85);
+  b.look = look(r, uni(r, 0.6, 0.85), uni(r, 0.4, 0.65), sat);
+  b.c0 = b.c1 = mid + P{uni(r, -0.1, 0.1) * S, uni(r, -0.1, 0.1) * S};
+  b.turn0 = b.turn1 = uni(r, -kPi, kPi);
+  const int n = 1 + pick(r, 3);
+  const double cycles = uni(r, 0.8, 2.0);
+  for (int i = 0; i < n; ++i) {
+    Flagellum fl;
+    const double at = uni(r, 0, 2 * kPi) + 2 * kPi * i / n;  // spread round the body
+    const P on{b.shape.a * 0.9 * std::cos(at), b.shape.b * 0.9 * std::sin(at)};
+    fl.base = b.c0 + rot(on, b.turn0);
+    fl.a0 = std::atan2(on.y / (b.shape.b * b.shape.b), on.x / (b.shape.a * b.shape.a)) + b.turn0;  // the outward normal
+    fl.length = S * uni(r, 0.25, 0.4), fl.amp = uni(r, 0.4, 0.9), fl.cycles = cycles * uni(r, 0.8, 1.25);
+    fl.k = uni(r, 3, 6), fl.ph = uni(r, 0, 2 * kPi), fl.half_width = uni(r, 0.55, 0.9), fl.bright = uni(r, 0.7, 1.0);
+    sc.flagella.push_back(fl);
+  }
+  sc.bodies.push_back(b);
+  std::snprintf(text, n_text, "a still textured body (%.0f px) with %d flagella (%.0f px long, ~%.1f px wide) beating %.1f times",
+                2 * b.shape.a, n, sc.flagella[0].length, 2 * sc.flagella[0].half_width, cycles);
+}
+
+// Two to four objects on independent paths. Its description into text.
+void movers_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+  const int n = 2 + pick(r, 3);
+  for (int i = 0; i < n; ++i) {
+    Body b;
+    b.shape = outline(r, S * uni(r, 0.07, 0.13), r.uniform() < 0.3f);
+    b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
+    path(r, b, c, uni(r, 0.2, 0.6) * S, b.shape.extent() + 1);
+    b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + uni(r, -0.6, 0.6);
+    sc.bodies.push_back(b);
+  }
+  std::snprintf(text, n_text, "%d textured objects on independent paths", n);
+}
+
+// Three to five objects that do not move. Its description into text.
+void still_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+  const int n = 3 + pick(r, 3);
+  for (int i = 0; i < n; ++i) {
+    Body b;
+    b.shape = outline(r, S * uni(r, 0.08, 0.2), r.uniform() < 0.3f);
+    b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
+    const double m = b.shape.extent();
+    b.c0 = b.c1 = P{uni(r, m, std::max(m, c.width - m)), uni(r, m, std::max(m, c.height - m))};
+    b.turn0 = b.turn1 = uni(r, -kPi, kPi);
+    sc.bodies.push_back(b);
+  }
+  std::snprintf(text, n_text, "%d textured objects, still", n);
+}
+
 Scene make_scene(const SceneCase& c, Rng& r) {
   Scene sc;
   const double S = std::min(c.height, c.width);
   const bool colour = c.channels == 3;
   const double drawn = uni(r, 0.35, 0.8);  // drawn for mono too: the same shapes and paths either way
   const double sat = colour ? drawn : 0;
-  const P mid{c.width / 2.0, c.height / 2.0};
   const bool still = c.klass == "still";
   sc.background = r.uniform() < (still ? 0.5f : 1.f / 3.f);
   // A dim, smooth background (periods of 12-40 px): a dish, a slide, a wall behind the object.
   if (sc.background) sc.bg = look(r, uni(r, 0.12, 0.3), 0.5, sat * 0.5, 12, 40);
   char text[256];
-  if (c.klass == "translate") {
-    Body b;
-    b.shape = outline(r, S * uni(r, 0.12, 0.22), false);
-    b.look = look(r, uni(r, 0.85, 1.0), uni(r, 0.35, 0.6), sat);
-    path(r, b, c, uni(r, 0.35, 0.7) * c.width, b.shape.extent() + 1);
-    b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + uni(r, -0.3, 0.3);
-    sc.bodies.push_back(b);
-    std::snprintf(text, sizeof text, "a bright textured object (%.0f px across) drifting %.0f px", 2 * b.shape.a,
-                  len(b.c1 - b.c0));
-  } else if (c.klass == "rotate") {
-    Body b;
-    b.shape = outline(r, S * uni(r, 0.25, 0.4), true);
-    b.look = look(r, uni(r, 0.8, 1.0), uni(r, 0.35, 0.6), sat);
-    const double turn = uni(r, 40, 100) * kPi / 180 * (r.uniform() < 0.5f ? -1 : 1);
-    b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + turn;
-    path(r, b, c, uni(r, 0, 0.1) * S, b.shape.extent() + 1);
-    b.moves = true;
-    sc.bodies.push_back(b);
-    std::snprintf(text, sizeof text, "a textured bar (%.0f px long) turning %.0f degrees", 2 * b.shape.a, turn * 180 / kPi);
-  } else if (c.klass == "deform") {
-    Body b;
-    b.shape = outline(r, S * uni(r, 0.2, 0.3), false);
-    if (b.shape.form == Form::Box || b.shape.form == Form::Ellipse) b.shape.form = Form::Blob;
-    b.look = look(r, uni(r, 0.8, 1.0), uni(r, 0.35, 0.6), sat);
-    const double g = uni(r, 0.6, 0.8);
-    const bool grows = r.uniform() < 0.7f;
-    b.g0 = grows ? g : 1.0, b.g1 = grows ? 1.0 : g;
-    b.wob = uni(r, 0.04, 0.12), b.wob_k = 2 + pick(r, 3), b.wob_w = 2 * kPi * uni(r, 0.5, 1.5), b.wob_ph = uni(r, 0, 2 * kPi);
-    b.deforms = b.moves = true;
-    path(r, b, c, uni(r, 0, 0.12) * S, b.shape.extent() * 1.15 + 1);
-    b.turn0 = b.turn1 = uni(r, -kPi, kPi);
-    sc.bodies.push_back(b);
-    std::snprintf(text, sizeof text, "a textured blob %s from %.0f%% to %.0f%% of its size, wobbling", grows ? "growing" : "shrinking",
-                  100 * b.g0 / std::max(b.g0, b.g1), 100 * b.g1 / std::max(b.g0, b.g1));
-  } else if (c.klass == "thin") {
-    Body b;
-    b.shape.form = Form::Ellipse;
-    b.shape.a = S * uni(r, 0.12, 0.18), b.shape.b = b.shape.a * uni(r, 0.55, 0.85);
-    b.look = look(r, uni(r, 0.6, 0.85), uni(r, 0.4, 0.65), sat);
-    b.c0 = b.c1 = mid + P{uni(r, -0.1, 0.1) * S, uni(r, -0.1, 0.1) * S};
-    b.turn0 = b.turn1 = uni(r, -kPi, kPi);
-    const int n = 1 + pick(r, 3);
-    const double cycles = uni(r, 0.8, 2.0);
-    for (int i = 0; i < n; ++i) {
-      Flagellum fl;
-      const double at = uni(r, 0, 2 * kPi) + 2 * kPi * i / n;  // spread round the body
-      const P on{b.shape.a * 0.9 * std::cos(at), b.shape.b * 0.9 * std::sin(at)};
-      fl.base = b.c0 + rot(on, b.turn0);
-      fl.a0 = std::atan2(on.y / (b.shape.b * b.shape.b), on.x / (b.shape.a * b.shape.a)) + b.turn0;  // the outward normal
-      fl.length = S * uni(r, 0.25, 0.4), fl.amp = uni(r, 0.4, 0.9), fl.cycles = cycles * uni(r, 0.8, 1.25);
-      fl.k = uni(r, 3, 6), fl.ph = uni(r, 0, 2 * kPi), fl.half_width = uni(r, 0.55, 0.9), fl.bright = uni(r, 0.7, 1.0);
-      sc.flagella.push_back(fl);
-    }
-    sc.bodies.push_back(b);
-    std::snprintf(text, sizeof text, "a still textured body (%.0f px) with %d flagella (%.0f px long, ~%.1f px wide) beating %.1f times",
-                  2 * b.shape.a, n, sc.flagella[0].length, 2 * sc.flagella[0].half_width, cycles);
-  } else if (c.klass == "movers") {
-    const int n = 2 + pick(r, 3);
-    for (int i = 0; i < n; ++i) {
-      Body b;
-      b.shape = outline(r, S * uni(r, 0.07, 0.13), r.uniform() < 0.3f);
-      b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
-      path(r, b, c, uni(r, 0.2, 0.6) * S, b.shape.extent() + 1);
-      b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + uni(r, -0.6, 0.6);
-      sc.bodies.push_back(b);
-    }
-    std::snprintf(text, sizeof text, "%d textured objects on independent paths", n);
-  } else {  // still
-    const int n = 3 + pick(r, 3);
-    for (int i = 0; i < n; ++i) {
-      Body b;
-      b.shape = outline(r, S * uni(r, 0.08, 0.2), r.uniform() < 0.3f);
-      b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
-      const double m = b.shape.extent();
-      b.c0 = b.c1 = P{uni(r, m, std::max(m, c.width - m)), uni(r, m, std::max(m, c.height - m))};
-      b.turn0 = b.turn1 = uni(r, -kPi, kPi);
-      sc.bodies.push_back(b);
-    }
-    std::snprintf(text, sizeof text, "%d textured objects, still", n);
-  }
+  if (c.klass == "translate") translate_scene(r, c, S, sat, sc, text, sizeof text);
+  else if (c.klass == "rotate") rotate_scene(r, c, S, sat, sc, text, sizeof text);
+  else if (c.klass == "deform") deform_scene(r, c, S, sat, sc, text, sizeof text);
+  else if (c.klass == "thin") thin_scene(r, c, S, sat, sc, text, sizeof text);
+  else if (c.klass == "movers") movers_scene(r, c, S, sat, sc, text, sizeof text);
+  else still_scene(r, c, S, sat, sc, text, sizeof text);
   sc.description = c.klass + ": " + text + (sc.background ? ", on a dim still background" : "");
   return sc;
 }
