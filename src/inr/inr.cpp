@@ -8,11 +8,9 @@
 
 namespace stinr {
 
-
 namespace {
 constexpr uint32_t kMaxPoints = kInrMaxPixels;
 }
-
 
 Inr::Inr(Backend& be, const Video& psf, const Video& meas, const InrConfig& cfg, const Video& weights)
     : be_(be), cfg_(cfg), motion_(be, store_), object_(be, store_) {
@@ -88,9 +86,18 @@ void Inr::layout_parameters() {
 
 // The data, the constant inputs, the parts' buffers for B_ frames and the forward models.
 void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
-  const InrConfig& cfg = cfg_;
+  allocate_data(meas, weights);
+  allocate_points();
+  allocate_networks();
+  allocate_encodings();
+  A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
+  if (B_ > 1) A_batch_ = std::make_unique<DiffuserModel>(be_, psf, int(B_));
+}
+
+// The measurements and their weights on the device; each frame's measurement energy
+// (weighted), for relative().
+void Inr::allocate_data(const Video& meas, const Video& weights) {
   const Shape& s = shape_;
-  // Data and constant inputs.
   meas_ = be_.alloc(meas.data.size());
   be_.upload(*meas_, meas.data.data());
   if (!weights.data.empty()) {
@@ -98,7 +105,6 @@ void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
     weights_ = be_.alloc(weights.data.size());
     be_.upload(*weights_, weights.data.data());
   }
-  // Each frame's measurement energy (weighted), for relative().
   frame_energy_.assign(size_t(s.frames), 0.0);
   for (int f = 0; f < s.frames; ++f)
     for (size_t i = 0; i < size_t(s.channels) * s.plane(); ++i) {
@@ -106,7 +112,13 @@ void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
       const double v = double(meas.data[e]) * (weights.data.empty() ? 1.0 : weights.data[e]);
       frame_energy_[size_t(f)] += v * v;
     }
-  // The pixel grid once per frame held at once (the warp adds it to B_ frames' motion).
+}
+
+// The per-point buffers: the pixel grid once per frame held at once (the warp adds it to B_
+// frames' motion), the times, the Motion MLP's input, the gate's state.
+void Inr::allocate_points() {
+  const InrConfig& cfg = cfg_;
+  const Shape& s = shape_;
   std::vector<float> grid(size_t(B_) * N_ * 2), ones(size_t(N_) * 2, 1.f);
   for (uint32_t b = 0; b < B_; ++b)
     for (int i = 0; i < s.height; ++i)
@@ -134,6 +146,14 @@ void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
     gs_ = be_.alloc(size_t(N_) * 2);
   }
   if (cfg.motion && cfg.motion_grid.on()) xyt_ = be_.alloc(size_t(NB) * 3);
+}
+
+// The MLPs' plans (fused or per layer, the fp16 copy) and the buffers between them: their input
+// gradient, the Object MLP's input, the image, residual and its gradient, the per-layer scratch.
+void Inr::allocate_networks() {
+  const InrConfig& cfg = cfg_;
+  const Shape& s = shape_;
+  const uint32_t NB = B_ * N_;
   uint32_t widest = std::max(object_in_width_, motion_in_width_);
   for (Mlp* net : {&motion_, &object_}) {
     if (net->empty()) continue;  // no Motion MLP
@@ -160,8 +180,12 @@ void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
   }
   if (cfg.motion && cfg.motion_tv > 0 && B_ < uint32_t(std::min(cfg.frames_per_step, s.frames)))
     motion_tv_buffers(size_t(std::min(cfg.frames_per_step, s.frames)));  // a step's frames in chunks
-  // The encodings: the Object MLP's of x' (a grid's gradient into grid_acc_ after the motion
-  // grid's), and the Motion MLP's grid of (x, y, t) when it has one.
+}
+
+// The encodings: the Object MLP's of x' (a grid's gradient into grid_acc_ after the motion
+// grid's), and the Motion MLP's grid of (x, y, t) when it has one.
+void Inr::allocate_encodings() {
+  const InrConfig& cfg = cfg_;
   const GridConfig& og = cfg.object_grid;
   object_enc_ = og.on() ? grid_encoding(be_, og, 2, store_, object_grid_offset_,
                                         View(*grid_acc_, 2 * (object_grid_offset_ - grid_offset_), 2 * (gate_offset_ - object_grid_offset_)))
@@ -169,8 +193,6 @@ void Inr::allocate(const Video& psf, const Video& meas, const Video& weights) {
   if (cfg.motion && cfg.motion_grid.on())
     motion_grid_enc_ = grid_encoding(be_, cfg.motion_grid, 3, store_, motion_grid_offset_,
                                      View(*grid_acc_, 0, 2 * (object_grid_offset_ - motion_grid_offset_)));
-  A_ = std::make_unique<DiffuserModel>(be_, psf, 1);
-  if (B_ > 1) A_batch_ = std::make_unique<DiffuserModel>(be_, psf, int(B_));
 }
 
 float Inr::alpha() const {
@@ -179,13 +201,6 @@ float Inr::alpha() const {
 }
 
 float Inr::frame_time(int f) const { return shape_.frames > 1 ? 2.f * float(f) / float(shape_.frames - 1) - 1.f : 0.f; }
-
-
-
-
-
-
-
 
 std::vector<float> Inr::get(const Buffer& b) const {
   std::vector<float> v(n_params_);
@@ -197,7 +212,7 @@ std::vector<float> Inr::gradient_values() const { return get(*store_.grads); }
 void Inr::set_parameter_values(const std::vector<float>& p) {
   if (p.size() != n_params_) bad_input("INR: wrong number of parameters");
   be_.upload(*store_.params, p.data());
-  if (avg_) be_.upload(*avg_->values(), p.data());  // the average restarts there too
+  if (avg_) avg_->reset(p);  // the average restarts there too
 }
 
 InrState Inr::state() const {
@@ -209,14 +224,13 @@ InrState Inr::state() const {
   s.last_batch = last_batch_;
   s.lr_scale = lr_scale_;
   s.params = get(*store_.params);
-  s.adam_m = get(adam_->m());
-  s.adam_v = get(adam_->v());
-  if (avg_) s.ema = get(*avg_->values());
+  s.adam = adam_->state();
+  if (avg_) s.ema = avg_->state();
   return s;
 }
 
 void Inr::restore(const InrState& s) {
-  const bool ok = s.params.size() == n_params_ && s.adam_m.size() == n_params_ && s.adam_v.size() == n_params_ &&
+  const bool ok = s.params.size() == n_params_ && s.adam.m.size() == n_params_ && s.adam.v.size() == n_params_ &&
                   s.ema.size() == (avg_ ? n_params_ : 0) && s.k >= 0 && s.order_pos <= s.order.size();
   if (!ok) bad_input("INR: the saved state does not match this model (" + std::to_string(n_params_) + " parameters)");
   for (int f : s.order)
@@ -230,22 +244,8 @@ void Inr::restore(const InrState& s) {
   last_batch_ = s.last_batch;
   lr_scale_ = s.lr_scale;
   be_.upload(*store_.params, s.params.data());
-  be_.upload(adam_->m(), s.adam_m.data());
-  be_.upload(adam_->v(), s.adam_v.data());
-  if (avg_) be_.upload(*avg_->values(), s.ema.data());
+  adam_->restore(s.adam);
+  if (avg_) avg_->restore(s.ema);
 }
-
-
-
-
-
-
-
-
-
-
-
-
-
 
 }  // namespace stinr

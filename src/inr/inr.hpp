@@ -146,7 +146,9 @@ struct InrState {
   std::vector<int> order, last_batch;
   uint64_t order_pos = 0;
   float lr_scale = 1;
-  std::vector<float> params, adam_m, adam_v, ema;  // ema empty when InrConfig::ema == 0
+  std::vector<float> params;  // the parameter store's own
+  AdamState adam;             // the optimiser's (Adam::state)
+  std::vector<float> ema;     // the parameter average's (ParameterAverage::state); empty when InrConfig::ema == 0
 };
 
 // Bytes of backend buffers an Inr of this config holds at its peak for frames of `meas`
@@ -227,6 +229,10 @@ class Inr {
  private:
   void layout_parameters();
   void allocate(const Video& psf, const Video& meas, const Video& weights);
+  void allocate_data(const Video& meas, const Video& weights);
+  void allocate_points();
+  void allocate_networks();
+  void allocate_encodings();
   Mlp::Scratch scratch() const { return {din_.get(), delta_a_.get(), delta_b_.get()}; }
   // Renders frames (at most B_) into img_ (frame after frame), all activations kept.
   void render_batch(const std::vector<int>& frames);

@@ -25,6 +25,11 @@ struct ParamGroup {
   float lr = 0;
 };
 
+// Adam's moments, as a checkpoint holds them.
+struct AdamState {
+  std::vector<float> m, v;
+};
+
 class Adam {
  public:
   Adam(Backend& be, size_t params, const AdamConfig& cfg = {});
@@ -32,6 +37,11 @@ class Adam {
   void update(int k, const View& grad, const View& params, const std::vector<ParamGroup>& groups);
   Buffer& m() { return *m_; }
   Buffer& v() { return *v_; }
+  // Its own state for checkpoints: the moments read back, and written again (BadInput when
+  // their size is not the parameters').
+  AdamState state() const;
+  void restore(const AdamState& s);
+  void zero();  // moments back to 0 (a fresh start)
   const AdamConfig& config() const { return cfg_; }
   size_t bytes() const { return 2 * n_ * sizeof(float); }
 
@@ -53,6 +63,9 @@ class ParameterAverage {
   ParameterAverage(Backend& be, const View& params, float decay);
   void update(int k, const View& params);  // after step k's update
   BufferPtr& values() { return values_; }  // the average (a caller may swap it in to render)
+  std::vector<float> state() const;         // the average read back, for checkpoints
+  void restore(const std::vector<float>& s);
+  void reset(const std::vector<float>& params);  // the average restarts at these parameters
   size_t bytes() const { return values_ ? values_->size() * sizeof(float) : 0; }
 
  private:

@@ -108,7 +108,7 @@ std::string encode_checkpoint(const CheckpointRecord& r) {
     }
   text += "\n";
   std::vector<float> a;
-  put(a, s.params), put(a, s.adam_m), put(a, s.adam_v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
+  put(a, s.params), put(a, s.adam.m), put(a, s.adam.v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
   std::string opts = "method " + r.options.method + "\n";
   for (const auto& [name, value] : pipeline::given_options(r.options)) opts += name + " " + value + "\n";
   std::string caller;
@@ -255,7 +255,7 @@ void decode_arrays(const std::string& a, const StateReader& r, InrCheckpoint& c)
     return v;
   };
   InrState& st = c.state;
-  st.params = take(np), st.adam_m = take(np), st.adam_v = take(np), st.ema = take(ne), c.rec = take(nr), c.motion = take(nm);
+  st.params = take(np), st.adam.m = take(np), st.adam.v = take(np), st.ema = take(ne), c.rec = take(nr), c.motion = take(nm);
   c.holdout_params = take(nh);
 }
 

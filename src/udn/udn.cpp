@@ -196,9 +196,7 @@ void Udn::reset(uint64_t seed) {
   input0_.resize(g_->t[size_t(g_->input)].size());
   for (auto& v : input0_) v = 0.1f * rng.uniform();
   noise_ = Rng(rng.next());
-  const std::vector<float> zero(params_count_, 0.f);
-  be_.upload(adam_->m(), zero.data());
-  be_.upload(adam_->v(), zero.data());
+  adam_->zero();
   step_ = 0;
 }
 
@@ -266,17 +264,15 @@ void Udn::download_gradient(float* g) { be_.download(*pgrad_, g); }
 Udn::State Udn::state() {
   State s;
   s.k = step_;
-  s.params.resize(params_count_), s.m.resize(params_count_), s.v.resize(params_count_);
+  s.params.resize(params_count_);
   be_.download(*params_, s.params.data());
-  be_.download(adam_->m(), s.m.data());
-  be_.download(adam_->v(), s.v.data());
+  s.adam = adam_->state();
   return s;
 }
 
 void Udn::restore(const State& s) {
   be_.upload(*params_, s.params.data());
-  be_.upload(adam_->m(), s.m.data());
-  be_.upload(adam_->v(), s.v.data());
+  adam_->restore(s.adam);
   step_ = s.k;
 }
 

@@ -91,7 +91,8 @@ class Udn {
   // guard's rollbacks; and the learning rate a rollback halves.
   struct State {
     int k = 0;
-    std::vector<float> params, m, v;
+    std::vector<float> params;
+    AdamState adam;  // the optimiser's own (Adam::state)
   };
   State state();
   void restore(const State& s);

@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     // What was accepted is what a run can write.
     const auto& s = c.state;
     if (s.k < 0 || c.holdout_step < 0 || c.holdout_step > s.k || c.plateau_step > s.k || !(s.lr_scale > 0) ||
-        s.lr_scale > 1 || s.params.empty() || s.adam_m.size() != s.params.size() || s.order_pos > s.order.size() ||
+        s.lr_scale > 1 || s.params.empty() || s.adam.m.size() != s.params.size() || s.order_pos > s.order.size() ||
         !std::isfinite(c.output_scale) || c.output_scale <= 0) {
       std::fprintf(stderr, "fuzz_checkpoint: accepted a state no run writes\n");
       std::abort();
