@@ -10,11 +10,9 @@
 
 namespace stinr::pipeline {
 
-InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, int frames) {
+void check_inr_options(const InrOptions& o, int frames) {
   const std::string preset = o.preset.value_or("auto");
-  // auto without the plan (options are checked before the data is read): small stands in.
-  InrConfig cfg = base ? *base : inr_preset(preset == "auto" ? "small" : preset);
-  if (o.motion) cfg.motion = *o.motion;
+  if (preset != "auto") inr_preset(preset);  // BadInput (SettingError "preset") names an unknown one
   check_setting("frames_per_step", o.frames_per_step, {1, double(std::max(1, frames))});
   if (o.tv && o.tv_factor) bad_setting("tv_factor", num(*o.tv_factor), "give tv or tv_factor, not both");
   if (o.motion_gate && *o.motion_gate > 0 && o.motion_tv && *o.motion_tv > 0)
@@ -32,8 +30,20 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
     const int f = *o.enc_max_freq;
     if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
       bad_setting("enc_max_freq", std::to_string(f), "must be a power of 2 from 1 to 2^23 (cycles across the image)");
-    cfg.enc_levels = int(std::lround(std::log2(double(f)))) + 1;
   }
+  if (o.precision && *o.precision != "fp32" && *o.precision != "fp16")
+    bad_setting("precision", "'" + *o.precision + "'", "expected fp32 or fp16");
+  if (o.output && *o.output != "sigmoid" && *o.output != "relu" && *o.output != "squareplus")
+    bad_setting("output", "'" + *o.output + "'", "expected sigmoid, relu or squareplus");
+}
+
+InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, int frames) {
+  check_inr_options(o, frames);
+  const std::string preset = o.preset.value_or("auto");
+  // auto without the plan: small stands in.
+  InrConfig cfg = base ? *base : inr_preset(preset == "auto" ? "small" : preset);
+  if (o.motion) cfg.motion = *o.motion;
+  if (o.enc_max_freq) cfg.enc_levels = int(std::lround(std::log2(double(*o.enc_max_freq)))) + 1;
   if (o.object_grid) cfg.object_grid = *o.object_grid > 0 ? grid_to(*o.object_grid) : GridConfig{};
   if (o.motion_grid) cfg.motion_grid = *o.motion_grid > 0 ? grid_to(*o.motion_grid) : GridConfig{};
   if (o.lr_grid) cfg.lr_grid = *o.lr_grid;
@@ -48,17 +58,9 @@ InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, 
   if (o.t_levels) cfg.t_levels = *o.t_levels;
   if (o.motion_xy_levels) cfg.motion_xy_levels = *o.motion_xy_levels;
   if (o.coarse_to_fine) cfg.coarse_to_fine = *o.coarse_to_fine;
-  if (o.precision) {
-    if (*o.precision != "fp32" && *o.precision != "fp16")
-      bad_setting("precision", "'" + *o.precision + "'", "expected fp32 or fp16");
-    cfg.half_storage = *o.precision == "fp16";
-  }
-  if (o.output) {
-    if (*o.output == "sigmoid") cfg.output_kind = kOutputSigmoid;
-    else if (*o.output == "relu") cfg.output_kind = kOutputRelu;
-    else if (*o.output == "squareplus") cfg.output_kind = kOutputSquareplus;
-    else bad_setting("output", "'" + *o.output + "'", "expected sigmoid, relu or squareplus");
-  }
+  if (o.precision) cfg.half_storage = *o.precision == "fp16";
+  if (o.output)
+    cfg.output_kind = *o.output == "sigmoid" ? kOutputSigmoid : *o.output == "relu" ? kOutputRelu : kOutputSquareplus;
   return cfg;
 }
 

@@ -20,8 +20,14 @@
 
 namespace stinr::pipeline {
 
-// The model: `base` (the plan's) or the named preset, with every given option checked and
-// applied (SettingError names it). `frames`: the video's length (frames_per_step <= frames).
+// The refusals of INR options that their ranges (the option table's, check_option_ranges) do not
+// cover: an unknown preset, frames_per_step past the video's `frames`, options that exclude each
+// other or need motion, enc_max_freq not a power of 2, unknown precision or output. SettingError
+// names the option. check_options calls it before any work, without building a config.
+void check_inr_options(const InrOptions& o, int frames);
+
+// The model: `base` (the plan's) or the named preset, with every given option checked
+// (check_inr_options) and applied. `frames`: the video's length (frames_per_step <= frames).
 InrConfig inr_config(const InrOptions& o, const std::optional<InrConfig>& base, int frames);
 
 // The fast preset's object grid from the noise level (grid_finest of the plan), unless given;

@@ -157,7 +157,7 @@ void check_options(const Options& o, int frames) {
   else if (o.method == "admm") baseline_spec(o.admm);
   else if (o.method == "wiener") baseline_spec(o.wiener);
   else if (o.method == "udn") udn_config(o.udn);
-  else inr_config(o.inr, std::nullopt, frames > 0 ? frames : 1000000);
+  else check_inr_options(o.inr, frames > 0 ? frames : 1000000);
 }
 
 Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const Options& o, const Observer& obs) {
