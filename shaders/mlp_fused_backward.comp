@@ -7,7 +7,7 @@
 // registers: for each output j the point's delta is loaded once and multiplies 16 weights whose
 // addresses depend only on the loop (one load for a whole SIMD group). Each element is
 // mlp_backward_data's sum: 0, then + W[j][i] d[j] for ascending j, each product and sum rounded
-// on its own (precise). Mirrors cpu_ref::mlp_fused_backward (src/cpu_ref/mlp.cpp). Parity: exact.
+// on its own (precise). Mirrors cpu_ref::mlp_fused_backward (src/cpu_ref/mlp_fused.cpp). Parity: exact.
 // Bindings: 0 weights, 1 acts, 2 deltas, 3 din (n x in_dim). Grid: one invocation per point.
 // fp16 (hflags != 0): weights and the hidden layers' activations (the ReLU masks) are halves;
 // the deltas stay fp32.

@@ -9,7 +9,7 @@
 // zero into out at (z / (depth + 1)) * chunk_stride, every layer's W then b; the host adds the
 // partials in chunk order with sum_partials (pass 2), or writes a lone chunk straight into the
 // gradient (added to the old value when accumulate != 0): the bits of one mlp_backward_weights
-// per layer and frame. Mirrors cpu_ref::mlp_fused_backward_weights (src/cpu_ref/mlp.cpp).
+// per layer and frame. Mirrors cpu_ref::mlp_fused_backward_weights (src/cpu_ref/mlp_fused.cpp).
 // Parity: exact (precise).
 // fp16 (hflags): the hidden layers' activations are halves; deltas and sums are fp32.
 // Bindings: 0 deltas (the fused layout), 1 acts (the fused layout), 2 in (points x in_dim),

@@ -8,7 +8,7 @@
 // backward pass needs and the next layer reads back (the invocation's own writes). Each element
 // is mlp_forward's sum: b[j], then + W[j][i] x[i] for ascending i, each product and sum rounded
 // on its own (precise), then the ReLU on hidden layers. Mirrors cpu_ref::mlp_fused_forward
-// (src/cpu_ref/mlp.cpp). Parity: exact.
+// (src/cpu_ref/mlp_fused.cpp). Parity: exact.
 // Bindings: 0 in (n x in_dim), 1 weights, 2 acts. Grid: one invocation per point.
 // fp16 (hflags != 0, --precision fp16): the weights and the hidden layers' outputs are halves,
 // each output rounded once when stored and read back widened, exactly as cpu_ref does.

@@ -5,6 +5,7 @@
 #include <immintrin.h>
 #endif
 
+#include "core/threads.hpp"
 #include "cpu_ref/half.hpp"
 #include "cpu_ref/ops.hpp"
 
@@ -48,6 +49,12 @@ bool f16c() { return false; }
 #endif
 
 }  // namespace
+
+std::vector<float> widened_halves(const float* packed, size_t n) {
+  std::vector<float> v(n);
+  parallel_for(n, [&](size_t e0, size_t e1) { widen_halves(packed, e0, e1 - e0, v.data() + e0); }, 4096);
+  return v;
+}
 
 void widen_halves(const float* packed, size_t e0, size_t n, float* out) {
   static const bool fast = f16c();

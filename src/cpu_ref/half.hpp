@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "ops/op_params.hpp"
 
@@ -60,6 +61,8 @@ inline float pack2(float lo, float hi) {
 // elements e0.. of a half tensor (e0 and n even: whole words). F16C where the vector path is
 // AVX2 or wider, else the functions above: the same bits (half.cpp).
 void widen_halves(const float* packed, size_t e0, size_t n, float* out);
+// All n halves of `packed` widened (threads over the range).
+std::vector<float> widened_halves(const float* packed, size_t n);
 void narrow_halves(const float* v, size_t n, float* packed, size_t e0);
 
 }  // namespace stinr::cpu_ref

@@ -197,20 +197,13 @@ std::string mlp_vector_path() {
 // fp16 tensors (MlpParams::half) are widened, exactly, where the block kernels read them (a
 // block's rows, a slice's rows) and its outputs narrowed where they are written (half.cpp):
 // the shaders read and write halves at the same points of the same fp32 sums, so the bits
-// agree, and no whole tensor is converted.
-namespace {
-std::vector<float> widen(const float* packed, size_t n) {
-  std::vector<float> v(n);
-  parallel_for(n, [&](size_t e0, size_t e1) { widen_halves(packed, e0, e1 - e0, v.data() + e0); }, 4096);
-  return v;
-}
-}  // namespace
+// agree, and no whole tensor is converted (but the weights, by widened_halves).
 
 void mlp_forward(const MlpParams& p, const float* in, const float* weights, float* out) {
   const size_t I = p.in_dim, J = p.out_dim, Jp = round_up(J, kV);
   const bool half_in = p.half & kHalfIn, half_out = p.half & kHalfOut;
   std::vector<float> wide;  // fp16 weights, widened
-  if (p.half & kHalfWeights) wide = widen(weights, p.weights());
+  if (p.half & kHalfWeights) wide = widened_halves(weights, p.weights());
   const float* W = p.half & kHalfWeights ? wide.data() : weights;
   const float* bias = W + I * J;
   // W transposed and padded with zero columns: row i holds W[.][i], contiguous over j.
@@ -254,7 +247,7 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
   const size_t I = p.in_dim, J = p.out_dim, Ip = round_up(I, kV);
   const bool half_in = (p.half & kHalfIn) && p.relu;  // the mask's activations as halves
   std::vector<float> wide;
-  if (p.half & kHalfWeights) wide = widen(weights, p.weights());
+  if (p.half & kHalfWeights) wide = widened_halves(weights, p.weights());
   const float* W = p.half & kHalfWeights ? wide.data() : weights;
   // W padded with zero columns: row j holds W[j][.], contiguous over i.
   std::vector<float> wp(J * Ip, 0.f), zero(J, 0.f);
@@ -288,35 +281,6 @@ void mlp_backward_data(const MlpParams& p, const float* dout, const float* weigh
       }
     }
   }, 4);
-}
-
-// The fused ops, layer by layer through the per-layer loops above: every element is the same
-// sum, in the same order, as in shaders/mlp_fused_forward.comp and mlp_fused_backward.comp.
-// fp16 weights are widened once for the whole net (a layer's halves need not start a word).
-void mlp_fused_forward(const MlpFusedParams& p, const float* in, const float* weights, float* acts) {
-  std::vector<float> w;
-  if (p.half) w = widen(weights, p.weights());
-  const float* x = in;
-  for (uint32_t l = 0; l <= p.depth; ++l) {
-    float* out = acts + p.act_offset(l);
-    MlpParams lp = p.layer(l);
-    lp.half &= ~kHalfWeights;
-    mlp_forward(lp, x, (p.half ? w.data() : weights) + p.weight_offset(l), out);
-    x = out;
-  }
-}
-
-void mlp_fused_backward(const MlpFusedParams& p, const float* weights, const float* acts, float* deltas, float* din) {
-  std::vector<float> w;
-  if (p.half) w = widen(weights, p.weights());
-  for (uint32_t l = p.depth + 1; l-- > 0;) {
-    MlpParams lp = p.layer(l);
-    lp.relu = l > 0 ? 1u : 0u;  // mask by the ReLU of the layer below, if any
-    lp.half &= kHalfIn;         // the mask is read as halves; weights widened above; gradients fp32
-    const float* below = l > 0 ? acts + p.act_offset(l - 1) : nullptr;
-    float* d = l > 0 ? deltas + p.delta_offset(l - 1) : din;
-    mlp_backward_data(lp, deltas + p.delta_offset(l), (p.half ? w.data() : weights) + p.weight_offset(l), below, d);
-  }
 }
 
 void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float* in, float* grad) {
@@ -384,26 +348,6 @@ void mlp_backward_weights(const MlpGradParams& p, const float* dout, const float
         }
       },
       1);
-}
-
-}  // namespace stinr::cpu_ref
-
-namespace stinr::cpu_ref {
-
-void mlp_fused_backward_weights(const MlpFusedGradParams& p, const float* deltas, const float* acts, const float* in,
-                                float* grad) {
-  // One mlp_backward_weights per layer and frame, in frame order: the same sums by construction.
-  const MlpFusedParams& net = p.net;
-  const size_t n = p.frame_points();
-  for (uint32_t l = 0; l <= net.depth; ++l) {
-    const uint32_t I = net.layer_in(l), J = net.layer_out(l);
-    const bool half = net.half && l > 0;  // fp16 hidden layers: frame f's rows start at half f n I (I even)
-    const float* a = l == 0 ? in : acts + net.act_offset(l - 1);
-    for (uint32_t f = 0; f < p.frames; ++f)
-      mlp_backward_weights({uint32_t(n), I, J, I, J, p.accumulate || f > 0 ? 1u : 0u, half ? kHalfIn : 0u},
-                           deltas + net.delta_offset(l) + f * n * J, a + (half ? f * n * I / 2 : f * n * I),
-                           grad + net.weight_offset(l));
-  }
 }
 
 }  // namespace stinr::cpu_ref
