@@ -11,7 +11,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   message(STATUS "stinr: no Python module (needs pybind11-dev and python3-dev)")
   return()
 endif()
-pybind11_add_module(stinr_python module.cpp)
+pybind11_add_module(stinr_python module.cpp convert.cpp)
 target_link_libraries(stinr_python PRIVATE stinr_core)
 set_target_properties(stinr_python PROPERTIES
   OUTPUT_NAME stinr

@@ -17,6 +17,8 @@
 #include <type_traits>
 
 #include "backend/select.hpp"
+#include "convert.hpp"
+#include "py_observer.hpp"
 #include "core/error.hpp"
 #include "core/metrics.hpp"
 #include "core/settings.hpp"
@@ -37,189 +39,7 @@ using namespace stinr;
 
 namespace {
 
-using Array = py::array_t<float, py::array::c_style | py::array::forcecast>;
-
-// A numpy array as a Video. `what` names the argument in errors. 2-D: one grey frame; 3-D:
-// H x W x C when the last axis is 1 or 3 and as_frames is false, else frames x H x W; 4-D:
-// frames x H x W x C.
-Video to_video(const py::handle& obj, const std::string& what, bool as_frames) {
-  Array a = Array::ensure(obj);
-  if (!a) throw py::type_error(what + ": expected an array of numbers");
-  const auto nd = a.ndim();
-  int F = 1, H = 0, W = 0, C = 1;
-  if (nd == 2) H = int(a.shape(0)), W = int(a.shape(1));
-  else if (nd == 3 && !as_frames && (a.shape(2) == 1 || a.shape(2) == 3)) H = int(a.shape(0)), W = int(a.shape(1)), C = int(a.shape(2));
-  else if (nd == 3) F = int(a.shape(0)), H = int(a.shape(1)), W = int(a.shape(2));
-  else if (nd == 4) F = int(a.shape(0)), H = int(a.shape(1)), W = int(a.shape(2)), C = int(a.shape(3));
-  else throw py::value_error(what + ": expected 2 to 4 dimensions, got " + std::to_string(nd));
-  if (C != 1 && C != 3) throw py::value_error(what + ": expected 1 or 3 channels, got " + std::to_string(C));
-  if (F < 1 || H < 1 || W < 1) throw py::value_error(what + ": an empty array");
-  Video v(Shape{F, C, H, W});
-  const float* p = a.data();
-  const size_t P = v.shape.plane();
-  for (int f = 0; f < F; ++f)
-    for (size_t i = 0; i < P; ++i)
-      for (int c = 0; c < C; ++c) {
-        const float x = p[(size_t(f) * P + i) * size_t(C) + size_t(c)];
-        if (!std::isfinite(x)) throw py::value_error(what + ": holds NaN or Inf");
-        v.plane(f, c)[i] = x;
-      }
-  return v;
-}
-
-// A Video as a frames x H x W x C array viewing its own buffer (kept alive by the array).
-py::array to_array(Video v) {
-  auto* owned = new Video(std::move(v));
-  py::capsule keep(owned, [](void* p) { delete static_cast<Video*>(p); });
-  const Shape& s = owned->shape;
-  const auto f = py::ssize_t(sizeof(float));
-  return py::array_t<float>({py::ssize_t(s.frames), py::ssize_t(s.height), py::ssize_t(s.width), py::ssize_t(s.channels)},
-                            {f * py::ssize_t(s.channels) * py::ssize_t(s.plane()), f * py::ssize_t(s.width), f,
-                             f * py::ssize_t(s.plane())},
-                            owned->data.data(), keep);
-}
-
-py::object json_to_py(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
-
-py::dict metrics_dict(const VideoMetrics& m) {
-  py::dict d;
-  d["psnr_mean"] = m.psnr_mean, d["ssim_mean"] = m.ssim_mean, d["scale"] = m.scale;
-  // None where the truth has no pixels of the region (a still scene has no moving ones), never a 0.
-  auto region = [](const RegionMetrics& r) { return r.pixels > 0 ? py::object(py::float_(r.psnr)) : py::object(py::none()); };
-  d["psnr_static"] = region(m.static_region), d["psnr_moving"] = region(m.moving_region);
-  py::list psnr, ssim;
-  for (const auto& f : m.frames) psnr.append(f.psnr), ssim.append(f.ssim);
-  d["psnr"] = psnr, d["ssim"] = ssim;
-  return d;
-}
-
-// A keyword's value, read strictly: TypeError naming the keyword when it is not of the option's
-// type (a bool is not a number, 20.5 and '20' are not integers, 'yes' is not a bool), ValueError
-// for a negative unsigned value (seed=-1); None is "not given".
-template <class T>
-std::optional<T> take(py::dict& kw, const char* key) {
-  if (!kw.contains(key)) return std::nullopt;
-  py::object v = kw[key];
-  PyDict_DelItemString(kw.ptr(), key);
-  if (v.is_none()) return std::nullopt;
-  const std::string shown = std::string(key) + "=" + py::repr(v).cast<std::string>();
-  const bool is_bool = PyBool_Check(v.ptr()) || (py::hasattr(v, "dtype") && py::str(v.attr("dtype")).cast<std::string>() == "bool");
-  const bool is_text = PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr());
-  if constexpr (std::is_same_v<T, bool>) {
-    if (!is_bool) throw py::type_error(shown + ": expected True or False");
-    return v.cast<bool>();
-  } else if constexpr (std::is_same_v<T, std::string>) {
-    if (!PyUnicode_Check(v.ptr())) throw py::type_error(shown + ": expected a string");
-    return v.cast<std::string>();
-  } else if constexpr (std::is_integral_v<T>) {
-    if (is_bool || is_text || !PyIndex_Check(v.ptr())) throw py::type_error(shown + ": expected an integer");
-    const py::int_ i(v);
-    if (std::is_unsigned_v<T> && i < py::int_(0)) throw py::value_error(shown + ": must be a non-negative integer");
-    try {
-      return i.cast<T>();
-    } catch (const py::cast_error&) {
-      throw py::value_error(shown + ": out of range");
-    }
-  } else {
-    if (is_bool || is_text) throw py::type_error(shown + ": expected a number");
-    try {
-      return T(v.cast<double>());
-    } catch (const py::cast_error&) {
-      throw py::type_error(shown + ": expected a number");
-    }
-  }
-}
-
-// The method's options from the keyword arguments, by the library's table
-// (pipeline/option_table.hpp): one it does not take is a TypeError listing those it does.
-pipeline::Options options_from(const std::string& method, py::dict kw) {
-  pipeline::Options o;
-  o.method = method;
-  const auto& m = pipeline::methods();
-  if (std::find(m.begin(), m.end(), method) == m.end())
-    bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
-  for (const py::handle& name : py::list(kw.attr("keys")())) {
-    const std::string key = name.cast<std::string>();
-    const pipeline::OptionSpec* s = pipeline::find_option(key);
-    if (s && std::string(s->name) == "lambda" && key != "lambda_") s = nullptr;  // `lambda` is a Python keyword: lambda_
-    if (!s || !pipeline::option_applies(*s, method)) {
-      std::string accepted;
-      for (const std::string& n : pipeline::options_of(method)) accepted += (accepted.empty() ? "" : ", ") + (n == "lambda" ? "lambda_" : n);
-      throw py::type_error("reconstruct(): the option '" + key + "' does not apply to method '" + method + "' (its options: " +
-                           accepted + ")");
-    }
-    std::optional<pipeline::OptionValue> v;
-    const char* k = key.c_str();
-    switch (pipeline::option_type(*s)) {
-      case 0: if (auto x = take<int>(kw, k)) v = *x; break;
-      case 1: if (auto x = take<float>(kw, k)) v = *x; break;
-      case 2: if (auto x = take<double>(kw, k)) v = *x; break;
-      case 3: if (auto x = take<std::string>(kw, k)) v = *x; break;
-      case 4: if (auto x = take<bool>(kw, k)) v = *x; break;
-      default: if (auto x = take<uint64_t>(kw, k)) v = *x; break;
-    }
-    if (v) pipeline::set_option(o, *s, *v);
-  }
-  return o;
-}
-
-// The library's observer for Python: the user's callback and Ctrl-C, each with the GIL taken,
-// at most every 0.1 s (and at the start and end of every loop).
-struct PyObserver {
-  py::object callback;
-  std::atomic<bool> interrupt{false};
-  bool keyboard = false;  // the interrupt came from Ctrl-C
-  std::string callback_error;  // or from an exception in the callback
-  std::string label;
-  int total = 0, last_it = 0;
-  double last_loss = -1;
-  std::chrono::steady_clock::time_point last{};
-  pipeline::Observer o;
-
-  void call(int it, double loss, bool force) {
-    const auto now = std::chrono::steady_clock::now();
-    if (!force && now - last < std::chrono::milliseconds(100)) return;
-    last = now;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {  // Ctrl-C: stop at the next step
-      PyErr_Clear();
-      keyboard = true;
-      interrupt = true;
-      return;
-    }
-    if (!callback.is_none()) {
-      try {
-        callback(label, it, total, loss >= 0 ? py::object(py::float_(loss)) : py::object(py::none()));
-      } catch (py::error_already_set& e) {  // an exception in the callback stops the run
-        callback_error = e.what();
-        interrupt = true;
-      }
-    }
-  }
-
-  explicit PyObserver(py::object cb) : callback(std::move(cb)) {
-    o.begin = [this](const std::string& l, int t) {
-      label = l, total = t, last_it = 0, last_loss = -1;
-      call(0, -1, true);
-    };
-    o.step = [this](int it, double loss) {
-      last_it = it;
-      if (loss >= 0) last_loss = loss;
-      call(it, loss, it == total);
-    };
-    o.end = [this] {  // a loop that stopped early still reports where it ended
-      if (last_it != total) call(last_it, last_loss, true);
-    };
-    o.message = [this](const std::string& m) {  // notes (the plan's reasons, rollbacks, early stops) to logging
-      py::gil_scoped_acquire gil;
-      try {
-        py::module_::import("logging").attr("getLogger")("stinr").attr("info")(m);
-      } catch (py::error_already_set&) {
-      }
-    };
-    o.interrupt = &interrupt;
-  }
-};
+using namespace stinr::py_bridge;
 
 // reconstruct()'s docstring, its options by method from the library's table.
 const std::string& reconstruct_doc() {
@@ -350,8 +170,11 @@ py::dict py_simulate(const std::string& scene, int frames, std::pair<int, int> s
 
 }  // namespace
 
-PYBIND11_MODULE(stinr, m) {
-  m.doc() = "stinr: lensless (DiffuserCam) video reconstruction with a space-time INR and frame-by-frame baselines";
+namespace {
+
+// Library errors as Python's: bad input a ValueError, an interrupt a KeyboardInterrupt, the
+// rest RuntimeError.
+void register_errors() {
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -363,6 +186,10 @@ PYBIND11_MODULE(stinr, m) {
       }
     }
   });
+}
+
+// stinr.Reconstruction: a numpy.ndarray subclass whose instances carry the run's attributes.
+void define_result_type(py::module_& m) {
   py::object ndarray = py::module_::import("numpy").attr("ndarray");
   py::dict ns;
   ns["__module__"] = "stinr";
@@ -372,9 +199,10 @@ PYBIND11_MODULE(stinr, m) {
   g_result_type = py::reinterpret_borrow<py::object>(reinterpret_cast<PyObject*>(&PyType_Type))("Reconstruction",
                                                                                                 py::make_tuple(ndarray), ns);
   m.attr("Reconstruction") = g_result_type;
-  m.attr("methods") = pipeline::methods();
-  m.attr("scenes") = scene_names();
+}
 
+// reconstruct and simulate.
+void define_runs(py::module_& m) {
   m.def("reconstruct", &py_reconstruct, py::arg("psf"), py::arg("meas"), py::arg("method") = "inr", py::kw_only(),
         py::arg("device") = "auto", py::arg("progress") = py::none(), py::arg("truth") = py::none(),
         py::arg("weights") = py::none(), py::arg("history") = true, py::arg("checkpoint") = py::none(),
@@ -387,6 +215,10 @@ PYBIND11_MODULE(stinr, m) {
         "Simulate a built-in scene through a PSF (the built-in microlens caustic by default) and a Poisson sensor. "
         "Returns a dict: truth (F x H x W x C, [0, 1]), psf (H x W x C, sum 1), meas (counts), motion (F x H x W x 2, "
         "pixels to frame 0), photon_scale.");
+}
+
+// plan, evaluate, load and devices.
+void define_data(py::module_& m) {
   m.def(
       "plan",
       [](py::object meas, long saturated) { return json_to_py(plan_json(make_plan(to_video(meas, "meas", true), saturated))); },
@@ -433,4 +265,16 @@ PYBIND11_MODULE(stinr, m) {
     out.append(cpu);
     return out;
   }, "The Vulkan devices (each usable or why not) and the CPU backend, as `stinr info` lists them.");
+}
+
+}  // namespace
+
+PYBIND11_MODULE(stinr, m) {
+  m.doc() = "stinr: lensless (DiffuserCam) video reconstruction with a space-time INR and frame-by-frame baselines";
+  register_errors();
+  define_result_type(m);
+  m.attr("methods") = pipeline::methods();
+  m.attr("scenes") = scene_names();
+  define_runs(m);
+  define_data(m);
 }
