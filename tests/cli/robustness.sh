@@ -290,11 +290,14 @@ $S simulate --scene hydra --frames 2 --size 128 128 --photons 200 --seed 3 --out
  [ ! -e mem ] && ok || bad "mem/ written"
  expect 0 "" $S reconstruct --psf msim/psf.png --meas msim/meas --method inr --preset medium --iters 1 --device cpu --out mem
  # The untrained network's need is counted the same way (its parts built on a backend that
- # runs nothing): the paper network at 128x128 is about 246 MiB, refused; the small one runs.
+ # runs nothing): the paper network at 128x128 is about 246 MiB, refused; the small one runs
+ # under the same limit (both frames' steps; one step leaves it worse than the zero image,
+ # which the result check refuses: exit 3, nothing written).
  expect 3 "udn: the udn-paper network needs 0.25[0-9]* GB for frames of 128x128" $S reconstruct --psf msim/psf.png \
    --meas msim/meas --method udn --preset udn-paper --iters 1 --device cpu --out memu
  [ ! -e memu ] && ok || bad "udn: memu/ written"
- expect 0 "" $S reconstruct --psf msim/psf.png --meas msim/meas --method udn --preset udn-small --iters 1 --device cpu --out memu
+ expect 3 "udn frame 1\] it 1/1" $S reconstruct --psf msim/psf.png --meas msim/meas --method udn --preset udn-small --iters 1 \
+   --device cpu --out memu
  echo "$pass $fail" >"$T/subshell")
 read -r pass fail <"$T/subshell"
 rm -rf mem memu
