@@ -6,11 +6,13 @@
 
 #include "core/error.hpp"
 #include "helpers.hpp"
+#include "pipeline/reconstruct.hpp"
 #include "pipeline/tv_choice.hpp"
 #include "quality/cases.hpp"
 #include "quality/score.hpp"
 #include "sim/optics.hpp"
 #include "sim/procedural.hpp"
+#include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
 
 using namespace stinr;
@@ -132,4 +134,33 @@ TEST_CASE("the TV weight by held-out pixels: candidates around the centre, seede
   CHECK(high.tv == high.candidates.front());  // an end of the range: not refined
   CHECK(high.held_out.back() > high.held_out.front());
   CHECK_THROWS_AS(pipeline::choose_tv(be, sim.psf, meas, "fista-avg", 1e-3f, 0), Error);
+}
+
+TEST_CASE("one unit: every method's frames are the scene in the measurements' unit (A x = y, the PSF at sum 1)") {
+  // A still, bright scene: a PSF at sum 1 keeps the light, so each method's total is the
+  // truth's times the simulation's counts per unit of truth, whatever the method's own bias
+  // (TV, Wiener's lambda, a network's early stop blur it but keep its total).
+  const int N = 32;
+  SensorModel sensor;
+  sensor.photons = 2000;
+  const Simulation sim = simulate(test::cpu(), render_scene("static", 2, 1, N, N, 3), microlens_psf(N, N, 1, 3, MicrolensMask{}),
+                                  sensor, 4);
+  const double expected = sim.sensor.photon_scale * sim.sensor.dn_per_photon;  // counts per unit of truth
+  REQUIRE(expected > 0);
+  double truth_sum = 0;
+  for (float v : sim.truth.data) truth_sum += v;
+  for (const std::string method : {"fista", "fista-avg", "admm", "wiener", "udn", "inr"}) {
+    CAPTURE(method);
+    pipeline::Options o;
+    o.method = method;
+    o.history = false;
+    if (o.method == "udn") o.udn.iters = 300;
+    if (o.method == "inr") o.inr.preset = "tiny", o.inr.iters = 400;
+    const pipeline::Result r = pipeline::reconstruct(test::cpu(), sim.psf, sim.sensor.counts, o);
+    double sum = 0;
+    for (float v : r.frames.data) sum += v;
+    const double ratio = sum / (truth_sum * expected);  // measured 1.000-1.107
+    CHECK(ratio > 0.85);
+    CHECK(ratio < 1.15);
+  }
 }

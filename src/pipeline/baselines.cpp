@@ -22,15 +22,20 @@
 namespace stinr::pipeline {
 namespace {
 
-// One factor for all channels, so the colour balance of a sum-1-per-channel PSF is kept:
-// the mean over channels of ||h_c||^2 becomes 1.
-Video unit_energy(const Video& psf) {
+// ADMM's and Wiener's PSF: one factor s for all channels, so the colour balance of a
+// sum-1-per-channel PSF is kept, and the mean over channels of ||h_c||^2 becomes 1. Their
+// estimate x' of A_s x' = y is then x / s in the unit of A x = y (the PSF at sum 1).
+struct UnitPsf {
+  Video psf;
+  double s = 1;
+};
+
+UnitPsf unit_energy(const Video& psf) {
   double e = 0;
   for (float v : psf.data) e += double(v) * v;
-  Video p = psf;
-  const double s = 1 / std::sqrt(e / psf.shape.channels);
-  for (auto& v : p.data) v = float(v * s);
-  return p;
+  UnitPsf u{psf, 1 / std::sqrt(e / psf.shape.channels)};
+  for (auto& v : u.psf.data) v = float(v * u.s);
+  return u;
 }
 
 }  // namespace
@@ -89,6 +94,7 @@ using Clock = std::chrono::steady_clock;
 // frames (and the product of their weights), W y for the weighted FISTA, ADMM's unit norm.
 struct BatchData {
   Video y, w;
+  double y_scale = 1;  // y as given = y_scale x this y (ADMM's unit norm)
 };
 
 BatchData batch_data(const Video& meas, const BaselineSpec& spec, int f0, int n) {
@@ -113,8 +119,10 @@ BatchData batch_data(const Video& meas, const BaselineSpec& spec, int f0, int n)
   if (spec.method == "admm") {  // the tutorial's units: each frame of unit L2 norm on average
     double e = 0;
     for (float v : y.data) e += double(v) * v;
-    if (e > 0)
-      for (auto& v : y.data) v = float(v / std::sqrt(e / n));
+    if (e > 0) {
+      b.y_scale = std::sqrt(e / n);
+      for (auto& v : y.data) v = float(v / b.y_scale);
+    }
   }
   return b;
 }
@@ -240,7 +248,8 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   res.lambda = spec.lambda;
   if (!spec.truth.data.empty() && !(spec.truth.shape == s))
     bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + s.str());
-  const Video psf_unit = unit_energy(psf);
+  const UnitPsf unit = unit_energy(psf);
+  const Video& psf_unit = unit.psf;
   const auto t0 = Clock::now();
   for (int f0 = 0; f0 < F; f0 += window, ++res.batches) {
     const int n = std::min(window, F - f0);
@@ -253,6 +262,11 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
       if (spec.method == "fista" || avg) stopped_at = batch.fista(psf, x);
       else if (spec.method == "admm") stopped_at = batch.admm(psf_unit, x);
       else batch.wiener(psf_unit, x);
+    }
+    // ADMM's and Wiener's estimates into the unit of the others: A x = y with the PSF at sum 1.
+    if (spec.method == "admm" || spec.method == "wiener") {
+      const double to_unit = unit.s * d.y_scale;
+      for (float& v : x) v = float(v * to_unit);
     }
     for (int f = 0; f < n; ++f) {
       const float* src = x.data() + (avg ? 0 : size_t(f) * s.channels * s.plane());

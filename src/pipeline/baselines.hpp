@@ -58,7 +58,7 @@ BaselineSpec baseline_spec(const AdmmOptions& o);
 BaselineSpec baseline_spec(const WienerOptions& o);
 
 struct BaselineResult {
-  Video rec;              // the measurement's shape; scale arbitrary (the writer picks one)
+  Video rec;              // the measurement's shape, in the unit of A x = y with the PSF at sum 1 per channel
   double residual = 0;    // the data term each method minimises, summed over batches
   double zero_residual = 0;  // the same data term of the zero image (1/2 ||y||^2 in its units)
   int batches = 0;

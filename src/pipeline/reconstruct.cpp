@@ -191,6 +191,8 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     r.plan = make_plan(meas_in, r.saturated);
     for (const auto& why : r.plan->reasons) obs.note("plan: " + why);
     if (!o.inr.motion) r.solver = r.plan->solver;  // motion given: the INR, as asked
+    else if (r.plan->solver != "inr")
+      for (const auto& why : r.plan->inr_reasons) obs.note("plan: " + why + " (motion " + (*o.inr.motion ? "on" : "off") + " asked for)");
     if (r.solver != "inr")
       obs.note("plan: reconstructing with " + r.solver +
                (r.solver == "fista-avg" ? " (one object from the mean of all frames)" : " (frame by frame)") +
@@ -210,9 +212,23 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   for (float& v : meas.data) v /= ymax;
   r.measurement_scale = 1.f / ymax;
 
-  if (r.solver == "inr") reconstruct_inr(be, psf, meas, ymax, inr_opts, o, obs, r);
-  else if (r.solver == "udn") reconstruct_udn(be, psf, meas, meas_in, ymax, o, obs, r);
-  else reconstruct_baseline(be, psf, meas, o, obs, r);
+  // Every method works on the scaled measurements; its frames come back in the unit of the
+  // measurements as given (A x = y with the PSF at sum 1 per channel), an interrupted run's too.
+  auto to_unit = [ymax](Video& x) {
+    for (float& v : x.data) v *= ymax;
+  };
+  try {
+    if (r.solver == "inr") reconstruct_inr(be, psf, meas, ymax, inr_opts, o, obs, r);
+    else if (r.solver == "udn") reconstruct_udn(be, psf, meas, meas_in, ymax, o, obs, r);
+    else reconstruct_baseline(be, psf, meas, o, obs, r);
+  } catch (InrInterrupted& stop) {
+    to_unit(stop.partial.rec);
+    throw;
+  } catch (BaselineInterrupted& stop) {
+    to_unit(stop.partial.rec);
+    throw;
+  }
+  to_unit(r.frames);
   // Negative values (ADMM's x before it meets its non-negative split, Wiener's ringing) are
   // left as they are; the display scale maps the largest value to full scale.
   const float xmax = max_value(r.frames);

@@ -39,6 +39,12 @@ namespace stinr::pipeline {
 // The methods reconstruct() takes, in the order the help lists them.
 const std::vector<std::string>& methods();
 
+// The unit of every method's result (Result::frames, recon.npy, Python's arrays), as the run
+// records say it.
+constexpr const char* kReconstructionUnit =
+    "the scene's intensity x such that A x matches the measurements as given (background removed), with the PSF "
+    "scaled to sum 1 per channel";
+
 struct Options {
   std::string method = "inr";
   FistaOptions fista;
@@ -57,8 +63,9 @@ struct Options {
 struct Result {
   std::string method;  // as asked
   std::string solver;  // what ran: the method, or under the INR's auto preset the plan's choice
-  // The reconstruction, frames x channels x H x W, not clipped: in the units of a PSF summing
-  // to 1 per channel and measurements of maximum 1 (values may be negative for admm and wiener).
+  // The reconstruction, frames x channels x H x W, not clipped, in one unit for every method
+  // (kReconstructionUnit): the scene's intensity x such that A x matches the measurements as
+  // given, with the PSF scaled to sum 1 per channel (values may be negative for admm and wiener).
   Video frames;
   // The INR's motion: reference fields (inr/motion_field.hpp) to the first frame of each window
   // (frame 0 when one window holds every frame), frames x 2 x H x W, pixels (dx then dy). Empty

@@ -47,6 +47,7 @@ Json result_json(const Result& r, const Options& o) {
   }
   const double per_it = r.seconds / (double(std::max(1, r.iterations)) * std::max(1, r.batches));
   m.set("seconds_total", r.seconds).set("seconds_per_iteration", per_it);
+  m.set("unit", kReconstructionUnit);
   m.set("output_scale", double(r.output_scale)).set("measurement_scale", double(r.measurement_scale));
   m.set("data_residual", r.residual).set("zero_residual", r.zero_residual);
   if (r.quality) {

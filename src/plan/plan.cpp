@@ -173,10 +173,11 @@ NoiseStats measure_noise(const Video& meas) {
 namespace {
 
 std::string motion_reason(const NoiseStats& n, bool moving) {
-  return "the first and last thirds of the frames differ by " + num(n.motion_ratio, 3) +
-         "x the energy their noise alone gives (" + num(n.motion_z, 2) + " standard deviations above 1), consecutive frames by " +
-         num(n.pair_ratio, 3) + "x (" + num(n.pair_z, 2) + "); motion above " + num(kMotionZ, 2) + ": " +
-         (moving ? "moving" : "static, one object from every frame");
+  return "motion: the first third of the frames differs from the last third " + num(n.motion_ratio, 3) +
+         " times as much as their noise alone would make it (" + num(n.motion_z, 2) +
+         " standard deviations from noise alone), consecutive frames " + num(n.pair_ratio, 3) + " times (" + num(n.pair_z, 2) +
+         "); more than " + num(kMotionZ, 2) + " standard deviations is motion: " +
+         (moving ? "moving" : "still, one object from every frame");
 }
 
 // The INR's model for these frames: encoding, Object MLP and window; its lines into `lines`.
@@ -284,21 +285,18 @@ Plan make_plan(const Video& meas, long saturated) {
   }
   // Noise: photons per frame, and per object when the frames are fitted together.
   const double per_object = n.photons * s.frames;
-  p.reasons.push_back("about " + num(n.photons, 3) + " photons at the brightest pixel of a frame (noise gain " +
-                      num(n.gain, 3) + " per photon), " + num(per_object, 3) + " over the " + std::to_string(s.frames) +
-                      " frames");
-  // The INR's sizes and schedule: said after the solver, and as unused where it is not the INR.
+  p.reasons.push_back("light: about " + num(n.photons, 3) + " photons at the brightest pixel of a frame (a pixel at the "
+                      "working resolution, after any downsampling; one photon reads as " + num(n.gain, 3) +
+                      " in the measurements' units, estimated from their noise), " + num(per_object, 3) + " over the " +
+                      std::to_string(s.frames) + " frames");
+  // The INR's sizes and schedule (kept in the plan for --motion on or off, which runs the INR),
+  // said after the solver only where the INR is what runs: the plan says what will run.
   std::vector<std::string> inr_lines;
   plan_model(s, per_object, p, inr_lines);
   plan_solver(s, per_object, p);
   inr_lines.push_back(plan_schedule(s.frames, p));
-  if (p.solver == "inr") {
-    for (const std::string& l : inr_lines) p.reasons.push_back("the INR: " + l);
-  } else {
-    std::string all;
-    for (const std::string& l : inr_lines) all += (all.empty() ? "" : "; ") + l;
-    p.reasons.push_back("the INR, not run (--motion on or off runs it): " + all);
-  }
+  for (const std::string& l : inr_lines) p.inr_reasons.push_back("the INR: " + l);
+  if (p.solver == "inr") p.reasons.insert(p.reasons.end(), p.inr_reasons.begin(), p.inr_reasons.end());
   p.saturated = saturated;
   if (saturated > 0)
     p.reasons.push_back(std::to_string(saturated) + " measurement value(s) (" + num(100.0 * double(saturated) / double(meas.data.size()), 3) +

@@ -102,7 +102,8 @@ struct Plan {
   int frames_per_step = 2;
   NoiseStats noise;
   long saturated = 0;          // measurement values left out of the loss (DataPair::saturated)
-  std::vector<std::string> reasons;
+  std::vector<std::string> reasons;      // why, for what will run (the INR's model only where it runs)
+  std::vector<std::string> inr_reasons;  // the INR's model and schedule, for a run that asks for it (--motion)
 };
 
 // The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what

@@ -244,9 +244,9 @@ stinr_cli_test(reconstruct_1photon_inr ARGS reconstruct --psf ${T}/sim_1ph/psf.p
 stinr_cli_test(reconstruct_1e5photons_auto ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --gt ${T}/sim_1e5/gt
   --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista \\(frame by frame\\)" OUT "PSNR [0-9.]+ dB")
 # One frame: nothing to move; the INR forced on it fits the one frame.
-# A plan that picks a baseline says the INR's sizes are not used, after its solver line.
+# A plan that picks a baseline says only what will run: its solver line is the last, no INR sizes.
 stinr_cli_test(plan_static_inr_unused ARGS plan --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas RC 0
-  OUT "solver: one object from the mean of all frames[^\n]*\n  - the INR, not run \\(--motion on or off runs it\\): encoding up to")
+  OUT "solver: one object from the mean of all frames[^\n]*\n?$")
 stinr_cli_test(plan_1frame ARGS plan --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --json RC 0 OUT "\"motion\": false,.*one frame: no motion to model")
 stinr_cli_test(reconstruct_1frame_inr ARGS reconstruct --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --method inr --motion on
   --preset tiny --iters 30 --out ${T}/rec_1f RC 0 CLEAN ${T}/rec_1f FILES "${T}/rec_1f/frame_000.png")

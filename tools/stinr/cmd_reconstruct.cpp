@@ -213,6 +213,10 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
     }
     if (o.save) {
       write_npy_video(tmp + "/recon.npy", r.frames);
+      Json sidecar = Json::object();  // what the array holds, beside it
+      sidecar.set("array", "recon.npy").set("dtype", "float32").set("layout", "frames x height x width x channels");
+      sidecar.set("unit", pipeline::kReconstructionUnit).set("method", method).set("solver", r.solver);
+      write_text(tmp + "/recon.json", sidecar.dump() + "\n");
       if (!r.motion.data.empty()) write_npy_video(tmp + "/motion.npy", r.motion);
     }
     if (o.video) write_video(tmp, *o.video, r.frames.shape.frames, o.fps.value_or(kVideoFps));
@@ -332,8 +336,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_flag("--force", o->force, "Replace an existing non-empty folder stinr did not make (never an input or above one)")
       ->group(kOutput);
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here")->group(kOutput);
-  add_optional(cmd, "--save", o->save, "npy: also write OUT/recon.npy (float32, frames x H x W x channels, unscaled) and, "
-                                      "for the INR, OUT/motion.npy (frames x H x W x 2: dx, dy in pixels to frame 0)")->group(kOutput);
+  add_optional(cmd, "--save", o->save, "npy: also write OUT/recon.npy (float32, frames x H x W x channels, in the measurements' unit: "
+                                      "A x = y with the PSF at sum 1; recon.json says so) and, for the INR, OUT/motion.npy "
+                                      "(frames x H x W x 2: dx, dy in pixels to frame 0)")->group(kOutput);
   add_optional(cmd, "--video", o->video, "mp4 | gif: also write OUT/recon.mp4 or OUT/recon.gif of the frames (needs ffmpeg)")
       ->group(kOutput);
   add_optional(cmd, "--fps", o->fps, "--video: frames per second, [0.1, 240] (default 10)")->group(kOutput);
