@@ -11,6 +11,7 @@ packages=(
   glslang-tools glslang-dev spirv-tools libvkfft-dev         # shaders and VkFFT
   libtiff-dev libpng-dev zlib1g-dev libstb-dev libcli11-dev doctest-dev  # zlib: checkpoint checksums
   pybind11-dev python3-dev python3-numpy         # the Python module and its tests
+  python3-tifffile                               # an independent TIFF writer for the tests
   ffmpeg                                         # reconstruct --video
 )
 

@@ -1,6 +1,7 @@
 #include "io/dataset.hpp"
 
 #include <algorithm>
+#include <vector>
 
 #include "core/error.hpp"
 #include "io/image_io.hpp"
@@ -31,9 +32,21 @@ long clipped_values(const Video& v) {
   return std::max(at_full, at_top >= kClipPlateau && top > 0 ? at_top : 0L);
 }
 
+Video average_frames(const Video& v) {
+  const Shape& s = v.shape;
+  Video mean(Shape{1, s.channels, s.height, s.width});
+  mean.full_scale = v.full_scale;
+  const size_t n = mean.data.size();
+  std::vector<double> sum(n, 0.0);
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < n; ++i) sum[i] += v.plane(f, 0)[i];
+  for (size_t i = 0; i < n; ++i) mean.data[i] = float(sum[i] / s.frames);
+  return mean;
+}
+
 Video prepare_psf(Video psf, const std::string& path, const PrepareOptions& opt) {
-  if (psf.shape.frames != 1)
-    bad_input(path + ": a PSF must be a single image, got " + std::to_string(psf.shape.frames) + " frames");
+  if (psf.shape.frames < 1) bad_input(path + ": a PSF without an image");
+  if (psf.shape.frames > 1) psf = average_frames(psf);  // a stack of captures of the point source
   subtract_background(psf, opt.bg, path);
   if (opt.bgr) psf = reverse_channels(psf);
   psf = downsample(flip(psf, opt.flip), opt.psf_downsample > 0 ? opt.psf_downsample : opt.downsample, path);
@@ -46,6 +59,7 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
   {
     Video raw = read_image(psf_path);
     d.psf_saturated = clipped_values(raw);
+    d.psf_frames = raw.shape.frames;
     d.psf = prepare_psf(std::move(raw), psf_path, opt);
   }
   d.meas = read_frames(meas_path);

@@ -30,6 +30,7 @@ struct DataPair {
   long saturated = 0;  // values with weight 0
   long psf_saturated = 0;  // clipped PSF values (clipped_values, as read)
   int psf_resized = 1;     // the extra factor the PSF was downsampled by to match the measurements
+  int psf_frames = 1;      // images in the PSF file (a stack is averaged, pixel by pixel)
 };
 
 // Values a sensor clipped in one image: those at the file's full scale, or, when at least
@@ -40,8 +41,11 @@ struct DataPair {
 constexpr long kClipPlateau = 8;
 long clipped_values(const Video& image);
 
-// Reads the PSF (one image) and the measurements (a file or a folder of frames), prepares both
-// and checks them: the PSF must be a single frame, both must have the same height and width
+// The pixel-by-pixel mean of a video's frames (a PSF captured as a stack), one frame.
+Video average_frames(const Video& v);
+
+// Reads the PSF (one image, or a stack whose mean it takes) and the measurements (a file or a
+// folder of frames), prepares both and checks them: both must have the same height and width
 // after downsampling (or the PSF an integer multiple of it), and the PSF must have one channel
 // or as many as the measurements (a mono PSF is used for every channel). Errors name the file
 // and the mismatch. Order: dark frame, background, channel order, flip, downsampling; the

@@ -1,4 +1,5 @@
-// TIFF reader on libtiff: 8/16-bit unsigned or 32-bit float, 1/3/4 samples, strips.
+// TIFF reader on libtiff: 8/16-bit unsigned or 32-bit float, 1/3/4 samples (contiguous or
+// planar-separate), strips, one frame per full-resolution page.
 #include <tiffio.h>
 
 #include <cstdarg>
@@ -30,7 +31,10 @@ namespace {
 struct PageFormat {
   uint32_t w = 0, h = 0;
   uint16_t bits = 0, spp = 1, fmt = SAMPLEFORMAT_UINT;
-  bool operator==(const PageFormat& o) const { return w == o.w && h == o.h && bits == o.bits && spp == o.spp && fmt == o.fmt; }
+  bool separate = false;  // planar-separate: one plane of scanlines per sample
+  bool operator==(const PageFormat& o) const {
+    return w == o.w && h == o.h && bits == o.bits && spp == o.spp && fmt == o.fmt && separate == o.separate;
+  }
   std::string str() const {
     return std::to_string(w) + "x" + std::to_string(h) + ", " + std::to_string(spp) + " sample(s) of " + std::to_string(bits) +
            "-bit " + (fmt == SAMPLEFORMAT_IEEEFP ? "float" : fmt == SAMPLEFORMAT_INT ? "signed" : "unsigned");
@@ -56,7 +60,7 @@ PageFormat page_format(TIFF* tif, const std::string& where) {
               "); stinr reads 8/16-bit unsigned and 32-bit float");
   if (p.spp != 1 && p.spp != 3 && p.spp != 4)
     bad_input(where + "TIFF with " + std::to_string(p.spp) + " samples per pixel not supported (1, 3 or 4)");
-  if (planar != PLANARCONFIG_CONTIG && p.spp > 1) bad_input(where + "planar-separate TIFF not supported");
+  p.separate = planar == PLANARCONFIG_SEPARATE && p.spp > 1;
   if (TIFFIsTiled(tif)) bad_input(where + "tiled TIFF not supported (save as strips)");
   return p;
 }
@@ -107,22 +111,26 @@ Video read_tiff(const std::string& path) {
                            (pages > 1 ? " up to page " + std::to_string(page + 1) : std::string()));
     const int channels = v.shape.channels;
     std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif.get())));
-    if (line.size() < size_t(p.w) * p.spp * (p.bits / 8)) bad_input(where + "inconsistent TIFF scanline size");
+    const size_t per_line = p.separate ? 1 : p.spp;  // samples a scanline holds per pixel
+    if (line.size() < size_t(p.w) * per_line * (p.bits / 8)) bad_input(where + "inconsistent TIFF scanline size");
     const size_t plane = size_t(p.w) * p.h, base = v.data.size();
     v.data.resize(base + plane * size_t(channels));
-    for (uint32_t y = 0; y < p.h; ++y) {
-      if (TIFFReadScanline(tif.get(), line.data(), y, 0) < 0)
-        bad_input(where + "corrupt or truncated TIFF at row " + std::to_string(y) + " (" + tiff_error + ")");
-      for (uint32_t x = 0; x < p.w; ++x)
-        for (int c = 0; c < channels; ++c) {
-          const size_t i = size_t(x) * p.spp + size_t(c);
-          float val;
-          if (p.bits == 8) val = line[i];
-          else if (p.bits == 16) { uint16_t u; std::memcpy(&u, &line[i * 2], 2); val = u; }
-          else std::memcpy(&val, &line[i * 4], 4);
-          v.data[base + size_t(c) * plane + size_t(y) * p.w + x] = val;
-        }
-    }
+    // Contiguous: each scanline holds every sample of its pixels; separate: sample c's plane
+    // of scanlines (a 4th sample, alpha, is left unread either way).
+    for (int pass = 0; pass < (p.separate ? channels : 1); ++pass)
+      for (uint32_t y = 0; y < p.h; ++y) {
+        if (TIFFReadScanline(tif.get(), line.data(), y, uint16_t(pass)) < 0)
+          bad_input(where + "corrupt or truncated TIFF at row " + std::to_string(y) + " (" + tiff_error + ")");
+        for (uint32_t x = 0; x < p.w; ++x)
+          for (int c = p.separate ? pass : 0; c < (p.separate ? pass + 1 : channels); ++c) {
+            const size_t i = size_t(x) * per_line + (p.separate ? 0 : size_t(c));
+            float val;
+            if (p.bits == 8) val = line[i];
+            else if (p.bits == 16) { uint16_t u; std::memcpy(&u, &line[i * 2], 2); val = u; }
+            else std::memcpy(&val, &line[i * 4], 4);
+            v.data[base + size_t(c) * plane + size_t(y) * p.w + x] = val;
+          }
+      }
     v.shape.frames++;
   }
   if (!have_first) bad_input(path + ": a TIFF whose " + std::to_string(pages) + " pages are all reduced-resolution images");

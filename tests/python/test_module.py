@@ -300,5 +300,42 @@ class Helpers(unittest.TestCase):
         self.assertAlmostEqual(float(data["psf"][..., 0].sum()), 1.0, places=3)
 
 
+
+try:
+    import tifffile
+except ImportError:  # Debian: python3-tifffile (scripts/setup.sh installs it)
+    tifffile = None
+
+
+@unittest.skipUnless(tifffile, "no tifffile (python3-tifffile)")
+class TiffStacks(unittest.TestCase):
+    """Multi-page TIFFs as tifffile writes them (an independent writer): every page a frame."""
+
+    def test_video_stacks_mono_and_rgb_and_a_psf_stack(self):
+        rng = np.random.default_rng(5)
+        with tempfile.TemporaryDirectory() as t:
+            mono = rng.integers(0, 60000, size=(6, 12, 16), dtype=np.uint16)
+            rgb = rng.integers(0, 250, size=(6, 12, 16, 3), dtype=np.uint8)
+            psf = rng.integers(1, 60000, size=(3, 12, 16), dtype=np.uint16)
+            tifffile.imwrite(os.path.join(t, "mono.tif"), mono, photometric="minisblack")
+            tifffile.imwrite(os.path.join(t, "rgb.tif"), rgb, photometric="rgb")
+            tifffile.imwrite(os.path.join(t, "psf.tif"), psf, photometric="minisblack")
+            # One RGB picture stored as three planes (planar-separate), as tifffile writes (3, H, W).
+            tifffile.imwrite(os.path.join(t, "planar.tif"), rgb[0].transpose(2, 0, 1), photometric="rgb", planarconfig="separate")
+            with tifffile.TiffFile(os.path.join(t, "mono.tif")) as f:
+                self.assertEqual(len(f.pages), 6)  # six pages, not one 3-D page
+            d = stinr.load(os.path.join(t, "psf.tif"), os.path.join(t, "mono.tif"))
+            self.assertEqual(d["meas"].shape, (6, 12, 16, 1))
+            np.testing.assert_array_equal(d["meas"][..., 0], mono.astype(np.float32))
+            # The PSF stack's mean, to sum 1.
+            mean = psf.astype(np.float64).mean(axis=0)
+            np.testing.assert_allclose(d["psf"][..., 0], mean / mean.sum(), rtol=1e-5)
+            c = stinr.load(os.path.join(t, "psf.tif"), os.path.join(t, "rgb.tif"))
+            self.assertEqual(c["meas"].shape, (6, 12, 16, 3))
+            np.testing.assert_array_equal(c["meas"], rgb.astype(np.float32))
+            p = stinr.load(os.path.join(t, "planar.tif"), os.path.join(t, "planar.tif"))
+            np.testing.assert_array_equal(p["meas"][0], rgb[0].astype(np.float32))
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)

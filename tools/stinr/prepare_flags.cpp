@@ -51,6 +51,8 @@ void warn_about(const DataPair& d, const std::string& method) {
                  d.saturated, 100.0 * double(d.saturated) / double(d.meas.data.size()),
                  method == "admm" || method == "wiener" ? "--method admm and wiener use them as measured; fista, udn and inr leave them out"
                                                         : "they are left out of the loss");
+  if (d.psf_frames > 1)
+    std::fprintf(stderr, "note: the PSF file holds %d images: their mean is the PSF\n", d.psf_frames);
   if (d.psf_resized > 1)
     std::fprintf(stderr, "note: the PSF is %dx the measurements' size: box-downsampled by %d to match\n", d.psf_resized,
                  d.psf_resized);
