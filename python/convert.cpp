@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/settings.hpp"
@@ -12,6 +13,14 @@ namespace stinr::py_bridge {
 using Array = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
 Video to_video(const py::handle& obj, const std::string& what, bool as_frames) {
+  // Complex values would lose their imaginary part and objects be converted one by one:
+  // refused, as are dates and raw bytes.
+  if (py::hasattr(obj, "dtype")) {
+    const std::string kind = py::str(obj.attr("dtype").attr("kind")).cast<std::string>();
+    if (kind == "c" || kind == "O" || kind == "M" || kind == "m" || kind == "V" || kind == "S" || kind == "U")
+      throw py::type_error(what + ": an array of dtype " + py::str(obj.attr("dtype")).cast<std::string>() +
+                           ", expected real numbers (integers or floats)");
+  }
   Array a = Array::ensure(obj);
   if (!a) throw py::type_error(what + ": expected an array of numbers");
   const auto nd = a.ndim();
@@ -37,14 +46,25 @@ Video to_video(const py::handle& obj, const std::string& what, bool as_frames) {
 }
 
 py::array to_array(Video v) {
-  auto* owned = new Video(std::move(v));
-  py::capsule keep(owned, [](void* p) { delete static_cast<Video*>(p); });
-  const Shape& s = owned->shape;
-  const auto f = py::ssize_t(sizeof(float));
+  const Shape s = v.shape;
+  // Planar (F, C, H, W) to numpy's (F, H, W, C), C-contiguous: one channel is that already;
+  // more are interleaved once into the array's own buffer.
+  auto* owned = new std::vector<float>();
+  if (s.channels == 1) {
+    *owned = std::move(v.data);
+  } else {
+    owned->resize(v.data.size());
+    const size_t P = s.plane(), C = size_t(s.channels);
+    for (int f = 0; f < s.frames; ++f)
+      for (size_t c = 0; c < C; ++c) {
+        const float* src = v.plane(f, int(c));
+        float* dst = owned->data() + size_t(f) * P * C + c;
+        for (size_t i = 0; i < P; ++i) dst[i * C] = src[i];
+      }
+  }
+  py::capsule keep(owned, [](void* p) { delete static_cast<std::vector<float>*>(p); });
   return py::array_t<float>({py::ssize_t(s.frames), py::ssize_t(s.height), py::ssize_t(s.width), py::ssize_t(s.channels)},
-                            {f * py::ssize_t(s.channels) * py::ssize_t(s.plane()), f * py::ssize_t(s.width), f,
-                             f * py::ssize_t(s.plane())},
-                            owned->data.data(), keep);
+                            owned->data(), keep);
 }
 
 py::object json_to_py(const Json& j) { return py::module_::import("json").attr("loads")(j.dump()); }

@@ -22,7 +22,8 @@ namespace py = pybind11;
 // frames x H x W x C.
 Video to_video(const py::handle& obj, const std::string& what, bool as_frames);
 
-// A Video as a frames x H x W x C array viewing its own buffer (kept alive by the array).
+// A Video as a C-contiguous frames x H x W x C array over a buffer the array keeps alive (the
+// Video's own for one channel, an interleaved copy for more).
 py::array to_array(Video v);
 
 py::object json_to_py(const Json& j);

@@ -1,8 +1,7 @@
 // The Python module `stinr`: the library's reconstruct, simulate, plan, evaluate and device list
 // on numpy arrays. Arrays are frames x H x W x channels float32 (or H x W, H x W x C, F x H x W),
-// the layout numpy users hold; results come back without a copy, as views of the library's
-// planar buffers (strides say where each value is). The work runs with the GIL released; the
-// progress callback and Ctrl-C are served between steps.
+// the layout numpy users hold; results come back C-contiguous in that layout. The work runs with
+// the GIL released; the progress display (or callback) and Ctrl-C are served between steps.
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -55,8 +54,9 @@ const std::string& reconstruct_doc() {
       line.pop_back();
       t += line + "\n";
     }
-    t += "device: auto | cpu | vulkan | index | name. progress(label, iteration, total, loss or None): called\n"
-         "at most every 0.1 s; raising in it stops the run. truth: frames like meas, for .info['quality'] and\n"
+    t += "device: auto | cpu | vulkan | index | name. progress: None (default) shows it on stderr (a tqdm bar\n"
+         "when tqdm is installed), False nothing, a callable progress(label, iteration, total, loss or None) is\n"
+         "called at most every 0.1 s (raising in it stops the run). truth: frames like meas, for .info['quality'] and\n"
          "the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out).\n"
          "checkpoint: a file (new) the INR's state is written to every checkpoint_every steps (default: about\n"
          "every minute of work) and when the run is stopped; removed when it completes. resume=True continues\n"
@@ -92,6 +92,29 @@ py::object result_to_py(pipeline::Result r, const pipeline::Options& o) {
   return arr;
 }
 
+// numpy's shape of an argument, as Python prints it: "(6, 48, 64)".
+std::string shape_text(const py::handle& obj) { return py::str(py::module_::import("numpy").attr("shape")(obj)).cast<std::string>(); }
+
+// The arguments' shapes against each other in numpy's order (frames, height, width, channels),
+// before the library's own checks, which speak its frames x channels x H x W.
+void check_shapes(const py::object& psf, const Video& p, const py::object& meas, const Video& m, const py::object& truth,
+                  const py::object& weights) {
+  const Shape &ps = p.shape, &ms = m.shape;
+  const std::string hw = "(" + std::to_string(ms.height) + ", " + std::to_string(ms.width) + ")";
+  if (ps.height != ms.height || ps.width != ms.width)
+    throw py::value_error("psf " + shape_text(psf) + ": its height and width must be meas's " + hw + " (meas " + shape_text(meas) +
+                          ": frames, height, width[, channels])");
+  if (ps.channels != 1 && ps.channels != ms.channels)
+    throw py::value_error("psf " + shape_text(psf) + ": " + std::to_string(ps.channels) + " channels, meas " + shape_text(meas) +
+                          " has " + std::to_string(ms.channels) + ": give a mono PSF or one channel per measurement channel");
+  for (const auto& [name, obj] : {std::pair<const char*, const py::object&>{"truth", truth}, {"weights", weights}}) {
+    if (obj.is_none()) continue;
+    const Video v = to_video(obj, name, true);
+    if (!(v.shape == ms))
+      throw py::value_error(std::string(name) + " " + shape_text(obj) + ": must have meas's shape " + shape_text(meas));
+  }
+}
+
 OpenedBackend open(const std::string& device) {
   BackendRequest req;
   req.device = device;
@@ -108,6 +131,7 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
   pipeline::check_options(o);
   o.history = history;
   const Video p = to_video(psf, "psf", false), m = to_video(meas, "meas", true);
+  check_shapes(psf, p, meas, m, truth, weights);
   if (!truth.is_none()) o.truth = to_video(truth, "truth", true);
   if (!weights.is_none()) o.weights = to_video(weights, "weights", true);
   run::CheckpointSpec ck;

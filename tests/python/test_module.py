@@ -150,6 +150,9 @@ class Reconstruct(unittest.TestCase):
         mono = s["psf"][..., :1]
         r = stinr.reconstruct(mono, s["meas"], method="wiener", device="cpu")
         self.assertEqual(r.shape, (2, 32, 32, 3))
+        # numpy's layout: C-contiguous (F, H, W, C), the simulation's arrays too.
+        for a in (r, s["meas"], s["truth"], s["psf"]):
+            self.assertTrue(a.flags["C_CONTIGUOUS"])
 
     def test_weights_leave_values_out(self):
         s = small()
@@ -183,6 +186,16 @@ class Errors(unittest.TestCase):
         with self.assertRaisesRegex(ValueError, "all zero"):
             stinr.reconstruct(self.s["psf"], np.zeros_like(self.s["meas"]), method="fista", device="cpu")
 
+    def test_shapes_in_numpys_order_and_dtypes_refused(self):
+        m = self.s["meas"]  # (2, 32, 32, 1)
+        with self.assertRaisesRegex(ValueError, r"psf \(16, 20\): its height and width must be meas's \(32, 32\) \(meas \(2, 32, 32, 1\)"):
+            stinr.reconstruct(np.ones((16, 20), np.float32), m, method="admm", device="cpu")
+        with self.assertRaisesRegex(ValueError, r"truth \(3, 32, 32\): must have meas's shape \(2, 32, 32, 1\)"):
+            stinr.reconstruct(self.s["psf"], m, method="admm", truth=np.ones((3, 32, 32)), device="cpu")
+        for bad in (m.astype(np.complex64), m.astype(object)):
+            with self.subTest(dtype=bad.dtype), self.assertRaisesRegex(TypeError, "meas: an array of dtype .*expected real numbers"):
+                stinr.reconstruct(self.s["psf"], bad, method="admm", device="cpu")
+
 
     def test_keyword_types_are_strict_and_named(self):
         p, m = self.s["psf"], self.s["meas"]
@@ -213,6 +226,22 @@ class Errors(unittest.TestCase):
 
 
 class Progress(unittest.TestCase):
+    def test_shown_on_stderr_by_default_silenced_by_false(self):
+        import contextlib
+        import io
+        s = small(frames=2)
+        for progress, shown in ((None, True), (False, False)):
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=10, device="cpu", progress=progress)
+            with self.subTest(progress=progress):
+                if shown and "tqdm" not in sys.modules:  # plain lines (a tqdm bar where tqdm is installed)
+                    self.assertIn("stinr: fista frames 0-1: step 10 of 10, loss ", err.getvalue())
+                if not shown:
+                    self.assertEqual(err.getvalue(), "")
+        with self.assertRaisesRegex(TypeError, "progress='yes': expected a callable, None"):
+            stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=10, device="cpu", progress="yes")
+
     def test_callback_sees_every_loop_and_can_stop_the_run(self):
         s = small(frames=2)
         seen = []
