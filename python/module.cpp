@@ -22,6 +22,7 @@
 #include "core/metrics.hpp"
 #include "core/settings.hpp"
 #include "io/dataset.hpp"
+#include "io/prepare_settings.hpp"
 #include "pipeline/option_table.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/result_json.hpp"
@@ -192,6 +193,49 @@ py::dict py_simulate(const std::string& scene, int frames, std::pair<int, int> s
   return d;
 }
 
+// load()'s docstring, its keywords from the library's description of the preprocessing.
+const std::string& load_doc() {
+  static const std::string d = [] {
+    std::string t =
+        "Read a PSF and measurements (PNG, TIFF pages, .npy, or a folder of frames) and prepare them as `stinr reconstruct`\n"
+        "does, in this order: dark frame, background, channel order, flip, downsampling; the PSF to sum 1 per channel (a\n"
+        "PSF stack averaged). Keywords:\n";
+    for (const PrepareSettingSpec& s : prepare_setting_specs()) t += "  " + std::string(s.keyword) + ": " + s.doc + "\n";
+    t += "Returns a dict: psf (H, W, C), meas (F, H, W, C), weights (0 at saturated values, or None), saturated (their\n"
+         "count), psf_saturated, psf_frames. Saturated values are also said as a UserWarning.";
+    return t;
+  }();
+  return d;
+}
+
+std::string fspath(const py::object& p) { return py::str(py::module_::import("os").attr("fspath")(p)).cast<std::string>(); }
+
+py::dict py_load(const py::object& psf, const py::object& meas, const std::string& background, const py::object& bg_region,
+                 const py::object& dark, std::optional<int> downsample, std::optional<int> psf_downsample, const std::string& flip,
+                 bool bgr) {
+  PrepareSettings s;
+  s.bg = background, s.flip = flip, s.bgr = bgr, s.downsample = downsample, s.psf_downsample = psf_downsample;
+  if (!bg_region.is_none()) s.bg_region = bg_region.cast<std::vector<int>>();
+  if (!dark.is_none()) s.dark = fspath(dark);
+  const DataPair d = load_pair(fspath(psf), fspath(meas), prepare_options(s, SettingNames::Keywords));
+  auto warn = [](const std::string& m) {
+    if (PyErr_WarnEx(PyExc_UserWarning, m.c_str(), 2) < 0) throw py::error_already_set();  // warnings as errors
+  };
+  if (d.psf_saturated > 1)
+    warn(std::to_string(d.psf_saturated) + " PSF value(s) are saturated: the PSF's brightest caustics are clipped, which blurs "
+         "the reconstruction; capture it with a shorter exposure");
+  if (d.saturated > 0)
+    warn(std::to_string(d.saturated) + " measurement value(s) are saturated (stored at the file's full scale): weights is 0 there");
+  py::dict out;
+  out["psf"] = to_array(d.psf).attr("__getitem__")(0);
+  out["meas"] = to_array(d.meas);
+  out["weights"] = d.weights.data.empty() ? py::object(py::none()) : py::object(to_array(d.weights));
+  out["saturated"] = d.saturated;
+  out["psf_saturated"] = d.psf_saturated;
+  out["psf_frames"] = d.psf_frames;
+  return out;
+}
+
 }  // namespace
 
 namespace {
@@ -259,21 +303,9 @@ void define_data(py::module_& m) {
       },
       py::arg("truth"), py::arg("rec"), py::arg("fit_scale") = true,
       "PSNR and SSIM per frame and their means, and PSNR over the static and moving pixels (as `stinr eval`).");
-  m.def(
-      "load",
-      [](const std::string& psf, const std::string& meas, const std::string& background, int downsample) {
-        const DataPair d = load_pair(psf, meas, {parse_background(background), downsample});
-        py::dict out;
-        out["psf"] = to_array(d.psf).attr("__getitem__")(0);
-        out["meas"] = to_array(d.meas);
-        out["weights"] = d.weights.data.empty() ? py::object(py::none()) : py::object(to_array(d.weights));
-        out["saturated"] = d.saturated;
-        return out;
-      },
-      py::arg("psf"), py::arg("meas"), py::kw_only(), py::arg("background") = "none", py::arg("downsample") = 1,
-      "Read a PSF and measurements (PNG, TIFF, .npy, or a folder of frames) as `stinr reconstruct` does: background "
-      "(none | corner | a value) subtracted, box-downsampled, the PSF to sum 1. Returns a dict: psf, meas, weights "
-      "(0 at saturated values, or None), saturated (their count).");
+  m.def("load", &py_load, py::arg("psf"), py::arg("meas"), py::kw_only(), py::arg("background") = "none",
+        py::arg("bg_region") = py::none(), py::arg("dark") = py::none(), py::arg("downsample") = py::none(),
+        py::arg("psf_downsample") = py::none(), py::arg("flip") = "none", py::arg("bgr") = false, load_doc().c_str());
   m.def("devices", [] {
     std::string why;
     py::list out;

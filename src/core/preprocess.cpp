@@ -8,19 +8,19 @@
 
 namespace stinr {
 
-Background parse_background(const std::string& s) {
+Background parse_background(const std::string& s, const std::string& name) {
   if (s == "none" || s.empty()) return {};
   if (s == "corner") return region_background(5, 15, 5, 15);
   char* end = nullptr;
   const float v = std::strtof(s.c_str(), &end);
   if (end == s.c_str() || *end || !std::isfinite(v) || v < 0)
-    bad_input("--bg '" + s + "': expected none, corner or a non-negative number");
+    bad_input(name + " '" + s + "': expected none, corner or a non-negative number");
   return {Background::Value, v};
 }
 
-Background region_background(int r0, int r1, int c0, int c1) {
+Background region_background(int r0, int r1, int c0, int c1, const std::string& name) {
   if (r0 < 0 || r1 <= r0 || c0 < 0 || c1 <= c0)
-    bad_input("--bg-region " + std::to_string(r0) + " " + std::to_string(r1) + " " + std::to_string(c0) + " " +
+    bad_input(name + " " + std::to_string(r0) + " " + std::to_string(r1) + " " + std::to_string(c0) + " " +
               std::to_string(c1) + ": expected rows R0 < R1 and columns C0 < C1, all >= 0 (end exclusive)");
   Background b;
   b.mode = Background::Region, b.r0 = r0, b.r1 = r1, b.c0 = c0, b.c1 = c1;
@@ -62,12 +62,12 @@ void subtract_frame(Video& v, const Video& dark, const std::string& what, const 
     }
 }
 
-Flip parse_flip(const std::string& s) {
+Flip parse_flip(const std::string& s, const std::string& name) {
   if (s == "none" || s.empty()) return Flip::None;
   if (s == "ud") return Flip::UpDown;
   if (s == "lr") return Flip::LeftRight;
   if (s == "both") return Flip::Both;
-  bad_input("--flip '" + s + "': expected ud, lr or both");
+  bad_input(name + " '" + s + "': expected none, ud, lr or both");
 }
 
 Video flip(const Video& v, Flip f) {

@@ -15,10 +15,10 @@ struct Background {
 };
 // "none" | "corner" (the mean of rows 5..14, cols 5..14 of each frame and channel, as the
 // tutorial's img[5:15, 5:15]) | a number. Throws BadInput otherwise.
-Background parse_background(const std::string& s);
+Background parse_background(const std::string& s, const std::string& name = "--bg");  // name: in messages
 // The mean of rows [r0, r1) and columns [c0, c1) of each frame and channel. BadInput unless
 // 0 <= r0 < r1 and 0 <= c0 < c1 (the image size is checked when it is used).
-Background region_background(int r0, int r1, int c0, int c1);
+Background region_background(int r0, int r1, int c0, int c1, const std::string& name = "--bg-region");
 // Subtracts the background and clips at 0. `what` names the data in errors.
 void subtract_background(Video& v, const Background& bg, const std::string& what);
 // Subtracts a dark frame (one frame of v's channels, height and width) from every frame and
@@ -27,7 +27,7 @@ void subtract_frame(Video& v, const Video& dark, const std::string& what, const 
 
 // Mirror images: ud (rows reversed), lr (columns reversed) or both.
 enum class Flip { None, UpDown, LeftRight, Both };
-Flip parse_flip(const std::string& s);  // "none" | "ud" | "lr" | "both"; BadInput otherwise
+Flip parse_flip(const std::string& s, const std::string& name = "--flip");  // "none" | "ud" | "lr" | "both"; BadInput otherwise
 Video flip(const Video& v, Flip f);
 // BGR to RGB (or back): the channel order reversed; 1-channel data unchanged.
 Video reverse_channels(const Video& v);

@@ -320,6 +320,40 @@ class Helpers(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "u.png: is a device"):
                 stinr.load(link, link)
 
+    def test_load_takes_every_preprocessing_setting(self):
+        import warnings
+        rng = np.random.default_rng(2)
+        with tempfile.TemporaryDirectory() as t:
+            meas = rng.uniform(10, 100, size=(3, 16, 20, 3)).astype(np.float32)
+            psf = rng.uniform(1, 50, size=(32, 40, 3)).astype(np.float32)
+            dark = np.full((16, 20, 3), 5, np.float32)
+            for name, a in (("meas.npy", meas), ("psf.npy", psf), ("dark.npy", dark)):
+                np.save(os.path.join(t, name), a)
+            P, M, D = (os.path.join(t, n) for n in ("psf.npy", "meas.npy", "dark.npy"))
+            plain = stinr.load(P, M, psf_downsample=2)
+            self.assertEqual(plain["psf"].shape, (16, 20, 3))
+            d = stinr.load(P, M, dark=D, flip="lr", bgr=True, psf_downsample=2)
+            np.testing.assert_allclose(d["meas"], (meas - 5)[:, :, ::-1, ::-1], rtol=1e-6)
+            np.testing.assert_allclose(d["psf"], plain["psf"][:, ::-1, ::-1], rtol=1e-6)
+            r = stinr.load(P, M, bg_region=[0, 4, 0, 4], psf_downsample=2)
+            np.testing.assert_allclose(r["meas"][0, ..., 0], np.maximum(meas[0, ..., 0] - meas[0, :4, :4, 0].mean(), 0), rtol=1e-4, atol=1e-3)
+            for kw, pat in (({"flip": "up"}, "flip 'up': expected none, ud, lr or both"),
+                            ({"background": "x"}, "background 'x': expected none, corner"),
+                            ({"downsample": 0}, "downsample 0: must be an integer from 1 to 64"),
+                            ({"bg_region": [0, 4, 0, 4], "background": "corner"}, "bg_region: give background or bg_region, not both")):
+                with self.subTest(kw=kw), self.assertRaisesRegex(ValueError, pat):
+                    stinr.load(P, M, **kw)
+            # Saturated values (at a 16-bit file's full scale): weights 0 there, and a warning.
+            sat = np.full((2, 16, 20), 1000, np.uint16)
+            sat[0, 3, 4] = 65535
+            np.save(os.path.join(t, "sat.npy"), sat)
+            np.save(os.path.join(t, "psf1.npy"), psf[..., 0])
+            with warnings.catch_warnings(record=True) as w:
+                warnings.simplefilter("always")
+                s = stinr.load(os.path.join(t, "psf1.npy"), os.path.join(t, "sat.npy"), psf_downsample=2)
+            self.assertEqual(s["saturated"], 1)
+            self.assertTrue(any("saturated" in str(x.message) for x in w))
+
     @unittest.skipUnless(SHARED and os.path.isdir(os.path.join(SHARED, "diffusercam")), "no ../shared/data")
     def test_load_the_real_capture(self):
         d = os.path.join(SHARED, "diffusercam")

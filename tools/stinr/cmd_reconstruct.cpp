@@ -276,7 +276,7 @@ void reconstruct_command(Flags& o) {
   display.gamma = o.display_gamma.value_or(1), display.clip_percentile = o.display_clip.value_or(100);
   pipeline::check_options(po);  // every value, before the data is read
   const PrepareOptions prep = prepare_options(o.prep);
-  const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.background, config_file()};
+  const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.dark, config_file()};
   const Outputs outs = plan_outputs(o, inputs);
   const OutputFolder& out = outs.out;
   // One run at a time writes OUT (and its checkpoint): a second run or resume is refused now.

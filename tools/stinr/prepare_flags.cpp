@@ -7,38 +7,27 @@
 
 namespace stinr::cli {
 
+namespace {
+const char* doc(const char* keyword) {
+  for (const PrepareSettingSpec& s : prepare_setting_specs())
+    if (std::string(keyword) == s.keyword) return s.doc;
+  return "";
+}
+}  // namespace
+
 void add_prepare_flags(CLI::App* cmd, PrepareFlags& f) {
-  cmd->add_option("--bg", f.bg, "Background of the PSF and measurements: none | corner (rows and columns 5-14) | VALUE")
-      ->capture_default_str();
-  cmd->add_option("--bg-region", f.bg_region,
-                  "Background of the PSF and measurements: the mean of rows R0..R1-1 and columns C0..C1-1 of each frame "
-                  "and channel (R0 R1 C0 C1; instead of --bg)")
-      ->expected(4);
-  cmd->add_option("--background", f.background, "A dark frame (one image of the measurements' size) subtracted from every measurement frame first");
-  add_optional(cmd, "--downsample", f.downsample, "Box-downsample PSF and measurements by this factor (an integer, 1-64; default 1)");
-  add_optional(cmd, "--psf-downsample", f.psf_downsample,
-               "The PSF's own factor (default --downsample's); a PSF that is then an integer multiple of the "
-               "measurements' size is box-downsampled to it");
-  cmd->add_option("--flip", f.flip, "Flip the PSF and measurements: none | ud | lr | both")->capture_default_str();
-  cmd->add_flag("--bgr", f.bgr, "The files store blue, green, red: reverse the channels to RGB");
+  // The texts from the library's description (io/prepare_settings.hpp), as Python's load has them.
+  cmd->add_option("--bg", f.bg, doc("background"))->capture_default_str();
+  cmd->add_option("--bg-region", f.bg_region, doc("bg_region"))->expected(4);
+  cmd->add_option("--background", f.dark, doc("dark"));
+  add_optional(cmd, "--downsample", f.downsample, doc("downsample"));
+  add_optional(cmd, "--psf-downsample", f.psf_downsample, doc("psf_downsample"));
+  cmd->add_option("--flip", f.flip, doc("flip"))->capture_default_str();
+  cmd->add_flag("--bgr", f.bgr, doc("bgr"));
 }
 
 PrepareOptions prepare_options(const PrepareFlags& f) {
-  PrepareOptions p;
-  if (!f.bg_region.empty()) {
-    if (f.bg != "none") bad_input("--bg-region" + origin("--bg-region") + ": give --bg or --bg-region, not both");
-    p.bg = region_background(f.bg_region[0], f.bg_region[1], f.bg_region[2], f.bg_region[3]);
-  } else {
-    p.bg = parse_background(f.bg);
-  }
-  for (auto [flag, v] : {std::pair{"--downsample", f.downsample}, {"--psf-downsample", f.psf_downsample}})
-    if (v) check_downsample_factor(*v, std::string(flag) + " " + std::to_string(*v) + origin(flag));
-  p.downsample = f.downsample.value_or(1);
-  p.psf_downsample = f.psf_downsample.value_or(0);
-  p.flip = parse_flip(f.flip);
-  p.bgr = f.bgr;
-  p.dark = f.background;
-  return p;
+  return stinr::prepare_options(f, SettingNames::Flags, [](const std::string& flag) { return origin(flag); });
 }
 
 void warn_about(const DataPair& d, const std::string& method) {

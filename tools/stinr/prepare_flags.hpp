@@ -9,17 +9,11 @@
 #include <vector>
 
 #include "io/dataset.hpp"
+#include "io/prepare_settings.hpp"
 
 namespace stinr::cli {
 
-struct PrepareFlags {
-  std::string bg = "none";
-  std::vector<int> bg_region;  // R0 R1 C0 C1
-  std::string background;      // a dark frame
-  std::optional<int> downsample, psf_downsample;
-  std::string flip = "none";
-  bool bgr = false;
-};
+using PrepareFlags = PrepareSettings;  // the library's description (io/prepare_settings.hpp)
 
 void add_prepare_flags(CLI::App* cmd, PrepareFlags& f);
 // Checked (BadInput naming the flag), before any file is read.

@@ -1,0 +1,60 @@
+#include "io/prepare_settings.hpp"
+
+#include <algorithm>
+
+#include "core/error.hpp"
+#include "core/preprocess.hpp"
+
+namespace stinr {
+
+const std::vector<PrepareSettingSpec>& prepare_setting_specs() {
+  static const std::vector<PrepareSettingSpec> t = {
+      {"background", "--bg", "Background of the PSF and measurements: none | corner (rows and columns 5-14) | VALUE"},
+      {"bg_region", "--bg-region",
+       "Background of the PSF and measurements: the mean of rows R0..R1-1 and columns C0..C1-1 of each frame and channel "
+       "(R0 R1 C0 C1; instead of the background)"},
+      {"dark", "--background", "A dark frame (one image of the measurements' size) subtracted from every measurement frame first"},
+      {"downsample", "--downsample", "Box-downsample PSF and measurements by this factor (an integer, 1-64; default 1)"},
+      {"psf_downsample", "--psf-downsample",
+       "The PSF's own factor (default the downsampling's); a PSF that is then an integer multiple of the measurements' size "
+       "is box-downsampled to it"},
+      {"flip", "--flip", "Flip the PSF and measurements: none | ud | lr | both"},
+      {"bgr", "--bgr", "The files store blue, green, red: reverse the channels to RGB"},
+  };
+  return t;
+}
+
+std::string setting_name(const std::string& keyword, SettingNames names) {
+  if (names == SettingNames::Keywords) return keyword;
+  for (const PrepareSettingSpec& s : prepare_setting_specs())
+    if (keyword == s.keyword) return s.flag;
+  return keyword;
+}
+
+PrepareOptions prepare_options(const PrepareSettings& s, SettingNames names,
+                               const std::function<std::string(const std::string&)>& where) {
+  auto name = [&](const char* keyword) {
+    const std::string n = setting_name(keyword, names);
+    return n + (where ? where(n) : std::string());
+  };
+  PrepareOptions p;
+  if (!s.bg_region.empty()) {
+    if (s.bg_region.size() != 4) bad_input(name("bg_region") + ": expected 4 values, R0 R1 C0 C1");
+    if (s.bg != "none")
+      bad_input(name("bg_region") + ": give " + setting_name("background", names) + " or " + setting_name("bg_region", names) +
+                ", not both");
+    p.bg = region_background(s.bg_region[0], s.bg_region[1], s.bg_region[2], s.bg_region[3], name("bg_region"));
+  } else {
+    p.bg = parse_background(s.bg, name("background"));
+  }
+  for (auto [key, v] : {std::pair{"downsample", s.downsample}, {"psf_downsample", s.psf_downsample}})
+    if (v) check_downsample_factor(*v, setting_name(key, names) + " " + std::to_string(*v) + (where ? where(setting_name(key, names)) : ""));
+  p.downsample = s.downsample.value_or(1);
+  p.psf_downsample = s.psf_downsample.value_or(0);
+  p.flip = parse_flip(s.flip, name("flip"));
+  p.bgr = s.bgr;
+  p.dark = s.dark;
+  return p;
+}
+
+}  // namespace stinr
