@@ -29,6 +29,16 @@ for m in fista fista-avg admm wiener udn; do
   check "np.load('r_$m/recon.npy').shape == (3, 32, 48, 1) and np.load('r_$m/recon.npy').dtype == np.float32" "$m: recon.npy shape"
   check "abs(np.load('r_$m/recon.npy').max() * json.load(open('r_$m.json'))['output_scale'] - 1) < 1e-5" "$m: recon.npy unscaled"
 done
+# One unit: every method's arrays compare directly (A x = y, the PSF at sum 1): totals within 25%
+# of FISTA's (measured 0.8-1%), the UDN's within 2x (60 steps leave it near its bright start:
+# +51%); recon.json says the unit beside recon.npy. Every output holds run.json: the metrics'
+# keys, the command, the options as given, the inputs' checksums.
+for m in fista-avg admm wiener udn; do
+  tol=0.25; [ $m = udn ] && tol=1
+  check "abs(np.load('r_$m/recon.npy').sum() / np.load('r_fista/recon.npy').sum() - 1) < $tol" "$m: recon.npy not in FISTA's unit"
+  check "'A x matches the measurements' in json.load(open('r_$m/recon.json'))['unit']" "$m: recon.json lacks the unit"
+  check "(lambda j: j['command'][:2] == ['stinr', 'reconstruct'] and j['options_given']['method'] == '$m' and len(j['inputs']['psf']['fnv1a64']) == 16 and j['psnr_mean'] > 0 and j['stinr_version'])(json.load(open('r_$m/run.json')))" "$m: run.json"
+done
 # The history falls and carries PSNR with --gt: the first objective above the last.
 check "(lambda a: a[0, 4] > a[-1, 4] and np.isfinite(a[:, 5]).all())(np.loadtxt('r_fista/loss.csv', delimiter=',', skiprows=1))" "fista: loss.csv does not fall or lacks PSNR"
 check "np.genfromtxt('r_wiener/loss.csv', delimiter=',', skip_header=1, ndmin=2).shape[0] == 1" "wiener: one history point"

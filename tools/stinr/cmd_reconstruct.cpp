@@ -180,8 +180,32 @@ pipeline::Result run_method(Backend& be, const DataPair& d, const pipeline::Opti
   }
 }
 
-// The files: the frames, the loss, the plan, the INR's tracks, motion and parameters, the
-// arrays and video asked for, and the metrics; then the checkpoint and partial frames removed.
+// The run's record (OUT/run.json): the metrics' keys (version, commit, method and solver, the
+// settings as used, the plan, device, times, residuals, quality with nulls for empty regions),
+// the command line, the options as given, and each input file's checksum (FNV-1a 64 of its
+// bytes and name; a folder's files in name order).
+Json run_record(const Json& metrics, const pipeline::Options& po, const Flags& o) {
+  Json run = metrics;
+  Json command = Json::array();
+  command.push("stinr");
+  for (const std::string& a : original_args()) command.push(a);
+  Json given = Json::object();
+  given.set("method", po.method);
+  for (const auto& [name, value] : pipeline::given_options(po)) given.set(name, value);
+  Json inputs = Json::object();
+  for (const auto& [key, path] : {std::pair<const char*, const std::string&>{"psf", o.psf}, {"meas", o.meas}, {"gt", o.gt},
+                                  {"dark", o.prep.dark}}) {
+    if (path.empty()) continue;
+    char hex[24];
+    std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hash_inputs({path}));
+    inputs.set(key, Json::object().set("path", path).set("fnv1a64", std::string(hex)));
+  }
+  return run.set("command", command).set("options_given", given).set("inputs", inputs);
+}
+
+// The files: the frames, the loss, the plan, the run record, the INR's tracks, motion and
+// parameters, the arrays and video asked for, and the metrics; then the checkpoint and partial
+// frames removed.
 void write_result(const pipeline::Result& r, const pipeline::Options& po, const Backend& be, const Flags& o,
                   const Outputs& outs, const Display& display, int frames) {
   // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
@@ -198,6 +222,7 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
   for (const auto& [k, v] : record.fields()) m.set(k, v);
   m.set("backend", be.kind_name()).set("device", be.device_name());
   m.set("output_scale", double(shown_scale)).set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
+  const Json run = run_record(m, po, o);
   char quality[96] = "";
   if (r.quality) std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
   Json marker = Json::object();
@@ -206,6 +231,7 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
     write_frames(tmp, shown, 16, 1.f);
     write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective");
     if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
+    write_text(tmp + "/run.json", run.dump() + "\n");
     if (inr_model) {
       write_trajectories(tmp, *r.inr);
       if (!r.motion.data.empty() && r.batches == 1) write_motion(tmp, r.motion);  // to frame 0 (stinr eval reads it)

@@ -183,7 +183,7 @@ void write_trajectories(const std::string& dir, const pipeline::InrResult& r) {
 bool is_output_name(const std::string& name) {
   for (const char* prefix : {"frame_", "motion", "recon.", "loss.", "trajectories.", ".stinr", ".ffmpeg"})
     if (name.rfind(prefix, 0) == 0) return true;
-  return name == "plan.json" || name == "parameters.f32";
+  return name == "plan.json" || name == "parameters.f32" || name == "run.json";
 }
 
 std::optional<OutputFolder> plan_partial_folder(const OutputFolder& out, const std::vector<std::string>& inputs,
