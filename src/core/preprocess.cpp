@@ -93,6 +93,69 @@ Video reverse_channels(const Video& v) {
   return out;
 }
 
+Bayer parse_bayer(const std::string& s, const std::string& name) {
+  if (s == "none" || s.empty()) return Bayer::None;
+  if (s == "rggb") return Bayer::RGGB;
+  if (s == "bggr") return Bayer::BGGR;
+  if (s == "grbg") return Bayer::GRBG;
+  if (s == "gbrg") return Bayer::GBRG;
+  bad_input(name + " '" + s + "': expected none, rggb, bggr, grbg or gbrg (the colour filter's 2x2 pattern from the top-left pixel)");
+}
+
+namespace {
+
+// Where a pattern's red and blue sit in its 2x2 block (row, column); the greens fill the rest.
+struct BayerSites {
+  int ry, rx, by, bx;
+};
+BayerSites sites(Bayer p) {
+  switch (p) {
+    case Bayer::RGGB: return {0, 0, 1, 1};
+    case Bayer::BGGR: return {1, 1, 0, 0};
+    case Bayer::GRBG: return {0, 1, 1, 0};
+    default: return {1, 0, 0, 1};  // GBRG
+  }
+}
+
+// Each 2x2 block into red, green and blue by `combine(r, g1, g2, b)`.
+template <class Combine>
+Video per_block(const Video& raw, Bayer pattern, const std::string& what, Combine combine) {
+  const Shape& s = raw.shape;
+  if (s.channels != 1)
+    bad_input(what + ": a Bayer mosaic has one channel, this has " + std::to_string(s.channels) + " (already demosaiced?)");
+  if (s.height < 2 || s.width < 2) bad_input(what + ": a Bayer mosaic of " + std::to_string(s.height) + "x" + std::to_string(s.width) + " holds no 2x2 block");
+  const BayerSites t = sites(pattern);
+  const int H = s.height / 2, W = s.width / 2;
+  // The greens are the two sites that are neither red nor blue: (ry, 1 - rx) and (1 - ry, rx).
+  Video out(Shape{s.frames, 3, H, W});
+  out.full_scale = raw.full_scale;
+  for (int f = 0; f < s.frames; ++f)
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        auto at = [&](int dy, int dx) { return raw.at(f, 0, 2 * y + dy, 2 * x + dx); };
+        float rgb[3];
+        combine(at(t.ry, t.rx), at(t.ry, 1 - t.rx), at(1 - t.ry, t.rx), at(t.by, t.bx), rgb);
+        for (int c = 0; c < 3; ++c) out.at(f, c, y, x) = rgb[c];
+      }
+  return out;
+}
+
+}  // namespace
+
+Video demosaic(const Video& raw, Bayer pattern, const std::string& what) {
+  if (pattern == Bayer::None) return raw;
+  return per_block(raw, pattern, what, [](float r, float g1, float g2, float b, float* o) {
+    o[0] = r, o[1] = float(0.5 * (double(g1) + double(g2))), o[2] = b;
+  });
+}
+
+Video demosaic_mask(const Video& mask, Bayer pattern, const std::string& what) {
+  if (pattern == Bayer::None) return mask;
+  return per_block(mask, pattern, what, [](float r, float g1, float g2, float b, float* o) {
+    o[0] = r, o[1] = std::min(g1, g2), o[2] = b;
+  });
+}
+
 void check_downsample_factor(int factor, const std::string& what) {
   if (factor < 1 || factor > 64) bad_input(what + ": must be an integer from 1 to 64");
 }

@@ -32,6 +32,17 @@ Video flip(const Video& v, Flip f);
 // BGR to RGB (or back): the channel order reversed; 1-channel data unchanged.
 Video reverse_channels(const Video& v);
 
+// A raw Bayer mosaic (one channel, the colour filter's 2x2 pattern from the top-left pixel) to
+// RGB at half the size, as LenslessPiCam does: each 2x2 block's red, the mean of its two greens,
+// its blue (no interpolation: every output value is the block's own samples). An odd last row
+// or column is dropped. BadInput naming `what` unless the mosaic has one channel and at least 2x2.
+enum class Bayer { None, RGGB, BGGR, GRBG, GBRG };
+Bayer parse_bayer(const std::string& s, const std::string& name = "--bayer");  // none | rggb | bggr | grbg | gbrg
+Video demosaic(const Video& raw, Bayer pattern, const std::string& what);
+// A 0/1 mask of the mosaic (1: kept) to the RGB blocks: a value is kept only where every sample
+// it is made of is.
+Video demosaic_mask(const Video& mask, Bayer pattern, const std::string& what);
+
 // BadInput unless factor is an integer from 1 to 64; `what` names the data or option.
 void check_downsample_factor(int factor, const std::string& what);
 

@@ -44,9 +44,22 @@ Video average_frames(const Video& v) {
   return mean;
 }
 
+// The sensor's bit depth where the file stores more (a 12-bit sensor's values in a 16-bit PNG):
+// its full scale, for saturation, and a refusal of values it cannot hold.
+void apply_bit_depth(Video& v, int bits, const std::string& path) {
+  if (bits <= 0) return;
+  const float top = float((1u << bits) - 1);
+  for (float x : v.data)
+    if (x > top)
+      bad_input(path + ": holds the value " + std::to_string(long(x)) + ", above a " + std::to_string(bits) + "-bit sensor's " +
+                std::to_string(long(top)) + " (the bit depth given)");
+  v.full_scale = top;
+}
+
 Video prepare_psf(Video psf, const std::string& path, const PrepareOptions& opt) {
   if (psf.shape.frames < 1) bad_input(path + ": a PSF without an image");
   if (psf.shape.frames > 1) psf = average_frames(psf);  // a stack of captures of the point source
+  psf = demosaic(psf, opt.bayer, path);
   subtract_background(psf, opt.bg, path);
   if (opt.bgr) psf = reverse_channels(psf);
   psf = downsample(flip(psf, opt.flip), opt.psf_downsample > 0 ? opt.psf_downsample : opt.downsample, path);
@@ -58,11 +71,13 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
   DataPair d;
   {
     Video raw = read_image(psf_path);
+    apply_bit_depth(raw, opt.bit_depth, psf_path);
     d.psf_saturated = clipped_values(raw);
     d.psf_frames = raw.shape.frames;
     d.psf = prepare_psf(std::move(raw), psf_path, opt);
   }
   d.meas = read_frames(meas_path);
+  apply_bit_depth(d.meas, opt.bit_depth, meas_path);
   Video clipped;
   if (d.meas.full_scale > 0) {
     clipped = Video(d.meas.shape, 1.f);
@@ -71,7 +86,11 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
       if (d.meas.data[i] >= d.meas.full_scale) clipped.data[i] = 0.f, any = true;
     if (!any) clipped = Video();
   }
+  // A dark frame is the sensor's own (a mosaic where the data are): subtracted before the
+  // demosaic, which the saturation mask goes through too.
   if (!opt.dark.empty()) subtract_frame(d.meas, read_image(opt.dark), meas_path, "the dark frame " + opt.dark);
+  d.meas = demosaic(d.meas, opt.bayer, meas_path);
+  if (!clipped.data.empty()) clipped = demosaic_mask(clipped, opt.bayer, meas_path);
   subtract_background(d.meas, opt.bg, meas_path);
   auto geometry = [&](const Video& v) { return downsample(flip(opt.bgr ? reverse_channels(v) : v, opt.flip), opt.downsample, meas_path); };
   d.meas = geometry(d.meas);

@@ -17,6 +17,8 @@ struct PrepareOptions {
   Flip flip = Flip::None;  // of both (a camera mounted upside down)
   bool bgr = false;        // both files store blue, green, red: reversed to RGB
   std::string dark;        // a dark frame (a file) subtracted from every measurement frame first ("": none)
+  Bayer bayer = Bayer::None;  // both files are raw Bayer mosaics of this pattern: demosaiced to RGB at half size
+  int bit_depth = 0;          // the sensor's bits where the files store more (0: the file's own full scale)
 };
 
 struct DataPair {
@@ -48,8 +50,8 @@ Video average_frames(const Video& v);
 // folder of frames), prepares both and checks them: both must have the same height and width
 // after downsampling (or the PSF an integer multiple of it), and the PSF must have one channel
 // or as many as the measurements (a mono PSF is used for every channel). Errors name the file
-// and the mismatch. Order: dark frame, background, channel order, flip, downsampling; the
-// saturation mask goes through the same steps.
+// and the mismatch. Order: dark frame, Bayer demosaic, background, channel order, flip,
+// downsampling; the saturation mask goes through the same steps.
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt);
 
 // The preparation applied to a PSF alone (background, channel order, flip, downsampling by

@@ -20,6 +20,12 @@ const std::vector<PrepareSettingSpec>& prepare_setting_specs() {
        "is box-downsampled to it"},
       {"flip", "--flip", "Flip the PSF and measurements: none | ud | lr | both"},
       {"bgr", "--bgr", "The files store blue, green, red: reverse the channels to RGB"},
+      {"bayer", "--bayer",
+       "The PSF and measurements are raw Bayer mosaics (one channel) of this pattern from the top-left pixel: none | rggb | "
+       "bggr | grbg | gbrg; demosaiced to RGB at half the size (each 2x2 block's red, mean green and blue)"},
+      {"bit_depth", "--bit-depth",
+       "The sensor's bits (8-16) where the files store more (a 12-bit sensor in a 16-bit PNG): values at 2^N - 1 are "
+       "saturated, above it refused"},
   };
   return t;
 }
@@ -54,6 +60,10 @@ PrepareOptions prepare_options(const PrepareSettings& s, SettingNames names,
   p.flip = parse_flip(s.flip, name("flip"));
   p.bgr = s.bgr;
   p.dark = s.dark;
+  p.bayer = parse_bayer(s.bayer, name("bayer"));
+  if (s.bit_depth && (*s.bit_depth < 8 || *s.bit_depth > 16))
+    bad_input(name("bit_depth") + " " + std::to_string(*s.bit_depth) + ": expected 8 to 16 bits");
+  p.bit_depth = s.bit_depth.value_or(0);
   return p;
 }
 

@@ -19,6 +19,8 @@ struct PrepareSettings {
   std::optional<int> downsample, psf_downsample;
   std::string flip = "none";
   bool bgr = false;
+  std::string bayer = "none";  // none | rggb | bggr | grbg | gbrg
+  std::optional<int> bit_depth;
 };
 
 struct PrepareSettingSpec {

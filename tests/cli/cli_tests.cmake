@@ -125,6 +125,10 @@ stinr_cli_test(plan_json ARGS plan --psf ${T}/sim/psf.png --meas ${T}/sim/meas -
   OUT "\"solver\": \"(inr|fista|fista-avg)\",\n  \"motion\": (true|false),\n  \"channels\": 1,\n  \"window\": 3,\n  \"enc_max_freq\": [0-9]+,\n  \"object\": \\[.*\"motion_mlp\": .*\"max_steps\": [0-9]+,.*\"photons_estimate\": [0-9.]+,.*\"reasons\": \\[\n    \"mono")
 stinr_cli_test(plan_text ARGS plan --psf ${T}/sim/psf.png --meas ${T}/sim/meas RC 0 OUT "photons at the brightest pixel.*solver: ")
 stinr_cli_test(plan_missing ARGS plan --psf ${T}/missing.png --meas ${T}/sim/meas RC 2 ERR "missing.png: no such file")
+# Raw Bayer input: the pattern and bit depth are checked before any file is read
+# (tests/python/test_module.py demosaics numpy-written mosaics of every pattern).
+stinr_cli_test(plan_bayer_bad ARGS plan --psf ${T}/missing.png --meas ${T}/sim/meas --bayer rgbg RC 2 ERR "--bayer 'rgbg': expected none, rggb")
+stinr_cli_test(plan_bit_depth_bad ARGS plan --psf ${T}/missing.png --meas ${T}/sim/meas --bit-depth 20 RC 2 ERR "--bit-depth 20: expected 8 to 16 bits")
 set_tests_properties(cli_plan_json cli_plan_text PROPERTIES FIXTURES_REQUIRED sim_hydra)
 # --preset auto (the default): the plan printed first and written to OUT/plan.json.
 stinr_cli_test(reconstruct_inr_auto ARGS reconstruct --psf ${T}/sim/psf.png --meas ${T}/sim/meas --method inr --iters 30

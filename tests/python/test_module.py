@@ -354,6 +354,41 @@ class Helpers(unittest.TestCase):
             self.assertEqual(s["saturated"], 1)
             self.assertTrue(any("saturated" in str(x.message) for x in w))
 
+    def test_load_raw_bayer_mosaics_of_every_pattern(self):
+        # A 12-bit sensor's mosaics in 16-bit .npy files (numpy writes them): each 2x2 block to
+        # its red, mean green and blue; a value at 4095 is saturated, above it refused.
+        rng = np.random.default_rng(3)
+        rgb = rng.integers(100, 4000, size=(2, 8, 10, 3)).astype(np.uint16)
+        sites = {"rggb": ((0, 0), (1, 1)), "bggr": ((1, 1), (0, 0)), "grbg": ((0, 1), (1, 0)), "gbrg": ((1, 0), (0, 1))}
+        with tempfile.TemporaryDirectory() as t:
+            for pattern, ((ry, rx), (by, bx)) in sites.items():
+                mosaic = np.zeros((2, 16, 20), np.uint16)
+                g2 = rgb[..., 1] + 1  # the two greens differ: their mean is checked
+                mosaic[:, ry::2, rx::2] = rgb[..., 0]
+                mosaic[:, by::2, bx::2] = rgb[..., 2]
+                mosaic[:, ry::2, 1 - rx::2] = rgb[..., 1]
+                mosaic[:, 1 - ry::2, rx::2] = g2
+                mosaic[1, 2 * 3 + ry, 2 * 4 + rx] = 4095  # frame 1, block (3, 4): red saturated
+                M, P = os.path.join(t, pattern + ".npy"), os.path.join(t, pattern + "_psf.npy")
+                np.save(M, mosaic)
+                np.save(P, mosaic[0])
+                with self.subTest(pattern=pattern):
+                    import warnings
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        d = stinr.load(P, M, bayer=pattern, bit_depth=12)
+                    self.assertEqual(d["meas"].shape, (2, 8, 10, 3))
+                    want = np.stack([rgb[..., 0], (rgb[..., 1] + g2) / 2, rgb[..., 2]], -1).astype(np.float32)
+                    want[1, 3, 4, 0] = 4095
+                    np.testing.assert_allclose(d["meas"], want, rtol=1e-6)
+                    self.assertEqual(d["saturated"], 1)
+                    self.assertEqual(float(d["weights"][1, 3, 4, 0]), 0.0)
+                    self.assertEqual(d["psf"].shape, (8, 10, 3))
+            with self.assertRaisesRegex(ValueError, "above a 10-bit sensor's 1023"):
+                stinr.load(P, M, bayer="gbrg", bit_depth=10)
+            with self.assertRaisesRegex(ValueError, "bayer 'rgbg': expected none, rggb"):
+                stinr.load(P, M, bayer="rgbg")
+
     @unittest.skipUnless(SHARED and os.path.isdir(os.path.join(SHARED, "diffusercam")), "no ../shared/data")
     def test_load_the_real_capture(self):
         d = os.path.join(SHARED, "diffusercam")

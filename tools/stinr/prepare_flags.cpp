@@ -24,6 +24,8 @@ void add_prepare_flags(CLI::App* cmd, PrepareFlags& f) {
   add_optional(cmd, "--psf-downsample", f.psf_downsample, doc("psf_downsample"));
   cmd->add_option("--flip", f.flip, doc("flip"))->capture_default_str();
   cmd->add_flag("--bgr", f.bgr, doc("bgr"));
+  cmd->add_option("--bayer", f.bayer, doc("bayer"))->capture_default_str();
+  add_optional(cmd, "--bit-depth", f.bit_depth, doc("bit_depth"));
 }
 
 PrepareOptions prepare_options(const PrepareFlags& f) {
