@@ -17,7 +17,9 @@
 namespace stinr::pipeline {
 
 // FISTA: mu in 1/2||Ax - y||^2 + mu TV(x), PSF summing to 1 per channel, measurements scaled
-// to a maximum of 1 (measured on the built-in hydra: docs/baselines.md).
+// to a maximum of 1. reconstruct() takes the plan's rule from the data when no weight is given
+// (fista_tv_rule, docs/baselines.md); this fixed weight serves where no data is measured (the
+// INR's warm start without a plan, bench recon's step).
 constexpr float kDefaultTvFista = 3e-4f;
 // ADMM: tau in the tutorial's units (PSF and each measurement frame of unit L2 norm). The
 // tutorial's 1e-4 thresholds every gradient to zero on the built-in scenes (tau/mu2 = 10 far

@@ -71,7 +71,8 @@ std::vector<OptionSpec> make_table() {
        "inr: steps, the preset's by default", &iters, Interval{1, 1e7}},
       {"tv", "Method",
        "TV weight. fista, fista-avg: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled to "
-       "a maximum of 1 (default " + num(kDefaultTvFista) + "); inr: the same mu on every rendered frame (default the "
+       "a maximum of 1 (default: from the data's noise, the plan's rule " + num(kTvScale) + " x photons^-" + num(kTvPower) +
+       " for the photons of each image reconstructed); inr: the same mu on every rendered frame (default the "
        "plan's); admm: the tutorial's tau, the PSF and each frame of unit L2 norm (default " + num(kDefaultTvAdmm) + ")",
        &tv, Interval{0, 1e6}},
       {"window", "Method", "fista-avg: frames averaged together (0 = all); the others: frames per batch (0 = all)", &window,

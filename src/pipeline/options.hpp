@@ -12,7 +12,7 @@ namespace stinr::pipeline {
 // fista (frame by frame) and fista-avg (one image from the mean of `window` frames).
 struct FistaOptions {
   std::optional<int> iters;         // default 200
-  std::optional<float> tv;          // mu in 1/2||Ax - y||^2 + mu TV(x) (units: reconstruct.hpp); default kDefaultTvFista
+  std::optional<float> tv;          // mu in 1/2||Ax - y||^2 + mu TV(x) (units: reconstruct.hpp); default fista_tv_rule of the data
   std::optional<int> window;        // frames per batch (fista-avg: averaged together); 0 or absent: all
   std::optional<float> step_scale;  // FISTA's step in units of 1/L, (0, 4]; default 1 (above 1 it may diverge)
 };

@@ -123,6 +123,13 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
     spec = baseline_spec(o.wiener);
   } else {
     spec = baseline_spec(o.method, o.fista);
+    if (!o.fista.tv) {  // the plan's rule for the photons each reconstructed image holds
+      const int per_image = o.method == "fista-avg" ? (spec.window > 0 ? std::min(spec.window, s.frames) : s.frames) : 1;
+      const double photons = measure_noise(meas).photons * per_image;
+      spec.tv = fista_tv_rule(photons);
+      obs.note(o.method + ": TV weight " + num(spec.tv, 3) + " from the noise, about " + num(photons, 3) + " photons at the brightest "
+               "pixel of each image it reconstructs (the plan's rule; --tv sets it)");
+    }
   }
   spec.weights = o.weights;
   spec.history = o.history;

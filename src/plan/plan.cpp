@@ -138,6 +138,10 @@ double frame_peak(const Video& meas) {
 
 }  // namespace
 
+float fista_tv_rule(double photons) {
+  return float(std::clamp(kTvScale * std::pow(std::max(photons, 1e-3), -kTvPower), 1e-6, 1e-1));
+}
+
 NoiseStats measure_noise(const Video& meas) {
   const Shape& s = meas.shape;
   NoiseStats st;
@@ -203,7 +207,7 @@ void plan_model(const Shape& s, double per_object, Plan& p, std::vector<std::str
 float tv_rule(double scale, double power, double photons) {
   return float(std::clamp(scale * std::pow(std::max(photons, 1e-3), -power), 1e-6, 1e-1));
 }
-float tv_for(double photons) { return tv_rule(kTvScale, kTvPower, photons); }
+float tv_for(double photons) { return fista_tv_rule(photons); }
 float tv_inr(double photons) { return tv_rule(kInrTvScale, kInrTvPower, photons); }
 
 // What the INR cannot run is refused here, before any work, with what would fit.

@@ -61,6 +61,9 @@ constexpr double kFramePhotons = 100;
 // rounding fits as well. The last release's 0.017 x p^-0.75 (fitted on the built-in scenes) lay
 // 0.33 decades below the tuning split's best on average.
 constexpr double kTvScale = 0.024, kTvPower = 0.67;
+// kTvScale x photons^-kTvPower, clamped to [1e-6, 0.1]: FISTA-TV's weight for an image of
+// `photons` at its brightest pixel (the plan's, and plain --method fista's default).
+float fista_tv_rule(double photons);
 // The INR's warm start and TV prior keep the rule they were tuned with (docs/inr.md).
 constexpr double kInrTvScale = 0.017, kInrTvPower = 0.75;
 // The INR's fitting (docs/inr.md, "Warm start and validation").
