@@ -29,6 +29,21 @@ assert all(r["final_psnr"] > 5 and r["seconds_total"] > 0 for r in j["runs"])
 assert len(runs["tiny"]["curve"]) >= 2
 assert {s["run"] for s in j["summary"]} == {"fista-tv", "averaged", "tiny"}
 PY
+# Your own data with its truth (here the case as `bench scenes --export` writes it): one case, the
+# photons estimated from it, and --csv a row per curve point.
+$S bench scenes --split test --classes still --photons 50 --psfs microlens --export ex >/dev/null 2>&1 || fail "export"
+$S bench tradeoff --psf ex/$id/psf.png --meas ex/$id/meas --gt ex/$id/gt --presets tiny --steps 30 --device cpu --csv t.csv \
+  >user.log 2>&1 || fail "user data: $(tail -3 user.log)"
+grep -Eq "^ex/$id/meas +[0-9.]+ +tiny " user.log || fail "no row for the user's data: $(cat user.log)"
+/usr/bin/python3 - t.csv <<'PY' || fail "bad CSV: $(head -5 t.csv)"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+assert {r["preset"] for r in rows} == {"fista-tv", "averaged", "tiny"}, rows[0].keys()
+assert len([r for r in rows if r["preset"] == "tiny"]) >= 2  # its curve
+assert all(float(r["final_psnr"]) > 5 and float(r["point_seconds"]) >= 0 for r in rows)
+PY
+$S bench tradeoff --psf ex/$id/psf.png --meas ex/$id/meas --presets tiny 2>err.txt && fail "--psf without --gt accepted"
+$S bench tradeoff --psf ex/$id/psf.png --meas ex/$id/meas --gt ex/$id/gt --split test 2>err.txt && fail "--psf with --split accepted"
 # Refused before any work: built-in scene options with --split, an unknown class, a --plot over
 # a file stinr did not write.
 $S bench tradeoff $sel --scenes hydra 2>err.txt && fail "--scenes with --split accepted"

@@ -51,7 +51,9 @@ class Reconstruct(unittest.TestCase):
         self.assertLess(obj[-1], obj[0])
         self.assertTrue(np.isfinite(r.loss["psnr"]).all())
         self.assertGreater(r.info["quality"]["psnr_mean"], 10)
-        self.assertAlmostEqual(r.info["tv"], 3e-4, places=8)
+        # The weight follows the noise as on the command line: the plan's rule for its photons.
+        photons = stinr.plan(s["meas"])["photons_estimate"]
+        self.assertAlmostEqual(r.info["tv"], 0.024 * photons ** -0.67, delta=1e-6)
         # Same seed, same bits.
         again = stinr.reconstruct(s["psf"], s["meas"], method="fista", iters=40, device="cpu")
         self.assertTrue(np.array_equal(np.asarray(r), np.asarray(again)))

@@ -23,12 +23,14 @@
 #include "core/threads.hpp"
 #include "pipeline/history.hpp"
 #include "pipeline/reconstruct.hpp"
+#include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/montage.hpp"
 #include "io/plot.hpp"
 #include "io/safe_output.hpp"
 #include "options.hpp"
 #include "plan/plan.hpp"
+#include "prepare_flags.hpp"
 #include "quality/scene_bench.hpp"
 #include "quality/summary.hpp"
 #include "sim/optics.hpp"
@@ -46,7 +48,9 @@ struct Opts {
   bool json = false, standard = false;
   std::string scenes = "hydra,duck,hand", photons, presets = "tiny,small,medium,paper,auto";
   std::string split, classes, psfs, real_psf;
-  std::string plot, device = "auto";
+  std::string plot, csv, device = "auto";
+  std::string psf, meas, gt;  // the user's data instead of simulated cases
+  PrepareFlags prep;
   std::vector<int> size = {48, 64};
   int frames = 8, steps = 0, points = 12;
   uint64_t seed = 1;
@@ -71,7 +75,15 @@ void add_options(CLI::App* cmd, Opts& o) {
   cmd->add_option("--real-psf", o.real_psf, "With --split: the real DiffuserCam PSF (default: ../shared/data/diffusercam/psf_sample.tif)")
       ->needs(split);
   for (CLI::Option* x : {scenes, size, frames, seed}) split->excludes(x);
+  auto* psf = cmd->add_option("--psf", o.psf, "Your PSF: run on your measurements (--meas) against their truth (--gt)");
+  auto* meas = cmd->add_option("--meas", o.meas, "With --psf: your measurements (a file or a folder of frames)")->needs(psf);
+  auto* gt = cmd->add_option("--gt", o.gt, "With --psf: the true frames the PSNR is measured against")->needs(psf);
+  psf->needs(meas)->needs(gt);
+  for (CLI::Option* x : {scenes, size, frames, split}) psf->excludes(x);
+  add_prepare_flags(cmd, o.prep);
   cmd->add_option("--plot", o.plot, "Write the curves as a PNG: one panel per case");
+  cmd->add_option("--csv", o.csv, "Write every run's curve as CSV: a row per point (case, photons, preset, solver, the run's "
+                                  "seconds, PSNR, SSIM and front, the point's seconds and PSNR)");
   cmd->add_flag("--force", o.force, "Replace --plot even when it is not a plot this benchmark wrote");
   cmd->add_option("--device", o.device, "auto | cpu | vulkan | index | name")->capture_default_str();
 }
@@ -92,8 +104,16 @@ struct Cases {
   Video real;
   std::string real_path;
 
+  DataPair user;  // --psf: the user's data
+  Video user_truth;
+
   Cases(const Opts& opts, const std::vector<double>& ph) : o(opts), photons(ph) {
-    if (!o.split.empty()) {
+    if (!o.psf.empty()) {
+      user = load_pair(o.psf, o.meas, prepare_options(o.prep));
+      user_truth = to_unit(read_frames(o.gt));
+      if (!(user_truth.shape == user.meas.shape))
+        bad_input("--gt " + o.gt + " is " + user_truth.shape.str() + " but the measurements are " + user.meas.shape.str());
+    } else if (!o.split.empty()) {
       quality::CaseFilter f;
       f.classes = split_list(o.classes), f.psfs = split_list(o.psfs), f.photons = photons, f.standard_only = o.standard;
       bench = quality::select_cases(o.split, f);
@@ -105,11 +125,14 @@ struct Cases {
       for (const std::string& s : scenes) render_scene(s, 1, 1, o.size[0], o.size[1], o.seed);  // names and size
     }
   }
-  size_t count() const { return o.split.empty() ? scenes.size() * photons.size() : bench.size(); }
+  size_t count() const { return !o.psf.empty() ? 1 : o.split.empty() ? scenes.size() * photons.size() : bench.size(); }
 
   Case make(Backend& be, size_t k) const {
     Case c;
-    if (o.split.empty()) {
+    if (!o.psf.empty()) {
+      c.name = o.meas, c.photons = make_plan(user.meas).noise.photons;  // estimated from the data
+      c.truth = user_truth, c.psf = user.psf, c.counts = user.meas;
+    } else if (o.split.empty()) {
       const std::string& scene = scenes[k / photons.size()];
       c.photons = photons[k % photons.size()];
       c.name = scene;
@@ -270,13 +293,29 @@ void print_json(const std::vector<Run>& runs, const Json& summary, const Opts& o
   }
   Json j = Json::object();
   j.set("benchmark", "tradeoff");
-  if (o.split.empty())
+  if (!o.psf.empty())
+    j.set("psf", o.psf).set("meas", o.meas).set("gt", o.gt);
+  else if (o.split.empty())
     j.set("height", o.size[0]).set("width", o.size[1]).set("frames", o.frames).set("seed", double(o.seed));
   else
     j.set("split", o.split);
   j.set("backend", be.kind_name()).set("device", be.device_name()).set("cpu_threads", cpu_threads());
   j.set("runs", js).set("summary", summary);
   std::printf("%s\n", j.dump().c_str());
+}
+
+// A row per curve point: the run's figures, then the point's; an empty field where a run failed.
+void write_csv(const std::string& path, const std::vector<Run>& runs) {
+  std::string t = "case,photons,preset,solver,run_seconds,final_psnr,final_ssim,on_front,point_seconds,point_psnr\n";
+  auto field = [](const std::string& s) { return s.find_first_of(",\"\n") == std::string::npos ? s : "\"" + s + "\""; };
+  for (const Run& r : runs) {
+    const std::string head = field(r.scene) + "," + num(r.photons) + "," + r.preset + "," + r.solver + "," + num(r.seconds, 6) + "," +
+                             (r.failed.empty() ? num(r.final_psnr, 6) + "," + num(r.final_ssim, 6) : std::string(",")) + "," +
+                             (r.front ? "1" : "0") + ",";
+    if (r.curve.empty()) t += head + ",\n";
+    for (const auto& [sec, psnr] : r.curve) t += head + num(sec, 6) + "," + num(psnr, 6) + "\n";
+  }
+  write_text(path, t);
 }
 
 // One panel per case, in rows of the photon levels' count (built-in scenes) or of three.
@@ -302,10 +341,10 @@ void write_plot(const std::string& plot, const std::vector<Run>& runs, const std
       ss.push_back(s);
     }
     // A benchmark case's id names its photons; the split is in the command.
-    const std::string title = o.split.empty() ? name + ", " + num(ph) + " photons" : name.substr(o.split.size() + 1);
+    const std::string title = !o.split.empty() ? name.substr(o.split.size() + 1) : name + ", " + num(ph, 3) + " photons";
     panels.push_back(plot_lines(ss, {title, "seconds (log)", "PSNR dB", true, 520, 360}));
   }
-  const size_t cols = o.split.empty() ? nphotons : std::min<size_t>(3, ncases);
+  const size_t cols = !o.psf.empty() ? 1 : o.split.empty() ? nphotons : std::min<size_t>(3, ncases);
   std::vector<std::vector<Tile>> grid;
   for (size_t k = 0; k < panels.size(); ++k) {
     if (k % cols == 0) grid.emplace_back();
@@ -323,13 +362,18 @@ void run(const Opts& o) {
   for (const std::string& p : presets)
     if (p != "auto") inr_preset(p);  // BadInput names an unknown preset
   const Cases cases(o, photons);
-  const std::string plot =
-      o.plot.empty() ? "" : plan_output_file("--plot", o.plot, {config_file(), cases.real_path}, "stinr bench tradeoff", o.force, "--force");
+  const std::vector<std::string> inputs = {config_file(), cases.real_path, o.psf, o.meas, o.gt, o.prep.dark};
+  const std::string plot = o.plot.empty() ? "" : plan_output_file("--plot", o.plot, inputs, "stinr bench tradeoff", o.force, "--force");
+  const std::string csv = o.csv.empty() ? "" : plan_output_file("--csv", o.csv, inputs, "stinr bench tradeoff", o.force, "--force");
+  if (!plot.empty() && plot == csv) bad_input("--csv " + o.csv + ": the same file as --plot");
   OpenedBackend ob = open_backend({o.device});
   Backend& be = *ob.backend;
   const size_t ncases = cases.count();
   if (!o.json) {
-    if (o.split.empty())
+    if (!o.psf.empty())
+      std::printf("bench tradeoff: %s through %s against %s, %d frame(s) of %dx%d", o.meas.c_str(), o.psf.c_str(), o.gt.c_str(),
+                  cases.user.meas.shape.frames, cases.user.meas.shape.height, cases.user.meas.shape.width);
+    else if (o.split.empty())
       std::printf("bench tradeoff: built-in scenes, %dx%d, %d frames, seed %llu", o.size[0], o.size[1], o.frames,
                   (unsigned long long)o.seed);
     else
@@ -351,6 +395,10 @@ void run(const Opts& o) {
   const Json summary = summarise(runs, presets, ncases, !o.json);
   if (o.json) print_json(runs, summary, o, be);
   if (!plot.empty()) write_plot(plot, runs, presets, o, ncases, photons.size());
+  if (!csv.empty()) {
+    write_csv(csv, runs);
+    if (!o.json) std::printf("wrote %s\n", csv.c_str());
+  }
 }
 
 }  // namespace
