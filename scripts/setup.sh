@@ -10,6 +10,7 @@ packages=(
   mesa-vulkan-drivers libvulkan-dev vulkan-validationlayers  # lavapipe, loader, validation
   glslang-tools glslang-dev spirv-tools libvkfft-dev         # shaders and VkFFT
   libtiff-dev libpng-dev zlib1g-dev libstb-dev libcli11-dev doctest-dev  # zlib: checkpoint checksums
+  libcairo2-dev fonts-dejavu-core                # plots (loss.png, trajectories.png, bench plots)
   pybind11-dev python3-dev python3-numpy         # the Python module and its tests
   python3-tifffile                               # an independent TIFF writer for the tests
   ffmpeg                                         # reconstruct --video

@@ -23,7 +23,7 @@ set_source_files_properties(core/version.cpp PROPERTIES INCLUDE_DIRECTORIES ${st
 target_include_directories(stinr_core PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
 target_link_libraries(stinr_core
   PUBLIC Threads::Threads
-  PRIVATE TIFF::TIFF PNG::PNG ZLIB::ZLIB ${CMAKE_DL_LIBS})
+  PRIVATE TIFF::TIFF PNG::PNG ZLIB::ZLIB PkgConfig::CAIRO ${CMAKE_DL_LIBS})
 
 # libstinr_vulkan.so: the Vulkan backend, loaded at run time (src/backend/select.cpp) so that
 # stinr still starts, on the CPU backend, where no Vulkan loader is installed.

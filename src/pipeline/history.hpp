@@ -1,6 +1,7 @@
 #pragma once
 // The loss history of a run (loss.csv, loss.png, the Python result's `loss`): points at the
-// steps where the drive loop measured the loss (about 20 per batch or window, and the last).
+// steps where the drive loop measured the loss (about 20 per batch or window, and the last;
+// the INR: every checked step, at least every 10th, its rendered residual at about 20 of them).
 #include <cmath>
 #include <limits>
 #include <vector>

@@ -139,7 +139,10 @@ class WindowFit {
       plateaued = plateau_.test(it, loss, spec_.noise_floor, spec_.plateau_tol, spec_.patience, inr.done());
       if (!held_.data.empty() && (it % held_every_ == 0 || inr.done()))
         validated = validation_.test(inr, it, int(spec_.holdout_patience * cfg_.iterations), inr.done());
-      if (d.shown() && spec_.history) record(inr, it, loss, window_residual);
+      if (spec_.history) {  // every checked step's loss; the rendered residual (and quality) at the shown ones
+        if (d.shown()) record(inr, it, loss, window_residual);
+        else record_loss(it, loss);
+      }
     }
     // A checkpoint holds the last checked state: resuming replays the steps after it. Never at
     // a step where the window stops early: a run resumed from there would take the steps after
@@ -172,6 +175,15 @@ class WindowFit {
     const Video r = inr.render();
     p.data_residual = window_residual(r);
     if (!spec_.truth.data.empty()) score(p, spec_.truth.frames(f0_, n_), r);
+    p.seconds = st_.elapsed();
+    st_.res.history.push_back(p);
+  }
+
+  // A checked step's loss alone (its residual unrendered: NaN, an empty cell in loss.csv).
+  void record_loss(int it, double loss) {
+    LossPoint p;
+    p.batch = st_.res.windows, p.iteration = it, p.objective = loss;
+    p.data_residual = std::numeric_limits<double>::quiet_NaN();
     p.seconds = st_.elapsed();
     st_.res.history.push_back(p);
   }

@@ -198,7 +198,8 @@ class StateReader {
       for (int k = 0; k < 7; ++k) {
         char* end = nullptr;
         d[k] = std::strtod(f[k].c_str(), &end);
-        if (*end || (std::isnan(d[k]) && k < 5)) damaged("history", "holds a value that is not a number");
+        // NaN only where a point has no value: the residual (an INR step's unrendered) and the quality.
+        if (*end || (std::isnan(d[k]) && k != 3 && k < 5)) damaged("history", "holds a value that is not a number");
       }
       pipeline::LossPoint p;
       p.batch = int(d[0]), p.iteration = int(d[1]), p.seconds = d[2], p.data_residual = d[3], p.objective = d[4];

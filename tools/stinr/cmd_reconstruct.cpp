@@ -229,7 +229,10 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
   marker.set("made_by", kMadeBy).set("method", method).set("psf", o.psf).set("meas", o.meas);
   publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
     write_frames(tmp, shown, 16, 1.f);
-    write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective");
+    // The step the INR's validation kept (one window: its steps are the plot's x).
+    const std::optional<int> kept =
+        inr_model && r.holdout > 0 && r.batches == 1 ? std::optional<int>(r.inr->held_out_step) : std::nullopt;
+    write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective", kept);
     if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
     write_text(tmp + "/run.json", run.dump() + "\n");
     if (inr_model) {

@@ -21,7 +21,8 @@ extern char** environ;
 
 namespace stinr::cli {
 
-void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective) {
+void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective,
+                std::optional<int> kept_step) {
   std::string csv = "batch,iteration,seconds,data_residual,objective,psnr,ssim\n";
   auto cell = [](double v, const char* fmt) {
     char b[40] = "";
@@ -38,19 +39,25 @@ void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& 
     if (p.batch != last_batch) offset = batch_end, last_batch = p.batch;
     batch_end = offset + p.iteration;
     x.push_back(double(offset + p.iteration));
-    obj.push_back(p.objective > 0 ? std::log10(p.objective) : NAN);
-    res.push_back(p.data_residual > 0 ? std::log10(p.data_residual) : NAN);
+    obj.push_back(p.objective > 0 ? p.objective : NAN);
+    res.push_back(p.data_residual > 0 ? p.data_residual : NAN);
   }
   write_text(dir + "/loss.csv", csv);
-  std::vector<PlotSeries> series = {{objective, x, obj, plot_colour(0)}, {"data residual", x, res, plot_colour(1)}};
+  // The residual where it was measured (the INR renders it at some checked steps only), joined.
+  std::vector<double> rx, ry;
+  for (size_t i = 0; i < x.size(); ++i)
+    if (std::isfinite(res[i])) rx.push_back(x[i]), ry.push_back(res[i]);
+  std::vector<PlotSeries> series = {{objective, x, obj, plot_colour(0)}, {"data residual", rx, ry, plot_colour(1)}};
   PlotSpec spec;
   spec.title = "loss";
   spec.x_label = history.size() > 0 && history.back().batch > 0 ? "iteration (batches one after another)" : "iteration";
-  spec.y_label = "log10";
+  spec.y_label = "loss (log scale)";
+  spec.log_y = true;
+  if (kept_step) spec.marks.push_back({double(*kept_step), "kept: step " + std::to_string(*kept_step)});
   bool any = false;
-  for (size_t i = 0; i < x.size(); ++i) any = any || std::isfinite(obj[i]) || std::isfinite(res[i]);
+  for (size_t i = 0; i < x.size(); ++i) any = any || std::isfinite(obj[i]) || std::isfinite(res[i]);  // NaN: not positive
   if (!any) {  // nothing positive to draw (an empty history): one point at 0 keeps the picture honest
-    series = {{"no loss recorded", {0.0}, {0.0}, plot_colour(0), true}};
+    series = {{"no loss recorded", {0.0}, {1.0}, plot_colour(0), true}};
   }
   write_png(dir + "/loss.png", plot_lines(series, spec), 0, 8, 1.f);
 }
@@ -131,52 +138,22 @@ void write_trajectories(const std::string& dir, const pipeline::InrResult& r) {
         csv += line;
       }
   write_text(dir + "/trajectories.csv", csv);
-  // The picture, upscaled so the paths are visible: first frame grey, last frame magenta.
-  const int up = std::max(1, 512 / std::max(s.height, s.width));
-  const int H = s.height * up, W = s.width * up;
-  Video img(Shape{1, 3, H, W});
-  float m0 = 0, m1 = 0;
-  for (int c = 0; c < s.channels; ++c)
-    for (size_t i = 0; i < s.plane(); ++i) {
-      m0 = std::max(m0, r.rec.plane(0, c)[i]);
-      m1 = std::max(m1, r.rec.plane(F - 1, c)[i]);
-    }
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      float g0 = 0, g1 = 0;
-      for (int c = 0; c < s.channels; ++c) {
-        g0 += r.rec.at(0, c, y / up, x / up) / float(s.channels);
-        g1 += r.rec.at(F - 1, c, y / up, x / up) / float(s.channels);
-      }
-      g0 = m0 > 0 ? g0 / m0 : 0, g1 = m1 > 0 ? g1 / m1 : 0;
-      img.at(0, 0, y, x) = std::min(1.f, 0.5f * g0 + 0.6f * g1);
-      img.at(0, 1, y, x) = 0.5f * g0;
-      img.at(0, 2, y, x) = std::min(1.f, 0.5f * g0 + 0.6f * g1);
-    }
-  // Paths: a line from frame to frame and a dot per frame, blue (first) through green to
-  // yellow (last).
-  auto put = [&](int x, int y, const float* col) {
-    if (x < 0 || y < 0 || x >= W || y >= H) return;
-    for (int c = 0; c < 3; ++c) img.at(0, c, y, x) = col[c];
-  };
-  for (int f = 0; f < F; ++f) {
-    const float tt = F > 1 ? float(f) / float(F - 1) : 0.f;
-    const float col[3] = {tt, 0.3f + 0.6f * tt, 1.f - tt};
-    const int w = f / window;
+  // The picture: the tracks on the object over the first frame, coloured by frame, with axes in
+  // pixels and a colour bar (each window's tracks start in its own first frame).
+  std::vector<Track> tracks;
+  for (int w0 = 0; w0 < F; w0 += window)
     for (size_t p = 0; p < P; ++p) {
-      if (!t.on_object[size_t(w) * P + p]) continue;
-      const float x1 = t.positions[size_t(f)][2 * p] * float(up), y1 = t.positions[size_t(f)][2 * p + 1] * float(up);
-      if (f > w * window) {
-        const float x0 = t.positions[size_t(f - 1)][2 * p] * float(up), y0 = t.positions[size_t(f - 1)][2 * p + 1] * float(up);
-        const int steps = std::max(1, int(std::ceil(std::max(std::fabs(x1 - x0), std::fabs(y1 - y0)))));
-        for (int k = 0; k <= steps; ++k) {
-          const float a = float(k) / float(steps);
-          put(int(x0 + a * (x1 - x0)), int(y0 + a * (y1 - y0)), col);
-        }
-      }
-      put(int(x1), int(y1), col);
+      if (!t.on_object[size_t(w0 / window) * P + p]) continue;
+      Track tr;
+      tr.x.assign(size_t(F), NAN), tr.y.assign(size_t(F), NAN);
+      for (int f = w0; f < std::min(F, w0 + window); ++f)
+        tr.x[size_t(f)] = t.positions[size_t(f)][2 * p], tr.y[size_t(f)] = t.positions[size_t(f)][2 * p + 1];
+      tracks.push_back(std::move(tr));
     }
-  }
+  const Video first = r.rec.frames(0, 1);
+  const float m0 = max_value(first);
+  const Video img = plot_tracks(first, m0 > 0 ? 1.f / m0 : 1.f, tracks, F,
+                                "tracks of points on the object (" + std::to_string(tracks.size()) + ")");
   write_png(dir + "/trajectories.png", img, 0, 8, 1.f);
 }
 

@@ -20,7 +20,9 @@ namespace stinr::cli {
 // without a truth); loss.png: log10 of the objective and the data residual against the
 // iteration, batches one after another.
 // objective: the objective's name in the legend.
-void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective);
+// kept_step: the step whose parameters are the result (the INR's validation), marked on the plot.
+void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective,
+                std::optional<int> kept_step = std::nullopt);
 
 // Where ffmpeg is on PATH ("" when it is not).
 std::string find_ffmpeg();
