@@ -64,6 +64,7 @@ stinr_add_shaders(stinr_shaders
 add_subdirectory(src)
 add_subdirectory(tools/stinr)
 add_subdirectory(python)
+include(StinrInstall)
 
 if(STINR_BUILD_TESTS)
   enable_testing()

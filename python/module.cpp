@@ -21,6 +21,7 @@
 #include "core/error.hpp"
 #include "core/metrics.hpp"
 #include "core/settings.hpp"
+#include "core/version.hpp"
 #include "io/dataset.hpp"
 #include "io/prepare_settings.hpp"
 #include "pipeline/option_table.hpp"
@@ -331,6 +332,7 @@ PYBIND11_MODULE(stinr, m) {
   m.doc() = "stinr: lensless (DiffuserCam) video reconstruction with a space-time INR and frame-by-frame baselines";
   register_errors();
   define_result_type(m);
+  m.attr("__version__") = version();  // as `stinr --version` says it
   m.attr("methods") = pipeline::methods();
   m.attr("scenes") = scene_names();
   define_runs(m);

@@ -12,6 +12,7 @@ packages=(
   libtiff-dev libpng-dev zlib1g-dev libstb-dev libcli11-dev doctest-dev  # zlib: checkpoint checksums
   libcairo2-dev fonts-dejavu-core                # plots (loss.png, trajectories.png, bench plots)
   pybind11-dev python3-dev python3-numpy         # the Python module and its tests
+  python3-venv python3-pip python3-setuptools python3-wheel  # pip install . (tests/python/test_install.sh)
   python3-tifffile                               # an independent TIFF writer for the tests
   ffmpeg                                         # reconstruct --video
 )

@@ -32,6 +32,10 @@ if(TARGET stinr_python)
   add_test(NAME python_module COMMAND ${STINR_PYTHON_EXE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
   set_tests_properties(python_module PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
     "${STINR_TEST_ENV};PYTHONPATH=${STINR_PYTHON_DIR};STINR_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data")
+  # pip install . into a fresh venv and cmake --install, each run from elsewhere.
+  add_test(NAME python_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/test_install.sh ${PROJECT_SOURCE_DIR}
+           ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_tmp)
+  set_tests_properties(python_install PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" PASS_REGULAR_EXPRESSION "test_install: passed")
 else()
   add_test(NAME python_module COMMAND sh -c "echo 'skipped: no Python module (install pybind11-dev python3-dev python3-numpy)'; exit 77")
   set_tests_properties(python_module PROPERTIES SKIP_RETURN_CODE 77)
