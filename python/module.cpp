@@ -81,13 +81,13 @@ py::object result_to_py(pipeline::Result r, const pipeline::Options& o) {
   arr.attr("solver") = r.solver;
   arr.attr("motion") = r.motion.data.empty() ? py::object(py::none()) : py::object(to_array(std::move(r.motion)));
   py::dict loss;
-  const char* keys[] = {"batch", "iteration", "seconds", "data_residual", "objective", "psnr", "ssim"};
-  std::vector<std::vector<double>> cols(7);
+  const char* keys[] = {"batch", "iteration", "seconds", "data_residual", "objective", "psnr", "ssim", "held_out"};
+  std::vector<std::vector<double>> cols(8);
   for (const auto& p : r.loss) {
-    const double v[] = {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim};
-    for (int k = 0; k < 7; ++k) cols[size_t(k)].push_back(v[k]);
+    const double v[] = {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim, p.held_out};
+    for (int k = 0; k < 8; ++k) cols[size_t(k)].push_back(v[k]);
   }
-  for (int k = 0; k < 7; ++k) loss[keys[k]] = py::array_t<double>(py::ssize_t(cols[size_t(k)].size()), cols[size_t(k)].data());
+  for (int k = 0; k < 8; ++k) loss[keys[k]] = py::array_t<double>(py::ssize_t(cols[size_t(k)].size()), cols[size_t(k)].data());
   arr.attr("loss") = loss;
   arr.attr("plan") = r.plan ? json_to_py(plan_json(*r.plan)) : py::object(py::none());
   arr.attr("info") = info;

@@ -19,6 +19,7 @@ struct LossPoint {
   double objective = 0;      // what the method minimises: the residual plus its regulariser (the INR: its loss)
   double psnr = std::numeric_limits<double>::quiet_NaN();  // against the truth, when given (else NaN)
   double ssim = std::numeric_limits<double>::quiet_NaN();
+  double held_out = std::numeric_limits<double>::quiet_NaN();  // the INR's held-out loss, where validated (else NaN)
 };
 
 // Isotropic TV with forward differences, zero past the last row and column (recon/tv_prox.hpp).

@@ -56,8 +56,10 @@ struct ValidationStop {
   double best = std::numeric_limits<double>::infinity();
   int step = 0;
   std::vector<float> params;
+  double last = std::numeric_limits<double>::quiet_NaN();  // the held-out loss at the last test
   bool test(Inr& inr, int it, int patience, bool done) {
     const double loss = inr.holdout_loss();
+    last = loss;
     if (loss < best) best = loss, step = it, params = inr.rendered_values();
     return it - step >= std::max(1, patience) && !done;
   }

@@ -133,6 +133,7 @@ class WindowFit {
     const bool save = hooks.checkpoint && check && !inr.done() &&
                       st_.checkpoints.due(it, hooks.checkpoint_every, hooks.checkpoint_seconds);
     bool plateaued = false, validated = false;
+    validation_.last = std::numeric_limits<double>::quiet_NaN();  // set where this step validates
     if (d.checked()) {
       const double loss = d.loss();
       last_loss_ = loss;
@@ -171,7 +172,7 @@ class WindowFit {
   // The history's point: the rendered window's residual (and quality), its loss as the objective.
   void record(Inr& inr, int it, double loss, WindowResidual& window_residual) {
     LossPoint p;
-    p.batch = st_.res.windows, p.iteration = it, p.objective = loss;
+    p.batch = st_.res.windows, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
     const Video r = inr.render();
     p.data_residual = window_residual(r);
     if (!spec_.truth.data.empty()) score(p, spec_.truth.frames(f0_, n_), r);
@@ -182,7 +183,7 @@ class WindowFit {
   // A checked step's loss alone (its residual unrendered: NaN, an empty cell in loss.csv).
   void record_loss(int it, double loss) {
     LossPoint p;
-    p.batch = st_.res.windows, p.iteration = it, p.objective = loss;
+    p.batch = st_.res.windows, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
     p.data_residual = std::numeric_limits<double>::quiet_NaN();
     p.seconds = st_.elapsed();
     st_.res.history.push_back(p);

@@ -106,6 +106,9 @@ std::string encode_checkpoint(const CheckpointRecord& r) {
       text += ' ';
       text += hex(v);
     }
+  // The held-out losses apart (a key older readers skip; absent in older files: none).
+  text += "\nheld_out " + std::to_string(c.history.size());
+  for (const auto& p : c.history) text += ' ' + hex(p.held_out);
   text += "\n";
   std::vector<float> a;
   put(a, s.params), put(a, s.adam.m), put(a, s.adam.v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
@@ -137,6 +140,7 @@ class StateReader {
   [[noreturn]] void damaged(const std::string& key, const std::string& why) const {
     bad_input(path_ + ": damaged checkpoint ('" + key + "' " + why + "); it cannot be resumed: start the run again (reconstruct --force replaces it)");
   }
+  bool has(const char* key) const { return kv_.count(key) > 0; }
   const std::string& text(const char* key) const {
     auto it = kv_.find(key);
     if (it == kv_.end()) damaged(key, "is missing");
@@ -205,6 +209,19 @@ class StateReader {
       p.batch = int(d[0]), p.iteration = int(d[1]), p.seconds = d[2], p.data_residual = d[3], p.objective = d[4];
       p.psnr = d[5], p.ssim = d[6];
       h.push_back(p);
+    }
+    if (has("held_out")) {
+      std::istringstream ho(text("held_out"));
+      long long m = -1;
+      ho >> m;
+      if (!ho || m != n) damaged("held_out", "does not count the history's points");
+      for (auto& p : h) {
+        std::string f;
+        ho >> f;
+        char* end = nullptr;
+        p.held_out = std::strtod(f.c_str(), &end);
+        if (!ho || *end) damaged("held_out", "holds a value that is not a number");
+      }
     }
     return h;
   }

@@ -24,7 +24,7 @@ for m in fista fista-avg admm wiener udn; do
   $R --method $m $it --save npy --gt sim/gt --out r_$m --metrics-json r_$m.json >/dev/null 2>err.txt || bad "$m: $(tail -1 err.txt)"
   for f in recon.npy loss.csv loss.png frame_000.png; do have r_$m/$f; done
   [ ! -e r_$m/motion.npy ] && ok || bad "$m: motion.npy written"
-  head -1 r_$m/loss.csv | grep -q "^batch,iteration,seconds,data_residual,objective,psnr,ssim$" && ok || bad "$m: loss.csv header"
+  head -1 r_$m/loss.csv | grep -q "^batch,iteration,seconds,data_residual,objective,psnr,ssim,held_out$" && ok || bad "$m: loss.csv header"
   ! grep -qi "nan\|inf" r_$m/loss.csv && ok || bad "$m: NaN in loss.csv"
   check "np.load('r_$m/recon.npy').shape == (3, 32, 48, 1) and np.load('r_$m/recon.npy').dtype == np.float32" "$m: recon.npy shape"
   check "abs(np.load('r_$m/recon.npy').max() * json.load(open('r_$m.json'))['output_scale'] - 1) < 1e-5" "$m: recon.npy unscaled"
@@ -40,13 +40,18 @@ for m in fista-avg admm wiener udn; do
   check "(lambda j: j['command'][:2] == ['stinr', 'reconstruct'] and j['options_given']['method'] == '$m' and len(j['inputs']['psf']['fnv1a64']) == 16 and j['psnr_mean'] > 0 and j['stinr_version'])(json.load(open('r_$m/run.json')))" "$m: run.json"
 done
 # The history falls and carries PSNR with --gt: the first objective above the last.
-check "(lambda a: a[0, 4] > a[-1, 4] and np.isfinite(a[:, 5]).all())(np.loadtxt('r_fista/loss.csv', delimiter=',', skiprows=1))" "fista: loss.csv does not fall or lacks PSNR"
+check "(lambda a: a[0, 4] > a[-1, 4] and np.isfinite(a[:, 5]).all())(np.genfromtxt('r_fista/loss.csv', delimiter=',', skip_header=1))" "fista: loss.csv does not fall or lacks PSNR"
 check "np.genfromtxt('r_wiener/loss.csv', delimiter=',', skip_header=1, ndmin=2).shape[0] == 1" "wiener: one history point"
 # The INR: motion.npy, frames x H x W x 2 displacements (dx, dy) to frame 0.
 $R --method inr --preset tiny --iters 40 --save npy --out r_inr >/dev/null 2>err.txt || bad "inr: $(tail -1 err.txt)"
 for f in recon.npy motion.npy loss.csv loss.png; do have r_inr/$f; done
 check "np.load('r_inr/motion.npy').shape == (3, 32, 48, 2) and np.abs(np.load('r_inr/motion.npy')[0]).max() < 1e-3" "inr: motion.npy"
 check "len(np.genfromtxt('r_inr/loss.csv', delimiter=',', skip_header=1)) >= 10" "inr: loss history"
+# With validation: every checked step's loss, the held-out loss where it validated (every 10th
+# step here), the rendered residual at about 20 steps; empty cells, never NaN, elsewhere.
+$R --method inr --preset tiny --iters 120 --holdout 0.2 --out r_hold >/dev/null 2>err.txt || bad "inr holdout: $(tail -1 err.txt)"
+check "(lambda a: len(a) >= 20 and np.isfinite(a[:, 4]).all() and np.isfinite(a[:, 7]).sum() >= 10 and 10 <= np.isfinite(a[:, 3]).sum() < len(a))(np.genfromtxt('r_hold/loss.csv', delimiter=',', skip_header=1))" "inr: held-out loss in loss.csv"
+! grep -qi "nan" r_hold/loss.csv && ok || bad "inr: NaN in loss.csv"
 # Without --save npy no arrays are written.
 $R --method fista --iters 5 --out r_plain >/dev/null 2>&1 && [ ! -e r_plain/recon.npy ] && [ -e r_plain/loss.csv ] && ok || bad "no --save: arrays written or no loss.csv"
 $R --method fista --iters 5 --save png --out r_bad >/dev/null 2>err.txt; [ $? = 2 ] && grep -q "expected npy" err.txt && [ ! -e r_bad ] && ok || bad "--save png accepted"

@@ -23,7 +23,7 @@ namespace stinr::cli {
 
 void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective,
                 std::optional<int> kept_step) {
-  std::string csv = "batch,iteration,seconds,data_residual,objective,psnr,ssim\n";
+  std::string csv = "batch,iteration,seconds,data_residual,objective,psnr,ssim,held_out\n";
   auto cell = [](double v, const char* fmt) {
     char b[40] = "";
     if (std::isfinite(v)) std::snprintf(b, sizeof b, fmt, v);
@@ -35,7 +35,7 @@ void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& 
   for (const auto& p : history) {
     csv += std::to_string(p.batch) + "," + std::to_string(p.iteration) + "," + cell(p.seconds, "%.4f") + "," +
            cell(p.data_residual, "%.9g") + "," + cell(p.objective, "%.9g") + "," + cell(p.psnr, "%.4f") + "," +
-           cell(p.ssim, "%.5f") + "\n";
+           cell(p.ssim, "%.5f") + "," + cell(p.held_out, "%.9g") + "\n";
     if (p.batch != last_batch) offset = batch_end, last_batch = p.batch;
     batch_end = offset + p.iteration;
     x.push_back(double(offset + p.iteration));
@@ -43,11 +43,15 @@ void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& 
     res.push_back(p.data_residual > 0 ? p.data_residual : NAN);
   }
   write_text(dir + "/loss.csv", csv);
-  // The residual where it was measured (the INR renders it at some checked steps only), joined.
-  std::vector<double> rx, ry;
-  for (size_t i = 0; i < x.size(); ++i)
+  // The residual where it was measured (the INR renders it at some checked steps only), and the
+  // INR's held-out loss where it validated, each joined across the steps without one.
+  std::vector<double> rx, ry, hx, hy;
+  for (size_t i = 0; i < x.size(); ++i) {
     if (std::isfinite(res[i])) rx.push_back(x[i]), ry.push_back(res[i]);
+    if (std::isfinite(history[i].held_out) && history[i].held_out > 0) hx.push_back(x[i]), hy.push_back(history[i].held_out);
+  }
   std::vector<PlotSeries> series = {{objective, x, obj, plot_colour(0)}, {"data residual", rx, ry, plot_colour(1)}};
+  if (!hx.empty()) series.push_back({"held-out loss (the values left out of the fit)", hx, hy, plot_colour(2)});
   PlotSpec spec;
   spec.title = "loss";
   spec.x_label = history.size() > 0 && history.back().batch > 0 ? "iteration (batches one after another)" : "iteration";
