@@ -1,5 +1,7 @@
 #include "core/memory.hpp"
 
+#include "core/threads.hpp"
+
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -43,10 +45,12 @@ uint64_t available_host_memory_bytes() {
     const uint64_t used = read_number("/sys/fs/cgroup/memory.current");
     bound(max > used ? max - used : 0);
   }
-  // The address-space limit (ulimit -v) less what the process has mapped already.
+  // The address-space limit (ulimit -v) less what the process has mapped already and what the
+  // worker threads' malloc arenas will map once they allocate (glibc reserves 64 MiB of address
+  // space per arena; resident only as used, so this counts against ulimit -v alone).
   rlimit as{};
   if (getrlimit(RLIMIT_AS, &as) == 0 && as.rlim_cur != RLIM_INFINITY) {
-    const uint64_t mapped = read_field("/proc/self/status", "VmSize:", 1024);
+    const uint64_t mapped = read_field("/proc/self/status", "VmSize:", 1024) + uint64_t(cpu_threads()) * (64ull << 20);
     bound(uint64_t(as.rlim_cur) > mapped ? uint64_t(as.rlim_cur) - mapped : 0);
   }
   return have;

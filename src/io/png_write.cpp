@@ -37,7 +37,9 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
   const std::string tmp = path + ".part";
   FILE* f = std::fopen(tmp.c_str(), "wb");
   if (!f) write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  // libpng's errors end in our message below (naming the file and errno), not on stderr.
+  png_structp png = png_create_write_struct(
+      PNG_LIBPNG_VER_STRING, nullptr, [](png_structp p, png_const_charp) { png_longjmp(p, 1); }, [](png_structp, png_const_charp) {});
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   volatile bool ok = png && info;  // volatile: read after a longjmp from libpng
   if (ok && setjmp(png_jmpbuf(png))) ok = false;

@@ -166,8 +166,9 @@ rc=${PIPESTATUS[0]}
 
 # 3d. A write that fails is exit 5 with nothing half-published: over the file size limit (SIGXFSZ
 # ignored, so the write fails with EFBIG) the output is not published and no temporary is left.
+# (The first file over 8 KiB is loss.png: the PNG writer's message.)
 (ulimit -f 8
- expect 5 "writing failed \(File too large\)" $S $R --method fista --iters 3 --device cpu --save npy --out big
+ expect 5 "writing (PNG )?failed \(File too large\)" $S $R --method fista --iters 3 --device cpu --save npy --out big
  echo "$pass $fail" >"$T/subshell")
 read -r pass fail <"$T/subshell"
 [ ! -e big ] && ! ls -d big.stinr-* 2>/dev/null && ok || bad "big/ or its temporaries left after a failed write"
@@ -286,9 +287,10 @@ else bad "diverge: exit $rc"; fi
 
 # 6. The memory budget: an INR that does not fit is refused before it allocates (exit 3), with
 # what would fit; the suggestion then runs under the same limit. (ulimit -v bounds what stinr
-# counts as available; the CPU backend.)
+# counts as available: the limit less the address space mapped and the worker threads' malloc
+# arenas, 64 MiB each; the CPU backend.)
 $S simulate --scene hydra --frames 2 --size 128 128 --photons 200 --seed 3 --out msim >/dev/null 2>&1 || bad "msim"
-(ulimit -v 250000
+(ulimit -v 400000
  expect 3 "the INR needs about 28[0-9.]* MiB .* this would fit: the preset medium" $S reconstruct --psf msim/psf.png --meas msim/meas \
    --method inr --preset paper --iters 1 --device cpu --out mem
  [ ! -e mem ] && ok || bad "mem/ written"
