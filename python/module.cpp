@@ -13,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <set>
+#include <tuple>
 #include <type_traits>
 
 #include "backend/select.hpp"
@@ -100,7 +101,7 @@ std::string shape_text(const py::handle& obj) { return py::str(py::module_::impo
 // The arguments' shapes against each other in numpy's order (frames, height, width, channels),
 // before the library's own checks, which speak its frames x channels x H x W.
 void check_shapes(const py::object& psf, const Video& p, const py::object& meas, const Video& m, const py::object& truth,
-                  const py::object& weights) {
+                  const Video& t, const py::object& weights, const Video& w) {
   const Shape &ps = p.shape, &ms = m.shape;
   const std::string hw = "(" + std::to_string(ms.height) + ", " + std::to_string(ms.width) + ")";
   if (ps.height != ms.height || ps.width != ms.width)
@@ -109,9 +110,8 @@ void check_shapes(const py::object& psf, const Video& p, const py::object& meas,
   if (ps.channels != 1 && ps.channels != ms.channels)
     throw py::value_error("psf " + shape_text(psf) + ": " + std::to_string(ps.channels) + " channels, meas " + shape_text(meas) +
                           " has " + std::to_string(ms.channels) + ": give a mono PSF or one channel per measurement channel");
-  for (const auto& [name, obj] : {std::pair<const char*, const py::object&>{"truth", truth}, {"weights", weights}}) {
+  for (const auto& [name, obj, v] : {std::tuple<const char*, const py::object&, const Video&>{"truth", truth, t}, {"weights", weights, w}}) {
     if (obj.is_none()) continue;
-    const Video v = to_video(obj, name, true);
     if (!(v.shape == ms))
       throw py::value_error(std::string(name) + " " + shape_text(obj) + ": must have meas's shape " + shape_text(meas));
   }
@@ -133,9 +133,9 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
   pipeline::check_options(o);
   o.history = history;
   const Video p = to_video(psf, "psf", false), m = to_video(meas, "meas", true);
-  check_shapes(psf, p, meas, m, truth, weights);
   if (!truth.is_none()) o.truth = to_video(truth, "truth", true);
   if (!weights.is_none()) o.weights = to_video(weights, "weights", true);
+  check_shapes(psf, p, meas, m, truth, o.truth, weights, o.weights);
   run::CheckpointSpec ck;
   if (!checkpoint.is_none()) ck.path = py::str(py::module_::import("os").attr("fspath")(checkpoint)).cast<std::string>();
   if (checkpoint_every && ck.path.empty()) throw py::type_error("reconstruct(): checkpoint_every needs checkpoint=PATH");
