@@ -95,6 +95,9 @@ py::object result_to_py(pipeline::Result r, const pipeline::Options& o) {
   return arr;
 }
 
+// A path argument (str or os.PathLike) as a string.
+std::string fspath(const py::object& p) { return py::str(py::module_::import("os").attr("fspath")(p)).cast<std::string>(); }
+
 // numpy's shape of an argument, as Python prints it: "(6, 48, 64)".
 std::string shape_text(const py::handle& obj) { return py::str(py::module_::import("numpy").attr("shape")(obj)).cast<std::string>(); }
 
@@ -137,7 +140,7 @@ py::object py_reconstruct(py::object psf, py::object meas, const std::string& me
   if (!weights.is_none()) o.weights = to_video(weights, "weights", true);
   check_shapes(psf, p, meas, m, truth, o.truth, weights, o.weights);
   run::CheckpointSpec ck;
-  if (!checkpoint.is_none()) ck.path = py::str(py::module_::import("os").attr("fspath")(checkpoint)).cast<std::string>();
+  if (!checkpoint.is_none()) ck.path = fspath(checkpoint);
   if (checkpoint_every && ck.path.empty()) throw py::type_error("reconstruct(): checkpoint_every needs checkpoint=PATH");
   if (checkpoint_every && *checkpoint_every < 0) throw py::value_error("checkpoint_every=" + std::to_string(*checkpoint_every) + ": must be >= 0 (0: never)");
   ck.every = checkpoint_every;
@@ -208,8 +211,6 @@ const std::string& load_doc() {
   }();
   return d;
 }
-
-std::string fspath(const py::object& p) { return py::str(py::module_::import("os").attr("fspath")(p)).cast<std::string>(); }
 
 py::dict py_load(const py::object& psf, const py::object& meas, const std::string& background, const py::object& bg_region,
                  const py::object& dark, std::optional<int> downsample, std::optional<int> psf_downsample, const std::string& flip,

@@ -177,20 +177,37 @@ void path(Rng& r, Body& b, const SceneCase& c, double travel, double margin) {
   b.moves = travel > 0;
 }
 
-// One bright textured object drifting across the field. Its description into text.
-void translate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+// printf into a string (a scene's description).
+template <class... Args>
+std::string text_of(const char* fmt, Args... args) {
+  char b[256];
+  std::snprintf(b, sizeof b, fmt, args...);
+  return b;
+}
+
+// A textured body of radius S x [lo, hi), a bar three times in ten, its look of brightness 0.5-1:
+// the shapes of the scenes with several objects.
+Body textured_body(Rng& r, double S, double lo, double hi, double sat) {
+  Body b;
+  b.shape = outline(r, S * uni(r, lo, hi), r.uniform() < 0.3f);
+  b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
+  return b;
+}
+
+// One bright textured object drifting across the field. Returns its description.
+std::string translate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc) {
   Body b;
   b.shape = outline(r, S * uni(r, 0.12, 0.22), false);
   b.look = look(r, uni(r, 0.85, 1.0), uni(r, 0.35, 0.6), sat);
   path(r, b, c, uni(r, 0.35, 0.7) * c.width, b.shape.extent() + 1);
   b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + uni(r, -0.3, 0.3);
   sc.bodies.push_back(b);
-  std::snprintf(text, n_text, "a bright textured object (%.0f px across) drifting %.0f px", 2 * b.shape.a,
+  return text_of("a bright textured object (%.0f px across) drifting %.0f px", 2 * b.shape.a,
                 len(b.c1 - b.c0));
 }
 
-// A textured bar turning about a slowly moving centre. Its description into text.
-void rotate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+// A textured bar turning about a slowly moving centre. Returns its description.
+std::string rotate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc) {
   Body b;
   b.shape = outline(r, S * uni(r, 0.25, 0.4), true);
   b.look = look(r, uni(r, 0.8, 1.0), uni(r, 0.35, 0.6), sat);
@@ -199,11 +216,11 @@ void rotate_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, c
   path(r, b, c, uni(r, 0, 0.1) * S, b.shape.extent() + 1);
   b.moves = true;
   sc.bodies.push_back(b);
-  std::snprintf(text, n_text, "a textured bar (%.0f px long) turning %.0f degrees", 2 * b.shape.a, turn * 180 / kPi);
+  return text_of("a textured bar (%.0f px long) turning %.0f degrees", 2 * b.shape.a, turn * 180 / kPi);
 }
 
-// A textured blob growing or shrinking, its outline wobbling. Its description into text.
-void deform_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+// A textured blob growing or shrinking, its outline wobbling. Returns its description.
+std::string deform_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc) {
   Body b;
   b.shape = outline(r, S * uni(r, 0.2, 0.3), false);
   if (b.shape.form == Form::Box || b.shape.form == Form::Ellipse) b.shape.form = Form::Blob;
@@ -216,12 +233,12 @@ void deform_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, c
   path(r, b, c, uni(r, 0, 0.12) * S, b.shape.extent() * 1.15 + 1);
   b.turn0 = b.turn1 = uni(r, -kPi, kPi);
   sc.bodies.push_back(b);
-  std::snprintf(text, n_text, "a textured blob %s from %.0f%% to %.0f%% of its size, wobbling", grows ? "growing" : "shrinking",
+  return text_of("a textured blob %s from %.0f%% to %.0f%% of its size, wobbling", grows ? "growing" : "shrinking",
                 100 * b.g0 / std::max(b.g0, b.g1), 100 * b.g1 / std::max(b.g0, b.g1));
 }
 
-// A still body with one to three beating flagella (thin motion). Its description into text.
-void thin_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+// A still body with one to three beating flagella (thin motion). Returns its description.
+std::string thin_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc) {
   const P mid{c.width / 2.0, c.height / 2.0};
   Body b;
   b.shape.form = Form::Ellipse;
@@ -242,37 +259,33 @@ void thin_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, cha
     sc.flagella.push_back(fl);
   }
   sc.bodies.push_back(b);
-  std::snprintf(text, n_text, "a still textured body (%.0f px) with %d flagella (%.0f px long, ~%.1f px wide) beating %.1f times",
+  return text_of("a still textured body (%.0f px) with %d flagella (%.0f px long, ~%.1f px wide) beating %.1f times",
                 2 * b.shape.a, n, sc.flagella[0].length, 2 * sc.flagella[0].half_width, cycles);
 }
 
-// Two to four objects on independent paths. Its description into text.
-void movers_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+// Two to four objects on independent paths. Returns its description.
+std::string movers_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc) {
   const int n = 2 + pick(r, 3);
   for (int i = 0; i < n; ++i) {
-    Body b;
-    b.shape = outline(r, S * uni(r, 0.07, 0.13), r.uniform() < 0.3f);
-    b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
+    Body b = textured_body(r, S, 0.07, 0.13, sat);
     path(r, b, c, uni(r, 0.2, 0.6) * S, b.shape.extent() + 1);
     b.turn0 = uni(r, -kPi, kPi), b.turn1 = b.turn0 + uni(r, -0.6, 0.6);
     sc.bodies.push_back(b);
   }
-  std::snprintf(text, n_text, "%d textured objects on independent paths", n);
+  return text_of("%d textured objects on independent paths", n);
 }
 
-// Three to five objects that do not move. Its description into text.
-void still_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc, char* text, size_t n_text) {
+// Three to five objects that do not move. Returns its description.
+std::string still_scene(Rng& r, const SceneCase& c, double S, double sat, Scene& sc) {
   const int n = 3 + pick(r, 3);
   for (int i = 0; i < n; ++i) {
-    Body b;
-    b.shape = outline(r, S * uni(r, 0.08, 0.2), r.uniform() < 0.3f);
-    b.look = look(r, uni(r, 0.5, 1.0), uni(r, 0.35, 0.65), sat);
+    Body b = textured_body(r, S, 0.08, 0.2, sat);
     const double m = b.shape.extent();
     b.c0 = b.c1 = P{uni(r, m, std::max(m, c.width - m)), uni(r, m, std::max(m, c.height - m))};
     b.turn0 = b.turn1 = uni(r, -kPi, kPi);
     sc.bodies.push_back(b);
   }
-  std::snprintf(text, n_text, "%d textured objects, still", n);
+  return text_of("%d textured objects, still", n);
 }
 
 Scene make_scene(const SceneCase& c, Rng& r) {
@@ -285,13 +298,12 @@ Scene make_scene(const SceneCase& c, Rng& r) {
   sc.background = r.uniform() < (still ? 0.5f : 1.f / 3.f);
   // A dim, smooth background (periods of 12-40 px): a dish, a slide, a wall behind the object.
   if (sc.background) sc.bg = look(r, uni(r, 0.12, 0.3), 0.5, sat * 0.5, 12, 40);
-  char text[256];
-  if (c.klass == "translate") translate_scene(r, c, S, sat, sc, text, sizeof text);
-  else if (c.klass == "rotate") rotate_scene(r, c, S, sat, sc, text, sizeof text);
-  else if (c.klass == "deform") deform_scene(r, c, S, sat, sc, text, sizeof text);
-  else if (c.klass == "thin") thin_scene(r, c, S, sat, sc, text, sizeof text);
-  else if (c.klass == "movers") movers_scene(r, c, S, sat, sc, text, sizeof text);
-  else still_scene(r, c, S, sat, sc, text, sizeof text);
+  const std::string text = c.klass == "translate" ? translate_scene(r, c, S, sat, sc)
+                           : c.klass == "rotate"    ? rotate_scene(r, c, S, sat, sc)
+                           : c.klass == "deform"    ? deform_scene(r, c, S, sat, sc)
+                           : c.klass == "thin"      ? thin_scene(r, c, S, sat, sc)
+                           : c.klass == "movers"    ? movers_scene(r, c, S, sat, sc)
+                                                    : still_scene(r, c, S, sat, sc);
   sc.description = c.klass + ": " + text + (sc.background ? ", on a dim still background" : "");
   return sc;
 }

@@ -93,6 +93,7 @@ struct Case {
   std::string name;
   double photons = 0;
   Video truth, psf, counts;  // [0, 1]; sum 1 per channel; digital numbers
+  Video weights;             // the user's data: 0 at saturated values (empty: all count)
 };
 
 // The cases to run, checked before any work and simulated one at a time as they are run.
@@ -130,8 +131,8 @@ struct Cases {
   Case make(Backend& be, size_t k) const {
     Case c;
     if (!o.psf.empty()) {
-      c.name = o.meas, c.photons = make_plan(user.meas).noise.photons;  // estimated from the data
-      c.truth = user_truth, c.psf = user.psf, c.counts = user.meas;
+      c.name = o.meas;  // its photons: estimated by the plan, in run()
+      c.truth = user_truth, c.psf = user.psf, c.counts = user.meas, c.weights = user.weights;
     } else if (o.split.empty()) {
       const std::string& scene = scenes[k / photons.size()];
       c.photons = photons[k % photons.size()];
@@ -186,7 +187,7 @@ void run_baselines(Backend& be, const Case& c, const Plan& plan, std::vector<Run
   for (const std::string method : {"fista", "fista-avg"}) {
     const bool frames = method == "fista";
     pipeline::Options po;
-    po.method = method, po.history = false;
+    po.method = method, po.history = false, po.weights = c.weights;
     po.fista.tv = frames ? plan.warm_start_tv : plan.tv;
     const auto t0 = Clock::now();
     const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
@@ -199,7 +200,7 @@ void run_baselines(Backend& be, const Case& c, const Plan& plan, std::vector<Run
 // run's last; the time spent rendering and scoring them is left out of the curve and the total.
 Run run_preset(Backend& be, const Case& c, const Opts& o, const std::string& preset) {
   pipeline::Options po;
-  po.method = "inr", po.history = false;
+  po.method = "inr", po.history = false, po.weights = c.weights;
   po.inr.preset = preset, po.inr.seed = o.split.empty() ? o.seed : 1;  // a benchmark case: the default's seed, as bench scenes
   if (preset != "auto" && o.steps > 0) po.inr.iters = o.steps;
   Run r{preset, c.name, "inr", c.photons, {}, 0, 0, 0, false};
@@ -384,8 +385,9 @@ void run(const Opts& o) {
   std::FILE* rows = o.json ? stderr : stdout;  // --json: the rows go to stderr as progress
   std::vector<Run> runs;
   for (size_t k = 0; k < ncases; ++k) {
-    const Case c = cases.make(be, k);
-    const Plan plan = make_plan(c.counts);
+    Case c = cases.make(be, k);
+    const Plan plan = make_plan(c.counts, long(std::count(c.weights.data.begin(), c.weights.data.end(), 0.f)));
+    if (!o.psf.empty()) c.photons = plan.noise.photons;  // the user's data: as the plan estimates them
     const size_t first = runs.size();
     run_baselines(be, c, plan, runs);
     for (const std::string& preset : presets) runs.push_back(run_preset(be, c, o, preset));
