@@ -153,6 +153,13 @@ Video read_motion(const std::string& dir) {
       if (e.is_regular_file() && name.rfind("motion_", 0) == 0 && lower_ext(name) == ".npy") files.push_back(e.path().string());
     }
   std::sort(files.begin(), files.end());
+  // `reconstruct --save npy` writes the whole field as one motion.npy instead of a file per frame.
+  const std::string whole = dir + "/motion.npy";
+  if (files.empty() && fs::is_regular_file(whole, ec)) {
+    Video v = io::read_npy(whole, true);
+    check_finite(v, whole);
+    return v;
+  }
   Video out;
   for (const auto& f : files) {
     Video v = io::read_npy(f, true);

@@ -62,8 +62,9 @@ void write_npy(const std::string& path, const Video& v, int frame);
 void write_npy_video(const std::string& path, const Video& v);
 
 // Motion fields (inr/motion_field.hpp) as files: dir/motion_000.npy, ... one (H, W, 2) float32
-// per frame. read_motion gives frames x 2 x H x W, or an empty Video when dir holds none; a
-// file of another shape is refused, naming it.
+// per frame. read_motion gives frames x 2 x H x W from those files, or from dir/motion.npy
+// (F, H, W, 2) when there are none, or an empty Video when dir holds neither; a file of another
+// shape is refused, naming it.
 void write_motion(const std::string& dir, const Video& field);
 Video read_motion(const std::string& dir);
 

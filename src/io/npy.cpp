@@ -83,9 +83,9 @@ Shape video_shape(const NpyHeader& h, bool field, const std::string& path) {
   const std::vector<long>& shape = h.shape;
   Shape s;
   if (field) {
-    if (shape.size() != 3 || shape[2] != 2)
-      bad_input(path + ": .npy shape '(" + h.dims + ")' is not a motion field: (H,W,2) expected (dx, dy per pixel)");
-    s = {1, 2, int(shape[0]), int(shape[1])};
+    if ((shape.size() != 3 && shape.size() != 4) || shape.back() != 2)
+      bad_input(path + ": .npy shape '(" + h.dims + ")' is not a motion field: (H,W,2) or (F,H,W,2) expected (dx, dy per pixel)");
+    s = shape.size() == 3 ? Shape{1, 2, int(shape[0]), int(shape[1])} : Shape{int(shape[0]), 2, int(shape[1]), int(shape[2])};
   } else if (shape.size() == 2) s = {1, 1, int(shape[0]), int(shape[1])};
   else if (shape.size() == 3 && (shape[2] == 1 || shape[2] == 3)) s = {1, int(shape[2]), int(shape[0]), int(shape[1])};
   else if (shape.size() == 3) s = {int(shape[0]), 1, int(shape[1]), int(shape[2])};

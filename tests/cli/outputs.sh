@@ -42,10 +42,14 @@ done
 # The history falls and carries PSNR with --gt: the first objective above the last.
 check "(lambda a: a[0, 4] > a[-1, 4] and np.isfinite(a[:, 5]).all())(np.genfromtxt('r_fista/loss.csv', delimiter=',', skip_header=1))" "fista: loss.csv does not fall or lacks PSNR"
 check "np.genfromtxt('r_wiener/loss.csv', delimiter=',', skip_header=1, ndmin=2).shape[0] == 1" "wiener: one history point"
-# The INR: motion.npy, frames x H x W x 2 displacements (dx, dy) to frame 0.
+# The INR: motion.npy, frames x H x W x 2 displacements (dx, dy) to frame 0, in place of the
+# per-frame motion_*.npy (one copy of the field); eval reads either.
 $R --method inr --preset tiny --iters 40 --save npy --out r_inr >/dev/null 2>err.txt || bad "inr: $(tail -1 err.txt)"
 for f in recon.npy motion.npy loss.csv loss.png; do have r_inr/$f; done
+[ ! -e r_inr/motion_0.npy ] && [ -z "$(ls r_inr | grep '^motion_')" ] && ok || bad "inr: motion_*.npy beside motion.npy"
 check "np.load('r_inr/motion.npy').shape == (3, 32, 48, 2) and np.abs(np.load('r_inr/motion.npy')[0]).max() < 1e-3" "inr: motion.npy"
+$S eval --gt sim/gt --rec r_inr --json >r_inr_eval.json 2>err.txt || bad "eval of --save npy: $(tail -1 err.txt)"
+check "json.load(open('r_inr_eval.json'))['motion_pixels'] > 0" "eval: motion.npy not read"
 check "len(np.genfromtxt('r_inr/loss.csv', delimiter=',', skip_header=1)) >= 10" "inr: loss history"
 # With validation: every checked step's loss, the held-out loss where it validated (every 10th
 # step here), the rendered residual at about 20 steps; empty cells, never NaN, elsewhere.

@@ -237,7 +237,8 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
     write_text(tmp + "/run.json", run.dump() + "\n");
     if (inr_model) {
       write_trajectories(tmp, *r.inr);
-      if (!r.motion.data.empty() && r.batches == 1) write_motion(tmp, r.motion);  // to frame 0 (stinr eval reads it)
+      // To frame 0, one file per frame, or one motion.npy under --save npy (stinr eval reads either).
+      if (!r.motion.data.empty() && r.batches == 1 && !o.save) write_motion(tmp, r.motion);
       write_floats(tmp + "/parameters.f32", r.inr->parameter_values);
     }
     if (o.save) {
@@ -367,7 +368,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--metrics-json", o->metrics, "Write the metrics here")->group(kOutput);
   add_optional(cmd, "--save", o->save, "npy: also write OUT/recon.npy (float32, frames x H x W x channels, in the measurements' unit: "
                                       "A x = y with the PSF at sum 1; recon.json says so) and, for the INR, OUT/motion.npy "
-                                      "(frames x H x W x 2: dx, dy in pixels to frame 0)")->group(kOutput);
+                                      "(frames x H x W x 2: dx, dy in pixels to frame 0) in place of one motion_*.npy per frame")->group(kOutput);
   add_optional(cmd, "--video", o->video, "mp4 | gif: also write OUT/recon.mp4 or OUT/recon.gif of the frames (needs ffmpeg)")
       ->group(kOutput);
   add_optional(cmd, "--fps", o->fps, "--video: frames per second, [0.1, 240] (default 10)")->group(kOutput);
