@@ -17,6 +17,7 @@
 #include "helpers.hpp"
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
+#include "io/plot.hpp"
 
 using namespace stinr;
 namespace fs = std::filesystem;
@@ -446,4 +447,36 @@ TEST_CASE("Json::parse reads back what dump writes, and names the offset of an e
     CAPTURE(bad);
     CHECK_THROWS_WITH_AS(Json::parse(bad, "bad.json"), doctest::Contains("bad.json"), Error);
   }
+}
+
+TEST_CASE("plots: the data inside the axes, a marked step, a shaded warm start, a refusal of nothing to draw") {
+  PlotSeries s{"loss", {1, 50, 100}, {1.0, 0.1, 0.01}, plot_colour(0)};
+  PlotSpec spec;
+  spec.log_y = true;
+  spec.marks.push_back({60, "kept"});
+  spec.spans.push_back({-100, 0, "warm start"});
+  const Video v = plot_lines({s}, spec);
+  REQUIRE(v.shape.channels == 3);
+  CHECK(v.shape.width == spec.width);
+  CHECK(v.shape.height == spec.height);
+  // The span covers x in [-100, 0], half of the x range [-100, 100] before padding: a pixel at a
+  // quarter of the width, half way down, is the shade; the same row at three quarters is not.
+  auto rgb = [&](int x, int y) { return std::array<float, 3>{v.at(0, 0, y, x), v.at(0, 1, y, x), v.at(0, 2, y, x)}; };
+  bool shaded = false, clear_right = true;
+  for (int x = spec.width / 5; x < spec.width * 3 / 10; ++x) {
+    const auto c = rgb(x, spec.height / 2);
+    shaded = shaded || (std::fabs(c[0] - 0.90f) < 0.02f && std::fabs(c[2] - 0.93f) < 0.02f);
+  }
+  for (int x = spec.width * 7 / 10; x < spec.width * 3 / 4; ++x) {
+    const auto c = rgb(x, spec.height / 2);
+    clear_right = clear_right && !(std::fabs(c[0] - 0.90f) < 0.02f && std::fabs(c[2] - 0.93f) < 0.02f && c[0] < 0.95f);
+  }
+  CHECK(shaded);
+  CHECK(clear_right);
+  bool finite = true;
+  for (float f : v.data) finite = finite && std::isfinite(f);
+  CHECK(finite);
+  // Nothing drawable (a log axis with values <= 0 only): refused by name.
+  PlotSeries bad{"loss", {1, 2}, {0.0, -1.0}, plot_colour(0)};
+  CHECK_THROWS_WITH_AS(plot_lines({bad}, spec), doctest::Contains("no series has a point"), Error);
 }

@@ -129,6 +129,9 @@ Axes data_range(const std::vector<PlotSeries>& series, const PlotSpec& spec) {
       const double x = spec.log_x ? std::log10(m.x) : m.x;
       a.xlo = std::min(a.xlo, x), a.xhi = std::max(a.xhi, x);
     }
+  if (!spec.log_x)
+    for (const PlotSpan& sp : spec.spans)
+      if (std::isfinite(sp.x0) && std::isfinite(sp.x1)) a.xlo = std::min({a.xlo, sp.x0, sp.x1}), a.xhi = std::max({a.xhi, sp.x0, sp.x1});
   auto pad = [](double& lo, double& hi, bool log) {
     if (log) lo = std::floor(lo), hi = std::max(std::ceil(hi), lo + 1);
     else if (hi - lo < 1e-12 * std::max(1.0, std::fabs(hi))) lo -= 0.5, hi += 0.5;
@@ -202,6 +205,15 @@ void draw_series(cairo_t* cr, const Axes& a, const std::vector<PlotSeries>& seri
   cairo_save(cr);
   cairo_rectangle(cr, a.left, a.top, a.width, a.height);
   cairo_clip(cr);
+  for (const PlotSpan& sp : spec.spans) {
+    if (spec.log_x || !std::isfinite(sp.x0) || !std::isfinite(sp.x1)) continue;
+    const double x0 = a.X(std::min(sp.x0, sp.x1)), x1 = a.X(std::max(sp.x0, sp.x1));
+    cairo_set_source_rgb(cr, 0.90, 0.90, 0.93);
+    cairo_rectangle(cr, x0, a.top, x1 - x0, a.height), cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.35, 0.35, 0.40);
+    cairo_set_font_size(cr, 11);
+    text(cr, x0 + 4, a.top + 14, sp.label, 0);
+  }
   for (const PlotMark& m : spec.marks) {
     if (!std::isfinite(m.x) || (spec.log_x && m.x <= 0)) continue;
     const double x = a.X(m.x);

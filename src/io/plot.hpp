@@ -2,7 +2,7 @@
 // Line plots as pictures (RGB Video, values on [0, 1]) for benchmark figures and loss curves,
 // drawn with cairo (antialiased lines and text in the system's sans font): axes with tick labels
 // (linear ticks at 1, 2, 5 x 10^k; log axes by decades), one polyline per series (or markers
-// only), marked x positions, a legend beside the axes. No file I/O: write the result with
+// only), marked x positions, shaded x spans, a legend beside the axes. No file I/O: write the result with
 // write_png. Also a track picture: paths over an image, coloured by time, with a colour bar.
 #include <array>
 #include <string>
@@ -25,12 +25,19 @@ struct PlotMark {
   std::string label;
 };
 
+// A shaded stretch of x from x0 to x1 with its label (a warm start before the fit's steps).
+struct PlotSpan {
+  double x0 = 0, x1 = 0;
+  std::string label;
+};
+
 struct PlotSpec {
   std::string title, x_label, y_label;
   bool log_x = false;  // decades on x (every x must be > 0)
   int width = 760, height = 500;
   bool log_y = false;  // decades on y (every y must be > 0)
   std::vector<PlotMark> marks;
+  std::vector<PlotSpan> spans;  // linear x only (skipped on a log x axis)
 };
 
 // Non-finite values (and values <= 0 on a log axis) are skipped. BadInput when no series has a

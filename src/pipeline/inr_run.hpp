@@ -101,6 +101,7 @@ struct InrResult {
   int steps = 0, windows = 0;
   int early_stops = 0;                        // windows that stopped at a loss plateau (or validation)
   int held_out_step = 0;                      // of the last window: the step whose parameters are kept (validation)
+  int warm_start_steps = 0;                   // of the last window: its warm start's steps (0: none)
   double ceiling_fraction = 0;                // the largest fraction of a window's values at its output ceiling
   InrConfig config;                           // of the last window
   int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)

@@ -46,6 +46,8 @@ class WindowFit {
     std::vector<float> warm;
     if (spec_.warm_start_steps > 0 && !ws_.data.empty() && !resume)
       warm = warm_start_fit(in_.be, cfg_, ws_, spec_.warm_start_steps, f0_, in_.hooks.resume != nullptr, in_.guard, in_.obs);
+    // (a resumed window's warm start ran before its checkpoint)
+    res.warm_start_steps = spec_.warm_start_steps > 0 && !ws_.data.empty() ? spec_.warm_start_steps : 0;
     Inr inr(in_.be, in_.psf, y_, cfg_, w_);
     WindowResidual window_residual(in_.be, in_.psf, y_, w_);
     if (!held_.data.empty()) inr.set_holdout(held_);

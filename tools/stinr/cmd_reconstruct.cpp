@@ -232,7 +232,8 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
     // The step the INR's validation kept (one window: its steps are the plot's x).
     const std::optional<int> kept =
         inr_model && r.holdout > 0 && r.batches == 1 ? std::optional<int>(r.inr->held_out_step) : std::nullopt;
-    write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective", kept);
+    const int warm = inr_model && r.batches == 1 ? r.inr->warm_start_steps : 0;
+    write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective", kept, warm);
     if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
     write_text(tmp + "/run.json", run.dump() + "\n");
     if (inr_model) {

@@ -22,7 +22,7 @@ extern char** environ;
 namespace stinr::cli {
 
 void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective,
-                std::optional<int> kept_step) {
+                std::optional<int> kept_step, int warm_steps) {
   std::string csv = "batch,iteration,seconds,data_residual,objective,psnr,ssim,held_out\n";
   auto cell = [](double v, const char* fmt) {
     char b[40] = "";
@@ -58,6 +58,8 @@ void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& 
   spec.y_label = "loss (log scale)";
   spec.log_y = true;
   if (kept_step) spec.marks.push_back({double(*kept_step), "kept: step " + std::to_string(*kept_step)});
+  if (warm_steps > 0)  // its loss is towards other targets (FISTA-TV's frames), so only its extent is drawn
+    spec.spans.push_back({-double(warm_steps), 0.0, "warm start: " + std::to_string(warm_steps) + " steps to FISTA-TV's frames"});
   bool any = false;
   for (size_t i = 0; i < x.size(); ++i) any = any || std::isfinite(obj[i]) || std::isfinite(res[i]);  // NaN: not positive
   if (!any) {  // nothing positive to draw (an empty history): one point at 0 keeps the picture honest

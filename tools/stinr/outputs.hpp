@@ -17,12 +17,14 @@
 namespace stinr::cli {
 
 // loss.csv: batch, iteration, seconds, data_residual, objective, psnr, ssim (the last two empty
-// without a truth); loss.png: log10 of the objective and the data residual against the
-// iteration, batches one after another.
+// without a truth), held_out; loss.png: the objective, the data residual and the held-out loss
+// on a log axis against the iteration, batches one after another.
 // objective: the objective's name in the legend.
 // kept_step: the step whose parameters are the result (the INR's validation), marked on the plot.
+// warm_steps: the INR's warm start before step 0 (fitted to FISTA-TV's frames), shaded on the
+// plot at negative steps; 0: none.
 void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective,
-                std::optional<int> kept_step = std::nullopt);
+                std::optional<int> kept_step = std::nullopt, int warm_steps = 0);
 
 // Where ffmpeg is on PATH ("" when it is not).
 std::string find_ffmpeg();
