@@ -18,6 +18,7 @@
 #include "io/dataset.hpp"
 #include "io/image_io.hpp"
 #include "io/plot.hpp"
+#include "io/subprocess.hpp"
 
 using namespace stinr;
 namespace fs = std::filesystem;
@@ -479,4 +480,68 @@ TEST_CASE("plots: the data inside the axes, a marked step, a shaded warm start, 
   // Nothing drawable (a log axis with values <= 0 only): refused by name.
   PlotSeries bad{"loss", {1, 2}, {0.0, -1.0}, plot_colour(0)};
   CHECK_THROWS_WITH_AS(plot_lines({bad}, spec), doctest::Contains("no series has a point"), Error);
+}
+
+namespace {
+// Encodes `raw` (frames of w x h in ffmpeg's `in_fmt`) with ffmpeg, the independent writer.
+bool ffmpeg_encode(const std::string& raw, const std::string& in_fmt, int w, int h, const std::vector<std::string>& codec,
+                   const std::string& out) {
+  std::vector<std::string> a = {io::find_program("ffmpeg"), "-nostdin", "-v", "error", "-y", "-f", "rawvideo", "-pix_fmt", in_fmt,
+                                "-s", std::to_string(w) + "x" + std::to_string(h), "-i", raw};
+  a.insert(a.end(), codec.begin(), codec.end());
+  a.push_back(out);
+  const io::ProgramOutput r = io::run_program(a, 1 << 20);
+  if (r.exit_code != 0) MESSAGE("ffmpeg: " << r.err);
+  return r.exit_code == 0;
+}
+}  // namespace
+
+TEST_CASE("video files through ffmpeg: lossless codecs read with the stored values, lossy and YUV refused by name") {
+  if (io::find_program("ffmpeg").empty() || io::find_program("ffprobe").empty()) {
+    MESSAGE("skipped: no ffmpeg/ffprobe on PATH");
+    return;
+  }
+  const std::string d = test::tmp_dir("video");
+  const int W = 20, H = 12, F = 5;
+  // 12-bit grey, little-endian 16-bit words, as a camera's raw stream: ffv1 in Matroska.
+  std::vector<uint16_t> g(size_t(F) * H * W);
+  for (size_t i = 0; i < g.size(); ++i) g[i] = uint16_t((i * 2654435761u) % 4096);
+  { std::ofstream(d + "/g12.raw", std::ios::binary).write(reinterpret_cast<const char*>(g.data()), std::streamsize(g.size() * 2)); }
+  REQUIRE(ffmpeg_encode(d + "/g12.raw", "gray12le", W, H, {"-c:v", "ffv1"}, d + "/g12.mkv"));
+  const Video v = read_image(d + "/g12.mkv");
+  REQUIRE(v.shape == Shape{F, 1, H, W});
+  CHECK(v.full_scale == 4095.f);
+  bool same = true;
+  for (size_t i = 0; i < g.size(); ++i) same = same && v.data[i] == float(g[i]);
+  CHECK(same);
+  // 8-bit RGB, interleaved, through three lossless codecs (ffv1 stores it as bgr0, utvideo as
+  // planar gbrp, png as rgb24): each reads back as the RGB values written.
+  std::vector<uint8_t> rgb(size_t(F) * H * W * 3);
+  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t((i * 40503u) >> 3);
+  { std::ofstream(d + "/rgb.raw", std::ios::binary).write(reinterpret_cast<const char*>(rgb.data()), std::streamsize(rgb.size())); }
+  for (const auto& [codec, file] : {std::pair<std::string, std::string>{"ffv1", "rgb_ffv1.mkv"}, {"utvideo", "rgb_ut.avi"}, {"png", "rgb_png.mov"}}) {
+    CAPTURE(codec);
+    REQUIRE(ffmpeg_encode(d + "/rgb.raw", "rgb24", W, H, {"-c:v", codec}, d + "/" + file));
+    const Video c = read_image(d + "/" + file);
+    REQUIRE(c.shape == Shape{F, 3, H, W});
+    CHECK(c.full_scale == 255.f);
+    bool eq = true;
+    for (int f = 0; f < F; ++f)
+      for (int ch = 0; ch < 3; ++ch)
+        for (int y = 0; y < H; ++y)
+          for (int x = 0; x < W; ++x) eq = eq && c.at(f, ch, y, x) == float(rgb[((size_t(f) * H + y) * W + x) * 3 + ch]);
+    CHECK(eq);
+  }
+  // A Bayer mosaic stream stays one channel (for --bayer to demosaic).
+  REQUIRE(ffmpeg_encode(d + "/g12.raw", "bayer_rggb16le", W, H, {"-c:v", "rawvideo"}, d + "/bayer.nut"));
+  const Video b = read_image(d + "/bayer.nut");
+  CHECK(b.shape == Shape{F, 1, H, W});
+  CHECK(b.data[7] == float(g[7]));
+  // Refused, naming the file and the reason: a lossy codec, YUV samples, a file that is no video.
+  REQUIRE(ffmpeg_encode(d + "/rgb.raw", "rgb24", W, H, {"-c:v", "mpeg4"}, d + "/lossy.mp4"));
+  CHECK_THROWS_WITH_AS(read_image(d + "/lossy.mp4"), doctest::Contains("lossy.mp4: its video codec 'mpeg4' is lossy"), Error);
+  REQUIRE(ffmpeg_encode(d + "/rgb.raw", "rgb24", W, H, {"-c:v", "ffv1", "-pix_fmt", "yuv420p"}, d + "/yuv.mkv"));
+  CHECK_THROWS_WITH_AS(read_image(d + "/yuv.mkv"), doctest::Contains("pixel format 'yuv420p' is not read"), Error);
+  { std::ofstream(d + "/text.mkv") << "not a video\n"; }
+  CHECK_THROWS_WITH_AS(read_image(d + "/text.mkv"), doctest::Contains("text.mkv: ffprobe cannot read it"), Error);
 }

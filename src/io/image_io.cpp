@@ -23,6 +23,11 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
+// Video files ffmpeg reads (io/video_read.cpp); not frames of a folder.
+bool is_video_ext(const std::string& ext) {
+  return ext == ".mkv" || ext == ".avi" || ext == ".mov" || ext == ".nut" || ext == ".mp4" || ext == ".m4v" || ext == ".webm";
+}
+
 bool supported(const std::string& ext) { return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".npy"; }
 
 void check_finite(const Video& v, const std::string& path) {
@@ -68,7 +73,8 @@ Video read_image(const std::string& path) {
   if (ext == ".png") v = io::read_png(path);
   else if (ext == ".tif" || ext == ".tiff") v = io::read_tiff(path);
   else if (ext == ".npy") v = io::read_npy(path);
-  else bad_input(path + ": unsupported file type '" + ext + "' (use .png, .tif/.tiff or .npy)");
+  else if (is_video_ext(ext)) v = io::read_video_file(path);
+  else bad_input(path + ": unsupported file type '" + ext + "' (use .png, .tif/.tiff, .npy or a lossless video: .mkv .avi .mov .nut .mp4)");
   check_finite(v, path);
   return v;
 }

@@ -10,6 +10,10 @@ Video read_png(const std::string& path);
 Video read_tiff(const std::string& path);
 // field: a motion field (H, W, 2), returned as 1 x 2 x H x W; otherwise the shapes read_image takes.
 Video read_npy(const std::string& path, bool field = false);
+// A video file (.mkv, .avi, .mov, .nut, .mp4, ...) decoded by ffmpeg: its frames, full scale the
+// pixel format's (a 12-bit grey video: 4095). Lossy codecs and YUV pixel formats are refused
+// with the reason; BadInput without ffmpeg.
+Video read_video_file(const std::string& path);
 
 // Refuses (BadInput) a header whose claim cannot be in the file, before anything that size is
 // allocated: `claim_bytes` of raw data must fit in the `file_bytes` after the header when

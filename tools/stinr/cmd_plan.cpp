@@ -27,7 +27,7 @@ void add_plan(CLI::App& app, int& exit_code) {
   cmd->add_flag("--json", o->json, "Machine-readable output");
   cmd->callback([o, &exit_code] {
     const DataPair d = load_pair(o->psf, o->meas, prepare_options(o->prep));
-    warn_about(d, "inr");
+    warn_about(d, "inr", o->meas);
     const Plan p = make_plan(d.meas, d.saturated);
     if (o->json) {
       std::printf("%s\n", plan_json(p).dump().c_str());

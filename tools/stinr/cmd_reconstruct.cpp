@@ -317,7 +317,7 @@ void reconstruct_command(Flags& o) {
   if (inr && !o.resumed_from.empty()) clean_checkpoint_temporaries(out.path);
   // 3. The data.
   DataPair d = load_pair(o.psf, o.meas, prep);
-  warn_about(d, method);
+  warn_about(d, method, o.meas);
   if (d.saturated > 0 && size_t(d.saturated) == d.meas.data.size())
     bad_input("--meas " + o.meas + ": every value is saturated (stored at the file's full scale): nothing is left to fit");
   pipeline::check_options(po, d.meas.shape.frames);  // frames per step against the video's length

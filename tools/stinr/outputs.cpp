@@ -1,8 +1,5 @@
 #include "outputs.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,6 +13,7 @@
 #include "core/error.hpp"
 #include "io/image_io.hpp"
 #include "io/plot.hpp"
+#include "io/subprocess.hpp"
 
 extern char** environ;
 
@@ -68,29 +66,19 @@ void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& 
   write_png(dir + "/loss.png", plot_lines(series, spec), 0, 8, 1.f);
 }
 
-std::string find_ffmpeg() {
-  const char* path = std::getenv("PATH");
-  std::stringstream ss(path ? path : "/usr/bin:/bin");
-  for (std::string d; std::getline(ss, d, ':');) {
-    const std::string f = (d.empty() ? "." : d) + "/ffmpeg";
-    if (access(f.c_str(), X_OK) == 0) return f;
-  }
-  return "";
-}
-
 void check_video(const std::string& format) {
   if (format != "mp4" && format != "gif") bad_input("--video '" + format + "': expected mp4 or gif");
-  if (find_ffmpeg().empty())
+  if (io::find_program("ffmpeg").empty())
     bad_input("--video " + format + ": needs the ffmpeg program, which is not on PATH (Debian: apt-get install ffmpeg)");
 }
 
 void write_video(const std::string& dir, const std::string& format, int frames, double fps) {
-  const std::string ffmpeg = find_ffmpeg();
+  const std::string ffmpeg = io::find_program("ffmpeg");
   if (ffmpeg.empty()) bad_input("--video: ffmpeg is not on PATH");
   // The frames' names (frame_000.png ...: more digits past 1000 frames) as write_frames makes them.
   const int digits = std::max(3, int(std::to_string(std::max(0, frames - 1)).size()));
   const std::string pattern = dir + "/frame_%0" + std::to_string(digits) + "d.png";
-  const std::string out = dir + "/recon." + format, log = dir + "/.ffmpeg.log";
+  const std::string out = dir + "/recon." + format;
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.6g", fps);
   std::vector<std::string> args = {ffmpeg, "-nostdin", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern};
@@ -100,29 +88,11 @@ void write_video(const std::string& dir, const std::string& format, int frames, 
   else
     args.insert(args.end(), {"-vf", "split[a][b];[a]palettegen[p];[b][p]paletteuse", "-loop", "0"});
   args.push_back(out);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, 1, 2);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, ffmpeg.c_str(), &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  int status = 0;
-  if (rc == 0) waitpid(pid, &status, 0);
-  std::string msg;
-  {
-    std::ifstream f(log);
-    std::stringstream b;
-    b << f.rdbuf();
-    msg = b.str();
-  }
+  const io::ProgramOutput r = io::run_program(args, 1 << 16);
   std::error_code ec;
-  std::filesystem::remove(log, ec);
-  if (rc != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0 || !std::filesystem::exists(out)) {
+  if (r.exit_code != 0 || !std::filesystem::exists(out)) {
     std::filesystem::remove(out, ec);
+    std::string msg = r.err;
     if (msg.size() > 400) msg = msg.substr(0, 400) + "...";
     bad_input("--video " + format + ": ffmpeg failed" + (msg.empty() ? std::string() : ": " + msg));
   }

@@ -26,8 +26,6 @@ namespace stinr::cli {
 void write_loss(const std::string& dir, const std::vector<pipeline::LossPoint>& history, const std::string& objective,
                 std::optional<int> kept_step = std::nullopt, int warm_steps = 0);
 
-// Where ffmpeg is on PATH ("" when it is not).
-std::string find_ffmpeg();
 // BadInput unless format is mp4 or gif and ffmpeg is installed (checked before any work).
 void check_video(const std::string& format);
 // dir/recon.<format> from dir/frame_*.png at fps frames per second (mp4: H.264, sizes made

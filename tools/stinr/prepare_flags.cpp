@@ -1,6 +1,7 @@
 #include "prepare_flags.hpp"
 
 #include <cstdio>
+#include <filesystem>
 
 #include "core/error.hpp"
 #include "options.hpp"
@@ -32,7 +33,11 @@ PrepareOptions prepare_options(const PrepareFlags& f) {
   return stinr::prepare_options(f, SettingNames::Flags, [](const std::string& flag) { return origin(flag); });
 }
 
-void warn_about(const DataPair& d, const std::string& method) {
+void warn_about(const DataPair& d, const std::string& method, const std::string& meas) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(meas, ec))  // one file of several frames: a TIFF stack or a video
+    std::fprintf(stderr, "note: %s holds %d frame(s) of %dx%d, %d channel(s)\n", meas.c_str(), d.meas.shape.frames,
+                 d.meas.shape.height, d.meas.shape.width, d.meas.shape.channels);
   // One value at full scale is a picture scaled to its maximum (as simulate writes a PSF); more is clipping.
   if (d.psf_saturated > 1)
     std::fprintf(stderr, "warning: %ld PSF value(s) are saturated (at the file's full scale or a plateau at the maximum): the PSF's brightest "

@@ -19,7 +19,8 @@ void add_prepare_flags(CLI::App* cmd, PrepareFlags& f);
 // Checked (BadInput naming the flag), before any file is read.
 PrepareOptions prepare_options(const PrepareFlags& f);
 // The warnings a user should see about the data as loaded: saturated values in the PSF and in
-// the measurements (with what the method does with them), a PSF resized to the data.
-void warn_about(const DataPair& d, const std::string& method);
+// the measurements (with what the method does with them), a PSF resized to the data, and the
+// frames found in `meas` when it is one file (a TIFF stack or a video).
+void warn_about(const DataPair& d, const std::string& method, const std::string& meas);
 
 }  // namespace stinr::cli

@@ -1,0 +1,138 @@
+// Video files of raw frames through ffmpeg (io/readers.hpp): ffprobe names the codec and the
+// pixel format; only lossless codecs are read, and each pixel format is decoded to a layout that
+// keeps the stored values (a 12-bit grey video gives 0..4095, not a rescaled 16-bit range).
+// The path goes to ffmpeg as file:PATH, so no name is read as a protocol (http:, pipe:, concat:).
+#include <algorithm>
+#include <cstring>
+#include <optional>
+#include <set>
+
+#include "core/error.hpp"
+#include "io/readers.hpp"
+#include "io/subprocess.hpp"
+
+namespace stinr::io {
+namespace {
+
+// Codecs that only code losslessly. H.264/HEVC/VP9 can be lossless too, but nothing in the
+// file says whether they were, so they are refused with the others.
+const std::set<std::string>& lossless_codecs() {
+  static const std::set<std::string> s = {"ffv1", "ffvhuff", "huffyuv", "utvideo", "magicyuv", "rawvideo", "png", "apng",
+                                          "qtrle", "lagarith", "zmbv", "tiff", "zlib", "r210"};
+  return s;
+}
+
+// How a pixel format is read: what ffmpeg writes it as, its channels and bytes per sample,
+// planar order (gbrp: planes G, B, R), and its full scale.
+struct RawLayout {
+  std::string pix_fmt;
+  int channels = 1, bytes = 1;
+  bool gbr_planes = false;
+  float full_scale = 255;
+};
+
+std::optional<RawLayout> layout_of(const std::string& f) {
+  auto starts = [&](const char* p) { return f.rfind(p, 0) == 0; };
+  auto ends = [&](const char* p) { return f.size() >= std::strlen(p) && f.compare(f.size() - std::strlen(p), std::string::npos, p) == 0; };
+  if (f == "gray" || f == "gray8") return RawLayout{"gray", 1, 1, false, 255};
+  for (int bits : {9, 10, 12, 14, 16})
+    if (f == "gray" + std::to_string(bits) + "le" || f == "gray" + std::to_string(bits) + "be")
+      return RawLayout{"gray" + std::to_string(bits) + "le", 1, 2, false, float((1 << bits) - 1)};
+  if (starts("bayer_")) {  // a mosaic, kept as one channel for --bayer
+    const std::string base = f.substr(0, 10);  // bayer_rggb
+    if (ends("8")) return RawLayout{f, 1, 1, false, 255};
+    if (ends("16le") || ends("16be")) return RawLayout{base + "16le", 1, 2, false, 65535};
+  }
+  for (const char* p : {"rgb24", "bgr24", "rgba", "bgra", "argb", "abgr", "rgb0", "bgr0", "0rgb", "0bgr", "gbrp", "gbrap", "pal8"})
+    if (f == p) return RawLayout{"rgb24", 3, 1, false, 255};
+  for (const char* p : {"rgb48", "bgr48", "rgba64", "bgra64", "gbrp16", "gbrap16"})
+    if (f == std::string(p) + "le" || f == std::string(p) + "be") return RawLayout{"rgb48le", 3, 2, false, 65535};
+  for (int bits : {9, 10, 12, 14})
+    if (f == "gbrp" + std::to_string(bits) + "le" || f == "gbrp" + std::to_string(bits) + "be")
+      return RawLayout{"gbrp" + std::to_string(bits) + "le", 3, 2, true, float((1 << bits) - 1)};
+  return std::nullopt;
+}
+
+std::string field(const std::string& text, const std::string& key) {
+  const std::string k = key + "=";
+  size_t at = text.rfind("\n" + k) != std::string::npos ? text.rfind("\n" + k) + 1 : (text.rfind(k, 0) == 0 ? 0 : std::string::npos);
+  if (at == std::string::npos) return "";
+  const size_t end = text.find('\n', at);
+  return text.substr(at + k.size(), end == std::string::npos ? std::string::npos : end - at - k.size());
+}
+
+std::string first_line(const std::string& s) {
+  std::string l = s.substr(0, s.find('\n'));
+  return l.size() > 300 ? l.substr(0, 300) + "..." : l;
+}
+
+struct Probe {
+  std::string codec, pix_fmt;
+  int width = 0, height = 0;
+};
+
+Probe probe(const std::string& path) {
+  const std::string ffprobe = find_program("ffprobe");
+  if (ffprobe.empty()) bad_input(path + ": reading a video file needs ffprobe and ffmpeg, not on PATH (Debian: apt-get install ffmpeg)");
+  const ProgramOutput r = run_program({ffprobe, "-v", "error", "-select_streams", "v:0", "-show_entries",
+                                       "stream=codec_name,pix_fmt,width,height", "-of", "default=noprint_wrappers=1", "file:" + path},
+                                      1 << 16);
+  if (r.exit_code != 0) bad_input(path + ": ffprobe cannot read it: " + first_line(r.err));
+  Probe p;
+  p.codec = field(r.out, "codec_name"), p.pix_fmt = field(r.out, "pix_fmt");
+  p.width = std::atoi(field(r.out, "width").c_str()), p.height = std::atoi(field(r.out, "height").c_str());
+  if (p.codec.empty()) bad_input(path + ": holds no video stream");
+  return p;
+}
+
+}  // namespace
+
+Video read_video_file(const std::string& path) {
+  const Probe p = probe(path);
+  if (!lossless_codecs().count(p.codec))
+    bad_input(path + ": its video codec '" + p.codec +
+              "' is lossy (or may be: nothing in the file says it was not), so its frames are not the sensor's values and "
+              "its compression artefacts are not the noise the reconstruction models. Record with a lossless codec "
+              "(ffv1, huffyuv, utvideo, png, rawvideo) or as PNG/TIFF frames");
+  const std::optional<RawLayout> l = layout_of(p.pix_fmt);
+  if (!l)
+    bad_input(path + ": pixel format '" + p.pix_fmt +
+              "' is not read: grey (8-16 bit), RGB (8 or 16 bit, planar or packed) and Bayer mosaics are; YUV is a colour "
+              "transform of the sensor's values (and usually subsampled)");
+  if (p.width < 1 || p.height < 1 || p.width > (1 << 16) || p.height > (1 << 16))
+    bad_input(path + ": frame size " + std::to_string(p.width) + "x" + std::to_string(p.height) + " out of range");
+  const size_t frame_bytes = size_t(p.width) * p.height * l->channels * l->bytes;
+  const size_t max_bytes = size_t(1) << 32;  // 4 GiB of decoded frames
+  const ProgramOutput r = run_program({find_program("ffmpeg"), "-nostdin", "-v", "error", "-i", "file:" + path, "-map", "0:v:0",
+                                       "-fps_mode", "passthrough", "-f", "rawvideo", "-pix_fmt", l->pix_fmt, "-"},
+                                      max_bytes);
+  if (r.out_too_large)
+    bad_input(path + ": its decoded frames pass 4 GiB: give fewer frames (ffmpeg -frames:v N) or a folder of frames");
+  if (r.exit_code != 0) bad_input(path + ": ffmpeg cannot decode it: " + first_line(r.err));
+  if (r.out.empty() || r.out.size() % frame_bytes != 0)
+    bad_input(path + ": decoding gave " + std::to_string(r.out.size()) + " bytes, not whole frames of " + std::to_string(frame_bytes));
+  const int F = int(r.out.size() / frame_bytes), C = l->channels;
+  Video v(Shape{F, C, p.height, p.width});
+  v.full_scale = l->full_scale;
+  const size_t HW = size_t(p.width) * p.height;
+  auto sample = [&](size_t i) {
+    if (l->bytes == 1) return float(uint8_t(r.out[i]));
+    uint16_t u;
+    std::memcpy(&u, &r.out[2 * i], 2);  // little-endian, as asked of ffmpeg (and as this machine is)
+    return float(u);
+  };
+  static const int gbr_to_rgb[3] = {1, 2, 0};  // plane k of G, B, R is channel gbr_to_rgb[k]
+  for (int f = 0; f < F; ++f)
+    for (int c = 0; c < C; ++c)
+      for (size_t px = 0; px < HW; ++px) {
+        const size_t base = size_t(f) * HW * C;
+        const size_t i = l->gbr_planes ? base + size_t(c) * HW + px : base + px * C + c;
+        const int dst = l->gbr_planes ? gbr_to_rgb[c] : c;
+        v.plane(f, dst)[px] = sample(i);
+      }
+  for (float x : v.data)
+    if (x > l->full_scale) bad_input(path + ": a value " + std::to_string(int(x)) + " above its format's full scale " + std::to_string(int(l->full_scale)));
+  return v;
+}
+
+}  // namespace stinr::io
