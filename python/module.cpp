@@ -202,7 +202,7 @@ const std::string& load_doc() {
   static const std::string d = [] {
     std::string t =
         "Read a PSF and measurements (PNG, TIFF pages, .npy, or a folder of frames) and prepare them as `stinr reconstruct`\n"
-        "does, in this order: dark frame, Bayer demosaic, background, channel order, flip, downsampling; the PSF to sum 1 per channel (a\n"
+        "does, in this order: packed raw unpacked, dark frame, Bayer demosaic, background, channel order, flip, downsampling; the PSF to sum 1 per channel (a\n"
         "PSF stack averaged). Keywords:\n";
     for (const PrepareSettingSpec& s : prepare_setting_specs()) t += "  " + std::string(s.keyword) + ": " + s.doc + "\n";
     t += "Returns a dict: psf (H, W, C), meas (F, H, W, C), weights (0 at saturated values, or None), saturated (their\n"
@@ -214,10 +214,11 @@ const std::string& load_doc() {
 
 py::dict py_load(const py::object& psf, const py::object& meas, const std::string& background, const py::object& bg_region,
                  const py::object& dark, std::optional<int> downsample, std::optional<int> psf_downsample, const std::string& flip,
-                 bool bgr, const std::string& bayer, std::optional<int> bit_depth) {
+                 bool bgr, const std::string& bayer, std::optional<int> bit_depth, const std::string& raw_packing,
+                 std::optional<int> raw_width) {
   PrepareSettings s;
   s.bg = background, s.flip = flip, s.bgr = bgr, s.downsample = downsample, s.psf_downsample = psf_downsample;
-  s.bayer = bayer, s.bit_depth = bit_depth;
+  s.bayer = bayer, s.bit_depth = bit_depth, s.raw_packing = raw_packing, s.raw_width = raw_width;
   if (!bg_region.is_none()) s.bg_region = bg_region.cast<std::vector<int>>();
   if (!dark.is_none()) s.dark = fspath(dark);
   const DataPair d = load_pair(fspath(psf), fspath(meas), prepare_options(s, SettingNames::Keywords));
@@ -309,7 +310,8 @@ void define_data(py::module_& m) {
   m.def("load", &py_load, py::arg("psf"), py::arg("meas"), py::kw_only(), py::arg("background") = "none",
         py::arg("bg_region") = py::none(), py::arg("dark") = py::none(), py::arg("downsample") = py::none(),
         py::arg("psf_downsample") = py::none(), py::arg("flip") = "none", py::arg("bgr") = false, py::arg("bayer") = "none",
-        py::arg("bit_depth") = py::none(), load_doc().c_str());
+        py::arg("bit_depth") = py::none(), py::arg("raw_packing") = "none", py::arg("raw_width") = py::none(),
+        load_doc().c_str());
   m.def("devices", [] {
     std::string why;
     py::list out;

@@ -93,6 +93,41 @@ Video reverse_channels(const Video& v) {
   return out;
 }
 
+RawPacking parse_raw_packing(const std::string& s, const std::string& name) {
+  if (s == "none" || s.empty()) return RawPacking::None;
+  if (s == "csi2p10") return RawPacking::Csi2p10;
+  if (s == "csi2p12") return RawPacking::Csi2p12;
+  bad_input(name + " '" + s + "': expected none, csi2p10 or csi2p12 (the Raspberry Pi's packed 10- or 12-bit raw)");
+}
+
+Video unpack_raw(const Video& bytes, RawPacking packing, int width, const std::string& what) {
+  if (packing == RawPacking::None) return bytes;
+  const Shape& s = bytes.shape;
+  const bool ten = packing == RawPacking::Csi2p10;
+  const int group_px = ten ? 4 : 2, group_bytes = ten ? 5 : 3, bits = ten ? 10 : 12;
+  if (s.channels != 1 || bytes.full_scale != 255.f)
+    bad_input(what + ": packed raw is one channel of bytes (a uint8 .npy or an 8-bit grey image), this is " + s.str() +
+              (bytes.full_scale == 255.f ? "" : bytes.full_scale > 0 ? " of up to " + std::to_string(long(bytes.full_scale)) : " of floats"));
+  const int whole = s.width / group_bytes * group_px;
+  const int W = width > 0 ? width : whole;
+  if (W < 1 || W > whole)
+    bad_input(what + ": a row of " + std::to_string(s.width) + " bytes holds " + std::to_string(whole) + " " + std::to_string(bits) +
+              "-bit pixels, not the " + std::to_string(W) + " asked for");
+  Video out(Shape{s.frames, 1, s.height, W});
+  out.full_scale = float((1 << bits) - 1);
+  for (int f = 0; f < s.frames; ++f)
+    for (int y = 0; y < s.height; ++y) {
+      const float* row = bytes.plane(f, 0) + size_t(y) * s.width;
+      float* o = out.plane(f, 0) + size_t(y) * W;
+      for (int x = 0; x < W; ++x) {
+        const int g = x / group_px, k = x % group_px;
+        const unsigned high = unsigned(row[g * group_bytes + k]), low = unsigned(row[g * group_bytes + group_px]);
+        o[x] = float(ten ? (high << 2) | ((low >> (2 * k)) & 3u) : (high << 4) | ((low >> (4 * k)) & 15u));
+      }
+    }
+  return out;
+}
+
 Bayer parse_bayer(const std::string& s, const std::string& name) {
   if (s == "none" || s.empty()) return Bayer::None;
   if (s == "rggb") return Bayer::RGGB;

@@ -32,6 +32,18 @@ Video flip(const Video& v, Flip f);
 // BGR to RGB (or back): the channel order reversed; 1-channel data unchanged.
 Video reverse_channels(const Video& v);
 
+// Raw frames as the Raspberry Pi's CSI-2 receiver packs them (libcamera's SRGGB10_CSI2P and
+// SRGGB12_CSI2P, V4L2's *10P/*12P), stored as bytes (a uint8 .npy of (H, stride) per frame, as
+// picamera2's capture_array("raw") gives): 10-bit, four pixels in five bytes (four high bytes,
+// then one byte of the four pixels' two low bits, the first in bits 1-0); 12-bit, two pixels in
+// three bytes (two high bytes, then the low nibbles, the first in bits 3-0). `width`: the
+// pixels per row (0: every whole group the stride holds; the stride may be padded). Values come
+// out as the sensor's (0 .. 2^bits - 1, the full scale). BadInput naming `what` unless the input
+// is one channel of bytes (0-255 integers, from an 8-bit file) wide enough for `width`.
+enum class RawPacking { None, Csi2p10, Csi2p12 };
+RawPacking parse_raw_packing(const std::string& s, const std::string& name = "--raw-packing");  // none | csi2p10 | csi2p12
+Video unpack_raw(const Video& bytes, RawPacking packing, int width, const std::string& what);
+
 // A raw Bayer mosaic (one channel, the colour filter's 2x2 pattern from the top-left pixel) to
 // RGB at half the size, as LenslessPiCam does: each 2x2 block's red, the mean of its two greens,
 // its blue (no interpolation: every output value is the block's own samples). An odd last row

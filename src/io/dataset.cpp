@@ -70,13 +70,13 @@ Video prepare_psf(Video psf, const std::string& path, const PrepareOptions& opt)
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt) {
   DataPair d;
   {
-    Video raw = read_image(psf_path);
+    Video raw = unpack_raw(read_image(psf_path), opt.packing, opt.raw_width, psf_path);
     apply_bit_depth(raw, opt.bit_depth, psf_path);
     d.psf_saturated = clipped_values(raw);
     d.psf_frames = raw.shape.frames;
     d.psf = prepare_psf(std::move(raw), psf_path, opt);
   }
-  d.meas = read_frames(meas_path);
+  d.meas = unpack_raw(read_frames(meas_path), opt.packing, opt.raw_width, meas_path);
   apply_bit_depth(d.meas, opt.bit_depth, meas_path);
   Video clipped;
   if (d.meas.full_scale > 0) {
@@ -88,7 +88,7 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
   }
   // A dark frame is the sensor's own (a mosaic where the data are): subtracted before the
   // demosaic, which the saturation mask goes through too.
-  if (!opt.dark.empty()) subtract_frame(d.meas, read_image(opt.dark), meas_path, "the dark frame " + opt.dark);
+  if (!opt.dark.empty()) subtract_frame(d.meas, unpack_raw(read_image(opt.dark), opt.packing, opt.raw_width, opt.dark), meas_path, "the dark frame " + opt.dark);
   d.meas = demosaic(d.meas, opt.bayer, meas_path);
   if (!clipped.data.empty()) clipped = demosaic_mask(clipped, opt.bayer, meas_path);
   subtract_background(d.meas, opt.bg, meas_path);

@@ -19,6 +19,8 @@ struct PrepareOptions {
   std::string dark;        // a dark frame (a file) subtracted from every measurement frame first ("": none)
   Bayer bayer = Bayer::None;  // both files are raw Bayer mosaics of this pattern: demosaiced to RGB at half size
   int bit_depth = 0;          // the sensor's bits where the files store more (0: the file's own full scale)
+  RawPacking packing = RawPacking::None;  // every file (PSF, measurements, dark frame) holds packed raw bytes
+  int raw_width = 0;                       // their pixels per row (0: as many as the rows hold)
 };
 
 struct DataPair {
@@ -50,7 +52,7 @@ Video average_frames(const Video& v);
 // folder of frames), prepares both and checks them: both must have the same height and width
 // after downsampling (or the PSF an integer multiple of it), and the PSF must have one channel
 // or as many as the measurements (a mono PSF is used for every channel). Errors name the file
-// and the mismatch. Order: dark frame, Bayer demosaic, background, channel order, flip,
+// and the mismatch. Order: packed raw unpacked, dark frame, Bayer demosaic, background, channel order, flip,
 // downsampling; the saturation mask goes through the same steps.
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt);
 

@@ -26,6 +26,13 @@ const std::vector<PrepareSettingSpec>& prepare_setting_specs() {
       {"bit_depth", "--bit-depth",
        "The sensor's bits (8-16) where the files store more (a 12-bit sensor in a 16-bit PNG): values at 2^N - 1 are "
        "saturated, above it refused"},
+      {"raw_packing", "--raw-packing",
+       "Every file holds packed raw bytes as the Raspberry Pi camera's CSI-2 receiver writes them (picamera2's "
+       "capture_array(\"raw\") saved as a uint8 .npy, one row of bytes per sensor row): none | csi2p10 | csi2p12; "
+       "unpacked to the sensor's 10- or 12-bit values first (its full scale for saturation)"},
+      {"raw_width", "--raw-width",
+       "With the raw packing: the sensor's pixels per row where the rows of bytes are padded (the stride), e.g. 4056 for "
+       "the HQ camera's full frame in a 6112-byte stride (default: every whole pixel group a row holds)"},
   };
   return t;
 }
@@ -64,6 +71,12 @@ PrepareOptions prepare_options(const PrepareSettings& s, SettingNames names,
   if (s.bit_depth && (*s.bit_depth < 8 || *s.bit_depth > 16))
     bad_input(name("bit_depth") + " " + std::to_string(*s.bit_depth) + ": expected 8 to 16 bits");
   p.bit_depth = s.bit_depth.value_or(0);
+  p.packing = parse_raw_packing(s.raw_packing, name("raw_packing"));
+  if (s.raw_width && (*s.raw_width < 1 || *s.raw_width > 65536))
+    bad_input(name("raw_width") + " " + std::to_string(*s.raw_width) + ": expected 1 to 65536 pixels");
+  if (s.raw_width && p.packing == RawPacking::None)
+    bad_input(name("raw_width") + ": applies to packed raw (give " + setting_name("raw_packing", names) + " csi2p10 or csi2p12)");
+  p.raw_width = s.raw_width.value_or(0);
   return p;
 }
 

@@ -21,6 +21,8 @@ struct PrepareSettings {
   bool bgr = false;
   std::string bayer = "none";  // none | rggb | bggr | grbg | gbrg
   std::optional<int> bit_depth;
+  std::string raw_packing = "none";  // none | csi2p10 | csi2p12
+  std::optional<int> raw_width;
 };
 
 struct PrepareSettingSpec {

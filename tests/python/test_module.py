@@ -391,6 +391,53 @@ class Helpers(unittest.TestCase):
             with self.assertRaisesRegex(ValueError, "bayer 'rgbg': expected none, rggb"):
                 stinr.load(P, M, bayer="rgbg")
 
+    def test_load_packed_raspberry_pi_raw(self):
+        # The Pi's CSI-2 packing written by numpy, as picamera2's capture_array("raw") gives it:
+        # uint8 rows of a padded stride. Unpacked, it equals the same values as a 16-bit .npy,
+        # through the Bayer demosaic and the saturation mask (a value at the sensor's full scale).
+        def pack(v, bits, stride):
+            F, H, W = v.shape
+            g = 4 if bits == 10 else 2
+            q = v.reshape(F, H, W // g, g).astype(np.uint16)
+            high = (q >> (bits - 8)).astype(np.uint8)
+            low = np.zeros((F, H, W // g), np.uint16)
+            for k in range(g):
+                low |= (q[..., k] & ((1 << (bits - 8)) - 1)) << ((bits - 8) * k)
+            row = np.concatenate([high, low[..., None].astype(np.uint8)], -1).reshape(F, H, -1)
+            out = np.zeros((F, H, stride), np.uint8)
+            out[..., :row.shape[-1]] = row
+            return out
+        rng = np.random.default_rng(5)
+        import warnings
+        with tempfile.TemporaryDirectory() as t:
+            for bits, packing in ((10, "csi2p10"), (12, "csi2p12")):
+                with self.subTest(packing=packing):
+                    v = rng.integers(0, (1 << bits) - 1, size=(2, 12, 20)).astype(np.uint16)
+                    v[1, 4, 6] = (1 << bits) - 1  # saturated
+                    stride = 20 * (5 if bits == 10 else 6) // (4 if bits == 10 else 4) + 7  # padded
+                    stride = -(-stride // 8) * 8
+                    P, M = os.path.join(t, "psf.npy"), os.path.join(t, "meas.npy")
+                    Pu, Mu = os.path.join(t, "psf16.npy"), os.path.join(t, "meas16.npy")
+                    np.save(P, pack(v[:1], bits, stride)[0])
+                    np.save(M, pack(v, bits, stride))
+                    np.save(Pu, v[0])
+                    np.save(Mu, v)
+                    with warnings.catch_warnings():
+                        warnings.simplefilter("ignore")
+                        a = stinr.load(P, M, raw_packing=packing, raw_width=20, bayer="rggb")
+                        b = stinr.load(Pu, Mu, bit_depth=bits, bayer="rggb")
+                    self.assertEqual(a["meas"].shape, (2, 6, 10, 3))
+                    np.testing.assert_array_equal(a["meas"], b["meas"])
+                    np.testing.assert_array_equal(a["psf"], b["psf"])
+                    self.assertEqual(a["saturated"], 1)
+                    np.testing.assert_array_equal(a["weights"], b["weights"])
+            with self.assertRaisesRegex(ValueError, "psf.npy: a row of 40 bytes holds 26 12-bit pixels, not the 30 asked for"):
+                stinr.load(P, M, raw_packing="csi2p12", raw_width=30)
+            with self.assertRaisesRegex(ValueError, "packed raw is one channel of bytes"):
+                stinr.load(Pu, Mu, raw_packing="csi2p12")
+            with self.assertRaisesRegex(ValueError, "raw_width: applies to packed raw"):
+                stinr.load(Pu, Mu, raw_width=20)
+
     @unittest.skipUnless(SHARED and os.path.isdir(os.path.join(SHARED, "diffusercam")), "no ../shared/data")
     def test_load_the_real_capture(self):
         d = os.path.join(SHARED, "diffusercam")

@@ -1,7 +1,8 @@
 // stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|udn|inr --out DIR
 //   [--force] [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
 //   [--downsample F] [--psf-downsample F] [--bg B | --bg-region R0 R1 C0 C1] [--background FILE]
-//   [--flip ud|lr|both] [--bgr] [--gt DIR] [--metrics-json FILE] [--save npy] [--video mp4|gif [--fps F]]
+//   [--flip ud|lr|both] [--bgr] [--bayer P] [--bit-depth N] [--raw-packing csi2p10|csi2p12 [--raw-width W]]
+//   [--gt DIR] [--metrics-json FILE] [--save npy] [--video mp4|gif [--fps F]]
 //   [--display-gamma G] [--display-clip P] [INR options]
 // Every option is checked, and every output path planned (io/safe_output.hpp), before any work.
 // Only parsing and writing: the options go into pipeline::Options, pipeline::reconstruct does
@@ -351,8 +352,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_option("--psf", o->psf, "PSF image (any normalisation)")->required()->group(kInput);
   cmd->add_option("--meas", o->meas, "Measurements: a folder of frames sorted by name, or one file")->required()->group(kInput);
   add_prepare_flags(cmd, o->prep);
-  for (const char* f : {"--bg", "--bg-region", "--background", "--downsample", "--psf-downsample", "--flip", "--bgr"})
-    cmd->get_option(f)->group(kInput);
+  for (const PrepareSettingSpec& f : prepare_setting_specs()) cmd->get_option(f.flag)->group(kInput);
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics")->group(kInput);
   cmd->add_option("--method", o->method,
                   "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "

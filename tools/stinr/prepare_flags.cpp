@@ -27,6 +27,8 @@ void add_prepare_flags(CLI::App* cmd, PrepareFlags& f) {
   cmd->add_flag("--bgr", f.bgr, doc("bgr"));
   cmd->add_option("--bayer", f.bayer, doc("bayer"))->capture_default_str();
   add_optional(cmd, "--bit-depth", f.bit_depth, doc("bit_depth"));
+  cmd->add_option("--raw-packing", f.raw_packing, doc("raw_packing"))->capture_default_str();
+  add_optional(cmd, "--raw-width", f.raw_width, doc("raw_width"));
 }
 
 PrepareOptions prepare_options(const PrepareFlags& f) {
