@@ -206,7 +206,7 @@ const std::string& load_doc() {
         "PSF stack averaged). Keywords:\n";
     for (const PrepareSettingSpec& s : prepare_setting_specs()) t += "  " + std::string(s.keyword) + ": " + s.doc + "\n";
     t += "Returns a dict: psf (H, W, C), meas (F, H, W, C), weights (0 at saturated values, or None), saturated (their\n"
-         "count), psf_saturated, psf_frames. Saturated values are also said as a UserWarning.";
+         "count), psf_saturated, psf_frames, bayer_from_file (a DNG's CFA pattern, used when bayer is not given). Saturated values are also said as a UserWarning.";
     return t;
   }();
   return d;
@@ -237,6 +237,8 @@ py::dict py_load(const py::object& psf, const py::object& meas, const std::strin
   out["saturated"] = d.saturated;
   out["psf_saturated"] = d.psf_saturated;
   out["psf_frames"] = d.psf_frames;
+  // The Bayer pattern the files stated (a DNG's CFA pattern) when none was given, else None.
+  out["bayer_from_file"] = d.bayer_from_file.empty() ? py::object(py::none()) : py::object(py::str(d.bayer_from_file));
   return out;
 }
 

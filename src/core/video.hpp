@@ -23,6 +23,9 @@ struct Video {
   // The stored value of full white when read from an integer file (255, 65535); 0 for float
   // data or data made in memory. to_unit() uses it to put pictures on [0, 1].
   float full_scale = 0;
+  // A raw mosaic's colour filter pattern as its file states it (a DNG's CFAPattern: "rggb",
+  // "bggr", "grbg", "gbrg"); "" when the file says none. io/dataset.cpp demosaics by it.
+  std::string cfa;
 
   Video() = default;
   explicit Video(Shape s, float fill = 0.f) : shape(s), data(s.count(), fill) {}

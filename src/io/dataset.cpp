@@ -67,16 +67,36 @@ Video prepare_psf(Video psf, const std::string& path, const PrepareOptions& opt)
   return psf;
 }
 
-DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt) {
+// The Bayer pattern of a file: the one given, or the one the file states (a DNG's CFA pattern);
+// both, and they differ: refused.
+Bayer pattern_of(const Video& v, Bayer given, const std::string& path) {
+  if (v.cfa.empty()) return given;
+  const Bayer stated = parse_bayer(v.cfa, path + "'s CFA pattern");
+  if (given != Bayer::None && given != stated)
+    bad_input(path + ": its CFA pattern is '" + v.cfa + "', not the Bayer pattern given");
+  return stated;
+}
+
+DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& given) {
   DataPair d;
-  {
-    Video raw = unpack_raw(read_image(psf_path), opt.packing, opt.raw_width, psf_path);
-    apply_bit_depth(raw, opt.bit_depth, psf_path);
-    d.psf_saturated = clipped_values(raw);
-    d.psf_frames = raw.shape.frames;
-    d.psf = prepare_psf(std::move(raw), psf_path, opt);
-  }
+  PrepareOptions opt = given;
+  Video psf_raw = unpack_raw(read_image(psf_path), opt.packing, opt.raw_width, psf_path);
   d.meas = unpack_raw(read_frames(meas_path), opt.packing, opt.raw_width, meas_path);
+  {  // one pattern for both: given, or stated by the files
+    const Bayer p = pattern_of(psf_raw, given.bayer, psf_path), m = pattern_of(d.meas, given.bayer, meas_path);
+    if (p != m)
+      bad_input((psf_raw.cfa.empty() ? meas_path + " is a raw mosaic ('" + d.meas.cfa + "') but " + psf_path
+                                     : psf_path + " is a raw mosaic ('" + psf_raw.cfa + "') but " + meas_path) +
+                " is not marked as one: give the Bayer pattern if both are");
+    if (given.bayer == Bayer::None && p != Bayer::None) d.bayer_from_file = psf_raw.cfa.empty() ? d.meas.cfa : psf_raw.cfa;
+    opt.bayer = p;
+  }
+  {
+    apply_bit_depth(psf_raw, opt.bit_depth, psf_path);
+    d.psf_saturated = clipped_values(psf_raw);
+    d.psf_frames = psf_raw.shape.frames;
+    d.psf = prepare_psf(std::move(psf_raw), psf_path, opt);
+  }
   apply_bit_depth(d.meas, opt.bit_depth, meas_path);
   Video clipped;
   if (d.meas.full_scale > 0) {

@@ -35,6 +35,7 @@ struct DataPair {
   long psf_saturated = 0;  // clipped PSF values (clipped_values, as read)
   int psf_resized = 1;     // the extra factor the PSF was downsampled by to match the measurements
   int psf_frames = 1;      // images in the PSF file (a stack is averaged, pixel by pixel)
+  std::string bayer_from_file;  // the Bayer pattern the files stated (a DNG's CFA) when none was given
 };
 
 // Values a sensor clipped in one image: those at the file's full scale, or, when at least
@@ -52,7 +53,8 @@ Video average_frames(const Video& v);
 // folder of frames), prepares both and checks them: both must have the same height and width
 // after downsampling (or the PSF an integer multiple of it), and the PSF must have one channel
 // or as many as the measurements (a mono PSF is used for every channel). Errors name the file
-// and the mismatch. Order: packed raw unpacked, dark frame, Bayer demosaic, background, channel order, flip,
+// and the mismatch. A raw mosaic is demosaiced by the pattern given or, without one, by the one
+// its files state (DNG). Order: packed raw unpacked, dark frame, Bayer demosaic, background, channel order, flip,
 // downsampling; the saturation mask goes through the same steps.
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& opt);
 

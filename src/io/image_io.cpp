@@ -28,7 +28,9 @@ bool is_video_ext(const std::string& ext) {
   return ext == ".mkv" || ext == ".avi" || ext == ".mov" || ext == ".nut" || ext == ".mp4" || ext == ".m4v" || ext == ".webm";
 }
 
-bool supported(const std::string& ext) { return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".npy"; }
+bool supported(const std::string& ext) {
+  return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".dng" || ext == ".npy";
+}
 
 void check_finite(const Video& v, const std::string& path) {
   for (size_t i = 0; i < v.data.size(); ++i)
@@ -71,10 +73,10 @@ Video read_image(const std::string& path) {
   const std::string ext = lower_ext(path);
   Video v;
   if (ext == ".png") v = io::read_png(path);
-  else if (ext == ".tif" || ext == ".tiff") v = io::read_tiff(path);
+  else if (ext == ".tif" || ext == ".tiff" || ext == ".dng") v = io::read_tiff(path);
   else if (ext == ".npy") v = io::read_npy(path);
   else if (is_video_ext(ext)) v = io::read_video_file(path);
-  else bad_input(path + ": unsupported file type '" + ext + "' (use .png, .tif/.tiff, .npy or a lossless video: .mkv .avi .mov .nut .mp4)");
+  else bad_input(path + ": unsupported file type '" + ext + "' (use .png, .tif/.tiff, .dng, .npy or a lossless video: .mkv .avi .mov .nut .mp4)");
   check_finite(v, path);
   return v;
 }
@@ -104,7 +106,7 @@ Video read_frames(const std::string& path) {
   if (!fs::exists(path, ec)) bad_input(path + ": no such file or folder");
   if (!fs::is_directory(path, ec)) return read_image(path);
   const auto files = list_frames(path);
-  if (files.empty()) bad_input(path + ": folder holds no frames (.png, .tif, .tiff or .npy)");
+  if (files.empty()) bad_input(path + ": folder holds no frames (.png, .tif, .tiff, .dng or .npy)");
   Video out;
   for (const auto& f : files) {
     Video v = read_image(f);
@@ -113,12 +115,15 @@ Video read_frames(const std::string& path) {
       out.shape = v.shape;
       out.shape.frames = 0;
       out.full_scale = v.full_scale;
+      out.cfa = v.cfa;
     } else if (v.shape.channels != out.shape.channels || v.shape.height != out.shape.height || v.shape.width != out.shape.width) {
       bad_input(f + ": shape " + v.shape.str() + " differs from the first frame's " + files.front() + " (" +
                 Shape{1, out.shape.channels, out.shape.height, out.shape.width}.str() + ")");
     }
     if (v.full_scale != out.full_scale)
       bad_input(f + ": stored with a different bit depth from the first frame " + files.front());
+    if (v.cfa != out.cfa)
+      bad_input(f + ": its colour filter pattern '" + v.cfa + "' differs from the first frame's '" + out.cfa + "' (" + files.front() + ")");
     out.data.insert(out.data.end(), v.data.begin(), v.data.end());
     out.shape.frames++;
   }

@@ -67,50 +67,62 @@ PageFormat page_format(TIFF* tif, const std::string& where) {
 
 }  // namespace
 
-// Every full-resolution page is a frame (a stack as tifffile, ImageJ and camera software write
-// video); reduced-resolution pages (thumbnails, pyramid levels) are skipped.
-Video read_tiff(const std::string& path) {
-  TIFFSetErrorHandler(on_tiff_error);
-  TIFFSetWarningHandler(on_tiff_warning);
-  tiff_error.clear();
-  if (FILE* f = std::fopen(path.c_str(), "rb")) std::fclose(f);
-  else bad_input(path + ": cannot open");
-  std::unique_ptr<TIFF, void (*)(TIFF*)> tif(TIFFOpen(path.c_str(), "r"), &TIFFClose);
-  if (!tif) bad_input(path + ": not a readable TIFF (" + tiff_error + ")");
-  const int pages = TIFFNumberOfDirectories(tif.get());
-  if (pages < 1) bad_input(path + ": a TIFF without pages (" + tiff_error + ")");
-  std::error_code fec;
-  const auto file_bytes = std::filesystem::file_size(path, fec);
+namespace {
+
+// A CFA page's 2x2 pattern from the top-left pixel (DNG's CFARepeatPatternDim and CFAPattern:
+// 0 red, 1 green, 2 blue), "" when absent or not a Bayer 2x2.
+std::string cfa_pattern(TIFF* tif) {
+  uint16_t photometric = 0;
+  if (!TIFFGetField(tif, TIFFTAG_PHOTOMETRIC, &photometric) || photometric != PHOTOMETRIC_CFA) return "";
+  uint16_t* dim = nullptr;
+  uint16_t count = 0;
+  uint8_t* pat = nullptr;
+  if (!TIFFGetField(tif, TIFFTAG_CFAREPEATPATTERNDIM, &dim) || !dim || dim[0] != 2 || dim[1] != 2) return "";
+  if (!TIFFGetField(tif, TIFFTAG_CFAPATTERN, &count, &pat) || !pat || count != 4) return "";
+  std::string out;
+  for (int k = 0; k < 4; ++k) {
+    if (pat[k] > 2) return "";
+    out += "rgb"[pat[k]];
+  }
+  return out == "rggb" || out == "bggr" || out == "grbg" || out == "gbrg" ? out : "";
+}
+
+// Reading a file's frames: every page that is one, checked against the first.
+struct TiffFrames {
+  TIFF* tif;
+  const std::string& path;
+  double file_bytes = -1;
   Video v;
   PageFormat first;
   bool have_first = false;
   double claimed = 0;  // every page's samples, against what the file can hold
-  for (int page = 0; page < pages; ++page) {
-    if (page > 0 && !TIFFReadDirectory(tif.get()))
-      bad_input(path + ": corrupt TIFF: page " + std::to_string(page + 1) + " of " + std::to_string(pages) + " cannot be read (" +
-                tiff_error + ")");
-    uint32_t subfile = 0;
-    TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SUBFILETYPE, &subfile);
-    if (pages > 1 && (subfile & FILETYPE_REDUCEDIMAGE)) continue;
-    const std::string where = path + ": " + (pages > 1 ? "page " + std::to_string(page + 1) + " of " + std::to_string(pages) + ": " : "");
-    const PageFormat p = page_format(tif.get(), where);
+
+  void read_current(const std::string& where, const std::string& count_note) {
+    const PageFormat p = page_format(tif, where);
+    const std::string cfa = cfa_pattern(tif);
     if (!have_first) {
       first = p, have_first = true;
       v.shape = Shape{0, p.spp == 1 ? 1 : 3, int(p.h), int(p.w)};
       v.full_scale = p.bits == 8 ? 255.f : p.bits == 16 ? 65535.f : 0.f;
-    } else if (!(p == first)) {
-      bad_input(where + "is " + p.str() + ", the first page " + first.str() + " (every page of a stack is a frame of one video)");
+      v.cfa = cfa;
+      uint16_t white = 0;  // DNG's WhiteLevel (one value): a 12-bit sensor's 4095 in 16-bit samples
+      uint16_t* whites = nullptr;
+      uint32_t n = 0;
+      if (!cfa.empty() && p.bits == 16 && TIFFGetField(tif, TIFFTAG_WHITELEVEL, &n, &whites) && whites && n >= 1) white = whites[0];
+      if (white > 0 && white < 65535) v.full_scale = float(white);
+    } else if (!(p == first) || cfa != v.cfa) {
+      bad_input(where + "is " + p.str() + (cfa.empty() ? "" : " (CFA " + cfa + ")") + ", the first page " + first.str() +
+                (v.cfa.empty() ? "" : " (CFA " + v.cfa + ")") + " (every page of a stack is a frame of one video)");
     }
     uint16_t compression = COMPRESSION_NONE;
-    TIFFGetFieldDefaulted(tif.get(), TIFFTAG_COMPRESSION, &compression);
+    TIFFGetFieldDefaulted(tif, TIFFTAG_COMPRESSION, &compression);
     claimed += double(p.w) * p.h * p.spp * (p.bits / 8);
-    if (!fec)
-      check_size_claim(path, claimed, double(file_bytes), compression != COMPRESSION_NONE,
-                       "TIFF header claims " + (pages > 1 ? "pages of " : std::string()) + std::to_string(p.w) + "x" +
-                           std::to_string(p.h) + "x" + std::to_string(p.spp) + " samples" +
-                           (pages > 1 ? " up to page " + std::to_string(page + 1) : std::string()));
+    if (file_bytes >= 0)
+      check_size_claim(path, claimed, file_bytes, compression != COMPRESSION_NONE,
+                       "TIFF header claims " + count_note + std::to_string(p.w) + "x" + std::to_string(p.h) + "x" +
+                           std::to_string(p.spp) + " samples");
     const int channels = v.shape.channels;
-    std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif.get())));
+    std::vector<uint8_t> line(size_t(TIFFScanlineSize(tif)));
     const size_t per_line = p.separate ? 1 : p.spp;  // samples a scanline holds per pixel
     if (line.size() < size_t(p.w) * per_line * (p.bits / 8)) bad_input(where + "inconsistent TIFF scanline size");
     const size_t plane = size_t(p.w) * p.h, base = v.data.size();
@@ -119,7 +131,7 @@ Video read_tiff(const std::string& path) {
     // of scanlines (a 4th sample, alpha, is left unread either way).
     for (int pass = 0; pass < (p.separate ? channels : 1); ++pass)
       for (uint32_t y = 0; y < p.h; ++y) {
-        if (TIFFReadScanline(tif.get(), line.data(), y, uint16_t(pass)) < 0)
+        if (TIFFReadScanline(tif, line.data(), y, uint16_t(pass)) < 0)
           bad_input(where + "corrupt or truncated TIFF at row " + std::to_string(y) + " (" + tiff_error + ")");
         for (uint32_t x = 0; x < p.w; ++x)
           for (int c = p.separate ? pass : 0; c < (p.separate ? pass + 1 : channels); ++c) {
@@ -133,8 +145,61 @@ Video read_tiff(const std::string& path) {
       }
     v.shape.frames++;
   }
-  if (!have_first) bad_input(path + ": a TIFF whose " + std::to_string(pages) + " pages are all reduced-resolution images");
-  return v;
+
+  // A reduced page (a DNG's thumbnail) with SubIFDs: its full-resolution sub-images are the
+  // frames (libcamera writes the raw mosaic there). False when it has none.
+  bool read_sub_images(int page, const std::string& where) {
+    uint16_t n = 0;
+    uint64_t* offsets = nullptr;
+    if (!TIFFGetField(tif, TIFFTAG_SUBIFD, &n, &offsets) || n == 0 || !offsets) return false;
+    const std::vector<uint64_t> subs(offsets, offsets + n);  // the field's memory is the directory's
+    bool any = false;
+    for (size_t k = 0; k < subs.size(); ++k) {
+      if (!TIFFSetSubDirectory(tif, subs[k]))
+        bad_input(where + "sub-image " + std::to_string(k + 1) + " cannot be read (" + tiff_error + ")");
+      uint32_t subfile = 0;
+      TIFFGetFieldDefaulted(tif, TIFFTAG_SUBFILETYPE, &subfile);
+      if (subfile & FILETYPE_REDUCEDIMAGE) continue;
+      read_current(where + "sub-image " + std::to_string(k + 1) + ": ", "");
+      any = true;
+    }
+    if (!TIFFSetDirectory(tif, uint16_t(page))) bad_input(where + "cannot return to the page after its sub-images (" + tiff_error + ")");
+    return any;
+  }
+};
+
+}  // namespace
+
+// Every full-resolution page is a frame (a stack as tifffile, ImageJ and camera software write
+// video); reduced-resolution pages (thumbnails, pyramid levels) are skipped, except that a DNG's
+// thumbnail leads to its raw image in a SubIFD.
+Video read_tiff(const std::string& path) {
+  TIFFSetErrorHandler(on_tiff_error);
+  TIFFSetWarningHandler(on_tiff_warning);
+  tiff_error.clear();
+  if (FILE* f = std::fopen(path.c_str(), "rb")) std::fclose(f);
+  else bad_input(path + ": cannot open");
+  std::unique_ptr<TIFF, void (*)(TIFF*)> tif(TIFFOpen(path.c_str(), "r"), &TIFFClose);
+  if (!tif) bad_input(path + ": not a readable TIFF (" + tiff_error + ")");
+  const int pages = TIFFNumberOfDirectories(tif.get());
+  if (pages < 1) bad_input(path + ": a TIFF without pages (" + tiff_error + ")");
+  std::error_code fec;
+  const auto file_bytes = std::filesystem::file_size(path, fec);
+  TiffFrames r{tif.get(), path, fec ? -1.0 : double(file_bytes)};
+  for (int page = 0; page < pages; ++page) {
+    if (page > 0 && !TIFFReadDirectory(tif.get()))
+      bad_input(path + ": corrupt TIFF: page " + std::to_string(page + 1) + " of " + std::to_string(pages) + " cannot be read (" +
+                tiff_error + ")");
+    const std::string where = path + ": " + (pages > 1 ? "page " + std::to_string(page + 1) + " of " + std::to_string(pages) + ": " : "");
+    uint32_t subfile = 0;
+    TIFFGetFieldDefaulted(tif.get(), TIFFTAG_SUBFILETYPE, &subfile);
+    if (subfile & FILETYPE_REDUCEDIMAGE) {
+      if (r.read_sub_images(page, where) || pages > 1) continue;
+    }
+    r.read_current(where, pages > 1 ? "pages of " : "");
+  }
+  if (!r.have_first) bad_input(path + ": a TIFF whose " + std::to_string(pages) + " pages are all reduced-resolution images");
+  return std::move(r.v);
 }
 
 }  // namespace stinr::io

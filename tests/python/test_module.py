@@ -6,6 +6,7 @@ when the module or numpy is not there.
 import os
 import signal
 import tempfile
+import warnings
 import sys
 import threading
 import time
@@ -482,6 +483,41 @@ class TiffStacks(unittest.TestCase):
             np.testing.assert_array_equal(c["meas"], rgb.astype(np.float32))
             p = stinr.load(os.path.join(t, "planar.tif"), os.path.join(t, "planar.tif"))
             np.testing.assert_array_equal(p["meas"][0], rgb[0].astype(np.float32))
+
+    def test_dng_raw_mosaics_as_libcamera_and_a_single_page_write_them(self):
+        # 16-bit CFA samples with DNG's CFARepeatPatternDim, CFAPattern (0 red, 1 green, 2 blue)
+        # and WhiteLevel tags: libcamera puts the raw image in a SubIFD of a thumbnail, others in
+        # the first page. Each demosaics by its own pattern, 4095 is saturated, and a pattern that
+        # disagrees with the one given, or a mosaic beside an unmarked file, is refused.
+        rng = np.random.default_rng(9)
+        raw = rng.integers(0, 4000, size=(12, 16), dtype=np.uint16)
+        raw[4, 6] = 4095
+        codes = {"rggb": (0, 1, 1, 2), "grbg": (1, 0, 2, 1)}
+        with tempfile.TemporaryDirectory() as t:
+            for pattern, cfa in codes.items():
+                tags = [(33421, "H", 2, (2, 2), False), (33422, "B", 4, cfa, False), (50706, "B", 4, (1, 4, 0, 0), False),
+                        (50717, "H", 1, 4095, False)]
+                lc, single = os.path.join(t, pattern + "_lc.dng"), os.path.join(t, pattern + ".dng")
+                with tifffile.TiffWriter(lc) as w:
+                    w.write(np.zeros((6, 8, 3), np.uint8), photometric="rgb", subfiletype=1, subifds=1)
+                    w.write(raw, photometric=32803, extratags=tags)
+                tifffile.imwrite(single, raw, photometric=32803, extratags=tags)
+                np.save(os.path.join(t, "mosaic.npy"), raw)
+                want = stinr.load(os.path.join(t, "mosaic.npy"), os.path.join(t, "mosaic.npy"), bayer=pattern, bit_depth=12)
+                for f in (lc, single):
+                    with self.subTest(file=os.path.basename(f)):
+                        with warnings.catch_warnings(record=True) as caught:
+                            warnings.simplefilter("always")
+                            d = stinr.load(f, f)
+                        self.assertEqual(d["meas"].shape, (1, 6, 8, 3))
+                        np.testing.assert_array_equal(d["meas"], want["meas"])
+                        self.assertEqual(d["saturated"], 1)
+                        self.assertEqual(d["bayer_from_file"], pattern)
+                        self.assertTrue(any("saturated" in str(x.message) for x in caught))
+            with self.assertRaisesRegex(ValueError, "grbg.dng: its CFA pattern is 'grbg', not the Bayer pattern given"):
+                stinr.load(os.path.join(t, "grbg.dng"), os.path.join(t, "grbg.dng"), bayer="rggb")
+            with self.assertRaisesRegex(ValueError, "is a raw mosaic \\('grbg'\\) but .*mosaic.npy is not marked as one"):
+                stinr.load(os.path.join(t, "grbg.dng"), os.path.join(t, "mosaic.npy"))
 
 
 if __name__ == "__main__":

@@ -49,6 +49,9 @@ void warn_about(const DataPair& d, const std::string& method, const std::string&
                  d.saturated, 100.0 * double(d.saturated) / double(d.meas.data.size()),
                  method == "admm" || method == "wiener" ? "--method admm and wiener use them as measured; fista, udn and inr leave them out"
                                                         : "they are left out of the loss");
+  if (!d.bayer_from_file.empty())
+    std::fprintf(stderr, "note: the files are raw Bayer mosaics (%s, from their CFA pattern): demosaiced to RGB at half size\n",
+                 d.bayer_from_file.c_str());
   if (d.psf_frames > 1)
     std::fprintf(stderr, "note: the PSF file holds %d images: their mean is the PSF\n", d.psf_frames);
   if (d.psf_resized > 1)
