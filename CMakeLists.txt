@@ -15,6 +15,9 @@ endif()
 
 option(STINR_BUILD_TESTS "Build the doctest suite" ${PROJECT_IS_TOP_LEVEL})
 option(STINR_NATIVE "Tune the CPU backend for this machine (-march=native)" OFF)
+# parallel_for on OpenMP (a static schedule over the same chunks) instead of stinr's own pool:
+# the same bits either way; measured against each other in docs/architecture.md.
+option(STINR_OPENMP "Run the CPU backend's parallel loops on OpenMP instead of stinr's thread pool" OFF)
 
 
 # Bit-comparability contract: no fused multiply-add contraction and no fast-math anywhere, so

@@ -21,6 +21,11 @@ get_filename_component(stinr_generated_dir ${STINR_VERSION_HEADER} DIRECTORY)
 set_source_files_properties(core/version.cpp PROPERTIES INCLUDE_DIRECTORIES ${stinr_generated_dir})
 # shaders/common/sincos_turns.glsl is compiled as C++ too (cpu_ref/encode.cpp cpu_ref/mlp.cpp cpu_ref/sum_partials.cpp cpu_ref/inr_output.cpp cpu_ref/adam.cpp): one source of sin/cos.
 target_include_directories(stinr_core PRIVATE ${PROJECT_SOURCE_DIR}/shaders)
+if(STINR_OPENMP)
+  find_package(OpenMP REQUIRED)
+  target_link_libraries(stinr_core PRIVATE OpenMP::OpenMP_CXX)
+  set_source_files_properties(core/threads.cpp PROPERTIES COMPILE_DEFINITIONS STINR_OPENMP=1)
+endif()
 target_link_libraries(stinr_core
   PUBLIC Threads::Threads
   PRIVATE TIFF::TIFF PNG::PNG ZLIB::ZLIB PkgConfig::CAIRO ${CMAKE_DL_LIBS})

@@ -8,6 +8,10 @@
 #include <thread>
 #include <vector>
 
+#if STINR_OPENMP
+#include <omp.h>
+#endif
+
 namespace stinr {
 
 int cpu_threads() {
@@ -21,6 +25,32 @@ int cpu_threads() {
   return n;
 }
 
+#if STINR_OPENMP
+// The same chunks as the pool's, one per OpenMP thread (a static schedule); a nested call runs
+// serially, as with the pool. An exception is caught inside the region (it may not cross it)
+// and the first is rethrown after.
+void parallel_for(size_t n, const std::function<void(size_t, size_t)>& body, size_t min_chunk) {
+  if (n == 0) return;
+  size_t chunks = std::min(size_t(cpu_threads()), (n + min_chunk - 1) / std::max<size_t>(1, min_chunk));
+  if (chunks <= 1 || omp_in_parallel()) {
+    body(0, n);
+    return;
+  }
+  const size_t step = (n + chunks - 1) / chunks;
+  chunks = (n + step - 1) / step;
+  std::exception_ptr error;
+#pragma omp parallel for schedule(static, 1) num_threads(int(chunks))
+  for (long c = 0; c < long(chunks); ++c) {
+    try {
+      body(size_t(c) * step, std::min(n, size_t(c + 1) * step));
+    } catch (...) {
+#pragma omp critical(stinr_parallel_for_error)
+      if (!error) error = std::current_exception();
+    }
+  }
+  if (error) std::rethrow_exception(error);
+}
+#else
 namespace {
 
 class Pool {
@@ -130,5 +160,6 @@ void parallel_for(size_t n, const std::function<void(size_t, size_t)>& body, siz
     in_parallel = false;
   });
 }
+#endif
 
 }  // namespace stinr
