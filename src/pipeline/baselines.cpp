@@ -18,6 +18,7 @@
 #include "recon/fista.hpp"
 #include "recon/wiener.hpp"
 #include "pipeline/drive_progress.hpp"
+#include "plan/plan.hpp"
 
 namespace stinr::pipeline {
 namespace {
@@ -254,6 +255,8 @@ BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, co
   for (int f0 = 0; f0 < F; f0 += window, ++res.batches) {
     const int n = std::min(window, F - f0);
     const BatchData d = batch_data(meas, spec, f0, n);
+    if (spec.method == "admm" && spec.admm_tv_fista_units)  // mu / (||h|| ||y||): unit.s = 1 / ||h||
+      res.tv = float(kAdmmRuleFactor * double(*spec.admm_tv_fista_units) * unit.s / d.y_scale);
     res.zero_residual += zero_residual(d.y);
     std::vector<float> x(d.y.data.size());
     int stopped_at = -1;  // the iteration an interrupt stopped this batch at

@@ -23,10 +23,12 @@ namespace stinr::pipeline {
 constexpr float kDefaultTvFista = 3e-4f;
 // ADMM: tau in the tutorial's units (PSF and each measurement frame of unit L2 norm). The
 // tutorial's 1e-4 thresholds every gradient to zero on the built-in scenes (tau/mu2 = 10 far
-// above |Psi x|, so any tau >= 1e-5 gives the same image); 1e-7 is the best compromise
-// measured on hydra at 50 and 1000 photons (docs/baselines.md).
+// above |Psi x|, so any tau >= 1e-5 gives the same image). reconstruct() takes the plan's rule
+// from the data (admm_tv_fista_units); this fixed tau, the best compromise measured on hydra at
+// 50 and 1000 photons (docs/baselines.md), serves where no data is measured.
 constexpr float kDefaultTvAdmm = 1e-7f;
-// Wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2 with the PSF of unit L2 norm.
+// Wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2 with the PSF of unit L2 norm;
+// reconstruct() takes wiener_lambda_rule of the data's photons, this where none is measured.
 constexpr float kDefaultWienerLambda = 1.f;  // measured on hydra, docs/baselines.md
 constexpr int kDefaultIters = 200;
 
@@ -42,6 +44,9 @@ struct BaselineSpec {
   float tv = kDefaultTvFista;
   float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;  // admm (the DiffuserCam tutorial's defaults)
   float lambda = kDefaultWienerLambda;
+  // admm: when set, tau is not `tv` but this FISTA-unit weight converted per batch (the plan's
+  // rule, kAdmmRuleFactor x mu / (||h|| ||y||): see plan/plan.hpp).
+  std::optional<float> admm_tv_fista_units;
   int window = 0;      // frames per batch (fista, admm, wiener) or averaged together (fista-avg); 0 = all
   float fista_step_scale = 1;  // FISTA's step in units of 1/L (above 1 it may diverge: tests)
   // 0/1 per measurement value (DataPair::weights): FISTA leaves the 0s (saturated pixels) out of

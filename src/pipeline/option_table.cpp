@@ -73,7 +73,8 @@ std::vector<OptionSpec> make_table() {
        "TV weight. fista, fista-avg: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled to "
        "a maximum of 1 (default: from the data's noise, the plan's rule " + num(kTvScale) + " x photons^-" + num(kTvPower) +
        " for the photons of each image reconstructed); inr: the same mu on every rendered frame (default the "
-       "plan's); admm: the tutorial's tau, the PSF and each frame of unit L2 norm (default " + num(kDefaultTvAdmm) + ")",
+       "plan's); admm: the tutorial's tau, the PSF and each frame of unit L2 norm (default: FISTA's rule for the photons "
+       "of each frame in these units, x " + num(kAdmmRuleFactor) + ")",
        &tv, Interval{0, 1e6}},
       {"window", "Method", "fista-avg: frames averaged together (0 = all); the others: frames per batch (0 = all)", &window,
        Interval{0, 1e9}, false, " (udn fits each frame on its own)"},
@@ -90,8 +91,8 @@ std::vector<OptionSpec> make_table() {
       {"mu2", "Method", "admm: penalty of u = Psi x (default 1e-5)", &admm<&A::mu2>, Interval{0, 1e6, true}},
       {"mu3", "Method", "admm: penalty of w = x, non-negativity (default 4e-5)", &admm<&A::mu3>, Interval{0, 1e6, true}},
       {"lambda", "Method",
-       "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default " + num(kDefaultWienerLambda) +
-       ")", &lambda, Interval{0, 1e12, true}},
+       "wiener: lambda in 1/2||Mx - y||^2 + lambda/2||x||^2, the PSF of unit L2 norm (default: from the data's noise, "
+       + num(kWienerScale) + " x photons^-" + num(kWienerPower) + " for the photons of each frame)", &lambda, Interval{0, 1e12, true}},
       // The INR.
       {"motion", "INR", "a Motion MLP, or one object for every frame (default the plan's: on for presets)", &inr<&I::motion>},
       {"patience", "INR",

@@ -119,8 +119,21 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
     spec = baseline_spec(r.solver, f);
   } else if (o.method == "admm") {
     spec = baseline_spec(o.admm);
+    if (!o.admm.tv) {  // FISTA's rule for one frame's photons, converted per batch
+      const double photons = measure_noise(meas).photons;
+      spec.admm_tv_fista_units = fista_tv_rule(photons);
+      obs.note("admm: TV weight from the noise, about " + num(photons, 3) + " photons at the brightest pixel of each frame: "
+               "FISTA's rule (" + num(*spec.admm_tv_fista_units, 3) + ") in ADMM's units x " + num(kAdmmRuleFactor) +
+               " (the plan's rule; --tv sets tau)");
+    }
   } else if (o.method == "wiener") {
     spec = baseline_spec(o.wiener);
+    if (!o.wiener.lambda) {
+      const double photons = measure_noise(meas).photons;
+      spec.lambda = wiener_lambda_rule(photons);
+      obs.note("wiener: lambda " + num(spec.lambda, 3) + " from the noise, about " + num(photons, 3) +
+               " photons at the brightest pixel of each frame (the plan's rule; --lambda sets it)");
+    }
   } else {
     spec = baseline_spec(o.method, o.fista);
     if (!o.fista.tv) {  // the plan's rule for the photons each reconstructed image holds

@@ -142,6 +142,10 @@ float fista_tv_rule(double photons) {
   return float(std::clamp(kTvScale * std::pow(std::max(photons, 1e-3), -kTvPower), 1e-6, 1e-1));
 }
 
+float wiener_lambda_rule(double photons) {
+  return float(std::clamp(kWienerScale * std::pow(std::max(photons, 1e-3), -kWienerPower), 1e-4, 1e4));
+}
+
 NoiseStats measure_noise(const Video& meas) {
   const Shape& s = meas.shape;
   NoiseStats st;

@@ -64,6 +64,15 @@ constexpr double kTvScale = 0.024, kTvPower = 0.67;
 // kTvScale x photons^-kTvPower, clamped to [1e-6, 0.1]: FISTA-TV's weight for an image of
 // `photons` at its brightest pixel (the plan's, and plain --method fista's default).
 float fista_tv_rule(double photons);
+// ADMM's default tau: FISTA's rule for the same photons converted into ADMM's units (the PSF and
+// each batch's frames of unit L2 norm: tau = mu / (||h|| ||y||), pipeline/baselines.cpp) and
+// scaled by kAdmmRuleFactor, the ratio of the best tau on the truth to that conversion, which
+// does not change with the photons (docs/baselines.md). Wiener's default lambda:
+// kWienerScale x photons^-kWienerPower, clamped to [1e-4, 1e4]; both fitted on the scene
+// benchmark's tuning split.
+constexpr double kAdmmRuleFactor = 20;
+constexpr double kWienerScale = 55, kWienerPower = 0.44;
+float wiener_lambda_rule(double photons);
 // The INR's warm start and TV prior keep the rule they were tuned with (docs/inr.md).
 constexpr double kInrTvScale = 0.017, kInrTvPower = 0.75;
 // The INR's fitting (docs/inr.md, "Warm start and validation").
