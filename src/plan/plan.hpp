@@ -65,12 +65,14 @@ constexpr double kTvScale = 0.024, kTvPower = 0.67;
 // `photons` at its brightest pixel (the plan's, and plain --method fista's default).
 float fista_tv_rule(double photons);
 // ADMM's default tau: FISTA's rule for the same photons converted into ADMM's units (the PSF and
-// each batch's frames of unit L2 norm: tau = mu / (||h|| ||y||), pipeline/baselines.cpp) and
-// scaled by kAdmmRuleFactor, the ratio of the best tau on the truth to that conversion, which
-// does not change with the photons (docs/baselines.md). Wiener's default lambda:
-// kWienerScale x photons^-kWienerPower, clamped to [1e-4, 1e4]; both fitted on the scene
-// benchmark's tuning split.
-constexpr double kAdmmRuleFactor = 20;
+// each batch's frames of unit L2 norm, from FISTA's PSF at sum 1 and measurements at a maximum
+// of 1: tau = mu / (||h|| ||y||), pipeline/baselines.cpp) and scaled by kAdmmRuleFactor, the
+// median ratio of the best tau on the truth to that conversion; the ratio does not move with
+// the photons (3.1e-4 to 3.7e-4 from 10 to 1000: ADMM's 200 iterations at the tutorial's
+// penalties want far less than the objective FISTA minimises; docs/baselines.md). Wiener's
+// default lambda: kWienerScale x photons^-kWienerPower, clamped to [1e-4, 1e4]; both fitted on
+// the scene benchmark's tuning split.
+constexpr double kAdmmRuleFactor = 3.5e-4;
 constexpr double kWienerScale = 55, kWienerPower = 0.44;
 float wiener_lambda_rule(double photons);
 // The INR's warm start and TV prior keep the rule they were tuned with (docs/inr.md).
