@@ -2,6 +2,8 @@
 // solve in double), ADMM without crop reaches the Wiener filter, and ADMM-TV lowers the data
 // residual, keeps x (nearly) >= 0 and agrees across backends.
 #include <algorithm>
+#include <optional>
+#include <string>
 #include <cmath>
 #include <vector>
 
@@ -9,6 +11,11 @@
 #include "helpers.hpp"
 #include "recon/admm.hpp"
 #include "recon/wiener.hpp"
+#include "pipeline/reconstruct.hpp"
+#include "plan/plan.hpp"
+#include "sim/optics.hpp"
+#include "sim/scenes.hpp"
+#include "sim/simulate.hpp"
 
 using namespace stinr;
 
@@ -210,5 +217,40 @@ TEST_CASE("ADMM-TV lowers the data residual, keeps x nearly >= 0 and agrees acro
       mx = std::max(mx, double(std::fabs(results[0][i])));
     }
     CHECK(err < 1e-4 * mx);  // the FFTs differ in rounding (bounded parity); everything else is exact
+  }
+}
+
+TEST_CASE("plain admm and wiener take their weights from the noise: the rule's value, smaller with more photons, better than the fixed one at 10 photons") {
+  Backend& be = test::cpu();
+  const int N = 48, F = 4;
+  auto sim = [&](double photons) {
+    SensorModel sensor;
+    sensor.photons = photons;
+    return simulate(be, render_scene("hand", F, 1, N, N, 1), microlens_psf(N, N, 1, 1, MicrolensMask{}), sensor, 3);
+  };
+  const Simulation dim = sim(10), bright = sim(1000);
+  auto run = [&](const Simulation& s, const std::string& method, std::optional<float> weight) {
+    pipeline::Options o;
+    o.method = method;
+    o.truth = s.truth;
+    o.history = false;
+    if (method == "admm") o.admm.tv = weight, o.admm.iters = 60;
+    else o.wiener.lambda = weight;
+    return pipeline::reconstruct(be, s.psf, s.sensor.counts, o);
+  };
+  for (const char* method : {"admm", "wiener"}) {
+    CAPTURE(method);
+    const bool admm = std::string(method) == "admm";
+    const pipeline::Result d10 = run(dim, method, std::nullopt), d1000 = run(bright, method, std::nullopt);
+    const float w10 = admm ? d10.tv : d10.lambda, w1000 = admm ? d1000.tv : d1000.lambda;
+    CHECK(w1000 < w10 / 3);  // photons^-0.67 (ADMM, through FISTA's rule) or ^-0.44 (Wiener) over 100x
+    if (!admm) CHECK(w10 == doctest::Approx(wiener_lambda_rule(measure_noise(dim.sensor.counts).photons)).epsilon(1e-6));
+    // The default is that weight given explicitly: the same bits.
+    const pipeline::Result again = run(dim, method, w10);
+    CHECK(again.frames.data == d10.frames.data);
+    // At 10 photons it beats the fixed weight the method had before (tau 1e-7, lambda 1): measured
+    // ADMM 22.87 against 18.35 dB, Wiener 21.46 against 20.24.
+    const pipeline::Result fixed = run(dim, method, admm ? 1e-7f : 1.f);
+    CHECK(d10.quality->psnr_mean > fixed.quality->psnr_mean + (admm ? 2.0 : 0.3));
   }
 }

@@ -69,20 +69,53 @@ PageFormat page_format(TIFF* tif, const std::string& where) {
 
 namespace {
 
+// An unsigned integer tag's values, in whatever form libtiff keeps the tag (a counted or fixed
+// array, or one value; bytes, shorts or longs), so a file's SHORT where the DNG spec allows LONG
+// reads the same. Empty when the tag is absent or not integer.
+std::vector<uint32_t> tag_values(TIFF* tif, uint32_t tag) {
+  const TIFFField* f = TIFFFieldWithTag(tif, tag);
+  if (!f) return {};
+  const int size = TIFFFieldSetGetSize(f), count_size = TIFFFieldSetGetCountSize(f);
+  if (size != 1 && size != 2 && size != 4) return {};
+  auto at = [&](const void* p, size_t i) -> uint32_t {
+    if (size == 1) return static_cast<const uint8_t*>(p)[i];
+    if (size == 2) return static_cast<const uint16_t*>(p)[i];
+    return static_cast<const uint32_t*>(p)[i];
+  };
+  std::vector<uint32_t> out;
+  void* data = nullptr;
+  if (count_size == 2 || count_size == 4) {
+    uint16_t n16 = 0;
+    uint32_t n32 = 0;
+    const int ok = count_size == 2 ? TIFFGetField(tif, tag, &n16, &data) : TIFFGetField(tif, tag, &n32, &data);
+    const uint32_t n = count_size == 2 ? n16 : n32;
+    if (!ok || !data) return {};
+    for (uint32_t i = 0; i < n && i < 64; ++i) out.push_back(at(data, i));
+  } else if (TIFFFieldReadCount(f) > 1) {  // a fixed array, by pointer
+    if (!TIFFGetField(tif, tag, &data) || !data) return {};
+    for (int i = 0; i < TIFFFieldReadCount(f); ++i) out.push_back(at(data, size_t(i)));
+  } else {  // one value, by value
+    uint32_t v32 = 0;
+    uint16_t v16 = 0;
+    uint8_t v8 = 0;
+    const int ok = size == 4 ? TIFFGetField(tif, tag, &v32) : size == 2 ? TIFFGetField(tif, tag, &v16) : TIFFGetField(tif, tag, &v8);
+    if (!ok) return {};
+    out.push_back(size == 4 ? v32 : size == 2 ? v16 : v8);
+  }
+  return out;
+}
+
 // A CFA page's 2x2 pattern from the top-left pixel (DNG's CFARepeatPatternDim and CFAPattern:
 // 0 red, 1 green, 2 blue), "" when absent or not a Bayer 2x2.
 std::string cfa_pattern(TIFF* tif) {
   uint16_t photometric = 0;
   if (!TIFFGetField(tif, TIFFTAG_PHOTOMETRIC, &photometric) || photometric != PHOTOMETRIC_CFA) return "";
-  uint16_t* dim = nullptr;
-  uint16_t count = 0;
-  uint8_t* pat = nullptr;
-  if (!TIFFGetField(tif, TIFFTAG_CFAREPEATPATTERNDIM, &dim) || !dim || dim[0] != 2 || dim[1] != 2) return "";
-  if (!TIFFGetField(tif, TIFFTAG_CFAPATTERN, &count, &pat) || !pat || count != 4) return "";
+  const std::vector<uint32_t> dim = tag_values(tif, TIFFTAG_CFAREPEATPATTERNDIM), pat = tag_values(tif, TIFFTAG_CFAPATTERN);
+  if (dim.size() != 2 || dim[0] != 2 || dim[1] != 2 || pat.size() != 4) return "";
   std::string out;
-  for (int k = 0; k < 4; ++k) {
-    if (pat[k] > 2) return "";
-    out += "rgb"[pat[k]];
+  for (uint32_t k : pat) {
+    if (k > 2) return "";
+    out += "rgb"[k];
   }
   return out == "rggb" || out == "bggr" || out == "grbg" || out == "gbrg" ? out : "";
 }
@@ -105,11 +138,9 @@ struct TiffFrames {
       v.shape = Shape{0, p.spp == 1 ? 1 : 3, int(p.h), int(p.w)};
       v.full_scale = p.bits == 8 ? 255.f : p.bits == 16 ? 65535.f : 0.f;
       v.cfa = cfa;
-      uint16_t white = 0;  // DNG's WhiteLevel (one value): a 12-bit sensor's 4095 in 16-bit samples
-      uint16_t* whites = nullptr;
-      uint32_t n = 0;
-      if (!cfa.empty() && p.bits == 16 && TIFFGetField(tif, TIFFTAG_WHITELEVEL, &n, &whites) && whites && n >= 1) white = whites[0];
-      if (white > 0 && white < 65535) v.full_scale = float(white);
+      // DNG's WhiteLevel (its first value): a 12-bit sensor's 4095 in 16-bit samples.
+      const std::vector<uint32_t> white = cfa.empty() || p.bits != 16 ? std::vector<uint32_t>() : tag_values(tif, TIFFTAG_WHITELEVEL);
+      if (!white.empty() && white[0] > 0 && white[0] < 65535) v.full_scale = float(white[0]);
     } else if (!(p == first) || cfa != v.cfa) {
       bad_input(where + "is " + p.str() + (cfa.empty() ? "" : " (CFA " + cfa + ")") + ", the first page " + first.str() +
                 (v.cfa.empty() ? "" : " (CFA " + v.cfa + ")") + " (every page of a stack is a frame of one video)");

@@ -2,7 +2,7 @@
 # Builds the libFuzzer targets with clang (fuzzer + AddressSanitizer) and runs each for a fixed
 # number of inputs from a seed corpus this script writes, with -seed=1 and a fresh working
 # corpus every time, so a run is deterministic:
-#   fuzz_loaders  PNG, TIFF and .npy through read_image (the loaders compiled with clang);
+#   fuzz_loaders  PNG, TIFF/DNG and .npy through read_image (the loaders compiled with clang);
 #   fuzz_options  command lines and config files through the whole CLI (tools/stinr compiled
 #                 with clang, linked against BUILD_DIR's libstinr_core.so);
 #   fuzz_checkpoint  checkpoint files through the resume reader (the same build).
@@ -26,7 +26,7 @@ for t in $targets; do
   case $t in
     fuzz_loaders)
       "${cxx[@]}" "$root/tools/fuzz/fuzz_loaders.cpp" "$src/io/image_io.cpp" "$src/io/png_read.cpp" "$src/io/png_write.cpp" \
-        "$src/io/tiff_read.cpp" "$src/io/npy.cpp" "$src/io/safe_output.cpp" "$src/core/video.cpp" "$src/core/json.cpp" "$src/io/durable_file.cpp" -ltiff -lpng -lz -o "$out/$t"
+        "$src/io/tiff_read.cpp" "$src/io/npy.cpp" "$src/io/video_read.cpp" "$src/io/subprocess.cpp" "$src/io/safe_output.cpp" "$src/core/video.cpp" "$src/core/json.cpp" "$src/io/durable_file.cpp" -ltiff -lpng -lz -o "$out/$t"
       /usr/bin/python3 "$root/tools/fuzz/seeds.py" loaders "$out/$t.seeds" ;;
     fuzz_options|fuzz_checkpoint)
       [ -f "$build/bin/libstinr_core.so" ] || { echo "fuzz: $build/bin/libstinr_core.so not built"; exit 1; }
