@@ -108,7 +108,10 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
   }
   // A dark frame is the sensor's own (a mosaic where the data are): subtracted before the
   // demosaic, which the saturation mask goes through too.
-  if (!opt.dark.empty()) subtract_frame(d.meas, unpack_raw(read_image(opt.dark), opt.packing, opt.raw_width, opt.dark), meas_path, "the dark frame " + opt.dark);
+  if (!opt.dark.empty()) {
+    const Video dark = unpack_raw(read_image(opt.dark), opt.packing, opt.raw_width, opt.dark);
+    subtract_frame(d.meas, dark, meas_path, "the dark frame " + opt.dark);
+  }
   d.meas = demosaic(d.meas, opt.bayer, meas_path);
   if (!clipped.data.empty()) clipped = demosaic_mask(clipped, opt.bayer, meas_path);
   subtract_background(d.meas, opt.bg, meas_path);

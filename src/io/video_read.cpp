@@ -4,7 +4,9 @@
 // The path goes to ffmpeg as file:PATH, so no name is read as a protocol (http:, pipe:, concat:).
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <optional>
+#include <sstream>
 #include <set>
 
 #include "core/error.hpp"
@@ -53,12 +55,13 @@ std::optional<RawLayout> layout_of(const std::string& f) {
   return std::nullopt;
 }
 
-std::string field(const std::string& text, const std::string& key) {
-  const std::string k = key + "=";
-  size_t at = text.rfind("\n" + k) != std::string::npos ? text.rfind("\n" + k) + 1 : (text.rfind(k, 0) == 0 ? 0 : std::string::npos);
-  if (at == std::string::npos) return "";
-  const size_t end = text.find('\n', at);
-  return text.substr(at + k.size(), end == std::string::npos ? std::string::npos : end - at - k.size());
+// ffprobe's "key=value" lines as a map.
+std::map<std::string, std::string> fields(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::stringstream ss(text);
+  for (std::string line; std::getline(ss, line);)
+    if (const size_t eq = line.find('='); eq != std::string::npos) out[line.substr(0, eq)] = line.substr(eq + 1);
+  return out;
 }
 
 std::string first_line(const std::string& s) {
@@ -78,9 +81,10 @@ Probe probe(const std::string& path) {
                                        "stream=codec_name,pix_fmt,width,height", "-of", "default=noprint_wrappers=1", "file:" + path},
                                       1 << 16);
   if (r.exit_code != 0) bad_input(path + ": ffprobe cannot read it: " + first_line(r.err));
+  std::map<std::string, std::string> f = fields(r.out);
   Probe p;
-  p.codec = field(r.out, "codec_name"), p.pix_fmt = field(r.out, "pix_fmt");
-  p.width = std::atoi(field(r.out, "width").c_str()), p.height = std::atoi(field(r.out, "height").c_str());
+  p.codec = f["codec_name"], p.pix_fmt = f["pix_fmt"];
+  p.width = std::atoi(f["width"].c_str()), p.height = std::atoi(f["height"].c_str());
   if (p.codec.empty()) bad_input(path + ": holds no video stream");
   return p;
 }

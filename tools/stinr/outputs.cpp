@@ -134,7 +134,7 @@ void write_trajectories(const std::string& dir, const pipeline::InrResult& r) {
 }
 
 bool is_output_name(const std::string& name) {
-  for (const char* prefix : {"frame_", "motion", "recon.", "loss.", "trajectories.", ".stinr", ".ffmpeg"})
+  for (const char* prefix : {"frame_", "motion", "recon.", "loss.", "trajectories.", ".stinr"})
     if (name.rfind(prefix, 0) == 0) return true;
   return name == "plan.json" || name == "parameters.f32" || name == "run.json";
 }
