@@ -38,7 +38,7 @@ PrepareOptions prepare_options(const PrepareFlags& f) {
 void warn_about(const DataPair& d, const std::string& method, const std::string& meas) {
   std::error_code ec;
   if (!std::filesystem::is_directory(meas, ec))  // one file of several frames: a TIFF stack or a video
-    std::fprintf(stderr, "note: %s holds %d frame(s) of %dx%d, %d channel(s)\n", meas.c_str(), d.meas.shape.frames,
+    std::fprintf(stderr, "note: %s holds %d frame(s) (%dx%d, %d channel(s) as prepared)\n", meas.c_str(), d.meas.shape.frames,
                  d.meas.shape.height, d.meas.shape.width, d.meas.shape.channels);
   // One value at full scale is a picture scaled to its maximum (as simulate writes a PSF); more is clipping.
   if (d.psf_saturated > 1)
