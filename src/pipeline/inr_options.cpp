@@ -77,12 +77,12 @@ InrOptions with_noise_grid(InrOptions o, const Plan& p, int frames, std::string*
   return o;
 }
 
-double checked_holdout(double holdout, bool given, int window, const Video& meas, const Video& weights) {
+double checked_holdout(double holdout, bool given, int window, int overlap, const Video& meas, const Video& weights) {
   if (!(holdout > 0)) return holdout;
   // Enough held-out values in every window for their loss to mean something: counted in the
   // smallest window (the last), over the values in the loss.
   const Shape& s = meas.shape;
-  const int win = window > 0 ? std::min(window, s.frames) : s.frames, last = s.frames % win ? s.frames % win : win;
+  const int last = window_spans(s.frames, window, overlap).back().n;
   double kept = 0;
   for (size_t i = size_t(s.frames - last) * s.channels * s.plane(); i < meas.data.size(); ++i)
     kept += weights.data.empty() || weights.data[i] > 0.f;

@@ -21,19 +21,21 @@
 namespace stinr::pipeline {
 
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights, const Observer& obs) {
+               const Video& weights, const Observer& obs, int shard_index, int shard_count) {
   InrSpec run;
   run.preset = o.preset.value_or("auto");
   if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");
   const std::optional<InrConfig> base = plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt;
   run.config = inr_config(o, base, meas.shape.frames);
   run.window = o.window.value_or(plan ? plan->window : 0);
+  // The overlap of windows: the plan's rule (plan_overlap) for a named preset too.
+  run.overlap = o.overlap.value_or(plan ? plan->overlap : plan_overlap(meas.shape.frames, run.window, run.config.motion));
   // The fast preset fits with validation: the held-out loss keeps its best parameters and stops
   // it (measured: docs/inr.md, "The fast preset"); other presets without, unless asked.
   const bool fast = run.preset == "fast";
   run.patience = o.patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
   run.holdout = checked_holdout(o.holdout.value_or(plan ? plan->holdout : fast ? kHoldout : 0), bool(o.holdout), run.window,
-                                meas, weights);
+                                run.overlap, meas, weights);
   run.warm_start_steps = o.warm_start.value_or(plan ? plan->warm_start_steps : 0);
   run.weights = weights;
   if (o.tv_factor) {
@@ -48,8 +50,28 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   run.motion_tv = o.motion_tv.value_or(plan ? plan->motion_tv : 0.f);
   run.motion_gate = o.motion_gate.value_or(plan ? plan->motion_gate : 0.f);
-  if (run.warm_start_steps > 0)
-    run.warm_start = warm_start_frames(be, psf, meas, plan ? plan->warm_start_tv : kDefaultTvFista, weights, obs);
+  // A shard's windows, and the frames they need.
+  int a = 0, b = meas.shape.frames;
+  if (shard_count > 0) {
+    const std::vector<WindowSpan> spans = window_spans(meas.shape.frames, run.window, run.overlap);
+    const WindowRange r = shard_windows(int(spans.size()), shard_index, shard_count);
+    run.first_window = r.first, run.end_window = r.end;
+    a = spans[size_t(r.first)].f0, b = spans[size_t(r.end) - 1].f0 + spans[size_t(r.end) - 1].n;
+  }
+  // The warm start's frames (FISTA-TV frame by frame: those of a shard's windows are the same
+  // values as in a run over every frame).
+  if (run.warm_start_steps > 0) {
+    const float tv = plan ? plan->warm_start_tv : kDefaultTvFista;
+    const bool all = a == 0 && b == meas.shape.frames;
+    Video part = warm_start_frames(be, psf, all ? meas : meas.frames(a, b - a), tv,
+                                   weights.data.empty() || all ? weights : weights.frames(a, b - a), obs);
+    if (all) {
+      run.warm_start = std::move(part);
+    } else {  // the frames outside the shard are never read
+      run.warm_start = Video(meas.shape);
+      std::copy(part.data.begin(), part.data.end(), run.warm_start.plane(a, 0));
+    }
+  }
   return run;
 }
 
@@ -72,26 +94,52 @@ Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float 
 
 namespace {
 
-// The finished windows from a checkpoint, into st; returns the frame the run goes on from.
-int restore_finished(const InrCheckpoint& c, int window, RunState& st) {
+// The finished windows of this run from a checkpoint, into st; returns the window it goes on
+// with. Every count is checked against the video first.
+int restore_finished(const InrCheckpoint& c, const std::vector<WindowSpan>& spans, int first, int end, RunState& st) {
   InrResult& res = st.res;
   const Shape& s = res.rec.shape;
-  const int start = c.window_f0;
-  if (start < 0 || start >= s.frames || start % window != 0 || c.rec.size() != size_t(start) * s.channels * s.plane() ||
-      c.motion.size() != size_t(start) * 2 * s.plane())
-    bad_input("the checkpoint does not fit this video (window at frame " + std::to_string(start) + ")");
-  std::copy(c.rec.begin(), c.rec.end(), res.rec.data.begin());
-  std::copy(c.motion.begin(), c.motion.end(), res.motion.data.begin());
-  res.residual = c.residual;
+  int k = first;
+  while (k < end && spans[size_t(k)].f0 != c.window_f0) ++k;
+  size_t frames = 0;
+  for (int i = first; i < std::min(k, end); ++i) frames += size_t(spans[size_t(i)].n);
+  const size_t frame = size_t(s.channels) * s.plane(), field = 2 * s.plane();
+  if (k == end || c.rec.size() != frames * frame || (!c.motion.empty() && c.motion.size() != frames * field) ||
+      c.window_steps.size() != size_t(k - first) || c.frame_residuals.size() != frames)
+    bad_input("the checkpoint does not fit this video (window at frame " + std::to_string(c.window_f0) + ")");
+  size_t at = 0;
+  for (int i = first; i < k; ++i) {
+    const WindowSpan& w = spans[size_t(i)];
+    WindowOutput part;
+    part.index = i, part.f0 = w.f0, part.steps = c.window_steps[size_t(i - first)];
+    part.rec = Video(Shape{w.n, s.channels, s.height, s.width});
+    std::copy(c.rec.begin() + long(at * frame), c.rec.begin() + long((at + w.n) * frame), part.rec.data.begin());
+    if (!c.motion.empty()) {
+      part.motion = Video(Shape{w.n, 2, s.height, s.width});
+      std::copy(c.motion.begin() + long(at * field), c.motion.begin() + long((at + w.n) * field), part.motion.data.begin());
+    }
+    part.frame_residual.assign(c.frame_residuals.begin() + long(at), c.frame_residuals.begin() + long(at + w.n));
+    at += size_t(w.n);
+    res.parts.push_back(std::move(part));
+  }
   res.steps = c.steps_done;
   res.rollbacks = c.rollbacks;
-  res.windows = start / window;
+  res.windows = k - first;
   res.history = c.history;
   st.seconds_before = c.seconds;
-  return start;
+  return k;
 }
 
 }  // namespace
+
+void join_windows(InrResult& r) {
+  const Shape video = r.rec.shape;
+  r.rec = blend_windows(r.spans, r.parts, video);
+  r.motion = owner_motion(r.spans, r.parts, video);
+  r.residual = blended_residual(r.spans, r.parts);
+}
+
+Trajectories trajectories(const InrResult& r) { return stitched_tracks(r.spans, r.parts, r.rec); }
 
 InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpec& spec, const InrHooks& hooks,
                   const Observer& obs, const DivergenceGuard& guard) {
@@ -102,6 +150,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
               " pixels, got " + std::to_string(s.height) + "x" + std::to_string(s.width));
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
+  const std::vector<WindowSpan> spans = window_spans(F, window, spec.overlap);
+  const int first = spec.first_window, end = spec.end_window > 0 ? spec.end_window : int(spans.size());
+  if (first < 0 || first >= end || end > int(spans.size()))
+    bad_setting("windows", std::to_string(first) + "-" + std::to_string(end - 1),
+                "the video has windows 0-" + std::to_string(spans.size() - 1));
   InrConfig cfg = with_noise_priors(spec.config, spec, s);
   if (cfg.half_storage && be.kind() == BackendKind::Cpu)
     obs.note("fp16 on the CPU backend: weights and hidden activations are stored as halves, with the bits a GPU gets; it "
@@ -111,12 +164,14 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   fit_memory_budget(be, one_window, spec.preset, cfg, obs);
   RunState st;
   st.res.rec = Video(s);
-  st.res.motion = Video(Shape{F, 2, s.height, s.width});
-  st.res.window = window;
-  const int start = hooks.resume ? restore_finished(*hooks.resume, window, st) : 0;
+  st.res.window = window, st.res.overlap = spans.size() > 1 ? spec.overlap : 0, st.res.spans = spans;
+  const int start = hooks.resume ? restore_finished(*hooks.resume, spans, first, end, st) : first;
   const WindowInputs in{be, psf, spec, hooks, obs, guard};
-  for (int f0 = start; f0 < F; f0 += window, ++st.res.windows)
-    fit_window(in, meas.frames(f0, std::min(window, F - f0)), f0, hooks.resume && f0 == start ? hooks.resume : nullptr, cfg, st);
+  for (int k = start; k < end; ++k, ++st.res.windows) {
+    const WindowSpan& w = spans[size_t(k)];
+    fit_window(in, meas.frames(w.f0, w.n), k, w.f0, hooks.resume && k == start ? hooks.resume : nullptr, cfg, st);
+  }
+  if (first == 0 && end == int(spans.size())) join_windows(st.res);
   st.res.seconds = st.elapsed();
   st.res.seconds_per_step = st.res.steps > 0 ? st.res.seconds / st.res.steps : 0;
   return std::move(st.res);

@@ -15,6 +15,7 @@
 #include "pipeline/inr_checkpoint.hpp"
 #include "pipeline/observer.hpp"
 #include "pipeline/options.hpp"
+#include "pipeline/windows.hpp"
 #include "plan/plan.hpp"
 #include "recon/divergence.hpp"
 
@@ -42,6 +43,11 @@ struct InrSpec {
   InrConfig config;
   std::string preset = "auto";  // the name, for messages
   int window = 0;               // frames reconstructed jointly (0 = all); longer videos slide
+  int overlap = 0;              // frames consecutive windows share (pipeline/windows.hpp), blended
+  // The windows to fit, [first_window, end_window) of window_spans (end 0: to the last): a
+  // shard. Each window's fit depends on its own frames only, so shards joined by join_windows
+  // give the bits of one run over every window.
+  int first_window = 0, end_window = 0;
   // Stop a window early when the checked loss's excess over the noise floor has not fallen by
   // plateau_tol (relative) for `patience` steps (0: run every step). noise_floor: the loss a
   // perfect fit leaves, the measurements' noise variance per value (the plan's gain x their
@@ -81,12 +87,15 @@ struct InrSpec {
 // noisy to choose parameters by (its relative spread is about sqrt(2 / count), 14% at 100).
 constexpr int kMinHeldOut = 100;
 // That rule: `holdout` when a window (of `window` frames, 0: all) keeps at least kMinHeldOut
-// values out of the loss; else BadInput when it was `given`, 0 when it is a default.
-double checked_holdout(double holdout, bool given, int window, const Video& meas, const Video& weights);
+// values out of the loss; else BadInput when it was `given`, 0 when it is a default. The
+// windows overlap by `overlap` (window_spans).
+double checked_holdout(double holdout, bool given, int window, int overlap, const Video& meas, const Video& weights);
 // `obs` sees the warm start's FISTA-TV loop (its progress, and an interrupt: Error Interrupted,
 // nothing to resume before the INR's first step).
+// With shard_count > 0, only shard `shard_index`'s windows (shard_windows) are fitted, and only
+// their frames are warm-started.
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights, const Observer& obs = {});
+               const Video& weights, const Observer& obs = {}, int shard_index = 0, int shard_count = 0);
 
 // The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
 // weights), clipped at 0. An interrupt seen by `obs` is Error(Interrupted).
@@ -106,12 +115,18 @@ struct InrResult {
   InrConfig config;                           // of the last window
   int rollbacks = 0;                          // divergence-guard rollbacks (each halved the rates)
   std::vector<float> parameter_values;        // of the last window: Motion MLP then Object MLP
-  // The Motion MLP's canonical field (inr/motion_field.hpp), frames x 2 x H x W in pixels; each
-  // window of `window` frames has its own object coordinates. Zero without a Motion MLP.
+  // Each frame's canonical field (inr/motion_field.hpp) from the window it belongs to (owner_motion),
+  // frames x 2 x H x W in pixels; each window has its own object coordinates. Zero without a
+  // Motion MLP.
   Video motion;
-  int window = 0;
+  int window = 0, overlap = 0;
+  std::vector<WindowSpan> spans;     // every window of the video
+  std::vector<WindowOutput> parts;   // the windows fitted (all of them, or a shard's), in order
   std::vector<LossPoint> history;
 };
+
+// rec, motion and residual of a result whose parts are every window: blended, owned, summed.
+void join_windows(InrResult& r);
 
 // What a driver around run_inr asks of it: checkpoints (every `checkpoint_every` steps; none:
 // every `checkpoint_seconds` of work; 0: never) and a resume state. When the observer's
@@ -138,15 +153,7 @@ struct InrInterrupted {
   int step = 0, window_f0 = 0;
 };
 
-// Tracks of material points through each window (inr/motion_field.hpp's track_points): points
-// on a grid of about 16 per side, started in the window's first frame. on_object (per window,
-// per point) marks the points where that frame is brighter than kOnObject of its maximum.
-constexpr float kOnObject = 0.25f;
-struct Trajectories {
-  std::vector<float> start;                   // (x, y) pixels per point, in each window's first frame
-  std::vector<std::vector<float>> positions;  // per frame: (x, y) per point
-  std::vector<bool> on_object;                // windows x points
-};
+// The tracks of the whole video (stitched_tracks) of a joined result.
 Trajectories trajectories(const InrResult& r);
 
 }  // namespace stinr::pipeline

@@ -120,15 +120,22 @@ std::vector<float> warm_start_fit(Backend& be, InrConfig& cfg, const Video& targ
 }
 
 double WindowResidual::operator()(const Video& r) {
+  double sum = 0;
+  for (double v : per_frame(r)) sum += v;
+  return sum;
+}
+
+std::vector<double> WindowResidual::per_frame(const Video& r) {
   auto xb = be_.alloc(r.data.size()), ab = be_.alloc(r.data.size());
   be_.upload(*xb, r.data.data());
   A_.apply(*xb, *ab);
   std::vector<float> ax(r.data.size());
   be_.download(*ab, ax.data());
-  double sum = 0;
+  const size_t frame = size_t(r.shape.channels) * r.shape.plane();
+  std::vector<double> sums(size_t(r.shape.frames), 0.0);
   for (size_t i = 0; i < ax.size(); ++i)
-    if (w_.data.empty() || w_.data[i] != 0.f) sum += 0.5 * double(ax[i] - y_.data[i]) * (ax[i] - y_.data[i]);
-  return sum;
+    if (w_.data.empty() || w_.data[i] != 0.f) sums[i / frame] += 0.5 * double(ax[i] - y_.data[i]) * (ax[i] - y_.data[i]);
+  return sums;
 }
 
 void window_motion(Inr& inr, int f0, int n, Video& motion) {

@@ -85,6 +85,7 @@ class WindowResidual {
  public:
   WindowResidual(Backend& be, const Video& psf, const Video& y, const Video& w) : be_(be), A_(be, psf, y.shape.frames), y_(y), w_(w) {}
   double operator()(const Video& x);
+  std::vector<double> per_frame(const Video& x);  // the same, frame by frame
 
  private:
   Backend& be_;

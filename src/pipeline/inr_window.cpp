@@ -18,8 +18,8 @@ namespace {
 // frames unless they reached the output ceiling, which widens it for the next attempt.
 class WindowFit {
  public:
-  WindowFit(const WindowInputs& in, const Video& y, int f0, InrConfig& cfg, RunState& st)
-      : in_(in), spec_(in.spec), y_(y), f0_(f0), n_(y.shape.frames), cfg_(cfg), st_(st),
+  WindowFit(const WindowInputs& in, const Video& y, int index, int f0, InrConfig& cfg, RunState& st)
+      : in_(in), spec_(in.spec), y_(y), index_(index), f0_(f0), n_(y.shape.frames), cfg_(cfg), st_(st),
         frames_(std::to_string(f0) + "-" + std::to_string(f0 + n_ - 1)) {
     // The output's ceiling (the sigmoid-shaped map saturates there): from per-frame FISTA-TV
     // (the warm start's frames when there are some), so a moving bright object is not
@@ -35,6 +35,7 @@ class WindowFit {
     cfg_.output_scale = (ws_.data.empty() ? output_scale_estimate(in_.be, in_.psf, y_) : output_scale_from(ws_)) *
                         (cfg_.output_kind == kOutputSigmoid ? 1.f : 1.f / 1.5f);
     if (resume && resume->output_scale > 0) cfg_.output_scale = resume->output_scale;
+    if (resume) window_rollbacks_ = resume->window_rollbacks;
     for (int attempt = 0;; ++attempt)
       if (attempt_fit(attempt == 0 ? resume : nullptr, attempt)) return;
   }
@@ -77,9 +78,14 @@ class WindowFit {
                    std::to_string(kMaxWidenings) + " widenings");
     }
     res.ceiling_fraction = std::max(res.ceiling_fraction, at);
-    std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0_, 0));
-    res.residual += window_residual(r);
-    window_motion(inr, f0_, n_, res.motion);
+    WindowOutput part;
+    part.index = index_, part.f0 = f0_, part.rec = r, part.steps = inr.iteration();
+    part.frame_residual = window_residual.per_frame(r);
+    if (cfg_.motion) {
+      part.motion = Video(Shape{n_, 2, r.shape.height, r.shape.width});
+      window_motion(inr, 0, n_, part.motion);
+    }
+    res.parts.push_back(std::move(part));
     res.parameter_values = inr.parameter_values();
     res.config = cfg_;
     return true;
@@ -117,10 +123,13 @@ class WindowFit {
       return "lower lr_object (now " + num(cfg_.lr_object * inr.lr_scale()) + ") and lr_motion (now " +
              num(cfg_.lr_motion * inr.lr_scale()) + ")";
     };
-    Driver<InrDriven> d(driven, label, best0, in_.guard, drive_hooks, st_.res.rollbacks);
+    // The guard's budget of rollbacks is the window's own (so a shard's windows fit as in one run).
+    rollbacks_before_ = st_.res.rollbacks - window_rollbacks_;
+    Driver<InrDriven> d(driven, label, best0, in_.guard, drive_hooks, window_rollbacks_);
     while (d.advance())
       if (after_step(inr, d, window_residual, progress)) break;
-    st_.res.rollbacks = d.rollbacks();
+    window_rollbacks_ = d.rollbacks();
+    st_.res.rollbacks = rollbacks_before_ + window_rollbacks_;
     progress.reset();
   }
 
@@ -174,7 +183,7 @@ class WindowFit {
   // The history's point: the rendered window's residual (and quality), its loss as the objective.
   void record(Inr& inr, int it, double loss, WindowResidual& window_residual) {
     LossPoint p;
-    p.batch = st_.res.windows, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
+    p.batch = index_, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
     const Video r = inr.render();
     p.data_residual = window_residual(r);
     if (!spec_.truth.data.empty()) score(p, spec_.truth.frames(f0_, n_), r);
@@ -185,7 +194,7 @@ class WindowFit {
   // A checked step's loss alone (its residual unrendered: NaN, an empty cell in loss.csv).
   void record_loss(int it, double loss) {
     LossPoint p;
-    p.batch = st_.res.windows, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
+    p.batch = index_, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
     p.data_residual = std::numeric_limits<double>::quiet_NaN();
     p.seconds = st_.elapsed();
     st_.res.history.push_back(p);
@@ -195,14 +204,18 @@ class WindowFit {
   InrCheckpoint checkpoint(const Driver<InrDriven>& d) const {
     const InrResult& res = st_.res;
     InrCheckpoint c;
-    const Shape& s = res.rec.shape;
-    c.window_f0 = f0_, c.steps_done = res.steps, c.rollbacks = d.rollbacks(), c.best_loss = d.best();
+    c.window_f0 = f0_, c.steps_done = res.steps, c.best_loss = d.best();
+    c.rollbacks = rollbacks_before_ + d.rollbacks(), c.window_rollbacks = d.rollbacks();
     c.plateau_best = plateau_.best, c.plateau_step = plateau_.step;
     c.holdout_best = validation_.best, c.holdout_step = validation_.step, c.holdout_params = validation_.params;
-    c.residual = res.residual, c.state = d.good(), c.history = res.history, c.output_scale = cfg_.output_scale;
+    c.state = d.good(), c.history = res.history, c.output_scale = cfg_.output_scale;
     c.seconds = st_.elapsed();
-    c.rec.assign(res.rec.data.begin(), res.rec.data.begin() + long(size_t(f0_) * s.channels * s.plane()));
-    c.motion.assign(res.motion.data.begin(), res.motion.data.begin() + long(size_t(f0_) * 2 * s.plane()));
+    for (const WindowOutput& p : res.parts) {
+      c.rec.insert(c.rec.end(), p.rec.data.begin(), p.rec.data.end());
+      c.motion.insert(c.motion.end(), p.motion.data.begin(), p.motion.data.end());
+      c.window_steps.push_back(p.steps);
+      c.frame_residuals.insert(c.frame_residuals.end(), p.frame_residual.begin(), p.frame_residual.end());
+    }
     return c;
   }
 
@@ -211,17 +224,18 @@ class WindowFit {
     InrResult& res = st_.res;
     progress.reset();
     inr.restore(d.good());
+    for (const WindowOutput& p : res.parts) std::copy(p.rec.data.begin(), p.rec.data.end(), res.rec.plane(p.f0, 0));
     const Video r = inr.render();
     std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0_, 0));
     res.config = cfg_;
-    res.rollbacks = d.rollbacks();
+    res.rollbacks = rollbacks_before_ + d.rollbacks();
     throw InrInterrupted{std::move(res), d.good().k, f0_};
   }
 
   const WindowInputs& in_;
   const InrSpec& spec_;
   const Video& y_;
-  const int f0_, n_;
+  const int index_, f0_, n_;
   InrConfig& cfg_;
   RunState& st_;
   const std::string frames_;
@@ -230,12 +244,14 @@ class WindowFit {
   ValidationStop validation_;
   double last_loss_ = -1;
   int held_every_ = 1;
+  int window_rollbacks_ = 0, rollbacks_before_ = 0;  // this window's, and the run's before it
 };
 
 }  // namespace
 
-void fit_window(const WindowInputs& in, const Video& y, int f0, const InrCheckpoint* resume, InrConfig& cfg, RunState& st) {
-  WindowFit(in, y, f0, cfg, st).run(resume);
+void fit_window(const WindowInputs& in, const Video& y, int index, int f0, const InrCheckpoint* resume, InrConfig& cfg,
+                RunState& st) {
+  WindowFit(in, y, index, f0, cfg, st).run(resume);
 }
 
 }  // namespace stinr::pipeline

@@ -30,8 +30,10 @@ struct WindowInputs {
   const DivergenceGuard& guard;
 };
 
-// The window [f0, f0 + y.frames): its frames, motion and sums go into st.res; cfg's output
-// scale is the one it ended with. `resume`: this window's checkpoint, or null.
-void fit_window(const WindowInputs& in, const Video& y, int f0, const InrCheckpoint* resume, InrConfig& cfg, RunState& st);
+// Window `index` of the video, [f0, f0 + y.frames): its frames, motion and per-frame residuals
+// go into st.res.parts, its steps and rollbacks into the sums; cfg's output scale is the one it
+// ended with. `resume`: this window's checkpoint, or null.
+void fit_window(const WindowInputs& in, const Video& y, int index, int f0, const InrCheckpoint* resume, InrConfig& cfg,
+                RunState& st);
 
 }  // namespace stinr::pipeline

@@ -95,6 +95,10 @@ std::vector<OptionSpec> make_table() {
        + num(kWienerScale) + " x photons^-" + num(kWienerPower) + " for the photons of each frame)", &lambda, Interval{0, 1e12, true}},
       // The INR.
       {"motion", "INR", "a Motion MLP, or one object for every frame (default the plan's: on for presets)", &inr<&I::motion>},
+      {"overlap", "INR",
+       "frames consecutive windows share, blended across so the video has no seam, at most half a window (default: none "
+       "when one window holds the video, else a fifth of a window with motion, 2 frames without)", &inr<&I::overlap>,
+       Interval{0, 1e9}},
       {"patience", "INR",
        "stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many steps, 0: never "
        "(the default)", &inr<&I::patience>, Interval{0, 1e9}},

@@ -53,6 +53,7 @@ struct InrOptions {
   std::optional<std::string> output;  // sigmoid | relu | squareplus
   std::optional<std::string> precision;  // fp32 (default) | fp16: InrConfig::half_storage
   std::optional<int> window;          // frames reconstructed jointly (0: all); longer videos slide
+  std::optional<int> overlap;         // frames consecutive windows share, blended (default: plan_overlap)
   std::optional<int> patience;        // stop a window at a loss plateau of this many steps (0: never, the default)
   std::optional<double> holdout;      // validation fraction, [0, 0.5] (auto: the plan's 0.1; presets: 0)
   std::optional<int> warm_start;      // steps fitted to FISTA-TV's frames first (auto: the plan's 500; presets: 0)

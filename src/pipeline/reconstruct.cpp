@@ -38,11 +38,27 @@ Video normalised_psf(const Video& psf, const Shape& m) {
   return out;
 }
 
+// A joined INR result into r (frames in the scaled measurements' unit): checked, its motion
+// chained to frame 0 of the whole video. r.zero_residual is set.
+void finish_inr(InrResult ir, const Shape& s, Result& r) {
+  r.frames = ir.rec;
+  r.iterations = ir.steps / std::max(1, ir.windows);
+  r.batches = ir.windows;
+  r.window = ir.window;
+  r.residual = ir.residual;
+  r.rollbacks = ir.rollbacks;
+  r.loss = ir.history;
+  check_result("inr", r.frames, r.residual, r.zero_residual);
+  check_trajectories(ir);
+  if (ir.config.motion) r.motion = reference_to_first(ir.spans, ir.parts, s);
+  r.inr = std::move(ir);
+}
+
 // The INR on the scaled measurements (its noise floor from the plan), into r.
 void reconstruct_inr(Backend& be, const Video& psf, const Video& meas, float ymax, const InrOptions& inr_opts, const Options& o,
                      const Observer& obs, Result& r) {
   const Shape& s = meas.shape;
-  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs);
+  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs, o.shard.index, o.shard.count);
   if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
     double mean = 0;
     for (float v : meas.data) mean += std::max(double(v), 0.0);
@@ -53,27 +69,19 @@ void reconstruct_inr(Backend& be, const Video& psf, const Video& meas, float yma
   r.noise_floor = spec.noise_floor, r.holdout = spec.holdout;
   r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
   InrResult ir = run_inr(be, psf, meas, spec, o.inr_hooks, obs);
-  r.frames = ir.rec;
   r.seconds = ir.seconds;
-  r.iterations = ir.steps / std::max(1, ir.windows);
-  r.batches = ir.windows;
-  r.residual = ir.residual;
   r.zero_residual = zero_residual(meas);
-  r.rollbacks = ir.rollbacks;
-  r.loss = ir.history;
-  check_result("inr", r.frames, r.residual, r.zero_residual);
-  check_trajectories(ir);
-  // The motion as reference fields to each window's first frame: windows have their own object
-  // coordinates, so a later window cannot be related to frame 0.
-  if (ir.config.motion) {
-    r.motion = Video(ir.motion.shape);
-    for (int f0 = 0; f0 < s.frames; f0 += r.window) {
-      const int n = std::min(r.window, s.frames - f0);
-      const Video ref = reference_field(ir.motion.frames(f0, n), 0);
-      std::copy(ref.data.begin(), ref.data.end(), r.motion.plane(f0, 0));
-    }
+  if (o.shard.count > 0) {  // a shard's windows, unjoined (join_shards)
+    for (const WindowOutput& p : ir.parts)
+      for (float v : p.rec.data)
+        if (!std::isfinite(v))
+          throw Error(ErrorKind::Numerics, "inr: window " + std::to_string(p.index) + " holds a non-finite value; nothing was written");
+    r.iterations = ir.steps / std::max(1, ir.windows);
+    r.batches = ir.windows, r.rollbacks = ir.rollbacks, r.loss = ir.history;
+    r.inr = std::move(ir);
+    return;
   }
-  r.inr = std::move(ir);
+  finish_inr(std::move(ir), s, r);
 }
 
 // The untrained network frame by frame, into r.
@@ -178,6 +186,11 @@ void check_options(const Options& o, int frames) {
   else if (o.method == "wiener") baseline_spec(o.wiener);
   else if (o.method == "udn") udn_config(o.udn);
   else check_inr_options(o.inr, frames > 0 ? frames : 1000000);
+  if (o.shard.count > 0 && o.method != "inr")
+    bad_setting("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count), "only the INR is sharded (--method inr)");
+  if (o.shard.count > 0 && (o.shard.index < 0 || o.shard.index >= o.shard.count))
+    bad_setting("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count),
+                "expected K/N with 0 <= K < N (K counts from 0, as Slurm's array task ids do)");
 }
 
 Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const Options& o, const Observer& obs) {
@@ -213,6 +226,10 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     if (!o.inr.motion) r.solver = r.plan->solver;  // motion given: the INR, as asked
     else if (r.plan->solver != "inr")
       for (const auto& why : r.plan->inr_reasons) obs.note("plan: " + why + " (motion " + (*o.inr.motion ? "on" : "off") + " asked for)");
+    if (r.solver != "inr" && o.shard.count > 0)
+      bad_setting("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count),
+                  "the plan chose " + r.solver + " for these frames, and only the INR is sharded: run without --shard (" +
+                      r.solver + " is fast), or give --motion on for the INR");
     if (r.solver != "inr")
       obs.note("plan: reconstructing with " + r.solver +
                (r.solver == "fista-avg" ? " (one object from the mean of all frames)" : " (frame by frame)") +
@@ -230,7 +247,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   if (!(ymax > 0)) bad_setting("meas", s.str(), "the measurements are all zero (after background subtraction?)");
   Video meas = meas_in;
   for (float& v : meas.data) v /= ymax;
-  r.measurement_scale = 1.f / ymax;
+  r.measurement_scale = 1.f / ymax, r.measurement_max = ymax;
 
   // Every method works on the scaled measurements; its frames come back in the unit of the
   // measurements as given (A x = y with the PSF at sum 1 per channel), an interrupted run's too.
@@ -253,10 +270,41 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   // left as they are; the display scale maps the largest value to full scale.
   const float xmax = max_value(r.frames);
   r.output_scale = xmax > 0 ? 1.f / xmax : 1.f;
-  if (!o.truth.data.empty()) r.quality = quality(o.truth, r.frames);
-  if (!r.motion.data.empty() && r.batches == 1 && !o.truth.data.empty() && o.truth_motion.shape == r.motion.shape)
+  if (!o.truth.data.empty() && !r.frames.data.empty()) r.quality = quality(o.truth, r.frames);  // (a shard has none)
+  if (!r.motion.data.empty() && !o.truth.data.empty() && o.truth_motion.shape == r.motion.shape)
     r.motion_error = object_motion_error(r.motion, o.truth_motion, o.truth);
   return r;
 }
+
+Result join_shards(std::vector<InrResult> shards, const Shape& video, float ymax, double zero) {
+  if (shards.empty()) bad_input("join_shards: no shards");
+  InrResult all = std::move(shards.front());
+  for (size_t k = 1; k < shards.size(); ++k) {
+    InrResult& sh = shards[k];
+    for (WindowOutput& p : sh.parts) all.parts.push_back(std::move(p));
+    all.history.insert(all.history.end(), sh.history.begin(), sh.history.end());
+    all.steps += sh.steps, all.windows += sh.windows, all.rollbacks += sh.rollbacks, all.early_stops += sh.early_stops;
+    all.seconds += sh.seconds;
+    all.ceiling_fraction = std::max(all.ceiling_fraction, sh.ceiling_fraction);
+    // The last window's model, as one run reports it.
+    all.held_out_step = sh.held_out_step, all.warm_start_steps = sh.warm_start_steps, all.config = sh.config;
+    all.parameter_values = std::move(sh.parameter_values), all.parameters = sh.parameters, all.final_loss = sh.final_loss;
+  }
+  all.seconds_per_step = all.steps > 0 ? all.seconds / all.steps : 0;
+  check_windows(all.spans, all.parts, video);
+  Result r;
+  r.method = r.solver = "inr";
+  r.seconds = all.seconds;
+  r.zero_residual = zero;
+  r.measurement_scale = 1.f / ymax, r.measurement_max = ymax;
+  all.rec = Video(video);
+  join_windows(all);
+  finish_inr(std::move(all), video, r);
+  for (float& v : r.frames.data) v *= ymax;  // as reconstruct() gives them
+  const float xmax = max_value(r.frames);
+  r.output_scale = xmax > 0 ? 1.f / xmax : 1.f;
+  return r;
+}
+
 
 }  // namespace stinr::pipeline

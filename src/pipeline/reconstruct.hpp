@@ -57,6 +57,13 @@ struct Options {
   Video truth;         // optional, the measurements' shape: quality in the result, the history scored
   Video truth_motion;  // optional, frames x 2 x H x W (simulate's gt/motion): the motion's endpoint error
   bool history = true; // record the loss history
+  // The INR's windows in `shard.count` contiguous blocks (shard_windows), only block
+  // `shard.index` fitted (count 0: every window): Result::inr then holds that shard's windows,
+  // unjoined, and Result::frames is empty; join_shards joins every shard's into the run over the
+  // whole video, with its bits. Only the INR is sharded.
+  struct Shard {
+    int index = 0, count = 0;
+  } shard;
   InrHooks inr_hooks;  // checkpoints and resume (the command line's)
 };
 
@@ -67,12 +74,13 @@ struct Result {
   // (kReconstructionUnit): the scene's intensity x such that A x matches the measurements as
   // given, with the PSF scaled to sum 1 per channel (values may be negative for admm and wiener).
   Video frames;
-  // The INR's motion: reference fields (inr/motion_field.hpp) to the first frame of each window
-  // (frame 0 when one window holds every frame), frames x 2 x H x W, pixels (dx then dy). Empty
-  // without a Motion MLP.
+  // The INR's motion: reference fields (inr/motion_field.hpp) to frame 0 of the whole video,
+  // chained through the windows (pipeline/windows.hpp), frames x 2 x H x W, pixels (dx then dy).
+  // Empty without a Motion MLP.
   Video motion;
   float output_scale = 1;       // 1 / the largest value: what maps the frames to full scale
   float measurement_scale = 1;  // what the measurements were multiplied by (1 / their maximum)
+  float measurement_max = 1;    // their maximum (join_shards scales the joined frames by it)
   double seconds = 0;
   double residual = 0, zero_residual = 0;  // the data term, and the zero image's (the method's units)
   int iterations = 0, batches = 0, rollbacks = 0;
@@ -93,5 +101,12 @@ struct Result {
 void check_options(const Options& o, int frames = 0);
 
 Result reconstruct(Backend& be, const Video& psf, const Video& meas, const Options& o, const Observer& observer = {});
+
+// A sharded run's parts joined: every shard's Result::inr (each of the same video, options
+// and plan; in shard order), their windows blended, the motion chained to frame 0 and the
+// tracks stitched, exactly as one run over every window. `ymax`: the measurements' scale
+// (1 / Result::measurement_scale of any shard); zero_residual: the whole video's (any shard's).
+// BadInput, naming the window, when the windows are not all there exactly once.
+Result join_shards(std::vector<InrResult> shards, const Shape& video, float ymax, double zero_residual);
 
 }  // namespace stinr::pipeline

@@ -206,6 +206,10 @@ void plan_model(const Shape& s, double per_object, Plan& p, std::vector<std::str
   p.window = std::min(s.frames, 25);
   lines.push_back(std::to_string(p.window) + " frame(s) reconstructed together" +
                   (s.frames > 25 ? " (windows of 25, the paper's longest)" : " (all of them)"));
+  p.overlap = plan_overlap(s.frames, p.window, p.motion);
+  if (p.overlap > 0)
+    lines.push_back("consecutive windows share " + std::to_string(p.overlap) + " frames, blended (" +
+                    (p.motion ? "a fifth of a window: each window's motion has its own object" : "a still object per window") + ")");
 }
 
 float tv_rule(double scale, double power, double photons) {
@@ -325,5 +329,12 @@ InrConfig plan_config(const Plan& p) {
   c.tv = p.inr_tv;
   return c;
 }
+
+int plan_overlap(int frames, int window, bool motion) {
+  if (window <= 0 || window >= frames) return 0;
+  const int k = motion ? std::max(2, int(std::lround(window * kOverlapFraction))) : std::min(2, window / 2);
+  return std::min(k, window / 2);
+}
+
 
 }  // namespace stinr

@@ -87,6 +87,15 @@ constexpr double kHoldout = 0.1;
 // split (docs/inr.md, "Priors and schedules tried"): 1e-4 against none and 1e-3.
 constexpr float kMotionPrior = 1e-4f;
 
+// Frames consecutive INR windows share, blended across (pipeline/windows.hpp): none when one
+// window holds every frame; with motion, kOverlapFraction of a window (at least 2): each window
+// has its own object and motion, and the seam between two is where they disagree, so the blend
+// runs over a stretch of frames long against the motion between two; a still object per window
+// (no Motion MLP) differs between windows only by noise, and 2 frames blend it. At most half a
+// window. Measured in docs/inr.md, "Long videos: overlapping windows".
+constexpr double kOverlapFraction = 0.2;
+int plan_overlap(int frames, int window, bool motion);
+
 struct Plan {
   // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-avg" (static:
   // one object, FISTA-TV on the mean of every frame), "fista" (moving, bright: frame by frame).
@@ -97,6 +106,7 @@ struct Plan {
   bool motion = true;
   int channels = 1;
   int window = 1;              // frames reconstructed together
+  int overlap = 0;             // frames consecutive windows share (plan_overlap)
   int enc_max_freq = 4;        // cycles across the image at the highest level
   int object_depth = 4, object_width = 64;
   int motion_depth = 2, motion_width = 32;  // unused when !motion

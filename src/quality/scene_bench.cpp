@@ -103,7 +103,7 @@ DefaultRun run_default(Backend& be, const CaseData& d, const pipeline::InrOption
   r.score.tv = r.result.tv;
   r.score.q = quality_of(d.truth, r.result.frames);
   if (r.result.inr) r.at_ceiling = r.result.inr->ceiling_fraction;
-  if (!r.result.motion.data.empty() && r.result.batches == 1)
+  if (!r.result.motion.data.empty())
     r.motion = motion_quality(r.result.motion, d.truth_motion, d.truth);
   return r;
 }

@@ -90,8 +90,12 @@ std::string encode_checkpoint(const CheckpointRecord& r) {
   std::string text = "version " + std::to_string(kCheckpointFormat) + "\n";
   text += "inputs_hash " + std::to_string(c.inputs_hash) + "\n";
   text += "window_f0 " + std::to_string(c.window_f0) + "\nsteps_done " + std::to_string(c.steps_done) + "\n";
-  text += "rollbacks " + std::to_string(c.rollbacks) + "\nbest_loss " + hex(c.best_loss) + "\n";
-  text += "residual " + hex(c.residual) + "\noutput_scale " + hex(c.output_scale) + "\n";
+  text += "rollbacks " + std::to_string(c.rollbacks) + "\nwindow_rollbacks " + std::to_string(c.window_rollbacks) + "\n";
+  text += "best_loss " + hex(c.best_loss) + "\n";
+  text += "window_steps " + join(c.window_steps) + "\nframe_residuals " + std::to_string(c.frame_residuals.size());
+  for (double v : c.frame_residuals) text += ' ' + hex(v);
+  text += "\n";
+  text += "output_scale " + hex(c.output_scale) + "\n";
   text += "plateau_best " + hex(c.plateau_best) + "\nplateau_step " + std::to_string(c.plateau_step) + "\n";
   text += "holdout_best " + hex(c.holdout_best) + "\nholdout_step " + std::to_string(c.holdout_step) + "\n";
   text += "k " + std::to_string(s.k) + "\nshuffle_state " + std::to_string(s.shuffle_state) + "\n";
@@ -183,6 +187,25 @@ class StateReader {
       in >> y;
       if (!in || y < 0 || y > hi) damaged(key, "holds a value out of range");
       x = int(y);
+    }
+    std::string rest;
+    if (in >> rest) damaged(key, "holds more values than its count");
+    return v;
+  }
+  // COUNT then COUNT finite values in [0, hi] (written as hex floats).
+  std::vector<double> reals(const char* key, double hi) const {
+    std::istringstream in(text(key));
+    long long n = -1;
+    in >> n;
+    if (!in || n < 0 || n > kBig) damaged(key, "has a bad count");
+    std::vector<double> v;
+    for (long long i = 0; i < n; ++i) {
+      std::string f;
+      in >> f;
+      char* end = nullptr;
+      const double x = std::strtod(f.c_str(), &end);
+      if (!in || *end || !std::isfinite(x) || x < 0 || x > hi) damaged(key, "holds a value out of range");
+      v.push_back(x);
     }
     std::string rest;
     if (in >> rest) damaged(key, "holds more values than its count");
@@ -287,8 +310,9 @@ CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& 
   InrCheckpoint& c = record.state;
   c.inputs_hash = r.u64("inputs_hash");
   c.window_f0 = int(r.whole("window_f0", 0, kBig)), c.steps_done = int(r.whole("steps_done", 0, kBig));
-  c.rollbacks = int(r.whole("rollbacks", 0, kBig));
-  c.best_loss = r.real("best_loss", 0, 1e300, true), c.residual = r.real("residual", 0, 1e300);
+  c.rollbacks = int(r.whole("rollbacks", 0, kBig)), c.window_rollbacks = int(r.whole("window_rollbacks", 0, c.rollbacks));
+  c.window_steps = r.ints("window_steps", kBig), c.frame_residuals = r.reals("frame_residuals", 1e300);
+  c.best_loss = r.real("best_loss", 0, 1e300, true);
   c.output_scale = float(r.real("output_scale", 1e-30, 1e30));
   InrState& st = c.state;
   st.k = int(r.whole("k", 0, kBig));

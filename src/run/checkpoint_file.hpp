@@ -30,7 +30,7 @@ using pipeline::InrCheckpoint;
 // 2: the plateau test's state; 3: dense motion fields, validation; 4: the loss history; 5: the
 // output ceiling; 6: one file with a checksum per section, written in one rename; 7: the
 // library's options instead of the command line that started the run.
-constexpr int kCheckpointFormat = 7;
+constexpr int kCheckpointFormat = 8;
 
 struct CheckpointRecord {
   pipeline::Options options;        // method and the options given (the rest are defaults or the plan's)
