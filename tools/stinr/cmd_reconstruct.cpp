@@ -36,14 +36,13 @@
 #include "prepare_flags.hpp"
 #include "progress.hpp"
 #include "checkpoint.hpp"
+#include "reconstruct_output.hpp"
 #include "interrupt.hpp"
 #include "plan/plan.hpp"
 #include "plan/plan_json.hpp"
 
 namespace stinr::cli {
 namespace {
-
-constexpr const char* kMadeBy = "stinr reconstruct";  // the maker its folders and metrics record
 
 std::string partial_path(const OutputFolder& out, const std::optional<OutputFolder>& partial) {
   return partial ? partial->path + "/ (" + out.path + "/ still holds the earlier result)" : out.path + "/";
@@ -63,26 +62,6 @@ void publish_partial(const OutputFolder& out, const Video& rec, const std::strin
   });
 }
 
-// The command's flags: the files and their preprocessing, the methods' options (the library's
-// table), the outputs and the run control.
-struct Flags {
-  std::string psf, meas, method, out, device, gt, metrics;
-  bool force = false;
-  PrepareFlags prep;
-  MethodFlags flags;  // every method's options (pipeline/option_table.hpp)
-  std::optional<std::string> save, video;
-  std::optional<double> display_gamma, display_clip, fps;
-  std::optional<int> checkpoint_every;
-  std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
-};
-
-// The outputs, planned before any work (refused, nothing touched): the folder, the folder an
-// interrupted rerun's frames go to, and where the metrics file goes.
-struct Outputs {
-  OutputFolder out;
-  std::optional<OutputFolder> partial;  // OUT.partial: an interrupted rerun's frames beside a finished OUT
-  bool metrics_inside = false;          // the metrics file sits directly in OUT
-};
 Outputs plan_outputs(Flags& o, const std::vector<std::string>& inputs) {
   Outputs r{plan_output_folder(o.out, inputs, o.force, kMadeBy), std::nullopt, false};
   const OutputFolder& out = r.out;
@@ -181,89 +160,6 @@ pipeline::Result run_method(Backend& be, const DataPair& d, const pipeline::Opti
   }
 }
 
-// The run's record (OUT/run.json): the metrics' keys (version, commit, method and solver, the
-// settings as used, the plan, device, times, residuals, quality with nulls for empty regions),
-// the command line, the options as given, and each input file's checksum (FNV-1a 64 of its
-// bytes and name; a folder's files in name order).
-Json run_record(const Json& metrics, const pipeline::Options& po, const Flags& o) {
-  Json run = metrics;
-  Json command = Json::array();
-  command.push("stinr");
-  for (const std::string& a : original_args()) command.push(a);
-  Json given = Json::object();
-  given.set("method", po.method);
-  for (const auto& [name, value] : pipeline::given_options(po)) given.set(name, value);
-  Json inputs = Json::object();
-  for (const auto& [key, path] : {std::pair<const char*, const std::string&>{"psf", o.psf}, {"meas", o.meas}, {"gt", o.gt},
-                                  {"dark", o.prep.dark}}) {
-    if (path.empty()) continue;
-    char hex[24];
-    std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hash_inputs({path}));
-    inputs.set(key, Json::object().set("path", path).set("fnv1a64", std::string(hex)));
-  }
-  return run.set("command", command).set("options_given", given).set("inputs", inputs);
-}
-
-// The files: the frames, the loss, the plan, the run record, the INR's tracks, motion and
-// parameters, the arrays and video asked for, and the metrics; then the checkpoint and partial
-// frames removed.
-void write_result(const pipeline::Result& r, const pipeline::Options& po, const Backend& be, const Flags& o,
-                  const Outputs& outs, const Display& display, int frames) {
-  // 5. The files. (A result that is no reconstruction was refused by the library: exit 3.)
-  const bool inr_model = bool(r.inr);
-  const OutputFolder& out = outs.out;
-  const std::string& method = po.method;
-  const double per_it = r.seconds / (double(std::max(1, r.iterations)) * std::max(1, r.batches));
-  float shown_scale = 1;
-  const Video shown = display_frames(r.frames, display, &shown_scale);
-  // The library's record of the run (the same keys as Python's .info), then what only the command line knows.
-  Json m = Json::object();
-  m.set("made_by", kMadeBy);
-  const Json record = pipeline::result_json(r, po);
-  for (const auto& [k, v] : record.fields()) m.set(k, v);
-  m.set("backend", be.kind_name()).set("device", be.device_name());
-  m.set("output_scale", double(shown_scale)).set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
-  const Json run = run_record(m, po, o);
-  char quality[96] = "";
-  if (r.quality) std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);
-  Json marker = Json::object();
-  marker.set("made_by", kMadeBy).set("method", method).set("psf", o.psf).set("meas", o.meas);
-  publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
-    write_frames(tmp, shown, 16, 1.f);
-    // The step the INR's validation kept (one window: its steps are the plot's x).
-    const std::optional<int> kept =
-        inr_model && r.holdout > 0 && r.batches == 1 ? std::optional<int>(r.inr->held_out_step) : std::nullopt;
-    const int warm = inr_model && r.batches == 1 ? r.inr->warm_start_steps : 0;
-    write_loss(tmp, r.loss, inr_model ? "loss (mean squared error of a step's frames)" : "objective", kept, warm);
-    if (r.plan) write_text(tmp + "/plan.json", plan_json(*r.plan).dump() + "\n");
-    write_text(tmp + "/run.json", run.dump() + "\n");
-    if (inr_model) {
-      write_trajectories(tmp, *r.inr);
-      // To frame 0, one file per frame, or one motion.npy under --save npy (stinr eval reads either).
-      if (!r.motion.data.empty() && r.batches == 1 && !o.save) write_motion(tmp, r.motion);
-      write_floats(tmp + "/parameters.f32", r.inr->parameter_values);
-    }
-    if (o.save) {
-      write_npy_video(tmp + "/recon.npy", r.frames);
-      Json sidecar = Json::object();  // what the array holds, beside it
-      sidecar.set("array", "recon.npy").set("dtype", "float32").set("layout", "frames x height x width x channels");
-      sidecar.set("unit", pipeline::kReconstructionUnit).set("method", method).set("solver", r.solver);
-      write_text(tmp + "/recon.json", sidecar.dump() + "\n");
-      if (!r.motion.data.empty()) write_npy_video(tmp + "/motion.npy", r.motion);
-    }
-    if (o.video) write_video(tmp, *o.video, r.frames.shape.frames, o.fps.value_or(kVideoFps));
-    if (outs.metrics_inside) write_text(tmp + "/" + std::filesystem::path(o.metrics).filename().string(), m.dump() + "\n");
-  });
-  // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.
-  if (inr_model) remove_checkpoint(out.path);
-  remove_partial_folder(out, kMadeBy);
-  if (!o.metrics.empty() && !outs.metrics_inside) write_text(o.metrics, m.dump() + "\n");
-  // Under the plan, --method inr may run a baseline (a still scene, bright data): say which ran.
-  const std::string ran = r.solver.empty() || r.solver == method ? method : method + " (the plan ran " + r.solver + ")";
-  std::printf("reconstruct: %s, %d frame(s), %.2f s (%.2f ms per iteration)%s; wrote %s/\n", ran.c_str(),
-              frames, r.seconds, 1e3 * per_it, quality, out.path.c_str());
-}
-
 // `reconstruct --resume OUT`: the checkpoint of OUT's run, for these inputs; its options replace
 // the method's in po (the library's record, not the command line's).
 run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64_t hash, pipeline::Options& po, int frames) {
@@ -306,6 +202,19 @@ void reconstruct_command(Flags& o) {
   check_in("--display-clip", o.display_clip, {0, 100, true});
   Display display;
   display.gamma = o.display_gamma.value_or(1), display.clip_percentile = o.display_clip.value_or(100);
+  if (o.shard) {  // K/N: refused unless both are whole numbers, K < N
+    if (!inr) bad_input("--shard " + *o.shard + ": only the INR is sharded (--method inr)");
+    const std::string& t = *o.shard;
+    const size_t slash = t.find('/');
+    char *e1 = nullptr, *e2 = nullptr;
+    const long k = slash == std::string::npos ? -1 : std::strtol(t.substr(0, slash).c_str(), &e1, 10);
+    const long n = slash == std::string::npos ? -1 : std::strtol(t.substr(slash + 1).c_str(), &e2, 10);
+    if (slash == std::string::npos || slash == 0 || slash + 1 == t.size() || *e1 || *e2 || k < 0 || n < 1 || k >= n || n > 1000000)
+      bad_input("--shard '" + t + "': expected K/N, whole numbers with 0 <= K < N (K counts from 0, as $SLURM_ARRAY_TASK_ID)");
+    po.shard = {int(k), int(n)};
+    if (!o.gt.empty()) bad_input("--gt " + o.gt + ": a shard has no frames to score; score the merged output (stinr eval)");
+    if (!o.metrics.empty()) bad_input("--metrics-json " + o.metrics + ": a shard's record is its run.json; merge writes the run's");
+  }
   pipeline::check_options(po);  // every value, before the data is read
   const PrepareOptions prep = prepare_options(o.prep);
   const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.dark, config_file()};
@@ -380,6 +289,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                "PNG frames and video: this percentile of the values maps to full scale, (0, 100] (default 100: the "
                "maximum; 99.9 keeps one bright spot from darkening a real capture)")
       ->group(kOutput);
+  add_optional(cmd, "--shard", o->shard,
+               "K/N: reconstruct only shard K (0-based) of N, a block of the INR's windows, into a shard folder --out; "
+               "stinr merge joins the N folders into the run over every window, with the same bits (docs/scale.md)")
+      ->group(kRun);
   cmd->add_option("--device", o->device, "auto (the fastest: a GPU, else the CPU backend) | cpu | vulkan | index | name")->group(kRun);
   add_optional(cmd, "--checkpoint-every", o->checkpoint_every,
                "inr: write OUT.checkpoint/ every N steps (0 = never; default about every minute of work)")

@@ -100,32 +100,29 @@ void write_video(const std::string& dir, const std::string& format, int frames, 
 
 void write_trajectories(const std::string& dir, const pipeline::InrResult& r) {
   const Shape& s = r.rec.shape;
-  const int F = s.frames, window = std::max(1, r.window);
+  const int F = s.frames;
   const pipeline::Trajectories t = pipeline::trajectories(r);
   const size_t P = t.start.size() / 2;
   std::string csv = "point,window,frame,x,y,dx,dy,on_object\n";
-  for (int w0 = 0; w0 < F; w0 += window)
-    for (size_t p = 0; p < P; ++p)
-      for (int f = w0; f < std::min(F, w0 + window); ++f) {
-        const float x = t.positions[size_t(f)][2 * p], y = t.positions[size_t(f)][2 * p + 1];
-        char line[200];
-        std::snprintf(line, sizeof line, "%zu,%d,%d,%.4f,%.4f,%.4f,%.4f,%d\n", p, w0 / window, f, x, y, x - t.start[2 * p],
-                      y - t.start[2 * p + 1], int(t.on_object[size_t(w0 / window) * P + p]));
-        csv += line;
-      }
+  for (size_t p = 0; p < P; ++p)
+    for (int f = 0; f < F; ++f) {
+      const float x = t.positions[size_t(f)][2 * p], y = t.positions[size_t(f)][2 * p + 1];
+      char line[200];
+      std::snprintf(line, sizeof line, "%zu,%d,%d,%.4f,%.4f,%.4f,%.4f,%d\n", p, t.owner[size_t(f)], f, x, y, x - t.start[2 * p],
+                    y - t.start[2 * p + 1], int(t.on_object[p]));
+      csv += line;
+    }
   write_text(dir + "/trajectories.csv", csv);
   // The picture: the tracks on the object over the first frame, coloured by frame, with axes in
-  // pixels and a colour bar (each window's tracks start in its own first frame).
+  // pixels and a colour bar.
   std::vector<Track> tracks;
-  for (int w0 = 0; w0 < F; w0 += window)
-    for (size_t p = 0; p < P; ++p) {
-      if (!t.on_object[size_t(w0 / window) * P + p]) continue;
-      Track tr;
-      tr.x.assign(size_t(F), NAN), tr.y.assign(size_t(F), NAN);
-      for (int f = w0; f < std::min(F, w0 + window); ++f)
-        tr.x[size_t(f)] = t.positions[size_t(f)][2 * p], tr.y[size_t(f)] = t.positions[size_t(f)][2 * p + 1];
-      tracks.push_back(std::move(tr));
-    }
+  for (size_t p = 0; p < P; ++p) {
+    if (!t.on_object[p]) continue;
+    Track tr;
+    tr.x.assign(size_t(F), NAN), tr.y.assign(size_t(F), NAN);
+    for (int f = 0; f < F; ++f) tr.x[size_t(f)] = t.positions[size_t(f)][2 * p], tr.y[size_t(f)] = t.positions[size_t(f)][2 * p + 1];
+    tracks.push_back(std::move(tr));
+  }
   const Video first = r.rec.frames(0, 1);
   const float m0 = max_value(first);
   const Video img = plot_tracks(first, m0 > 0 ? 1.f / m0 : 1.f, tracks, F,

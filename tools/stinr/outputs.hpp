@@ -33,9 +33,10 @@ void check_video(const std::string& format);
 constexpr double kVideoFps = 10;
 void write_video(const std::string& dir, const std::string& format, int frames, double fps = kVideoFps);
 
-// trajectories.csv (point, window, frame, x, y, dx, dy in pixels from the window's first frame,
-// on_object) and trajectories.png: the paths of the points on the object, coloured by time
-// (blue first, yellow last), over the first frame in grey and the last in magenta.
+// trajectories.csv (point, window: the frame's, frame, x, y, dx, dy in pixels from frame 0,
+// on_object: in frame 0), one track per point through the whole video (pipeline/windows.hpp),
+// and trajectories.png: the paths of the points on the object, coloured by time (blue first,
+// yellow last), over the first frame in grey and the last in magenta.
 void write_trajectories(const std::string& dir, const pipeline::InrResult& r);
 
 // A region's PSNR for metrics files: null where the truth has no pixels of that region (a

@@ -1,0 +1,204 @@
+#include "shard_files.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "core/error.hpp"
+#include "io/image_io.hpp"
+#include "io/readers.hpp"
+
+namespace stinr::cli {
+namespace {
+
+// Exact doubles and floats as C99 hex floats ("%a"), which JSON numbers (%.9g) are not.
+std::string hex(double v) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%a", v);
+  return b;
+}
+
+std::string window_file(const std::string& dir, int k, const char* suffix) {
+  char b[32];
+  std::snprintf(b, sizeof b, "/window_%04d%s.npy", k, suffix);
+  return dir + b;
+}
+
+Json history_json(const std::vector<pipeline::LossPoint>& h) {
+  Json a = Json::array();
+  for (const auto& p : h) {
+    Json row = Json::array();  // non-finite values are written as null
+    for (double v : {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim, p.held_out})
+      row.push(v);
+    a.push(row);
+  }
+  return a;
+}
+
+// Reads shard.json's values, each checked: BadInput naming the folder and the key.
+class ManifestReader {
+ public:
+  ManifestReader(const std::string& dir, const Json& j) : dir_(dir), j_(j) {}
+  [[noreturn]] void bad(const std::string& key, const std::string& what) const {
+    bad_input(dir_ + "/" + kShardManifest + ": " + key + " " + what);
+  }
+  const Json& at(const Json& j, const std::string& key) const {
+    if (!j.has(key)) bad(key, "is missing");
+    return j[key];
+  }
+  int whole(const Json& j, const std::string& key, double lo, double hi) const {
+    const Json& v = at(j, key);
+    const double x = v.number(NAN);
+    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi) || x != std::floor(x)) bad(key, "is not a whole number in range");
+    return int(x);
+  }
+  double exact(const Json& j, const std::string& key) const {
+    const Json& v = at(j, key);
+    char* end = nullptr;
+    const double x = std::strtod(v.str().c_str(), &end);
+    if (v.type() != Json::Type::String || v.str().empty() || *end || !std::isfinite(x)) bad(key, "is not a finite hex float");
+    return x;
+  }
+  std::string text(const Json& j, const std::string& key) const {
+    const Json& v = at(j, key);
+    if (v.type() != Json::Type::String) bad(key, "is not a string");
+    return v.str();
+  }
+  const Json& root() const { return j_; }
+
+ private:
+  std::string dir_;
+  const Json& j_;
+};
+
+std::vector<pipeline::LossPoint> read_history(const ManifestReader& r) {
+  std::vector<pipeline::LossPoint> h;
+  for (const Json& row : r.at(r.root(), "history").items()) {
+    if (row.items().size() != 8) r.bad("history", "holds a point that is not 8 values");
+    double d[8];
+    for (int k = 0; k < 8; ++k) d[k] = row.items()[size_t(k)].number(NAN);
+    pipeline::LossPoint p;
+    p.batch = int(d[0]), p.iteration = int(d[1]), p.seconds = d[2], p.data_residual = d[3], p.objective = d[4];
+    p.psnr = d[5], p.ssim = d[6], p.held_out = d[7];
+    h.push_back(p);
+  }
+  return h;
+}
+
+}  // namespace
+
+std::vector<std::string> identity_args(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    bool dropped = false;
+    for (const char* flag : {"--out", "--shard", "--checkpoint-every", "--device"}) {
+      const std::string f = flag;
+      if (a == f) {
+        ++i, dropped = true;  // and its value
+        break;
+      }
+      if (a.rfind(f + "=", 0) == 0) {
+        dropped = true;
+        break;
+      }
+    }
+    if (!dropped) out.push_back(a);
+  }
+  return out;
+}
+
+void write_shard(const std::string& dir, const ShardFolder& s) {
+  const ShardIdentity& id = s.id;
+  const pipeline::InrResult& r = s.inr;
+  Json m = Json::object();
+  m.set("made_by", "stinr reconstruct --shard").set("stinr_version", id.version).set("commit", id.commit);
+  m.set("shard", s.index).set("shards", id.count).set("first_window", s.first).set("end_window", s.end);
+  m.set("frames", id.frames).set("channels", id.channels).set("height", id.height).set("width", id.width);
+  m.set("window", id.window).set("overlap", id.overlap).set("motion", id.motion);
+  m.set("inputs", id.inputs).set("options", id.options).set("command", id.command).set("device", s.device);
+  m.set("measurement_max", hex(double(s.ymax))).set("zero_residual", hex(s.zero_residual));
+  Json windows = Json::array();
+  for (const pipeline::WindowOutput& p : r.parts) {
+    Json w = Json::object(), res = Json::array();
+    for (double v : p.frame_residual) res.push(hex(v));
+    w.set("index", p.index).set("f0", p.f0).set("frames", p.rec.shape.frames).set("steps", p.steps).set("frame_residuals", res);
+    windows.push(w);
+    write_npy_video(window_file(dir, p.index, ""), p.rec);
+    if (!p.motion.data.empty()) write_npy_video(window_file(dir, p.index, "_motion"), p.motion);
+  }
+  m.set("windows", windows);
+  m.set("steps", r.steps).set("rollbacks", r.rollbacks).set("early_stops", r.early_stops).set("seconds", r.seconds);
+  m.set("held_out_step", r.held_out_step).set("warm_start_steps", r.warm_start_steps);
+  m.set("ceiling_fraction", r.ceiling_fraction).set("parameters", double(r.parameters)).set("final_loss", r.final_loss);
+  m.set("history", history_json(r.history)).set("plan", s.plan).set("record", s.record);
+  write_text(dir + "/" + kShardManifest, m.dump() + "\n");
+}
+
+ShardFolder read_shard(const std::string& dir) {
+  const std::string path = dir + "/" + kShardManifest;
+  if (!std::filesystem::is_regular_file(path))
+    bad_input(dir + ": not a shard folder (no " + kShardManifest + "; a shard that has not finished has none yet)");
+  const Json j = Json::parse(read_text(path, size_t(256) << 20), path);
+  const ManifestReader r(dir, j);
+  if (r.text(j, "made_by") != "stinr reconstruct --shard") r.bad("made_by", "is not stinr reconstruct --shard");
+  ShardFolder s;
+  ShardIdentity& id = s.id;
+  id.version = r.text(j, "stinr_version"), id.commit = r.text(j, "commit");
+  id.count = r.whole(j, "shards", 1, 1e6);
+  s.index = r.whole(j, "shard", 0, id.count - 1);
+  id.frames = r.whole(j, "frames", 1, 1e9), id.channels = r.whole(j, "channels", 1, 3);
+  id.height = r.whole(j, "height", 1, 1e6), id.width = r.whole(j, "width", 1, 1e6);
+  id.window = r.whole(j, "window", 1, id.frames), id.overlap = r.whole(j, "overlap", 0, id.window / 2);
+  id.motion = r.at(j, "motion").boolean();
+  id.inputs = r.at(j, "inputs"), id.options = r.at(j, "options"), id.command = r.at(j, "command");
+  s.device = r.text(j, "device");
+  const int windows = int(pipeline::window_spans(id.frames, id.window, id.overlap).size());
+  s.first = r.whole(j, "first_window", 0, windows - 1), s.end = r.whole(j, "end_window", s.first + 1, windows);
+  s.ymax = float(r.exact(j, "measurement_max")), s.zero_residual = r.exact(j, "zero_residual");
+  pipeline::InrResult& ir = s.inr;
+  ir.spans = pipeline::window_spans(id.frames, id.window, id.overlap);
+  ir.window = id.window, ir.overlap = windows > 1 ? id.overlap : 0;
+  ir.config.motion = id.motion;
+  const std::vector<Json>& ws = r.at(j, "windows").items();
+  if (int(ws.size()) != s.end - s.first) r.bad("windows", "does not list the shard's " + std::to_string(s.end - s.first));
+  for (int k = s.first; k < s.end; ++k) {
+    const Json& w = ws[size_t(k - s.first)];
+    const pipeline::WindowSpan& span = ir.spans[size_t(k)];
+    pipeline::WindowOutput p;
+    p.index = r.whole(w, "index", k, k), p.f0 = r.whole(w, "f0", span.f0, span.f0);
+    r.whole(w, "frames", span.n, span.n);
+    p.steps = r.whole(w, "steps", 0, 1e9);
+    for (const Json& v : r.at(w, "frame_residuals").items()) {
+      char* end = nullptr;
+      const double x = std::strtod(v.str().c_str(), &end);
+      if (v.str().empty() || *end || !std::isfinite(x)) r.bad("frame_residuals", "holds a value that is not a finite hex float");
+      p.frame_residual.push_back(x);
+    }
+    if (p.frame_residual.size() != size_t(span.n)) r.bad("frame_residuals", "of window " + std::to_string(k) + " is not one per frame");
+    const std::string rec = window_file(dir, k, "");
+    if (!std::filesystem::is_regular_file(rec)) bad_input(dir + ": " + rec + " is missing");
+    p.rec = io::read_npy(rec);
+    if (!(p.rec.shape == Shape{span.n, id.channels, id.height, id.width}))
+      bad_input(rec + ": " + p.rec.shape.str() + ", not window " + std::to_string(k) + "'s frames");
+    if (id.motion) {
+      const std::string mo = window_file(dir, k, "_motion");
+      if (!std::filesystem::is_regular_file(mo)) bad_input(dir + ": " + mo + " is missing");
+      p.motion = io::read_npy(mo, true);
+      if (!(p.motion.shape == Shape{span.n, 2, id.height, id.width}))
+        bad_input(mo + ": " + p.motion.shape.str() + ", not window " + std::to_string(k) + "'s motion");
+    }
+    ir.parts.push_back(std::move(p));
+  }
+  ir.steps = r.whole(j, "steps", 0, 1e12), ir.rollbacks = r.whole(j, "rollbacks", 0, 1e9);
+  ir.early_stops = r.whole(j, "early_stops", 0, 1e9), ir.windows = s.end - s.first;
+  ir.seconds = r.at(j, "seconds").number(0), ir.held_out_step = r.whole(j, "held_out_step", 0, 1e9);
+  ir.warm_start_steps = r.whole(j, "warm_start_steps", 0, 1e9), ir.ceiling_fraction = r.at(j, "ceiling_fraction").number(0);
+  ir.parameters = size_t(r.whole(j, "parameters", 0, 1e12)), ir.final_loss = r.at(j, "final_loss").number(0);
+  ir.history = read_history(r);
+  s.plan = r.at(j, "plan"), s.record = r.at(j, "record");
+  return s;
+}
+
+}  // namespace stinr::cli
