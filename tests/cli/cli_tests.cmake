@@ -303,3 +303,8 @@ set_tests_properties(cli_bench_scenes PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}"
 # stinr bench tradeoff on one benchmark case: rows, Pareto front, summary, JSON, plot, refusals (tests/cli/bench_tradeoff.sh).
 add_test(NAME cli_bench_tradeoff COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/bench_tradeoff.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/bench_tradeoff_tmp)
 set_tests_properties(cli_bench_tradeoff PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 600 PASS_REGULAR_EXPRESSION "bench_tradeoff: passed")
+
+# Shards and merge (tests/cli/shards.sh, docs/scale.md): the merged folder cmp-identical to one
+# run, a killed shard resumed to the same bits, and every refusal of a merge that cannot be right.
+add_test(NAME cli_shards COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/shards.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/shards_tmp)
+set_tests_properties(cli_shards PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 600 PASS_REGULAR_EXPRESSION "shards: [0-9]+ passed, 0 failed")

@@ -47,7 +47,7 @@ void check_same(const ShardFolder& a, const std::string& a_dir, const ShardFolde
   }
   if (y.inputs.fields().size() != x.inputs.fields().size()) differ("input list", x.inputs.dump(0), y.inputs.dump(0));
   if (x.options.dump(0) != y.options.dump(0)) differ("options", x.options.dump(0), y.options.dump(0));
-  if (x.command.dump(0) != y.command.dump(0)) differ("command line (without --out, --shard, --device)", x.command.dump(0), y.command.dump(0));
+  if (x.command.dump(0) != y.command.dump(0)) differ("command line (its files, preprocessing and outputs)", x.command.dump(0), y.command.dump(0));
   if (x.count != y.count) differ("shard count", std::to_string(x.count), std::to_string(y.count));
   const std::string sx = std::to_string(x.frames) + "x" + std::to_string(x.channels) + "x" + std::to_string(x.height) + "x" +
                          std::to_string(x.width) + ", windows of " + std::to_string(x.window) + " overlapping " +

@@ -241,7 +241,11 @@ void reconstruct_command(Flags& o) {
   // The inputs' hash ties a checkpoint to the data it was made from.
   const uint64_t hash = inr ? hash_inputs(inputs) : 0;
   run::CheckpointRecord resume;
-  if (!o.resumed_from.empty()) resume = read_resume(o, out.path, hash, po, d.meas.shape.frames);
+  if (!o.resumed_from.empty()) {  // the checkpoint's options; the shard is the command line's (its caller arguments)
+    const pipeline::Options::Shard shard = po.shard;
+    resume = read_resume(o, out.path, hash, po, d.meas.shape.frames);
+    po.shard = shard;
+  }
   // 4. The work.
   OpenedBackend ob = open_backend({o.device});
   Backend& be = *ob.backend;

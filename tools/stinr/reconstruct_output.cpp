@@ -76,7 +76,7 @@ void write_shard_result(const pipeline::Result& r, const pipeline::Options& po, 
   id.inputs = input_checksums(o);
   for (const auto& [name, value] : pipeline::given_options(po)) id.options.set(name, value);
   id.options.set("method", po.method);
-  for (const std::string& a : identity_args(original_args())) id.command.push(a);
+  for (const std::string& a : identity_args(caller_args(original_args()))) id.command.push(a);
   id.count = po.shard.count;
   id.frames = video.frames, id.channels = video.channels, id.height = video.height, id.width = video.width;
   id.window = r.inr->window, id.overlap = r.inr->overlap, id.motion = r.inr->config.motion;

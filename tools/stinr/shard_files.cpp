@@ -93,7 +93,7 @@ std::vector<std::string> identity_args(const std::vector<std::string>& args) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     bool dropped = false;
-    for (const char* flag : {"--out", "--shard", "--checkpoint-every", "--device"}) {
+    for (const char* flag : {"--out", "--shard", "--checkpoint-every", "--device", "--resume"}) {
       const std::string f = flag;
       if (a == f) {
         ++i, dropped = true;  // and its value

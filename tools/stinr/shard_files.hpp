@@ -20,7 +20,7 @@ struct ShardIdentity {
   std::string version, commit;
   Json inputs = Json::object();   // key -> {path, fnv1a64}
   Json options = Json::object();  // the method's options as given (name -> text)
-  Json command = Json::array();   // the command line without --out, --shard, --checkpoint-every, --device
+  Json command = Json::array();   // the command line's own arguments (no method options) without identity_args' flags
   int count = 0;                  // N of K/N
   int frames = 0, channels = 0, height = 0, width = 0;
   int window = 0, overlap = 0;
@@ -40,7 +40,9 @@ struct ShardFolder {
 };
 
 // The command line's arguments that name this shard or where and how it runs, left out of
-// ShardIdentity::command: --out, --shard, --checkpoint-every, --device (each with its value).
+// ShardIdentity::command: --out, --shard, --checkpoint-every, --device, --resume (each with its
+// value). Given the caller's arguments (caller_args: the method's options are compared apart),
+// a resumed shard's are those of the run it continues.
 std::vector<std::string> identity_args(const std::vector<std::string>& args);
 
 // Writes shard.json and the windows' arrays into `dir` (a folder being published).

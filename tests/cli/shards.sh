@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Shards (reconstruct --shard K/N) and stinr merge (docs/scale.md): the merged folder is
+# cmp-identical to one run over every window (frames, motion, tracks, arrays, parameters); a
+# shard killed after a checkpoint resumes to the same bits; a merge that cannot be right (a
+# shard missing, given twice, from other inputs or options, a second merge at once) is refused
+# by name and leaves OUT as it was.
+#   shards.sh STINR TMPDIR
+# Ends with "shards: N passed, N failed".
+set -u
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+
+# same_run A B: every file of A is in B with the same bytes, but loss.csv's seconds column and
+# run.json (times, the command lines, the shards' record).
+same_run() {
+  local d=""
+  for f in "$1"/*; do
+    b=$(basename "$f")
+    case "$b" in
+      run.json) continue ;;
+      loss.csv) cmp -s <(cut -d, -f1,2,4- "$f") <(cut -d, -f1,2,4- "$2/$b") || d="$d $b" ;;
+      *) cmp -s "$f" "$2/$b" || d="$d $b" ;;
+    esac
+  done
+  [ -z "$d" ] && ok || bad "$3:$d differ"
+}
+snapshot() { (cd "$1" && find . -type f -exec md5sum {} + | sort) >"snap_$(basename "$1")"; }
+unchanged() {
+  if (cd "$1" && find . -type f -exec md5sum {} + | sort) | cmp -s - "snap_$(basename "$1")"; then ok; else bad "$2: $1 changed"; fi
+}
+expect_refusal() {  # PATTERN CMD...: exit 2 and PATTERN on stderr
+  local pat=$1
+  shift
+  "$@" >out.txt 2>err.txt
+  local rc=$?
+  [ $rc = 2 ] && grep -Eq -- "$pat" err.txt && ok || bad "$* -> exit $rc: $(tail -1 err.txt) (expected '$pat')"
+}
+
+# A moving scene of 30 frames in windows of 8 (the default overlap: 2 frames): 5 windows.
+$S simulate --scene hydra --frames 30 --size 32 32 --photons 20 --seed 4 --out sim >/dev/null 2>&1 || { echo "cannot simulate"; exit 1; }
+$S simulate --scene hydra --frames 30 --size 32 32 --photons 20 --seed 5 --out other >/dev/null 2>&1
+A="--psf sim/psf.png --meas sim/meas --method inr --preset tiny --iters 150 --warm-start 30 --window 8 --device cpu --save npy"
+$S reconstruct $A --out whole >/dev/null 2>err.txt || bad "one run: $(tail -1 err.txt)"
+grep -q '"batches": 5' whole/run.json && ok || bad "one run: not 5 windows"
+for k in 0 1 2; do $S reconstruct $A --shard $k/3 --out part_$k >/dev/null 2>err.txt || bad "shard $k: $(tail -1 err.txt)"; done
+$S merge joined part_2 part_0 part_1 >/dev/null 2>err.txt || bad "merge: $(tail -1 err.txt)"
+same_run whole joined "merged against one run"
+[ -f joined/recon.npy ] && [ -f joined/motion.npy ] && [ -f joined/trajectories.csv ] && ok || bad "merge: arrays or tracks missing"
+
+# A shard killed after its second checkpoint resumes from it to the same shard folder.
+{ (STINR_TEST_KILL_AFTER_CHECKPOINT=2 exec $S reconstruct $A --shard 2/3 --out killed --checkpoint-every 40 >/dev/null 2>&1); } 2>/dev/null
+[ -d killed.checkpoint ] && [ ! -e killed/shard.json ] && ok || bad "kill: no checkpoint left, or the shard finished"
+$S reconstruct --resume killed >/dev/null 2>err.txt || bad "resume: $(tail -1 err.txt)"
+for f in part_2/window_*.npy part_2/parameters.f32; do cmp -s "$f" "killed/$(basename "$f")" || bad "resume: $(basename "$f") differs"; done
+[ ! -e killed.checkpoint ] && ok || bad "resume: checkpoint left behind"
+$S merge joined2 part_0 part_1 killed >/dev/null 2>err.txt || bad "merge with the resumed shard: $(tail -1 err.txt)"
+same_run whole joined2 "merged with a resumed shard"
+
+# Refusals, each naming the shard, with OUT (an earlier merge) untouched.
+snapshot joined
+expect_refusal "shard 1/3 is missing" $S merge joined part_0 part_2 --force
+unchanged joined "a shard missing"
+expect_refusal "shard 0/3 is given twice: part_0 and part_0" $S merge joined part_0 part_0 part_1 part_2 --force
+$S reconstruct ${A/sim\/meas/other\/meas} --shard 1/3 --out foreign >/dev/null 2>&1
+expect_refusal "foreign: not a shard of part_0's run: its meas file" $S merge joined part_0 foreign part_2 --force
+unchanged joined "a shard of other inputs"
+$S reconstruct ${A/--iters 150/--iters 160} --shard 1/3 --out other_opts >/dev/null 2>&1
+expect_refusal "other_opts: not a shard of part_0's run: its options" $S merge joined part_0 other_opts part_2 --force
+expect_refusal "not a shard folder" $S merge joined part_0 sim part_2 --force
+expect_refusal "expected K/N" $S reconstruct $A --shard 3/3 --out bad
+expect_refusal "at most 5 shards" $S reconstruct $A --shard 0/6 --out bad
+expect_refusal "only the INR is sharded" $S reconstruct --psf sim/psf.png --meas sim/meas --method fista --shard 0/2 --out bad
+[ ! -e bad ] && ok || bad "a refused shard left its folder"
+# Two merges into one OUT at once: the second is refused, the first completes.
+(STINR_TEST_MERGE_PAUSE=3000 exec $S merge twice part_0 part_1 part_2 >/dev/null 2>first_err.txt) &
+first=$!
+sleep 1
+expect_refusal "another stinr run is writing it" $S merge twice part_0 part_1 part_2
+wait $first && ok || bad "the first merge: $(tail -1 first_err.txt)"
+same_run whole twice "the first of two merges"
+
+echo "shards: $pass passed, $fail failed"
+[ $fail = 0 ]
