@@ -15,6 +15,7 @@ packages=(
   python3-venv python3-pip python3-setuptools python3-wheel  # pip install . (tests/python/test_install.sh)
   python3-tifffile                               # an independent TIFF writer for the tests
   ffmpeg                                         # reconstruct --video
+  munge slurmctld slurmd slurm-client            # a one-node Slurm for tests/cli/slurm.sh (stinr slurm)
 )
 
 missing=()

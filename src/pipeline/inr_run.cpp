@@ -27,9 +27,8 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
   if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");
   const std::optional<InrConfig> base = plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt;
   run.config = inr_config(o, base, meas.shape.frames);
-  run.window = o.window.value_or(plan ? plan->window : 0);
-  // The overlap of windows: the plan's rule (plan_overlap) for a named preset too.
-  run.overlap = o.overlap.value_or(plan ? plan->overlap : plan_overlap(meas.shape.frames, run.window, run.config.motion));
+  const WindowLayout layout = window_layout(o, plan, run.config, meas.shape.frames);
+  run.window = layout.window, run.overlap = layout.overlap;
   // The fast preset fits with validation: the held-out loss keeps its best parameters and stops
   // it (measured: docs/inr.md, "The fast preset"); other presets without, unless asked.
   const bool fast = run.preset == "fast";
@@ -73,6 +72,14 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
     }
   }
   return run;
+}
+
+WindowLayout window_layout(const InrOptions& o, const Plan* plan, const InrConfig& config, int frames) {
+  WindowLayout l;
+  l.window = o.window.value_or(plan ? plan->window : 0);
+  // The plan's rule (plan_overlap) for a named preset too.
+  l.overlap = o.overlap.value_or(plan ? plan->overlap : plan_overlap(frames, l.window, config.motion));
+  return l;
 }
 
 Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights,

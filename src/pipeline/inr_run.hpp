@@ -77,6 +77,13 @@ struct InrSpec {
   Video truth;
 };
 
+// The windows' length and overlap from the options, else the plan's, else (a named preset) all
+// frames and plan_overlap's rule for the model's motion.
+struct WindowLayout {
+  int window = 0, overlap = 0;
+};
+WindowLayout window_layout(const InrOptions& o, const Plan* plan, const InrConfig& config, int frames);
+
 // The run from its options. Under the `auto` preset (plan given), the plan's model, window,
 // validation and warm start (FISTA-TV frame by frame at the plan's weight) unless an option
 // says otherwise; with a named preset, validation and warm start are off unless given (the

@@ -307,4 +307,22 @@ Result join_shards(std::vector<InrResult> shards, const Shape& video, float ymax
 }
 
 
+std::vector<WindowSpan> inr_windows(const Video& meas, const Options& o, long saturated) {
+  check_options(o, meas.shape.frames);
+  const int F = meas.shape.frames;
+  std::optional<Plan> plan;
+  if (o.inr.preset.value_or("auto") == "auto") {
+    plan = make_plan(meas, saturated);
+    if (!o.inr.motion && plan->solver != "inr" && o.shard.count > 0)
+      bad_setting("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count),
+                  "the plan chose " + plan->solver + " for these frames, and only the INR is sharded: run without --shard (" +
+                      plan->solver + " is fast), or give --motion on for the INR");
+  }
+  const InrConfig cfg = inr_config(o.inr, plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt, F);
+  const WindowLayout l = window_layout(o.inr, plan ? &*plan : nullptr, cfg, F);
+  std::vector<WindowSpan> spans = window_spans(F, l.window, l.overlap);
+  if (o.shard.count > 0) shard_windows(int(spans.size()), o.shard.index, o.shard.count);
+  return spans;
+}
+
 }  // namespace stinr::pipeline

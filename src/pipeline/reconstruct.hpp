@@ -102,6 +102,11 @@ void check_options(const Options& o, int frames = 0);
 
 Result reconstruct(Backend& be, const Video& psf, const Video& meas, const Options& o, const Observer& observer = {});
 
+// The INR's windows over these measurements as reconstruct() would fit them (the plan's, or the
+// options'), without fitting: the refusals a sharded run would give (the plan choosing another
+// solver, more shards than windows) before any work. For `reconstruct --check-only`.
+std::vector<WindowSpan> inr_windows(const Video& meas, const Options& o, long saturated = 0);
+
 // A sharded run's parts joined: every shard's Result::inr (each of the same video, options
 // and plan; in shard order), their windows blended, the motion chained to frame 0 and the
 // tracks stitched, exactly as one run over every window. `ymax`: the measurements' scale

@@ -308,3 +308,10 @@ set_tests_properties(cli_bench_tradeoff PROPERTIES ENVIRONMENT "${STINR_TEST_ENV
 # run, a killed shard resumed to the same bits, and every refusal of a merge that cannot be right.
 add_test(NAME cli_shards COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/shards.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/shards_tmp)
 set_tests_properties(cli_shards PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 600 PASS_REGULAR_EXPRESSION "shards: [0-9]+ passed, 0 failed")
+
+# stinr slurm on a real one-node Slurm the test starts itself (tests/cli/slurm.sh, as root; exit
+# 77, skipped, without root or Slurm's packages): a killed task and a time-limit signal, each
+# resumed from its checkpoint, and the merged output cmp-identical to one process.
+add_test(NAME cli_slurm COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/slurm.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/slurm_tmp)
+set_tests_properties(cli_slurm PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}" TIMEOUT 900 SKIP_RETURN_CODE 77
+                     PASS_REGULAR_EXPRESSION "slurm: [0-9]+ passed, 0 failed")

@@ -60,6 +60,7 @@ int run_cli(const std::vector<std::string>& given) {
   stinr::cli::add_plan(app, code);
   stinr::cli::add_reconstruct(app, code);
   stinr::cli::add_merge(app, code);
+  stinr::cli::add_slurm(app, code);
   stinr::cli::add_eval(app, code);
   stinr::cli::add_montage(app, code);
   stinr::cli::strict_numbers(app);

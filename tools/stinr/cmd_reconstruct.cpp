@@ -184,6 +184,43 @@ run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64
   return resume;
 }
 
+// --shard K/N: whole numbers with 0 <= K < N, for the INR, without --gt or --metrics-json.
+pipeline::Options::Shard parse_shard(const Flags& o, bool inr) {
+  const std::string& t = *o.shard;
+  if (!inr) bad_input("--shard " + t + ": only the INR is sharded (--method inr)");
+  const size_t slash = t.find('/');
+  char *e1 = nullptr, *e2 = nullptr;
+  const long k = slash == std::string::npos ? -1 : std::strtol(t.substr(0, slash).c_str(), &e1, 10);
+  const long n = slash == std::string::npos ? -1 : std::strtol(t.substr(slash + 1).c_str(), &e2, 10);
+  if (slash == std::string::npos || slash == 0 || slash + 1 == t.size() || *e1 || *e2 || k < 0 || n < 1 || k >= n || n > 1000000)
+    bad_input("--shard '" + t + "': expected K/N, whole numbers with 0 <= K < N (K counts from 0, as $SLURM_ARRAY_TASK_ID)");
+  if (!o.gt.empty()) bad_input("--gt " + o.gt + ": a shard has no frames to score; score the merged output (stinr eval)");
+  if (!o.metrics.empty()) bad_input("--metrics-json " + o.metrics + ": a shard's record is its run.json; merge writes the run's");
+  return {int(k), int(n)};
+}
+
+// --check-only: the options (checked already) and the data read and checked as a run would,
+// and the INR's windows and this shard's; nothing is written.
+void check_only(const Flags& o, const pipeline::Options& po, const PrepareOptions& prep) {
+  const DataPair d = load_pair(o.psf, o.meas, prep);
+  pipeline::check_options(po, d.meas.shape.frames);
+  const Shape& s = d.meas.shape;
+  std::string line = "check: " + o.method + ", " + std::to_string(s.frames) + " frame(s) of " + std::to_string(s.height) + "x" +
+                     std::to_string(s.width) + ", " + std::to_string(s.channels) + " channel(s)";
+  if (o.method == "inr") {
+    const auto spans = pipeline::inr_windows(d.meas, po, d.saturated);
+    const int overlap = spans.size() > 1 ? spans[0].f0 + spans[0].n - spans[1].f0 : 0;
+    line += "; " + std::to_string(spans.size()) + " window(s) of " + std::to_string(spans[0].n) + " frame(s), overlapping by " +
+            std::to_string(overlap);
+    if (po.shard.count > 0) {
+      const auto r = pipeline::shard_windows(int(spans.size()), po.shard.index, po.shard.count);
+      line += "; shard " + std::to_string(po.shard.index) + "/" + std::to_string(po.shard.count) + ": windows " +
+              std::to_string(r.first) + "-" + std::to_string(r.end - 1);
+    }
+  }
+  std::printf("%s; nothing written\n", line.c_str());
+}
+
 // reconstruct: 1. every option, 2. the outputs planned, 3. the data (and a resume's checkpoint),
 // 4. the work, 5. the files.
 void reconstruct_command(Flags& o) {
@@ -202,21 +239,10 @@ void reconstruct_command(Flags& o) {
   check_in("--display-clip", o.display_clip, {0, 100, true});
   Display display;
   display.gamma = o.display_gamma.value_or(1), display.clip_percentile = o.display_clip.value_or(100);
-  if (o.shard) {  // K/N: refused unless both are whole numbers, K < N
-    if (!inr) bad_input("--shard " + *o.shard + ": only the INR is sharded (--method inr)");
-    const std::string& t = *o.shard;
-    const size_t slash = t.find('/');
-    char *e1 = nullptr, *e2 = nullptr;
-    const long k = slash == std::string::npos ? -1 : std::strtol(t.substr(0, slash).c_str(), &e1, 10);
-    const long n = slash == std::string::npos ? -1 : std::strtol(t.substr(slash + 1).c_str(), &e2, 10);
-    if (slash == std::string::npos || slash == 0 || slash + 1 == t.size() || *e1 || *e2 || k < 0 || n < 1 || k >= n || n > 1000000)
-      bad_input("--shard '" + t + "': expected K/N, whole numbers with 0 <= K < N (K counts from 0, as $SLURM_ARRAY_TASK_ID)");
-    po.shard = {int(k), int(n)};
-    if (!o.gt.empty()) bad_input("--gt " + o.gt + ": a shard has no frames to score; score the merged output (stinr eval)");
-    if (!o.metrics.empty()) bad_input("--metrics-json " + o.metrics + ": a shard's record is its run.json; merge writes the run's");
-  }
+  if (o.shard) po.shard = parse_shard(o, inr);
   pipeline::check_options(po);  // every value, before the data is read
   const PrepareOptions prep = prepare_options(o.prep);
+  if (o.check_only) return check_only(o, po, prep);
   const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.dark, config_file()};
   const Outputs outs = plan_outputs(o, inputs);
   const OutputFolder& out = outs.out;
@@ -245,6 +271,8 @@ void reconstruct_command(Flags& o) {
     const pipeline::Options::Shard shard = po.shard;
     resume = read_resume(o, out.path, hash, po, d.meas.shape.frames);
     po.shard = shard;
+    std::fprintf(stderr, "stinr: resuming %s from its checkpoint: step %d of the window at frame %d, %zu window(s) finished\n",
+                 out.path.c_str(), resume.state.state.k, resume.state.window_f0, resume.state.window_steps.size());
   }
   // 4. The work.
   OpenedBackend ob = open_backend({o.device});
@@ -293,6 +321,10 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                "PNG frames and video: this percentile of the values maps to full scale, (0, 100] (default 100: the "
                "maximum; 99.9 keeps one bright spot from darkening a real capture)")
       ->group(kOutput);
+  cmd->add_flag("--check-only", o->check_only,
+                "Check every option and input as a run would (and print the INR's windows and shards), then stop; "
+                "nothing is written")
+      ->group(kRun);
   add_optional(cmd, "--shard", o->shard,
                "K/N: reconstruct only shard K (0-based) of N, a block of the INR's windows, into a shard folder --out; "
                "stinr merge joins the N folders into the run over every window, with the same bits (docs/scale.md)")

@@ -17,6 +17,7 @@ void add_eval(CLI::App& app, int& exit_code);
 void add_simulate(CLI::App& app, int& exit_code);
 void add_reconstruct(CLI::App& app, int& exit_code);
 void add_merge(CLI::App& app, int& exit_code);         // cmd_merge.cpp
+void add_slurm(CLI::App& app, int& exit_code);         // cmd_slurm.cpp
 void add_montage(CLI::App& app, int& exit_code);
 void add_plan(CLI::App& app, int& exit_code);
 

@@ -23,7 +23,7 @@ constexpr const char* kMadeBy = "stinr reconstruct";  // the maker its folders a
 // table), the outputs and the run control.
 struct Flags {
   std::string psf, meas, method, out, device, gt, metrics;
-  bool force = false;
+  bool force = false, check_only = false;
   PrepareFlags prep;
   MethodFlags flags;  // every method's options (pipeline/option_table.hpp)
   std::optional<std::string> save, video;
