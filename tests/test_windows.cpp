@@ -8,6 +8,7 @@
 #include "core/settings.hpp"
 #include "pipeline/reconstruct.hpp"
 #include "pipeline/windows.hpp"
+#include "backend/select.hpp"
 #include "sim/optics.hpp"
 #include "sim/scenes.hpp"
 #include "sim/simulate.hpp"
@@ -178,4 +179,28 @@ TEST_CASE("shards: a video's windows fitted in three shards and joined give the 
   CHECK_THROWS_WITH_AS(reconstruct(be, sim.psf, sim.sensor.counts, f), doctest::Contains("only the INR is sharded"), SettingError);
   o.shard = {0, 6};
   CHECK_THROWS_WITH_AS(reconstruct(be, sim.psf, sim.sensor.counts, o), doctest::Contains("at most 4 shards"), SettingError);
+}
+
+TEST_CASE("slurm_gpu_index: a Slurm task takes its own GPU where the node shows every GPU, auto's choice where it shows its own") {
+  auto dev = [](int i, const char* type, const char* why = "") {
+    DeviceInfo d;
+    d.index = i, d.type = type, d.rejected_because = why, d.name = "gpu" + std::to_string(i);
+    return d;
+  };
+  const std::vector<DeviceInfo> four = {dev(0, "discrete"), dev(1, "discrete"), dev(2, "discrete"), dev(3, "discrete"),
+                                        dev(4, "cpu")};
+  CHECK(slurm_gpu_index(four, "2") == 2);
+  CHECK(slurm_gpu_index(four, "3,1") == 3);
+  CHECK(slurm_gpu_index(four, "0") == 0);
+  // The task sees only its own GPU (cgroup constraint): auto's usual pick.
+  CHECK(slurm_gpu_index({dev(0, "discrete"), dev(1, "cpu")}, "2") == -1);
+  // Not indices, past the GPUs, or none listed.
+  CHECK(slurm_gpu_index(four, "gpu:2") == -1);
+  CHECK(slurm_gpu_index(four, "7") == -1);
+  CHECK(slurm_gpu_index(four, "") == -1);
+  CHECK(slurm_gpu_index(four, "1,,2") == -1);
+  // Slurm counts every GPU of the node: a device stinr cannot use keeps its place, and is not taken.
+  const std::vector<DeviceInfo> gap = {dev(0, "discrete", "too old"), dev(1, "discrete"), dev(2, "discrete"), dev(3, "cpu")};
+  CHECK(slurm_gpu_index(gap, "1") == 1);
+  CHECK(slurm_gpu_index(gap, "0") == -1);
 }

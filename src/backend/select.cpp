@@ -76,6 +76,52 @@ void say_fallback_once(const std::string& reason) {
 
 }  // namespace
 
+int slurm_gpu_index(const std::vector<DeviceInfo>& devices, const std::string& listed) {
+  std::vector<int> ids;
+  std::string item;
+  for (size_t i = 0; i <= listed.size(); ++i) {
+    if (i < listed.size() && listed[i] != ',') {
+      item += listed[i];
+      continue;
+    }
+    if (item.empty() || item.find_first_not_of("0123456789") != std::string::npos || item.size() > 4) return -1;
+    ids.push_back(std::stoi(item));
+    item.clear();
+  }
+  std::vector<const DeviceInfo*> gpus;  // the node's GPUs in order, usable or not (Slurm counts them all)
+  for (const DeviceInfo& d : devices)
+    if (d.type == "discrete" || d.type == "integrated") gpus.push_back(&d);
+  if (ids.empty() || gpus.size() <= ids.size() || ids[0] >= int(gpus.size())) return -1;
+  const DeviceInfo& d = *gpus[size_t(ids[0])];
+  return d.rejected_because.empty() ? d.index : -1;
+}
+
+namespace {
+
+// --device auto in a Slurm task given GPUs: its own (slurm_gpu_index), said once on stderr.
+void slurm_device(const VulkanPluginApi& api, VulkanOptions& vo) {
+  const char* step = std::getenv("SLURM_STEP_GPUS");
+  const char* job = std::getenv("SLURM_JOB_GPUS");
+  const char* listed = step && *step ? step : job;
+  if (!listed || !*listed) return;
+  std::vector<DeviceInfo> devs;
+  try {
+    devs = api.enumerate(vo);
+  } catch (const Error&) {
+    return;
+  }
+  const int pick = slurm_gpu_index(devs, listed);
+  if (pick < 0) return;
+  vo.device = std::to_string(pick);
+  std::string name;
+  for (const DeviceInfo& d : devs)
+    if (d.index == pick) name = d.name;
+  std::fprintf(stderr, "stinr: Slurm gave this task GPU(s) %s (%s); the node shows every GPU, so auto takes Vulkan device %d, %s\n",
+               listed, step && *step ? "SLURM_STEP_GPUS" : "SLURM_JOB_GPUS", pick, name.c_str());
+}
+
+}  // namespace
+
 OpenedBackend open_backend(const BackendRequest& req) {
   const std::string spec = resolve_spec(req.device);
   OpenedBackend out;
@@ -89,6 +135,7 @@ OpenedBackend open_backend(const BackendRequest& req) {
   vo.robust = req.robust || env_validation();
   std::string why;
   const VulkanPluginApi* api = plugin(&why);
+  if (api && spec == "auto") slurm_device(*api, vo);
   if (api && spec == "auto") {
     // One policy for every command: a software Vulkan device (lavapipe) runs the same cores as
     // the CPU backend, 6-10x slower for FISTA and 20-70x for the INR (docs/benchmarks.md), so

@@ -25,6 +25,15 @@ struct OpenedBackend {
   std::string fallback_reason;      // why auto fell back to the CPU ("" otherwise)
 };
 
+// Under --device auto, a Slurm task's own GPU: Slurm lists the GPUs it gave the task by their
+// index on the node (SLURM_STEP_GPUS, else SLURM_JOB_GPUS: "2" or "1,3"). Where the node shows
+// the task every GPU (no cgroup device constraint: more GPUs than listed), auto takes the
+// discrete or integrated device at the position of the first listed index among them, in
+// enumeration order (assumed to be the node's PCI order, as Slurm's); where it shows only the
+// task's own, auto's usual choice is already one of them (-1). Also -1 for a list that is not
+// indices, past the devices, or naming a device stinr cannot use.
+int slurm_gpu_index(const std::vector<DeviceInfo>& devices, const std::string& listed);
+
 OpenedBackend open_backend(const BackendRequest& req);
 
 // Devices as `stinr info` reports them; `why` says why there are none (no loader, ...).

@@ -18,12 +18,12 @@ expect() {
   ok
 }
 # identical A B: the same bytes; loss.csv the same but for its seconds column (wall time);
-# run.json the same but for its times and the command line (a resume's says --resume).
+# run.json the same but for its times, its peak memory and the command line (a resume's says --resume).
 identical() {
   case "$(basename "$1")" in
     loss.csv) cmp -s <(cut -d, -f1,2,4- "$1") <(cut -d, -f1,2,4- "$2") ;;
     run.json) /usr/bin/python3 -c "import json, sys
-kept = lambda f: {k: v for k, v in json.load(open(f)).items() if not k.startswith('seconds') and k != 'command'}
+kept = lambda f: {k: v for k, v in json.load(open(f)).items() if not k.startswith('seconds') and k not in ('command', 'peak_memory_mib')}
 sys.exit(0 if kept(sys.argv[1]) == kept(sys.argv[2]) else 1)" "$1" "$2" ;;
     *) cmp -s "$1" "$2" ;;
   esac

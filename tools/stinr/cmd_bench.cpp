@@ -312,6 +312,7 @@ void add_bench(CLI::App& app, int& exit_code) {
   add_bench_tradeoff(*bench, exit_code);
   add_bench_kernels(*bench, exit_code);
   add_bench_scenes(*bench, exit_code);
+  add_bench_shards(*bench, exit_code);
   add_bench_step(*bench, exit_code);
   auto* conv = bench->add_subcommand("conv", "Forward model apply + adjoint on each backend, beside FFTW");
   struct Opts {

@@ -13,6 +13,7 @@ void add_bench(CLI::App& app, int& exit_code);
 void add_bench_tradeoff(CLI::App& bench, int& exit_code);  // bench_tradeoff.cpp
 void add_bench_kernels(CLI::App& bench, int& exit_code);   // bench_kernels.cpp
 void add_bench_scenes(CLI::App& bench, int& exit_code);    // bench_scenes.cpp
+void add_bench_shards(CLI::App& bench, int& exit_code);    // bench_shards.cpp
 void add_eval(CLI::App& app, int& exit_code);
 void add_simulate(CLI::App& app, int& exit_code);
 void add_reconstruct(CLI::App& app, int& exit_code);

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <sys/resource.h>
+
 #include "checkpoint.hpp"
 #include "core/version.hpp"
 #include "io/image_io.hpp"
@@ -14,6 +16,12 @@
 #include "shard_files.hpp"
 
 namespace stinr::cli {
+
+double peak_memory_mib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) / 1024.0;  // kilobytes on Linux
+}
 
 Json input_checksums(const Flags& o) {
   Json inputs = Json::object();
@@ -88,7 +96,7 @@ void write_shard_result(const pipeline::Result& r, const pipeline::Options& po, 
   m.set("made_by", kMadeBy);
   const Json library = pipeline::result_json(r, po);
   for (const auto& [k, v] : library.fields()) m.set(k, v);
-  m.set("backend", be.kind_name()).set("device", be.device_name());
+  m.set("backend", be.kind_name()).set("device", be.device_name()).set("peak_memory_mib", peak_memory_mib());
   // The frames' display and the files merge writes, as this command line chose them.
   Json files = Json::object();
   files.set("save_npy", bool(o.save)).set("video", o.video ? Json(*o.video) : Json()).set("fps", o.fps.value_or(kVideoFps));
@@ -133,6 +141,7 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
   for (const auto& [k, v] : record.fields()) m.set(k, v);
   m.set("backend", be.kind_name()).set("device", be.device_name());
   m.set("output_scale", double(shown_scale)).set("display_gamma", display.gamma).set("display_clip", display.clip_percentile);
+  m.set("peak_memory_mib", peak_memory_mib());
   const Json run = run_record(m, po, o);
   char quality[96] = "";
   if (r.quality) std::snprintf(quality, sizeof quality, ", PSNR %.2f dB, SSIM %.4f", r.quality->psnr_mean, r.quality->ssim_mean);

@@ -54,6 +54,10 @@ struct FileChoices {
 // and video chosen.
 void write_result_files(const std::string& tmp, const pipeline::Result& r, const Video& shown, const FileChoices& f);
 
+// This process's peak resident memory so far (getrusage), in MiB: run.json's peak_memory_mib, for
+// sizing a cluster job's memory.
+double peak_memory_mib();
+
 // The run's record (OUT/run.json): the metrics' keys, the command line, the options as given,
 // and each input file's checksum (FNV-1a 64 of its bytes and name; a folder's files in name order).
 Json run_record(const Json& metrics, const pipeline::Options& po, const Flags& o);
