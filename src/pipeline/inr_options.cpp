@@ -15,6 +15,10 @@ void check_inr_options(const InrOptions& o, int frames) {
   if (preset != "auto") inr_preset(preset);  // BadInput (SettingError "preset") names an unknown one
   check_setting("frames_per_step", o.frames_per_step, {1, double(std::max(1, frames))});
   if (o.tv && o.tv_factor) bad_setting("tv_factor", num(*o.tv_factor), "give tv or tv_factor, not both");
+  // The overlap against a window given with it, before the data (the plan's window is checked in use).
+  if (o.overlap && o.window && *o.window > 0 && *o.window < frames && *o.overlap > *o.window / 2)
+    bad_setting("overlap", std::to_string(*o.overlap),
+                "must be in [0, " + std::to_string(*o.window / 2) + "] (half a window) for windows of " + std::to_string(*o.window) + " frames");
   if (o.motion_gate && *o.motion_gate > 0 && o.motion_tv && *o.motion_tv > 0)
     bad_setting("motion_gate", num(*o.motion_gate), "does not go with the motion-TV prior (" + num(*o.motion_tv) + "): give one of them");
   if (o.motion && !*o.motion) {  // settings of the Motion MLP, given for a model without one

@@ -170,7 +170,11 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   one_window.frames = window;
   fit_memory_budget(be, one_window, spec.preset, cfg, obs);
   RunState st;
-  st.res.rec = Video(s);
+  // The whole video's frames, for the join (a shard's windows are joined by join_shards: it keeps
+  // only the shape, and an interrupt fills its frames so far).
+  const bool all = first == 0 && end == int(spans.size());
+  if (all) st.res.rec = Video(s);
+  else st.res.rec.shape = s;
   st.res.window = window, st.res.overlap = spans.size() > 1 ? spec.overlap : 0, st.res.spans = spans;
   const int start = hooks.resume ? restore_finished(*hooks.resume, spans, first, end, st) : first;
   const WindowInputs in{be, psf, spec, hooks, obs, guard};
@@ -178,7 +182,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
     const WindowSpan& w = spans[size_t(k)];
     fit_window(in, meas.frames(w.f0, w.n), k, w.f0, hooks.resume && k == start ? hooks.resume : nullptr, cfg, st);
   }
-  if (first == 0 && end == int(spans.size())) join_windows(st.res);
+  if (all) join_windows(st.res);
   st.res.seconds = st.elapsed();
   st.res.seconds_per_step = st.res.steps > 0 ? st.res.seconds / st.res.steps : 0;
   return std::move(st.res);

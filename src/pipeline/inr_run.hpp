@@ -110,7 +110,7 @@ Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float 
                         const Observer& obs = {});
 
 struct InrResult {
-  Video rec;
+  Video rec;  // the video's frames (a shard's result: only its shape; its windows are in parts)
   double seconds = 0, seconds_per_step = 0, final_loss = 0;  // final_loss: the last batch's mean squared error
   double residual = 0;  // 1/2 ||A x - y||^2 over every frame
   size_t parameters = 0;

@@ -224,6 +224,7 @@ class WindowFit {
     InrResult& res = st_.res;
     progress.reset();
     inr.restore(d.good());
+    if (res.rec.data.empty()) res.rec = Video(res.rec.shape);  // a shard's: the frames so far only
     for (const WindowOutput& p : res.parts) std::copy(p.rec.data.begin(), p.rec.data.end(), res.rec.plane(p.f0, 0));
     const Video r = inr.render();
     std::copy(r.data.begin(), r.data.end(), res.rec.plane(f0_, 0));

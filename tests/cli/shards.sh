@@ -69,6 +69,7 @@ expect_refusal "not a shard folder" $S merge joined part_0 sim part_2 --force
 expect_refusal "expected K/N" $S reconstruct $A --shard 3/3 --out bad
 expect_refusal "at most 5 shards" $S reconstruct $A --shard 0/6 --out bad
 expect_refusal "only the INR is sharded" $S reconstruct --psf sim/psf.png --meas sim/meas --method fista --shard 0/2 --out bad
+expect_refusal "overlap 5: must be in .0, 4. \(half a window\)" $S reconstruct $A --overlap 5 --out bad
 [ ! -e bad ] && ok || bad "a refused shard left its folder"
 # Two merges into one OUT at once: the second is refused, the first completes.
 (STINR_TEST_MERGE_PAUSE=3000 exec $S merge twice part_0 part_1 part_2 >/dev/null 2>first_err.txt) &
