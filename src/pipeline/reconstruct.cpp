@@ -38,6 +38,19 @@ Video normalised_psf(const Video& psf, const Shape& m) {
   return out;
 }
 
+// The measurement weights: the measurements' shape, each in [0, 1], some in the loss (SettingError).
+void check_weights(const Video& weights, const Shape& s) {
+  if (weights.data.empty()) return;
+  if (!(weights.shape == s)) bad_setting("weights", weights.shape.str(), "must have the measurements' shape " + s.str());
+  size_t in_loss = 0;
+  for (float w : weights.data) {
+    if (!(w >= 0.f && w <= 1.f)) bad_setting("weights", num(double(w)), "every weight must be in [0, 1] (0: left out, 1: kept)");
+    in_loss += w > 0.f;
+  }
+  if (in_loss == 0)
+    bad_setting("weights", "of " + s.str(), "every measurement value has weight 0 (saturated values get 0): nothing is left to fit");
+}
+
 // A joined INR result into r (frames in the scaled measurements' unit): checked, its motion
 // chained to frame 0 of the whole video. r.zero_residual is set.
 void finish_inr(InrResult ir, const Shape& s, Result& r) {
@@ -199,17 +212,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   if (s.count() == 0) bad_setting("meas", s.str(), "no measurements");
   for (float v : meas_in.data)
     if (!std::isfinite(v)) bad_setting("meas", s.str(), "holds a non-finite value");
-  if (!o.weights.data.empty() && !(o.weights.shape == s))
-    bad_setting("weights", o.weights.shape.str(), "must have the measurements' shape " + s.str());
-  if (!o.weights.data.empty()) {
-    size_t in_loss = 0;
-    for (float w : o.weights.data) {
-      if (!(w >= 0.f && w <= 1.f)) bad_setting("weights", num(double(w)), "every weight must be in [0, 1] (0: left out, 1: kept)");
-      in_loss += w > 0.f;
-    }
-    if (in_loss == 0)
-      bad_setting("weights", "of " + s.str(), "every measurement value has weight 0 (saturated values get 0): nothing is left to fit");
-  }
+  check_weights(o.weights, s);
   if (!o.truth.data.empty() && !(o.truth.shape == s))
     bad_setting("truth", o.truth.shape.str(), "must have the measurements' shape " + s.str());
   const Video psf = normalised_psf(psf_in, s);
