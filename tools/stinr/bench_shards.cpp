@@ -27,6 +27,7 @@ struct ShardBench {
   std::string out, scene = "hydra", preset = "tiny";
   int frames = 48, height = 48, width = 48, window = 8, iters = 1000, shards = 2, repeats = 3, threads = 0;
   double photons = 20;
+  bool slurm = false;  // the shards as a Slurm job array (stinr slurm submit) on the cluster SLURM_CONF names
 };
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -45,6 +46,24 @@ double run_stinr(const std::vector<std::string>& args) {
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// --slurm: stinr slurm submit into DIR/slurm (a rerun's earlier one, the bench's own, removed
+// first), timed from the submission to the merged output.
+double slurm_shards(const ShardBench& o, const std::string& dir, const std::vector<std::string>& rec) {
+  const std::string out = dir + "/slurm";
+  std::error_code ec;
+  fs::remove_all(out, ec), fs::remove_all(out + ".slurm", ec);
+  std::vector<std::string> a = {"slurm", "submit", "--shards", std::to_string(o.shards), "--cpus-per-shard", "1", "--out", out};
+  for (const std::string& x : rec)
+    if (x != "reconstruct" && x != "--force") a.push_back(x);
+  const auto t = Clock::now();
+  run_stinr(a);
+  while (!fs::exists(out + "/run.json")) {
+    if (since(t) > 3600) bad_input("bench shards --slurm: no merged output after an hour (stinr slurm status " + out + ")");
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return since(t);
 }
 
 bool same_bytes(const std::string& a, const std::string& b) { return read_text(a, size_t(1) << 30) == read_text(b, size_t(1) << 30); }
@@ -72,6 +91,15 @@ void bench_shards(const ShardBench& o) {
     one1.push_back(run_stinr(with(rec, {"--out", dir + "/one_1"})));
     setenv("STINR_THREADS", std::to_string(wide).c_str(), 1);
     onew.push_back(run_stinr(with(rec, {"--out", dir + "/one_n"})));
+    if (o.slurm) {  // submit to merged, on the cluster
+      const double s = slurm_shards(o, dir, rec);
+      sharded.push_back(s), merged.push_back(0);
+      same = same && same_bytes(dir + "/one_1/recon.npy", dir + "/slurm/recon.npy") &&
+             same_bytes(dir + "/one_1/trajectories.csv", dir + "/slurm/trajectories.csv");
+      std::printf("bench shards: repeat %d: one process %.2f s (1 thread), %.2f s (%d threads); %d Slurm tasks, submit to merged %.2f s\n",
+                  rep + 1, one1.back(), onew.back(), wide, o.shards, s);
+      continue;
+    }
     // The shards at once, one thread each.
     setenv("STINR_THREADS", "1", 1);
     const auto t = Clock::now();
@@ -105,13 +133,15 @@ void bench_shards(const ShardBench& o) {
   j.set("preset", o.preset).set("iters", o.iters).set("shards", o.shards).set("repeats", o.repeats).set("cores", cores);
   j.set("one_process_1_thread_s", a).set("one_process_threads", wide).set("one_process_n_threads_s", b);
   j.set("shards_with_merge_s", c).set("merge_s", d).set("speedup_vs_1_thread", a / c).set("speedup_vs_threads", b / c);
-  j.set("merged_bits_equal_one_process", same);
+  j.set("merged_bits_equal_one_process", same).set("slurm", o.slurm);
   write_text(dir + "/shards.json", j.dump() + "\n");
   std::printf("bench shards: %s, %d frames of %dx%d, windows of %d, preset %s, %d iterations, %d core(s), medians of %d:\n"
-              "  one process: %.2f s on 1 thread, %.2f s on %d\n  %d shards of 1 thread at once + merge: %.2f s (merge %.2f s)\n"
+              "  one process: %.2f s on 1 thread, %.2f s on %d\n  %d shards of 1 thread%s: %.2f s%s\n"
               "  speedup %.2fx against one thread, %.2fx against %d threads; merged recon.npy and tracks %s the one process's\n",
               o.scene.c_str(), o.frames, o.height, o.width, o.window, o.preset.c_str(), o.iters, cores, o.repeats, a, b, wide,
-              o.shards, c, d, a / c, b / c, wide, same ? "identical to" : "DIFFERENT from");
+              o.shards, o.slurm ? " as Slurm tasks, submit to merged" : " at once + merge", c,
+              o.slurm ? "" : (" (merge " + std::to_string(d).substr(0, 4) + " s)").c_str(), a / c, b / c, wide,
+              same ? "identical to" : "DIFFERENT from");
   if (!same) throw Error(ErrorKind::Numerics, "bench shards: the merged output differs from the one process's");
 }
 
@@ -131,6 +161,8 @@ void add_bench_shards(CLI::App& bench, int& exit_code) {
   cmd->add_option("--iters", o->iters, "Steps per window")->capture_default_str();
   cmd->add_option("--photons", o->photons, "Photons")->capture_default_str();
   cmd->add_option("--repeats", o->repeats, "Timed repeats (medians reported)")->capture_default_str();
+  cmd->add_flag("--slurm", o->slurm, "Run the shards as a Slurm job array (stinr slurm submit) on the cluster of SLURM_CONF, "
+                                     "timed from the submission to the merged output");
   cmd->callback([o, &exit_code] {
     o->width = o->height;
     bench_shards(*o);
