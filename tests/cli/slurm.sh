@@ -25,6 +25,10 @@ cleanup() {
     for _ in $(seq 1 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null
   done
+  if [ -n "${C:-}" ] && [ -d "$C" ]; then
+    mkdir -p "$T/cluster_logs" && cp "$C"/*.log "$C"/*.out "$C"/slurm.conf "$T/cluster_logs/" 2>/dev/null
+    rm -rf "$C"
+  fi
 }
 trap cleanup EXIT
 die() { bad "$*"; echo "slurm: $pass passed, $fail failed"; exit 1; }
@@ -36,8 +40,10 @@ wait_for() {
   return 1
 }
 
-# The cluster: munge, slurmctld and slurmd on free ports, every file in $T/cluster.
-C=$T/cluster
+# The cluster: munge, slurmctld and slurmd on free ports, every file in a short folder of its own
+# (a Unix socket's path must stay under 108 bytes, which a deep build tree can pass); its logs
+# are copied into $T/cluster_logs when the test ends, and the folder removed.
+C=$(mktemp -d /tmp/stinr-slurm.XXXXXX) || { echo "slurm: cannot make a folder in /tmp"; exit 1; }
 mkdir -p $C/state $C/spool && chmod 700 $C
 mungekey -c -k $C/munge.key >/dev/null 2>&1 || die "mungekey failed"
 munged -F -f --socket=$C/munge.sock --key-file=$C/munge.key --pid-file=$C/munged.pid --seed-file=$C/munged.seed \
