@@ -208,8 +208,10 @@ void plan_model(const Shape& s, double per_object, Plan& p, std::vector<std::str
                   (s.frames > 25 ? " (windows of 25, the paper's longest)" : " (all of them)"));
   p.overlap = plan_overlap(s.frames, p.window, p.motion);
   if (p.overlap > 0)
-    lines.push_back("consecutive windows share " + std::to_string(p.overlap) + " frames, blended (" +
-                    (p.motion ? "a fifth of a window: each window's motion has its own object" : "a still object per window") + ")");
+    lines.push_back("consecutive windows share " + std::to_string(p.overlap) + " frames, blended across so the video does not jump "
+                    "where one window gives way to the next (" +
+                    (p.motion ? "a fifth of a window, for windows with their own object and motion" : "2 frames: a still object per window") +
+                    ")");
 }
 
 float tv_rule(double scale, double power, double photons) {
