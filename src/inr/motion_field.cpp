@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/threads.hpp"
 
 namespace stinr {
 
@@ -110,19 +111,22 @@ Video reference_field(const Video& canonical, int ref) {
   Video out(s);
   const float *rx = canonical.plane(ref, 0), *ry = canonical.plane(ref, 1);
   const FieldInverse inverse(rx, ry, s.height, s.width);
-  for (int f = 0; f < s.frames; ++f) {
-    const float *fx = canonical.plane(f, 0), *fy = canonical.plane(f, 1);
-    float *ox = out.plane(f, 0), *oy = out.plane(f, 1);
-    for (int y = 0; y < s.height; ++y)
-      for (int x = 0; x < s.width; ++x) {
-        const size_t i = size_t(y) * s.width + x;
-        if (f == ref) continue;  // zero by definition
-        const float px = float(x) + 0.5f, py = float(y) + 0.5f;
-        float qx, qy;
-        inverse.solve(px + fx[i], py + fy[i], px, py, qx, qy);
-        ox[i] = qx - px, oy[i] = qy - py;
-      }
-  }
+  // Frames on the thread pool: each pixel's solution is its own, so the bits do not depend on it.
+  parallel_for(size_t(s.frames), [&](size_t b, size_t e) {
+    for (int f = int(b); f < int(e); ++f) {
+      if (f == ref) continue;  // zero by definition
+      const float *fx = canonical.plane(f, 0), *fy = canonical.plane(f, 1);
+      float *ox = out.plane(f, 0), *oy = out.plane(f, 1);
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+          const size_t i = size_t(y) * s.width + x;
+          const float px = float(x) + 0.5f, py = float(y) + 0.5f;
+          float qx, qy;
+          inverse.solve(px + fx[i], py + fy[i], px, py, qx, qy);
+          ox[i] = qx - px, oy[i] = qy - py;
+        }
+    }
+  });
   return out;
 }
 

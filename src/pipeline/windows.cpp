@@ -6,6 +6,7 @@
 
 #include "core/error.hpp"
 #include "core/settings.hpp"
+#include "core/threads.hpp"
 #include "inr/motion_field.hpp"
 
 namespace stinr::pipeline {
@@ -154,21 +155,25 @@ Video reference_to_first(const std::vector<WindowSpan>& spans, const std::vector
     const int last = k + 1 < spans.size() ? link_frame(spans, int(k) + 1) : f0 + n - 1;
     const int owned_end = k + 1 < spans.size() ? spans[k + 1].f0 : f0 + n;
     Video next_link(Shape{1, 2, H, W});
-    for (int f = f0; f <= std::max(last, owned_end - 1); ++f) {
-      const float *lx = local.plane(f - f0, 0), *ly = local.plane(f - f0, 1);
-      const bool owned = f < owned_end, linking = k + 1 < spans.size() && f == last;
-      for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) {
-          const size_t i = size_t(y) * W + x;
-          // Where this pixel's point is in the window's first frame, then in frame 0.
-          const float px = float(x) + 0.5f + lx[i], py = float(y) + 0.5f + ly[i];
-          float gx, gy;
-          sample_displacement(link.plane(0, 0), link.plane(0, 1), H, W, px, py, gx, gy);
-          const float dx = lx[i] + gx, dy = ly[i] + gy;
-          if (owned) out.plane(f, 0)[i] = dx, out.plane(f, 1)[i] = dy;
-          if (linking) next_link.plane(0, 0)[i] = dx, next_link.plane(0, 1)[i] = dy;
-        }
-    }
+    // The window's frames on the thread pool (each pixel on its own: the same bits).
+    const int count = std::max(last, owned_end - 1) - f0 + 1;
+    parallel_for(size_t(count), [&](size_t b, size_t e) {
+      for (int f = f0 + int(b); f < f0 + int(e); ++f) {
+        const float *lx = local.plane(f - f0, 0), *ly = local.plane(f - f0, 1);
+        const bool owned = f < owned_end, linking = k + 1 < spans.size() && f == last;
+        for (int y = 0; y < H; ++y)
+          for (int x = 0; x < W; ++x) {
+            const size_t i = size_t(y) * W + x;
+            // Where this pixel's point is in the window's first frame, then in frame 0.
+            const float px = float(x) + 0.5f + lx[i], py = float(y) + 0.5f + ly[i];
+            float gx, gy;
+            sample_displacement(link.plane(0, 0), link.plane(0, 1), H, W, px, py, gx, gy);
+            const float dx = lx[i] + gx, dy = ly[i] + gy;
+            if (owned) out.plane(f, 0)[i] = dx, out.plane(f, 1)[i] = dy;
+            if (linking) next_link.plane(0, 0)[i] = dx, next_link.plane(0, 1)[i] = dy;
+          }
+      }
+    });
     link = std::move(next_link);
   }
   return out;

@@ -118,6 +118,7 @@ void bench_shards(const ShardBench& o) {
     for (const auto& e : errors)
       if (!e.empty()) bad_input(e);
     const double shards_s = since(t);
+    setenv("STINR_THREADS", std::to_string(wide).c_str(), 1);  // the merge: one process, every core
     std::vector<std::string> m = {"merge", dir + "/merged", "--force"};
     for (int k = 0; k < o.shards; ++k) m.push_back(dir + "/shard_" + std::to_string(k));
     const double merge_s = run_stinr(m);
