@@ -66,6 +66,17 @@ unchanged joined "a shard of other inputs"
 $S reconstruct ${A/--iters 150/--iters 160} --shard 1/3 --out other_opts >/dev/null 2>&1
 expect_refusal "other_opts: not a shard of part_0's run: its options" $S merge joined part_0 other_opts part_2 --force
 expect_refusal "not a shard folder" $S merge joined part_0 sim part_2 --force
+# A damaged shard.json is refused by name, never read past what it claims.
+cp -r part_1 damaged && /usr/bin/python3 -c "
+import json
+j = json.load(open('damaged/shard.json')); j['frames'] = 1000000000; j['window'] = 1; j['overlap'] = 0
+json.dump(j, open('damaged/shard.json', 'w'))"
+expect_refusal "damaged/shard.json: frames and window give" $S merge joined part_0 damaged part_2 --force
+head -c 300 part_1/shard.json >damaged/shard.json
+expect_refusal "damaged/shard.json" $S merge joined part_0 damaged part_2 --force
+cp part_1/shard.json damaged/ && rm -f damaged/window_0002.npy
+expect_refusal "window_0002.npy is missing" $S merge joined part_0 damaged part_2 --force
+unchanged joined "damaged shards"
 expect_refusal "expected K/N" $S reconstruct $A --shard 3/3 --out bad
 expect_refusal "at most 5 shards" $S reconstruct $A --shard 0/6 --out bad
 expect_refusal "only the INR is sharded" $S reconstruct --psf sim/psf.png --meas sim/meas --method fista --shard 0/2 --out bad

@@ -149,8 +149,11 @@ ShardFolder read_shard(const std::string& dir) {
   id.count = r.whole(j, "shards", 1, 1e6);
   s.index = r.whole(j, "shard", 0, id.count - 1);
   id.frames = r.whole(j, "frames", 1, 1e9), id.channels = r.whole(j, "channels", 1, 3);
-  id.height = r.whole(j, "height", 1, 1e6), id.width = r.whole(j, "width", 1, 1e6);
+  id.height = r.whole(j, "height", 1, 1e5), id.width = r.whole(j, "width", 1, 1e5);
   id.window = r.whole(j, "window", 1, id.frames), id.overlap = r.whole(j, "overlap", 0, id.window / 2);
+  // The windows' count before they are listed (a damaged file could claim a billion).
+  const double stride = id.window - id.overlap, count = id.window >= id.frames ? 1 : 1 + std::ceil((id.frames - id.window) / stride);
+  if (count > 1e6) r.bad("frames", "and window give " + std::to_string(long(count)) + " windows, more than a run can have (1e6)");
   id.motion = r.at(j, "motion").boolean();
   id.inputs = r.at(j, "inputs"), id.options = r.at(j, "options"), id.command = r.at(j, "command");
   s.device = r.text(j, "device");
