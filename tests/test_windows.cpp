@@ -173,6 +173,25 @@ TEST_CASE("shards: a video's windows fitted in three shards and joined give the 
   CHECK(a.positions == b.positions);
   CHECK(a.on_object == b.on_object);
   CHECK(joined.loss.size() == whole.loss.size());
+  // Given the video's summary, each shard reads only its own frames, with the same bits.
+  o.shard = {};
+  const VideoSummary summary = summarize(sim.sensor.counts, o);
+  CHECK(summary.window == 5);
+  CHECK(summary.overlap == 2);
+  std::vector<InrResult> parts;
+  for (int k = 0; k < 3; ++k) {
+    Options p = o;
+    p.shard = {k, 3}, p.summary = &summary;
+    const WindowRange fr = shard_frames(summary, k, 3);
+    Result r = reconstruct(be, sim.psf, sim.sensor.counts.frames(fr.first, fr.end - fr.first), p);
+    parts.push_back(std::move(*r.inr));
+    // Not as many frames as the shard's windows cover: refused.
+    if (k == 1) CHECK_THROWS_AS(reconstruct(be, sim.psf, sim.sensor.counts.frames(0, fr.end - fr.first + 1), p), SettingError);
+  }
+  const Result from_summary = join_shards(std::move(parts), sim.sensor.counts.shape, summary.ymax, summary.zero_residual);
+  CHECK(from_summary.frames.data == whole.frames.data);
+  CHECK(from_summary.motion.data == whole.motion.data);
+  CHECK(from_summary.residual == whole.residual);
   // A shard of a baseline, and more shards than windows, are refused before any work.
   Options f = o;
   f.method = "fista", f.shard = {0, 2};

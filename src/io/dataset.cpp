@@ -81,7 +81,8 @@ DataPair load_pair(const std::string& psf_path, const std::string& meas_path, co
   DataPair d;
   PrepareOptions opt = given;
   Video psf_raw = unpack_raw(read_image(psf_path), opt.packing, opt.raw_width, psf_path);
-  d.meas = unpack_raw(read_frames(meas_path), opt.packing, opt.raw_width, meas_path);
+  d.meas = unpack_raw(read_frames(meas_path, opt.first_frame, opt.frame_count, &d.meas_frames), opt.packing, opt.raw_width,
+                      meas_path);
   {  // one pattern for both: given, or stated by the files
     const Bayer p = pattern_of(psf_raw, given.bayer, psf_path), m = pattern_of(d.meas, given.bayer, meas_path);
     if (p != m)

@@ -21,6 +21,9 @@ struct PrepareOptions {
   int bit_depth = 0;          // the sensor's bits where the files store more (0: the file's own full scale)
   RawPacking packing = RawPacking::None;  // every file (PSF, measurements, dark frame) holds packed raw bytes
   int raw_width = 0;                       // their pixels per row (0: as many as the rows hold)
+  // Only frames [first_frame, first_frame + frame_count) of the measurements (frame_count 0: all):
+  // a shard's. Every step above is frame by frame, so they are those frames of the whole.
+  int first_frame = 0, frame_count = 0;
 };
 
 struct DataPair {
@@ -35,6 +38,7 @@ struct DataPair {
   long psf_saturated = 0;  // clipped PSF values (clipped_values, as read)
   int psf_resized = 1;     // the extra factor the PSF was downsampled by to match the measurements
   int psf_frames = 1;      // images in the PSF file (a stack is averaged, pixel by pixel)
+  int meas_frames = 0;     // frames the measurements hold (all of them, when only some were read)
   std::string bayer_from_file;  // the Bayer pattern the files stated (a DNG's CFA) when none was given
 };
 

@@ -101,12 +101,30 @@ std::vector<std::string> list_frames(const std::string& dir) {
   return named.empty() ? files : named;
 }
 
-Video read_frames(const std::string& path) {
+Video read_frames(const std::string& path) { return read_frames(path, 0, 0, nullptr); }
+
+Video read_frames(const std::string& path, int first, int count, int* total) {
   std::error_code ec;
   if (!fs::exists(path, ec)) bad_input(path + ": no such file or folder");
-  if (!fs::is_directory(path, ec)) return read_image(path);
-  const auto files = list_frames(path);
+  auto range = [&](int frames) {  // [first, first + count) of `frames`, checked
+    if (total) *total = frames;
+    if (count == 0) return;
+    if (first < 0 || count < 0 || first + count > frames)
+      bad_input(path + ": frames " + std::to_string(first) + "-" + std::to_string(first + count - 1) + " asked for, it holds " +
+                std::to_string(frames));
+  };
+  if (!fs::is_directory(path, ec)) {  // one file: read whole, then the frames asked for
+    Video v = read_image(path);
+    range(v.shape.frames);
+    if (count == 0) return v;
+    Video part = v.frames(first, count);
+    part.full_scale = v.full_scale, part.cfa = v.cfa;
+    return part;
+  }
+  auto files = list_frames(path);
   if (files.empty()) bad_input(path + ": folder holds no frames (.png, .tif, .tiff, .dng or .npy)");
+  range(int(files.size()));
+  if (count > 0) files = std::vector<std::string>(files.begin() + first, files.begin() + first + count);
   Video out;
   for (const auto& f : files) {
     Video v = read_image(f);

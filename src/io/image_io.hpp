@@ -23,6 +23,10 @@ Video read_image(const std::string& path);
 // any file is named frame_*, only those are frames (stinr's output folders also hold pictures
 // such as trajectories.png).
 Video read_frames(const std::string& path);
+// Frames [first, first + count) of it (count 0: all), reading only those files of a folder (a
+// single file is read whole and cut); `total` (when not null): the frames it holds. BadInput
+// naming the path when the range is past them.
+Video read_frames(const std::string& path, int first, int count, int* total);
 
 // Writes every frame as dir/frame_000.png, frame_001.png, ... (more digits when there are more
 // than 1000 frames, so names still sort), creating dir. bits and scale as write_png.

@@ -21,20 +21,18 @@
 namespace stinr::pipeline {
 
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights, const Observer& obs, int shard_index, int shard_count) {
+               const Video& weights, const Observer& obs, int shard_index, int shard_count, const WholeVideo* whole) {
   InrSpec run;
   run.preset = o.preset.value_or("auto");
   if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");
+  const int F = whole ? whole->shape.frames : meas.shape.frames;
   const std::optional<InrConfig> base = plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt;
-  run.config = inr_config(o, base, meas.shape.frames);
-  const WindowLayout layout = window_layout(o, plan, run.config, meas.shape.frames);
+  run.config = inr_config(o, base, F);
+  const WindowLayout layout = window_layout(o, plan, run.config, F);
   run.window = layout.window, run.overlap = layout.overlap;
-  // The fast preset fits with validation: the held-out loss keeps its best parameters and stops
-  // it (measured: docs/inr.md, "The fast preset"); other presets without, unless asked.
-  const bool fast = run.preset == "fast";
   run.patience = o.patience.value_or(0);  // off by default: it measured worse (docs/inr.md)
-  run.holdout = checked_holdout(o.holdout.value_or(plan ? plan->holdout : fast ? kHoldout : 0), bool(o.holdout), run.window,
-                                run.overlap, meas, weights);
+  run.holdout = whole ? whole->holdout
+                      : checked_holdout(default_holdout(o, plan), bool(o.holdout), run.window, run.overlap, meas, weights);
   run.warm_start_steps = o.warm_start.value_or(plan ? plan->warm_start_steps : 0);
   run.weights = weights;
   if (o.tv_factor) {
@@ -49,13 +47,20 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
   run.motion_prior = o.motion_prior.value_or(plan ? plan->motion_prior : 0.f);
   run.motion_tv = o.motion_tv.value_or(plan ? plan->motion_tv : 0.f);
   run.motion_gate = o.motion_gate.value_or(plan ? plan->motion_gate : 0.f);
-  // A shard's windows, and the frames they need.
+  // A shard's windows, and the frames they need (with a summary, the measurements are those).
   int a = 0, b = meas.shape.frames;
   if (shard_count > 0) {
-    const std::vector<WindowSpan> spans = window_spans(meas.shape.frames, run.window, run.overlap);
+    const std::vector<WindowSpan> spans = window_spans(F, run.window, run.overlap);
     const WindowRange r = shard_windows(int(spans.size()), shard_index, shard_count);
     run.first_window = r.first, run.end_window = r.end;
     a = spans[size_t(r.first)].f0, b = spans[size_t(r.end) - 1].f0 + spans[size_t(r.end) - 1].n;
+  }
+  if (whole) {
+    if (shard_count == 0 || meas.shape.frames != b - a)
+      bad_setting("meas", meas.shape.str(), "a shard given the video's summary takes frames " + std::to_string(a) + "-" +
+                                                std::to_string(b - 1) + " of its " + std::to_string(F) + " and no others");
+    run.video = whole->shape, run.frame_offset = a;
+    a = 0, b = meas.shape.frames;  // the measurements are the shard's frames
   }
   // The warm start's frames (FISTA-TV frame by frame: those of a shard's windows are the same
   // values as in a run over every frame).
@@ -72,6 +77,12 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
     }
   }
   return run;
+}
+
+double default_holdout(const InrOptions& o, const Plan* plan) {
+  // The fast preset fits with validation: the held-out loss keeps its best parameters and stops
+  // it (measured: docs/inr.md, "The fast preset"); other presets without, unless asked.
+  return o.holdout.value_or(plan ? plan->holdout : o.preset.value_or("auto") == "fast" ? kHoldout : 0);
 }
 
 WindowLayout window_layout(const InrOptions& o, const Plan* plan, const InrConfig& config, int frames) {
@@ -152,7 +163,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
                   const Observer& obs, const DivergenceGuard& guard) {
   if (!spec.truth.data.empty() && !(spec.truth.shape == meas.shape))
     bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + meas.shape.str());
-  const Shape& s = meas.shape;
+  const Shape s = spec.video.frames > 0 ? spec.video : meas.shape;  // the whole video's
   if (s.height < kInrMinSide || s.width < kInrMinSide)
     bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
               " pixels, got " + std::to_string(s.height) + "x" + std::to_string(s.width));
@@ -178,9 +189,13 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   st.res.window = window, st.res.overlap = spans.size() > 1 ? spec.overlap : 0, st.res.spans = spans;
   const int start = hooks.resume ? restore_finished(*hooks.resume, spans, first, end, st) : first;
   const WindowInputs in{be, psf, spec, hooks, obs, guard};
+  const int off = spec.frame_offset;  // the measurements' first frame in the video
   for (int k = start; k < end; ++k, ++st.res.windows) {
     const WindowSpan& w = spans[size_t(k)];
-    fit_window(in, meas.frames(w.f0, w.n), k, w.f0, hooks.resume && k == start ? hooks.resume : nullptr, cfg, st);
+    if (w.f0 - off < 0 || w.f0 - off + w.n > meas.shape.frames)
+      bad_setting("meas", meas.shape.str(), "holds frames " + std::to_string(off) + "-" + std::to_string(off + meas.shape.frames - 1) +
+                                                ", not window " + std::to_string(k) + "'s");
+    fit_window(in, meas.frames(w.f0 - off, w.n), k, w.f0, hooks.resume && k == start ? hooks.resume : nullptr, cfg, st);
   }
   if (all) join_windows(st.res);
   st.res.seconds = st.elapsed();

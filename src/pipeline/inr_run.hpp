@@ -48,6 +48,10 @@ struct InrSpec {
   // shard. Each window's fit depends on its own frames only, so shards joined by join_windows
   // give the bits of one run over every window.
   int first_window = 0, end_window = 0;
+  // The whole video's shape when the measurements are only frames [frame_offset, ...) of it (a
+  // shard given a summary); frames 0: the measurements are the video.
+  Shape video;
+  int frame_offset = 0;
   // Stop a window early when the checked loss's excess over the noise floor has not fallen by
   // plateau_tol (relative) for `patience` steps (0: run every step). noise_floor: the loss a
   // perfect fit leaves, the measurements' noise variance per value (the plan's gain x their
@@ -101,8 +105,17 @@ double checked_holdout(double holdout, bool given, int window, int overlap, cons
 // nothing to resume before the INR's first step).
 // With shard_count > 0, only shard `shard_index`'s windows (shard_windows) are fitted, and only
 // their frames are warm-started.
+// With `whole` (a summary of the video: reconstruct.hpp's VideoSummary, the parts this needs),
+// `meas` and `weights` are exactly the shard's frames, and the spec says where they lie.
+struct WholeVideo {
+  Shape shape;
+  double holdout = 0;
+};
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights, const Observer& obs = {}, int shard_index = 0, int shard_count = 0);
+               const Video& weights, const Observer& obs = {}, int shard_index = 0, int shard_count = 0,
+               const WholeVideo* whole = nullptr);
+// The validation fraction before checked_holdout: given, else the plan's, else the fast preset's.
+double default_holdout(const InrOptions& o, const Plan* plan);
 
 // The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
 // weights), clipped at 0. An interrupt seen by `obs` is Error(Interrupted).

@@ -24,8 +24,10 @@ class WindowFit {
     // The output's ceiling (the sigmoid-shaped map saturates there): from per-frame FISTA-TV
     // (the warm start's frames when there are some), so a moving bright object is not
     // underestimated as the mean of the frames would; widened whenever a fit reaches it.
-    if (spec_.warm_start_steps > 0 && !spec_.warm_start.data.empty()) ws_ = spec_.warm_start.frames(f0, n_);
-    if (!spec_.weights.data.empty()) w_ = spec_.weights.frames(f0, n_);
+    // (the spec's frames are the measurements': from frame_offset of the video)
+    const int local = f0 - spec_.frame_offset;
+    if (spec_.warm_start_steps > 0 && !spec_.warm_start.data.empty()) ws_ = spec_.warm_start.frames(local, n_);
+    if (!spec_.weights.data.empty()) w_ = spec_.weights.frames(local, n_);
     // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
     // the training loss; the parameters where their loss was lowest are the result.
     held_ = hold_out(w_, y.shape, spec_.holdout, cfg.seed, f0);
@@ -186,7 +188,7 @@ class WindowFit {
     p.batch = index_, p.iteration = it, p.objective = loss, p.held_out = validation_.last;
     const Video r = inr.render();
     p.data_residual = window_residual(r);
-    if (!spec_.truth.data.empty()) score(p, spec_.truth.frames(f0_, n_), r);
+    if (!spec_.truth.data.empty()) score(p, spec_.truth.frames(f0_ - spec_.frame_offset, n_), r);
     p.seconds = st_.elapsed();
     st_.res.history.push_back(p);
   }

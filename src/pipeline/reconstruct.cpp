@@ -51,6 +51,15 @@ void check_weights(const Video& weights, const Shape& s) {
     bad_setting("weights", "of " + s.str(), "every measurement value has weight 0 (saturated values get 0): nothing is left to fit");
 }
 
+// The INR loss's noise floor: Poisson variance g x mean per value, g in the scaled measurements'
+// units (0 without a plan).
+double noise_floor_of(const Plan* plan, const Video& scaled, float ymax) {
+  if (!plan) return 0;
+  double mean = 0;
+  for (float v : scaled.data) mean += std::max(double(v), 0.0);
+  return plan->noise.gain / ymax * mean / double(std::max<size_t>(1, scaled.data.size()));
+}
+
 // A joined INR result into r (frames in the scaled measurements' unit): checked, its motion
 // chained to frame 0 of the whole video. r.zero_residual is set.
 void finish_inr(InrResult ir, const Shape& s, Result& r) {
@@ -70,20 +79,20 @@ void finish_inr(InrResult ir, const Shape& s, Result& r) {
 // The INR on the scaled measurements (its noise floor from the plan), into r.
 void reconstruct_inr(Backend& be, const Video& psf, const Video& meas, float ymax, const InrOptions& inr_opts, const Options& o,
                      const Observer& obs, Result& r) {
-  const Shape& s = meas.shape;
-  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs, o.shard.index, o.shard.count);
-  if (r.plan) {  // the loss's noise floor: Poisson variance g x mean per value, g in these units
-    double mean = 0;
-    for (float v : meas.data) mean += std::max(double(v), 0.0);
-    spec.noise_floor = r.plan->noise.gain / ymax * mean / double(std::max<size_t>(1, meas.data.size()));
-  }
+  const VideoSummary* v = o.summary;
+  const Shape s = v ? v->shape : meas.shape;  // the whole video's
+  std::optional<WholeVideo> whole;
+  if (v) whole = WholeVideo{v->shape, v->holdout};
+  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs, o.shard.index, o.shard.count,
+                          whole ? &*whole : nullptr);
+  spec.noise_floor = v ? v->noise_floor : noise_floor_of(r.plan ? &*r.plan : nullptr, meas, ymax);
   spec.history = o.history;
   spec.truth = o.truth;
   r.noise_floor = spec.noise_floor, r.holdout = spec.holdout;
   r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
   InrResult ir = run_inr(be, psf, meas, spec, o.inr_hooks, obs);
   r.seconds = ir.seconds;
-  r.zero_residual = zero_residual(meas);
+  r.zero_residual = v ? v->zero_residual : zero_residual(meas);
   if (o.shard.count > 0) {  // a shard's windows, unjoined (join_shards)
     for (const WindowOutput& p : ir.parts)
       for (float v : p.rec.data)
@@ -208,7 +217,7 @@ void check_options(const Options& o, int frames) {
 
 Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const Options& o, const Observer& obs) {
   const Shape& s = meas_in.shape;
-  check_options(o, s.frames);
+  check_options(o, o.summary ? o.summary->shape.frames : s.frames);
   if (s.count() == 0) bad_setting("meas", s.str(), "no measurements");
   for (float v : meas_in.data)
     if (!std::isfinite(v)) bad_setting("meas", s.str(), "holds a non-finite value");
@@ -223,8 +232,13 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   for (float w : o.weights.data) r.saturated += w == 0.f;
   const bool inr = o.method == "inr";
   const std::string preset = o.inr.preset.value_or("auto");
+  const VideoSummary* v = o.summary;
+  if (v && (!inr || o.shard.count == 0 || !(v->shape.channels == s.channels && v->shape.height == s.height &&
+                                            v->shape.width == s.width) || ((preset == "auto" || preset == "fast") && !v->plan)))
+    bad_setting("summary", v->shape.str(), "is for a shard of the INR over frames of " + s.str() + "'s size, with its plan");
+  if (v) r.saturated = v->saturated;
   if (inr && preset == "auto") {  // the model from the data (stinr plan), on the measurements as given
-    r.plan = make_plan(meas_in, r.saturated);
+    r.plan = v ? *v->plan : make_plan(meas_in, r.saturated);
     for (const auto& why : r.plan->reasons) obs.note("plan: " + why);
     if (!o.inr.motion) r.solver = r.plan->solver;  // motion given: the INR, as asked
     else if (r.plan->solver != "inr")
@@ -242,11 +256,11 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
   InrOptions inr_opts = o.inr;
   if (inr && preset == "fast" && !o.inr.object_grid) {
     std::string why;
-    inr_opts = with_noise_grid(o.inr, make_plan(meas_in, r.saturated), s.frames, &why);
+    inr_opts = with_noise_grid(o.inr, v ? *v->plan : make_plan(meas_in, r.saturated), v ? v->shape.frames : s.frames, &why);
     obs.note(why);
   }
   // One scale for the whole video: measurements to a maximum of 1.
-  const float ymax = max_value(meas_in);
+  const float ymax = v ? v->ymax : max_value(meas_in);
   if (!(ymax > 0)) bad_setting("meas", s.str(), "the measurements are all zero (after background subtraction?)");
   Video meas = meas_in;
   for (float& v : meas.data) v /= ymax;
@@ -326,6 +340,35 @@ std::vector<WindowSpan> inr_windows(const Video& meas, const Options& o, long sa
   std::vector<WindowSpan> spans = window_spans(F, l.window, l.overlap);
   if (o.shard.count > 0) shard_windows(int(spans.size()), o.shard.index, o.shard.count);
   return spans;
+}
+
+VideoSummary summarize(const Video& meas_in, const Options& o, long saturated) {
+  const Shape& s = meas_in.shape;
+  check_options(o, s.frames);
+  if (o.method != "inr") bad_setting("method", o.method, "a summary is for a sharded INR run");
+  VideoSummary v;
+  v.shape = s, v.saturated = saturated;
+  const std::string preset = o.inr.preset.value_or("auto");
+  if (preset == "auto" || preset == "fast") v.plan = make_plan(meas_in, saturated);
+  v.ymax = max_value(meas_in);
+  if (!(v.ymax > 0)) bad_setting("meas", s.str(), "the measurements are all zero (after background subtraction?)");
+  Video meas = meas_in;
+  for (float& x : meas.data) x /= v.ymax;
+  const Plan* plan = preset == "auto" ? &*v.plan : nullptr;
+  v.noise_floor = noise_floor_of(plan, meas, v.ymax);
+  v.zero_residual = zero_residual(meas);
+  const InrConfig cfg = inr_config(o.inr, plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt, s.frames);
+  const WindowLayout l = window_layout(o.inr, plan, cfg, s.frames);
+  v.window = l.window > 0 ? std::min(l.window, s.frames) : s.frames, v.overlap = l.overlap;
+  v.holdout = checked_holdout(default_holdout(o.inr, plan), bool(o.inr.holdout), l.window, l.overlap, meas, o.weights);
+  inr_windows(meas_in, o, saturated);  // the refusals a shard would give
+  return v;
+}
+
+WindowRange shard_frames(const VideoSummary& v, int index, int count) {
+  const std::vector<WindowSpan> spans = window_spans(v.shape.frames, v.window, v.overlap);
+  const WindowRange r = shard_windows(int(spans.size()), index, count);
+  return {spans[size_t(r.first)].f0, spans[size_t(r.end) - 1].f0 + spans[size_t(r.end) - 1].n};
 }
 
 }  // namespace stinr::pipeline

@@ -45,6 +45,21 @@ constexpr const char* kReconstructionUnit =
     "the scene's intensity x such that A x matches the measurements as given (background removed), with the PSF "
     "scaled to sum 1 per channel";
 
+// What a shard needs of the whole video besides its own frames, so that it reads only those
+// (summarize): the video's shape, the measurements' maximum, the INR's noise floor and the zero
+// image's residual (of the scaled measurements), the saturated values, the plan (auto and fast
+// presets), the INR's windows and its validation fraction as checked against the last window.
+// Each is the value reconstruct() computes from every frame, with its bits.
+struct VideoSummary {
+  Shape shape;
+  float ymax = 0;
+  double noise_floor = 0, zero_residual = 0;
+  long saturated = 0;
+  double holdout = 0;
+  int window = 0, overlap = 0;
+  std::optional<Plan> plan;
+};
+
 struct Options {
   std::string method = "inr";
   FistaOptions fista;
@@ -64,6 +79,10 @@ struct Options {
   struct Shard {
     int index = 0, count = 0;
   } shard;
+  // With a shard: the whole video's summary (summarize), and the measurements given are only
+  // the frames the shard's windows cover (shard_frames); the result has the bits of a shard
+  // given every frame.
+  const VideoSummary* summary = nullptr;
   InrHooks inr_hooks;  // checkpoints and resume (the command line's)
 };
 
@@ -106,6 +125,12 @@ Result reconstruct(Backend& be, const Video& psf, const Video& meas, const Optio
 // options'), without fitting: the refusals a sharded run would give (the plan choosing another
 // solver, more shards than windows) before any work. For `reconstruct --check-only`.
 std::vector<WindowSpan> inr_windows(const Video& meas, const Options& o, long saturated = 0);
+
+// The summary of these measurements (every frame) for a run with these options: BadInput /
+// SettingError as the run would give (the plan choosing another solver under a shard, ...).
+VideoSummary summarize(const Video& meas, const Options& o, long saturated = 0);
+// The frames [first, end) that shard `index` of `count` reads, from a summary.
+WindowRange shard_frames(const VideoSummary& v, int index, int count);
 
 // A sharded run's parts joined: every shard's Result::inr (each of the same video, options
 // and plan; in shard order), their windows blended, the motion chained to frame 0 and the

@@ -55,6 +55,20 @@ for f in part_2/window_*.npy part_2/parameters.f32; do cmp -s "$f" "killed/$(bas
 $S merge joined2 part_0 part_1 killed >/dev/null 2>err.txt || bad "merge with the resumed shard: $(tail -1 err.txt)"
 same_run whole joined2 "merged with a resumed shard"
 
+# Given the video's summary (--check-only --summary-out), each shard reads only its frames: the
+# same bits. A summary of other data, other preprocessing or other options is refused.
+$S reconstruct $A --shard 0/3 --out x --check-only --summary-out summary.json >/dev/null 2>err.txt || bad "summary: $(tail -1 err.txt)"
+[ ! -e x ] && ok || bad "--check-only wrote its --out"
+for k in 0 1 2; do $S reconstruct $A --shard $k/3 --summary summary.json --out light_$k >/dev/null 2>err.txt || bad "shard $k with the summary: $(tail -1 err.txt)"; done
+$S merge joined_light light_0 light_1 light_2 >/dev/null 2>err.txt || bad "merge of summary shards: $(tail -1 err.txt)"
+same_run whole joined_light "shards that read only their frames"
+expect_refusal "frame [0-9]+ of --meas other/meas is not the one it was made from" $S reconstruct ${A/sim\/meas/other\/meas} --shard 1/3 --summary summary.json --out bad
+expect_refusal "is not the one it was made from" $S reconstruct $A --bg 5 --shard 1/3 --summary summary.json --out bad
+expect_refusal "made with the options" $S reconstruct ${A/--iters 150/--iters 160} --shard 1/3 --summary summary.json --out bad
+expect_refusal "goes with --shard" $S reconstruct $A --summary summary.json --out bad
+expect_refusal "goes with --check-only" $S reconstruct $A --summary-out s2.json --out bad
+[ ! -e bad ] && [ ! -e s2.json ] && ok || bad "a refused summary run left files"
+
 # Refusals, each naming the shard, with OUT (an earlier merge) untouched.
 snapshot joined
 expect_refusal "shard 1/3 is missing" $S merge joined part_0 part_2 --force

@@ -37,6 +37,9 @@
 #include "progress.hpp"
 #include "checkpoint.hpp"
 #include "reconstruct_output.hpp"
+#include "shard_run.hpp"
+#include "summary_file.hpp"
+#include "run/checkpoint_file.hpp"
 #include "interrupt.hpp"
 #include "plan/plan.hpp"
 #include "plan/plan_json.hpp"
@@ -184,43 +187,6 @@ run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64
   return resume;
 }
 
-// --shard K/N: whole numbers with 0 <= K < N, for the INR, without --gt or --metrics-json.
-pipeline::Options::Shard parse_shard(const Flags& o, bool inr) {
-  const std::string& t = *o.shard;
-  if (!inr) bad_input("--shard " + t + ": only the INR is sharded (--method inr)");
-  const size_t slash = t.find('/');
-  char *e1 = nullptr, *e2 = nullptr;
-  const long k = slash == std::string::npos ? -1 : std::strtol(t.substr(0, slash).c_str(), &e1, 10);
-  const long n = slash == std::string::npos ? -1 : std::strtol(t.substr(slash + 1).c_str(), &e2, 10);
-  if (slash == std::string::npos || slash == 0 || slash + 1 == t.size() || *e1 || *e2 || k < 0 || n < 1 || k >= n || n > 1000000)
-    bad_input("--shard '" + t + "': expected K/N, whole numbers with 0 <= K < N (K counts from 0, as $SLURM_ARRAY_TASK_ID)");
-  if (!o.gt.empty()) bad_input("--gt " + o.gt + ": a shard has no frames to score; score the merged output (stinr eval)");
-  if (!o.metrics.empty()) bad_input("--metrics-json " + o.metrics + ": a shard's record is its run.json; merge writes the run's");
-  return {int(k), int(n)};
-}
-
-// --check-only: the options (checked already) and the data read and checked as a run would,
-// and the INR's windows and this shard's; nothing is written.
-void check_only(const Flags& o, const pipeline::Options& po, const PrepareOptions& prep) {
-  const DataPair d = load_pair(o.psf, o.meas, prep);
-  pipeline::check_options(po, d.meas.shape.frames);
-  const Shape& s = d.meas.shape;
-  std::string line = "check: " + o.method + ", " + std::to_string(s.frames) + " frame(s) of " + std::to_string(s.height) + "x" +
-                     std::to_string(s.width) + ", " + std::to_string(s.channels) + " channel(s)";
-  if (o.method == "inr") {
-    const auto spans = pipeline::inr_windows(d.meas, po, d.saturated);
-    const int overlap = spans.size() > 1 ? spans[0].f0 + spans[0].n - spans[1].f0 : 0;
-    line += "; " + std::to_string(spans.size()) + " window(s) of " + std::to_string(spans[0].n) + " frame(s), overlapping by " +
-            std::to_string(overlap);
-    if (po.shard.count > 0) {
-      const auto r = pipeline::shard_windows(int(spans.size()), po.shard.index, po.shard.count);
-      line += "; shard " + std::to_string(po.shard.index) + "/" + std::to_string(po.shard.count) + ": windows " +
-              std::to_string(r.first) + "-" + std::to_string(r.end - 1);
-    }
-  }
-  std::printf("%s; nothing written\n", line.c_str());
-}
-
 // reconstruct: 1. every option, 2. the outputs planned, 3. the data (and a resume's checkpoint),
 // 4. the work, 5. the files.
 void reconstruct_command(Flags& o) {
@@ -240,10 +206,21 @@ void reconstruct_command(Flags& o) {
   Display display;
   display.gamma = o.display_gamma.value_or(1), display.clip_percentile = o.display_clip.value_or(100);
   if (o.shard) po.shard = parse_shard(o, inr);
+  if (!o.summary_out.empty() && (!o.check_only || !inr))
+    bad_input("--summary-out " + o.summary_out + ": goes with --check-only and --method inr (the summary a shard's --summary reads)");
+  if (!o.summary.empty() && !o.shard) bad_input("--summary " + o.summary + ": goes with --shard K/N");
   pipeline::check_options(po);  // every value, before the data is read
-  const PrepareOptions prep = prepare_options(o.prep);
+  PrepareOptions prep = prepare_options(o.prep);
   if (o.check_only) return check_only(o, po, prep);
-  const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.dark, config_file()};
+  // A shard given the video's summary reads only the frames its windows cover.
+  std::optional<SummaryFile> summary;
+  if (!o.summary.empty()) {
+    summary = read_summary(o.summary);
+    const pipeline::WindowRange fr = pipeline::shard_frames(summary->summary, po.shard.index, po.shard.count);
+    prep.first_frame = fr.first, prep.frame_count = fr.end - fr.first;
+    o.summary_inputs = summary->inputs;
+  }
+  const std::vector<std::string> inputs = {o.psf, o.meas, o.gt, o.prep.dark, config_file(), o.summary};
   const Outputs outs = plan_outputs(o, inputs);
   const OutputFolder& out = outs.out;
   // One run at a time writes OUT (and its checkpoint): a second run or resume is refused now.
@@ -253,10 +230,12 @@ void reconstruct_command(Flags& o) {
   if (inr && !o.resumed_from.empty()) clean_checkpoint_temporaries(out.path);
   // 3. The data.
   DataPair d = load_pair(o.psf, o.meas, prep);
+  if (summary) check_summary(*summary, d, o, prep.first_frame);
+  const int frames = summary ? summary->summary.shape.frames : d.meas.shape.frames;  // the video's
   warn_about(d, method, o.meas);
   if (d.saturated > 0 && size_t(d.saturated) == d.meas.data.size())
     bad_input("--meas " + o.meas + ": every value is saturated (stored at the file's full scale): nothing is left to fit");
-  pipeline::check_options(po, d.meas.shape.frames);  // frames per step against the video's length
+  pipeline::check_options(po, frames);  // frames per step against the video's length
   if (!o.gt.empty()) {
     po.truth = to_unit(read_frames(o.gt));
     if (!(po.truth.shape == d.meas.shape))
@@ -264,20 +243,27 @@ void reconstruct_command(Flags& o) {
     po.truth_motion = read_motion(o.gt);
   }
   if (d.saturated > 0) po.weights = d.weights;
-  // The inputs' hash ties a checkpoint to the data it was made from.
-  const uint64_t hash = inr ? hash_inputs(inputs) : 0;
+  // The inputs' hash ties a checkpoint to the data it was made from (with a summary: its file and
+  // the frames read).
+  const uint64_t hash = !inr ? 0 : summary ? hash_inputs({o.psf, o.summary, o.prep.dark, config_file()}) ^ run::hash_videos({&d.meas})
+                                           : hash_inputs(inputs);
   run::CheckpointRecord resume;
   if (!o.resumed_from.empty()) {  // the checkpoint's options; the shard is the command line's (its caller arguments)
     const pipeline::Options::Shard shard = po.shard;
-    resume = read_resume(o, out.path, hash, po, d.meas.shape.frames);
+    resume = read_resume(o, out.path, hash, po, frames);
     po.shard = shard;
     std::fprintf(stderr, "stinr: resuming %s from its checkpoint: step %d of the window at frame %d, %zu window(s) finished\n",
                  out.path.c_str(), resume.state.state.k, resume.state.window_f0, resume.state.window_steps.size());
   }
+  // A summary made with other options (a resume's: the checkpoint's) would give other windows.
+  if (summary && summary->options.dump(0) != given_json(po).dump(0))
+    bad_input("--summary " + o.summary + ": made with the options " + summary->options.dump(0) + ", this shard's are " +
+              given_json(po).dump(0) + "; make the summary with the shards' options");
   // 4. The work.
   OpenedBackend ob = open_backend({o.device});
   Backend& be = *ob.backend;
   if (inr) po.inr_hooks = checkpoint_hooks(po, o, out.path, hash, o.resumed_from.empty() ? nullptr : &resume.state);
+  if (summary) po.summary = &summary->summary;
   const pipeline::Result r = run_method(be, d, po, outs, display);
   write_result(r, po, be, o, outs, display, d.meas.shape.frames);
 }
@@ -324,6 +310,12 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   cmd->add_flag("--check-only", o->check_only,
                 "Check every option and input as a run would (and print the INR's windows and shards), then stop; "
                 "nothing is written")
+      ->group(kRun);
+  cmd->add_option("--summary", o->summary,
+                  "--shard: the video's summary (--check-only --summary-out): the shard then reads only its windows' frames")
+      ->group(kRun);
+  cmd->add_option("--summary-out", o->summary_out,
+                  "--check-only: write the video's summary for shards' --summary to FILE (- : stdout)")
       ->group(kRun);
   add_optional(cmd, "--shard", o->shard,
                "K/N: reconstruct only shard K (0-based) of N, a block of the INR's windows, into a shard folder --out; "

@@ -91,7 +91,8 @@ std::string shard_script(const Submission& s, const SubmitFlags& f, const std::v
   r += "if [ -d \"$part.checkpoint\" ]; then\n  set -- " + quoted(s.stinr) + " reconstruct --resume \"$part\"\nelse\n  set -- " +
        quoted(s.stinr) + " reconstruct";
   for (const auto& a : args) r += " " + quoted(a);
-  r += " --shard \"$k/" + std::to_string(s.shards) + "\" --out \"$part\" --checkpoint-every " + std::to_string(f.checkpoint_every) + "\nfi\n";
+  r += " --shard \"$k/" + std::to_string(s.shards) + "\" --summary " + quoted(s.dir) + "/summary.json --out \"$part\" --checkpoint-every " +
+       std::to_string(f.checkpoint_every) + "\nfi\n";
   r += "\"$@\" &\npid=$!\n";
   r += "# Before the time limit Slurm signals this script: stinr checkpoints and stops, and the task requeues itself.\n";
   r += "trap 'echo \"shard $k: time limit near, checkpointing\"; kill -TERM $pid; wait $pid; "
@@ -115,7 +116,8 @@ void submit_command(const SubmitFlags& f) {
   if (f.shards < 1) bad_input("--shards " + std::to_string(f.shards) + ": at least 1");
   const SplitArgs split = split_args(original_args());
   for (const auto& a : split.reconstruct)
-    for (const char* no : {"--shard", "--resume", "--checkpoint-every", "--check-only", "--gt", "--metrics-json"})
+    for (const char* no : {"--shard", "--resume", "--checkpoint-every", "--check-only", "--gt", "--metrics-json", "--summary",
+                           "--summary-out"})
       if (a == no || a.rfind(std::string(no) + "=", 0) == 0)
         bad_input(std::string(no) + ": stinr slurm submit sets the shards and checkpoints itself (--shards, --checkpoint-every)" +
                   (std::string(no) == "--gt" ? "; score the merged output with stinr eval" : ""));
@@ -124,9 +126,11 @@ void submit_command(const SubmitFlags& f) {
   std::vector<std::string> check = {self_path(), "reconstruct"};
   check.insert(check.end(), split.reconstruct.begin(), split.reconstruct.end());
   for (const std::string& a : {std::string("--shard"), std::to_string(f.shards - 1) + "/" + std::to_string(f.shards),
-                               std::string("--out"), f.out + ".slurm/check", std::string("--check-only")})
+                               std::string("--out"), f.out + ".slurm/check", std::string("--check-only"), std::string("--summary-out"),
+                               std::string("-")})
     check.push_back(a);
-  const io::ProgramOutput c = io::run_program(check, size_t(1) << 20);
+  // (the video's summary on its stdout: each task then reads only its shard's frames)
+  const io::ProgramOutput c = io::run_program(check, size_t(16) << 20);
   if (c.exit_code != 0) {
     std::string err = c.err;
     const size_t at = err.rfind("stinr: error: ");
@@ -146,6 +150,9 @@ void submit_command(const SubmitFlags& f) {
   if (fs::exists(submission_path(s.dir)))
     bad_input(s.dir + " holds a submission already (stinr slurm status " + f.out + "); remove it or choose another --out");
   open_work_folder("--out", s.dir, "stinr slurm submit", {});
+  write_text(s.dir + "/summary.json", c.out);
+  const size_t at = c.err.rfind("check: ");
+  const std::string check_line = at == std::string::npos ? "checked" : c.err.substr(at, c.err.find("; the summary", at) - at);
   write_text(s.dir + "/shard.sh", shard_script(s, f, split.reconstruct));
   write_text(s.dir + "/merge.sh", merge_script(s, f));
   const std::string array = sbatch(split.sbatch, s.dir + "/shard.sh");
@@ -157,7 +164,7 @@ void submit_command(const SubmitFlags& f) {
   write_submission(s);
   std::printf("slurm: %s (%s), %d shard(s) as job array %s, merge job %s (after every task)\n"
               "watch with: stinr slurm status %s   (or squeue -j %s,%s); logs in %s/\n",
-              f.out.c_str(), c.out.substr(0, c.out.find("; nothing")).c_str(), f.shards, array.c_str(), s.merges.back().c_str(),
+              f.out.c_str(), check_line.c_str(), f.shards, array.c_str(), s.merges.back().c_str(),
               f.out.c_str(), array.c_str(), s.merges.back().c_str(), s.dir.c_str());
 }
 

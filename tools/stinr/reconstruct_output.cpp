@@ -24,6 +24,7 @@ double peak_memory_mib() {
 }
 
 Json input_checksums(const Flags& o) {
+  if (o.summary_inputs) return *o.summary_inputs;  // a shard reading only its frames: the summary's
   Json inputs = Json::object();
   for (const auto& [key, path] : {std::pair<const char*, const std::string&>{"psf", o.psf}, {"meas", o.meas}, {"gt", o.gt},
                                   {"dark", o.prep.dark}}) {
@@ -35,15 +36,19 @@ Json input_checksums(const Flags& o) {
   return inputs;
 }
 
+Json given_json(const pipeline::Options& po) {
+  Json j = Json::object();
+  j.set("method", po.method);
+  for (const auto& [name, value] : pipeline::given_options(po)) j.set(name, value);
+  return j;
+}
+
 Json run_record(const Json& metrics, const pipeline::Options& po, const Flags& o) {
   Json run = metrics;
   Json command = Json::array();
   command.push("stinr");
   for (const std::string& a : original_args()) command.push(a);
-  Json given = Json::object();
-  given.set("method", po.method);
-  for (const auto& [name, value] : pipeline::given_options(po)) given.set(name, value);
-  return run.set("command", command).set("options_given", given).set("inputs", input_checksums(o));
+  return run.set("command", command).set("options_given", given_json(po)).set("inputs", input_checksums(o));
 }
 
 void write_result_files(const std::string& tmp, const pipeline::Result& r, const Video& shown, const FileChoices& f) {
@@ -82,8 +87,7 @@ void write_shard_result(const pipeline::Result& r, const pipeline::Options& po, 
   ShardIdentity& id = s.id;
   id.version = version(), id.commit = commit();
   id.inputs = input_checksums(o);
-  for (const auto& [name, value] : pipeline::given_options(po)) id.options.set(name, value);
-  id.options.set("method", po.method);
+  id.options = given_json(po);
   for (const std::string& a : identity_args(caller_args(original_args()))) id.command.push(a);
   id.count = po.shard.count;
   id.frames = video.frames, id.channels = video.channels, id.height = video.height, id.width = video.width;

@@ -30,6 +30,8 @@ struct Flags {
   std::optional<double> display_gamma, display_clip, fps;
   std::optional<int> checkpoint_every;
   std::optional<std::string> shard;  // K/N: only shard K of N's windows (the INR), into a shard folder
+  std::string summary, summary_out;  // --summary (a shard's) and --summary-out (--check-only's)
+  std::optional<Json> summary_inputs;  // with --summary: the inputs' checksums the summary recorded
   std::string resumed_from;  // set by main() for `reconstruct --resume DIR`
 };
 
@@ -57,6 +59,10 @@ void write_result_files(const std::string& tmp, const pipeline::Result& r, const
 // This process's peak resident memory so far (getrusage), in MiB: run.json's peak_memory_mib, for
 // sizing a cluster job's memory.
 double peak_memory_mib();
+
+// The method and its options as given (the option table's text): run.json's options_given, a
+// shard's and a summary's options.
+Json given_json(const pipeline::Options& po);
 
 // The run's record (OUT/run.json): the metrics' keys, the command line, the options as given,
 // and each input file's checksum (FNV-1a 64 of its bytes and name; a folder's files in name order).
