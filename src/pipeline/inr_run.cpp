@@ -21,7 +21,7 @@
 namespace stinr::pipeline {
 
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
-               const Video& weights, const Observer& obs, int shard_index, int shard_count, const WholeVideo* whole) {
+               const Video& weights, const Observer& obs, int shard_index, int shard_count, const VideoSummary* whole) {
   InrSpec run;
   run.preset = o.preset.value_or("auto");
   if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");

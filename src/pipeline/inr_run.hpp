@@ -105,15 +105,26 @@ double checked_holdout(double holdout, bool given, int window, int overlap, cons
 // nothing to resume before the INR's first step).
 // With shard_count > 0, only shard `shard_index`'s windows (shard_windows) are fitted, and only
 // their frames are warm-started.
-// With `whole` (a summary of the video: reconstruct.hpp's VideoSummary, the parts this needs),
-// `meas` and `weights` are exactly the shard's frames, and the spec says where they lie.
-struct WholeVideo {
+// What a shard needs of the whole video besides its own frames, so that it reads only those
+// (summarize): the video's shape, the measurements' maximum, the INR's noise floor and the zero
+// image's residual (of the scaled measurements), the saturated values, the plan (auto and fast
+// presets), the INR's windows and its validation fraction as checked against the last window.
+// Each is the value reconstruct() computes from every frame, with its bits.
+struct VideoSummary {
   Shape shape;
+  float ymax = 0;
+  double noise_floor = 0, zero_residual = 0;
+  long saturated = 0;
   double holdout = 0;
+  int window = 0, overlap = 0;
+  std::optional<Plan> plan;
 };
+
+// With `whole` (the video's summary), `meas` and `weights` are exactly the shard's frames, and
+// the spec says where they lie.
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
                const Video& weights, const Observer& obs = {}, int shard_index = 0, int shard_count = 0,
-               const WholeVideo* whole = nullptr);
+               const VideoSummary* whole = nullptr);
 // The validation fraction before checked_holdout: given, else the plan's, else the fast preset's.
 double default_holdout(const InrOptions& o, const Plan* plan);
 

@@ -51,6 +51,13 @@ void check_weights(const Video& weights, const Shape& s) {
     bad_setting("weights", "of " + s.str(), "every measurement value has weight 0 (saturated values get 0): nothing is left to fit");
 }
 
+// A shard whose plan chose a baseline: refused (SettingError "shard").
+[[noreturn]] void refuse_sharded(const Options::Shard& shard, const std::string& solver) {
+  bad_setting("shard", std::to_string(shard.index) + "/" + std::to_string(shard.count),
+              "the plan chose " + solver + " for these frames, and only the INR is sharded: run without --shard (" + solver +
+                  " is fast), or give --motion on for the INR");
+}
+
 // The INR loss's noise floor: Poisson variance g x mean per value, g in the scaled measurements'
 // units (0 without a plan).
 double noise_floor_of(const Plan* plan, const Video& scaled, float ymax) {
@@ -81,10 +88,7 @@ void reconstruct_inr(Backend& be, const Video& psf, const Video& meas, float yma
                      const Observer& obs, Result& r) {
   const VideoSummary* v = o.summary;
   const Shape s = v ? v->shape : meas.shape;  // the whole video's
-  std::optional<WholeVideo> whole;
-  if (v) whole = WholeVideo{v->shape, v->holdout};
-  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs, o.shard.index, o.shard.count,
-                          whole ? &*whole : nullptr);
+  InrSpec spec = inr_spec(be, psf, meas, inr_opts, r.plan ? &*r.plan : nullptr, o.weights, obs, o.shard.index, o.shard.count, v);
   spec.noise_floor = v ? v->noise_floor : noise_floor_of(r.plan ? &*r.plan : nullptr, meas, ymax);
   spec.history = o.history;
   spec.truth = o.truth;
@@ -243,10 +247,7 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     if (!o.inr.motion) r.solver = r.plan->solver;  // motion given: the INR, as asked
     else if (r.plan->solver != "inr")
       for (const auto& why : r.plan->inr_reasons) obs.note("plan: " + why + " (motion " + (*o.inr.motion ? "on" : "off") + " asked for)");
-    if (r.solver != "inr" && o.shard.count > 0)
-      bad_setting("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count),
-                  "the plan chose " + r.solver + " for these frames, and only the INR is sharded: run without --shard (" +
-                      r.solver + " is fast), or give --motion on for the INR");
+    if (r.solver != "inr" && o.shard.count > 0) refuse_sharded(o.shard, r.solver);
     if (r.solver != "inr")
       obs.note("plan: reconstructing with " + r.solver +
                (r.solver == "fista-avg" ? " (one object from the mean of all frames)" : " (frame by frame)") +
@@ -325,21 +326,8 @@ Result join_shards(std::vector<InrResult> shards, const Shape& video, float ymax
 
 
 std::vector<WindowSpan> inr_windows(const Video& meas, const Options& o, long saturated) {
-  check_options(o, meas.shape.frames);
-  const int F = meas.shape.frames;
-  std::optional<Plan> plan;
-  if (o.inr.preset.value_or("auto") == "auto") {
-    plan = make_plan(meas, saturated);
-    if (!o.inr.motion && plan->solver != "inr" && o.shard.count > 0)
-      bad_setting("shard", std::to_string(o.shard.index) + "/" + std::to_string(o.shard.count),
-                  "the plan chose " + plan->solver + " for these frames, and only the INR is sharded: run without --shard (" +
-                      plan->solver + " is fast), or give --motion on for the INR");
-  }
-  const InrConfig cfg = inr_config(o.inr, plan ? std::optional<InrConfig>(plan_config(*plan)) : std::nullopt, F);
-  const WindowLayout l = window_layout(o.inr, plan ? &*plan : nullptr, cfg, F);
-  std::vector<WindowSpan> spans = window_spans(F, l.window, l.overlap);
-  if (o.shard.count > 0) shard_windows(int(spans.size()), o.shard.index, o.shard.count);
-  return spans;
+  const VideoSummary v = summarize(meas, o, saturated);
+  return window_spans(v.shape.frames, v.window, v.overlap);
 }
 
 VideoSummary summarize(const Video& meas_in, const Options& o, long saturated) {
@@ -350,6 +338,7 @@ VideoSummary summarize(const Video& meas_in, const Options& o, long saturated) {
   v.shape = s, v.saturated = saturated;
   const std::string preset = o.inr.preset.value_or("auto");
   if (preset == "auto" || preset == "fast") v.plan = make_plan(meas_in, saturated);
+  if (preset == "auto" && !o.inr.motion && v.plan->solver != "inr" && o.shard.count > 0) refuse_sharded(o.shard, v.plan->solver);
   v.ymax = max_value(meas_in);
   if (!(v.ymax > 0)) bad_setting("meas", s.str(), "the measurements are all zero (after background subtraction?)");
   Video meas = meas_in;
@@ -361,7 +350,7 @@ VideoSummary summarize(const Video& meas_in, const Options& o, long saturated) {
   const WindowLayout l = window_layout(o.inr, plan, cfg, s.frames);
   v.window = l.window > 0 ? std::min(l.window, s.frames) : s.frames, v.overlap = l.overlap;
   v.holdout = checked_holdout(default_holdout(o.inr, plan), bool(o.inr.holdout), l.window, l.overlap, meas, o.weights);
-  inr_windows(meas_in, o, saturated);  // the refusals a shard would give
+  if (o.shard.count > 0) shard_frames(v, o.shard.index, o.shard.count);  // more shards than windows: refused
   return v;
 }
 

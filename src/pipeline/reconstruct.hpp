@@ -45,21 +45,6 @@ constexpr const char* kReconstructionUnit =
     "the scene's intensity x such that A x matches the measurements as given (background removed), with the PSF "
     "scaled to sum 1 per channel";
 
-// What a shard needs of the whole video besides its own frames, so that it reads only those
-// (summarize): the video's shape, the measurements' maximum, the INR's noise floor and the zero
-// image's residual (of the scaled measurements), the saturated values, the plan (auto and fast
-// presets), the INR's windows and its validation fraction as checked against the last window.
-// Each is the value reconstruct() computes from every frame, with its bits.
-struct VideoSummary {
-  Shape shape;
-  float ymax = 0;
-  double noise_floor = 0, zero_residual = 0;
-  long saturated = 0;
-  double holdout = 0;
-  int window = 0, overlap = 0;
-  std::optional<Plan> plan;
-};
-
 struct Options {
   std::string method = "inr";
   FistaOptions fista;

@@ -39,7 +39,10 @@ double run_stinr(const std::vector<std::string>& args) {
   const auto t = Clock::now();
   const io::ProgramOutput r = io::run_program(argv, size_t(1) << 20);
   const double s = since(t);
-  if (r.exit_code != 0) bad_input("bench shards: stinr " + args[0] + " failed: " + r.err.substr(r.err.rfind("stinr: ") == std::string::npos ? 0 : r.err.rfind("stinr: ")));
+  if (r.exit_code != 0) {
+    const size_t at = r.err.rfind("stinr: ");  // its last message
+    bad_input("bench shards: stinr " + args[0] + " failed: " + r.err.substr(at == std::string::npos ? 0 : at));
+  }
   return s;
 }
 

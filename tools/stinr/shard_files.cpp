@@ -8,16 +8,10 @@
 #include "core/error.hpp"
 #include "io/image_io.hpp"
 #include "io/readers.hpp"
+#include "exact_json.hpp"
 
 namespace stinr::cli {
 namespace {
-
-// Exact doubles and floats as C99 hex floats ("%a"), which JSON numbers (%.9g) are not.
-std::string hex(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%a", v);
-  return b;
-}
 
 std::string window_file(const std::string& dir, int k, const char* suffix) {
   char b[32];
@@ -36,45 +30,9 @@ Json history_json(const std::vector<pipeline::LossPoint>& h) {
   return a;
 }
 
-// Reads shard.json's values, each checked: BadInput naming the folder and the key.
-class ManifestReader {
- public:
-  ManifestReader(const std::string& dir, const Json& j) : dir_(dir), j_(j) {}
-  [[noreturn]] void bad(const std::string& key, const std::string& what) const {
-    bad_input(dir_ + "/" + kShardManifest + ": " + key + " " + what);
-  }
-  const Json& at(const Json& j, const std::string& key) const {
-    if (!j.has(key)) bad(key, "is missing");
-    return j[key];
-  }
-  int whole(const Json& j, const std::string& key, double lo, double hi) const {
-    const Json& v = at(j, key);
-    const double x = v.number(NAN);
-    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi) || x != std::floor(x)) bad(key, "is not a whole number in range");
-    return int(x);
-  }
-  double exact(const Json& j, const std::string& key) const {
-    const Json& v = at(j, key);
-    char* end = nullptr;
-    const double x = std::strtod(v.str().c_str(), &end);
-    if (v.type() != Json::Type::String || v.str().empty() || *end || !std::isfinite(x)) bad(key, "is not a finite hex float");
-    return x;
-  }
-  std::string text(const Json& j, const std::string& key) const {
-    const Json& v = at(j, key);
-    if (v.type() != Json::Type::String) bad(key, "is not a string");
-    return v.str();
-  }
-  const Json& root() const { return j_; }
-
- private:
-  std::string dir_;
-  const Json& j_;
-};
-
-std::vector<pipeline::LossPoint> read_history(const ManifestReader& r) {
+std::vector<pipeline::LossPoint> read_history(const ExactFields& r, const Json& j) {
   std::vector<pipeline::LossPoint> h;
-  for (const Json& row : r.at(r.root(), "history").items()) {
+  for (const Json& row : r.at(j, "history").items()) {
     if (row.items().size() != 8) r.bad("history", "holds a point that is not 8 values");
     double d[8];
     for (int k = 0; k < 8; ++k) d[k] = row.items()[size_t(k)].number(NAN);
@@ -118,11 +76,11 @@ void write_shard(const std::string& dir, const ShardFolder& s) {
   m.set("frames", id.frames).set("channels", id.channels).set("height", id.height).set("width", id.width);
   m.set("window", id.window).set("overlap", id.overlap).set("motion", id.motion);
   m.set("inputs", id.inputs).set("options", id.options).set("command", id.command).set("device", s.device);
-  m.set("measurement_max", hex(double(s.ymax))).set("zero_residual", hex(s.zero_residual));
+  m.set("measurement_max", hex_float(double(s.ymax))).set("zero_residual", hex_float(s.zero_residual));
   Json windows = Json::array();
   for (const pipeline::WindowOutput& p : r.parts) {
     Json w = Json::object(), res = Json::array();
-    for (double v : p.frame_residual) res.push(hex(v));
+    for (double v : p.frame_residual) res.push(hex_float(v));
     w.set("index", p.index).set("f0", p.f0).set("frames", p.rec.shape.frames).set("steps", p.steps).set("frame_residuals", res);
     windows.push(w);
     write_npy_video(window_file(dir, p.index, ""), p.rec);
@@ -141,7 +99,7 @@ ShardFolder read_shard(const std::string& dir) {
   if (!std::filesystem::is_regular_file(path))
     bad_input(dir + ": not a shard folder (no " + kShardManifest + "; a shard that has not finished has none yet)");
   const Json j = Json::parse(read_text(path, size_t(256) << 20), path);
-  const ManifestReader r(dir, j);
+  const ExactFields r(path);
   if (r.text(j, "made_by") != "stinr reconstruct --shard") r.bad("made_by", "is not stinr reconstruct --shard");
   ShardFolder s;
   ShardIdentity& id = s.id;
@@ -173,12 +131,7 @@ ShardFolder read_shard(const std::string& dir) {
     p.index = r.whole(w, "index", k, k), p.f0 = r.whole(w, "f0", span.f0, span.f0);
     r.whole(w, "frames", span.n, span.n);
     p.steps = r.whole(w, "steps", 0, 1e9);
-    for (const Json& v : r.at(w, "frame_residuals").items()) {
-      char* end = nullptr;
-      const double x = std::strtod(v.str().c_str(), &end);
-      if (v.str().empty() || *end || !std::isfinite(x)) r.bad("frame_residuals", "holds a value that is not a finite hex float");
-      p.frame_residual.push_back(x);
-    }
+    for (const Json& v : r.at(w, "frame_residuals").items()) p.frame_residual.push_back(r.hex(v, "frame_residuals"));
     if (p.frame_residual.size() != size_t(span.n)) r.bad("frame_residuals", "of window " + std::to_string(k) + " is not one per frame");
     const std::string rec = window_file(dir, k, "");
     if (!std::filesystem::is_regular_file(rec)) bad_input(dir + ": " + rec + " is missing");
@@ -199,7 +152,7 @@ ShardFolder read_shard(const std::string& dir) {
   ir.seconds = r.at(j, "seconds").number(0), ir.held_out_step = r.whole(j, "held_out_step", 0, 1e9);
   ir.warm_start_steps = r.whole(j, "warm_start_steps", 0, 1e9), ir.ceiling_fraction = r.at(j, "ceiling_fraction").number(0);
   ir.parameters = size_t(r.whole(j, "parameters", 0, 1e12)), ir.final_loss = r.at(j, "final_loss").number(0);
-  ir.history = read_history(r);
+  ir.history = read_history(r, j);
   s.plan = r.at(j, "plan"), s.record = r.at(j, "record");
   return s;
 }

@@ -5,17 +5,12 @@
 #include <cstdlib>
 
 #include "core/error.hpp"
+#include "exact_json.hpp"
 #include "io/image_io.hpp"
 #include "run/checkpoint_file.hpp"
 
 namespace stinr::cli {
 namespace {
-
-std::string hex(double v) {
-  char b[40];
-  std::snprintf(b, sizeof b, "%a", v);
-  return b;
-}
 
 // The plan's every field, exactly.
 Json plan_exact(const Plan& p) {
@@ -32,52 +27,31 @@ Json plan_exact(const Plan& p) {
                              {"gain_temporal", p.noise.gain_temporal}, {"photons", p.noise.photons},
                              {"pair_ratio", p.noise.pair_ratio}, {"motion_ratio", p.noise.motion_ratio},
                              {"motion_z", p.noise.motion_z}, {"pair_z", p.noise.pair_z}})
-    j.set(k, hex(v));
+    j.set(k, hex_float(v));
   Json r = Json::array(), ir = Json::array();
   for (const auto& x : p.reasons) r.push(x);
   for (const auto& x : p.inr_reasons) ir.push(x);
   return j.set("reasons", r).set("inr_reasons", ir);
 }
 
-class Reader {
- public:
-  explicit Reader(const std::string& path) : path_(path) {}
-  [[noreturn]] void bad(const std::string& key, const std::string& what) const { bad_input(path_ + ": " + key + " " + what); }
-  double real(const Json& j, const std::string& key) const {
-    if (!j.has(key) || j[key].type() != Json::Type::String) bad(key, "is missing");
-    char* end = nullptr;
-    const double x = std::strtod(j[key].str().c_str(), &end);
-    if (j[key].str().empty() || *end || !std::isfinite(x)) bad(key, "is not a finite hex float");
-    return x;
-  }
-  int whole(const Json& j, const std::string& key, double lo, double hi) const {
-    const double x = real(j, key);
-    if (x != std::floor(x) || x < lo || x > hi) bad(key, "is not a whole number in range");
-    return int(x);
-  }
-
- private:
-  std::string path_;
-};
-
-Plan read_plan(const Reader& r, const Json& j) {
+Plan read_plan(const ExactFields& r, const Json& j) {
   Plan p;
   p.solver = j["solver"].str(), p.motion = j["motion"].boolean();
   if (p.solver != "inr" && p.solver != "fista" && p.solver != "fista-avg") r.bad("plan.solver", "names no solver");
-  p.tv = float(r.real(j, "tv")), p.channels = r.whole(j, "channels", 1, 3), p.window = r.whole(j, "window", 1, 1e9);
-  p.overlap = r.whole(j, "overlap", 0, 1e9), p.enc_max_freq = r.whole(j, "enc_max_freq", 1, 1 << 20);
-  p.object_depth = r.whole(j, "object_depth", 1, 64), p.object_width = r.whole(j, "object_width", 1, 4096);
-  p.motion_depth = r.whole(j, "motion_depth", 1, 64), p.motion_width = r.whole(j, "motion_width", 1, 4096);
-  p.max_steps = r.whole(j, "max_steps", 1, 1e9), p.warm_start_steps = r.whole(j, "warm_start_steps", 0, 1e9);
-  p.warm_start_tv = float(r.real(j, "warm_start_tv")), p.tv_frame = float(r.real(j, "tv_frame"));
-  p.inr_tv = float(r.real(j, "inr_tv")), p.motion_prior = float(r.real(j, "motion_prior"));
-  p.motion_tv = float(r.real(j, "motion_tv")), p.motion_gate = float(r.real(j, "motion_gate"));
-  p.holdout = r.real(j, "holdout"), p.frames_per_step = r.whole(j, "frames_per_step", 1, 1e6);
-  p.saturated = long(r.real(j, "saturated"));
+  p.tv = float(r.exact(j, "tv")), p.channels = r.exact_whole(j, "channels", 1, 3), p.window = r.exact_whole(j, "window", 1, 1e9);
+  p.overlap = r.exact_whole(j, "overlap", 0, 1e9), p.enc_max_freq = r.exact_whole(j, "enc_max_freq", 1, 1 << 20);
+  p.object_depth = r.exact_whole(j, "object_depth", 1, 64), p.object_width = r.exact_whole(j, "object_width", 1, 4096);
+  p.motion_depth = r.exact_whole(j, "motion_depth", 1, 64), p.motion_width = r.exact_whole(j, "motion_width", 1, 4096);
+  p.max_steps = r.exact_whole(j, "max_steps", 1, 1e9), p.warm_start_steps = r.exact_whole(j, "warm_start_steps", 0, 1e9);
+  p.warm_start_tv = float(r.exact(j, "warm_start_tv")), p.tv_frame = float(r.exact(j, "tv_frame"));
+  p.inr_tv = float(r.exact(j, "inr_tv")), p.motion_prior = float(r.exact(j, "motion_prior"));
+  p.motion_tv = float(r.exact(j, "motion_tv")), p.motion_gate = float(r.exact(j, "motion_gate"));
+  p.holdout = r.exact(j, "holdout"), p.frames_per_step = r.exact_whole(j, "frames_per_step", 1, 1e6);
+  p.saturated = long(r.exact(j, "saturated"));
   NoiseStats& n = p.noise;
-  n.gain = r.real(j, "gain"), n.gain_spatial = r.real(j, "gain_spatial"), n.gain_temporal = r.real(j, "gain_temporal");
-  n.photons = r.real(j, "photons"), n.pair_ratio = r.real(j, "pair_ratio"), n.motion_ratio = r.real(j, "motion_ratio");
-  n.motion_z = r.real(j, "motion_z"), n.pair_z = r.real(j, "pair_z");
+  n.gain = r.exact(j, "gain"), n.gain_spatial = r.exact(j, "gain_spatial"), n.gain_temporal = r.exact(j, "gain_temporal");
+  n.photons = r.exact(j, "photons"), n.pair_ratio = r.exact(j, "pair_ratio"), n.motion_ratio = r.exact(j, "motion_ratio");
+  n.motion_z = r.exact(j, "motion_z"), n.pair_z = r.exact(j, "pair_z");
   for (const Json& x : j["reasons"].items()) p.reasons.push_back(x.str());
   for (const Json& x : j["inr_reasons"].items()) p.inr_reasons.push_back(x.str());
   return p;
@@ -103,7 +77,7 @@ std::string summary_text(const SummaryFile& f) {
                              {"noise_floor", v.noise_floor}, {"zero_residual", v.zero_residual},
                              {"saturated", double(v.saturated)}, {"holdout", v.holdout}, {"window", v.window},
                              {"overlap", v.overlap}})
-    j.set(k, hex(x));
+    j.set(k, hex_float(x));
   j.set("plan", v.plan ? plan_exact(*v.plan) : Json()).set("inputs", f.inputs);
   Json sums = Json::array();
   for (uint64_t h : f.frame_checksums) {
@@ -117,15 +91,15 @@ std::string summary_text(const SummaryFile& f) {
 
 SummaryFile read_summary(const std::string& path) {
   const Json j = Json::parse(read_text(path, size_t(16) << 20), path);
-  const Reader r(path);
+  const ExactFields r(path);
   if (!j.has("made_by") || j["made_by"].str() != "stinr reconstruct --check-only --summary-out")
     bad_input(path + ": not a video summary (reconstruct --check-only --summary-out writes one)");
   SummaryFile f;
   pipeline::VideoSummary& v = f.summary;
-  v.shape = Shape{r.whole(j, "frames", 1, 1e9), r.whole(j, "channels", 1, 3), r.whole(j, "height", 1, 1e5), r.whole(j, "width", 1, 1e5)};
-  v.ymax = float(r.real(j, "ymax")), v.noise_floor = r.real(j, "noise_floor"), v.zero_residual = r.real(j, "zero_residual");
-  v.saturated = long(r.real(j, "saturated")), v.holdout = r.real(j, "holdout");
-  v.window = r.whole(j, "window", 1, v.shape.frames), v.overlap = r.whole(j, "overlap", 0, v.window / 2);
+  v.shape = Shape{r.exact_whole(j, "frames", 1, 1e9), r.exact_whole(j, "channels", 1, 3), r.exact_whole(j, "height", 1, 1e5), r.exact_whole(j, "width", 1, 1e5)};
+  v.ymax = float(r.exact(j, "ymax")), v.noise_floor = r.exact(j, "noise_floor"), v.zero_residual = r.exact(j, "zero_residual");
+  v.saturated = long(r.exact(j, "saturated")), v.holdout = r.exact(j, "holdout");
+  v.window = r.exact_whole(j, "window", 1, v.shape.frames), v.overlap = r.exact_whole(j, "overlap", 0, v.window / 2);
   if (!(v.ymax > 0)) r.bad("ymax", "is not positive");
   if (j.has("plan") && !j["plan"].is_null()) v.plan = read_plan(r, j["plan"]);
   if (!j.has("inputs") || j["inputs"].type() != Json::Type::Object) r.bad("inputs", "is missing");
