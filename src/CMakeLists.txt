@@ -9,7 +9,7 @@ add_library(stinr_core SHARED
   io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/video_read.cpp io/subprocess.cpp io/montage.cpp io/plot.cpp io/plot_draw.cpp io/plot_tracks.cpp io/dataset.cpp io/prepare_settings.cpp io/safe_output.cpp io/durable_file.cpp
   ${STINR_CPU_REF_SOURCES}
   backend/backend_checks.cpp backend/counting_backend.cpp backend/cpu_backend.cpp backend/select.cpp
-  recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_checks.cpp inr/inr_step.cpp inr/inr_loss.cpp inr/inr_motion_priors.cpp inr/inr_flops.cpp inr/mlp.cpp inr/encoding.cpp optim/adam.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp
+  recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp recon/tv_gradient.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_checks.cpp inr/inr_step.cpp inr/inr_loss.cpp inr/inr_motion_priors.cpp inr/inr_flops.cpp inr/mlp.cpp inr/encoding.cpp optim/adam.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp
   pipeline/history.cpp pipeline/baselines.cpp pipeline/udn_run.cpp pipeline/inr_run.cpp pipeline/inr_window.cpp pipeline/inr_services.cpp pipeline/inr_options.cpp pipeline/windows.cpp pipeline/result_check.cpp pipeline/reconstruct.cpp pipeline/option_names.cpp pipeline/option_table.cpp pipeline/result_json.cpp pipeline/method_step.cpp
   run/checkpoint_file.cpp run/checkpointed.cpp pipeline/tv_choice.cpp
   quality/cases.cpp quality/score.cpp quality/scene_bench.cpp quality/summary.cpp
@@ -49,7 +49,7 @@ set_source_files_properties(cpu_ref/fft_plan.cpp PROPERTIES COMPILE_OPTIONS "-Wn
 # -ffp-contract=off still holds); the kernel check compares these bits with lavapipe's.
 set_source_files_properties(cpu_ref/encode.cpp PROPERTIES COMPILE_OPTIONS "-fno-trapping-math")
 # FGP's dual step vectorises only without errno for sqrt (a value of sqrt is the same either way).
-set_source_files_properties(cpu_ref/fgp.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+set_source_files_properties(cpu_ref/fgp.cpp cpu_ref/fgp_st.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 target_link_libraries(stinr_vulkan PRIVATE stinr_core Vulkan::Vulkan
   glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 set_target_properties(stinr_vulkan PROPERTIES PREFIX "lib" OUTPUT_NAME stinr_vulkan)

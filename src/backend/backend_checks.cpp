@@ -110,6 +110,11 @@ void motion_tv_shape(const MotionTvGradParams& p, const char* op) {
 
 void hash_shape(const HashEncodeParams& p, const char*) { check_hash_encode_shape(p); }
 
+void fgp_st_shape(const FgpStDualParams& p, const char* op) {
+  if (p.projection > kFgpAnisotropicTime) bad_input(std::string(op) + ": projection must be 0, 1 or 2");
+  if (p.projection == kFgpIsotropic && p.step != p.step_t) bad_input(std::string(op) + ": the isotropic projection takes one step");
+}
+
 }  // namespace
 
 // The hash grid's shape: what its kernels' index arithmetic (32-bit) holds.

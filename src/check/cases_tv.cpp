@@ -36,6 +36,42 @@ void add_tv_cases(std::vector<KernelCase>& cases) {
     cases.back().device_bound = kDeviceBound;
   }
 
+  // The space-time FGP halves: one frame (no temporal term), several frames of one and of three
+  // channels, a window at the time target's size; every projection, mu_t of 0.5 and 2 (the
+  // temporal steps a different magnitude from the spatial ones), with and without
+  // non-negativity; the dual in place.
+  for (auto [frames, channels, h, w] : {std::array<uint32_t, 4>{1, 1, 1, 1}, {3, 1, 7, 5}, {4, 3, 11, 13}, {12, 1, 72, 96}}) {
+    const size_t n = size_t(frames) * channels * h * w;
+    auto big = [](std::vector<float>& d, uint64_t seed) {
+      Rng rng(seed);
+      for (auto& v : d) v = rng.uniform(-2.f, 2.f);
+    };
+    const std::string size = dims({frames, channels, h, w});
+    for (float mu : {0.5f, 2.f}) {
+      const std::string m = " mu_t " + num(mu);
+      for (uint32_t nonneg : {0u, 1u}) {
+        const FgpStPrimalParams p{frames, channels, h, w, nonneg, 0.37f, mu};
+        cases.push_back({"fgp_st_primal", size + m + (nonneg ? " nonneg" : ""), Parity::Exact, 0, "",
+                         {{n, Role::In, {}}, {3 * n, Role::In, big}, {n, Role::Out, {}}},
+                         [p](Backend& be, const std::vector<View>& v) { be.fgp_st_primal(p, v[0], v[1], v[2]); }});
+      }
+      for (uint32_t proj : {kFgpNoProjection, kFgpIsotropic, kFgpAnisotropicTime}) {
+        const float step = 1.f / ((8 + 4 * mu * mu) * 0.37f);
+        const FgpStDualParams d{frames, channels, h, w, proj, step, proj == kFgpIsotropic ? step : 3 * step, mu};
+        const std::string v = size + m + (proj == kFgpNoProjection ? " linear" : proj == kFgpIsotropic ? " isotropic" : " anisotropic");
+        cases.push_back({"fgp_st_dual", v, Parity::Exact, 0, "",
+                         {{3 * n, Role::In, big}, {n, Role::In, {}}, {3 * n, Role::Out, {}}},
+                         [d](Backend& be, const std::vector<View>& b) { be.fgp_st_dual(d, b[0], b[1], b[2]); }});
+        cases.back().device_bound = kDeviceBound;
+        if (proj != kFgpIsotropic) continue;
+        cases.push_back({"fgp_st_dual", v + " in place", Parity::Exact, 0, "",
+                         {{3 * n, Role::InOut, big}, {n, Role::In, {}}},
+                         [d](Backend& be, const std::vector<View>& b) { be.fgp_st_dual(d, b[0], b[1], b[0]); }});
+        cases.back().device_bound = kDeviceBound;
+      }
+    }
+  }
+
   // ADMM kernels on padded grids: a 2x2 grid (every neighbour wraps), awkward sizes with a
   // sensor window, and 3 planes at a realistic size; both w-updates; the tutorial's mu
   // magnitudes and O(1) ones (the latter make every term matter in the rounding).

@@ -10,6 +10,7 @@
 #include "core/format.hpp"
 #include "core/rng.hpp"
 #include "recon/diffuser_model.hpp"
+#include "recon/tv_gradient.hpp"
 #include "recon/weighted_operator.hpp"
 
 namespace stinr {
@@ -45,6 +46,7 @@ class Selftest {
     if (test_.kind() != BackendKind::Cpu) kernel_parity();
     if (wanted("diffuser")) diffuser();
     if (wanted("weighted")) weighted();
+    if (wanted("tv_gradient") || wanted("fgp")) tv_gradient();
     if (wanted("encode") || wanted("mlp") || wanted("inr_output") || wanted("gradient")) gradients();
     return finish();
   }
@@ -149,6 +151,19 @@ class Selftest {
         check_adjoint(op);
       }
     }
+  }
+
+  // The finite differences of (space-time) TV against the divergence FGP's primal half takes:
+  // one frame, frames of one and three channels, a temporal weight of 0 (the 2-D TV), 0.5 and 3;
+  // pixels of their own (only the temporal term, which is zero at mu_t 0: no operator to check).
+  void tv_gradient() {
+    for (const OpCase& oc : {OpCase{3, 1, 1, 1}, OpCase{1, 1, 9, 7}, OpCase{5, 1, 12, 10}, OpCase{4, 3, 8, 11}})
+      for (float mu : {0.f, 0.5f, 3.f})
+        for (Backend* be : backends_) {
+          if (oc.h == 1 && oc.w == 1 && mu == 0) continue;
+          TvGradient op(*be, Shape{oc.frames, oc.channels, oc.h, oc.w}, mu);
+          check_adjoint(op);
+        }
   }
 
   // Backward kernels against finite differences, on every backend.

@@ -93,7 +93,30 @@ struct FgpDualParams {
   float step;
 };
 
-
+// The space-time FGP (the prox of space-time TV, recon/tv_prox.hpp): the same two halves over a
+// window of `frames` frames of `channels` planes each (planes in frame-major order, as a Video
+// holds them), with a third dual component r along time, weighted by mu_t. Dual variables per
+// image plane: a p plane, a q plane, an r plane (3 h w floats); r is zero on the last frame.
+//   L(p, q, r)[f] = L(p, q)[f] + mu_t (r[f] - r[f-1])                  (r[-1] = 0)
+//   L^T(x)[f]     = (L^T(x)[f] as above, mu_t (x[f] - x[f+1]))         (0 on the last frame)
+// so TV(x) = sum over pixels and frames of |L^T(x)| (isotropic) or |(p, q) part| + |r part|
+// (anisotropic in time), and mu_t = 0 gives the 2-D FGP's values.
+// fgp_st_primal: x = P_C(b - lambda L(p, q, r)).
+struct FgpStPrimalParams {
+  uint32_t frames, channels, h, w, nonneg;
+  float lambda, mu_t;
+  uint32_t planes() const { return frames * channels; }
+};
+// fgp_st_dual: (p, q, r) = P((p, q, r)_in + (step, step, step_t) L^T(x)), in place as fgp_dual.
+// projection: kFgpNoProjection (the linear map itself: the operator checks use it), kFgpIsotropic
+// (each (p, q, r) scaled by 1 / max(1, |(p, q, r)|)) or kFgpAnisotropicTime ((p, q) by
+// 1 / max(1, |(p, q)|), r clamped to [-1, 1]). Isotropic takes one step for all three.
+constexpr uint32_t kFgpNoProjection = 0, kFgpIsotropic = 1, kFgpAnisotropicTime = 2;
+struct FgpStDualParams {
+  uint32_t frames, channels, h, w, projection;
+  float step, step_t, mu_t;
+  uint32_t planes() const { return frames * channels; }
+};
 
 // Half-precision storage (--precision fp16). A tensor of n halves takes (n + 1) / 2 float slots
 // of a buffer, two halves a 32-bit word: element e in the low 16 bits of word e / 2 when e is
@@ -275,7 +298,8 @@ static_assert(sizeof(MlpParams) == 28 && sizeof(MlpGradParams) == 28 && sizeof(M
               sizeof(AdamParams) == 28, "push-constant layouts are mirrored in shaders/");
 
 static_assert(sizeof(PadParams) == 20 && sizeof(CropParams) == 20 && sizeof(CmulParams) == 20 &&
-              sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16,
+              sizeof(AxpbyParams) == 12 && sizeof(FgpPrimalParams) == 20 && sizeof(FgpDualParams) == 16 &&
+              sizeof(FgpStPrimalParams) == 28 && sizeof(FgpStDualParams) == 32,
               "push-constant layouts are mirrored in shaders/");
 
 
@@ -317,6 +341,10 @@ constexpr uint64_t tiles64(uint64_t n) { return (n + 63) / 64; }
     (volume(p.planes, p.h, p.w), 2 * volume(p.planes, p.h, p.w), volume(p.planes, p.h, p.w)), any) \
   X(fgp_dual, FgpDualParams, (In dual_in, In x, Out dual_out), (dual_in, x, dual_out), (p.w, p.h, p.planes), \
     (2 * volume(p.planes, p.h, p.w), volume(p.planes, p.h, p.w), 2 * volume(p.planes, p.h, p.w)), any) \
+  X(fgp_st_primal, FgpStPrimalParams, (In b, In dual, Out x), (b, dual, x), (p.w, p.h, p.planes()), \
+    (volume(p.planes(), p.h, p.w), 3 * volume(p.planes(), p.h, p.w), volume(p.planes(), p.h, p.w)), any) \
+  X(fgp_st_dual, FgpStDualParams, (In dual_in, In x, Out dual_out), (dual_in, x, dual_out), (p.w, p.h, p.planes()), \
+    (3 * volume(p.planes(), p.h, p.w), volume(p.planes(), p.h, p.w), 3 * volume(p.planes(), p.h, p.w)), fgp_st_shape) \
   X(mlp_forward, MlpParams, (In in, In weights, Out out), (in, weights, out), \
     (tiles64(p.out_dim) * kLocal2dX, uint32_t(tiles64(p.n) * kLocal2dY), 1, p.half), \
     (p.in_slots(), p.weight_slots(), p.out_slots()), half_out_rows) \
