@@ -28,7 +28,9 @@ Fista::Fista(LinearOperator& A, const View& y, const FistaConfig& cfg)
   r_ = be_.alloc(m);
   const std::vector<float> zeros(n, 0.f);
   for (Buffer* b : {x_.get(), x_prev_.get(), z_.get()}) be_.upload(*b, zeros.data());
-  if (cfg.reg == FistaConfig::Reg::TvNonneg) prox_ = std::make_unique<TvProx>(be_, A.domain(), cfg.prox_iterations);
+  if (cfg.time && cfg.reg != FistaConfig::Reg::TvNonneg) bad_input("FISTA: a temporal term needs the TV prior");
+  if (cfg.reg == FistaConfig::Reg::TvNonneg)
+    prox_ = std::make_unique<TvProx>(be_, A.domain(), TvProxConfig{cfg.prox_iterations, cfg.time, cfg.prox_warm_start});
 }
 
 void Fista::step() {
@@ -63,13 +65,18 @@ FistaState Fista::state() const {
     out->resize(n);
     be_.download(*buf, out->data());
   }
+  if (prox_ && cfg_.prox_warm_start) s.dual = prox_->dual();
   s.t = t_, s.k = k_, s.step_scale = cfg_.step_scale;
   return s;
 }
 
 void Fista::restore(const FistaState& s) {
   const size_t n = A_.domain().count();
-  if (s.x.size() != n || s.x_prev.size() != n || s.z.size() != n) bad_input("FISTA: the state does not fit this problem");
+  const bool warm = prox_ && cfg_.prox_warm_start;
+  if (s.x.size() != n || s.x_prev.size() != n || s.z.size() != n || (warm && s.dual.size() != prox_->dual_size()) ||
+      (!warm && !s.dual.empty()))
+    bad_input("FISTA: the state does not fit this problem");
+  if (warm) prox_->set_dual(s.dual);
   be_.upload(*x_, s.x.data());
   be_.upload(*x_prev_, s.x_prev.data());
   be_.upload(*z_, s.z.data());
