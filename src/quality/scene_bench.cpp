@@ -1,6 +1,8 @@
 #include "quality/scene_bench.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <tuple>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -89,10 +91,58 @@ Sweep tv_sweep(Backend& be, const CaseData& d, const std::string& method, const 
   return s;
 }
 
+Sweep st_grid(Backend& be, const CaseData& d, float centre, const pipeline::Observer& obs) {
+  Sweep s;
+  auto run = [&](float mu, bool joint, int k) {
+    pipeline::Options o;
+    o.method = "fista-st";
+    o.history = false;
+    o.fista.tv = float(centre * std::pow(10.0, 0.5 * k));
+    o.fista.tv_time = mu;
+    o.fista.tv_time_norm = joint ? "joint" : "split";
+    const auto t0 = std::chrono::steady_clock::now();
+    pipeline::Result r = pipeline::reconstruct(be, d.psf, d.meas, o, obs);
+    MethodScore m;
+    m.method = m.solver = "fista-st";
+    m.tv = *o.fista.tv, m.tv_time = mu, m.joint = joint;
+    m.seconds = since(t0);
+    m.q = quality_of(d.truth, r.frames);
+    if (s.runs.empty() || m.q.psnr > s.runs[s.best].q.psnr) s.best = s.runs.size(), s.best_frames = std::move(r.frames);
+    s.runs.push_back(m);
+    return m.q.psnr;
+  };
+  auto line = [&](float mu, bool joint) {  // the best PSNR along lambda
+    std::vector<double> psnr;  // at k = lo..hi
+    int lo = -1, hi = 1;
+    for (int k = lo; k <= hi; ++k) psnr.push_back(run(mu, joint, k));
+    while (psnr.front() >= *std::max_element(psnr.begin(), psnr.end()) && lo > -4) psnr.insert(psnr.begin(), run(mu, joint, --lo));
+    while (psnr.back() >= *std::max_element(psnr.begin(), psnr.end()) && hi < 4) psnr.push_back(run(mu, joint, ++hi));
+    return *std::max_element(psnr.begin(), psnr.end());
+  };
+  std::vector<double> best;  // per joint line, in kStGridMu's order
+  for (float mu : kStGridMu) best.push_back(line(mu, true));
+  const double top = *std::max_element(best.begin(), best.end());
+  // Past an end of the temporal weights while that end is the best of all.
+  for (auto [mu, b, factor] : {std::tuple{kStGridMu.front(), best.front(), 0.5f}, std::tuple{kStGridMu.back(), best.back(), 2.f}}) {
+    while (b >= top && mu * factor >= 1.f / 16 && mu * factor <= 16) {
+      mu *= factor;
+      const double p = line(mu, true);
+      if (p < b) break;
+      b = p;
+    }
+  }
+  for (float mu : kStGridSplitMu) line(mu, false);
+  return s;
+}
+
 DefaultRun run_default(Backend& be, const CaseData& d, const pipeline::InrOptions& inr, const pipeline::Observer& obs) {
   pipeline::Options o;
   o.method = "inr";
   o.inr = inr;
+  return run_variant(be, d, o, obs);
+}
+
+DefaultRun run_variant(Backend& be, const CaseData& d, pipeline::Options o, const pipeline::Observer& obs) {
   o.history = false;
   const auto t0 = std::chrono::steady_clock::now();
   DefaultRun r;
@@ -101,6 +151,7 @@ DefaultRun run_default(Backend& be, const CaseData& d, const pipeline::InrOption
   r.score.method = "default";
   r.score.solver = r.result.solver;
   r.score.tv = r.result.tv;
+  r.score.tv_time = r.result.tv_time, r.score.joint = r.result.tv_time_joint;
   r.score.q = quality_of(d.truth, r.result.frames);
   if (r.result.inr) r.at_ceiling = r.result.inr->ceiling_fraction;
   if (!r.result.motion.data.empty())
@@ -120,6 +171,7 @@ Json case_json(const CaseData& d) {
 Json score_json(const MethodScore& s) {
   Json j = Json::object();
   j.set("method", s.method).set("solver", s.solver).set("tv", double(s.tv)).set("seconds", s.seconds);
+  if (s.tv_time) j.set("tv_time", double(*s.tv_time)).set("tv_time_norm", s.joint ? "joint" : "split");
   j.set("psnr", s.q.psnr).set("ssim", s.q.ssim).set("psnr_still", s.q.psnr_still).set("psnr_moving", s.q.psnr_moving);
   j.set("still_px", s.q.still_px).set("moving_px", s.q.moving_px);
   return j;

@@ -33,6 +33,8 @@ CaseData make_case(Backend& be, const BenchCase& c, const Video& real_psf);
 struct MethodScore {
   std::string method, solver;  // as asked, what ran (the plan's choice under the default)
   float tv = 0;                // FISTA-TV's weight (the plan's, for the default's FISTA solvers)
+  std::optional<float> tv_time;  // fista-st's temporal weight, and its norm
+  bool joint = true;
   Quality q;
   double seconds = 0;          // wall time of the whole call, planning and warm start included
 };
@@ -46,6 +48,16 @@ struct Sweep {
 };
 Sweep tv_sweep(Backend& be, const CaseData& d, const std::string& method, const pipeline::Observer& obs = {});
 
+// fista-st over a grid (the space-time rule's tuning, docs/baselines.md): for each temporal
+// weight of kStGridMu with the joint norm, then halving it below the lowest or doubling it
+// above the highest while that end's best is the best of all (to 1/16 and 16), and for each of
+// kStGridSplitMu with the split norm: lambda at centre x 10^(k/2), k = -1..1, continued past
+// an end while that end is the best (up to three more half-decades each way). The time-constant
+// limit is averaged FISTA (its sweep). Every run's score; `best` by PSNR.
+inline const std::vector<float> kStGridMu = {0.25f, 0.5f, 1.f, 2.f};
+inline const std::vector<float> kStGridSplitMu = {0.5f, 1.f};
+Sweep st_grid(Backend& be, const CaseData& d, float centre, const pipeline::Observer& obs = {});
+
 // stinr's default: pipeline::reconstruct(method "inr", `inr`) (no options: the plan), its quality,
 // and for the INR its output ceiling's occupancy and its motion against the truth.
 struct DefaultRun {
@@ -55,6 +67,9 @@ struct DefaultRun {
   std::optional<MotionQuality> motion;     // when the INR ran with a Motion MLP over one window
 };
 DefaultRun run_default(Backend& be, const CaseData& d, const pipeline::InrOptions& inr, const pipeline::Observer& obs = {});
+// Another method (or the INR with other options) as the benchmark's variant: `options` with its
+// method, scored as the default is.
+DefaultRun run_variant(Backend& be, const CaseData& d, pipeline::Options options, const pipeline::Observer& obs = {});
 
 // The records the benchmark writes (and its summary reads back).
 Json case_json(const CaseData& d);

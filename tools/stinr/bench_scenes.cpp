@@ -26,6 +26,7 @@
 #include "io/safe_output.hpp"
 #include "options.hpp"
 #include "pipeline/option_names.hpp"
+#include "pipeline/option_table.hpp"
 #include "quality/scene_bench.hpp"
 #include "quality/summary.hpp"
 #include "plan/plan_json.hpp"
@@ -56,6 +57,8 @@ void write_case_montage(const std::string& path, const quality::CaseData& d, con
 
 struct Opts {
   std::string split = "tune", out, summary, classes, photons, psfs, part = "1/1", variant = "default", real_psf, device = "cpu";
+  std::string method = "inr";
+  bool st_grid = false, no_variant = false;
   std::vector<std::string> sets;
   bool montages = true, baselines = true, plan_only = false;
   std::string export_dir;
@@ -70,7 +73,12 @@ void add_options(CLI::App* cmd, Opts& o) {
   cmd->add_option("--psfs", o.psfs, "Comma-separated PSFs among microlens, real8, real16 (default: all; real ones need the real PSF)");
   cmd->add_option("--part", o.part, "Run only part K of N of the selected cases (K/N, cases dealt round-robin)")->capture_default_str();
   cmd->add_option("--variant", o.variant, "Name of the run of --method inr being measured (default: stinr's defaults)")->capture_default_str();
-  cmd->add_option("--set", o.sets, "OPTION=VALUE for the variant (the INR's options by their Python names); repeatable");
+  cmd->add_option("--method", o.method, "The variant's method (default inr: the plan); fista-st, fista, ... run that method instead")
+      ->capture_default_str();
+  cmd->add_option("--set", o.sets, "OPTION=VALUE for the variant (the method's options by their Python names); repeatable");
+  cmd->add_flag("--no-variant", o.no_variant, "Run no variant (with --st-grid: the baselines and the grid only)");
+  cmd->add_flag("--st-grid", o.st_grid,
+                "Also run fista-st over its grid of weights (cases/ID.st_grid.json: the space-time rule's tuning data)");
   cmd->add_flag("!--no-baselines", o.baselines, "Skip the FISTA-TV sweeps (the summary then needs them from an earlier run)");
   cmd->add_flag("!--no-montages", o.montages, "Do not write a montage per case");
   cmd->add_option("--export", o.export_dir,
@@ -118,7 +126,7 @@ void print_summary(const Opts& o) {
 struct Selection {
   std::vector<quality::BenchCase> mine;
   int part = 1, parts = 1;
-  pipeline::InrOptions inr;
+  pipeline::Options variant;  // the variant's method and options
   std::string real_path;
   Video real;
 };
@@ -132,15 +140,17 @@ Selection choose(const Opts& o) {
     bad_input("--part " + o.part + ": expected K/N with 1 <= K <= N");
   if (o.variant.empty() || o.variant.find_first_of("/. ") != std::string::npos)
     bad_input("--variant '" + o.variant + "': a name without '/', '.' or spaces");
-  if (o.variant == "default" && !o.sets.empty()) bad_input("--set needs --variant NAME: 'default' is stinr's defaults");
+  if (o.variant == "default" && (!o.sets.empty() || o.method != "inr"))
+    bad_input("--set and --method need --variant NAME: 'default' is stinr's defaults");
+  s.variant.method = o.method;
+  pipeline::check_options(s.variant);  // the method's name
   for (const std::string& x : o.sets) {
     const size_t eq = x.find('=');
     if (eq == std::string::npos || eq == 0) bad_input("--set " + x + ": expected OPTION=VALUE");
-    pipeline::set_inr_option(s.inr, x.substr(0, eq), x.substr(eq + 1));
+    if (o.method == "inr") pipeline::set_inr_option(s.variant.inr, x.substr(0, eq), x.substr(eq + 1));
+    else pipeline::set_option_text(s.variant, x.substr(0, eq), x.substr(eq + 1));
   }
-  pipeline::Options check;
-  check.inr = s.inr;
-  pipeline::check_options(check);
+  pipeline::check_options(s.variant);
   const std::vector<quality::BenchCase> cases = quality::select_cases(o.split, filter);
   for (size_t i = 0; i < cases.size(); ++i)
     if (int(i % size_t(s.parts)) == s.part - 1) s.mine.push_back(cases[i]);
@@ -208,13 +218,24 @@ void print_case_row(const quality::BenchCase& c, const quality::DefaultRun& r, c
   std::fflush(stdout);
 }
 
-// One case: its baselines unless recorded (or skipped), the variant, its montage and row.
-void run_case(Backend& be, const Opts& o, const Selection& s, const quality::BenchCase& c, const std::string& dir, bool have_b) {
+// One case: its baselines unless recorded (or skipped), fista-st's grid when asked and not
+// recorded, the variant unless recorded, its montage and row.
+void run_case(Backend& be, const Opts& o, const Selection& s, const quality::BenchCase& c, const std::string& dir, bool have_b,
+              bool need_variant, bool need_grid) {
   const std::string base = dir + "/cases/" + c.id;
   const std::string vfile = base + "." + o.variant + ".json", bfile = base + ".baselines.json";
   const std::string ffile = base + "." + o.variant + ".failed.json";
   const quality::CaseData d = quality::make_case(be, c, s.real);
   write_text(base + ".case.json", quality::case_json(d).dump() + "\n");
+  if (need_grid) {
+    const float centre = fista_tv_rule(measure_noise(d.meas).photons);
+    const quality::Sweep g = quality::st_grid(be, d, centre);
+    write_text(base + ".st_grid.json", quality::sweep_json(g).dump() + "\n");
+    const quality::MethodScore& b = g.runs[g.best];
+    std::printf("%-36s st grid: %zu runs, best %.2f dB at tv %.3g tv_time %.3g %s\n", c.id.c_str(), g.runs.size(), b.q.psnr, b.tv,
+                *b.tv_time, b.joint ? "joint" : "split");
+    std::fflush(stdout);
+  }
   Json b;
   Video fista_best, avg_best;
   if (have_b || !o.baselines) {
@@ -226,9 +247,10 @@ void run_case(Backend& be, const Opts& o, const Selection& s, const quality::Ben
     write_text(bfile, b.dump() + "\n");
     fista_best = f.best_frames, avg_best = a.best_frames;
   }
+  if (!need_variant) return;
   std::optional<quality::DefaultRun> run;
   try {
-    run = quality::run_default(be, d, s.inr);
+    run = quality::run_variant(be, d, s.variant);
   } catch (const Error& e) {
     if (e.kind() != ErrorKind::Numerics) throw;
     // Recorded and reported by the summary as a miss; the other cases go on.
@@ -273,8 +295,11 @@ void run(const Opts& o) {
     // A variant that failed its numerics check on this case is recorded, not run again.
     const bool have_b = fs::exists(base + ".baselines.json", ec);
     const bool have_v = fs::exists(base + "." + o.variant + ".json", ec) || fs::exists(base + "." + o.variant + ".failed.json", ec);
+    const bool need_grid = o.st_grid && !fs::exists(base + ".st_grid.json", ec);
+    const bool need_v = !o.no_variant && !(have_v && (have_b || !o.baselines));
+    const bool need_b = o.baselines && !have_b;
     if (o.plan_only) plan_case(be, c, s, base);
-    else if (!(have_v && (have_b || !o.baselines))) run_case(be, o, s, c, dir, have_b);
+    else if (need_v || need_grid || need_b) run_case(be, o, s, c, dir, have_b, need_v, need_grid);
   }
 }
 
