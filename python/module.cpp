@@ -61,7 +61,7 @@ const std::string& reconstruct_doc() {
          "when tqdm is installed), False nothing, a callable progress(label, iteration, total, loss or None) is\n"
          "called at most every 0.1 s (raising in it stops the run). truth: frames like meas, for .info['quality'] and\n"
          "the loss history's PSNR/SSIM. weights: 0/1 per measurement value (0: left out).\n"
-         "checkpoint: a file (new) the INR's state is written to every checkpoint_every steps (default: about\n"
+         "checkpoint: a file (new) the INR's or fista-st's state is written to every checkpoint_every steps (default: about\n"
          "every minute of work) and when the run is stopped; removed when it completes. resume=True continues\n"
          "from it with the same inputs (its options are the checkpoint's), ending with the same bits. Returns a\n"
          "Reconstruction (a float32 ndarray F x H x W x C).";

@@ -1,6 +1,6 @@
 find_package(doctest CONFIG REQUIRED)
 
-add_executable(stinr_tests helpers.cpp test_kernels.cpp test_forward_model.cpp test_fft.cpp test_io.cpp test_metrics.cpp test_noise.cpp test_simulate.cpp test_tv.cpp test_fista.cpp test_admm.cpp test_encode.cpp test_inr.cpp test_inr_e2e.cpp test_plan.cpp test_motion_field.cpp test_memory.cpp test_spirv_modes.cpp test_udn_layers.cpp test_udn.cpp test_procedural.cpp test_inr_range.cpp test_quality.cpp test_safe_output.cpp test_options.cpp test_windows.cpp
+add_executable(stinr_tests helpers.cpp test_kernels.cpp test_forward_model.cpp test_fft.cpp test_io.cpp test_metrics.cpp test_noise.cpp test_simulate.cpp test_tv.cpp test_fista.cpp test_admm.cpp test_encode.cpp test_inr.cpp test_inr_e2e.cpp test_plan.cpp test_motion_field.cpp test_memory.cpp test_spirv_modes.cpp test_udn_layers.cpp test_udn.cpp test_procedural.cpp test_inr_range.cpp test_quality.cpp test_safe_output.cpp test_options.cpp test_windows.cpp test_space_time.cpp
   ${PROJECT_SOURCE_DIR}/src/host/spirv_modes.cpp)
 target_link_libraries(stinr_tests PRIVATE stinr_core doctest::doctest TIFF::TIFF Vulkan::Headers)
 add_dependencies(stinr_tests stinr_vulkan)
@@ -19,7 +19,7 @@ set(STINR_TEST_ENV
   "MESA_SHADER_CACHE_DIR=${CMAKE_BINARY_DIR}/mesa_shader_cache")
 
 # One ctest entry per source file's tests, so a failure names its area.
-foreach(suite kernels forward_model fft io metrics noise simulate tv fista admm encode inr inr_e2e plan motion_field memory spirv_modes udn_layers udn procedural inr_range quality safe_output options windows)
+foreach(suite kernels forward_model fft io metrics noise simulate tv fista admm encode inr inr_e2e plan motion_field memory spirv_modes udn_layers udn procedural inr_range quality safe_output options windows space_time)
   add_test(NAME ${suite} COMMAND stinr_tests --source-file=*test_${suite}.cpp)
   set_tests_properties(${suite} PROPERTIES ENVIRONMENT "${STINR_TEST_ENV}")
 endforeach()

@@ -46,13 +46,13 @@ TEST_CASE("every option has one row, is taken by some method and sets a field of
 }
 
 TEST_CASE("the refusal names who takes an option") {
-  CHECK(option_takers(*find_option("tv")) == "fista, fista-avg, admm and inr");
+  CHECK(option_takers(*find_option("tv")) == "fista, fista-avg, fista-st, admm and inr");
   CHECK(option_takers(*find_option("lr_object")) == "--method inr");
   CHECK(option_takers(*find_option("seed")) == "--method udn and inr");
-  CHECK(option_takers(*find_option("window")) == "fista, fista-avg, admm, wiener and inr (udn fits each frame on its own)");
+  CHECK(option_takers(*find_option("window")) == "fista, fista-avg, fista-st, admm, wiener and inr (udn fits each frame on its own)");
   Options o;
   o.method = "wiener";
-  CHECK_THROWS_WITH_AS(set_option_text(o, "tv", "1e-3"), doctest::Contains("applies to fista, fista-avg, admm and inr only"),
+  CHECK_THROWS_WITH_AS(set_option_text(o, "tv", "1e-3"), doctest::Contains("applies to fista, fista-avg, fista-st, admm and inr only"),
                        SettingError);
   CHECK_THROWS_WITH_AS(set_option_text(o, "lambda", "abc"), doctest::Contains("expected a number"), SettingError);
   CHECK_THROWS_WITH_AS(set_option_text(o, "what", "1"), doctest::Contains("no such option"), SettingError);

@@ -4,14 +4,17 @@
 // units, defaults, batching over frames, the data residual and the loss history. The
 // algorithms themselves are in src/recon; this layer does no I/O (progress and notes go to the
 // Observer).
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "pipeline/baseline_checkpoint.hpp"
 #include "pipeline/history.hpp"
 #include "pipeline/observer.hpp"
 #include "pipeline/options.hpp"
+#include "plan/plan.hpp"
 #include "recon/divergence.hpp"
 
 namespace stinr::pipeline {
@@ -37,9 +40,13 @@ bool is_baseline(const std::string& method);
 // 1/2 ||y||^2: the data residual of the zero image.
 double zero_residual(const Video& meas);
 
+// fista-st: FISTA's prox warm-starts from the previous iteration's dual (measured in
+// docs/baselines.md, "Space-time TV"). The frame-by-frame FISTA keeps its cold start (its bits).
+constexpr bool kFistaStProxWarmStart = false;
+
 // A baseline's settings, every one resolved (the options' defaults applied and checked).
 struct BaselineSpec {
-  std::string method;  // fista | fista-avg | admm | wiener
+  std::string method;  // fista | fista-avg | fista-st | admm | wiener
   int iters = kDefaultIters;
   float tv = kDefaultTvFista;
   float mu1 = 1e-6f, mu2 = 1e-5f, mu3 = 4e-5f;  // admm (the DiffuserCam tutorial's defaults)
@@ -47,7 +54,15 @@ struct BaselineSpec {
   // admm: when set, tau is not `tv` but this FISTA-unit weight converted per batch (the plan's
   // rule, kAdmmRuleFactor x mu / (||h|| ||y||): see plan/plan.hpp).
   std::optional<float> admm_tv_fista_units;
-  int window = 0;      // frames per batch (fista, admm, wiener) or averaged together (fista-avg); 0 = all
+  int window = 0;      // frames per batch (fista, admm, wiener), averaged together (fista-avg) or fitted together (fista-st); 0 = all
+  // fista-st: the temporal weight (kTimeConstantMu or more: each window's frames one image, its
+  // measurements' mean reconstructed as fista-avg does), the joint or split norm, the frames
+  // consecutive windows share (blended as the INR's, pipeline/windows.hpp).
+  float tv_time = 1;
+  bool tv_time_joint = true;
+  std::optional<int> overlap;  // none: plan_overlap for a moving window
+  bool prox_warm_start = kFistaStProxWarmStart;
+  bool time_constant() const { return tv_time >= float(kTimeConstantMu); }
   float fista_step_scale = 1;  // FISTA's step in units of 1/L (above 1 it may diverge: tests)
   // 0/1 per measurement value (DataPair::weights): FISTA leaves the 0s (saturated pixels) out of
   // its data term; averaged FISTA keeps a pixel of the mean only where every frame is kept.
@@ -60,7 +75,7 @@ struct BaselineSpec {
 };
 
 // The options of each method into a spec: BadInput (SettingError) names a value out of range.
-BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o);  // fista, fista-avg
+BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o);  // fista, fista-avg, fista-st
 BaselineSpec baseline_spec(const AdmmOptions& o);
 BaselineSpec baseline_spec(const WienerOptions& o);
 
@@ -71,6 +86,7 @@ struct BaselineResult {
   int batches = 0;
   int rollbacks = 0;      // divergence-guard rollbacks (FISTA: each halved the step)
   int iterations = 0;     // per batch (1 for the closed-form Wiener filter)
+  int overlap = 0;        // frames consecutive windows share (fista-st)
   float tv = 0, lambda = 0;  // the weights used
   double seconds = 0;
   std::vector<LossPoint> history;
@@ -90,7 +106,9 @@ struct BaselineInterrupted {
 };
 
 // Divergence (recon/divergence.hpp) is rolled back (FISTA) or stops the run: ErrorKind::Numerics.
+// fista-st takes checkpoints and resumes from one (hooks; the others ignore them): a resumed run
+// ends with the bits of one never interrupted. BadInput when the resume's state does not fit.
 BaselineResult run_baseline(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& spec,
-                            const Observer& observer = {}, const DivergenceGuard& guard = {});
+                            const Observer& observer = {}, const DivergenceGuard& guard = {}, const BaselineHooks& hooks = {});
 
 }  // namespace stinr::pipeline

@@ -31,6 +31,17 @@ double tv_isotropic(const Video& x) {
   });
 }
 
+double tv_space_time(const Video& x, double mu_t, bool joint) {
+  const Shape& s = x.shape;
+  return sum_pixels(s, [&](int f, int c, int i, int j) {
+    const double v = x.at(f, c, i, j);
+    const double di = i + 1 < s.height ? x.at(f, c, i + 1, j) - v : 0.0;
+    const double dj = j + 1 < s.width ? x.at(f, c, i, j + 1) - v : 0.0;
+    const double dt = f + 1 < s.frames ? mu_t * (x.at(f + 1, c, i, j) - v) : 0.0;
+    return joint ? std::sqrt(di * di + dj * dj + dt * dt) : std::sqrt(di * di + dj * dj) + std::fabs(dt);
+  });
+}
+
 double tv_anisotropic_circular(const Video& x) {
   const Shape& s = x.shape;
   return sum_pixels(s, [&](int f, int c, int i, int j) {

@@ -24,6 +24,9 @@ struct LossPoint {
 
 // Isotropic TV with forward differences, zero past the last row and column (recon/tv_prox.hpp).
 double tv_isotropic(const Video& x);
+// Space-time TV (recon/tv_prox.hpp): the frames of x as one video, the temporal difference
+// weighted by mu_t; joint: one norm over (dy, dx, mu_t dt), else |(dy, dx)| + mu_t |dt|.
+double tv_space_time(const Video& x, double mu_t, bool joint);
 // Anisotropic TV with circular forward differences (ADMM's Psi, recon/admm.hpp).
 double tv_anisotropic_circular(const Video& x);
 

@@ -35,6 +35,10 @@ void check_inr_options(const InrOptions& o, int frames) {
     if (f < 1 || (f & (f - 1)) != 0 || f > (1 << 23))
       bad_setting("enc_max_freq", std::to_string(f), "must be a power of 2 from 1 to 2^23 (cycles across the image)");
   }
+  if (o.warm_start_method && *o.warm_start_method != "fista" && *o.warm_start_method != "fista-st")
+    bad_setting("warm_start_method", "'" + *o.warm_start_method + "'", "expected fista or fista-st");
+  if (o.warm_start_method && *o.warm_start_method == "fista-st" && preset != "auto")
+    bad_setting("warm_start_method", "'fista-st'", "takes the plan's space-time weights: needs the preset auto");
   if (o.precision && *o.precision != "fp32" && *o.precision != "fp16")
     bad_setting("precision", "'" + *o.precision + "'", "expected fp32 or fp16");
   if (o.output && *o.output != "sigmoid" && *o.output != "relu" && *o.output != "squareplus")

@@ -64,11 +64,19 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
   }
   // The warm start's frames (FISTA-TV frame by frame: those of a shard's windows are the same
   // values as in a run over every frame).
+  const std::string ws_method = o.warm_start_method.value_or(plan ? plan->warm_start_solver : "fista");
+  if (ws_method != "fista" && ws_method != "fista-st")
+    bad_setting("warm_start_method", "'" + ws_method + "'", "expected fista or fista-st");
+  if (ws_method == "fista-st" && !plan)
+    bad_setting("warm_start_method", "'fista-st'", "takes the plan's space-time weights: needs the preset auto");
+  run.warm_start_method = ws_method;
   if (run.warm_start_steps > 0) {
     const float tv = plan ? plan->warm_start_tv : kDefaultTvFista;
     const bool all = a == 0 && b == meas.shape.frames;
+    std::optional<WarmStartSt> st;
+    if (ws_method == "fista-st") st = WarmStartSt{plan->st, run.window, run.overlap};
     Video part = warm_start_frames(be, psf, all ? meas : meas.frames(a, b - a), tv,
-                                   weights.data.empty() || all ? weights : weights.frames(a, b - a), obs);
+                                   weights.data.empty() || all ? weights : weights.frames(a, b - a), obs, st);
     if (all) {
       run.warm_start = std::move(part);
     } else {  // the frames outside the shard are never read
@@ -94,15 +102,19 @@ WindowLayout window_layout(const InrOptions& o, const Plan* plan, const InrConfi
 }
 
 Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights,
-                        const Observer& obs) {
+                        const Observer& obs, const std::optional<WarmStartSt>& st) {
   BaselineSpec ws;
   ws.method = "fista", ws.iters = 200, ws.window = 0;
   ws.tv = tv, ws.weights = weights;
+  if (st) {
+    ws.method = "fista-st", ws.tv = st->weights.tv, ws.tv_time = st->weights.tv_time;
+    ws.window = st->window, ws.overlap = st->overlap;
+  }
   Video x;
   try {
     x = run_baseline(be, psf, meas, ws, obs).rec;
   } catch (const BaselineInterrupted& stop) {
-    throw Error(ErrorKind::Interrupted, "interrupted in the INR's warm start (its FISTA-TV frames, iteration " +
+    throw Error(ErrorKind::Interrupted, "interrupted in the INR's warm start (its " + ws.method + " frames, iteration " +
                                             std::to_string(stop.iteration) +
                                             "), before the INR's first step: nothing to resume or keep; rerun it");
   }

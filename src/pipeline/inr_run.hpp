@@ -67,6 +67,7 @@ struct InrSpec {
   // there. Frames of the measurements' shape, in the INR's units (a baseline's estimate).
   Video warm_start;
   int warm_start_steps = 0;
+  std::string warm_start_method = "fista";  // what made warm_start: fista or fista-st
   // The motion prior's weight, relative to the noise (InrOptions::motion_prior): run_inr sets
   // InrConfig::motion_l2 from it and noise_floor (0 when either is 0).
   float motion_prior = 0;
@@ -129,9 +130,15 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
 double default_holdout(const InrOptions& o, const Plan* plan);
 
 // The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
-// weights), clipped at 0. An interrupt seen by `obs` is Error(Interrupted).
+// weights), or with `st` space-time TV over windows of `window` frames sharing `overlap` (the
+// INR's: a shard's frames give the values a run over every frame does), clipped at 0. An
+// interrupt seen by `obs` is Error(Interrupted).
+struct WarmStartSt {
+  SpaceTimeWeights weights;
+  int window = 0, overlap = 0;
+};
 Video warm_start_frames(Backend& be, const Video& psf, const Video& meas, float tv, const Video& weights,
-                        const Observer& obs = {});
+                        const Observer& obs = {}, const std::optional<WarmStartSt>& st = std::nullopt);
 
 struct InrResult {
   Video rec;  // the video's frames (a shard's result: only its shape; its windows are in parts)

@@ -12,6 +12,7 @@
 #include "backend/backend.hpp"
 #include "core/video.hpp"
 #include "inr/inr.hpp"
+#include "pipeline/checkpoint_clock.hpp"
 #include "pipeline/inr_run.hpp"
 #include "pipeline/observer.hpp"
 #include "recon/diffuser_model.hpp"
@@ -65,19 +66,6 @@ struct ValidationStop {
   }
 };
 
-// When a checkpoint is due: every `every` steps (> 0; 0: never), or every `seconds` of work (none).
-struct CheckpointClock {
-  std::chrono::steady_clock::time_point last = std::chrono::steady_clock::now();
-  int last_it = 0;
-  bool due(int it, std::optional<int> every, double seconds) const {
-    const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last).count();
-    return every ? *every > 0 && it - last_it >= *every : since >= seconds;
-  }
-  void reset(int it) {
-    last = std::chrono::steady_clock::now();
-    last_it = it;
-  }
-};
 
 // A window's data term 1/2 ||A x - y||^2 of rendered frames over the values in the loss (w != 0,
 // or all), as the baselines report it.

@@ -11,7 +11,11 @@
 namespace stinr::pipeline {
 namespace {
 
-bool fista_like(const Options& o) { return o.method == "fista" || o.method == "fista-avg"; }
+bool fista_like(const Options& o) { return o.method == "fista" || o.method == "fista-avg" || o.method == "fista-st"; }
+template <auto M>
+OptionField fista_st(Options& o) {
+  return o.method == "fista-st" ? &(o.fista.*M) : decltype(&(o.fista.*M))(nullptr);
+}
 
 // An INR-only field, by its member.
 template <auto M>
@@ -45,6 +49,11 @@ OptionField window(Options& o) {
   if (o.method == "admm") return &o.admm.window;
   if (o.method == "wiener") return &o.wiener.window;
   if (o.method == "inr") return &o.inr.window;
+  return static_cast<std::optional<int>*>(nullptr);
+}
+OptionField overlap(Options& o) {
+  if (o.method == "fista-st") return &o.fista.overlap;
+  if (o.method == "inr") return &o.inr.overlap;
   return static_cast<std::optional<int>*>(nullptr);
 }
 OptionField step_scale(Options& o) { return fista_like(o) ? &o.fista.step_scale : static_cast<std::optional<float>*>(nullptr); }
@@ -87,6 +96,14 @@ std::vector<OptionSpec> make_table() {
        Interval{0, 18446744073709551616.0}},
       {"step_scale", "Method", "fista: the step in units of 1/L (default 1; above 1 it may diverge)", &step_scale,
        Interval{0, 4, true}},
+      {"tv_time", "Method",
+       "fista-st: the temporal weight mu_t of space-time TV, lambda sum sqrt(dy^2 + dx^2 + (mu_t dt)^2) (a change over one "
+       "frame costs what one over mu_t pixels does); " + num(kTimeConstantMu) + " or more: the window's frames are one "
+       "image, averaged FISTA-TV over the window (default: from the data's motion, the plan's rule)", &fista_st<&FistaOptions::tv_time>,
+       Interval{0, 1e6}},
+      {"tv_time_norm", "Method",
+       "fista-st: joint (default: one norm over (dy, dx, mu_t dt), isotropic) | split (|(dy, dx)| + mu_t |dt|, anisotropic "
+       "in time)", &fista_st<&FistaOptions::tv_time_norm>},
       {"mu1", "Method", "admm: penalty of v = Mx (default 1e-6)", &admm<&A::mu1>, Interval{0, 1e6, true}},
       {"mu2", "Method", "admm: penalty of u = Psi x (default 1e-5)", &admm<&A::mu2>, Interval{0, 1e6, true}},
       {"mu3", "Method", "admm: penalty of w = x, non-negativity (default 4e-5)", &admm<&A::mu3>, Interval{0, 1e6, true}},
@@ -95,10 +112,10 @@ std::vector<OptionSpec> make_table() {
        + num(kWienerScale) + " x photons^-" + num(kWienerPower) + " for the photons of each frame)", &lambda, Interval{0, 1e12, true}},
       // The INR.
       {"motion", "INR", "a Motion MLP, or one object for every frame (default the plan's: on for presets)", &inr<&I::motion>},
-      {"overlap", "INR",
-       "frames consecutive windows share, blended across so the video has no seam, at most half a window (default: none "
-       "when one window holds the video, else a fifth of a window with motion, 2 frames without)", &inr<&I::overlap>,
-       Interval{0, 1e9}},
+      {"overlap", "Method",
+       "fista-st, inr: frames consecutive windows share, blended across so the video has no seam, at most half a window (default: none "
+       "when one window holds the video, else a fifth of a window with motion, 2 frames without; fista-st: as with "
+       "motion)", &overlap, Interval{0, 1e9}},
       {"patience", "INR",
        "stop a window when its loss has not fallen by 2% (above the noise floor, with auto) for this many steps, 0: never "
        "(the default)", &inr<&I::patience>, Interval{0, 1e9}},
@@ -110,6 +127,10 @@ std::vector<OptionSpec> make_table() {
        "first fit the INR for this many steps to FISTA-TV's frames (the plan's weight; with a named preset the default "
        "weight), then to the measurements; 0: off (default: the plan's 500 with auto, 0 with a preset)",
        &inr<&I::warm_start>, Interval{0, 1e7}},
+      {"warm_start_method", "INR",
+       "the warm start's frames: fista (FISTA-TV frame by frame) | fista-st (space-time TV over the INR's windows at the "
+       "plan's weights; needs the preset auto) (default: the plan's choice with auto, fista with a preset)",
+       &inr<&I::warm_start_method>},
       {"frames_per_step", "INR", "frames per optimisation step, 1..frames (default the preset's)", &inr<&I::frames_per_step>},
       {"enc_max_freq", "INR", "the spatial encoding's highest frequency, in cycles across the image (a power of 2)",
        &inr<&I::enc_max_freq>},

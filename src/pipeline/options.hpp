@@ -9,12 +9,21 @@
 
 namespace stinr::pipeline {
 
-// fista (frame by frame) and fista-avg (one image from the mean of `window` frames).
+// fista (frame by frame), fista-avg (one image from the mean of `window` frames) and fista-st
+// (the frames of each window jointly, with space-time TV).
 struct FistaOptions {
   std::optional<int> iters;         // default 200
-  std::optional<float> tv;          // mu in 1/2||Ax - y||^2 + mu TV(x) (units: reconstruct.hpp); default fista_tv_rule of the data
-  std::optional<int> window;        // frames per batch (fista-avg: averaged together); 0 or absent: all
+  // mu in 1/2||Ax - y||^2 + mu TV(x) (units: reconstruct.hpp); default fista_tv_rule of the data
+  // (fista-st: its own rule, fista_st_rule, with the held-out choice around it)
+  std::optional<float> tv;
+  std::optional<int> window;        // frames per batch (fista-avg: averaged together; fista-st: fitted together); 0 or absent: all
   std::optional<float> step_scale;  // FISTA's step in units of 1/L, (0, 4]; default 1 (above 1 it may diverge)
+  // fista-st: the temporal weight mu_t of space-time TV (a change over one frame costs what one
+  // over mu_t pixels does; at kTimeConstantMu or above, the window's frames are one image: the
+  // limit, averaged FISTA-TV over the window); default: fista_st_rule of the data's motion.
+  std::optional<float> tv_time;
+  std::optional<std::string> tv_time_norm;  // fista-st: joint (one norm over dy, dx, mu_t dt; default) | split
+  std::optional<int> overlap;       // fista-st: frames consecutive windows share, blended (default: plan_overlap)
 };
 
 struct AdmmOptions {
@@ -57,6 +66,9 @@ struct InrOptions {
   std::optional<int> patience;        // stop a window at a loss plateau of this many steps (0: never, the default)
   std::optional<double> holdout;      // validation fraction, [0, 0.5] (auto: the plan's 0.1; presets: 0)
   std::optional<int> warm_start;      // steps fitted to FISTA-TV's frames first (auto: the plan's 500; presets: 0)
+  // The warm start's frames: fista (FISTA-TV frame by frame) | fista-st (space-time TV over the
+  // INR's windows, at the plan's weights: needs the plan) (auto: the plan's choice; presets: fista).
+  std::optional<std::string> warm_start_method;
   std::optional<uint64_t> seed;       // initialisation, frame order, held-out set (default 1)
   // The object prior: FISTA-TV's weight mu on every rendered frame (tv: absolute, in FISTA's
   // units; tv_factor: times the plan's frame-by-frame weight). Off unless given or planned.

@@ -168,6 +168,23 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
       obs.note("wiener: lambda " + num(spec.lambda, 3) + " from the noise, about " + num(photons, 3) +
                " photons at the brightest pixel of each frame (the plan's rule; --lambda sets it)");
     }
+  } else if (o.method == "fista-st") {
+    spec = baseline_spec(o.method, o.fista);
+    if (o.baseline_hooks.resume) {  // the weights of the run it continues
+      spec.tv = o.baseline_hooks.resume->tv;
+      if (!o.fista.tv_time) spec.tv_time = fista_st_rule(measure_noise(meas), s.frames).tv_time;
+    } else if (!o.fista.tv || !o.fista.tv_time) {  // the rule's weights from the noise and the motion
+      const NoiseStats noise = measure_noise(meas);
+      const SpaceTimeWeights rule = fista_st_rule(noise, s.frames);
+      if (!o.fista.tv) spec.tv = rule.tv;
+      if (!o.fista.tv_time) spec.tv_time = rule.tv_time;
+      obs.note("fista-st: " + std::string(!o.fista.tv ? "tv " + num(spec.tv, 3) : "") + (!o.fista.tv && !o.fista.tv_time ? ", " : "") +
+               (!o.fista.tv_time ? (spec.time_constant() ? std::string("tv_time at its time-constant limit (one image a window)")
+                                                         : "tv_time " + num(spec.tv_time, 3)) : "") +
+               " from the noise and the motion: about " + num(noise.photons, 3) + " photons at the brightest pixel of a frame, "
+               "motion " + num(std::max(noise.motion_z, noise.pair_z), 3) + " standard deviations from noise alone (the plan's rule; "
+               "--tv and --tv-time set them)");
+    }
   } else {
     spec = baseline_spec(o.method, o.fista);
     if (!o.fista.tv) {  // the plan's rule for the photons each reconstructed image holds
@@ -182,7 +199,7 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
   spec.history = o.history;
   spec.truth = o.truth;
   r.window = spec.window > 0 ? std::min(spec.window, s.frames) : s.frames;
-  BaselineResult b = run_baseline(be, psf, meas, spec, obs);
+  BaselineResult b = run_baseline(be, psf, meas, spec, obs, {}, o.baseline_hooks);
   r.frames = std::move(b.rec);
   r.seconds = b.seconds;
   r.iterations = b.iterations;
@@ -191,6 +208,7 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
   r.zero_residual = b.zero_residual;
   r.rollbacks = b.rollbacks;
   r.tv = b.tv, r.lambda = b.lambda, r.mu1 = spec.mu1, r.mu2 = spec.mu2, r.mu3 = spec.mu3;
+  if (spec.method == "fista-st") r.tv_time = spec.tv_time, r.tv_time_joint = spec.tv_time_joint, r.overlap = b.overlap;
   r.loss = std::move(b.history);
   check_result(o.method, r.frames, r.residual, r.zero_residual);
 }
@@ -198,16 +216,16 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
 }  // namespace
 
 const std::vector<std::string>& methods() {
-  static const std::vector<std::string> m = {"fista", "fista-avg", "admm", "wiener", "udn", "inr"};
+  static const std::vector<std::string> m = {"fista", "fista-avg", "fista-st", "admm", "wiener", "udn", "inr"};
   return m;
 }
 
 void check_options(const Options& o, int frames) {
   const auto& m = methods();
   if (std::find(m.begin(), m.end(), o.method) == m.end())
-    bad_setting("method", "'" + o.method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
+    bad_setting("method", "'" + o.method + "'", "expected fista, fista-avg, fista-st, admm, wiener, udn or inr");
   check_option_ranges(o);
-  if (o.method == "fista" || o.method == "fista-avg") baseline_spec(o.method, o.fista);
+  if (o.method == "fista" || o.method == "fista-avg" || o.method == "fista-st") baseline_spec(o.method, o.fista);
   else if (o.method == "admm") baseline_spec(o.admm);
   else if (o.method == "wiener") baseline_spec(o.wiener);
   else if (o.method == "udn") udn_config(o.udn);

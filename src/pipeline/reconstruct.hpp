@@ -69,6 +69,7 @@ struct Options {
   // given every frame.
   const VideoSummary* summary = nullptr;
   InrHooks inr_hooks;  // checkpoints and resume (the command line's)
+  BaselineHooks baseline_hooks;  // fista-st's checkpoints and resume (the other frame-by-frame methods keep none)
 };
 
 struct Result {
@@ -91,6 +92,11 @@ struct Result {
   int window = 0;  // frames per batch or window
   long saturated = 0;
   float tv = 0, lambda = 0, mu1 = 0, mu2 = 0, mu3 = 0;  // the weights used (by the methods they apply to)
+  // fista-st: its temporal weight (kTimeConstantMu or more: the time-constant limit), norm and
+  // the frames its windows share.
+  std::optional<float> tv_time;
+  bool tv_time_joint = true;
+  int overlap = 0;
   std::vector<LossPoint> loss;
   std::optional<Plan> plan;           // under the INR's auto preset
   std::optional<InrResult> inr;       // when the INR ran: its model, steps, tracks

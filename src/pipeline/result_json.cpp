@@ -18,6 +18,10 @@ Json result_json(const Result& r, const Options& o) {
   if (r.method == "wiener") m.set("lambda", double(r.lambda));
   else if (!inr && !r.udn) m.set("tv", double(r.tv));
   if (r.method == "admm") m.set("mu1", double(r.mu1)).set("mu2", double(r.mu2)).set("mu3", double(r.mu3));
+  if (r.tv_time) {
+    m.set("tv_time", double(*r.tv_time)).set("time_constant", double(*r.tv_time) >= kTimeConstantMu);
+    m.set("tv_time_norm", r.tv_time_joint ? "joint" : "split").set("overlap", r.overlap);
+  }
   if (inr && !r.inr) {  // the plan picked a baseline
     m.set("preset", "auto").set("tv", double(r.tv));
   }

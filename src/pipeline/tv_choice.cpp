@@ -27,8 +27,22 @@ void refine_tv_choice(TvChoice& c) {
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
                    const Video& weights, uint64_t seed, const Observer& obs) {
   if (method != "fista" && method != "fista-avg") bad_input("choose_tv: method '" + method + "' is not fista or fista-avg");
+  BaselineSpec base;
+  base.method = method, base.iters = iters, base.window = 0, base.weights = weights;
+  return choose_tv(be, psf, meas, base, centre, seed, obs);
+}
+
+TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& base, float centre, uint64_t seed,
+                   const Observer& obs) {
+  const std::string& method = base.method;
+  const Video& weights = base.weights;
+  const int iters = base.iters;
+  if (method != "fista" && method != "fista-avg" && method != "fista-st")
+    bad_input("choose_tv: method '" + method + "' is not fista, fista-avg or fista-st");
   if (!(centre > 0) || !std::isfinite(centre)) bad_input("choose_tv: the centre weight must be finite and > 0");
   if (iters < 1) bad_input("choose_tv: iters must be at least 1, not " + std::to_string(iters));
+  if (!weights.data.empty() && !(weights.shape == meas.shape))
+    bad_input("choose_tv: the weights' shape " + weights.shape.str() + " is not the measurements' " + meas.shape.str());
   const Shape& s = meas.shape;
   // The held-out pixels: one draw per channel and pixel, shared by every frame.
   std::vector<bool> held(size_t(s.channels) * s.plane());
@@ -46,8 +60,8 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
   TvChoice c;
   double best = 0;
   for (int k = -kTvChoiceSteps; k <= kTvChoiceSteps; ++k) {
-    BaselineSpec spec;
-    spec.method = method, spec.iters = iters, spec.window = 0, spec.weights = w;
+    BaselineSpec spec = base;
+    spec.weights = w, spec.history = false, spec.truth = Video();
     spec.tv = float(centre * std::pow(10.0, kTvChoiceStep * k));
     BaselineResult r;
     try {

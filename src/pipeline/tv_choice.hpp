@@ -11,6 +11,7 @@
 
 #include "backend/backend.hpp"
 #include "core/video.hpp"
+#include "pipeline/baselines.hpp"
 #include "pipeline/observer.hpp"
 
 namespace stinr::pipeline {
@@ -41,5 +42,10 @@ constexpr int kTvChoiceFrames = 25;     // at most this many frames (the first) 
 void refine_tv_choice(TvChoice& c);
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
                    const Video& weights = {}, uint64_t seed = 1, const Observer& obs = {});
+// The same choice for any FISTA method's spec (fista, fista-avg, fista-st: its temporal weight,
+// norm, windows and iterations as the final solve's; its weights are the measurement weights):
+// only its tv is chosen.
+TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& base, float centre, uint64_t seed = 1,
+                   const Observer& obs = {});
 
 }  // namespace stinr::pipeline

@@ -142,6 +142,16 @@ float fista_tv_rule(double photons) {
   return float(std::clamp(kTvScale * std::pow(std::max(photons, 1e-3), -kTvPower), 1e-6, 1e-1));
 }
 
+SpaceTimeWeights fista_st_rule(const NoiseStats& noise, int frames) {
+  // Provisional (before the tuning split's fit): FISTA's rule for a frame's photons; mu_t 1,
+  // or the time-constant limit where the frames show no motion.
+  SpaceTimeWeights w;
+  w.tv = fista_tv_rule(noise.photons);
+  const bool moving = frames > 1 && (noise.motion_z > kMotionZ || noise.pair_z > kMotionZ);
+  w.tv_time = moving ? 1.f : float(kTimeConstantMu);
+  return w;
+}
+
 float wiener_lambda_rule(double photons) {
   return float(std::clamp(kWienerScale * std::pow(std::max(photons, 1e-3), -kWienerPower), 1e-4, 1e4));
 }

@@ -75,6 +75,19 @@ float fista_tv_rule(double photons);
 constexpr double kAdmmRuleFactor = 3.5e-4;
 constexpr double kWienerScale = 55, kWienerPower = 0.44;
 float wiener_lambda_rule(double photons);
+// Space-time TV (--method fista-st): lambda sum over pixels and frames of sqrt(dy^2 + dx^2 +
+// (mu_t dt)^2), lambda in FISTA's units. At a temporal weight of kTimeConstantMu or more the
+// window's frames are solved as their limit, one image for all of them (averaged FISTA-TV over
+// the window): a change of the whole range over one frame would cost what an edge of it across
+// kTimeConstantMu pixels does, more than any frame of a window gains from it.
+constexpr double kTimeConstantMu = 100;
+struct SpaceTimeWeights {
+  float tv = 0;       // lambda
+  float tv_time = 0;  // mu_t (kTimeConstantMu: the time-constant limit)
+};
+// The rule's weights from the measurements' noise and motion (docs/baselines.md, "Space-time TV").
+SpaceTimeWeights fista_st_rule(const NoiseStats& noise, int frames);
+
 // The INR's warm start and TV prior keep the rule they were tuned with (docs/inr.md).
 constexpr double kInrTvScale = 0.017, kInrTvPower = 0.75;
 // The INR's fitting (docs/inr.md, "Warm start and validation").
@@ -97,7 +110,8 @@ constexpr double kOverlapFraction = 0.2;
 int plan_overlap(int frames, int window, bool motion);
 
 struct Plan {
-  // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-avg" (static:
+  // What reconstructs the video: "inr" (moving, noisy: the space-time INR), "fista-st" (the
+  // frames of each window jointly, space-time TV), "fista-avg" (static:
   // one object, FISTA-TV on the mean of every frame), "fista" (moving, bright: frame by frame).
   std::string solver = "inr";
   // FISTA-TV's weight for the "fista" and "fista-avg" solvers, from the photons each
@@ -117,6 +131,10 @@ struct Plan {
   // loss are kept).
   int warm_start_steps = 0;
   float warm_start_tv = 3e-4f;  // frame by frame: the weight for the photons of one frame
+  // The warm start's frames: "fista" (FISTA-TV frame by frame at warm_start_tv) or "fista-st"
+  // (space-time TV over the INR's windows at `st`'s weights).
+  std::string warm_start_solver = "fista";
+  SpaceTimeWeights st;          // fista_st_rule of the whole video: the fista-st solver's and its warm start's
   float tv_frame = 3e-4f;       // the same rule's weight for one frame's photons (tv_factor scales it)
   float inr_tv = 0;             // the INR's TV prior on its rendered frames (InrConfig::tv)
   float motion_prior = 0;       // the INR's motion prior (InrOptions::motion_prior)

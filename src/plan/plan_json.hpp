@@ -22,7 +22,8 @@ inline Json plan_json(const Plan& p) {
   j.set("overlap", p.overlap).set("max_steps", p.max_steps).set("warm_start_steps", p.warm_start_steps);
   j.set("warm_start_tv", double(p.warm_start_tv)).set("holdout", p.holdout).set("motion_prior", double(p.motion_prior));
   j.set("motion_tv", double(p.motion_tv)).set("motion_gate", double(p.motion_gate)).set("frames_per_step", p.frames_per_step);
-  j.set("tv", double(p.tv));
+  j.set("tv", double(p.tv)).set("warm_start_solver", p.warm_start_solver);
+  j.set("st_tv", double(p.st.tv)).set("st_tv_time", double(p.st.tv_time));
   j.set("photons_estimate", p.noise.photons).set("noise_gain", p.noise.gain);
   j.set("noise_gain_spatial", p.noise.gain_spatial).set("noise_gain_temporal", p.noise.gain_temporal);
   j.set("motion_ratio", p.noise.motion_ratio).set("pair_ratio", p.noise.pair_ratio);

@@ -82,9 +82,51 @@ std::string join(const std::vector<T>& v) {
 
 void put(std::vector<float>& a, const std::vector<float>& v) { a.insert(a.end(), v.begin(), v.end()); }
 
+// The history's lines (seven values a point, then the held-out losses apart).
+std::string history_lines(const std::vector<pipeline::LossPoint>& history) {
+  std::string text = "history " + std::to_string(history.size());
+  for (const auto& p : history)
+    for (double v : {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim}) {
+      text += ' ';
+      text += hex(v);
+    }
+  text += "\nheld_out " + std::to_string(history.size());
+  for (const auto& p : history) text += ' ' + hex(p.held_out);
+  return text + "\n";
+}
+
+// The sections after the header, and the end line.
+std::string assemble(const CheckpointRecord& r, const std::string& state, const std::vector<float>& a) {
+  std::string opts = "method " + r.options.method + "\n";
+  for (const auto& [name, value] : pipeline::given_options(r.options)) opts += name + " " + value + "\n";
+  std::string caller;
+  for (const std::string& x : r.caller) caller += x + "\n";
+  std::string file = "stinr checkpoint " + std::to_string(kCheckpointFormat) + "\n" + section("options", opts) + section("caller", caller) +
+                     section("state", state) +
+                     section("arrays", std::string(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(float)));
+  file += "end " + hex32(crc32_of(file)) + "\n";
+  return file;
+}
+
+std::string encode_baseline(const CheckpointRecord& r) {
+  const pipeline::BaselineCheckpoint& c = *r.baseline;
+  const FistaState& s = c.state;
+  std::string text = "version " + std::to_string(kCheckpointFormat) + "\nkind fista-st\n";
+  text += "inputs_hash " + std::to_string(c.inputs_hash) + "\ntv " + hex(c.tv) + "\nwindow " + std::to_string(c.window) + "\n";
+  text += "rollbacks " + std::to_string(c.rollbacks) + "\nwindow_rollbacks " + std::to_string(c.window_rollbacks) + "\n";
+  text += "best_loss " + hex(c.best_loss) + "\nresidual " + hex(c.residual) + "\nzero_residual " + hex(c.zero_residual) + "\n";
+  text += "k " + std::to_string(s.k) + "\nt " + hex(s.t) + "\nstep_scale " + hex(s.step_scale) + "\n";
+  text += "x " + std::to_string(s.x.size()) + "\ndual " + std::to_string(s.dual.size()) + "\nrec " + std::to_string(c.rec.size()) + "\n";
+  text += "seconds " + hex(c.seconds) + "\n" + history_lines(c.history);
+  std::vector<float> a;
+  put(a, s.x), put(a, s.x_prev), put(a, s.z), put(a, s.dual), put(a, c.rec);
+  return assemble(r, text, a);
+}
+
 }  // namespace
 
 std::string encode_checkpoint(const CheckpointRecord& r) {
+  if (r.baseline) return encode_baseline(r);
   const InrCheckpoint& c = r.state;
   const InrState& s = c.state;
   std::string text = "version " + std::to_string(kCheckpointFormat) + "\n";
@@ -104,26 +146,11 @@ std::string encode_checkpoint(const CheckpointRecord& r) {
   text += "params " + std::to_string(s.params.size()) + "\nema " + std::to_string(s.ema.size()) + "\n";
   text += "rec " + std::to_string(c.rec.size()) + "\nmotion " + std::to_string(c.motion.size()) + "\n";
   text += "holdout_params " + std::to_string(c.holdout_params.size()) + "\n";
-  text += "seconds " + hex(c.seconds) + "\nhistory " + std::to_string(c.history.size());
-  for (const auto& p : c.history)
-    for (double v : {double(p.batch), double(p.iteration), p.seconds, p.data_residual, p.objective, p.psnr, p.ssim}) {
-      text += ' ';
-      text += hex(v);
-    }
-  // The held-out losses apart (a key older readers skip; absent in older files: none).
-  text += "\nheld_out " + std::to_string(c.history.size());
-  for (const auto& p : c.history) text += ' ' + hex(p.held_out);
-  text += "\n";
+  // (The held-out losses apart: a key older readers skip; absent in older files: none.)
+  text += "seconds " + hex(c.seconds) + "\n" + history_lines(c.history);
   std::vector<float> a;
   put(a, s.params), put(a, s.adam.m), put(a, s.adam.v), put(a, s.ema), put(a, c.rec), put(a, c.motion), put(a, c.holdout_params);
-  std::string opts = "method " + r.options.method + "\n";
-  for (const auto& [name, value] : pipeline::given_options(r.options)) opts += name + " " + value + "\n";
-  std::string caller;
-  for (const std::string& x : r.caller) caller += x + "\n";
-  std::string file = "stinr checkpoint " + std::to_string(kCheckpointFormat) + "\n" + section("options", opts) + section("caller", caller) + section("state", text) +
-                     section("arrays", std::string(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(float)));
-  file += "end " + hex32(crc32_of(file)) + "\n";
-  return file;
+  return assemble(r, text, a);
 }
 
 namespace {
@@ -300,6 +327,35 @@ void decode_arrays(const std::string& a, const StateReader& r, InrCheckpoint& c)
   c.holdout_params = take(nh);
 }
 
+// A fista-st run's state and arrays: every count checked against the bytes before they are split.
+void decode_baseline(const std::string& a, const StateReader& r, pipeline::BaselineCheckpoint& c) {
+  c.inputs_hash = r.u64("inputs_hash");
+  c.tv = float(r.real("tv", 0, 1e6));
+  c.window = int(r.whole("window", 0, kBig));
+  c.rollbacks = int(r.whole("rollbacks", 0, kBig)), c.window_rollbacks = int(r.whole("window_rollbacks", 0, c.rollbacks));
+  c.best_loss = r.real("best_loss", 0, 1e300), c.residual = r.real("residual", 0, 1e300);
+  c.zero_residual = r.real("zero_residual", 0, 1e300);
+  FistaState& s = c.state;
+  s.k = int(r.whole("k", 0, kBig)), s.t = r.real("t", 1, 1e12), s.step_scale = float(r.real("step_scale", 1e-30, 4));
+  c.seconds = r.real("seconds", 0, 1e12);
+  c.history = r.history();
+  const uint64_t nx = r.u64("x"), nd = r.u64("dual"), nr = r.u64("rec");
+  const long double total = 3.0L * nx + nd + nr;
+  if (total * 4 != (long double)a.size())
+    r.damaged("x", "and the other counts need " + std::to_string((unsigned long long)(total * 4)) + " bytes, arrays holds " +
+                       std::to_string(a.size()));
+  size_t at = 0;
+  auto take = [&](uint64_t count) {
+    std::vector<float> v(static_cast<size_t>(count));
+    std::memcpy(v.data(), a.data() + at, v.size() * sizeof(float));
+    at += v.size() * sizeof(float);
+    for (float x : v)
+      if (!std::isfinite(x)) r.damaged("arrays", "hold a value that is not finite");
+    return v;
+  };
+  s.x = take(nx), s.x_prev = take(nx), s.z = take(nx), s.dual = take(nd), c.rec = take(nr);
+}
+
 }  // namespace
 
 CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& path) {
@@ -307,6 +363,13 @@ CheckpointRecord decode_checkpoint(const std::string& bytes, const std::string& 
   const StateReader r(sec["state"], path);
   CheckpointRecord record;
   decode_options(sec["options"], sec["caller"], r, record);
+  if (r.has("kind")) {
+    if (r.text("kind") != "fista-st") r.damaged("kind", "names no state stinr writes");
+    if (record.options.method != "fista-st" && record.options.method != "inr") r.damaged("kind", "is not of the options' method");
+    decode_baseline(sec["arrays"], r, record.baseline.emplace());
+    return record;
+  }
+  if (record.options.method != "inr") r.damaged("options", "names a method whose state is not here");
   InrCheckpoint& c = record.state;
   c.inputs_hash = r.u64("inputs_hash");
   c.window_f0 = int(r.whole("window_f0", 0, kBig)), c.steps_done = int(r.whole("steps_done", 0, kBig));

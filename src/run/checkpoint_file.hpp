@@ -11,15 +11,20 @@
 //            validation's state, the sums of the windows already done (floats as C99 hex, exact)
 //   arrays   little-endian float32: parameters, Adam m, Adam v, the EMA (when on), the rendered
 //            frames and motion fields of the windows already done, validation's best parameters
+// A fista-st run's state and arrays sections hold its own (pipeline/baseline_checkpoint.hpp):
+// the weight, the window being fitted, the guard's state, the sums, FISTA's counters; x, x_prev,
+// z (and the prox's dual when it warm-starts) of that window and the frames of the windows done.
 // and "end CRC32" of everything before it. Written in one step (write_file_durably: fsync, one
 // rename), so a kill or power cut at any moment leaves the previous checkpoint or this one,
 // whole. Reading checks every checksum, every count against the bytes there, and every value
 // against its range before anything is sized by it; damage is BadInput naming the file.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/video.hpp"
+#include "pipeline/baseline_checkpoint.hpp"
 #include "pipeline/inr_checkpoint.hpp"
 #include "pipeline/reconstruct.hpp"
 
@@ -35,7 +40,10 @@ constexpr int kCheckpointFormat = 8;
 struct CheckpointRecord {
   pipeline::Options options;        // method and the options given (the rest are defaults or the plan's)
   std::vector<std::string> caller;  // the caller's own lines
-  InrCheckpoint state;
+  InrCheckpoint state;              // the INR's
+  // fista-st's (--method fista-st, or the plan's solver under --method inr): when set, the state
+  // and arrays sections hold this instead (their "kind fista-st" line says so).
+  std::optional<pipeline::BaselineCheckpoint> baseline;
 };
 
 std::string encode_checkpoint(const CheckpointRecord& r);

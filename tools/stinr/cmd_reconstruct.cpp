@@ -1,4 +1,4 @@
-// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|admm|wiener|udn|inr --out DIR
+// stinr reconstruct --psf FILE --meas DIR|FILE --method fista|fista-avg|fista-st|admm|wiener|udn|inr --out DIR
 //   [--force] [--iters N] [--tv W] [--window W] [--mu1 --mu2 --mu3] [--lambda L] [--device D]
 //   [--downsample F] [--psf-downsample F] [--bg B | --bg-region R0 R1 C0 C1] [--background FILE]
 //   [--flip ud|lr|both] [--bgr] [--bayer P] [--bit-depth N] [--raw-packing csi2p10|csi2p12 [--raw-width W]]
@@ -87,44 +87,65 @@ Outputs plan_outputs(Flags& o, const std::vector<std::string>& inputs) {
   return r;
 }
 
-// The INR's checkpoints into OUT.checkpoint/: the library's options and, as the command line's
-// own, the arguments without them (the files, preprocessing and outputs). A checkpoint that
-// cannot be written (disk full) costs only the work since the last one: said once, and the run
-// goes on.
-pipeline::InrHooks checkpoint_hooks(const pipeline::Options& po, const Flags& o, const std::string& out, uint64_t hash,
-                                    const InrCheckpoint* resume) {
-  pipeline::InrHooks hooks;
-  const std::vector<std::string> args = original_args();
+// The checkpoints into OUT.checkpoint/ (the INR's, and fista-st's also when the INR's plan runs
+// it): the library's options and, as the command line's own, the arguments without them (the
+// files, preprocessing and outputs). A checkpoint that cannot be written (disk full) costs only
+// the work since the last one: said once, and the run goes on.
+struct CheckpointHooks {
+  pipeline::InrHooks inr;
+  pipeline::BaselineHooks baseline;
+};
+CheckpointHooks checkpoint_hooks(const pipeline::Options& po, const Flags& o, const std::string& out, uint64_t hash,
+                                 const run::CheckpointRecord* resume) {
   // STINR_TEST_KILL_AFTER_CHECKPOINT=N (tests only): the process dies as by SIGKILL right
   // after its Nth checkpoint, so that a test can stop a run at every checkpoint it writes.
   const char* kill_env = std::getenv("STINR_TEST_KILL_AFTER_CHECKPOINT");
   const long kill_after = kill_env ? std::strtol(kill_env, nullptr, 10) : 0;
-  // A checkpoint that cannot be written (disk full) costs only the work since the last one:
-  // said once, and the run goes on.
-  // The checkpoint records the library's options and, as the command line's own, the
-  // arguments without them (the files, preprocessing and outputs).
   pipeline::Options recorded;  // the method's options only
   recorded.method = po.method, recorded.fista = po.fista, recorded.admm = po.admm, recorded.wiener = po.wiener;
   recorded.udn = po.udn, recorded.inr = po.inr;
-  hooks.checkpoint = [hash, opts = recorded, caller = caller_args(args), path = out, kill_after, written = 0L,
-                      warned = false](InrCheckpoint c) mutable {
-    c.inputs_hash = hash;
-    try {
-      write_checkpoint(path, run::CheckpointRecord{opts, caller, std::move(c)});
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::WriteFailed) throw;
-      if (!warned)
-        std::fprintf(stderr, "warning: %s; the run goes on, and a resume would start from the last checkpoint written\n",
-                     e.what());
-      warned = true;
-      return;
+  struct Writer {
+    pipeline::Options opts;
+    std::vector<std::string> caller;
+    std::string path;
+    long kill_after = 0, written = 0;
+    bool warned = false;
+    void operator()(run::CheckpointRecord r) {
+      r.options = opts, r.caller = caller;
+      try {
+        write_checkpoint(path, r);
+      } catch (const Error& e) {
+        if (e.kind() != ErrorKind::WriteFailed) throw;
+        if (!warned)
+          std::fprintf(stderr, "warning: %s; the run goes on, and a resume would start from the last checkpoint written\n",
+                       e.what());
+        warned = true;
+        return;
+      }
+      if (++written == kill_after) std::raise(SIGKILL);
     }
-    if (++written == kill_after) std::raise(SIGKILL);
   };
-  hooks.checkpoint_every = o.checkpoint_every;
-  if (hooks.checkpoint_every == 0) hooks.checkpoint = nullptr;
-  hooks.resume = resume;
-  return hooks;
+  auto writer = std::make_shared<Writer>(Writer{recorded, caller_args(original_args()), out, kill_after});
+  CheckpointHooks h;
+  if (o.checkpoint_every != 0) {
+    h.inr.checkpoint = [writer, hash](InrCheckpoint c) {
+      c.inputs_hash = hash;
+      run::CheckpointRecord r;
+      r.state = std::move(c);
+      (*writer)(std::move(r));
+    };
+    h.baseline.checkpoint = [writer, hash](pipeline::BaselineCheckpoint c) {
+      c.inputs_hash = hash;
+      run::CheckpointRecord r;
+      r.baseline = std::move(c);
+      (*writer)(std::move(r));
+    };
+  }
+  h.inr.checkpoint_every = o.checkpoint_every;
+  h.baseline.checkpoint_every = o.checkpoint_every;
+  if (resume && !resume->baseline) h.inr.resume = &resume->state;
+  if (resume && resume->baseline) h.baseline.resume = &*resume->baseline;
+  return h;
 }
 
 // The method, its progress on stderr and SIGINT / SIGTERM: an interrupted run publishes its
@@ -158,8 +179,11 @@ pipeline::Result run_method(Backend& be, const DataPair& d, const pipeline::Opti
                                                                      " stopped at iteration " + std::to_string(stop.iteration) +
                                                                      " of " + std::to_string(stop.partial.iterations)
                                                                : std::string()) +
-                    "; the frames so far are in " + partial_path(out, outs.partial) + "; " + method + " keeps no checkpoint: rerun it" +
-                    (udn ? "" : ", with --window to go in batches"));
+                    "; the frames so far are in " + partial_path(out, outs.partial) + "; " +
+                    (po.baseline_hooks.checkpoint ? "the state is in " + checkpoint_dir(out.path) +
+                                                        "/, continue with: stinr reconstruct --resume " + out.path
+                                                  : method + " keeps no checkpoint: rerun it" +
+                                                        std::string(udn ? "" : ", with --window to go in batches")));
   }
 }
 
@@ -169,7 +193,7 @@ run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64
   const std::string& method = o.method;
   const bool inr = method == "inr";
   run::CheckpointRecord resume;
-  if (!inr) bad_input("--resume " + o.resumed_from + ": the checkpoint is not of an INR run");
+  if (!inr && method != "fista-st") bad_input("--resume " + o.resumed_from + ": " + method + " keeps no checkpoint (inr and fista-st do)");
   if (std::filesystem::weakly_canonical(std::filesystem::absolute(o.resumed_from)) !=
       std::filesystem::weakly_canonical(std::filesystem::absolute(out)))
     bad_input("--resume " + o.resumed_from + ": its checkpoint belongs to the run writing " + out);
@@ -181,7 +205,7 @@ run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64
   resume.options.weights = std::move(po.weights);
   po = std::move(resume.options);
   pipeline::check_options(po, frames);
-  if (resume.state.inputs_hash != hash)
+  if ((resume.baseline ? resume.baseline->inputs_hash : resume.state.inputs_hash) != hash)
     bad_input("--resume " + o.resumed_from + ": the inputs (" + o.psf + ", " + o.meas +
               ") changed since the checkpoint was written");
   return resume;
@@ -193,7 +217,9 @@ void reconstruct_command(Flags& o) {
   // 1. Every option, before reading or writing anything.
   const std::string& method = o.method;
   const bool inr = method == "inr";
-  refuse_unless(inr, bool(o.checkpoint_every), "--checkpoint-every", "--method inr");
+  // The INR and fista-st keep checkpoints (the other methods are fast enough to rerun).
+  const bool keeps_checkpoints = inr || method == "fista-st";
+  refuse_unless(keeps_checkpoints, bool(o.checkpoint_every), "--checkpoint-every", "--method inr or fista-st");
   check_in("--checkpoint-every", o.checkpoint_every, {0, 1e9});
   // The library's options: each method's own, from the table (a flag the method does not take is refused).
   pipeline::Options po = method_options(o.flags, method);
@@ -226,8 +252,8 @@ void reconstruct_command(Flags& o) {
   // One run at a time writes OUT (and its checkpoint): a second run or resume is refused now.
   const OutputLock lock(out.path);
   if (!out.recovered.empty()) std::fprintf(stderr, "stinr: %s\n", out.recovered.c_str());
-  if (inr && o.resumed_from.empty()) plan_checkpoint(out.path, inputs, o.force);
-  if (inr && !o.resumed_from.empty()) clean_checkpoint_temporaries(out.path);
+  if (keeps_checkpoints && o.resumed_from.empty()) plan_checkpoint(out.path, inputs, o.force);
+  if (keeps_checkpoints && !o.resumed_from.empty()) clean_checkpoint_temporaries(out.path);
   // 3. The data.
   DataPair d = load_pair(o.psf, o.meas, prep);
   if (summary) check_summary(*summary, d, o, prep.first_frame);
@@ -245,15 +271,19 @@ void reconstruct_command(Flags& o) {
   if (d.saturated > 0) po.weights = d.weights;
   // The inputs' hash ties a checkpoint to the data it was made from (with a summary: its file and
   // the frames read).
-  const uint64_t hash = !inr ? 0 : summary ? hash_inputs({o.psf, o.summary, o.prep.dark, config_file()}) ^ run::hash_videos({&d.meas})
+  const uint64_t hash = !keeps_checkpoints ? 0 : summary ? hash_inputs({o.psf, o.summary, o.prep.dark, config_file()}) ^ run::hash_videos({&d.meas})
                                            : hash_inputs(inputs);
   run::CheckpointRecord resume;
   if (!o.resumed_from.empty()) {  // the checkpoint's options; the shard is the command line's (its caller arguments)
     const pipeline::Options::Shard shard = po.shard;
     resume = read_resume(o, out.path, hash, po, frames);
     po.shard = shard;
-    std::fprintf(stderr, "stinr: resuming %s from its checkpoint: step %d of the window at frame %d, %zu window(s) finished\n",
-                 out.path.c_str(), resume.state.state.k, resume.state.window_f0, resume.state.window_steps.size());
+    if (resume.baseline)
+      std::fprintf(stderr, "stinr: resuming %s from its checkpoint: iteration %d of window %d, %d window(s) finished\n",
+                   out.path.c_str(), resume.baseline->state.k, resume.baseline->window + 1, resume.baseline->window);
+    else
+      std::fprintf(stderr, "stinr: resuming %s from its checkpoint: step %d of the window at frame %d, %zu window(s) finished\n",
+                   out.path.c_str(), resume.state.state.k, resume.state.window_f0, resume.state.window_steps.size());
   }
   // A summary made with other options (a resume's: the checkpoint's) would give other windows.
   if (summary && summary->options.dump(0) != given_json(po).dump(0))
@@ -262,7 +292,10 @@ void reconstruct_command(Flags& o) {
   // 4. The work.
   OpenedBackend ob = open_backend({o.device});
   Backend& be = *ob.backend;
-  if (inr) po.inr_hooks = checkpoint_hooks(po, o, out.path, hash, o.resumed_from.empty() ? nullptr : &resume.state);
+  if (keeps_checkpoints) {
+    CheckpointHooks h = checkpoint_hooks(po, o, out.path, hash, o.resumed_from.empty() ? nullptr : &resume);
+    po.inr_hooks = std::move(h.inr), po.baseline_hooks = std::move(h.baseline);
+  }
   if (summary) po.summary = &summary->summary;
   const pipeline::Result r = run_method(be, d, po, outs, display);
   write_result(r, po, be, o, outs, display, d.meas.shape.frames);
@@ -282,9 +315,9 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
   for (const PrepareSettingSpec& f : prepare_setting_specs()) cmd->get_option(f.flag)->group(kInput);
   cmd->add_option("--gt", o->gt, "Ground-truth frames: adds psnr_mean and ssim_mean to the metrics")->group(kInput);
   cmd->add_option("--method", o->method,
-                  "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | admm (Antipa et al. "
-                  "2018, TV) | wiener (closed form) | udn (an untrained deep network per frame, the deep image prior) | inr "
-                  "(the space-time INR)")
+                  "fista (frame by frame, TV) | fista-avg (measurements averaged over --window) | fista-st (the frames of "
+                  "each --window jointly, space-time TV) | admm (Antipa et al. 2018, TV) | wiener (closed form) | udn (an "
+                  "untrained deep network per frame, the deep image prior) | inr (the space-time INR)")
       ->required()
       ->group("Method");
   add_method_flags(cmd, o->flags, "Method", "Method");
@@ -323,7 +356,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
       ->group(kRun);
   cmd->add_option("--device", o->device, "auto (the fastest: a GPU, else the CPU backend) | cpu | vulkan | index | name")->group(kRun);
   add_optional(cmd, "--checkpoint-every", o->checkpoint_every,
-               "inr: write OUT.checkpoint/ every N steps (0 = never; default about every minute of work)")
+               "inr, fista-st: write OUT.checkpoint/ every N steps or iterations (0 = never; default about every minute of work)")
       ->group(kRun);
   cmd->add_option("--resume", o->resumed_from,
                   "inr: continue the run whose output folder is DIR from DIR.checkpoint/ (the other options come from "

@@ -159,7 +159,7 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
     if (outs.metrics_inside) write_text(tmp + "/" + std::filesystem::path(o.metrics).filename().string(), m.dump() + "\n");
   });
   // The run is complete: its checkpoint and an earlier interrupted rerun's frames are no longer needed.
-  if (r.inr) remove_checkpoint(out.path);
+  if (r.inr || r.tv_time) remove_checkpoint(out.path);  // the INR's or fista-st's
   remove_partial_folder(out, kMadeBy);
   if (!o.metrics.empty() && !outs.metrics_inside) write_text(o.metrics, m.dump() + "\n");
   // Under the plan, --method inr may run a baseline (a still scene, bright data): say which ran.

@@ -26,8 +26,10 @@ Json plan_exact(const Plan& p) {
                              {"gain", p.noise.gain}, {"gain_spatial", p.noise.gain_spatial},
                              {"gain_temporal", p.noise.gain_temporal}, {"photons", p.noise.photons},
                              {"pair_ratio", p.noise.pair_ratio}, {"motion_ratio", p.noise.motion_ratio},
-                             {"motion_z", p.noise.motion_z}, {"pair_z", p.noise.pair_z}})
+                             {"motion_z", p.noise.motion_z}, {"pair_z", p.noise.pair_z}, {"st_tv", p.st.tv},
+                             {"st_tv_time", p.st.tv_time}})
     j.set(k, hex_float(v));
+  j.set("warm_start_solver", p.warm_start_solver);
   Json r = Json::array(), ir = Json::array();
   for (const auto& x : p.reasons) r.push(x);
   for (const auto& x : p.inr_reasons) ir.push(x);
@@ -37,7 +39,13 @@ Json plan_exact(const Plan& p) {
 Plan read_plan(const ExactFields& r, const Json& j) {
   Plan p;
   p.solver = j["solver"].str(), p.motion = j["motion"].boolean();
-  if (p.solver != "inr" && p.solver != "fista" && p.solver != "fista-avg") r.bad("plan.solver", "names no solver");
+  if (p.solver != "inr" && p.solver != "fista" && p.solver != "fista-avg" && p.solver != "fista-st")
+    r.bad("plan.solver", "names no solver");
+  p.warm_start_solver = r.at(j, "warm_start_solver").str();
+  if (p.warm_start_solver != "fista" && p.warm_start_solver != "fista-st") r.bad("plan.warm_start_solver", "names no solver");
+  p.st.tv = float(r.exact(j, "st_tv")), p.st.tv_time = float(r.exact(j, "st_tv_time"));
+  if (!(p.st.tv >= 0) || !(p.st.tv_time >= 0) || !std::isfinite(p.st.tv) || !std::isfinite(p.st.tv_time))
+    r.bad("plan.st_tv", "is not a finite weight >= 0");
   p.tv = float(r.exact(j, "tv")), p.channels = r.exact_whole(j, "channels", 1, 3), p.window = r.exact_whole(j, "window", 1, 1e9);
   p.overlap = r.exact_whole(j, "overlap", 0, 1e9), p.enc_max_freq = r.exact_whole(j, "enc_max_freq", 1, 1 << 20);
   p.object_depth = r.exact_whole(j, "object_depth", 1, 64), p.object_width = r.exact_whole(j, "object_width", 1, 4096);
