@@ -11,7 +11,7 @@ add_library(stinr_core SHARED
   backend/backend_checks.cpp backend/counting_backend.cpp backend/cpu_backend.cpp backend/select.cpp
   recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp recon/tv_gradient.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_checks.cpp inr/inr_step.cpp inr/inr_loss.cpp inr/inr_motion_priors.cpp inr/inr_flops.cpp inr/mlp.cpp inr/encoding.cpp optim/adam.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp
   pipeline/history.cpp pipeline/baselines.cpp pipeline/udn_run.cpp pipeline/inr_run.cpp pipeline/inr_window.cpp pipeline/inr_services.cpp pipeline/inr_options.cpp pipeline/windows.cpp pipeline/result_check.cpp pipeline/reconstruct.cpp pipeline/option_names.cpp pipeline/option_table.cpp pipeline/result_json.cpp pipeline/method_step.cpp
-  run/checkpoint_file.cpp run/checkpointed.cpp pipeline/tv_choice.cpp
+  run/checkpoint_file.cpp run/checkpointed.cpp pipeline/tv_choice.cpp pipeline/space_time.cpp
   quality/cases.cpp quality/score.cpp quality/scene_bench.cpp quality/summary.cpp
   check/kernel_check.cpp check/kernel_cases.cpp check/cases_basic.cpp check/cases_tv.cpp check/cases_encoding.cpp check/cases_mlp.cpp check/cases_udn.cpp check/cases_fft.cpp check/adjoint_check.cpp check/gradient_check.cpp check/gradient_check_udn.cpp check/selftest.cpp
   sim/builtin.cpp sim/noise.cpp sim/scenes.cpp sim/procedural.cpp sim/simulate.cpp sim/optics.cpp)

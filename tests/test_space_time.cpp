@@ -259,7 +259,7 @@ TEST_CASE("fista-st: windows share their overlap, blended as the INR's; colour; 
   CHECK_THROWS_AS(pipeline::check_options(o), Error);
 }
 
-TEST_CASE("fista-st: its weights from the data, the time-constant limit for a still scene; bad values refused") {
+TEST_CASE("fista-st: its weights from the data, close to averaging for a still scene; bad values refused") {
   pipeline::Options o;
   o.method = "fista-st";
   o.history = false;
@@ -267,7 +267,7 @@ TEST_CASE("fista-st: its weights from the data, the time-constant limit for a st
   const Simulation moving = scene("translate", 8, 24, 24, 20, 11);
   const pipeline::Result rm = run(moving.psf, moving.sensor.counts, o);
   REQUIRE(rm.tv_time);
-  CHECK(*rm.tv_time < float(kTimeConstantMu));
+  CHECK(*rm.tv_time == float(kStMuMoving));
   CHECK(rm.tv > 0);
   // A still scene: every frame the same truth.
   Simulation still = moving;
@@ -280,7 +280,7 @@ TEST_CASE("fista-st: its weights from the data, the time-constant limit for a st
   }
   const pipeline::Result rs = run(still.psf, still.sensor.counts, o);
   REQUIRE(rs.tv_time);
-  CHECK(*rs.tv_time >= float(kTimeConstantMu));
+  CHECK(*rs.tv_time == float(kStMuStill));
   for (const char* bad : {"-1", "2e6", "nan"}) {
     pipeline::Options b = o;
     CHECK_THROWS_AS((pipeline::set_option_text(b, "tv_time", bad), pipeline::check_options(b)), Error);

@@ -76,8 +76,11 @@ BaselineSpec baseline_spec(const std::string& method, const FistaOptions& o) {
   s.tv_time_joint = norm == "joint";
   s.overlap = o.overlap;
   if (method != "fista-st")  // space-time settings given to a frame-by-frame method
-    for (const auto& [name, given] : {std::pair{"tv_time", bool(o.tv_time)}, {"tv_time_norm", bool(o.tv_time_norm)}, {"overlap", bool(o.overlap)}})
+    for (const auto& [name, given] : {std::pair{"tv_time", bool(o.tv_time)}, {"tv_time_norm", bool(o.tv_time_norm)},
+                                      {"overlap", bool(o.overlap)}, {"tv_choice", bool(o.tv_choice)}})
       if (given) bad_setting(name, "(given)", "applies to fista-st only, not to " + method);
+  if (o.tv_choice && *o.tv_choice != "heldout" && *o.tv_choice != "rule")
+    bad_setting("tv_choice", "'" + *o.tv_choice + "'", "expected heldout or rule");
   if (s.overlap && s.window > 0 && *s.overlap > s.window / 2)
     bad_setting("overlap", std::to_string(*s.overlap), "at most half a window (" + std::to_string(s.window / 2) + " of " +
                                                            std::to_string(s.window) + ")");

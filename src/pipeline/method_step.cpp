@@ -38,10 +38,11 @@ MethodStep method_step(Backend& be, const std::string& method, const Video& psf,
     f->fit = std::make_unique<UdnFrameFit>(UdnFrameFit{be, f->net, A, y, *f->r, *f->dx, std::min(steps, m.max_steps) + 1});
     m.step = [p = f.get()] { p->fit->step(); };
     m.state = f;
-  } else if (method == "fista" || method == "fista-avg") {
+  } else if (method == "fista" || method == "fista-avg" || method == "fista-st") {
     FistaConfig cfg;
     cfg.weight = kDefaultTvFista;
     cfg.iterations = steps + 2;
+    if (method == "fista-st") cfg.time = TimeTerm{1.f, true};  // the frames jointly
     auto f = std::make_shared<Fista>(A, y, cfg);
     m.step = [p = f.get()] { p->step(); };
     m.state = f;

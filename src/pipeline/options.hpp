@@ -24,6 +24,8 @@ struct FistaOptions {
   std::optional<float> tv_time;
   std::optional<std::string> tv_time_norm;  // fista-st: joint (one norm over dy, dx, mu_t dt; default) | split
   std::optional<int> overlap;       // fista-st: frames consecutive windows share, blended (default: plan_overlap)
+  // fista-st without tv: heldout (the rule's weight refined by the held-out choice; default) | rule (the rule's alone)
+  std::optional<std::string> tv_choice;
 };
 
 struct AdmmOptions {

@@ -8,6 +8,7 @@
 #include "core/settings.hpp"
 #include "pipeline/option_table.hpp"
 #include "pipeline/result_check.hpp"
+#include "pipeline/space_time.hpp"
 #include "pipeline/tv_choice.hpp"
 
 namespace stinr::pipeline {
@@ -139,7 +140,14 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
   const Shape& s = meas.shape;
   const bool inr = o.method == "inr";
   BaselineSpec spec;
-  if (inr) {  // the plan's frame-by-frame solver, its weight by validation (unless given)
+  if (inr && r.solver == "fista-st") {  // the plan's space-time solver over the plan's windows
+    FistaOptions f;
+    f.iters = o.inr.iters;
+    f.tv = o.inr.tv;
+    f.window = o.inr.window.value_or(r.plan->window);
+    f.overlap = o.inr.overlap.value_or(r.plan->overlap);
+    spec = fista_st_spec(be, psf, meas, f, r.plan->noise, o.weights, o.inr.seed.value_or(1), o.baseline_hooks.resume, obs);
+  } else if (inr) {  // the plan's frame-by-frame solver, its weight by validation (unless given)
     FistaOptions f;
     f.iters = o.inr.iters;
     f.tv = o.inr.tv;
@@ -169,22 +177,7 @@ void reconstruct_baseline(Backend& be, const Video& psf, const Video& meas, cons
                " photons at the brightest pixel of each frame (the plan's rule; --lambda sets it)");
     }
   } else if (o.method == "fista-st") {
-    spec = baseline_spec(o.method, o.fista);
-    if (o.baseline_hooks.resume) {  // the weights of the run it continues
-      spec.tv = o.baseline_hooks.resume->tv;
-      if (!o.fista.tv_time) spec.tv_time = fista_st_rule(measure_noise(meas), s.frames).tv_time;
-    } else if (!o.fista.tv || !o.fista.tv_time) {  // the rule's weights from the noise and the motion
-      const NoiseStats noise = measure_noise(meas);
-      const SpaceTimeWeights rule = fista_st_rule(noise, s.frames);
-      if (!o.fista.tv) spec.tv = rule.tv;
-      if (!o.fista.tv_time) spec.tv_time = rule.tv_time;
-      obs.note("fista-st: " + std::string(!o.fista.tv ? "tv " + num(spec.tv, 3) : "") + (!o.fista.tv && !o.fista.tv_time ? ", " : "") +
-               (!o.fista.tv_time ? (spec.time_constant() ? std::string("tv_time at its time-constant limit (one image a window)")
-                                                         : "tv_time " + num(spec.tv_time, 3)) : "") +
-               " from the noise and the motion: about " + num(noise.photons, 3) + " photons at the brightest pixel of a frame, "
-               "motion " + num(std::max(noise.motion_z, noise.pair_z), 3) + " standard deviations from noise alone (the plan's rule; "
-               "--tv and --tv-time set them)");
-    }
+    spec = fista_st_spec(be, psf, meas, o.fista, measure_noise(meas), o.weights, 1, o.baseline_hooks.resume, obs);
   } else {
     spec = baseline_spec(o.method, o.fista);
     if (!o.fista.tv) {  // the plan's rule for the photons each reconstructed image holds
@@ -268,7 +261,9 @@ Result reconstruct(Backend& be, const Video& psf_in, const Video& meas_in, const
     if (r.solver != "inr" && o.shard.count > 0) refuse_sharded(o.shard, r.solver);
     if (r.solver != "inr")
       obs.note("plan: reconstructing with " + r.solver +
-               (r.solver == "fista-avg" ? " (one object from the mean of all frames)" : " (frame by frame)") +
+               (r.solver == "fista-avg"  ? " (one object from the mean of all frames)"
+                : r.solver == "fista-st" ? " (the frames of each window jointly, space-time TV)"
+                                         : " (frame by frame)") +
                "; setting motion on or off runs the INR instead");
   }
   // The fast preset's grid follows the noise level: the plan's highest frequency, in cells.

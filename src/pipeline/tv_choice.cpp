@@ -32,56 +32,66 @@ TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::
   return choose_tv(be, psf, meas, base, centre, seed, obs);
 }
 
+HeldOutTest::HeldOutTest(Backend& be, const Video& psf, const Video& meas, const Video& weights, uint64_t seed)
+    : be_(be), psf_(psf), meas_(meas), weights_(weights), A_(std::make_unique<DiffuserModel>(be, psf, meas.shape.frames)) {
+  if (!weights.data.empty() && !(weights.shape == meas.shape))
+    bad_input("choose_tv: the weights' shape " + weights.shape.str() + " is not the measurements' " + meas.shape.str());
+  const Shape& s = meas.shape;
+  // The held-out pixels: one draw per channel and pixel, shared by every frame.
+  held_.resize(size_t(s.channels) * s.plane());
+  Rng rng(seed * 0x2545F4914F6CDD1Dull + 99);
+  for (size_t i = 0; i < held_.size(); ++i) held_[i] = rng.uniform() < kTvHoldout;
+  kept_ = Video(s, 1.f);
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < held_.size(); ++i) {
+      float& v = kept_.plane(f, 0)[i];
+      v = held_[i] ? 0.f : (weights.data.empty() ? 1.f : weights.plane(f, 0)[i]);
+    }
+  xb_ = be.alloc(meas.data.size()), ab_ = be.alloc(meas.data.size());
+}
+
+HeldOutTest::~HeldOutTest() = default;
+
+double HeldOutTest::error(BaselineSpec spec, const Observer& obs) {
+  spec.weights = kept_, spec.history = false, spec.truth = Video();
+  BaselineResult r;
+  try {
+    r = run_baseline(be_, psf_, meas_, spec, obs);
+  } catch (const BaselineInterrupted&) {
+    throw Error(ErrorKind::Interrupted, "interrupted while choosing the TV weight (candidate " + num(spec.tv, 3) +
+                                            "), before the reconstruction: nothing to keep; rerun it");
+  }
+  be_.upload(*xb_, r.rec.data.data());
+  A_->apply(*xb_, *ab_);
+  std::vector<float> ax(meas_.data.size());
+  be_.download(*ab_, ax.data());
+  const Shape& s = meas_.shape;
+  double err = 0;
+  long n = 0;
+  for (int f = 0; f < s.frames; ++f)
+    for (size_t i = 0; i < held_.size(); ++i) {
+      const size_t e = size_t(f) * held_.size() + i;
+      if (!held_[i] || (!weights_.data.empty() && weights_.data[e] == 0.f)) continue;  // saturated values say nothing
+      err += double(ax[e] - meas_.data[e]) * (ax[e] - meas_.data[e]), ++n;
+    }
+  return n > 0 ? err / double(n) : 0;
+}
+
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const BaselineSpec& base, float centre, uint64_t seed,
                    const Observer& obs) {
   const std::string& method = base.method;
-  const Video& weights = base.weights;
   const int iters = base.iters;
   if (method != "fista" && method != "fista-avg" && method != "fista-st")
     bad_input("choose_tv: method '" + method + "' is not fista, fista-avg or fista-st");
   if (!(centre > 0) || !std::isfinite(centre)) bad_input("choose_tv: the centre weight must be finite and > 0");
   if (iters < 1) bad_input("choose_tv: iters must be at least 1, not " + std::to_string(iters));
-  if (!weights.data.empty() && !(weights.shape == meas.shape))
-    bad_input("choose_tv: the weights' shape " + weights.shape.str() + " is not the measurements' " + meas.shape.str());
-  const Shape& s = meas.shape;
-  // The held-out pixels: one draw per channel and pixel, shared by every frame.
-  std::vector<bool> held(size_t(s.channels) * s.plane());
-  Rng rng(seed * 0x2545F4914F6CDD1Dull + 99);
-  for (size_t i = 0; i < held.size(); ++i) held[i] = rng.uniform() < kTvHoldout;
-  Video w(s, 1.f);
-  for (int f = 0; f < s.frames; ++f)
-    for (size_t i = 0; i < held.size(); ++i) {
-      float& v = w.plane(f, 0)[i];
-      v = held[i] ? 0.f : (weights.data.empty() ? 1.f : weights.plane(f, 0)[i]);
-    }
-  DiffuserModel A(be, psf, s.frames);
-  auto xb = be.alloc(meas.data.size()), ab = be.alloc(meas.data.size());
-  std::vector<float> ax(meas.data.size());
+  HeldOutTest test(be, psf, meas, base.weights, seed);
   TvChoice c;
   double best = 0;
   for (int k = -kTvChoiceSteps; k <= kTvChoiceSteps; ++k) {
     BaselineSpec spec = base;
-    spec.weights = w, spec.history = false, spec.truth = Video();
     spec.tv = float(centre * std::pow(10.0, kTvChoiceStep * k));
-    BaselineResult r;
-    try {
-      r = run_baseline(be, psf, meas, spec, obs);
-    } catch (const BaselineInterrupted&) {
-      throw Error(ErrorKind::Interrupted, "interrupted while choosing the TV weight (candidate " + num(spec.tv, 3) +
-                                              "), before the reconstruction: nothing to keep; rerun it");
-    }
-    be.upload(*xb, r.rec.data.data());
-    A.apply(*xb, *ab);
-    be.download(*ab, ax.data());
-    double err = 0;
-    long n = 0;
-    for (int f = 0; f < s.frames; ++f)
-      for (size_t i = 0; i < held.size(); ++i) {
-        const size_t e = size_t(f) * held.size() + i;
-        if (!held[i] || (!weights.data.empty() && weights.data[e] == 0.f)) continue;  // saturated values say nothing
-        err += double(ax[e] - meas.data[e]) * (ax[e] - meas.data[e]), ++n;
-      }
-    err = n > 0 ? err / double(n) : 0;
+    const double err = test.error(spec, obs);
     c.candidates.push_back(spec.tv);
     c.held_out.push_back(err);
     if (c.candidates.size() == 1 || err < best) best = err, c.best_candidate = spec.tv;

@@ -6,6 +6,7 @@
 // values best through the forward model wins. Each sensor value's noise is independent of the
 // others', so fitting noise in the kept values does not predict the held-out ones, and
 // smoothing away real detail does not either. No I/O.
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "core/video.hpp"
 #include "pipeline/baselines.hpp"
 #include "pipeline/observer.hpp"
+#include "recon/diffuser_model.hpp"
 
 namespace stinr::pipeline {
 
@@ -42,6 +44,24 @@ constexpr int kTvChoiceFrames = 25;     // at most this many frames (the first) 
 void refine_tv_choice(TvChoice& c);
 TvChoice choose_tv(Backend& be, const Video& psf, const Video& meas, const std::string& method, float centre, int iters,
                    const Video& weights = {}, uint64_t seed = 1, const Observer& obs = {});
+// The held-out test itself: kTvHoldout of the sensor pixels (the same in every frame) out of the
+// data term, and the mean squared error with which a spec's reconstruction predicts them.
+class HeldOutTest {
+ public:
+  HeldOutTest(Backend& be, const Video& psf, const Video& meas, const Video& weights, uint64_t seed);
+  ~HeldOutTest();
+  // spec's reconstruction on the kept values (its weights replaced), scored on the held-out ones.
+  double error(BaselineSpec spec, const Observer& obs = {});
+
+ private:
+  Backend& be_;
+  const Video &psf_, &meas_, &weights_;
+  std::vector<bool> held_;
+  Video kept_;
+  std::unique_ptr<DiffuserModel> A_;
+  BufferPtr xb_, ab_;
+};
+
 // The same choice for any FISTA method's spec (fista, fista-avg, fista-st: its temporal weight,
 // norm, windows and iterations as the final solve's; its weights are the measurement weights):
 // only its tv is chosen.

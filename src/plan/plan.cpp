@@ -143,12 +143,10 @@ float fista_tv_rule(double photons) {
 }
 
 SpaceTimeWeights fista_st_rule(const NoiseStats& noise, int frames) {
-  // Provisional (before the tuning split's fit): FISTA's rule for a frame's photons; mu_t 1,
-  // or the time-constant limit where the frames show no motion.
   SpaceTimeWeights w;
-  w.tv = fista_tv_rule(noise.photons);
   const bool moving = frames > 1 && (noise.motion_z > kMotionZ || noise.pair_z > kMotionZ);
-  w.tv_time = moving ? 1.f : float(kTimeConstantMu);
+  w.tv_time = float(moving ? kStMuMoving : kStMuStill);
+  w.tv = moving ? float(kStTvFactor * fista_tv_rule(noise.photons)) : fista_tv_rule(noise.photons * std::max(1, frames));
   return w;
 }
 
@@ -321,6 +319,7 @@ Plan make_plan(const Video& meas, long saturated) {
   inr_lines.push_back(plan_schedule(s.frames, p));
   for (const std::string& l : inr_lines) p.inr_reasons.push_back("the INR: " + l);
   if (p.solver == "inr") p.reasons.insert(p.reasons.end(), p.inr_reasons.begin(), p.inr_reasons.end());
+  p.st = fista_st_rule(n, s.frames);  // the space-time solver's weights, for it and the INR's warm start
   p.saturated = saturated;
   if (saturated > 0)
     p.reasons.push_back(std::to_string(saturated) + " measurement value(s) (" + num(100.0 * double(saturated) / double(meas.data.size()), 3) +

@@ -85,7 +85,14 @@ struct SpaceTimeWeights {
   float tv = 0;       // lambda
   float tv_time = 0;  // mu_t (kTimeConstantMu: the time-constant limit)
 };
-// The rule's weights from the measurements' noise and motion (docs/baselines.md, "Space-time TV").
+// The rule (docs/baselines.md, "Space-time TV": fitted to the best weights on the truth of the
+// scene benchmark's tuning split): where the plan's motion test sees motion, mu_t =
+// kStMuMoving and lambda = kStTvFactor x FISTA's rule for one frame's photons; where it sees
+// none, mu_t = kStMuStill (a change over a frame costs what one over 16 pixels does: close to
+// averaging, which it beat on the tuning split's still and undetected thin motion alike) and
+// lambda = FISTA's rule for the photons of every frame together, averaging's weight.
+constexpr double kStMuMoving = 0.5, kStMuStill = 16;
+constexpr double kStTvFactor = 0.77;
 SpaceTimeWeights fista_st_rule(const NoiseStats& noise, int frames);
 
 // The INR's warm start and TV prior keep the rule they were tuned with (docs/inr.md).

@@ -91,9 +91,15 @@ Sweep tv_sweep(Backend& be, const CaseData& d, const std::string& method, const 
   return s;
 }
 
-Sweep st_grid(Backend& be, const CaseData& d, float centre, const pipeline::Observer& obs) {
+namespace {
+// The grid's pieces: one run, and one line along lambda (its best PSNR).
+struct StGrid {
+  Backend& be;
+  const CaseData& d;
+  float centre;
+  const pipeline::Observer& obs;
   Sweep s;
-  auto run = [&](float mu, bool joint, int k) {
+  double run(float mu, bool joint, int k) {
     pipeline::Options o;
     o.method = "fista-st";
     o.history = false;
@@ -110,29 +116,41 @@ Sweep st_grid(Backend& be, const CaseData& d, float centre, const pipeline::Obse
     if (s.runs.empty() || m.q.psnr > s.runs[s.best].q.psnr) s.best = s.runs.size(), s.best_frames = std::move(r.frames);
     s.runs.push_back(m);
     return m.q.psnr;
-  };
-  auto line = [&](float mu, bool joint) {  // the best PSNR along lambda
+  }
+  double line(float mu, bool joint) {
     std::vector<double> psnr;  // at k = lo..hi
     int lo = -1, hi = 1;
     for (int k = lo; k <= hi; ++k) psnr.push_back(run(mu, joint, k));
     while (psnr.front() >= *std::max_element(psnr.begin(), psnr.end()) && lo > -4) psnr.insert(psnr.begin(), run(mu, joint, --lo));
     while (psnr.back() >= *std::max_element(psnr.begin(), psnr.end()) && hi < 4) psnr.push_back(run(mu, joint, ++hi));
     return *std::max_element(psnr.begin(), psnr.end());
-  };
+  }
+};
+}  // namespace
+
+Sweep st_lines(Backend& be, const CaseData& d, float centre, const std::vector<float>& mu, const pipeline::Observer& obs) {
+  StGrid g{be, d, centre, obs, {}};
+  for (float m : mu) g.line(m, true);
+  return std::move(g.s);
+}
+
+Sweep st_grid(Backend& be, const CaseData& d, float centre, bool split, const pipeline::Observer& obs) {
+  StGrid g{be, d, centre, obs, {}};
   std::vector<double> best;  // per joint line, in kStGridMu's order
-  for (float mu : kStGridMu) best.push_back(line(mu, true));
+  for (float mu : kStGridMu) best.push_back(g.line(mu, true));
   const double top = *std::max_element(best.begin(), best.end());
   // Past an end of the temporal weights while that end is the best of all.
   for (auto [mu, b, factor] : {std::tuple{kStGridMu.front(), best.front(), 0.5f}, std::tuple{kStGridMu.back(), best.back(), 2.f}}) {
     while (b >= top && mu * factor >= 1.f / 16 && mu * factor <= 16) {
       mu *= factor;
-      const double p = line(mu, true);
+      const double p = g.line(mu, true);
       if (p < b) break;
       b = p;
     }
   }
-  for (float mu : kStGridSplitMu) line(mu, false);
-  return s;
+  if (split)
+    for (float mu : kStGridSplitMu) g.line(mu, false);
+  return std::move(g.s);
 }
 
 DefaultRun run_default(Backend& be, const CaseData& d, const pipeline::InrOptions& inr, const pipeline::Observer& obs) {

@@ -56,7 +56,9 @@ Sweep tv_sweep(Backend& be, const CaseData& d, const std::string& method, const 
 // limit is averaged FISTA (its sweep). Every run's score; `best` by PSNR.
 inline const std::vector<float> kStGridMu = {0.25f, 0.5f, 1.f, 2.f};
 inline const std::vector<float> kStGridSplitMu = {0.5f, 1.f};
-Sweep st_grid(Backend& be, const CaseData& d, float centre, const pipeline::Observer& obs = {});
+Sweep st_grid(Backend& be, const CaseData& d, float centre, bool split = true, const pipeline::Observer& obs = {});
+// The joint norm's lines at these temporal weights only (no extension, no split lines).
+Sweep st_lines(Backend& be, const CaseData& d, float centre, const std::vector<float>& mu, const pipeline::Observer& obs = {});
 
 // stinr's default: pipeline::reconstruct(method "inr", `inr`) (no options: the plan), its quality,
 // and for the INR its output ceiling's occupancy and its motion against the truth.

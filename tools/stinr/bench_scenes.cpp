@@ -58,7 +58,8 @@ void write_case_montage(const std::string& path, const quality::CaseData& d, con
 struct Opts {
   std::string split = "tune", out, summary, classes, photons, psfs, part = "1/1", variant = "default", real_psf, device = "cpu";
   std::string method = "inr";
-  bool st_grid = false, no_variant = false;
+  bool st_grid = false, no_variant = false, grid_split = true;
+  std::string grid_mu;  // --st-grid-mu LIST
   std::vector<std::string> sets;
   bool montages = true, baselines = true, plan_only = false;
   std::string export_dir;
@@ -76,6 +77,9 @@ void add_options(CLI::App* cmd, Opts& o) {
   cmd->add_option("--method", o.method, "The variant's method (default inr: the plan); fista-st, fista, ... run that method instead")
       ->capture_default_str();
   cmd->add_option("--set", o.sets, "OPTION=VALUE for the variant (the method's options by their Python names); repeatable");
+  cmd->add_flag("!--st-grid-joint-only", o.grid_split, "--st-grid: the joint norm's lines only (not the split norm's)");
+  cmd->add_option("--st-grid-mu", o.grid_mu,
+                  "--st-grid: only the joint norm's lines at these comma-separated temporal weights, into cases/ID.st_grid_mu.json");
   cmd->add_flag("--no-variant", o.no_variant, "Run no variant (with --st-grid: the baselines and the grid only)");
   cmd->add_flag("--st-grid", o.st_grid,
                 "Also run fista-st over its grid of weights (cases/ID.st_grid.json: the space-time rule's tuning data)");
@@ -127,6 +131,7 @@ struct Selection {
   std::vector<quality::BenchCase> mine;
   int part = 1, parts = 1;
   pipeline::Options variant;  // the variant's method and options
+  std::vector<float> grid_mu;  // --st-grid-mu
   std::string real_path;
   Video real;
 };
@@ -151,6 +156,13 @@ Selection choose(const Opts& o) {
     else pipeline::set_option_text(s.variant, x.substr(0, eq), x.substr(eq + 1));
   }
   pipeline::check_options(s.variant);
+  for (const std::string& m : split_list(o.grid_mu)) {
+    char* end = nullptr;
+    const double v = std::strtod(m.c_str(), &end);
+    if (end == m.c_str() || *end || !(v > 0) || v >= kTimeConstantMu)
+      bad_input("--st-grid-mu " + m + ": a temporal weight must be a number in (0, " + num(kTimeConstantMu) + ")");
+    s.grid_mu.push_back(float(v));
+  }
   const std::vector<quality::BenchCase> cases = quality::select_cases(o.split, filter);
   for (size_t i = 0; i < cases.size(); ++i)
     if (int(i % size_t(s.parts)) == s.part - 1) s.mine.push_back(cases[i]);
@@ -229,8 +241,9 @@ void run_case(Backend& be, const Opts& o, const Selection& s, const quality::Ben
   write_text(base + ".case.json", quality::case_json(d).dump() + "\n");
   if (need_grid) {
     const float centre = fista_tv_rule(measure_noise(d.meas).photons);
-    const quality::Sweep g = quality::st_grid(be, d, centre);
-    write_text(base + ".st_grid.json", quality::sweep_json(g).dump() + "\n");
+    const std::vector<float>& mu = s.grid_mu;
+    const quality::Sweep g = mu.empty() ? quality::st_grid(be, d, centre, o.grid_split) : quality::st_lines(be, d, centre, mu);
+    write_text(base + (mu.empty() ? ".st_grid.json" : ".st_grid_mu.json"), quality::sweep_json(g).dump() + "\n");
     const quality::MethodScore& b = g.runs[g.best];
     std::printf("%-36s st grid: %zu runs, best %.2f dB at tv %.3g tv_time %.3g %s\n", c.id.c_str(), g.runs.size(), b.q.psnr, b.tv,
                 *b.tv_time, b.joint ? "joint" : "split");
@@ -295,7 +308,7 @@ void run(const Opts& o) {
     // A variant that failed its numerics check on this case is recorded, not run again.
     const bool have_b = fs::exists(base + ".baselines.json", ec);
     const bool have_v = fs::exists(base + "." + o.variant + ".json", ec) || fs::exists(base + "." + o.variant + ".failed.json", ec);
-    const bool need_grid = o.st_grid && !fs::exists(base + ".st_grid.json", ec);
+    const bool need_grid = o.st_grid && !fs::exists(base + (o.grid_mu.empty() ? ".st_grid.json" : ".st_grid_mu.json"), ec);
     const bool need_v = !o.no_variant && !(have_v && (have_b || !o.baselines));
     const bool need_b = o.baselines && !have_b;
     if (o.plan_only) plan_case(be, c, s, base);

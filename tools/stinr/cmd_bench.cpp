@@ -98,13 +98,14 @@ void add_bench_recon(CLI::App& bench, int& exit_code) {
     if (vk.backend->kind() == BackendKind::Vulkan) backends.push_back(vk.backend.get());
     Json rows = Json::array();
     if (!o->json)
-      std::printf("median of %d iterations, ms per iteration (fista: 20 FGP iterations per prox; wiener: one solve; udn: one Adam step "
+      std::printf("median of %d iterations, ms per iteration (fista, fista-st: 20 FGP iterations per prox; wiener: one solve; udn: one Adam step "
                   "on one frame, at most 3 timed; cpu: %d threads)\n"
                   "%-9s %-10s %-7s %6s %12s %12s\n", o->steps, cpu_threads(), "size", "method", "backend", "frames",
                   "ms/iter", "frames*it/s");
     for (int n : {128, 256}) {
       const Video psf = synthetic_psf(n, n, 1, 1);
-      for (const std::string& method : {std::string("fista"), std::string("fista-avg"), std::string("admm"), std::string("wiener"), o->udn}) {
+      for (const std::string& method :
+           {std::string("fista"), std::string("fista-avg"), std::string("fista-st"), std::string("admm"), std::string("wiener"), o->udn}) {
         const bool udn = method.rfind("udn", 0) == 0;
         const int frames = method == "fista-avg" || udn ? 1 : o->frames;  // averaged: one image per window; udn: per frame
         for (Backend* be : backends) {
