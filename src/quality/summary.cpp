@@ -174,7 +174,89 @@ std::string timing(const std::vector<Row>& rows) {
 
 }  // namespace
 
-std::string summary_markdown(const std::vector<Json>& records, const std::string& variant) {
+namespace {
+
+// The run beside the variant: per case, per class and photons, and its targets.
+std::string beside_section(const std::vector<Json>& records, const std::vector<Row>& rows, const std::string& variant,
+                           const std::string& beside) {
+  struct B {
+    const Row* w;
+    std::string solver;
+    double psnr, ssim, still, moving, seconds, tv, tv_time;
+  };
+  std::vector<B> bs;
+  for (size_t i = 0; i < records.size(); ++i) {
+    if (!records[i].has("beside")) continue;
+    const Json& b = records[i]["beside"];
+    bs.push_back({&rows[i], b["solver"].str(), b["psnr"].number(), b["ssim"].number(), b["psnr_still"].number(), b["psnr_moving"].number(),
+                  b["seconds"].number(), b["tv"].number(), b.has("tv_time") ? b["tv_time"].number() : NAN});
+  }
+  if (bs.empty()) return "";
+  std::string out = "\n## " + beside + " beside the baselines\n\n| case | " + beside +
+                    " (tv, tv_time) | - FISTA-TV best | - averaged best | moving (" + beside + " / FISTA-TV) | still (" + beside +
+                    " / averaged) | " + variant + " - " + beside + " | s |\n|---|---|---|---|---|---|---|---|\n";
+  for (const B& b : bs) {
+    const Row& w = *b.w;
+    out += "| " + w.id + " | " + f2(b.psnr) + " / " + f3(b.ssim) + " (" + sci(b.tv) + ", " + (std::isfinite(b.tv_time) ? f2(b.tv_time) : "-") +
+           ") | " + sgn(b.psnr - w.f_psnr) + " | " + sgn(b.psnr - w.a_psnr) + " | " +
+           (w.moving_px > 0 ? f2(b.moving) + " / " + f2(w.f_moving) : "-") + " | " + (w.still_px > 0 ? f2(b.still) + " / " + f2(w.a_still) : "-") +
+           " | " + sgn(w.d_psnr - b.psnr) + " | " + f2(b.seconds) + " |\n";
+  }
+  out += "\n| class | photons | cases | " + beside + " - FISTA-TV best | - max(best, averaged) | moving px - FISTA-TV's | still px - averaged's | SSIM - FISTA-TV's |\n|---|---|---|---|---|---|---|---|\n";
+  std::map<std::pair<std::string, double>, std::vector<const B*>> groups;
+  for (const B& b : bs) groups[{b.w->klass, b.w->photons}].push_back(&b);
+  for (const auto& [key, g] : groups) {
+    double df = 0, db = 0, dm = 0, dst = 0, ds = 0;
+    int nm = 0, ns = 0;
+    for (const B* b : g) {
+      df += b->psnr - b->w->f_psnr, db += b->psnr - b->w->best_baseline(), ds += b->ssim - b->w->f_ssim;
+      if (b->w->moving_px > 0) dm += b->moving - b->w->f_moving, ++nm;
+      if (b->w->still_px > 0) dst += b->still - b->w->a_still, ++ns;
+    }
+    const double n = double(g.size());
+    out += "| " + key.first + " | " + f2(key.second).substr(0, f2(key.second).size() - 3) + " | " + std::to_string(g.size()) + " | " +
+           sgn(df / n) + " | " + sgn(db / n) + " | " + (nm ? sgn(dm / nm) : "-") + " | " + (ns ? sgn(dst / ns) : "-") + " | " + sgn(ds / n) + " |\n";
+  }
+  // Its targets, and the variant's INR against it.
+  long n_low = 0, k_floor = 0, n_still = 0, k_still = 0, n_inr = 0, k_inr = 0;
+  double gain = 0, worst = 1e9, inr_sum = 0;
+  std::vector<double> secs, fsecs;
+  std::string low;
+  for (const B& b : bs) {
+    const Row& w = *b.w;
+    if (w.standard) secs.push_back(b.seconds), fsecs.push_back(w.f_seconds);
+    if (w.moving_scene() && w.photons <= 50) {
+      ++n_low, gain += b.psnr - w.f_psnr, worst = std::min(worst, b.psnr - w.f_psnr);
+      k_floor += b.psnr - w.f_psnr >= kBesideFloor;
+      if (b.psnr - w.f_psnr < kBesideFloor) low += "- " + w.id + ": " + sgn(b.psnr - w.f_psnr) + " dB against FISTA-TV best\n";
+      if (w.solver == "inr") ++n_inr, k_inr += w.d_psnr > b.psnr, inr_sum += w.d_psnr - b.psnr;
+    } else if (!w.moving_scene()) {
+      ++n_still, k_still += b.psnr >= w.a_psnr - kStillSceneSlack;
+      if (b.psnr < w.a_psnr - kStillSceneSlack) low += "- " + w.id + ": " + sgn(b.psnr - w.a_psnr) + " dB against averaged best\n";
+    }
+  }
+  out += "\n### Targets of " + beside + "\n\n";
+  if (n_low)
+    out += "- Moving scenes at 10-50 photons (" + std::to_string(n_low) + " cases): the mean against FISTA-TV best " + sgn(gain / double(n_low)) +
+           " dB (target " + sgn(kBesideGain) + "), the worst " + sgn(worst) + " dB; at least FISTA-TV best " + f2(kBesideFloor) + " dB in " +
+           frac(k_floor, n_low) + ".\n";
+  if (n_still)
+    out += "- Still scenes (" + std::to_string(n_still) + " cases): at least averaged best - " + f2(kStillSceneSlack) + " dB in " + frac(k_still, n_still) + ".\n";
+  if (n_inr)
+    out += "- The " + variant + "'s INR against " + beside + " on the " + std::to_string(n_inr) + " moving cases at 10-50 photons where it ran: ahead in " +
+           frac(k_inr, n_inr) + ", by " + sgn(inr_sum / double(n_inr)) + " dB on the mean.\n";
+  if (!secs.empty())
+    out += "- Time on the " + std::to_string(secs.size()) + " cases of 72x96 x 12 frames: median " + f2(median(secs)) + " s, FISTA-TV at one weight " +
+           f2(median(fsecs)) + " s.\n";
+  if (!low.empty()) out += "\nBelow its floor:\n" + low;
+  return out;
+}
+
+}  // namespace
+
+std::string summary_markdown(const std::vector<Json>& records, const std::string& variant) { return summary_markdown(records, variant, ""); }
+
+std::string summary_markdown(const std::vector<Json>& records, const std::string& variant, const std::string& beside) {
   std::vector<Row> rows;
   for (const Json& r : records) rows.push_back(row_of(r));
   std::string out = "# Scene benchmark: " + std::to_string(rows.size()) + " case(s), variant " + variant + "\n\n";
@@ -188,6 +270,7 @@ std::string summary_markdown(const std::vector<Json>& records, const std::string
     out += "\nBelow the floor:\n";
     for (const std::string& m : misses) out += "- " + m + "\n";
   }
+  if (!beside.empty()) out += beside_section(records, rows, variant, beside);
   return out;
 }
 

@@ -10,7 +10,7 @@ fail() { echo "FAIL: $*"; exit 1; }
 sel="--split test --classes still --photons 50 --psfs microlens --presets tiny --steps 30 --device cpu"
 id=test-still-p50-microlens-2063
 $S bench tradeoff $sel --plot t.png >run.log 2>&1 || fail "run: $(tail -3 run.log)"
-for run in fista-tv averaged tiny; do
+for run in fista-tv averaged space-time tiny; do
   grep -Eq "^$id +50 +$run " run.log || fail "no row for $run: $(cat run.log)"
 done
 # One run at least is on the front, and the summary counts every run once.
@@ -23,11 +23,11 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 assert j["split"] == "test", j.keys()
 runs = {r["preset"]: r for r in j["runs"]}
-assert set(runs) == {"fista-tv", "averaged", "tiny"}, runs.keys()
+assert set(runs) == {"fista-tv", "averaged", "space-time", "tiny"}, runs.keys()
 assert any(r["on_front"] for r in j["runs"])
 assert all(r["final_psnr"] > 5 and r["seconds_total"] > 0 for r in j["runs"])
 assert len(runs["tiny"]["curve"]) >= 2
-assert {s["run"] for s in j["summary"]} == {"fista-tv", "averaged", "tiny"}
+assert {s["run"] for s in j["summary"]} == {"fista-tv", "averaged", "space-time", "tiny"}
 PY
 # Your own data with its truth (here the case as `bench scenes --export` writes it): one case, the
 # photons estimated from it, and --csv a row per curve point.
@@ -38,7 +38,7 @@ grep -Eq "^ex/$id/meas +[0-9.]+ +tiny " user.log || fail "no row for the user's 
 /usr/bin/python3 - t.csv <<'PY' || fail "bad CSV: $(head -5 t.csv)"
 import csv, sys
 rows = list(csv.DictReader(open(sys.argv[1])))
-assert {r["preset"] for r in rows} == {"fista-tv", "averaged", "tiny"}, rows[0].keys()
+assert {r["preset"] for r in rows} == {"fista-tv", "averaged", "space-time", "tiny"}, rows[0].keys()
 assert len([r for r in rows if r["preset"] == "tiny"]) >= 2  # its curve
 assert all(float(r["final_psnr"]) > 5 and float(r["point_seconds"]) >= 0 for r in rows)
 PY

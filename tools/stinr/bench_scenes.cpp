@@ -58,6 +58,7 @@ void write_case_montage(const std::string& path, const quality::CaseData& d, con
 struct Opts {
   std::string split = "tune", out, summary, classes, photons, psfs, part = "1/1", variant = "default", real_psf, device = "cpu";
   std::string method = "inr";
+  std::string beside;  // --summary: a second variant beside the first
   bool st_grid = false, no_variant = false, grid_split = true;
   std::string grid_mu;  // --st-grid-mu LIST
   std::vector<std::string> sets;
@@ -69,6 +70,7 @@ void add_options(CLI::App* cmd, Opts& o) {
   cmd->add_option("--split", o.split, "tune (defaults are chosen on it) or test (reported as it falls)")->capture_default_str();
   cmd->add_option("--out", o.out, "Work folder: new, or one this benchmark made (finished cases are kept and skipped)");
   cmd->add_option("--summary", o.summary, "Print the summary of a work folder's cases (with --variant) and run nothing");
+  cmd->add_option("--beside", o.beside, "--summary: a second variant's runs beside --variant's (its rows, means and targets)");
   cmd->add_option("--classes", o.classes, "Comma-separated scene classes (default: all)");
   cmd->add_option("--photons", o.photons, "Comma-separated photon levels among 10, 50, 200, 1000 (default: all)");
   cmd->add_option("--psfs", o.psfs, "Comma-separated PSFs among microlens, real8, real16 (default: all; real ones need the real PSF)");
@@ -118,11 +120,13 @@ void print_summary(const Opts& o) {
     rec.set("case", Json::parse(read_text(base + ".case.json"), base + ".case.json"));
     rec.set("baselines", Json::parse(read_text(base + ".baselines.json"), base + ".baselines.json"));
     rec.set("default", Json::parse(read_text(f), f));
+    const std::string bfile = base + "." + o.beside + ".json";
+    if (!o.beside.empty() && fs::exists(bfile, ec)) rec.set("beside", Json::parse(read_text(bfile), bfile));
     records.push_back(rec);
   }
   if (records.empty() && failed.empty())
     bad_input("--summary " + o.summary + ": no case has both baselines and the variant '" + o.variant + "'");
-  if (!records.empty()) std::printf("%s", quality::summary_markdown(records, o.variant).c_str());
+  if (!records.empty()) std::printf("%s", quality::summary_markdown(records, o.variant, o.beside).c_str());
   if (!failed.empty()) std::printf("\nFailed (the run stopped at its numerics check; in no table above):\n%s", failed.c_str());
 }
 

@@ -3,7 +3,7 @@
 // The speed/accuracy trade: each INR preset (and `auto`, the plan: what `reconstruct --method
 // inr` runs) on built-in scenes simulated at several photon levels, or on the procedural scene
 // benchmark's cases (quality/cases.hpp), PSNR recorded against wall time along each run, beside
-// FISTA-TV frame by frame and averaged FISTA at the plan's weights as one point each. Every run
+// FISTA-TV frame by frame and averaged FISTA at the plan's weights and fista-st at its defaults as one point each. Every run
 // goes through pipeline::reconstruct, planning and warm start in its time; the curve's own
 // evaluations are left out. Each case ends with the runs on its Pareto front (final PSNR against
 // wall time), the whole with each run's count of fronts. A benchmark, never a test: figures go
@@ -182,16 +182,17 @@ Run finished(Run r, const Case& c, const Video& rec) {
 }
 
 // FISTA-TV frame by frame at the weight for one frame's photons, averaged FISTA at the plan's
-// weight for the mean of the frames (the plan's solvers for a still scene and at high light).
+// weight for the mean of the frames (the plan's solvers for a still scene and at high light),
+// and space-time TV (fista-st) at its defaults (its rule's weights, the held-out choice).
 void run_baselines(Backend& be, const Case& c, const Plan& plan, std::vector<Run>& runs) {
-  for (const std::string method : {"fista", "fista-avg"}) {
-    const bool frames = method == "fista";
+  for (const std::string method : {"fista", "fista-avg", "fista-st"}) {
     pipeline::Options po;
     po.method = method, po.history = false, po.weights = c.weights;
-    po.fista.tv = frames ? plan.warm_start_tv : plan.tv;
+    if (method != "fista-st") po.fista.tv = method == "fista" ? plan.warm_start_tv : plan.tv;
     const auto t0 = Clock::now();
     const pipeline::Result res = pipeline::reconstruct(be, c.psf, c.counts, po);
-    Run r{frames ? "fista-tv" : "averaged", c.name, method, c.photons, {}, 0, 0, since(t0), false};
+    const char* name = method == "fista" ? "fista-tv" : method == "fista-avg" ? "averaged" : "space-time";
+    Run r{name, c.name, method, c.photons, {}, 0, 0, since(t0), false};
     runs.push_back(finished(r, c, res.frames));
   }
 }
@@ -251,7 +252,7 @@ void print_rows(std::FILE* rows, const std::vector<Run>& runs, size_t first) {
 
 // Per run name over the cases: fronts, mean PSNR, median seconds (printed unless --json).
 Json summarise(const std::vector<Run>& runs, const std::vector<std::string>& presets, size_t ncases, bool print) {
-  std::vector<std::string> names = {"fista-tv", "averaged"};
+  std::vector<std::string> names = {"fista-tv", "averaged", "space-time"};
   names.insert(names.end(), presets.begin(), presets.end());
   Json summary = Json::array();
   if (print)
@@ -336,9 +337,10 @@ void write_plot(const std::string& plot, const std::vector<Run>& runs, const std
       s.markers_only = r.solver != "inr";
       // One colour per preset in every panel, whichever runs failed.
       const int colour = int(std::find(presets.begin(), presets.end(), r.preset) - presets.begin());
-      s.colour = r.preset == "fista-tv" ? std::array<float, 3>{0, 0, 0}
-                 : r.preset == "averaged" ? std::array<float, 3>{0.5f, 0.5f, 0.5f}
-                                           : plot_colour(colour);
+      s.colour = r.preset == "fista-tv"     ? std::array<float, 3>{0, 0, 0}
+                 : r.preset == "averaged"   ? std::array<float, 3>{0.5f, 0.5f, 0.5f}
+                 : r.preset == "space-time" ? std::array<float, 3>{0.8f, 0.1f, 0.1f}
+                                            : plot_colour(colour);
       ss.push_back(s);
     }
     // A benchmark case's id names its photons; the split is in the command.
