@@ -20,8 +20,22 @@
 
 namespace stinr::pipeline {
 
+void check_inr_fits(const Shape& s) {
+  const size_t pixels = size_t(s.height) * size_t(s.width);
+  if (pixels > kInrMaxPixels) {
+    int f = 2;
+    while (pixels / (size_t(f) * f) > kInrMaxPixels) f *= 2;
+    bad_input("the INR takes frames of at most " + std::to_string(kInrMaxPixels) + " pixels; these are " +
+              std::to_string(s.height) + "x" + std::to_string(s.width) + ": --downsample " + std::to_string(f) + " fits");
+  }
+  if (s.height < kInrMinSide || s.width < kInrMinSide)
+    bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
+              " pixels; these are " + std::to_string(s.height) + "x" + std::to_string(s.width));
+}
+
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
                const Video& weights, const Observer& obs, int shard_index, int shard_count, const VideoSummary* whole) {
+  check_inr_fits(whole ? whole->shape : meas.shape);  // before any work (the warm start)
   InrSpec run;
   run.preset = o.preset.value_or("auto");
   if (run.preset == "auto" && !plan) bad_setting("preset", "'auto'", "needs the plan of the data (make_plan)");
@@ -70,13 +84,13 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
   if (ws_method == "fista-st" && !plan)
     bad_setting("warm_start_method", "'fista-st'", "takes the plan's space-time weights: needs the preset auto");
   run.warm_start_method = ws_method;
-  if (run.warm_start_steps > 0) {
+  if (run.warm_start_steps > 0 && ws_method == "fista-st") {
+    run.warm_start_st = plan->st;  // each window's own (inr_window.cpp)
+  } else if (run.warm_start_steps > 0) {
     const float tv = plan ? plan->warm_start_tv : kDefaultTvFista;
     const bool all = a == 0 && b == meas.shape.frames;
-    std::optional<WarmStartSt> st;
-    if (ws_method == "fista-st") st = WarmStartSt{plan->st, run.window, run.overlap};
     Video part = warm_start_frames(be, psf, all ? meas : meas.frames(a, b - a), tv,
-                                   weights.data.empty() || all ? weights : weights.frames(a, b - a), obs, st);
+                                   weights.data.empty() || all ? weights : weights.frames(a, b - a), obs);
     if (all) {
       run.warm_start = std::move(part);
     } else {  // the frames outside the shard are never read
@@ -176,9 +190,7 @@ InrResult run_inr(Backend& be, const Video& psf, const Video& meas, const InrSpe
   if (!spec.truth.data.empty() && !(spec.truth.shape == meas.shape))
     bad_setting("truth", spec.truth.shape.str(), "must have the measurements' shape " + meas.shape.str());
   const Shape s = spec.video.frames > 0 ? spec.video : meas.shape;  // the whole video's
-  if (s.height < kInrMinSide || s.width < kInrMinSide)
-    bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
-              " pixels, got " + std::to_string(s.height) + "x" + std::to_string(s.width));
+  check_inr_fits(s);
   const int F = s.frames, window = spec.window > 0 ? std::min(spec.window, F) : F;
   const std::vector<WindowSpan> spans = window_spans(F, window, spec.overlap);
   const int first = spec.first_window, end = spec.end_window > 0 ? spec.end_window : int(spans.size());

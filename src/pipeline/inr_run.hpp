@@ -65,9 +65,13 @@ struct InrSpec {
   // Warm start: before each window, fit the INR for warm_start_steps steps to these frames
   // directly (an identity forward model: a delta PSF), then train on the measurements from
   // there. Frames of the measurements' shape, in the INR's units (a baseline's estimate).
+  // With warm_start_st, warm_start is empty and each window's frames are space-time TV over
+  // exactly that window's measurements at these weights (no window reads another's frames, so a
+  // shard's windows start as they do in a run over every frame).
   Video warm_start;
   int warm_start_steps = 0;
-  std::string warm_start_method = "fista";  // what made warm_start: fista or fista-st
+  std::string warm_start_method = "fista";  // what makes the warm start's frames: fista or fista-st
+  std::optional<SpaceTimeWeights> warm_start_st;
   // The motion prior's weight, relative to the noise (InrOptions::motion_prior): run_inr sets
   // InrConfig::motion_l2 from it and noise_floor (0 when either is 0).
   float motion_prior = 0;
@@ -121,6 +125,10 @@ struct VideoSummary {
   std::optional<Plan> plan;
 };
 
+// What the INR cannot run (frames above kInrMaxPixels or below kInrMinSide a side): BadInput with
+// what would fit, before any work.
+void check_inr_fits(const Shape& video);
+
 // With `whole` (the video's summary), `meas` and `weights` are exactly the shard's frames, and
 // the spec says where they lie.
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
@@ -130,8 +138,8 @@ InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOpti
 double default_holdout(const InrOptions& o, const Plan* plan);
 
 // The warm start's target: FISTA-TV frame by frame (200 iterations, weight tv, the measurement
-// weights), or with `st` space-time TV over windows of `window` frames sharing `overlap` (the
-// INR's: a shard's frames give the values a run over every frame does), clipped at 0. An
+// weights), or with `st` space-time TV over windows of `window` frames sharing `overlap` (0: all
+// of `meas` as one window, as each INR window's own warm start takes it), clipped at 0. An
 // interrupt seen by `obs` is Error(Interrupted).
 struct WarmStartSt {
   SpaceTimeWeights weights;

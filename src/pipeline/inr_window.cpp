@@ -28,12 +28,20 @@ class WindowFit {
     const int local = f0 - spec_.frame_offset;
     if (spec_.warm_start_steps > 0 && !spec_.warm_start.data.empty()) ws_ = spec_.warm_start.frames(local, n_);
     if (!spec_.weights.data.empty()) w_ = spec_.weights.frames(local, n_);
+    warm_ = spec_.warm_start_steps > 0 && (!ws_.data.empty() || spec_.warm_start_st);
     // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
     // the training loss; the parameters where their loss was lowest are the result.
     held_ = hold_out(w_, y.shape, spec_.holdout, cfg.seed, f0);
   }
 
   void run(const InrCheckpoint* resume) {
+    // Space-time TV over this window's own measurements (not needed again by a resumed window
+    // that kept its output range: its warm start ran before the checkpoint).
+    if (warm_ && ws_.data.empty() && !(resume && resume->output_scale > 0)) {
+      in_.obs.note("inr: frames " + frames_ + ": the warm start's frames by space-time TV (tv " + num(spec_.warm_start_st->tv, 3) +
+                   ", tv_time " + num(spec_.warm_start_st->tv_time, 3) + ")");
+      ws_ = warm_start_frames(in_.be, in_.psf, y_, 0, w_, in_.obs, WarmStartSt{*spec_.warm_start_st, 0, 0});
+    }
     cfg_.output_scale = (ws_.data.empty() ? output_scale_estimate(in_.be, in_.psf, y_) : output_scale_from(ws_)) *
                         (cfg_.output_kind == kOutputSigmoid ? 1.f : 1.f / 1.5f);
     if (resume && resume->output_scale > 0) cfg_.output_scale = resume->output_scale;
@@ -50,7 +58,7 @@ class WindowFit {
     if (spec_.warm_start_steps > 0 && !ws_.data.empty() && !resume)
       warm = warm_start_fit(in_.be, cfg_, ws_, spec_.warm_start_steps, f0_, in_.hooks.resume != nullptr, in_.guard, in_.obs);
     // (a resumed window's warm start ran before its checkpoint)
-    res.warm_start_steps = spec_.warm_start_steps > 0 && !ws_.data.empty() ? spec_.warm_start_steps : 0;
+    res.warm_start_steps = warm_ ? spec_.warm_start_steps : 0;
     Inr inr(in_.be, in_.psf, y_, cfg_, w_);
     WindowResidual window_residual(in_.be, in_.psf, y_, w_);
     if (!held_.data.empty()) inr.set_holdout(held_);
@@ -243,6 +251,7 @@ class WindowFit {
   RunState& st_;
   const std::string frames_;
   Video ws_, w_, held_;
+  bool warm_ = false;  // a warm start before the fit (ws_ made in run() for space-time TV)
   PlateauStop plateau_;
   ValidationStop validation_;
   double last_loss_ = -1;

@@ -55,7 +55,7 @@ class HeldOutTest {
 
  private:
   Backend& be_;
-  const Video &psf_, &meas_, &weights_;
+  const Video psf_, meas_, weights_;  // copies: the callers' may be temporaries
   std::vector<bool> held_;
   Video kept_;
   std::unique_ptr<DiffuserModel> A_;

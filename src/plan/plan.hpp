@@ -91,7 +91,9 @@ struct SpaceTimeWeights {
 // none, mu_t = kStMuStill (a change over a frame costs what one over 16 pixels does: close to
 // averaging, which it beat on the tuning split's still and undetected thin motion alike) and
 // lambda = FISTA's rule for the photons of every frame together, averaging's weight.
-constexpr double kStMuMoving = 0.5, kStMuStill = 16;
+// Frames bright enough to resolve alone (kFramePhotons or more) lean on the data more: there,
+// mu_t = kStMuBright.
+constexpr double kStMuMoving = 0.5, kStMuBright = 0.125, kStMuStill = 16;
 constexpr double kStTvFactor = 0.77;
 SpaceTimeWeights fista_st_rule(const NoiseStats& noise, int frames);
 
@@ -155,9 +157,8 @@ struct Plan {
   std::vector<std::string> inr_reasons;  // the INR's model and schedule, for a run that asks for it (--motion)
 };
 
-// The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what
-// would fit, when the solver it needs cannot run on them (the INR on frames above kInrMaxPixels
-// or below kInrMinSide a side).
+// The plan for these measurements (frames x channels x H x W). Its solver (fista-st) runs on
+// any size; the INR's sizes are checked where it runs (pipeline/inr_run.hpp: inr_spec).
 // saturated: how many values were clipped by the sensor (DataPair::saturated), for the record.
 Plan make_plan(const Video& meas, long saturated = 0);
 

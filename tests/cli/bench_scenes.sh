@@ -14,7 +14,7 @@ id=test-still-p50-microlens-2063
 for f in cases/$id.case.json cases/$id.baselines.json cases/$id.default.json montages/$id.default.png; do
   [ -s "w/$f" ] || fail "w/$f not written"
 done
-grep -q '"solver": "fista-avg"' "w/cases/$id.default.json" || fail "the plan did not average a still scene"
+grep -q '"solver": "fista-st"' "w/cases/$id.default.json" || fail "the plan did not run space-time TV on a still scene"
 $S bench scenes --summary w >summary.md 2>&1 || fail "summary: $(tail -3 summary.md)"
 grep -q "^| $id | 64x48 x10 mono | fista-avg | " summary.md || fail "the case's row is missing: $(cat summary.md)"
 grep -q "Still scenes (1 cases)" summary.md || fail "no targets"

@@ -237,20 +237,21 @@ stinr_cli_test(simulate_1e5photons ARGS simulate --scene hydra --frames 6 --size
 stinr_cli_test(simulate_1frame ARGS simulate --scene hand --frames 1 --size 32 32 --photons 50 --seed 1 --out ${T}/sim_1f
   RC 0 CLEAN ${T}/sim_1f)
 set_tests_properties(cli_simulate_1photon cli_simulate_1e5photons cli_simulate_1frame PROPERTIES FIXTURES_SETUP sim_extremes)
-# 1 photon: the plan calls it static (averaged FISTA); the INR forced on it still runs, finite.
+# 1 photon: the plan calls it static (space-time TV close to one image); the INR forced on it
+# still runs, finite.
 stinr_cli_test(reconstruct_1photon_auto ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
-  --method inr --iters 50 --out ${T}/rec_1ph RC 0 CLEAN ${T}/rec_1ph ERR "reconstructing with fista-avg"
-  OUT "reconstruct: inr \\(the plan ran fista-avg\\), .*PSNR [0-9.]+ dB")
+  --method inr --iters 50 --out ${T}/rec_1ph RC 0 CLEAN ${T}/rec_1ph ERR "reconstructing with fista-st.*tv_time 16"
+  OUT "reconstruct: inr \\(the plan ran fista-st\\), .*PSNR [0-9.]+ dB")
 stinr_cli_test(reconstruct_1photon_inr ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
   --method inr --motion on --preset tiny --iters 30 --out ${T}/rec_1ph_inr RC 0 CLEAN ${T}/rec_1ph_inr OUT "PSNR [0-9.]+ dB"
   FILES "${T}/rec_1ph_inr/frame_005.png|${T}/rec_1ph_inr/motion_005.npy")
-# 1e5 photons: bright frames, frame by frame.
+# 1e5 photons: bright moving frames, space-time TV at the bright frames' small temporal weight.
 stinr_cli_test(reconstruct_1e5photons_auto ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --gt ${T}/sim_1e5/gt
-  --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista \\(frame by frame\\)" OUT "PSNR [0-9.]+ dB")
+  --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista-st.*tv_time 0.125" OUT "PSNR [0-9.]+ dB")
 # One frame: nothing to move; the INR forced on it fits the one frame.
 # A plan that picks a baseline says only what will run: its solver line is the last, no INR sizes.
 stinr_cli_test(plan_static_inr_unused ARGS plan --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas RC 0
-  OUT "solver: one object from the mean of all frames[^\n]*\n?$")
+  OUT "solver: space-time TV over each window[^\n]*the answer for a static scene[^\n]*\n?$")
 stinr_cli_test(plan_1frame ARGS plan --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --json RC 0 OUT "\"motion\": false,.*one frame: no motion to model")
 stinr_cli_test(reconstruct_1frame_inr ARGS reconstruct --psf ${T}/sim_1f/psf.png --meas ${T}/sim_1f/meas --method inr --motion on
   --preset tiny --iters 30 --out ${T}/rec_1f RC 0 CLEAN ${T}/rec_1f FILES "${T}/rec_1f/frame_000.png")

@@ -197,14 +197,15 @@ for a in "--lr-object 0" "--lr-object -0.01" "--lr-object nan" "--lr-decay 0" "-
 done
 printf '[reconstruct]\nlr-object = -1\n' >neg.toml
 expect 2 "from the config file neg.toml" $S --config neg.toml $R --method inr --out bad
-for a in "--lr-object 0.1" "--ema 0.5" "--checkpoint-every 5" "--motion on" "--patience 10" "--tv-factor 0.3" "--motion-prior 0.01" "--motion-tv 0.01" "--motion-gate 1"; do
+expect 2 "applies to --method inr or fista-st only" $S $R --method fista --out bad --checkpoint-every 5
+for a in "--lr-object 0.1" "--ema 0.5" "--motion on" "--patience 10" "--tv-factor 0.3" "--motion-prior 0.01" "--motion-tv 0.01" "--motion-gate 1"; do
   expect 2 "applies to --method inr only" $S $R --method fista --out bad $a
 done
 for a in "--preset small" "--seed 3"; do expect 2 "applies to --method udn and inr only" $S $R --method fista --out bad $a; done
 for a in "--lr 0.1" "--udn-warm-start" "--noise-stop on"; do expect 2 "applies to --method udn only" $S $R --method inr --out bad $a; done
 expect 2 "applies to --method admm only" $S $R --method fista --out bad --mu1 1e-6
 expect 2 "applies to --method wiener only" $S $R --method fista --out bad --lambda 1
-expect 2 "applies to fista, fista-avg, admm and inr only" $S $R --method wiener --out bad --tv 1e-3
+expect 2 "applies to fista, fista-avg, fista-st, admm and inr only" $S $R --method wiener --out bad --tv 1e-3
 expect 2 "applies to --scene" $S simulate --video sim/gt --frames 2 --size 24 32 --photons 10 --channels 3 --out bad
 expect 2 "applies to --psf FILE" $S simulate --scene hydra --frames 2 --size 24 32 --photons 10 --bg corner --out bad
 [ ! -e bad ] && ok || bad "bad/ written"

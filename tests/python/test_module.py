@@ -68,7 +68,7 @@ class Reconstruct(unittest.TestCase):
         self.assertEqual(r.info["steps"], 20)
         self.assertIsNone(r.plan)
         p = stinr.plan(s["meas"])
-        self.assertIn(p["solver"], ("inr", "fista", "fista-avg"))
+        self.assertIn(p["solver"], ("inr", "fista", "fista-avg", "fista-st"))
         self.assertTrue(len(p["reasons"]) > 0)
 
     def test_udn_per_frame_same_bits(self):
