@@ -6,7 +6,6 @@
 #include "core/error.hpp"
 #include "core/rng.hpp"
 #include "helpers.hpp"
-#include "pipeline/inr_run.hpp"
 #include "plan/plan.hpp"
 #include "sim/noise.hpp"
 
@@ -64,14 +63,16 @@ TEST_CASE("the plan changes with the data: static vs moving, mono vs RGB, noise,
   CHECK(std::fabs(still.noise.pair_z) < kMotionZ);
   CHECK(plan_config(still).motion == false);
   CHECK(plan_config(moving).motion == true);
-  // The solver: space-time TV, its temporal weight from the motion and the light: close to one
-  // image for a still scene, the moving weight for dim moving frames, a smaller one for bright.
+  // The solver: a static scene by space-time TV close to one image; bright moving frames alone;
+  // the INR for dim moving ones (space-time TV's weights kept for its warm start, if asked).
   CHECK(still.solver == "fista-st");
   CHECK(still.st.tv_time == float(kStMuStill));
-  CHECK(moving.solver == "fista-st");
+  CHECK(still.warm_start_solver == "fista");
+  CHECK(moving.solver == "fista");
   CHECK(moving.st.tv_time == float(kStMuBright));
   const Plan dim_moving = make_plan(frames(12, 1, 64, 64, 50, 0.5, 1));
-  CHECK(dim_moving.solver == "fista-st");
+  CHECK(dim_moving.solver == "inr");
+  CHECK(dim_moving.warm_start_solver == "fista");
   CHECK(dim_moving.st.tv_time == float(kStMuMoving));
   CHECK(dim_moving.st.tv == doctest::Approx(kStTvFactor * fista_tv_rule(dim_moving.noise.photons)));
   // Colour: the output channels follow the measurements.
@@ -107,7 +108,7 @@ TEST_CASE("the plan at the photon extremes: 1 and 1e5 photons per frame") {
   // threshold the plan uses: the same choices.
   const Plan bright = make_plan(frames(12, 1, 48, 48, 1e5, 0.5, 4));
   CHECK(bright.noise.photons > 1e4);
-  CHECK(bright.solver == "fista-st");
+  CHECK(bright.solver == "fista");
   CHECK(bright.enc_max_freq == 8);  // a quarter of the 48-pixel side caps it
   // Bright and still: consecutive frames differ by noise alone, so the estimate holds.
   CHECK(make_plan(frames(12, 1, 48, 48, 1e5, 0, 4)).noise.photons == doctest::Approx(1e5).epsilon(0.3));
@@ -115,10 +116,10 @@ TEST_CASE("the plan at the photon extremes: 1 and 1e5 photons per frame") {
   CHECK(bright.tv < dim.tv + 1e-9f);
 }
 
-TEST_CASE("the INR refuses frames it cannot run, with what would fit; the plan's solver runs on any size") {
+TEST_CASE("the plan and the INR refuse frames the INR cannot run, with what would fit") {
   // The INR takes at most kInrMaxPixels a frame.
   try {
-    pipeline::check_inr_fits(Shape{3, 1, 600, 600});
+    check_inr_fits(Shape{3, 1, 600, 600});
     FAIL("600x600 should be refused");
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::BadInput);
@@ -126,26 +127,28 @@ TEST_CASE("the INR refuses frames it cannot run, with what would fit; the plan's
   }
   // And at least 8x8.
   try {
-    pipeline::check_inr_fits(Shape{12, 1, 6, 7});
+    check_inr_fits(Shape{12, 1, 6, 7});
     FAIL("6x7 should be refused");
   } catch (const Error& e) {
     CHECK(std::string(e.what()).find("needs frames of at least 8x8 pixels; these are 6x7") != std::string::npos);
   }
-  CHECK_NOTHROW(pipeline::check_inr_fits(Shape{12, 1, 8, 8}));
-  // The plan's space-time solver takes them all.
-  CHECK(make_plan(frames(3, 1, 600, 600, 20, 2, 7)).solver == "fista-st");
-  CHECK(make_plan(frames(12, 1, 6, 7, 90, 1, 7)).solver == "fista-st");
+  CHECK_NOTHROW(check_inr_fits(Shape{12, 1, 8, 8}));
+  // The plan refuses them where it needs the INR (dim and moving), not where its solver is a
+  // baseline: bright moving frames go frame by frame, still ones by space-time TV, on any size.
+  CHECK_THROWS_AS(make_plan(frames(3, 1, 600, 600, 20, 2, 7)), Error);
+  CHECK_THROWS_AS(make_plan(frames(12, 1, 6, 7, 90, 1, 7)), Error);
+  CHECK(make_plan(frames(12, 1, 6, 7, 5000, 2, 7)).solver == "fista");
+  CHECK(make_plan(frames(12, 1, 6, 7, 90, 0, 7)).solver == "fista-st");
 }
 
 TEST_CASE("the plan at the size and length extremes: 8x8 and 1024x1024 frames, 1 frame, more frames than a window") {
-  // 8x8, dim and moving: the smallest frames the INR takes (its model planned all the same).
+  // 8x8, dim and moving: the smallest frames the INR takes.
   const Plan tiny = make_plan(frames(12, 1, 8, 8, 20, 1, 3));
   CHECK(tiny.enc_max_freq <= 2);  // a quarter of the 8-pixel side caps the encoding
-  // 1024x1024, dim and moving: the plan's solver takes it; the INR refuses it before any work,
-  // naming the downsampling that fits (512x512 is still 4 pixels above its limit, so 4).
-  CHECK(make_plan(frames(3, 1, 1024, 1024, 20, 2, 7)).solver == "fista-st");
+  // 1024x1024, dim and moving: refused before any work, naming the downsampling that fits
+  // (512x512 is still 4 pixels above the INR's limit, so 4).
   try {
-    pipeline::check_inr_fits(Shape{3, 1, 1024, 1024});
+    make_plan(frames(3, 1, 1024, 1024, 20, 2, 7));
     FAIL("1024x1024 should be refused");
   } catch (const Error& e) {
     CHECK(e.kind() == ErrorKind::BadInput);

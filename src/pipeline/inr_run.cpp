@@ -20,19 +20,6 @@
 
 namespace stinr::pipeline {
 
-void check_inr_fits(const Shape& s) {
-  const size_t pixels = size_t(s.height) * size_t(s.width);
-  if (pixels > kInrMaxPixels) {
-    int f = 2;
-    while (pixels / (size_t(f) * f) > kInrMaxPixels) f *= 2;
-    bad_input("the INR takes frames of at most " + std::to_string(kInrMaxPixels) + " pixels; these are " +
-              std::to_string(s.height) + "x" + std::to_string(s.width) + ": --downsample " + std::to_string(f) + " fits");
-  }
-  if (s.height < kInrMinSide || s.width < kInrMinSide)
-    bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
-              " pixels; these are " + std::to_string(s.height) + "x" + std::to_string(s.width));
-}
-
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,
                const Video& weights, const Observer& obs, int shard_index, int shard_count, const VideoSummary* whole) {
   check_inr_fits(whole ? whole->shape : meas.shape);  // before any work (the warm start)

@@ -125,10 +125,6 @@ struct VideoSummary {
   std::optional<Plan> plan;
 };
 
-// What the INR cannot run (frames above kInrMaxPixels or below kInrMinSide a side): BadInput with
-// what would fit, before any work.
-void check_inr_fits(const Shape& video);
-
 // With `whole` (the video's summary), `meas` and `weights` are exactly the shard's frames, and
 // the spec says where they lie.
 InrSpec inr_spec(Backend& be, const Video& psf, const Video& meas, const InrOptions& o, const Plan* plan,

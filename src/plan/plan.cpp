@@ -228,34 +228,34 @@ float tv_rule(double scale, double power, double photons) {
 float tv_for(double photons) { return fista_tv_rule(photons); }
 float tv_inr(double photons) { return tv_rule(kInrTvScale, kInrTvPower, photons); }
 
-// The solver: whichever measured best on the scene benchmark's tuning split (docs/baselines.md,
-// "Space-time TV: the plan"): space-time TV over each window everywhere. Without motion its
-// temporal weight holds the window close to one image (it beat averaging where thin motion went
-// unseen and matched it where none was); with motion, frame by frame is what it beat by the most
-// at 10-50 photons, and the INR measured level with it there (+0.04 dB on the mean) at about 50
-// times its time; frames that resolve alone (kFramePhotons) take a smaller temporal weight.
-// The INR runs where asked for (--motion on|off, or a named preset).
+// The solver, by what measured best on the scene benchmark's tuning split (docs/baselines.md,
+// "Space-time TV: the plan"; a default changes only where a gain was measured there). Without
+// motion, space-time TV with a temporal weight that holds a window close to one image: level
+// with averaging on still scenes, ahead of it where thin motion goes unseen. Moving and bright:
+// frame by frame (space-time TV's gain there was measured only at weights chosen on the
+// truth). Moving and dim: the INR, level with space-time TV there on the tuning split's mean.
 void plan_solver(const Shape& s, double per_object, Plan& p) {
   const NoiseStats& n = p.noise;
-  p.solver = "fista-st";
   p.st = fista_st_rule(n, s.frames);
   if (!p.motion) {
+    p.solver = "fista-st";
     p.tv = tv_for(per_object);  // averaging's weight: what the time-constant limit takes
     p.reasons.push_back("solver: space-time TV over each window of " + std::to_string(p.window) + " frames (fista-st), mu_t " +
                         num(p.st.tv_time, 3) + " (a change over a frame costs what one over " + num(p.st.tv_time, 3) +
                         " pixels does: close to one image from every frame, the answer for a static scene, yet free to follow "
                         "motion too faint to measure) and weight " + num(p.st.tv, 3) + " for the " + num(per_object, 3) +
                         " photons of every frame together");
-  } else {
+  } else if (n.photons >= kFramePhotons) {
+    p.solver = "fista";
     p.tv = tv_for(n.photons);
-    const bool bright = n.photons >= kFramePhotons;
-    p.reasons.push_back("solver: space-time TV over each window of " + std::to_string(p.window) + " frames (fista-st), mu_t " +
-                        num(p.st.tv_time, 3) + " and weight " + num(p.st.tv, 3) + " (" + num(kStTvFactor, 3) +
-                        " x FISTA-TV's for a frame's " + num(n.photons, 3) + " photons): moving, " +
-                        (bright ? "and frames bright enough to resolve alone (at least " + num(kFramePhotons, 3) +
-                                      " photons) lean on their data: a small temporal weight"
-                                : std::string("and the frames share what does not move: it measured ahead of FISTA-TV frame by "
-                                              "frame and level with the INR, at a fraction of its time (--motion on runs the INR)")));
+    p.reasons.push_back("solver: frame by frame (FISTA-TV, weight " + num(p.tv, 3) + "): " + num(n.photons, 3) +
+                        " photons per frame (at least " + num(kFramePhotons, 3) + ") resolve each frame alone");
+  } else {
+    p.solver = "inr";
+    p.tv = tv_inr(n.photons);
+    p.reasons.push_back("solver: the space-time INR: moving, and " + num(n.photons, 3) + " photons per frame (below " +
+                        num(kFramePhotons, 3) + ") are too few for each frame alone");
+    check_inr_fits(s);
   }
 }
 
@@ -269,12 +269,11 @@ std::string plan_schedule(int frames, Plan& p) {
   p.tv_frame = tv_inr(photons);
   p.holdout = kHoldout;
   p.motion_prior = kMotionPrior;
-  // Moving: space-time TV's frames of each window, which measured ahead of FISTA-TV's as the
-  // start on the tuning split (docs/inr.md, "Warm start from space-time TV").
-  p.warm_start_solver = p.motion ? "fista-st" : "fista";
-  const std::string target = p.motion ? "space-time TV's frames of each window (tv " + num(p.st.tv, 3) + ", mu_t " + num(p.st.tv_time, 3) + ")"
-                                      : "FISTA-TV's frames (weight " + num(tv_inr(photons), 3) + ")";
-  return std::to_string(p.warm_start_steps) + " steps fitted to " + target + ", then up to " + std::to_string(p.max_steps) + " on the measurements with the learning rates decaying to a tenth; " +
+  // FISTA-TV's frames: space-time TV's (warm_start_method fista-st) measured no gain as the
+  // start on the tuning split (docs/space_time.md, "The INR's warm start").
+  p.warm_start_solver = "fista";
+  return std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " + num(tv_inr(photons), 3) +
+         "), then up to " + std::to_string(p.max_steps) + " on the measurements with the learning rates decaying to a tenth; " +
          num(100 * p.holdout, 3) +
          "% of the values held out: the parameters where their loss was lowest are kept, and it stops when "
          "that loss has not fallen for a quarter of the steps" +
@@ -284,6 +283,19 @@ std::string plan_schedule(int frames, Plan& p) {
 }
 
 }  // namespace
+
+void check_inr_fits(const Shape& s) {
+  const size_t pixels = size_t(s.height) * size_t(s.width);
+  if (pixels > kInrMaxPixels) {
+    int f = 2;
+    while (pixels / (size_t(f) * f) > kInrMaxPixels) f *= 2;
+    bad_input("the INR takes frames of at most " + std::to_string(kInrMaxPixels) + " pixels; these are " +
+              std::to_string(s.height) + "x" + std::to_string(s.width) + ": --downsample " + std::to_string(f) + " fits");
+  }
+  if (s.height < kInrMinSide || s.width < kInrMinSide)
+    bad_input("the INR needs frames of at least " + std::to_string(kInrMinSide) + "x" + std::to_string(kInrMinSide) +
+              " pixels; these are " + std::to_string(s.height) + "x" + std::to_string(s.width));
+}
 
 Plan make_plan(const Video& meas, long saturated) {
   const Shape& s = meas.shape;

@@ -157,8 +157,12 @@ struct Plan {
   std::vector<std::string> inr_reasons;  // the INR's model and schedule, for a run that asks for it (--motion)
 };
 
-// The plan for these measurements (frames x channels x H x W). Its solver (fista-st) runs on
-// any size; the INR's sizes are checked where it runs (pipeline/inr_run.hpp: inr_spec).
+// What the INR cannot run (frames above kInrMaxPixels or below kInrMinSide a side): BadInput with
+// what would fit, before any work (the plan where it picks the INR, and every INR run).
+void check_inr_fits(const Shape& video);
+
+// The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what
+// would fit, when the solver it needs cannot run on them (check_inr_fits).
 // saturated: how many values were clipped by the sensor (DataPair::saturated), for the record.
 Plan make_plan(const Video& meas, long saturated = 0);
 

@@ -245,9 +245,9 @@ stinr_cli_test(reconstruct_1photon_auto ARGS reconstruct --psf ${T}/sim_1ph/psf.
 stinr_cli_test(reconstruct_1photon_inr ARGS reconstruct --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas --gt ${T}/sim_1ph/gt
   --method inr --motion on --preset tiny --iters 30 --out ${T}/rec_1ph_inr RC 0 CLEAN ${T}/rec_1ph_inr OUT "PSNR [0-9.]+ dB"
   FILES "${T}/rec_1ph_inr/frame_005.png|${T}/rec_1ph_inr/motion_005.npy")
-# 1e5 photons: bright moving frames, space-time TV at the bright frames' small temporal weight.
+# 1e5 photons: bright frames, frame by frame.
 stinr_cli_test(reconstruct_1e5photons_auto ARGS reconstruct --psf ${T}/sim_1e5/psf.png --meas ${T}/sim_1e5/meas --gt ${T}/sim_1e5/gt
-  --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista-st.*tv_time 0.125" OUT "PSNR [0-9.]+ dB")
+  --method inr --out ${T}/rec_1e5 RC 0 CLEAN ${T}/rec_1e5 ERR "reconstructing with fista \\(frame by frame\\)" OUT "PSNR [0-9.]+ dB")
 # One frame: nothing to move; the INR forced on it fits the one frame.
 # A plan that picks a baseline says only what will run: its solver line is the last, no INR sizes.
 stinr_cli_test(plan_static_inr_unused ARGS plan --psf ${T}/sim_1ph/psf.png --meas ${T}/sim_1ph/meas RC 0

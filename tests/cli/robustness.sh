@@ -417,6 +417,8 @@ kill_every patience $I --iters 3000 --patience 60 --checkpoint-every 20
 kill_every windows $I --window 2 --holdout 0.2 --checkpoint-every 50 --iters 800
 kill_every half $I --precision fp16 --iters 200 --checkpoint-every 40
 kill_every grids $I --object-grid 12 --motion-grid 4 --iters 200 --checkpoint-every 40
+# Space-time TV over windows sharing a frame (a checkpoint inside each window and between).
+kill_every st $S $R --method fista-st --window 3 --overlap 1 --iters 100 --save npy --device cpu --checkpoint-every 30
 # Damage to a checkpoint is refused by name, never resumed into another result: a flipped byte
 # anywhere (each section's checksum), and values out of range under valid checksums.
 (STINR_TEST_KILL_AFTER_CHECKPOINT=2 exec $I --iters 400 --checkpoint-every 20 --out dmg >/dev/null 2>&1)

@@ -1,9 +1,10 @@
 // stinr demo [--out DIR] [--size N] [--frames F] [--photons P] [--iters N] [--preset NAME]
 //   [--device D] [--seed S] [--udn]
 // The main job: simulate the built-in hydra (mono, a microlens PSF, Poisson noise), reconstruct
-// it with FISTA-TV, averaged FISTA-TV (with --udn also the untrained network, udn-small) and the
-// space-time INR, and write the comparison montage (truth | measurement | FISTA-TV | averaged |
-// [UDN |] INR for a few frames), the INR's motion
+// it with FISTA-TV, averaged FISTA-TV, space-time TV (fista-st, at its rule's weights), with
+// --udn also the untrained network (udn-small), and the space-time INR, and write the comparison
+// montage (truth | measurement | FISTA-TV | averaged | space-time TV | [UDN |] INR for a few
+// frames), the INR's motion
 // trajectories, metrics.json (one entry per method), run.json (the settings, backend and INR
 // size) and a printed table of PSNR, SSIM and seconds.
 #include <algorithm>
@@ -63,7 +64,7 @@ struct Row {
   VideoMetrics m;
 };
 
-// The methods on the simulation: FISTA-TV, averaged FISTA, the UDN (--udn), the INR and its fast
+// The methods on the simulation: FISTA-TV, averaged FISTA, space-time TV, the UDN (--udn), the INR and its fast
 // preset. `inr` gets the INR's whole result (its plan and motion).
 std::vector<Row> run_methods(Backend& be, const Simulation& sim, const Opts& o, const pipeline::Observer& obs, pipeline::Result& inr) {
   const Video& meas = sim.sensor.counts;  // as measured: reconstruct() scales them and plans from them
@@ -77,6 +78,13 @@ std::vector<Row> run_methods(Backend& be, const Simulation& sim, const Opts& o, 
     po.fista.tv = 3e-3f;  // FISTA-TV's best weight at 10 photons on this hydra (docs/inr.md)
     const pipeline::Result r = pipeline::reconstruct(be, sim.psf, meas, po, obs);
     rows.push_back({method, r.frames, r.seconds, *r.quality});
+  }
+  {  // space-time TV at its rule's weights from the data: what reconstruct --method inr's plan runs
+    pipeline::Options ps = po;
+    ps.method = "fista-st";
+    ps.fista = pipeline::FistaOptions{};
+    const pipeline::Result r = pipeline::reconstruct(be, sim.psf, meas, ps, obs);
+    rows.push_back({"fista-st", r.frames, r.seconds, *r.quality});
   }
   if (o.udn) {
     po.method = "udn";
@@ -158,7 +166,7 @@ void print_table(const std::vector<Row>& rows, const Opts& o) {
   for (const Row& r : rows)
     std::printf("%-10s %9.2f %8.4f %10.1f %12s %12s\n", r.method.c_str(), r.m.psnr_mean, r.m.ssim_mean, r.seconds,
                 region_psnr_text(r.m.static_region).c_str(), region_psnr_text(r.m.moving_region).c_str());
-  std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | %sINR%s), "
+  std::printf("\ndemo: montage (rows: frames 0, %d, %d; columns: truth | measurement | FISTA-TV | averaged | space-time TV | %sINR%s), "
               "trajectories.png, trajectories.csv, metrics.json in %s/\n", F / 2, F - 1, o.udn ? "UDN | " : "",
               rows.back().method == "inr-fast" ? " | INR, fast preset" : "", o.out.c_str());
   if (!o.udn)
