@@ -86,7 +86,7 @@ pipeline::Options options_from(const std::string& method, py::dict kw) {
   o.method = method;
   const auto& m = pipeline::methods();
   if (std::find(m.begin(), m.end(), method) == m.end())
-    bad_setting("method", "'" + method + "'", "expected fista, fista-avg, admm, wiener, udn or inr");
+    bad_setting("method", "'" + method + "'", "expected fista, fista-avg, fista-st, admm, wiener, udn or inr");
   for (const py::handle& name : py::list(kw.attr("keys")())) {
     const std::string key = name.cast<std::string>();
     const pipeline::OptionSpec* s = pipeline::find_option(key);

@@ -49,7 +49,7 @@ const std::string& reconstruct_doc() {
     std::string t =
         "Reconstruct a video from DiffuserCam measurements.\n\n"
         "psf: H x W or H x W x C, any normalisation. meas: F x H x W (x C), background removed, any scale.\n"
-        "method: fista | fista-avg | admm | wiener | udn | inr. Options by method (all optional; what each does:\n"
+        "method: fista | fista-avg | fista-st | admm | wiener | udn | inr. Options by method (all optional; what each does:\n"
         "docs/options.md, the same table as `stinr reconstruct --help`):\n";
     for (const std::string& m : pipeline::methods()) {
       std::string line = "  " + m + ":";

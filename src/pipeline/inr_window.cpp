@@ -29,6 +29,7 @@ class WindowFit {
     if (spec_.warm_start_steps > 0 && !spec_.warm_start.data.empty()) ws_ = spec_.warm_start.frames(local, n_);
     if (!spec_.weights.data.empty()) w_ = spec_.weights.frames(local, n_);
     warm_ = spec_.warm_start_steps > 0 && (!ws_.data.empty() || spec_.warm_start_st);
+    if (warm_ && ws_.data.empty()) w_all_ = w_;  // the warm start sees every value, as FISTA-TV's does
     // Validation: a random spec.holdout of the (unsaturated) measurement values is left out of
     // the training loss; the parameters where their loss was lowest are the result.
     held_ = hold_out(w_, y.shape, spec_.holdout, cfg.seed, f0);
@@ -40,7 +41,7 @@ class WindowFit {
     if (warm_ && ws_.data.empty() && !(resume && resume->output_scale > 0)) {
       in_.obs.note("inr: frames " + frames_ + ": the warm start's frames by space-time TV (tv " + num(spec_.warm_start_st->tv, 3) +
                    ", tv_time " + num(spec_.warm_start_st->tv_time, 3) + ")");
-      ws_ = warm_start_frames(in_.be, in_.psf, y_, 0, w_, in_.obs, WarmStartSt{*spec_.warm_start_st, 0, 0});
+      ws_ = warm_start_frames(in_.be, in_.psf, y_, 0, w_all_, in_.obs, WarmStartSt{*spec_.warm_start_st, 0, 0});
     }
     cfg_.output_scale = (ws_.data.empty() ? output_scale_estimate(in_.be, in_.psf, y_) : output_scale_from(ws_)) *
                         (cfg_.output_kind == kOutputSigmoid ? 1.f : 1.f / 1.5f);
@@ -252,6 +253,7 @@ class WindowFit {
   const std::string frames_;
   Video ws_, w_, held_;
   bool warm_ = false;  // a warm start before the fit (ws_ made in run() for space-time TV)
+  Video w_all_;        // the weights before values were held out (the space-time warm start's)
   PlateauStop plateau_;
   ValidationStop validation_;
   double last_loss_ = -1;

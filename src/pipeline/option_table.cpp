@@ -105,8 +105,8 @@ std::vector<OptionSpec> make_table() {
        "fista-st: joint (default: one norm over (dy, dx, mu_t dt), isotropic) | split (|(dy, dx)| + mu_t |dt|, anisotropic "
        "in time)", &fista_st<&FistaOptions::tv_time_norm>},
       {"tv_choice", "Method",
-       "fista-st without --tv: rule (default: the rule's weight alone) | heldout (the rule's weight refined by the "
-       "held-out choice, three solves of the first frames more; 0.02 dB on the tuning split's mean)", &fista_st<&FistaOptions::tv_choice>},
+       "fista-st without --tv: heldout (default: the rule's weight refined by the held-out choice, three solves of "
+       "the first frames more) | rule (the rule's weight alone: the fastest)", &fista_st<&FistaOptions::tv_choice>},
       {"mu1", "Method", "admm: penalty of v = Mx (default 1e-6)", &admm<&A::mu1>, Interval{0, 1e6, true}},
       {"mu2", "Method", "admm: penalty of u = Psi x (default 1e-5)", &admm<&A::mu2>, Interval{0, 1e6, true}},
       {"mu3", "Method", "admm: penalty of w = x, non-negativity (default 4e-5)", &admm<&A::mu3>, Interval{0, 1e6, true}},

@@ -26,7 +26,7 @@ BaselineSpec fista_st_spec(Backend& be, const Video& psf, const Video& meas, con
   }
   if (o.tv) return spec;
   spec.tv = rule.tv;
-  const std::string choice = o.tv_choice.value_or("rule");
+  const std::string choice = o.tv_choice.value_or("heldout");
   if (choice == "rule") {
     obs.note("fista-st: tv " + num(spec.tv, 3) + " from the noise, " + why + " (the plan's rule; --tv sets it)");
     return spec;

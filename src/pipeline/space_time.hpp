@@ -17,8 +17,8 @@ namespace stinr::pipeline {
 // The spec of a fista-st run on `meas` (scaled to a maximum of 1; the psf at sum 1): the options
 // given, the rest from `noise` (measure_noise of the measurements as given, or the plan's):
 // tv_time by the rule, tv by the rule refined by the held-out choice on the first
-// kTvChoiceFrames frames (o.tv_choice "heldout") or the rule alone ("rule", the default: the
-// held-out choice measured 0.02 dB on the tuning split's mean for three solves more); a
+// kTvChoiceFrames frames (o.tv_choice "heldout", the default: on the tuning split +0.02 dB
+// on the mean of moving cases, +0.23 on still and thin ones) or the rule alone ("rule"); a
 // resume's tv as it was (no choice again). Notes say what was chosen and why.
 BaselineSpec fista_st_spec(Backend& be, const Video& psf, const Video& meas, const FistaOptions& o, const NoiseStats& noise,
                            const Video& weights, uint64_t seed, const BaselineCheckpoint* resume, const Observer& obs);
