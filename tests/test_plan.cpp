@@ -64,7 +64,7 @@ TEST_CASE("the plan changes with the data: static vs moving, mono vs RGB, noise,
   CHECK(plan_config(still).motion == false);
   CHECK(plan_config(moving).motion == true);
   // The solver: a static scene by space-time TV close to one image; bright moving frames alone;
-  // the INR for dim moving ones (space-time TV's weights kept for its warm start, if asked).
+  // the INR for dim moving ones, started from space-time TV's frames at the moving weights.
   CHECK(still.solver == "fista-st");
   CHECK(still.st.tv_time == float(kStMuStill));
   CHECK(still.warm_start_solver == "fista");
@@ -72,7 +72,7 @@ TEST_CASE("the plan changes with the data: static vs moving, mono vs RGB, noise,
   CHECK(moving.st.tv_time == float(kStMuBright));
   const Plan dim_moving = make_plan(frames(12, 1, 64, 64, 50, 0.5, 1));
   CHECK(dim_moving.solver == "inr");
-  CHECK(dim_moving.warm_start_solver == "fista");
+  CHECK(dim_moving.warm_start_solver == "fista-st");
   CHECK(dim_moving.st.tv_time == float(kStMuMoving));
   CHECK(dim_moving.st.tv == doctest::Approx(kStTvFactor * fista_tv_rule(dim_moving.noise.photons)));
   // Colour: the output channels follow the measurements.

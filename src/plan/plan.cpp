@@ -269,11 +269,14 @@ std::string plan_schedule(int frames, Plan& p) {
   p.tv_frame = tv_inr(photons);
   p.holdout = kHoldout;
   p.motion_prior = kMotionPrior;
-  // FISTA-TV's frames: space-time TV's (warm_start_method fista-st) measured no gain as the
-  // start on the tuning split (docs/space_time.md, "The INR's warm start").
-  p.warm_start_solver = "fista";
-  return std::to_string(p.warm_start_steps) + " steps fitted to FISTA-TV's frames (weight " + num(tv_inr(photons), 3) +
-         "), then up to " + std::to_string(p.max_steps) + " on the measurements with the learning rates decaying to a tenth; " +
+  // Moving: space-time TV's frames of each window, ahead of FISTA-TV's as the start on the
+  // tuning split (docs/space_time.md, "The INR's warm start"); still (an INR asked for with
+  // --motion): FISTA-TV's, as measured before.
+  p.warm_start_solver = p.motion ? "fista-st" : "fista";
+  const std::string target = p.motion ? "space-time TV's frames of each window (the rule's tv " + num(p.st.tv, 3) + ", mu_t " +
+                                        num(p.st.tv_time, 3) + ")"
+                                      : "FISTA-TV's frames (weight " + num(tv_inr(photons), 3) + ")";
+  return std::to_string(p.warm_start_steps) + " steps fitted to " + target + ", then up to " + std::to_string(p.max_steps) + " on the measurements with the learning rates decaying to a tenth; " +
          num(100 * p.holdout, 3) +
          "% of the values held out: the parameters where their loss was lowest are kept, and it stops when "
          "that loss has not fallen for a quarter of the steps" +
