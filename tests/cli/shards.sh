@@ -45,6 +45,13 @@ for k in 0 1 2; do $S reconstruct $A --shard $k/3 --out part_$k >/dev/null 2>err
 $S merge joined part_2 part_0 part_1 >/dev/null 2>err.txt || bad "merge: $(tail -1 err.txt)"
 same_run whole joined "merged against one run"
 [ -f joined/recon.npy ] && [ -f joined/motion.npy ] && [ -f joined/trajectories.csv ] && ok || bad "merge: arrays or tracks missing"
+# The space-time warm start solves each window's own frames: shards merge to the run's bits too.
+B="--psf sim/psf.png --meas sim/meas --method inr --motion on --iters 150 --warm-start 30 --window 8 --warm-start-method fista-st --device cpu --save npy"
+$S reconstruct $B --out whole_st >/dev/null 2>err.txt || bad "one run, space-time warm start: $(tail -1 err.txt)"
+grep -q "warm start's frames by space-time TV" err.txt && ok || bad "the space-time warm start did not run"
+for k in 0 1 2; do $S reconstruct $B --shard $k/3 --out st_$k >/dev/null 2>err.txt || bad "shard $k, space-time warm start: $(tail -1 err.txt)"; done
+$S merge joined_st st_1 st_0 st_2 >/dev/null 2>err.txt || bad "merge, space-time warm start: $(tail -1 err.txt)"
+same_run whole_st joined_st "space-time warm start: merged against one run"
 
 # A shard killed after its second checkpoint resumes from it to the same shard folder.
 { (STINR_TEST_KILL_AFTER_CHECKPOINT=2 exec $S reconstruct $A --shard 2/3 --out killed --checkpoint-every 40 >/dev/null 2>&1); } 2>/dev/null
