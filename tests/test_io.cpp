@@ -183,6 +183,46 @@ TEST_CASE(".npy float32, uint16, (H,W,C) and (N,H,W,C)") {
   CHECK(error_of([&] { read_image(d + "/5d.npy"); }).find("shape") != std::string::npos);
 }
 
+// A version-2 .npy (a 4-byte header length) with this dictionary text, padded to `pad` bytes.
+void write_npy2(const std::string& path, const std::string& dict, size_t pad, const void* data, size_t bytes) {
+  std::string header = dict;
+  while (header.size() + 1 < pad || (12 + header.size() + 1) % 64) header += ' ';
+  header += '\n';
+  std::ofstream f(path, std::ios::binary);
+  f.write("\x93NUMPY\x02\x00", 8);
+  const uint32_t n = uint32_t(header.size());
+  for (int i = 0; i < 4; ++i) f.put(char((n >> (8 * i)) & 0xff));
+  f << header;
+  f.write(static_cast<const char*>(data), std::streamsize(bytes));
+}
+
+TEST_CASE(".npy headers up to the 1 MiB the reader allows: read or refused, never a crash") {
+  // The format allows long headers; a header parsed by std::regex (recursing per character)
+  // crashed the reader at about 40 KB (issue 41).
+  const std::string d = test::tmp_dir("npy_long");
+  std::vector<float> f(6, 2.f);
+  write_npy2(d + "/pad.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }", 900000, f.data(), 24);
+  Video v = read_image(d + "/pad.npy");
+  CHECK(v.shape == Shape{1, 1, 2, 3});
+  CHECK(v.data[5] == 2.f);
+  const std::string blanks(300000, ' ');
+  write_npy2(d + "/spaced.npy", "{'descr':" + blanks + "'<f4', 'fortran_order':" + blanks + "False, 'shape': (2," + blanks + "3), }", 0,
+             f.data(), 24);
+  CHECK(read_image(d + "/spaced.npy").shape == Shape{1, 1, 2, 3});
+  write_npy2(d + "/descr.npy", "{'descr': '" + std::string(200000, 'x') + "', 'fortran_order': False, 'shape': (2, 3), }", 0, f.data(), 24);
+  const std::string e1 = error_of([&] { read_image(d + "/descr.npy"); });
+  CHECK(e1.find("descr.npy: .npy dtype") != std::string::npos);
+  CHECK(e1.size() < 400);  // the message quotes a short part of it
+  write_npy2(d + "/shape.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::string(200000, '7') + "), }", 0, f.data(), 24);
+  const std::string e2 = error_of([&] { read_image(d + "/shape.npy"); });
+  CHECK(e2.find("is not a list of non-negative integers") != std::string::npos);
+  CHECK(e2.size() < 400);
+  write_npy2(d + "/open.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3" + blanks, 0, f.data(), 24);
+  CHECK(error_of([&] { read_image(d + "/open.npy"); }).find("has no 'shape'") != std::string::npos);
+  write_npy2(d + "/fortran.npy", "{'descr': '<f4', 'fortran_order':" + blanks + "True, 'shape': (2, 3), }", 0, f.data(), 24);
+  CHECK(error_of([&] { read_image(d + "/fortran.npy"); }).find("Fortran-ordered") != std::string::npos);
+}
+
 TEST_CASE("bad files get a clear error that names them") {
   const std::string d = test::tmp_dir("bad");
   CHECK(error_of([&] { read_image(d + "/missing.png"); }).find("missing.png: no such file") != std::string::npos);

@@ -1,10 +1,10 @@
 // .npy reader (NumPy format versions 1-3, little-endian, C order), as LenslessPiCam writes.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -45,21 +45,56 @@ std::string read_header_text(std::ifstream& f, const std::string& path) {
   return header;
 }
 
+// The value of `'key'` in the header's dictionary: at the first occurrence of the key followed by
+// blanks, ':' and blanks whose value opens with `open` and closes with `close` (the text between
+// them, none of it `close`), as a regular expression `'key'\s*:\s*open([^close]*)close` finds
+// it. A linear scan: std::regex recursed per character and overflowed the stack on headers of
+// tens of kilobytes, which the format allows.
+bool dict_value(const std::string& h, const std::string& key, char open, char close, std::string& out) {
+  const std::string k = "'" + key + "'";
+  const auto blank = [&](size_t i) { return i < h.size() && std::isspace(static_cast<unsigned char>(h[i])); };
+  for (size_t at = h.find(k); at != std::string::npos; at = h.find(k, at + 1)) {
+    size_t i = at + k.size();
+    while (blank(i)) ++i;
+    if (i >= h.size() || h[i] != ':') continue;
+    ++i;
+    while (blank(i)) ++i;
+    if (i >= h.size() || h[i] != open) continue;
+    const size_t end = h.find(close, i + 1);
+    if (end == std::string::npos) continue;
+    out = h.substr(i + 1, end - i - 1);
+    return true;
+  }
+  return false;
+}
+
+// Whether `'key'` is followed by blanks, ':', blanks and `word` anywhere in the header.
+bool dict_word(const std::string& h, const std::string& key, const std::string& word) {
+  const std::string k = "'" + key + "'";
+  const auto blank = [&](size_t i) { return i < h.size() && std::isspace(static_cast<unsigned char>(h[i])); };
+  for (size_t at = h.find(k); at != std::string::npos; at = h.find(k, at + 1)) {
+    size_t i = at + k.size();
+    while (blank(i)) ++i;
+    if (i >= h.size() || h[i] != ':') continue;
+    ++i;
+    while (blank(i)) ++i;
+    if (h.compare(i, word.size(), word) == 0) return true;
+  }
+  return false;
+}
+
 NpyHeader parse_header(const std::string& header, const std::string& path) {
   NpyHeader h;
-  std::smatch m;
-  if (!std::regex_search(header, m, std::regex("'descr'\\s*:\\s*'([^']*)'")))
-    bad_input(path + ": .npy header has no 'descr'");
-  h.descr = m[1];
-  if (std::regex_search(header, m, std::regex("'fortran_order'\\s*:\\s*True")))
+  if (!dict_value(header, "descr", '\'', '\'', h.descr)) bad_input(path + ": .npy header has no 'descr'");
+  if (dict_word(header, "fortran_order", "True"))
     bad_input(path + ": Fortran-ordered .npy arrays are not supported (save with C order)");
-  if (!std::regex_search(header, m, std::regex("'shape'\\s*:\\s*\\(([^)]*)\\)")))
-    bad_input(path + ": .npy header has no 'shape'");
+  std::string dims;
+  if (!dict_value(header, "shape", '(', ')', dims)) bad_input(path + ": .npy header has no 'shape'");
+  h.dims = dims.size() > 64 ? dims.substr(0, 60) + " ..." : dims;  // messages quote at most this
   // The shape strictly: comma-separated non-negative integers, a trailing comma allowed
   // ("(32, -32)" or "(3x4)" is refused, not read as something else).
-  h.dims = m[1];
   std::vector<std::string> toks(1);
-  for (char c : h.dims) {
+  for (char c : dims) {
     if (c == ',') toks.emplace_back();
     else if (c != ' ') toks.back() += c;
   }
@@ -73,7 +108,9 @@ NpyHeader parse_header(const std::string& header, const std::string& path) {
   else if (h.descr == "<f8") h.bytes = 8;
   else if (h.descr == "<u2") h.bytes = 2;
   else if (h.descr == "|u1" || h.descr == "<u1") h.bytes = 1;
-  else bad_input(path + ": .npy dtype '" + h.descr + "' not supported (float32, float64, uint16, uint8)");
+  else
+    bad_input(path + ": .npy dtype '" + (h.descr.size() > 64 ? h.descr.substr(0, 60) + " ..." : h.descr) +
+              "' not supported (float32, float64, uint16, uint8)");
   return h;
 }
 
