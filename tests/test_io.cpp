@@ -1,6 +1,7 @@
 // Loaders, writers and preprocessing: every format round trip, every bad input rejected with
 // a message naming the file, nothing half-written.
 #include <tiffio.h>
+#include <unistd.h>
 
 #include <array>
 #include <cmath>
@@ -16,7 +17,9 @@
 #include "core/preprocess.hpp"
 #include "helpers.hpp"
 #include "io/dataset.hpp"
+#include "io/durable_file.hpp"
 #include "io/image_io.hpp"
+#include "io/safe_output.hpp"
 #include "io/plot.hpp"
 #include "io/subprocess.hpp"
 
@@ -110,7 +113,51 @@ TEST_CASE("PNG 8 and 16 bit, grey and RGB, round trip") {
   const Video r = read_image(d + "/grey.png");
   CHECK(r.shape == g.shape);
   CHECK(r.data == std::vector<float>{0.f, 32768.f, 65535.f, 65535.f, 0.f, 0.f});
-  CHECK_FALSE(fs::exists(d + "/grey.png.part"));
+  for (const auto& e : fs::directory_iterator(d))  // no temporary (grey.png.part-PID) left
+    CHECK(e.path().filename().string().find(".part") == std::string::npos);
+}
+
+TEST_CASE("The probe of an output's folder never removes an entry of its name") {
+  const std::string d = test::tmp_dir("probe");
+  const std::string probe = d + "/.stinr-probe-" + std::to_string(getpid());
+  fs::create_directory(probe);  // a folder (empty) of the probe's name: kept, the folder still writable
+  CHECK(plan_output_file("--metrics-json", d + "/m.json", {}, "stinr reconstruct", false, "--force") == d + "/m.json");
+  CHECK(fs::is_directory(probe));
+  fs::remove(probe);
+  fs::create_symlink(d + "/nowhere", probe);  // a dangling link: kept as it is
+  CHECK(plan_output_file("--metrics-json", d + "/m.json", {}, "stinr reconstruct", false, "--force") == d + "/m.json");
+  CHECK(fs::is_symlink(probe));
+}
+
+TEST_CASE("Writers create their temporary exclusively: never through a link at its name, never over a user's PATH.part") {
+  const std::string d = test::tmp_dir("temporaries");
+  const std::string pid = std::to_string(getpid());
+  std::ofstream(d + "/victim") << "the user's";
+  std::ofstream(d + "/m.json.part") << "mine";  // the name the writers once used: a user's file now
+  write_text(d + "/m.json", "new");
+  CHECK(read_text(d + "/m.json", 100) == "new");
+  CHECK(read_text(d + "/m.json.part", 100) == "mine");
+  Video g(Shape{1, 1, 2, 2});
+  g.data = {0.f, 0.25f, 0.5f, 1.f};
+  const std::vector<std::pair<std::string, std::function<void(const std::string&)>>> writers = {
+      {"write_text", [](const std::string& p) { write_text(p, "x"); }},
+      {"write_file_durably", [](const std::string& p) { write_file_durably(p, "x"); }},
+      {"write_png", [&](const std::string& p) { write_png(p, g, 0, 16, 1.f); }},
+  };
+  for (const auto& [name, write] : writers) {
+    CAPTURE(name);
+    const std::string out = d + "/" + name + ".out";
+    fs::create_symlink(d + "/victim", out + ".part-" + pid);  // this process's temporary name
+    const std::string why = ".part-" + pid + ", the name of its temporary, is already there";
+    CHECK_THROWS_WITH_AS(write(out), doctest::Contains(why.c_str()), Error);
+    CHECK(fs::is_symlink(out + ".part-" + pid));
+    CHECK(read_text(d + "/victim", 100) == "the user's");
+    CHECK_FALSE(fs::exists(out));
+    fs::remove(out + ".part-" + pid);
+    write(out);  // and once the name is free, the write goes ahead
+    CHECK(fs::exists(out));
+    CHECK_FALSE(fs::exists(fs::symlink_status(out + ".part-" + pid)));
+  }
 }
 
 TEST_CASE("TIFF 8/16-bit and float32, grey and RGB") {

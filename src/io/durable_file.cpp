@@ -31,11 +31,21 @@ uint32_t crc32_of(const void* data, size_t n) {
   return uint32_t(c);
 }
 
+int create_temporary(const std::string& path, std::string& tmp) {
+  tmp = path + kPart + std::to_string(getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd >= 0) return fd;
+  const int err = errno;
+  if (err == EEXIST)
+    write_failed(path + ": cannot write it: " + tmp + ", the name of its temporary, is already there (a file or a link " +
+                 "stinr did not make; it is left as it is: move it away and run again)");
+  write_failed(path + ": cannot create " + tmp + " (" + std::strerror(err) + ")");
+}
+
 void write_file_durably(const std::string& path, const std::string& bytes) {
   check_replaceable_file(path);
-  const std::string tmp = path + kPart + std::to_string(getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) write_failed(path + ": cannot create " + tmp + " (" + std::strerror(errno) + ")");
+  std::string tmp;
+  const int fd = create_temporary(path, tmp);
   size_t done = 0;
   int err = 0;
   while (done < bytes.size()) {

@@ -10,11 +10,17 @@ namespace stinr {
 uint32_t crc32_of(const void* data, size_t n);
 inline uint32_t crc32_of(const std::string& s) { return crc32_of(s.data(), s.size()); }
 
-// Writes `bytes` to `path` in one step: into PATH.part-PID, flushed to the disk (fsync), renamed
+// Writes `bytes` to `path` in one step: into PATH.part-PID (create_temporary), flushed to the disk (fsync), renamed
 // over `path`, and the folder's entry flushed too; so after a crash or power cut `path` holds the
 // old bytes or the new ones, never a mix. BadInput naming `path` on any failure (the temporary
 // file removed). An existing `path` must be a regular file.
 void write_file_durably(const std::string& path, const std::string& bytes);
+
+// Creates `path`'s temporary, PATH.part-PID, empty and for writing only, exclusively: never
+// over a file that is already there and never through a symbolic link (O_CREAT | O_EXCL |
+// O_NOFOLLOW), so a link or a file a user put at that name is left as it is. Returns the open
+// descriptor and sets `tmp`; BadInput naming `path` and the temporary when it cannot.
+int create_temporary(const std::string& path, std::string& tmp);
 
 // Whether the process `pid` is alive (a temporary file named after a dead one is stale).
 bool process_alive(long pid);

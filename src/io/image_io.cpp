@@ -1,6 +1,7 @@
 #include "io/image_io.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -10,6 +11,7 @@
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "io/durable_file.hpp"
 #include "io/readers.hpp"
 #include "io/safe_output.hpp"
 
@@ -208,9 +210,14 @@ Video read_motion(const std::string& dir) {
 
 void write_text(const std::string& path, const std::string& text) {
   check_replaceable_file(path);  // never over a symlink, FIFO or device
-  const std::string tmp = path + ".part";
-  FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
+  std::string tmp;
+  const int fd = create_temporary(path, tmp);  // exclusive: never through a link at PATH.part-PID
+  FILE* f = ::fdopen(fd, "w");
+  if (!f) {
+    ::close(fd);
+    std::remove(tmp.c_str());
+    write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
+  }
   errno = 0;
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   int err = errno;

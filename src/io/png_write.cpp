@@ -1,5 +1,6 @@
 // PNG writer on libpng (8- and 16-bit; stb_image_write has no 16-bit PNG).
 #include <png.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/durable_file.hpp"
 #include "io/safe_output.hpp"
 #include "io/image_io.hpp"
 
@@ -34,9 +36,14 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
         else { p[0] = png_byte(q >> 8); p[1] = png_byte(q & 0xff); }  // PNG is big-endian
       }
   check_replaceable_file(path);  // never over a symlink, FIFO or device
-  const std::string tmp = path + ".part";
-  FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
+  std::string tmp;
+  const int fd = create_temporary(path, tmp);  // exclusive: never through a link at PATH.part-PID
+  FILE* f = ::fdopen(fd, "wb");
+  if (!f) {
+    ::close(fd);
+    std::remove(tmp.c_str());
+    write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
+  }
   // libpng's errors end in our message below (naming the file and errno), not on stderr.
   png_structp png = png_create_write_struct(
       PNG_LIBPNG_VER_STRING, nullptr, [](png_structp p, png_const_charp) { png_longjmp(p, 1); }, [](png_structp, png_const_charp) {});

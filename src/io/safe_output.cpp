@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -62,10 +64,16 @@ void check_parent_writable(const std::string& path, const std::string& what) {
   fs::path parent = fs::absolute(path).parent_path();
   std::error_code ec;
   if (!fs::is_directory(parent, ec)) bad_input(what + " " + path + ": the folder " + parent.string() + " does not exist");
+  // mkdir, not fs::create_directory (which reports success over a folder already there): an
+  // entry of that name, a user's file, folder or link, is never removed; access() decides then.
   const fs::path probe = parent / (".stinr-probe-" + std::to_string(getpid()));
-  fs::create_directory(probe, ec);
-  if (ec) bad_input(what + " " + path + ": cannot write in " + parent.string() + " (" + ec.message() + ")");
-  fs::remove(probe, ec);
+  if (::mkdir(probe.c_str(), 0700) == 0) {
+    ::rmdir(probe.c_str());
+    return;
+  }
+  const int err = errno;
+  if (err == EEXIST && ::access(parent.c_str(), W_OK | X_OK) == 0) return;
+  bad_input(what + " " + path + ": cannot write in " + parent.string() + " (" + std::strerror(err == EEXIST ? EACCES : err) + ")");
 }
 
 // "" when `path` is absent or a regular file, else what it is ("a symbolic link", ...).

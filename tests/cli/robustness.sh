@@ -71,7 +71,18 @@ expect 2 "symbolic link" $S montage --out link.json sim/gt/frame_000.png
 # 3. Output paths are checked before the work.
 expect 2 "does not exist" $S $R --method inr --preset tiny --iters 50 --out rec3 --metrics-json nodir/m.json
 [ ! -e rec3 ] && ok || bad "rec3 written before the metrics path was refused"
-ls *.part 2>/dev/null && bad ".part files left" || ok
+ls *.part *.part-* 2>/dev/null && bad ".part files left" || ok
+# Temporaries are created exclusively (issue 41): a user's m.json.part, or a link there, is not
+# touched; a link at this process's own temporary name (exec keeps the shell's PID) is refused,
+# its target unchanged.
+echo keep >victim2
+ln -s victim2 m2.json.part
+$S $R --method fista --iters 3 --out rec_t --metrics-json m2.json >/dev/null 2>&1 &&
+  [ -L m2.json.part ] && [ "$(cat victim2)" = keep ] && grep -q made_by m2.json && ok || bad "m2.json.part followed or m2.json not written"
+expect 5 "m3.json.part-[0-9]+, the name of its temporary, is already there" \
+  sh -c 'ln -s victim2 m3.json.part-$$ && exec "$@"' sh $S $R --method fista --iters 3 --out rec_t --force --metrics-json m3.json
+[ "$(cat victim2)" = keep ] && [ ! -e m3.json ] && ok || bad "a link at the temporary's name was followed"
+rm -f m3.json.part-* m2.json.part
 
 # 3b. One output policy (issue 24): replaced without --force only when stinr wrote it, as the
 # same kind of output, and nobody added files; never inside an input folder; the checkpoint

@@ -109,7 +109,12 @@ void merge_command(const MergeFlags& o) {
   std::vector<size_t> order(shards.size());
   for (size_t i = 0; i < shards.size(); ++i) order[size_t(shards[i].index)] = i;
   // 2. The output, planned (refused: nothing touched) and locked against a second merge.
+  // The run's inputs too (the dataset the shards were made from): never replaced, even with
+  // --force, as reconstruct refuses its own inputs.
   std::vector<std::string> inputs = o.shards;
+  for (const auto& [key, v] : shards.front().id.inputs.fields())
+    for (const char* k : {"path", "absolute"})
+      if (v.has(k) && !v[k].str().empty()) inputs.push_back(v[k].str());
   const OutputFolder out = plan_output_folder(o.out, inputs, o.force, kMadeBy, "OUT");
   const OutputLock lock(out.path);
   if (const char* pause = std::getenv("STINR_TEST_MERGE_PAUSE"))  // tests only: hold the lock a while

@@ -31,7 +31,9 @@ Json input_checksums(const Flags& o) {
     if (path.empty()) continue;
     char hex[24];
     std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hash_inputs({path}));
-    inputs.set(key, Json::object().set("path", path).set("fnv1a64", std::string(hex)));
+    std::error_code ec;  // the absolute path too: `stinr merge` never writes over an input, from any folder
+    const std::string absolute = std::filesystem::absolute(path, ec).lexically_normal().string();
+    inputs.set(key, Json::object().set("path", path).set("absolute", ec ? path : absolute).set("fnv1a64", std::string(hex)));
   }
   return inputs;
 }
