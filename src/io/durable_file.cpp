@@ -20,8 +20,8 @@ namespace {
 constexpr const char* kPart = ".part-";  // PATH.part-PID: write_file_durably's temporary
 }  // namespace
 
-uint32_t crc32_of(const void* data, size_t n) {
-  uLong c = crc32(0L, Z_NULL, 0);
+uint32_t crc32_of(const void* data, size_t n, uint32_t prev) {
+  uLong c = prev;  // crc32(0L, Z_NULL, 0) is 0: the CRC of no bytes
   const auto* p = static_cast<const Bytef*>(data);
   while (n > 0) {  // zlib takes uInt lengths
     const uInt k = uInt(std::min<size_t>(n, size_t(1) << 30));
@@ -39,7 +39,7 @@ int create_temporary(const std::string& path, std::string& tmp) {
   if (err == EEXIST)
     write_failed(path + ": cannot write it: " + tmp + ", the name of its temporary, is already there (a file or a link " +
                  "stinr did not make; it is left as it is: move it away and run again)");
-  write_failed(path + ": cannot create " + tmp + " (" + std::strerror(err) + ")");
+  write_failed(path + ": cannot create it (" + std::string(std::strerror(err)) + ")");
 }
 
 void write_file_durably(const std::string& path, const std::string& bytes) {

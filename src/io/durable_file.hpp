@@ -6,8 +6,9 @@
 
 namespace stinr {
 
-// CRC-32 (zlib's, the polynomial of gzip and PNG) of `n` bytes.
-uint32_t crc32_of(const void* data, size_t n);
+// CRC-32 (zlib's, the polynomial of gzip and PNG) of `n` bytes; `prev`, the CRC of the bytes
+// before them, continues it (0: none).
+uint32_t crc32_of(const void* data, size_t n, uint32_t prev = 0);
 inline uint32_t crc32_of(const std::string& s) { return crc32_of(s.data(), s.size()); }
 
 // Writes `bytes` to `path` in one step: into PATH.part-PID (create_temporary), flushed to the disk (fsync), renamed

@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <set>
 
 #include "core/error.hpp"
@@ -96,6 +98,29 @@ void refuse_inputs(const fs::path& out, const std::vector<std::string>& inputs, 
   }
 }
 
+// "a, b, c and 2 more": the first three names of a list, for a message.
+std::string short_list(const std::vector<std::string>& names) {
+  std::string list;
+  for (size_t i = 0; i < names.size() && i < 3; ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > 3) list += " and " + std::to_string(names.size() - 3) + " more";
+  return list;
+}
+
+// A file's CRC-32 as 8 hex digits, read in blocks ("" when it cannot be read).
+std::string crc32_hex(const std::string& path) {
+  FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return "";
+  std::vector<char> buf(1 << 20);
+  uint32_t c = 0;
+  for (size_t n; (n = std::fread(buf.data(), 1, buf.size(), f)) > 0;) c = crc32_of(buf.data(), n, c);
+  const bool ok = !std::ferror(f);
+  std::fclose(f);
+  if (!ok) return "";
+  char hex[16];
+  std::snprintf(hex, sizeof hex, "%08x", unsigned(c));
+  return hex;
+}
+
 // Every file under `dir`, as paths relative to it (folders are not listed, their files are).
 std::set<std::string> files_under(const fs::path& dir) {
   std::set<std::string> names;
@@ -107,6 +132,19 @@ std::set<std::string> files_under(const fs::path& dir) {
     names.insert(it->path().lexically_relative(dir).string());
   }
   return names;
+}
+
+// Each file under `dir` with its size and modification time (OutputFolder::seen).
+std::map<std::string, std::pair<uintmax_t, int64_t>> file_states(const fs::path& dir) {
+  std::map<std::string, std::pair<uintmax_t, int64_t>> states;
+  for (const std::string& f : files_under(dir)) {
+    std::error_code ec;
+    const fs::path p = dir / f;
+    const uintmax_t size = fs::is_regular_file(fs::symlink_status(p, ec)) ? fs::file_size(p, ec) : 0;
+    const auto t = fs::last_write_time(p, ec);
+    states[f] = {size, int64_t(std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count())};
+  }
+  return states;
 }
 
 // The kMarker of `dir` parsed (a null value when absent or not JSON).
@@ -133,18 +171,36 @@ std::string not_own_folder(const std::string& path, const std::string& made_by) 
   if (!m.has("files")) return "";  // written before stinr listed its files: taken as its own
   std::set<std::string> listed = {kMarker};
   for (const Json& f : m["files"].items()) listed.insert(f.str());
-  std::vector<std::string> added;
+  std::vector<std::string> added, changed;
+  const Json& crc = m["crc32"];  // absent in the markers of a stinr from before: names only
   for (const std::string& f : files_under(path)) {
     // A temporary a killed stinr left mid-write (NAME.part-PID, its PID gone) is stinr's own:
     // the run that goes ahead removes it.
     if (dead_temporary(f)) continue;
     if (!listed.count(f)) added.push_back(f);
+    else if (crc.type() == Json::Type::Object && crc.has(f) && crc[f].str() != crc32_hex(path + "/" + f)) changed.push_back(f);
   }
-  if (added.empty()) return "";
-  std::string list;
-  for (size_t i = 0; i < added.size() && i < 3; ++i) list += (i ? ", " : "") + added[i];
-  if (added.size() > 3) list += " and " + std::to_string(added.size() - 3) + " more";
-  return "holds files stinr did not write there (" + list + ")";
+  if (!added.empty()) return "holds files stinr did not write there (" + short_list(added) + ")";
+  if (!changed.empty()) return "holds files changed since stinr wrote them (" + short_list(changed) + ")";
+  return "";
+}
+
+std::vector<std::string> remove_own_folder(const std::string& path, const std::string& made_by) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(path, ec))) return {};
+  const Json m = read_marker(path);
+  if (m.type() != Json::Type::Object || m["made_by"].str() != made_by) return {};
+  std::set<std::string> listed = {kMarker};
+  for (const Json& f : m["files"].items()) listed.insert(f.str());
+  std::vector<std::string> kept;
+  for (const std::string& f : files_under(path)) {
+    if (f == kMarker) continue;
+    if (listed.count(f) || dead_temporary(f)) fs::remove(fs::path(path) / f, ec);
+    else kept.push_back(f);
+  }
+  if (!kept.empty()) return kept;
+  fs::remove_all(path, ec);  // the marker and empty subfolders
+  return {};
 }
 
 FolderMarker folder_marker(const std::string& path) {
@@ -211,6 +267,7 @@ OutputFolder plan_output_folder(const std::string& out_arg, const std::vector<st
     of.replaces = true;
   }
   check_parent_writable(of.path, flag);
+  if (of.replaces) of.seen = file_states(of.path);
   return of;
 }
 
@@ -233,6 +290,15 @@ std::string plan_output_file(const std::string& flag, const std::string& path, c
   }
   check_parent_writable(path, flag);
   return path;
+}
+
+void recheck_output_file(const std::string& flag, const std::string& path, const std::string& made_by, bool force) {
+  if (const std::string k = unreplaceable(path); !k.empty())
+    bad_input(flag + " " + path + ": is now " + k + " (it changed while stinr was working); stinr replaces only regular files");
+  std::error_code ec;
+  if (!force && fs::exists(fs::symlink_status(path, ec)) && file_made_by(path) != made_by)
+    bad_input(flag + " " + path + ": a file stinr did not write appeared there or replaced its own while stinr was working; " +
+              "nothing was written (move it away, or pass --force)");
 }
 
 std::string open_work_folder(const std::string& flag, const std::string& path, const std::string& made_by,
@@ -347,9 +413,9 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
     write(tmp);
     Json m = Json::parse(marker, "the output marker");
     if (!m.has("made_by")) m.set("made_by", out.made_by);
-    Json files = Json::array();
-    for (const std::string& f : files_under(tmp)) files.push(f);
-    m.set("files", files);
+    Json files = Json::array(), crc = Json::object();
+    for (const std::string& f : files_under(tmp)) files.push(f), crc.set(f, crc32_hex(tmp + "/" + f));
+    m.set("files", files).set("crc32", crc);
     write_text(tmp + "/" + kMarker, m.dump() + "\n");
     // The old output (checked by plan_output_folder) goes aside first, so a kill between the
     // two renames leaves it under `old`, never lost.
@@ -358,6 +424,16 @@ void publish_folder(const OutputFolder& out, const std::string& marker,
     if (had) {
       if (st.type() != fs::file_type::directory || !out.replaces)
         bad_input(out.path + ": appeared while stinr was working; nothing was replaced");
+      // Checked again: what someone put there or changed during the run is never deleted.
+      std::vector<std::string> since;
+      for (const auto& [f, state] : file_states(out.path)) {
+        if (dead_temporary(f)) continue;
+        const auto it = out.seen.find(f);
+        if (it == out.seen.end() || it->second != state) since.push_back(f);
+      }
+      if (!since.empty())
+        bad_input(out.path + ": files were added or changed in it while stinr was working (" + short_list(since) +
+                  "); nothing was replaced: move them away and run again");
       fs::rename(out.path, old, ec);
       if (ec) write_failed(out.path + ": cannot move the old output aside (" + ec.message() + ")");
     }

@@ -13,7 +13,9 @@
 //     where a folder is wanted or a folder where a file is wanted.
 // A folder being replaced is renamed aside first and deleted once the new one is in place, so a
 // kill at any moment leaves the old or the new output, never neither.
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,9 @@ struct OutputFolder {
   bool replaces = false;  // an existing folder will be replaced
   std::string made_by;    // what publish_folder records as its maker ("stinr reconstruct", ...)
   std::string recovered;  // what recover_stale_outputs did first ("" when nothing)
+  // The files of the folder being replaced as planned (relative path -> size and modification
+  // time in nanoseconds): publish_folder refuses to replace it when any was added or changed since.
+  std::map<std::string, std::pair<uintmax_t, int64_t>> seen;
 };
 
 // Checks `out` against every rule above for an output made by `made_by`; `inputs` are the files
@@ -44,8 +49,15 @@ OutputFolder plan_output_folder(const std::string& out, const std::vector<std::s
 std::string plan_output_file(const std::string& flag, const std::string& path, const std::vector<std::string>& inputs,
                              const std::string& made_by, bool force = false, const std::string& force_flag = "");
 
+// plan_output_file's rules again just before the file is written (the plan was made before the
+// work): a link, FIFO or folder there now, or a file that `made_by` did not write (unless
+// force), is refused with BadInput naming `flag` and `path`.
+void recheck_output_file(const std::string& flag, const std::string& path, const std::string& made_by, bool force);
+
 // Why the existing folder `path` is not `made_by`'s own output (so that replacing it needs
-// force), or "" when it is, or is empty, or is absent.
+// force), or "" when it is, or is empty, or is absent. Its own output: its kMarker names
+// `made_by`, lists every file in it, and each file's CRC-32 is the one recorded when stinr wrote
+// it (a file edited or replaced since is someone else's).
 std::string not_own_folder(const std::string& path, const std::string& made_by);
 // The maker an existing file records: a JSON object's "made_by", a PNG's Software text; "" when
 // it records none (or cannot be read).
@@ -56,11 +68,17 @@ struct FolderMarker {
   bool partial = false;
 };
 FolderMarker folder_marker(const std::string& path);
+// Removes the folder `path` that `made_by` wrote (its kMarker names it): only the files its
+// marker lists (and the marker, and temporaries a killed stinr left), then the folder if nothing
+// else is in it. Returns the files it kept (someone else's, added since), empty when it removed it all.
+std::vector<std::string> remove_own_folder(const std::string& path, const std::string& made_by);
 
 // Builds the folder: write(tmp) fills a temporary sibling, `marker` (a JSON object's text; its
-// "made_by" defaults to out.made_by, and "files" lists what write put there) is written into it
-// as kMarker, and it replaces the planned folder. If anything throws, the temporary folder is
-// removed and the old output is left as it was.
+// "made_by" defaults to out.made_by, "files" lists what write put there and "crc32" each one's
+// checksum) is written into it as kMarker, and it replaces the planned folder, checked again
+// first: a file added to it or changed since it was planned (out.seen) makes the publish refuse,
+// naming it. If anything throws, the temporary folder is removed and the old output is left as
+// it was.
 void publish_folder(const OutputFolder& out, const std::string& marker,
                     const std::function<void(const std::string& tmp)>& write);
 

@@ -16,7 +16,7 @@ for f in cases/$id.case.json cases/$id.baselines.json cases/$id.default.json mon
 done
 grep -q '"solver": "fista-st"' "w/cases/$id.default.json" || fail "the plan did not run space-time TV on a still scene"
 $S bench scenes --summary w >summary.md 2>&1 || fail "summary: $(tail -3 summary.md)"
-grep -q "^| $id | 64x48 x10 mono | fista-avg | " summary.md || fail "the case's row is missing: $(cat summary.md)"
+grep -q "^| $id | 64x48 x10 mono | fista-st | " summary.md || fail "the case's row is missing: $(cat summary.md)"
 grep -q "Still scenes (1 cases)" summary.md || fail "no targets"
 # Done cases are read back, not run again.
 before=$(stat -c %Y "w/cases/$id.default.json")
@@ -34,7 +34,7 @@ grep -q "failed" bad2.log && fail "a recorded failure was run again"
 # Without baselines their columns read "-", never nan (no output prints NaN).
 $S bench scenes $sel --out nb --no-baselines --no-montages >nb.log 2>&1 || fail "--no-baselines: $(tail -3 nb.log)"
 grep -qi "nan" nb.log && fail "nan printed: $(cat nb.log)"
-grep -q "^$id  *fista-avg  *[0-9.]* / [0-9.]*  *- *- *- " nb.log || fail "no row with '-' baselines: $(cat nb.log)"
+grep -q "^$id  *fista-st  *[0-9.]* / [0-9.]*  *- *- *- " nb.log || fail "no row with '-' baselines: $(cat nb.log)"
 # Refused before any work: a folder stinr did not make, a bad part, an unknown split or class.
 mkdir mine && echo keep >mine/notes.txt
 $S bench scenes $sel --out mine >/dev/null 2>&1 && fail "wrote into a folder it did not make"

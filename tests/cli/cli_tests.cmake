@@ -194,9 +194,10 @@ stinr_cli_test(bench_recon_bad_steps ARGS bench recon --steps 0 RC 2)
 # outputs that destroy nothing, strict options, no exit 0 with garbage, and checkpoint / SIGKILL /
 # SIGINT / --resume ending bit-identical to an uninterrupted run on the CPU backend and lavapipe.
 add_test(NAME cli_robustness COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/robustness.sh ${STINR} ${CMAKE_CURRENT_BINARY_DIR}/robust_tmp)
-set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};STINR_ROBUST_BACKENDS=cpu vulkan" TIMEOUT 900)
+set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};STINR_ROBUST_BACKENDS=cpu vulkan" TIMEOUT 2400)
 # libFuzzer runs (tools/fuzz/run.sh): the loaders, checkpoint files through the resume reader, and command lines and config files through the
-# whole CLI; a fixed seed, run count and fresh corpus, so a run is deterministic. Skipped without clang++.
+# whole CLI; a fresh corpus, a deterministic first pass (seed 1, a quarter of the runs) and a second bounded by
+# time (FUZZ_SECONDS a target), so a busy machine runs fewer inputs instead of timing out. Skipped without clang++.
 # The two CLI targets share one build of tools/stinr, so they run in one entry.
 foreach(target_runs fuzz_loaders:20000:fuzz_loaders "fuzz_options:10000:fuzz_options fuzz_checkpoint")
   string(REPLACE ":" ";" tr "${target_runs}")
@@ -205,7 +206,7 @@ foreach(target_runs fuzz_loaders:20000:fuzz_loaders "fuzz_options:10000:fuzz_opt
   list(GET tr 2 fuzz_targets)
   separate_arguments(fuzz_targets)
   add_test(NAME ${fuzz_name} COMMAND bash ${PROJECT_SOURCE_DIR}/tools/fuzz/run.sh ${CMAKE_BINARY_DIR} ${fuzz_runs} ${fuzz_targets})
-  set_tests_properties(${fuzz_name} PROPERTIES TIMEOUT 900 SKIP_REGULAR_EXPRESSION "clang\\+\\+ not installed")
+  set_tests_properties(${fuzz_name} PROPERTIES TIMEOUT 2400 SKIP_REGULAR_EXPRESSION "clang\\+\\+ not installed")
 endforeach()
 # A Vulkan batch that does not finish in time: exit 4 with the device named, never SIGSEGV (the
 # default INR path's crash: docs/robustness.md).

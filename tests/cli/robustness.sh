@@ -138,6 +138,49 @@ echo mine >m1/added.txt
 expect 2 "holds files stinr did not write there \(added.txt\)" $S $R --method fista --iters 3 --out m1
 [ -f m1/added.txt ] && ok || bad "m1/added.txt lost"
 rm m1/added.txt
+# "Unchanged" is judged by each file's CRC-32 in the marker, not by its name (issue 41): an edited
+# run.json or another picture as frame_000.png makes the folder someone else's.
+cp m1/run.json run_saved.json && cp m1/frame_000.png frame_saved.png
+echo '{"edited": true}' >m1/run.json
+expect 2 "m1: holds files changed since stinr wrote them \(run.json\).*pass --force" $S $R --method fista --iters 3 --out m1
+grep -q edited m1/run.json && ok || bad "an edited run.json was replaced"
+cp run_saved.json m1/run.json && cp sim/gt/frame_001.png m1/frame_000.png
+expect 2 "holds files changed since stinr wrote them \(frame_000.png\)" $S $R --method fista --iters 3 --out m1
+cmp -s m1/frame_000.png sim/gt/frame_001.png && ok || bad "a replaced frame_000.png was replaced again"
+cp frame_saved.png m1/frame_000.png
+expect 0 "" $S $R --method fista --iters 3 --out m1   # as stinr wrote it again: its own
+# Checked again at publish: a file added to OUT during the rerun, or a --metrics-json file that
+# appeared, is kept and the publish refused by name (the run waits for the test's change).
+during() {  # CHANGE CMD...: runs CMD, makes CHANGE (a shell command) once it is about to publish
+  local change=$1
+  shift
+  rm -f go.flag
+  (STINR_TEST_PUBLISH_WAIT=go.flag exec "$@" >/dev/null 2>err_d.txt) &
+  local p=$!
+  for _ in $(seq 1 2400); do grep -q "before publishing" err_d.txt 2>/dev/null && break; sleep 0.05; done
+  eval "$change"
+  touch go.flag
+  wait $p
+}
+during "echo mine >m1/during.txt" $S $R --method fista --iters 3 --out m1; rc=$?
+[ $rc = 2 ] && grep -q "m1: files were added or changed in it while stinr was working (during.txt); nothing was replaced" err_d.txt &&
+  [ "$(cat m1/during.txt)" = mine ] && [ -f m1/frame_000.png ] && ok || bad "publish over an added file: exit $rc: $(tail -1 err_d.txt)"
+rm m1/during.txt
+during "cp sim/gt/frame_002.png m1/frame_001.png" $S $R --method fista --iters 3 --out m1; rc=$?
+[ $rc = 2 ] && grep -q "changed in it while stinr was working (frame_001.png)" err_d.txt && cmp -s m1/frame_001.png sim/gt/frame_002.png &&
+  ok || bad "publish over a changed file: exit $rc: $(tail -1 err_d.txt)"
+expect 0 "" $S $R --method fista --iters 3 --out m1 --force
+during "echo mine >late.json" $S $R --method fista --iters 3 --out m1b --metrics-json late.json; rc=$?
+[ $rc = 2 ] && grep -q "late.json: a file stinr did not write appeared there" err_d.txt && [ "$(cat late.json)" = mine ] && [ ! -e m1b ] &&
+  ok || bad "a --metrics-json file made during the run: exit $rc: $(tail -1 err_d.txt)"
+# Files put into OUT.checkpoint/ stay there (and the folder with them), after a resume too.
+{ (STINR_TEST_KILL_AFTER_CHECKPOINT=1 exec $S $R --method inr --preset tiny --iters 300 --checkpoint-every 20 --device cpu --out o6 >/dev/null 2>&1); } 2>/dev/null
+echo mine >o6.checkpoint/notes.txt
+$S reconstruct --resume o6 >/dev/null 2>err_o6.txt; rc=$?
+[ $rc = 0 ] && [ "$(cat o6.checkpoint/notes.txt)" = mine ] && [ ! -e o6.checkpoint/checkpoint.bin ] && grep -q "kept o6.checkpoint" err_o6.txt &&
+  [ -f o6/frame_000.png ] && ok || bad "a file in o6.checkpoint/ at resume: exit $rc: $(tail -1 err_o6.txt), $(ls o6.checkpoint 2>&1 | tr '\n' ' ')"
+during "echo mine >o7.checkpoint/notes.txt" $S $R --method inr --preset tiny --iters 300 --checkpoint-every 20 --device cpu --out o7; rc=$?
+[ $rc = 0 ] && [ "$(cat o7.checkpoint/notes.txt)" = mine ] && [ -f o7/frame_000.png ] && ok || bad "a file in o7.checkpoint/ during the run: exit $rc: $(tail -1 err_d.txt)"
 # An interrupted rerun over a finished output: the old one stays, the partial frames go beside.
 snapshot m1
 $S $R --method fista --iters 100000 --window 1 --device cpu --out m1 >/dev/null 2>err_m1.txt &

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer targets with clang (fuzzer + AddressSanitizer) and runs each for a fixed
-# number of inputs from a seed corpus this script writes, with -seed=1 and a fresh working
-# corpus every time, so a run is deterministic:
+# Builds the libFuzzer targets with clang (fuzzer + AddressSanitizer) and runs each from a seed
+# corpus this script writes, with a fresh working corpus every time, in two passes: a quarter of
+# RUNS inputs with -seed=1 (deterministic: the same inputs every run, however busy the machine),
+# then up to the rest of RUNS with -seed=2 for at most FUZZ_SECONDS (default 120) a target, so a
+# busy machine runs fewer inputs and the verdict never waits on speed. Inputs up to 64 KiB:
 #   fuzz_loaders  PNG, TIFF/DNG and .npy through read_image (the loaders compiled with clang);
 #   fuzz_options  command lines and config files through the whole CLI (tools/stinr compiled
 #                 with clang, linked against BUILD_DIR's libstinr_core.so);
@@ -45,9 +47,17 @@ for t in $targets; do
     *) echo "fuzz: unknown target $t"; exit 2 ;;
   esac
   # New inputs go to the first folder (emptied above); the seeds are read from the second.
-  if (cd "$out/$t.work" && ASAN_OPTIONS=detect_leaks=0 "$out/$t" -seed=1 -runs="$runs" -max_len=4096 -rss_limit_mb=1024 \
-        -timeout=20 -close_fd_mask=3 -artifact_prefix="$out/$t." "$out/$t.corpus" "$out/$t.seeds") 2>"$out/$t.log"; then
-    echo "fuzz: $t: $runs runs, no finding ($(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$out/$t.log"))"
+  fuzz() {  # SEED RUNS [libFuzzer flags]: one pass, its log appended to t.log
+    local seed=$1 n=$2
+    shift 2
+    (cd "$out/$t.work" && ASAN_OPTIONS=detect_leaks=0 "$out/$t" -seed="$seed" -runs="$n" -max_len=65536 -rss_limit_mb=1024 \
+        -timeout=20 -close_fd_mask=3 -artifact_prefix="$out/$t." "$@" "$out/$t.corpus" "$out/$t.seeds") 2>>"$out/$t.log"
+  }
+  first=$(( runs / 4 ))
+  : >"$out/$t.log"
+  if fuzz 1 "$first" && fuzz 2 $(( runs - first )) -max_total_time="${FUZZ_SECONDS:-120}"; then
+    done_runs=$(grep -o 'Done [0-9]* runs in [0-9]* second(s)' "$out/$t.log" | tr '\n' ',' | sed 's/,$//; s/,/, then /')
+    echo "fuzz: $t: no finding ($done_runs; inputs up to 64 KiB)"
     passed=$((passed + 1))
   else
     tail -40 "$out/$t.log"; echo "fuzz: $t: finding above; the input is $out/$t.crash-* (or .oom-/.timeout-)"

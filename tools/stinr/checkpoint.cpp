@@ -74,9 +74,10 @@ void plan_checkpoint(const std::string& out, const std::vector<std::string>& inp
 
 void remove_checkpoint(const std::string& out) {
   const std::string dir = checkpoint_dir(out);
-  std::error_code ec;
-  if (fs::is_directory(fs::symlink_status(dir, ec)) && folder_marker(dir).made_by == kCheckpointMaker)
-    fs::remove_all(dir, ec);
+  // Only the checkpoint's own files: what someone put in the folder stays, and so does it.
+  if (const std::vector<std::string> kept = remove_own_folder(dir, kCheckpointMaker); !kept.empty())
+    std::fprintf(stderr, "stinr: kept %s: it holds files stinr did not write (%s%s)\n", dir.c_str(), kept.front().c_str(),
+                 kept.size() > 1 ? (" and " + std::to_string(kept.size() - 1) + " more").c_str() : "");
 }
 
 uint64_t hash_inputs(const std::vector<std::string>& paths) {

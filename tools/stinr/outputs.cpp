@@ -150,10 +150,7 @@ std::optional<OutputFolder> plan_partial_folder(const OutputFolder& out, const s
 
 void remove_partial_folder(const OutputFolder& out, const std::string& made_by) {
   const std::string p = out.path + ".partial";
-  if (const FolderMarker m = folder_marker(p); m.made_by == made_by && m.partial) {
-    std::error_code ec;
-    std::filesystem::remove_all(p, ec);
-  }
+  if (const FolderMarker m = folder_marker(p); m.made_by == made_by && m.partial) remove_own_folder(p, made_by);
 }
 
 

@@ -1,8 +1,10 @@
 #include "reconstruct_output.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 #include <sys/resource.h>
 
@@ -155,6 +157,16 @@ void write_result(const pipeline::Result& r, const pipeline::Options& po, const 
   marker.set("made_by", kMadeBy).set("method", method).set("psf", o.psf).set("meas", o.meas);
   FileChoices f;
   f.npy = bool(o.save), f.video = o.video, f.fps = o.fps.value_or(kVideoFps), f.display = display;
+  // STINR_TEST_PUBLISH_WAIT=FILE (tests only): say so on stderr and wait (at most 120 s) until FILE
+  // exists, so a test can change the outputs between the plan and the publish without a race.
+  if (const char* wait = std::getenv("STINR_TEST_PUBLISH_WAIT")) {
+    std::fprintf(stderr, "stinr: test: waiting for %s before publishing\n", wait);
+    std::fflush(stderr);
+    std::error_code ec;
+    for (int i = 0; i < 2400 && !std::filesystem::exists(wait, ec); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  // Checked again before anything is published: it may have appeared during the run.
+  if (!o.metrics.empty() && !outs.metrics_inside) recheck_output_file("--metrics-json", o.metrics, kMadeBy, o.force);
   publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
     write_result_files(tmp, r, shown, f);
     write_text(tmp + "/run.json", run.dump() + "\n");
