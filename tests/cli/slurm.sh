@@ -109,6 +109,18 @@ expect_refused() {  # PATTERN CMD...
 expect_refused "at most 11 shards.*nothing was submitted" $S slurm submit $A --out big --shards 12
 expect_refused "--iters.*nothing was submitted" $S slurm submit ${A/--iters 1500/--iters -5} --out badopt --shards 2
 expect_refused "sets the shards and checkpoints itself" $S slurm submit $A --shard 0/2 --out badshard --shards 2
+# Every number and name the scripts carry (issue 41): out of range, or a character a shell or an
+# #SBATCH line would read, refused by name; a submit that sbatch refuses leaves nothing behind.
+expect_refused "--cpus-per-shard -1: must be in \[1, 4096\]" $S slurm submit $A --out v1 --shards 2 --cpus-per-shard -1
+expect_refused "--checkpoint-every 0: must be in" $S slurm submit $A --out v1 --shards 2 --checkpoint-every 0
+expect_refused "--checkpoint-every -7: must be in" $S slurm submit $A --out v1 --shards 2 --checkpoint-every -7
+expect_refused "--warn-seconds -5: must be in" $S slurm submit $A --out v1 --shards 2 --warn-seconds -5
+expect_refused "--max-restarts -1: must be in" $S slurm submit $A --out v1 --shards 2 --max-restarts -1
+expect_refused "--partition 'debug\?touch injected': a Slurm partition name" $S slurm submit $A --out v1 --shards 2 --partition "$(printf 'debug\ntouch injected')"
+expect_refused "--time '1:00; rm': a Slurm time limit" $S slurm submit $A --out v1 --shards 2 --time "1:00; rm"
+expect_refused "--out .*v 1: the job scripts name it in #SBATCH lines" $S slurm submit $A --out "v 1" --shards 2
+expect_refused "sbatch" $S slurm submit $A --out v2 --shards 2 -- --no-such-sbatch-option
+[ ! -e v1.slurm ] && [ ! -e "v 1.slurm" ] && [ ! -e v2.slurm ] && [ ! -e v2 ] && [ ! -e injected ] && ok || bad "a refused submission left files: $(ls -d v*.slurm injected 2>&1 | tr '\n' ' ')"
 [ ! -e big.slurm ] && [ ! -e badopt.slurm ] && [ ! -e badshard.slurm ] && [ -z "$(squeue -h)" ] && ok || bad "a refused submission left files or jobs"
 
 # 4 shards; task 1 killed and task 2 signalled as before a time limit, each after a checkpoint.

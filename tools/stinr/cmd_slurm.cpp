@@ -112,8 +112,44 @@ std::string merge_script(const Submission& s, const SubmitFlags& f) {
   return r;
 }
 
+// Every number and name the scripts will carry, checked before anything is written: a value
+// out of range, or a character a shell or an #SBATCH line would read (a newline, a quote, a
+// space, $ or ;), is refused by name.
+void check_submit_flags(const SubmitFlags& f) {
+  auto range = [](const char* flag, int v, int lo, int hi) {
+    if (v < lo || v > hi)
+      bad_input(std::string(flag) + " " + std::to_string(v) + ": must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  };
+  range("--shards", f.shards, 1, 100000);
+  range("--cpus-per-shard", f.cpus, 1, 4096);
+  range("--gpus-per-shard", f.gpus, 0, 64);
+  range("--checkpoint-every", f.checkpoint_every, 1, 1000000000);
+  range("--max-restarts", f.max_restarts, 0, 1000);
+  range("--warn-seconds", f.warn_seconds, 1, 86400);
+  auto word = [](const char* flag, const std::string& v, const std::string& allowed, const char* what) {
+    if (v.empty() || v.find_first_not_of(allowed) != std::string::npos) {
+      std::string shown = v.size() > 60 ? v.substr(0, 60) + "..." : v;
+      for (char& ch : shown) ch = (unsigned char)ch < 32 || ch == 127 ? '?' : ch;  // a newline shown as ?
+      bad_input(std::string(flag) + " '" + shown + "': " + what);
+    }
+  };
+  const std::string alnum = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  if (!f.partition.empty())
+    word("--partition", f.partition, alnum + "_.,-", "a Slurm partition name (or a comma-separated list): letters, digits, _ . , -");
+  if (!f.time.empty())
+    word("--time", f.time, alnum + ":-", "a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH:MM, UNLIMITED)");
+  // The folders the scripts name in #SBATCH lines and shell words.
+  const std::string safe = alnum + "_.,-+=@%/";
+  std::error_code ec;
+  for (const auto& [what, path] : {std::pair<std::string, std::string>{"--out", fs::absolute(f.out, ec).string()},
+                                   {"the current folder", fs::current_path(ec).string()}})
+    if (path.find_first_not_of(safe) != std::string::npos)
+      bad_input(what + " " + path + ": the job scripts name it in #SBATCH lines, which cannot hold spaces, quotes or " +
+                "control characters; use a path of letters, digits and _ . , - + = @ % /");
+}
+
 void submit_command(const SubmitFlags& f) {
-  if (f.shards < 1) bad_input("--shards " + std::to_string(f.shards) + ": at least 1");
+  check_submit_flags(f);
   const SplitArgs split = split_args(original_args());
   for (const auto& a : split.reconstruct)
     for (const char* no : {"--shard", "--resume", "--checkpoint-every", "--check-only", "--gt", "--metrics-json", "--summary",
@@ -149,13 +185,22 @@ void submit_command(const SubmitFlags& f) {
   s.dir = fs::absolute(f.out).lexically_normal().string() + ".slurm";
   if (fs::exists(submission_path(s.dir)))
     bad_input(s.dir + " holds a submission already (stinr slurm status " + f.out + "); remove it or choose another --out");
+  const bool made_dir = !fs::exists(fs::symlink_status(s.dir));
   open_work_folder("--out", s.dir, "stinr slurm submit", {});
-  write_text(s.dir + "/summary.json", c.out);
-  const size_t at = c.err.rfind("check: ");
-  const std::string check_line = at == std::string::npos ? "checked" : c.err.substr(at, c.err.find("; the summary", at) - at);
-  write_text(s.dir + "/shard.sh", shard_script(s, f, split.reconstruct));
-  write_text(s.dir + "/merge.sh", merge_script(s, f));
-  const std::string array = sbatch(split.sbatch, s.dir + "/shard.sh");
+  std::string array, check_line;
+  try {
+    write_text(s.dir + "/summary.json", c.out);
+    const size_t at = c.err.rfind("check: ");
+    check_line = at == std::string::npos ? "checked" : c.err.substr(at, c.err.find("; the summary", at) - at);
+    write_text(s.dir + "/shard.sh", shard_script(s, f, split.reconstruct));
+    write_text(s.dir + "/merge.sh", merge_script(s, f));
+    array = sbatch(split.sbatch, s.dir + "/shard.sh");
+  } catch (...) {
+    // Nothing was submitted: nothing is left behind (the folder, when this submit made it).
+    std::error_code ec;
+    if (made_dir) fs::remove_all(s.dir, ec);
+    throw;
+  }
   for (int k = 0; k < f.shards; ++k) s.tasks.push_back(array + "_" + std::to_string(k));
   write_submission(s);
   std::vector<std::string> mopts = split.sbatch;
