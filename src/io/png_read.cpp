@@ -17,6 +17,13 @@ namespace stinr::io {
 
 namespace {
 
+// stb_image's reason for its last failure; it can be null (a corrupt zlib stream), which
+// std::string may not be built from.
+std::string stb_reason() {
+  const char* r = stbi_failure_reason();
+  return r ? r : "damaged data";
+}
+
 uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
 
 // stb_image trusts each chunk's length field and grows its buffer to it before reading, so a
@@ -50,7 +57,7 @@ Video read_png(const std::string& path) {
   const auto* data = bytes.data();
   const int n = int(std::min<size_t>(bytes.size(), size_t(INT32_MAX)));
   int w = 0, h = 0, comp = 0;
-  if (!stbi_info_from_memory(data, n, &w, &h, &comp)) bad_input(path + ": not a readable PNG (" + stbi_failure_reason() + ")");
+  if (!stbi_info_from_memory(data, n, &w, &h, &comp)) bad_input(path + ": not a readable PNG (" + stb_reason() + ")");
   const bool sixteen = stbi_is_16_bit_from_memory(data, n);
   const int channels = (comp == 1 || comp == 2) ? 1 : 3;  // alpha is dropped
   check_size_claim(path, double(w) * h * comp * (sixteen ? 2 : 1), double(bytes.size()), true,
@@ -58,7 +65,7 @@ Video read_png(const std::string& path) {
   Video v(Shape{1, channels, h, w});
   v.full_scale = sixteen ? 65535.f : 255.f;
   auto copy = [&](auto* px) {
-    if (!px) bad_input(path + ": corrupt PNG (" + std::string(stbi_failure_reason()) + ")");
+    if (!px) bad_input(path + ": corrupt PNG (" + stb_reason() + ")");
     for (int c = 0; c < channels; ++c)
       for (size_t i = 0; i < v.shape.plane(); ++i) v.data[size_t(c) * v.shape.plane() + i] = float(px[i * size_t(comp) + size_t(c)]);
     stbi_image_free(px);

@@ -354,8 +354,13 @@ OutputLock::OutputLock(const std::string& out) : path_(normalised(out) + ".lock"
               "); wait for it to finish or stop it (nothing was changed)");
   }
   const std::string mine = "stinr lock pid " + std::to_string(getpid()) + "\n";
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, mine.data(), mine.size(), 0) != ssize_t(mine.size()))
-    bad_input(path_ + ": cannot write the lock of " + out);
+  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, mine.data(), mine.size(), 0) != ssize_t(mine.size())) {
+    const int err = errno;
+    ::unlink(path_.c_str());  // no empty lock left behind
+    ::close(fd_);
+    fd_ = -1;
+    write_failed(path_ + ": cannot write the lock of " + out + " (" + std::strerror(err ? err : ENOSPC) + ")");
+  }
 }
 
 OutputLock::~OutputLock() {

@@ -83,6 +83,32 @@ expect 5 "m3.json.part-[0-9]+, the name of its temporary, is already there" \
   sh -c 'ln -s victim2 m3.json.part-$$ && exec "$@"' sh $S $R --method fista --iters 3 --out rec_t --force --metrics-json m3.json
 [ "$(cat victim2)" = keep ] && [ ! -e m3.json ] && ok || bad "a link at the temporary's name was followed"
 rm -f m3.json.part-* m2.json.part
+# Exit codes (issue 41): standard output to a full disk is a failed write (5), a pipe its reader
+# closed is not; a corrupt PNG's damage is named (2, no library's internal text); --metrics-json
+# OUT is refused before any work; --resume DIR/ is DIR; SIGHUP stops a run as SIGTERM does.
+$S plan --psf sim/psf.png --meas sim/meas --json >/dev/full 2>err_x.txt; rc=$?
+[ $rc = 5 ] && grep -q "writing to standard output failed" err_x.txt && ok || bad "plan --json >/dev/full: exit $rc"
+$S eval --gt sim/gt --rec sim/gt --json >/dev/full 2>/dev/null; rc=$?
+[ $rc = 5 ] && ok || bad "eval --json >/dev/full: exit $rc"
+$S plan --psf sim/psf.png --meas sim/meas --json 2>/dev/null | head -c 1 >/dev/null
+[ "${PIPESTATUS[0]}" = 0 ] && ok || bad "plan --json | head: exit ${PIPESTATUS[0]}"
+/usr/bin/python3 -c "
+import struct, zlib
+def chunk(t, d): return struct.pack('>I', len(d)) + t + d + struct.pack('>I', zlib.crc32(t + d) & 0xffffffff)
+open('corrupt.png', 'wb').write(b'\x89PNG\r\n\x1a\n' + chunk(b'IHDR', struct.pack('>IIBBBBB', 4, 4, 8, 0, 0, 0, 0))
+    + chunk(b'IDAT', b'\x78\x9c' + b'\xff' * 30) + chunk(b'IEND', b''))"
+expect 2 "corrupt.png: corrupt PNG \(damaged data\)" $S eval --gt corrupt.png --rec corrupt.png
+expect 2 "--metrics-json mo: is --out mo itself; choose another name \(nothing was run\)" $S $R --method fista --iters 3 --out mo --metrics-json mo
+expect 2 "is where stinr keeps --out's checkpoint" $S $R --method fista --iters 3 --out mo --metrics-json mo.checkpoint
+[ ! -e mo ] && ok || bad "--metrics-json OUT: mo written"
+{ (STINR_TEST_KILL_AFTER_CHECKPOINT=1 exec $S $R --method inr --preset tiny --iters 300 --checkpoint-every 20 --device cpu --out rs >/dev/null 2>&1); } 2>/dev/null
+expect 0 "" $S reconstruct --resume rs/
+[ -f rs/frame_000.png ] && [ ! -e rs.checkpoint ] && ok || bad "--resume rs/ did not finish rs"
+$S $R --method fista --iters 1000000 --window 1 --device cpu --out hup >/dev/null 2>err_h.txt &
+pid=$!
+for _ in $(seq 1 600); do grep -q "it [0-9]*/1000000" err_h.txt 2>/dev/null && break; sleep 0.05; done
+kill -HUP $pid; wait $pid; rc=$?
+[ $rc = 130 ] && grep -q "interrupted" err_h.txt && [ -f hup/.stinr-output ] && [ ! -e hup.lock ] && ok || bad "SIGHUP: exit $rc: $(tail -1 err_h.txt)"
 
 # 3b. One output policy (issue 24): replaced without --force only when stinr wrote it, as the
 # same kind of output, and nobody added files; never inside an input folder; the checkpoint

@@ -1,5 +1,10 @@
 // The command line: builds the subcommands, parses, maps errors to exit codes (app.hpp).
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -40,6 +45,21 @@ int config_aware(CLI::App& app, const CLI::ParseError& e) {
 }  // namespace
 
 namespace stinr::cli {
+
+// What went to standard output must have been written: a full disk or /dev/full is a failed
+// write (exit 5), not a success with an empty file. A pipe whose reader left (`| head`) is not:
+// what stinr would have printed after it closed is dropped.
+int stdout_flushed(int code) {
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+  const int err = errno;
+  struct stat st {};
+  const bool pipe = ::fstat(STDOUT_FILENO, &st) == 0 && (S_ISFIFO(st.st_mode) || S_ISSOCK(st.st_mode));
+  if (!failed || pipe || code != 0) return code;
+  std::fprintf(stderr, "stinr: error: writing to standard output failed (%s); what it holds is incomplete\n",
+               std::strerror(err ? err : EIO));
+  return 5;
+}
 
 int run_cli(const std::vector<std::string>& given) {
   CLI::App app{"stinr: space-time INR reconstruction for DiffuserCam video, on Vulkan or the CPU"};
@@ -102,7 +122,7 @@ int run_cli(const std::vector<std::string>& given) {
     std::fprintf(stderr, "stinr: error: %s\n", e.what());
     return 4;
   }
-  return code;
+  return stdout_flushed(code);
 }
 
 }  // namespace stinr::cli

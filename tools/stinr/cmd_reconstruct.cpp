@@ -73,6 +73,16 @@ Outputs plan_outputs(Flags& o, const std::vector<std::string>& inputs) {
   r.partial = plan_partial_folder(out, inputs, kMadeBy);
   // The metrics file may sit directly in the output folder (written into it as it is built),
   // under a name the output does not use.
+  if (!o.metrics.empty()) {  // not the output folder itself, nor a path stinr keeps beside it
+    namespace fs = std::filesystem;
+    std::string m = o.metrics;
+    while (m.size() > 1 && m.back() == '/') m.pop_back();
+    const fs::path mp = fs::weakly_canonical(fs::absolute(m));
+    for (const char* beside : {"", ".checkpoint", ".partial", ".lock"})
+      if (mp == fs::weakly_canonical(fs::absolute(out.path + beside)))
+        bad_input("--metrics-json " + o.metrics + ": is " + (*beside ? "where stinr keeps --out's " + std::string(beside + 1) : "--out " + out.path + " itself") +
+                  "; choose another name (nothing was run)");
+  }
   if (!o.metrics.empty() && is_inside(o.metrics, out.path)) {
     const std::string name = std::filesystem::path(o.metrics).filename().string();
     if (std::filesystem::absolute(o.metrics).parent_path() != std::filesystem::absolute(out.path))
@@ -194,8 +204,11 @@ run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64
   const bool inr = method == "inr";
   run::CheckpointRecord resume;
   if (!inr && method != "fista-st") bad_input("--resume " + o.resumed_from + ": " + method + " keeps no checkpoint (inr and fista-st do)");
-  if (std::filesystem::weakly_canonical(std::filesystem::absolute(o.resumed_from)) !=
-      std::filesystem::weakly_canonical(std::filesystem::absolute(out)))
+  auto canon = [](std::string p) {  // "s/" (a shell's completion) is "s"
+    while (p.size() > 1 && p.back() == '/') p.pop_back();
+    return std::filesystem::weakly_canonical(std::filesystem::absolute(p));
+  };
+  if (canon(o.resumed_from) != canon(out))
     bad_input("--resume " + o.resumed_from + ": its checkpoint belongs to the run writing " + out);
   resume = read_checkpoint(out);
   if (resume.options.method != method)
