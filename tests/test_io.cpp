@@ -185,6 +185,15 @@ TEST_CASE("TIFF 8/16-bit and float32, grey and RGB") {
   f32[2] = std::nanf("");
   write_tiff(d + "/nan.tif", 2, 2, 1, SAMPLEFORMAT_IEEEFP, f32);
   CHECK(error_of([&] { read_image(d + "/nan.tif"); }).find("not finite") != std::string::npos);
+  // Finite, but past what float32 sums and scales survive (a result of inf, exit 0, before).
+  f32.assign(4, 1.f);
+  f32[1] = 3e38f;
+  write_tiff(d + "/huge.tif", 2, 2, 1, SAMPLEFORMAT_IEEEFP, f32);
+  CHECK(error_of([&] { read_image(d + "/huge.tif"); }).find("huge.tif: value 3e+38 at frame 0, channel 0, pixel (0, 1) is beyond 1e30") !=
+        std::string::npos);
+  f32[1] = 1e30f;  // the limit itself is accepted
+  write_tiff(d + "/limit.tif", 2, 2, 1, SAMPLEFORMAT_IEEEFP, f32);
+  CHECK(read_image(d + "/limit.tif").data[1] == 1e30f);
 }
 
 TEST_CASE("TIFF stacks: every page a frame, thumbnails skipped, a page of another size refused by number") {

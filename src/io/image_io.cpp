@@ -34,14 +34,21 @@ bool supported(const std::string& ext) {
   return ext == ".png" || ext == ".tif" || ext == ".tiff" || ext == ".dng" || ext == ".npy";
 }
 
+// Values stinr can compute with: finite, and at most 1e30 in magnitude (float32 ends near 3.4e38;
+// the sums, norms and scales of larger values overflow to inf, so a result would not be finite).
+constexpr float kMaxInputMagnitude = 1e30f;
+
 void check_finite(const Video& v, const std::string& path) {
   for (size_t i = 0; i < v.data.size(); ++i)
-    if (!std::isfinite(v.data[i])) {
+    if (!std::isfinite(v.data[i]) || std::fabs(v.data[i]) > kMaxInputMagnitude) {
       const size_t plane = v.shape.plane(), p = i / plane, r = i % plane;
-      bad_input(path + ": value " + std::to_string(v.data[i]) + " at frame " + std::to_string(p / size_t(v.shape.channels)) +
+      char value[32];
+      std::snprintf(value, sizeof value, "%g", double(v.data[i]));
+      bad_input(path + ": value " + value + " at frame " + std::to_string(p / size_t(v.shape.channels)) +
                 ", channel " + std::to_string(p % size_t(v.shape.channels)) + ", pixel (" +
-                std::to_string(r / size_t(v.shape.width)) + ", " + std::to_string(r % size_t(v.shape.width)) +
-                ") is not finite");
+                std::to_string(r / size_t(v.shape.width)) + ", " + std::to_string(r % size_t(v.shape.width)) + ") " +
+                (std::isfinite(v.data[i]) ? "is beyond 1e30 in magnitude: stinr computes in float32, where such values overflow; scale the data down"
+                                          : "is not finite (or beyond float32's range, about 3.4e38)"));
     }
 }
 

@@ -289,6 +289,12 @@ std::string plan_output_file(const std::string& flag, const std::string& path, c
                 " (nothing was changed)");
   }
   check_parent_writable(path, flag);
+  // Its temporary's name (create_temporary's) taken by someone else's file or link: refused now,
+  // before the work, not when the file is written.
+  const std::string tmp = path + ".part-" + std::to_string(getpid());
+  if (fs::exists(fs::symlink_status(tmp, ec)))
+    bad_input(flag + " " + path + ": " + tmp + ", the name of its temporary, is already there (a file or a link stinr did "
+              "not make; it is left as it is: move it away and run again)");
   return path;
 }
 

@@ -76,12 +76,13 @@ std::vector<OptionSpec> make_table() {
   return {
       // Every method's (or several methods') own.
       {"iters", "Method",
-       "iterations: fista, fista-avg, admm " + std::to_string(kDefaultIters) + " by default; udn: Adam steps a frame and "
+       "iterations: fista, fista-avg, fista-st, admm " + std::to_string(kDefaultIters) + " by default; udn: Adam steps a frame and "
        "inr: steps, the preset's by default", &iters, Interval{1, 1e7}},
       {"tv", "Method",
        "TV weight. fista, fista-avg: mu in 1/2||Ax - y||^2 + mu TV(x), the PSF summing to 1 and the measurements scaled to "
        "a maximum of 1 (default: from the data's noise, the plan's rule " + num(kTvScale) + " x photons^-" + num(kTvPower) +
-       " for the photons of each image reconstructed); inr: the same mu on every rendered frame (default the "
+       " for the photons of each image reconstructed); fista-st: lambda of its space-time TV in the same units (default: "
+       "its rule, docs/space_time.md); inr: the same mu on every rendered frame (default the "
        "plan's); admm: the tutorial's tau, the PSF and each frame of unit L2 norm (default: FISTA's rule for the photons "
        "of each frame in these units, x " + num(kAdmmRuleFactor) + ")",
        &tv, Interval{0, 1e6}},

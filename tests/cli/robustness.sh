@@ -79,7 +79,7 @@ echo keep >victim2
 ln -s victim2 m2.json.part
 $S $R --method fista --iters 3 --out rec_t --metrics-json m2.json >/dev/null 2>&1 &&
   [ -L m2.json.part ] && [ "$(cat victim2)" = keep ] && grep -q made_by m2.json && ok || bad "m2.json.part followed or m2.json not written"
-expect 5 "m3.json.part-[0-9]+, the name of its temporary, is already there" \
+expect 2 "m3.json.part-[0-9]+, the name of its temporary, is already there" \
   sh -c 'ln -s victim2 m3.json.part-$$ && exec "$@"' sh $S $R --method fista --iters 3 --out rec_t --force --metrics-json m3.json
 [ "$(cat victim2)" = keep ] && [ ! -e m3.json ] && ok || bad "a link at the temporary's name was followed"
 rm -f m3.json.part-* m2.json.part
@@ -90,6 +90,15 @@ $S plan --psf sim/psf.png --meas sim/meas --json >/dev/full 2>err_x.txt; rc=$?
 [ $rc = 5 ] && grep -q "writing to standard output failed" err_x.txt && ok || bad "plan --json >/dev/full: exit $rc"
 $S eval --gt sim/gt --rec sim/gt --json >/dev/full 2>/dev/null; rc=$?
 [ $rc = 5 ] && ok || bad "eval --json >/dev/full: exit $rc"
+$S --version >/dev/full 2>/dev/null; rc=$?
+[ $rc = 5 ] && ok || bad "--version >/dev/full: exit $rc"
+$S reconstruct --help >/dev/full 2>/dev/null; rc=$?
+[ $rc = 5 ] && ok || bad "reconstruct --help >/dev/full: exit $rc"
+# A temporary's name taken is refused before the work (the run's PID is the shell's: exec).
+expect 2 "--metrics-json m4.json: m4.json.part-[0-9]+, the name of its temporary, is already there" \
+  sh -c 'ln -s victim2 m4.json.part-$$ && exec "$@"' sh $S $R --method fista --iters 3 --out rec_t4 --metrics-json m4.json
+[ ! -e rec_t4 ] && ok || bad "a taken temporary name was found only after the work"
+rm -f m4.json.part-*
 $S plan --psf sim/psf.png --meas sim/meas --json 2>/dev/null | head -c 1 >/dev/null
 [ "${PIPESTATUS[0]}" = 0 ] && ok || bad "plan --json | head: exit ${PIPESTATUS[0]}"
 /usr/bin/python3 -c "

@@ -102,11 +102,11 @@ int run_cli(const std::vector<std::string>& given) {
       app.parse(args);
     }
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    return stdout_flushed(app.exit(e));
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    return stdout_flushed(app.exit(e));
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    return stdout_flushed(app.exit(e));
   } catch (const CLI::ParseError& e) {
     return config_aware(app, e);
   } catch (const stinr::SettingError& e) {  // a library setting, named by its flag

@@ -372,7 +372,7 @@ void add_reconstruct(CLI::App& app, int& exit_code) {
                "inr, fista-st: write OUT.checkpoint/ every N steps or iterations (0 = never; default about every minute of work)")
       ->group(kRun);
   cmd->add_option("--resume", o->resumed_from,
-                  "inr: continue the run whose output folder is DIR from DIR.checkpoint/ (the other options come from "
+                  "inr, fista-st: continue the run whose output folder is DIR from DIR.checkpoint/ (the other options come from "
                   "the checkpoint; only --device may be given)")
       ->group(kRun);
   cmd->footer(

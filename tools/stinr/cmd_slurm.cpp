@@ -297,6 +297,9 @@ void finish_command(const std::string& out) {
 void add_slurm(CLI::App& app, int& exit_code) {
   auto* slurm = app.add_subcommand("slurm", "Run a long video as a Slurm job array of shards, and a merge (docs/scale.md)");
   slurm->require_subcommand(1);
+  // What follows "--" (sbatch's options) reaches the parent as extras: submit reads them from
+  // the original arguments (split_args).
+  slurm->allow_extras();
   auto f = std::make_shared<SubmitFlags>();
   auto* submit = slurm->add_subcommand(
       "submit", "Submit the shards (reconstruct --shard K/N with checkpoints) as a job array, and a merge job after it");
