@@ -308,6 +308,8 @@ expect 2 "^--iters: 1 required INT missing" $S $R --method inr --preset tiny --o
 expect 2 "^--iters: '010': a leading zero \(C would read it as octal\)" $S $R --method fista --out bad --iters 010
 expect 2 "^--iters: '0x10': expected a whole number" $S $R --method fista --out bad --iters 0x10
 expect 2 "^--tv: '0x1p-3': hexadecimal" $S $R --method fista --out bad --tv 0x1p-3
+expect 2 "^--seed: '18446744073709551616': out of range \(more than 64 bits\)" $S $R --method fista --out bad --seed 18446744073709551616
+expect 2 "--bg '0x10': expected none, corner or a non-negative number" $S $R --method fista --out bad --bg 0x10
 expect 2 "^--seed: '-1': must not be negative" $S $R --method inr --preset tiny --out bad --seed -1
 expect 2 "^--iters: ' 5': spaces around the number" $S $R --method fista --out bad --iters " 5"
 printf '[reconstruct]\niters = "010"\n' >octal.toml

@@ -1,6 +1,8 @@
 #include "options.hpp"
 
 #include <cctype>
+#include <charconv>
+#include <cstdint>
 #include <vector>
 
 namespace stinr::cli {
@@ -55,6 +57,17 @@ std::string integer_problem(const std::string& v, bool is_unsigned) {
   for (size_t k = i; k < v.size(); ++k)
     if (!std::isdigit(static_cast<unsigned char>(v[k]))) return "'" + v + "': expected a whole number in decimal digits";
   if (v[i] == '0' && v.size() > i + 1) return "'" + v + "': a leading zero (C would read it as octal); write it without";
+  // Past 64 bits the conversion saturates (2^64 would become 18446744073709551615): refused.
+  const char* b = v.data() + (v[0] == '+' ? 1 : 0);
+  std::errc ec;
+  if (is_unsigned) {
+    uint64_t x = 0;
+    ec = std::from_chars(b, v.data() + v.size(), x).ec;
+  } else {
+    int64_t x = 0;
+    ec = std::from_chars(b, v.data() + v.size(), x).ec;
+  }
+  if (ec == std::errc::result_out_of_range) return "'" + v + "': out of range (more than 64 bits)";
   return "";
 }
 }  // namespace
