@@ -129,6 +129,34 @@ TEST_CASE("The probe of an output's folder never removes an entry of its name") 
   CHECK(fs::is_symlink(probe));
 }
 
+namespace {
+std::string frame_name(int i) {  // f0.png .. f11.png, unpadded
+  std::string n = "f";
+  n += std::to_string(i);
+  n += ".png";
+  return n;
+}
+}  // namespace
+
+TEST_CASE("A folder of frames is read in natural order: f2 before f10, zero-padded names as before") {
+  const std::string d = test::tmp_dir("natural");
+  for (int i = 0; i < 12; ++i) {
+    Video v(Shape{1, 1, 2, 2});
+    v.data.assign(4, float(i) / 11.f);
+    write_png(d + "/" + frame_name(i), v, 0, 16, 1.f);
+  }
+  const std::vector<std::string> files = list_frames(d);
+  REQUIRE(files.size() == 12);
+  for (int i = 0; i < 12; ++i) CHECK(fs::path(files[size_t(i)]).filename().string() == frame_name(i));
+  const std::vector<std::string> padded = {"frame_000.png", "frame_001.png", "frame_010.png", "frame_100.png"};
+  for (size_t i = 0; i + 1 < padded.size(); ++i) CHECK(natural_less(padded[i], padded[i + 1]));
+  CHECK(natural_less("a9b", "a10b"));
+  CHECK_FALSE(natural_less("a10b", "a9b"));
+  CHECK(natural_less("f01", "f1"));  // equal values: as strings
+  CHECK(natural_less("f1", "f1a"));
+  CHECK_FALSE(natural_less("f1", "f1"));
+}
+
 TEST_CASE("Writers create their temporary exclusively: never through a link at its name, never over a user's PATH.part") {
   const std::string d = test::tmp_dir("temporaries");
   const std::string pid = std::to_string(getpid());

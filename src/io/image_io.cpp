@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <cstdio>
@@ -90,6 +91,32 @@ Video read_image(const std::string& path) {
   return v;
 }
 
+// Natural order of file names: runs of digits compare by their value, so f2 comes before f10
+// (a folder of f0 .. f11 is read in the order it was written); names with zero-padded numbers of
+// one width keep the order of plain string comparison. Ties (f01, f1) fall back to it.
+bool natural_less(const std::string& a, const std::string& b) {
+  size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = std::isdigit(static_cast<unsigned char>(a[i])), db = std::isdigit(static_cast<unsigned char>(b[j]));
+    if (da && db) {
+      size_t ie = i, je = j;
+      while (ie < a.size() && std::isdigit(static_cast<unsigned char>(a[ie]))) ++ie;
+      while (je < b.size() && std::isdigit(static_cast<unsigned char>(b[je]))) ++je;
+      size_t is = i, js = j;  // the value: leading zeros aside, more digits is larger
+      while (is + 1 < ie && a[is] == '0') ++is;
+      while (js + 1 < je && b[js] == '0') ++js;
+      if (ie - is != je - js) return ie - is < je - js;
+      if (const int c = a.compare(is, ie - is, b, js, je - js); c != 0) return c < 0;
+      i = ie, j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  if (i < a.size() || j < b.size()) return i == a.size() && j < b.size();
+  return a < b;
+}
+
 std::vector<std::string> list_frames(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
@@ -101,7 +128,7 @@ std::vector<std::string> list_frames(const std::string& dir) {
     if (regular) files.push_back(e.path().string());
   }
   if (ec) bad_input(dir + ": cannot list folder (" + ec.message() + ")");
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end(), natural_less);
   // A folder stinr wrote holds frame_*.png beside other pictures (trajectories.png): where
   // frame_ files exist, they are the frames.
   std::vector<std::string> named;
@@ -190,7 +217,7 @@ Video read_motion(const std::string& dir) {
       const std::string name = e.path().filename().string();
       if (e.is_regular_file() && name.rfind("motion_", 0) == 0 && lower_ext(name) == ".npy") files.push_back(e.path().string());
     }
-  std::sort(files.begin(), files.end());
+  std::sort(files.begin(), files.end(), natural_less);
   // `reconstruct --save npy` writes the whole field as one motion.npy instead of a file per frame.
   const std::string whole = dir + "/motion.npy";
   if (files.empty() && fs::is_regular_file(whole, ec)) {

@@ -51,6 +51,8 @@ Video to_unit(Video v);
 
 // Files read_frames would take from a folder, sorted by name.
 std::vector<std::string> list_frames(const std::string& dir);
+// The order list_frames sorts names in: digit runs by value (f2 before f10), else as strings.
+bool natural_less(const std::string& a, const std::string& b);
 
 // Writes one frame of `v` as PNG, bits 8 or 16, value -> round(clamp(value * scale, 0, 1) *
 // (2^bits - 1)); NaN is written as 0. Written to a temporary file and renamed, so a failed
