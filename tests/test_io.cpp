@@ -282,7 +282,7 @@ void write_npy2(const std::string& path, const std::string& dict, size_t pad, co
 
 TEST_CASE(".npy headers up to the 1 MiB the reader allows: read or refused, never a crash") {
   // The format allows long headers; a header parsed by std::regex (recursing per character)
-  // crashed the reader at about 40 KB (issue 41).
+  // crashed the reader at about 40 KB (before 2026-12-25).
   const std::string d = test::tmp_dir("npy_long");
   std::vector<float> f(6, 2.f);
   write_npy2(d + "/pad.npy", "{'descr': '<f4', 'fortran_order': False, 'shape': (2, 3), }", 900000, f.data(), 24);

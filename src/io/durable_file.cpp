@@ -42,6 +42,16 @@ int create_temporary(const std::string& path, std::string& tmp) {
   write_failed(path + ": cannot create it (" + std::string(std::strerror(err)) + ")");
 }
 
+FILE* open_temporary(const std::string& path, std::string& tmp) {
+  const int fd = create_temporary(path, tmp);
+  FILE* f = ::fdopen(fd, "wb");
+  if (f) return f;
+  const int err = errno;
+  ::close(fd);
+  ::unlink(tmp.c_str());
+  write_failed(path + ": cannot create it (" + std::string(std::strerror(err)) + ")");
+}
+
 void write_file_durably(const std::string& path, const std::string& bytes) {
   check_replaceable_file(path);
   std::string tmp;

@@ -2,6 +2,7 @@
 // Files that survive a crash whole or not at all, and checksums to tell a damaged one.
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <string>
 
 namespace stinr {
@@ -22,6 +23,9 @@ void write_file_durably(const std::string& path, const std::string& bytes);
 // O_NOFOLLOW), so a link or a file a user put at that name is left as it is. Returns the open
 // descriptor and sets `tmp`; BadInput naming `path` and the temporary when it cannot.
 int create_temporary(const std::string& path, std::string& tmp);
+// The same as a stdio stream for writing (binary); BadInput naming `path` when it cannot, with
+// nothing left behind.
+FILE* open_temporary(const std::string& path, std::string& tmp);
 
 // Whether the process `pid` is alive (a temporary file named after a dead one is stale).
 bool process_alive(long pid);

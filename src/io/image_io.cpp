@@ -1,7 +1,6 @@
 #include "io/image_io.hpp"
 
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -245,13 +244,7 @@ Video read_motion(const std::string& dir) {
 void write_text(const std::string& path, const std::string& text) {
   check_replaceable_file(path);  // never over a symlink, FIFO or device
   std::string tmp;
-  const int fd = create_temporary(path, tmp);  // exclusive: never through a link at PATH.part-PID
-  FILE* f = ::fdopen(fd, "w");
-  if (!f) {
-    ::close(fd);
-    std::remove(tmp.c_str());
-    write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
-  }
+  FILE* f = open_temporary(path, tmp);  // exclusive: never through a link at PATH.part-PID
   errno = 0;
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   int err = errno;

@@ -45,42 +45,41 @@ std::string read_header_text(std::ifstream& f, const std::string& path) {
   return header;
 }
 
-// The value of `'key'` in the header's dictionary: at the first occurrence of the key followed by
-// blanks, ':' and blanks whose value opens with `open` and closes with `close` (the text between
-// them, none of it `close`), as a regular expression `'key'\s*:\s*open([^close]*)close` finds
-// it. A linear scan: std::regex recursed per character and overflowed the stack on headers of
-// tens of kilobytes, which the format allows.
-bool dict_value(const std::string& h, const std::string& key, char open, char close, std::string& out) {
+// Calls at(i) for each occurrence of `'key'` followed by blanks, ':' and blanks, with i the index
+// of what follows them, until at returns true; returns whether one did. A linear scan:
+// std::regex recursed per character and overflowed the stack on headers of tens of kilobytes,
+// which the format allows.
+template <class At>
+bool each_value(const std::string& h, const std::string& key, At at) {
   const std::string k = "'" + key + "'";
   const auto blank = [&](size_t i) { return i < h.size() && std::isspace(static_cast<unsigned char>(h[i])); };
-  for (size_t at = h.find(k); at != std::string::npos; at = h.find(k, at + 1)) {
-    size_t i = at + k.size();
+  for (size_t pos = h.find(k); pos != std::string::npos; pos = h.find(k, pos + 1)) {
+    size_t i = pos + k.size();
     while (blank(i)) ++i;
     if (i >= h.size() || h[i] != ':') continue;
     ++i;
     while (blank(i)) ++i;
-    if (i >= h.size() || h[i] != open) continue;
-    const size_t end = h.find(close, i + 1);
-    if (end == std::string::npos) continue;
-    out = h.substr(i + 1, end - i - 1);
-    return true;
+    if (at(i)) return true;
   }
   return false;
 }
 
+// The value of `'key'` in the header's dictionary: the first one that opens with `open` and
+// closes with `close` (the text between them, none of it `close`), as a regular expression
+// `'key'\s*:\s*open([^close]*)close` finds it.
+bool dict_value(const std::string& h, const std::string& key, char open, char close, std::string& out) {
+  return each_value(h, key, [&](size_t i) {
+    if (i >= h.size() || h[i] != open) return false;
+    const size_t end = h.find(close, i + 1);
+    if (end == std::string::npos) return false;
+    out = h.substr(i + 1, end - i - 1);
+    return true;
+  });
+}
+
 // Whether `'key'` is followed by blanks, ':', blanks and `word` anywhere in the header.
 bool dict_word(const std::string& h, const std::string& key, const std::string& word) {
-  const std::string k = "'" + key + "'";
-  const auto blank = [&](size_t i) { return i < h.size() && std::isspace(static_cast<unsigned char>(h[i])); };
-  for (size_t at = h.find(k); at != std::string::npos; at = h.find(k, at + 1)) {
-    size_t i = at + k.size();
-    while (blank(i)) ++i;
-    if (i >= h.size() || h[i] != ':') continue;
-    ++i;
-    while (blank(i)) ++i;
-    if (h.compare(i, word.size(), word) == 0) return true;
-  }
-  return false;
+  return each_value(h, key, [&](size_t i) { return h.compare(i, word.size(), word) == 0; });
 }
 
 NpyHeader parse_header(const std::string& header, const std::string& path) {

@@ -1,6 +1,5 @@
 // PNG writer on libpng (8- and 16-bit; stb_image_write has no 16-bit PNG).
 #include <png.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -37,13 +36,7 @@ void write_png(const std::string& path, const Video& v, int frame, int bits, flo
       }
   check_replaceable_file(path);  // never over a symlink, FIFO or device
   std::string tmp;
-  const int fd = create_temporary(path, tmp);  // exclusive: never through a link at PATH.part-PID
-  FILE* f = ::fdopen(fd, "wb");
-  if (!f) {
-    ::close(fd);
-    std::remove(tmp.c_str());
-    write_failed(path + ": cannot create it (" + std::string(std::strerror(errno)) + ")");
-  }
+  FILE* f = open_temporary(path, tmp);  // exclusive: never through a link at PATH.part-PID
   // libpng's errors end in our message below (naming the file and errno), not on stderr.
   png_structp png = png_create_write_struct(
       PNG_LIBPNG_VER_STRING, nullptr, [](png_structp p, png_const_charp) { png_longjmp(p, 1); }, [](png_structp, png_const_charp) {});

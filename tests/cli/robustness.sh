@@ -72,7 +72,7 @@ expect 2 "symbolic link" $S montage --out link.json sim/gt/frame_000.png
 expect 2 "does not exist" $S $R --method inr --preset tiny --iters 50 --out rec3 --metrics-json nodir/m.json
 [ ! -e rec3 ] && ok || bad "rec3 written before the metrics path was refused"
 ls *.part *.part-* 2>/dev/null && bad ".part files left" || ok
-# Temporaries are created exclusively (issue 41): a user's m.json.part, or a link there, is not
+# Temporaries are created exclusively (fixed 2026-12-25): a user's m.json.part, or a link there, is not
 # touched; a link at this process's own temporary name (exec keeps the shell's PID) is refused,
 # its target unchanged.
 echo keep >victim2
@@ -83,7 +83,7 @@ expect 2 "m3.json.part-[0-9]+, the name of its temporary, is already there" \
   sh -c 'ln -s victim2 m3.json.part-$$ && exec "$@"' sh $S $R --method fista --iters 3 --out rec_t --force --metrics-json m3.json
 [ "$(cat victim2)" = keep ] && [ ! -e m3.json ] && ok || bad "a link at the temporary's name was followed"
 rm -f m3.json.part-* m2.json.part
-# Exit codes (issue 41): standard output to a full disk is a failed write (5), a pipe its reader
+# Exit codes (fixed 2026-12-25): standard output to a full disk is a failed write (5), a pipe its reader
 # closed is not; a corrupt PNG's damage is named (2, no library's internal text); --metrics-json
 # OUT is refused before any work; --resume DIR/ is DIR; SIGHUP stops a run as SIGTERM does.
 $S plan --psf sim/psf.png --meas sim/meas --json >/dev/full 2>err_x.txt; rc=$?
@@ -173,7 +173,7 @@ echo mine >m1/added.txt
 expect 2 "holds files stinr did not write there \(added.txt\)" $S $R --method fista --iters 3 --out m1
 [ -f m1/added.txt ] && ok || bad "m1/added.txt lost"
 rm m1/added.txt
-# "Unchanged" is judged by each file's CRC-32 in the marker, not by its name (issue 41): an edited
+# "Unchanged" is judged by each file's CRC-32 in the marker, not by its name (fixed 2026-12-25): an edited
 # run.json or another picture as frame_000.png makes the folder someone else's.
 cp m1/run.json run_saved.json && cp m1/frame_000.png frame_saved.png
 echo '{"edited": true}' >m1/run.json

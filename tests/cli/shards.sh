@@ -98,7 +98,7 @@ expect_refusal "damaged/shard.json" $S merge joined part_0 damaged part_2 --forc
 cp part_1/shard.json damaged/ && rm -f damaged/window_0002.npy
 expect_refusal "window_0002.npy is missing" $S merge joined part_0 damaged part_2 --force
 unchanged joined "damaged shards"
-# The run's own inputs are never merge's OUT, even with --force, from any folder (issue 41).
+# The run's own inputs are never merge's OUT, even with --force, from any folder (fixed 2026-12-25).
 snapshot sim
 expect_refusal "OUT sim: holds the input sim/psf.png; choose another output" $S merge sim part_0 part_1 part_2 --force
 expect_refusal "OUT sim/meas: is the input sim/meas" $S merge sim/meas part_0 part_1 part_2 --force

@@ -109,7 +109,7 @@ expect_refused() {  # PATTERN CMD...
 expect_refused "at most 11 shards.*nothing was submitted" $S slurm submit $A --out big --shards 12
 expect_refused "--iters.*nothing was submitted" $S slurm submit ${A/--iters 1500/--iters -5} --out badopt --shards 2
 expect_refused "sets the shards and checkpoints itself" $S slurm submit $A --shard 0/2 --out badshard --shards 2
-# Every number and name the scripts carry (issue 41): out of range, or a character a shell or an
+# Every number and name the scripts carry (fixed 2026-12-25): out of range, or a character a shell or an
 # #SBATCH line would read, refused by name; a submit that sbatch refuses leaves nothing behind.
 expect_refused "--cpus-per-shard -1: must be in \[1, 4096\]" $S slurm submit $A --out v1 --shards 2 --cpus-per-shard -1
 expect_refused "--checkpoint-every 0: must be in" $S slurm submit $A --out v1 --shards 2 --checkpoint-every 0
