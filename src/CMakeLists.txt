@@ -6,7 +6,7 @@
 file(GLOB STINR_CPU_REF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpu_ref/*.cpp)
 add_library(stinr_core SHARED
   core/video.cpp core/version.cpp core/display.cpp core/fft_size.cpp core/json.cpp core/memory.cpp core/threads.cpp core/preprocess.cpp core/metrics.cpp
-  io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/video_read.cpp io/subprocess.cpp io/montage.cpp io/plot.cpp io/plot_draw.cpp io/plot_tracks.cpp io/dataset.cpp io/prepare_settings.cpp io/safe_output.cpp io/durable_file.cpp
+  io/image_io.cpp io/png_read.cpp io/png_write.cpp io/tiff_read.cpp io/npy.cpp io/video_read.cpp io/subprocess.cpp io/montage.cpp io/plot.cpp io/plot_draw.cpp io/plot_tracks.cpp io/dataset.cpp io/prepare_settings.cpp io/safe_output.cpp io/durable_file.cpp io/sealed_json.cpp io/sealed_json.cpp
   ${STINR_CPU_REF_SOURCES}
   backend/backend_checks.cpp backend/counting_backend.cpp backend/cpu_backend.cpp backend/select.cpp
   recon/operator.cpp recon/diffuser_model.cpp recon/weighted_operator.cpp recon/tv_prox.cpp recon/tv_gradient.cpp plan/plan.cpp recon/fista.cpp recon/admm.cpp recon/wiener.cpp inr/inr.cpp inr/inr_checks.cpp inr/inr_step.cpp inr/inr_loss.cpp inr/inr_motion_priors.cpp inr/inr_flops.cpp inr/mlp.cpp inr/encoding.cpp optim/adam.cpp inr/inr_config.cpp inr/output_range.cpp inr/motion_field.cpp udn/udn.cpp

@@ -75,6 +75,19 @@ expect_refusal "made with the options" $S reconstruct ${A/--iters 150/--iters 16
 expect_refusal "goes with --shard" $S reconstruct $A --summary summary.json --out bad
 expect_refusal "goes with --check-only" $S reconstruct $A --summary-out s2.json --out bad
 [ ! -e bad ] && [ ! -e s2.json ] && ok || bad "a refused summary run left files"
+# An edited summary is refused by every task that reads it (each reads the same file, so merge
+# could not tell): by its checksum, and behind it (sealed again) by each value's range.
+/usr/bin/python3 -c "
+t = open('summary.json').read(); open('edited.json', 'w').write(t.replace('\"holdout\": \"', '\"holdout\": \"-', 1))"
+expect_refusal "edited.json: its contents do not match their checksum" $S reconstruct $A --shard 1/3 --summary edited.json --out bad
+for edit in "ymax=-0x1p+0" "holdout=0x1.ccccccccccccdp-1" "noise_floor=-0x1p+0" "saturated=-0x1.4p+2" "zero_residual=-0x1p+0"; do
+  cp summary.json edited.json && edit_json edited.json "j['${edit%%=*}'] = '${edit#*=}'"
+  expect_refusal "edited.json: ${edit%%=*} is" $S reconstruct $A --shard 1/3 --summary edited.json --out bad
+done
+cp summary.json edited.json && edit_json edited.json "j['ymax'] = j['ymax']"
+$S reconstruct $A --shard 1/3 --summary edited.json --out resealed >/dev/null 2>err.txt && ok || bad "a summary sealed again unchanged: $(tail -1 err.txt)"
+expect_refusal "not a shard of light_0's run: its summary file" $S merge joined_light light_0 resealed light_2 --force
+[ ! -e bad ] && ok || bad "a refused summary left files"
 
 # Refusals, each naming the shard, with OUT (an earlier merge) untouched.
 snapshot joined
@@ -87,12 +100,42 @@ unchanged joined "a shard of other inputs"
 $S reconstruct ${A/--iters 150/--iters 160} --shard 1/3 --out other_opts >/dev/null 2>&1
 expect_refusal "other_opts: not a shard of part_0's run: its options" $S merge joined part_0 other_opts part_2 --force
 expect_refusal "not a shard folder" $S merge joined part_0 sim part_2 --force
-# A damaged shard.json is refused by name, never read past what it claims.
+# A damaged shard.json is refused by name, never read past what it claims: an edit by its
+# checksum, and behind it (an edit sealed again) every value by its range.
 cp -r part_1 damaged && /usr/bin/python3 -c "
 import json
-j = json.load(open('damaged/shard.json')); j['frames'] = 1000000000; j['window'] = 1; j['overlap'] = 0
-json.dump(j, open('damaged/shard.json', 'w'))"
+j = json.load(open('damaged/shard.json')); j['frames'] = 1000000000
+json.dump(j, open('damaged/shard.json', 'w'), indent=2)"
+expect_refusal "damaged/shard.json: has no checksum" $S merge joined part_0 damaged part_2 --force
+cp part_1/shard.json damaged/ && /usr/bin/python3 -c "
+p = 'damaged/shard.json'; t = open(p).read(); i = t.index('\"frames\": ') + 10; open(p, 'w').write(t[:i] + '9' + t[i:])"
+expect_refusal "damaged/shard.json: its contents do not match their checksum" $S merge joined part_0 damaged part_2 --force
+cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['frames'] = 1000000000; j['window'] = 1; j['overlap'] = 0"
 expect_refusal "damaged/shard.json: frames and window give" $S merge joined part_0 damaged part_2 --force
+for edit in "measurement_max=-0x1p+0" "measurement_max=0x1p+100" "zero_residual=-0x1p+0"; do
+  cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['${edit%%=*}'] = '${edit#*=}'"
+  expect_refusal "damaged/shard.json: ${edit%%=*} is" $S merge joined part_0 damaged part_2 --force
+done
+for edit in "display_gamma=0" "display_gamma=-1" "display_clip=500" "fps=0"; do
+  cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['record']['files']['${edit%%=*}'] = ${edit#*=}"
+  expect_refusal "record.files: ${edit%%=*} is not a number in" $S merge joined part_0 damaged part_2 --force
+done
+# Window arrays are checked against their checksums: zeroed, frames reversed, another window's.
+cp part_1/shard.json damaged/
+for w in damaged/window_*.npy; do
+  cp "$w" keep.npy
+  /usr/bin/python3 -c "import numpy as n, sys; a = n.load('keep.npy'); n.save('$w', n.zeros_like(a))"
+  expect_refusal "$w: its bytes are not the ones its shard wrote" $S merge joined part_0 damaged part_2 --force
+  /usr/bin/python3 -c "import numpy as n, sys; a = n.load('keep.npy'); n.save('$w', n.ascontiguousarray(a[::-1]))"
+  expect_refusal "$w: its bytes are not the ones its shard wrote" $S merge joined part_0 damaged part_2 --force
+  cp keep.npy "$w"
+done
+ws=(damaged/window_*.npy)
+if [ ${#ws[@]} -ge 2 ]; then
+  cp "${ws[0]}" keep.npy && cp "${ws[1]}" "${ws[0]}"
+  expect_refusal "${ws[0]}: its bytes are not the ones its shard wrote" $S merge joined part_0 damaged part_2 --force
+  cp keep.npy "${ws[0]}"
+fi
 head -c 300 part_1/shard.json >damaged/shard.json
 expect_refusal "damaged/shard.json" $S merge joined part_0 damaged part_2 --force
 cp part_1/shard.json damaged/ && rm -f damaged/window_0002.npy

@@ -34,6 +34,14 @@ class ExactFields {
     if (v.type() != Json::Type::Number || !(x >= lo && x <= hi) || x != std::floor(x)) bad(key, "is not a whole number in range");
     return int(x);
   }
+  // A JSON number in [lo, hi].
+  double number_in(const Json& j, const std::string& key, double lo, double hi) const {
+    const Json& v = at(j, key);
+    const double x = v.number(NAN);
+    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi))
+      bad(key, "is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return x;
+  }
   // A finite hex float string (`v` itself; `key` names it).
   double hex(const Json& v, const std::string& key) const {
     char* end = nullptr;
@@ -42,6 +50,12 @@ class ExactFields {
     return x;
   }
   double exact(const Json& j, const std::string& key) const { return hex(at(j, key), key); }
+  // A hex float in [lo, hi] (`what` says the range in words: "a positive scale").
+  double exact_in(const Json& j, const std::string& key, double lo, double hi, const std::string& what) const {
+    const double x = exact(j, key);
+    if (!(x >= lo && x <= hi)) bad(key, "is " + hex_float(x) + ", not " + what);
+    return x;
+  }
   // A hex float that is a whole number in [lo, hi].
   int exact_whole(const Json& j, const std::string& key, double lo, double hi) const {
     const double x = exact(j, key);

@@ -26,11 +26,13 @@ double peak_memory_mib() {
 }
 
 Json input_checksums(const Flags& o) {
-  if (o.summary_inputs) return *o.summary_inputs;  // a shard reading only its frames: the summary's
-  Json inputs = Json::object();
+  // A shard reading only its frames: the summary's, and the summary itself (so merge refuses
+  // shards run from different summaries).
+  const bool shard_of_summary = bool(o.summary_inputs);
+  Json inputs = shard_of_summary ? *o.summary_inputs : Json::object();
   for (const auto& [key, path] : {std::pair<const char*, const std::string&>{"psf", o.psf}, {"meas", o.meas}, {"gt", o.gt},
-                                  {"dark", o.prep.dark}}) {
-    if (path.empty()) continue;
+                                  {"dark", o.prep.dark}, {"summary", o.summary}}) {
+    if (path.empty() || (shard_of_summary != (std::string(key) == "summary"))) continue;
     char hex[24];
     std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hash_inputs({path}));
     std::error_code ec;  // the absolute path too: `stinr merge` never writes over an input, from any folder

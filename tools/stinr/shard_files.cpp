@@ -7,7 +7,9 @@
 
 #include "core/error.hpp"
 #include "io/image_io.hpp"
+#include "io/durable_file.hpp"
 #include "io/readers.hpp"
+#include "io/sealed_json.hpp"
 #include "exact_json.hpp"
 
 namespace stinr::cli {
@@ -28,6 +30,31 @@ Json history_json(const std::vector<pipeline::LossPoint>& h) {
     a.push(row);
   }
   return a;
+}
+
+// A window array written, and its CRC-32 as read back from the disk (what merge will read).
+std::string write_window(const std::string& file, const Video& v) {
+  write_npy_video(file, v);
+  char b[12];
+  std::snprintf(b, sizeof b, "%08x", unsigned(crc32_of(read_text(file, size_t(1) << 34))));
+  return b;
+}
+
+// A window array read back: its bytes must be the ones shard.json's checksum names (a zeroed,
+// reordered or another window's file is refused), then its shape the window's.
+Video read_window(const std::string& dir, const std::string& file, const std::string& crc, bool motion, const Shape& want,
+                  const std::string& what) {
+  if (!std::filesystem::is_regular_file(file)) bad_input(dir + ": " + file + " is missing");
+  check_input_file(file, uint64_t(1) << 34);
+  const std::string bytes = read_text(file, size_t(1) << 34);
+  char b[12];
+  std::snprintf(b, sizeof b, "%08x", unsigned(crc32_of(bytes)));
+  if (crc != b)
+    bad_input(file + ": its bytes are not the ones its shard wrote (crc32 " + b + ", " + kShardManifest + " says " + crc +
+              "): damaged, replaced or edited; run that shard again");
+  const Video v = io::read_npy(file, motion);
+  if (!(v.shape == want)) bad_input(file + ": " + v.shape.str() + ", not " + what);
+  return v;
 }
 
 std::vector<pipeline::LossPoint> read_history(const ExactFields& r, const Json& j) {
@@ -82,23 +109,23 @@ void write_shard(const std::string& dir, const ShardFolder& s) {
     Json w = Json::object(), res = Json::array();
     for (double v : p.frame_residual) res.push(hex_float(v));
     w.set("index", p.index).set("f0", p.f0).set("frames", p.rec.shape.frames).set("steps", p.steps).set("frame_residuals", res);
+    w.set("crc32", write_window(window_file(dir, p.index, ""), p.rec));
+    if (!p.motion.data.empty()) w.set("motion_crc32", write_window(window_file(dir, p.index, "_motion"), p.motion));
     windows.push(w);
-    write_npy_video(window_file(dir, p.index, ""), p.rec);
-    if (!p.motion.data.empty()) write_npy_video(window_file(dir, p.index, "_motion"), p.motion);
   }
   m.set("windows", windows);
   m.set("steps", r.steps).set("rollbacks", r.rollbacks).set("early_stops", r.early_stops).set("seconds", r.seconds);
   m.set("held_out_step", r.held_out_step).set("warm_start_steps", r.warm_start_steps);
   m.set("ceiling_fraction", r.ceiling_fraction).set("parameters", double(r.parameters)).set("final_loss", r.final_loss);
   m.set("history", history_json(r.history)).set("plan", s.plan).set("record", s.record);
-  write_text(dir + "/" + kShardManifest, m.dump() + "\n");
+  write_text(dir + "/" + kShardManifest, sealed_dump(m));
 }
 
 ShardFolder read_shard(const std::string& dir) {
   const std::string path = dir + "/" + kShardManifest;
   if (!std::filesystem::is_regular_file(path))
     bad_input(dir + ": not a shard folder (no " + kShardManifest + "; a shard that has not finished has none yet)");
-  const Json j = Json::parse(read_text(path, size_t(256) << 20), path);
+  const Json j = parse_sealed(read_text(path, size_t(256) << 20), path);
   const ExactFields r(path);
   if (r.text(j, "made_by") != "stinr reconstruct --shard") r.bad("made_by", "is not stinr reconstruct --shard");
   ShardFolder s;
@@ -117,7 +144,8 @@ ShardFolder read_shard(const std::string& dir) {
   s.device = r.text(j, "device");
   const int windows = int(pipeline::window_spans(id.frames, id.window, id.overlap).size());
   s.first = r.whole(j, "first_window", 0, windows - 1), s.end = r.whole(j, "end_window", s.first + 1, windows);
-  s.ymax = float(r.exact(j, "measurement_max")), s.zero_residual = r.exact(j, "zero_residual");
+  s.ymax = float(r.exact_in(j, "measurement_max", 1e-30, 1e30, "a positive scale"));
+  s.zero_residual = r.exact_in(j, "zero_residual", 0, 1e300, "a residual >= 0");
   pipeline::InrResult& ir = s.inr;
   ir.spans = pipeline::window_spans(id.frames, id.window, id.overlap);
   ir.window = id.window, ir.overlap = windows > 1 ? id.overlap : 0;
@@ -133,18 +161,12 @@ ShardFolder read_shard(const std::string& dir) {
     p.steps = r.whole(w, "steps", 0, 1e9);
     for (const Json& v : r.at(w, "frame_residuals").items()) p.frame_residual.push_back(r.hex(v, "frame_residuals"));
     if (p.frame_residual.size() != size_t(span.n)) r.bad("frame_residuals", "of window " + std::to_string(k) + " is not one per frame");
-    const std::string rec = window_file(dir, k, "");
-    if (!std::filesystem::is_regular_file(rec)) bad_input(dir + ": " + rec + " is missing");
-    p.rec = io::read_npy(rec);
-    if (!(p.rec.shape == Shape{span.n, id.channels, id.height, id.width}))
-      bad_input(rec + ": " + p.rec.shape.str() + ", not window " + std::to_string(k) + "'s frames");
-    if (id.motion) {
-      const std::string mo = window_file(dir, k, "_motion");
-      if (!std::filesystem::is_regular_file(mo)) bad_input(dir + ": " + mo + " is missing");
-      p.motion = io::read_npy(mo, true);
-      if (!(p.motion.shape == Shape{span.n, 2, id.height, id.width}))
-        bad_input(mo + ": " + p.motion.shape.str() + ", not window " + std::to_string(k) + "'s motion");
-    }
+    const std::string wk = "window " + std::to_string(k) + "'s ";
+    p.rec = read_window(dir, window_file(dir, k, ""), r.text(w, "crc32"), false, Shape{span.n, id.channels, id.height, id.width},
+                        wk + "frames");
+    if (id.motion)
+      p.motion = read_window(dir, window_file(dir, k, "_motion"), r.text(w, "motion_crc32"), true,
+                             Shape{span.n, 2, id.height, id.width}, wk + "motion");
     ir.parts.push_back(std::move(p));
   }
   ir.steps = r.whole(j, "steps", 0, 1e12), ir.rollbacks = r.whole(j, "rollbacks", 0, 1e9);
@@ -154,6 +176,14 @@ ShardFolder read_shard(const std::string& dir) {
   ir.parameters = size_t(r.whole(j, "parameters", 0, 1e12)), ir.final_loss = r.at(j, "final_loss").number(0);
   ir.history = read_history(r, j);
   s.plan = r.at(j, "plan"), s.record = r.at(j, "record");
+  {  // what merge writes the frames with: the ranges reconstruct's own flags take
+    const ExactFields f(path + ": record.files");
+    if (s.record.type() != Json::Type::Object) r.bad("record", "is not the shard's run record");
+    const Json& files = r.at(s.record, "files");
+    f.number_in(files, "display_gamma", 0.1, 10), f.number_in(files, "display_clip", 1e-9, 100), f.number_in(files, "fps", 0.1, 240);
+    if (f.at(files, "save_npy").type() != Json::Type::Bool) f.bad("save_npy", "is not true or false");
+    if (const Json& v = f.at(files, "video"); !v.is_null() && v.type() != Json::Type::String) f.bad("video", "is not a file name");
+  }
   return s;
 }
 

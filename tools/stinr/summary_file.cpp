@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "exact_json.hpp"
 #include "io/image_io.hpp"
+#include "io/sealed_json.hpp"
 #include "run/checkpoint_file.hpp"
 
 namespace stinr::cli {
@@ -94,19 +95,27 @@ std::string summary_text(const SummaryFile& f) {
     sums.push(std::string(b));
   }
   j.set("frame_checksums", sums).set("options", f.options);
-  return j.dump() + "\n";
+  return sealed_dump(j);
 }
 
 SummaryFile read_summary(const std::string& path) {
-  const Json j = Json::parse(read_text(path, size_t(16) << 20), path);
+  const std::string text = read_text(path, size_t(16) << 20);
+  if (text.find("\"stinr reconstruct --check-only --summary-out\"") == std::string::npos)
+    bad_input(path + ": not a video summary (reconstruct --check-only --summary-out writes one)");
+  const Json j = parse_sealed(text, path);
   const ExactFields r(path);
   if (!j.has("made_by") || j["made_by"].str() != "stinr reconstruct --check-only --summary-out")
     bad_input(path + ": not a video summary (reconstruct --check-only --summary-out writes one)");
   SummaryFile f;
   pipeline::VideoSummary& v = f.summary;
   v.shape = Shape{r.exact_whole(j, "frames", 1, 1e9), r.exact_whole(j, "channels", 1, 3), r.exact_whole(j, "height", 1, 1e5), r.exact_whole(j, "width", 1, 1e5)};
-  v.ymax = float(r.exact(j, "ymax")), v.noise_floor = r.exact(j, "noise_floor"), v.zero_residual = r.exact(j, "zero_residual");
-  v.saturated = long(r.exact(j, "saturated")), v.holdout = r.exact(j, "holdout");
+  // Every value in the range reconstruct gives it (the seal tells an edit; these, a defect).
+  v.ymax = float(r.exact_in(j, "ymax", 1e-30, 1e30, "a positive scale"));
+  v.noise_floor = r.exact_in(j, "noise_floor", 0, 1e300, "a loss >= 0");
+  v.zero_residual = r.exact_in(j, "zero_residual", 0, 1e300, "a residual >= 0");
+  v.saturated = long(r.exact_in(j, "saturated", 0, double(v.shape.frames) * v.shape.channels * v.shape.height * v.shape.width,
+                                "a count of the video's values"));
+  v.holdout = r.exact_in(j, "holdout", 0, 0.5, "a fraction in [0, 0.5]");
   v.window = r.exact_whole(j, "window", 1, v.shape.frames), v.overlap = r.exact_whole(j, "overlap", 0, v.window / 2);
   if (!(v.ymax > 0)) r.bad("ymax", "is not positive");
   if (j.has("plan") && !j["plan"].is_null()) v.plan = read_plan(r, j["plan"]);
