@@ -10,12 +10,12 @@
 namespace stinr {
 
 Background parse_background(const std::string& s, const std::string& name) {
-  if (s == "none" || s.empty()) return {};
+  if (s == "none") return {};
   if (s == "corner") return region_background(5, 15, 5, 15);
   char* end = nullptr;
   const float v = std::strtof(s.c_str(), &end);
   // Decimal only, as every number stinr reads: strtof would also take "0x10" (16) and " 5".
-  const bool decimal = s.find_first_of("xXpP") == std::string::npos && !std::isspace(static_cast<unsigned char>(s.front()));
+  const bool decimal = !s.empty() && s.find_first_of("xXpP") == std::string::npos && !std::isspace(static_cast<unsigned char>(s.front()));
   if (end == s.c_str() || *end || !decimal || !std::isfinite(v) || v < 0)
     bad_input(name + " '" + s + "': expected none, corner or a non-negative number");
   return {Background::Value, v};

@@ -78,6 +78,13 @@ Bayer pattern_of(const Video& v, Bayer given, const std::string& path) {
 }
 
 DataPair load_pair(const std::string& psf_path, const std::string& meas_path, const PrepareOptions& given) {
+  // A video is decoded whole only after its first frame has passed every check against the PSF
+  // (a 235 KB FFV1 file can decode to gigabytes of frames of the wrong size).
+  if (given.frame_count != 1 && is_video_file(meas_path)) {
+    PrepareOptions one = given;
+    one.frame_count = 1;
+    (void)load_pair(psf_path, meas_path, one);
+  }
   DataPair d;
   PrepareOptions opt = given;
   Video psf_raw = unpack_raw(read_image(psf_path), opt.packing, opt.raw_width, psf_path);

@@ -75,6 +75,8 @@ uint64_t check_input_file(const std::string& path, uint64_t max_bytes) {
   return uint64_t(st.st_size);
 }
 
+bool is_video_file(const std::string& path) { return is_video_ext(lower_ext(path)); }
+
 Video read_image(const std::string& path) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) bad_input(path + ": is a folder, expected an image file");
@@ -148,6 +150,12 @@ Video read_frames(const std::string& path, int first, int count, int* total) {
       bad_input(path + ": frames " + std::to_string(first) + "-" + std::to_string(first + count - 1) + " asked for, it holds " +
                 std::to_string(frames));
   };
+  if (!fs::is_directory(path, ec) && is_video_file(path) && count > 0) {  // a video: only those frames decoded
+    check_input_file(path);
+    Video v = io::read_video_file(path, first, count, total);
+    check_finite(v, path);
+    return v;
+  }
   if (!fs::is_directory(path, ec)) {  // one file: read whole, then the frames asked for
     Video v = read_image(path);
     range(v.shape.frames);

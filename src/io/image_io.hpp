@@ -49,6 +49,9 @@ std::string read_text(const std::string& path, size_t max_bytes = size_t(64) << 
 // Integer pictures onto [0, 1] (value / full_scale); float data unchanged.
 Video to_unit(Video v);
 
+// Whether `path` names a video file by its extension (.mkv .avi .mov .nut .mp4 ...).
+bool is_video_file(const std::string& path);
+
 // Files read_frames would take from a folder, sorted by name.
 std::vector<std::string> list_frames(const std::string& dir);
 // The order list_frames sorts names in: digit runs by value (f2 before f10), else as strings.

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "io/durable_file.hpp"
 #include "io/readers.hpp"
 
 namespace stinr::io {
@@ -28,7 +29,8 @@ uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p
 
 // stb_image trusts each chunk's length field and grows its buffer to it before reading, so a
 // 100-byte file whose IDAT claims 2 GB allocates 2 GB (found by tools/fuzz). Every chunk's length
-// is checked against the bytes that follow it before stb sees the file.
+// is checked against the bytes that follow it before stb sees the file, and its CRC-32 (over its
+// type and data), which stb does not check: a flipped bit in a chunk is named, not decoded.
 void check_chunks(const std::string& path, const std::vector<unsigned char>& b) {
   static const unsigned char sig[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
   if (b.size() < 8 || !std::equal(sig, sig + 8, b.begin())) bad_input(path + ": not a readable PNG (no PNG signature)");
@@ -41,6 +43,12 @@ void check_chunks(const std::string& path, const std::vector<unsigned char>& b) 
     if (len + 12 > b.size() - at)
       bad_input(path + ": corrupt PNG (chunk '" + type + "' at byte " + std::to_string(at) + " claims " +
                 std::to_string(len) + " bytes, more than the " + std::to_string(b.size() - at - 8) + " left in the file)");
+#ifndef FUZZING_BUILD_MODE_UNSAFE_FOR_PRODUCTION  // fuzz builds (tools/fuzz) reach the decoder
+    const uint32_t stated = be32(&b[at + 8 + size_t(len)]), crc = crc32_of(&b[at + 4], size_t(len) + 4);
+    if (stated != crc)
+      bad_input(path + ": corrupt PNG (chunk '" + type + "' at byte " + std::to_string(at) +
+                " fails its CRC-32 check: the file was damaged after it was written)");
+#endif
     if (type == "IEND") return;
     at += size_t(len) + 12;
   }

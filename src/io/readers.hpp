@@ -12,8 +12,13 @@ Video read_tiff(const std::string& path);
 Video read_npy(const std::string& path, bool field = false);
 // A video file (.mkv, .avi, .mov, .nut, .mp4, ...) decoded by ffmpeg: its frames, full scale the
 // pixel format's (a 12-bit grey video: 4095). Lossy codecs and YUV pixel formats are refused
-// with the reason; BadInput without ffmpeg.
+// with the reason; BadInput without ffmpeg. The frame count, size and pixel format come from
+// ffprobe first (no frame decoded), and what decoding needs is checked against 4 GiB of decoded
+// frames and the memory there is before ffmpeg starts.
 Video read_video_file(const std::string& path);
+// Frames [first, first + count) of it (count 0: all), the others never held; `total` (when not
+// null): the frames it holds.
+Video read_video_file(const std::string& path, int first, int count, int* total);
 
 // Refuses (BadInput) a header whose claim cannot be in the file, before anything that size is
 // allocated: `claim_bytes` of raw data must fit in the `file_bytes` after the header when

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "core/error.hpp"
+#include "core/memory.hpp"
 #include "io/readers.hpp"
 #include "io/subprocess.hpp"
 
@@ -72,26 +73,40 @@ std::string first_line(const std::string& s) {
 struct Probe {
   std::string codec, pix_fmt;
   int width = 0, height = 0;
+  long frames = -1;  // the video stream's packets (one frame each in every codec read): -1 unknown
 };
 
+// The stream's codec, pixel format, size and frame count, from the container alone (ffprobe
+// counts packets without decoding any), so what decoding needs is known before it starts.
 Probe probe(const std::string& path) {
   const std::string ffprobe = find_program("ffprobe");
   if (ffprobe.empty()) bad_input(path + ": reading a video file needs ffprobe and ffmpeg, not on PATH (Debian: apt-get install ffmpeg)");
-  const ProgramOutput r = run_program({ffprobe, "-v", "error", "-select_streams", "v:0", "-show_entries",
-                                       "stream=codec_name,pix_fmt,width,height", "-of", "default=noprint_wrappers=1", "file:" + path},
+  const ProgramOutput r = run_program({ffprobe, "-v", "error", "-count_packets", "-select_streams", "v:0", "-show_entries",
+                                       "stream=codec_name,pix_fmt,width,height,nb_read_packets", "-of",
+                                       "default=noprint_wrappers=1", "file:" + path},
                                       1 << 16);
   if (r.exit_code != 0) bad_input(path + ": ffprobe cannot read it: " + first_line(r.err));
   std::map<std::string, std::string> f = fields(r.out);
   Probe p;
   p.codec = f["codec_name"], p.pix_fmt = f["pix_fmt"];
   p.width = std::atoi(f["width"].c_str()), p.height = std::atoi(f["height"].c_str());
+  if (const std::string& n = f["nb_read_packets"]; !n.empty() && n.find_first_not_of("0123456789") == std::string::npos && n.size() < 12)
+    p.frames = std::atol(n.c_str());
   if (p.codec.empty()) bad_input(path + ": holds no video stream");
   return p;
 }
 
+std::string gib(double bytes) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f GiB", bytes / double(1u << 30));
+  return b;
+}
+
 }  // namespace
 
-Video read_video_file(const std::string& path) {
+Video read_video_file(const std::string& path) { return read_video_file(path, 0, 0, nullptr); }
+
+Video read_video_file(const std::string& path, int first, int count, int* total) {
   const Probe p = probe(path);
   if (!lossless_codecs().count(p.codec))
     bad_input(path + ": its video codec '" + p.codec +
@@ -105,16 +120,43 @@ Video read_video_file(const std::string& path) {
               "transform of the sensor's values (and usually subsampled)");
   if (p.width < 1 || p.height < 1 || p.width > (1 << 16) || p.height > (1 << 16))
     bad_input(path + ": frame size " + std::to_string(p.width) + "x" + std::to_string(p.height) + " out of range");
+  if (p.frames == 0) bad_input(path + ": holds no frames");
+  if (total) *total = int(std::min<long>(p.frames, 1 << 30));
+  if (count > 0 && p.frames > 0 && (first < 0 || long(first) + count > p.frames))
+    bad_input(path + ": frames " + std::to_string(first) + "-" + std::to_string(first + count - 1) + " asked for, it holds " +
+              std::to_string(p.frames));
   const size_t frame_bytes = size_t(p.width) * p.height * l->channels * l->bytes;
+  // What decoding will hold, known before it starts: the decoded bytes and their floats (4 bytes
+  // a sample) with room for one prepared copy, against 4 GiB of frames and the memory there is.
+  const double wanted = count > 0 ? double(count) : double(std::max(1L, p.frames));
+  const double raw = wanted * double(frame_bytes), peak = raw * (1.0 + 2.0 * 4.0 / l->bytes);
   const size_t max_bytes = size_t(1) << 32;  // 4 GiB of decoded frames
-  const ProgramOutput r = run_program({find_program("ffmpeg"), "-nostdin", "-v", "error", "-i", "file:" + path, "-map", "0:v:0",
-                                       "-fps_mode", "passthrough", "-f", "rawvideo", "-pix_fmt", l->pix_fmt, "-"},
-                                      max_bytes);
+  const std::string what = std::to_string(long(wanted)) + " frame(s) of " + std::to_string(p.width) + "x" +
+                           std::to_string(p.height) + "x" + std::to_string(l->channels) + " (" + p.pix_fmt + ")";
+  if (raw > double(max_bytes))
+    bad_input(path + ": " + what + " decode to " + gib(raw) +
+              ", more than the 4 GiB stinr decodes from one video: give fewer frames (ffmpeg -frames:v N) or a folder of frames");
+  if (const uint64_t avail = available_host_memory_bytes(); avail > 0 && peak > double(avail))
+    bad_input(path + ": " + what + " need about " + gib(peak) + " of memory to read (decoded and as floats), and " +
+              gib(double(avail)) + " is free: give fewer frames (ffmpeg -frames:v N, or --shard with --summary) or free memory");
+  std::vector<std::string> argv = {find_program("ffmpeg"), "-nostdin", "-v", "error", "-i", "file:" + path, "-map", "0:v:0",
+                                   "-fps_mode", "passthrough"};
+  if (count > 0) {  // only the frames asked for are kept
+    if (first > 0) argv.insert(argv.end(), {"-vf", "select=gte(n\\," + std::to_string(first) + ")"});
+    argv.insert(argv.end(), {"-frames:v", std::to_string(count)});
+  }
+  argv.insert(argv.end(), {"-f", "rawvideo", "-pix_fmt", l->pix_fmt, "-"});
+  const ProgramOutput r = run_program(argv, count > 0 ? std::min(max_bytes, size_t(count) * frame_bytes) : max_bytes);
   if (r.out_too_large)
-    bad_input(path + ": its decoded frames pass 4 GiB: give fewer frames (ffmpeg -frames:v N) or a folder of frames");
+    bad_input(path + ": decodes to more frames than its container lists (" + what +
+              "): give fewer frames (ffmpeg -frames:v N) or a folder of frames");
   if (r.exit_code != 0) bad_input(path + ": ffmpeg cannot decode it: " + first_line(r.err));
   if (r.out.empty() || r.out.size() % frame_bytes != 0)
     bad_input(path + ": decoding gave " + std::to_string(r.out.size()) + " bytes, not whole frames of " + std::to_string(frame_bytes));
+  if (count > 0 && r.out.size() != size_t(count) * frame_bytes)
+    bad_input(path + ": decoding gave " + std::to_string(r.out.size() / frame_bytes) + " frame(s) from frame " + std::to_string(first) +
+              ", not the " + std::to_string(count) + " asked for");
+  if (total && p.frames < 0 && count == 0) *total = int(r.out.size() / frame_bytes);
   const int F = int(r.out.size() / frame_bytes), C = l->channels;
   Video v(Shape{F, C, p.height, p.width});
   v.full_scale = l->full_scale;

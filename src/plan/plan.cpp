@@ -302,6 +302,15 @@ void check_inr_fits(const Shape& s) {
 
 Plan make_plan(const Video& meas, long saturated) {
   const Shape& s = meas.shape;
+  // What the plan measures from needs frames (its noise estimate compares neighbouring pixels)
+  // and a count of saturated values the video can hold: refused here, for every caller.
+  if (s.frames < 1 || s.height < kPlanMinSide || s.width < kPlanMinSide)
+    bad_input("the plan measures the noise and motion of frames of at least " + std::to_string(kPlanMinSide) + "x" +
+              std::to_string(kPlanMinSide) + " pixels; these are " + std::to_string(s.height) + "x" + std::to_string(s.width) +
+              " (" + std::to_string(s.frames) + " frame(s)): give a method and its weights instead (--method fista --tv W)");
+  if (saturated < 0 || double(saturated) > double(meas.data.size()))
+    bad_input("saturated " + std::to_string(saturated) + ": must be a count of the measurements' values, 0 to " +
+              std::to_string(meas.data.size()));
   Plan p;
   p.noise = measure_noise(meas);
   const NoiseStats& n = p.noise;

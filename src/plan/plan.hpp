@@ -164,6 +164,8 @@ void check_inr_fits(const Shape& video);
 // The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what
 // would fit, when the solver it needs cannot run on them (check_inr_fits).
 // saturated: how many values were clipped by the sensor (DataPair::saturated), for the record.
+// Frames below kPlanMinSide a side, or a count outside [0, values], are refused (BadInput).
+constexpr int kPlanMinSide = 8;
 Plan make_plan(const Video& meas, long saturated = 0);
 
 // The fast preset's object grid: the finest level's cells a side, kGridCellsPerCycle per cycle of

@@ -199,6 +199,19 @@ set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};ST
 # whole CLI; a fresh corpus, a deterministic first pass (seed 1, a quarter of the runs) and a second bounded by
 # time (FUZZ_SECONDS a target), so a busy machine runs fewer inputs instead of timing out. Skipped without clang++.
 # The two CLI targets share one build of tools/stinr, so they run in one entry.
+# The fuzz targets are built with the rest (tools/fuzz/CMakeLists.txt, an external project with
+# clang), incrementally; without clang++ there are none and the fuzz tests say they are skipped.
+find_program(STINR_CLANGXX clang++)
+if(STINR_CLANGXX)
+  include(ExternalProject)
+  ExternalProject_Add(stinr_fuzzers
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}/tools/fuzz
+    BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz/build
+    CMAKE_ARGS -DCMAKE_CXX_COMPILER=${STINR_CLANGXX} -DSTINR_ROOT=${PROJECT_SOURCE_DIR} -DSTINR_CORE=$<TARGET_FILE:stinr_core>
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON
+    DEPENDS stinr_core)
+endif()
 foreach(target_runs fuzz_loaders:20000:fuzz_loaders "fuzz_options:10000:fuzz_options fuzz_checkpoint")
   string(REPLACE ":" ";" tr "${target_runs}")
   list(GET tr 0 fuzz_name)

@@ -9,9 +9,11 @@
 #include <string>
 #include <vector>
 #include <exception>
+#include <filesystem>
 #include <new>
 
 #include "app.hpp"
+#include "interrupt.hpp"
 #include "commands.hpp"
 #include "checkpoint.hpp"
 #include "options.hpp"
@@ -61,6 +63,18 @@ int stdout_flushed(int code) {
   return 5;
 }
 
+// A filesystem error as a user reads it: the path and the system's reason, and where the current
+// folder is gone (deleted while stinr ran in it), that.
+std::string filesystem_message(const std::filesystem::filesystem_error& e) {
+  std::error_code ec;
+  (void)std::filesystem::current_path(ec);
+  if (ec) return "the current folder no longer exists (deleted while in it?)" +
+                 (e.path1().empty() || e.path1().is_absolute() ? std::string()
+                                                               : ", so the relative path '" + e.path1().string() + "' names nothing") +
+                 ": cd into a folder that exists and run it again";
+  return (e.path1().empty() ? std::string() : e.path1().string() + ": ") + e.code().message();
+}
+
 int run_cli(const std::vector<std::string>& given) {
   CLI::App app{"stinr: space-time INR reconstruction for DiffuserCam video, on Vulkan or the CPU"};
   app.name("stinr");
@@ -88,6 +102,8 @@ int run_cli(const std::vector<std::string>& given) {
   try {
     // A config file is checked before CLI11 opens it: a FIFO would block, /dev/zero never end.
     if (const std::string cfg = stinr::cli::config_file(); !cfg.empty()) stinr::check_input_file(cfg, 1 << 20);
+    // Only reconstruct stops cleanly at a signal; any other command ends by it as usual.
+    stinr::cli::set_signals_cooperative(std::find(given.begin(), given.end(), "reconstruct") != given.end());
     const bool resume = std::find(given.begin(), given.end(), "reconstruct") != given.end() &&
                         std::any_of(given.begin(), given.end(), [](const std::string& x) { return x.rfind("--resume", 0) == 0; });
     if (resume) {
@@ -118,8 +134,11 @@ int run_cli(const std::vector<std::string>& given) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "stinr: error: out of memory\n");
     return 3;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "stinr: error: %s\n", e.what());
+  } catch (const std::filesystem::filesystem_error& e) {  // a path the system refused: the user's to fix
+    std::fprintf(stderr, "stinr: error: %s\n", filesystem_message(e).c_str());
+    return 2;
+  } catch (const std::exception& e) {  // anything else is stinr's own defect
+    std::fprintf(stderr, "stinr: error: internal error (a defect of stinr; please report it with the command line): %s\n", e.what());
     return 4;
   }
   return stdout_flushed(code);

@@ -227,6 +227,7 @@ run::CheckpointRecord read_resume(const Flags& o, const std::string& out, uint64
 // reconstruct: 1. every option, 2. the outputs planned, 3. the data (and a resume's checkpoint),
 // 4. the work, 5. the files.
 void reconstruct_command(Flags& o) {
+  stop_if_interrupted("before the run started");  // a signal while the command line was read
   // 1. Every option, before reading or writing anything.
   const std::string& method = o.method;
   const bool inr = method == "inr";
@@ -268,7 +269,15 @@ void reconstruct_command(Flags& o) {
   if (keeps_checkpoints && o.resumed_from.empty()) plan_checkpoint(out.path, inputs, o.force);
   if (keeps_checkpoints && !o.resumed_from.empty()) clean_checkpoint_temporaries(out.path);
   // 3. The data.
-  DataPair d = load_pair(o.psf, o.meas, prep);
+  DataPair d = [&] {  // a signal to the process group also ends a video's ffmpeg: said as the interrupt
+    try {
+      return load_pair(o.psf, o.meas, prep);
+    } catch (const Error&) {
+      stop_if_interrupted("while the data were read");
+      throw;
+    }
+  }();
+  stop_if_interrupted("after the data were read");
   if (summary) check_summary(*summary, d, o, prep.first_frame);
   const int frames = summary ? summary->summary.shape.frames : d.meas.shape.frames;  // the video's
   warn_about(d, method, o.meas);
@@ -310,6 +319,7 @@ void reconstruct_command(Flags& o) {
     po.inr_hooks = std::move(h.inr), po.baseline_hooks = std::move(h.baseline);
   }
   if (summary) po.summary = &summary->summary;
+  stop_if_interrupted("before the method started");
   const pipeline::Result r = run_method(be, d, po, outs, display);
   write_result(r, po, be, o, outs, display, d.meas.shape.frames);
 }

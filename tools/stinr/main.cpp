@@ -7,8 +7,12 @@
 #include <vector>
 
 #include "app.hpp"
+#include "interrupt.hpp"
 
 int main(int argc, char** argv) {
+  // SIGINT, SIGTERM and SIGHUP kept pending from the first instruction, until the command is
+  // known: a reconstruct interrupted in its first milliseconds still exits 130 with nothing left.
+  stinr::cli::install_signal_handlers();
   // A closed pipe on stdout or stderr (`stinr ... | head -1`) must not end the work: writes to
   // it fail quietly (EPIPE) and the run goes on to publish its outputs.
   std::signal(SIGPIPE, SIG_IGN);
