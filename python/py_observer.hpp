@@ -138,10 +138,15 @@ struct PyObserver {
     o.end = [this] {  // a loop that stopped early still reports where it ended
       if (last_it != total) call(Event::End, last_it, last_loss, true);
     };
-    o.message = [this](const std::string& m) {  // notes (the plan's reasons, rollbacks, early stops) to logging
+    // Notes (the plan's reasons, rollbacks, early stops) to logging; a warning (a checkpoint that
+    // could not be written) as a UserWarning, which Python shows by default.
+    o.message = [this](const std::string& m) {
       py::gil_scoped_acquire gil;
       try {
-        py::module_::import("logging").attr("getLogger")("stinr").attr("info")(m);
+        if (m.rfind("warning: ", 0) == 0)
+          py::module_::import("warnings").attr("warn")(m.substr(9), py::module_::import("builtins").attr("UserWarning"));
+        else
+          py::module_::import("logging").attr("getLogger")("stinr").attr("info")(m);
       } catch (py::error_already_set&) {
       }
     };

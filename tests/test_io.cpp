@@ -638,6 +638,18 @@ TEST_CASE("video files through ffmpeg: lossless codecs read with the stored valu
   bool same = true;
   for (size_t i = 0; i < g.size(); ++i) same = same && v.data[i] == float(g[i]);
   CHECK(same);
+  // A range of frames is decoded alone, and is those frames of the whole; the count comes from
+  // the container before any decode; a range past it is refused.
+  for (const auto& [first, count] : {std::pair{0, 1}, {2, 3}, {4, 1}, {1, 2}}) {
+    CAPTURE(first);
+    int total = 0;
+    const Video part = read_frames(d + "/g12.mkv", first, count, &total);
+    CHECK(total == F);
+    REQUIRE(part.shape == Shape{count, 1, H, W});
+    CHECK(part.full_scale == 4095.f);
+    CHECK(std::equal(part.data.begin(), part.data.end(), v.data.begin() + size_t(first) * H * W));
+  }
+  CHECK_THROWS_WITH_AS(read_frames(d + "/g12.mkv", 3, 3, nullptr), doctest::Contains("frames 3-5 asked for, it holds 5"), Error);
   // 8-bit RGB, interleaved, through three lossless codecs (ffv1 stores it as bgr0, utvideo as
   // planar gbrp, png as rgb24): each reads back as the RGB values written.
   std::vector<uint8_t> rgb(size_t(F) * H * W * 3);

@@ -97,6 +97,17 @@ TEST_CASE("the plan refuses measurements with no signal") {
   CHECK_THROWS_AS(make_plan(zero), Error);
 }
 
+TEST_CASE("the plan refuses frames too small to measure and saturated counts the video cannot hold") {
+  const Video v = frames(3, 1, 16, 16, 100, 0, 1);
+  CHECK_NOTHROW(make_plan(v, 0));
+  CHECK_NOTHROW(make_plan(v, long(v.data.size())));
+  CHECK_THROWS_WITH(make_plan(v, -1), doctest::Contains("saturated -1: must be a count"));
+  CHECK_THROWS_WITH(make_plan(v, long(v.data.size()) + 1), doctest::Contains("must be a count"));
+  CHECK_THROWS_WITH(make_plan(frames(3, 1, 2, 2, 100, 0, 1)), doctest::Contains("frames of at least 4x4 pixels; these are 2x2"));
+  CHECK_THROWS_WITH(make_plan(frames(3, 1, 3, 64, 100, 0, 1)), doctest::Contains("these are 3x64"));
+  CHECK_NOTHROW(make_plan(frames(12, 1, 4, 4, 5000, 0, 1)));
+}
+
 TEST_CASE("the plan at the photon extremes: 1 and 1e5 photons per frame") {
   const Plan dim = make_plan(frames(12, 1, 48, 48, 1, 0.5, 4));
   CHECK(std::isfinite(dim.noise.photons));

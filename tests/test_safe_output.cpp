@@ -13,6 +13,7 @@
 #include "io/durable_file.hpp"
 #include "io/image_io.hpp"
 #include "io/safe_output.hpp"
+#include "io/sealed_json.hpp"
 
 using namespace stinr;
 using stinr::test::tmp_dir;
@@ -133,4 +134,21 @@ TEST_CASE("one run at a time holds an output's lock") {
   put(d + "/out.lock", "my notes");
   CHECK_THROWS_WITH_AS(OutputLock(d + "/out"), doctest::Contains("stinr did not write it"), Error);
   CHECK(get(d + "/out.lock") == "my notes");
+}
+
+TEST_CASE("a sealed JSON file reads back; an edit, a reformat or a missing seal is refused by name") {
+  Json j = Json::object();
+  j.set("made_by", "test").set("x", "0x1p-3").set("list", Json::array().push(1.0).push(2.0));
+  const std::string text = sealed_dump(j);
+  CHECK(text.size() > 10);
+  CHECK(text.substr(text.size() - 4) == "\"\n}\n");
+  const Json back = parse_sealed(text, "s.json");
+  CHECK(back["x"].str() == "0x1p-3");
+  CHECK(back["list"].items().size() == 2);
+  std::string edited = text;
+  edited.replace(edited.find("0x1p-3"), 6, "0x1p-2");
+  CHECK_THROWS_WITH(parse_sealed(edited, "s.json"), doctest::Contains("s.json: its contents do not match their checksum"));
+  CHECK_THROWS_WITH(parse_sealed(j.dump(2) + "\n", "s.json"), doctest::Contains("s.json: has no checksum"));
+  CHECK_THROWS_WITH(parse_sealed(text + " ", "s.json"), doctest::Contains("has no checksum"));
+  CHECK_THROWS_WITH(parse_sealed("", "s.json"), doctest::Contains("has no checksum"));
 }

@@ -164,8 +164,9 @@ void check_inr_fits(const Shape& video);
 // The plan for these measurements (frames x channels x H x W). BadInput, with the reason and what
 // would fit, when the solver it needs cannot run on them (check_inr_fits).
 // saturated: how many values were clipped by the sensor (DataPair::saturated), for the record.
-// Frames below kPlanMinSide a side, or a count outside [0, values], are refused (BadInput).
-constexpr int kPlanMinSide = 8;
+// Frames below kPlanMinSide a side (the baselines it may pick run on any size above it), or a
+// saturated count outside [0, values], are refused (BadInput).
+constexpr int kPlanMinSide = 4;  // 4 of the noise estimate's 2x2 blocks a frame, where a 2x2 frame has 1
 Plan make_plan(const Video& meas, long saturated = 0);
 
 // The fast preset's object grid: the finest level's cells a side, kGridCellsPerCycle per cycle of

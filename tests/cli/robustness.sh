@@ -119,6 +119,59 @@ for _ in $(seq 1 600); do grep -q "it [0-9]*/1000000" err_h.txt 2>/dev/null && b
 kill -HUP $pid; wait $pid; rc=$?
 [ $rc = 130 ] && grep -q "interrupted" err_h.txt && [ -f hup/.stinr-output ] && [ ! -e hup.lock ] && ok || bad "SIGHUP: exit $rc: $(tail -1 err_h.txt)"
 
+# Found by the adversarial pass (2026-12-25), fixed since:
+# A video's size and frame count are known before it is decoded: a 130 KB FFV1 file of 400
+# frames of 1024x1024 is refused for its size against the PSF from its first frame, under an
+# address-space limit far below what decoding it whole takes; where the size fits, the memory
+# it would take is said before ffmpeg starts.
+if command -v ffmpeg >/dev/null; then
+  ffmpeg -v error -y -f lavfi -i "nullsrc=s=1024x1024:d=40:r=10,format=gray" -c:v ffv1 big.mkv
+  expect 2 "PSF sim/psf.png is 24x32 but measurement big.mkv is 1024x1024" sh -c 'ulimit -v 1500000 && exec "$@"' sh \
+    $S plan --psf sim/psf.png --meas big.mkv
+  /usr/bin/python3 -c "import numpy as n; a = n.zeros((1024, 1024), n.float32); a[500:503, 500:503] = 1; n.save('psf1k.npy', a)"
+  expect 2 "big.mkv: 400 frame\(s\) of 1024x1024x1 \(gray\) need about [0-9.]+ GiB of memory to read" \
+    sh -c 'ulimit -v 2500000 && exec "$@"' sh $S plan --psf psf1k.npy --meas big.mkv
+  rm -f big.mkv psf1k.npy
+else
+  echo "robustness: ffmpeg not installed, the video cases skipped"
+fi
+# A PNG whose chunk fails its CRC (one byte changed after writing) is named, not decoded.
+cp sim/gt/frame_000.png crc.png && /usr/bin/python3 -c "
+b = bytearray(open('crc.png', 'rb').read()); i = b.index(b'IDAT') + 8; b[i] ^= 0x01; open('crc.png', 'wb').write(b)"
+expect 2 "crc.png: corrupt PNG \(chunk 'IDAT' at byte [0-9]+ fails its CRC-32 check" $S eval --gt crc.png --rec sim/gt/frame_000.png
+expect 2 "--bg '': expected none, corner or a non-negative number" $S $R --method fista --iters 3 --out bgx --bg ""
+[ ! -e bgx ] && ok || bad "--bg '': bgx written"
+# A signal in a run's first instant (sent before exec, pending with the signal blocked: the
+# earliest one can come): reconstruct exits 130 with nothing written and no lock; another
+# command ends by it, as by any signal.
+cat >first_signal.py <<'PY'
+import os, signal, sys
+signal.pthread_sigmask(signal.SIG_BLOCK, {int(sys.argv[1])})
+os.kill(os.getpid(), int(sys.argv[1]))
+os.execv(sys.argv[2], sys.argv[2:])
+PY
+for sig in 15 1 2; do
+  expect 130 "interrupted before the run started; nothing was written" /usr/bin/python3 first_signal.py $sig $S $R --method fista --iters 3 --out early
+  [ ! -e early ] && [ ! -e early.lock ] && ! ls early.* >/dev/null 2>&1 && ok || bad "signal $sig in the first instant left: $(ls -d early* 2>&1)"
+done
+/usr/bin/python3 first_signal.py 15 $S plan --psf sim/psf.png --meas sim/meas >/dev/null 2>&1; rc=$?
+[ $rc = 143 ] && ok || bad "plan with SIGTERM in its first instant: exit $rc"
+# Signals at any moment of a short run: it finishes (0) or stops (130, or 143 before exec), and
+# never leaves its lock or a temporary.
+for ms in 1 3 6 10 20 40 80; do
+  $S $R --method fista --iters 3 --device cpu --out tick --force >/dev/null 2>&1 &
+  pid=$!
+  sleep "$(printf '0.%03d' "$ms")"
+  kill -TERM $pid 2>/dev/null; wait $pid; rc=$?
+  case $rc in 0|130|143) ok ;; *) bad "SIGTERM after ${ms} ms: exit $rc" ;; esac
+  [ ! -e tick.lock ] && ! ls tick.stinr-* tick.part-* >/dev/null 2>&1 && ok || bad "SIGTERM after ${ms} ms left: $(ls -d tick.* 2>&1)"
+done
+# A deleted current folder: named as such (2), never an internal error.
+mkdir gone && (cd gone && rmdir ../gone && expect 2 "the current folder no longer exists" \
+  $S reconstruct --psf "$T/sim/psf.png" --meas "$T/sim/meas" --method fista --iters 3 --out "$T/from_gone"; echo "$pass $fail" >"$T/gone.txt")
+read -r pass fail <gone.txt
+[ ! -e from_gone ] && ok || bad "from a deleted folder: from_gone written"
+
 # 3b. One output policy (issue 24): replaced without --force only when stinr wrote it, as the
 # same kind of output, and nobody added files; never inside an input folder; the checkpoint
 # folder too; an interrupted rerun keeps the finished output.

@@ -162,5 +162,21 @@ expect_refusal "another stinr run is writing it" $S merge twice part_0 part_1 pa
 wait $first && ok || bad "the first merge: $(tail -1 first_err.txt)"
 same_run whole twice "the first of two merges"
 
+# A video file as the measurements: each shard decodes only its own frames (ffmpeg's select),
+# which the summary's frame checksums confirm, and the merge is the whole run's.
+if command -v ffmpeg >/dev/null; then
+  ffmpeg -v error -y -framerate 10 -i sim/meas/frame_%03d.png -c:v ffv1 meas.mkv
+  V=${A/sim\/meas/meas.mkv}
+  $S reconstruct $V --out vwhole >/dev/null 2>err.txt || bad "the video whole: $(tail -1 err.txt)"
+  $S reconstruct $V --shard 0/3 --check-only --summary-out vsum.json --out x >/dev/null 2>err.txt || bad "video summary: $(tail -1 err.txt)"
+  for k in 0 1 2; do
+    $S reconstruct $V --shard $k/3 --summary vsum.json --out vpart_$k >/dev/null 2>err.txt || bad "video shard $k: $(tail -1 err.txt)"
+  done
+  $S merge vjoined vpart_0 vpart_1 vpart_2 >/dev/null 2>err.txt || bad "video merge: $(tail -1 err.txt)"
+  same_run vwhole vjoined "the video's shards"
+else
+  echo "shards: ffmpeg not installed, the video case skipped"
+fi
+
 echo "shards: $pass passed, $fail failed"
 [ $fail = 0 ]

@@ -70,6 +70,12 @@ class Reconstruct(unittest.TestCase):
         p = stinr.plan(s["meas"])
         self.assertIn(p["solver"], ("inr", "fista", "fista-avg", "fista-st"))
         self.assertTrue(len(p["reasons"]) > 0)
+        # Out-of-range inputs are refused, as the command line's plan refuses them.
+        for bad in (-1, 10**12):
+            with self.assertRaisesRegex(ValueError, "saturated %d: must be a count of the measurements' values" % bad):
+                stinr.plan(s["meas"], saturated=bad)
+        with self.assertRaisesRegex(ValueError, "frames of at least 4x4 pixels; these are 2x2"):
+            stinr.plan(np.asarray(s["meas"])[:, :2, :2])
 
     def test_udn_per_frame_same_bits(self):
         s = small(frames=2)
@@ -125,6 +131,36 @@ class Reconstruct(unittest.TestCase):
                 self.assertEqual(f.read(), "mine")
             with self.assertRaisesRegex(ValueError, "only the INR"):
                 stinr.reconstruct(s["psf"], s["meas"], method="fista", checkpoint=os.path.join(d, "x"), device="cpu")
+            # The checkpoint's temporary (PATH.part-PID) is created exclusively: a link a user put
+            # at that name is never followed, a user's own PATH.part never touched.
+            victim, ck = os.path.join(d, "victim.txt"), os.path.join(d, "ck.bin")
+            with open(victim, "w") as f:
+                f.write("victim")
+            with open(ck + ".part", "w") as f:
+                f.write("mine too")
+            os.symlink(victim, ck + ".part-%d" % os.getpid())
+            with self.assertRaisesRegex((ValueError, RuntimeError), r"ck\.bin\.part-[0-9]+, the name of its temporary, is already there"):
+                stinr.reconstruct(s["psf"], s["meas"], checkpoint=ck, checkpoint_every=10, **args)
+            with open(victim) as f:
+                self.assertEqual(f.read(), "victim")
+            self.assertTrue(os.path.islink(ck + ".part-%d" % os.getpid()))
+            os.remove(ck + ".part-%d" % os.getpid())
+            stinr.reconstruct(s["psf"], s["meas"], checkpoint=ck, checkpoint_every=100, **args)
+            # A checkpoint that cannot be written (over the file size limit: EFBIG, SIGXFSZ
+            # ignored as the command line ignores it) is said as a UserWarning; the run goes on.
+            import resource, signal
+            old_limit, old_handler = resource.getrlimit(resource.RLIMIT_FSIZE), signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+            resource.setrlimit(resource.RLIMIT_FSIZE, (1000, old_limit[1]))
+            try:
+                with self.assertWarnsRegex(UserWarning, "big.bin.*the run goes on"):
+                    r = stinr.reconstruct(s["psf"], s["meas"], checkpoint=os.path.join(d, "big.bin"), checkpoint_every=100, **args)
+            finally:
+                resource.setrlimit(resource.RLIMIT_FSIZE, old_limit)
+                signal.signal(signal.SIGXFSZ, old_handler)
+            self.assertTrue(np.array_equal(np.asarray(r), np.asarray(full)))
+            self.assertFalse(any(n.startswith("big.bin") for n in os.listdir(d)))
+            with open(ck + ".part") as f:
+                self.assertEqual(f.read(), "mine too")
 
     def test_fast_preset_and_grid_options(self):
         s = small(frames=4)
