@@ -2,6 +2,7 @@
 // on numpy arrays. Arrays are frames x H x W x channels float32 (or H x W, H x W x C, F x H x W),
 // the layout numpy users hold; results come back C-contiguous in that layout. The work runs with
 // the GIL released; the progress display (or callback) and Ctrl-C are served between steps.
+#include <climits>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -295,7 +296,16 @@ void define_runs(py::module_& m) {
 void define_data(py::module_& m) {
   m.def(
       "plan",
-      [](py::object meas, long saturated) { return json_to_py(plan_json(make_plan(to_video(meas, "meas", true), saturated))); },
+      [](py::object meas, py::object saturated) {
+        // A count: an int, not True or False (as every integer keyword); one beyond 64 bits is
+        // out of range for make_plan to refuse.
+        if (PyBool_Check(saturated.ptr()) || !PyLong_Check(saturated.ptr()))
+          throw py::type_error("saturated=" + py::repr(saturated).cast<std::string>() + ": expected a count (an int)");
+        int overflow = 0;
+        const long long n = PyLong_AsLongLongAndOverflow(saturated.ptr(), &overflow);
+        const long count = overflow > 0 ? LONG_MAX : overflow < 0 ? -1 : long(n);
+        return json_to_py(plan_json(make_plan(to_video(meas, "meas", true), count)));
+      },
       py::arg("meas"), py::arg("saturated") = 0,
       "The scene model stinr plans from the measurements (as measured, in counts): solver, model, window, noise, reasons.");
   m.def(

@@ -22,7 +22,7 @@ namespace {
 // std::string may not be built from.
 std::string stb_reason() {
   const char* r = stbi_failure_reason();
-  return r ? r : "damaged data";
+  return r && *r ? r : "damaged data";
 }
 
 uint32_t be32(const unsigned char* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
@@ -52,6 +52,7 @@ void check_chunks(const std::string& path, const std::vector<unsigned char>& b) 
     if (type == "IEND") return;
     at += size_t(len) + 12;
   }
+  bad_input(path + ": corrupt PNG (no IEND chunk: the file is cut short)");
 }
 
 }  // namespace

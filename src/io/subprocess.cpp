@@ -1,5 +1,7 @@
 #include "io/subprocess.hpp"
 
+#include <algorithm>
+
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -69,7 +71,7 @@ void drain(int out_fd, int err_fd, size_t max_out, ProgramOutput& r) {
 
 }  // namespace
 
-ProgramOutput run_program(const std::vector<std::string>& args, size_t max_out) {
+ProgramOutput run_program(const std::vector<std::string>& args, size_t max_out, size_t expect_out) {
   int out_pipe[2], err_pipe[2];
   if (pipe2(out_pipe, O_CLOEXEC) != 0) bad_input(args[0] + ": cannot make a pipe (" + std::strerror(errno) + ")");
   if (pipe2(err_pipe, O_CLOEXEC) != 0) {
@@ -94,6 +96,7 @@ ProgramOutput run_program(const std::vector<std::string>& args, size_t max_out) 
     bad_input(args[0] + ": cannot start it (" + std::strerror(rc) + ")");
   }
   ProgramOutput r;
+  r.out.reserve(std::min(expect_out, max_out));  // no doubling copies of a large output
   drain(out_pipe[0], err_pipe[0], max_out, r);
   if (r.out_too_large) kill(pid, SIGKILL);  // drain closed both pipes
   int status = 0;

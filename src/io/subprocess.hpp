@@ -19,6 +19,7 @@ struct ProgramOutput {
 
 // Runs argv (argv[0]: the program's path) to its end. stdout beyond `max_out` bytes stops it
 // (out_too_large); stderr keeps its first 64 KiB. BadInput when it cannot be started.
-ProgramOutput run_program(const std::vector<std::string>& argv, size_t max_out);
+// expect_out: the bytes stdout is expected to hold, reserved up front (0: none).
+ProgramOutput run_program(const std::vector<std::string>& argv, size_t max_out, size_t expect_out = 0);
 
 }  // namespace stinr::io

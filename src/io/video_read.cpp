@@ -65,8 +65,13 @@ std::map<std::string, std::string> fields(const std::string& text) {
   return out;
 }
 
+// ffmpeg's first line of errors, without its "[matroska,webm @ 0x55c8...] " prefix (an address
+// that means nothing to a user).
 std::string first_line(const std::string& s) {
   std::string l = s.substr(0, s.find('\n'));
+  if (l.size() > 2 && l[0] == '[')
+    if (const size_t end = l.find("] "); end != std::string::npos && l.find(" @ 0x") < end) l = l.substr(end + 2);
+  if (l.empty()) l = "no reason given";
   return l.size() > 300 ? l.substr(0, 300) + "..." : l;
 }
 
@@ -85,7 +90,7 @@ Probe probe(const std::string& path) {
                                        "stream=codec_name,pix_fmt,width,height,nb_read_packets", "-of",
                                        "default=noprint_wrappers=1", "file:" + path},
                                       1 << 16);
-  if (r.exit_code != 0) bad_input(path + ": ffprobe cannot read it: " + first_line(r.err));
+  if (r.exit_code != 0) bad_input(path + ": ffprobe cannot read it (damaged, cut short, or not a video): " + first_line(r.err));
   std::map<std::string, std::string> f = fields(r.out);
   Probe p;
   p.codec = f["codec_name"], p.pix_fmt = f["pix_fmt"];
@@ -108,6 +113,7 @@ Video read_video_file(const std::string& path) { return read_video_file(path, 0,
 
 Video read_video_file(const std::string& path, int first, int count, int* total) {
   const Probe p = probe(path);
+  if (p.frames == 0) bad_input(path + ": holds no frames (its video stream is empty)");
   if (!lossless_codecs().count(p.codec))
     bad_input(path + ": its video codec '" + p.codec +
               "' is lossy (or may be: nothing in the file says it was not), so its frames are not the sensor's values and "
@@ -119,8 +125,7 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
               "' is not read: grey (8-16 bit), RGB (8 or 16 bit, planar or packed) and Bayer mosaics are; YUV is a colour "
               "transform of the sensor's values (and usually subsampled)");
   if (p.width < 1 || p.height < 1 || p.width > (1 << 16) || p.height > (1 << 16))
-    bad_input(path + ": frame size " + std::to_string(p.width) + "x" + std::to_string(p.height) + " out of range");
-  if (p.frames == 0) bad_input(path + ": holds no frames");
+    bad_input(path + ": frame size " + std::to_string(p.height) + "x" + std::to_string(p.width) + " out of range");
   if (total) *total = int(std::min<long>(p.frames, 1 << 30));
   if (count > 0 && p.frames > 0 && (first < 0 || long(first) + count > p.frames))
     bad_input(path + ": frames " + std::to_string(first) + "-" + std::to_string(first + count - 1) + " asked for, it holds " +
@@ -129,10 +134,14 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
   // What decoding will hold, known before it starts: the decoded bytes and their floats (4 bytes
   // a sample) with room for one prepared copy, against 4 GiB of frames and the memory there is.
   const double wanted = count > 0 ? double(count) : double(std::max(1L, p.frames));
-  const double raw = wanted * double(frame_bytes), peak = raw * (1.0 + 2.0 * 4.0 / l->bytes);
+  // Measured: `plan` on 200,000 8-bit frames peaked at 2.4 GB for 154 MB decoded (the frames as
+  // float32, the prepared copies and the plan's per-block statistics): counted as 16 bytes a
+  // sample beside the decoded bytes.
+  const double samples = wanted * double(p.width) * p.height * l->channels;
+  const double raw = wanted * double(frame_bytes), peak = raw + 16.0 * samples;
   const size_t max_bytes = size_t(1) << 32;  // 4 GiB of decoded frames
-  const std::string what = std::to_string(long(wanted)) + " frame(s) of " + std::to_string(p.width) + "x" +
-                           std::to_string(p.height) + "x" + std::to_string(l->channels) + " (" + p.pix_fmt + ")";
+  const std::string what = std::to_string(long(wanted)) + " frame(s) of " + std::to_string(p.height) + "x" +
+                           std::to_string(p.width) + "x" + std::to_string(l->channels) + " (" + p.pix_fmt + ")";
   if (raw > double(max_bytes))
     bad_input(path + ": " + what + " decode to " + gib(raw) +
               ", more than the 4 GiB stinr decodes from one video: give fewer frames (ffmpeg -frames:v N) or a folder of frames");
@@ -140,22 +149,34 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
     bad_input(path + ": " + what + " need about " + gib(peak) + " of memory to read (decoded and as floats), and " +
               gib(double(avail)) + " is free: give fewer frames (ffmpeg -frames:v N, or --shard with --summary) or free memory");
   std::vector<std::string> argv = {find_program("ffmpeg"), "-nostdin", "-v", "error", "-i", "file:" + path, "-map", "0:v:0",
-                                   "-fps_mode", "passthrough"};
+                                   "-fps_mode", "passthrough", "-autoscale", "0"};  // a frame of another size stays it
   if (count > 0) {  // only the frames asked for are kept
     if (first > 0) argv.insert(argv.end(), {"-vf", "select=gte(n\\," + std::to_string(first) + ")"});
     argv.insert(argv.end(), {"-frames:v", std::to_string(count)});
   }
   argv.insert(argv.end(), {"-f", "rawvideo", "-pix_fmt", l->pix_fmt, "-"});
-  const ProgramOutput r = run_program(argv, count > 0 ? std::min(max_bytes, size_t(count) * frame_bytes) : max_bytes);
+  const size_t expect = p.frames > 0 ? size_t(wanted) * frame_bytes : 0;
+  const ProgramOutput r = run_program(argv, count > 0 ? std::min(max_bytes, size_t(count) * frame_bytes) : max_bytes, expect);
+  if (r.out_too_large && count > 0)
+    bad_input(path + ": frames " + std::to_string(first) + "-" + std::to_string(first + count - 1) + " decode to more bytes than " +
+              std::to_string(count) + " frame(s) of " + std::to_string(p.height) + "x" + std::to_string(p.width) +
+              " hold: a frame of another size");
   if (r.out_too_large)
-    bad_input(path + ": decodes to more frames than its container lists (" + what +
+    bad_input(path + ": decodes to more than 4 GiB, more than its container lists (" + what +
               "): give fewer frames (ffmpeg -frames:v N) or a folder of frames");
   if (r.exit_code != 0) bad_input(path + ": ffmpeg cannot decode it: " + first_line(r.err));
   if (r.out.empty() || r.out.size() % frame_bytes != 0)
     bad_input(path + ": decoding gave " + std::to_string(r.out.size()) + " bytes, not whole frames of " + std::to_string(frame_bytes));
+  // As many frames as the container lists, every one of the first's size: ffmpeg skips a frame
+  // it cannot decode, and (without rescaling) a frame of another size gives other byte counts.
   if (count > 0 && r.out.size() != size_t(count) * frame_bytes)
-    bad_input(path + ": decoding gave " + std::to_string(r.out.size() / frame_bytes) + " frame(s) from frame " + std::to_string(first) +
-              ", not the " + std::to_string(count) + " asked for");
+    bad_input(path + ": decoding gave the bytes of " + std::to_string(r.out.size() / frame_bytes) + " frame(s) of " +
+              std::to_string(p.height) + "x" + std::to_string(p.width) + " from frame " + std::to_string(first) + ", not the " +
+              std::to_string(count) + " asked for: a damaged frame (skipped by ffmpeg) or a frame of another size");
+  if (count == 0 && p.frames > 0 && r.out.size() != size_t(p.frames) * frame_bytes)
+    bad_input(path + ": decoding gave the bytes of " + std::to_string(r.out.size() / frame_bytes) + " frame(s) of " +
+              std::to_string(p.height) + "x" + std::to_string(p.width) + ", where its container lists " + std::to_string(p.frames) +
+              ": a damaged frame (skipped by ffmpeg) or a frame of another size");
   if (total && p.frames < 0 && count == 0) *total = int(r.out.size() / frame_bytes);
   const int F = int(r.out.size() / frame_bytes), C = l->channels;
   Video v(Shape{F, C, p.height, p.width});

@@ -166,6 +166,32 @@ for ms in 1 3 6 10 20 40 80; do
   case $rc in 0|130|143) ok ;; *) bad "SIGTERM after ${ms} ms: exit $rc" ;; esac
   [ ! -e tick.lock ] && ! ls tick.stinr-* tick.part-* >/dev/null 2>&1 && ok || bad "SIGTERM after ${ms} ms left: $(ls -d tick.* 2>&1)"
 done
+# A signal ignored when stinr starts stays ignored (nohup's SIGHUP, a trap '' INT): the run goes
+# on; SIGTERM then stops it as usual.
+nohup $S $R --method fista --iters 1000000 --window 1 --device cpu --out nh >/dev/null 2>err_nh.txt &
+pid=$!
+for _ in $(seq 1 600); do grep -q "it [0-9]*/1000000" err_nh.txt 2>/dev/null && break; sleep 0.05; done
+kill -HUP $pid; sleep 0.5
+kill -0 $pid 2>/dev/null && ok || bad "nohup: SIGHUP stopped the run: $(tail -1 err_nh.txt)"
+kill -TERM $pid; wait $pid; rc=$?
+[ $rc = 130 ] && ok || bad "nohup then SIGTERM: exit $rc"
+# A video whose frames are not what its container lists: a damaged frame (ffmpeg skips it) or a
+# frame of another size (ffmpeg would rescale it) is refused, not read as other frames.
+if command -v ffmpeg >/dev/null; then
+  ffmpeg -v error -y -framerate 10 -i sim/meas/frame_%03d.png -c:v copy png4.mkv
+  /usr/bin/python3 -c "
+d = bytearray(open('png4.mkv', 'rb').read()); i = [k for k in range(len(d)) if d[k:k + 4] == b'IDAT'][2]
+d[i + 20] ^= 0xff; open('png4_bad.mkv', 'wb').write(d)"
+  expect 2 "png4_bad.mkv: decoding gave the bytes of 3 frame\(s\) of 24x32, where its container lists 4" \
+    $S reconstruct --psf sim/psf.png --meas png4_bad.mkv --method fista --iters 3 --out vbad
+  mkdir -p vsz && cp sim/meas/frame_00[0-2].png vsz/ && ffmpeg -v error -y -i sim/meas/frame_003.png -vf scale=64:48 vsz/frame_003.png
+  ffmpeg -v error -y -framerate 10 -i vsz/frame_%03d.png -c:v copy vsz.mkv
+  expect 2 "vsz.mkv: decoding gave the bytes of [0-9]+ frame\(s\) of 24x32, where its container lists 4" \
+    $S reconstruct --psf sim/psf.png --meas vsz.mkv --method fista --iters 3 --out vbad
+  [ ! -e vbad ] && ok || bad "a damaged video: vbad written"
+fi
+head -c "$(( $(stat -c %s sim/gt/frame_000.png) - 12 ))" sim/gt/frame_000.png >noiend.png
+expect 2 "noiend.png: corrupt PNG \(no IEND chunk: the file is cut short\)" $S eval --gt noiend.png --rec sim/gt/frame_000.png
 # A deleted current folder: named as such (2), never an internal error.
 mkdir gone && (cd gone && rmdir ../gone && expect 2 "the current folder no longer exists" \
   $S reconstruct --psf "$T/sim/psf.png" --meas "$T/sim/meas" --method fista --iters 3 --out "$T/from_gone"; echo "$pass $fail" >"$T/gone.txt")
@@ -271,7 +297,7 @@ during "echo mine >o7.checkpoint/notes.txt" $S $R --method inr --preset tiny --i
 [ $rc = 0 ] && [ "$(cat o7.checkpoint/notes.txt)" = mine ] && [ -f o7/frame_000.png ] && ok || bad "a file in o7.checkpoint/ during the run: exit $rc: $(tail -1 err_d.txt)"
 # An interrupted rerun over a finished output: the old one stays, the partial frames go beside.
 snapshot m1
-$S $R --method fista --iters 100000 --window 1 --device cpu --out m1 >/dev/null 2>err_m1.txt &
+env --default-signal=INT $S $R --method fista --iters 100000 --window 1 --device cpu --out m1 >/dev/null 2>err_m1.txt &
 pid=$!
 for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" err_m1.txt 2>/dev/null && break; sleep 0.05; done
 kill -INT $pid; wait $pid; rc=$?
@@ -319,7 +345,7 @@ read -r pass fail <"$T/subshell"
 $S simulate --scene hydra --frames 8 --size 96 128 --photons 50 --seed 3 --out wsim >/dev/null 2>&1
 for phase in "fista frames" "inr warm start"; do
   rm -rf wint
-  $S reconstruct --psf wsim/psf.png --meas wsim/meas --method inr --motion on --warm-start 100000 --device cpu --out wint 2>err_w.txt &
+  env --default-signal=INT $S reconstruct --psf wsim/psf.png --meas wsim/meas --method inr --motion on --warm-start 100000 --device cpu --out wint 2>err_w.txt &
   pid=$!
   for _ in $(seq 1 1200); do grep -q "\[$phase" err_w.txt 2>/dev/null && break; sleep 0.05; done
   t0=$(date +%s%N)
@@ -479,7 +505,7 @@ for dev in ${STINR_ROBUST_BACKENDS:-cpu}; do
   for f in full_$dev/*; do identical "$f" "kill_$dev/$(basename "$f")" && ok || bad "$dev: $(basename "$f") differs after kill and resume"; done
   [ ! -e kill_$dev.checkpoint ] && ok || bad "$dev: checkpoint left after a complete run"
   # SIGINT: a checkpoint and the frames so far, exit 130; then --resume.
-  $C --out int_$dev >/dev/null 2>err_int.txt &
+  env --default-signal=INT $C --out int_$dev >/dev/null 2>err_int.txt &
   pid=$!
   for _ in $(seq 1 600); do grep -q "it [0-9]*/400" err_int.txt 2>/dev/null && break; sleep 0.05; done
   kill -INT $pid
@@ -521,7 +547,7 @@ cmp -s fp16full/parameters.f32 full_cpu/parameters.f32 && bad "fp16: the same pa
 sigint() {
   local out=$1
   shift
-  $S $R "$@" --out "$out" >/dev/null 2>"err_$out.txt" &
+  env --default-signal=INT $S $R "$@" --out "$out" >/dev/null 2>"err_$out.txt" &
   local pid=$!
   for _ in $(seq 1 600); do grep -q "it [0-9]*/100000" "err_$out.txt" 2>/dev/null && break; sleep 0.05; done
   kill -INT $pid

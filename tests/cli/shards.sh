@@ -87,6 +87,10 @@ done
 cp summary.json edited.json && edit_json edited.json "j['ymax'] = j['ymax']"
 $S reconstruct $A --shard 1/3 --summary edited.json --out resealed >/dev/null 2>err.txt && ok || bad "a summary sealed again unchanged: $(tail -1 err.txt)"
 expect_refusal "not a shard of light_0's run: its summary file" $S merge joined_light light_0 resealed light_2 --force
+# A summary made with another PSF than the shard's is refused before any data is read.
+expect_refusal "summary.json: made from another --psf file than other/psf.png" $S reconstruct ${A/sim\/psf.png/other\/psf.png} --shard 1/3 --summary summary.json --out bad
+cp summary.json edited.json && edit_json edited.json "j['saturated'] = '0x1p-1'"
+expect_refusal "edited.json: saturated is not a whole count" $S reconstruct $A --shard 1/3 --summary edited.json --out bad
 [ ! -e bad ] && ok || bad "a refused summary left files"
 
 # Refusals, each naming the shard, with OUT (an earlier merge) untouched.
@@ -130,6 +134,25 @@ for w in damaged/window_*.npy; do
   expect_refusal "$w: its bytes are not the ones its shard wrote" $S merge joined part_0 damaged part_2 --force
   cp keep.npy "$w"
 done
+# parameters.f32 is merged only as its shard wrote it: a link, or other bytes, are refused.
+mv damaged/parameters.f32 keep.f32 && ln -s /etc/passwd damaged/parameters.f32
+expect_refusal "damaged/parameters.f32: is a symbolic link" $S merge joined part_0 damaged part_2 --force
+rm damaged/parameters.f32 && head -c 4000 /dev/urandom >damaged/parameters.f32
+expect_refusal "damaged/parameters.f32: its bytes are not the ones its shard wrote" $S merge joined part_0 damaged part_2 --force
+mv -f keep.f32 damaged/parameters.f32
+# Behind the seal (sealed again after the edit), every value merge uses is range-checked.
+for edit in "seconds=-1e300" "seconds='abc'" "ceiling_fraction=-7" "history=5" "history=[['a']*8]" "plan=5"; do
+  cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['${edit%%=*}'] = ${edit#*=}"
+  expect_refusal "damaged/shard.json: ${edit%%=*} " $S merge joined part_0 damaged part_2 --force
+done
+cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['windows'][0]['frame_residuals'][0] = '-0x1p+0'"
+expect_refusal "damaged/shard.json: frame_residuals of window 1 holds a negative residual" $S merge joined part_0 damaged part_2 --force
+# A window array of values no reconstruction holds, its checksum forged to match: refused.
+cp part_1/shard.json damaged/ && cp damaged/window_0001.npy keep.npy
+/usr/bin/python3 -c "import numpy as n; a = n.load('keep.npy'); a[:] = -1e30 * 10; n.save('damaged/window_0001.npy', a)"
+edit_json damaged/shard.json "import zlib; j['windows'][0]['crc32'] = '%08x' % zlib.crc32(open('damaged/window_0001.npy', 'rb').read())"
+expect_refusal "damaged/window_0001.npy: value 0 is .*, not a finite value a reconstruction holds" $S merge joined part_0 damaged part_2 --force
+cp keep.npy damaged/window_0001.npy && cp part_1/shard.json damaged/
 ws=(damaged/window_*.npy)
 if [ ${#ws[@]} -ge 2 ]; then
   cp "${ws[0]}" keep.npy && cp "${ws[1]}" "${ws[0]}"
@@ -139,7 +162,7 @@ fi
 head -c 300 part_1/shard.json >damaged/shard.json
 expect_refusal "damaged/shard.json" $S merge joined part_0 damaged part_2 --force
 cp part_1/shard.json damaged/ && rm -f damaged/window_0002.npy
-expect_refusal "window_0002.npy is missing" $S merge joined part_0 damaged part_2 --force
+expect_refusal "window_0002.npy, which its shard.json lists .window 2.s frames., is missing" $S merge joined part_0 damaged part_2 --force
 unchanged joined "damaged shards"
 # The run's own inputs are never merge's OUT, even with --force, from any folder (fixed 2026-12-25).
 snapshot sim

@@ -74,6 +74,10 @@ class Reconstruct(unittest.TestCase):
         for bad in (-1, 10**12):
             with self.assertRaisesRegex(ValueError, "saturated %d: must be a count of the measurements' values" % bad):
                 stinr.plan(s["meas"], saturated=bad)
+        with self.assertRaisesRegex(TypeError, "saturated=True: expected a count"):
+            stinr.plan(s["meas"], saturated=True)
+        with self.assertRaisesRegex(ValueError, "must be a count"):
+            stinr.plan(s["meas"], saturated=10**30)
         with self.assertRaisesRegex(ValueError, "frames of at least 4x4 pixels; these are 2x2"):
             stinr.plan(np.asarray(s["meas"])[:, :2, :2])
 

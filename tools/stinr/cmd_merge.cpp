@@ -140,12 +140,11 @@ void merge_command(const MergeFlags& o) {
   const Json record = merged_record(last, r, sorted_dirs, sorted, shown_scale);
   Json marker = Json::object();
   marker.set("made_by", kMadeBy).set("method", "inr").set("joined_by", "stinr merge").set("shards", N);
-  const std::string params = sorted_dirs.back() + "/parameters.f32";
   publish_folder(out, marker.dump() + "\n", [&](const std::string& tmp) {
     write_result_files(tmp, r, shown, f);
     if (!first.plan.is_null()) write_text(tmp + "/plan.json", first.plan.dump() + "\n");
     write_text(tmp + "/run.json", record.dump() + "\n");
-    if (std::filesystem::is_regular_file(params)) write_text(tmp + "/parameters.f32", read_text(params, size_t(1) << 32));
+    if (!last.parameter_bytes.empty()) write_text(tmp + "/parameters.f32", last.parameter_bytes);  // checked by read_shard
   });
   std::printf("merge: %d shard(s), %d window(s), %d frame(s), %.2f s of shard work; wrote %s/\n", N, r.batches, video.frames,
               r.seconds, out.path.c_str());

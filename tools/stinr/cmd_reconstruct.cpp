@@ -256,6 +256,7 @@ void reconstruct_command(Flags& o) {
   std::optional<SummaryFile> summary;
   if (!o.summary.empty()) {
     summary = read_summary(o.summary);
+    check_summary_inputs(*summary, o);
     const pipeline::WindowRange fr = pipeline::shard_frames(summary->summary, po.shard.index, po.shard.count);
     prep.first_frame = fr.first, prep.frame_count = fr.end - fr.first;
     o.summary_inputs = summary->inputs;

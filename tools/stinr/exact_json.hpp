@@ -31,15 +31,19 @@ class ExactFields {
   int whole(const Json& j, const std::string& key, double lo, double hi) const {
     const Json& v = at(j, key);
     const double x = v.number(NAN);
-    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi) || x != std::floor(x)) bad(key, "is not a whole number in range");
+    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi) || x != std::floor(x))
+      bad(key, "is not a whole number in [" + std::to_string(long(lo)) + ", " + std::to_string(long(hi)) + "]");
     return int(x);
   }
   // A JSON number in [lo, hi].
   double number_in(const Json& j, const std::string& key, double lo, double hi) const {
     const Json& v = at(j, key);
     const double x = v.number(NAN);
-    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi))
-      bad(key, "is not a number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (v.type() != Json::Type::Number || !(x >= lo && x <= hi)) {
+      char b[64];
+      std::snprintf(b, sizeof b, "is not a number in [%g, %g]", lo, hi);
+      bad(key, b);
+    }
     return x;
   }
   // A finite hex float string (`v` itself; `key` names it).
@@ -59,7 +63,8 @@ class ExactFields {
   // A hex float that is a whole number in [lo, hi].
   int exact_whole(const Json& j, const std::string& key, double lo, double hi) const {
     const double x = exact(j, key);
-    if (x != std::floor(x) || x < lo || x > hi) bad(key, "is not a whole number in range");
+    if (x != std::floor(x) || x < lo || x > hi)
+      bad(key, "is " + hex_float(x) + ", not a whole number in [" + std::to_string(long(lo)) + ", " + std::to_string(long(hi)) + "]");
     return int(x);
   }
   std::string text(const Json& j, const std::string& key) const {

@@ -21,7 +21,11 @@ void on_signal(int sig) {
   if (interrupt_flag().exchange(true)) die_by(sig);  // the second one: the default action
 }
 
+// A signal the parent set to be ignored stays ignored: nohup's SIGHUP, a non-interactive
+// shell's background job's SIGINT, a `trap '' INT` (the convention every program keeps).
 void handle(int sig) {
+  struct sigaction old {};
+  if (sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) return;
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);

@@ -3,7 +3,8 @@
 // set interrupt_flag() while the command is one that stops cleanly (reconstruct: the signal is
 // pending from the first instruction, so even one in its first milliseconds ends the run with exit
 // 130, its lock removed and nothing half-written); for every other command, and for a second
-// signal, the default action (the process ends at once, as usual).
+// signal, the default action (the process ends at once, as usual). A signal ignored when stinr
+// starts (nohup, a script's background job's SIGINT) stays ignored.
 #include <atomic>
 #include <string>
 

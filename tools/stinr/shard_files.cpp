@@ -32,37 +32,63 @@ Json history_json(const std::vector<pipeline::LossPoint>& h) {
   return a;
 }
 
-// A window array written, and its CRC-32 as read back from the disk (what merge will read).
-std::string write_window(const std::string& file, const Video& v) {
-  write_npy_video(file, v);
+std::string hex8(uint32_t x) {
   char b[12];
-  std::snprintf(b, sizeof b, "%08x", unsigned(crc32_of(read_text(file, size_t(1) << 34))));
+  std::snprintf(b, sizeof b, "%08x", unsigned(x));
   return b;
 }
 
-// A window array read back: its bytes must be the ones shard.json's checksum names (a zeroed,
-// reordered or another window's file is refused), then its shape the window's.
-Video read_window(const std::string& dir, const std::string& file, const std::string& crc, bool motion, const Shape& want,
-                  const std::string& what) {
-  if (!std::filesystem::is_regular_file(file)) bad_input(dir + ": " + file + " is missing");
+// A window array written, and its CRC-32 as read back from the disk (what merge will read).
+std::string write_window(const std::string& file, const Video& v) {
+  write_npy_video(file, v);
+  return hex8(crc32_of(read_text(file, size_t(1) << 34)));
+}
+
+// A file of the shard folder read whole, once: a regular file (a link, FIFO or device is named
+// as such), its bytes those whose CRC-32 shard.json records. `listed` says why it should be there.
+std::string read_checked(const std::string& dir, const std::string& file, const std::string& crc, const std::string& listed) {
+  std::error_code ec;
+  const auto st = std::filesystem::symlink_status(file, ec);
+  if (!std::filesystem::exists(st))
+    bad_input(dir + ": " + file + ", which its " + kShardManifest + " lists (" + listed + "), is missing (a " + kShardManifest +
+              " copied from another shard's folder?)");
+  if (std::filesystem::is_symlink(st)) bad_input(file + ": is a symbolic link; a shard's files are its own, not links");
   check_input_file(file, uint64_t(1) << 34);
   const std::string bytes = read_text(file, size_t(1) << 34);
-  char b[12];
-  std::snprintf(b, sizeof b, "%08x", unsigned(crc32_of(bytes)));
-  if (crc != b)
-    bad_input(file + ": its bytes are not the ones its shard wrote (crc32 " + b + ", " + kShardManifest + " says " + crc +
+  if (const std::string got = hex8(crc32_of(bytes)); got != crc)
+    bad_input(file + ": its bytes are not the ones its shard wrote (crc32 " + got + ", " + kShardManifest + " says " + crc +
               "): damaged, replaced or edited; run that shard again");
+  return bytes;
+}
+
+// A window array read back: its bytes must be the ones shard.json's checksum names (a zeroed,
+// reordered or another window's file is refused), then its shape the window's and every value
+// finite and within what a reconstruction holds.
+Video read_window(const std::string& dir, const std::string& file, const std::string& crc, bool motion, const Shape& want,
+                  const std::string& what) {
+  (void)read_checked(dir, file, crc, what);
   const Video v = io::read_npy(file, motion);
   if (!(v.shape == want)) bad_input(file + ": " + v.shape.str() + ", not " + what);
+  for (size_t i = 0; i < v.data.size(); ++i)
+    if (!(std::fabs(v.data[i]) <= 1e30f))
+      bad_input(file + ": value " + std::to_string(i) + " is " + std::to_string(v.data[i]) + ", not a finite value a reconstruction holds");
   return v;
 }
 
 std::vector<pipeline::LossPoint> read_history(const ExactFields& r, const Json& j) {
   std::vector<pipeline::LossPoint> h;
-  for (const Json& row : r.at(j, "history").items()) {
-    if (row.items().size() != 8) r.bad("history", "holds a point that is not 8 values");
+  const Json& rows = r.at(j, "history");
+  if (rows.type() != Json::Type::Array) r.bad("history", "is not a list of points");
+  for (const Json& row : rows.items()) {
+    if (row.type() != Json::Type::Array || row.items().size() != 8) r.bad("history", "holds a point that is not 8 values");
     double d[8];
-    for (int k = 0; k < 8; ++k) d[k] = row.items()[size_t(k)].number(NAN);
+    for (int k = 0; k < 8; ++k) {
+      const Json& x = row.items()[size_t(k)];
+      if (!x.is_null() && x.type() != Json::Type::Number) r.bad("history", "holds a value that is not a number");
+      d[k] = x.number(NAN);
+    }
+    if (!(d[0] >= 0 && d[1] >= 0 && d[0] == std::floor(d[0]) && d[1] == std::floor(d[1])) || !(d[2] >= 0 || std::isnan(d[2])))
+      r.bad("history", "holds a point whose batch, step or seconds are out of range");
     pipeline::LossPoint p;
     p.batch = int(d[0]), p.iteration = int(d[1]), p.seconds = d[2], p.data_residual = d[3], p.objective = d[4];
     p.psnr = d[5], p.ssim = d[6], p.held_out = d[7];
@@ -118,6 +144,8 @@ void write_shard(const std::string& dir, const ShardFolder& s) {
   m.set("held_out_step", r.held_out_step).set("warm_start_steps", r.warm_start_steps);
   m.set("ceiling_fraction", r.ceiling_fraction).set("parameters", double(r.parameters)).set("final_loss", r.final_loss);
   m.set("history", history_json(r.history)).set("plan", s.plan).set("record", s.record);
+  const std::vector<float>& pv = r.parameter_values;  // written as parameters.f32 beside it
+  m.set("parameters_crc32", pv.empty() ? Json() : Json(hex8(crc32_of(pv.data(), pv.size() * sizeof(float)))));
   write_text(dir + "/" + kShardManifest, sealed_dump(m));
 }
 
@@ -159,7 +187,10 @@ ShardFolder read_shard(const std::string& dir) {
     p.index = r.whole(w, "index", k, k), p.f0 = r.whole(w, "f0", span.f0, span.f0);
     r.whole(w, "frames", span.n, span.n);
     p.steps = r.whole(w, "steps", 0, 1e9);
-    for (const Json& v : r.at(w, "frame_residuals").items()) p.frame_residual.push_back(r.hex(v, "frame_residuals"));
+    for (const Json& v : r.at(w, "frame_residuals").items()) {
+      p.frame_residual.push_back(r.hex(v, "frame_residuals"));
+      if (!(p.frame_residual.back() >= 0)) r.bad("frame_residuals", "of window " + std::to_string(k) + " holds a negative residual");
+    }
     if (p.frame_residual.size() != size_t(span.n)) r.bad("frame_residuals", "of window " + std::to_string(k) + " is not one per frame");
     const std::string wk = "window " + std::to_string(k) + "'s ";
     p.rec = read_window(dir, window_file(dir, k, ""), r.text(w, "crc32"), false, Shape{span.n, id.channels, id.height, id.width},
@@ -171,11 +202,15 @@ ShardFolder read_shard(const std::string& dir) {
   }
   ir.steps = r.whole(j, "steps", 0, 1e12), ir.rollbacks = r.whole(j, "rollbacks", 0, 1e9);
   ir.early_stops = r.whole(j, "early_stops", 0, 1e9), ir.windows = s.end - s.first;
-  ir.seconds = r.at(j, "seconds").number(0), ir.held_out_step = r.whole(j, "held_out_step", 0, 1e9);
-  ir.warm_start_steps = r.whole(j, "warm_start_steps", 0, 1e9), ir.ceiling_fraction = r.at(j, "ceiling_fraction").number(0);
-  ir.parameters = size_t(r.whole(j, "parameters", 0, 1e12)), ir.final_loss = r.at(j, "final_loss").number(0);
+  ir.seconds = r.number_in(j, "seconds", 0, 1e12), ir.held_out_step = r.whole(j, "held_out_step", 0, 1e9);
+  ir.warm_start_steps = r.whole(j, "warm_start_steps", 0, 1e9), ir.ceiling_fraction = r.number_in(j, "ceiling_fraction", 0, 1);
+  ir.parameters = size_t(r.whole(j, "parameters", 0, 1e12));
+  ir.final_loss = r.at(j, "final_loss").is_null() ? 0 : r.number_in(j, "final_loss", 0, 1e300);
   ir.history = read_history(r, j);
   s.plan = r.at(j, "plan"), s.record = r.at(j, "record");
+  if (!s.plan.is_null() && s.plan.type() != Json::Type::Object) r.bad("plan", "is not a plan");
+  if (const Json& pc = r.at(j, "parameters_crc32"); !pc.is_null())
+    s.parameter_bytes = read_checked(dir, dir + "/parameters.f32", r.text(j, "parameters_crc32"), "the parameters");
   {  // what merge writes the frames with: the ranges reconstruct's own flags take
     const ExactFields f(path + ": record.files");
     if (s.record.type() != Json::Type::Object) r.bad("record", "is not the shard's run record");

@@ -37,6 +37,9 @@ struct ShardFolder {
   Json plan;                 // the plan (null without one)
   std::string device;
   pipeline::InrResult inr;   // its windows (parts), history and sums, as reconstruct() left them
+  // read_shard: parameters.f32's bytes, checked against the CRC-32 shard.json records (empty
+  // when the run kept none); merge writes these, never the file read a second time.
+  std::string parameter_bytes;
 };
 
 // The command line's arguments that name this shard or where and how it runs, left out of

@@ -1,8 +1,11 @@
 #include "shard_run.hpp"
 
+#include <tuple>
+
 #include <cstdio>
 #include <cstdlib>
 
+#include "checkpoint.hpp"
 #include "core/error.hpp"
 #include "io/image_io.hpp"
 #include "io/safe_output.hpp"
@@ -60,6 +63,22 @@ void check_only(const Flags& o, const pipeline::Options& po, const PrepareOption
                                             "stinr reconstruct --check-only --summary-out", o.force, "--force");
   write_text(path, summary_text(f));
   std::printf("%s; wrote the summary %s\n", line.c_str(), path.c_str());
+}
+
+void check_summary_inputs(const SummaryFile& f, const Flags& o) {
+  for (const auto& [key, flag, path] : {std::tuple<const char*, const char*, const std::string&>{"psf", "--psf", o.psf},
+                                        {"dark", "--dark", o.prep.dark}, {"gt", "--gt", o.gt}}) {
+    const bool recorded = f.inputs.has(key);
+    if (!recorded && path.empty()) continue;
+    if (recorded != !path.empty())
+      bad_input("--summary " + o.summary + ": made " + (recorded ? "with " : "without ") + flag + ", this shard runs " +
+                (path.empty() ? "without it" : "with " + path) + "; make the summary with the shards' files");
+    char hex[24];
+    std::snprintf(hex, sizeof hex, "%016llx", (unsigned long long)hash_inputs({path}));
+    if (f.inputs[key]["fnv1a64"].str() != hex)
+      bad_input("--summary " + o.summary + ": made from another " + flag + " file than " + path + " (checksum " +
+                f.inputs[key]["fnv1a64"].str() + ", this one's " + hex + "); make the summary with the shards' files");
+  }
 }
 
 // A shard's frames (from `first`) against the summary it was given: the video's frame count and

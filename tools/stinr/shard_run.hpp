@@ -16,6 +16,9 @@ pipeline::Options::Shard parse_shard(const Flags& o, bool inr);
 void check_only(const Flags& o, const pipeline::Options& po, const PrepareOptions& prep);
 // A shard's frames (from `first`) against the summary it was given: the video's frame count and
 // frame shape, and each frame's checksum.
+// The PSF, dark frame and truth files against the checksums the summary recorded of them
+// (the frames are checked by check_summary): before any data is read.
+void check_summary_inputs(const SummaryFile& f, const Flags& o);
 void check_summary(const SummaryFile& f, const DataPair& d, const Flags& o, int first);
 
 }  // namespace stinr::cli

@@ -115,6 +115,7 @@ SummaryFile read_summary(const std::string& path) {
   v.zero_residual = r.exact_in(j, "zero_residual", 0, 1e300, "a residual >= 0");
   v.saturated = long(r.exact_in(j, "saturated", 0, double(v.shape.frames) * v.shape.channels * v.shape.height * v.shape.width,
                                 "a count of the video's values"));
+  if (double(v.saturated) != r.exact(j, "saturated")) r.bad("saturated", "is not a whole count");
   v.holdout = r.exact_in(j, "holdout", 0, 0.5, "a fraction in [0, 0.5]");
   v.window = r.exact_whole(j, "window", 1, v.shape.frames), v.overlap = r.exact_whole(j, "overlap", 0, v.window / 2);
   if (!(v.ymax > 0)) r.bad("ymax", "is not positive");
