@@ -134,11 +134,11 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
   // What decoding will hold, known before it starts: the decoded bytes and their floats (4 bytes
   // a sample) with room for one prepared copy, against 4 GiB of frames and the memory there is.
   const double wanted = count > 0 ? double(count) : double(std::max(1L, p.frames));
-  // Measured: `plan` on 200,000 8-bit frames peaked at 2.4 GB for 154 MB decoded (the frames as
-  // float32, the prepared copies and the plan's per-block statistics): counted as 16 bytes a
-  // sample beside the decoded bytes.
+  // Measured: `plan` on 200,000 8-bit frames of 24x32 peaked at 2.41 GB for 154 MB decoded (the
+  // frames as float32, the saturation mask, the prepared copies, the plan's statistics: about 15
+  // bytes a sample): counted as 20 bytes a sample beside the decoded bytes.
   const double samples = wanted * double(p.width) * p.height * l->channels;
-  const double raw = wanted * double(frame_bytes), peak = raw + 16.0 * samples;
+  const double raw = wanted * double(frame_bytes), peak = raw + 20.0 * samples;
   const size_t max_bytes = size_t(1) << 32;  // 4 GiB of decoded frames
   const std::string what = std::to_string(long(wanted)) + " frame(s) of " + std::to_string(p.height) + "x" +
                            std::to_string(p.width) + "x" + std::to_string(l->channels) + " (" + p.pix_fmt + ")";
