@@ -152,3 +152,12 @@ TEST_CASE("a sealed JSON file reads back; an edit, a reformat or a missing seal 
   CHECK_THROWS_WITH(parse_sealed(text + " ", "s.json"), doctest::Contains("has no checksum"));
   CHECK_THROWS_WITH(parse_sealed("", "s.json"), doctest::Contains("has no checksum"));
 }
+
+TEST_CASE("JSON strings take whole, shortest UTF-8 sequences only") {
+  CHECK(Json::parse("\"caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80\"", "j").str() == "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
+  for (const char* bad : {"\"\xff\xfe\"", "\"\xc0\x80\"", "\"\xe0\x80\x80\"", "\"\xed\xa0\x80\"", "\"\xf4\x90\x80\x80\"",
+                          "\"\xc3\"", "\"\xe2\x82\""}) {
+    CAPTURE(bad);
+    CHECK_THROWS_WITH(Json::parse(bad, "j"), doctest::Contains("invalid UTF-8 in a string"));
+  }
+}

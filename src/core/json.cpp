@@ -1,5 +1,7 @@
 #include "core/json.hpp"
 
+#include <cstdint>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -130,6 +132,10 @@ struct Parser {
       if (i >= t.size()) fail("unterminated string");
       const char c = t[i++];
       if (c == '"') return s;
+      if (uint8_t(c) >= 0x80) {  // raw UTF-8: a whole, shortest sequence, or refused
+        utf8(uint8_t(c), s);
+        continue;
+      }
       if (c != '\\') {
         s += c;
         continue;
@@ -153,6 +159,20 @@ struct Parser {
         default: s += e;
       }
     }
+  }
+  // The rest of a UTF-8 sequence whose lead byte `b` was just read (RFC 3629: no overlong forms,
+  // no surrogates, nothing above U+10FFFF), appended to s.
+  void utf8(uint8_t b, std::string& s) {
+    const int n = b >= 0xC2 && b <= 0xDF ? 1 : b >= 0xE0 && b <= 0xEF ? 2 : b >= 0xF0 && b <= 0xF4 ? 3 : -1;
+    if (n < 0 || i + size_t(n) > t.size()) fail("invalid UTF-8 in a string");
+    const uint8_t b1 = uint8_t(t[i]);
+    const uint8_t lo = b == 0xE0 ? 0xA0 : b == 0xF0 ? 0x90 : 0x80, hi = b == 0xED ? 0x9F : b == 0xF4 ? 0x8F : 0xBF;
+    if (b1 < lo || b1 > hi) fail("invalid UTF-8 in a string");
+    for (int k = 1; k < n; ++k)
+      if ((uint8_t(t[i + size_t(k)]) & 0xC0) != 0x80) fail("invalid UTF-8 in a string");
+    s += char(b);
+    s.append(t, i, size_t(n));
+    i += size_t(n);
   }
   Json value(int depth) {
     if (depth > 64) fail("nested too deeply");

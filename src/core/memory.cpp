@@ -39,7 +39,11 @@ uint64_t read_number(const char* path) {
 
 uint64_t available_host_memory_bytes() {
   uint64_t have = read_field("/proc/meminfo", "MemAvailable:", 1024);
-  auto bound = [&](uint64_t b) { have = have > 0 ? std::min(have, b) : b; };
+  // A bound of nothing left is 1 byte, not 0 (which says "unknown" and would skip the checks).
+  auto bound = [&](uint64_t b) {
+    b = std::max<uint64_t>(b, 1);
+    have = have > 0 ? std::min(have, b) : b;
+  };
   // A container's limit (cgroup v2), which MemAvailable does not show.
   if (const uint64_t max = read_number("/sys/fs/cgroup/memory.max"); max > 0) {
     const uint64_t used = read_number("/sys/fs/cgroup/memory.current");

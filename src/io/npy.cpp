@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,7 @@ struct NpyHeader {
   int bytes = 0;            // of an element
 };
 
-std::string read_header_text(std::ifstream& f, const std::string& path) {
+std::string read_header_text(std::istream& f, const std::string& path) {
   char magic[8];
   if (!f.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0) bad_input(path + ": not a .npy file (bad magic)");
   const int major = uint8_t(magic[6]);
@@ -152,9 +153,8 @@ void to_planar(const std::vector<char>& raw, int bytes, Video& v) {
 
 }  // namespace
 
-Video read_npy(const std::string& path, bool field) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) bad_input(path + ": cannot open");
+namespace {
+Video read_npy_from(std::istream& f, const std::string& path, bool field) {
   const NpyHeader h = parse_header(read_header_text(f, path), path);
   const Shape s = video_shape(h, field, path);
   // The file must hold the data the header claims before anything that size is allocated.
@@ -173,6 +173,18 @@ Video read_npy(const std::string& path, bool field) {
   v.full_scale = h.bytes == 1 ? 255.f : (h.bytes == 2 ? 65535.f : 0.f);
   to_planar(raw, h.bytes, v);
   return v;
+}
+}  // namespace
+
+Video read_npy(const std::string& path, bool field) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) bad_input(path + ": cannot open");
+  return read_npy_from(f, path, field);
+}
+
+Video read_npy_bytes(const std::string& bytes, const std::string& path, bool field) {
+  std::istringstream f(bytes, std::ios::binary);
+  return read_npy_from(f, path, field);
 }
 
 }  // namespace stinr::io

@@ -10,6 +10,8 @@ Video read_png(const std::string& path);
 Video read_tiff(const std::string& path);
 // field: a motion field (H, W, 2), returned as 1 x 2 x H x W; otherwise the shapes read_image takes.
 Video read_npy(const std::string& path, bool field = false);
+// The same from a file's bytes already read (and checked: a shard's window arrays); `path` names it.
+Video read_npy_bytes(const std::string& bytes, const std::string& path, bool field = false);
 // A video file (.mkv, .avi, .mov, .nut, .mp4, ...) decoded by ffmpeg: its frames, full scale the
 // pixel format's (a 12-bit grey video: 4095). Lossy codecs and YUV pixel formats are refused
 // with the reason; BadInput without ffmpeg. The frame count, size and pixel format come from

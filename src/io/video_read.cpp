@@ -2,6 +2,8 @@
 // pixel format; only lossless codecs are read, and each pixel format is decoded to a layout that
 // keeps the stored values (a 12-bit grey video gives 0..4095, not a rescaled 16-bit range).
 // The path goes to ffmpeg as file:PATH, so no name is read as a protocol (http:, pipe:, concat:).
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cstring>
 #include <map>
@@ -75,6 +77,15 @@ std::string first_line(const std::string& s) {
   return l.size() > 300 ? l.substr(0, 300) + "..." : l;
 }
 
+// Where ffmpeg or ffprobe failed under an address-space limit (ulimit -v, which they inherit),
+// that may be why: said beside their own reason.
+std::string limit_hint() {
+  rlimit as{};
+  if (getrlimit(RLIMIT_AS, &as) != 0 || as.rlim_cur == RLIM_INFINITY) return "";
+  return " (ffmpeg and ffprobe run under this process's address-space limit, ulimit -v " +
+         std::to_string(uint64_t(as.rlim_cur) >> 20) + " MiB, which may be too small for them)";
+}
+
 struct Probe {
   std::string codec, pix_fmt;
   int width = 0, height = 0;
@@ -90,7 +101,8 @@ Probe probe(const std::string& path) {
                                        "stream=codec_name,pix_fmt,width,height,nb_read_packets", "-of",
                                        "default=noprint_wrappers=1", "file:" + path},
                                       1 << 16);
-  if (r.exit_code != 0) bad_input(path + ": ffprobe cannot read it (damaged, cut short, or not a video): " + first_line(r.err));
+  if (r.exit_code != 0)
+    bad_input(path + ": ffprobe cannot read it (damaged, cut short, or not a video): " + first_line(r.err) + limit_hint());
   std::map<std::string, std::string> f = fields(r.out);
   Probe p;
   p.codec = f["codec_name"], p.pix_fmt = f["pix_fmt"];
@@ -99,6 +111,33 @@ Probe probe(const std::string& path) {
     p.frames = std::atol(n.c_str());
   if (p.codec.empty()) bad_input(path + ": holds no video stream");
   return p;
+}
+
+// Codecs whose every packet is an image with its own size (a PNG, a TIFF): a frame of another
+// size can sit among the others, which the stream's size does not say.
+bool sized_per_frame(const std::string& codec) { return codec == "png" || codec == "apng" || codec == "tiff"; }
+
+// Every frame up to first + count (count 0: all) of the stream's size, from ffprobe's decode of
+// them: BadInput naming the first frame of another size (ffmpeg would rescale it, or with
+// -autoscale 0 give its pixels in another shape).
+void check_frame_sizes(const std::string& path, const Probe& p, int first, int count) {
+  std::vector<std::string> argv = {find_program("ffprobe"), "-v", "error", "-select_streams", "v:0"};
+  if (count > 0) argv.insert(argv.end(), {"-read_intervals", "%+#" + std::to_string(long(first) + count)});
+  argv.insert(argv.end(), {"-show_entries", "frame=width,height", "-of", "default=noprint_wrappers=1", "file:" + path});
+  const ProgramOutput r = run_program(argv, size_t(1) << 28);
+  if (r.exit_code != 0 || r.out_too_large) bad_input(path + ": ffprobe cannot list its frames: " + first_line(r.err) + limit_hint());
+  std::stringstream ss(r.out);
+  int k = 0, w = -1;
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("width=", 0) == 0) w = std::atoi(line.c_str() + 6);
+    if (line.rfind("height=", 0) != 0) continue;
+    const int h = std::atoi(line.c_str() + 7);
+    if (w != p.width || h != p.height)
+      bad_input(path + ": frame " + std::to_string(k) + " is " + std::to_string(h) + "x" + std::to_string(w) + ", not " +
+                std::to_string(p.height) + "x" + std::to_string(p.width) +
+                " as its first: a video's frames must all be one size (give them as a folder to see which)");
+    ++k, w = -1;
+  }
 }
 
 std::string gib(double bytes) {
@@ -148,6 +187,7 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
   if (const uint64_t avail = available_host_memory_bytes(); avail > 0 && peak > double(avail))
     bad_input(path + ": " + what + " need about " + gib(peak) + " of memory to read (decoded and as floats), and " +
               gib(double(avail)) + " is free: give fewer frames (ffmpeg -frames:v N, or --shard with --summary) or free memory");
+  if (sized_per_frame(p.codec)) check_frame_sizes(path, p, first, count);
   std::vector<std::string> argv = {find_program("ffmpeg"), "-nostdin", "-v", "error", "-i", "file:" + path, "-map", "0:v:0",
                                    "-fps_mode", "passthrough", "-autoscale", "0"};  // a frame of another size stays it
   if (count > 0) {  // only the frames asked for are kept
@@ -164,7 +204,7 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
   if (r.out_too_large)
     bad_input(path + ": decodes to more than 4 GiB, more than its container lists (" + what +
               "): give fewer frames (ffmpeg -frames:v N) or a folder of frames");
-  if (r.exit_code != 0) bad_input(path + ": ffmpeg cannot decode it: " + first_line(r.err));
+  if (r.exit_code != 0) bad_input(path + ": ffmpeg cannot decode it: " + first_line(r.err) + limit_hint());
   if (r.out.empty() || r.out.size() % frame_bytes != 0)
     bad_input(path + ": decoding gave " + std::to_string(r.out.size()) + " bytes, not whole frames of " + std::to_string(frame_bytes));
   // As many frames as the container lists, every one of the first's size: ffmpeg skips a frame

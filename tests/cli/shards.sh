@@ -89,6 +89,12 @@ $S reconstruct $A --shard 1/3 --summary edited.json --out resealed >/dev/null 2>
 expect_refusal "not a shard of light_0's run: its summary file" $S merge joined_light light_0 resealed light_2 --force
 # A summary made with another PSF than the shard's is refused before any data is read.
 expect_refusal "summary.json: made from another --psf file than other/psf.png" $S reconstruct ${A/sim\/psf.png/other\/psf.png} --shard 1/3 --summary summary.json --out bad
+# The plan inside a summary (--preset auto) is range-checked field by field behind the seal.
+$S reconstruct ${A/--preset tiny/--preset auto --motion on} --shard 0/3 --check-only --summary-out sauto.json --out x >/dev/null 2>err.txt || bad "auto summary: $(tail -1 err.txt)"
+for edit in "motion_prior=-0x1p+10" "frames_per_step=0x1.e848p+19" "holdout=0x1.4p+2" "inr_tv=0x1p+200" "warm_start_tv=-0x1p+0"; do
+  cp sauto.json edited.json && edit_json edited.json "j['plan']['${edit%%=*}'] = '${edit#*=}'"
+  expect_refusal "edited.json: plan: ${edit%%=*} is" $S reconstruct ${A/--preset tiny/--preset auto --motion on} --shard 1/3 --summary edited.json --out bad
+done
 cp summary.json edited.json && edit_json edited.json "j['saturated'] = '0x1p-1'"
 expect_refusal "edited.json: saturated is not a whole count" $S reconstruct $A --shard 1/3 --summary edited.json --out bad
 [ ! -e bad ] && ok || bad "a refused summary left files"
@@ -153,6 +159,31 @@ cp part_1/shard.json damaged/ && cp damaged/window_0001.npy keep.npy
 edit_json damaged/shard.json "import zlib; j['windows'][0]['crc32'] = '%08x' % zlib.crc32(open('damaged/window_0001.npy', 'rb').read())"
 expect_refusal "damaged/window_0001.npy: value 0 is .*, not a finite value a reconstruction holds" $S merge joined part_0 damaged part_2 --force
 cp keep.npy damaged/window_0001.npy && cp part_1/shard.json damaged/
+# Values in range each, whose product is not: windows near 1e30 at a scale near 1e30 give inf,
+# refused after the join (found in review, 2026-12-25); counts that would overflow a run's.
+for d in damaged part_0 part_2; do cp -r $d ${d}_big; done
+for d in damaged_big part_0_big part_2_big; do
+  for w in $d/window_????.npy; do
+    /usr/bin/python3 -c "import numpy as n; a = n.load('$w'); n.save('$w', (n.abs(a) + 1).astype(n.float32) * n.float32(1e29))"
+  done
+  edit_json $d/shard.json "import zlib, os
+for w in j['windows']:
+    f = '$d/window_%04d.npy' % w['index']; w['crc32'] = '%08x' % zlib.crc32(open(f, 'rb').read())
+    m = '$d/window_%04d_motion.npy' % w['index']
+    if os.path.exists(m): w['motion_crc32'] = '%08x' % zlib.crc32(open(m, 'rb').read())
+j['measurement_max'] = '0x1.8p+99'"
+done
+expect_refusal "give values beyond float32: damaged shard files; nothing was written" $S merge joined part_0_big damaged_big part_2_big --force
+rm -rf damaged_big part_0_big part_2_big
+cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['steps'] = 3000000000"
+expect_refusal "damaged/shard.json: steps is not a whole number in \[0, 1000000000\]" $S merge joined part_0 damaged part_2 --force
+cp part_1/shard.json damaged/ && edit_json damaged/shard.json "j['history'][0] = [1e18, 1e18, 1e300, 1e308, -1e308, -1e308, 1e308, -1e308]"
+expect_refusal "damaged/shard.json: history holds a point out of range" $S merge joined part_0 damaged part_2 --force
+cp part_1/shard.json damaged/ && mv damaged/shard.json damaged.json && ln -s ../damaged.json damaged/shard.json
+expect_refusal "damaged/shard.json: is a symbolic link" $S merge joined part_0 damaged part_2 --force
+rm damaged/shard.json && mkfifo damaged/shard.json
+expect_refusal "damaged/shard.json: is a FIFO" timeout 20 $S merge joined part_0 damaged part_2 --force
+rm damaged/shard.json && cp part_1/shard.json damaged/
 ws=(damaged/window_*.npy)
 if [ ${#ws[@]} -ge 2 ]; then
   cp "${ws[0]}" keep.npy && cp "${ws[1]}" "${ws[0]}"

@@ -5,6 +5,7 @@
 // inputs, options and command line; every shard exactly once); a refusal names the shard and
 // what differs, and leaves OUT as it was. Two merges into one OUT at once: the second is refused.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -106,6 +107,13 @@ void merge_command(const MergeFlags& o) {
     if (!seen.count(k))
       bad_input("shard " + std::to_string(k) + "/" + std::to_string(N) + " is missing (" + std::to_string(seen.size()) + " of " +
                 std::to_string(N) + " given; its folder is written when its run finishes); nothing was written");
+  {  // the run's totals fit what one run counts
+    double steps = 0, rollbacks = 0, stops = 0;
+    for (const ShardFolder& s : shards) steps += s.inr.steps, rollbacks += s.inr.rollbacks, stops += s.inr.early_stops;
+    if (steps > 2147483647.0 || rollbacks > 2147483647.0 || stops > 2147483647.0)
+      bad_input("the shards' steps (" + std::to_string(long(steps)) + ") pass what one run counts (2^31 - 1): a damaged shard.json; "
+                "nothing was written");
+  }
   std::vector<size_t> order(shards.size());
   for (size_t i = 0; i < shards.size(); ++i) order[size_t(shards[i].index)] = i;
   // 2. The output, planned (refused: nothing touched) and locked against a second merge.
@@ -128,13 +136,24 @@ void merge_command(const MergeFlags& o) {
   for (const ShardFolder& s : sorted) parts.push_back(s.inr);
   const Shape video{first.id.frames, first.id.channels, first.id.height, first.id.width};
   pipeline::Result r = pipeline::join_shards(std::move(parts), video, first.ymax, first.zero_residual);
+  for (const Video* v : {&r.frames, &r.motion})  // the windows' values at the measurements' scale
+    for (float x : v->data)
+      if (!std::isfinite(x))
+        bad_input("the shards' windows at their measurement scale (" + std::to_string(first.ymax) +
+                  ") give values beyond float32: damaged shard files; nothing was written");
   // 4. The files, as the shards' command line chose them.
   const Json& files = last.record["files"];
   FileChoices f;
   f.npy = files["save_npy"].boolean(), f.fps = files["fps"].number(10);
   if (!files["video"].is_null()) f.video = files["video"].str();
   f.display.gamma = files["display_gamma"].number(1), f.display.clip_percentile = files["display_clip"].number(100);
-  if (f.video) check_video(*f.video);
+  if (f.video) {
+    try {
+      check_video(*f.video);
+    } catch (const Error& e) {
+      bad_input(sorted_dirs.back() + "/" + kShardManifest + ": record.files.video: " + e.what());
+    }
+  }
   float shown_scale = 1;
   const Video shown = display_frames(r.frames, f.display, &shown_scale);
   const Json record = merged_record(last, r, sorted_dirs, sorted, shown_scale);

@@ -66,8 +66,7 @@ std::string read_checked(const std::string& dir, const std::string& file, const 
 // finite and within what a reconstruction holds.
 Video read_window(const std::string& dir, const std::string& file, const std::string& crc, bool motion, const Shape& want,
                   const std::string& what) {
-  (void)read_checked(dir, file, crc, what);
-  const Video v = io::read_npy(file, motion);
+  const Video v = io::read_npy_bytes(read_checked(dir, file, crc, what), file, motion);  // the bytes checked, not a second read
   if (!(v.shape == want)) bad_input(file + ": " + v.shape.str() + ", not " + what);
   for (size_t i = 0; i < v.data.size(); ++i)
     if (!(std::fabs(v.data[i]) <= 1e30f))
@@ -87,8 +86,14 @@ std::vector<pipeline::LossPoint> read_history(const ExactFields& r, const Json& 
       if (!x.is_null() && x.type() != Json::Type::Number) r.bad("history", "holds a value that is not a number");
       d[k] = x.number(NAN);
     }
-    if (!(d[0] >= 0 && d[1] >= 0 && d[0] == std::floor(d[0]) && d[1] == std::floor(d[1])) || !(d[2] >= 0 || std::isnan(d[2])))
-      r.bad("history", "holds a point whose batch, step or seconds are out of range");
+    // batch, step and seconds as a run writes them; each measure finite in its range, or null
+    // (not measured).
+    auto in = [&](double x, double lo, double hi) { return std::isnan(x) || (x >= lo && x <= hi); };
+    if (!(d[0] >= 0 && d[0] <= 1e9 && d[1] >= 0 && d[1] <= 1e9 && d[0] == std::floor(d[0]) && d[1] == std::floor(d[1])) ||
+        !in(d[2], 0, 1e12) || !in(d[3], 0, 1e30) || !in(d[4], -1e30, 1e30) || !in(d[5], -1e3, 1e3) || !in(d[6], -1, 1) ||
+        !in(d[7], 0, 1e30))
+      r.bad("history", "holds a point out of range (batch and step 0 to 1e9, seconds >= 0, residual and held-out loss >= 0, "
+                       "PSNR within 1000 dB, SSIM in [-1, 1])");
     pipeline::LossPoint p;
     p.batch = int(d[0]), p.iteration = int(d[1]), p.seconds = d[2], p.data_residual = d[3], p.objective = d[4];
     p.psnr = d[5], p.ssim = d[6], p.held_out = d[7];
@@ -151,8 +156,14 @@ void write_shard(const std::string& dir, const ShardFolder& s) {
 
 ShardFolder read_shard(const std::string& dir) {
   const std::string path = dir + "/" + kShardManifest;
-  if (!std::filesystem::is_regular_file(path))
-    bad_input(dir + ": not a shard folder (no " + kShardManifest + "; a shard that has not finished has none yet)");
+  {
+    std::error_code ec;
+    const auto st = std::filesystem::symlink_status(path, ec);
+    if (!std::filesystem::exists(st))
+      bad_input(dir + ": not a shard folder (no " + kShardManifest + "; a shard that has not finished has none yet)");
+    if (std::filesystem::is_symlink(st)) bad_input(path + ": is a symbolic link; a shard's files are its own, not links");
+    check_input_file(path, size_t(256) << 20);  // a FIFO or device named as such
+  }
   const Json j = parse_sealed(read_text(path, size_t(256) << 20), path);
   const ExactFields r(path);
   if (r.text(j, "made_by") != "stinr reconstruct --shard") r.bad("made_by", "is not stinr reconstruct --shard");
@@ -200,11 +211,12 @@ ShardFolder read_shard(const std::string& dir) {
                              Shape{span.n, 2, id.height, id.width}, wk + "motion");
     ir.parts.push_back(std::move(p));
   }
-  ir.steps = r.whole(j, "steps", 0, 1e12), ir.rollbacks = r.whole(j, "rollbacks", 0, 1e9);
+  ir.steps = r.whole(j, "steps", 0, 1e9), ir.rollbacks = r.whole(j, "rollbacks", 0, 1e9);
   ir.early_stops = r.whole(j, "early_stops", 0, 1e9), ir.windows = s.end - s.first;
   ir.seconds = r.number_in(j, "seconds", 0, 1e12), ir.held_out_step = r.whole(j, "held_out_step", 0, 1e9);
   ir.warm_start_steps = r.whole(j, "warm_start_steps", 0, 1e9), ir.ceiling_fraction = r.number_in(j, "ceiling_fraction", 0, 1);
-  ir.parameters = size_t(r.whole(j, "parameters", 0, 1e12));
+  ir.parameters = size_t(r.number_in(j, "parameters", 0, 1e12));
+  if (double(ir.parameters) != r.at(j, "parameters").number(-1)) r.bad("parameters", "is not a whole count");
   ir.final_loss = r.at(j, "final_loss").is_null() ? 0 : r.number_in(j, "final_loss", 0, 1e300);
   ir.history = read_history(r, j);
   s.plan = r.at(j, "plan"), s.record = r.at(j, "record");

@@ -67,7 +67,7 @@ void check_only(const Flags& o, const pipeline::Options& po, const PrepareOption
 
 void check_summary_inputs(const SummaryFile& f, const Flags& o) {
   for (const auto& [key, flag, path] : {std::tuple<const char*, const char*, const std::string&>{"psf", "--psf", o.psf},
-                                        {"dark", "--dark", o.prep.dark}, {"gt", "--gt", o.gt}}) {
+                                        {"dark", "--background", o.prep.dark}, {"gt", "--gt", o.gt}}) {
     const bool recorded = f.inputs.has(key);
     if (!recorded && path.empty()) continue;
     if (recorded != !path.empty())

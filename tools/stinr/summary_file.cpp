@@ -1,5 +1,6 @@
 #include "summary_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -37,30 +38,35 @@ Json plan_exact(const Plan& p) {
   return j.set("reasons", r).set("inr_reasons", ir);
 }
 
-Plan read_plan(const ExactFields& r, const Json& j) {
+Plan read_plan(const ExactFields& r, const Json& j, const Shape& video) {
   Plan p;
   p.solver = j["solver"].str(), p.motion = j["motion"].boolean();
-  if (p.solver != "inr" && p.solver != "fista" && p.solver != "fista-avg" && p.solver != "fista-st")
+  if (p.solver != "inr" && p.solver != "fista" && p.solver != "fista-st" && p.solver != "fista-avg")
     r.bad("plan.solver", "names no solver");
   p.warm_start_solver = r.at(j, "warm_start_solver").str();
   if (p.warm_start_solver != "fista" && p.warm_start_solver != "fista-st") r.bad("plan.warm_start_solver", "names no solver");
-  p.st.tv = float(r.exact(j, "st_tv")), p.st.tv_time = float(r.exact(j, "st_tv_time"));
-  if (!(p.st.tv >= 0) || !(p.st.tv_time >= 0) || !std::isfinite(p.st.tv) || !std::isfinite(p.st.tv_time))
-    r.bad("plan.st_tv", "is not a finite weight >= 0");
-  p.tv = float(r.exact(j, "tv")), p.channels = r.exact_whole(j, "channels", 1, 3), p.window = r.exact_whole(j, "window", 1, 1e9);
-  p.overlap = r.exact_whole(j, "overlap", 0, 1e9), p.enc_max_freq = r.exact_whole(j, "enc_max_freq", 1, 1 << 20);
+  // Every number in the range the plan gives it (the seal tells an edit; these, a defect): a
+  // weight finite, >= 0 and within float32, a size or count a run can have.
+  auto weight = [&](const char* k) { return float(r.exact_in(j, k, 0, 1e30, "a finite weight >= 0")); };
+  auto finite = [&](const char* k) { return r.exact_in(j, k, -1e30, 1e30, "a finite value"); };
+  p.st.tv = weight("st_tv"), p.st.tv_time = weight("st_tv_time");
+  p.tv = weight("tv"), p.channels = r.exact_whole(j, "channels", 1, 3), p.window = r.exact_whole(j, "window", 1, video.frames);
+  p.overlap = r.exact_whole(j, "overlap", 0, p.window / 2), p.enc_max_freq = r.exact_whole(j, "enc_max_freq", 1, 1 << 23);
   p.object_depth = r.exact_whole(j, "object_depth", 1, 64), p.object_width = r.exact_whole(j, "object_width", 1, 4096);
   p.motion_depth = r.exact_whole(j, "motion_depth", 1, 64), p.motion_width = r.exact_whole(j, "motion_width", 1, 4096);
-  p.max_steps = r.exact_whole(j, "max_steps", 1, 1e9), p.warm_start_steps = r.exact_whole(j, "warm_start_steps", 0, 1e9);
-  p.warm_start_tv = float(r.exact(j, "warm_start_tv")), p.tv_frame = float(r.exact(j, "tv_frame"));
-  p.inr_tv = float(r.exact(j, "inr_tv")), p.motion_prior = float(r.exact(j, "motion_prior"));
-  p.motion_tv = float(r.exact(j, "motion_tv")), p.motion_gate = float(r.exact(j, "motion_gate"));
-  p.holdout = r.exact(j, "holdout"), p.frames_per_step = r.exact_whole(j, "frames_per_step", 1, 1e6);
-  p.saturated = long(r.exact(j, "saturated"));
+  p.max_steps = r.exact_whole(j, "max_steps", 1, 1e7), p.warm_start_steps = r.exact_whole(j, "warm_start_steps", 0, 1e7);
+  p.warm_start_tv = weight("warm_start_tv"), p.tv_frame = weight("tv_frame");
+  p.inr_tv = weight("inr_tv"), p.motion_prior = weight("motion_prior");
+  p.motion_tv = weight("motion_tv"), p.motion_gate = weight("motion_gate");
+  p.holdout = r.exact_in(j, "holdout", 0, 0.5, "a fraction in [0, 0.5]");
+  p.frames_per_step = r.exact_whole(j, "frames_per_step", 1, std::max(1, video.frames));
+  p.saturated = long(r.exact_whole(j, "saturated", 0, std::min(2e9, double(video.frames) * video.channels * video.height * video.width)));
   NoiseStats& n = p.noise;
-  n.gain = r.exact(j, "gain"), n.gain_spatial = r.exact(j, "gain_spatial"), n.gain_temporal = r.exact(j, "gain_temporal");
-  n.photons = r.exact(j, "photons"), n.pair_ratio = r.exact(j, "pair_ratio"), n.motion_ratio = r.exact(j, "motion_ratio");
-  n.motion_z = r.exact(j, "motion_z"), n.pair_z = r.exact(j, "pair_z");
+  n.gain = r.exact_in(j, "gain", 0, 1e30, "a gain >= 0"), n.gain_spatial = r.exact_in(j, "gain_spatial", 0, 1e30, "a gain >= 0");
+  n.gain_temporal = r.exact_in(j, "gain_temporal", 0, 1e30, "a gain >= 0");
+  n.photons = r.exact_in(j, "photons", 0, 1e30, "a photon count >= 0");
+  n.pair_ratio = finite("pair_ratio"), n.motion_ratio = finite("motion_ratio");
+  n.motion_z = finite("motion_z"), n.pair_z = finite("pair_z");
   for (const Json& x : j["reasons"].items()) p.reasons.push_back(x.str());
   for (const Json& x : j["inr_reasons"].items()) p.inr_reasons.push_back(x.str());
   return p;
@@ -119,7 +125,7 @@ SummaryFile read_summary(const std::string& path) {
   v.holdout = r.exact_in(j, "holdout", 0, 0.5, "a fraction in [0, 0.5]");
   v.window = r.exact_whole(j, "window", 1, v.shape.frames), v.overlap = r.exact_whole(j, "overlap", 0, v.window / 2);
   if (!(v.ymax > 0)) r.bad("ymax", "is not positive");
-  if (j.has("plan") && !j["plan"].is_null()) v.plan = read_plan(r, j["plan"]);
+  if (j.has("plan") && !j["plan"].is_null()) v.plan = read_plan(ExactFields(path + ": plan"), j["plan"], v.shape);
   if (!j.has("inputs") || j["inputs"].type() != Json::Type::Object) r.bad("inputs", "is missing");
   f.inputs = j["inputs"];
   for (const Json& h : j["frame_checksums"].items()) {
