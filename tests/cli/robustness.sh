@@ -186,7 +186,7 @@ d[i + 20] ^= 0xff; open('png4_bad.mkv', 'wb').write(d)"
     $S reconstruct --psf sim/psf.png --meas png4_bad.mkv --method fista --iters 3 --out vbad
   mkdir -p vsz && cp sim/meas/frame_00[0-2].png vsz/ && ffmpeg -v error -y -i sim/meas/frame_003.png -vf scale=64:48 vsz/frame_003.png
   ffmpeg -v error -y -framerate 10 -i vsz/frame_%03d.png -c:v copy vsz.mkv
-  expect 2 "vsz.mkv: decoding gave the bytes of [0-9]+ frame\(s\) of 24x32, where its container lists 4" \
+  expect 2 "vsz.mkv: frame 3 is 48x64, not 24x32 as its first" \
     $S reconstruct --psf sim/psf.png --meas vsz.mkv --method fista --iters 3 --out vbad
   # The same number of pixels in another shape (a frame turned by 90 degrees) is named too.
   mkdir -p vtr && cp sim/meas/frame_00[0-2].png vtr/ && ffmpeg -v error -y -i sim/meas/frame_003.png -vf transpose=1 vtr/frame_003.png
