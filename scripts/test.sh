@@ -3,5 +3,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
-cd "${BUILD_DIR:-build}"
+build=${BUILD_DIR:-build}
+# The fuzz targets, where clang++ made them a target (tests/cli/cli_tests.cmake): built here,
+# before the tests, not inside one.
+if cmake --build "$build" --target help | grep -q stinr_fuzzers; then
+  cmake --build "$build" --target stinr_fuzzers -j"$(nproc)"
+fi
+cd "$build"
 ctest --output-on-failure --parallel 2 "$@"

@@ -199,8 +199,10 @@ set_tests_properties(cli_robustness PROPERTIES ENVIRONMENT "${STINR_TEST_ENV};ST
 # whole CLI; a fresh corpus, a deterministic first pass (seed 1, a quarter of the runs) and a second bounded by
 # time (FUZZ_SECONDS a target), so a busy machine runs fewer inputs instead of timing out. Skipped without clang++.
 # The two CLI targets share one build of tools/stinr, so they run in one entry.
-# The fuzz targets are built with the rest (tools/fuzz/CMakeLists.txt, an external project with
-# clang), incrementally; without clang++ there are none and the fuzz tests say they are skipped.
+# The fuzz targets (tools/fuzz/CMakeLists.txt, an external project with clang) are built, once
+# and incrementally, by the target stinr_fuzzers, which scripts/test.sh builds before ctest (not
+# part of `all`: the demo and a user's build need no clang build of the CLI); without clang++
+# there is no such target and the fuzz tests say they are skipped.
 find_program(STINR_CLANGXX clang++)
 if(STINR_CLANGXX)
   include(ExternalProject)
@@ -210,6 +212,7 @@ if(STINR_CLANGXX)
     CMAKE_ARGS -DCMAKE_CXX_COMPILER=${STINR_CLANGXX} -DSTINR_ROOT=${PROJECT_SOURCE_DIR} -DSTINR_CORE=$<TARGET_FILE:stinr_core>
     INSTALL_COMMAND ""
     BUILD_ALWAYS ON
+    EXCLUDE_FROM_ALL ON
     DEPENDS stinr_core)
 endif()
 foreach(target_runs fuzz_loaders:20000:fuzz_loaders "fuzz_options:10000:fuzz_options fuzz_checkpoint")

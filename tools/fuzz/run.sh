@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs the libFuzzer targets stinr's build made (tools/fuzz/CMakeLists.txt, built with clang:
-# fuzzer + AddressSanitizer, in BUILD_DIR/fuzz/build/bin), each from a seed corpus this script
+# Runs the libFuzzer targets the build's stinr_fuzzers target made (tools/fuzz/CMakeLists.txt,
+# built with clang: fuzzer + AddressSanitizer, in BUILD_DIR/fuzz/build/bin; scripts/test.sh
+# builds it), each from a seed corpus this script
 # writes, with a fresh working corpus every time, in two passes: a quarter of RUNS inputs with
 # -seed=1 (deterministic: the same inputs every run, however busy the machine), then up to the
 # rest of RUNS with -seed=2 for at most FUZZ_SECONDS (default 120) a target, so a busy machine
@@ -22,7 +23,9 @@ bin=$out/build/bin
 passed=0 failed=0
 for t in $targets; do
   if [ ! -x "$bin/$t" ]; then
-    if command -v clang++ >/dev/null; then echo "fuzz: $bin/$t not built (build stinr again: cmake --build $build)"; exit 1; fi
+    if command -v clang++ >/dev/null; then
+      echo "fuzz: $bin/$t not built: cmake --build $build --target stinr_fuzzers (scripts/test.sh does)"; exit 1
+    fi
     echo "fuzz: $t: clang++ not installed when stinr was built, skipped (apt-get install clang, then build again)"
     continue
   fi
