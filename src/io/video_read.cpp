@@ -170,8 +170,8 @@ Video read_video_file(const std::string& path, int first, int count, int* total)
     bad_input(path + ": frames " + std::to_string(first) + "-" + std::to_string(first + count - 1) + " asked for, it holds " +
               std::to_string(p.frames));
   const size_t frame_bytes = size_t(p.width) * p.height * l->channels * l->bytes;
-  // What decoding will hold, known before it starts: the decoded bytes and their floats (4 bytes
-  // a sample) with room for one prepared copy, against 4 GiB of frames and the memory there is.
+  // What decoding will hold, known before it starts, against 4 GiB of decoded frames and the
+  // memory there is.
   const double wanted = count > 0 ? double(count) : double(std::max(1L, p.frames));
   // Measured: `plan` on 200,000 8-bit frames of 24x32 peaked at 2.41 GB for 154 MB decoded (the
   // frames as float32, the saturation mask, the prepared copies, the plan's statistics: about 15
