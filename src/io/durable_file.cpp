@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -31,8 +32,24 @@ uint32_t crc32_of(const void* data, size_t n, uint32_t prev) {
   return uint32_t(c);
 }
 
+std::string crc32_hex(uint32_t crc) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%08x", unsigned(crc));
+  return b;
+}
+
+std::string temporary_name(const std::string& path) { return path + kPart + std::to_string(getpid()); }
+
+void check_temporary_free(const std::string& path, const std::string& what) {
+  const std::string tmp = temporary_name(path);
+  struct stat st {};
+  if (::lstat(tmp.c_str(), &st) == 0)
+    bad_input(what + ": " + tmp + ", the name of its temporary, is already there (a file or a link stinr did not make; it "
+              "is left as it is: move it away and run again)");
+}
+
 int create_temporary(const std::string& path, std::string& tmp) {
-  tmp = path + kPart + std::to_string(getpid());
+  tmp = temporary_name(path);
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd >= 0) return fd;
   const int err = errno;

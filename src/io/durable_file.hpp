@@ -11,6 +11,14 @@ namespace stinr {
 // before them, continues it (0: none).
 uint32_t crc32_of(const void* data, size_t n, uint32_t prev = 0);
 inline uint32_t crc32_of(const std::string& s) { return crc32_of(s.data(), s.size()); }
+// A CRC-32 as stinr writes it in its files: 8 lowercase hex digits.
+std::string crc32_hex(uint32_t crc);
+
+// The name of `path`'s temporary in this process (PATH.part-PID, create_temporary's); and a
+// refusal (BadInput, `what` naming the output) when something is already there, made before
+// the work rather than at the write.
+std::string temporary_name(const std::string& path);
+void check_temporary_free(const std::string& path, const std::string& what);
 
 // Writes `bytes` to `path` in one step: into PATH.part-PID (create_temporary), flushed to the disk (fsync), renamed
 // over `path`, and the folder's entry flushed too; so after a crash or power cut `path` holds the

@@ -116,9 +116,7 @@ std::string crc32_hex(const std::string& path) {
   const bool ok = !std::ferror(f);
   std::fclose(f);
   if (!ok) return "";
-  char hex[16];
-  std::snprintf(hex, sizeof hex, "%08x", unsigned(c));
-  return hex;
+  return stinr::crc32_hex(c);  // the CRC as digits (durable_file.hpp); this one reads a file
 }
 
 // Every file under `dir`, as paths relative to it (folders are not listed, their files are).
@@ -289,12 +287,7 @@ std::string plan_output_file(const std::string& flag, const std::string& path, c
                 " (nothing was changed)");
   }
   check_parent_writable(path, flag);
-  // Its temporary's name (create_temporary's) taken by someone else's file or link: refused now,
-  // before the work, not when the file is written.
-  const std::string tmp = path + ".part-" + std::to_string(getpid());
-  if (fs::exists(fs::symlink_status(tmp, ec)))
-    bad_input(flag + " " + path + ": " + tmp + ", the name of its temporary, is already there (a file or a link stinr did "
-              "not make; it is left as it is: move it away and run again)");
+  check_temporary_free(path, flag + " " + path);  // its temporary's name taken by someone else's file or link
   return path;
 }
 

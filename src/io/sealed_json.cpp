@@ -8,12 +8,6 @@
 namespace stinr {
 namespace {
 
-std::string hex8(uint32_t x) {
-  char b[12];
-  std::snprintf(b, sizeof b, "%08x", unsigned(x));
-  return b;
-}
-
 const std::string kSealLead = std::string(",\n  \"") + kSealKey + "\": \"";
 
 }  // namespace
@@ -22,7 +16,7 @@ std::string sealed_dump(const Json& object) {
   if (object.type() != Json::Type::Object || object.fields().empty())
     throw std::logic_error("sealed_dump: needs a JSON object with fields");
   const std::string body = object.dump(2);  // "{\n  ...\n}"
-  return body.substr(0, body.size() - 2) + kSealLead + hex8(crc32_of(body)) + "\"\n}\n";
+  return body.substr(0, body.size() - 2) + kSealLead + crc32_hex(crc32_of(body)) + "\"\n}\n";
 }
 
 Json parse_sealed(const std::string& text, const std::string& what) {
@@ -34,7 +28,7 @@ Json parse_sealed(const std::string& text, const std::string& what) {
               "\" as its last key): not written by this stinr, or reformatted; make it again");
   const std::string body = text.substr(0, at) + "\n}";
   const std::string stated = text.substr(at + kSealLead.size(), 8);
-  if (stated != hex8(crc32_of(body)))
+  if (stated != crc32_hex(crc32_of(body)))
     bad_input(what + ": its contents do not match their checksum (crc32 " + stated +
               "): edited or damaged since stinr wrote it; make it again");
   return Json::parse(text, what);

@@ -20,15 +20,9 @@ namespace {
 constexpr uint64_t kMaxCheckpointBytes = uint64_t(64) << 30;
 constexpr const char* kMagic = "stinr checkpoint ";
 
-std::string hex32(uint32_t v) {
-  char b[16];
-  std::snprintf(b, sizeof b, "%08x", v);
-  return b;
-}
-
 // "NAME BYTES CRC32\n" then the bytes.
 std::string section(const std::string& name, const std::string& bytes) {
-  return name + " " + std::to_string(bytes.size()) + " " + hex32(crc32_of(bytes)) + "\n" + bytes;
+  return name + " " + std::to_string(bytes.size()) + " " + crc32_hex(crc32_of(bytes)) + "\n" + bytes;
 }
 
 // The sections of a checkpoint file, each checked against its size and checksum before it is
@@ -55,11 +49,11 @@ std::map<std::string, std::string> read_sections(const std::string& all, const s
     if (!(head >> got >> n >> crc) || got != name) return damaged("the " + std::string(name) + " section's header");
     if (n > all.size() - (eol + 1)) return damaged("the " + std::string(name) + " section is shorter than its header says");
     std::string bytes = all.substr(eol + 1, size_t(n));
-    if (hex32(crc32_of(bytes)) != crc) return damaged("the " + std::string(name) + " section's checksum does not match");
+    if (crc32_hex(crc32_of(bytes)) != crc) return damaged("the " + std::string(name) + " section's checksum does not match");
     out[name] = std::move(bytes);
     at = eol + 1 + size_t(n);
   }
-  if (all.compare(at, std::string::npos, "end " + hex32(crc32_of(all.data(), at)) + "\n") != 0)
+  if (all.compare(at, std::string::npos, "end " + crc32_hex(crc32_of(all.data(), at)) + "\n") != 0)
     return damaged("its end or overall checksum");
   return out;
 }
@@ -104,7 +98,7 @@ std::string assemble(const CheckpointRecord& r, const std::string& state, const 
   std::string file = "stinr checkpoint " + std::to_string(kCheckpointFormat) + "\n" + section("options", opts) + section("caller", caller) +
                      section("state", state) +
                      section("arrays", std::string(reinterpret_cast<const char*>(a.data()), a.size() * sizeof(float)));
-  file += "end " + hex32(crc32_of(file)) + "\n";
+  file += "end " + crc32_hex(crc32_of(file)) + "\n";
   return file;
 }
 

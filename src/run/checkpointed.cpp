@@ -1,11 +1,10 @@
 #include "run/checkpointed.hpp"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <memory>
 
 #include "core/error.hpp"
+#include "io/durable_file.hpp"
 #include "run/checkpoint_file.hpp"
 
 namespace stinr::run {
@@ -21,11 +20,7 @@ void plan_checkpoint_file(const CheckpointSpec& c, pipeline::Options& o) {
   if (c.every && *c.every < 0) bad_input("checkpoint_every " + std::to_string(*c.every) + ": must be >= 0 (0: never)");
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(c.path, ec);
-  // The temporary each checkpoint is written through (PATH.part-PID, created exclusively): a
-  // file or link someone put at that name is refused now, before the work, and left alone.
-  if (const std::string tmp = c.path + ".part-" + std::to_string(getpid()); fs::exists(fs::symlink_status(tmp, ec)))
-    bad_input("checkpoint " + c.path + ": " + tmp + ", the name of its temporary, is already there (a file or a link stinr "
-              "did not make; it is left as it is: move it away and run again)");
+  check_temporary_free(c.path, "checkpoint " + c.path);  // each checkpoint is written through it
   if (!c.resume) {
     if (fs::exists(st)) {
       if (fs::is_regular_file(st) && is_checkpoint_file(c.path))

@@ -32,16 +32,10 @@ Json history_json(const std::vector<pipeline::LossPoint>& h) {
   return a;
 }
 
-std::string hex8(uint32_t x) {
-  char b[12];
-  std::snprintf(b, sizeof b, "%08x", unsigned(x));
-  return b;
-}
-
 // A window array written, and its CRC-32 as read back from the disk (what merge will read).
 std::string write_window(const std::string& file, const Video& v) {
   write_npy_video(file, v);
-  return hex8(crc32_of(read_text(file, size_t(1) << 34)));
+  return crc32_hex(crc32_of(read_text(file, size_t(1) << 34)));
 }
 
 // A file of the shard folder read whole, once: a regular file (a link, FIFO or device is named
@@ -55,7 +49,7 @@ std::string read_checked(const std::string& dir, const std::string& file, const 
   if (std::filesystem::is_symlink(st)) bad_input(file + ": is a symbolic link; a shard's files are its own, not links");
   check_input_file(file, uint64_t(1) << 34);
   const std::string bytes = read_text(file, size_t(1) << 34);
-  if (const std::string got = hex8(crc32_of(bytes)); got != crc)
+  if (const std::string got = crc32_hex(crc32_of(bytes)); got != crc)
     bad_input(file + ": its bytes are not the ones its shard wrote (crc32 " + got + ", " + kShardManifest + " says " + crc +
               "): damaged, replaced or edited; run that shard again");
   return bytes;
@@ -150,7 +144,7 @@ void write_shard(const std::string& dir, const ShardFolder& s) {
   m.set("ceiling_fraction", r.ceiling_fraction).set("parameters", double(r.parameters)).set("final_loss", r.final_loss);
   m.set("history", history_json(r.history)).set("plan", s.plan).set("record", s.record);
   const std::vector<float>& pv = r.parameter_values;  // written as parameters.f32 beside it
-  m.set("parameters_crc32", pv.empty() ? Json() : Json(hex8(crc32_of(pv.data(), pv.size() * sizeof(float)))));
+  m.set("parameters_crc32", pv.empty() ? Json() : Json(crc32_hex(crc32_of(pv.data(), pv.size() * sizeof(float)))));
   write_text(dir + "/" + kShardManifest, sealed_dump(m));
 }
 
